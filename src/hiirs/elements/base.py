@@ -1,0 +1,94 @@
+"""Protocols shared by the hydraulic elements and small helpers."""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from hiirs.errors import ConfigError
+
+__all__ = ["SeriesElement", "ShuntElement", "as_s", "shunt_transfer", "check_positive"]
+
+
+@runtime_checkable
+class SeriesElement(Protocol):
+    """An element between an inlet and an outlet node."""
+
+    def transfer(self, s: np.ndarray) -> np.ndarray:
+        """Transfer matrix ``T`` with ``[P_out, Q_out] = T [P_in, Q_in]``, shape ``s.shape + (2, 2)``."""
+        ...
+
+
+@runtime_checkable
+class ShuntElement(Protocol):
+    """An element hanging at one node (to the zero-pressure reference)."""
+
+    def admittance(self, s: np.ndarray) -> np.ndarray:
+        """Flow drawn from the node per unit node pressure, shape ``s.shape``."""
+        ...
+
+
+def as_s(s: object) -> np.ndarray:
+    """Return the Laplace variable as a complex128 array (a scalar becomes 0-d).
+
+    Parameters
+    ----------
+    s : array_like
+        Complex frequencies in rad/s, any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``complex128`` array of the same shape.
+    """
+    return np.asarray(s, dtype=np.complex128)
+
+
+def shunt_transfer(admittance: np.ndarray) -> np.ndarray:
+    """Two-port transfer matrix of a shunt admittance inserted in a chain (paper Eq. 27).
+
+    Parameters
+    ----------
+    admittance : numpy.ndarray
+        Shunt admittance ``Y``, any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[[1, 0], [-Y, 1]]`` of shape ``admittance.shape + (2, 2)``: the flow leaving the
+        tee is the flow entering it less the flow into the shunt.
+    """
+    y = np.asarray(admittance, dtype=np.complex128)
+    t = np.zeros(y.shape + (2, 2), dtype=np.complex128)
+    t[..., 0, 0] = 1.0
+    t[..., 1, 1] = 1.0
+    t[..., 1, 0] = -y
+    return t
+
+
+def check_positive(owner: str, name: str, value: float, *, allow_zero: bool = False,
+                   allow_inf: bool = False) -> None:
+    """Raise :class:`ConfigError` unless ``value`` is a positive (finite) real number."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ConfigError(f"{owner}.{name}", value, "a real number") from None
+    if math.isnan(v) or (math.isinf(v) and not allow_inf):
+        raise ConfigError(f"{owner}.{name}", value, "a finite number")
+    if v < 0 or (v == 0 and not allow_zero):
+        raise ConfigError(f"{owner}.{name}", value,
+                          "a non-negative number" if allow_zero else "a positive number")
+
+
+def _stack2(t11, t12, t21, t22) -> np.ndarray:
+    """Stack four broadcastable arrays into a ``(..., 2, 2)`` complex128 array."""
+    t11, t12, t21, t22 = np.broadcast_arrays(*(np.asarray(x, dtype=np.complex128)
+                                               for x in (t11, t12, t21, t22)))
+    out = np.empty(t11.shape + (2, 2), dtype=np.complex128)
+    out[..., 0, 0] = t11
+    out[..., 0, 1] = t12
+    out[..., 1, 0] = t21
+    out[..., 1, 1] = t22
+    return out

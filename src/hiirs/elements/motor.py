@@ -1,0 +1,98 @@
+"""Hydraulic motor driving a generator with an electrical load (paper Eqs. 28–37)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.elements.base import _stack2, as_s, check_positive
+from hiirs.errors import ConfigError
+
+__all__ = ["MotorGenerator"]
+
+
+@dataclass(frozen=True)
+class MotorGenerator:
+    """Hydraulic motor coupled to a DC generator feeding a resistive load.
+
+    The motor turns at ``ω = 2π η_v Q_M / D`` (Eq. 28, ``D`` the displacement per
+    revolution), its output torque is ``η_m ΔP D / (2π)`` (Eq. 30), the shaft carries the
+    inertia ``J`` and the generator torque ``k_t I`` with ``I = k_e ω / (R_e + R_in)``
+    (Eqs. 29, 32, 33). Eliminating ω and I gives the series impedance (Eq. 36)
+
+    ``Z_M(s) = 4π² η_v / (D² η_m) · (k_e k_t / (R_e + R_in) + J s)``
+
+    and the transfer matrix (Eq. 37) ``[[1, -Z_M], [0, η_v]]``: only the fraction η_v of
+    the inlet flow leaves at the outlet; the rest leaves the circuit (an external drain at
+    the reference pressure), as in the paper.
+
+    Parameters
+    ----------
+    displacement : float
+        Volume per revolution D in m³/rev.
+    inertia : float
+        Rotational inertia J of motor and generator in kg·m².
+    torque_constant : float
+        Generator torque constant k_t in N·m/A.
+    speed_constant : float
+        Generator EMF constant k_e in V·s/rad.
+    load_resistance : float
+        External load R_e in Ω.
+    internal_resistance : float
+        Winding and circuit resistance R_in in Ω.
+    volumetric_efficiency : float
+        η_v in (0, 1].
+    total_efficiency : float
+        η_m in (0, 1] (the paper's product η_v η_p).
+    """
+
+    displacement: float
+    inertia: float
+    torque_constant: float
+    speed_constant: float
+    load_resistance: float
+    internal_resistance: float
+    volumetric_efficiency: float
+    total_efficiency: float
+
+    def __post_init__(self) -> None:
+        for name in ("displacement", "torque_constant", "speed_constant"):
+            check_positive("motor", name, getattr(self, name))
+        check_positive("motor", "inertia", self.inertia, allow_zero=True)
+        check_positive("motor", "load_resistance", self.load_resistance, allow_zero=True,
+                       allow_inf=True)
+        check_positive("motor", "internal_resistance", self.internal_resistance,
+                       allow_zero=True)
+        if self.load_resistance + self.internal_resistance <= 0:
+            raise ConfigError("motor.load_resistance", self.load_resistance,
+                              "R_e + R_in > 0")
+        for name in ("volumetric_efficiency", "total_efficiency"):
+            v = getattr(self, name)
+            check_positive("motor", name, v)
+            if v > 1:
+                raise ConfigError(f"motor.{name}", v, "a number in (0, 1]")
+
+    @property
+    def flow_to_speed(self) -> float:
+        """ω / Q_M = 2π η_v / D in rad/m³."""
+        return 2.0 * math.pi * self.volumetric_efficiency / self.displacement
+
+    @property
+    def speed_to_current(self) -> float:
+        """I / ω = k_e / (R_e + R_in) in A·s/rad (zero for an open circuit)."""
+        total = self.load_resistance + self.internal_resistance
+        return 0.0 if math.isinf(total) else self.speed_constant / total
+
+    def impedance(self, s: np.ndarray) -> np.ndarray:
+        """Series impedance ``Z_M(s) = ΔP / Q_M`` (Eq. 36) in Pa·s/m³, shape ``s.shape``."""
+        s = as_s(s)
+        gain = 2.0 * math.pi / (self.displacement * self.total_efficiency) * self.flow_to_speed
+        return gain * (self.torque_constant * self.speed_to_current + self.inertia * s)
+
+    def transfer(self, s: np.ndarray) -> np.ndarray:
+        """Transfer matrix ``[[1, -Z_M], [0, η_v]]`` (Eq. 37), shape ``s.shape + (2, 2)``."""
+        z = self.impedance(s)
+        one = np.ones(z.shape)
+        return _stack2(one, -z, 0.0 * one, self.volumetric_efficiency * one)

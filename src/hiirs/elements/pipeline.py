@@ -1,0 +1,182 @@
+"""Distributed dissipative pipeline (paper Eqs. 16–20).
+
+The two-dimensional viscous compressible line model gives (Eq. 19, erratum 3)
+
+``Z_C = (ρ a / A) · b(s)^(-1/2)``, ``Γ = (L s / a) · b(s)^(-1/2)``,
+``b(s) = 1 − 2 J1(z) / (z J0(z))``, ``z = i r sqrt(s/ν)``.
+
+With ``x = r sqrt(s/ν)`` and ``J_n(i x) = i^n I_n(x)`` the bracket is
+``b = 1 − 2 I1(x)/(x I0(x)) = I2(x)/I0(x)``. All entries of the transfer matrix are then
+written through the single-valued quantities
+
+* ``q(s) = 1/b = I0(x)/I2(x)`` (even in ``x``: a function of ``x² = r² s/ν``),
+* ``Γ² = (L s / a)² q``,
+* ``cosh Γ`` and ``sinhc Γ = sinh Γ / Γ`` (even in Γ: functions of ``Γ²``),
+
+as ``T = [[cosh Γ, −R_s], [−Y_p, cosh Γ]]`` with
+
+* ``R_s = Z_C sinh Γ = (ρ L / A) · s q · sinhc Γ``,
+* ``Y_p = sinh Γ / Z_C = (A L s / (ρ a²)) · sinhc Γ``,
+
+so no branch of a square root is ever chosen and nothing diverges at ``s = 0``
+(``s q → 8ν/r²``, the Hagen–Poiseuille resistance ``8 μ L / (π r⁴)``). The ratio
+``I0/I2`` is formed from exponentially scaled Bessel functions (``scipy.special.ive``),
+and from its power series for ``|x| < 4``, so no huge intermediate is formed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import special
+
+from hiirs.elements.base import _stack2, as_s, check_positive
+from hiirs.elements.fluid import Fluid
+
+__all__ = ["Pipeline", "viscous_factor"]
+
+_SERIES_RADIUS = 4.0
+_N_SERIES = 30
+
+
+def _series_h(x2: np.ndarray) -> np.ndarray:
+    """``x² I0(x)/I2(x)`` from the power series in ``u = x²/4`` (accurate for |x| < 4)."""
+    u = x2 / 4.0
+    num = np.zeros_like(u)
+    den = np.zeros_like(u)
+    term0 = np.ones_like(u)  # u^k/(k!)^2
+    term2 = np.full_like(u, 0.5)  # u^k/(k!(k+2)!)
+    for k in range(_N_SERIES):
+        num = num + term0
+        den = den + term2
+        term0 = term0 * u / ((k + 1) ** 2)
+        term2 = term2 * u / ((k + 1) * (k + 3))
+    return 4.0 * num / den
+
+
+def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> np.ndarray:
+    """Return ``s · q(s) = s I0(x)/I2(x)`` with ``x = r sqrt(s/ν)``, in rad/s.
+
+    It tends to ``s`` for ``ν → 0`` (the lossless line) and to ``8ν/r²`` for ``s → 0``.
+
+    Parameters
+    ----------
+    s : array_like
+        Complex frequencies in rad/s, any shape.
+    radius : float
+        Inner radius r in m.
+    kinematic_viscosity : float
+        ν in m²/s (zero gives exactly ``s``).
+
+    Returns
+    -------
+    numpy.ndarray
+        complex128, shape ``s.shape``.
+    """
+    s = as_s(s)
+    if kinematic_viscosity == 0.0:
+        return s.copy()
+    scale = kinematic_viscosity / radius ** 2
+    x2 = s / scale  # x² = r² s / ν
+    out = np.empty(s.shape, dtype=np.complex128)
+    small = np.abs(x2) < _SERIES_RADIUS ** 2
+    if np.any(small):
+        out[small] = scale * _series_h(x2[small])
+    big = ~small
+    if np.any(big):
+        x = np.sqrt(x2[big])
+        out[big] = s[big] * special.ive(0, x) / special.ive(2, x)
+    return out
+
+
+def _cosh_sinhc(gamma2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``cosh Γ`` and ``sinh Γ / Γ`` from ``Γ²`` (both even in Γ)."""
+    g = np.sqrt(gamma2)
+    small = np.abs(g) < 1e-4
+    g_safe = np.where(small, 1.0, g)
+    sinhc = np.where(small, 1.0 + gamma2 / 6.0 + gamma2 ** 2 / 120.0, np.sinh(g_safe) / g_safe)
+    return np.cosh(g), sinhc
+
+
+@dataclass(frozen=True)
+class Pipeline:
+    """A straight circular line with viscous losses and wall compliance.
+
+    Parameters
+    ----------
+    length : float
+        Line length L in m.
+    inner_diameter : float
+        Inner diameter d = 2r in m.
+    fluid : Fluid
+        Oil properties.
+    wall_thickness : float
+        Wall thickness t_p in m.
+    wall_modulus : float
+        Young's modulus E of the wall in Pa; ``inf`` gives a rigid wall.
+    """
+
+    length: float
+    inner_diameter: float
+    fluid: Fluid
+    wall_thickness: float
+    wall_modulus: float
+
+    def __post_init__(self) -> None:
+        check_positive("pipeline", "length", self.length)
+        check_positive("pipeline", "inner_diameter", self.inner_diameter)
+        check_positive("pipeline", "wall_thickness", self.wall_thickness)
+        check_positive("pipeline", "wall_modulus", self.wall_modulus, allow_inf=True)
+
+    @property
+    def radius(self) -> float:
+        """Inner radius r in m."""
+        return 0.5 * self.inner_diameter
+
+    @property
+    def area(self) -> float:
+        """Flow area A = π r² in m²."""
+        return math.pi * self.radius ** 2
+
+    @property
+    def wave_speed(self) -> float:
+        """Eq. 20: ``a = a₀ / sqrt(1 + 2 r a₀² ρ / (t_p E))`` in m/s."""
+        f = self.fluid
+        wall = 2.0 * self.radius * f.bulk_modulus / (self.wall_thickness * self.wall_modulus)
+        return f.sound_speed / math.sqrt(1.0 + wall)
+
+    @property
+    def laminar_resistance(self) -> float:
+        """Hagen–Poiseuille resistance ``8 μ L / (π r⁴)`` in Pa·s/m³ (the ``s → 0`` limit)."""
+        return 8.0 * self.fluid.dynamic_viscosity * self.length / (math.pi * self.radius ** 4)
+
+    def gamma_squared(self, s: np.ndarray) -> np.ndarray:
+        """``Γ(s)²`` (dimensionless), shape ``s.shape``."""
+        s = as_s(s)
+        sq = viscous_factor(s, self.radius, self.fluid.kinematic_viscosity)
+        return (self.length / self.wave_speed) ** 2 * s * sq
+
+    def transfer(self, s: np.ndarray) -> np.ndarray:
+        """Field transfer matrix of Eq. 19, shape ``s.shape + (2, 2)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Complex frequencies in rad/s, any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``[[cosh Γ, −Z_C sinh Γ], [−sinh Γ / Z_C, cosh Γ]]``, complex128.
+        """
+        s = as_s(s)
+        f = self.fluid
+        a = self.wave_speed
+        sq = viscous_factor(s, self.radius, f.kinematic_viscosity)
+        gamma2 = (self.length / a) ** 2 * s * sq
+        ch, shc = _cosh_sinhc(gamma2)
+        series = (f.density * self.length / self.area) * sq * shc
+        shunt = (self.area * self.length / (f.density * a ** 2)) * s * shc
+        return _stack2(ch, -series, -shunt, ch)

@@ -1,0 +1,177 @@
+"""A general linear mechanical model ``M ÿ + C ẏ + K y = K_r ξ + C_r ξ̇ + f_cyl``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.elements.base import as_s
+from hiirs.errors import ModelError
+
+__all__ = ["Cylinder", "MechanicalModel", "StateSpace"]
+
+
+def _frozen(a, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    arr = np.array(a, dtype=np.float64)
+    if arr.shape != shape:
+        raise ModelError(f"{name}: shape {arr.shape}, expected {shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ModelError(f"{name}: expected finite numbers")
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True, eq=False)
+class Cylinder:
+    """Kinematics of one cylinder: its compression is ``kinematics · y`` (m).
+
+    Parameters
+    ----------
+    name : str
+        Name (``"left"``, ``"right"``).
+    kinematics : array_like
+        Row of shape ``(n_dof,)``; compression (wheel towards body) is positive.
+    """
+
+    name: str
+    kinematics: np.ndarray
+
+    def __post_init__(self) -> None:
+        k = np.array(self.kinematics, dtype=np.float64)
+        if k.ndim != 1 or not np.all(np.isfinite(k)):
+            raise ModelError(f"cylinder {self.name!r}: kinematics must be a finite 1-D row")
+        k.setflags(write=False)
+        object.__setattr__(self, "kinematics", k)
+
+    def __eq__(self, other: object) -> bool:
+        return (isinstance(other, Cylinder) and self.name == other.name
+                and np.array_equal(self.kinematics, other.kinematics))
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+@dataclass(frozen=True, eq=False)
+class StateSpace:
+    """``ẋ = A x + B u``, ``z = C x + D u`` with ``x = [y, ẏ − M⁻¹ C_r ξ]``, ``u = ξ``.
+
+    Outputs ``z`` are displacements then velocities of every degree of freedom.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class MechanicalModel:
+    """Linear mechanical model with road inputs and cylinders.
+
+    ``M ÿ + C ẏ + K y = K_r ξ + C_r ξ̇ + f_cyl`` with ``ξ`` the road displacements.
+
+    Parameters
+    ----------
+    dof_names : tuple of str
+        Names of the ``n`` degrees of freedom (SI: m or rad).
+    mass, damping, stiffness : array_like
+        ``(n, n)`` matrices M, C, K.
+    road_stiffness, road_damping : array_like
+        ``(n, r)`` matrices K_r, C_r mapping road displacement and velocity to forces.
+    road_names : tuple of str
+        Names of the ``r`` road inputs.
+    cylinders : tuple of Cylinder
+        Cylinders whose chambers couple the model to a hydraulic network.
+
+    Notes
+    -----
+    Equality is exact (arrays compared element by element, no tolerance).
+    """
+
+    dof_names: tuple[str, ...]
+    mass: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray
+    road_stiffness: np.ndarray
+    road_damping: np.ndarray
+    road_names: tuple[str, ...]
+    cylinders: tuple[Cylinder, ...] = ()
+
+    def __post_init__(self) -> None:
+        n = len(self.dof_names)
+        r = len(self.road_names)
+        object.__setattr__(self, "dof_names", tuple(self.dof_names))
+        object.__setattr__(self, "road_names", tuple(self.road_names))
+        object.__setattr__(self, "cylinders", tuple(self.cylinders))
+        for name in ("mass", "damping", "stiffness"):
+            object.__setattr__(self, name, _frozen(getattr(self, name), name, (n, n)))
+        for name in ("road_stiffness", "road_damping"):
+            object.__setattr__(self, name, _frozen(getattr(self, name), name, (n, r)))
+        if not np.allclose(self.mass, self.mass.T, rtol=0, atol=0):
+            raise ModelError("mass: expected a symmetric matrix")
+        try:
+            np.linalg.cholesky(self.mass)
+        except np.linalg.LinAlgError:
+            raise ModelError("mass: expected a positive definite matrix") from None
+        for c in self.cylinders:
+            if c.kinematics.shape != (n,):
+                raise ModelError(f"cylinder {c.name!r}: kinematics of shape {c.kinematics.shape}, "
+                                 f"expected ({n},)")
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MechanicalModel):
+            return NotImplemented
+        return (self.dof_names == other.dof_names and self.road_names == other.road_names
+                and self.cylinders == other.cylinders
+                and all(np.array_equal(getattr(self, f), getattr(other, f))
+                        for f in ("mass", "damping", "stiffness", "road_stiffness", "road_damping")))
+
+    __hash__ = None  # type: ignore[assignment]
+
+    @property
+    def n_dof(self) -> int:
+        """Number of degrees of freedom."""
+        return len(self.dof_names)
+
+    def dof_index(self, name: str) -> int:
+        """Index of a degree of freedom by name."""
+        try:
+            return self.dof_names.index(name)
+        except ValueError:
+            raise ModelError(f"unknown degree of freedom {name!r}; known: {list(self.dof_names)}") from None
+
+    def cylinder(self, name: str) -> Cylinder:
+        """A cylinder by name."""
+        for c in self.cylinders:
+            if c.name == name:
+                return c
+        raise ModelError(f"unknown cylinder {name!r}; known: {[c.name for c in self.cylinders]}")
+
+    def dynamic_stiffness(self, s: np.ndarray) -> np.ndarray:
+        """``s² M + s C + K``, shape ``s.shape + (n, n)``."""
+        s = as_s(s)[..., None, None]
+        return s * s * self.mass + s * self.damping + self.stiffness
+
+    def road_forcing(self, s: np.ndarray) -> np.ndarray:
+        """``K_r + s C_r``: force per unit road displacement, shape ``s.shape + (n, r)``."""
+        s = as_s(s)[..., None, None]
+        return self.road_stiffness + s * self.road_damping
+
+    def state_space(self) -> StateSpace:
+        """First-order form with the road displacements as inputs.
+
+        Returns
+        -------
+        StateSpace
+            ``A`` (2n, 2n), ``B`` (2n, r), ``C`` (2n, 2n) and ``D`` (2n, r); outputs are
+            displacements then velocities.
+        """
+        n = self.n_dof
+        minv = np.linalg.inv(self.mass)
+        g = minv @ self.road_damping
+        a = np.block([[np.zeros((n, n)), np.eye(n)],
+                      [-minv @ self.stiffness, -minv @ self.damping]])
+        b = np.vstack([g, minv @ (self.road_stiffness - self.damping @ g)])
+        c = np.eye(2 * n)
+        d = np.vstack([np.zeros_like(g), g])
+        return StateSpace(a, b, c, d)

@@ -1,0 +1,168 @@
+"""Frequency response of the coupled system to the road inputs (paper Eqs. 41–43)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.elements.base import as_s
+from hiirs.errors import ModelError
+from hiirs.io import atomic_write_text
+from hiirs.system.coupled import CoupledSystem
+
+__all__ = ["FrequencyResponse", "frequency_response"]
+
+_KINDS = {"displacement": 0, "velocity": 1, "acceleration": 2}
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResponse:
+    """Transfer functions from each road input to every response of the system.
+
+    All arrays have the frequency axis first; the last axis is the road input
+    (``road_names``). Displacements in m (rad for rotations) per m of road input.
+
+    Attributes
+    ----------
+    s : numpy.ndarray
+        Complex frequencies in rad/s, shape ``(nfreq,)``.
+    dof_names, road_names, node_names, branch_names, shunt_names : tuple of str
+    displacement : numpy.ndarray
+        ``(nfreq, n_dof, n_road)``.
+    node_pressure : numpy.ndarray
+        ``(nfreq, n_node, n_road)`` in Pa/m (empty second axis without a network).
+    branch_inlet_flow, branch_outlet_flow : numpy.ndarray
+        ``(nfreq, n_branch, n_road)`` in m³/s per m.
+    shunt_flow : numpy.ndarray
+        ``(nfreq, n_shunt, n_road)`` in m³/s per m.
+    """
+
+    s: np.ndarray
+    dof_names: tuple[str, ...]
+    road_names: tuple[str, ...]
+    node_names: tuple[str, ...]
+    branch_names: tuple[str, ...]
+    shunt_names: tuple[str, ...]
+    displacement: np.ndarray
+    node_pressure: np.ndarray
+    branch_inlet_flow: np.ndarray
+    branch_outlet_flow: np.ndarray
+    shunt_flow: np.ndarray
+    aliases: tuple[tuple[str, str], ...] = ()
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """``Im(s) / 2π`` in Hz, shape ``(nfreq,)``."""
+        return self.s.imag / (2 * np.pi)
+
+    def dof(self, name: str, kind: str = "displacement") -> np.ndarray:
+        """Response of one degree of freedom, shape ``(nfreq, n_road)``.
+
+        Parameters
+        ----------
+        name : str
+            Degree of freedom (``"y_b"``, ``"theta"``, …).
+        kind : {"displacement", "velocity", "acceleration"}
+            Multiplies the displacement response by ``s**0``, ``s`` or ``s**2``.
+        """
+        if kind not in _KINDS:
+            raise ModelError(f"kind: got {kind!r}, expected one of {sorted(_KINDS)}")
+        try:
+            k = self.dof_names.index(name)
+        except ValueError:
+            raise ModelError(f"unknown degree of freedom {name!r}; known: {list(self.dof_names)}") from None
+        return self.displacement[:, k, :] * (self.s[:, None] ** _KINDS[kind])
+
+    def pressure(self, node: str) -> np.ndarray:
+        """Pressure at a node (or alias) per unit road input, shape ``(nfreq, n_road)``."""
+        node = dict(self.aliases).get(node, node)
+        if node not in self.node_names:
+            raise ModelError(f"unknown node {node!r}; known: {list(self.node_names)}")
+        return self.node_pressure[:, self.node_names.index(node), :]
+
+    def flow(self, branch: str, end: str = "inlet") -> np.ndarray:
+        """Flow through a branch at its inlet or outlet, shape ``(nfreq, n_road)``."""
+        if branch not in self.branch_names:
+            raise ModelError(f"unknown branch {branch!r}; known: {list(self.branch_names)}")
+        if end not in ("inlet", "outlet"):
+            raise ModelError(f"end: got {end!r}, expected 'inlet' or 'outlet'")
+        arr = self.branch_inlet_flow if end == "inlet" else self.branch_outlet_flow
+        return arr[:, self.branch_names.index(branch), :]
+
+    def to_csv(self, path, *, kinds: tuple[str, ...] = ("displacement",)) -> None:
+        """Write magnitudes and phases of every DOF, node pressure and branch inlet flow.
+
+        One row per frequency; columns ``f_hz``, then for each output and road input
+        ``<output>/<road>_abs`` and ``<output>/<road>_deg``. Written atomically.
+        """
+        cols: list[tuple[str, np.ndarray]] = [("f_hz", self.frequency_hz)]
+        for kind in kinds:
+            suffix = "" if kind == "displacement" else f"_{kind[:3]}"
+            for name in self.dof_names:
+                h = self.dof(name, kind)
+                for j, road in enumerate(self.road_names):
+                    cols.append((f"{name}{suffix}/{road}_abs", np.abs(h[:, j])))
+                    cols.append((f"{name}{suffix}/{road}_deg", np.degrees(np.angle(h[:, j]))))
+        for k, node in enumerate(self.node_names):
+            for j, road in enumerate(self.road_names):
+                h = self.node_pressure[:, k, j]
+                cols.append((f"p[{node}]/{road}_abs", np.abs(h)))
+                cols.append((f"p[{node}]/{road}_deg", np.degrees(np.angle(h))))
+        for k, br in enumerate(self.branch_names):
+            for j, road in enumerate(self.road_names):
+                h = self.branch_inlet_flow[:, k, j]
+                cols.append((f"q[{br}]/{road}_abs", np.abs(h)))
+                cols.append((f"q[{br}]/{road}_deg", np.degrees(np.angle(h))))
+        lines = [",".join(c[0] for c in cols)]
+        data = np.column_stack([c[1] for c in cols])
+        lines += [",".join(f"{v:.12g}" for v in row) for row in data]
+        atomic_write_text(path, "\n".join(lines) + "\n")
+
+
+def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyResponse:
+    """Transfer functions ``H = B⁻¹ F`` (Eq. 43) and of every hydraulic quantity.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    s : array_like
+        Complex frequencies in rad/s, shape ``(nfreq,)`` (any complex values, not only jω).
+
+    Returns
+    -------
+    FrequencyResponse
+    """
+    s = np.atleast_1d(as_s(s))
+    if s.ndim != 1:
+        raise ModelError(f"s: shape {s.shape}, expected a 1-D array of frequencies")
+    mech = system.mechanics
+    forcing = mech.road_forcing(s)
+    net = system.network
+    if net is None:
+        h = np.linalg.solve(mech.dynamic_stiffness(s), forcing)
+        empty = np.zeros((s.size, 0, len(mech.road_names)), dtype=np.complex128)
+        return FrequencyResponse(_readonly(s), mech.dof_names, mech.road_names, (), (), (),
+                                 _readonly(h), _readonly(empty), _readonly(empty),
+                                 _readonly(empty), _readonly(empty))
+    sol = system.solve_network(s)
+    w = system.displacement_map
+    wb = np.broadcast_to(w, s.shape + w.shape)
+    zw = np.linalg.solve(sol.port_admittance, wb)  # Z W, (nfreq, n_port, n)
+    b = mech.dynamic_stiffness(s) + s[:, None, None] * (w.T @ zw)
+    h = np.linalg.solve(b, forcing)
+    p_port = s[:, None, None] * (zw @ h)
+    p_nodes = sol.node_pressures(p_port)
+    q_in, q_out = sol.branch_flows(p_nodes)
+    q_sh = sol.shunt_flows(p_nodes)
+    return FrequencyResponse(
+        _readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
+        tuple(br.name for br in net.branches), tuple(sh.name for sh in net.shunts),
+        _readonly(h), _readonly(p_nodes), _readonly(q_in), _readonly(q_out), _readonly(q_sh),
+        net.aliases)
