@@ -1,0 +1,251 @@
+"""Argument-principle certificate: robust winding numbers of a scalar function.
+
+The phase of ``f(z)`` is sampled along a closed curve; wherever two consecutive
+samples differ in phase by ``max_phase_step`` or more, the parameter interval is
+bisected. After the refinement has converged, every interval is bisected once
+more as a check. The winding number is the sum of the wrapped phase increments
+divided by ``2 pi``. If a sample is zero or non-finite, or an interval cannot be
+resolved above ``min_step``, the result is marked unresolved (something lies on,
+or extremely close to, the curve).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from hiirs.errors import ConfigError, ModelError
+from hiirs.modal.region import Rectangle
+
+__all__ = [
+    "Certificate",
+    "WindingResult",
+    "winding_number",
+    "det_phase",
+    "scalar_phase",
+    "circle",
+    "WINDING_INITIAL_POINTS",
+    "WINDING_MAX_POINTS",
+    "WINDING_MIN_STEP",
+    "WINDING_MAX_PHASE_STEP",
+]
+
+#: Uniform samples on a curve before adaptive refinement.
+WINDING_INITIAL_POINTS = 256
+#: Upper bound on the number of samples on one curve.
+WINDING_MAX_POINTS = 200_000
+#: Smallest parameter interval (curve parameter runs over [0, 1]).
+WINDING_MIN_STEP = 1e-11
+#: Largest accepted phase increment between consecutive samples (rad).
+WINDING_MAX_PHASE_STEP = math.pi / 4
+
+PhaseFunction = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Outcome of the argument-principle count for a solve.
+
+    Attributes
+    ----------
+    expected : int
+        Eigenvalues inside ``contour`` counted with multiplicity, from the
+        argument principle: winding number plus known poles inside.
+    found : int
+        Eigenvalues found inside ``contour``, counted with algebraic multiplicity.
+    holds : bool
+        ``expected == found``, the boundary was resolved, and every residual is
+        within tolerance.
+    contour : Rectangle
+        The contour the count refers to (the requested region unless ``moved``).
+    moved : bool
+        Whether the contour was moved off the requested region.
+    note : str
+        Human-readable explanation (why it moved, why it fails).
+    winding : int
+        Winding number of the count function around ``contour``.
+    poles_inside : int
+        Known poles inside ``contour`` (with multiplicity).
+    """
+
+    expected: int
+    found: int
+    holds: bool
+    contour: Rectangle
+    moved: bool
+    note: str
+    winding: int = 0
+    poles_inside: int = 0
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation."""
+        return {
+            "expected": int(self.expected),
+            "found": int(self.found),
+            "holds": bool(self.holds),
+            "contour": self.contour.to_dict(),
+            "moved": bool(self.moved),
+            "note": self.note,
+            "winding": int(self.winding),
+            "poles_inside": int(self.poles_inside),
+        }
+
+
+@dataclass(frozen=True)
+class WindingResult:
+    """Winding number of a function along a closed curve.
+
+    Attributes
+    ----------
+    winding : int
+        Net number of counter-clockwise turns of ``f`` (zeros minus poles inside).
+    resolved : bool
+        False if the phase could not be tracked (zero, pole or non-finite value on
+        or next to the curve).
+    n_points : int
+        Number of samples used.
+    trouble : complex or None
+        A curve point where resolution failed (None if resolved).
+    """
+
+    winding: int
+    resolved: bool
+    n_points: int
+    trouble: complex | None
+
+
+def _wrap(a: np.ndarray) -> np.ndarray:
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def winding_number(
+    phase: PhaseFunction,
+    curve: Callable[[np.ndarray], np.ndarray],
+    *,
+    n_initial: int = WINDING_INITIAL_POINTS,
+    max_points: int = WINDING_MAX_POINTS,
+    min_step: float = WINDING_MIN_STEP,
+    max_phase_step: float = WINDING_MAX_PHASE_STEP,
+) -> WindingResult:
+    """Adaptive winding number of ``f`` along a closed curve.
+
+    Parameters
+    ----------
+    phase : callable
+        ``phase(z)`` with ``z`` complex of shape (k,) returns ``arg f(z)`` of shape
+        (k,), NaN where ``f`` is zero or not finite.
+    curve : callable
+        ``curve(t)`` with ``t`` in ``[0, 1]`` of shape (k,) returns points of shape
+        (k,); ``curve(0) == curve(1)``.
+    n_initial : int, optional
+        Initial uniform samples. Default :data:`WINDING_INITIAL_POINTS` (256).
+    max_points : int, optional
+        Sample budget. Default :data:`WINDING_MAX_POINTS` (200 000).
+    min_step : float, optional
+        Smallest parameter interval. Default :data:`WINDING_MIN_STEP` (1e-11).
+    max_phase_step : float, optional
+        Accepted phase increment per interval, rad. Default pi/4.
+
+    Returns
+    -------
+    WindingResult
+    """
+    if n_initial < 8:
+        raise ConfigError("n_initial", n_initial, "an integer >= 8")
+    t = np.linspace(0.0, 1.0, int(n_initial) + 1)
+    ph = np.asarray(phase(curve(t)), dtype=float)
+    checked = False
+    while True:
+        bad_pt = ~np.isfinite(ph)
+        if bad_pt.any():
+            i = int(np.flatnonzero(bad_pt)[0])
+            return WindingResult(0, False, t.size, complex(curve(t[i : i + 1])[0]), )
+        d = _wrap(np.diff(ph))
+        bad = np.abs(d) >= max_phase_step
+        if not bad.any():
+            if checked:
+                break
+            bad = np.ones_like(bad)  # verification: bisect every interval once
+            checked = True
+        else:
+            checked = False
+        idx = np.flatnonzero(bad)
+        dt = t[idx + 1] - t[idx]
+        if np.any(dt < min_step) or t.size + idx.size > max_points:
+            j = idx[np.argmin(dt)]
+            return WindingResult(0, False, t.size, complex(curve(t[j : j + 1])[0]))
+        tm = 0.5 * (t[idx] + t[idx + 1])
+        pm = np.asarray(phase(curve(tm)), dtype=float)
+        t = np.insert(t, idx + 1, tm)
+        ph = np.insert(ph, idx + 1, pm)
+    total = float(np.sum(d)) / (2.0 * np.pi)
+    return WindingResult(int(round(total)), True, t.size, None)
+
+
+def det_phase(matrix: Callable[[np.ndarray], np.ndarray]) -> PhaseFunction:
+    """Phase of ``det(matrix(z))`` computed with ``slogdet`` (no overflow).
+
+    Parameters
+    ----------
+    matrix : callable
+        ``matrix(z)`` with ``z`` of shape (k,) returns shape (k, n, n).
+
+    Returns
+    -------
+    callable
+        ``z -> arg det matrix(z)``, shape (k,), NaN where the determinant is zero
+        or not finite.
+    """
+
+    def phase(z: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            b = np.asarray(matrix(np.asarray(z, dtype=complex)))
+            out = np.full(z.shape, np.nan)
+            ok = np.all(np.isfinite(b), axis=(-2, -1))
+            if ok.any():
+                sign, logabs = np.linalg.slogdet(b[ok])
+                good = (np.abs(sign) > 0) & np.isfinite(logabs)
+                vals = np.where(good, np.angle(sign), np.nan)
+                out[ok] = vals
+        return out
+
+    return phase
+
+
+def scalar_phase(func: Callable[[np.ndarray], np.ndarray]) -> PhaseFunction:
+    """Phase of a user-supplied scalar count function.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(z)`` with ``z`` of shape (k,) returns complex values of shape (k,)
+        whose zeros are the eigenvalues.
+
+    Returns
+    -------
+    callable
+        ``z -> arg func(z)``, NaN where ``func`` is zero or not finite.
+    """
+
+    def phase(z: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            f = np.asarray(func(np.asarray(z, dtype=complex)), dtype=complex)
+            if f.shape != z.shape:
+                raise ModelError(f"count_function: returned shape {f.shape}, expected {z.shape}")
+            good = np.isfinite(f) & (f != 0)
+            return np.where(good, np.angle(f), np.nan)
+
+    return phase
+
+
+def circle(center: complex, radius: float) -> Callable[[np.ndarray], np.ndarray]:
+    """Counter-clockwise circle ``t -> center + radius exp(2 pi i t)``."""
+    return lambda t: center + radius * np.exp(2j * np.pi * np.asarray(t, dtype=float))
+
+
+def rectangle_winding(phase: PhaseFunction, box: Rectangle) -> WindingResult:
+    """Winding number of ``f`` around the boundary of ``box`` (default settings)."""
+    return winding_number(phase, box.boundary)

@@ -1,0 +1,308 @@
+"""Real eigenvalues by sign changes of a scaled determinant on the real axis.
+
+For a real system ``B(s)`` is real for real ``s``, so ``det B(s)`` is real. It is
+replaced by the continuous, sign-preserving and overflow-free
+
+    g(s) = sign(det B(s)) * exp((log|det B(s)| - L0) / n),
+
+with ``L0`` the median of ``log|det B|`` over the grid. Sign changes of ``g`` on a
+grid are bracketed, shrunk by vectorised bisection and finished with
+:func:`scipy.optimize.brentq`. A sign change at which ``log|det B|`` rises instead
+of falling (a pole) is reported separately. Neighbourhoods of accumulation points
+(``singular_points``), where infinitely many roots cluster, are excluded and
+listed. Roots of even multiplicity (no sign change) are not found.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+import numpy as np
+from scipy.optimize import brentq
+from scipy.special import jn_zeros
+
+from hiirs.errors import ConfigError, ModelError
+from hiirs.modal._arrays import frozen
+from hiirs.modal.refine import matrix_and_derivative, residuals
+
+__all__ = [
+    "RealResult",
+    "find_real_eigenvalues",
+    "pipeline_singular_points",
+    "DEFAULT_EXCLUSION",
+    "DEFAULT_N_GRID",
+    "DEFAULT_XTOL",
+    "DEFAULT_IMAG_TOL",
+    "BISECTION_ROUNDS",
+    "BISECTION_POINTS",
+]
+
+#: Half-width of an excluded neighbourhood relative to ``max(|s_k|, 1)``.
+DEFAULT_EXCLUSION = 1e-3
+#: Uniform grid points over the interval (plus as many geometric points
+#: clustered towards every excluded neighbourhood and interval end).
+DEFAULT_N_GRID = 4000
+#: Relative root tolerance of brentq (``xtol = DEFAULT_XTOL * max(|s|, 1)``).
+DEFAULT_XTOL = 1e-14
+#: Largest accepted ``max|Im B| / max|B|`` on the real axis.
+DEFAULT_IMAG_TOL = 1e-10
+#: Vectorised bisection rounds before brentq, each with this many interior points.
+BISECTION_ROUNDS = 2
+BISECTION_POINTS = 16
+
+
+@dataclass(frozen=True)
+class RealResult:
+    """Real eigenvalues in an interval.
+
+    Attributes
+    ----------
+    roots : numpy.ndarray of float, shape (k,)
+        Sorted real eigenvalues (sign changes of ``det B``).
+    residuals : numpy.ndarray of float, shape (k,)
+        Relative residuals (definition in :mod:`hiirs.modal.refine`).
+    eigenvectors : numpy.ndarray of complex, shape (k, n)
+    poles : numpy.ndarray of float, shape (p,)
+        Sign changes through infinity (poles of ``det B``), not eigenvalues.
+    excluded : numpy.ndarray of float, shape (m, 2)
+        Excluded intervals ``[lo, hi]`` around ``singular_points``.
+    singular_points : numpy.ndarray of float, shape (m,)
+        The accumulation points inside the interval.
+    interval : tuple of float
+    n_grid : int
+        Grid points actually evaluated.
+    """
+
+    roots: np.ndarray
+    residuals: np.ndarray
+    eigenvectors: np.ndarray
+    poles: np.ndarray
+    excluded: np.ndarray
+    singular_points: np.ndarray
+    interval: tuple[float, float]
+    n_grid: int
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation (eigenvectors left out)."""
+        return {
+            "roots": [float(x) for x in self.roots],
+            "residuals": [float(x) for x in self.residuals],
+            "poles": [float(x) for x in self.poles],
+            "excluded": [[float(a), float(b)] for a, b in self.excluded],
+            "singular_points": [float(x) for x in self.singular_points],
+            "interval": [float(self.interval[0]), float(self.interval[1])],
+            "n_grid": int(self.n_grid),
+        }
+
+
+def pipeline_singular_points(nu: float, radius: float, s_min: float) -> np.ndarray:
+    """Accumulation points ``s_k = -nu j_{2,k}^2 / r^2`` of a dissipative line.
+
+    Parameters
+    ----------
+    nu : float
+        Kinematic viscosity, m^2/s (> 0).
+    radius : float
+        Internal pipe radius, m (> 0).
+    s_min : float
+        Most negative ``s`` of interest, 1/s (< 0).
+
+    Returns
+    -------
+    numpy.ndarray of float, shape (m,)
+        All ``s_k >= s_min``, in decreasing order (closest to 0 first).
+    """
+    for name, v in (("nu", nu), ("radius", radius)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ConfigError(name, v, "a finite number > 0")
+    if not (isinstance(s_min, (int, float)) and math.isfinite(s_min) and s_min < 0):
+        raise ConfigError("s_min", s_min, "a finite number < 0")
+    scale = nu / radius**2
+    k = 4
+    while True:
+        z = jn_zeros(2, k)
+        s = -scale * z**2
+        if s[-1] < s_min:
+            return s[s >= s_min]
+        k *= 2
+
+
+def _validate_interval(interval: Sequence[float]) -> tuple[float, float]:
+    try:
+        a, b = (float(x) for x in interval)
+    except (TypeError, ValueError):
+        raise ConfigError("interval", interval, "a pair (a, b) of finite reals with a < b") from None
+    if not (math.isfinite(a) and math.isfinite(b) and a < b):
+        raise ConfigError("interval", interval, "a pair (a, b) of finite reals with a < b")
+    return a, b
+
+
+def find_real_eigenvalues(
+    matrix: Callable[[np.ndarray], np.ndarray],
+    interval: Sequence[float],
+    *,
+    singular_points: Sequence[float] = (),
+    exclusion: float = DEFAULT_EXCLUSION,
+    n_grid: int = DEFAULT_N_GRID,
+    xtol: float = DEFAULT_XTOL,
+    imag_tol: float = DEFAULT_IMAG_TOL,
+) -> RealResult:
+    """Bracket and refine the real eigenvalues of ``B(s) v = 0`` in an interval.
+
+    Parameters
+    ----------
+    matrix : callable
+        ``(k,) complex -> (k, n, n)``, real-valued for real ``s``.
+    interval : (float, float)
+        ``(a, b)`` with ``a < b``.
+    singular_points : sequence of float, optional
+        Accumulation points of eigenvalues; ``|s - s_k| <= exclusion *
+        max(|s_k|, 1)`` is excluded. Default: none.
+    exclusion : float, optional
+        Relative half-width of excluded neighbourhoods; default
+        :data:`DEFAULT_EXCLUSION` (1e-3).
+    n_grid : int, optional
+        Uniform grid size; default :data:`DEFAULT_N_GRID` (4000). The same number
+        of geometrically spaced points is added towards each excluded
+        neighbourhood (both sides) and each interval end.
+    xtol : float, optional
+        Relative brentq tolerance; default :data:`DEFAULT_XTOL` (1e-14).
+    imag_tol : float, optional
+        Tolerance on the imaginary part of ``B`` for real ``s``; default
+        :data:`DEFAULT_IMAG_TOL` (1e-10).
+
+    Returns
+    -------
+    RealResult
+
+    Raises
+    ------
+    ConfigError
+        For invalid options.
+    ModelError
+        If ``matrix`` has the wrong shape or is not real on the real axis.
+    """
+    a, b = _validate_interval(interval)
+    if not (math.isfinite(exclusion) and exclusion > 0):
+        raise ConfigError("exclusion", exclusion, "a finite number > 0")
+    if int(n_grid) != n_grid or n_grid < 16:
+        raise ConfigError("n_grid", n_grid, "an integer >= 16")
+    sp = np.sort(np.asarray(tuple(singular_points), dtype=float).ravel())
+    if not np.all(np.isfinite(sp)):
+        raise ConfigError("singular_points", tuple(singular_points), "finite real numbers")
+    sp = sp[(sp > a - exclusion * np.maximum(np.abs(sp), 1.0)) & (sp < b + exclusion * np.maximum(np.abs(sp), 1.0))]
+    hw = exclusion * np.maximum(np.abs(sp), 1.0)
+    excl = np.stack([sp - hw, sp + hw], axis=1) if sp.size else np.zeros((0, 2))
+
+    def excluded(x: np.ndarray) -> np.ndarray:
+        m = np.zeros(x.shape, dtype=bool)
+        for lo, hi in excl:
+            m |= (x >= lo) & (x <= hi)
+        return m
+
+    # grid: uniform + geometric clusters towards the exclusion edges and the ends
+    pts = [np.linspace(a, b, int(n_grid))]
+    length = b - a
+    edges = [(a, +1.0), (b, -1.0)] + [(lo, -1.0) for lo, _ in excl] + [(hi, +1.0) for _, hi in excl]
+    for e, direction in edges:
+        d0 = max(1e-9 * max(abs(e), 1.0), 1e-12 * length)
+        pts.append(e + direction * np.geomspace(d0, length, int(n_grid)))
+    x = np.unique(np.concatenate(pts))
+    x = x[(x >= a) & (x <= b) & ~excluded(x)]
+
+    def logdet(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+        bm = np.asarray(matrix(np.asarray(xs, dtype=complex)))
+        if bm.ndim != 3 or bm.shape[0] != xs.size or bm.shape[1] != bm.shape[2]:
+            raise ModelError(f"matrix: returned shape {bm.shape} for {xs.size} points, expected ({xs.size}, n, n)")
+        with np.errstate(all="ignore"):
+            big = np.max(np.abs(bm), axis=(1, 2))
+            im = np.max(np.abs(np.imag(bm)), axis=(1, 2))
+            finite = np.isfinite(big)
+            if np.any(finite & (im > imag_tol * np.maximum(big, np.finfo(float).tiny))):
+                i = int(np.flatnonzero(finite & (im > imag_tol * big))[0])
+                raise ModelError(
+                    f"matrix: not real at s = {xs[i]!r} (max |Im B| = {im[i]:.3g}, max |B| = {big[i]:.3g});"
+                    " expected a real system"
+                )
+            sign, la = np.linalg.slogdet(np.where(finite[:, None, None], np.real(bm), 0.0))
+        sign = np.where(finite, sign, np.nan)
+        la = np.where(finite, la, np.nan)
+        return sign, la, bm.shape[1]
+
+    sign, la, n = logdet(x)
+    finite_la = la[np.isfinite(la)]
+    l0 = float(np.median(finite_la)) if finite_la.size else 0.0
+
+    def g_of(sg: np.ndarray, lg: np.ndarray) -> np.ndarray:
+        with np.errstate(all="ignore"):
+            return np.where(sg == 0, 0.0, sg * np.exp(np.clip((lg - l0) / n, -700.0, 700.0)))
+
+    g = g_of(sign, la)
+    # brackets: consecutive grid points, both usable, not separated by an excluded zone
+    ok = np.isfinite(g[:-1]) & np.isfinite(g[1:])
+    mid = 0.5 * (x[:-1] + x[1:])
+    cont = ~excluded(mid)
+    for lo, hi in excl:
+        cont &= ~((x[:-1] < lo) & (x[1:] > hi))
+    exact = np.flatnonzero(g == 0)
+    brk = np.flatnonzero(ok & cont & (np.sign(g[:-1]) * np.sign(g[1:]) < 0))
+    lo_x, hi_x = x[brk].copy(), x[brk + 1].copy()
+    glo = g[brk].copy()
+    # vectorised bisection
+    for _ in range(BISECTION_ROUNDS):
+        if lo_x.size == 0:
+            break
+        frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
+        xs = lo_x[:, None] + (hi_x - lo_x)[:, None] * frac[None, :]
+        sg, lg, _ = logdet(xs.ravel())
+        gs = g_of(sg, lg).reshape(xs.shape)
+        full_x = np.concatenate([lo_x[:, None], xs, hi_x[:, None]], axis=1)
+        full_g = np.concatenate([glo[:, None], gs, -glo[:, None]], axis=1)
+        same = np.sign(full_g) == np.sign(glo)[:, None]
+        j = np.argmin(same, axis=1) - 1  # last index before the first sign change
+        rows = np.arange(lo_x.size)
+        lo_x, hi_x = full_x[rows, j], full_x[rows, j + 1]
+        glo = full_g[rows, j]
+
+    def gscalar(s: float) -> float:
+        sg, lg, _ = logdet(np.array([s]))
+        return float(g_of(sg, lg)[0])
+
+    roots, pls = list(x[exact]), []
+    for lo, hi in zip(lo_x, hi_x):
+        flo, fhi = gscalar(lo), gscalar(hi)
+        if flo == 0.0:
+            r = lo
+        elif fhi == 0.0:
+            r = hi
+        elif np.sign(flo) * np.sign(fhi) > 0:
+            continue
+        else:
+            r = brentq(gscalar, lo, hi, xtol=xtol * max(abs(lo), 1.0), rtol=4 * np.finfo(float).eps)
+        roots.append(r)
+    roots_arr = np.array(sorted(roots), dtype=float)
+    # classify: at a zero log|det| drops below the bracketing grid values, at a pole it rises
+    if roots_arr.size:
+        _, lr, _ = logdet(roots_arr)
+        idx = np.clip(np.searchsorted(x, roots_arr), 1, x.size - 1)
+        ref2 = np.minimum(la[idx - 1], la[idx])
+        is_pole = np.isfinite(lr) & (lr > ref2 - math.log(10.0))
+        pls = roots_arr[is_pole]
+        roots_arr = roots_arr[~is_pole]
+    if roots_arr.size:
+        bm, db = matrix_and_derivative(matrix, roots_arr.astype(complex))
+        res, vecs = residuals(bm, db, roots_arr.astype(complex))
+    else:
+        res, vecs = np.zeros(0), np.zeros((0, n), complex)
+    return RealResult(
+        roots=frozen(roots_arr, float),
+        residuals=frozen(res, float),
+        eigenvectors=frozen(vecs, complex),
+        poles=frozen(np.asarray(pls, dtype=float), float),
+        excluded=frozen(excl, float),
+        singular_points=frozen(sp, float),
+        interval=(a, b),
+        n_grid=int(x.size),
+    )
