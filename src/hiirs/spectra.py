@@ -161,11 +161,11 @@ def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> N
     Parameters
     ----------
     f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz, > 0.
+        Strictly increasing frequencies in Hz.
     psd : array_like, shape (nfreq,) or (nfreq, nout)
         PSD values (any unit), >= 0.
     band : tuple of float
-        (f_lo, f_hi) in Hz with f[0] <= f_lo < f_hi <= f[-1]; only grid points
+        (f_lo, f_hi) in Hz with 0 < f_lo, f[0] <= f_lo < f_hi <= f[-1]; only grid points
         with f_lo <= f <= f_hi are searched and must number at least one.
 
     Returns
@@ -177,7 +177,7 @@ def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> N
     ------
     ModelError
         For inconsistent shapes, a grid without a point in the band, or
-        f <= 0.
+        f_lo <= 0.
 
     Notes
     -----
@@ -189,8 +189,8 @@ def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> N
     (maximum on the band edge, or zero values) f_k itself is returned.
     """
     f_arr, p_arr, lo, hi = _check_grid(f, psd, band)
-    if np.any(f_arr <= 0.0):
-        raise ModelError("peak_frequency needs f > 0 (log-frequency refinement)")
+    if lo <= 0.0:
+        raise ModelError(f"peak_frequency needs f_lo > 0 (log-frequency refinement), got band {band!r}")
     idx = np.flatnonzero((f_arr >= lo) & (f_arr <= hi))
     if idx.size == 0:
         raise ModelError(f"no grid point inside band {band!r}")
