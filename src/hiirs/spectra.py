@@ -106,8 +106,11 @@ def _band_samples(f: NDArray[np.float64], p: NDArray[np.float64], lo: float, hi:
     """Grid points strictly inside (lo, hi) plus linearly interpolated edges."""
     inner = (f > lo) & (f < hi)
     p2 = p.reshape(f.size, -1)
-    edge_lo = np.array([np.interp(lo, f, p2[:, k]) for k in range(p2.shape[1])])
-    edge_hi = np.array([np.interp(hi, f, p2[:, k]) for k in range(p2.shape[1])])
+    # Linear interpolation at the two edges, all outputs at once.
+    j = np.clip(np.searchsorted(f, [lo, hi], side="right") - 1, 0, f.size - 2)
+    t = (np.array([lo, hi]) - f[j]) / (f[j + 1] - f[j])
+    edges = p2[j] * (1.0 - t)[:, None] + p2[j + 1] * t[:, None]
+    edge_lo, edge_hi = edges[0], edges[1]
     fb = np.concatenate(([lo], f[inner], [hi]))
     pb = np.concatenate((edge_lo[None, :], p2[inner], edge_hi[None, :]), axis=0)
     return fb, pb

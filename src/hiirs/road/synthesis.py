@@ -153,7 +153,9 @@ def _check_rng_seed(seed: object) -> int:
     return int(seed)
 
 
-def _harmonic_sum(factor: NDArray[np.complex128], k: NDArray[np.intp], n: int, step: float, rng: np.random.Generator) -> NDArray[np.float64]:
+def _harmonic_sum(
+    factor: NDArray[np.complex128], k: NDArray[np.intp], n: int, rng: np.random.Generator
+) -> NDArray[np.float64]:
     """Sum of harmonics k with amplitude matrices ``factor`` (nk, m, m).
 
     ``factor[i]`` already contains sqrt(2 S df) scaling; returns (n, m).
@@ -240,7 +242,7 @@ def synthesize_two_track(
     factor[:, 1, 0] = amp * g
     factor[:, 1, 1] = amp * np.sqrt(np.clip(1.0 - g * g, 0.0, 1.0))
     rng = np.random.default_rng(seed)
-    z = _harmonic_sum(factor, k, n, dx, rng)
+    z = _harmonic_sum(factor, k, n, rng)
     return RoadProfile(x=dx * np.arange(n), left=z[:, 0], right=z[:, 1])
 
 
@@ -341,6 +343,6 @@ def synthesize_from_psd(
         root = vec * np.sqrt(np.clip(lam, 0.0, None))[:, None, :]
         factor = np.sqrt(2.0 * df) * root
         rng = np.random.default_rng(seed)
-        z = _harmonic_sum(factor, k, n, dt, rng)
+        z = _harmonic_sum(factor, k, n, rng)
     z_out = _readonly(z[:, 0] if scalar else z)
     return t, z_out
