@@ -68,7 +68,7 @@ class IsotropicCoherence:
     S_X = (1/u) 2 c (pi L / n)^w K_w(2 pi L n) / Gamma(w), by Eq. (53),
     S_D = (1/u) c n^(-2w), gives exactly this expression.  Since
     K_w(x) ~ Gamma(w)/2 (2/x)^w for x -> 0, gamma(0) = 1, and gamma decays like
-    sqrt(pi) x^(w-1/2) e^(-x) / Gamma(w) for large x.  For w = 1,
+    2^(1/2-w) sqrt(pi) x^(w-1/2) e^(-x) / Gamma(w) for large x.  For w = 1,
     gamma(n) = x K_1(x).
 
     Parameters
