@@ -81,7 +81,7 @@ def rotated(matrix, n: int, seed: int):
 
 def sort_c(z) -> np.ndarray:
     z = np.asarray(z, dtype=complex)
-    return z[np.lexsort((z.imag, z.real))]
+    return z[np.lexsort((np.round(z.imag, 6), np.round(z.real, 6)))]
 
 
 def assert_certified(result) -> None:
