@@ -1,0 +1,51 @@
+"""Entry point of the ``hiirs`` command."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from hiirs import __version__
+from hiirs.cli.common import config_parent
+from hiirs.errors import HiirsError
+
+__all__ = ["main", "COMMANDS"]
+
+#: command modules under hiirs.cli, each with NAME, HELP, register(sub, parent), run(args)
+COMMANDS = ("cmd_config", "cmd_frf")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="hiirs",
+        description="Frequency-domain models of hydraulically interconnected regenerative suspensions.")
+    parser.add_argument("--version", action="version", version=f"hiirs {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+    parent = config_parent()
+    runners = {}
+    for modname in COMMANDS:
+        mod = importlib.import_module(f"hiirs.cli.{modname}")
+        mod.register(sub, parent)
+        runners[mod.NAME] = mod.run
+    parser.set_defaults(_runners=runners)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; return the exit code (0 ok, 1 analysis failure, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args._runners[args.command](args) or 0)
+    except HiirsError as exc:
+        sys.stderr.write(f"hiirs {args.command}: error: {exc}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("hiirs: interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

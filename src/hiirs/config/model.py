@@ -1,0 +1,118 @@
+"""Validated configuration: immutable values in SI units."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from hiirs.elements import Fluid
+from hiirs.mechanics import HalfCar
+from hiirs.network import Network
+from hiirs.system import Chamber
+
+__all__ = ["TraditionalSuspension", "CylinderSpec", "RoadSettings", "AnalysisSettings",
+           "Assumption", "Config"]
+
+
+@dataclass(frozen=True)
+class TraditionalSuspension:
+    """Conventional spring and damper per side (N/m, N·s/m) for the comparison car."""
+
+    spring_stiffness: float
+    damper: float
+
+
+@dataclass(frozen=True)
+class CylinderSpec:
+    """A double-acting cylinder: piston areas (m²), stroke (m), piston leakage (Pa·s/m³)."""
+
+    upper_area: float
+    lower_area: float
+    stroke: float
+    leakage_resistance: float
+
+
+@dataclass(frozen=True)
+class RoadSettings:
+    """Road description shared by the random-response analyses.
+
+    Attributes
+    ----------
+    waviness : float
+        Exponent w of ``S_q(n) ∝ n^(-2w)``.
+    coherence : str
+        ``"isotropic"`` (paper Eq. 54), ``"coherent"`` or ``"independent"``.
+    track : float
+        Distance between the left and right wheel tracks in m.
+    """
+
+    waviness: float
+    coherence: str
+    track: float
+
+
+@dataclass(frozen=True)
+class AnalysisSettings:
+    """Frequency band (Hz) of RMS values and power integrals."""
+
+    band_low: float
+    band_high: float
+
+    @property
+    def band(self) -> tuple[float, float]:
+        """``(band_low, band_high)`` in Hz."""
+        return (self.band_low, self.band_high)
+
+
+@dataclass(frozen=True)
+class Assumption:
+    """A value the paper does not state: its key, the value as written, and why."""
+
+    key: str
+    value: str
+    reason: str
+
+
+@dataclass(frozen=True, eq=False)
+class Config:
+    """A complete, validated configuration.
+
+    Attributes
+    ----------
+    name : str
+        ``meta.name``.
+    vehicle : HalfCar
+        HIIRS car (its wheel stations have no passive damper).
+    traditional : TraditionalSuspension
+    fluid : Fluid
+    cylinders : tuple of (str, CylinderSpec)
+    components : tuple of (str, element)
+    network : Network
+        The circuit, ports being the four chambers.
+    chambers : tuple of Chamber
+    road : RoadSettings
+    analysis : AnalysisSettings
+    assumptions : tuple of Assumption
+    toml : str
+        The effective configuration as TOML (what ``hiirs config show`` prints).
+    """
+
+    name: str
+    vehicle: HalfCar
+    traditional: TraditionalSuspension
+    fluid: Fluid
+    cylinders: tuple[tuple[str, CylinderSpec], ...]
+    components: tuple[tuple[str, object], ...]
+    network: Network
+    chambers: tuple[Chamber, ...]
+    road: RoadSettings
+    analysis: AnalysisSettings
+    assumptions: tuple[Assumption, ...]
+    toml: str
+
+    def component(self, name: str) -> object:
+        """A component (element) by name."""
+        return dict(self.components)[name]
+
+    def cylinder(self, name: str) -> CylinderSpec:
+        """A cylinder by name (``"left"``, ``"right"``)."""
+        return dict(self.cylinders)[name]
