@@ -1,0 +1,101 @@
+"""Modal quantities (paper Eq. 40) and automatic mode labels."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from hiirs.errors import ConfigError, ModelError
+from hiirs.modal import (
+    DEFAULT_MODAL_REGION,
+    HALF_CAR_DOFS,
+    label_mode,
+    modal_quantities,
+    modes_from_result,
+    normalise_shape,
+    solve_nep,
+)
+
+
+def half_car_matrix():
+    m_w, m_b, inertia, k_t, k_s, c, b = 60.0, 1400.0, 625.0, 300e3, 80e3, 4400.0, 0.9
+
+    def coupling(k):
+        return np.array(
+            [[k, 0, -k, b * k], [0, k, -k, -b * k], [-k, -k, 2 * k, 0], [b * k, -b * k, 0, 2 * b * b * k]], dtype=float
+        )
+
+    mass = np.diag([m_w, m_w, m_b, inertia])
+    damping, stiffness = coupling(c), coupling(k_s) + np.diag([k_t, k_t, 0, 0])
+    return lambda s: s[:, None, None] ** 2 * mass + s[:, None, None] * damping + stiffness
+
+
+def test_eq40_frequency_and_damping():
+    f, z = modal_quantities(-3.0 + 4.0j)
+    assert_allclose([f, z], [5.0 / (2 * math.pi), 0.6], rtol=1e-15, atol=0)
+    f, z = modal_quantities(1.0 + 0.0j)  # growing real mode
+    assert_allclose([f, z], [1.0 / (2 * math.pi), -1.0], rtol=1e-15, atol=0)
+
+
+def test_normalise_shape_makes_dominant_component_exactly_one():
+    v = normalise_shape(np.array([0.1 + 0.2j, -3.0j, 1.0]))
+    assert v[1] == 1.0 + 0.0j
+    assert_allclose(v, [(0.1 + 0.2j) / -3.0j, 1.0, 1.0 / -3.0j], rtol=1e-15, atol=0)
+    with pytest.raises(ModelError, match="shape"):
+        normalise_shape(np.zeros(3))
+
+
+def test_half_car_labels_in_order():
+    result = solve_nep(half_car_matrix(), DEFAULT_MODAL_REGION)
+    modes = modes_from_result(result, [0, 1, 2, 3], HALF_CAR_DOFS)
+    labels = [m.label for m in modes]
+    assert labels[:2] == ["bounce", "roll"]
+    assert sorted(labels[2:]) == ["wheel hop oppositional", "wheel hop synchronous"]
+    for m in modes:
+        assert np.max(np.abs(m.shape)) == 1.0
+        assert 1.0 + 0.0j in list(m.shape)
+        assert not m.shape.flags.writeable
+        f, z = modal_quantities(m.eigenvalue)
+        assert_allclose([m.frequency_hz, m.damping_ratio], [f, z], rtol=0, atol=0)
+    # body modes of the traditional suspension: bounce ~1.5 Hz, roll ~2.1 Hz (damped)
+    assert_allclose([modes[0].frequency_hz, modes[1].frequency_hz], [1.55, 2.13], rtol=2e-2, atol=0)
+    sync = next(m for m in modes if m.label == "wheel hop synchronous")
+    assert sync.shape[0] == 1.0 and sync.shape[1].real > 0
+    d = json.loads(json.dumps(modes[0].to_dict()))
+    assert set(d["eigenvalue"]) == {"re", "im"} and d["label"] == "bounce"
+
+
+def test_labels_from_shape_and_generic_names():
+    names = HALF_CAR_DOFS
+    assert label_mode(np.array([0.2, 0.2, 1.0, 0.0]), names, 1) == "bounce"
+    assert label_mode(np.array([-0.3, 0.3, 0.0, 1.0]), names, 2) == "roll"
+    assert label_mode(np.array([1.0, 0.9, -0.02, 0.0]), names, 3) == "wheel hop synchronous"
+    assert label_mode(np.array([1.0, -1.0, 0.0, 0.1j]), names, 4) == "wheel hop oppositional"
+    # any order of the names
+    assert label_mode(np.array([1.0, 0.2, 0.2, 0.0]), ("y_b", "y_wl", "y_wr", "theta"), 1) == "bounce"
+    assert label_mode(np.array([1.0, 0.5]), ("x1", "x2"), 7) == "mode 7"
+
+
+class _Augmented:
+    """Eigen-solution whose vectors carry extra (hydraulic) unknowns."""
+
+    eigenvalues = np.array([-1.0 + 10.0j, -2.0 + 20.0j])
+    eigenvectors = np.array([[5e4, 0.1, 0.1, 1.0, 0.0], [-3e5, 1.0, -1.0, 0.0, 0.05]], dtype=complex)
+    multiplicities = np.array([1, 2])
+
+
+def test_modes_from_augmented_vector_uses_mechanical_part():
+    modes = modes_from_result(_Augmented(), [1, 2, 3, 4], HALF_CAR_DOFS)
+    assert [m.label for m in modes] == ["bounce", "wheel hop oppositional"]
+    assert modes[1].multiplicity == 2
+    assert_allclose(modes[1].shape, [1.0, -1.0, 0.0, 0.05], rtol=0, atol=1e-15)
+    generic = modes_from_result(_Augmented(), [0, 1], ("p1", "x"))
+    assert [m.label for m in generic] == ["mode 1", "mode 2"]
+    with pytest.raises(ConfigError, match="dof_indices"):
+        modes_from_result(_Augmented(), [0, 9], ("a", "b"))
+    with pytest.raises(ConfigError, match="dof_names"):
+        modes_from_result(_Augmented(), [0, 1], ("a",))
