@@ -27,6 +27,7 @@ __all__ = [
     "det_phase",
     "scalar_phase",
     "circle",
+    "rectangle_winding",
     "WINDING_INITIAL_POINTS",
     "WINDING_MAX_POINTS",
     "WINDING_MIN_STEP",
@@ -162,7 +163,7 @@ def winding_number(
         bad_pt = ~np.isfinite(ph)
         if bad_pt.any():
             i = int(np.flatnonzero(bad_pt)[0])
-            return WindingResult(0, False, t.size, complex(curve(t[i : i + 1])[0]), )
+            return WindingResult(0, False, t.size, complex(curve(t[i : i + 1])[0]))
         d = _wrap(np.diff(ph))
         bad = np.abs(d) >= max_phase_step
         if not bad.any():
