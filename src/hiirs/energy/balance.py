@@ -1,0 +1,88 @@
+"""Energy balance of the vehicle: road input against every dissipation, per frequency.
+
+For a linear, passive model with symmetric mass and stiffness matrices the time-averaged
+power the road puts in equals the power dissipated in all resistive elements, at every
+frequency (each harmonic is balanced on its own) and therefore for every band. Two partial
+balances hold as well: the mechanics (road input = tyre damping + suspension damping +
+power into the cylinders) and the circuit (power into the ports = power absorbed by the
+series elements + power drawn by the shunts, Tellegen's theorem).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.energy.power import DEFAULT_BAND, PowerSpectra, _band_integral, _check_band, _readonly
+
+__all__ = ["EnergyBalance", "energy_balance"]
+
+
+@dataclass(frozen=True, eq=False)
+class EnergyBalance:
+    """Power balance densities (W/Hz) and band means (W).
+
+    Attributes
+    ----------
+    f : numpy.ndarray
+        ``(nfreq,)`` in Hz.
+    input_density : numpy.ndarray
+        Road input summed over the tyres, ``(nfreq,)``.
+    dissipated_density : numpy.ndarray
+        Every dissipation summed (load and internal resistance included), ``(nfreq,)``.
+    mechanical_residual, hydraulic_residual : numpy.ndarray
+        ``(nfreq,)``: road input − tyre damping − suspension damping − port power, and
+        port power − branch power − shunt power.
+    band : tuple of float
+    total_input, total_dissipated : float
+        Band integrals in W.
+    """
+
+    f: np.ndarray
+    input_density: np.ndarray
+    dissipated_density: np.ndarray
+    mechanical_residual: np.ndarray
+    hydraulic_residual: np.ndarray
+    band: tuple[float, float]
+    total_input: float
+    total_dissipated: float
+
+    @property
+    def relative_error(self) -> np.ndarray:
+        """``|input − dissipated| / max(|input|, tiny)`` at every frequency, ``(nfreq,)``."""
+        scale = np.maximum(np.abs(self.input_density), np.finfo(float).tiny)
+        return np.abs(self.input_density - self.dissipated_density) / scale
+
+    @property
+    def integrated_relative_error(self) -> float:
+        """``|total_input − total_dissipated| / |total_input|``."""
+        return abs(self.total_input - self.total_dissipated) / max(abs(self.total_input),
+                                                                   np.finfo(float).tiny)
+
+
+def energy_balance(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> EnergyBalance:
+    """Check the power balance of :class:`PowerSpectra` per frequency and over ``band``.
+
+    Parameters
+    ----------
+    spectra : PowerSpectra
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz, inside the grid of ``spectra``.
+
+    Returns
+    -------
+    EnergyBalance
+    """
+    band = _check_band(band)
+    sp = spectra
+    inp = sp.road_input.sum(axis=1)
+    dis = sp.dissipated()
+    port = sp.hydraulic_input.sum(axis=1)
+    mech = inp - sp.tyre_damping.sum(axis=1) - sp.suspension_damping - port
+    hyd = port - sp.branch.sum(axis=1) - sp.shunt.sum(axis=1)
+    return EnergyBalance(
+        f=_readonly(sp.f), input_density=_readonly(inp), dissipated_density=_readonly(dis),
+        mechanical_residual=_readonly(mech), hydraulic_residual=_readonly(hyd), band=band,
+        total_input=float(_band_integral(sp.f, inp, band)),
+        total_dissipated=float(_band_integral(sp.f, dis, band)))

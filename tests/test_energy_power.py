@@ -1,0 +1,204 @@
+"""Mean powers: Lyapunov reference, energy balance, scalar reference, motor outputs."""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import integrate, linalg, special
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _energy_paper_system import build  # noqa: E402
+
+from hiirs.energy import (  # noqa: E402
+    energy_balance,
+    log_grid,
+    mean_power,
+    motor_response,
+    power_spectra,
+    road_mean_power,
+)
+from hiirs.errors import ConfigError, ModelError  # noqa: E402
+from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum, input_psd_matrix  # noqa: E402
+from hiirs.system import frequency_response  # noqa: E402
+
+SPEED = 20.0
+ROAD = RoadSpectrum.iso8608("C")
+
+
+def _lyapunov_damper_power(system, c_road: float, speed: float, sigma: np.ndarray) -> float:
+    """Damper power of a traditional car driven by white-noise road velocity.
+
+    Relative coordinates ``y_rel = y − G ξ`` with ``G = K⁻¹ K_r`` (static response) and the
+    absolute velocity ``ẏ`` as state: ``ẏ_rel = ẏ − G v``, ``M ÿ = −K y_rel − C ẏ + C_r v``,
+    so the state matrix is that of ``state_space()`` and the road velocity ``v`` enters
+    through ``B_v = [−G; M⁻¹ C_r]``. The one-sided road-velocity PSD is the constant
+    ``(2πf)² c u / f² = 4π² c u`` per Hz; its two-sided intensity (``E[v(t) v(t+τ)] = q δ(τ)``)
+    is half of it.
+    """
+    mech = system.mechanics
+    n = mech.n_dof
+    a = mech.state_space().a
+    g = np.linalg.solve(mech.stiffness, mech.road_stiffness)
+    b = np.vstack([-g, np.linalg.solve(mech.mass, mech.road_damping)])
+    q = 0.5 * 4.0 * math.pi ** 2 * c_road * speed * sigma
+    x = linalg.solve_continuous_lyapunov(a, -b @ q @ b.T)
+    c_s = np.array(mech.damping)
+    for j in range(2):
+        d = int(np.flatnonzero(mech.road_stiffness[:, j])[0])
+        c_s[d, d] -= mech.road_damping[d, j]
+    return float(np.trace(c_s @ x[n:, n:]))
+
+
+@pytest.mark.parametrize("coherence, sigma", [(FullyCoherent(), np.ones((2, 2))),
+                                              (Independent(), np.eye(2))])
+def test_traditional_damper_power_matches_lyapunov(coherence, sigma):
+    _, trad = build()
+    c_road = ROAD.paper_coefficient
+    expected = _lyapunov_damper_power(trad, c_road, SPEED, sigma)
+
+    def density(x: float) -> float:  # integrand in x = ln f
+        f = np.array([math.exp(x)])
+        sp = power_spectra(trad, f, input_psd_matrix(ROAD, coherence, SPEED, f))
+        return float(sp.suspension_damping[0]) * f[0]
+
+    pts = [math.log(v) for v in (0.5, 1.0, 2.0, 5.0, 10.0, 20.0)]
+    val, err = integrate.quad(density, math.log(1e-5), math.log(1e5), points=pts, limit=400,
+                              epsabs=0.0, epsrel=1e-11)
+    # tails: the density falls like f^4 below and f^-3 above (checked at the ends)
+    lo = density(math.log(1e-5))
+    hi = density(math.log(1e5))
+    assert lo / val < 1e-12 and hi / val < 1e-9
+    assert val == pytest.approx(expected, rel=1e-6, abs=0.0)
+    # and the total road input equals the damper power (no other dissipation)
+    f = log_grid((1e-3, 1e3), 20000)
+    res = mean_power(power_spectra(trad, f, input_psd_matrix(ROAD, coherence, SPEED, f)),
+                     (1e-3, 1e3))
+    assert res.total_input == pytest.approx(res.suspension_damping, rel=1e-9, abs=0.0)
+    assert res.suspension_damping == pytest.approx(expected, rel=1e-3, abs=0.0)
+
+
+@pytest.mark.parametrize("kwargs", [
+    {},
+    {"eta_v": 0.9, "eta_m": 0.85, "r_leak": 5e10, "tyre_damping": 300.0},
+])
+def test_hiirs_energy_balance(kwargs):
+    hiirs, _ = build(**kwargs)
+    band = (0.5, 50.0)
+    f = log_grid(band, 1500)
+    psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
+    sp = power_spectra(hiirs, f, psd)
+    bal = energy_balance(sp, band)
+    assert np.max(bal.relative_error) < 1e-6
+    scale = np.abs(bal.input_density)
+    np.testing.assert_allclose(bal.mechanical_residual / scale, 0.0, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(bal.hydraulic_residual / scale, 0.0, rtol=0, atol=1e-8)
+    assert bal.total_dissipated == pytest.approx(bal.total_input, rel=1e-6, abs=0.0)
+    res = mean_power(sp, band)
+    cats = res.categories
+    assert res.total_dissipated == pytest.approx(res.total_input, rel=1e-6, abs=0.0)
+    assert sum(cats.values()) == pytest.approx(
+        cats["tyre_damping"] + cats["suspension_damping"] + cats["pipelines"] + cats["valves"]
+        + cats["leakage"] + cats["accumulator_valves"] + cats["motor_losses"]
+        + cats["internal_resistance"] + cats["load_resistance"], rel=1e-12, abs=0.0)
+    for key in ("valves", "pipelines", "accumulator_valves", "leakage", "load_resistance",
+                "internal_resistance"):
+        assert cats[key] > 0.0
+    assert res.efficiency == pytest.approx(res.total_harvested / res.total_input, rel=1e-12,
+                                           abs=0.0)
+    d = res.to_dict()
+    assert d["total_harvested_w"] == pytest.approx(res.total_harvested, rel=0, abs=0)
+    if not kwargs:
+        # ideal motor (η_v = η_m = 1, k_t = k_e): absorbed hydraulic power = (R_e + R_in) I²
+        np.testing.assert_allclose(res.motor_loss, 0.0, rtol=0, atol=1e-9 * res.total_harvested)
+        assert cats["tyre_damping"] == 0.0
+
+
+def test_accumulator_shunt_power_is_valve_dissipation():
+    hiirs, _ = build()
+    f = log_grid((0.5, 50.0), 400)
+    psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
+    resp = frequency_response(hiirs, 2j * np.pi * f)
+    sp = power_spectra(hiirs, f, psd, resp)
+    for k, sh in enumerate(hiirs.network.shunts):
+        q = resp.shunt_flow[:, k, :]
+        r_q2 = sh.element.valve_resistance * np.einsum("fj,fjk,fk->f", q.conj(), psd, q).real
+        np.testing.assert_allclose(sp.shunt[:, k], r_q2, rtol=1e-9, atol=0)
+
+
+def test_harvested_power_against_scalar_reference():
+    """Per-frequency loop: dense solve of the augmented system, hand-built 2x2 PSD."""
+    hiirs, _ = build()
+    band = (0.5, 50.0)
+    f = log_grid(band, 300)
+    res = mean_power(power_spectra(hiirs, f, input_psd_matrix(
+        ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)), band)
+    net = hiirs.network
+    mech = hiirs.mechanics
+    n = mech.n_dof
+    c_road = 256e-8  # class C, m
+    track = 1.8
+    dens = np.zeros((f.size, 2))
+    motors = [(k, b) for k, b in enumerate(net.branches) if type(b.element).__name__ == "MotorGenerator"]
+    assert len(motors) == 2
+    for i, fi in enumerate(f):
+        s = 2j * math.pi * fi
+        a = hiirs.augmented_matrix(np.array(s))
+        rhs = np.zeros((a.shape[0], 2), dtype=complex)
+        rhs[:n] = mech.road_stiffness + s * mech.road_damping
+        x = np.linalg.solve(a, rhs)
+        s_d = c_road * SPEED / fi ** 2
+        xx = 2 * math.pi * track * fi / SPEED
+        s_x = xx * special.k1(xx) * s_d
+        for m, (k, b) in enumerate(motors):
+            t = b.element.transfer(np.array(s))
+            p_in = x[n + net.node_index(b.inlet)]
+            p_out = x[n + net.node_index(b.outlet)]
+            q = (p_out - t[0, 0] * p_in) / t[0, 1]
+            quad = 0.0
+            for j in range(2):
+                for l in range(2):
+                    sjl = s_d if j == l else s_x
+                    quad += (np.conj(q[j]) * sjl * q[l]).real
+            el = b.element
+            gain = 2 * math.pi * el.volumetric_efficiency / el.displacement * el.speed_constant / (
+                el.load_resistance + el.internal_resistance)
+            dens[i, m] = el.load_resistance * gain ** 2 * quad
+    ref = np.trapezoid(dens, f, axis=0)
+    np.testing.assert_allclose(res.harvested, ref, rtol=1e-9, atol=0)
+
+
+def test_motor_response_relations():
+    hiirs, _ = build(eta_v=0.9, eta_m=0.8)
+    f = np.geomspace(0.5, 50, 50)
+    s = 2j * np.pi * f
+    resp = frequency_response(hiirs, s)
+    mr = motor_response(hiirs, resp)
+    assert mr.flow.shape == (50, 2, 2)
+    assert mr.names == ("a.6", "b.6")
+    el = mr.motors[0]
+    z = el.impedance(s)[:, None, None]
+    np.testing.assert_allclose(mr.pressure_drop, z * mr.flow, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(mr.outlet_flow, 0.9 * mr.flow, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(mr.current, el.speed_to_current * mr.speed, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(mr.emf, mr.current * (el.load_resistance + el.internal_resistance),
+                               rtol=1e-12, atol=0)
+    np.testing.assert_allclose(mr.torque, 0.25 * mr.current, rtol=1e-12, atol=0)
+    assert not mr.flow.flags.writeable
+    # anti-roll layout: the two motors see mirror-image inputs
+    np.testing.assert_allclose(mr.flow[:, 0, 0], mr.flow[:, 1, 1], rtol=1e-9, atol=0)
+
+
+def test_errors():
+    hiirs, trad = build()
+    with pytest.raises(ModelError):
+        motor_response(trad, frequency_response(trad, 2j * np.pi * np.array([1.0])))
+    with pytest.raises(ConfigError):
+        road_mean_power(hiirs, ROAD, Independent(), SPEED, band=(5.0, 1.0))
+    f = log_grid((1.0, 10.0), 10)
+    with pytest.raises(ModelError):
+        mean_power(power_spectra(hiirs, f, input_psd_matrix(ROAD, Independent(), SPEED, f)),
+                   (0.5, 10.0))
