@@ -11,7 +11,7 @@ import pytest
 from scipy import integrate, linalg, special
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _energy_paper_system import build  # noqa: E402
+from test_energy_paper_system import build  # noqa: E402
 
 from hiirs.energy import (  # noqa: E402
     energy_balance,
