@@ -13,6 +13,19 @@
 
 from hiirs.energy.balance import EnergyBalance, energy_balance
 from hiirs.energy.motor import MotorResponse, motor_branches, motor_response
+from hiirs.energy.traces import PowerTrace, power_trace
+from hiirs.energy.tradeoff import (
+    TABLE7_CONCLUSION_W,
+    TABLE7_PAPER_W,
+    Table7,
+    TradeoffResult,
+    plot_power_vs_comfort,
+    plot_power_vs_load,
+    replace_elements,
+    table7,
+    tradeoff_study,
+    with_design,
+)
 from hiirs.energy.power import (
     DEFAULT_BAND,
     PowerResult,
@@ -31,13 +44,25 @@ __all__ = [
     "MotorResponse",
     "PowerResult",
     "PowerSpectra",
+    "PowerTrace",
+    "TABLE7_CONCLUSION_W",
+    "TABLE7_PAPER_W",
+    "Table7",
+    "TradeoffResult",
     "cross_density",
     "energy_balance",
     "log_grid",
     "mean_power",
     "motor_branches",
     "motor_response",
+    "plot_power_vs_comfort",
+    "plot_power_vs_load",
     "power_spectra",
+    "power_trace",
+    "replace_elements",
     "road_mean_power",
+    "table7",
+    "tradeoff_study",
     "tyre_stations",
+    "with_design",
 ]

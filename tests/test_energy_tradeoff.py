@@ -1,0 +1,82 @@
+"""Trade-off studies, plots and the Table 7 helper."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+sys.path.insert(0, str(Path(__file__).parent))
+from test_energy_paper_system import build  # noqa: E402
+
+from hiirs.elements import MotorGenerator  # noqa: E402
+from hiirs.energy import road_mean_power  # noqa: E402
+from hiirs.energy.tradeoff import (  # noqa: E402
+    TABLE7_PAPER_W,
+    plot_power_vs_comfort,
+    plot_power_vs_load,
+    table7,
+    tradeoff_study,
+    with_design,
+)
+from hiirs.errors import ConfigError, ModelError  # noqa: E402
+from hiirs.road import IsotropicCoherence, RoadSpectrum  # noqa: E402
+
+ROAD = RoadSpectrum.iso8608("C")
+COH = IsotropicCoherence(1.8, 1.0)
+
+
+def test_with_design_matches_direct_build():
+    hiirs, _ = build()
+    direct, _ = build(load_resistance=3.0, pm_h=1.2e6, pm_l=0.24e6)
+    changed = with_design(with_design(hiirs, "load_resistance", 3.0),
+                          "accumulator_pressure_scale", 1.2)
+    a = road_mean_power(changed, ROAD, COH, 20.0, n_freq=400)
+    b = road_mean_power(direct, ROAD, COH, 20.0, n_freq=400)
+    assert a.total_harvested == pytest.approx(b.total_harvested, rel=1e-12, abs=0.0)
+    motors = [br.element for br in changed.network.branches if isinstance(br.element, MotorGenerator)]
+    assert [m.load_resistance for m in motors] == [3.0, 3.0]
+    with pytest.raises(ConfigError):
+        with_design(hiirs, "colour", 1.0)
+    with pytest.raises(ConfigError):  # below the pre-charge pressure
+        with_design(hiirs, "accumulator_pressure_scale", 0.5)
+    _, trad = build()
+    with pytest.raises(ModelError):
+        with_design(trad, "load_resistance", 1.0)
+
+
+def test_load_sweep_optimum_and_plots(tmp_path):
+    hiirs, _ = build()
+    r = tradeoff_study(hiirs, "load_resistance", np.geomspace(0.3, 300.0, 7), ROAD, COH, 20.0,
+                       n_freq=400)
+    v, p = r.optimum
+    assert p == pytest.approx(float(np.max(r.harvested)), rel=0, abs=0)
+    assert r.harvested[0] < p and r.harvested[-1] < p
+    np.testing.assert_array_less(r.efficiency, 1.0)
+    assert np.all(r.rms_bounce > 0) and np.all(r.rms_roll > 0)
+    r2 = tradeoff_study(hiirs, "displacement", [5e-6, 1e-5, 2e-5], ROAD, COH, 20.0, n_freq=300)
+    k = 1  # the paper's displacement, 1e-5 m³/rev
+    exact = road_mean_power(hiirs, ROAD, COH, 20.0, n_freq=300).total_harvested
+    assert r2.harvested[k] == pytest.approx(exact, rel=1e-12, abs=0.0)
+    plot_power_vs_load(r, tmp_path / "load.png")
+    plot_power_vs_comfort([r, r2], tmp_path / "comfort.png")
+    for name in ("load.png", "comfort.png"):
+        data = (tmp_path / name).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def test_table7_helper():
+    hiirs, _ = build()
+    t = table7(hiirs, n_freq=800)
+    assert t.paper_w == TABLE7_PAPER_W
+    np.testing.assert_allclose(t.relative_difference, t.computed_w / np.array(TABLE7_PAPER_W) - 1,
+                               rtol=1e-12, atol=0)
+    np.testing.assert_allclose(t.paper_inconsistency, [0.0, 416.40 / 417.39 - 1, 656.90 / 655.90 - 1],
+                               rtol=1e-12, atol=1e-15)
+    # a linear model: power grows with speed
+    assert np.all(np.diff(t.computed_w) > 0)
+    d = t.to_dict()
+    assert d["table7_w"] == [186.93, 417.39, 655.90]
