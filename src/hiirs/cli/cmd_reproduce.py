@@ -1,0 +1,32 @@
+"""``hiirs reproduce``: the paper's reproduction report in one command."""
+
+from __future__ import annotations
+
+import sys
+
+from hiirs.cli.common import load_from_args
+from hiirs.report import reproduce
+
+NAME = "reproduce"
+HELP = "run every analysis of the paper and write the reproduction report"
+
+
+def register(sub, parent) -> None:
+    p = sub.add_parser(NAME, parents=[parent], help=HELP,
+                       description="Write report.html (self-contained), report.md, results.json, one "
+                                   "CSV per table and one PNG per figure into --out.")
+    p.add_argument("--out", default="report", metavar="DIR", help="output folder (default ./report)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+
+
+def run(args) -> int:
+    cfg = load_from_args(args)
+    result = reproduce(cfg, args.out, quiet=args.quiet)
+    if not args.quiet:
+        print(f"wrote {len(result.files)} files to {args.out}/ (report.html, report.md, results.json) "
+              f"in {result.elapsed:.1f} s")
+    if result.failed:
+        sys.stderr.write(f"hiirs reproduce: {len(result.failed)} analysis(es) failed: "
+                         f"{', '.join(result.failed)} (see the report)\n")
+        return 1
+    return 0

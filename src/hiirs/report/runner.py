@@ -1,0 +1,132 @@
+"""Run every analysis of the paper and write the report folder.
+
+Each analysis is a step returning a :class:`Section`; a step that raises is recorded as
+a failed section (its error in the report and a non-zero exit code) and the others still
+run. Every file is written atomically, so the output folder never holds a half-written
+file; ``results.json`` holds every number and is identical between runs.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+import traceback
+from dataclasses import dataclass
+from pathlib import Path
+
+from hiirs.config import Config
+from hiirs.io import atomic_write_bytes, atomic_write_text
+from hiirs.report.document import Section
+from hiirs.report.progress import Progress
+from hiirs.report.render import to_html, to_markdown
+
+__all__ = ["ReproductionRun", "reproduce"]
+
+
+@dataclass(frozen=True)
+class ReproductionRun:
+    """What a reproduction produced.
+
+    Attributes
+    ----------
+    sections : tuple of Section
+    files : tuple of str
+        Paths written, relative to the output folder.
+    failed : tuple of str
+        Keys of the sections whose analysis failed.
+    elapsed : float
+        Wall time in s.
+    """
+
+    sections: tuple[Section, ...]
+    files: tuple[str, ...]
+    failed: tuple[str, ...]
+    elapsed: float
+
+
+def _json_default(o):
+    import numpy as np
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, np.bool_):
+        return bool(o)
+    if isinstance(o, complex):
+        return {"re": o.real, "im": o.imag}
+    raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
+
+
+def _preamble(cfg: Config) -> str:
+    return (
+        "This report is produced by `hiirs reproduce` from the configuration "
+        f"`{cfg.name}`. Every table shows the paper's value, the value computed here and "
+        "the relative difference; cells where the paper contradicts itself are flagged "
+        "with the reason. Values the paper does not state are listed, with the reason for "
+        "each, in the section *Assumed parameters*. Equations as implemented and the "
+        "errata of the paper are in `docs/model.md`."
+    )
+
+
+def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=None) -> ReproductionRun:
+    """Run the analyses and write ``report.html``, ``report.md``, ``results.json``, CSVs and PNGs.
+
+    Parameters
+    ----------
+    cfg : Config
+    out_dir : path-like
+        Created if missing; existing files of the same names are replaced atomically.
+    quiet : bool
+        No progress output.
+    steps : sequence of (key, title, callable), optional
+        The analyses; default :data:`hiirs.report.steps.STEPS`. Each callable takes
+        ``(cfg, context)`` and returns a :class:`Section`; ``context`` is a dict shared
+        by the steps (results of earlier steps).
+
+    Returns
+    -------
+    ReproductionRun
+    """
+    if steps is None:
+        from hiirs.report.steps import STEPS as steps
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    progress = Progress(len(steps), quiet=quiet)
+    context: dict = {}
+    sections: list[Section] = []
+    failed: list[str] = []
+    for key, title, fn in steps:
+        progress.start(title)
+        t0 = time.perf_counter()
+        try:
+            section = fn(cfg, context)
+            ok = True
+        except Exception as exc:  # a failed analysis must not stop the others
+            tb = traceback.extract_tb(exc.__traceback__)
+            where = f" (at {Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else ""
+            section = Section(key, title, error=f"{type(exc).__name__}: {exc}{where}")
+            failed.append(key)
+            ok = False
+        sections.append(section)
+        progress.finish(title, ok, time.perf_counter() - t0)
+    files: list[str] = []
+    results = {"configuration": cfg.name, "failed": failed,
+               "sections": {s.key: {"title": s.title, "error": s.error, "numbers": s.numbers,
+                                    "tables": {t.key: t.to_records() for t in s.tables}}
+                            for s in sections}}
+    for s in sections:
+        for t in s.tables:
+            atomic_write_text(out / f"{t.key}.csv", t.to_csv())
+            files.append(f"{t.key}.csv")
+        for f in s.figures:
+            atomic_write_bytes(out / f"{f.key}.png", f.png)
+            files.append(f"{f.key}.png")
+    atomic_write_text(out / "results.json",
+                      json.dumps(results, indent=2, sort_keys=True, default=_json_default,
+                                 allow_nan=True) + "\n")
+    title = "hiirs: reproduction of the HIIRS frequency-domain paper"
+    atomic_write_text(out / "report.md", to_markdown(title, _preamble(cfg), sections))
+    atomic_write_text(out / "report.html", to_html(title, _preamble(cfg), sections))
+    files += ["results.json", "report.md", "report.html"]
+    elapsed = progress.close()
+    return ReproductionRun(tuple(sections), tuple(files), tuple(failed), elapsed)
