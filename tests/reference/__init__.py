@@ -1,0 +1,1 @@
+"""Slow, independent references for the acceptance tests (per-frequency scalar loops, mpmath)."""
