@@ -1,0 +1,117 @@
+"""PNG equivalents of the paper's Figures 7-9 (body acceleration PSDs on random roads).
+
+* Figure 7: HIIRS bounce and roll acceleration PSD, Class B, 36 / 72 / 108 km/h.
+* Figure 8: the same on Class C.
+* Figure 9: HIIRS vs traditional suspension, Class B, 36 / 72 / 108 km/h.
+
+PSDs are one-sided per Hz ((m/s²)²/Hz and (rad/s²)²/Hz), on log-log axes over the
+configured RMS band.  One FRF evaluation per car serves every speed.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from hiirs.analysis.random_response import (PEAK_BAND, coherence_from_config, frequency_grid,
+                                            kmh_to_ms, road_response, road_transfer,
+                                            spectrum_from_config)
+from hiirs.config import build_system, build_traditional
+from hiirs.plotting import save_figure
+
+__all__ = ["plot_speed_psd", "plot_comparison_psd", "write_road_figures"]
+
+_SPEEDS = (36.0, 72.0, 108.0)
+_LABELS = (("bounce_acc", "bounce acceleration PSD [(m/s²)²/Hz]"),
+           ("roll_acc", "roll acceleration PSD [(rad/s²)²/Hz]"))
+
+
+def _grid(cfg, f):
+    return frequency_grid(cfg.analysis.band, 2000, PEAK_BAND) if f is None else np.asarray(f, float)
+
+
+def plot_speed_psd(cfg, road_class: str, path: str | os.PathLike, *,
+                   speeds_kmh: Sequence[float] = _SPEEDS, f=None, title: str | None = None) -> Path:
+    """HIIRS bounce / roll acceleration PSD at several speeds on one road (Figures 7, 8).
+
+    Parameters
+    ----------
+    cfg : Config
+    road_class : str
+        ISO 8608 class.
+    path : path-like
+        PNG to write (atomically).
+    speeds_kmh : sequence of float
+    f : array_like, optional
+        Frequency grid in Hz (default: 2000 log-spaced points over the band).
+    title : str, optional
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    f_arr = _grid(cfg, f)
+    spectrum = spectrum_from_config(cfg.road, road_class)
+    coh = coherence_from_config(cfg.road)
+    tr = road_transfer(build_system(cfg), f_arr)
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    for v in speeds_kmh:
+        r = road_response(tr, spectrum, coh, kmh_to_ms(v), band=cfg.analysis.band)
+        for ax, (name, _) in zip(axes, _LABELS):
+            ax.loglog(f_arr, r.psd[name], label=f"{v:g} km/h (RMS {r.rms[name]:.3g})")
+    for ax, (_, label) in zip(axes, _LABELS):
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(title or f"HIIRS car, Class {road_class} road")
+    fig.tight_layout()
+    save_figure(fig, path)
+    return Path(path)
+
+
+def plot_comparison_psd(cfg, path: str | os.PathLike, *, road_class: str = "B",
+                        speeds_kmh: Sequence[float] = _SPEEDS, f=None) -> Path:
+    """HIIRS vs traditional bounce / roll acceleration PSD (Figure 9).
+
+    Solid lines: HIIRS; dashed: traditional; one colour per speed.
+    """
+    f_arr = _grid(cfg, f)
+    spectrum = spectrum_from_config(cfg.road, road_class)
+    coh = coherence_from_config(cfg.road)
+    trs = {"HIIRS": road_transfer(build_system(cfg), f_arr),
+           "traditional": road_transfer(build_traditional(cfg), f_arr)}
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, v in enumerate(speeds_kmh):
+        for susp, style in (("HIIRS", "-"), ("traditional", "--")):
+            r = road_response(trs[susp], spectrum, coh, kmh_to_ms(v), band=cfg.analysis.band)
+            for ax, (name, _) in zip(axes, _LABELS):
+                ax.loglog(f_arr, r.psd[name], style, color=colours[i % len(colours)],
+                          label=f"{susp} {v:g} km/h")
+    for ax, (_, label) in zip(axes, _LABELS):
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"HIIRS vs traditional suspension, Class {road_class} road")
+    fig.tight_layout()
+    save_figure(fig, path)
+    return Path(path)
+
+
+def write_road_figures(cfg, out_dir: str | os.PathLike, *, f=None) -> dict[str, Path]:
+    """Write ``figure7.png``, ``figure8.png`` and ``figure9.png`` into ``out_dir``."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    return {
+        "figure7": plot_speed_psd(cfg, "B", out / "figure7.png", f=f,
+                                  title="Figure 7: HIIRS car, Class B road"),
+        "figure8": plot_speed_psd(cfg, "C", out / "figure8.png", f=f,
+                                  title="Figure 8: HIIRS car, Class C road"),
+        "figure9": plot_comparison_psd(cfg, out / "figure9.png", road_class="B", f=f),
+    }

@@ -1,0 +1,82 @@
+"""``hiirs road``: response of the car(s) to a random ISO 8608 road at one speed."""
+
+from __future__ import annotations
+
+from hiirs.analysis.random_response import (PEAK_BAND, coherence_from_config, frequency_grid,
+                                            kmh_to_ms, road_response, road_transfer,
+                                            spectrum_from_config)
+from hiirs.cli.common import load_from_args, print_json
+from hiirs.config import build_system, build_traditional
+from hiirs.errors import ConfigError
+
+NAME = "road"
+HELP = "RMS body accelerations, deflections and tyre loads on a random road"
+
+
+def register(sub, parent) -> None:
+    p = sub.add_parser(NAME, parents=[parent], help=HELP,
+                       description="One-sided PSDs (Eq. 55) of the response to a random two-track "
+                                   "ISO 8608 road; RMS values over the configured analysis band, "
+                                   "PSD peak frequencies, ISO 2631-1 weighted RMS (Wk bounce, "
+                                   "We roll), suspension deflection and dynamic tyre load.")
+    p.add_argument("--road-class", required=True, metavar="CLASS",
+                   help="ISO 8608 road class, A..H (B: G_d(n0) = 64e-6 m^3)")
+    p.add_argument("--speed", required=True, type=float, metavar="KMH", help="vehicle speed in km/h (> 0)")
+    p.add_argument("--suspension", choices=("hiirs", "traditional", "both"), default="both",
+                   help="which car (default both)")
+    p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
+                   help="left/right road coherence (default: road.coherence of the configuration)")
+    p.add_argument("--points", type=int, default=4000,
+                   help="log-spaced frequencies over the band (default 4000)")
+    p.add_argument("--json", action="store_true", help="print JSON instead of a table")
+
+
+def _rows(res) -> list[tuple[str, str, float]]:
+    d = res.to_dict()
+    rows = [("bounce acceleration RMS", "m/s^2", res.bounce_rms),
+            ("roll acceleration RMS", "rad/s^2", res.roll_rms),
+            ("bounce weighted RMS (Wk)", "m/s^2", res.bounce_weighted_rms),
+            ("roll weighted RMS (We)", "rad/s^2", res.roll_weighted_rms),
+            ("bounce PSD peak" + ("" if res.bounce_peak_interior else " (band edge)"), "Hz", res.bounce_peak_hz),
+            ("roll PSD peak" + ("" if res.roll_peak_interior else " (band edge)"), "Hz", res.roll_peak_hz)]
+    for name, value in d["rms"].items():
+        if name.startswith(("deflection", "tyre_load")):
+            rows.append((f"{name} RMS", d["units"][name], value))
+    for cyl, value in res.stroke_usage.items():
+        rows.append((f"stroke usage 3 sigma/(stroke/2) [{cyl}]", "-", value))
+    return rows
+
+
+def run(args) -> int:
+    cfg = load_from_args(args)
+    spectrum = spectrum_from_config(cfg.road, args.road_class)
+    speed = kmh_to_ms(args.speed, "--speed")
+    coh = coherence_from_config(cfg.road, args.coherence)
+    if args.points < 16:
+        raise ConfigError("--points", args.points, "an integer >= 16")
+    band = cfg.analysis.band
+    f = frequency_grid(band, args.points, PEAK_BAND)
+    builders = {"hiirs": build_system, "traditional": build_traditional}
+    names = ("hiirs", "traditional") if args.suspension == "both" else (args.suspension,)
+    strokes = {name: spec.stroke for name, spec in cfg.cylinders}
+    results = {}
+    for name in names:
+        tr = road_transfer(builders[name](cfg), f)
+        results[name] = road_response(tr, spectrum, coh, speed, band=band, peak_band=PEAK_BAND,
+                                      strokes={k: v for k, v in strokes.items() if k in tr.cylinders})
+    coherence_name = args.coherence or cfg.road.coherence
+    if args.json:
+        print_json({"road_class": args.road_class, "speed_kmh": args.speed,
+                    "coherence": coherence_name,
+                    "suspensions": {k: v.to_dict() for k, v in results.items()}})
+        return 0
+    print(f"Class {args.road_class} road (G_d(n0) = {spectrum.coefficient:.3g} m^3), "
+          f"{args.speed:g} km/h, {coherence_name} coherence, band {band[0]:g}-{band[1]:g} Hz, "
+          f"peaks searched in {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz")
+    table = {k: _rows(v) for k, v in results.items()}
+    first = table[names[0]]
+    width = max(len(r[0]) for r in first) + 2
+    print(f"{'quantity':<{width}}{'unit':<9}" + "".join(f"{n:>14}" for n in names))
+    for i, (label, unit, _) in enumerate(first):
+        print(f"{label:<{width}}{unit:<9}" + "".join(f"{table[n][i][2]:>14.5g}" for n in names))
+    return 0

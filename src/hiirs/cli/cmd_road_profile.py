@@ -1,0 +1,43 @@
+"""``hiirs road-profile``: write a seeded random two-track road profile as CSV."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hiirs.analysis.random_response import coherence_from_config, spectrum_from_config
+from hiirs.cli.common import load_from_args
+from hiirs.road import synthesize_two_track
+
+NAME = "road-profile"
+HELP = "synthesise a random two-track ISO 8608 road profile (CSV)"
+
+
+def register(sub, parent) -> None:
+    p = sub.add_parser(NAME, parents=[parent], help=HELP,
+                       description="Sum of harmonics k/length with random phases and the ISO 8608 "
+                                   "spectrum of the class; left/right coherence from the "
+                                   "configuration (or --coherence). Columns x_m, left_m, right_m.")
+    p.add_argument("--road-class", required=True, metavar="CLASS", help="ISO 8608 road class, A..H")
+    p.add_argument("--length", type=float, default=200.0, help="profile length in m (default 200)")
+    p.add_argument("--dx", type=float, default=0.05, help="sample spacing in m (default 0.05)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--n-min", type=float, default=0.01,
+                   help="lowest spatial frequency in cycles/m (default 0.01)")
+    p.add_argument("--n-max", type=float, default=10.0,
+                   help="highest spatial frequency in cycles/m, kept below the Nyquist 1/(2 dx) "
+                        "(default 10)")
+    p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
+                   help="left/right coherence (default: road.coherence of the configuration)")
+    p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write")
+
+
+def run(args) -> int:
+    cfg = load_from_args(args)
+    spectrum = spectrum_from_config(cfg.road, args.road_class)
+    coh = coherence_from_config(cfg.road, args.coherence)
+    profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
+                                   n_band=(args.n_min, args.n_max))
+    profile.to_csv(args.out)
+    print(f"wrote {args.out}: {profile.x.size} points, RMS left {np.sqrt(np.mean(profile.left**2)):.4g} m, "
+          f"right {np.sqrt(np.mean(profile.right**2)):.4g} m")
+    return 0
