@@ -1,0 +1,179 @@
+"""Bounded least-squares fit of parameters to a target, with parameter uncertainty."""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import least_squares
+
+from hiirs.calibration.parameters import Parameter, parameter_overrides
+from hiirs.calibration.targets import Target
+from hiirs.config import Config, load_config
+from hiirs.config.units import to_si
+from hiirs.errors import ConfigError, HiirsError
+
+__all__ = ["CalibrationResult", "calibrate"]
+
+#: residual vector entry given to a parameter set the model rejects
+REJECTED_RESIDUAL = 10.0
+
+
+@dataclass(frozen=True)
+class CalibrationResult:
+    """Outcome of :func:`calibrate`.
+
+    Attributes
+    ----------
+    target : str
+    parameters : tuple of Parameter
+    initial, values : tuple of float
+        Start and fitted values (SI).
+    stderr : tuple of float
+        One-sigma uncertainty of each fitted value from the Jacobian at the optimum
+        (``σ² (JᵀJ)⁻¹``, ``σ²`` = residual sum of squares / (m − p)); NaN when the
+        problem is not identifiable (m ≤ p or singular JᵀJ).
+    at_bound : tuple of bool
+        Whether each value ended on its range limit.
+    labels : tuple of str
+    target_values, model_values, residuals, initial_residuals : tuple of float
+    cost : float
+        ``½ Σ r²`` at the optimum.
+    success : bool
+    message : str
+    n_evaluations : int
+    """
+
+    target: str
+    parameters: tuple[Parameter, ...]
+    initial: tuple[float, ...]
+    values: tuple[float, ...]
+    stderr: tuple[float, ...]
+    at_bound: tuple[bool, ...]
+    labels: tuple[str, ...]
+    target_values: tuple[float, ...]
+    model_values: tuple
+    residuals: tuple[float, ...]
+    initial_residuals: tuple[float, ...]
+    cost: float
+    success: bool
+    message: str
+    n_evaluations: int
+
+    @property
+    def overrides(self) -> list[str]:
+        """``key=value`` assignments that apply the fitted values."""
+        return parameter_overrides(self.parameters, self.values)
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary."""
+        return {
+            "target": self.target,
+            "parameters": [{"name": p.name, "keys": list(p.keys), "unit": p.unit,
+                            "range": [p.low, p.high], "initial": a, "value": v, "stderr": e,
+                            "at_bound": b}
+                           for p, a, v, e, b in zip(self.parameters, self.initial, self.values,
+                                                    self.stderr, self.at_bound)],
+            "residuals": [{"quantity": l, "target": t, "model": m, "residual": r, "initial_residual": r0}
+                          for l, t, m, r, r0 in zip(self.labels, self.target_values, self.model_values,
+                                                    self.residuals, self.initial_residuals)],
+            "cost": self.cost, "success": self.success, "message": self.message,
+            "n_evaluations": self.n_evaluations,
+        }
+
+
+def _current_value(cfg: Config, p: Parameter) -> float:
+    """The value of ``p`` in the configuration (its first key), in SI."""
+    node = tomllib.loads(cfg.toml)
+    for part in p.keys[0].split("."):
+        node = node[part]
+    return to_si(p.keys[0], node, p.unit)
+
+
+def _stderr(sol, span, params, vals, at_bound) -> list[float]:
+    """One-sigma uncertainties of the free parameters (NaN for those on a range limit)."""
+    free = [k for k, b in enumerate(at_bound) if not b]
+    out = [math.nan] * len(params)
+    m = len(sol.fun)
+    if not free or m <= len(free):
+        return out
+    jac = (sol.jac / span)[:, free]  # d r / d x for the free parameters
+    jtj = jac.T @ jac
+    if not np.all(np.isfinite(jtj)) or np.linalg.cond(jtj) > 1e12:
+        return out
+    sigma2 = float(sol.fun @ sol.fun) / (m - len(free))
+    cov = sigma2 * np.linalg.inv(jtj)
+    for j, k in enumerate(free):
+        sd = math.sqrt(max(cov[j, j], 0.0))
+        out[k] = vals[k] * sd if params[k].scale == "log" else sd  # delta method for log
+    return out
+
+
+def calibrate(target: Target, params: tuple[Parameter, ...], *, config_path=None,
+              overrides: tuple[str, ...] = (), max_evaluations: int = 60) -> CalibrationResult:
+    """Fit ``params`` (within their ranges) so that the model matches ``target``.
+
+    Parameters
+    ----------
+    target : Target
+    params : tuple of Parameter
+    config_path : path-like, optional
+        Base configuration (default: the paper preset).
+    overrides : tuple of str
+        ``--set`` assignments applied before the parameters.
+    max_evaluations : int
+        Budget of model evaluations for scipy's trust-region reflective method.
+
+    Returns
+    -------
+    CalibrationResult
+    """
+    if not params:
+        raise ConfigError("--params", "", "at least one parameter")
+    if max_evaluations < 2:
+        raise ConfigError("--max-evaluations", max_evaluations, "at least 2")
+    base = load_config(config_path, overrides)
+    x0, lo, hi = [], [], []
+    for p in params:
+        v = _current_value(base, p)
+        v = min(max(v, p.low), p.high)
+        x0.append(p.to_unit(v))
+        lo.append(p.to_unit(p.low))
+        hi.append(p.to_unit(p.high))
+    x0, lo, hi = np.array(x0), np.array(lo), np.array(hi)
+    span = hi - lo
+    n_eval = 0
+
+    def values_of(x):
+        return [p.from_unit(float(xi)) for p, xi in zip(params, x)]
+
+    def resid(x):
+        nonlocal n_eval
+        n_eval += 1
+        try:
+            cfg = load_config(config_path, list(overrides) + parameter_overrides(params, values_of(x)))
+            return target.residuals(cfg)
+        except HiirsError:
+            return np.full(len(target.values), REJECTED_RESIDUAL)
+
+    # work in coordinates scaled to [0, 1] so that one step size suits every parameter
+    def scaled(u):
+        return resid(lo + u * span)
+
+    u0 = (x0 - lo) / span
+    r0 = scaled(u0)
+    sol = least_squares(scaled, u0, bounds=(np.zeros_like(u0), np.ones_like(u0)), method="trf",
+                        diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0)
+    x = lo + sol.x * span
+    vals = values_of(x)
+    at_bound = tuple(bool(u <= 1e-6 or u >= 1 - 1e-6) for u in sol.x)
+    stderr = _stderr(sol, span, params, vals, at_bound)
+    cfg = load_config(config_path, list(overrides) + parameter_overrides(params, vals))
+    model = target.compute(cfg)
+    return CalibrationResult(
+        target.name, tuple(params), tuple(values_of(x0)), tuple(vals), tuple(stderr), at_bound,
+        target.labels, target.values, tuple(None if v is None else float(v) for v in model),
+        tuple(float(r) for r in sol.fun), tuple(float(r) for r in r0), float(sol.cost),
+        bool(sol.success), str(sol.message), n_eval + 1)

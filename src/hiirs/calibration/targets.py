@@ -1,0 +1,171 @@
+"""Targets of a calibration: modal frequencies and damping ratios, harvested powers.
+
+A target turns a configuration into a vector of relative residuals. Built-in targets are
+the paper's Table 3 (four modes: frequency and damping ratio) and Table 7 (harvested power
+at three speeds on a Class C road); a user's own JSON of measured modes or powers is read
+by :func:`target_from_json`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from hiirs.config import Config, build_system
+from hiirs.errors import ConfigError
+
+__all__ = ["Target", "modes_target", "power_target", "target_from_json", "builtin_target",
+           "system_modes"]
+
+#: residual given to a mode that the model does not have
+MISSING_MODE_RESIDUAL = 1.0
+
+
+@dataclass(frozen=True)
+class Target:
+    """A named list of target values and the function computing the model's values.
+
+    Attributes
+    ----------
+    name : str
+    labels : tuple of str
+        One per residual.
+    values : tuple of float
+        Target values.
+    compute : callable
+        ``compute(cfg) -> tuple of float or None`` (None for a missing quantity), same order.
+    log : tuple of bool
+        Per value: residual ``log(model/target)`` instead of ``(model − target)/target``.
+    """
+
+    name: str
+    labels: tuple[str, ...]
+    values: tuple[float, ...]
+    compute: Callable[[Config], tuple]
+    log: tuple[bool, ...]
+
+    def residuals(self, cfg: Config) -> np.ndarray:
+        """Relative residuals, shape ``(len(values),)``."""
+        model = self.compute(cfg)
+        out = np.empty(len(self.values))
+        for k, (m, t, lg) in enumerate(zip(model, self.values, self.log)):
+            if m is None or not math.isfinite(m) or (lg and m <= 0):
+                out[k] = MISSING_MODE_RESIDUAL
+            elif lg:
+                out[k] = math.log(m / t)
+            else:
+                out[k] = (m - t) / abs(t)
+        return out
+
+
+def system_modes(cfg: Config):
+    """Labelled oscillatory modes of the HIIRS car of ``cfg`` (certified modal analysis)."""
+    from hiirs.modal.analysis import modal_analysis
+
+    return modal_analysis(build_system(cfg)).modes
+
+
+def modes_target(name: str, modes: dict[str, dict]) -> Target:
+    """Target on modal frequencies (Hz) and damping ratios, keyed by mode label."""
+    labels, values = [], []
+    for label, d in modes.items():
+        for q in ("frequency_hz", "damping_ratio"):
+            if q in d:
+                v = d[q]
+                if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+                    raise ConfigError(f"{name}.{label}.{q}", v, "a positive number")
+                labels.append(f"{label} {q}")
+                values.append(float(v))
+    if not labels:
+        raise ConfigError(name, modes, "at least one mode with frequency_hz or damping_ratio")
+
+    def compute(cfg: Config) -> tuple:
+        found = {m.label: m for m in system_modes(cfg)}
+        out = []
+        for lab in labels:
+            label, q = lab.rsplit(" ", 1)
+            m = found.get(label)
+            out.append(None if m is None else float(getattr(m, q)))
+        return tuple(out)
+
+    return Target(name, tuple(labels), tuple(values), compute, (False,) * len(labels))
+
+
+def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
+    """Target on total harvested power (W) for ``(road_class, speed_kmh, watts)`` cases."""
+    for k, (cls, v, w) in enumerate(cases):
+        if not (v > 0 and w > 0):
+            raise ConfigError(f"{name}.{k}", (cls, v, w), "positive speed and power")
+
+    def compute(cfg: Config) -> tuple:
+        from hiirs.energy import road_mean_power
+        from hiirs.road.settings import coherence_model, road_spectrum
+
+        system = build_system(cfg)
+        coh = coherence_model(cfg.road)
+        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, v / 3.6,
+                                     band=cfg.analysis.band, n_freq=1500).total_harvested
+                     for cls, v, _ in cases)
+
+    labels = tuple(f"power Class {c} {v:g} km/h" for c, v, _ in cases)
+    return Target(name, labels, tuple(w for _, _, w in cases), compute, (True,) * len(labels))
+
+
+def builtin_target(name: str) -> Target:
+    """``"table3"``, ``"table7"`` or both (``"table3,table7"``) from the paper's values."""
+    if "," in name:
+        return combine([builtin_target(n.strip()) for n in name.split(",")], name)
+    from hiirs import paperdata
+
+    if name == "table3":
+        return modes_target("table3", paperdata.TABLE3_MODES)
+    if name == "table7":
+        return power_target("table7", [("C", v, w) for v, w in
+                                       zip(paperdata.TABLE7_SPEEDS_KMH, paperdata.TABLE7_POWER_W)])
+    raise ConfigError("--target", name, "table3, table7 or a JSON file")
+
+
+def target_from_json(path: str | Path) -> Target:
+    """A user's target file.
+
+    The file holds ``{"modes": {"bounce": {"frequency_hz": 1.4, "damping_ratio": 0.3}, ...}}``
+    and/or ``{"power": [{"road_class": "C", "speed_kmh": 72, "watts": 300}, ...]}``.
+    """
+    try:
+        data = json.loads(Path(path).read_text("utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ConfigError("--target", str(path), f"a readable JSON file ({exc})") from None
+    if not isinstance(data, dict) or not set(data) <= {"modes", "power"} or not data:
+        raise ConfigError("--target", str(path), "a JSON object with 'modes' and/or 'power'")
+    parts = []
+    if "modes" in data:
+        if not isinstance(data["modes"], dict):
+            raise ConfigError("modes", data["modes"], "an object keyed by mode label")
+        parts.append(modes_target("modes", data["modes"]))
+    if "power" in data:
+        cases = []
+        for k, c in enumerate(data["power"] if isinstance(data["power"], list) else [None]):
+            if not isinstance(c, dict) or set(c) != {"road_class", "speed_kmh", "watts"}:
+                raise ConfigError(f"power.{k}", c, "an object with road_class, speed_kmh, watts")
+            cases.append((str(c["road_class"]), float(c["speed_kmh"]), float(c["watts"])))
+        parts.append(power_target("power", cases))
+    return combine(parts, Path(path).name)
+
+
+def combine(parts: list[Target], name: str) -> Target:
+    """One target concatenating several (log residuals are kept per part)."""
+    if len(parts) == 1:
+        return parts[0]
+
+    labels = tuple(l for p in parts for l in p.labels)
+    values = tuple(v for p in parts for v in p.values)
+
+    def compute(cfg: Config) -> tuple:
+        return tuple(x for p in parts for x in p.compute(cfg))
+
+    return Target(name, labels, values, compute, tuple(g for p in parts for g in p.log))
