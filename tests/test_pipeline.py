@@ -13,7 +13,7 @@ from scipy.signal import find_peaks
 
 from hiirs.elements import Fluid, Pipeline
 from hiirs.elements.pipeline import viscous_factor
-from tests.reference.scalar_core import lossless_transfer, pipeline_transfer_mp
+from reference.scalar_core import lossless_transfer, pipeline_transfer_mp
 
 OIL = Fluid(870.0, 0.05, 1.4e9)
 PAPER_LINE = Pipeline(1.0, 0.016, OIL, 0.002, 2e11)

@@ -176,3 +176,19 @@ def paper_dynamic_stiffness(s: complex, m, c, k, areas, bl, br, port_admittance,
     e = np.linalg.inv(zinv)
     cbar = c - paper_d1(bl, br) @ a @ e @ a @ paper_d2(bl, br)
     return s * s * m + s * cbar + k
+
+
+def product_y_parameters_mp(matrices, dps: int = 30) -> np.ndarray:
+    """y-parameters of ``T_m ⋯ T_2 T_1`` (``matrices`` in chain order), product in ``dps`` digits.
+
+    In double precision the product of a long chain loses a few digits to cancellation in
+    ``T11/T12``; done in extended precision it is an exact reference for the given factors.
+    """
+    with mp.workdps(dps):
+        t = mp.eye(2)
+        for m in matrices:
+            t = mp.matrix([[mp.mpc(complex(x)) for x in row] for row in np.asarray(m)]) * t
+        t11, t12, t21, t22 = t[0, 0], t[0, 1], t[1, 0], t[1, 1]
+        a, b = -t11 / t12, 1 / t12
+        c, d = t21 + t22 * a, t22 * b
+        return np.array([[complex(a), complex(b)], [complex(-c), complex(-d)]])
