@@ -235,7 +235,9 @@ def test_solve_network_matches_dense_schur_complement(net):
     p = sol.node_pressures(np.broadcast_to(pp, s.shape + pp.shape))
     for k, sk in enumerate(s):
         ref = dense_port_admittance(net, sk)
-        err = np.linalg.norm(sol.port_admittance[k] - ref) / np.linalg.norm(ref)
-        assert err <= 1e-9, err
+        # relative, with a floor for a port admittance that vanishes (a dead-end node)
+        floor = 1e-13 * np.linalg.norm(dense_nodal(net, sk))
+        err = np.linalg.norm(sol.port_admittance[k] - ref)
+        assert err <= 1e-9 * np.linalg.norm(ref) + floor, err
         pref = dense_node_pressures(net, sk, pp)
         assert_allclose(p[k], pref, rtol=1e-8, atol=1e-8 * np.abs(pref).max())
