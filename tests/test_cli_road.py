@@ -1,0 +1,80 @@
+"""``hiirs road`` and ``hiirs road-profile``: output, JSON content and exit codes."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from hiirs.cli.main import main
+from hiirs.road import RoadProfile
+
+
+def _json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_road_json_both(capsys):
+    data = _json(capsys, ["road", "--road-class", "B", "--speed", "72", "--json", "--points", "600"])
+    assert data["road_class"] == "B" and data["coherence"] == "isotropic"
+    assert set(data["suspensions"]) == {"hiirs", "traditional"}
+    h = data["suspensions"]["hiirs"]
+    np.testing.assert_allclose(h["speed_m_s"], 20.0, rtol=1e-14, atol=0)
+    for key in ("bounce_acc", "roll_acc", "deflection[left]", "tyre_load[right]"):
+        assert h["rms"][key] > 0.0
+    assert set(h["stroke_usage_3sigma_over_half_stroke"]) == {"left", "right"}
+    np.testing.assert_allclose(h["band_hz"], [0.5, 50.0], rtol=1e-14, atol=0)
+
+
+def test_road_class_scaling_through_cli(capsys):
+    argv = ["road", "--speed", "36", "--json", "--points", "400", "--suspension", "traditional"]
+    b = _json(capsys, argv + ["--road-class", "B"])["suspensions"]["traditional"]
+    c = _json(capsys, argv + ["--road-class", "C"])["suspensions"]["traditional"]
+    np.testing.assert_allclose(c["rms"]["bounce_acc"] / b["rms"]["bounce_acc"], 2.0, rtol=1e-12, atol=0)
+
+
+def test_road_coherent_has_no_roll(capsys):
+    data = _json(capsys, ["road", "--road-class", "C", "--speed", "50", "--json", "--points", "400",
+                          "--coherence", "coherent", "--suspension", "traditional"])
+    r = data["suspensions"]["traditional"]["rms"]
+    np.testing.assert_allclose(r["roll_acc"], 0.0, rtol=0, atol=1e-7 * r["bounce_acc"])
+
+
+def test_road_table(capsys):
+    assert main(["road", "--road-class", "B", "--speed", "108", "--points", "400"]) == 0
+    out = capsys.readouterr().out
+    assert "bounce acceleration RMS" in out and "traditional" in out and "tyre_load[left] RMS" in out
+
+
+@pytest.mark.parametrize("argv", [
+    ["road", "--road-class", "Q", "--speed", "72"],
+    ["road", "--road-class", "b", "--speed", "72"],
+    ["road", "--road-class", "B", "--speed", "0"],
+    ["road", "--road-class", "B", "--speed", "-10"],
+    ["road", "--road-class", "B", "--speed", "nan"],
+    ["road-profile", "--road-class", "X", "--out", "never.csv"],
+    ["road-profile", "--road-class", "B", "--length", "10.01", "--dx", "0.05", "--out", "never.csv"],
+    ["road-profile", "--road-class", "B", "--length", "-5", "--out", "never.csv"],
+])
+def test_bad_input_exit_2(capsys, argv, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "error:" in err and "Traceback" not in err
+    assert not (tmp_path / "never.csv").exists()
+
+
+def test_road_profile(tmp_path, capsys):
+    out = tmp_path / "road.csv"
+    argv = ["road-profile", "--road-class", "B", "--length", "200", "--dx", "0.05", "--seed", "1",
+            "--out", str(out)]
+    assert main(argv) == 0
+    assert "wrote" in capsys.readouterr().out
+    prof = RoadProfile.from_csv(out)
+    assert prof.x.size == 4000
+    np.testing.assert_allclose(prof.x[1] - prof.x[0], 0.05, rtol=1e-12, atol=0)
+    first = out.read_bytes()
+    assert main(argv) == 0
+    assert out.read_bytes() == first  # seeded
