@@ -11,7 +11,7 @@ from scipy.optimize import least_squares
 
 from hiirs.calibration.parameters import Parameter, parameter_overrides
 from hiirs.calibration.targets import Target
-from hiirs.config import Config, load_config
+from hiirs.config import Config, with_overrides
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError, HiirsError
 
@@ -84,7 +84,7 @@ class CalibrationResult:
         }
 
 
-def _current_value(cfg: Config, p: Parameter) -> float:
+def current_value(cfg: Config, p: Parameter) -> float:
     """The value of ``p`` in the configuration (its first key), in SI."""
     node = tomllib.loads(cfg.toml)
     for part in p.keys[0].split("."):
@@ -111,18 +111,16 @@ def _stderr(sol, span, params, vals, at_bound) -> list[float]:
     return out
 
 
-def calibrate(target: Target, params: tuple[Parameter, ...], *, config_path=None,
-              overrides: tuple[str, ...] = (), max_evaluations: int = 60) -> CalibrationResult:
+def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
+              max_evaluations: int = 60) -> CalibrationResult:
     """Fit ``params`` (within their ranges) so that the model matches ``target``.
 
     Parameters
     ----------
     target : Target
     params : tuple of Parameter
-    config_path : path-like, optional
-        Base configuration (default: the paper preset).
-    overrides : tuple of str
-        ``--set`` assignments applied before the parameters.
+    base : Config
+        The configuration whose parameters are adjusted (its values are the start).
     max_evaluations : int
         Budget of model evaluations for scipy's trust-region reflective method.
 
@@ -134,10 +132,9 @@ def calibrate(target: Target, params: tuple[Parameter, ...], *, config_path=None
         raise ConfigError("--params", "", "at least one parameter")
     if max_evaluations < 2:
         raise ConfigError("--max-evaluations", max_evaluations, "at least 2")
-    base = load_config(config_path, overrides)
     x0, lo, hi = [], [], []
     for p in params:
-        v = _current_value(base, p)
+        v = current_value(base, p)
         v = min(max(v, p.low), p.high)
         x0.append(p.to_unit(v))
         lo.append(p.to_unit(p.low))
@@ -153,7 +150,7 @@ def calibrate(target: Target, params: tuple[Parameter, ...], *, config_path=None
         nonlocal n_eval
         n_eval += 1
         try:
-            cfg = load_config(config_path, list(overrides) + parameter_overrides(params, values_of(x)))
+            cfg = with_overrides(base, parameter_overrides(params, values_of(x)))
             return target.residuals(cfg)
         except HiirsError:
             return np.full(len(target.values), REJECTED_RESIDUAL)
@@ -170,7 +167,7 @@ def calibrate(target: Target, params: tuple[Parameter, ...], *, config_path=None
     vals = values_of(x)
     at_bound = tuple(bool(u <= 1e-6 or u >= 1 - 1e-6) for u in sol.x)
     stderr = _stderr(sol, span, params, vals, at_bound)
-    cfg = load_config(config_path, list(overrides) + parameter_overrides(params, vals))
+    cfg = with_overrides(base, parameter_overrides(params, vals))
     model = target.compute(cfg)
     return CalibrationResult(
         target.name, tuple(params), tuple(values_of(x0)), tuple(vals), tuple(stderr), at_bound,

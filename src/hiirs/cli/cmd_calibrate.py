@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
-from hiirs.cli.common import print_json, write_json
+from hiirs.cli.common import load_from_args, print_json, write_json
 
 NAME = "calibrate"
 HELP = "fit unstated parameters to the paper's tables or to your own measurements"
@@ -34,8 +34,7 @@ def run(args) -> int:
         target = builtin_target(args.target)
     else:
         target = target_from_json(args.target)
-    res = calibrate(target, params, config_path=args.config, overrides=tuple(args.overrides),
-                    max_evaluations=args.max_evaluations)
+    res = calibrate(target, params, load_from_args(args), max_evaluations=args.max_evaluations)
     if args.save:
         write_json(args.save, res.to_dict())
     if args.json:

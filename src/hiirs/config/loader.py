@@ -27,7 +27,7 @@ from hiirs.mechanics import HalfCar, WheelStation, half_car_model, traditional_h
 from hiirs.network import Branch, Network, Shunt, chain
 from hiirs.system import Chamber, CoupledSystem
 
-__all__ = ["PRESETS", "load_config", "parse_config", "apply_override", "read_preset",
+__all__ = ["PRESETS", "load_config", "with_overrides", "parse_config", "apply_override", "read_preset",
            "build_system", "build_traditional"]
 
 PRESETS = ("paper",)
@@ -102,6 +102,24 @@ def apply_override(tree: dict, assignment: str) -> dict:
     else:
         raise ConfigError(key, text, "a key inside a table")
     return out
+
+
+def with_overrides(config: Config, overrides: Iterable[str]) -> Config:
+    """A configuration with ``dotted.key=value`` assignments applied to its effective tree.
+
+    Parameters
+    ----------
+    config : Config
+    overrides : iterable of str
+
+    Returns
+    -------
+    Config
+    """
+    tree = tomllib.loads(config.toml)
+    for assignment in overrides:
+        tree = apply_override(tree, assignment)
+    return parse_config(tree, source=f"{config.name} with overrides")
 
 
 def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -> Config:

@@ -138,8 +138,201 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                    tuple(figs), numbers)
 
 
+# ----------------------------------------------------------------------------- modes
+def _shape_text(v) -> str:
+    v = complex(v)
+    if abs(v.imag) < 5e-3:
+        return f"{v.real:.2f}"
+    if abs(v.real) < 5e-3:
+        return f"{v.imag:.2f}i"
+    return f"{v.real:.2f}{v.imag:+.2f}i"
+
+
+def modes_section(cfg: Config, ctx: dict) -> Section:
+    from hiirs import paperdata
+    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.figure import plot_determinant_map
+
+    hiirs, trad = _systems(cfg, ctx)
+    ma = modal_analysis(hiirs)
+    mt = modal_analysis(trad)
+    ctx["modal"] = ma
+    found = {m.label: m for m in ma.modes}
+    cert = ma.certificate
+    rows2, rows3, shapes = [], [], []
+    for label, lam_p in paperdata.TABLE2_EIGENVALUES.items():
+        m = found.get(label)
+        lam = None if m is None else complex(m.eigenvalue)
+        rows2.append(comparison_row(label, "Re s", "1/s", lam_p.real, None if lam is None else lam.real))
+        rows2.append(comparison_row(label, "|Im s|", "rad/s", abs(lam_p.imag), None if lam is None else abs(lam.imag)))
+        ref = paperdata.TABLE3_MODES[label]
+        rows3.append(comparison_row(label, "natural frequency", "Hz", ref["frequency_hz"],
+                                    None if m is None else float(m.frequency_hz)))
+        rows3.append(comparison_row(label, "damping ratio", "1", ref["damping_ratio"],
+                                    None if m is None else float(m.damping_ratio)))
+        # the paper's eigenvalues have negative imaginary parts: compare the conjugate shape
+        comp = [] if m is None else [np.conj(x) for x in m.shape]
+        for k, dof in enumerate(("y_wl", "y_wr", "y_b", "theta")):
+            shapes.append((label, dof, _shape_text(ref["shape"][k]),
+                           "–" if m is None else _shape_text(comp[k])))
+    flag = "" if cert.holds else "CERTIFICATE DOES NOT HOLD"
+    t2 = Table("table2", "Table 2: eigenvalues of the HIIRS car", COMPARISON_COLUMNS, tuple(rows2),
+               note="The paper lists the eigenvalues with negative imaginary parts; their conjugates "
+                    "are eigenvalues too, and the comparison is on |Im s|.")
+    t3 = Table("table3", "Table 3: natural frequency and damping ratio (Eq. 40)", COMPARISON_COLUMNS,
+               tuple(rows3))
+    t3s = Table("table3_shapes", "Table 3: mode shapes (largest component 1)",
+                ("mode", "dof", "paper", "computed"), tuple(shapes),
+                note="Computed shapes are given for the eigenvalue with negative imaginary part, "
+                     "the paper's sign. The extraction of the paper lost some signs (`0.210.23i`); "
+                     "`hiirs.paperdata` says how each was read.")
+    trows = tuple((m.label, float(complex(m.eigenvalue).real), float(complex(m.eigenvalue).imag),
+                   float(m.frequency_hz), float(m.damping_ratio)) for m in mt.modes)
+    tt = Table("modes_traditional", "Modes of the traditional car",
+               ("mode", "Re s", "Im s", "frequency_hz", "damping_ratio"), trows)
+    fig6 = _png_from_writer(lambda path: plot_determinant_map(hiirs, path, ma.region))
+    figs = (Figure("figure6", "Figure 6: log|det| over the complex plane", fig6,
+                   "The roots found by the certified solver are marked."),)
+    hyd = len(ma.hydraulic_modes)
+    text = (f"All eigenvalues of the nonlinear problem `B(s) v = 0` in the rectangle "
+            f"{ma.region.re_min:g} ≤ Re s ≤ {ma.region.re_max:g}, "
+            f"{ma.region.im_min:g} ≤ Im s ≤ {ma.region.im_max:.4g} rad/s are found by a contour-integral "
+            f"method and refined by Newton's method; the argument principle on the boundary expects "
+            f"**{cert.expected}** eigenvalues and **{cert.found}** were found: the certificate "
+            f"{'holds' if cert.holds else 'DOES NOT HOLD'}{' (contour moved: ' + cert.note + ')' if cert.moved else ''}. "
+            f"{hyd} purely hydraulic mode(s) and {len(ma.real_eigenvalues)} real (overdamped) eigenvalue(s) "
+            f"on the searched interval of the real axis are listed in `results.json`; the real axis holds "
+            f"{len(ma.singular_points)} singular point(s) (pipeline essential singularities, accumulator and "
+            "motor poles), excluded from the search. The mode labels come from the shapes. "
+            "See `docs/modes.md`.")
+    numbers = {"hiirs": ma.to_dict(), "traditional": mt.to_dict(), "certificate_flag": flag}
+    return Section("modes", "Free vibration (Section 3.1, Tables 2–3, Figure 6)", text,
+                   (t2, t3, t3s, tt), figs, numbers)
+
+
+# ----------------------------------------------------------------------------- road
+def _result_table(key: str, rt) -> Table:
+    rows = []
+    for r in rt.rows:
+        case = f"{r.suspension}, class {r.road_class}, {r.speed_kmh:g} km/h"
+        rows.append((case, r.quantity, r.unit, r.paper, r.computed, r.rel_diff, r.note))
+    return Table(key, rt.title, COMPARISON_COLUMNS, tuple(rows), note="\n".join(f"- {n}" for n in rt.notes))
+
+
+def road_section(cfg: Config, ctx: dict) -> Section:
+    from hiirs.analysis.comparison import compare
+    from hiirs.analysis.figures_road import write_road_figures
+
+    comp = compare(cfg)
+    t5 = _result_table("table5", comp.table5)
+    t6 = _result_table("table6", comp.table6)
+    with tempfile.TemporaryDirectory() as d:
+        paths = write_road_figures(cfg, d)
+        figs = tuple(Figure(k, {"figure7": "Figure 7: HIIRS acceleration PSD, Class B",
+                                "figure8": "Figure 8: HIIRS acceleration PSD, Class C",
+                                "figure9": "Figure 9: HIIRS vs traditional, Class B"}[k],
+                            Path(p).read_bytes(),
+                            "One-sided PSDs per Hz of body bounce (m²/s⁴/Hz) and roll (rad²/s⁴/Hz) "
+                            "acceleration at 36, 72 and 108 km/h.")
+                     for k, p in sorted(paths.items()))
+    numbers = {"table5": t5.to_records(), "table6": t6.to_records(),
+               "traditional_undamped_hz": dict(comp.traditional_undamped_hz)}
+    text = (f"Random response to ISO 8608 roads with the {cfg.road.coherence} left/right coherence "
+            f"(track {cfg.road.track:g} m, waviness {cfg.road.waviness:g}), one-sided PSDs per Hz "
+            f"(Eq. 55), RMS over {cfg.analysis.band_low:g}–{cfg.analysis.band_high:g} Hz. The "
+            "'natural frequency' of Tables 5–6 is the peak of the acceleration PSD. In a linear "
+            "model the RMS scales with the square root of the road coefficient, so every Class C / "
+            "Class B ratio is exactly 2; the paper's Table 5 breaks this in some cells (flagged). "
+            "See `docs/road.md` for the discussion of the absolute values.")
+    return Section("road", "Random road response (Section 3.2.2, Tables 5–6, Figures 7–9)", text,
+                   (t5, t6), figs, numbers)
+
+
+# ----------------------------------------------------------------------------- calibration
+def calibration_section(cfg: Config, ctx: dict) -> Section:
+    from hiirs.calibration import parameter, parameter_overrides
+    from hiirs.calibration.targets import builtin_target
+    target = builtin_target("table3")
+    fitted = tuple(parameter(n) for n in ("ha_mean_pressure", "la_mean_pressure", "line_length"))
+    from hiirs.calibration.fit import current_value
+    from hiirs.config import with_overrides
+
+    r0 = target.residuals(cfg)
+    cost0 = 0.5 * float(r0 @ r0)
+    rows = [(lab, t, t * (1 + r), float(r)) for lab, t, r in zip(target.labels, target.values, r0)]
+    # local optimality: the cost at ±5 % of each fitted parameter (within its range)
+    checks = []
+    for p in fitted:
+        v = current_value(cfg, p)
+        for factor in (0.95, 1.05):
+            w = min(max(v * factor, p.low), p.high)
+            if w == v:
+                checks.append((p.name, v, w, cost0, "at range limit"))
+                continue
+            r = target.residuals(with_overrides(cfg, parameter_overrides((p,), (w,))))
+            checks.append((p.name, v, w, 0.5 * float(r @ r), ""))
+    t_res = Table("calibration_table3", "Table 3 residuals of the configuration",
+                  ("quantity", "paper", "computed", "residual"), tuple(rows),
+                  note=f"Cost ½Σr² = {cost0:.4g}. Residuals are relative differences.")
+    t_chk = Table("calibration_local_check", "Cost at ±5 % of each fitted parameter",
+                  ("parameter", "value", "perturbed", "cost", "note"), tuple(checks),
+                  note="A fitted value is at a (local) least-squares optimum when every perturbation "
+                       "raises the cost or is blocked by the parameter's range.")
+    is_min = all(c[3] >= cost0 - 1e-12 for c in checks)
+    text = ("The preset's accumulator mean pressures and line length are the rounded result of "
+            "`hiirs calibrate --target table3 --params ha_mean_pressure,la_mean_pressure,line_length` "
+            "(bounded least squares on the relative errors of the four frequencies and damping "
+            f"ratios). The live check below finds the preset {'at' if is_min else 'NOT at'} a local "
+            "optimum of that fit. The remaining misfit (bounce frequency about 16 % high while roll "
+            "and wheel hop fit within a few per cent) is structural: no value of these three "
+            "parameters brings both body modes down together, because the accumulators stiffen roll "
+            "far more than bounce (flow area A1+A2 against A1−A2). "
+            "Whether Table 3 and Table 7 can be met together is answered by the sensitivity section "
+            "below: within every parameter's plausible range the harvested power stays far below "
+            "Table 7 (see `docs/calibration.md`).")
+    return Section("calibration", "Calibration of the unstated parameters", text, (t_res, t_chk),
+                   numbers={"residuals": dict(zip(target.labels, map(float, r0))), "cost": cost0,
+                            "local_optimum": is_min,
+                            "checks": [dict(zip(("parameter", "value", "perturbed", "cost", "note"), c))
+                                       for c in checks]})
+
+
+# ----------------------------------------------------------------------------- sensitivity
+def sensitivity_section(cfg: Config, ctx: dict) -> Section:
+    from hiirs import paperdata
+    from hiirs.calibration.sensitivity import METRICS, sensitivity, tornado_png
+
+    res = sensitivity(cfg, n_freq=1200)
+    rows = []
+    for p, lo, hi in zip(res.parameters, res.low, res.high):
+        for k in METRICS:
+            rows.append((p.name, k, p.low, p.high, res.base[k], lo[k], hi[k]))
+    t = Table("sensitivity", "Headline results at each end of each parameter's plausible range",
+              ("parameter", "metric", "low", "high", "base", "at low", "at high"), tuple(rows),
+              note="One parameter at a time; the others at the preset's values.")
+    ranges = Table("parameter_ranges", "Plausible ranges of the unstated parameters",
+                   ("parameter", "keys", "unit", "low", "high", "reason"),
+                   tuple((p.name, ", ".join(p.keys), p.unit, p.low, p.high, p.reason) for p in res.parameters))
+    pmax = max(max(lo["power_c108_w"], hi["power_c108_w"]) for lo, hi in zip(res.low, res.high))
+    need = paperdata.TABLE7_POWER_W[-1]
+    text = (f"Harvested power at 108 km/h on Class C: {res.base['power_c108_w']:.3g} W at the preset; the "
+            f"largest value any single parameter reaches within its range is {pmax:.3g} W, against "
+            f"{need} W in Table 7. The RMS reductions against the traditional car at 72 km/h on Class B "
+            f"are {100 * res.base['bounce_rms_reduction']:.1f} % (bounce) and "
+            f"{100 * res.base['roll_rms_reduction']:.1f} % (roll), against the paper's 64.91 % and 12.38 %.")
+    figs = (Figure("tornado", "Sensitivity of the headline results", tornado_png(res),
+                   "Change of each result when one parameter goes to the low (blue) or high (orange) "
+                   "end of its plausible range."),)
+    return Section("sensitivity", "Sensitivity to the unstated parameters", text, (ranges, t), figs,
+                   res.to_dict() | {"max_power_c108_w": pmax})
+
+
 STEPS = (
     ("assumptions", "Assumed parameters", assumptions_section),
     ("frf", "Frequency response", frf_section),
+    ("modes", "Free vibration", modes_section),
+    ("road", "Random road response", road_section),
     ("energy", "Energy harvesting", energy_section),
+    ("calibration", "Calibration", calibration_section),
+    ("sensitivity", "Sensitivity", sensitivity_section),
 )
