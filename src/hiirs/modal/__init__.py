@@ -3,7 +3,8 @@
 ``solve_nep`` finds every eigenvalue of ``B(s) v = 0`` in a rectangle and checks
 the count against the argument principle; ``find_real_eigenvalues`` brackets
 real eigenvalues on an interval; ``modes_from_result`` turns eigenpairs into
-labelled vibration modes (paper Eq. 40).
+labelled vibration modes (paper Eq. 40); ``modal_analysis`` applies them to a
+coupled system (Tables 2-3) and ``plot_determinant_map`` draws Figure 6.
 """
 
 from hiirs.modal.certificate import Certificate, WindingResult, winding_number
@@ -11,22 +12,38 @@ from hiirs.modal.modes import HALF_CAR_DOFS, Mode, label_mode, modal_quantities,
 from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.realaxis import RealResult, find_real_eigenvalues, pipeline_singular_points
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
+from hiirs.modal.analysis import (ModalAnalysis, RealEigenvalue, SingularPoint, SystemMatrices, modal_analysis,
+                                  singular_points)
 
 __all__ = [
     "Certificate",
     "DEFAULT_MODAL_REGION",
     "HALF_CAR_DOFS",
+    "ModalAnalysis",
     "Mode",
     "NEPResult",
+    "RealEigenvalue",
     "RealResult",
     "Rectangle",
+    "SingularPoint",
+    "SystemMatrices",
     "WindingResult",
     "find_real_eigenvalues",
     "label_mode",
+    "modal_analysis",
     "modal_quantities",
     "modes_from_result",
     "normalise_shape",
     "pipeline_singular_points",
+    "plot_determinant_map",
+    "singular_points",
     "solve_nep",
     "winding_number",
 ]
+
+
+def plot_determinant_map(*args, **kwargs):
+    """Figure 6 equivalent; see :func:`hiirs.modal.figure.plot_determinant_map` (imports matplotlib lazily)."""
+    from hiirs.modal.figure import plot_determinant_map as _plot
+
+    return _plot(*args, **kwargs)

@@ -1,0 +1,80 @@
+"""``hiirs modes``: certified modal analysis (paper Tables 2-3), optionally Figure 6."""
+
+from __future__ import annotations
+
+import sys
+
+from hiirs.cli.common import load_from_args, print_json
+from hiirs.config import build_system, build_traditional
+from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
+
+NAME = "modes"
+HELP = "natural frequencies, damping ratios and mode shapes with an argument-principle certificate"
+
+
+def register(sub, parent) -> None:
+    p = sub.add_parser(NAME, parents=[parent], help=HELP,
+                       description="Every eigenvalue of the coupled system in the modal region "
+                                   f"(Re s in [{DEFAULT_MODAL_REGION.re_min:g}, {DEFAULT_MODAL_REGION.re_max:g}], "
+                                   f"Im s in [{DEFAULT_MODAL_REGION.im_min:g}, {DEFAULT_MODAL_REGION.im_max:.4g}] rad/s), "
+                                   "counted by the argument principle, plus the real eigenvalues on the "
+                                   "negative real axis. Exit code 1 if the count is not certified.")
+    p.add_argument("--suspension", choices=("hiirs", "traditional"), default="hiirs",
+                   help="which car (default hiirs)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--png", metavar="FILE", default=None,
+                   help="also write the determinant map with the roots marked (Figure 6)")
+
+
+def _cx(z: complex, digits: int = 3) -> str:
+    return f"{z.real:.{digits}f}{z.imag:+.{digits}f}i"
+
+
+def _table(res) -> str:
+    lines = []
+    names = res.modes[0].dof_names if res.modes else ()
+    head = f"{'mode':<24} {'eigenvalue [1/s]':>20} {'f_n [Hz]':>9} {'zeta':>6}   " + "  ".join(
+        f"{n:>15}" for n in names)
+    lines.append(head)
+    for m in res.modes:
+        lines.append(f"{m.label:<24} {_cx(m.eigenvalue):>20} {m.frequency_hz:9.3f} {m.damping_ratio:6.3f}   "
+                     + "  ".join(f"{_cx(z, 2):>15}" for z in m.shape))
+    for m in res.hydraulic_modes:
+        lines.append(f"{'hydraulic':<24} {_cx(m.eigenvalue):>20} {m.frequency_hz:9.3f} {m.damping_ratio:6.3f}")
+    c = res.certificate
+    lines.append(f"certificate: {'holds' if c.holds else 'DOES NOT HOLD'} - found {c.found} of {c.expected} "
+                 f"eigenvalues in the contour{' (moved)' if c.moved else ''}; {c.note} [method {res.method}]")
+    if res.real_eigenvalues:
+        lines.append("real eigenvalues [1/s]: " + ", ".join(f"{r.s:.4f}" + (" (hydraulic)" if r.kind == "hydraulic"
+                                                                           else "") for r in res.real_eigenvalues))
+    if res.singular_points:
+        lines.append("excluded singular points [1/s]: " + ", ".join(f"{p.s:.3f} ({p.kind})"
+                                                                   for p in res.singular_points))
+    for note in res.notes:
+        lines.append(f"note: {note}")
+    return "\n".join(lines)
+
+
+def run(args) -> int:
+    cfg = load_from_args(args)
+    system = build_system(cfg) if args.suspension == "hiirs" else build_traditional(cfg)
+    res = modal_analysis(system)
+    if args.png:
+        from hiirs.modal.figure import plot_determinant_map
+
+        plot_determinant_map(system, args.png, analysis=res,
+                             title=f"{cfg.name}: {args.suspension}, log10|det| with certified roots")
+    if args.json:
+        out = res.to_dict()
+        out["suspension"] = args.suspension
+        out["config"] = cfg.name
+        print_json(out)
+    else:
+        print(_table(res))
+        if args.png:
+            print(f"wrote {args.png}")
+    if not res.holds:
+        sys.stderr.write(f"hiirs modes: WARNING: the eigenvalue count is NOT certified: found "
+                         f"{res.certificate.found}, expected {res.certificate.expected}: {res.certificate.note}\n")
+        return 1
+    return 0
