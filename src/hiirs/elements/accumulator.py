@@ -52,7 +52,8 @@ class Accumulator:
         check_positive("accumulator", "polytropic_index", self.polytropic_index)
         check_positive("accumulator", "valve_resistance", self.valve_resistance,
                        allow_zero=True)
-        if self.mean_pressure < self.precharge_pressure:
+        low = np.asarray(self.mean_pressure) < np.asarray(self.precharge_pressure)
+        if np.any(low):
             raise ConfigError("accumulator.mean_pressure", self.mean_pressure,
                               f"at least the pre-charge pressure {self.precharge_pressure!r} Pa")
 
@@ -65,8 +66,9 @@ class Accumulator:
     @property
     def pole(self) -> float:
         """The real pole ``-1/(R C)`` of the admittance in rad/s (``-inf`` when R = 0)."""
-        rc = self.valve_resistance * self.capacitance
-        return -np.inf if rc == 0 else -1.0 / rc
+        rc = np.asarray(self.valve_resistance * self.capacitance, dtype=np.float64)
+        out = np.where(rc == 0, -np.inf, -1.0 / np.where(rc == 0, 1.0, rc))
+        return float(out) if out.ndim == 0 else out
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s C / (1 + s R C)`` in m³/(Pa·s), shape ``s.shape``."""

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from typing import Protocol, runtime_checkable
 
 import numpy as np
@@ -68,17 +67,26 @@ def shunt_transfer(admittance: np.ndarray) -> np.ndarray:
     return t
 
 
-def check_positive(owner: str, name: str, value: float, *, allow_zero: bool = False,
+def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,
                    allow_inf: bool = False) -> None:
-    """Raise :class:`ConfigError` unless ``value`` is a positive (finite) real number."""
+    """Raise :class:`ConfigError` unless ``value`` is positive (and finite).
+
+    ``value`` may be a real number or an array of them (a design axis); every entry is
+    checked and the first offending one is named.
+    """
     try:
-        v = float(value)
+        arr = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError):
         raise ConfigError(f"{owner}.{name}", value, "a real number") from None
-    if math.isnan(v) or (math.isinf(v) and not allow_inf):
-        raise ConfigError(f"{owner}.{name}", value, "a finite number")
-    if v < 0 or (v == 0 and not allow_zero):
-        raise ConfigError(f"{owner}.{name}", value,
+    if isinstance(value, (bool, np.bool_)) or np.iscomplexobj(np.asarray(value)):
+        raise ConfigError(f"{owner}.{name}", value, "a real number")
+    flat = arr.ravel()
+    bad_nan = np.isnan(flat) | (np.isinf(flat) & (not allow_inf))
+    if bad_nan.any():
+        raise ConfigError(f"{owner}.{name}", flat[bad_nan][0].item(), "a finite number")
+    bad = (flat < 0) | ((flat == 0) & (not allow_zero))
+    if bad.any():
+        raise ConfigError(f"{owner}.{name}", flat[bad][0].item(),
                           "a non-negative number" if allow_zero else "a positive number")
 
 

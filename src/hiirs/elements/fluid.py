@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from hiirs.elements.base import check_positive
 
@@ -41,4 +42,4 @@ class Fluid:
     @property
     def sound_speed(self) -> float:
         """a₀ = sqrt(β/ρ) in m/s, the speed of sound in the unbounded fluid."""
-        return math.sqrt(self.bulk_modulus / self.density)
+        return np.sqrt(self.bulk_modulus / self.density)

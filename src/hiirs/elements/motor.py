@@ -65,13 +65,13 @@ class MotorGenerator:
                        allow_inf=True)
         check_positive("motor", "internal_resistance", self.internal_resistance,
                        allow_zero=True)
-        if self.load_resistance + self.internal_resistance <= 0:
+        if np.any(np.asarray(self.load_resistance) + np.asarray(self.internal_resistance) <= 0):
             raise ConfigError("motor.load_resistance", self.load_resistance,
                               "R_e + R_in > 0")
         for name in ("volumetric_efficiency", "total_efficiency"):
             v = getattr(self, name)
             check_positive("motor", name, v)
-            if v > 1:
+            if np.any(np.asarray(v) > 1):
                 raise ConfigError(f"motor.{name}", v, "a number in (0, 1]")
 
     @property
@@ -82,8 +82,10 @@ class MotorGenerator:
     @property
     def speed_to_current(self) -> float:
         """I / ω = k_e / (R_e + R_in) in A·s/rad (zero for an open circuit)."""
-        total = self.load_resistance + self.internal_resistance
-        return 0.0 if math.isinf(total) else self.speed_constant / total
+        total = np.asarray(self.load_resistance + self.internal_resistance, dtype=np.float64)
+        out = self.speed_constant / np.where(np.isinf(total), 1.0, total)
+        out = np.where(np.isinf(total), 0.0, out)
+        return float(out) if out.ndim == 0 else out
 
     def impedance(self, s: np.ndarray) -> np.ndarray:
         """Series impedance ``Z_M(s) = ΔP / Q_M`` (Eq. 36) in Pa·s/m³, shape ``s.shape``."""

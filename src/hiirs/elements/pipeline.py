@@ -138,19 +138,19 @@ class Pipeline:
     @property
     def area(self) -> float:
         """Flow area A = π r² in m²."""
-        return math.pi * self.radius ** 2
+        return np.pi * self.radius ** 2
 
     @property
     def wave_speed(self) -> float:
         """Eq. 20: ``a = a₀ / sqrt(1 + 2 r a₀² ρ / (t_p E))`` in m/s."""
         f = self.fluid
         wall = 2.0 * self.radius * f.bulk_modulus / (self.wall_thickness * self.wall_modulus)
-        return f.sound_speed / math.sqrt(1.0 + wall)
+        return f.sound_speed / np.sqrt(1.0 + wall)
 
     @property
     def laminar_resistance(self) -> float:
         """Hagen–Poiseuille resistance ``8 μ L / (π r⁴)`` in Pa·s/m³ (the ``s → 0`` limit)."""
-        return 8.0 * self.fluid.dynamic_viscosity * self.length / (math.pi * self.radius ** 4)
+        return 8.0 * self.fluid.dynamic_viscosity * self.length / (np.pi * self.radius ** 4)
 
     def gamma_squared(self, s: np.ndarray) -> np.ndarray:
         """``Γ(s)²`` (dimensionless), shape ``s.shape``."""
