@@ -18,8 +18,8 @@ import time
 import numpy as np
 
 from hiirs.analysis.comparison import compare
-from hiirs.analysis.random_response import (PEAK_BAND, coherence_from_config, frequency_grid,
-                                            spectrum_from_config)
+from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid)
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional, load_config
 from hiirs.system import frequency_response
 
@@ -32,8 +32,8 @@ SPEEDS_KMH = (36.0, 72.0, 108.0)
 def scalar_loop(cfg, f):
     """RMS bounce / roll acceleration of every case, one frequency at a time."""
     lo, hi = cfg.analysis.band
-    coh = coherence_from_config(cfg.road)
-    spectra = {c: spectrum_from_config(cfg.road, c) for c in CLASSES}
+    coh = coherence_model(cfg.road)
+    spectra = {c: road_spectrum(cfg.road, c) for c in CLASSES}
     systems = {"hiirs": build_system(cfg), "traditional": build_traditional(cfg)}
     cases = [(s, c, v) for s in systems for c in CLASSES for v in SPEEDS_KMH]
     acc = {k: [0.0, 0.0] for k in cases}

@@ -8,10 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from hiirs.analysis.random_response import (PEAK_BAND, RoadTransfer, coherence_from_config,
-                                            frequency_grid, kmh_to_ms, road_response,
-                                            road_response_loop, road_transfer,
-                                            spectrum_from_config)
+from hiirs.analysis.random_response import (PEAK_BAND, RoadTransfer, frequency_grid, kmh_to_ms, road_response, road_response_loop, road_transfer)
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional, load_config
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum
@@ -174,8 +172,8 @@ def test_bad_inputs(cfg, transfers):
     with pytest.raises(ConfigError):
         road_response(transfers["hiirs"], sp, coh, 10.0, band=(5.0, 1.0))
     with pytest.raises(ConfigError):
-        spectrum_from_config(cfg.road, "Z")
+        road_spectrum(cfg.road, "Z")
     with pytest.raises(ConfigError):
-        coherence_from_config(cfg.road, "partial")
+        coherence_model(cfg.road, "partial")
     with pytest.raises(ConfigError):
         kmh_to_ms(0.0)

@@ -51,9 +51,8 @@ from types import MappingProxyType
 import numpy as np
 import scipy.linalg
 
-from hiirs.analysis.random_response import (PEAK_BAND, RoadResponse, coherence_from_config,
-                                            frequency_grid, kmh_to_ms, road_response,
-                                            road_transfer, spectrum_from_config)
+from hiirs.analysis.random_response import (PEAK_BAND, RoadResponse, frequency_grid, kmh_to_ms, road_response, road_transfer)
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.io import atomic_write_text
@@ -322,8 +321,8 @@ def compare(cfg, classes: Sequence[str] = ("B", "C"), speeds_kmh: Sequence[float
     if table6_class not in classes:
         raise ConfigError("table6_class", table6_class, f"one of the compared classes {classes}")
     speeds_ms = [kmh_to_ms(v, "speed_kmh") for v in speeds]
-    spectra = {c: spectrum_from_config(cfg.road, c) for c in classes}
-    coh = coherence_from_config(cfg.road, coherence)
+    spectra = {c: road_spectrum(cfg.road, c) for c in classes}
+    coh = coherence_model(cfg.road, coherence)
     f_arr = frequency_grid(band, 4000, peak_band) if f is None else np.asarray(f, dtype=np.float64)
     strokes = {name: spec.stroke for name, spec in cfg.cylinders}
     systems = {"hiirs": build_system(cfg), "traditional": build_traditional(cfg)}

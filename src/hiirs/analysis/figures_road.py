@@ -17,9 +17,8 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hiirs.analysis.random_response import (PEAK_BAND, coherence_from_config, frequency_grid,
-                                            kmh_to_ms, road_response, road_transfer,
-                                            spectrum_from_config)
+from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional
 from hiirs.plotting import save_figure
 
@@ -55,8 +54,8 @@ def plot_speed_psd(cfg, road_class: str, path: str | os.PathLike, *,
     pathlib.Path
     """
     f_arr = _grid(cfg, f)
-    spectrum = spectrum_from_config(cfg.road, road_class)
-    coh = coherence_from_config(cfg.road)
+    spectrum = road_spectrum(cfg.road, road_class)
+    coh = coherence_model(cfg.road)
     tr = road_transfer(build_system(cfg), f_arr)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for v in speeds_kmh:
@@ -81,8 +80,8 @@ def plot_comparison_psd(cfg, path: str | os.PathLike, *, road_class: str = "B",
     Solid lines: HIIRS; dashed: traditional; one colour per speed.
     """
     f_arr = _grid(cfg, f)
-    spectrum = spectrum_from_config(cfg.road, road_class)
-    coh = coherence_from_config(cfg.road)
+    spectrum = road_spectrum(cfg.road, road_class)
+    coh = coherence_model(cfg.road)
     trs = {"HIIRS": road_transfer(build_system(cfg), f_arr),
            "traditional": road_transfer(build_traditional(cfg), f_arr)}
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))

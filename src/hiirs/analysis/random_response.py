@@ -87,8 +87,6 @@ __all__ = [
     "road_response",
     "road_response_loop",
     "frequency_grid",
-    "coherence_from_config",
-    "spectrum_from_config",
     "kmh_to_ms",
 ]
 
@@ -139,28 +137,6 @@ def _check_band(key: str, band: object) -> tuple[float, float]:
     if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
         raise ConfigError(key, band, "0 < f_lo < f_hi, finite, in Hz")
     return lo, hi
-
-
-def coherence_from_config(road, kind: str | None = None) -> CoherenceModel:
-    """Coherence model named by ``road.coherence`` (or ``kind``) of a RoadSettings.
-
-    ``"isotropic"``: :class:`IsotropicCoherence` (track ``road.track``, waviness
-    ``road.waviness``); ``"coherent"``: :class:`FullyCoherent`; ``"independent"``:
-    :class:`Independent`.
-    """
-    name = road.coherence if kind is None else kind
-    if name == "isotropic":
-        return IsotropicCoherence(track=road.track, waviness=road.waviness)
-    if name == "coherent":
-        return FullyCoherent()
-    if name == "independent":
-        return Independent()
-    raise ConfigError("road.coherence", name, "one of isotropic, coherent, independent")
-
-
-def spectrum_from_config(road, road_class: str) -> RoadSpectrum:
-    """ISO 8608 spectrum of ``road_class`` with the configuration's waviness."""
-    return RoadSpectrum.iso8608(road_class, waviness=road.waviness)
 
 
 @dataclass(frozen=True, eq=False)

@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-from hiirs.analysis.random_response import (PEAK_BAND, coherence_from_config, frequency_grid,
-                                            kmh_to_ms, road_response, road_transfer,
-                                            spectrum_from_config)
+from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.common import load_from_args, print_json
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
@@ -49,9 +48,9 @@ def _rows(res) -> list[tuple[str, str, float]]:
 
 def run(args) -> int:
     cfg = load_from_args(args)
-    spectrum = spectrum_from_config(cfg.road, args.road_class)
+    spectrum = road_spectrum(cfg.road, args.road_class)
     speed = kmh_to_ms(args.speed, "--speed")
-    coh = coherence_from_config(cfg.road, args.coherence)
+    coh = coherence_model(cfg.road, args.coherence)
     if args.points < 16:
         raise ConfigError("--points", args.points, "an integer >= 16")
     band = cfg.analysis.band

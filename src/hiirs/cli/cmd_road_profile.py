@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hiirs.analysis.random_response import coherence_from_config, spectrum_from_config
+from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.common import load_from_args
 from hiirs.road import synthesize_two_track
 
@@ -33,8 +33,8 @@ def register(sub, parent) -> None:
 
 def run(args) -> int:
     cfg = load_from_args(args)
-    spectrum = spectrum_from_config(cfg.road, args.road_class)
-    coh = coherence_from_config(cfg.road, args.coherence)
+    spectrum = road_spectrum(cfg.road, args.road_class)
+    coh = coherence_model(cfg.road, args.coherence)
     profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
                                    n_band=(args.n_min, args.n_max))
     profile.to_csv(args.out)
