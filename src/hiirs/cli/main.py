@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from hiirs import __version__
@@ -41,6 +42,13 @@ def main(argv: list[str] | None = None) -> int:
         return int(args._runners[args.command](args) or 0)
     except HiirsError as exc:
         sys.stderr.write(f"hiirs {args.command}: error: {exc}\n")
+        return 2
+    except OSError as exc:
+        if isinstance(exc, BrokenPipeError):  # output piped into a command that stopped reading
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+            return 1
+        where = f" {exc.filename!r}" if exc.filename else ""
+        sys.stderr.write(f"hiirs {args.command}: error: cannot access{where}: {exc.strerror or exc}\n")
         return 2
     except KeyboardInterrupt:
         sys.stderr.write("hiirs: interrupted\n")
