@@ -1,0 +1,124 @@
+"""Acceptance tests of ``hiirs config`` and ``hiirs frf``."""
+
+from __future__ import annotations
+
+import csv
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+
+from hiirs.cli.main import main
+from hiirs.config import build_system, load_config
+from hiirs.config.units import to_si
+from hiirs.system import frequency_response
+
+HIIRS = Path(sys.executable).with_name("hiirs")
+
+
+def _one_line_error(err: str, *fragments: str) -> None:
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert "Traceback" not in err
+    for f in fragments:
+        assert f in lines[0], (f, lines[0])
+
+
+def test_config_show_prints_toml_that_parses_back(capsys):
+    assert main(["config", "show"]) == 0
+    out = capsys.readouterr().out
+    tree = tomllib.loads(out)
+    assert tree == tomllib.loads(load_config().toml)
+    assert tree["components"]["line"]["inner_diameter"] == "16 mm"
+
+
+def test_config_show_with_overrides(capsys):
+    assert main(["config", "show", "--set", "vehicle.sprung_mass=1500 kg"]) == 0
+    tree = tomllib.loads(capsys.readouterr().out)
+    assert tree["vehicle"]["sprung_mass"] == "1500 kg"
+
+
+def test_config_assumptions(capsys):
+    assert main(["config", "assumptions"]) == 0
+    out = capsys.readouterr().out
+    lines = out.splitlines()
+    cfg = load_config()
+    for a in cfg.assumptions:
+        k = lines.index(f"{a.key} = {a.value}")
+        assert lines[k + 1].strip() == a.reason
+    row = next(x for x in lines if x.startswith("components.ha.mean_pressure = "))
+    value = to_si("v", row.split(" = ", 1)[1], "Pa")
+    assert_allclose(value, cfg.component("ha").mean_pressure, rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize("argv, fragments", [
+    (["config", "show", "--set", "vehicle.sprung_mass=-1 kg"],
+     ["vehicle.sprung_mass", "'-1 kg'", "expected a positive value"]),
+    (["config", "show", "--set", "vehicle.colour=red"],
+     ["vehicle.colour", "'red'", "no such key"]),
+    (["frf", "--out", "never.csv", "--set", "components.line.length=3 kg"],
+     ["components.line.length", "'3 kg'", "dimension of m"]),
+    (["frf", "--out", "never.csv", "--set", "components.ha.mean_pressure=0.5 MPa"],
+     ["components.ha.mean_pressure", "500000.0", "pre-charge"]),
+    (["frf", "--out", "never.csv", "--f-min", "-1"], ["--f-min", "-1.0", "positive"]),
+])
+def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    cap = capsys.readouterr()
+    _one_line_error(cap.err, *fragments)
+    assert cap.out == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_bad_config_file(capsys, tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text('base = "paper"\n[fluid]\ndensity = "870 m"\n')
+    assert main(["config", "show", "--config", str(f)]) == 2
+    _one_line_error(capsys.readouterr().err, "fluid.density", "'870 m'", "expected")
+
+
+def test_frf_writes_csv_and_png_atomically(capsys, tmp_path):
+    csv_path, png_path = tmp_path / "x.csv", tmp_path / "x.png"
+    assert main(["frf", "--out", str(csv_path), "--png", str(png_path), "--points", "40",
+                 "--f-min", "0.5", "--f-max", "20"]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.csv", "x.png"]  # no temp files
+    assert png_path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with open(csv_path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    header, data = rows[0], np.array(rows[1:], dtype=float)
+    assert data.shape[0] == 40
+    f = np.geomspace(0.5, 20, 40)
+    assert_allclose(data[:, 0], f, rtol=1e-11, atol=0)
+    ref = frequency_response(build_system(load_config()), 2j * np.pi * f)
+    col = header.index("y_b/left_abs")
+    assert_allclose(data[:, col], np.abs(ref.dof("y_b")[:, 0]), rtol=1e-11, atol=0)
+    assert "p[left_upper]/right_abs" in header
+
+
+def test_frf_traditional_acceleration(tmp_path):
+    out = tmp_path / "t.csv"
+    assert main(["frf", "--out", str(out), "--suspension", "traditional", "--points", "5",
+                 "--kind", "acceleration", "--spacing", "lin"]) == 0
+    header = out.read_text().splitlines()[0].split(",")
+    assert "y_b_acc/left_abs" in header
+    assert not any(h.startswith("p[") for h in header)
+
+
+@pytest.mark.skipif(not HIIRS.exists(), reason="console script not installed next to python")
+def test_console_script_bad_config_and_show(tmp_path):
+    env = dict(os.environ, PYTHONWARNINGS="error")
+    bad = subprocess.run([str(HIIRS), "config", "show", "--set", "fluid.density=0"],
+                         capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120)
+    assert bad.returncode == 2
+    _one_line_error(bad.stderr, "fluid.density", "0", "expected a positive value")
+    ok = subprocess.run([str(HIIRS), "config", "show"], capture_output=True, text=True,
+                        cwd=tmp_path, env=env, timeout=120)
+    assert ok.returncode == 0, ok.stderr
+    assert tomllib.loads(ok.stdout)["meta"]["name"] == "paper"
