@@ -1,0 +1,71 @@
+"""Calibration recovers known parameters; targets and parameters are validated."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from hiirs.calibration import calibrate, parameter, parameter_overrides
+from hiirs.calibration.fit import current_value
+from hiirs.calibration.targets import builtin_target, modes_target, target_from_json
+from hiirs.config import load_config, with_overrides
+from hiirs.errors import ConfigError
+from hiirs.modal.analysis import modal_analysis
+from hiirs.config import build_system
+
+
+def _modes_of(cfg):
+    return {m.label: {"frequency_hz": float(m.frequency_hz), "damping_ratio": float(m.damping_ratio)}
+            for m in modal_analysis(build_system(cfg), real_interval=None).modes}
+
+
+def test_recovers_a_known_line_length():
+    base = load_config()
+    p = parameter("line_length")
+    truth = 1.3
+    synthetic = _modes_of(with_overrides(base, parameter_overrides((p,), (truth,))))
+    target = modes_target("synthetic", synthetic)
+    res = calibrate(target, (p,), base, max_evaluations=25)
+    assert res.success
+    np.testing.assert_allclose(res.values[0], truth, rtol=1e-4, atol=0)
+    np.testing.assert_allclose(res.residuals, 0.0, rtol=0, atol=1e-6)
+    assert res.initial[0] == pytest.approx(current_value(base, p), rel=1e-12, abs=0)
+
+
+def test_at_bound_and_overrides():
+    base = load_config()
+    p = parameter("la_mean_pressure")
+    res = calibrate(builtin_target("table3"), (p,), base, max_evaluations=6)
+    assert len(res.overrides) == 1 and res.overrides[0].startswith("components.la.mean_pressure=")
+    d = res.to_dict()
+    json.dumps(d)
+    assert d["parameters"][0]["range"] == [p.low, p.high]
+    assert res.at_bound[0] == (math.isnan(res.stderr[0]) or res.at_bound[0])
+
+
+def test_unknown_parameter_and_bad_target(tmp_path):
+    with pytest.raises(ConfigError, match=r"--params: got 'nope', expected one of"):
+        parameter("nope")
+    with pytest.raises(ConfigError, match="table3, table7 or a JSON file"):
+        builtin_target("table9")
+    bad = tmp_path / "t.json"
+    bad.write_text(json.dumps({"modes": {"bounce": {"frequency_hz": -1}}}))
+    with pytest.raises(ConfigError, match=r"modes.bounce.frequency_hz: got -1, expected a positive number"):
+        target_from_json(bad)
+    bad.write_text("{not json")
+    with pytest.raises(ConfigError, match="a readable JSON file"):
+        target_from_json(bad)
+
+
+def test_json_target_combines_modes_and_power(tmp_path):
+    f = tmp_path / "t.json"
+    f.write_text(json.dumps({"modes": {"roll": {"frequency_hz": 2.2}},
+                             "power": [{"road_class": "C", "speed_kmh": 72, "watts": 10.0}]}))
+    t = target_from_json(f)
+    assert t.labels == ("roll frequency_hz", "power Class C 72 km/h")
+    assert t.log == (False, True)
+    r = t.residuals(load_config())
+    assert r.shape == (2,) and np.all(np.isfinite(r))
