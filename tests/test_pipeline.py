@@ -32,8 +32,9 @@ def test_tends_to_lossless_line(viscosity):
     ref = np.array([lossless_transfer(w, p.length, p.wave_speed, z0) for w in omega])
     # entries compared relative to their own scale (Z0 ~ 1e7, 1/Z0 ~ 1e-7)
     scale = np.array([[1.0, z0], [1.0 / z0, 1.0]])
-    rtol = 0.0 if viscosity == 0.0 else 1e-5
-    assert_allclose(t / scale, ref / scale, rtol=0, atol=1e-12 + rtol)
+    # exact for ν = 0; for ν = 1e-12 Pa·s the boundary-layer term ~ sqrt(ν/ω)/r is below 1e-5
+    tol = 1e-12 if viscosity == 0.0 else 1e-5
+    assert_allclose(t / scale, ref / scale, rtol=0, atol=tol)
 
 
 def test_lossless_limit_converges_with_viscosity():
