@@ -69,11 +69,12 @@ def plot_determinant_map(system, path: str | os.PathLike, region: Rectangle = DE
     lo, hi = np.nanpercentile(ld, [1, 99])
     mesh = ax.pcolormesh(re, im / (2 * np.pi), ld, shading="auto", cmap="viridis", vmin=lo, vmax=hi)
     fig.colorbar(mesh, ax=ax, label="log10 |det| (scaled, median 0)")
-    for m in analysis.modes:
+    for k, m in enumerate(analysis.modes):
         ax.plot(m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi), "o", mfc="none", mec="red", ms=10, mew=2)
-        ax.annotate(f"{m.label}\n{m.eigenvalue.real:.2f}{m.eigenvalue.imag:+.2f}i", (m.eigenvalue.real,
-                    m.eigenvalue.imag / (2 * np.pi)), textcoords="offset points", xytext=(8, 6), color="white",
-                    fontsize=8)
+        ax.annotate(f"{m.label}: {m.eigenvalue.real:.2f}{m.eigenvalue.imag:+.2f}i", (m.eigenvalue.real,
+                    m.eigenvalue.imag / (2 * np.pi)), textcoords="offset points", xytext=(-12, 14 + 12 * (k % 2)),
+                    ha="right", color="white", fontsize=8,
+                    arrowprops={"arrowstyle": "-", "color": "white", "lw": 0.6})
     for m in analysis.hydraulic_modes:
         ax.plot(m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi), "s", mfc="none", mec="orange", ms=9, mew=2)
     sp = [p.s for p in analysis.singular_points if region.re_min <= p.s <= region.re_max]
