@@ -64,7 +64,7 @@ def test_config_assumptions(capsys):
     (["frf", "--out", "never.csv", "--set", "components.line.length=3 kg"],
      ["components.line.length", "'3 kg'", "dimension of m"]),
     (["frf", "--out", "never.csv", "--set", "components.ha.mean_pressure=0.5 MPa"],
-     ["components.ha.mean_pressure", "500000.0", "pre-charge"]),
+     ["components.ha.mean_pressure", "0.5 MPa", "pre-charge"]),
     (["frf", "--out", "never.csv", "--f-min", "-1"], ["--f-min", "-1.0", "positive"]),
 ])
 def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monkeypatch):

@@ -218,22 +218,24 @@ def _string(table: Mapping, key: str, name: str) -> str:
     return v
 
 
-def _rekey(exc: ConfigError, prefix: str) -> ConfigError:
+def _rekey(exc: ConfigError, prefix: str, written: Mapping) -> ConfigError:
+    """The element's error re-keyed to the configuration, with the value as written."""
     field = exc.key.split(".", 1)[-1]
-    return ConfigError(f"{prefix}.{field}", exc.value, exc.expected)
+    return ConfigError(f"{prefix}.{field}", written.get(field, exc.value), exc.expected)
 
 
-def _make_component(ctype: str, values: dict, fluid: Fluid, key: str):
+def _make_component(ctype: str, values: dict, fluid: Fluid, key: str, written: Mapping):
     cls = _ELEMENT_CLASSES[ctype]
     try:
         if ctype == "pipeline":
             return cls(fluid=fluid, **values)
         return cls(**values)
     except ConfigError as exc:
-        raise _rekey(exc, key) from None
+        raise _rekey(exc, key, written) from None
 
 
 def _components(tree: Mapping, fluid: Fluid) -> tuple[dict, dict]:
+    """Build every component; ``kinds`` maps a name to (type, SI values, table as written)."""
     comps = _sub(tree, "", "components")
     built: dict[str, object] = {}
     kinds: dict[str, tuple[str, dict]] = {}
@@ -242,11 +244,11 @@ def _components(tree: Mapping, fluid: Fluid) -> tuple[dict, dict]:
         if not isinstance(table, Mapping):
             raise ConfigError(key, table, "a table")
         ctype = table.get("type")
-        if ctype not in COMPONENT_TYPES:
+        if not isinstance(ctype, str) or ctype not in COMPONENT_TYPES:
             raise ConfigError(f"{key}.type", ctype, f"one of {sorted(COMPONENT_TYPES)}")
         values = _fields(table, key, COMPONENT_TYPES[ctype], extra=("type",))
-        built[name] = _make_component(ctype, values, fluid, key)
-        kinds[name] = (ctype, values)
+        built[name] = _make_component(ctype, values, fluid, key, table)
+        kinds[name] = (ctype, values, table)
     return built, kinds
 
 
@@ -259,7 +261,7 @@ def _segment(seg, key: str, built: dict, kinds: dict, fluid: Fluid):
         name = seg.get("component")
         if not isinstance(name, str) or name not in built:
             raise ConfigError(f"{key}.component", name, f"a component name, one of {sorted(built)}")
-        ctype, values = kinds[name]
+        ctype, values, written = kinds[name]
         spec = COMPONENT_TYPES[ctype]
         _check_keys(seg, key, ["component", *spec])
         changed = dict(values)
@@ -267,7 +269,7 @@ def _segment(seg, key: str, built: dict, kinds: dict, fluid: Fluid):
             if field != "component":
                 unit, bound = spec[field]
                 changed[field] = _quantity(seg, key, field, unit, bound)
-        return _make_component(ctype, changed, fluid, key)
+        return _make_component(ctype, changed, fluid, key, {**written, **seg})
     raise ConfigError(key, seg, "a component name or an inline table {component = ..., field = ...}")
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 
 import pint
@@ -15,6 +16,10 @@ ureg = pint.UnitRegistry()
 if "rev" not in ureg:
     ureg.define("rev = revolution")
 _ANGLE_UNITS = {"radian", "revolution", "rev", "degree", "turn", "arcminute", "arcsecond", "cycle"}
+
+
+#: an exponent of more than two digits, or two exponent operators in a row ("10**10**3")
+_EXPONENT = re.compile(r"(\*\*|\^)\s*\(?\s*[-+]?\s*\d{3,}|(\*\*|\^)\s*\(?\s*[-+]?[\d.]+\s*\)?\s*(\*\*|\^)")
 
 
 @lru_cache(maxsize=None)
@@ -53,21 +58,25 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
     if isinstance(value, (int, float)):
         v = float(value)
     else:
+        if _EXPONENT.search(value) or len(value) > 200:
+            raise ConfigError(key, value, f"a plain quantity in {unit} (no large or chained exponents)")
         try:
             q = ureg.Quantity(value)
-        except Exception:  # pint raises several unrelated types for bad strings
+            if not isinstance(q, pint.Quantity):  # pint returned a bare number
+                q = ureg.Quantity(float(q))
+            target = _target(unit)
+            if not dict(q.unit_items()):  # a number without any unit: already SI
+                v = float(q.magnitude)
+            elif q.dimensionality != target.dimensionality:
+                raise ConfigError(key, value, f"a quantity with the dimension of {unit}")
+            else:
+                if per_revolution and not any(u in _ANGLE_UNITS for u, _ in q.unit_items()):
+                    q = q / ureg.revolution
+                v = float(q.to(unit).magnitude)
+        except ConfigError:
+            raise
+        except Exception:  # pint raises many unrelated types (and OverflowError) for bad strings
             raise ConfigError(key, value, f"a quantity in {unit}, e.g. '1.5 {unit}'") from None
-        if not isinstance(q, pint.Quantity) or q.unitless:  # a bare number in a string
-            q = ureg.Quantity(float(q.magnitude if isinstance(q, pint.Quantity) else q), unit)
-        target = _target(unit)
-        if q.dimensionality != target.dimensionality:
-            raise ConfigError(key, value, f"a quantity with the dimension of {unit}")
-        if per_revolution and not any(u in _ANGLE_UNITS for u, _ in q.unit_items()):
-            q = q / ureg.revolution
-        try:
-            v = float(q.to(unit).magnitude)
-        except Exception:
-            raise ConfigError(key, value, f"a quantity convertible to {unit}") from None
     if not math.isfinite(v):
         raise ConfigError(key, value, "a finite number")
     return v

@@ -134,8 +134,8 @@ class CoupledSystem:
 
         ``[[s²M + sC + K, Wᵀ E], [−s Eᵀ W, Y_nodal]] [y; p] = [K_r ξ + s C_r ξ; 0]``
         with ``E`` placing the ports among all nodes. Its determinant equals
-        ``det B(s) · det Y_ii(s)`` (``Y_ii`` the internal-node block): the eigenvalues of
-        the coupled problem plus the zeros of ``det Y_ii``.
+        ``det B(s) · det Y_nodal(s)`` (all nodes; ``= det B · det Y_ii · det Y_port``), and its
+        entries have no poles where the reduction to ``B(s)`` divides by an internal pivot.
 
         Returns
         -------
