@@ -47,7 +47,8 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     Returns
     -------
     dict
-        Keys of :data:`METRICS`; NaN for a mode that is not found.
+        Keys of :data:`METRICS`; ``None`` for a mode that is not found (overdamped, or no
+        mode of that label).
     """
     from hiirs.analysis.random_response import road_response
     from hiirs.energy import road_mean_power
@@ -55,9 +56,9 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     from hiirs.road.settings import coherence_model, road_spectrum
 
     system = build_system(cfg)
-    out = {k: float("nan") for k in METRICS}
+    out: dict[str, float | None] = {k: None for k in METRICS}
     for m in modal_analysis(system, real_interval=None).modes:
-        if m.label in ("bounce", "roll"):
+        if m.label in ("bounce", "roll") and out[f"{m.label}_frequency_hz"] is None:
             out[f"{m.label}_frequency_hz"] = float(m.frequency_hz)
             out[f"{m.label}_damping_ratio"] = float(m.damping_ratio)
     band = cfg.analysis.band
@@ -134,16 +135,17 @@ def tornado_png(result: SensitivityResult) -> bytes:
     names = [p.name for p in result.parameters]
     y = np.arange(len(names))
     for ax, k in zip(axes, keys):
-        b = result.base[k]
-        lo = np.array([d[k] for d in result.low]) - b
-        hi = np.array([d[k] for d in result.high]) - b
+        b = np.nan if result.base[k] is None else result.base[k]
+        lo = np.array([np.nan if d[k] is None else d[k] for d in result.low]) - b
+        hi = np.array([np.nan if d[k] is None else d[k] for d in result.high]) - b
         order = np.argsort(-np.nan_to_num(np.maximum(abs(lo), abs(hi))))
         ax.barh(y, lo[order], color="tab:blue", label="at low end")
         ax.barh(y, hi[order], color="tab:orange", alpha=0.7, label="at high end")
         ax.set_yticks(y, [names[i] for i in order], fontsize=7)
         ax.axvline(0, color="k", lw=0.8)
         label, unit = METRICS[k]
-        ax.set_title(f"{label} (base {b:.4g} {unit if unit != '1' else ''})", fontsize=9)
+        ax.set_title(f"{label} (base {b:.4g} {unit if unit != '1' else ''}; missing bar: mode not found)",
+                     fontsize=9)
         ax.invert_yaxis()
         ax.tick_params(axis="x", labelsize=7)
     axes[0].legend(fontsize=7, loc="lower right")
