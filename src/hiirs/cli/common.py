@@ -10,7 +10,7 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError
-from hiirs.io import atomic_write_text
+from hiirs.io import atomic_write_text, json_default
 
 __all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options",
            "write_json", "print_json", "parse_list"]
@@ -67,21 +67,11 @@ def parse_list(text: str, key: str, cast=float) -> list:
     return out
 
 
-def _default(o):
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, np.bool_):
-        return bool(o)
-    raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
-
-
 def write_json(path, data) -> None:
     """Write ``data`` as indented JSON atomically."""
-    atomic_write_text(path, json.dumps(data, indent=2, sort_keys=True, default=_default) + "\n")
+    atomic_write_text(path, json.dumps(data, indent=2, sort_keys=True, default=json_default) + "\n")
 
 
 def print_json(data) -> None:
     """Print ``data`` as indented JSON on standard output."""
-    sys.stdout.write(json.dumps(data, indent=2, sort_keys=True, default=_default) + "\n")
+    sys.stdout.write(json.dumps(data, indent=2, sort_keys=True, default=json_default) + "\n")

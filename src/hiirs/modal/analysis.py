@@ -47,6 +47,7 @@ from typing import Sequence
 import numpy as np
 from scipy.special import jn_zeros
 
+from hiirs.network.solve import elimination_order
 from hiirs.elements.accumulator import Accumulator
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
@@ -177,25 +178,6 @@ def singular_points(system, s_min: float) -> tuple[SingularPoint, ...]:
 
 
 # --------------------------------------------------------------------------- fast evaluator
-def _min_degree_order(n_ports: int, n_nodes: int, pattern: set[tuple[int, int]]) -> list[int]:
-    nbrs: dict[int, set[int]] = {k: set() for k in range(n_nodes)}
-    for i, j in pattern:
-        if i != j:
-            nbrs[i].add(j)
-            nbrs[j].add(i)
-    remaining = set(range(n_ports, n_nodes))
-    order = []
-    while remaining:
-        k = min(remaining, key=lambda m: (len(nbrs[m]), m))
-        order.append(k)
-        remaining.remove(k)
-        ks = nbrs.pop(k)
-        for a in ks:
-            nbrs[a].discard(k)
-            nbrs[a].update(ks - {a})
-    return order
-
-
 class SystemMatrices:
     """Fast evaluation of ``B(s)``, the scaled ``det A(s)`` and the scaled augmented matrix.
 
@@ -284,7 +266,7 @@ class SystemMatrices:
         self._stamps = stamps
         self._n_initial = len(ids)
         pattern = set(ids)
-        order = _min_degree_order(self.n_ports, self.n_nodes, pattern)
+        order = elimination_order(self.n_ports, self.n_nodes, pattern)
         alive = set(range(self.n_nodes))
         program = []
         for k in order:

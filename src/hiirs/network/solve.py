@@ -18,7 +18,8 @@ from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 from hiirs.network.graph import Network
 
-__all__ = ["admittance_parameters", "NetworkSolution", "solve_network", "nodal_admittance"]
+__all__ = ["admittance_parameters", "NetworkSolution", "solve_network", "nodal_admittance",
+           "elimination_order"]
 
 
 def admittance_parameters(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -119,7 +120,7 @@ def nodal_admittance(network: Network, s: np.ndarray) -> np.ndarray:
     return out
 
 
-def _elimination_order(n_ports: int, n_nodes: int, pattern: set[tuple[int, int]]) -> list[int]:
+def elimination_order(n_ports: int, n_nodes: int, pattern: set[tuple[int, int]]) -> list[int]:
     """Greedy minimum-degree order of the internal nodes (structure only, no values)."""
     nbrs: dict[int, set[int]] = {k: set() for k in range(n_nodes)}
     for i, j in pattern:
@@ -248,7 +249,7 @@ def solve_network(network: Network, s: np.ndarray) -> NetworkSolution:
     entries, ypar, yshunt = _stamp(network, s)
     npt = len(network.ports)
     n = len(network.all_nodes)
-    order = _elimination_order(npt, n, set(entries))
+    order = elimination_order(npt, n, set(entries))
     rows: dict[int, dict[int, np.ndarray]] = {k: {} for k in range(n)}
     for (i, j), v in entries.items():
         rows[i][j] = v

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hiirs.config import Config
-from hiirs.io import atomic_write_bytes, atomic_write_text
+from hiirs.io import atomic_write_bytes, atomic_write_text, json_default
 from hiirs.report.document import Section
 from hiirs.report.progress import Progress
 from hiirs.report.render import to_html, to_markdown
@@ -42,19 +42,6 @@ class ReproductionRun:
     files: tuple[str, ...]
     failed: tuple[str, ...]
     elapsed: float
-
-
-def _json_default(o):
-    import numpy as np
-    if isinstance(o, np.ndarray):
-        return o.tolist()
-    if isinstance(o, (np.floating, np.integer)):
-        return o.item()
-    if isinstance(o, np.bool_):
-        return bool(o)
-    if isinstance(o, complex):
-        return {"re": o.real, "im": o.imag}
-    raise TypeError(f"not JSON-serialisable: {type(o).__name__}")
 
 
 def _preamble(cfg: Config) -> str:
@@ -122,7 +109,7 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
             atomic_write_bytes(out / f"{f.key}.png", f.png)
             files.append(f"{f.key}.png")
     atomic_write_text(out / "results.json",
-                      json.dumps(results, indent=2, sort_keys=True, default=_json_default,
+                      json.dumps(results, indent=2, sort_keys=True, default=json_default,
                                  allow_nan=True) + "\n")
     title = "hiirs: reproduction of the HIIRS frequency-domain paper"
     atomic_write_text(out / "report.md", to_markdown(title, _preamble(cfg), sections))
