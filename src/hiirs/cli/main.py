@@ -14,7 +14,7 @@ from hiirs.errors import HiirsError
 __all__ = ["main", "COMMANDS"]
 
 #: command modules under hiirs.cli, each with NAME, HELP, register(sub, parent), run(args)
-COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes")
+COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes", "cmd_sweep")
 
 
 def build_parser() -> argparse.ArgumentParser:
