@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from hiirs import paperdata
 from hiirs.elements.accumulator import Accumulator
 from hiirs.elements.motor import MotorGenerator
 from hiirs.energy.power import DEFAULT_BAND, _check_band, _readonly, log_grid, mean_power, power_spectra
@@ -42,9 +43,9 @@ __all__ = [
 PARAMETERS = ("load_resistance", "displacement", "accumulator_pressure_scale")
 
 #: Table 7 of the paper (W) at 36, 72, 108 km/h on a Class C road.
-TABLE7_PAPER_W = (186.93, 417.39, 655.90)
+TABLE7_PAPER_W = paperdata.TABLE7_POWER_W
 #: The same quantities as printed in the paper's conclusion (inconsistent with Table 7).
-TABLE7_CONCLUSION_W = (186.93, 416.40, 656.90)
+TABLE7_CONCLUSION_W = paperdata.CONCLUSION_POWER_W
 
 
 def replace_elements(system: CoupledSystem, kind: type, change: Callable[[object], object]

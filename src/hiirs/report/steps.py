@@ -83,7 +83,8 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
 # ----------------------------------------------------------------------------- energy
 def energy_section(cfg: Config, ctx: dict) -> Section:
     from hiirs import paperdata
-    from hiirs.energy import plot_power_vs_load, power_trace, road_mean_power, tradeoff_study
+    from hiirs.energy import (plot_power_vs_comfort, plot_power_vs_load, power_trace, road_mean_power,
+                              tradeoff_study)
 
     hiirs, _ = _systems(cfg, ctx)
     spec = road_spectrum(cfg.road, "C")
@@ -105,11 +106,9 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                   tuple((c, *[float(r.categories[c]) for r in results]) for c in cats)
                   + (("total from the road", *[r.total_input for r in results]),
                      ("harvesting efficiency", *[r.efficiency for r in results])))
-    trace = power_trace(hiirs, spec, coh, speeds[-1] / 3.6, duration=20.0, dt=1e-3, seed=2021, band=band)
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
-    for v in speeds:
-        tr = trace if v == speeds[-1] else power_trace(hiirs, spec, coh, v / 3.6, duration=20.0, dt=1e-3,
-                                                       seed=2021, band=band)
+    for k, v in enumerate(speeds):
+        tr = power_trace(hiirs, spec, coh, v / 3.6, duration=20.0, dt=1e-3, seed=2021 + k, band=band)
         ax.plot(tr.t, tr.power.sum(axis=1), lw=0.6, label=f"{v:g} km/h (mean {tr.power.sum(axis=1).mean():.2f} W)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("harvested power [W]")
@@ -118,13 +117,23 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     ax.set_title("Harvested power, Class C road (one seeded realisation)")
     fig.tight_layout()
     figs = [Figure("figure10", "Figure 10: harvested power in time", figure_png(fig),
-                   "Inverse-FFT realisation with random phases (seed 2021) of `R_e I²` summed over "
+                   "Inverse-FFT realisations with random phases (seeds 2021, 2022, 2023) of `R_e I²` summed over "
                    "the motors; its time average converges to the exact mean of Table 7.")]
     sweep = tradeoff_study(hiirs, "load_resistance", np.geomspace(0.5, 200, 25), spec, coh,
                            72 / 3.6, band=band, n_freq=800)
     figs.append(Figure("power_vs_load", "Harvested power against load resistance",
                        _png_from_writer(plot_power_vs_load, sweep),
                        "Class C, 72 km/h; the optimum is marked."))
+    sweeps = [sweep,
+              tradeoff_study(hiirs, "displacement", np.geomspace(3e-6, 30e-6, 9), spec, coh, 72 / 3.6,
+                             band=band, n_freq=800),
+              tradeoff_study(hiirs, "accumulator_pressure_scale", np.geomspace(1.0, 3.0, 9), spec, coh,
+                             72 / 3.6, band=band, n_freq=800)]
+    figs.append(Figure("power_vs_comfort", "Harvested power against ride comfort",
+                       _png_from_writer(plot_power_vs_comfort, sweeps),
+                       "Class C, 72 km/h: RMS bounce and roll acceleration against harvested power as "
+                       "the load resistance (0.5-200 Ω), the motor displacement (3-30 cm³/rev) and the "
+                       "accumulator mean pressures (×1 to ×3) vary; the end values are annotated."))
     numbers = {"table7": {f"{v:g}": r.to_dict() for v, r in zip(speeds, results)},
                "optimum_load_resistance_ohm": float(sweep.optimum[0]) if hasattr(sweep, "optimum") else None}
     text = ("The mean power is computed exactly as `R_e E[I²]`, the integral of the current PSD "
