@@ -79,6 +79,67 @@ class _Column:
         return self.element.admittance(self._col(np.asarray(s)))
 
 
+class _PerDesign:
+    """An element whose array parameters do not broadcast with s in its own code:
+    one scalar element per design, each evaluated on its column of s (a loop over
+    designs for this element only), stacked along the design axis.
+
+    Used for a pipeline whose inner diameter or fluid density / viscosity is swept
+    (its viscous factor takes a scalar radius and viscosity), and for any element
+    that fails the broadcast probe of :func:`_broadcasts`."""
+
+    __slots__ = ("elements",)
+
+    def __init__(self, elements) -> None:
+        self.elements = tuple(elements)
+
+    def _eval(self, method: str, s):
+        s = np.asarray(s)
+        cols = [getattr(el, method)(s[..., d]) for d, el in enumerate(self.elements)]
+        return np.stack(cols, axis=s.ndim - 1)
+
+    def transfer(self, s):
+        return self._eval("transfer", s)
+
+    def admittance(self, s):
+        return self._eval("admittance", s)
+
+
+def _scalar_elements(el, nd: int) -> list:
+    out = []
+    for d in range(nd):
+        ch = {}
+        for fld in el.__dataclass_fields__:
+            v = getattr(el, fld)
+            if isinstance(v, np.ndarray) and v.ndim == 1 and v.size == nd:
+                ch[fld] = float(v[d])
+            elif isinstance(v, Fluid):
+                fc = {g: float(getattr(v, g)[d]) for g in v.__dataclass_fields__
+                      if isinstance(getattr(v, g), np.ndarray) and getattr(v, g).size == nd}
+                if fc:
+                    ch[fld] = replace(v, **fc)
+        out.append(replace(el, **ch))
+    return out
+
+
+def _broadcasts(el, nd: int) -> bool:
+    """Whether an element with array fields evaluates correctly on s of shape (2, nd)."""
+    method = "transfer" if hasattr(el, "transfer") else "admittance"
+    s = np.broadcast_to(np.array([2j * np.pi * 0.7, 2j * np.pi * 23.0])[:, None], (2, nd))
+    try:
+        got = np.asarray(getattr(el, method)(s))
+    except (ValueError, TypeError, IndexError):
+        return False
+    if got.shape[:2] != (2, nd):
+        return False
+    scal = _scalar_elements(el, nd)
+    for d in {0, nd - 1}:
+        ref = np.asarray(getattr(scal[d], method)(s[:, d]))
+        if not np.allclose(got[:, d], ref, rtol=1e-12, atol=0):
+            return False
+    return True
+
+
 @dataclass(frozen=True, eq=False)
 class BatchSystem:
     """A HIIRS half car for ``n_design`` designs at once.
@@ -187,6 +248,11 @@ def build_batch(config: Config, keys, values) -> BatchSystem:
                 raise _rekey(exc, f"components.{name}.{exc.key.split('.')[-1]}") from None
             except TypeError:
                 raise ConfigError(f"components.{name}", sorted(changes), "fields of that component") from None
+            scalar_only = isinstance(el, Pipeline) and (
+                "inner_diameter" in changes
+                or bool({"dynamic_viscosity", "density"} & set(fluid_fields)))
+            if scalar_only or not _broadcasts(new, nd):
+                new = _PerDesign(_scalar_elements(new, nd))
         else:
             new = _Column(el)
         mapping[id(el)] = new
@@ -269,6 +335,10 @@ def _sub_batch(bs: BatchSystem, sl: slice) -> BatchSystem:
     def cut(el):
         if isinstance(el, _Column):
             return el
+        if isinstance(el, _PerDesign):
+            if id(el) not in cache:
+                cache[id(el)] = _PerDesign(el.elements[sl])
+            return cache[id(el)]
         if id(el) in cache:
             return cache[id(el)]
         changes = {}
@@ -289,7 +359,8 @@ def _sub_batch(bs: BatchSystem, sl: slice) -> BatchSystem:
     branches = tuple(Branch(b.name, cut(b.element), b.inlet, b.outlet) for b in net.branches)
     shunts = tuple(Shunt(s.name, cut(s.element), s.node) for s in net.shunts)
     network = Network(net.ports, net.nodes, branches, shunts, net.aliases)
-    motors = tuple((k, branches[k].element) for k, _ in bs.motors)
+    motors = tuple((k, el.element if isinstance(el, _Column) else el)
+                   for k, el in ((k, branches[k].element) for k, _ in bs.motors))
     return BatchSystem(n, bs.dof_names, bs.road_names, _take(bs.mass, sl), _take(bs.damping, sl),
                        _take(bs.stiffness, sl), _take(bs.road_stiffness, sl),
                        _take(bs.road_damping, sl), {k: _take(v, sl) for k, v in bs.kinematics.items()},
