@@ -183,3 +183,17 @@ def test_shapes_broadcast():
     t = PAPER_LINE.transfer(s)
     assert t.shape == (2, 3, 2, 2)
     assert_allclose(t[1, 2], PAPER_LINE.transfer(6j), rtol=1e-15, atol=0)
+
+
+def test_array_parameters_broadcast_as_a_design_axis():
+    """Radius and viscosity given as arrays equal one evaluation per design (incl. lossless)."""
+    from hiirs.elements import Fluid, Pipeline
+
+    s = 2j * np.pi * np.geomspace(0.01, 1e5, 40)[:, None] - 3.0
+    diam = np.array([0.012, 0.016, 0.02, 0.016])
+    mu = np.array([0.02, 0.05, 0.1, 0.0])
+    batch = Pipeline(0.7, diam, Fluid(870.0, mu, 1.4e9), 0.002, 2e11).transfer(s)
+    assert batch.shape == (40, 4, 2, 2)
+    for k in range(4):
+        one = Pipeline(0.7, float(diam[k]), Fluid(870.0, float(mu[k]), 1.4e9), 0.002, 2e11).transfer(s[:, 0])
+        np.testing.assert_allclose(batch[:, k], one, rtol=1e-14, atol=0)

@@ -65,26 +65,27 @@ def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> 
     ----------
     s : array_like
         Complex frequencies in rad/s, any shape.
-    radius : float
-        Inner radius r in m.
-    kinematic_viscosity : float
-        ν in m²/s (zero gives exactly ``s``).
+    radius : float or array_like
+        Inner radius r in m (an array broadcasts with ``s``: a design axis).
+    kinematic_viscosity : float or array_like
+        ν in m²/s (zero gives exactly ``s``); broadcasts like ``radius``.
 
     Returns
     -------
     numpy.ndarray
-        complex128, shape ``s.shape``.
+        complex128, the broadcast shape of ``s``, ``radius`` and ``kinematic_viscosity``.
     """
-    s = as_s(s)
-    if kinematic_viscosity == 0.0:
-        return s.copy()
-    scale = kinematic_viscosity / radius ** 2
-    x2 = s / scale  # x² = r² s / ν
+    s, r, nu = np.broadcast_arrays(as_s(s), np.asarray(radius, dtype=np.float64),
+                                   np.asarray(kinematic_viscosity, dtype=np.float64))
     out = np.empty(s.shape, dtype=np.complex128)
-    small = np.abs(x2) < _SERIES_RADIUS ** 2
+    lossless = nu == 0.0
+    out[lossless] = s[lossless]
+    scale = np.where(lossless, 1.0, nu) / r ** 2
+    x2 = s / scale  # x² = r² s / ν
+    small = (np.abs(x2) < _SERIES_RADIUS ** 2) & ~lossless
     if np.any(small):
-        out[small] = scale * _series_h(x2[small])
-    big = ~small
+        out[small] = scale[small] * _series_h(x2[small])
+    big = ~small & ~lossless
     if np.any(big):
         x = np.sqrt(x2[big])
         out[big] = s[big] * special.ive(0, x) / special.ive(2, x)
@@ -153,7 +154,13 @@ class Pipeline:
         return 8.0 * self.fluid.dynamic_viscosity * self.length / (np.pi * self.radius ** 4)
 
     def gamma_squared(self, s: np.ndarray) -> np.ndarray:
-        """``Γ(s)²`` (dimensionless), shape ``s.shape``."""
+        """``Γ(s)²`` (dimensionless), shape ``s.shape``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         s = as_s(s)
         sq = viscous_factor(s, self.radius, self.fluid.kinematic_viscosity)
         return (self.length / self.wave_speed) ** 2 * s * sq
