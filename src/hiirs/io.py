@@ -10,7 +10,18 @@ __all__ = ["atomic_write_text", "atomic_write_bytes", "json_default"]
 
 
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename."""
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+
+    Readers see either the old file or the complete new one; the temporary file is
+    removed when writing fails.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created).
+    data : bytes
+        Content.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
@@ -29,12 +40,37 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:
-    """Write UTF-8 ``text`` to ``path`` atomically (see :func:`atomic_write_bytes`)."""
+    """Write UTF-8 ``text`` to ``path`` atomically (see :func:`atomic_write_bytes`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created).
+    text : str
+        Content, encoded as UTF-8.
+    """
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
 def json_default(o):
-    """``json.dumps`` fallback for numpy arrays and scalars and complex numbers."""
+    """``json.dumps`` fallback for numpy arrays and scalars and complex numbers.
+
+    Parameters
+    ----------
+    o : object
+        Object that :mod:`json` cannot serialise by itself.
+
+    Returns
+    -------
+    object
+        A list for an array, a Python scalar for a numpy scalar, ``{"re": x, "im": y}``
+        for a complex number.
+
+    Raises
+    ------
+    TypeError
+        For any other object (as :func:`json.dumps` expects).
+    """
     import numpy as np
 
     if isinstance(o, np.ndarray):

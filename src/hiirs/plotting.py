@@ -17,7 +17,18 @@ __all__ = ["save_figure", "plot_frf", "figure_png"]
 
 
 def figure_png(fig) -> bytes:
-    """Render a figure to PNG bytes (fixed metadata, so equal figures give equal bytes) and close it."""
+    """Render a figure to PNG bytes (fixed metadata, so equal figures give equal bytes) and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Figure to render at 110 dpi (closed afterwards).
+
+    Returns
+    -------
+    bytes
+        The PNG file content.
+    """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
     plt.close(fig)
@@ -25,7 +36,15 @@ def figure_png(fig) -> bytes:
 
 
 def save_figure(fig, path: str | os.PathLike) -> None:
-    """Write a figure as PNG atomically and close it."""
+    """Write a figure as PNG atomically and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Figure to render (closed afterwards).
+    path : str or path-like
+        PNG file to write (parent folders are created).
+    """
     atomic_write_bytes(path, figure_png(fig))
 
 

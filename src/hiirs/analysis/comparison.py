@@ -183,7 +183,29 @@ class ResultTable:
     notes: tuple[str, ...] = ()
 
     def row(self, quantity: str, suspension: str, road_class: str, speed_kmh: float) -> TableRow:
-        """The row with these keys (KeyError if absent)."""
+        """The row with these keys (KeyError if absent).
+
+        Parameters
+        ----------
+        quantity : str
+            ``bounce_rms``, ``roll_peak_hz``, … (see :class:`TableRow`).
+        suspension : str
+            ``hiirs``, ``traditional`` or ``hiirs vs traditional``.
+        road_class : str
+            ISO 8608 class, or ``"C/B"`` for ratios.
+        speed_kmh : float
+            Speed in km/h (compared with :func:`math.isclose`).
+
+        Returns
+        -------
+        TableRow
+            The first matching row.
+
+        Raises
+        ------
+        KeyError
+            If no row matches.
+        """
         for r in self.rows:
             if (r.quantity, r.suspension, r.road_class) == (quantity, suspension, road_class) and \
                     math.isclose(r.speed_kmh, speed_kmh):
@@ -191,7 +213,13 @@ class ResultTable:
         raise KeyError((quantity, suspension, road_class, speed_kmh))
 
     def to_csv(self, path: str | os.PathLike) -> None:
-        """Write all rows as CSV (atomic); floats with 10 significant digits."""
+        """Write all rows as CSV (atomic); floats with 10 significant digits.
+
+        Parameters
+        ----------
+        path : str or path-like
+            CSV file to write (parent folders are created).
+        """
         buf = io.StringIO()
         w = csv.writer(buf, lineterminator="\n")
         w.writerow(_COLUMNS)
@@ -247,6 +275,16 @@ def paper_class_ratio_violations(table: Mapping[tuple[str, float], Mapping[str, 
                                  rounding: float = PAPER_RMS_ROUNDING) -> dict[tuple[str, float], tuple[float, bool]]:
     """Class C / Class B ratios of the paper's RMS values and whether they violate 2.
 
+    Parameters
+    ----------
+    table : mapping, optional
+        ``(road_class, speed_kmh) -> {"bounce_rms": m/s², "roll_rms": rad/s², ...}``
+        (default :data:`PAPER_TABLE5`); only speeds with both a Class B and a Class C
+        entry are used.
+    rounding : float, optional
+        Half-width ``e`` of the rounding interval of each printed value, in the units of
+        the values (default :data:`PAPER_RMS_ROUNDING`).
+
     Returns
     -------
     dict
@@ -269,6 +307,17 @@ def undamped_body_frequencies(mech) -> dict[str, float]:
 
     Each mode is labelled by the body DOF (``y_b`` or ``theta``) with the largest
     kinetic-energy share ``φ_i² M_ii``.
+
+    Parameters
+    ----------
+    mech : MechanicalModel
+        Model with degrees of freedom ``y_b`` and ``theta`` (mass and stiffness
+        matrices, shape ``(n, n)``; damping is ignored).
+
+    Returns
+    -------
+    dict
+        ``{"bounce": f_b, "roll": f_r}`` in Hz.
     """
     lam, vec = scipy.linalg.eigh(mech.stiffness, mech.mass)
     ib, it = mech.dof_index("y_b"), mech.dof_index("theta")

@@ -78,6 +78,24 @@ def plot_comparison_psd(cfg, path: str | os.PathLike, *, road_class: str = "B",
     """HIIRS vs traditional bounce / roll acceleration PSD (Figure 9).
 
     Solid lines: HIIRS; dashed: traditional; one colour per speed.
+
+    Parameters
+    ----------
+    cfg : Config
+        Configuration of both cars, the road and the RMS band.
+    path : str or path-like
+        PNG to write (atomically).
+    road_class : str, optional
+        ISO 8608 class (default ``"B"``).
+    speeds_kmh : sequence of float, optional
+        Speeds in km/h (default 36, 72, 108).
+    f : array_like, optional
+        Frequency grid in Hz (default: 2000 log-spaced points over the band).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path``.
     """
     f_arr = _grid(cfg, f)
     spectrum = road_spectrum(cfg.road, road_class)
@@ -104,7 +122,23 @@ def plot_comparison_psd(cfg, path: str | os.PathLike, *, road_class: str = "B",
 
 
 def write_road_figures(cfg, out_dir: str | os.PathLike, *, f=None) -> dict[str, Path]:
-    """Write ``figure7.png``, ``figure8.png`` and ``figure9.png`` into ``out_dir``."""
+    """Write ``figure7.png``, ``figure8.png`` and ``figure9.png`` into ``out_dir``.
+
+    Parameters
+    ----------
+    cfg : Config
+        Configuration of both cars, the road and the RMS band.
+    out_dir : str or path-like
+        Folder (created if missing).
+    f : array_like, optional
+        Frequency grid in Hz for all three figures (default: 2000 log-spaced points
+        over the band).
+
+    Returns
+    -------
+    dict of str to pathlib.Path
+        ``{"figure7": ..., "figure8": ..., "figure9": ...}``, the files written.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     return {

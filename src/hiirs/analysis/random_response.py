@@ -107,7 +107,25 @@ def _readonly(a: ArrayLike, dtype=np.float64) -> NDArray:
 
 
 def kmh_to_ms(speed_kmh: float, key: str = "speed") -> float:
-    """Speed in m/s from km/h, validated (finite, > 0)."""
+    """Speed in m/s from km/h, validated (finite, > 0).
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Speed in km/h (finite, > 0).
+    key : str, optional
+        Name given to the value in the error message (default ``"speed"``).
+
+    Returns
+    -------
+    float
+        ``speed_kmh / 3.6`` in m/s.
+
+    Raises
+    ------
+    ConfigError
+        If ``speed_kmh`` is not a finite positive number.
+    """
     return check_positive_finite(key, speed_kmh) / 3.6
 
 
@@ -164,7 +182,23 @@ class RoadTransfer:
     cylinders: tuple[str, ...]
 
     def index(self, name: str) -> int:
-        """Position of an output by name."""
+        """Position of an output by name.
+
+        Parameters
+        ----------
+        name : str
+            Output name, one of :attr:`names` (``"bounce_acc"``, ``"deflection[left]"``, …).
+
+        Returns
+        -------
+        int
+            Index into the second axis of :attr:`h` (and into :attr:`names`, :attr:`units`).
+
+        Raises
+        ------
+        ModelError
+            If there is no output of that name.
+        """
         try:
             return self.names.index(name)
         except ValueError:
@@ -324,7 +358,22 @@ class RoadResponse:
         return self.speed * 3.6
 
     def to_dict(self, *, include_psd: bool = False) -> dict:
-        """Plain-Python summary (JSON-serialisable); PSD arrays only on request."""
+        """Plain-Python summary (JSON-serialisable); PSD arrays only on request.
+
+        Parameters
+        ----------
+        include_psd : bool, optional
+            Also write the frequency grid (``"f_hz"``, length nfreq) and every PSD
+            (``"psd"``: output name -> list of nfreq values, in each output's squared
+            unit per Hz). Default False.
+
+        Returns
+        -------
+        dict
+            Speeds, bands, road coefficient, RMS values with their units, peak
+            frequencies, ISO 2631 weighted RMS values and stroke figures (plain floats,
+            lists and dicts).
+        """
         out = {
             "speed_m_s": self.speed,
             "speed_kmh": self.speed_kmh,
@@ -453,6 +502,32 @@ def road_response_loop(system: CoupledSystem, road_spectrum: RoadSpectrum,
     quadratic forms ``conj(h) @ S @ h``; the band integrals are plain trapezoidal
     sums over the grid points in the band plus linearly interpolated edges.  Meant
     for tests and benchmarks only.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The car (a :class:`RoadTransfer` is not accepted here).
+    road_spectrum : RoadSpectrum
+        Roughness spectrum of each track.
+    coherence : CoherenceModel
+        Left/right coherence γ(n).
+    speed : float
+        Vehicle speed in m/s (> 0).
+    f : array_like, shape (nfreq,)
+        Strictly increasing frequencies in Hz covering ``band`` and ``peak_band``.
+    band : tuple of float
+        RMS band ``(f_lo, f_hi)`` in Hz (keyword, no default).
+    peak_band : tuple of float, optional
+        Band of the "natural frequency" search, Hz (default :data:`PEAK_BAND`).
+    nodes, branches : sequence of str, optional
+        Network node pressures / branch inlet flows to add as outputs.
+    strokes : mapping of str to float, optional
+        Full stroke in m per cylinder name, for ``stroke_usage``.
+
+    Returns
+    -------
+    RoadResponse
+        Same fields as :func:`road_response` (PSD arrays of shape ``(nfreq,)``).
     """
     u = check_positive_finite("speed", speed)
     band = _check_band("band", band)

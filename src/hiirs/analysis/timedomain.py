@@ -84,8 +84,11 @@ def time_domain_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
     ----------
     system : CoupledSystem
         A system without hydraulic network (the traditional car).
-    road_spectrum, coherence
-        Road description (as for :func:`hiirs.analysis.random_response.road_response`).
+    road_spectrum : RoadSpectrum
+        Roughness spectrum of each track (as for
+        :func:`hiirs.analysis.random_response.road_response`).
+    coherence : CoherenceModel
+        Left/right coherence γ(n) of the two synthetic tracks.
     speed : float
         m/s (> 0).
     band : tuple of float
@@ -149,6 +152,27 @@ def expected_periodic_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
 
     The expectation of :func:`time_domain_rms` for a record of period ``duration``:
     ``sqrt(sum_k S_i(f_k) / duration)`` with ``S_i`` the response PSD (Eq. 55).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The car.
+    road_spectrum : RoadSpectrum
+        Roughness spectrum of each track.
+    coherence : CoherenceModel
+        Left/right coherence γ(n).
+    speed : float
+        Vehicle speed in m/s (> 0).
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz; the harmonics ``k / duration`` inside it (edges
+        included) are summed. At least one harmonic must lie in the band.
+    duration : float
+        Period of the record in s.
+
+    Returns
+    -------
+    bounce_rms, roll_rms : float
+        Expected RMS body bounce (m/s²) and roll (rad/s²) acceleration.
     """
     u = check_positive_finite("speed", speed)
     lo, hi = float(band[0]), float(band[1])

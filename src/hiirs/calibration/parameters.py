@@ -53,11 +53,33 @@ class Parameter:
             raise ConfigError(f"parameter.{self.name}.low", self.low, "a positive value for a log scale")
 
     def to_unit(self, value: float) -> float:
-        """Value → internal coordinate of the fit (log or linear)."""
+        """Value → internal coordinate of the fit (log or linear).
+
+        Parameters
+        ----------
+        value : float
+            Parameter value in SI (``unit``); > 0 for a log scale.
+
+        Returns
+        -------
+        float
+            ``log(value)`` for a log scale, ``value`` otherwise.
+        """
         return math.log(value) if self.scale == "log" else value
 
     def from_unit(self, x: float) -> float:
-        """Internal coordinate → value."""
+        """Internal coordinate → value (inverse of :meth:`to_unit`).
+
+        Parameters
+        ----------
+        x : float
+            Coordinate of the fit.
+
+        Returns
+        -------
+        float
+            ``exp(x)`` for a log scale, ``x`` otherwise (SI, ``unit``).
+        """
         return math.exp(x) if self.scale == "log" else x
 
 
@@ -85,7 +107,22 @@ PARAMETERS: tuple[Parameter, ...] = (
 
 
 def parameter(name: str) -> Parameter:
-    """A parameter of :data:`PARAMETERS` by name."""
+    """A parameter of :data:`PARAMETERS` by name.
+
+    Parameters
+    ----------
+    name : str
+        :attr:`Parameter.name` (``"ha_mean_pressure"``, ``"line_length"``, …).
+
+    Returns
+    -------
+    Parameter
+
+    Raises
+    ------
+    ConfigError
+        If no parameter has that name.
+    """
     for p in PARAMETERS:
         if p.name == name:
             return p
@@ -93,7 +130,22 @@ def parameter(name: str) -> Parameter:
 
 
 def parameter_overrides(params, values) -> list[str]:
-    """``key=value`` assignments (SI numbers) that set each parameter to its value."""
+    """``key=value`` assignments (SI numbers) that set each parameter to its value.
+
+    Parameters
+    ----------
+    params : sequence of Parameter
+        Parameters to set.
+    values : sequence of float
+        One SI value per parameter, same order (pairs beyond the shorter of the two
+        sequences are ignored).
+
+    Returns
+    -------
+    list of str
+        One ``"key=value"`` per configuration key of every parameter, in order, for
+        :func:`hiirs.config.with_overrides`.
+    """
     out = []
     for p, v in zip(params, values):
         for k in p.keys:

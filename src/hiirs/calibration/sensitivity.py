@@ -129,7 +129,18 @@ def sensitivity(base: Config, *, parameters: tuple[Parameter, ...] = PARAMETERS,
 
 
 def tornado_png(result: SensitivityResult) -> bytes:
-    """Tornado chart: change of each metric (relative to base) at each parameter's range ends."""
+    """Tornado chart: change of each metric (relative to base) at each parameter's range ends.
+
+    Parameters
+    ----------
+    result : SensitivityResult
+        Base, low-end and high-end metrics of every parameter.
+
+    Returns
+    -------
+    bytes
+        PNG image, one panel per metric (a mode that was not found gives no bar).
+    """
     keys = list(METRICS)
     fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.0 * len(keys)))
     names = [p.name for p in result.parameters]

@@ -50,7 +50,21 @@ class Target:
     log: tuple[bool, ...]
 
     def residuals(self, cfg: Config) -> np.ndarray:
-        """Relative residuals, shape ``(len(values),)``."""
+        """Relative residuals, shape ``(len(values),)``.
+
+        ``log(model / target)`` where :attr:`log` is set, ``(model − target) / |target|``
+        otherwise; a missing or non-finite model value (or a non-positive one on a log
+        residual) gives :data:`MISSING_MODE_RESIDUAL`.
+
+        Parameters
+        ----------
+        cfg : Config
+            Configuration evaluated with :attr:`compute`.
+
+        Returns
+        -------
+        numpy.ndarray, shape (len(values),)
+        """
         model = self.compute(cfg)
         out = np.empty(len(self.values))
         for k, (m, t, lg) in enumerate(zip(model, self.values, self.log)):
@@ -64,14 +78,46 @@ class Target:
 
 
 def system_modes(cfg: Config):
-    """Labelled oscillatory modes of the HIIRS car of ``cfg`` (certified modal analysis)."""
+    """Labelled oscillatory modes of the HIIRS car of ``cfg`` (certified modal analysis).
+
+    Parameters
+    ----------
+    cfg : Config
+        Configuration of the car.
+
+    Returns
+    -------
+    tuple of Mode
+        :attr:`hiirs.modal.ModalAnalysis.modes` over the default modal region.
+    """
     from hiirs.modal.analysis import modal_analysis
 
     return modal_analysis(build_system(cfg)).modes
 
 
 def modes_target(name: str, modes: dict[str, dict]) -> Target:
-    """Target on modal frequencies (Hz) and damping ratios, keyed by mode label."""
+    """Target on modal frequencies (Hz) and damping ratios, keyed by mode label.
+
+    Parameters
+    ----------
+    name : str
+        Name of the target (also the prefix of error keys).
+    modes : dict of str to dict
+        ``{label: {"frequency_hz": f, "damping_ratio": zeta}}``; either entry may be
+        omitted, but at least one value must be given overall. Values are positive
+        numbers (Hz, dimensionless).
+
+    Returns
+    -------
+    Target
+        One linear (relative-difference) residual per given value, labelled
+        ``"<label> <quantity>"``; a mode the model does not find is missing.
+
+    Raises
+    ------
+    ConfigError
+        For a non-positive or non-numeric value, or when no value is given.
+    """
     labels, values = [], []
     for label, d in modes.items():
         for q in ("frequency_hz", "damping_ratio"):
@@ -97,7 +143,27 @@ def modes_target(name: str, modes: dict[str, dict]) -> Target:
 
 
 def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
-    """Target on total harvested power (W) for ``(road_class, speed_kmh, watts)`` cases."""
+    """Target on total harvested power (W) for ``(road_class, speed_kmh, watts)`` cases.
+
+    Parameters
+    ----------
+    name : str
+        Name of the target (also the prefix of error keys).
+    cases : list of tuple
+        ``(road_class, speed_kmh, watts)``: ISO 8608 class, speed in km/h (> 0) and
+        target mean harvested power in W (> 0).
+
+    Returns
+    -------
+    Target
+        One log residual per case; each evaluation computes the mean power over the
+        configuration's band on a 1500-point grid.
+
+    Raises
+    ------
+    ConfigError
+        For a non-positive speed or power.
+    """
     for k, (cls, v, w) in enumerate(cases):
         if not (v > 0 and w > 0):
             raise ConfigError(f"{name}.{k}", (cls, v, w), "positive speed and power")
@@ -117,7 +183,23 @@ def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
 
 
 def builtin_target(name: str) -> Target:
-    """``"table3"``, ``"table7"`` or both (``"table3,table7"``) from the paper's values."""
+    """``"table3"``, ``"table7"`` or both (``"table3,table7"``) from the paper's values.
+
+    Parameters
+    ----------
+    name : str
+        ``"table3"`` (modal frequencies and damping ratios), ``"table7"`` (harvested
+        power on Class C) or a comma-separated list of them.
+
+    Returns
+    -------
+    Target
+
+    Raises
+    ------
+    ConfigError
+        For any other name.
+    """
     if "," in name:
         return combine([builtin_target(n.strip()) for n in name.split(",")], name)
     from hiirs import paperdata
@@ -135,6 +217,21 @@ def target_from_json(path: str | Path) -> Target:
 
     The file holds ``{"modes": {"bounce": {"frequency_hz": 1.4, "damping_ratio": 0.3}, ...}}``
     and/or ``{"power": [{"road_class": "C", "speed_kmh": 72, "watts": 300}, ...]}``.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        UTF-8 JSON file.
+
+    Returns
+    -------
+    Target
+        The modes and/or power targets combined, named after the file.
+
+    Raises
+    ------
+    ConfigError
+        If the file cannot be read or parsed, or its content has another layout.
     """
     try:
         data = json.loads(Path(path).read_text("utf-8"))

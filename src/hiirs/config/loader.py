@@ -39,7 +39,23 @@ _SHUNT_TYPES = {"accumulator", "compliance"}
 
 
 def read_preset(name: str) -> dict:
-    """The raw tree of a built-in preset (``"paper"``)."""
+    """The raw tree of a built-in preset (``"paper"``).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`PRESETS`.
+
+    Returns
+    -------
+    dict
+        The preset's TOML document as parsed by :mod:`tomllib` (units still as written).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown preset.
+    """
     if name not in PRESETS:
         raise ConfigError("base", name, f"one of {list(PRESETS)}")
     text = resources.files("hiirs.presets").joinpath(f"{name}.toml").read_text("utf-8")
@@ -69,6 +85,24 @@ def apply_override(tree: dict, assignment: str) -> dict:
     The value is read as a TOML value when it is one (``1.5``, ``"0.8 MPa"``, ``[1, 2]``)
     and as a string otherwise (``0.8 MPa``). Integers index arrays
     (``circuit.chains.0.segments``).
+
+    Parameters
+    ----------
+    tree : dict
+        Configuration tree (as read by :mod:`tomllib`); not modified.
+    assignment : str
+        ``dotted.key=value``; missing tables along the key are created, array indices
+        must exist.
+
+    Returns
+    -------
+    dict
+        A deep copy of ``tree`` with the value set.
+
+    Raises
+    ------
+    ConfigError
+        For a malformed assignment, an index out of range or a key below a non-table value.
     """
     if "=" not in assignment:
         raise ConfigError("--set", assignment, "dotted.key=value")
@@ -429,12 +463,35 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
 
 
 def build_system(config: Config) -> CoupledSystem:
-    """The HIIRS-equipped half car of a configuration."""
+    """The HIIRS-equipped half car of a configuration.
+
+    Parameters
+    ----------
+    config : Config
+        Vehicle, hydraulic network and cylinder chambers.
+
+    Returns
+    -------
+    CoupledSystem
+        Half car of ``config.vehicle`` (paper Eq. 2, with the vehicle's own wheel-station
+        springs and dampers) coupled to ``config.network`` through ``config.chambers``.
+    """
     return CoupledSystem(half_car_model(config.vehicle), config.network, config.chambers)
 
 
 def build_traditional(config: Config) -> CoupledSystem:
-    """The same car on the configuration's conventional springs and dampers."""
+    """The same car on the configuration's conventional springs and dampers.
+
+    Parameters
+    ----------
+    config : Config
+        Vehicle and ``traditional`` suspension (spring stiffness, damper).
+
+    Returns
+    -------
+    CoupledSystem
+        Purely mechanical system (``network`` is None).
+    """
     t = config.traditional
     mech = traditional_half_car(config.vehicle, spring_stiffness=t.spring_stiffness, damper=t.damper)
     return CoupledSystem(mech, None)

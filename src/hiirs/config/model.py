@@ -110,9 +110,40 @@ class Config:
     toml: str
 
     def component(self, name: str) -> object:
-        """A component (element) by name."""
+        """A component (element) by name.
+
+        Parameters
+        ----------
+        name : str
+            Key of the component in the ``[components]`` table.
+
+        Returns
+        -------
+        object
+            The element (:class:`~hiirs.elements.Pipeline`, :class:`~hiirs.elements.Accumulator`, …).
+
+        Raises
+        ------
+        KeyError
+            If there is no component of that name.
+        """
         return dict(self.components)[name]
 
     def cylinder(self, name: str) -> CylinderSpec:
-        """A cylinder by name (``"left"``, ``"right"``)."""
+        """A cylinder by name (``"left"``, ``"right"``).
+
+        Parameters
+        ----------
+        name : str
+            Key of the cylinder in the ``[cylinders]`` table.
+
+        Returns
+        -------
+        CylinderSpec
+
+        Raises
+        ------
+        KeyError
+            If there is no cylinder of that name.
+        """
         return dict(self.cylinders)[name]

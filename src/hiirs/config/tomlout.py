@@ -63,7 +63,19 @@ def _emit(table: dict, path: list[str], lines: list[str]) -> None:
 
 
 def dumps(tree: dict) -> str:
-    """Write a configuration tree as TOML text (round-trips through :mod:`tomllib`)."""
+    """Write a configuration tree as TOML text (round-trips through :mod:`tomllib`).
+
+    Parameters
+    ----------
+    tree : dict
+        Nested tables of strings, numbers, booleans and arrays (arrays of tables
+        become ``[[...]]`` sections).
+
+    Returns
+    -------
+    str
+        TOML document ending in a newline.
+    """
     lines: list[str] = []
     _emit(tree, [], lines)
     return "\n".join(lines).lstrip("\n") + "\n"

@@ -71,7 +71,13 @@ class Accumulator:
         return float(out) if out.ndim == 0 else out
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
-        """Shunt admittance ``s C / (1 + s R C)`` in m³/(Pa·s), shape ``s.shape``."""
+        """Shunt admittance ``s C / (1 + s R C)`` in m³/(Pa·s), shape ``s.shape``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         s = as_s(s)
         c = self.capacitance
         return s * c / (1.0 + s * (self.valve_resistance * c))
@@ -97,5 +103,11 @@ class Compliance:
         check_positive("compliance", "bulk_modulus", self.bulk_modulus)
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
-        """Shunt admittance ``s V / β`` in m³/(Pa·s), shape ``s.shape``."""
+        """Shunt admittance ``s V / β`` in m³/(Pa·s), shape ``s.shape``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         return as_s(s) * (self.volume / self.bulk_modulus)

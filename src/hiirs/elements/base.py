@@ -16,7 +16,13 @@ class SeriesElement(Protocol):
     """An element between an inlet and an outlet node."""
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``T`` with ``[P_out, Q_out] = T [P_in, Q_in]``, shape ``s.shape + (2, 2)``."""
+        """Transfer matrix ``T`` with ``[P_out, Q_out] = T [P_in, Q_in]``, shape ``s.shape + (2, 2)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         ...
 
 
@@ -25,7 +31,13 @@ class ShuntElement(Protocol):
     """An element hanging at one node (to the zero-pressure reference)."""
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
-        """Flow drawn from the node per unit node pressure, shape ``s.shape``."""
+        """Flow drawn from the node per unit node pressure, shape ``s.shape``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         ...
 
 
@@ -73,6 +85,24 @@ def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,
 
     ``value`` may be a real number or an array of them (a design axis); every entry is
     checked and the first offending one is named.
+
+    Parameters
+    ----------
+    owner : str
+        Element or table the value belongs to (first part of the error key).
+    name : str
+        Name of the value (second part of the error key, ``owner.name``).
+    value : float or array_like of float
+        Value(s) to check; booleans and complex numbers are rejected.
+    allow_zero : bool, optional
+        Accept 0 (default False: strictly positive).
+    allow_inf : bool, optional
+        Accept ``+inf`` (default False: finite). NaN is never accepted.
+
+    Raises
+    ------
+    ConfigError
+        Naming ``owner.name`` and the first offending entry.
     """
     try:
         arr = np.asarray(value, dtype=np.float64)

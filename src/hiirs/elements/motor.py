@@ -88,13 +88,25 @@ class MotorGenerator:
         return float(out) if out.ndim == 0 else out
 
     def impedance(self, s: np.ndarray) -> np.ndarray:
-        """Series impedance ``Z_M(s) = ΔP / Q_M`` (Eq. 36) in Pa·s/m³, shape ``s.shape``."""
+        """Series impedance ``Z_M(s) = ΔP / Q_M`` (Eq. 36) in Pa·s/m³, shape ``s.shape``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         s = as_s(s)
         gain = 2.0 * math.pi / (self.displacement * self.total_efficiency) * self.flow_to_speed
         return gain * (self.torque_constant * self.speed_to_current + self.inertia * s)
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, -Z_M], [0, η_v]]`` (Eq. 37), shape ``s.shape + (2, 2)``."""
+        """Transfer matrix ``[[1, -Z_M], [0, η_v]]`` (Eq. 37), shape ``s.shape + (2, 2)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         z = self.impedance(s)
         one = np.ones(z.shape)
         return _stack2(one, -z, 0.0 * one, self.volumetric_efficiency * one)

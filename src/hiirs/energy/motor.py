@@ -113,7 +113,24 @@ class MotorResponse:
         return np.array([m.internal_resistance for m in self.motors], dtype=float)
 
     def output(self, kind: str) -> np.ndarray:
-        """One of the arrays by name (``"flow"``, ``"current"``, …), ``(nfreq, n_motor, n_road)``."""
+        """One of the arrays by name (``"flow"``, ``"current"``, …), ``(nfreq, n_motor, n_road)``.
+
+        Parameters
+        ----------
+        kind : str
+            ``"flow"``, ``"outlet_flow"``, ``"speed"``, ``"emf"``, ``"current"``,
+            ``"torque"``, ``"pressure_drop"`` or ``"inlet_pressure"``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (nfreq, n_motor, n_road)
+            The read-only attribute of that name (units as in the class docstring).
+
+        Raises
+        ------
+        ModelError
+            For any other ``kind``.
+        """
         if kind not in _KINDS:
             raise ModelError(f"kind: got {kind!r}, expected one of {list(_KINDS)}")
         return getattr(self, kind)

@@ -106,6 +106,17 @@ def tyre_stations(mech: MechanicalModel) -> tuple[tuple[int, int, float, float],
     tyre spring ``K_r[d, j] = k_t`` and damper ``C_r[d, j] = c_t``; the same ``k_t`` and
     ``c_t`` are part of ``K[d, d]`` and ``C[d, d]``.
 
+    Parameters
+    ----------
+    mech : MechanicalModel
+        Model whose road coupling matrices ``K_r``, ``C_r`` (shape ``(n, r)``) are read.
+
+    Returns
+    -------
+    tuple of tuple
+        One ``(road index, dof index, k_t in N/m, c_t in N·s/m)`` per road input, in the
+        order of ``mech.road_names``.
+
     Raises
     ------
     ModelError
@@ -457,7 +468,25 @@ def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) 
 
 
 def log_grid(band: tuple[float, float], n_freq: int) -> np.ndarray:
-    """``n_freq`` log-spaced frequencies in Hz spanning ``band`` exactly, ``(n_freq,)``."""
+    """``n_freq`` log-spaced frequencies in Hz spanning ``band`` exactly, ``(n_freq,)``.
+
+    Parameters
+    ----------
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz, ``0 < f_lo < f_hi``.
+    n_freq : int
+        Number of points (an integer >= 2).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_freq,)
+        Geometric grid whose first and last entries are exactly ``f_lo`` and ``f_hi``.
+
+    Raises
+    ------
+    ConfigError
+        For an invalid band or ``n_freq``.
+    """
     lo, hi = _check_band(band)
     if int(n_freq) != n_freq or n_freq < 2:
         raise ConfigError("n_freq", n_freq, "an integer >= 2")

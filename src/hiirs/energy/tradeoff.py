@@ -90,11 +90,26 @@ def with_design(system: CoupledSystem, parameter: str, value: float) -> CoupledS
 
     Parameters
     ----------
+    system : CoupledSystem
+        System with a hydraulic network containing the elements to change (not modified).
     parameter : {"load_resistance", "displacement", "accumulator_pressure_scale"}
         ``load_resistance`` R_e in Ω and ``displacement`` D in m³/rev of every motor;
         ``accumulator_pressure_scale`` multiplies the mean working pressure of every
         accumulator (dimensionless; each must stay at or above its pre-charge).
     value : float
+        New value (Ω, m³/rev) or scale factor.
+
+    Returns
+    -------
+    CoupledSystem
+        A copy of ``system`` with the changed elements.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown ``parameter`` or an invalid element value.
+    ModelError
+        If the system has no network or no element of the needed type.
     """
     if parameter == "load_resistance":
         return replace_elements(system, MotorGenerator, lambda m: replace(m, load_resistance=value))

@@ -134,26 +134,69 @@ class MechanicalModel:
         return len(self.dof_names)
 
     def dof_index(self, name: str) -> int:
-        """Index of a degree of freedom by name."""
+        """Index of a degree of freedom by name.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`dof_names` (``"y_b"``, ``"theta"``, …).
+
+        Returns
+        -------
+        int
+            Row/column of the degree of freedom in the ``(n, n)`` matrices.
+
+        Raises
+        ------
+        ModelError
+            For an unknown name.
+        """
         try:
             return self.dof_names.index(name)
         except ValueError:
             raise ModelError(f"unknown degree of freedom {name!r}; known: {list(self.dof_names)}") from None
 
     def cylinder(self, name: str) -> Cylinder:
-        """A cylinder by name."""
+        """A cylinder by name.
+
+        Parameters
+        ----------
+        name : str
+            :attr:`Cylinder.name` (``"left"``, ``"right"``).
+
+        Returns
+        -------
+        Cylinder
+
+        Raises
+        ------
+        ModelError
+            For an unknown name.
+        """
         for c in self.cylinders:
             if c.name == name:
                 return c
         raise ModelError(f"unknown cylinder {name!r}; known: {[c.name for c in self.cylinders]}")
 
     def dynamic_stiffness(self, s: np.ndarray) -> np.ndarray:
-        """``s² M + s C + K``, shape ``s.shape + (n, n)``."""
+        """``s² M + s C + K``, shape ``s.shape + (n, n)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         s = as_s(s)[..., None, None]
         return s * s * self.mass + s * self.damping + self.stiffness
 
     def road_forcing(self, s: np.ndarray) -> np.ndarray:
-        """``K_r + s C_r``: force per unit road displacement, shape ``s.shape + (n, r)``."""
+        """``K_r + s C_r``: force per unit road displacement, shape ``s.shape + (n, r)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        """
         s = as_s(s)[..., None, None]
         return self.road_stiffness + s * self.road_damping
 

@@ -7,6 +7,10 @@ labelled vibration modes (paper Eq. 40); ``modal_analysis`` applies them to a
 coupled system (Tables 2-3) and ``plot_determinant_map`` draws Figure 6.
 """
 
+from __future__ import annotations
+
+import os
+
 from hiirs.modal.certificate import Certificate, WindingResult, winding_number
 from hiirs.modal.modes import HALF_CAR_DOFS, Mode, label_mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
@@ -42,8 +46,33 @@ __all__ = [
 ]
 
 
-def plot_determinant_map(*args, **kwargs):
-    """Figure 6 equivalent; see :func:`hiirs.modal.figure.plot_determinant_map` (imports matplotlib lazily)."""
+def plot_determinant_map(system, path: str | os.PathLike, region: Rectangle = DEFAULT_MODAL_REGION, *,
+                         analysis: ModalAnalysis | None = None, points: int = 240, title: str = "") -> ModalAnalysis:
+    """Figure 6 equivalent: write the determinant map with the found roots marked as a PNG.
+
+    Same as :func:`hiirs.modal.figure.plot_determinant_map`, which is imported (with
+    matplotlib) only when this function is called.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        With or without a network.
+    path : str or path-like
+        PNG file to write (atomically).
+    region : Rectangle, optional
+        Area of the complex plane plotted, rad/s (default the modal region).
+    analysis : ModalAnalysis, optional
+        Roots to mark; computed with :func:`modal_analysis` over ``region`` if omitted.
+    points : int, optional
+        Grid points per axis (default 240).
+    title : str, optional
+        Figure title (default: the certificate's summary).
+
+    Returns
+    -------
+    ModalAnalysis
+        The analysis whose roots are marked.
+    """
     from hiirs.modal.figure import plot_determinant_map as _plot
 
-    return _plot(*args, **kwargs)
+    return _plot(system, path, region, analysis=analysis, points=points, title=title)

@@ -288,7 +288,13 @@ class SystemMatrices:
 
     # -- pieces
     def mechanical(self, s: np.ndarray) -> np.ndarray:
-        """``s^2 M + s C + K``, shape ``(k, n, n)``."""
+        """``s^2 M + s C + K``, shape ``(k, n, n)``.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
+        """
         z = np.asarray(s, dtype=complex).ravel()[:, None, None]
         return z * z * self.mass + z * self.damping + self.stiffness
 
@@ -315,7 +321,15 @@ class SystemMatrices:
         return e
 
     def nodal_admittance(self, s: np.ndarray) -> np.ndarray:
-        """Dense nodal admittance of every node (ports first), shape ``(k, N, N)``."""
+        """Dense nodal admittance of every node (ports first), shape ``(k, N, N)``.
+
+        Only for a system with a network.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
+        """
         s = np.asarray(s, dtype=complex).ravel()
         e = self._initial(s, False)
         out = np.zeros((s.size, self.n_nodes, self.n_nodes), dtype=complex)
@@ -362,7 +376,13 @@ class SystemMatrices:
 
     # -- public evaluations
     def stiffness_matrix(self, s: np.ndarray) -> np.ndarray:
-        """``B(s) = s^2 M + s C + K + s W^T Y_port^{-1} W`` (Eq. 10), shape ``(k, n, n)``."""
+        """``B(s) = s^2 M + s C + K + s W^T Y_port^{-1} W`` (Eq. 10), shape ``(k, n, n)``.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
+        """
         s = np.asarray(s, dtype=complex).ravel()
         mech = self.mechanical(s)
         if self.network is None:
@@ -386,6 +406,11 @@ class SystemMatrices:
 
         Real part: ``log |det|`` (``-inf`` at a zero); imaginary part: the phase
         (modulo ``2 pi``). NaN where not finite.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
         """
         s = np.asarray(s, dtype=complex).ravel()
         mech = self.mechanical(s)
@@ -411,6 +436,11 @@ class SystemMatrices:
         """Scaled determinant ``exp(log det / size)``: same zeros and phase as ``det A``.
 
         Shape ``(k,)``; NaN where the determinant is not finite.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
         """
         ld = self.log_det(s)
         with np.errstate(all="ignore"):
@@ -423,6 +453,11 @@ class SystemMatrices:
         Used for the real-axis search, which tells zeros from poles by how deep
         ``log |det|`` dips at a sign change (a root would flatten the dip). On the real
         axis the phase is 0 or pi up to rounding, which is removed.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
         """
         s = np.asarray(s, dtype=complex).ravel()
         ld = self.log_det(s)
@@ -434,7 +469,15 @@ class SystemMatrices:
         return f[:, None, None]
 
     def augmented_matrix(self, s: np.ndarray) -> np.ndarray:
-        """Scaled augmented matrix ``diag(I, rho) A(s) diag(I, sigma)``, shape ``(k, n+N, n+N)``."""
+        """Scaled augmented matrix ``diag(I, rho) A(s) diag(I, sigma)``, shape ``(k, n+N, n+N)``.
+
+        Without a network this is ``s^2 M + s C + K``, shape ``(k, n, n)``.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Laplace variable(s) in rad/s, any shape; flattened to ``k = s.size`` points.
+        """
         s = np.asarray(s, dtype=complex).ravel()
         mech = self.mechanical(s)
         if self.network is None:
@@ -452,6 +495,19 @@ class SystemMatrices:
 
         With ``mech_vectors`` (null vectors of ``B``) the pressures follow from
         ``Y p = s E W y``; otherwise the smallest right singular vector is used.
+
+        Parameters
+        ----------
+        s : array_like of complex
+            Eigenvalue(s) in rad/s, flattened to ``k = s.size`` points.
+        mech_vectors : numpy.ndarray, shape (k, n), optional
+            Mechanical eigenvectors ``y`` (one row per eigenvalue). Required for a
+            system without a network, where they are only normalised.
+
+        Returns
+        -------
+        numpy.ndarray, shape (k, n + N)
+            Unit-norm rows ``[y; p / sigma]`` (``(k, n)`` without a network).
         """
         s = np.asarray(s, dtype=complex).ravel()
         if self.network is None:
@@ -560,7 +616,22 @@ class ModalAnalysis:
         return np.array([m.eigenvalue for m in self.modes], dtype=complex)
 
     def mode(self, label: str) -> Mode:
-        """The (first) vehicle mode with a given label."""
+        """The (first) vehicle mode with a given label.
+
+        Parameters
+        ----------
+        label : str
+            :attr:`Mode.label` (``"bounce"``, ``"roll"``, …).
+
+        Returns
+        -------
+        Mode
+
+        Raises
+        ------
+        ModelError
+            If no vehicle mode has that label.
+        """
         for m in self.modes:
             if m.label == label:
                 return m

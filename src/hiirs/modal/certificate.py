@@ -243,10 +243,37 @@ def scalar_phase(func: Callable[[np.ndarray], np.ndarray]) -> PhaseFunction:
 
 
 def circle(center: complex, radius: float) -> Callable[[np.ndarray], np.ndarray]:
-    """Counter-clockwise circle ``t -> center + radius exp(2 pi i t)``."""
+    """Counter-clockwise circle ``t -> center + radius exp(2 pi i t)``.
+
+    Parameters
+    ----------
+    center : complex
+        Centre of the circle.
+    radius : float
+        Radius (> 0 for a counter-clockwise circle).
+
+    Returns
+    -------
+    callable
+        Curve ``t -> z`` mapping ``t`` in ``[0, 1]`` (array, any shape) to complex
+        points of the same shape, for :func:`winding_number`.
+    """
     return lambda t: center + radius * np.exp(2j * np.pi * np.asarray(t, dtype=float))
 
 
 def rectangle_winding(phase: PhaseFunction, box: Rectangle) -> WindingResult:
-    """Winding number of ``f`` around the boundary of ``box`` (default settings)."""
+    """Winding number of ``f`` around the boundary of ``box`` (default settings).
+
+    Parameters
+    ----------
+    phase : callable
+        Phase function of ``f`` (e.g. from :func:`det_phase` or :func:`scalar_phase`).
+    box : Rectangle
+        Rectangle whose boundary is traversed counter-clockwise.
+
+    Returns
+    -------
+    WindingResult
+        As :func:`winding_number` with its default refinement settings.
+    """
     return winding_number(phase, box.boundary)

@@ -24,6 +24,16 @@ def determinant_map(system, region: Rectangle = DEFAULT_MODAL_REGION, *, points:
                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``log10 |det|`` on a ``points x points`` grid over ``region``.
 
+    Parameters
+    ----------
+    system : CoupledSystem
+        With or without a network (the scaled augmented determinant of
+        :class:`~hiirs.modal.analysis.SystemMatrices`).
+    region : Rectangle, optional
+        Area of the complex plane in rad/s (default the modal region).
+    points : int, optional
+        Grid points per axis (default 240).
+
     Returns
     -------
     re, im : numpy.ndarray, shape (points,)

@@ -118,7 +118,18 @@ class Rectangle:
         )
 
     def distance_to_boundary(self, s: np.ndarray | complex) -> np.ndarray:
-        """Euclidean distance of points to the boundary, same shape as ``s``."""
+        """Euclidean distance of points to the boundary, same shape as ``s``.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points of the complex plane (inside or outside the rectangle).
+
+        Returns
+        -------
+        numpy.ndarray
+            Non-negative distances, same shape as ``s`` (0-d for a scalar).
+        """
         z = np.asarray(s, dtype=complex)
         x, y = z.real, z.imag
         dx_in = np.minimum(x - self.re_min, self.re_max - x)
@@ -187,6 +198,15 @@ class Rectangle:
     # ------------------------------------------------------------ derived boxes
     def shifted(self, delta: float) -> "Rectangle":
         """Rectangle grown outward by ``delta`` on every side (shrunk if negative).
+
+        Parameters
+        ----------
+        delta : float
+            Margin in rad/s added to each side (both real and imaginary parts).
+
+        Returns
+        -------
+        Rectangle
 
         Raises
         ------

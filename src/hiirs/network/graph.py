@@ -130,7 +130,23 @@ class Network:
         return self.ports + self.nodes
 
     def node_index(self, name: str) -> int:
-        """Index of a node (or alias) in :attr:`all_nodes`."""
+        """Index of a node (or alias) in :attr:`all_nodes`.
+
+        Parameters
+        ----------
+        name : str
+            Port or internal node name, or an alias of one.
+
+        Returns
+        -------
+        int
+            Position in :attr:`all_nodes` (ports first), the index of every nodal array.
+
+        Raises
+        ------
+        NetworkError
+            For an unknown name.
+        """
         target = dict(self.aliases).get(name, name)
         try:
             return self.all_nodes.index(target)
@@ -138,14 +154,46 @@ class Network:
             raise NetworkError(f"unknown node {name!r}; known: {list(self.all_nodes)}") from None
 
     def branch_index(self, name: str) -> int:
-        """Index of a branch by name."""
+        """Index of a branch by name.
+
+        Parameters
+        ----------
+        name : str
+            :attr:`Branch.name`.
+
+        Returns
+        -------
+        int
+            Position in :attr:`branches` (the branch axis of flow arrays).
+
+        Raises
+        ------
+        NetworkError
+            For an unknown name.
+        """
         for k, b in enumerate(self.branches):
             if b.name == name:
                 return k
         raise NetworkError(f"unknown branch {name!r}; known: {[b.name for b in self.branches]}")
 
     def shunt_index(self, name: str) -> int:
-        """Index of a shunt by name."""
+        """Index of a shunt by name.
+
+        Parameters
+        ----------
+        name : str
+            :attr:`Shunt.name`.
+
+        Returns
+        -------
+        int
+            Position in :attr:`shunts` (the shunt axis of flow arrays).
+
+        Raises
+        ------
+        NetworkError
+            For an unknown name.
+        """
         for k, sh in enumerate(self.shunts):
             if sh.name == name:
                 return k

@@ -121,7 +121,24 @@ def nodal_admittance(network: Network, s: np.ndarray) -> np.ndarray:
 
 
 def elimination_order(n_ports: int, n_nodes: int, pattern: set[tuple[int, int]]) -> list[int]:
-    """Greedy minimum-degree order of the internal nodes (structure only, no values)."""
+    """Greedy minimum-degree order of the internal nodes (structure only, no values).
+
+    Parameters
+    ----------
+    n_ports : int
+        Number of ports; nodes ``0 .. n_ports - 1`` are kept, never eliminated.
+    n_nodes : int
+        Total number of nodes (ports first).
+    pattern : set of tuple of int
+        Structurally nonzero entries ``(i, j)`` of the nodal admittance matrix, with
+        ``0 <= i, j < n_nodes`` (diagonal entries are ignored).
+
+    Returns
+    -------
+    list of int
+        The internal nodes ``n_ports .. n_nodes - 1`` in elimination order; ties in
+        degree go to the lower index.
+    """
     nbrs: dict[int, set[int]] = {k: set() for k in range(n_nodes)}
     for i, j in pattern:
         if i != j:
@@ -221,7 +238,18 @@ class NetworkSolution:
         return q_in, q_out
 
     def shunt_flows(self, node_pressures: np.ndarray) -> np.ndarray:
-        """Flow into every shunt, shape ``S + (n_shunts,)`` or ``S + (n_shunts, m)``."""
+        """Flow into every shunt, shape ``S + (n_shunts,)`` or ``S + (n_shunts, m)``.
+
+        Parameters
+        ----------
+        node_pressures : numpy.ndarray
+            Shape ``S + (N,)`` or ``S + (N, m)`` from :meth:`node_pressures` (Pa).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``Y_shunt p`` at each shunt's node in m³/s, in the order of ``network.shunts``.
+        """
         p = np.asarray(node_pressures, dtype=np.complex128)
         vec = p.ndim == self.s.ndim + 1
         if vec:

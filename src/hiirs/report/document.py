@@ -9,7 +9,22 @@ __all__ = ["Table", "Figure", "Section", "comparison_row", "relative_difference"
 
 
 def relative_difference(computed: float | None, paper: float | None) -> float | None:
-    """``(computed − paper) / |paper|``; ``None`` when either is missing or paper is 0."""
+    """``(computed − paper) / |paper|``; ``None`` when either is missing or paper is 0.
+
+    Also ``None`` when ``computed`` is not finite (NaN or infinite).
+
+    Parameters
+    ----------
+    computed : float or None
+        Value from the model.
+    paper : float or None
+        Published value, same unit.
+
+    Returns
+    -------
+    float or None
+        Signed relative difference (0.05 means 5 % above the paper).
+    """
     if computed is None or paper is None or paper == 0 or not math.isfinite(computed):
         return None
     return (computed - paper) / abs(paper)
@@ -17,7 +32,29 @@ def relative_difference(computed: float | None, paper: float | None) -> float | 
 
 def comparison_row(label: str, quantity: str, unit: str, paper: float | None,
                    computed: float | None, flag: str = "") -> tuple:
-    """A row ``(label, quantity, unit, paper, computed, relative difference, flag)``."""
+    """A row ``(label, quantity, unit, paper, computed, relative difference, flag)``.
+
+    Parameters
+    ----------
+    label : str
+        Case (first column, ``"case"`` in :data:`COMPARISON_COLUMNS`).
+    quantity : str
+        What is compared.
+    unit : str
+        Unit of ``paper`` and ``computed``.
+    paper : float or None
+        Published value.
+    computed : float or None
+        Value from the model.
+    flag : str, optional
+        Remark shown in the last column (default empty).
+
+    Returns
+    -------
+    tuple
+        Seven cells in the order of :data:`COMPARISON_COLUMNS`; the relative difference
+        is :func:`relative_difference` of ``computed`` and ``paper``.
+    """
     return (label, quantity, unit, paper, computed, relative_difference(computed, paper), flag)
 
 

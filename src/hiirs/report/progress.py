@@ -33,13 +33,29 @@ class Progress:
         return "[" + "#" * filled + "." * (width - filled) + "]"
 
     def start(self, name: str) -> None:
-        """Announce a step."""
+        """Announce a step (``[bar] k/n name ...``) unless quiet.
+
+        Parameters
+        ----------
+        name : str
+            Name of the step.
+        """
         if not self.quiet:
             self.stream.write(f"{self._bar()} {self.done + 1}/{self.total} {name} ...\n")
             self.stream.flush()
 
     def finish(self, name: str, ok: bool, seconds: float) -> None:
-        """Close a step."""
+        """Close a step: count it as done and report its outcome unless quiet.
+
+        Parameters
+        ----------
+        name : str
+            Name of the step.
+        ok : bool
+            Whether it succeeded (``ok`` or ``FAILED``).
+        seconds : float
+            Time it took, s.
+        """
         self.done += 1
         if not self.quiet:
             status = "ok" if ok else "FAILED"

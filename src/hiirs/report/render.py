@@ -12,7 +12,20 @@ __all__ = ["to_markdown", "to_html", "format_cell"]
 
 
 def format_cell(v, column: str = "") -> str:
-    """Human-readable cell text."""
+    """Human-readable cell text.
+
+    Parameters
+    ----------
+    v : object
+        Cell value: None (shown as a dash), a float, or anything else (shown with ``str``).
+    column : str, optional
+        Column name; floats in ``rel_diff`` and ``*_rel`` columns are shown as signed
+        percentages.
+
+    Returns
+    -------
+    str
+    """
     if v is None:
         return "–"
     if isinstance(v, float):
@@ -37,7 +50,22 @@ def _md_table(t: Table) -> str:
 
 
 def to_markdown(title: str, preamble: str, sections: list[Section]) -> str:
-    """The whole report as Markdown; figures referenced as the PNG files beside it."""
+    """The whole report as Markdown; figures referenced as the PNG files beside it.
+
+    Parameters
+    ----------
+    title : str
+        Report title (level-1 heading).
+    preamble : str
+        Markdown shown under the title.
+    sections : list of Section
+        Sections in order; each figure is referenced as ``<key>.png``.
+
+    Returns
+    -------
+    str
+        Markdown text ending in a newline.
+    """
     parts = [f"# {title}", "", preamble, ""]
     for s in sections:
         parts += [f"## {s.title}", ""]
@@ -100,7 +128,22 @@ def _html_table(t: Table) -> str:
 
 
 def to_html(title: str, preamble: str, sections: list[Section]) -> str:
-    """One self-contained HTML page: CSS inline, figures as data URIs, no external reference."""
+    """One self-contained HTML page: CSS inline, figures as data URIs, no external reference.
+
+    Parameters
+    ----------
+    title : str
+        Page title and level-1 heading.
+    preamble : str
+        Markdown (inline subset) shown under the title.
+    sections : list of Section
+        Sections in order, listed in a table of contents; figures embedded as PNG.
+
+    Returns
+    -------
+    str
+        The HTML document.
+    """
     body = [f"<h1>{html.escape(title)}</h1>", _inline_md(preamble)]
     body.append("<ul>" + "".join(f'<li><a href="#{s.key}">{html.escape(s.title)}</a></li>'
                                  for s in sections) + "</ul>")

@@ -46,7 +46,18 @@ class CoherenceModel(Protocol):
     """Anything with ``coherence(n) -> ndarray`` (real, same shape as ``n``)."""
 
     def coherence(self, n: ArrayLike) -> NDArray[np.float64]:  # pragma: no cover - protocol
-        """Real coherence gamma(n) in [-1, 1] at spatial frequencies ``n`` (cycles/m)."""
+        """Real coherence gamma(n) in [-1, 1] at spatial frequencies ``n`` (cycles/m).
+
+        Parameters
+        ----------
+        n : array_like of float
+            Spatial frequencies in cycles/m, any shape.
+
+        Returns
+        -------
+        numpy.ndarray of float64
+            Same shape as ``n``.
+        """
         ...
 
 

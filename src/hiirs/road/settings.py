@@ -30,5 +30,17 @@ def coherence_model(settings, name: str | None = None):
 
 
 def road_spectrum(settings, road_class: str) -> RoadSpectrum:
-    """The ISO 8608 spectrum of ``road_class`` with the waviness of ``settings``."""
+    """The ISO 8608 spectrum of ``road_class`` with the waviness of ``settings``.
+
+    Parameters
+    ----------
+    settings : hiirs.config.RoadSettings
+        Only ``waviness`` is used.
+    road_class : str
+        ISO 8608 class (``"A"`` … ``"H"``).
+
+    Returns
+    -------
+    RoadSpectrum
+    """
     return RoadSpectrum.iso8608(road_class, waviness=settings.waviness)

@@ -97,13 +97,43 @@ class CoupledSystem:
         return w
 
     def solve_network(self, s: np.ndarray) -> NetworkSolution:
-        """The network reduced to its ports at ``s`` (see :func:`hiirs.network.solve_network`)."""
+        """The network reduced to its ports at ``s`` (see :func:`hiirs.network.solve_network`).
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape ``S``.
+
+        Returns
+        -------
+        NetworkSolution
+            Port admittance of shape ``S + (n_ports, n_ports)``.
+
+        Raises
+        ------
+        ModelError
+            If the system has no network.
+        """
         if self.network is None:
             raise ModelError("this system has no hydraulic network")
         return solve_network(self.network, s)
 
     def hydraulic_damping(self, s: np.ndarray, solution: NetworkSolution | None = None) -> np.ndarray:
-        """``Wᵀ Z(s) W``, the frequency-dependent damping added by the circuit, ``s.shape + (n, n)``."""
+        """``Wᵀ Z(s) W``, the frequency-dependent damping added by the circuit, ``s.shape + (n, n)``.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
+        solution : NetworkSolution, optional
+            The network already solved at ``s`` (computed when omitted).
+
+        Returns
+        -------
+        numpy.ndarray, shape ``s.shape + (n, n)``
+            Complex, in the units of the damping matrix ``C`` (N·s/m for translations);
+            zeros for a system without network.
+        """
         s = as_s(s)
         n = self.mechanics.n_dof
         if self.network is None:
@@ -136,6 +166,11 @@ class CoupledSystem:
         with ``E`` placing the ports among all nodes. Its determinant equals
         ``det B(s) · det Y_nodal(s)`` (all nodes; ``= det B · det Y_ii · det Y_port``), and its
         entries have no poles where the reduction to ``B(s)`` divides by an internal pivot.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), any shape.
 
         Returns
         -------

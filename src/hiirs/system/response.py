@@ -81,14 +81,48 @@ class FrequencyResponse:
         return self.displacement[:, k, :] * (self.s[:, None] ** _KINDS[kind])
 
     def pressure(self, node: str) -> np.ndarray:
-        """Pressure at a node (or alias) per unit road input, shape ``(nfreq, n_road)``."""
+        """Pressure at a node (or alias) per unit road input, shape ``(nfreq, n_road)``.
+
+        Parameters
+        ----------
+        node : str
+            Node name (port or internal) or an alias.
+
+        Returns
+        -------
+        numpy.ndarray, shape (nfreq, n_road)
+            Complex, Pa per m of road displacement (read-only view).
+
+        Raises
+        ------
+        ModelError
+            For an unknown node.
+        """
         node = dict(self.aliases).get(node, node)
         if node not in self.node_names:
             raise ModelError(f"unknown node {node!r}; known: {list(self.node_names)}")
         return self.node_pressure[:, self.node_names.index(node), :]
 
     def flow(self, branch: str, end: str = "inlet") -> np.ndarray:
-        """Flow through a branch at its inlet or outlet, shape ``(nfreq, n_road)``."""
+        """Flow through a branch at its inlet or outlet, shape ``(nfreq, n_road)``.
+
+        Parameters
+        ----------
+        branch : str
+            Branch name.
+        end : {"inlet", "outlet"}, optional
+            Which end (default ``"inlet"``).
+
+        Returns
+        -------
+        numpy.ndarray, shape (nfreq, n_road)
+            Complex, m³/s per m of road displacement (read-only view).
+
+        Raises
+        ------
+        ModelError
+            For an unknown branch or ``end``.
+        """
         if branch not in self.branch_names:
             raise ModelError(f"unknown branch {branch!r}; known: {list(self.branch_names)}")
         if end not in ("inlet", "outlet"):
@@ -101,6 +135,16 @@ class FrequencyResponse:
 
         One row per frequency; columns ``f_hz``, then for each output and road input
         ``<output>/<road>_abs`` and ``<output>/<road>_deg``. Written atomically.
+
+        Parameters
+        ----------
+        path : str or path-like
+            CSV file to write.
+        kinds : tuple of str, optional
+            DOF responses to write, each of ``"displacement"``, ``"velocity"``,
+            ``"acceleration"`` (columns of the latter two get ``_vel`` / ``_acc``
+            appended to the DOF name); default displacement only. Node pressures and
+            branch inlet flows are always written once.
         """
         cols: list[tuple[str, np.ndarray]] = [("f_hz", self.frequency_hz)]
         for kind in kinds:
