@@ -69,3 +69,8 @@ def test_json_target_combines_modes_and_power(tmp_path):
     assert t.log == (False, True)
     r = t.residuals(load_config())
     assert r.shape == (2,) and np.all(np.isfinite(r))
+
+
+def test_parameter_overrides_length_mismatch():
+    with pytest.raises(ConfigError, match=r"parameters: got \(1.0, 2.0\), expected one value per parameter \(1\)"):
+        parameter_overrides((parameter("line_length"),), (1.0, 2.0))

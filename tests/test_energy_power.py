@@ -202,3 +202,15 @@ def test_errors():
     with pytest.raises(ModelError):
         mean_power(power_spectra(hiirs, f, input_psd_matrix(ROAD, Independent(), SPEED, f)),
                    (0.5, 10.0))
+
+
+def test_power_result_mappings_are_read_only():
+    from hiirs.config import build_system, load_config
+    from hiirs.energy import road_mean_power
+    from hiirs.road import IsotropicCoherence, RoadSpectrum
+
+    r = road_mean_power(build_system(load_config()), RoadSpectrum.iso8608("C"),
+                        IsotropicCoherence(1.8, 1.0), 20.0, band=(0.5, 50.0), n_freq=200)
+    for mapping in (r.branch, r.shunt, r.categories):
+        with pytest.raises(TypeError):
+            mapping["x"] = 1.0

@@ -137,15 +137,22 @@ def parameter_overrides(params, values) -> list[str]:
     params : sequence of Parameter
         Parameters to set.
     values : sequence of float
-        One SI value per parameter, same order (pairs beyond the shorter of the two
-        sequences are ignored).
+        One SI value per parameter, same order.
 
     Returns
     -------
     list of str
         One ``"key=value"`` per configuration key of every parameter, in order, for
         :func:`hiirs.config.with_overrides`.
+
+    Raises
+    ------
+    ConfigError
+        When the two sequences differ in length.
     """
+    params, values = tuple(params), tuple(values)
+    if len(params) != len(values):
+        raise ConfigError("parameters", values, f"one value per parameter ({len(params)})")
     out = []
     for p, v in zip(params, values):
         for k in p.keys:

@@ -30,6 +30,7 @@ Tellegen's theorem makes the balance exact at every frequency:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import numpy as np
 
@@ -462,9 +463,9 @@ def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) 
         tyre_damping=_readonly(integ(sp.tyre_damping)),
         suspension_damping=float(integ(sp.suspension_damping)),
         hydraulic_input=_readonly(integ(sp.hydraulic_input)),
-        branch={n: float(v) for n, v in zip(sp.branch_names, branch)},
-        shunt={n: float(v) for n, v in zip(sp.shunt_names, shunt)},
-        categories=cats, motor_names=sp.motor_names)
+        branch=MappingProxyType({n: float(v) for n, v in zip(sp.branch_names, branch)}),
+        shunt=MappingProxyType({n: float(v) for n, v in zip(sp.shunt_names, shunt)}),
+        categories=MappingProxyType(dict(cats)), motor_names=sp.motor_names)
 
 
 def log_grid(band: tuple[float, float], n_freq: int) -> np.ndarray:
