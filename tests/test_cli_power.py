@@ -1,0 +1,33 @@
+"""``hiirs power``: JSON content, agreement with the API, and bad input."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from hiirs.cli.main import main
+from hiirs.config import build_system, load_config
+from hiirs.energy import road_mean_power
+from hiirs.road.settings import coherence_model, road_spectrum
+
+
+def test_json_matches_the_api(capsys):
+    assert main(["power", "--road-class", "C", "--speed", "36,108", "--points", "600", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["speeds_kmh"] == [36.0, 108.0]
+    cfg = load_config()
+    ref = road_mean_power(build_system(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
+                          108 / 3.6, band=cfg.analysis.band, n_freq=600)
+    np.testing.assert_allclose(out["results"][1]["total_harvested_w"], ref.total_harvested, rtol=1e-12, atol=0)
+    assert out["results"][0]["total_harvested_w"] < out["results"][1]["total_harvested_w"]
+
+
+def test_bad_speed_and_class(capsys):
+    assert main(["power", "--road-class", "C", "--speed", "36,-5"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["hiirs power: error: --speed: got -5.0, expected positive speeds in km/h"]
+    assert main(["power", "--road-class", "Q", "--speed", "36"]) == 2
+    assert "road.class: got 'Q'" in capsys.readouterr().err
+    assert main(["power", "--road-class", "C", "--speed", "fast"]) == 2
+    assert "--speed: got 'fast'" in capsys.readouterr().err
