@@ -99,3 +99,18 @@ def test_modes_from_augmented_vector_uses_mechanical_part():
         modes_from_result(_Augmented(), [0, 9], ("a", "b"))
     with pytest.raises(ConfigError, match="dof_names"):
         modes_from_result(_Augmented(), [0, 1], ("a",))
+
+
+def test_assign_labels_never_repeats_a_label():
+    from hiirs.modal.modes import assign_labels
+
+    dofs = ("y_wl", "y_wr", "y_b", "theta")
+    shapes = [np.array([1, 1, 0.85 - 0.22j, 0]),      # bounce with strong wheel participation
+              np.array([-0.85, 0.85, 0, 1]),           # roll
+              np.array([-1, 1, 0, -0.1 - 0.05j]),      # wheel hop oppositional
+              np.array([1, 1, -0.05, 0]),              # wheel hop synchronous
+              np.array([1, 0.9, 0.01, 0])]             # a fifth, synchronous again
+    labels = assign_labels(shapes, dofs)
+    assert labels == ("bounce", "roll", "wheel hop oppositional", "wheel hop synchronous",
+                      "wheel hop synchronous 2")
+    assert assign_labels(shapes[:2], ("a", "b", "c", "d")) == ("mode 1", "mode 2")

@@ -12,7 +12,7 @@ from __future__ import annotations
 import os
 
 from hiirs.modal.certificate import Certificate, WindingResult, winding_number
-from hiirs.modal.modes import HALF_CAR_DOFS, Mode, label_mode, modal_quantities, modes_from_result, normalise_shape
+from hiirs.modal.modes import HALF_CAR_DOFS, Mode, assign_labels, label_mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.realaxis import RealResult, find_real_eigenvalues, pipeline_singular_points
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
@@ -33,6 +33,7 @@ __all__ = [
     "SystemMatrices",
     "WindingResult",
     "find_real_eigenvalues",
+    "assign_labels",
     "label_mode",
     "modal_analysis",
     "modal_quantities",

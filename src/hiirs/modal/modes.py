@@ -22,6 +22,7 @@ __all__ = [
     "modal_quantities",
     "normalise_shape",
     "label_mode",
+    "assign_labels",
     "modes_from_result",
 ]
 
@@ -114,6 +115,61 @@ def label_mode(shape: np.ndarray, dof_names: Sequence[str], index: int) -> str:
     return "wheel hop synchronous" if (other / ref).real >= 0 else "wheel hop oppositional"
 
 
+_CHARACTERS = ("bounce", "roll", "wheel hop synchronous", "wheel hop oppositional")
+
+
+def assign_labels(shapes: Sequence[np.ndarray], dof_names: Sequence[str]) -> tuple[str, ...]:
+    """Label a set of modes together, each label used at most once per set.
+
+    Each shape gets four scores, relative to its largest component: ``|y_b|``
+    (bounce), ``|θ|`` (roll), ``|y_wl + y_wr|/2`` (wheel hop synchronous) and
+    ``|y_wl − y_wr|/2`` (wheel hop oppositional), components in their own units as in
+    the paper's Table 3. The labels are assigned to maximise the total score (linear sum
+    assignment), so that two modes never share a label; a mode left over when there are
+    more than four gets the label of :func:`label_mode` with a number
+    (``"wheel hop synchronous 2"``). Without the half-car names every mode is
+    ``"mode k"``.
+
+    Parameters
+    ----------
+    shapes : sequence of array_like of complex, each of shape (m,)
+        Mode shapes (any normalisation).
+    dof_names : sequence of str, length m
+
+    Returns
+    -------
+    tuple of str
+        One label per shape, in order.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    names = tuple(dof_names)
+    if not set(HALF_CAR_DOFS) <= set(names):
+        return tuple(f"mode {k + 1}" for k in range(len(shapes)))
+    pos = [names.index(n) for n in HALF_CAR_DOFS]
+    scores = np.zeros((len(shapes), 4))
+    for k, shape in enumerate(shapes):
+        v = np.asarray(shape, dtype=complex).ravel()
+        if v.size != len(names):
+            raise ModelError(f"shapes[{k}]: length {v.size}, expected {len(names)} (one per DOF name)")
+        wl, wr, yb, th = (v[i] for i in pos)
+        scores[k] = [abs(yb), abs(th), abs(wl + wr) / 2, abs(wl - wr) / 2]
+        top = np.max(np.abs(v))
+        if top > 0:
+            scores[k] /= top
+    rows, cols = linear_sum_assignment(-scores)
+    labels: list[str | None] = [None] * len(shapes)
+    for r, c in zip(rows, cols):
+        labels[r] = _CHARACTERS[c]
+    used: dict[str, int] = {lab: 1 for lab in labels if lab is not None}
+    for k, lab in enumerate(labels):
+        if lab is None:
+            base = label_mode(shapes[k], names, k + 1)
+            used[base] = used.get(base, 0) + 1
+            labels[k] = f"{base} {used[base]}" if used[base] > 1 else base
+    return tuple(labels)  # type: ignore[arg-type]
+
+
 @dataclass(frozen=True)
 class Mode:
     """One vibration mode.
@@ -172,7 +228,9 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     Returns
     -------
     tuple of Mode
-        In the order of ``result.eigenvalues``; generic labels are numbered from 1.
+        In the order of ``result.eigenvalues``, labelled together by
+        :func:`assign_labels` (no two modes share a label); generic labels are
+        numbered from 1.
 
     Raises
     ------
@@ -192,17 +250,19 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     bad = [i for i in idx if not 0 <= i < n]
     if bad or len(set(idx)) != len(idx):
         raise ConfigError("dof_indices", tuple(idx), f"distinct integers in [0, {n})")
+    shapes = [normalise_shape(vecs[k, idx]) for k in range(ev.size)]
+    labels = assign_labels(shapes, names)
     modes = []
     for k, lam in enumerate(ev):
         f, z = modal_quantities(lam)
-        shape = normalise_shape(vecs[k, idx])
+        shape = shapes[k]
         modes.append(
             Mode(
                 eigenvalue=complex(lam),
                 frequency_hz=f,
                 damping_ratio=z,
                 shape=frozen(shape, complex),
-                label=label_mode(shape, names, k + 1),
+                label=labels[k],
                 dof_names=names,
                 multiplicity=int(mult[k]),
             )
