@@ -84,8 +84,8 @@ _CSS = """
 body{font-family:system-ui,-apple-system,Segoe UI,Helvetica,Arial,sans-serif;max-width:1100px;margin:2em auto;
 padding:0 1em;color:#222;line-height:1.45}
 table{border-collapse:collapse;margin:.6em 0 1.2em 0;font-size:.9em}
-th,td{border:1px solid #ccc;padding:.25em .55em;text-align:right}
-th{background:#f0f0f0} td:first-child,td:nth-child(2){text-align:left}
+th,td{border:1px solid #ccc;padding:.25em .55em;text-align:left;vertical-align:top}
+th{background:#f0f0f0} td.num{text-align:right;font-variant-numeric:tabular-nums}
 .flag{color:#a40;font-size:.85em;text-align:left} .error{background:#fee;border:1px solid #c66;padding:.6em}
 figure{margin:1em 0} figure img{max-width:100%} figcaption{font-size:.9em;color:#444}
 code{background:#f5f5f5;padding:0 .2em}
@@ -100,6 +100,7 @@ def _inline_md(text: str) -> str:
         esc = [html.escape(x) for x in lines]
         esc = [re.sub(r"`([^`]+)`", r"<code>\1</code>", x) for x in esc]
         esc = [re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", x) for x in esc]
+        esc = [re.sub(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])", r"<i>\1</i>", x) for x in esc]
         if all(x.lstrip().startswith(("- ", "* ")) for x in lines):
             out.append("<ul>" + "".join(f"<li>{x.lstrip()[2:]}</li>" for x in esc) + "</ul>")
         elif all(x.startswith("|") for x in lines) and len(lines) >= 2:
@@ -119,7 +120,8 @@ def _html_table(t: Table) -> str:
     for r in t.rows:
         cells = []
         for v, c in zip(r, t.columns):
-            cls = ' class="flag"' if c == "flag" else ""
+            cls = (' class="flag"' if c == "flag" else
+                   ' class="num"' if isinstance(v, (int, float)) and not isinstance(v, bool) else "")
             cells.append(f"<td{cls}>{html.escape(format_cell(v, c))}</td>")
         rows.append("<tr>" + "".join(cells) + "</tr>")
     note = _inline_md(t.note) if t.note else ""

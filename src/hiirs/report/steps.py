@@ -150,6 +150,7 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
 # ----------------------------------------------------------------------------- modes
 def _shape_text(v) -> str:
     v = complex(v)
+    v = complex(round(v.real, 2) + 0.0, round(v.imag, 2) + 0.0)  # no "-0.00"
     if abs(v.imag) < 5e-3:
         return f"{v.real:.2f}"
     if abs(v.real) < 5e-3:
