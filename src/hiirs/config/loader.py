@@ -27,7 +27,7 @@ from hiirs.mechanics import HalfCar, WheelStation, half_car_model, traditional_h
 from hiirs.network import Branch, Network, Shunt, chain
 from hiirs.system import Chamber, CoupledSystem
 
-__all__ = ["PRESETS", "load_config", "with_overrides", "parse_config", "apply_override", "read_preset",
+__all__ = ["PRESETS", "load_config", "with_overrides", "read_toml", "parse_config", "apply_override", "read_preset",
            "build_system", "build_traditional"]
 
 PRESETS = ("paper",)
@@ -156,6 +156,31 @@ def with_overrides(config: Config, overrides: Iterable[str]) -> Config:
     return parse_config(tree, source=f"{config.name} with overrides")
 
 
+def read_toml(path: str | Path, key: str) -> dict:
+    """Read a TOML file; an unreadable or invalid file raises :class:`ConfigError`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    key : str
+        What names the file in error messages (``"--config"``, ``"--spec"``).
+
+    Returns
+    -------
+    dict
+        The parsed tree.
+    """
+    try:
+        text = Path(path).read_text("utf-8")
+    except OSError as exc:
+        raise ConfigError(key, str(path), f"a readable file ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(key, str(path), f"valid TOML ({exc})") from None
+
+
 def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -> Config:
     """Load a configuration file (or the built-in paper preset) and apply overrides.
 
@@ -180,15 +205,7 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
         tree = read_preset("paper")
         source = "preset paper"
     else:
-        p = Path(path)
-        try:
-            text = p.read_text("utf-8")
-        except OSError as exc:
-            raise ConfigError("--config", str(path), f"a readable file ({exc.strerror})") from None
-        try:
-            tree = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
-            raise ConfigError("--config", str(path), f"valid TOML ({exc})") from None
+        tree = read_toml(path, "--config")
         source = str(path)
     for assignment in overrides:
         tree = apply_override(tree, assignment)

@@ -33,6 +33,7 @@ from hiirs.comfort.iso2631 import weighting_magnitude
 from hiirs.config import Config, build_system, with_overrides
 from hiirs.config.schema import CHAMBERS
 from hiirs.elements import Fluid, MotorGenerator, Pipeline, Resistance
+from hiirs.energy.power import log_grid
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.mechanics import half_car_model
 from hiirs.network import Branch, Network, Shunt, solve_network
@@ -42,22 +43,13 @@ from hiirs.spectra import band_rms, peak_frequency
 from hiirs.sweep.spec import MODAL_METRICS, ROAD_METRICS, RoadCase
 
 __all__ = ["BatchSystem", "build_batch", "road_metrics", "modal_metrics", "evaluate_designs",
-           "log_grid", "DEFAULT_BLOCK_POINTS", "PEAK_BAND"]
+           "DEFAULT_BLOCK_POINTS", "PEAK_BAND"]
 
 #: Frequency × design points evaluated together (bounds the working memory:
 #: about 30 kB per point for the paper circuit).
 DEFAULT_BLOCK_POINTS = 16384
 PEAK_BAND = (0.5, 4.0)
 _BOUNCE, _ROLL = "y_b", "theta"
-
-
-def log_grid(band: tuple[float, float], n_freq: int) -> np.ndarray:
-    """``n_freq`` log-spaced frequencies spanning ``band`` exactly (as
-    :func:`hiirs.energy.power.log_grid`)."""
-    lo, hi = band
-    f = np.geomspace(lo, hi, int(n_freq))
-    f[0], f[-1] = lo, hi
-    return f
 
 
 class _Column:

@@ -14,11 +14,11 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from hiirs.config.loader import read_toml
 from hiirs.config import Config, load_config
 from hiirs.config.schema import COMPONENT_TYPES, FIELDS
 from hiirs.config.units import to_si
@@ -474,14 +474,7 @@ def load_spec(path: str | Path, *, config_path: str | None = None,
         Appended to the specification's ``overrides``.
     """
     p = Path(path)
-    try:
-        text = p.read_text("utf-8")
-    except OSError as exc:
-        raise ConfigError("--spec", str(path), f"a readable file ({exc.strerror})") from None
-    try:
-        tree = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ConfigError("--spec", str(path), f"valid TOML ({exc})") from None
+    tree = read_toml(p, "--spec")
     config = None
     if config_path is not None or overrides:
         base_cfg = config_path
