@@ -109,10 +109,10 @@ def test_modal_metrics_per_design():
     assert got["roll_damping_ratio"][0] == pytest.approx(roll.damping_ratio, rel=1e-12)
 
 
-def test_fields_that_do_not_broadcast_fall_back_per_design():
+def test_swept_pipeline_fields_broadcast():
     from hiirs.sweep.batch import _Column, _PerDesign
     bs = build_batch(CFG, ["components.line.inner_diameter", "components.ha.mean_pressure"],
                      np.array([[0.012, 1e6], [0.02, 2e6]]))
     kinds = {type(b.element) for b in bs.network.branches}
-    assert _PerDesign in kinds and _Column in kinds
+    assert _PerDesign not in kinds and _Column in kinds
     assert any(not isinstance(sh.element, (_Column, _PerDesign)) for sh in bs.network.shunts)

@@ -76,9 +76,8 @@ class _PerDesign:
     one scalar element per design, each evaluated on its column of s (a loop over
     designs for this element only), stacked along the design axis.
 
-    Used for a pipeline whose inner diameter or fluid density / viscosity is swept
-    (its viscous factor takes a scalar radius and viscosity), and for any element
-    that fails the broadcast probe of :func:`_broadcasts`."""
+    Used for any element that fails the broadcast probe of :func:`_broadcasts` (every
+    element of :mod:`hiirs.elements` broadcasts; this keeps other element types usable)."""
 
     __slots__ = ("elements",)
 
@@ -240,10 +239,7 @@ def build_batch(config: Config, keys, values) -> BatchSystem:
                 raise _rekey(exc, f"components.{name}.{exc.key.split('.')[-1]}") from None
             except TypeError:
                 raise ConfigError(f"components.{name}", sorted(changes), "fields of that component") from None
-            scalar_only = isinstance(el, Pipeline) and (
-                "inner_diameter" in changes
-                or bool({"dynamic_viscosity", "density"} & set(fluid_fields)))
-            if scalar_only or not _broadcasts(new, nd):
+            if not _broadcasts(new, nd):
                 new = _PerDesign(_scalar_elements(new, nd))
         else:
             new = _Column(el)
