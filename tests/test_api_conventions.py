@@ -38,7 +38,8 @@ def _skipped(module_name: str) -> bool:
 
 @lru_cache(maxsize=None)
 def _modules() -> tuple:
-    names = ["hiirs"] + [m.name for m in pkgutil.walk_packages(hiirs.__path__, "hiirs.")]
+    # the top level last: its lazy re-exports keep the names of their defining modules
+    names = [m.name for m in pkgutil.walk_packages(hiirs.__path__, "hiirs.")] + ["hiirs"]
     return tuple(importlib.import_module(n) for n in names if not _skipped(n))
 
 

@@ -1,7 +1,45 @@
-"""hiirs: frequency-domain models of hydraulically interconnected regenerative suspensions."""
+"""hiirs: frequency-domain models of hydraulically interconnected regenerative suspensions.
+
+The main entry points are available from the top level (imported on first use)::
+
+    import hiirs
+    cfg = hiirs.load_config()                      # the paper's preset, or a TOML file
+    car = hiirs.build_system(cfg)
+    h = hiirs.frequency_response(car, 2j * np.pi * f)
+    modes = hiirs.modal_analysis(car)
+"""
+
+from __future__ import annotations
+
+import importlib
 
 from hiirs.errors import ConfigError, HiirsError, ModelError, NetworkError
 
 __version__ = "0.1.0"
 
-__all__ = ["ConfigError", "HiirsError", "ModelError", "NetworkError", "__version__"]
+#: top-level name -> module that defines it (imported lazily, so ``import hiirs`` is cheap)
+_LAZY = {
+    "load_config": "hiirs.config",
+    "with_overrides": "hiirs.config",
+    "build_system": "hiirs.config",
+    "build_traditional": "hiirs.config",
+    "frequency_response": "hiirs.system",
+    "modal_analysis": "hiirs.modal.analysis",
+    "road_response": "hiirs.analysis.random_response",
+    "road_mean_power": "hiirs.energy",
+    "reproduce": "hiirs.report",
+}
+
+__all__ = ["ConfigError", "HiirsError", "ModelError", "NetworkError", "__version__", *_LAZY]
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'hiirs' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
