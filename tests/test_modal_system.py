@@ -175,7 +175,7 @@ def test_to_dict_is_json_ready(result):
     assert set(m) >= {"label", "eigenvalue", "frequency_hz", "damping_ratio", "shape"}
     assert set(m["eigenvalue"]) == {"re", "im"}
     assert set(m["shape"]) == {"y_wl", "y_wr", "y_b", "theta"}
-    assert m["frequency_hz"] == pytest.approx(math.hypot(m["eigenvalue"]["re"], m["eigenvalue"]["im"]) / (2 * math.pi))
+    assert m["frequency_hz"] == pytest.approx(math.hypot(m["eigenvalue"]["re"], m["eigenvalue"]["im"]) / (2 * math.pi), rel=1e-12, abs=0)
     assert set(d["certificate"]) >= {"expected", "found", "holds", "moved", "note"}
 
 
