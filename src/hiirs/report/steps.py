@@ -135,7 +135,8 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                        "the load resistance (0.5-200 Ω), the motor displacement (3-30 cm³/rev) and the "
                        "accumulator mean pressures (×1 to ×3) vary; the end values are annotated."))
     numbers = {"table7": {f"{v:g}": r.to_dict() for v, r in zip(speeds, results)},
-               "optimum_load_resistance_ohm": float(sweep.optimum[0]) if hasattr(sweep, "optimum") else None}
+               "optimum_load_resistance_ohm": float(sweep.optimum[0]),
+               "optimum_power_w": float(sweep.optimum[1])}
     text = ("The mean power is computed exactly as `R_e E[I²]`, the integral of the current PSD "
             "(NOTES: with the motor linear in flow, no time simulation is needed). The paper "
             "obtained Table 7 from an inverse-FFT time trace (Eq. 60). The computed powers are "
