@@ -37,3 +37,14 @@ def test_power_command_on_the_example(capsys):
     assert main(["power", "--config", str(EXAMPLES / "shared_motor.toml"), "--road-class", "C",
                  "--speed", "72", "--points", "400"]) == 0
     assert "harvested W" in capsys.readouterr().out
+
+
+def test_quickstart_example_runs(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, str(EXAMPLES / "quickstart.py"), str(tmp_path)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert "certificate holds: True" in proc.stdout
+    assert (tmp_path / "quickstart_frf.png").stat().st_size > 0
