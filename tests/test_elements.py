@@ -67,9 +67,20 @@ def test_compliance():
 def _paper_motor(**kw):
     args = dict(displacement=10e-6, inertia=5e-4, torque_constant=0.25, speed_constant=0.25,
                 load_resistance=10.0, internal_resistance=0.6, volumetric_efficiency=0.95,
-                total_efficiency=0.90)
+                total_efficiency=0.90, leakage_path="drain")
     args.update(kw)
     return MotorGenerator(**args)
+
+
+def test_motor_leakage_path():
+    drain, outlet = _paper_motor(), _paper_motor(leakage_path="outlet")
+    td, to = drain.transfer(S), outlet.transfer(S)
+    assert_allclose(td[..., 1, 1], 0.95, rtol=0, atol=0)
+    assert_allclose(to[..., 1, 1], 1.0, rtol=0, atol=0)
+    assert_allclose(to[..., 0, 1], td[..., 0, 1], rtol=0, atol=0)
+    assert_allclose(to[..., 0, 0] * to[..., 1, 1] - to[..., 0, 1] * to[..., 1, 0], 1.0, rtol=0, atol=0)
+    with pytest.raises(ConfigError, match=r"motor.leakage_path: got 'sump', expected 'drain' or 'outlet'"):
+        _paper_motor(leakage_path="sump")
 
 
 def test_motor_impedance_eq36_by_hand():

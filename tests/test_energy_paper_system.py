@@ -16,7 +16,7 @@ def build(pm_h=1.0e6, pm_l=0.2e6, length=1.0, eta_v=1.0, eta_m=1.0, r_leak=1e12,
     v = Resistance(5e8)
     ha = Accumulator(0.8e6, 4e-4, pm_h, 1.4, 3e8)
     la = Accumulator(0.1e6, 4e-4, pm_l, 1.4, 3e8)
-    m = MotorGenerator(displacement, 5e-4, 0.25, 0.25, load_resistance, 0.6, eta_v, eta_m)
+    m = MotorGenerator(displacement, 5e-4, 0.25, 0.25, load_resistance, 0.6, eta_v, eta_m, "drain")
     segs = [p, v, p, ha, p, m, p, la, p, v, p]
     na, ba, sa, aa = chain("a", "c1", "c4", segs)
     nb, bb, sb, ab = chain("b", "c3", "c2", segs)

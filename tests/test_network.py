@@ -24,7 +24,7 @@ LA = Accumulator(0.1e6, 4e-4, 0.2e6, 1.4, 3e8)
 
 
 def motor(eta_v=0.95, eta_m=0.9):
-    return MotorGenerator(10e-6, 5e-4, 0.25, 0.25, 10.0, 0.6, eta_v, eta_m)
+    return MotorGenerator(10e-6, 5e-4, 0.25, 0.25, 10.0, 0.6, eta_v, eta_m, "drain")
 
 
 def paper_segments(eta_v=0.95):
@@ -241,3 +241,19 @@ def test_solve_network_matches_dense_schur_complement(net):
         assert err <= 1e-9 * np.linalg.norm(ref) + floor, err
         pref = dense_node_pressures(net, sk, pp)
         assert_allclose(p[k], pref, rtol=1e-8, atol=1e-8 * np.abs(pref).max())
+
+
+def test_motor_leaking_to_its_outlet_keeps_the_network_passive():
+    """With the leakage returned to the outlet (η_v < 1) the circuit stays passive and reciprocal."""
+    from dataclasses import replace as _replace
+
+    segs = [(_replace(x, leakage_path="outlet") if isinstance(x, MotorGenerator) else x)
+            for x in paper_segments(eta_v=0.8)]
+    na, ba, sa, aa = chain("a", "c1", "c4", segs)
+    net = Network(("c1", "c4"), na, ba, sa, aa)
+    s = 2j * np.pi * np.geomspace(1e-3, 1e3, 400)
+    yp = solve_network(net, s).port_admittance
+    norms = np.linalg.norm(yp, axis=(-2, -1), ord=2)
+    eig = np.linalg.eigvalsh(0.5 * (yp + np.conj(np.swapaxes(yp, -1, -2))))
+    assert np.all(eig >= -1e-12 * norms[:, None])
+    assert_allclose(yp[:, 0, 1], yp[:, 1, 0], rtol=1e-9, atol=0)

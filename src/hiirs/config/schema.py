@@ -80,6 +80,7 @@ COMPONENT_TYPES: dict[str, dict[str, Field]] = {
         "internal_resistance": ("ohm", "nonnegative"),
         "volumetric_efficiency": ("dimensionless", "fraction"),
         "total_efficiency": ("dimensionless", "fraction"),
+        "leakage_path": (None, "drain|outlet"),
     },
 }
 

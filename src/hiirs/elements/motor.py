@@ -24,9 +24,14 @@ class MotorGenerator:
 
     ``Z_M(s) = 4π² η_v / (D² η_m) · (k_e k_t / (R_e + R_in) + J s)``
 
-    and the transfer matrix (Eq. 37) ``[[1, -Z_M], [0, η_v]]``: only the fraction η_v of
-    the inlet flow leaves at the outlet; the rest leaves the circuit (an external drain at
-    the reference pressure), as in the paper.
+    and the transfer matrix depends on where the leakage flow ``(1 − η_v) Q_M`` goes:
+
+    * ``leakage_path = "drain"`` — the paper's Eq. 37, ``[[1, -Z_M], [0, η_v]]``: only
+      ``η_v Q_M`` leaves at the outlet; the rest leaves the circuit (an external drain at
+      the reference pressure). Not reciprocal, and the circuit loses oil volume.
+    * ``leakage_path = "outlet"`` — the leakage passes from the high- to the low-pressure
+      side inside the motor (as the paper's text describes it), ``[[1, -Z_M], [0, 1]]``:
+      the outlet flow equals the inlet flow; reciprocal and passive.
 
     Parameters
     ----------
@@ -46,6 +51,8 @@ class MotorGenerator:
         η_v in (0, 1].
     total_efficiency : float
         η_m in (0, 1] (the paper's product η_v η_p).
+    leakage_path : {"drain", "outlet"}
+        Where the leakage flow goes (see above).
     """
 
     displacement: float
@@ -56,8 +63,11 @@ class MotorGenerator:
     internal_resistance: float
     volumetric_efficiency: float
     total_efficiency: float
+    leakage_path: str
 
     def __post_init__(self) -> None:
+        if self.leakage_path not in ("drain", "outlet"):
+            raise ConfigError("motor.leakage_path", self.leakage_path, "'drain' or 'outlet'")
         for name in ("displacement", "torque_constant", "speed_constant"):
             check_positive("motor", name, getattr(self, name))
         check_positive("motor", "inertia", self.inertia, allow_zero=True)
@@ -100,7 +110,7 @@ class MotorGenerator:
         return gain * (self.torque_constant * self.speed_to_current + self.inertia * s)
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, -Z_M], [0, η_v]]`` (Eq. 37), shape ``s.shape + (2, 2)``.
+        """Transfer matrix ``[[1, -Z_M], [0, η_v]]`` (Eq. 37, ``"drain"``) or ``[[1, -Z_M], [0, 1]]``.
 
         Parameters
         ----------
@@ -109,4 +119,5 @@ class MotorGenerator:
         """
         z = self.impedance(s)
         one = np.ones(z.shape)
-        return _stack2(one, -z, 0.0 * one, self.volumetric_efficiency * one)
+        out_flow = self.volumetric_efficiency if self.leakage_path == "drain" else 1.0
+        return _stack2(one, -z, 0.0 * one, out_flow * one)
