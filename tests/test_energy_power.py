@@ -3,17 +3,14 @@
 from __future__ import annotations
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy import integrate, linalg, special
 
-sys.path.insert(0, str(Path(__file__).parent))
-from test_energy_paper_system import build  # noqa: E402
+from reference.paper_system import build
 
-from hiirs.energy import (  # noqa: E402
+from hiirs.energy import (
     energy_balance,
     log_grid,
     mean_power,
@@ -21,9 +18,9 @@ from hiirs.energy import (  # noqa: E402
     power_spectra,
     road_mean_power,
 )
-from hiirs.errors import ConfigError, ModelError  # noqa: E402
-from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum, input_psd_matrix  # noqa: E402
-from hiirs.system import frequency_response  # noqa: E402
+from hiirs.errors import ConfigError, ModelError
+from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum, input_psd_matrix
+from hiirs.system import frequency_response
 
 SPEED = 20.0
 ROAD = RoadSpectrum.iso8608("C")

@@ -2,19 +2,16 @@
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
-from test_energy_paper_system import build  # noqa: E402
+from reference.paper_system import build
 
-from hiirs.energy import road_mean_power  # noqa: E402
-from hiirs.energy.traces import power_trace  # noqa: E402
-from hiirs.errors import ConfigError  # noqa: E402
-from hiirs.road import IsotropicCoherence, RoadSpectrum  # noqa: E402
+from hiirs.energy import road_mean_power
+from hiirs.energy.traces import power_trace
+from hiirs.errors import ConfigError
+from hiirs.road import IsotropicCoherence, RoadSpectrum
 
 ROAD = RoadSpectrum.iso8608("C")
 COH = IsotropicCoherence(1.8, 1.0)

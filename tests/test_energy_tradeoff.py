@@ -2,18 +2,15 @@
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
-from test_energy_paper_system import build  # noqa: E402
+from reference.paper_system import build
 
-from hiirs.elements import MotorGenerator  # noqa: E402
-from hiirs.energy import road_mean_power  # noqa: E402
-from hiirs.energy.tradeoff import (  # noqa: E402
+from hiirs.elements import MotorGenerator
+from hiirs.energy import road_mean_power
+from hiirs.energy.tradeoff import (
     TABLE7_PAPER_W,
     plot_power_vs_comfort,
     plot_power_vs_load,
@@ -21,8 +18,8 @@ from hiirs.energy.tradeoff import (  # noqa: E402
     tradeoff_study,
     with_design,
 )
-from hiirs.errors import ConfigError, ModelError  # noqa: E402
-from hiirs.road import IsotropicCoherence, RoadSpectrum  # noqa: E402
+from hiirs.errors import ConfigError, ModelError
+from hiirs.road import IsotropicCoherence, RoadSpectrum
 
 ROAD = RoadSpectrum.iso8608("C")
 COH = IsotropicCoherence(1.8, 1.0)
