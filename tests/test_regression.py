@@ -1,0 +1,71 @@
+"""Every number of the reproduction report equals the stored 0.1 results (tests/data/README.md)."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from hiirs.cli.main import main
+
+STORED = Path(__file__).parent / "data" / "results_v0.1.json"
+RTOL = 1e-10
+#: Leaves whose value is rounding noise by definition: eigen-residuals (~1e-16, a
+#: "residual" below 1e-12 need only stay below 1e-12) and the
+#: components of mode shapes that are zero by symmetry (below 1e-12 of the shape's unit
+#: entry, so any absolute difference there is noise too).
+NOISE_KEYS = ("residual",)
+ATOL_SHAPE = 1e-12
+
+
+def _leaves(obj, path=()):
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _leaves(v, path + (str(k),))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from _leaves(v, path + (str(i),))
+    else:
+        yield path, obj
+
+
+def _same(path, old, new) -> bool:
+    if isinstance(old, bool) or not isinstance(old, (int, float)):
+        return old == new
+    if isinstance(new, bool) or not isinstance(new, (int, float)):
+        return False
+    if path[-1] in NOISE_KEYS and abs(old) < 1e-12:
+        return math.isfinite(new) and abs(new) < 1e-12
+    if math.isnan(old):
+        return math.isnan(new)
+    atol = ATOL_SHAPE if "shape" in path else 0.0
+    return abs(new - old) <= RTOL * max(abs(old), abs(new)) + atol
+
+
+@pytest.fixture(scope="module")
+def results(tmp_path_factory):
+    out = tmp_path_factory.mktemp("regression")
+    assert main(["reproduce", "--out", str(out), "--quiet"]) == 0
+    return json.loads((out / "results.json").read_text("utf-8"))
+
+
+def test_every_stored_number_unchanged(results):
+    old = dict(_leaves(json.loads(STORED.read_text("utf-8"))["sections"]))
+    new = dict(_leaves(results["sections"]))
+    missing = sorted("/".join(p) for p in old if p not in new)
+    assert not missing, f"{len(missing)} stored values no longer produced, e.g. {missing[:5]}"
+    changed = ["/".join(p) + f": {old[p]!r} -> {new[p]!r}" for p in old if not _same(p, old[p], new[p])]
+    assert not changed, f"{len(changed)} values changed, e.g. {changed[:5]}"
+
+
+def test_comparison_is_strict():
+    """The comparison itself catches a change at 1e-9 relative and a lost key."""
+    assert _same(("x",), 1.0, 1.0 + 5e-11)
+    assert not _same(("x",), 1.0, 1.0 + 1e-9)
+    assert not _same(("x",), 1.0, "1.0")
+    assert not _same(("residual",), 1e-16, 1e-3)
+    assert not _same(("residual",), 0.16, 0.16 + 1e-9)
+    assert _same(("shape", "theta", "re"), 3e-16, -4e-16)
+    assert not _same(("shape", "theta", "re"), 0.2, 0.2 + 1e-9)
