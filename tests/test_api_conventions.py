@@ -288,14 +288,14 @@ def _instances() -> dict[str, object]:
 
 CONSTRUCTED = (
     # elements and circuit
-    "Pipeline", "Accumulator", "MotorGenerator", "Resistance", "Fluid", "Network", "Branch", "Shunt",
+    "Pipeline", "Accumulator", "MotorGenerator", "Resistance", "Leakage", "Fluid", "Network", "Branch", "Shunt",
     # mechanics and system
     "MechanicalModel", "Cylinder", "StateSpace", "CoupledSystem", "Chamber",
     # configuration
     "Config", "HalfCar", "WheelStation", "CylinderSpec", "RoadSettings", "AnalysisSettings",
     "TraditionalSuspension", "Assumption",
     # results
-    "FrequencyResponse", "NetworkSolution", "ModalAnalysis", "Mode", "Certificate", "WindingResult",
+    "FrequencyResponse", "Reduction", "EliminationPlan", "ModalAnalysis", "Mode", "Certificate", "WindingResult",
     "SingularPoint", "Rectangle", "PowerResult", "PowerSpectra", "EnergyBalance", "MotorResponse",
     "RoadTransfer", "RoadResponse", "RoadSpectrum", "IsotropicCoherence", "RoadProfile",
 )

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import importlib
 
-from hiirs.errors import ConfigError, HiirsError, ModelError, NetworkError
+from hiirs.errors import ArgumentError, ConfigError, HiirsError, ModelError, NetworkError
 
 __version__ = "0.1.0"
 
@@ -30,7 +30,7 @@ _LAZY = {
     "reproduce": "hiirs.report",
 }
 
-__all__ = ["ConfigError", "HiirsError", "ModelError", "NetworkError", "__version__", *_LAZY]
+__all__ = ["ArgumentError", "ConfigError", "HiirsError", "ModelError", "NetworkError", "__version__", *_LAZY]
 
 
 def __getattr__(name: str):

@@ -6,7 +6,7 @@ given and what was expected, so that a one-line message is enough to fix it.
 
 from __future__ import annotations
 
-__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError"]
+__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError"]
 
 
 class HiirsError(Exception):
@@ -39,3 +39,9 @@ class NetworkError(HiirsError, ValueError):
 
 class ModelError(HiirsError, ValueError):
     """Arrays or models of inconsistent shape or content were combined."""
+
+
+class ArgumentError(HiirsError, TypeError):
+    """An argument of the wrong type was passed to a hiirs function (a programming error,
+    not bad configuration content): the message names the argument, what was given and
+    what was expected."""

@@ -21,7 +21,7 @@ from hiirs.config.model import (AnalysisSettings, Assumption, Config, CylinderSp
 from hiirs.config.schema import CHAMBERS, COMPONENT_TYPES, FIELDS
 from hiirs.config.tomlout import dumps
 from hiirs.config.units import to_si
-from hiirs.elements import Accumulator, Compliance, Fluid, MotorGenerator, Pipeline, Resistance
+from hiirs.elements import Accumulator, Compliance, Fluid, Leakage, MotorGenerator, Pipeline, Resistance
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.mechanics import HalfCar, WheelStation, half_car_model, traditional_half_car
 from hiirs.network import Branch, Network, Shunt, chain
@@ -392,7 +392,7 @@ def _circuit(tree: Mapping, built: dict, kinds: dict, fluid: Fluid,
                     raise ConfigError(f"{key}.{label}", end, f"a chamber or declared node, one of {sorted(known)}")
             branches.append(Branch(name, built[comp], a, b))
     for side, cyl in cylinders.items():
-        branches.append(Branch(f"leak_{side}", Resistance(cyl.leakage_resistance),
+        branches.append(Branch(f"leak_{side}", Leakage(cyl.leakage_resistance),
                                f"{side}_upper", f"{side}_lower"))
     try:
         net = Network(ports, tuple(nodes), tuple(branches), tuple(shunts), tuple(aliases))

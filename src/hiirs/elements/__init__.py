@@ -10,6 +10,12 @@ Two kinds of element exist, each a small immutable object with one method:
   node per unit node pressure.
 
 Every method accepts any complex ``s`` (not only ``jω``) of any shape.
+
+Each element class declares what it is once, in its ``TYPE`` attribute
+(:class:`~hiirs.elements.declaration.ElementType`: fields with units and bounds, series
+or shunt, energy category); :data:`ELEMENT_TYPES` maps every configuration type name to
+its class. Analyses ask the element (``TYPE``, ``singular_points``), never switch on its
+class.
 """
 
 from hiirs.elements.accumulator import Accumulator, Compliance
@@ -17,9 +23,44 @@ from hiirs.elements.base import SeriesElement, ShuntElement, as_s, shunt_transfe
 from hiirs.elements.fluid import Fluid
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
-from hiirs.elements.resistance import Resistance
+from hiirs.elements.declaration import ElementType, Field, SingularPoint
+from hiirs.elements.resistance import Leakage, Resistance
+
+#: configuration type name -> element class (the one list of element types)
+ELEMENT_TYPES = {cls.TYPE.name: cls for cls in (Pipeline, Resistance, Leakage, Accumulator,
+                                                 Compliance, MotorGenerator)}
+
+
+def element_type(element: object) -> ElementType:
+    """The declaration of an element's type.
+
+    Parameters
+    ----------
+    element : object
+        An element (any object whose class has a ``TYPE`` declaration).
+
+    Returns
+    -------
+    ElementType
+
+    Raises
+    ------
+    TypeError
+        For an object that is not a declared element.
+    """
+    etype = getattr(type(element), "TYPE", None)
+    if not isinstance(etype, ElementType):
+        raise TypeError(f"{element!r} is not a hiirs element (its class declares no TYPE)")
+    return etype
+
 
 __all__ = [
+    "ELEMENT_TYPES",
+    "ElementType",
+    "Field",
+    "Leakage",
+    "SingularPoint",
+    "element_type",
     "Accumulator",
     "Compliance",
     "Fluid",

@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import as_s, check_positive
+from hiirs.elements.base import as_s
+from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.errors import ConfigError
 
 __all__ = ["Accumulator", "Compliance"]
@@ -39,6 +43,15 @@ class Accumulator:
         Linear resistance of the accumulator valve in Pa·s/m³ (zero allowed).
     """
 
+    TYPE: ClassVar[ElementType] = ElementType(
+        "accumulator", "shunt",
+        (Field("precharge_pressure", "Pa", "positive", "gas pre-charge pressure p_p (absolute)", False),
+         Field("precharge_volume", "m**3", "positive", "gas volume at pre-charge V_p", False),
+         Field("mean_pressure", "Pa", "positive", "mean working pressure P̄ (Eq. 22)", True),
+         Field("polytropic_index", "dimensionless", "positive", "polytropic index γ", False),
+         Field("valve_resistance", "Pa*s/m**3", "nonnegative", "linear resistance of its valve", False)),
+        "accumulator_valves", False, False)
+
     precharge_pressure: float
     precharge_volume: float
     mean_pressure: float
@@ -46,12 +59,7 @@ class Accumulator:
     valve_resistance: float
 
     def __post_init__(self) -> None:
-        check_positive("accumulator", "precharge_pressure", self.precharge_pressure)
-        check_positive("accumulator", "precharge_volume", self.precharge_volume)
-        check_positive("accumulator", "mean_pressure", self.mean_pressure)
-        check_positive("accumulator", "polytropic_index", self.polytropic_index)
-        check_positive("accumulator", "valve_resistance", self.valve_resistance,
-                       allow_zero=True)
+        validate_fields(self)
         low = np.asarray(self.mean_pressure) < np.asarray(self.precharge_pressure)
         if np.any(low):
             raise ConfigError("accumulator.mean_pressure", self.mean_pressure,
@@ -69,6 +77,25 @@ class Accumulator:
         rc = np.asarray(self.valve_resistance * self.capacitance, dtype=np.float64)
         out = np.where(rc == 0, -np.inf, -1.0 / np.where(rc == 0, 1.0, rc))
         return float(out) if out.ndim == 0 else out
+
+    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
+        """The pole ``-1/(RC)`` of the admittance when it lies on ``[s_min, 0)``.
+
+        Parameters
+        ----------
+        s_min : float
+            Most negative point of interest (< 0).
+
+        Returns
+        -------
+        tuple of SingularPoint
+            Empty without a valve (R = 0), for a pole below ``s_min`` or for array
+            parameters (a design axis).
+        """
+        pole = self.pole
+        if np.ndim(pole) or not (math.isfinite(pole) and s_min <= pole < 0):
+            return ()
+        return (SingularPoint(float(pole), "accumulator pole"),)
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s C / (1 + s R C)`` in m³/(Pa·s), shape ``s.shape``.
@@ -95,12 +122,32 @@ class Compliance:
         Effective bulk modulus in Pa.
     """
 
+    TYPE: ClassVar[ElementType] = ElementType(
+        "compliance", "shunt",
+        (Field("volume", "m**3", "positive", "fluid volume V", False),
+         Field("bulk_modulus", "Pa", "positive", "effective bulk modulus β", False)),
+        "compliances", False, False)
+
     volume: float
     bulk_modulus: float
 
     def __post_init__(self) -> None:
-        check_positive("compliance", "volume", self.volume)
-        check_positive("compliance", "bulk_modulus", self.bulk_modulus)
+        validate_fields(self)
+
+    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
+        """None: the admittance ``s V / β`` is entire.
+
+        Parameters
+        ----------
+        s_min : float
+            Most negative point of interest (< 0).
+
+        Returns
+        -------
+        tuple of SingularPoint
+            Empty.
+        """
+        return ()
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s V / β`` in m³/(Pa·s), shape ``s.shape``.

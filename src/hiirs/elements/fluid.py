@@ -6,9 +6,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.elements.base import check_positive
+from hiirs.elements.declaration import Field, check_bound, frozen_value
 
-__all__ = ["Fluid"]
+
+__all__ = ["Fluid", "FLUID_FIELDS"]
+
+#: The fluid's fields, declared once (configuration table ``[fluid]``).
+FLUID_FIELDS = (
+    Field("density", "kg/m**3", "positive", "mean density ρ", False),
+    Field("dynamic_viscosity", "Pa*s", "nonnegative", "mean dynamic viscosity μ (0: lossless)", False),
+    Field("bulk_modulus", "Pa", "positive", "mean bulk modulus β", False),
+)
 
 
 @dataclass(frozen=True)
@@ -30,9 +38,11 @@ class Fluid:
     bulk_modulus: float
 
     def __post_init__(self) -> None:
-        check_positive("fluid", "density", self.density)
-        check_positive("fluid", "dynamic_viscosity", self.dynamic_viscosity, allow_zero=True)
-        check_positive("fluid", "bulk_modulus", self.bulk_modulus)
+        for f in FLUID_FIELDS:
+            key = f"fluid.{f.name}"
+            value = frozen_value(getattr(self, f.name), key)
+            check_bound(key, np.asarray(value), f.bound)
+            object.__setattr__(self, f.name, value)
 
     @property
     def kinematic_viscosity(self) -> float:

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import _stack2, as_s, check_positive
+from hiirs.elements.base import _stack2, as_s
+from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.errors import ConfigError
 
 __all__ = ["MotorGenerator"]
@@ -55,6 +57,19 @@ class MotorGenerator:
         Where the leakage flow goes (see above).
     """
 
+    TYPE: ClassVar[ElementType] = ElementType(
+        "motor", "series",
+        (Field("displacement", "m**3/revolution", "positive", "volume per revolution D", False),
+         Field("inertia", "kg*m**2", "nonnegative", "rotational inertia J of motor and generator", False),
+         Field("torque_constant", "N*m/A", "positive", "generator torque constant k_t", False),
+         Field("speed_constant", "V*s/rad", "positive", "generator EMF constant k_e", False),
+         Field("load_resistance", "ohm", "nonnegative_or_inf", "electrical load R_e (inf: open circuit)", False),
+         Field("internal_resistance", "ohm", "nonnegative", "winding and circuit resistance R_in", False),
+         Field("volumetric_efficiency", "dimensionless", "fraction", "η_v", False),
+         Field("total_efficiency", "dimensionless", "fraction", "η_m (the paper's η_v η_p)", False),
+         Field("leakage_path", None, "drain|outlet", "where the leakage (1 − η_v) Q_M goes", False)),
+        "motor_hydraulic", False, False)
+
     displacement: float
     inertia: float
     torque_constant: float
@@ -66,23 +81,30 @@ class MotorGenerator:
     leakage_path: str
 
     def __post_init__(self) -> None:
-        if self.leakage_path not in ("drain", "outlet"):
-            raise ConfigError("motor.leakage_path", self.leakage_path, "'drain' or 'outlet'")
-        for name in ("displacement", "torque_constant", "speed_constant"):
-            check_positive("motor", name, getattr(self, name))
-        check_positive("motor", "inertia", self.inertia, allow_zero=True)
-        check_positive("motor", "load_resistance", self.load_resistance, allow_zero=True,
-                       allow_inf=True)
-        check_positive("motor", "internal_resistance", self.internal_resistance,
-                       allow_zero=True)
+        validate_fields(self)
         if np.any(np.asarray(self.load_resistance) + np.asarray(self.internal_resistance) <= 0):
             raise ConfigError("motor.load_resistance", self.load_resistance,
                               "R_e + R_in > 0")
-        for name in ("volumetric_efficiency", "total_efficiency"):
-            v = getattr(self, name)
-            check_positive("motor", name, v)
-            if np.any(np.asarray(v) > 1):
-                raise ConfigError(f"motor.{name}", v, "a number in (0, 1]")
+
+    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
+        """The zero ``-k_t (I/ω) / J`` of the impedance (a pole of its admittance parameters).
+
+        Parameters
+        ----------
+        s_min : float
+            Most negative point of interest (< 0).
+
+        Returns
+        -------
+        tuple of SingularPoint
+            Empty without inertia, below ``s_min`` or for array parameters (a design axis).
+        """
+        if np.ndim(self.inertia) or np.ndim(self.speed_to_current) or np.ndim(self.torque_constant):
+            return ()
+        if not self.inertia > 0:
+            return ()
+        z0 = -self.torque_constant * self.speed_to_current / self.inertia
+        return (SingularPoint(float(z0), "motor impedance zero"),) if s_min <= z0 < 0 else ()
 
     @property
     def flow_to_speed(self) -> float:

@@ -28,14 +28,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 from scipy import special
 
-from hiirs.elements.base import _stack2, as_s, check_positive
+from hiirs.elements.base import _stack2, as_s
+from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.elements.fluid import Fluid
+from hiirs.errors import ConfigError
 
-__all__ = ["Pipeline", "viscous_factor"]
+__all__ = ["Pipeline", "viscous_factor", "bessel_zero_points"]
 
 _SERIES_RADIUS = 4.0
 _N_SERIES = 30
@@ -92,6 +95,47 @@ def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> 
     return out
 
 
+def bessel_zero_points(order: int, nu: float, radius: float, s_min: float) -> np.ndarray:
+    """Points ``s_k = -nu j_{order,k}^2 / r^2`` of a dissipative line on ``[s_min, 0)``.
+
+    ``order = 2`` gives the accumulation points (essential singularities of the transfer
+    matrix, where ``J2(z) = 0``), ``order = 0`` the zeros of the series impedance.
+
+    Parameters
+    ----------
+    order : int
+        Order of the Bessel function ``J_order``.
+    nu : float
+        Kinematic viscosity, m^2/s (> 0).
+    radius : float
+        Internal pipe radius, m (> 0).
+    s_min : float
+        Most negative ``s`` of interest, 1/s (< 0).
+
+    Returns
+    -------
+    numpy.ndarray of float, shape (m,)
+        All ``s_k >= s_min``, in decreasing order (closest to 0 first).
+
+    Raises
+    ------
+    ConfigError
+        For a non-positive or non-finite ``nu`` or ``radius``, or ``s_min >= 0``.
+    """
+    for name, v in (("nu", nu), ("radius", radius)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise ConfigError(name, v, "a finite number > 0")
+    if not (isinstance(s_min, (int, float)) and math.isfinite(s_min) and s_min < 0):
+        raise ConfigError("s_min", s_min, "a finite number < 0")
+    scale = nu / radius ** 2
+    k = 4
+    while True:
+        pts = -scale * special.jn_zeros(order, k) ** 2
+        if pts[-1] < s_min:
+            return pts[pts >= s_min]
+        k *= 2
+
+
 def _cosh_sinhc(gamma2: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``cosh Γ`` and ``sinh Γ / Γ`` from ``Γ²`` (both even in Γ)."""
     g = np.sqrt(gamma2)
@@ -119,6 +163,14 @@ class Pipeline:
         Young's modulus E of the wall in Pa; ``inf`` gives a rigid wall.
     """
 
+    TYPE: ClassVar[ElementType] = ElementType(
+        "pipeline", "series",
+        (Field("length", "m", "positive", "line length L", False),
+         Field("inner_diameter", "m", "positive", "inner diameter d = 2r", False),
+         Field("wall_thickness", "m", "positive", "wall thickness t_p (Eq. 20)", False),
+         Field("wall_modulus", "Pa", "positive_or_inf", "Young's modulus E of the wall (Eq. 20)", False)),
+        "pipelines", True, False)
+
     length: float
     inner_diameter: float
     fluid: Fluid
@@ -126,10 +178,31 @@ class Pipeline:
     wall_modulus: float
 
     def __post_init__(self) -> None:
-        check_positive("pipeline", "length", self.length)
-        check_positive("pipeline", "inner_diameter", self.inner_diameter)
-        check_positive("pipeline", "wall_thickness", self.wall_thickness)
-        check_positive("pipeline", "wall_modulus", self.wall_modulus, allow_inf=True)
+        validate_fields(self)
+        if not isinstance(self.fluid, Fluid):
+            raise ConfigError("pipeline.fluid", self.fluid, "a hiirs.elements.Fluid")
+
+    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
+        """Essential singularities (``J2`` zeros) and series-impedance zeros (``J0``) on ``[s_min, 0)``.
+
+        Parameters
+        ----------
+        s_min : float
+            Most negative point of interest (< 0).
+
+        Returns
+        -------
+        tuple of SingularPoint
+            Empty for a lossless line or for array parameters (a design axis).
+        """
+        nu = self.fluid.kinematic_viscosity
+        if np.ndim(nu) or np.ndim(self.radius) or not nu > 0:
+            return ()
+        nu, r = float(nu), float(self.radius)
+        return (tuple(SingularPoint(float(x), "pipeline essential singularity")
+                      for x in bessel_zero_points(2, nu, r, s_min))
+                + tuple(SingularPoint(float(x), "pipeline impedance zero")
+                        for x in bessel_zero_points(0, nu, r, s_min)))
 
     @property
     def radius(self) -> float:

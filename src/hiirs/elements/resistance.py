@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import _stack2, as_s, check_positive
+from hiirs.elements.base import _stack2, as_s
+from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 
-__all__ = ["Resistance"]
+__all__ = ["Resistance", "Leakage"]
 
 
 @dataclass(frozen=True)
@@ -24,10 +26,30 @@ class Resistance:
         Linear pressure-loss coefficient R in Pa·s/m³.
     """
 
+    TYPE: ClassVar[ElementType] = ElementType(
+        "resistance", "series",
+        (Field("resistance", "Pa*s/m**3", "positive", "linear pressure-loss coefficient R", False),),
+        "valves", False, True)
+
     resistance: float
 
     def __post_init__(self) -> None:
-        check_positive("resistance", "resistance", self.resistance)
+        validate_fields(self)
+
+    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
+        """None: the matrix is constant in ``s``.
+
+        Parameters
+        ----------
+        s_min : float
+            Most negative point of interest (< 0).
+
+        Returns
+        -------
+        tuple of SingularPoint
+            Empty.
+        """
+        return ()
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
         """Transfer matrix ``[[1, -R], [0, 1]]``.
@@ -45,3 +67,22 @@ class Resistance:
         s = as_s(s)
         one = np.ones(s.shape)
         return _stack2(one, -self.resistance * one, 0.0 * one, one)
+
+
+@dataclass(frozen=True)
+class Leakage(Resistance):
+    """Piston leakage between the two chambers of a cylinder (paper Eq. 3, ``q = ΔP / R_l``).
+
+    The same law as :class:`Resistance`; a type of its own so that its dissipation is
+    reported as leakage and a design study can reach it through its cylinder.
+
+    Parameters
+    ----------
+    resistance : float
+        Leakage resistance R_l in Pa·s/m³.
+    """
+
+    TYPE: ClassVar[ElementType] = ElementType(
+        "leakage", "series",
+        (Field("resistance", "Pa*s/m**3", "positive", "piston leakage resistance R_l", False),),
+        "leakage", False, True)

@@ -1,8 +1,11 @@
 """The 4-DOF half car of the paper (Eq. 2 with erratum 1) and its traditional counterpart.
 
 Degrees of freedom ``y = [y_wl, y_wr, y_b, θ]`` (wheel displacements, body bounce, roll
-angle), all positive upwards; θ positive raises the left side (compression of the left
-cylinder ``y_wl − y_b + b_l θ``, of the right one ``y_wr − y_b − b_r θ``, Eq. 5).
+angle), displacements positive upwards; θ positive lowers the left side (compression of
+the left cylinder ``y_wl − y_b + b_l θ``, of the right one ``y_wr − y_b − b_r θ``, Eq. 5).
+Built as a :class:`~hiirs.mechanics.vehicle.Vehicle` from its geometry (the left strut
+at ``y = +b_l``, the right at ``y = −b_r``). This module and the presets are the only
+places that name the half car's DOFs and struts.
 """
 
 from __future__ import annotations
@@ -12,9 +15,11 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from hiirs.elements.base import check_positive
-from hiirs.mechanics.model import Cylinder, MechanicalModel
+from hiirs.mechanics.model import MechanicalModel
+from hiirs.mechanics.vehicle import RigidBody, Strut, Vehicle, vehicle_model
 
-__all__ = ["HALF_CAR_DOFS", "WheelStation", "HalfCar", "half_car_model", "traditional_half_car"]
+__all__ = ["HALF_CAR_DOFS", "HALF_CAR_BODY", "HALF_CAR_STRUTS", "WheelStation", "HalfCar",
+           "half_car_vehicle", "half_car_model", "traditional_half_car"]
 
 HALF_CAR_DOFS = ("y_wl", "y_wr", "y_b", "theta")
 
@@ -78,11 +83,30 @@ class HalfCar:
         check_positive("vehicle", "roll_inertia", self.roll_inertia)
 
 
-def _suspension_matrix(kl: float, kr: float, bl: float, br: float) -> np.ndarray:
-    """Stiffness (or damping) of the two struts in the DOF coordinates."""
-    gl = np.array([1.0, 0.0, -1.0, bl])
-    gr = np.array([0.0, 1.0, -1.0, -br])
-    return kl * np.outer(gl, gl) + kr * np.outer(gr, gr)
+#: The half car's body DOFs and the names of its two struts (and road inputs).
+HALF_CAR_BODY = (("heave", "y_b"), ("roll", "theta"))
+HALF_CAR_STRUTS = ("left", "right")
+
+
+def half_car_vehicle(car: HalfCar) -> Vehicle:
+    """The half car as a :class:`~hiirs.mechanics.vehicle.Vehicle` (geometry from the half tracks).
+
+    Parameters
+    ----------
+    car : HalfCar
+
+    Returns
+    -------
+    Vehicle
+        Body with heave ``y_b`` and roll ``theta``; struts ``left`` (wheel ``y_wl``,
+        ``y = +b_l``) and ``right`` (``y_wr``, ``y = −b_r``), at ``x = 0``.
+    """
+    body = RigidBody(car.sprung_mass, HALF_CAR_BODY, car.roll_inertia, 0.0)
+    struts = tuple(
+        Strut(name, dof, 0.0, sign * w.half_track, w.unsprung_mass, w.spring_stiffness, w.damper,
+              w.tyre_stiffness, w.tyre_damping)
+        for name, dof, sign, w in (("left", "y_wl", 1.0, car.left), ("right", "y_wr", -1.0, car.right)))
+    return Vehicle(body, struts)
 
 
 def half_car_model(car: HalfCar) -> MechanicalModel:
@@ -98,21 +122,7 @@ def half_car_model(car: HalfCar) -> MechanicalModel:
         DOFs ``("y_wl", "y_wr", "y_b", "theta")``, road inputs ``("left", "right")``
         acting through the tyres, cylinders ``"left"`` and ``"right"``.
     """
-    lf, rt = car.left, car.right
-    m = np.diag([lf.unsprung_mass, rt.unsprung_mass, car.sprung_mass, car.roll_inertia])
-    k = _suspension_matrix(lf.spring_stiffness, rt.spring_stiffness, lf.half_track, rt.half_track)
-    k[0, 0] += lf.tyre_stiffness
-    k[1, 1] += rt.tyre_stiffness
-    c = _suspension_matrix(lf.damper, rt.damper, lf.half_track, rt.half_track)
-    c[0, 0] += lf.tyre_damping
-    c[1, 1] += rt.tyre_damping
-    kr = np.zeros((4, 2))
-    kr[0, 0], kr[1, 1] = lf.tyre_stiffness, rt.tyre_stiffness
-    cr = np.zeros((4, 2))
-    cr[0, 0], cr[1, 1] = lf.tyre_damping, rt.tyre_damping
-    cyl = (Cylinder("left", [1.0, 0.0, -1.0, lf.half_track]),
-           Cylinder("right", [0.0, 1.0, -1.0, -rt.half_track]))
-    return MechanicalModel(HALF_CAR_DOFS, m, c, k, kr, cr, ("left", "right"), cyl)
+    return vehicle_model(half_car_vehicle(car))
 
 
 def traditional_half_car(car: HalfCar, *, spring_stiffness: float, damper: float) -> MechanicalModel:

@@ -9,13 +9,18 @@ import numpy as np
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 
-__all__ = ["Cylinder", "MechanicalModel", "StateSpace"]
+__all__ = ["Cylinder", "MechanicalModel", "StateSpace", "DOF_ROLES"]
+
+
+#: The roles a degree of freedom may play; analyses find DOFs by role, never by name.
+DOF_ROLES = ("heave", "roll", "pitch", "wheel")
 
 
 def _frozen(a, name: str, shape: tuple[int, ...]) -> np.ndarray:
+    """Read-only float copy of shape ``shape`` or ``(n_design,) + shape``."""
     arr = np.array(a, dtype=np.float64)
-    if arr.shape != shape:
-        raise ModelError(f"{name}: shape {arr.shape}, expected {shape}")
+    if arr.shape[arr.ndim - len(shape):] != shape or arr.ndim not in (len(shape), len(shape) + 1):
+        raise ModelError(f"{name}: shape {arr.shape}, expected {shape} or (n_design,) + {shape}")
     if not np.all(np.isfinite(arr)):
         raise ModelError(f"{name}: expected finite numbers")
     arr.setflags(write=False)
@@ -29,9 +34,10 @@ class Cylinder:
     Parameters
     ----------
     name : str
-        Name (``"left"``, ``"right"``).
+        Name of the strut the cylinder sits in.
     kinematics : array_like
-        Row of shape ``(n_dof,)``; compression (wheel towards body) is positive.
+        Row of shape ``(n_dof,)`` (or ``(n_design, n_dof)``); compression (wheel towards
+        body) is positive.
     """
 
     name: str
@@ -39,8 +45,9 @@ class Cylinder:
 
     def __post_init__(self) -> None:
         k = np.array(self.kinematics, dtype=np.float64)
-        if k.ndim != 1 or not np.all(np.isfinite(k)):
-            raise ModelError(f"cylinder {self.name!r}: kinematics must be a finite 1-D row")
+        if k.ndim not in (1, 2) or not np.all(np.isfinite(k)):
+            raise ModelError(f"cylinder {self.name!r}: kinematics must be a finite row (n_dof,) "
+                             "or (n_design, n_dof)")
         k.setflags(write=False)
         object.__setattr__(self, "kinematics", k)
 
@@ -82,9 +89,15 @@ class MechanicalModel:
         Names of the ``r`` road inputs.
     cylinders : tuple of Cylinder
         Cylinders whose chambers couple the model to a hydraulic network.
+    dof_roles : tuple of (str, str)
+        ``(role, dof name)`` pairs, role one of :data:`DOF_ROLES` (``("heave", "y_b")``);
+        a role may name several DOFs (every wheel). Analyses find the DOFs they need
+        by role (:meth:`role_indices`).
 
     Notes
     -----
+    Every matrix may carry a leading design axis (``(n_design, n, n)``): a batch of
+    designs that share the DOFs, evaluated together.
     Equality is exact (arrays compared element by element, no tolerance).
     """
 
@@ -95,7 +108,8 @@ class MechanicalModel:
     road_stiffness: np.ndarray
     road_damping: np.ndarray
     road_names: tuple[str, ...]
-    cylinders: tuple[Cylinder, ...] = ()
+    cylinders: tuple[Cylinder, ...]
+    dof_roles: tuple[tuple[str, str], ...]
 
     def __post_init__(self) -> None:
         n = len(self.dof_names)
@@ -103,18 +117,28 @@ class MechanicalModel:
         object.__setattr__(self, "dof_names", tuple(self.dof_names))
         object.__setattr__(self, "road_names", tuple(self.road_names))
         object.__setattr__(self, "cylinders", tuple(self.cylinders))
+        object.__setattr__(self, "dof_roles", tuple((str(r), str(d)) for r, d in self.dof_roles))
+        for role, dof in self.dof_roles:
+            if role not in DOF_ROLES:
+                raise ModelError(f"dof_roles: role {role!r}, expected one of {list(DOF_ROLES)}")
+            if dof not in self.dof_names:
+                raise ModelError(f"dof_roles: {dof!r} is not a degree of freedom; known: {list(self.dof_names)}")
         for name in ("mass", "damping", "stiffness"):
             object.__setattr__(self, name, _frozen(getattr(self, name), name, (n, n)))
         for name in ("road_stiffness", "road_damping"):
             object.__setattr__(self, name, _frozen(getattr(self, name), name, (n, r)))
-        if not np.allclose(self.mass, self.mass.T, rtol=0, atol=0):
+        lead = {getattr(self, f).shape[:-2] for f in ("mass", "damping", "stiffness", "road_stiffness",
+                                                       "road_damping")} - {()}
+        if len(lead) > 1:
+            raise ModelError(f"matrices have different design axes {sorted(lead)}")
+        if not np.array_equal(self.mass, np.swapaxes(self.mass, -1, -2)):
             raise ModelError("mass: expected a symmetric matrix")
         try:
             np.linalg.cholesky(self.mass)
         except np.linalg.LinAlgError:
             raise ModelError("mass: expected a positive definite matrix") from None
         for c in self.cylinders:
-            if c.kinematics.shape != (n,):
+            if c.kinematics.shape[-1:] != (n,):
                 raise ModelError(f"cylinder {c.name!r}: kinematics of shape {c.kinematics.shape}, "
                                  f"expected ({n},)")
 
@@ -122,7 +146,7 @@ class MechanicalModel:
         if not isinstance(other, MechanicalModel):
             return NotImplemented
         return (self.dof_names == other.dof_names and self.road_names == other.road_names
-                and self.cylinders == other.cylinders
+                and self.cylinders == other.cylinders and self.dof_roles == other.dof_roles
                 and all(np.array_equal(getattr(self, f), getattr(other, f))
                         for f in ("mass", "damping", "stiffness", "road_stiffness", "road_damping")))
 
@@ -132,6 +156,74 @@ class MechanicalModel:
     def n_dof(self) -> int:
         """Number of degrees of freedom."""
         return len(self.dof_names)
+
+    @property
+    def design_shape(self) -> tuple[int, ...]:
+        """``()`` for one design, ``(n_design,)`` for a batch."""
+        shapes = [getattr(self, f).shape[:-2] for f in ("mass", "damping", "stiffness",
+                                                         "road_stiffness", "road_damping")]
+        shapes += [c.kinematics.shape[:-1] for c in self.cylinders]
+        return max(shapes, key=len)
+
+    def role_indices(self, role: str) -> tuple[int, ...]:
+        """Indices of the degrees of freedom that play a role, in DOF order.
+
+        Parameters
+        ----------
+        role : str
+            One of :data:`DOF_ROLES`.
+
+        Returns
+        -------
+        tuple of int
+            Possibly empty (a quarter car has no roll).
+
+        Raises
+        ------
+        ModelError
+            For an unknown role.
+        """
+        if role not in DOF_ROLES:
+            raise ModelError(f"role: got {role!r}, expected one of {list(DOF_ROLES)}")
+        names = {d for r, d in self.dof_roles if r == role}
+        return tuple(k for k, d in enumerate(self.dof_names) if d in names)
+
+    def role_index(self, role: str) -> int:
+        """Index of the one degree of freedom that plays a body role (``"heave"`` …).
+
+        Parameters
+        ----------
+        role : str
+            One of :data:`DOF_ROLES`.
+
+        Returns
+        -------
+        int
+
+        Raises
+        ------
+        ModelError
+            If no DOF, or more than one, plays that role.
+        """
+        idx = self.role_indices(role)
+        if len(idx) != 1:
+            raise ModelError(f"this model has {len(idx)} degrees of freedom with role {role!r}, "
+                             f"expected one; roles: {list(self.dof_roles)}")
+        return idx[0]
+
+    def has_role(self, role: str) -> bool:
+        """Whether some degree of freedom plays ``role``.
+
+        Parameters
+        ----------
+        role : str
+            One of :data:`DOF_ROLES`.
+
+        Returns
+        -------
+        bool
+        """
+        return bool(self.role_indices(role))
 
     def dof_index(self, name: str) -> int:
         """Index of a degree of freedom by name.
@@ -209,6 +301,8 @@ class MechanicalModel:
             ``A`` (2n, 2n), ``B`` (2n, r), ``C`` (2n, 2n) and ``D`` (2n, r); outputs are
             displacements then velocities.
         """
+        if self.design_shape:
+            raise ModelError("state_space: defined for one design, not a batch")
         n = self.n_dof
         minv = np.linalg.inv(self.mass)
         g = minv @ self.road_damping

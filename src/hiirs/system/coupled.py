@@ -22,7 +22,7 @@ from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.network.graph import Network
-from hiirs.network.solve import NetworkSolution, nodal_admittance, solve_network
+from hiirs.network.plan import EliminationPlan, Reduction, compile_plan
 
 __all__ = ["Chamber", "CoupledSystem"]
 
@@ -49,8 +49,15 @@ class Chamber:
     orientation: int
 
     def __post_init__(self) -> None:
-        if not (np.isfinite(self.area) and self.area > 0):
-            raise ModelError(f"chamber {self.node!r}: area {self.area!r}, expected a positive number")
+        area = np.array(self.area, dtype=np.float64)
+        if area.ndim > 1 or not (np.all(np.isfinite(area)) and np.all(area > 0)):
+            raise ModelError(f"chamber {self.node!r}: area {self.area!r}, expected a positive number "
+                             "(or a 1-D array of them, a design axis)")
+        if area.ndim:
+            area.setflags(write=False)
+            object.__setattr__(self, "area", area)
+        else:
+            object.__setattr__(self, "area", float(area))
         if self.orientation not in (1, -1):
             raise ModelError(f"chamber {self.node!r}: orientation {self.orientation!r}, expected +1 or -1")
 
@@ -65,7 +72,14 @@ class CoupledSystem:
     network : Network or None
         ``None`` for a conventional suspension.
     chambers : tuple of Chamber
-        One per port of the network, in any order.
+        One per port of the network, in any order (empty without a network).
+
+    Notes
+    -----
+    The system owns the network's compiled :class:`~hiirs.network.plan.EliminationPlan`
+    and is the one place where ``B(s)`` and the augmented matrix are formed. The
+    mechanics, the chamber areas and the elements may carry a design axis: evaluated
+    at ``s`` of shape ``(nfreq, n_design)`` every design is computed at once.
     """
 
     mechanics: MechanicalModel
@@ -74,9 +88,13 @@ class CoupledSystem:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "chambers", tuple(self.chambers))
+        if not isinstance(self.mechanics, MechanicalModel):
+            raise ModelError(f"mechanics: got {type(self.mechanics).__name__}, expected a MechanicalModel")
         if self.network is None:
             if self.chambers:
                 raise ModelError("chambers given without a network")
+            object.__setattr__(self, "_plan", None)
+            object.__setattr__(self, "_w", np.zeros((0, self.mechanics.n_dof)))
             return
         ports = self.network.ports
         nodes = [c.node for c in self.chambers]
@@ -84,19 +102,40 @@ class CoupledSystem:
             raise ModelError(f"chambers {nodes} must be exactly the network ports {list(ports)}")
         for c in self.chambers:
             self.mechanics.cylinder(c.cylinder)
+        object.__setattr__(self, "_plan", compile_plan(self.network))
+        object.__setattr__(self, "_w", self._displacement_map())
+
+    def _displacement_map(self) -> np.ndarray:
+        mech = self.mechanics
+        rows = {}
+        for c in self.chambers:
+            kin = mech.cylinder(c.cylinder).kinematics
+            area = np.asarray(c.area)
+            rows[c.node] = c.orientation * (area[:, None] if area.ndim else area) * kin
+        lead = np.broadcast_shapes(*(r.shape[:-1] for r in rows.values()))
+        w = np.zeros(lead + (len(self.network.ports), mech.n_dof))
+        for k, port in enumerate(self.network.ports):
+            w[..., k, :] = rows[port]
+        w.setflags(write=False)
+        return w
+
+    @property
+    def plan(self) -> EliminationPlan | None:
+        """The network's compiled reduction (None without a network)."""
+        return self._plan
+
+    @property
+    def design_shape(self) -> tuple[int, ...]:
+        """``()`` for one design, ``(n_design,)`` when the mechanics or areas carry a design axis."""
+        return np.broadcast_shapes(self.mechanics.design_shape, self._w.shape[:-2])
 
     @property
     def displacement_map(self) -> np.ndarray:
-        """``W`` of shape ``(n_ports, n_dof)``: volume sent into each port per unit DOF (m³)."""
-        if self.network is None:
-            return np.zeros((0, self.mechanics.n_dof))
-        w = np.zeros((len(self.network.ports), self.mechanics.n_dof))
-        for c in self.chambers:
-            w[self.network.ports.index(c.node)] = (
-                c.orientation * c.area * self.mechanics.cylinder(c.cylinder).kinematics)
-        return w
+        """``W`` of shape ``(n_ports, n_dof)`` (``(n_design, n_ports, n_dof)`` for a batch):
+        volume sent into each port per unit DOF (m³). Read-only."""
+        return self._w
 
-    def solve_network(self, s: np.ndarray) -> NetworkSolution:
+    def solve_network(self, s: np.ndarray) -> Reduction:
         """The network reduced to its ports at ``s`` (see :func:`hiirs.network.solve_network`).
 
         Parameters
@@ -106,7 +145,7 @@ class CoupledSystem:
 
         Returns
         -------
-        NetworkSolution
+        Reduction
             Port admittance of shape ``S + (n_ports, n_ports)``.
 
         Raises
@@ -116,9 +155,30 @@ class CoupledSystem:
         """
         if self.network is None:
             raise ModelError("this system has no hydraulic network")
-        return solve_network(self.network, s)
+        return self._plan.run(s)
 
-    def hydraulic_damping(self, s: np.ndarray, solution: NetworkSolution | None = None) -> np.ndarray:
+    def port_impedance_map(self, s: np.ndarray, solution: Reduction) -> np.ndarray:
+        """``Z(s) W = Y_port⁻¹ W``, shape ``S + (n_ports, n_dof)``: port pressure per unit
+        of ``s`` times each DOF's displacement.
+
+        Parameters
+        ----------
+        s : array_like
+            Laplace variable in rad/s (complex), shape ``S``.
+        solution : Reduction
+            The network reduced at the same ``s``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex.
+        """
+        s = as_s(s)
+        w = self._w
+        yp = solution.port_admittance
+        return np.linalg.solve(yp, np.broadcast_to(w, yp.shape[:-2] + w.shape[-2:]))
+
+    def hydraulic_damping(self, s: np.ndarray, solution: Reduction | None = None) -> np.ndarray:
         """``Wᵀ Z(s) W``, the frequency-dependent damping added by the circuit, ``s.shape + (n, n)``.
 
         Parameters
@@ -139,19 +199,22 @@ class CoupledSystem:
         if self.network is None:
             return np.zeros(s.shape + (n, n), dtype=np.complex128)
         sol = solution if solution is not None else self.solve_network(s)
-        w = self.displacement_map
-        zw = np.linalg.solve(sol.port_admittance, np.broadcast_to(w, s.shape + w.shape))
-        return w.T @ zw
+        return np.swapaxes(self._w, -1, -2) @ self.port_impedance_map(s, sol)
 
-    def dynamic_stiffness(self, s: np.ndarray, solution: NetworkSolution | None = None) -> np.ndarray:
+    def dynamic_stiffness(self, s: np.ndarray, solution: Reduction | None = None) -> np.ndarray:
         """``B(s) = s² M + s C̄(s) + K`` (Eq. 10), shape ``s.shape + (n, n)``.
 
         Parameters
         ----------
         s : array_like
             Complex frequencies in rad/s, any shape.
-        solution : NetworkSolution, optional
+        solution : Reduction, optional
             A solution at the same ``s`` to reuse.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, ``S + (n, n)`` (with the design axis among ``S`` for a batch).
         """
         s = as_s(s)
         b = self.mechanics.dynamic_stiffness(s)
@@ -182,13 +245,13 @@ class CoupledSystem:
         if self.network is None:
             return mech
         n = self.mechanics.n_dof
-        y = nodal_admittance(self.network, s)
+        y = self._plan.nodal_admittance(s)
         nn = y.shape[-1]
-        w = np.zeros((nn, n))
-        w[: len(self.network.ports)] = self.displacement_map
-        out = np.zeros(s.shape + (n + nn, n + nn), dtype=np.complex128)
+        npt = len(self.network.ports)
+        w = self._w
+        out = np.zeros(np.broadcast_shapes(s.shape, w.shape[:-2]) + (n + nn, n + nn), dtype=np.complex128)
         out[..., :n, :n] = mech
-        out[..., :n, n:] = w.T
-        out[..., n:, :n] = -s[..., None, None] * w
+        out[..., :n, n:n + npt] = np.swapaxes(w, -1, -2)
+        out[..., n:n + npt, :n] = -s[..., None, None] * w
         out[..., n:, n:] = y
         return out

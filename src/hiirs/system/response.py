@@ -26,8 +26,9 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 class FrequencyResponse:
     """Transfer functions from each road input to every response of the system.
 
-    All arrays have the frequency axis first; the last axis is the road input
-    (``road_names``). Displacements in m (rad for rotations) per m of road input.
+    All arrays have the frequency axis first, then the design axis of a batched system
+    (``D = ()`` for one design, ``(n_design,)`` for a batch); the last axis is the road
+    input (``road_names``). Displacements in m (rad for rotations) per m of road input.
 
     Attributes
     ----------
@@ -35,13 +36,13 @@ class FrequencyResponse:
         Complex frequencies in rad/s, shape ``(nfreq,)``.
     dof_names, road_names, node_names, branch_names, shunt_names : tuple of str
     displacement : numpy.ndarray
-        ``(nfreq, n_dof, n_road)``.
+        ``(nfreq,) + D + (n_dof, n_road)``.
     node_pressure : numpy.ndarray
-        ``(nfreq, n_node, n_road)`` in Pa/m (empty second axis without a network).
+        ``(nfreq,) + D + (n_node, n_road)`` in Pa/m (empty node axis without a network).
     branch_inlet_flow, branch_outlet_flow : numpy.ndarray
-        ``(nfreq, n_branch, n_road)`` in m³/s per m.
+        ``(nfreq,) + D + (n_branch, n_road)`` in m³/s per m.
     shunt_flow : numpy.ndarray
-        ``(nfreq, n_shunt, n_road)`` in m³/s per m.
+        ``(nfreq,) + D + (n_shunt, n_road)`` in m³/s per m.
     """
 
     s: np.ndarray
@@ -62,8 +63,12 @@ class FrequencyResponse:
         """``Im(s) / 2π`` in Hz, shape ``(nfreq,)``."""
         return self.s.imag / (2 * np.pi)
 
+    def _s(self) -> np.ndarray:
+        """``s`` shaped to broadcast against ``(nfreq,) + D + (n_road,)``."""
+        return self.s.reshape(self.s.shape + (1,) * (self.displacement.ndim - 2))
+
     def dof(self, name: str, kind: str = "displacement") -> np.ndarray:
-        """Response of one degree of freedom, shape ``(nfreq, n_road)``.
+        """Response of one degree of freedom, shape ``(nfreq,) + D + (n_road,)``.
 
         Parameters
         ----------
@@ -78,7 +83,7 @@ class FrequencyResponse:
             k = self.dof_names.index(name)
         except ValueError:
             raise ModelError(f"unknown degree of freedom {name!r}; known: {list(self.dof_names)}") from None
-        return self.displacement[:, k, :] * (self.s[:, None] ** _KINDS[kind])
+        return self.displacement[..., k, :] * (self._s() ** _KINDS[kind])
 
     def pressure(self, node: str) -> np.ndarray:
         """Pressure at a node (or alias) per unit road input, shape ``(nfreq, n_road)``.
@@ -101,7 +106,7 @@ class FrequencyResponse:
         node = dict(self.aliases).get(node, node)
         if node not in self.node_names:
             raise ModelError(f"unknown node {node!r}; known: {list(self.node_names)}")
-        return self.node_pressure[:, self.node_names.index(node), :]
+        return self.node_pressure[..., self.node_names.index(node), :]
 
     def flow(self, branch: str, end: str = "inlet") -> np.ndarray:
         """Flow through a branch at its inlet or outlet, shape ``(nfreq, n_road)``.
@@ -128,7 +133,7 @@ class FrequencyResponse:
         if end not in ("inlet", "outlet"):
             raise ModelError(f"end: got {end!r}, expected 'inlet' or 'outlet'")
         arr = self.branch_inlet_flow if end == "inlet" else self.branch_outlet_flow
-        return arr[:, self.branch_names.index(branch), :]
+        return arr[..., self.branch_names.index(branch), :]
 
     def to_csv(self, path, *, kinds: tuple[str, ...] = ("displacement",)) -> None:
         """Write magnitudes and phases of every DOF, node pressure and branch inlet flow.
@@ -176,32 +181,36 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     Parameters
     ----------
     system : CoupledSystem
+        One design, or a batch (``system.design_shape == (n_design,)``).
     s : array_like
         Complex frequencies in rad/s, shape ``(nfreq,)`` (any complex values, not only jω).
 
     Returns
     -------
     FrequencyResponse
+        Arrays ``(nfreq,) + system.design_shape + (..., n_road)``.
     """
     s = np.atleast_1d(as_s(s))
     if s.ndim != 1:
         raise ModelError(f"s: shape {s.shape}, expected a 1-D array of frequencies")
+    design = system.design_shape
+    sd = np.broadcast_to(s.reshape(s.shape + (1,) * len(design)), s.shape + design)
     mech = system.mechanics
-    forcing = mech.road_forcing(s)
+    forcing = np.broadcast_to(mech.road_forcing(sd), sd.shape + mech.road_stiffness.shape[-2:])
     net = system.network
+    ss = sd[..., None, None]
     if net is None:
-        h = np.linalg.solve(mech.dynamic_stiffness(s), forcing)
-        empty = np.zeros((s.size, 0, len(mech.road_names)), dtype=np.complex128)
+        h = np.linalg.solve(mech.dynamic_stiffness(sd), forcing)
+        empty = np.zeros(sd.shape + (0, len(mech.road_names)), dtype=np.complex128)
         return FrequencyResponse(_readonly(s), mech.dof_names, mech.road_names, (), (), (),
                                  _readonly(h), _readonly(empty), _readonly(empty),
                                  _readonly(empty), _readonly(empty))
-    sol = system.solve_network(s)
+    sol = system.solve_network(sd)
+    zw = system.port_impedance_map(sd, sol)  # Z W, (nfreq, D, n_port, n)
     w = system.displacement_map
-    wb = np.broadcast_to(w, s.shape + w.shape)
-    zw = np.linalg.solve(sol.port_admittance, wb)  # Z W, (nfreq, n_port, n)
-    b = mech.dynamic_stiffness(s) + s[:, None, None] * (w.T @ zw)
+    b = mech.dynamic_stiffness(sd) + ss * (np.swapaxes(w, -1, -2) @ zw)
     h = np.linalg.solve(b, forcing)
-    p_port = s[:, None, None] * (zw @ h)
+    p_port = ss * (zw @ h)
     p_nodes = sol.node_pressures(p_port)
     q_in, q_out = sol.branch_flows(p_nodes)
     q_sh = sol.shunt_flows(p_nodes)
