@@ -9,11 +9,31 @@ import numpy as np
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 
-__all__ = ["Cylinder", "MechanicalModel", "StateSpace", "DOF_ROLES"]
+__all__ = ["Cylinder", "MechanicalModel", "StateSpace", "DOF_ROLES", "body_point_coefficients"]
 
 
 #: The roles a degree of freedom may play; analyses find DOFs by role, never by name.
 DOF_ROLES = ("heave", "roll", "pitch", "wheel")
+
+
+def body_point_coefficients(x: float, y: float) -> dict[str, float]:
+    """Rise of the body point above ``(x, y)`` per unit of each body DOF role.
+
+    ``z(x, y) = z_b − y θ − x φ`` (x forward, y left, from the centre of gravity; roll
+    positive lowers the left side, pitch positive lowers the nose): the one statement of
+    the body's kinematic convention, used by the vehicle builder and the outputs.
+
+    Parameters
+    ----------
+    x, y : float
+        Position in m.
+
+    Returns
+    -------
+    dict
+        ``{"heave": 1, "roll": -y, "pitch": -x}``.
+    """
+    return {"heave": 1.0, "roll": -float(y), "pitch": -float(x)}
 
 
 def _frozen(a, name: str, shape: tuple[int, ...]) -> np.ndarray:
@@ -210,6 +230,35 @@ class MechanicalModel:
             raise ModelError(f"this model has {len(idx)} degrees of freedom with role {role!r}, "
                              f"expected one; roles: {list(self.dof_roles)}")
         return idx[0]
+
+    def body_point_row(self, x: float, y: float) -> np.ndarray:
+        """Vertical displacement of the body point above ``(x, y)`` per DOF, shape ``(n,)``.
+
+        Parameters
+        ----------
+        x, y : float
+            Position from the centre of gravity in m (x forward, y left).
+
+        Returns
+        -------
+        numpy.ndarray
+            Over the body DOFs the model declares (a roll or pitch it lacks contributes
+            nothing; the point must then lie on the corresponding axis).
+
+        Raises
+        ------
+        ModelError
+            If the point is off an axis the body cannot rotate about, or without heave.
+        """
+        row = np.zeros(self.n_dof)
+        for role, coef in body_point_coefficients(x, y).items():
+            idx = self.role_indices(role)
+            if not idx:
+                if coef != 0 or role == "heave":
+                    raise ModelError(f"body point ({x}, {y}): the model has no {role} DOF")
+                continue
+            row[idx[0]] = coef
+        return row
 
     def has_role(self, role: str) -> bool:
         """Whether some degree of freedom plays ``role``.

@@ -26,7 +26,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.elements.base import check_positive
-from hiirs.mechanics.model import Cylinder, MechanicalModel
+from hiirs.mechanics.model import Cylinder, MechanicalModel, body_point_coefficients
 
 __all__ = ["Strut", "RigidBody", "Vehicle", "vehicle_model", "BODY_ROLES"]
 
@@ -193,7 +193,7 @@ class Vehicle:
         """
         nw = len(self.struts)
         row = np.zeros(nw + len(self.body.dofs))
-        coef = {"heave": 1.0, "roll": -float(y), "pitch": -float(x)}
+        coef = body_point_coefficients(x, y)
         for k, (role, _) in enumerate(self.body.dofs):
             row[nw + k] = coef[role]
         return row
