@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-import numpy as np
 
 from hiirs.elements.base import check_positive
 from hiirs.mechanics.model import MechanicalModel

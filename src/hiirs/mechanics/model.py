@@ -8,6 +8,7 @@ import numpy as np
 
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
+from hiirs.mechanics.cylinder import Cylinder
 
 __all__ = ["Cylinder", "MechanicalModel", "StateSpace", "DOF_ROLES", "body_point_coefficients"]
 
@@ -45,37 +46,6 @@ def _frozen(a, name: str, shape: tuple[int, ...]) -> np.ndarray:
         raise ModelError(f"{name}: expected finite numbers")
     arr.setflags(write=False)
     return arr
-
-
-@dataclass(frozen=True, eq=False)
-class Cylinder:
-    """Kinematics of one cylinder: its compression is ``kinematics · y`` (m).
-
-    Parameters
-    ----------
-    name : str
-        Name of the strut the cylinder sits in.
-    kinematics : array_like
-        Row of shape ``(n_dof,)`` (or ``(n_design, n_dof)``); compression (wheel towards
-        body) is positive.
-    """
-
-    name: str
-    kinematics: np.ndarray
-
-    def __post_init__(self) -> None:
-        k = np.array(self.kinematics, dtype=np.float64)
-        if k.ndim not in (1, 2) or not np.all(np.isfinite(k)):
-            raise ModelError(f"cylinder {self.name!r}: kinematics must be a finite row (n_dof,) "
-                             "or (n_design, n_dof)")
-        k.setflags(write=False)
-        object.__setattr__(self, "kinematics", k)
-
-    def __eq__(self, other: object) -> bool:
-        return (isinstance(other, Cylinder) and self.name == other.name
-                and np.array_equal(self.kinematics, other.kinematics))
-
-    __hash__ = None  # type: ignore[assignment]
 
 
 @dataclass(frozen=True, eq=False)
@@ -296,6 +266,45 @@ class MechanicalModel:
             return self.dof_names.index(name)
         except ValueError:
             raise ModelError(f"unknown degree of freedom {name!r}; known: {list(self.dof_names)}") from None
+
+    def tyre(self, road_name: str) -> tuple[int, float | np.ndarray, float | np.ndarray]:
+        """The tyre behind a road input: the wheel it acts on and its stiffness and damping.
+
+        A road input must act on one degree of freedom only (the wheel), through the tyre
+        spring ``K_r[d, j] = k_t`` and damper ``C_r[d, j] = c_t``; the same ``k_t`` and
+        ``c_t`` are part of ``K[d, d]`` and ``C[d, d]``. For a batch the wheel must be the
+        same in every design.
+
+        Parameters
+        ----------
+        road_name : str
+            One of :attr:`road_names` (named after the strut whose wheel it drives).
+
+        Returns
+        -------
+        (int, float or numpy.ndarray, float or numpy.ndarray)
+            ``(dof index d, k_t in N/m, c_t in N·s/m)``; ``k_t`` and ``c_t`` are floats for
+            one design and arrays of the design shape for a batch.
+
+        Raises
+        ------
+        ModelError
+            For an unknown road input, or one that acts on several degrees of freedom.
+        """
+        if road_name not in self.road_names:
+            raise ModelError(f"unknown strut {road_name!r}; known: {list(self.road_names)}")
+        j = self.road_names.index(road_name)
+        kcol, ccol = self.road_stiffness[..., j], self.road_damping[..., j]
+        acts = np.reshape((kcol != 0) | (ccol != 0), (-1, self.n_dof))
+        rows = np.flatnonzero(np.any(acts, axis=0))
+        if rows.size != 1:
+            raise ModelError(f"road input {road_name!r} acts on {rows.size} degrees of freedom; "
+                             "a tyre needs one wheel per road input")
+        d = int(rows[0])
+        kt, ct = kcol[..., d], ccol[..., d]
+        if kt.ndim == 0:
+            return d, float(kt), float(ct)
+        return d, kt.copy(), ct.copy()
 
     def cylinder(self, name: str) -> Cylinder:
         """A cylinder by name.

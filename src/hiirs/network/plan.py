@@ -36,6 +36,7 @@ from hiirs.elements import element_type
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 from hiirs.network.graph import Network
+from hiirs.network.reduction import Reduction
 
 __all__ = ["EliminationPlan", "Reduction", "compile_plan", "admittance_parameters",
            "elimination_order"]
@@ -123,121 +124,6 @@ def _scalar_parameters(element: object) -> bool:
         fl = element.fluid
         values += [fl.density, fl.dynamic_viscosity, fl.bulk_modulus]
     return all(np.ndim(v) == 0 for v in values)
-
-
-@dataclass(frozen=True, eq=False)
-class Reduction:
-    """The result of running an :class:`EliminationPlan` at an array ``s`` of shape ``S``.
-
-    Attributes
-    ----------
-    plan : EliminationPlan
-    s : numpy.ndarray
-        Complex frequencies, shape ``S``.
-    port_admittance : numpy.ndarray
-        ``S + (n_port, n_port)``: flow injected at each port per unit port pressure, all
-        internal nodes free of injection.
-    log_pivots : numpy.ndarray
-        ``S``, complex: ``log det Y_ii`` (imaginary part modulo 2π), NaN where a pivot
-        vanished or was not finite.
-    branch_parameters : numpy.ndarray
-        ``(4,) + S + (n_branch,)``: ``y_ii, y_io, y_oi, y_oo`` of every branch.
-    shunt_admittance : numpy.ndarray
-        ``S + (n_shunt,)``.
-    """
-
-    plan: "EliminationPlan"
-    s: np.ndarray
-    port_admittance: np.ndarray
-    log_pivots: np.ndarray
-    branch_parameters: np.ndarray
-    shunt_admittance: np.ndarray
-    _entries: tuple
-
-    @property
-    def network(self) -> Network:
-        """The network that was reduced."""
-        return self.plan.network
-
-    def node_pressures(self, port_pressures: np.ndarray) -> np.ndarray:
-        """Pressure of every node for given port pressures (back substitution).
-
-        Parameters
-        ----------
-        port_pressures : numpy.ndarray
-            ``S + (n_port,)`` or ``S + (n_port, m)`` (``m`` excitations at once).
-
-        Returns
-        -------
-        numpy.ndarray
-            ``S + (N,)`` or ``S + (N, m)``, nodes in :attr:`Network.all_nodes` order.
-        """
-        plan = self.plan
-        p = np.asarray(port_pressures, dtype=np.complex128)
-        npt = plan.n_ports
-        nd = self.s.ndim
-        vec = p.shape[nd:] == (npt,)
-        if vec:
-            p = p[..., None]
-        if p.shape[nd:nd + 1] != (npt,):
-            raise ModelError(f"port_pressures: shape {p.shape} does not end in ({npt},) or ({npt}, m)")
-        out = np.zeros(np.broadcast_shapes(p.shape[:-2], self.s.shape) + (plan.n_nodes, p.shape[-1]),
-                       dtype=np.complex128)
-        out[..., :npt, :] = p
-        e = self._entries
-        for k, pivot, row in reversed(plan.steps):
-            acc = 0.0
-            for j, idx in row:
-                acc = acc + np.asarray(e[idx])[..., None] * out[..., j, :]
-            out[..., k, :] = -acc / np.asarray(e[pivot])[..., None]
-        return out[..., 0] if vec else out
-
-    def branch_flows(self, node_pressures: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Inlet and outlet flow of every branch.
-
-        Parameters
-        ----------
-        node_pressures : numpy.ndarray
-            ``S + (N,)`` or ``S + (N, m)`` from :meth:`node_pressures`.
-
-        Returns
-        -------
-        inlet, outlet : numpy.ndarray
-            Each ``S + (n_branch,)`` or ``S + (n_branch, m)``: the flow entering each
-            branch at its inlet and the flow leaving it at its outlet.
-        """
-        p = np.asarray(node_pressures, dtype=np.complex128)
-        vec = p.ndim == self.s.ndim + 1
-        if vec:
-            p = p[..., None]
-        plan = self.plan
-        pi, po = p[..., plan.branch_inlets, :], p[..., plan.branch_outlets, :]
-        yii, yio, yoi, yoo = (y[..., None] for y in self.branch_parameters)
-        q_in = yii * pi + yio * po
-        q_out = -(yoi * pi + yoo * po)
-        if vec:
-            return q_in[..., 0], q_out[..., 0]
-        return q_in, q_out
-
-    def shunt_flows(self, node_pressures: np.ndarray) -> np.ndarray:
-        """Flow into every shunt, ``S + (n_shunt,)`` or ``S + (n_shunt, m)``, in m³/s.
-
-        Parameters
-        ----------
-        node_pressures : numpy.ndarray
-            ``S + (N,)`` or ``S + (N, m)`` from :meth:`node_pressures` (Pa).
-
-        Returns
-        -------
-        numpy.ndarray
-            ``Y_shunt p`` at each shunt's node, in the order of ``network.shunts``.
-        """
-        p = np.asarray(node_pressures, dtype=np.complex128)
-        vec = p.ndim == self.s.ndim + 1
-        if vec:
-            p = p[..., None]
-        q = self.shunt_admittance[..., None] * p[..., self.plan.shunt_nodes, :]
-        return q[..., 0] if vec else q
 
 
 @dataclass(frozen=True, eq=False)

@@ -1,0 +1,59 @@
+"""The architecture's promises, checked on the source: one place per concept, small modules."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "hiirs"
+MODULES = sorted(p for p in SRC.rglob("*.py"))
+#: The half car's names may appear only where the half car is defined.
+HALF_CAR_HOME = {SRC / "mechanics" / "halfcar.py", SRC / "models.py"}
+HALF_CAR_LITERALS = re.compile(r"""(?<!side=)["'](y_b|theta|y_wl|y_wr|left|right|left_upper|left_lower|"""
+                               r"""right_upper|right_lower)["']""")
+#: Code (not prose): strip docstrings and comments before looking.
+_DOC = re.compile(r'("""|\'\'\')(?:.|\n)*?\1')
+MAX_LINES = 400
+
+
+def _code(path: Path) -> str:
+    text = _DOC.sub("", path.read_text("utf-8"))
+    return "\n".join(line.split("#", 1)[0] for line in text.splitlines())
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(SRC)))
+def test_module_is_small(path):
+    n = len(path.read_text("utf-8").splitlines())
+    assert n <= MAX_LINES, f"{path.relative_to(SRC)} has {n} lines (limit {MAX_LINES}): split it by concept"
+
+
+@pytest.mark.parametrize("path", [p for p in MODULES if p not in HALF_CAR_HOME],
+                         ids=lambda p: str(p.relative_to(SRC)))
+def test_half_car_names_only_in_the_half_car_builder(path):
+    found = sorted({m.group(0) for m in HALF_CAR_LITERALS.finditer(_code(path))})
+    assert not found, f"{path.relative_to(SRC)} names half-car DOFs or struts {found}; use the model's roles and names"
+
+
+def test_no_name_prefix_recognition_and_one_speed_conversion():
+    offenders = []
+    for path in MODULES:
+        code = _code(path)
+        if re.search(r"""startswith\(\s*["']leak_""", code) or re.search(r"""\[\s*5\s*:\s*\]""", code):
+            offenders.append(f"{path.relative_to(SRC)}: leakage recognised by its name")
+        if re.search(r"/\s*3\.6\b", code) and path != SRC / "road" / "speed.py":
+            offenders.append(f"{path.relative_to(SRC)}: inline km/h conversion (use hiirs.road.speed.kmh_to_ms)")
+        if re.search(r"isinstance\([^)]*\b(Pipeline|Resistance|Leakage|Accumulator|Compliance|MotorGenerator)\b", code) \
+                and path.parent != SRC / "elements":
+            offenders.append(f"{path.relative_to(SRC)}: switches on an element class (ask its TYPE)")
+    assert not offenders, "\n".join(offenders)
+
+
+def test_the_checks_can_fail(tmp_path):
+    bad = tmp_path / "m.py"
+    bad.write_text('"""doc "y_b" is fine here."""\nx = "theta"  # and "left" here\nv = d / 3.6\n'
+                   'i = np.searchsorted(a, v, side="right")\n', "utf-8")
+    code = _code(bad)
+    assert {m.group(0) for m in HALF_CAR_LITERALS.finditer(code)} == {'"theta"'}
+    assert re.search(r"/\s*3\.6\b", code)
