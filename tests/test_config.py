@@ -251,3 +251,86 @@ def test_percent_is_a_dimensionless_fraction():
 def test_dimensionless_ratio_is_not_a_length():
     with pytest.raises(ConfigError, match=r"components\.line\.length"):
         parse_config(_tree_with("components.line.length", "1 mm/m"))
+
+
+# ----------------------------------------------------------- one declaration per concept
+
+
+def test_component_types_are_the_element_declarations():
+    from hiirs.config.schema import COMPONENT_TYPES, FIELDS
+    from hiirs.elements import ELEMENT_TYPES
+    from hiirs.elements.fluid import FLUID_FIELDS
+
+    assert set(COMPONENT_TYPES) == set(ELEMENT_TYPES)
+    for name, cls in ELEMENT_TYPES.items():
+        assert COMPONENT_TYPES[name] == {f.name: (f.unit, f.config_bound) for f in cls.TYPE.fields}
+    assert FIELDS["fluid"] == {f.name: (f.unit, f.config_bound) for f in FLUID_FIELDS}
+    # a file never writes infinity: the motor's open circuit is not a configuration value
+    assert COMPONENT_TYPES["motor"]["load_resistance"] == ("ohm", "nonnegative")
+
+
+def test_chamber_ports_are_derived_from_the_cylinder_names():
+    from hiirs.config import chamber_ports
+    from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
+
+    assert chamber_ports(("a", "b")) == {"a_upper": ("a", "upper_area", 1), "a_lower": ("a", "lower_area", -1),
+                                         "b_upper": ("b", "upper_area", 1), "b_lower": ("b", "lower_area", -1)}
+    cfg = load_config()
+    names = tuple(name for name, _ in cfg.cylinders)
+    assert names == HALF_CAR_STRUTS
+    ports = chamber_ports(names)
+    assert cfg.network.ports == tuple(ports)
+    assert [(c.node, c.cylinder, c.orientation) for c in cfg.chambers] == \
+        [(p, cyl, o) for p, (cyl, _, o) in ports.items()]
+    for c in cfg.chambers:
+        assert c.area == getattr(cfg.cylinder(c.cylinder), ports[c.node][1])
+
+
+def test_leakage_branches_are_named_by_one_function():
+    from hiirs.config import leakage_branch_name
+    from hiirs.elements import Leakage
+
+    cfg = load_config()
+    branches = {b.name: b for b in cfg.network.branches}
+    for name, cyl in cfg.cylinders:
+        b = branches[leakage_branch_name(name)]
+        assert type(b.element) is Leakage
+        assert b.element.resistance == cyl.leakage_resistance
+    assert leakage_branch_name("front") == "leak_front"
+
+
+def test_leakage_is_a_series_component_type():
+    tree = read_preset("paper")
+    tree["components"]["bypass"] = {"type": "leakage", "resistance": "1e13 Pa*s/m^3"}
+    tree["circuit"]["elements"] = [{"name": "bypass", "component": "bypass",
+                                    "from": "left_upper", "to": "right_upper"}]
+    cfg = parse_config(tree)
+    assert cfg.component("bypass").resistance == 1e13
+    assert "bypass" in {b.name for b in cfg.network.branches}
+    tree["circuit"]["elements"] = [{"name": "bypass", "component": "bypass", "at": "left_upper"}]
+    with pytest.raises(ConfigError, match=r"circuit\.elements\.0\.at"):
+        parse_config(tree)
+
+
+def test_unknown_component_or_cylinder_is_a_config_error_listing_the_names():
+    cfg = load_config()
+    with pytest.raises(ConfigError) as info:
+        cfg.component("nope")
+    assert info.value.key == "components.nope"
+    for name, _ in cfg.components:
+        assert repr(name) in str(info.value)
+    with pytest.raises(ConfigError) as info:
+        cfg.cylinder("middle")
+    assert info.value.key == "cylinders.middle"
+    for name, _ in cfg.cylinders:
+        assert repr(name) in str(info.value)
+
+
+@pytest.mark.parametrize("low, high", [("10 Hz", "10 Hz"), ("10 Hz", "5 Hz")])
+def test_a_bad_band_is_a_config_error(low, high):
+    tree = _tree_with("analysis.band_low", low)
+    tree["analysis"]["band_high"] = high
+    with pytest.raises(ConfigError) as info:
+        parse_config(tree)
+    assert info.value.key == "analysis.band_high"
+    assert info.value.value == high

@@ -1,12 +1,15 @@
 """Configuration files: TOML with units, validated into immutable SI values."""
 
+from hiirs.config.circuit import leakage_branch_name
 from hiirs.config.loader import (PRESETS, apply_override, build_system, build_traditional,
-                                 load_config, parse_config, read_preset, with_overrides)
+                                 load_config, parse_config, read_preset, read_toml, with_overrides)
+from hiirs.config.schema import chamber_ports
 from hiirs.config.model import (AnalysisSettings, Assumption, Config, CylinderSpec, RoadSettings,
                                 TraditionalSuspension)
 
 __all__ = [
     "PRESETS", "AnalysisSettings", "Assumption", "Config", "CylinderSpec", "RoadSettings",
     "TraditionalSuspension", "apply_override", "build_system", "build_traditional",
-    "load_config", "parse_config", "read_preset", "with_overrides",
+    "chamber_ports", "leakage_branch_name", "load_config", "parse_config", "read_preset", "read_toml",
+    "with_overrides",
 ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hiirs.elements import Fluid
+from hiirs.errors import ConfigError
 from hiirs.mechanics import HalfCar
 from hiirs.network import Network
 from hiirs.system import Chamber
@@ -124,13 +125,14 @@ class Config:
 
         Raises
         ------
-        KeyError
-            If there is no component of that name.
+        ConfigError
+            If there is no component of that name; keyed ``components.<name>``, the
+            message lists the known names.
         """
-        return dict(self.components)[name]
+        return _lookup(self.components, "components", name)
 
     def cylinder(self, name: str) -> CylinderSpec:
-        """A cylinder by name (``"left"``, ``"right"``).
+        """A cylinder by name (a key of ``[cylinders]``).
 
         Parameters
         ----------
@@ -143,7 +145,15 @@ class Config:
 
         Raises
         ------
-        KeyError
-            If there is no cylinder of that name.
+        ConfigError
+            If there is no cylinder of that name; keyed ``cylinders.<name>``, the message
+            lists the known names.
         """
-        return dict(self.cylinders)[name]
+        return _lookup(self.cylinders, "cylinders", name)
+
+
+def _lookup(pairs: tuple[tuple[str, object], ...], table: str, name: str):
+    for key, value in pairs:
+        if key == name:
+            return value
+    raise ConfigError(f"{table}.{name}", name, f"a name in [{table}], one of {[k for k, _ in pairs]}")

@@ -2,14 +2,35 @@
 
 A field is ``(unit, bound)``: ``unit`` is the SI unit in pint syntax (``None`` for a
 string), ``bound`` one of ``"positive"``, ``"nonnegative"``, ``"fraction"`` (in (0, 1]),
-``"any"``.
+or the allowed strings joined by ``|``.
+
+The fields of the component types and of the fluid are not written here: they are read
+from the element declarations (:data:`hiirs.elements.ELEMENT_TYPES`,
+:data:`hiirs.elements.fluid.FLUID_FIELDS`), the one place that states them. The names
+of the wheel stations and cylinders are the half car's struts
+(:data:`hiirs.mechanics.halfcar.HALF_CAR_STRUTS`); the chamber ports are derived from
+the cylinder names by :func:`chamber_ports`.
 """
 
 from __future__ import annotations
 
-__all__ = ["FIELDS", "COMPONENT_TYPES", "CHAMBERS"]
+from collections.abc import Iterable
+
+from hiirs.elements import ELEMENT_TYPES
+from hiirs.elements.declaration import Field as ElementField
+from hiirs.elements.fluid import FLUID_FIELDS
+from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
+
+__all__ = ["FIELDS", "COMPONENT_TYPES", "CHAMBERS", "CYLINDER_NAMES", "WHEEL_NAMES",
+           "CHAMBER_ENDS", "chamber_ports"]
 
 Field = tuple[str | None, str]
+
+
+def _spec(fields: Iterable[ElementField]) -> dict[str, Field]:
+    """``name -> (unit, bound as a file checks it)`` of declared fields."""
+    return {f.name: (f.unit, f.config_bound) for f in fields}
+
 
 FIELDS: dict[str, dict[str, Field]] = {
     "vehicle": {
@@ -27,11 +48,7 @@ FIELDS: dict[str, dict[str, Field]] = {
         "spring_stiffness": ("N/m", "positive"),
         "damper": ("N*s/m", "positive"),
     },
-    "fluid": {
-        "density": ("kg/m**3", "positive"),
-        "dynamic_viscosity": ("Pa*s", "nonnegative"),
-        "bulk_modulus": ("Pa", "positive"),
-    },
+    "fluid": _spec(FLUID_FIELDS),
     "cylinder": {
         "upper_area": ("m**2", "positive"),
         "lower_area": ("m**2", "positive"),
@@ -49,45 +66,42 @@ FIELDS: dict[str, dict[str, Field]] = {
     },
 }
 
-#: component type -> its fields
+#: component type -> its fields, from the element declarations (every element type,
+#: series or shunt, may be a component)
 COMPONENT_TYPES: dict[str, dict[str, Field]] = {
-    "pipeline": {
-        "length": ("m", "positive"),
-        "inner_diameter": ("m", "positive"),
-        "wall_thickness": ("m", "positive"),
-        "wall_modulus": ("Pa", "positive"),
-    },
-    "resistance": {
-        "resistance": ("Pa*s/m**3", "positive"),
-    },
-    "accumulator": {
-        "precharge_pressure": ("Pa", "positive"),
-        "precharge_volume": ("m**3", "positive"),
-        "mean_pressure": ("Pa", "positive"),
-        "polytropic_index": ("dimensionless", "positive"),
-        "valve_resistance": ("Pa*s/m**3", "nonnegative"),
-    },
-    "compliance": {
-        "volume": ("m**3", "positive"),
-        "bulk_modulus": ("Pa", "positive"),
-    },
-    "motor": {
-        "displacement": ("m**3/revolution", "positive"),
-        "inertia": ("kg*m**2", "nonnegative"),
-        "torque_constant": ("N*m/A", "positive"),
-        "speed_constant": ("V*s/rad", "positive"),
-        "load_resistance": ("ohm", "nonnegative"),
-        "internal_resistance": ("ohm", "nonnegative"),
-        "volumetric_efficiency": ("dimensionless", "fraction"),
-        "total_efficiency": ("dimensionless", "fraction"),
-        "leakage_path": (None, "drain|outlet"),
-    },
+    name: _spec(cls.TYPE.fields) for name, cls in ELEMENT_TYPES.items()
 }
 
-#: chamber port names, their cylinder and orientation (+1 shrinks under compression)
-CHAMBERS: dict[str, tuple[str, str, int]] = {
-    "left_upper": ("left", "upper_area", 1),
-    "left_lower": ("left", "lower_area", -1),
-    "right_upper": ("right", "upper_area", 1),
-    "right_lower": ("right", "lower_area", -1),
-}
+#: ``[vehicle.<name>]`` wheel stations and ``[cylinders.<name>]`` cylinders: the half car's struts
+WHEEL_NAMES: tuple[str, ...] = HALF_CAR_STRUTS
+CYLINDER_NAMES: tuple[str, ...] = HALF_CAR_STRUTS
+
+#: the two chambers of a double-acting cylinder: port suffix, area field, orientation
+#: (+1: the chamber shrinks when the cylinder is compressed)
+CHAMBER_ENDS: tuple[tuple[str, str, int], ...] = (("upper", "upper_area", 1),
+                                                  ("lower", "lower_area", -1))
+
+
+def chamber_ports(cylinders: Iterable[str]) -> dict[str, tuple[str, str, int]]:
+    """The chamber ports of a set of cylinders, the one place that names them.
+
+    Parameters
+    ----------
+    cylinders : iterable of str
+        Cylinder names, in order (the keys of ``[cylinders]``).
+
+    Returns
+    -------
+    dict
+        Port name (``f"{cylinder}_upper"``, ``f"{cylinder}_lower"``) -> ``(cylinder, area
+        field of the cylinder, orientation)``, orientation ``+1`` for the upper chamber
+        (it shrinks under compression) and ``-1`` for the lower one; ports in cylinder
+        order, upper before lower.
+    """
+    return {f"{cyl}_{suffix}": (cyl, area, orient)
+            for cyl in cylinders for suffix, area, orient in CHAMBER_ENDS}
+
+
+#: the chamber ports of the half car's cylinders (a configuration's own ports are
+#: ``chamber_ports`` of its cylinder names; ``Config.chambers`` holds them)
+CHAMBERS: dict[str, tuple[str, str, int]] = chamber_ports(CYLINDER_NAMES)

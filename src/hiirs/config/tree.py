@@ -1,0 +1,160 @@
+"""Configuration trees: reading TOML, the built-in presets, layering and overrides.
+
+A tree is a TOML document as parsed by :mod:`tomllib`, units still as written. A file
+that starts with ``base = "paper"`` is laid over the built-in preset of that name
+(:func:`merge_trees`: tables merge key by key, arrays are replaced); ``--set
+dotted.key=value`` assignments are applied by :func:`apply_override`.
+"""
+
+from __future__ import annotations
+
+import copy
+import tomllib
+from collections.abc import Mapping
+from importlib import resources
+from pathlib import Path
+
+from hiirs.errors import ConfigError
+
+__all__ = ["PRESETS", "read_preset", "read_toml", "merge_trees", "apply_override"]
+
+PRESETS = ("paper",)
+
+
+def read_preset(name: str) -> dict:
+    """The raw tree of a built-in preset (``"paper"``).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`PRESETS`.
+
+    Returns
+    -------
+    dict
+        The preset's TOML document as parsed by :mod:`tomllib` (units still as written).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown preset.
+    """
+    if name not in PRESETS:
+        raise ConfigError("base", name, f"one of {list(PRESETS)}")
+    text = resources.files("hiirs.presets").joinpath(f"{name}.toml").read_text("utf-8")
+    return tomllib.loads(text)
+
+
+def read_toml(path: str | Path, key: str) -> dict:
+    """Read a TOML file; an unreadable or invalid file raises :class:`ConfigError`.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    key : str
+        What names the file in error messages (``"--config"``, ``"--spec"``).
+
+    Returns
+    -------
+    dict
+        The parsed tree.
+    """
+    try:
+        text = Path(path).read_text("utf-8")
+    except OSError as exc:
+        raise ConfigError(key, str(path), f"a readable file ({exc.strerror})") from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(key, str(path), f"valid TOML ({exc})") from None
+
+
+def merge_trees(base: Mapping, over: Mapping) -> dict:
+    """``over`` laid over ``base``: tables merge key by key, every other value is replaced.
+
+    Parameters
+    ----------
+    base : mapping
+        The lower layer (not modified).
+    over : mapping
+        The upper layer (not modified).
+
+    Returns
+    -------
+    dict
+        A new tree (deep copies of both layers' values).
+    """
+    out = copy.deepcopy(dict(base))
+    for k, v in over.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), dict):
+            out[k] = merge_trees(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _parse_value(text: str):
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
+
+
+def apply_override(tree: dict, assignment: str) -> dict:
+    """Return a copy of ``tree`` with ``dotted.key=value`` set.
+
+    The value is read as a TOML value when it is one (``1.5``, ``"0.8 MPa"``, ``[1, 2]``)
+    and as a string otherwise (``0.8 MPa``). Integers index arrays
+    (``circuit.chains.0.segments``).
+
+    Parameters
+    ----------
+    tree : dict
+        Configuration tree (as read by :mod:`tomllib`); not modified.
+    assignment : str
+        ``dotted.key=value``; missing tables along the key are created, array indices
+        must exist.
+
+    Returns
+    -------
+    dict
+        A deep copy of ``tree`` with the value set.
+
+    Raises
+    ------
+    ConfigError
+        For a malformed assignment, an index out of range or a key below a non-table value.
+    """
+    if "=" not in assignment:
+        raise ConfigError("--set", assignment, "dotted.key=value")
+    key, _, text = assignment.partition("=")
+    key = key.strip()
+    parts = key.split(".")
+    if not key or any(not p for p in parts):
+        raise ConfigError("--set", assignment, "dotted.key=value with a non-empty key")
+    out = copy.deepcopy(tree)
+    node = out
+    for depth, p in enumerate(parts[:-1]):
+        where = ".".join(parts[: depth + 1])
+        if isinstance(node, list):
+            if not p.isdigit() or int(p) >= len(node):
+                raise ConfigError(key, text, f"an index below {len(node)} at {where!r}")
+            node = node[int(p)]
+        elif isinstance(node, dict):
+            if p not in node:
+                node[p] = {}
+            node = node[p]
+        else:
+            raise ConfigError(key, text, f"a table at {where!r}")
+    last = parts[-1]
+    value = _parse_value(text.strip())
+    if isinstance(node, list):
+        if not last.isdigit() or int(last) >= len(node):
+            raise ConfigError(key, text, f"an index below {len(node)}")
+        node[int(last)] = value
+    elif isinstance(node, dict):
+        node[last] = value
+    else:
+        raise ConfigError(key, text, "a key inside a table")
+    return out
