@@ -122,3 +122,24 @@ def test_console_script_bad_config_and_show(tmp_path):
                         cwd=tmp_path, env=env, timeout=120)
     assert ok.returncode == 0, ok.stderr
     assert tomllib.loads(ok.stdout)["meta"]["name"] == "paper"
+
+
+def test_frf_png_of_the_traditional_car_labels_rotations_by_role(tmp_path, monkeypatch):
+    import hiirs.plotting as plotting
+
+    seen = {}
+    real = plotting.plot_frf
+
+    def spy(response, path, *, kind="displacement", outputs=None, title="", rotations=()):
+        seen["rotations"] = rotations
+        real(response, path, kind=kind, outputs=outputs, title=title, rotations=rotations)
+
+    import hiirs.cli.cmd_frf as cmd_frf
+
+    monkeypatch.setattr(cmd_frf, "plot_frf", spy)
+    png = tmp_path / "t.png"
+    assert main(["frf", "--suspension", "traditional", "--out", str(tmp_path / "t.csv"), "--png", str(png),
+                 "--points", "20"]) == 0
+    mech = build_system(load_config()).mechanics
+    assert seen["rotations"] == (mech.dof_names[mech.role_index("roll")],)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

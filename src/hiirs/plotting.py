@@ -1,28 +1,80 @@
-"""Figures written as PNG files (Agg backend, atomic writes)."""
+"""Figures written as PNG files (atomic writes), made without pyplot's global state.
+
+Figures are :class:`matplotlib.figure.Figure` objects drawn on their own Agg canvas
+(:func:`new_figure`, :func:`subplots`): importing or using this module never selects a
+matplotlib backend, so a notebook's or an application's backend is left alone.
+"""
 
 from __future__ import annotations
 
 import io
 import os
+import sys
 
-import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from hiirs.io import atomic_write_bytes
 
-from hiirs.io import atomic_write_bytes  # noqa: E402
+__all__ = ["new_figure", "subplots", "save_figure", "plot_frf", "figure_png"]
 
-__all__ = ["save_figure", "plot_frf", "figure_png"]
+
+def new_figure(figsize: tuple[float, float]) -> Figure:
+    """An empty figure on its own Agg canvas (not registered with pyplot).
+
+    Parameters
+    ----------
+    figsize : tuple of float
+        Width and height in inches.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=figsize)
+    FigureCanvasAgg(fig)
+    return fig
+
+
+def subplots(nrows: int = 1, ncols: int = 1, *, figsize: tuple[float, float],
+             sharex: bool = False, sharey: bool = False, squeeze: bool = True):
+    """A figure and a grid of axes, as :func:`matplotlib.pyplot.subplots` without pyplot.
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        Grid shape.
+    figsize : tuple of float
+        Width and height in inches.
+    sharex, sharey : bool
+        Share the x (y) axis between the axes.
+    squeeze : bool
+        As in :meth:`matplotlib.figure.Figure.subplots` (``False``: always a 2-D array).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    axes : matplotlib.axes.Axes or numpy.ndarray of Axes
+    """
+    fig = new_figure(figsize)
+    axes = fig.subplots(nrows, ncols, sharex=sharex, sharey=sharey, squeeze=squeeze)
+    return fig, axes
+
+
+def _release(fig) -> None:
+    """Forget a figure that pyplot manages (figures of :func:`new_figure` have no manager)."""
+    if getattr(fig.canvas, "manager", None) is not None and "matplotlib.pyplot" in sys.modules:
+        sys.modules["matplotlib.pyplot"].close(fig)
 
 
 def figure_png(fig) -> bytes:
-    """Render a figure to PNG bytes (fixed metadata, so equal figures give equal bytes) and close it.
+    """Render a figure to PNG bytes (fixed metadata, so equal figures give equal bytes).
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-        Figure to render at 110 dpi (closed afterwards).
+        Figure to render at 110 dpi; a figure that pyplot manages is closed afterwards.
 
     Returns
     -------
@@ -31,25 +83,29 @@ def figure_png(fig) -> bytes:
     """
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
-    plt.close(fig)
+    _release(fig)
     return buf.getvalue()
 
 
 def save_figure(fig, path: str | os.PathLike) -> None:
-    """Write a figure as PNG atomically and close it.
+    """Write a figure as PNG atomically.
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-        Figure to render (closed afterwards).
+        Figure to render (a figure that pyplot manages is closed afterwards).
     path : str or path-like
         PNG file to write (parent folders are created).
     """
     atomic_write_bytes(path, figure_png(fig))
 
 
+_POWER_OF_S = {"displacement": 0, "velocity": 1, "acceleration": 2}
+
+
 def plot_frf(response, path: str | os.PathLike, *, kind: str = "displacement",
-             outputs: tuple[str, ...] | None = None, title: str = "") -> None:
+             outputs: tuple[str, ...] | None = None, title: str = "",
+             rotations: tuple[str, ...] = ()) -> None:
     """Plot magnitudes of DOF transfer functions from each road input.
 
     Parameters
@@ -61,17 +117,19 @@ def plot_frf(response, path: str | os.PathLike, *, kind: str = "displacement",
     outputs : tuple of str, optional
         DOF names; all when omitted.
     title : str
+    rotations : tuple of str
+        Names of the DOFs that are rotations (labelled in rad/m; the others in m/m),
+        e.g. those of the model's ``roll`` and ``pitch`` roles.
     """
     names = outputs or response.dof_names
     f = response.frequency_hz
-    fig, axes = plt.subplots(len(names), 1, figsize=(7, 2.2 * len(names)), sharex=True,
-                             squeeze=False)
+    fig, axes = subplots(len(names), 1, figsize=(7, 2.2 * len(names)), sharex=True, squeeze=False)
     for ax, name in zip(axes[:, 0], names):
         h = response.dof(name, kind)
         for j, road in enumerate(response.road_names):
             ax.loglog(f, np.abs(h[:, j]), label=f"from {road} road")
-        unit = "rad/m" if name == "theta" else "m/m"
-        ax.set_ylabel(f"|{name}| [{unit}·s^-{ {'displacement': 0, 'velocity': 1, 'acceleration': 2}[kind]}]"
+        unit = "rad/m" if name in rotations else "m/m"
+        ax.set_ylabel(f"|{name}| [{unit}·s^-{ _POWER_OF_S[kind]}]"
                       if kind != "displacement" else f"|{name}| [{unit}]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
@@ -80,3 +138,13 @@ def plot_frf(response, path: str | os.PathLike, *, kind: str = "displacement",
         axes[0, 0].set_title(title)
     fig.tight_layout()
     save_figure(fig, path)
+
+
+def __getattr__(name: str):
+    # ``from hiirs.plotting import plt`` (older figure modules): pyplot itself, imported on
+    # demand; importing it does not select a backend. New code uses :func:`subplots`.
+    if name == "plt":
+        import matplotlib.pyplot
+
+        return matplotlib.pyplot
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

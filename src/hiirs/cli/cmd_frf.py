@@ -9,8 +9,11 @@ from hiirs.config import build_system, build_traditional
 from hiirs.plotting import plot_frf
 from hiirs.system import frequency_response
 
+#: body roles whose DOFs are rotations (plotted in rad per m of road)
+ROTATION_ROLES = ("roll", "pitch")
+
 NAME = "frf"
-HELP = "frequency response to the left and right road inputs"
+HELP = "frequency response to every road input"
 
 
 def register(sub, parent) -> None:
@@ -33,6 +36,9 @@ def run(args) -> int:
     resp = frequency_response(system, 2j * np.pi * f)
     resp.to_csv(args.out, kinds=(args.kind,))
     if args.png:
-        plot_frf(resp, args.png, kind=args.kind, title=f"{cfg.name}: {args.suspension} FRF")
+        mech = system.mechanics
+        rotations = tuple(mech.dof_names[i] for role in ROTATION_ROLES for i in mech.role_indices(role))
+        plot_frf(resp, args.png, kind=args.kind, title=f"{cfg.name}: {args.suspension} FRF",
+                 rotations=rotations)
     print(f"wrote {args.out}" + (f" and {args.png}" if args.png else ""))
     return 0

@@ -34,8 +34,36 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _file_backend() -> None:
+    """Draw with Agg in the command-line process (figures go to files only).
+
+    Left alone when ``MPLBACKEND`` names a backend, or when pyplot already has open
+    figures in this process (``main`` called from an interactive session).
+    """
+    if os.environ.get("MPLBACKEND"):
+        return
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    if pyplot is not None and pyplot.get_fignums():
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Run the command line; return the exit code (0 ok, 1 analysis failure, 2 bad input)."""
+    """Run the command line; return the exit code (0 ok, 1 analysis failure, 2 bad input).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
+    _file_backend()
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
