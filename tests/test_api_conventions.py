@@ -6,9 +6,8 @@
   keywords (checked by calling the main entry points with one);
 * frozen dataclasses really are frozen, and the arrays of results are read-only.
 
-"Public" means listed in a module's ``__all__``. ``hiirs.cli.*`` and ``hiirs.sweep.*``
-are left out here: they are covered by their own tests (``test_cli_*``,
-``test_sweep_*``).
+"Public" means listed in a module's ``__all__``; every module under ``hiirs`` is walked,
+``hiirs.cli`` and ``hiirs.sweep`` included.
 """
 
 from __future__ import annotations
@@ -28,8 +27,18 @@ import hiirs
 
 pytestmark = pytest.mark.filterwarnings("error")
 
-# Covered by their own tests (test_cli_*, test_sweep_*), not walked here.
-SKIPPED_PACKAGES = ("hiirs.cli", "hiirs.sweep")
+# Packages left out of the walk (none: the command line and the sweeps are public API too).
+SKIPPED_PACKAGES: tuple[str, ...] = ()
+#: Known gaps in undocumented parameters, expected to fail until their package is reworked.
+KNOWN_UNDOCUMENTED = {
+    name: "sweep/ being rewritten" for name in (
+        "hiirs.sweep.evaluate_designs", "hiirs.sweep.road_metrics", "hiirs.sweep.design_table",
+        "hiirs.sweep.batch.modal_metrics", "hiirs.sweep.designs.unit_to_values",
+        "hiirs.sweep.designs.grid_values", "hiirs.sweep.runner.Progress.update",
+        "hiirs.sweep.runner.evaluate_chunk", "hiirs.sweep.runner.parts_folder",
+        "hiirs.sweep.runner.read_csv", "hiirs.sweep.spec.sweepable_fields",
+    )
+}
 
 
 def _skipped(module_name: str) -> bool:
@@ -167,7 +176,19 @@ def test_the_walk_finds_the_public_api():
     assert len(names) > 100
 
 
-@pytest.mark.parametrize("qualname, func", _public_callables(), ids=[q for q, _ in _public_callables()])
+def _documented_cases():
+    for q, f in _public_callables():
+        marks = [pytest.mark.xfail(reason=KNOWN_UNDOCUMENTED[q], strict=False)] if q in KNOWN_UNDOCUMENTED else []
+        yield pytest.param(q, f, id=q, marks=marks)
+
+
+def test_the_walk_covers_the_command_line_and_the_sweeps():
+    names = {q for q, _ in _public_callables()}
+    assert {"hiirs.cli.main.main", "hiirs.cli.common.load_from_args"} <= names
+    assert any(q.startswith("hiirs.sweep.") for q in names)
+
+
+@pytest.mark.parametrize("qualname, func", list(_documented_cases()))
 def test_every_parameter_is_documented(qualname, func):
     documented = documented_parameters(func.__doc__)
     missing = [p.name for p in _signature_parameters(func) if p.name not in documented]

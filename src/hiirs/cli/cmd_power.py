@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.common import load_from_args, parse_list, print_json
 from hiirs.config import build_system
 from hiirs.energy import road_mean_power
@@ -20,7 +21,7 @@ def register(sub, parent) -> None:
     p.add_argument("--road-class", required=True, help="ISO 8608 class A..H")
     p.add_argument("--speed", required=True, help="speed(s) in km/h, comma-separated, e.g. 36,72,108")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
-                   help="left/right coherence (default: the configuration's road.coherence)")
+                   help="coherence between the road inputs (default: the configuration's road.coherence)")
     p.add_argument("--points", type=int, default=4000, help="log-spaced frequencies in the band (default 4000)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
@@ -31,19 +32,20 @@ def run(args) -> int:
     for v in speeds:
         if not v > 0:
             raise ConfigError("--speed", v, "positive speeds in km/h")
+    speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     if args.points < 16:
         raise ConfigError("--points", args.points, "at least 16")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coherence = coherence_model(cfg.road, args.coherence)
     system = build_system(cfg)
-    results = [road_mean_power(system, spectrum, coherence, v / 3.6, band=cfg.analysis.band,
-                               n_freq=args.points) for v in speeds]
+    results = [road_mean_power(system, spectrum, coherence, v, band=cfg.analysis.band,
+                               n_freq=args.points) for v in speeds_ms]
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band),
                     "speeds_kmh": speeds, "results": [r.to_dict() for r in results]})
         return 0
     print(f"Class {args.road_class} road, band {cfg.analysis.band[0]:g}-{cfg.analysis.band[1]:g} Hz, "
-          f"{args.coherence or cfg.road.coherence} left/right coherence")
+          f"{args.coherence or cfg.road.coherence} {'/'.join(system.mechanics.road_names)} coherence")
     print(f"{'speed km/h':>10} {'harvested W':>12} {'from road W':>12} {'efficiency %':>13}")
     for v, r in zip(speeds, results):
         print(f"{v:10.1f} {r.total_harvested:12.3f} {r.total_input:12.3f} {100 * r.efficiency:13.3f}")

@@ -24,7 +24,7 @@ def register(sub, parent) -> None:
     p.add_argument("--suspension", choices=("hiirs", "traditional", "both"), default="both",
                    help="which car (default both)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
-                   help="left/right road coherence (default: road.coherence of the configuration)")
+                   help="coherence between the road inputs (default: road.coherence of the configuration)")
     p.add_argument("--points", type=int, default=4000,
                    help="log-spaced frequencies over the band (default 4000)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from hiirs.road.settings import coherence_model, road_spectrum
@@ -15,8 +17,8 @@ HELP = "synthesise a random two-track ISO 8608 road profile (CSV)"
 def register(sub, parent) -> None:
     p = sub.add_parser(NAME, parents=[parent], help=HELP,
                        description="Sum of harmonics k/length with random phases and the ISO 8608 "
-                                   "spectrum of the class; left/right coherence from the "
-                                   "configuration (or --coherence). Columns x_m, left_m, right_m.")
+                                   "spectrum of the class; coherence between the two tracks from "
+                                   "the configuration (or --coherence). Columns: x_m, then one per track.")
     p.add_argument("--road-class", required=True, metavar="CLASS", help="ISO 8608 road class, A..H")
     p.add_argument("--length", type=float, default=200.0, help="profile length in m (default 200)")
     p.add_argument("--dx", type=float, default=0.05, help="sample spacing in m (default 0.05)")
@@ -27,7 +29,7 @@ def register(sub, parent) -> None:
                    help="highest spatial frequency in cycles/m, kept below the Nyquist 1/(2 dx) "
                         "(default 10)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
-                   help="left/right coherence (default: road.coherence of the configuration)")
+                   help="coherence between the two tracks (default: road.coherence of the configuration)")
     p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write")
 
 
@@ -38,6 +40,8 @@ def run(args) -> int:
     profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
                                    n_band=(args.n_min, args.n_max))
     profile.to_csv(args.out)
-    print(f"wrote {args.out}: {profile.x.size} points, RMS left {np.sqrt(np.mean(profile.left**2)):.4g} m, "
-          f"right {np.sqrt(np.mean(profile.right**2)):.4g} m")
+    # the tracks are the profile's fields other than the distance x, named by the profile
+    tracks = [(fl.name, getattr(profile, fl.name)) for fl in dataclasses.fields(profile) if fl.name != "x"]
+    print(f"wrote {args.out}: {profile.x.size} points, RMS "
+          + ", ".join(f"{name} {np.sqrt(np.mean(z**2)):.4g} m" for name, z in tracks))
     return 0
