@@ -16,7 +16,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 import hiirs  # noqa: E402
+from hiirs.outputs import transfer  # noqa: E402
 from hiirs.road import IsotropicCoherence, RoadSpectrum  # noqa: E402
+from hiirs.road.speed import kmh_to_ms  # noqa: E402
 
 
 def main(out: Path) -> None:
@@ -28,10 +30,11 @@ def main(out: Path) -> None:
     f = np.geomspace(0.3, 60.0, 1500)
     h, ht = hiirs.frequency_response(car, 2j * np.pi * f), hiirs.frequency_response(trad, 2j * np.pi * f)
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    ax.loglog(f, np.abs(h.dof("y_b", "acceleration").sum(axis=1)), label="HIIRS")
-    ax.loglog(f, np.abs(ht.dof("y_b", "acceleration").sum(axis=1)), "--", label="traditional")
+    # heave (the paper's bounce) acceleration, both tracks in phase (catalogue: hiirs.outputs)
+    ax.loglog(f, np.abs(transfer(h, car.mechanics, "heave_acc").sum(axis=1)), label="HIIRS")
+    ax.loglog(f, np.abs(transfer(ht, trad.mechanics, "heave_acc").sum(axis=1)), "--", label="traditional")
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("bounce accel. per m of road [1/s²]")
+    ax.set_ylabel("heave_acc per m of road [1/s²]")
     ax.legend()
     fig.tight_layout()
     fig.savefig(out / "quickstart_frf.png", dpi=100)
@@ -45,16 +48,16 @@ def main(out: Path) -> None:
 
     # 3. random road: Class B at 72 km/h, isotropic left/right coherence
     road, coh = RoadSpectrum.iso8608("B"), IsotropicCoherence(cfg.road.track, cfg.road.waviness)
-    r = hiirs.road_response(car, road, coh, 72 / 3.6, f, band=cfg.analysis.band)
-    print(f"Class B, 72 km/h: RMS bounce {r.bounce_rms:.3f} m/s², roll {r.roll_rms:.3f} rad/s²")
+    r = hiirs.road_response(car, road, coh, kmh_to_ms(72.0), f, band=cfg.analysis.band)
+    print(f"Class B, 72 km/h: heave_acc_rms {r.heave_acc_rms:.3f} m/s², roll_acc_rms {r.roll_acc_rms:.3f} rad/s²")
 
     # 4. harvested power: Class C at 108 km/h, and where the rest goes
-    p = hiirs.road_mean_power(car, RoadSpectrum.iso8608("C"), coh, 108 / 3.6, band=cfg.analysis.band)
+    p = hiirs.road_mean_power(car, RoadSpectrum.iso8608("C"), coh, kmh_to_ms(108.0), band=cfg.analysis.band)
     print(f"Class C, 108 km/h: harvested {p.total_harvested:.1f} W of {p.total_input:.0f} W from the road")
 
     # 5. a variant: stiffer high-pressure accumulator
     stiff = hiirs.build_system(hiirs.with_overrides(cfg, ['components.ha.mean_pressure="3 MPa"']))
-    p2 = hiirs.road_mean_power(stiff, RoadSpectrum.iso8608("C"), coh, 108 / 3.6, band=cfg.analysis.band)
+    p2 = hiirs.road_mean_power(stiff, RoadSpectrum.iso8608("C"), coh, kmh_to_ms(108.0), band=cfg.analysis.band)
     print(f"  with ha at 3 MPa: {p2.total_harvested:.1f} W")
 
 

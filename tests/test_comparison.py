@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from hiirs.analysis.comparison import (PAPER_TABLE5, PAPER_TABLE6, compare,
-                                       paper_class_ratio_violations)
+from hiirs import paperdata
+from hiirs.analysis.comparison import compare, paper_class_ratio_violations
 from hiirs.analysis.figures_road import write_road_figures
 from hiirs.analysis.random_response import frequency_grid
 from hiirs.config import load_config
@@ -36,48 +36,50 @@ def test_table_shapes(comp):
 
 def test_class_ratio_rows_are_exactly_two(comp):
     for v in SPEEDS:
-        for q in ("bounce_rms", "roll_rms"):
-            row = comp.table5.row(f"{q}_C/B", "hiirs", "C/B", v)
-            np.testing.assert_allclose(row.computed, 2.0, rtol=1e-12, atol=0)
+        for q in ("heave_acc_rms", "roll_acc_rms"):
+            row = comp.cell("table5", f"{q}_C/B", "hiirs", "C/B", v)
+            np.testing.assert_allclose(row["computed"], 2.0, rtol=1e-12, atol=0)
 
 
 def test_paper_class_ratio_flags():
     viol = paper_class_ratio_violations()
     flagged = {k for k, (_, bad) in viol.items() if bad}
-    assert flagged == {("bounce_rms", 36.0), ("bounce_rms", 72.0), ("roll_rms", 36.0), ("roll_rms", 72.0)}
-    np.testing.assert_allclose(viol[("bounce_rms", 72.0)][0], 4.0, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(viol[("roll_rms", 108.0)][0], 0.2059 / 0.1029, rtol=1e-12, atol=0)
+    assert flagged == {("heave_acc_rms", 36.0), ("heave_acc_rms", 72.0), ("roll_acc_rms", 36.0),
+                       ("roll_acc_rms", 72.0)}
+    np.testing.assert_allclose(viol[("heave_acc_rms", 72.0)][0], 4.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(viol[("roll_acc_rms", 108.0)][0], 0.2059 / 0.1029, rtol=1e-12, atol=0)
 
 
 def test_flags_in_table5(comp):
-    for v, q in ((36.0, "bounce_rms"), (72.0, "roll_rms")):
-        assert "violates" in comp.table5.row(f"{q}_C/B", "hiirs", "C/B", v).note
-    assert comp.table5.row("bounce_rms_C/B", "hiirs", "C/B", 108.0).note == ""
+    for v, q in ((36.0, "heave_acc_rms"), (72.0, "roll_acc_rms")):
+        assert "violates" in comp.cell("table5", f"{q}_C/B", "hiirs", "C/B", v)["flag"]
+    assert comp.cell("table5", "heave_acc_rms_C/B", "hiirs", "C/B", 108.0)["flag"] == ""
 
 
 def test_reference_values_side_by_side(comp):
-    row = comp.table5.row("bounce_rms", "hiirs", "C", 72.0)
-    assert row.paper == PAPER_TABLE5[("C", 72.0)]["bounce_rms"]
-    np.testing.assert_allclose(row.rel_diff, row.computed / row.paper - 1, rtol=1e-14, atol=0)
-    trow = comp.table6.row("roll_rms", "traditional", "B", 108.0)
-    assert trow.paper == PAPER_TABLE6[("traditional", 108.0)]["roll_rms"]
+    row = comp.cell("table5", "heave_acc_rms", "hiirs", "C", 72.0)
+    assert row["paper"] == paperdata.TABLE5[("C", 72.0)]["heave_acc_rms"]
+    np.testing.assert_allclose(row["rel_diff"], row["computed"] / row["paper"] - 1, rtol=1e-14, atol=0)
+    trow = comp.cell("table6", "roll_acc_rms", "traditional", "B", 108.0)
+    assert trow["paper"] == paperdata.TABLE6[("traditional", 108.0)]["roll_acc_rms"]
     # the HIIRS rows of Table 6 repeat the Class-B rows of Table 5
     for v in SPEEDS:
-        for q in ("bounce_rms", "roll_rms", "bounce_peak_hz", "roll_peak_hz"):
-            assert comp.table6.row(q, "hiirs", "B", v).computed == comp.table5.row(q, "hiirs", "B", v).computed
+        for q in paperdata.TABLE56_QUANTITIES:
+            assert comp.cell("table6", q, "hiirs", "B", v)["computed"] == \
+                comp.cell("table5", q, "hiirs", "B", v)["computed"]
 
 
 def test_reduction_rows(comp):
-    r = comp.table6.row("bounce_rms_reduction_pct", "hiirs vs traditional", "B", 72.0)
-    np.testing.assert_allclose(r.paper, 100 * (0.0342 - 0.0120) / 0.0342, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(r.paper, 64.91, rtol=0, atol=5e-3)
-    h = comp.responses[("hiirs", "B", 72.0)].bounce_rms
-    t = comp.responses[("traditional", "B", 72.0)].bounce_rms
-    np.testing.assert_allclose(r.computed, 100 * (t - h) / t, rtol=1e-12, atol=0)
-    roll = comp.table6.row("roll_rms_reduction_pct", "hiirs vs traditional", "B", 72.0)
-    np.testing.assert_allclose(roll.paper, 11.01, rtol=0, atol=5e-3)
-    assert "12.38" in roll.note and "11.21" in roll.note
-    assert "64.62" in comp.table6.row("bounce_rms_reduction_pct", "hiirs vs traditional", "B", 108.0).note
+    r = comp.cell("table6", "heave_acc_rms_reduction_pct", "hiirs vs traditional", "B", 72.0)
+    np.testing.assert_allclose(r["paper"], 100 * (0.0342 - 0.0120) / 0.0342, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(r["paper"], 64.91, rtol=0, atol=5e-3)
+    h = comp.responses[("hiirs", "B", 72.0)].heave_acc_rms
+    t = comp.responses[("traditional", "B", 72.0)].heave_acc_rms
+    np.testing.assert_allclose(r["computed"], 100 * (t - h) / t, rtol=1e-12, atol=0)
+    roll = comp.cell("table6", "roll_acc_rms_reduction_pct", "hiirs vs traditional", "B", 72.0)
+    np.testing.assert_allclose(roll["paper"], 11.01, rtol=0, atol=5e-3)
+    assert "12.38" in roll["flag"] and "11.21" in roll["flag"]
+    assert "64.62" in comp.cell("table6", "heave_acc_rms_reduction_pct", "hiirs vs traditional", "B", 108.0)["flag"]
 
 
 def test_undamped_traditional_frequencies(cfg, comp):
@@ -91,11 +93,13 @@ def test_undamped_traditional_frequencies(cfg, comp):
 
 def test_csv_and_markdown(comp, tmp_path):
     path = tmp_path / "table5.csv"
-    comp.table5.to_csv(path)
+    comp.table5.write_csv(path)
     with open(path, newline="") as fh:
         rows = list(csv.DictReader(fh))
     assert len(rows) == len(comp.table5.rows)
-    np.testing.assert_allclose(float(rows[2]["computed"]), comp.table5.rows[2].computed, rtol=1e-9, atol=0)
+    np.testing.assert_allclose(float(rows[2]["computed"]), comp.table5.to_records()[2]["computed"],
+                               rtol=1e-9, atol=0)
+    assert rows[2]["quantity"] == "heave_acc_rms"
     assert not list(tmp_path.glob(".*.tmp"))
     md = comp.table6.to_markdown()
     assert md.count("\n| ") == len(comp.table6.rows) + 1

@@ -8,8 +8,6 @@ import numpy as np
 import pytest
 from scipy import integrate, linalg, special
 
-from reference.paper_system import build
-
 from hiirs.energy import (
     energy_balance,
     log_grid,
@@ -18,12 +16,25 @@ from hiirs.energy import (
     power_spectra,
     road_mean_power,
 )
+from hiirs.config import build_system, build_traditional, load_config, with_overrides
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum, input_psd_matrix
 from hiirs.system import frequency_response
 
 SPEED = 20.0
 ROAD = RoadSpectrum.iso8608("C")
+#: An ideal motor-generator (no volumetric or mechanical loss).
+IDEAL_MOTOR = ("components.motor.volumetric_efficiency=1.0", "components.motor.total_efficiency=1.0")
+#: A lossy motor, leaky pistons and damped tyres.
+LOSSY = ("components.motor.volumetric_efficiency=0.9", "components.motor.total_efficiency=0.765",
+         "cylinders.left.leakage_resistance=5e10", "cylinders.right.leakage_resistance=5e10",
+         "vehicle.left.tyre_damping=300.0", "vehicle.right.tyre_damping=300.0")
+
+
+def build(*overrides):
+    """The preset's HIIRS car and its traditional counterpart, with configuration overrides."""
+    cfg = with_overrides(load_config(), list(overrides))
+    return build_system(cfg), build_traditional(cfg)
 
 
 def _lyapunov_damper_power(system, c_road: float, speed: float, sigma: np.ndarray) -> float:
@@ -44,7 +55,7 @@ def _lyapunov_damper_power(system, c_road: float, speed: float, sigma: np.ndarra
     q = 0.5 * 4.0 * math.pi ** 2 * c_road * speed * sigma
     x = linalg.solve_continuous_lyapunov(a, -b @ q @ b.T)
     c_s = np.array(mech.damping)
-    for j in range(2):
+    for j in range(len(mech.road_names)):
         d = int(np.flatnonzero(mech.road_stiffness[:, j])[0])
         c_s[d, d] -= mech.road_damping[d, j]
     return float(np.trace(c_s @ x[n:, n:]))
@@ -78,12 +89,9 @@ def test_traditional_damper_power_matches_lyapunov(coherence, sigma):
     assert res.suspension_damping == pytest.approx(expected, rel=1e-3, abs=0.0)
 
 
-@pytest.mark.parametrize("kwargs", [
-    {},
-    {"eta_v": 0.9, "eta_m": 0.85, "r_leak": 5e10, "tyre_damping": 300.0},
-])
-def test_hiirs_energy_balance(kwargs):
-    hiirs, _ = build(**kwargs)
+@pytest.mark.parametrize("overrides", [IDEAL_MOTOR, LOSSY], ids=["ideal_motor", "lossy"])
+def test_hiirs_energy_balance(overrides):
+    hiirs, _ = build(*overrides)
     band = (0.5, 50.0)
     f = log_grid(band, 1500)
     psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
@@ -108,7 +116,7 @@ def test_hiirs_energy_balance(kwargs):
                                            abs=0.0)
     d = res.to_dict()
     assert d["total_harvested_w"] == pytest.approx(res.total_harvested, rel=0, abs=0)
-    if not kwargs:
+    if overrides == IDEAL_MOTOR:
         # ideal motor (η_v = η_m = 1, k_t = k_e): absorbed hydraulic power = (R_e + R_in) I²
         np.testing.assert_allclose(res.motor_loss, 0.0, rtol=0, atol=1e-9 * res.total_harvested)
         assert cats["tyre_damping"] == 0.0
@@ -139,7 +147,7 @@ def test_harvested_power_against_scalar_reference():
     c_road = 256e-8  # class C, m
     track = 1.8
     dens = np.zeros((f.size, 2))
-    motors = [(k, b) for k, b in enumerate(net.branches) if type(b.element).__name__ == "MotorGenerator"]
+    motors = [(k, b) for k, b in enumerate(net.branches) if b.element.TYPE.energy_category == "motor_hydraulic"]
     assert len(motors) == 2
     for i, fi in enumerate(f):
         s = 2j * math.pi * fi
@@ -169,7 +177,7 @@ def test_harvested_power_against_scalar_reference():
 
 
 def test_motor_response_relations():
-    hiirs, _ = build(eta_v=0.9, eta_m=0.8)
+    hiirs, _ = build("components.motor.volumetric_efficiency=0.9", "components.motor.total_efficiency=0.72")
     f = np.geomspace(0.5, 50, 50)
     s = 2j * np.pi * f
     resp = frequency_response(hiirs, s)
@@ -211,3 +219,30 @@ def test_power_result_mappings_are_read_only():
     for mapping in (r.branch, r.shunt, r.categories):
         with pytest.raises(TypeError):
             mapping["x"] = 1.0
+
+
+def test_batched_system_matches_each_design():
+    """A design axis (two tyre dampings) gives, design by design, the one-design powers."""
+    import dataclasses
+
+    from hiirs.system.coupled import CoupledSystem
+
+    one, _ = build()
+    two, _ = build("vehicle.left.tyre_damping=300.0", "vehicle.right.tyre_damping=200.0")
+    fields = ("mass", "damping", "stiffness", "road_stiffness", "road_damping")
+    mech = dataclasses.replace(one.mechanics, **{k: np.stack([getattr(one.mechanics, k),
+                                                               getattr(two.mechanics, k)]) for k in fields})
+    batch = CoupledSystem(mech, one.network, one.chambers)
+    f = log_grid((0.5, 50.0), 300)
+    psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
+    sp = power_spectra(batch, f, psd)
+    assert sp.design_shape == (2,) and sp.branch.shape == (300, 2, len(one.network.branches))
+    res = mean_power(sp)
+    assert res.harvested.shape == (2, 2) and res.total_harvested.shape == (2,)
+    for k, system in enumerate((one, two)):
+        ref = mean_power(power_spectra(system, f, psd))
+        np.testing.assert_allclose(res.harvested[k], ref.harvested, rtol=1e-10, atol=0)
+        for name, value in ref.categories.items():
+            assert res.categories[name][k] == pytest.approx(value, rel=1e-10, abs=1e-12 * ref.total_input)
+    bal = energy_balance(sp)
+    assert np.all(bal.integrated_relative_error < 1e-6)

@@ -6,8 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from reference.paper_system import build
-
+from hiirs.config import build_system, build_traditional, load_config, with_overrides
 from hiirs.energy import road_mean_power
 from hiirs.energy.traces import power_trace
 from hiirs.errors import ConfigError
@@ -15,6 +14,12 @@ from hiirs.road import IsotropicCoherence, RoadSpectrum
 
 ROAD = RoadSpectrum.iso8608("C")
 COH = IsotropicCoherence(1.8, 1.0)
+
+
+def build(*overrides):
+    """The preset's HIIRS car and its traditional counterpart, with configuration overrides."""
+    cfg = with_overrides(load_config(), list(overrides))
+    return build_system(cfg), build_traditional(cfg)
 
 
 def test_trace_mean_converges_to_exact_mean():

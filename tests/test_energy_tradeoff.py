@@ -6,18 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from reference.paper_system import build
-
-from hiirs.elements import MotorGenerator
-from hiirs.energy import road_mean_power
-from hiirs.energy.tradeoff import (
-    TABLE7_PAPER_W,
-    plot_power_vs_comfort,
-    plot_power_vs_load,
-    table7,
-    tradeoff_study,
-    with_design,
-)
+from hiirs import paperdata
+from hiirs.config import build_system, build_traditional, load_config, with_overrides
+from hiirs.energy import (plot_power_vs_comfort, plot_power_vs_load, road_mean_power, table7,
+                          tradeoff_study, with_design)
+from hiirs.energy.motor import motor_branches
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road import IsotropicCoherence, RoadSpectrum
 
@@ -25,15 +18,24 @@ ROAD = RoadSpectrum.iso8608("C")
 COH = IsotropicCoherence(1.8, 1.0)
 
 
+def build(*overrides):
+    """The preset's HIIRS car and its traditional counterpart, with configuration overrides."""
+    cfg = with_overrides(load_config(), list(overrides))
+    return build_system(cfg), build_traditional(cfg)
+
+
 def test_with_design_matches_direct_build():
     hiirs, _ = build()
-    direct, _ = build(load_resistance=3.0, pm_h=1.2e6, pm_l=0.24e6)
+    cfg = load_config()
+    direct, _ = build("components.motor.load_resistance=3.0",
+                      f"components.ha.mean_pressure={dict(cfg.components)['ha'].mean_pressure * 1.2!r}",
+                      f"components.la.mean_pressure={dict(cfg.components)['la'].mean_pressure * 1.2!r}")
     changed = with_design(with_design(hiirs, "load_resistance", 3.0),
                           "accumulator_pressure_scale", 1.2)
     a = road_mean_power(changed, ROAD, COH, 20.0, n_freq=400)
     b = road_mean_power(direct, ROAD, COH, 20.0, n_freq=400)
     assert a.total_harvested == pytest.approx(b.total_harvested, rel=1e-12, abs=0.0)
-    motors = [br.element for br in changed.network.branches if isinstance(br.element, MotorGenerator)]
+    motors = [m for _, m in motor_branches(changed)]
     assert [m.load_resistance for m in motors] == [3.0, 3.0]
     with pytest.raises(ConfigError):
         with_design(hiirs, "colour", 1.0)
@@ -52,9 +54,9 @@ def test_load_sweep_optimum_and_plots(tmp_path):
     assert p == pytest.approx(float(np.max(r.harvested)), rel=0, abs=0)
     assert r.harvested[0] < p and r.harvested[-1] < p
     np.testing.assert_array_less(r.efficiency, 1.0)
-    assert np.all(r.rms_bounce > 0) and np.all(r.rms_roll > 0)
+    assert np.all(r.heave_acc_rms > 0) and np.all(r.roll_acc_rms > 0)
     r2 = tradeoff_study(hiirs, "displacement", [5e-6, 1e-5, 2e-5], ROAD, COH, 20.0, n_freq=300)
-    k = 1  # the paper's displacement, 1e-5 m³/rev
+    k = 1  # the preset's displacement, 10 cm³/rev
     exact = road_mean_power(hiirs, ROAD, COH, 20.0, n_freq=300).total_harvested
     assert r2.harvested[k] == pytest.approx(exact, rel=1e-12, abs=0.0)
     plot_power_vs_load(r, tmp_path / "load.png")
@@ -68,8 +70,8 @@ def test_load_sweep_optimum_and_plots(tmp_path):
 def test_table7_helper():
     hiirs, _ = build()
     t = table7(hiirs, n_freq=800)
-    assert t.paper_w == TABLE7_PAPER_W
-    np.testing.assert_allclose(t.relative_difference, t.computed_w / np.array(TABLE7_PAPER_W) - 1,
+    assert t.paper_w == paperdata.TABLE7_POWER_W
+    np.testing.assert_allclose(t.relative_difference, t.computed_w / np.array(paperdata.TABLE7_POWER_W) - 1,
                                rtol=1e-12, atol=0)
     np.testing.assert_allclose(t.paper_inconsistency, [0.0, 416.40 / 417.39 - 1, 656.90 / 655.90 - 1],
                                rtol=1e-12, atol=1e-15)

@@ -18,6 +18,45 @@ RTOL = 1e-10
 #: entry, so any absolute difference there is noise too).
 NOISE_KEYS = ("residual",)
 ATOL_SHAPE = 1e-12
+#: Names changed since 0.1 (one name per quantity, those of hiirs.outputs): applied to every
+#: key and every string value of the STORED results before comparing, so that a rename is
+#: visible here while every number is still compared (tests/data/README.md).
+RENAMED = {
+    # FRF section: peak keys built from the catalogue, not from DOF names
+    "HIIRS_y_b_peak_hz": "HIIRS_heave_acc_peak_hz",
+    "HIIRS_theta_peak_hz": "HIIRS_roll_acc_peak_hz",
+    "traditional_y_b_peak_hz": "traditional_heave_acc_peak_hz",
+    "traditional_theta_peak_hz": "traditional_roll_acc_peak_hz",
+    # Tables 5 and 6 (quantity column)
+    "bounce_peak_hz": "heave_acc_peak_hz",
+    "roll_peak_hz": "roll_acc_peak_hz",
+    "bounce_rms": "heave_acc_rms",
+    "roll_rms": "roll_acc_rms",
+    "bounce_rms_C/B": "heave_acc_rms_C/B",
+    "roll_rms_C/B": "roll_acc_rms_C/B",
+    "bounce_rms_reduction_pct": "heave_acc_rms_reduction_pct",
+    "roll_rms_reduction_pct": "roll_acc_rms_reduction_pct",
+    # Table 7 (quantity column)
+    "harvested power": "harvested_power",
+    # sensitivity metrics (keys and the metric column)
+    "bounce_rms_reduction": "heave_acc_rms_reduction",
+    "roll_rms_reduction": "roll_acc_rms_reduction",
+    "power_c108_w": "harvested_power",
+    "max_power_c108_w": "max_harvested_power",
+}
+
+
+def _renamed(obj):
+    """``obj`` with :data:`RENAMED` applied to every key and string value."""
+    if isinstance(obj, dict):
+        out = {RENAMED.get(k, k): _renamed(v) for k, v in obj.items()}
+        assert len(out) == len(obj), f"renaming merges keys of {sorted(obj)}"
+        return out
+    if isinstance(obj, list):
+        return [_renamed(v) for v in obj]
+    if isinstance(obj, str):
+        return RENAMED.get(obj, obj)
+    return obj
 
 
 def _leaves(obj, path=()):
@@ -52,12 +91,21 @@ def results(tmp_path_factory):
 
 
 def test_every_stored_number_unchanged(results):
-    old = dict(_leaves(json.loads(STORED.read_text("utf-8"))["sections"]))
+    old = dict(_leaves(_renamed(json.loads(STORED.read_text("utf-8"))["sections"])))
     new = dict(_leaves(results["sections"]))
     missing = sorted("/".join(p) for p in old if p not in new)
     assert not missing, f"{len(missing)} stored values no longer produced, e.g. {missing[:5]}"
     changed = ["/".join(p) + f": {old[p]!r} -> {new[p]!r}" for p in old if not _same(p, old[p], new[p])]
     assert not changed, f"{len(changed)} values changed, e.g. {changed[:5]}"
+
+
+def test_renaming_is_explicit():
+    """Renaming touches keys and whole string values only, never numbers or other text."""
+    stored = {"bounce_rms": 1.5, "rows": [{"quantity": "bounce_rms", "note": "bounce_rms here"}]}
+    assert _renamed(stored) == {"heave_acc_rms": 1.5,
+                                "rows": [{"quantity": "heave_acc_rms", "note": "bounce_rms here"}]}
+    with pytest.raises(AssertionError):  # two keys of one mapping may not become one
+        _renamed({"bounce_rms": 1.0, "heave_acc_rms": 2.0})
 
 
 def test_comparison_is_strict():

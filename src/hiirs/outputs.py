@@ -276,17 +276,9 @@ def transfer(response, mechanics, name: str) -> np.ndarray:
         return np.einsum("...n,f...nr->f...r", row, disp) if row.ndim > 1 else \
             np.einsum("n,...nr->...r", row, disp)
     if base == "tyre_load":
-        if index not in mechanics.road_names:
-            raise ModelError(f"unknown strut {index!r}; known: {list(mechanics.road_names)}")
+        w, kt, ct = mechanics.tyre(index)
         j = mechanics.road_names.index(index)
-        kcol, ccol = mechanics.road_stiffness[..., j], mechanics.road_damping[..., j]
-        rows = np.flatnonzero(np.any(np.reshape((kcol != 0) | (ccol != 0), (-1, mechanics.n_dof)), axis=0))
-        if rows.size != 1:
-            raise ModelError(f"road input {index!r} acts on {rows.size} degrees of freedom; "
-                             "a tyre load needs one wheel per road input")
-        w = int(rows[0])
         s = _s_power(response, 1)[..., 0]
-        kt, ct = kcol[..., w], ccol[..., w]
         rel = np.eye(len(mechanics.road_names))[j] - disp[..., w, :]
         return ((kt + s * ct)[..., None]) * rel
     if base == "pressure":

@@ -2,9 +2,12 @@
 
 Each parameter of :data:`~hiirs.calibration.parameters.PARAMETERS` is set to the low and
 the high end of its plausible range, the others staying at the configuration's values,
-and the headline results are recomputed: bounce and roll frequency and damping ratio
-(certified modal analysis), the RMS bounce and roll acceleration reductions against the
-traditional suspension (Class B, 72 km/h) and the harvested power (Class C, 108 km/h).
+and the headline results are recomputed: bounce and roll mode frequency and damping ratio
+(certified modal analysis), the reductions of the RMS heave (bounce) and roll acceleration
+against the traditional suspension (``heave_acc_rms_reduction``, ``roll_acc_rms_reduction``
+on the road of the paper's quoted reductions, Class B at 72 km/h) and the
+``harvested_power`` on the paper's Table 7 road at its highest speed (Class C, 108 km/h);
+roads and speeds come from :mod:`hiirs.paperdata`, names from :mod:`hiirs.outputs`.
 """
 
 from __future__ import annotations
@@ -14,9 +17,11 @@ from dataclasses import dataclass
 import matplotlib.pyplot as plt
 import numpy as np
 
+from hiirs import paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
 from hiirs.plotting import figure_png
+from hiirs.road.speed import kmh_to_ms
 
 __all__ = ["METRICS", "headline_metrics", "SensitivityResult", "sensitivity", "tornado_png"]
 
@@ -26,9 +31,9 @@ METRICS = {
     "bounce_damping_ratio": ("bounce damping ratio", "1"),
     "roll_frequency_hz": ("roll frequency", "Hz"),
     "roll_damping_ratio": ("roll damping ratio", "1"),
-    "bounce_rms_reduction": ("RMS bounce reduction vs traditional, B 72 km/h", "1"),
-    "roll_rms_reduction": ("RMS roll reduction vs traditional, B 72 km/h", "1"),
-    "power_c108_w": ("harvested power, C 108 km/h", "W"),
+    "heave_acc_rms_reduction": ("RMS bounce reduction vs traditional, B 72 km/h", "1"),
+    "roll_acc_rms_reduction": ("RMS roll reduction vs traditional, B 72 km/h", "1"),
+    "harvested_power": ("harvested power, C 108 km/h", "W"),
 }
 
 
@@ -41,7 +46,7 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     n_freq : int
         Log-spaced frequencies over the analysis band for the random responses.
     traditional_rms : (float, float), optional
-        RMS bounce and roll acceleration of the traditional car (Class B, 72 km/h), to
+        RMS heave and roll acceleration of the traditional car (Class B, 72 km/h), to
         reuse when only hydraulic parameters change.
 
     Returns
@@ -64,15 +69,17 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     band = cfg.analysis.band
     f = np.geomspace(band[0], band[1], n_freq)
     coh = coherence_model(cfg.road)
-    spec_b = road_spectrum(cfg.road, "B")
-    rh = road_response(system, spec_b, coh, 72 / 3.6, f, band=band)
+    spec_b = road_spectrum(cfg.road, paperdata.TABLE6_ROAD_CLASS)
+    u = kmh_to_ms(paperdata.REDUCTION_TEXT_SPEED_KMH)
+    rh = road_response(system, spec_b, coh, u, f, band=band)
     if traditional_rms is None:
-        rt = road_response(build_traditional(cfg), spec_b, coh, 72 / 3.6, f, band=band)
-        traditional_rms = (rt.bounce_rms, rt.roll_rms)
-    out["bounce_rms_reduction"] = 1.0 - rh.bounce_rms / traditional_rms[0]
-    out["roll_rms_reduction"] = 1.0 - rh.roll_rms / traditional_rms[1]
-    out["power_c108_w"] = road_mean_power(system, road_spectrum(cfg.road, "C"), coh, 108 / 3.6,
-                                          band=band, n_freq=n_freq).total_harvested
+        rt = road_response(build_traditional(cfg), spec_b, coh, u, f, band=band)
+        traditional_rms = (rt.heave_acc_rms, rt.roll_acc_rms)
+    out["heave_acc_rms_reduction"] = 1.0 - rh.heave_acc_rms / traditional_rms[0]
+    out["roll_acc_rms_reduction"] = 1.0 - rh.roll_acc_rms / traditional_rms[1]
+    out["harvested_power"] = road_mean_power(
+        system, road_spectrum(cfg.road, paperdata.TABLE7_ROAD_CLASS), coh,
+        kmh_to_ms(paperdata.TABLE7_SPEEDS_KMH[-1]), band=band, n_freq=n_freq).total_harvested
     return out
 
 

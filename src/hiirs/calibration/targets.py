@@ -171,10 +171,11 @@ def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
     def compute(cfg: Config) -> tuple:
         from hiirs.energy import road_mean_power
         from hiirs.road.settings import coherence_model, road_spectrum
+        from hiirs.road.speed import kmh_to_ms
 
         system = build_system(cfg)
         coh = coherence_model(cfg.road)
-        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, v / 3.6,
+        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(v),
                                      band=cfg.analysis.band, n_freq=1500).total_harvested
                      for cls, v, _ in cases)
 
@@ -207,7 +208,7 @@ def builtin_target(name: str) -> Target:
     if name == "table3":
         return modes_target("table3", paperdata.TABLE3_MODES)
     if name == "table7":
-        return power_target("table7", [("C", v, w) for v, w in
+        return power_target("table7", [(paperdata.TABLE7_ROAD_CLASS, v, w) for v, w in
                                        zip(paperdata.TABLE7_SPEEDS_KMH, paperdata.TABLE7_POWER_W)])
     raise ConfigError("--target", name, "table3, table7 or a JSON file")
 

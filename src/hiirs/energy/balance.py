@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.energy.power import DEFAULT_BAND, PowerSpectra, _band_integral, _check_band, _readonly
+from hiirs.energy.band import DEFAULT_BAND, band_integral, check_band, readonly
+from hiirs.energy.power import PowerSpectra
 
 __all__ = ["EnergyBalance", "energy_balance"]
 
@@ -28,15 +29,16 @@ class EnergyBalance:
     f : numpy.ndarray
         ``(nfreq,)`` in Hz.
     input_density : numpy.ndarray
-        Road input summed over the tyres, ``(nfreq,)``.
+        Road input summed over the tyres, ``(nfreq,) + D`` (``D`` the design axis, ``()``
+        for one design).
     dissipated_density : numpy.ndarray
-        Every dissipation summed (load and internal resistance included), ``(nfreq,)``.
+        Every dissipation summed (load and internal resistance included), ``(nfreq,) + D``.
     mechanical_residual, hydraulic_residual : numpy.ndarray
-        ``(nfreq,)``: road input − tyre damping − suspension damping − port power, and
+        ``(nfreq,) + D``: road input − tyre damping − suspension damping − port power, and
         port power − branch power − shunt power.
     band : tuple of float
-    total_input, total_dissipated : float
-        Band integrals in W.
+    total_input, total_dissipated : float or numpy.ndarray
+        Band integrals in W (shape ``D``).
     """
 
     f: np.ndarray
@@ -50,15 +52,15 @@ class EnergyBalance:
 
     @property
     def relative_error(self) -> np.ndarray:
-        """``|input − dissipated| / max(|input|, tiny)`` at every frequency, ``(nfreq,)``."""
+        """``|input − dissipated| / max(|input|, tiny)`` at every frequency, ``(nfreq,) + D``."""
         scale = np.maximum(np.abs(self.input_density), np.finfo(float).tiny)
         return np.abs(self.input_density - self.dissipated_density) / scale
 
     @property
     def integrated_relative_error(self) -> float:
-        """``|total_input − total_dissipated| / |total_input|``."""
-        return abs(self.total_input - self.total_dissipated) / max(abs(self.total_input),
-                                                                   np.finfo(float).tiny)
+        """``|total_input − total_dissipated| / |total_input|`` (shape ``D``)."""
+        return _total(np.abs(np.asarray(self.total_input) - self.total_dissipated)
+                      / np.maximum(np.abs(self.total_input), np.finfo(float).tiny))
 
 
 def energy_balance(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> EnergyBalance:
@@ -74,15 +76,20 @@ def energy_balance(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BA
     -------
     EnergyBalance
     """
-    band = _check_band(band)
+    band = check_band(band)
     sp = spectra
-    inp = sp.road_input.sum(axis=1)
+    inp = sp.road_input.sum(axis=-1)
     dis = sp.dissipated()
-    port = sp.hydraulic_input.sum(axis=1)
-    mech = inp - sp.tyre_damping.sum(axis=1) - sp.suspension_damping - port
-    hyd = port - sp.branch.sum(axis=1) - sp.shunt.sum(axis=1)
+    port = sp.hydraulic_input.sum(axis=-1)
+    mech = inp - sp.tyre_damping.sum(axis=-1) - sp.suspension_damping - port
+    hyd = port - sp.branch.sum(axis=-1) - sp.shunt.sum(axis=-1)
     return EnergyBalance(
-        f=_readonly(sp.f), input_density=_readonly(inp), dissipated_density=_readonly(dis),
-        mechanical_residual=_readonly(mech), hydraulic_residual=_readonly(hyd), band=band,
-        total_input=float(_band_integral(sp.f, inp, band)),
-        total_dissipated=float(_band_integral(sp.f, dis, band)))
+        f=readonly(sp.f), input_density=readonly(inp), dissipated_density=readonly(dis),
+        mechanical_residual=readonly(mech), hydraulic_residual=readonly(hyd), band=band,
+        total_input=_total(band_integral(sp.f, inp, band)),
+        total_dissipated=_total(band_integral(sp.f, dis, band)))
+
+
+def _total(v):
+    a = np.asarray(v, dtype=float)
+    return float(a) if a.ndim == 0 else readonly(a)

@@ -1,7 +1,7 @@
 """Transfer functions from the road inputs to the motor-generator outputs (paper Eq. 56).
 
-Every branch of the network whose element is a :class:`~hiirs.elements.MotorGenerator`
-is a motor; its inlet flow ``Q_M`` is taken from the network solution (no
+Every branch of the network whose element type declares the energy category
+``"motor_hydraulic"`` (:class:`~hiirs.elements.MotorGenerator`) is a motor; its inlet flow ``Q_M`` is taken from the network solution (no
 layout-specific chain product such as the paper's Eq. 57 is needed: the solver already
 propagates the chamber flows through every element). From ``Q_M`` (Eq. 56):
 
@@ -18,7 +18,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hiirs.elements import element_type
 from hiirs.elements.motor import MotorGenerator
+from hiirs.energy.band import readonly
+from hiirs.energy.power import MOTOR_CATEGORY
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import FrequencyResponse
@@ -26,14 +29,11 @@ from hiirs.system.response import FrequencyResponse
 __all__ = ["MotorResponse", "motor_branches", "motor_response"]
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, copy=True)
-    a.setflags(write=False)
-    return a
-
-
 def motor_branches(system: CoupledSystem) -> tuple[tuple[str, MotorGenerator], ...]:
     """Names and elements of every motor-generator branch, in network order.
+
+    A motor is a branch whose element type declares the energy category
+    ``"motor_hydraulic"``.
 
     Parameters
     ----------
@@ -47,15 +47,15 @@ def motor_branches(system: CoupledSystem) -> tuple[tuple[str, MotorGenerator], .
     if system.network is None:
         return ()
     return tuple((b.name, b.element) for b in system.network.branches
-                 if isinstance(b.element, MotorGenerator))
+                 if element_type(b.element).energy_category == MOTOR_CATEGORY)
 
 
 @dataclass(frozen=True, eq=False)
 class MotorResponse:
     """Transfer functions from the road inputs to every motor's outputs.
 
-    All arrays are complex, read-only, of shape ``(nfreq, n_motor, n_road)`` (``n_road = 2``,
-    left and right road displacement), per metre of road displacement.
+    All arrays are complex, read-only, of shape ``(nfreq, n_motor, n_road)`` (one column per
+    road input, in the order of ``road_names``), per metre of road displacement.
 
     Attributes
     ----------
@@ -185,8 +185,8 @@ def motor_response(system: CoupledSystem, response: FrequencyResponse) -> MotorR
     speed = w_q * q_in
     current = i_w * speed
     return MotorResponse(
-        s=_readonly(response.s), names=tuple(n for n, _ in motors), motors=tuple(elems),
-        road_names=response.road_names, flow=_readonly(q_in), outlet_flow=_readonly(q_out),
-        speed=_readonly(speed), emf=_readonly(k_e * speed), current=_readonly(current),
-        torque=_readonly(k_t * current), pressure_drop=_readonly(dp),
-        inlet_pressure=_readonly(p_in))
+        s=readonly(response.s), names=tuple(n for n, _ in motors), motors=tuple(elems),
+        road_names=response.road_names, flow=readonly(q_in), outlet_flow=readonly(q_out),
+        speed=readonly(speed), emf=readonly(k_e * speed), current=readonly(current),
+        torque=readonly(k_t * current), pressure_drop=readonly(dp),
+        inlet_pressure=readonly(p_in))

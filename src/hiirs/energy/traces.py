@@ -1,7 +1,7 @@
 """Seeded time traces of motor flow, current and harvested power (paper Figure 10, Eq. 60).
 
-Method: the two road inputs are synthesised first, with their 2×2 PSD matrix (left/right
-coherence included), by :func:`hiirs.road.synthesize_from_psd` (sum of harmonics
+Method: the road inputs are synthesised first, with their PSD matrix (the coherence
+between the tracks included), by :func:`hiirs.road.synthesize_from_psd` (sum of harmonics
 ``f_k = k/T`` with random phases, one inverse FFT); the record is then transformed by an
 FFT, multiplied harmonic by harmonic by the transfer functions of
 :func:`hiirs.energy.motor_response` and transformed back. Because the synthesised road is
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.energy.motor import motor_response
-from hiirs.energy.power import DEFAULT_BAND, _check_band, _readonly
+from hiirs.energy.band import DEFAULT_BAND, check_band, readonly
 from hiirs.errors import ConfigError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import frequency_response
@@ -38,7 +38,7 @@ class PowerTrace:
     t : numpy.ndarray
         Times in s, ``(N,)``.
     road : numpy.ndarray
-        Road displacements in m, ``(N, 2)`` (left, right).
+        Road displacements in m, ``(N, n_road)``, in the order of the system's ``road_names``.
     flow : numpy.ndarray
         Motor inlet flow ``Q_M`` in m³/s, ``(N, n_motor)``.
     current : numpy.ndarray
@@ -98,7 +98,7 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     """
     from hiirs.road import input_psd_matrix, synthesize_from_psd
 
-    lo, hi = _check_band(band)
+    lo, hi = check_band(band)
     if not (dt > 0 and duration > 0):
         raise ConfigError("dt", dt, "positive dt and duration in s")
     if hi >= 0.5 / dt:
@@ -114,9 +114,9 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     psd = input_psd_matrix(spectrum, coherence, speed, fk)
     t, road = synthesize_from_psd(fk, psd, duration, dt, seed)
     mr = motor_response(system, frequency_response(system, 2j * np.pi * fk))
-    z = np.fft.rfft(road, axis=0)  # (n//2+1, 2)
+    z = np.fft.rfft(road, axis=0)  # (n//2+1, n_road)
 
-    def apply(h: np.ndarray) -> np.ndarray:  # h (nk, n_motor, 2)
+    def apply(h: np.ndarray) -> np.ndarray:  # h (nk, n_motor, n_road)
         spec = np.zeros((n // 2 + 1, h.shape[1]), dtype=np.complex128)
         spec[k] = np.einsum("kmj,kj->km", h, z[k])
         return np.fft.irfft(spec, n=n, axis=0)
@@ -124,6 +124,6 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     flow = apply(mr.flow)
     current = apply(mr.current)
     power = current ** 2 * mr.load_resistance[None, :]
-    return PowerTrace(t=_readonly(t), road=_readonly(road), flow=_readonly(flow),
-                      current=_readonly(current), power=_readonly(power),
+    return PowerTrace(t=readonly(t), road=readonly(road), flow=readonly(flow),
+                      current=readonly(current), power=readonly(power),
                       motor_names=mr.names, band=(lo, hi), seed=int(seed))

@@ -6,47 +6,13 @@ import base64
 import html
 import re
 
-from hiirs.report.document import Section, Table
+from hiirs.report.document import Section, Table, format_cell
 
 __all__ = ["to_markdown", "to_html", "format_cell"]
 
 
-def format_cell(v, column: str = "") -> str:
-    """Human-readable cell text.
-
-    Parameters
-    ----------
-    v : object
-        Cell value: None (shown as a dash), a float, or anything else (shown with ``str``).
-    column : str, optional
-        Column name; floats in ``rel_diff`` and ``*_rel`` columns are shown as signed
-        percentages.
-
-    Returns
-    -------
-    str
-    """
-    if v is None:
-        return "–"
-    if isinstance(v, float):
-        if column == "rel_diff" or column.endswith("_rel"):
-            return f"{100 * v:+.1f} %"
-        if v == 0:
-            return "0"
-        a = abs(v)
-        return f"{v:.4g}" if 1e-3 <= a < 1e5 else f"{v:.3e}"
-    return str(v)
-
-
 def _md_table(t: Table) -> str:
-    head = "| " + " | ".join(t.columns) + " |"
-    sep = "|" + "|".join("---" for _ in t.columns) + "|"
-    body = ["| " + " | ".join(format_cell(v, c).replace("|", "\\|") for v, c in zip(r, t.columns)) + " |"
-            for r in t.rows]
-    out = [f"**{t.title}** (`{t.key}.csv`)", "", head, sep, *body]
-    if t.note:
-        out += ["", t.note]
-    return "\n".join(out)
+    return t.to_markdown().rstrip("\n")
 
 
 def to_markdown(title: str, preamble: str, sections: list[Section]) -> str:

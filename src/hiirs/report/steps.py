@@ -12,10 +12,12 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from hiirs import outputs
 from hiirs.config import Config, build_system, build_traditional
 from hiirs.plotting import figure_png
 from hiirs.report.document import COMPARISON_COLUMNS, Figure, Section, Table, comparison_row
 from hiirs.road.settings import coherence_model, road_spectrum
+from hiirs.road.speed import kmh_to_ms
 from hiirs.system import frequency_response
 
 __all__ = ["STEPS"]
@@ -35,6 +37,22 @@ def _png_from_writer(writer, *args) -> bytes:
         return p.read_bytes()
 
 
+def _track_patterns(mech) -> dict[str, np.ndarray]:
+    """Road-input weights that excite heave (tracks in phase) and roll (in anti-phase)."""
+    if len(mech.road_names) != 2:
+        raise ValueError("the FRF section excites the two tracks of a half car in phase and in "
+                         f"anti-phase; this model has road inputs {list(mech.road_names)}")
+    return {"heave_acc": np.array([1.0, 1.0]), "roll_acc": np.array([0.5, -0.5])}
+
+
+def _table3_dofs(mech) -> list[int]:
+    """DOF indices of the paper's Table 3 shape components (:data:`paperdata.TABLE3_SHAPE_ROLES`)."""
+    from hiirs import paperdata
+
+    left = {role: list(mech.role_indices(role)) for role in set(paperdata.TABLE3_SHAPE_ROLES)}
+    return [left[role].pop(0) for role in paperdata.TABLE3_SHAPE_ROLES]
+
+
 # ----------------------------------------------------------------------------- assumptions
 def assumptions_section(cfg: Config, ctx: dict) -> Section:
     rows = tuple((a.key, a.value, a.reason) for a in cfg.assumptions)
@@ -42,8 +60,8 @@ def assumptions_section(cfg: Config, ctx: dict) -> Section:
                   note="Change any of them with `--set key=value` or a configuration file; "
                        "`hiirs config show` prints the whole effective configuration.")
     text = (f"{len(rows)} values of the configuration are assumptions. The paper's Table 1 gives the "
-            "rest; its units are read as NOTES erratum 6 says (dynamic viscosity in Pa·s, motor "
-            "displacement per revolution, valve coefficients in Pa·s/m³).")
+            "rest; its units are read as `docs/model.md` (erratum 6) states them (dynamic viscosity "
+            "in Pa·s, motor displacement per revolution, valve coefficients in Pa·s/m³).")
     return Section("assumptions", "Assumed parameters", text, (table,),
                    numbers={"assumptions": {a.key: a.value for a in cfg.assumptions}})
 
@@ -57,15 +75,15 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
     ctx["frf"] = (f, rh, rt)
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
     numbers = {}
-    for ax, (name, unit) in zip(axes, (("y_b", "m/s² per m"), ("theta", "rad/s² per m"))):
-        for label, r, style in (("HIIRS", rh, "-"), ("traditional", rt, "--")):
-            # in-phase (bounce) and anti-phase (roll) road inputs of unit amplitude
-            h = r.dof(name, "acceleration")
-            g = h[:, 0] + h[:, 1] if name == "y_b" else (h[:, 0] - h[:, 1]) / 2
+    patterns = _track_patterns(hiirs.mechanics)
+    for ax, name in zip(axes, ("heave_acc", "roll_acc")):
+        for label, system, r, style in (("HIIRS", hiirs, rh, "-"), ("traditional", trad, rt, "--")):
+            # in-phase (heave) and anti-phase (roll) road inputs of unit amplitude
+            g = outputs.transfer(r, system.mechanics, name) @ patterns[name]
             ax.loglog(f, np.abs(g), style, label=label)
             k = int(np.argmax(np.abs(g[f < 5])))
-            numbers[f"{label}_{name}_peak_hz"] = float(f[k])
-        ax.set_ylabel(f"|{name} accel.| [{unit}]")
+            numbers[f"{label}_{outputs.statistic_name(name, 'peak_hz')}"] = float(f[k])
+        ax.set_ylabel(f"|{name}| [{outputs.unit_of(name)} per m]")
         ax.grid(True, which="both", alpha=0.3)
         ax.legend()
     axes[0].set_title("Body acceleration per unit road input: in phase (bounce), anti-phase (roll)")
@@ -91,12 +109,12 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     coh = coherence_model(cfg.road)
     band = cfg.analysis.band
     speeds = paperdata.TABLE7_SPEEDS_KMH
-    results = [road_mean_power(hiirs, spec, coh, v / 3.6, band=band, n_freq=3000) for v in speeds]
+    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), band=band, n_freq=3000) for v in speeds]
     rows = []
     for v, r, p_tab, p_con in zip(speeds, results, paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W):
         flag = "" if p_tab == p_con else f"the conclusion says {p_con} W"
-        rows.append(comparison_row(f"Class C, {v:g} km/h", "harvested power", "W", p_tab,
-                                   r.total_harvested, flag))
+        rows.append(comparison_row(f"Class {paperdata.TABLE7_ROAD_CLASS}, {v:g} km/h", "harvested_power",
+                                   outputs.unit_of("harvested_power"), p_tab, r.total_harvested, flag))
     t7 = Table("table7", "Table 7: energy harvesting power", COMPARISON_COLUMNS, tuple(rows),
                note="Mean electrical power in the load resistances of both motors, "
                     "`R_e E[I²]` integrated exactly over the band from the current PSD.")
@@ -108,7 +126,7 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                      ("harvesting efficiency", *[r.efficiency for r in results])))
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
     for k, v in enumerate(speeds):
-        tr = power_trace(hiirs, spec, coh, v / 3.6, duration=20.0, dt=1e-3, seed=2021 + k, band=band)
+        tr = power_trace(hiirs, spec, coh, kmh_to_ms(v), duration=20.0, dt=1e-3, seed=2021 + k, band=band)
         ax.plot(tr.t, tr.power.sum(axis=1), lw=0.6, label=f"{v:g} km/h (mean {tr.power.sum(axis=1).mean():.2f} W)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("harvested power [W]")
@@ -119,26 +137,27 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     figs = [Figure("figure10", "Figure 10: harvested power in time", figure_png(fig),
                    "Inverse-FFT realisations with random phases (seeds 2021, 2022, 2023) of `R_e I²` summed over "
                    "the motors; its time average converges to the exact mean of Table 7.")]
+    u72 = kmh_to_ms(72.0)
     sweep = tradeoff_study(hiirs, "load_resistance", np.geomspace(0.5, 200, 25), spec, coh,
-                           72 / 3.6, band=band, n_freq=800)
+                           u72, band=band, n_freq=800)
     figs.append(Figure("power_vs_load", "Harvested power against load resistance",
                        _png_from_writer(plot_power_vs_load, sweep),
                        "Class C, 72 km/h; the optimum is marked."))
     sweeps = [sweep,
-              tradeoff_study(hiirs, "displacement", np.geomspace(3e-6, 30e-6, 9), spec, coh, 72 / 3.6,
+              tradeoff_study(hiirs, "displacement", np.geomspace(3e-6, 30e-6, 9), spec, coh, u72,
                              band=band, n_freq=800),
               tradeoff_study(hiirs, "accumulator_pressure_scale", np.geomspace(1.0, 3.0, 9), spec, coh,
-                             72 / 3.6, band=band, n_freq=800)]
+                             u72, band=band, n_freq=800)]
     figs.append(Figure("power_vs_comfort", "Harvested power against ride comfort",
                        _png_from_writer(plot_power_vs_comfort, sweeps),
-                       "Class C, 72 km/h: RMS bounce and roll acceleration against harvested power as "
+                       "Class C, 72 km/h: RMS heave (bounce) and roll acceleration against harvested power as "
                        "the load resistance (0.5-200 Ω), the motor displacement (3-30 cm³/rev) and the "
                        "accumulator mean pressures (×1 to ×3) vary; the end values are annotated."))
     numbers = {"table7": {f"{v:g}": r.to_dict() for v, r in zip(speeds, results)},
                "optimum_load_resistance_ohm": float(sweep.optimum[0]),
                "optimum_power_w": float(sweep.optimum[1])}
     text = ("The mean power is computed exactly as `R_e E[I²]`, the integral of the current PSD "
-            "(NOTES: with the motor linear in flow, no time simulation is needed). The paper "
+            "(with the motor linear in flow no time simulation is needed, `docs/energy.md`). The paper "
             "obtained Table 7 from an inverse-FFT time trace (Eq. 60). The computed powers are "
             "far below the paper's: see `docs/energy.md` for the discussion; the table of "
             "where the power goes shows that most of the vibration power is dissipated in the "
@@ -183,9 +202,9 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
                                     None if m is None else float(m.damping_ratio)))
         # the paper's eigenvalues have negative imaginary parts: compare the conjugate shape
         comp = [] if m is None else [np.conj(x) for x in m.shape]
-        for k, dof in enumerate(("y_wl", "y_wr", "y_b", "theta")):
-            shapes.append((label, dof, _shape_text(ref["shape"][k]),
-                           "–" if m is None else _shape_text(comp[k])))
+        for k, dof in enumerate(_table3_dofs(hiirs.mechanics)):
+            shapes.append((label, hiirs.mechanics.dof_names[dof], _shape_text(ref["shape"][k]),
+                           "–" if m is None else _shape_text(comp[dof])))
     flag = "" if cert.holds else "CERTIFICATE DOES NOT HOLD"
     t2 = Table("table2", "Table 2: eigenvalues of the HIIRS car", COMPARISON_COLUMNS, tuple(rows2),
                note="The paper lists the eigenvalues with negative imaginary parts; their conjugates "
@@ -222,28 +241,19 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
 
 
 # ----------------------------------------------------------------------------- road
-def _result_table(key: str, rt) -> Table:
-    rows = []
-    for r in rt.rows:
-        case = f"{r.suspension}, class {r.road_class}, {r.speed_kmh:g} km/h"
-        rows.append((case, r.quantity, r.unit, r.paper, r.computed, r.rel_diff, r.note))
-    return Table(key, rt.title, COMPARISON_COLUMNS, tuple(rows), note="\n".join(f"- {n}" for n in rt.notes))
-
-
 def road_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.analysis.comparison import compare
     from hiirs.analysis.figures_road import write_road_figures
 
     comp = compare(cfg)
-    t5 = _result_table("table5", comp.table5)
-    t6 = _result_table("table6", comp.table6)
+    t5, t6 = comp.table5, comp.table6
     with tempfile.TemporaryDirectory() as d:
         paths = write_road_figures(cfg, d)
         figs = tuple(Figure(k, {"figure7": "Figure 7: HIIRS acceleration PSD, Class B",
                                 "figure8": "Figure 8: HIIRS acceleration PSD, Class C",
                                 "figure9": "Figure 9: HIIRS vs traditional, Class B"}[k],
                             Path(p).read_bytes(),
-                            "One-sided PSDs per Hz of body bounce (m²/s⁴/Hz) and roll (rad²/s⁴/Hz) "
+                            "One-sided PSDs per Hz of body heave (bounce, m²/s⁴/Hz) and roll (rad²/s⁴/Hz) "
                             "acceleration at 36, 72 and 108 km/h.")
                      for k, p in sorted(paths.items()))
     numbers = {"table5": t5.to_records(), "table6": t6.to_records(),
@@ -324,18 +334,20 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
     ranges = Table("parameter_ranges", "Plausible ranges of the unstated parameters",
                    ("parameter", "keys", "unit", "low", "high", "reason"),
                    tuple((p.name, ", ".join(p.keys), p.unit, p.low, p.high, p.reason) for p in res.parameters))
-    pmax = max(max(lo["power_c108_w"], hi["power_c108_w"]) for lo, hi in zip(res.low, res.high))
+    pmax = max(max(lo["harvested_power"], hi["harvested_power"]) for lo, hi in zip(res.low, res.high))
     need = paperdata.TABLE7_POWER_W[-1]
-    text = (f"Harvested power at 108 km/h on Class C: {res.base['power_c108_w']:.3g} W at the preset; the "
+    claims = paperdata.REDUCTION_CLAIMS["section 3.2.2 and conclusion (72 km/h, Class B)"]
+    text = (f"Harvested power at 108 km/h on Class C: {res.base['harvested_power']:.3g} W at the preset; the "
             f"largest value any single parameter reaches within its range is {pmax:.3g} W, against "
             f"{need} W in Table 7. The RMS reductions against the traditional car at 72 km/h on Class B "
-            f"are {100 * res.base['bounce_rms_reduction']:.1f} % (bounce) and "
-            f"{100 * res.base['roll_rms_reduction']:.1f} % (roll), against the paper's 64.91 % and 12.38 %.")
+            f"are {100 * res.base['heave_acc_rms_reduction']:.1f} % (bounce) and "
+            f"{100 * res.base['roll_acc_rms_reduction']:.1f} % (roll), against the paper's "
+            f"{claims[0]:.2f} % and {claims[1]:.2f} %.")
     figs = (Figure("tornado", "Sensitivity of the headline results", tornado_png(res),
                    "Change of each result when one parameter goes to the low (blue) or high (orange) "
                    "end of its plausible range."),)
     return Section("sensitivity", "Sensitivity to the unstated parameters", text, (ranges, t), figs,
-                   res.to_dict() | {"max_power_c108_w": pmax})
+                   res.to_dict() | {"max_harvested_power": pmax})
 
 
 STEPS = (

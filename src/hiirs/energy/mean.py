@@ -1,0 +1,215 @@
+"""Mean powers over a frequency band: the integrals of :class:`~hiirs.energy.PowerSpectra`.
+
+Every mean power in W is the band integral (:func:`hiirs.energy.band.band_integral`) of
+its density; dissipation is also summed by energy category (the category each element
+type declares, plus the motor's losses, its internal and load resistances and the tyre
+and suspension dampers).
+
+Shapes: for one design every per-element entry is a float and every per-tyre, per-port
+or per-motor entry a vector; for a batched system (design axis ``D``) each carries ``D``
+in front (``D + (n_motor,)``, and arrays of shape ``D`` in the mappings).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+from hiirs.elements.declaration import ENERGY_CATEGORIES
+from hiirs.energy.band import DEFAULT_BAND, band_integral, check_band, log_grid, readonly
+from hiirs.energy.power import MOTOR_CATEGORY, PowerSpectra, power_spectra
+from hiirs.system.coupled import CoupledSystem
+
+__all__ = ["PowerResult", "mean_power", "road_mean_power"]
+
+#: Categories listed in :attr:`PowerResult.categories` even when nothing dissipates there.
+_ALWAYS_LISTED = ("pipelines", "valves", "leakage", "accumulator_valves")
+
+
+def _scalar(v):
+    """A float for one design, a read-only array of shape ``D`` for a batch."""
+    a = np.asarray(v, dtype=float)
+    return float(a) if a.ndim == 0 else readonly(a)
+
+
+def _floats(v):
+    """JSON form: a float, or nested lists of floats for a batch."""
+    a = np.asarray(v, dtype=float)
+    return float(a) if a.ndim == 0 else a.tolist()
+
+
+@dataclass(frozen=True, eq=False)
+class PowerResult:
+    """Mean powers in W over a frequency band.
+
+    ``D`` is the design axis (``()`` for one design, then every "float" is a Python float).
+
+    Attributes
+    ----------
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz.
+    harvested : numpy.ndarray
+        ``R_e E[I²]`` per motor, ``D + (n_motor,)``.
+    internal : numpy.ndarray
+        ``R_in E[I²]`` per motor, ``D + (n_motor,)``.
+    motor_loss : numpy.ndarray
+        Hydraulic power absorbed by each motor less ``(R_e + R_in) E[I²]``.
+    road_input : numpy.ndarray
+        Power from the road through each tyre, ``D + (n_road,)``.
+    tyre_damping : numpy.ndarray
+        ``D + (n_road,)``.
+    suspension_damping : float or numpy.ndarray
+        Shape ``D``.
+    hydraulic_input : numpy.ndarray
+        Per port, ``D + (n_port,)``.
+    branch : Mapping[str, float]
+        Power absorbed by every series element, by branch name (arrays ``D`` for a batch).
+    shunt : Mapping[str, float]
+        Power drawn by every shunt, by shunt name.
+    categories : Mapping[str, float]
+        Dissipation summed by kind: ``"pipelines"``, ``"valves"``, ``"leakage"``,
+        ``"accumulator_valves"``, ``"compliances"`` (the element types' energy categories,
+        compliances only when nonzero), ``"motor_losses"``, ``"internal_resistance"``,
+        ``"load_resistance"``, ``"tyre_damping"``, ``"suspension_damping"``.
+    motor_names : tuple of str
+    """
+
+    band: tuple[float, float]
+    harvested: np.ndarray
+    internal: np.ndarray
+    motor_loss: np.ndarray
+    road_input: np.ndarray
+    tyre_damping: np.ndarray
+    suspension_damping: float
+    hydraulic_input: np.ndarray
+    branch: dict
+    shunt: dict
+    categories: dict
+    motor_names: tuple[str, ...]
+
+    @property
+    def total_harvested(self):
+        """Electrical power in every load resistance, W (shape ``D``)."""
+        return _scalar(np.sum(self.harvested, axis=-1))
+
+    @property
+    def total_input(self):
+        """Power taken from the vehicle vibration (put in by the road), W (shape ``D``)."""
+        return _scalar(np.sum(self.road_input, axis=-1))
+
+    @property
+    def total_dissipated(self):
+        """Sum of every entry of :attr:`categories`, W (equals :attr:`total_input`)."""
+        return _scalar(sum(self.categories.values()))
+
+    @property
+    def efficiency(self):
+        """Harvesting efficiency: load power over road input power (dimensionless)."""
+        h, t = np.asarray(self.total_harvested), np.asarray(self.total_input)
+        return _scalar(np.where(t > 0, h / np.where(t > 0, t, 1.0), 0.0))
+
+    @property
+    def hydraulic_efficiency(self):
+        """Load power over the power the cylinders put into the circuit."""
+        h, t = np.asarray(self.total_harvested), np.sum(self.hydraulic_input, axis=-1)
+        return _scalar(np.where(t > 0, h / np.where(t > 0, t, 1.0), 0.0))
+
+    def to_dict(self) -> dict:
+        """Plain JSON-serialisable dictionary (floats and lists; nested lists for a batch)."""
+        return {
+            "band_hz": list(self.band),
+            "motors": list(self.motor_names),
+            "harvested_w": _floats(self.harvested),
+            "total_harvested_w": _floats(self.total_harvested),
+            "internal_resistance_w": _floats(self.internal),
+            "motor_loss_w": _floats(self.motor_loss),
+            "road_input_w": _floats(self.road_input),
+            "total_input_w": _floats(self.total_input),
+            "tyre_damping_w": _floats(self.tyre_damping),
+            "suspension_damping_w": _floats(self.suspension_damping),
+            "hydraulic_input_w": _floats(self.hydraulic_input),
+            "branch_w": {k: _floats(v) for k, v in self.branch.items()},
+            "shunt_w": {k: _floats(v) for k, v in self.shunt.items()},
+            "categories_w": {k: _floats(v) for k, v in self.categories.items()},
+            "total_dissipated_w": _floats(self.total_dissipated),
+            "efficiency": _floats(self.efficiency),
+            "hydraulic_efficiency": _floats(self.hydraulic_efficiency),
+        }
+
+
+def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> PowerResult:
+    """Integrate power densities over a band (trapezoidal rule, edges interpolated).
+
+    Parameters
+    ----------
+    spectra : PowerSpectra
+        Densities on a grid covering ``band`` (one design or a batch).
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz; default 0.5–50 Hz.
+
+    Returns
+    -------
+    PowerResult
+        Shapes as described there (``D`` of ``spectra`` in front).
+    """
+    band = check_band(band)
+    sp = spectra
+
+    def integ(a):
+        return band_integral(sp.f, np.asarray(a), band)
+
+    harvested, internal, loss = integ(sp.harvested), integ(sp.internal), integ(sp.motor_loss)
+    branch = integ(sp.branch)
+    shunt = integ(sp.shunt)
+    cats: dict = {"tyre_damping": _scalar(integ(sp.tyre_damping).sum(axis=-1)),
+                  "suspension_damping": _scalar(integ(sp.suspension_damping))}
+    for name in ENERGY_CATEGORIES:
+        if name == MOTOR_CATEGORY:  # counted below as losses, internal and load resistance
+            continue
+        ks = [k for k, c in enumerate(sp.branch_categories) if c == name]
+        ks_sh = [k for k, c in enumerate(sp.shunt_categories) if c == name]
+        v = sum(branch[..., k] for k in ks) + sum(shunt[..., k] for k in ks_sh)
+        if np.any(v != 0) or name in _ALWAYS_LISTED:
+            cats[name] = _scalar(v + np.zeros(sp.design_shape))
+    cats["motor_losses"] = _scalar(loss.sum(axis=-1))
+    cats["internal_resistance"] = _scalar(internal.sum(axis=-1))
+    cats["load_resistance"] = _scalar(harvested.sum(axis=-1))
+    return PowerResult(
+        band=band, harvested=readonly(harvested), internal=readonly(internal),
+        motor_loss=readonly(loss), road_input=readonly(integ(sp.road_input)),
+        tyre_damping=readonly(integ(sp.tyre_damping)),
+        suspension_damping=_scalar(integ(sp.suspension_damping)),
+        hydraulic_input=readonly(integ(sp.hydraulic_input)),
+        branch=MappingProxyType({n: _scalar(branch[..., k]) for k, n in enumerate(sp.branch_names)}),
+        shunt=MappingProxyType({n: _scalar(shunt[..., k]) for k, n in enumerate(sp.shunt_names)}),
+        categories=MappingProxyType(cats), motor_names=sp.motor_names)
+
+
+def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float, *,
+                    band: tuple[float, float] = DEFAULT_BAND, n_freq: int = 4000) -> PowerResult:
+    """Mean powers for a road spectrum, a coherence model between the tracks and a speed.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        One design or a batch (design axis ``D``).
+    spectrum : hiirs.road.RoadSpectrum
+    coherence : hiirs.road coherence model (``.coherence(n)``)
+    speed : float
+        Vehicle speed in m/s.
+    band : tuple of float
+        ``(f_lo, f_hi)`` in Hz; default 0.5–50 Hz.
+    n_freq : int
+        Number of log-spaced frequencies (trapezoidal rule on them).
+
+    Returns
+    -------
+    PowerResult
+    """
+    from hiirs.road import input_psd_matrix
+
+    f = log_grid(band, n_freq)
+    return mean_power(power_spectra(system, f, input_psd_matrix(spectrum, coherence, speed, f)),
+                      band)
