@@ -103,9 +103,9 @@ def test_bad_vehicles_are_rejected_with_the_field_named():
     body = RigidBody(500.0, (("heave", "z"),), 0.0, 0.0)
     strut = Strut("a", "w", 0.0, 0.4, 40.0, 2e4, 0.0, 2e5, 0.0)
     with pytest.raises(ConfigError, match=r"strut a\.y"):
-        Vehicle(body, (strut,))
+        Vehicle(body, (strut,), ())
     with pytest.raises(ConfigError, match="unique strut names"):
-        Vehicle(RigidBody(500.0, (("heave", "z"), ("roll", "r")), 100.0, 0.0), (strut, strut))
+        Vehicle(RigidBody(500.0, (("heave", "z"), ("roll", "r")), 100.0, 0.0), (strut, strut), ())
     with pytest.raises(ConfigError, match="heave"):
         RigidBody(500.0, (("roll", "r"),), 100.0, 0.0)
     with pytest.raises(ConfigError, match="unsprung_mass"):

@@ -110,7 +110,7 @@ def quarter_car(*, body_mass: float, wheel_mass: float, spring_stiffness: float,
     body = RigidBody(body_mass, (("heave", "z_b"),), 0.0, 0.0)
     strut = Strut("corner", "z_w", 0.0, 0.0, wheel_mass, spring_stiffness, damper, tyre_stiffness,
                   tyre_damping)
-    mech = vehicle_model(Vehicle(body, (strut,)))
+    mech = vehicle_model(Vehicle(body, (strut,), ()))
     if accumulator is None:
         return CoupledSystem(mech, None, ())
     net = Network(("corner_upper",), (), (), (Shunt("gas", accumulator, "corner_upper"),))
@@ -140,7 +140,7 @@ def three_strut_vehicle() -> CoupledSystem:
                      p["roll_inertia"], p["pitch_inertia"])
     struts = tuple(Strut(name, f"w_{name}", x, y, 40.0, 20e3, 0.0, 220e3, 50.0)
                    for name, x, y in p["struts"])
-    mech = vehicle_model(Vehicle(body, struts))
+    mech = vehicle_model(Vehicle(body, struts, ()))
     fluid = Fluid(870.0, 0.05, 1.4e9)
     line = Pipeline(0.8, 0.016, fluid, 0.002, 2e11)
     acc = Accumulator(0.8e6, 4e-4, 1.5e6, 1.4, 3e8)

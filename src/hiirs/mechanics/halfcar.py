@@ -105,7 +105,7 @@ def half_car_vehicle(car: HalfCar) -> Vehicle:
         Strut(name, dof, 0.0, sign * w.half_track, w.unsprung_mass, w.spring_stiffness, w.damper,
               w.tyre_stiffness, w.tyre_damping)
         for name, dof, sign, w in (("left", "y_wl", 1.0, car.left), ("right", "y_wr", -1.0, car.right)))
-    return Vehicle(body, struts)
+    return Vehicle(body, struts, ())
 
 
 def half_car_model(car: HalfCar) -> MechanicalModel:

@@ -15,7 +15,9 @@ the road through its tyre; the strut compresses by ``y_w − z(x, y)``. Every ki
 
 ``K_r = k_t`` and ``C_r = c_t`` on each wheel's row and its own road input (named after
 the strut). A quarter car (heave only, one strut), the paper's half car (heave and roll,
-two struts) and a full car (heave, roll, pitch, four struts) are all built this way.
+two struts) and a full car (heave, roll, pitch, four struts, anti-roll bars) are all
+built this way. An anti-roll bar of stiffness ``k`` between struts ``a`` and ``b`` adds
+``k (g_a − g_b)(g_a − g_b)ᵀ`` to ``K``.
 """
 
 from __future__ import annotations
@@ -28,7 +30,7 @@ from hiirs.errors import ConfigError, ModelError
 from hiirs.elements.base import check_positive
 from hiirs.mechanics.model import Cylinder, MechanicalModel, body_point_coefficients
 
-__all__ = ["Strut", "RigidBody", "Vehicle", "vehicle_model", "BODY_ROLES"]
+__all__ = ["Strut", "RigidBody", "AntiRollBar", "Vehicle", "vehicle_model", "BODY_ROLES"]
 
 #: Body degrees of freedom a vehicle may declare, in the order they appear among the DOFs.
 BODY_ROLES = ("heave", "roll", "pitch")
@@ -137,14 +139,45 @@ class RigidBody:
 
 
 @dataclass(frozen=True)
+class AntiRollBar:
+    """A torsion bar between the struts of one axle.
+
+    It resists the difference of the two struts' compressions, ``F = k (c_a − c_b)``
+    on strut ``a`` and the opposite on ``b`` (``k`` referred to the wheel travel: a bar
+    of torsional stiffness ``k_φ`` on a track ``t`` has ``k = k_φ / t²``).
+
+    Parameters
+    ----------
+    name : str
+        Bar name (``"front"``).
+    strut_a, strut_b : str
+        The two struts it joins.
+    stiffness : float
+        ``k`` in N/m (zero allowed: no bar).
+    """
+
+    name: str
+    strut_a: str
+    strut_b: str
+    stiffness: float
+
+    def __post_init__(self) -> None:
+        check_positive(f"anti-roll bar {self.name}", "stiffness", self.stiffness, allow_zero=True)
+        if self.strut_a == self.strut_b:
+            raise ConfigError(f"anti-roll bar {self.name}.strut_b", self.strut_b, "a strut other than strut_a")
+
+
+@dataclass(frozen=True)
 class Vehicle:
-    """A rigid body on struts.
+    """A rigid body on struts, optionally with anti-roll bars.
 
     Parameters
     ----------
     body : RigidBody
     struts : tuple of Strut
         At least one; names and wheel DOFs unique.
+    anti_roll_bars : tuple of AntiRollBar
+        Bars between pairs of struts (``()`` for none).
 
     Raises
     ------
@@ -155,9 +188,11 @@ class Vehicle:
 
     body: RigidBody
     struts: tuple[Strut, ...]
+    anti_roll_bars: tuple[AntiRollBar, ...]
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "struts", tuple(self.struts))
+        object.__setattr__(self, "anti_roll_bars", tuple(self.anti_roll_bars))
         if not self.struts:
             raise ConfigError("vehicle.struts", (), "at least one strut")
         names = [s.name for s in self.struts]
@@ -172,6 +207,10 @@ class Vehicle:
                 raise ConfigError(f"strut {s.name}.y", s.y, "0 (the body declares no roll)")
             if s.x != 0 and "pitch" not in roles:
                 raise ConfigError(f"strut {s.name}.x", s.x, "0 (the body declares no pitch)")
+        for bar in self.anti_roll_bars:
+            for end in (bar.strut_a, bar.strut_b):
+                if end not in names:
+                    raise ConfigError(f"anti-roll bar {bar.name}", end, f"a strut, one of {names}")
 
     @property
     def dof_names(self) -> tuple[str, ...]:
@@ -242,6 +281,10 @@ def vehicle_model(vehicle: Vehicle) -> MechanicalModel:
     for s, g in zip(struts, rows):
         k = k + s.spring_stiffness * np.outer(g, g)
         c = c + s.damper * np.outer(g, g)
+    index = {s.name: j for j, s in enumerate(struts)}
+    for bar in vehicle.anti_roll_bars:
+        d = rows[index[bar.strut_a]] - rows[index[bar.strut_b]]
+        k = k + bar.stiffness * np.outer(d, d)
     kr = np.zeros((n, nw))
     cr = np.zeros((n, nw))
     for j, s in enumerate(struts):
