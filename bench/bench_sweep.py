@@ -1,7 +1,7 @@
 """Benchmark: batched sweep metrics vs a scalar loop over designs and frequencies.
 
 10 000 designs (high- and low-pressure accumulator mean pressures, motor load
-resistance) × 512 frequencies, metrics rms_bounce, rms_roll and power on a Class B road
+resistance) × 512 frequencies, metrics heave_acc_rms, roll_acc_rms and harvested_power on a Class B road
 at 72 km/h. The scalar loop (one frequency_response per design and frequency, 2x2
 quadratic forms by hand, trapezoidal sums) runs on a subset and is extrapolated per
 point. Prints points per second, the ratio, the peak memory, the cost at 1x, 4x, 16x a
@@ -25,14 +25,16 @@ import numpy as np
 from hiirs.config import build_system, load_config, with_overrides
 from hiirs.road.coherence import input_psd_matrix
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.sweep.batch import evaluate_designs, log_grid
+from hiirs.energy.power import log_grid
+from hiirs.road.speed import kmh_to_ms
+from hiirs.sweep import evaluate_designs
 from hiirs.sweep.runner import run_sweep
 from hiirs.sweep.spec import RoadCase, parse_spec
 from hiirs.system import frequency_response
 
 KEYS = ["components.ha.mean_pressure", "components.la.mean_pressure",
         "components.motor.load_resistance"]
-METRICS = ["rms_bounce", "rms_roll", "power"]
+METRICS = ["heave_acc_rms", "roll_acc_rms", "harvested_power"]
 ROAD = RoadCase("B", 72.0)
 
 
@@ -47,7 +49,7 @@ def scalar_loop(cfg, values: np.ndarray, f: np.ndarray, band) -> dict[str, np.nd
     """Per design and per frequency: one FRF at one s, then the metrics by hand."""
     coh = coherence_model(cfg.road)
     spec = road_spectrum(cfg.road, ROAD.road_class)
-    psd = input_psd_matrix(spec, coh, ROAD.speed_kmh / 3.6, f)
+    psd = input_psd_matrix(spec, coh, kmh_to_ms(ROAD.speed_kmh), f)
     out = {m: np.empty(values.shape[0]) for m in METRICS}
     for d, row in enumerate(values):
         system = build_system(with_overrides(cfg, [f"{k}={float(v)!r}" for k, v in zip(KEYS, row)]))
@@ -57,8 +59,8 @@ def scalar_loop(cfg, values: np.ndarray, f: np.ndarray, band) -> dict[str, np.nd
         for i, fi in enumerate(f):
             s = 2j * np.pi * fi
             r = frequency_response(system, np.array([s]))
-            hb = r.displacement[0, r.dof_names.index("y_b")] * s ** 2
-            hr = r.displacement[0, r.dof_names.index("theta")] * s ** 2
+            hb = r.displacement[0, system.mechanics.role_index("heave")] * s ** 2
+            hr = r.displacement[0, system.mechanics.role_index("roll")] * s ** 2
             S = psd[i]
             pb[i] = (hb.conj() @ S @ hb).real
             pr[i] = (hr.conj() @ S @ hr).real
@@ -67,9 +69,9 @@ def scalar_loop(cfg, values: np.ndarray, f: np.ndarray, band) -> dict[str, np.nd
                 q = r.branch_inlet_flow[0, k]
                 tot += el.load_resistance * (el.flow_to_speed * el.speed_to_current) ** 2 * (q.conj() @ S @ q).real
             pw[i] = tot
-        out["rms_bounce"][d] = np.sqrt(np.trapezoid(pb, f))
-        out["rms_roll"][d] = np.sqrt(np.trapezoid(pr, f))
-        out["power"][d] = np.trapezoid(pw, f)
+        out["heave_acc_rms"][d] = np.sqrt(np.trapezoid(pb, f))
+        out["roll_acc_rms"][d] = np.sqrt(np.trapezoid(pr, f))
+        out["harvested_power"][d] = np.trapezoid(pw, f)
     return out
 
 

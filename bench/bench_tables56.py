@@ -18,7 +18,8 @@ import time
 import numpy as np
 
 from hiirs.analysis.comparison import compare
-from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid)
+from hiirs.analysis.random_response import PEAK_BAND, frequency_grid
+from hiirs.road.speed import kmh_to_ms
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional, load_config
 from hiirs.system import frequency_response
@@ -43,10 +44,11 @@ def scalar_loop(cfg, f):
         h = {}
         for name, system in systems.items():
             r = frequency_response(system, np.array([s]))
-            h[name] = (r.dof("y_b", "acceleration")[0], r.dof("theta", "acceleration")[0])
+            h[name] = (r.displacement[0, system.mechanics.role_index("heave")] * s ** 2,
+                       r.displacement[0, system.mechanics.role_index("roll")] * s ** 2)
         for key in cases:
             name, cls, v = key
-            u = v / 3.6
+            u = kmh_to_ms(v)
             sd = float(spectra[cls].spatial_psd(fk / u)) / u
             g = float(coh.coherence(np.array(fk / u)))
             smat = np.array([[sd, g * sd], [g * sd, sd]])
@@ -75,7 +77,7 @@ def main() -> int:
     worst = 0.0
     for key, (b, r) in ref.items():
         resp = comp.responses[key]
-        worst = max(worst, abs(resp.bounce_rms / b - 1), abs(resp.roll_rms / r - 1))
+        worst = max(worst, abs(resp.heave_acc_rms / b - 1), abs(resp.roll_acc_rms / r - 1))
     ratio = t_loop / t_vec
     print(f"Tables 5+6: 2 suspensions x {len(CLASSES)} classes x {len(SPEEDS_KMH)} speeds, {f.size} frequencies")
     print(f"vectorised (best of {REPEATS}): {t_vec * 1e3:8.1f} ms")

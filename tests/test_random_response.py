@@ -60,10 +60,10 @@ def test_coherence_limits_in_response(cfg, transfers):
     r_coh = road_response(tr, sp, FullyCoherent(), u, band=BAND)
     r_ind = road_response(tr, sp, Independent(), u, band=BAND)
     r_iso = road_response(tr, sp, coh, u, band=BAND)
-    scale = r_ind.roll_rms
-    np.testing.assert_allclose(r_coh.roll_rms, 0.0, rtol=0, atol=1e-7 * scale)
-    assert r_coh.roll_rms < r_iso.roll_rms < r_ind.roll_rms
-    assert r_ind.bounce_rms < r_iso.bounce_rms < r_coh.bounce_rms
+    scale = r_ind.roll_acc_rms
+    np.testing.assert_allclose(r_coh.roll_acc_rms, 0.0, rtol=0, atol=1e-7 * scale)
+    assert r_coh.roll_acc_rms < r_iso.roll_acc_rms < r_ind.roll_acc_rms
+    assert r_ind.heave_acc_rms < r_iso.heave_acc_rms < r_coh.heave_acc_rms
     f = tr.f
     sd = sp.temporal_psd(f, u)
     g = coh.coherence(f / u)
@@ -82,10 +82,10 @@ def test_class_c_over_b_is_exactly_two(transfers, susp, speed_kmh):
     rc = road_response(tr, RoadSpectrum.iso8608("C"), coh, u, band=BAND)
     for name in rb.rms:
         np.testing.assert_allclose(rc.rms[name] / rb.rms[name], 2.0, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(rc.bounce_weighted_rms / rb.bounce_weighted_rms, 2.0, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(rc.roll_weighted_rms / rb.roll_weighted_rms, 2.0, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(rc.bounce_peak_hz, rb.bounce_peak_hz, rtol=1e-12, atol=0)
-    np.testing.assert_allclose(rc.roll_peak_hz, rb.roll_peak_hz, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(rc.heave_acc_rms_wk / rb.heave_acc_rms_wk, 2.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(rc.roll_acc_rms_we / rb.roll_acc_rms_we, 2.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(rc.heave_acc_peak_hz, rb.heave_acc_peak_hz, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(rc.roll_acc_peak_hz, rb.roll_acc_peak_hz, rtol=1e-12, atol=0)
 
 
 def test_coherent_rms_scales_with_sqrt_speed(transfers):
@@ -94,8 +94,8 @@ def test_coherent_rms_scales_with_sqrt_speed(transfers):
     sp = RoadSpectrum.iso8608("B")
     r1 = road_response(tr, sp, FullyCoherent(), 10.0, band=BAND)
     r3 = road_response(tr, sp, FullyCoherent(), 30.0, band=BAND)
-    np.testing.assert_allclose(r3.bounce_rms / r1.bounce_rms, np.sqrt(3.0), rtol=1e-12, atol=0)
-    np.testing.assert_allclose(r3.bounce_peak_hz, r1.bounce_peak_hz, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(r3.heave_acc_rms / r1.heave_acc_rms, np.sqrt(3.0), rtol=1e-12, atol=0)
+    np.testing.assert_allclose(r3.heave_acc_peak_hz, r1.heave_acc_peak_hz, rtol=1e-12, atol=0)
 
 
 def test_matches_scalar_reference(cfg):
@@ -111,10 +111,10 @@ def test_matches_scalar_reference(cfg):
     for name in fast.psd:
         np.testing.assert_allclose(fast.psd[name], slow.psd[name], rtol=1e-9, atol=0)
         np.testing.assert_allclose(fast.rms[name], slow.rms[name], rtol=1e-10, atol=0)
-    for attr in ("bounce_peak_hz", "roll_peak_hz", "bounce_weighted_rms", "roll_weighted_rms"):
+    for attr in ("heave_acc_peak_hz", "roll_acc_peak_hz", "heave_acc_rms_wk", "roll_acc_rms_we"):
         np.testing.assert_allclose(getattr(fast, attr), getattr(slow, attr), rtol=1e-9, atol=0)
-    assert fast.bounce_peak_interior == slow.bounce_peak_interior
-    assert fast.roll_peak_interior == slow.roll_peak_interior
+    assert fast.heave_acc_peak_interior == slow.heave_acc_peak_interior
+    assert fast.roll_acc_peak_interior == slow.roll_acc_peak_interior
     np.testing.assert_allclose(fast.stroke_usage["left"], slow.stroke_usage["left"], rtol=1e-10, atol=0)
 
 
@@ -142,8 +142,8 @@ def test_tyre_load_deflection_and_stroke(cfg, transfers):
     np.testing.assert_allclose(tr.h[:, tr.index("tyre_load[left]")], expected, rtol=1e-12, atol=1e-9)
     b = cfg.vehicle.left.half_track
     defl = h.dof("y_wl") - h.dof("y_b") + b * h.dof("theta")
-    np.testing.assert_allclose(tr.h[:, tr.index("deflection[left]")], defl, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(r.stroke_usage["left"], 3 * r.rms["deflection[left]"] / 0.075,
+    np.testing.assert_allclose(tr.h[:, tr.index("travel[left]")], defl, rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(r.stroke_usage["left"], 3 * r.rms["travel[left]"] / 0.075,
                                rtol=1e-14, atol=0)
     # symmetric car, symmetric road statistics
     np.testing.assert_allclose(r.rms["tyre_load[left]"], r.rms["tyre_load[right]"], rtol=1e-10, atol=0)
@@ -155,11 +155,11 @@ def test_result_is_frozen_and_serialisable(transfers):
     with pytest.raises(dataclasses.FrozenInstanceError):
         r.speed = 3.0  # type: ignore[misc]
     with pytest.raises(TypeError):
-        r.rms["bounce_acc"] = 0.0  # type: ignore[index]
+        r.rms["heave_acc"] = 0.0  # type: ignore[index]
     with pytest.raises(ValueError):
-        r.psd["bounce_acc"][0] = 0.0
+        r.psd["heave_acc"][0] = 0.0
     d = json.loads(json.dumps(r.to_dict()))
-    np.testing.assert_allclose(d["rms"]["bounce_acc"], r.bounce_rms, rtol=1e-15, atol=0)
+    np.testing.assert_allclose(d["rms"]["heave_acc"], r.heave_acc_rms, rtol=1e-15, atol=0)
     assert d["units"]["roll_acc"] == "rad/s^2"
     assert isinstance(transfers["hiirs"], RoadTransfer)
 

@@ -7,16 +7,18 @@ from hiirs.analysis.random_response import road_response
 from hiirs.config import build_system, load_config, with_overrides
 from hiirs.energy import road_mean_power
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.sweep.batch import build_batch, evaluate_designs, log_grid, modal_metrics
+from hiirs.energy.power import log_grid
+from hiirs.road.speed import kmh_to_ms
+from hiirs.sweep import build_batch, evaluate_designs, modal_metrics
 from hiirs.sweep.spec import RoadCase
 from hiirs.errors import ConfigError
 
 CFG = load_config()
 BAND = CFG.analysis.band
 NF = 96
-METRICS = ["rms_bounce", "rms_roll", "rms_bounce_wk", "rms_roll_we", "bounce_peak_hz",
-           "roll_peak_hz", "travel_left", "travel_right", "stroke_usage_left", "tyre_load_left",
-           "tyre_load_right", "power", "road_power", "efficiency"]
+METRICS = ["heave_acc_rms", "roll_acc_rms", "heave_acc_rms_wk", "roll_acc_rms_we", "heave_acc_peak_hz",
+           "roll_acc_peak_hz", "travel[left]_rms", "travel[right]_rms", "stroke_usage[left]", "tyre_load[left]_rms",
+           "tyre_load[right]_rms", "harvested_power", "road_power", "efficiency"]
 
 
 def reference(keys, row, road: RoadCase, coherence=None):
@@ -25,17 +27,17 @@ def reference(keys, row, road: RoadCase, coherence=None):
     f = log_grid(BAND, NF)
     coh = coherence_model(cfg.road, coherence)
     spec = road_spectrum(cfg.road, road.road_class)
-    u = road.speed_kmh / 3.6
+    u = kmh_to_ms(road.speed_kmh)
     strokes = {side: c.stroke for side, c in cfg.cylinders}
     rr = road_response(system, spec, coh, u, f, band=BAND, strokes=strokes)
     pw = road_mean_power(system, spec, coh, u, band=BAND, n_freq=NF)
-    return {"rms_bounce": rr.rms["bounce_acc"], "rms_roll": rr.rms["roll_acc"],
-            "rms_bounce_wk": rr.bounce_weighted_rms, "rms_roll_we": rr.roll_weighted_rms,
-            "bounce_peak_hz": rr.bounce_peak_hz, "roll_peak_hz": rr.roll_peak_hz,
-            "travel_left": rr.rms["deflection[left]"], "travel_right": rr.rms["deflection[right]"],
-            "stroke_usage_left": rr.stroke_usage["left"],
-            "tyre_load_left": rr.rms["tyre_load[left]"], "tyre_load_right": rr.rms["tyre_load[right]"],
-            "power": pw.total_harvested, "road_power": pw.total_input, "efficiency": pw.efficiency}
+    return {"heave_acc_rms": rr.heave_acc_rms, "roll_acc_rms": rr.roll_acc_rms,
+            "heave_acc_rms_wk": rr.heave_acc_rms_wk, "roll_acc_rms_we": rr.roll_acc_rms_we,
+            "heave_acc_peak_hz": rr.heave_acc_peak_hz, "roll_acc_peak_hz": rr.roll_acc_peak_hz,
+            "travel[left]_rms": rr.rms["travel[left]"], "travel[right]_rms": rr.rms["travel[right]"],
+            "stroke_usage[left]": rr.stroke_usage["left"],
+            "tyre_load[left]_rms": rr.rms["tyre_load[left]"], "tyre_load[right]_rms": rr.rms["tyre_load[right]"],
+            "harvested_power": pw.total_harvested, "road_power": pw.total_input, "efficiency": pw.efficiency}
 
 
 def check(keys, values, roads=(RoadCase("B", 72.0),), coherence=None, block_points=4096):
@@ -82,13 +84,16 @@ def test_blocks_do_not_change_results():
         np.testing.assert_allclose(a[m], b[m], rtol=1e-13, atol=0)
 
 
-def test_batched_elements_hold_arrays_not_copies_of_the_system():
-    bs = build_batch(CFG, ["components.ha.mean_pressure"], np.array([[1e6], [2e6], [3e6]]))
-    assert bs.n_design == 3
-    assert bs.mass.shape == (1, 4, 4)
-    ha = [sh.element for sh in bs.network.shunts if not hasattr(sh.element, "element")]
+def test_a_batch_is_a_coupled_system_with_a_design_axis():
+    from hiirs.system import CoupledSystem
+    batch = build_batch(CFG, ["components.ha.mean_pressure"], np.array([[1e6], [2e6], [3e6]]))
+    assert batch.n_design == 3 and isinstance(batch.system, CoupledSystem)
+    assert batch.system.design_shape == (3,)
+    assert batch.system.mechanics.mass.shape == (3, 4, 4)
+    ha = [sh.element for sh in batch.system.network.shunts if np.ndim(sh.element.mean_pressure)]
     assert ha and all(np.shape(e.mean_pressure) == (3,) for e in ha)
     assert len({id(e) for e in ha}) == 1  # both chains share the one swept component
+    assert not batch.values.flags.writeable and not batch.stroke("left").flags.writeable
 
 
 def test_invalid_value_names_the_key():
@@ -109,10 +114,26 @@ def test_modal_metrics_per_design():
     assert got["roll_damping_ratio"][0] == pytest.approx(roll.damping_ratio, rel=1e-12)
 
 
-def test_swept_pipeline_fields_broadcast():
-    from hiirs.sweep.batch import _Column, _PerDesign
-    bs = build_batch(CFG, ["components.line.inner_diameter", "components.ha.mean_pressure"],
-                     np.array([[0.012, 1e6], [0.02, 2e6]]))
-    kinds = {type(b.element) for b in bs.network.branches}
-    assert _PerDesign not in kinds and _Column in kinds
-    assert any(not isinstance(sh.element, (_Column, _PerDesign)) for sh in bs.network.shunts)
+def test_swept_pipeline_and_area_fields_are_arrays_of_the_system():
+    batch = build_batch(CFG, ["components.line.inner_diameter", "cylinders.left.upper_area",
+                              "cylinders.right.leakage_resistance"],
+                        np.array([[0.012, 2e-3, 1e10], [0.02, 2.5e-3, 1e11]]))
+    lines = [b.element for b in batch.system.network.branches if hasattr(b.element, "inner_diameter")]
+    assert lines and all(np.shape(e.inner_diameter) == (2,) for e in lines)
+    areas = {c.node: np.shape(c.area) for c in batch.system.chambers}
+    assert sorted(n for n, sh in areas.items() if sh == (2,)) == ["left_upper"]
+    assert batch.system.displacement_map.shape[0] == 2
+    leak = [b for b in batch.system.network.branches if np.ndim(getattr(b.element, "resistance", 0.0))
+            and type(b.element).__name__ == "Leakage"]
+    assert len(leak) == 1 and {leak[0].inlet, leak[0].outlet} == {"right_upper", "right_lower"}
+
+
+def test_metric_names_are_checked_against_the_car():
+    from hiirs.sweep import check_metric
+    for good in ("heave_acc_rms", "travel[right]_rms_wk", "pressure[left_upper]_rms", "stroke_usage[left]",
+                 "efficiency", "roll_damping_ratio"):
+        assert check_metric(CFG, good) == good
+    for bad in ("rms_bounce", "travel[front]_rms", "pitch_acc_rms", "heave_acc", "point_acc[x]_rms",
+                "stroke_usage[nope]"):
+        with pytest.raises(ConfigError):
+            check_metric(CFG, bad)

@@ -15,7 +15,7 @@ key = "vehicle.sprung_mass"
 values = [1300, 1500]
 
 [metrics]
-names = ["rms_bounce_wk", "rms_roll", "tyre_load_left", "power", "bounce_frequency_hz"]
+names = ["heave_acc_rms_wk", "roll_acc_rms", "tyre_load[left]_rms", "harvested_power", "bounce_frequency_hz"]
 roads = [{class = "C", speed_kmh = 54}]
 n_freq = 40
 """

@@ -27,7 +27,7 @@ n = 23
 seed = 3
 
 [metrics]
-names = ["rms_bounce", "rms_roll_we", "power"]
+names = ["heave_acc_rms", "roll_acc_rms_we", "harvested_power"]
 roads = [{{class = "B", speed_kmh = 72}}]
 n_freq = 48
 

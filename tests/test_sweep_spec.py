@@ -18,7 +18,7 @@ def base(**changes):
         "parameters": [{"key": "components.ha.mean_pressure", "low": "1 MPa", "high": "4 MPa",
                         "scale": "log"}],
         "sampling": {"method": "grid", "n": 4},
-        "metrics": {"names": ["rms_bounce", "power"], "roads": [{"class": "B", "speed_kmh": 72}]},
+        "metrics": {"names": ["heave_acc_rms", "harvested_power"], "roads": [{"class": "B", "speed_kmh": 72}]},
     }
     tree.update(changes)
     return tree
@@ -66,12 +66,12 @@ def test_seeded_samplers_are_reproducible_and_in_range(method):
      "parameters.0.colour"),
     ({"parameters": [{"key": "components.motor.volumetric_efficiency", "values": [0.9, 1.2]}]},
      "parameters.0.values.1"),
-    ({"metrics": {"names": ["rms_bounce", "comfort"], "roads": []}}, "metrics.names.1"),
-    ({"metrics": {"names": ["rms_bounce"]}}, "metrics.roads"),
-    ({"metrics": {"names": ["rms_bounce"], "roads": [{"class": "Z", "speed_kmh": 72}]}},
+    ({"metrics": {"names": ["heave_acc_rms", "comfort"], "roads": []}}, "metrics.names.1"),
+    ({"metrics": {"names": ["heave_acc_rms"]}}, "metrics.roads"),
+    ({"metrics": {"names": ["heave_acc_rms"], "roads": [{"class": "Z", "speed_kmh": 72}]}},
      "metrics.roads.0.class"),
     ({"output": {"chunk_size": 0}}, "output.chunk_size"),
-    ({"pareto": {"comfort": "rms_roll"}}, "pareto.comfort"),
+    ({"pareto": {"comfort": "roll_acc_rms"}}, "pareto.comfort"),
 ])
 def test_errors_name_the_key(change, key):
     with pytest.raises(ConfigError) as exc:
@@ -89,12 +89,12 @@ def test_sweepable_fields_cover_every_component_field():
 
 
 def test_columns_with_several_roads_and_modal_metrics():
-    spec = parse_spec(base(metrics={"names": ["rms_bounce", "bounce_frequency_hz", "power"],
+    spec = parse_spec(base(metrics={"names": ["heave_acc_rms", "bounce_frequency_hz", "harvested_power"],
                                     "roads": [{"class": "B", "speed_kmh": 72},
                                               {"class": "C", "speed_kmh": 36}]}), config=CFG)
-    assert spec.metric_columns() == ("rms_bounce@B_72kmh", "rms_bounce@C_36kmh", "power@B_72kmh",
-                                     "power@C_36kmh", "bounce_frequency_hz")
-    assert spec.pareto_comfort == "rms_bounce@B_72kmh" and spec.pareto_power == "power@B_72kmh"
+    assert spec.metric_columns() == ("heave_acc_rms@B_72kmh", "heave_acc_rms@C_36kmh", "harvested_power@B_72kmh",
+                                     "harvested_power@C_36kmh", "bounce_frequency_hz")
+    assert spec.pareto_comfort == "heave_acc_rms@B_72kmh" and spec.pareto_power == "harvested_power@B_72kmh"
 
 
 def test_load_spec_reads_the_example(tmp_path):
@@ -109,7 +109,7 @@ def test_load_spec_reads_the_example(tmp_path):
         key = "components.ha.mean_pressure"
         values = [1e6]
         [metrics]
-        names = ["rms_bounce"]
+        names = ["heave_acc_rms"]
         roads = [{class = "B", speed_kmh = 72}]
     """))
     with pytest.raises(ConfigError) as exc:

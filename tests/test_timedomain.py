@@ -52,8 +52,8 @@ def test_time_domain_matches_spectral_rms_within_3_percent(cfg, spectral):
     td = time_domain_rms(build_traditional(cfg), RoadSpectrum.iso8608("B"),
                          IsotropicCoherence(1.8, 1.0), SPEED, band=BAND, duration=400.0,
                          dt=2e-3, seed=0)
-    np.testing.assert_allclose(td.bounce_rms, spectral.bounce_rms, rtol=0.03, atol=0)
-    np.testing.assert_allclose(td.roll_rms, spectral.roll_rms, rtol=0.03, atol=0)
+    np.testing.assert_allclose(td.heave_acc_rms, spectral.heave_acc_rms, rtol=0.03, atol=0)
+    np.testing.assert_allclose(td.roll_acc_rms, spectral.roll_acc_rms, rtol=0.03, atol=0)
 
 
 def test_time_domain_coherent_road_is_deterministic(cfg):
@@ -63,8 +63,8 @@ def test_time_domain_coherent_road_is_deterministic(cfg):
     td = time_domain_rms(trad, sp, FullyCoherent(), SPEED, band=BAND, duration=100.0, dt=1e-3,
                          seed=5, warmup=5.0)
     b_exp, r_exp = expected_periodic_rms(trad, sp, FullyCoherent(), SPEED, band=BAND, duration=100.0)
-    np.testing.assert_allclose(td.bounce_rms, b_exp, rtol=5e-3, atol=0)
-    np.testing.assert_allclose(td.roll_rms, 0.0, rtol=0, atol=1e-9 * b_exp)
+    np.testing.assert_allclose(td.heave_acc_rms, b_exp, rtol=5e-3, atol=0)
+    np.testing.assert_allclose(td.roll_acc_rms, 0.0, rtol=0, atol=1e-9 * b_exp)
     assert r_exp <= 1e-7 * b_exp
 
 

@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ModelError
 
-__all__ = ["response_psd", "band_rms", "peak_frequency"]
+__all__ = ["response_psd", "band_integral", "band_rms", "peak_frequency"]
 
 #: Relative tolerance on the imaginary part (and on negative rounding) of a
 #: quadratic form, relative to sum_jk |H_ij| |S_jk| |H_ik|.
@@ -116,6 +116,36 @@ def _band_samples(f: NDArray[np.float64], p: NDArray[np.float64], lo: float, hi:
     return fb, pb
 
 
+def band_integral(f: ArrayLike, density: ArrayLike, band: tuple[float, float]) -> NDArray[np.float64]:
+    """Integral over a frequency band of a density (a PSD, a power density), any sign.
+
+    Trapezoidal rule on the grid points strictly inside the band plus the two band
+    edges, where the density is linearly interpolated (the rule of :func:`band_rms`).
+
+    Parameters
+    ----------
+    f : array_like, shape (nfreq,)
+        Strictly increasing frequencies in Hz.
+    density : array_like, shape (nfreq,) or (nfreq, nout)
+        Values per Hz (e.g. W/Hz), finite; negative values allowed.
+    band : tuple of float
+        (f_lo, f_hi) in Hz with f[0] <= f_lo < f_hi <= f[-1].
+
+    Returns
+    -------
+    ndarray of float64, shape () or (nout,)
+        The integral, in the density's unit times Hz.
+
+    Raises
+    ------
+    ModelError
+        For inconsistent shapes, a non-increasing grid or a band outside the grid.
+    """
+    f_arr, p_arr, lo, hi = _check_grid(f, density, band)
+    fb, pb = _band_samples(f_arr, p_arr, lo, hi)
+    return np.trapezoid(pb, fb, axis=0).reshape(p_arr.shape[1:])
+
+
 def band_rms(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray[np.float64]:
     """RMS value over a frequency band of a one-sided PSD.
 
@@ -149,13 +179,9 @@ def band_rms(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray
     of the trapezoidal rule on the given grid; supply a grid fine enough for
     the resonances of interest (log spacing suits power-law spectra).
     """
-    f_arr, p_arr, lo, hi = _check_grid(f, psd, band)
-    if np.any(p_arr < 0.0):
+    if np.any(np.asarray(psd) < 0.0):
         raise ModelError("psd must be >= 0")
-    fb, pb = _band_samples(f_arr, p_arr, lo, hi)
-    integral = np.trapezoid(pb, fb, axis=0)
-    rms = np.sqrt(integral)
-    return rms.reshape(p_arr.shape[1:])
+    return np.sqrt(band_integral(f, psd, band))
 
 
 def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray[np.float64]:

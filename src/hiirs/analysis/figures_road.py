@@ -25,7 +25,7 @@ from hiirs.plotting import save_figure
 __all__ = ["plot_speed_psd", "plot_comparison_psd", "write_road_figures"]
 
 _SPEEDS = (36.0, 72.0, 108.0)
-_LABELS = (("bounce_acc", "bounce acceleration PSD [(m/s²)²/Hz]"),
+_LABELS = (("heave_acc", "bounce acceleration PSD [(m/s²)²/Hz]"),
            ("roll_acc", "roll acceleration PSD [(rad/s²)²/Hz]"))
 
 

@@ -56,7 +56,7 @@ class TimeDomainCheck:
         Sample interval, s.
     band : tuple of float
         Band (Hz) of the synthetic road.
-    bounce_rms, roll_rms : float
+    heave_acc_rms, roll_acc_rms : float
         RMS body bounce (m/s²) and roll (rad/s²) acceleration over the last period.
     road_rms_left, road_rms_right : float
         RMS of the two synthetic tracks, m.
@@ -67,8 +67,8 @@ class TimeDomainCheck:
     duration: float
     dt: float
     band: tuple[float, float]
-    bounce_rms: float
-    roll_rms: float
+    heave_acc_rms: float
+    roll_acc_rms: float
     road_rms_left: float
     road_rms_right: float
     seed: int
@@ -131,7 +131,7 @@ def time_domain_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
     n_warm = int(math.ceil(warmup / dt))
     u_all = np.vstack((xi[n_per - n_warm:], xi)) if n_warm else xi
     t_all = dt * np.arange(u_all.shape[0])
-    ib, it = mech.dof_index("y_b"), mech.dof_index("theta")
+    ib, it = mech.role_index("heave"), mech.role_index("roll")
     rows = c_v[[ib, it]]
     c_acc = rows @ ss.a
     d_acc = rows @ ss.b
@@ -140,7 +140,7 @@ def time_domain_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
     last = np.asarray(yout)[-n_per:]
     rms = np.sqrt(np.mean(last**2, axis=0))
     return TimeDomainCheck(speed=u, duration=duration, dt=dt, band=(lo, hi),
-                           bounce_rms=float(rms[0]), roll_rms=float(rms[1]),
+                           heave_acc_rms=float(rms[0]), roll_acc_rms=float(rms[1]),
                            road_rms_left=float(np.sqrt(np.mean(road.left**2))),
                            road_rms_right=float(np.sqrt(np.mean(road.right**2))), seed=int(seed))
 
@@ -171,7 +171,7 @@ def expected_periodic_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
 
     Returns
     -------
-    bounce_rms, roll_rms : float
+    heave_acc_rms, roll_acc_rms : float
         Expected RMS body bounce (m/s²) and roll (rad/s²) acceleration.
     """
     u = check_positive_finite("speed", speed)
@@ -181,5 +181,5 @@ def expected_periodic_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
     fk = fk[(fk >= lo) & (fk <= hi)]
     resp = road_response(system, road_spectrum, coherence, u, fk, band=(fk[0], fk[-1]),
                          peak_band=(fk[0], fk[-1]))
-    return (math.sqrt(float(np.sum(resp.psd["bounce_acc"])) / duration),
+    return (math.sqrt(float(np.sum(resp.psd["heave_acc"])) / duration),
             math.sqrt(float(np.sum(resp.psd["roll_acc"])) / duration))

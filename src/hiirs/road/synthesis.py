@@ -24,6 +24,8 @@ is periodic with period N d.  Randomness comes only from
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 import os
 import tempfile
@@ -81,9 +83,8 @@ class RoadProfile:
             raise ModelError("road profile arrays must be finite")
         if x.size > 1 and np.any(np.diff(x) <= 0.0):
             raise ModelError("road profile x must be strictly increasing")
-        object.__setattr__(self, "x", x)
-        object.__setattr__(self, "left", left)
-        object.__setattr__(self, "right", right)
+        for fld, value in zip(dataclasses.fields(self), (x, left, right)):
+            object.__setattr__(self, fld.name, value)
 
     def to_csv(self, path: str | os.PathLike[str]) -> Path:
         """Write the profile as CSV (columns x_m, left_m, right_m), atomically.

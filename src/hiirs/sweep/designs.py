@@ -26,7 +26,19 @@ __all__ = ["design_table", "unit_to_values", "grid_values"]
 
 
 def grid_values(p: Parameter, default_points: int) -> np.ndarray:
-    """The grid values of one parameter, shape ``(k,)``."""
+    """The grid values of one parameter.
+
+    Parameters
+    ----------
+    p : Parameter
+    default_points : int
+        Points of a range without its own ``points``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(k,)``, both ends of a range included.
+    """
     if p.values:
         return np.array(p.values, dtype=float)
     k = p.points if p.points is not None else default_points
@@ -41,7 +53,19 @@ def grid_values(p: Parameter, default_points: int) -> np.ndarray:
 
 
 def unit_to_values(p: Parameter, u: np.ndarray) -> np.ndarray:
-    """Map unit-cube coordinates ``u`` in [0, 1) to parameter values."""
+    """Map unit-cube coordinates to parameter values.
+
+    Parameters
+    ----------
+    p : Parameter
+    u : numpy.ndarray
+        Coordinates in [0, 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        Values, shape of ``u``.
+    """
     u = np.asarray(u, dtype=float)
     if p.values:
         vals = np.array(p.values, dtype=float)
@@ -53,7 +77,17 @@ def unit_to_values(p: Parameter, u: np.ndarray) -> np.ndarray:
 
 
 def design_table(spec: SweepSpec) -> np.ndarray:
-    """Values of every swept parameter for every design, shape ``(n_design, n_param)``."""
+    """Values of every swept parameter for every design.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n_design, n_param)``, SI units.
+    """
     params = spec.parameters
     d = len(params)
     if spec.method == "grid":

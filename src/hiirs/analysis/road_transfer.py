@@ -1,0 +1,252 @@
+"""Transfer functions of the road-response outputs, evaluated once per system.
+
+The outputs are the catalogue's quantities (:mod:`hiirs.outputs`), named as there:
+
+``heave_acc``
+    Body heave (bounce) acceleration at the centre of gravity, m/s².
+``roll_acc``
+    Body roll acceleration, rad/s² (only when the model has a roll DOF).
+``travel[<strut>]``
+    Suspension travel at each cylinder's strut (compression positive), m.
+``tyre_load[<strut>]``
+    Dynamic tyre load behind each road input, N.
+``pressure[<node>]``, ``flow[<branch>]``
+    Optional network quantities (Pa; m³/s at the branch inlet).
+
+Each transfer function is :func:`hiirs.outputs.transfer` of one frequency response;
+the road may have any number ``r`` of inputs. The transfer functions do not depend on
+speed or road class: :func:`road_transfer` evaluates them once on a frequency grid and
+:func:`hiirs.analysis.road_response.road_response` accepts the result in place of the
+system, so a set of speeds and classes costs one FRF evaluation per system.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hiirs import outputs
+from hiirs.errors import ConfigError, ModelError
+from hiirs.system import CoupledSystem, frequency_response
+
+__all__ = ["PEAK_BAND", "RoadTransfer", "road_transfer", "output_names", "output_transfers",
+           "frequency_grid", "check_band", "check_grid"]
+
+#: Band (Hz) searched for the heave and roll "natural frequency" (PSD peak).
+PEAK_BAND = (0.5, 4.0)
+
+
+def _readonly(a: ArrayLike, dtype=np.float64) -> NDArray:
+    arr = np.array(a, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+def check_band(key: str, band: object) -> tuple[float, float]:
+    """A validated frequency band.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument, for the error message.
+    band : object
+        ``(f_lo, f_hi)`` in Hz.
+
+    Returns
+    -------
+    tuple of float
+        ``(f_lo, f_hi)`` with ``0 < f_lo < f_hi``, finite.
+
+    Raises
+    ------
+    ConfigError
+        For anything else.
+    """
+    try:
+        lo, hi = float(band[0]), float(band[1])  # type: ignore[index]
+    except (TypeError, IndexError, ValueError):
+        raise ConfigError(key, band, "a pair (f_lo, f_hi) of frequencies in Hz") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+        raise ConfigError(key, band, "0 < f_lo < f_hi, finite, in Hz")
+    return lo, hi
+
+
+def check_grid(f: ArrayLike) -> NDArray[np.float64]:
+    """A validated frequency grid.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies in Hz.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-dimensional, at least 3 points, strictly increasing, finite, > 0.
+
+    Raises
+    ------
+    ModelError, ConfigError
+        For a wrong shape or values.
+    """
+    f_arr = np.asarray(f, dtype=np.float64)
+    if f_arr.ndim != 1 or f_arr.size < 3:
+        raise ModelError(f"f must be one-dimensional with at least 3 points, got shape {f_arr.shape}")
+    if not np.all(np.isfinite(f_arr)) or np.any(f_arr <= 0.0) or np.any(np.diff(f_arr) <= 0.0):
+        raise ConfigError("f", "grid", "strictly increasing, finite frequencies > 0 in Hz")
+    return f_arr
+
+
+def frequency_grid(band: tuple[float, float], points: int = 4000,
+                   peak_band: tuple[float, float] = PEAK_BAND) -> NDArray[np.float64]:
+    """Log-spaced grid (Hz) spanning both the RMS band and the peak band.
+
+    Parameters
+    ----------
+    band, peak_band : tuple of float
+        (f_lo, f_hi) in Hz, 0 < f_lo < f_hi.
+    points : int
+        Number of frequencies (>= 16).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``points`` frequencies from the lower to the upper end of both bands.
+    """
+    lo_b, hi_b = check_band("band", band)
+    lo_p, hi_p = check_band("peak_band", peak_band)
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 16:
+        raise ConfigError("points", points, "an integer >= 16")
+    return np.geomspace(min(lo_b, lo_p), max(hi_b, hi_p), int(points))
+
+
+def output_names(system: CoupledSystem, nodes: Sequence[str] = (),
+                 branches: Sequence[str] = ()) -> tuple[str, ...]:
+    """Catalogue names of the road-response outputs of a system.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    nodes, branches : sequence of str
+        Network nodes (pressure) and branches (inlet flow) to include.
+
+    Returns
+    -------
+    tuple of str
+        ``heave_acc``, ``roll_acc`` (if the model has roll), ``travel[<strut>]`` per
+        cylinder, ``tyre_load[<strut>]`` per road input, then the pressures and flows.
+    """
+    mech = system.mechanics
+    names = ["heave_acc"] + (["roll_acc"] if mech.has_role("roll") else [])
+    names += [outputs.output_name("travel", c.name) for c in mech.cylinders]
+    names += [outputs.output_name("tyre_load", r) for r in mech.road_names]
+    names += [outputs.output_name("pressure", n) for n in nodes]
+    names += [outputs.output_name("flow", b) for b in branches]
+    return tuple(names)
+
+
+def output_transfers(system: CoupledSystem, response, names: Sequence[str]) -> NDArray[np.complex128]:
+    """Transfer functions of catalogue quantities stacked on an output axis.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The system ``response`` belongs to.
+    response : FrequencyResponse
+        Its frequency response.
+    names : sequence of str
+        Catalogue quantity names (:func:`output_names`).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq,) + D + (n_out, n_road)``, complex.
+    """
+    cols = [outputs.transfer(response, system.mechanics, n) for n in names]
+    return np.stack(cols, axis=-2)
+
+
+@dataclass(frozen=True, eq=False)
+class RoadTransfer:
+    """Transfer functions of every road-response output, independent of speed.
+
+    Attributes
+    ----------
+    f : ndarray, shape (nfreq,)
+        Frequencies in Hz.
+    names : tuple of str
+        Output names (catalogue names, see the module docstring).
+    units : tuple of str
+        SI unit of each output (:func:`hiirs.outputs.unit_of`).
+    h : ndarray, shape (nfreq, nout, n_road), complex
+        Output per unit road elevation of each input.
+    cylinders : tuple of str
+        Struts with a ``travel[...]`` output (the cylinders).
+    road_names : tuple of str
+        The road inputs, in the order of the last axis of :attr:`h`.
+    """
+
+    f: NDArray[np.float64]
+    names: tuple[str, ...]
+    units: tuple[str, ...]
+    h: NDArray[np.complex128]
+    cylinders: tuple[str, ...]
+    road_names: tuple[str, ...] = ()
+
+    def index(self, name: str) -> int:
+        """Position of an output by name.
+
+        Parameters
+        ----------
+        name : str
+            Output name, one of :attr:`names` (``"heave_acc"``, ``"travel[left]"``, …).
+
+        Returns
+        -------
+        int
+            Index into the second axis of :attr:`h` (and into :attr:`names`, :attr:`units`).
+
+        Raises
+        ------
+        ModelError
+            If there is no output of that name.
+        """
+        try:
+            return self.names.index(name)
+        except ValueError:
+            raise ModelError(f"unknown output {name!r}; known: {list(self.names)}") from None
+
+
+def road_transfer(system: CoupledSystem, f: ArrayLike, *, nodes: Sequence[str] = (),
+                  branches: Sequence[str] = ()) -> RoadTransfer:
+    """Evaluate the FRF once and assemble the transfer functions of every output.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        HIIRS (with network) or traditional car, one design; the body must have a heave
+        DOF (roll is optional).
+    f : array_like, shape (nfreq,)
+        Strictly increasing frequencies in Hz, > 0.
+    nodes, branches : sequence of str
+        Network nodes (pressure) and branches (inlet flow) to include.
+
+    Returns
+    -------
+    RoadTransfer
+    """
+    f_arr = check_grid(f)
+    if (nodes or branches) and system.network is None:
+        raise ModelError("pressures and flows need a system with a hydraulic network")
+    if system.design_shape:
+        raise ModelError("road_transfer: one design, not a batch (see hiirs.sweep)")
+    resp = frequency_response(system, 2j * np.pi * f_arr)
+    names = output_names(system, tuple(nodes), tuple(branches))
+    h = output_transfers(system, resp, names)
+    return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),
+                        _readonly(h, np.complex128), tuple(c.name for c in system.mechanics.cylinders),
+                        system.mechanics.road_names)

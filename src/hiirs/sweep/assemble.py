@@ -1,0 +1,196 @@
+"""The work folder of a sweep and the assembly of its output CSV with Pareto flags.
+
+Finished chunks live in ``<output>.parts/chunk-NNNNNN.csv`` next to a ``manifest.json``
+(the sweep's fingerprint). When every chunk is there, the output is assembled in design
+order (streamed through a temporary file and a rename) and the Pareto flags appended.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from pathlib import Path
+from types import MappingProxyType
+
+import numpy as np
+
+from hiirs.errors import ConfigError, HiirsError
+from hiirs.io import atomic_write_text
+from hiirs.sweep.pareto import pareto_mask, plot_fronts
+from hiirs.sweep.spec import SweepSpec
+
+__all__ = ["PARETO_COMFORT", "PARETO_ROLL", "parts_folder", "chunk_path", "prepare_parts", "read_csv",
+           "assemble"]
+
+PARETO_COMFORT = "pareto_comfort_power"
+PARETO_ROLL = "pareto_roll_bounce"
+
+
+def parts_folder(out: str | os.PathLike) -> Path:
+    """The work folder of an output file: ``<output>.parts``.
+
+    Parameters
+    ----------
+    out : path-like
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    return Path(str(out) + ".parts")
+
+
+def chunk_path(parts: Path, k: int) -> Path:
+    """The file of chunk ``k`` in a work folder.
+
+    Parameters
+    ----------
+    parts : pathlib.Path
+    k : int
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    return parts / f"chunk-{k:06d}.csv"
+
+
+def prepare_parts(parts: Path, manifest: dict, resume: bool) -> None:
+    """Create (or, resuming, check) the work folder of a sweep.
+
+    Parameters
+    ----------
+    parts : pathlib.Path
+    manifest : dict
+        What identifies the sweep (fingerprint, size, columns).
+    resume : bool
+        Keep the finished chunks of the same sweep; refuse another sweep's folder.
+    """
+    mpath = parts / "manifest.json"
+    if resume and mpath.exists():
+        try:
+            old = json.loads(mpath.read_text("utf-8"))
+        except (OSError, ValueError):
+            old = None
+        if old != manifest:
+            raise ConfigError("--resume", str(parts),
+                              "a work folder of this same sweep (its specification or configuration "
+                              "changed); run without --resume to start over")
+        return
+    if parts.exists():
+        for p in parts.glob("chunk-*.csv"):
+            p.unlink()
+    parts.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
+
+
+def read_csv(path: str | os.PathLike) -> tuple[list[str], np.ndarray]:
+    """Header and values of a sweep CSV.
+
+    Parameters
+    ----------
+    path : path-like
+
+    Returns
+    -------
+    header : list of str
+    values : numpy.ndarray
+        Float array, one row per design.
+    """
+    with open(path, encoding="utf-8") as fh:
+        header = fh.readline().strip().split(",")
+        rows = [[float(x) for x in line.split(",")] for line in fh if line.strip()]
+    return header, np.array(rows, dtype=float).reshape(len(rows), len(header))
+
+
+def assemble(spec: SweepSpec, parts: Path, n_chunks: int, n_design: int, out: Path,
+             pareto_png) -> tuple[tuple[str, ...], MappingProxyType]:
+    """Write the output CSV from the chunk files, with the Pareto flags.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    parts : pathlib.Path
+        Work folder.
+    n_chunks, n_design : int
+    out : pathlib.Path
+        Output CSV.
+    pareto_png : path-like or None
+        Plot of the fronts.
+
+    Returns
+    -------
+    columns : tuple of str
+    counts : Mapping
+        Flag column -> number of non-dominated rows.
+    """
+    header: list[str] | None = None
+    wanted = list(dict.fromkeys(c for c in (spec.pareto_comfort, spec.pareto_power, spec.pareto_roll,
+                                            spec.pareto_bounce) if c))
+    obj: dict[str, list[float]] = {c: [] for c in wanted}
+    count = 0
+    for k in range(n_chunks):
+        with open(chunk_path(parts, k), encoding="utf-8") as fh:
+            h = fh.readline().strip().split(",")
+            if header is None:
+                header = h
+                idx = {c: header.index(c) for c in wanted}
+            elif h != header:
+                raise HiirsError(f"{chunk_path(parts, k)}: columns differ from the first chunk")
+            for line in fh:
+                if not line.strip():
+                    continue
+                cells = line.rstrip("\n").split(",")
+                if int(cells[0]) != count:
+                    raise HiirsError(f"{chunk_path(parts, k)}: design {cells[0]} out of order "
+                                     f"(expected {count})")
+                for c in wanted:
+                    obj[c].append(float(cells[idx[c]]))
+                count += 1
+    if count != n_design:
+        raise HiirsError(f"the chunks hold {count} designs, expected {n_design}")
+    assert header is not None
+    flags: list[tuple[str, np.ndarray]] = []
+    panels = []
+    counts: dict[str, int] = {}
+    if spec.pareto_comfort and spec.pareto_power:
+        m = pareto_mask(obj[spec.pareto_comfort], obj[spec.pareto_power], maximise_b=True)
+        flags.append((PARETO_COMFORT, m))
+        panels.append((obj[spec.pareto_comfort], obj[spec.pareto_power], m,
+                       f"{spec.pareto_comfort} (minimise)", f"{spec.pareto_power} (maximise)"))
+    if spec.pareto_roll and spec.pareto_bounce and spec.pareto_roll != spec.pareto_bounce:
+        m = pareto_mask(obj[spec.pareto_bounce], obj[spec.pareto_roll])
+        flags.append((PARETO_ROLL, m))
+        panels.append((obj[spec.pareto_bounce], obj[spec.pareto_roll], m,
+                       f"{spec.pareto_bounce} (minimise)", f"{spec.pareto_roll} (minimise)"))
+    for name, m in flags:
+        counts[name] = int(m.sum())
+    columns = tuple(header + [n for n, _ in flags])
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as w:
+            w.write(",".join(columns) + "\n")
+            row = 0
+            for k in range(n_chunks):
+                with open(chunk_path(parts, k), encoding="utf-8") as fh:
+                    fh.readline()
+                    for line in fh:
+                        if not line.strip():
+                            continue
+                        extra = "".join("," + ("1" if m[row] else "0") for _, m in flags)
+                        w.write(line.rstrip("\n") + extra + "\n")
+                        row += 1
+            w.flush()
+            os.fsync(w.fileno())
+        os.replace(tmp, out)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        raise
+    if pareto_png is not None and panels:
+        plot_fronts(panels, pareto_png)
+    return columns, MappingProxyType(counts)
