@@ -194,3 +194,36 @@ def test_bad_options():
         modal_analysis(sy, real_interval=(0, -1))
     with pytest.raises(ConfigError):
         modal_analysis(sy, hydraulic_threshold=2.0)
+
+
+def test_scaled_augmented_matrix_is_the_systems_scaled_by_rho_and_sigma(system):
+    mats = SystemMatrices(system)
+    s = np.array([-10.0 + 50.0j, -3.0 + 120.0j, -80.0 + 7.0j])
+    a = system.augmented_matrix(s)
+    n = system.mechanics.n_dof
+    d_rows = np.r_[np.ones(n), np.full(mats.n_nodes, mats.rho)]
+    d_cols = np.r_[np.ones(n), np.full(mats.n_nodes, mats.sigma)]
+    want = d_rows[:, None] * a * d_cols[None, :]
+    np.testing.assert_allclose(mats.augmented_matrix(s), want, rtol=1e-14, atol=1e-14 * np.abs(want).max())
+    assert mats.size == n + mats.n_nodes == a.shape[-1]
+    np.testing.assert_array_equal(mats.nodal_admittance(s), system.plan.nodal_admittance(s))
+
+
+def test_singular_points_are_what_the_elements_declare(system, result):
+    net = system.network
+    declared = {(float(p.s), p.kind, name)
+                for name, el in [(b.name, b.element) for b in net.branches] + [(h.name, h.element) for h in net.shunts]
+                for p in el.singular_points(-150.0)}
+    listed = {(p.s, p.kind, name) for p in result.singular_points for name in p.source.split(", ")}
+    assert listed == declared
+    assert [p.s for p in result.singular_points] == sorted((p.s for p in result.singular_points), reverse=True)
+    assert analysis_mod.singular_points(build_traditional(load_config()), -150.0) == ()
+    with pytest.raises(ConfigError):
+        analysis_mod.singular_points(system, 0.0)
+
+
+def test_labels_follow_the_dof_roles_not_the_names(system, result):
+    other = modal_analysis(system, real_interval=None, dof_names=("a", "b", "c", "d"))
+    assert [m.label for m in other.modes] == [m.label for m in result.modes]
+    assert other.modes[0].dof_names == ("a", "b", "c", "d")
+    np.testing.assert_array_equal(other.eigenvalues, result.eigenvalues)

@@ -12,13 +12,17 @@ from numpy.testing import assert_allclose
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal import (
     DEFAULT_MODAL_REGION,
-    HALF_CAR_DOFS,
+    component_roles,
     label_mode,
     modal_quantities,
     modes_from_result,
     normalise_shape,
     solve_nep,
 )
+
+#: DOFs of the half car and the role each plays (what the labels are derived from)
+NAMES = ("y_wl", "y_wr", "y_b", "theta")
+ROLES = ("wheel", "wheel", "heave", "roll")
 
 
 def half_car_matrix():
@@ -51,7 +55,7 @@ def test_normalise_shape_makes_dominant_component_exactly_one():
 
 def test_half_car_labels_in_order():
     result = solve_nep(half_car_matrix(), DEFAULT_MODAL_REGION)
-    modes = modes_from_result(result, [0, 1, 2, 3], HALF_CAR_DOFS)
+    modes = modes_from_result(result, [0, 1, 2, 3], NAMES, ROLES)
     labels = [m.label for m in modes]
     assert labels[:2] == ["bounce", "roll"]
     assert sorted(labels[2:]) == ["wheel hop oppositional", "wheel hop synchronous"]
@@ -69,15 +73,33 @@ def test_half_car_labels_in_order():
     assert set(d["eigenvalue"]) == {"re", "im"} and d["label"] == "bounce"
 
 
-def test_labels_from_shape_and_generic_names():
-    names = HALF_CAR_DOFS
-    assert label_mode(np.array([0.2, 0.2, 1.0, 0.0]), names, 1) == "bounce"
-    assert label_mode(np.array([-0.3, 0.3, 0.0, 1.0]), names, 2) == "roll"
-    assert label_mode(np.array([1.0, 0.9, -0.02, 0.0]), names, 3) == "wheel hop synchronous"
-    assert label_mode(np.array([1.0, -1.0, 0.0, 0.1j]), names, 4) == "wheel hop oppositional"
-    # any order of the names
-    assert label_mode(np.array([1.0, 0.2, 0.2, 0.0]), ("y_b", "y_wl", "y_wr", "theta"), 1) == "bounce"
-    assert label_mode(np.array([1.0, 0.5]), ("x1", "x2"), 7) == "mode 7"
+def test_labels_from_shape_and_generic_roles():
+    roles = ROLES
+    assert label_mode(np.array([0.2, 0.2, 1.0, 0.0]), roles, 1) == "bounce"
+    assert label_mode(np.array([-0.3, 0.3, 0.0, 1.0]), roles, 2) == "roll"
+    assert label_mode(np.array([1.0, 0.9, -0.02, 0.0]), roles, 3) == "wheel hop synchronous"
+    assert label_mode(np.array([1.0, -1.0, 0.0, 0.1j]), roles, 4) == "wheel hop oppositional"
+    # any order of the DOFs
+    assert label_mode(np.array([1.0, 0.2, 0.2, 0.0]), ("heave", "wheel", "wheel", "roll"), 1) == "bounce"
+    assert label_mode(np.array([1.0, 0.5]), (None, None), 7) == "mode 7"
+    # other role sets: one wheel, a pitch DOF
+    assert label_mode(np.array([1.0, 0.1]), ("wheel", "heave"), 1) == "wheel hop"
+    assert label_mode(np.array([0.1, 0.2, 1.0]), ("wheel", "heave", "pitch"), 1) == "pitch"
+    with pytest.raises(ModelError, match="roles"):
+        label_mode(np.array([1.0, 0.5]), ("heave",), 1)
+    with pytest.raises(ModelError, match="roles"):
+        label_mode(np.array([1.0, 0.5]), ("heave", "yaw"), 1)
+
+
+def test_roles_come_from_the_mechanical_model_not_from_names():
+    from hiirs.config import build_system, build_traditional, load_config
+
+    cfg = load_config()
+    for system in (build_system(cfg), build_traditional(cfg)):
+        mech = system.mechanics
+        assert component_roles(mech) == tuple(dict((d, r) for r, d in mech.dof_roles)[n] for n in mech.dof_names)
+        assert component_roles(mech, [2, 0]) == (component_roles(mech)[2], component_roles(mech)[0])
+    assert component_roles(build_system(cfg).mechanics) == ROLES
 
 
 class _Augmented:
@@ -89,7 +111,7 @@ class _Augmented:
 
 
 def test_modes_from_augmented_vector_uses_mechanical_part():
-    modes = modes_from_result(_Augmented(), [1, 2, 3, 4], HALF_CAR_DOFS)
+    modes = modes_from_result(_Augmented(), [1, 2, 3, 4], NAMES, ROLES)
     assert [m.label for m in modes] == ["bounce", "wheel hop oppositional"]
     assert modes[1].multiplicity == 2
     assert_allclose(modes[1].shape, [1.0, -1.0, 0.0, 0.05], rtol=0, atol=1e-15)
@@ -99,18 +121,21 @@ def test_modes_from_augmented_vector_uses_mechanical_part():
         modes_from_result(_Augmented(), [0, 9], ("a", "b"))
     with pytest.raises(ConfigError, match="dof_names"):
         modes_from_result(_Augmented(), [0, 1], ("a",))
+    with pytest.raises(ConfigError, match="roles"):
+        modes_from_result(_Augmented(), [0, 1], ("a", "b"), ("heave",))
+    # names do not label: the half-car names without roles give generic labels
+    assert [m.label for m in modes_from_result(_Augmented(), [1, 2, 3, 4], NAMES)] == ["mode 1", "mode 2"]
 
 
 def test_assign_labels_never_repeats_a_label():
     from hiirs.modal.modes import assign_labels
 
-    dofs = ("y_wl", "y_wr", "y_b", "theta")
     shapes = [np.array([1, 1, 0.85 - 0.22j, 0]),      # bounce with strong wheel participation
               np.array([-0.85, 0.85, 0, 1]),           # roll
               np.array([-1, 1, 0, -0.1 - 0.05j]),      # wheel hop oppositional
               np.array([1, 1, -0.05, 0]),              # wheel hop synchronous
               np.array([1, 0.9, 0.01, 0])]             # a fifth, synchronous again
-    labels = assign_labels(shapes, dofs)
+    labels = assign_labels(shapes, ROLES)
     assert labels == ("bounce", "roll", "wheel hop oppositional", "wheel hop synchronous",
                       "wheel hop synchronous 2")
-    assert assign_labels(shapes[:2], ("a", "b", "c", "d")) == ("mode 1", "mode 2")
+    assert assign_labels(shapes[:2], (None, None, None, None)) == ("mode 1", "mode 2")

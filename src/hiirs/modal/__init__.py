@@ -3,8 +3,9 @@
 ``solve_nep`` finds every eigenvalue of ``B(s) v = 0`` in a rectangle and checks
 the count against the argument principle; ``find_real_eigenvalues`` brackets
 real eigenvalues on an interval; ``modes_from_result`` turns eigenpairs into
-labelled vibration modes (paper Eq. 40); ``modal_analysis`` applies them to a
-coupled system (Tables 2-3) and ``plot_determinant_map`` draws Figure 6.
+vibration modes (paper Eq. 40), labelled from the roles of the DOFs;
+``modal_analysis`` applies them to a coupled system (Tables 2-3) and
+``plot_determinant_map`` draws Figure 6.
 """
 
 from __future__ import annotations
@@ -12,17 +13,19 @@ from __future__ import annotations
 import os
 
 from hiirs.modal.certificate import Certificate, WindingResult, winding_number
-from hiirs.modal.modes import HALF_CAR_DOFS, Mode, assign_labels, label_mode, modal_quantities, modes_from_result, normalise_shape
+from hiirs.modal.labels import assign_labels, component_roles, label_mode
+from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.realaxis import RealResult, find_real_eigenvalues, pipeline_singular_points
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
-from hiirs.modal.analysis import (ModalAnalysis, RealEigenvalue, SingularPoint, SystemMatrices, modal_analysis,
-                                  singular_points)
+from hiirs.modal.evaluator import SystemMatrices
+from hiirs.modal.result import ModalAnalysis, RealEigenvalue
+from hiirs.modal.singular import SingularPoint, singular_points
+from hiirs.modal.analysis import modal_analysis
 
 __all__ = [
     "Certificate",
     "DEFAULT_MODAL_REGION",
-    "HALF_CAR_DOFS",
     "ModalAnalysis",
     "Mode",
     "NEPResult",
@@ -34,6 +37,7 @@ __all__ = [
     "WindingResult",
     "find_real_eigenvalues",
     "assign_labels",
+    "component_roles",
     "label_mode",
     "modal_analysis",
     "modal_quantities",

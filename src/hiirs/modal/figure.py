@@ -4,7 +4,8 @@ The paper plots its objective ``|det(A(s) - sI)|`` over ``(Re s, Im s)`` to see 
 where the four roots are. Here the colour is ``log10 |det A(s)|`` of the scaled augmented
 matrix (:class:`hiirs.modal.SystemMatrices`, shifted so that its median over the map is
 zero) or of ``det B(s)`` for a system without network; the certified eigenvalues are
-marked and labelled, the singular points on the real axis shown as crosses.
+marked and numbered (a key gives their labels), the singular points on the real axis shown
+as crosses.
 """
 
 from __future__ import annotations
@@ -13,9 +14,11 @@ import os
 
 import numpy as np
 
-from hiirs.modal.analysis import ModalAnalysis, SystemMatrices, modal_analysis
+from hiirs.modal.analysis import modal_analysis
+from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
-from hiirs.plotting import plt, save_figure
+from hiirs.modal.result import ModalAnalysis
+from hiirs.plotting import save_figure, subplots
 
 __all__ = ["plot_determinant_map", "determinant_map"]
 
@@ -28,7 +31,7 @@ def determinant_map(system, region: Rectangle = DEFAULT_MODAL_REGION, *, points:
     ----------
     system : CoupledSystem
         With or without a network (the scaled augmented determinant of
-        :class:`~hiirs.modal.analysis.SystemMatrices`).
+        :class:`~hiirs.modal.evaluator.SystemMatrices`).
     region : Rectangle, optional
         Area of the complex plane in rad/s (default the modal region).
     points : int, optional
@@ -75,23 +78,29 @@ def plot_determinant_map(system, path: str | os.PathLike, region: Rectangle = DE
     if analysis is None:
         analysis = modal_analysis(system, region, real_interval=(region.re_min, 0.0) if region.re_min < 0 else None)
     re, im, ld = determinant_map(system, region, points=points)
-    fig, ax = plt.subplots(figsize=(7.5, 5.5))
+    fig, ax = subplots(figsize=(7.5, 5.5))
     lo, hi = np.nanpercentile(ld, [1, 99])
     mesh = ax.pcolormesh(re, im / (2 * np.pi), ld, shading="auto", cmap="viridis", vmin=lo, vmax=hi)
     fig.colorbar(mesh, ax=ax, label="log10 |det| (scaled, median 0)")
+    # each root numbered at its marker, the numbers explained in a key
+    key = []
     for k, m in enumerate(analysis.modes):
-        ax.plot(m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi), "o", mfc="none", mec="red", ms=10, mew=2)
-        ax.annotate(f"{m.label}: {m.eigenvalue.real:.2f}{m.eigenvalue.imag:+.2f}i", (m.eigenvalue.real,
-                    m.eigenvalue.imag / (2 * np.pi)), textcoords="offset points", xytext=(-12, 14 + 12 * (k % 2)),
-                    ha="right", color="white", fontsize=8,
+        x, y = m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)
+        ax.plot(x, y, "o", mfc="none", mec="red", ms=10, mew=2)
+        ax.annotate(str(k + 1), (x, y), textcoords="offset points", xytext=(-22, 14 + 12 * (k % 2)),
+                    color="white", fontsize=8, fontweight="bold",
                     arrowprops={"arrowstyle": "-", "color": "white", "lw": 0.6})
+        key.append(f"{k + 1}  {m.label}: {m.eigenvalue.real:.2f}{m.eigenvalue.imag:+.2f}i")
     for m in analysis.hydraulic_modes:
         ax.plot(m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi), "s", mfc="none", mec="orange", ms=9, mew=2)
+    if key:
+        ax.text(0.02, 0.97, "\n".join(key), transform=ax.transAxes, va="top", color="white", fontsize=8,
+                bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0})
     sp = [p.s for p in analysis.singular_points if region.re_min <= p.s <= region.re_max]
     if sp:
         ax.plot(sp, np.full(len(sp), region.im_min / (2 * np.pi)), "x", color="white", ms=7,
                 label="singular points (real axis)")
-        ax.legend(loc="upper left", fontsize=8)
+        ax.legend(loc="upper right", fontsize=8)
     ax.set_xlabel("Re s [1/s]")
     ax.set_ylabel("Im s / 2π [Hz]")
     c = analysis.certificate

@@ -15,6 +15,7 @@ Algorithm (:func:`solve_nep`)
    Starts that converge to one point are merged; the algebraic multiplicity is
    the winding number of the count function on a small circle around it.
    If a box yields fewer eigenvalues than its count it is subdivided again.
+   Steps 2-3 are :class:`hiirs.modal.boxes.BoxSolver`.
 4. Certify: found (with multiplicity) versus expected. If the count function is
    unresolvable on the boundary, a pole lies within ``boundary_margin`` of it,
    or an eigenvalue is found that close to it, the contour is moved (outward
@@ -30,9 +31,9 @@ import numpy as np
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import complex_to_dict, frozen
-from hiirs.modal.certificate import Certificate, det_phase, scalar_phase, winding_number
-from hiirs.modal.contour import beyn
-from hiirs.modal.refine import local_multiplicity, matrix_and_derivative, newton_refine, residuals
+from hiirs.modal.boxes import MULTIPLICITY_RADIUS, SPLIT_FRACTIONS, BoxSolver, CountedMatrix, Found
+from hiirs.modal.certificate import Certificate, det_phase, scalar_phase
+from hiirs.modal.refine import matrix_and_derivative
 from hiirs.modal.region import Rectangle
 
 __all__ = [
@@ -71,12 +72,6 @@ DEFAULT_CLUSTER_TOL = 1e-6
 #: Singular values below ``geometric_tol`` times the residual denominator count
 #: towards the geometric multiplicity.
 DEFAULT_GEOMETRIC_TOL = 1e-6
-#: Radius of the multiplicity circle relative to ``max(|s|, 1)`` (capped at 0.3
-#: times the distance to the nearest other eigenvalue or pole).
-MULTIPLICITY_RADIUS = 1e-4
-#: Cut positions tried when subdividing a box (off-centre first, so that
-#: symmetric problems do not put eigenvalues on the cut).
-SPLIT_FRACTIONS = (0.5 + 1.0 / 64.0, 0.41, 0.59, 0.33, 0.67)
 
 MatrixFunction = Callable[[np.ndarray], np.ndarray]
 
@@ -134,31 +129,6 @@ class NEPResult:
             "n_boxes": int(self.n_boxes),
             "n_evaluations": int(self.n_evaluations),
         }
-
-
-class _Counted:
-    """Wrap ``matrix`` to validate shapes and count evaluation points."""
-
-    def __init__(self, matrix: MatrixFunction, n: int) -> None:
-        self.matrix = matrix
-        self.n = n
-        self.points = 0
-
-    def __call__(self, s: np.ndarray) -> np.ndarray:
-        s = np.asarray(s, dtype=complex).ravel()
-        self.points += s.size
-        b = np.asarray(self.matrix(s))
-        if b.shape != (s.size, self.n, self.n):
-            raise ModelError(f"matrix: returned shape {b.shape} for {s.size} points, expected {(s.size, self.n, self.n)}")
-        return b.astype(complex, copy=False)
-
-
-@dataclass
-class _Found:
-    s: complex
-    v: np.ndarray
-    res: float
-    mult: int
 
 
 def _check_positive(name: str, value: float) -> float:
@@ -271,103 +241,16 @@ def solve_nep(
     n = probe.shape[1]
     n_probe = n if n_probe is None else _check_int("n_probe", n_probe, 1)
     max_per_box = n if max_per_box is None else _check_int("max_per_box", max_per_box, 1)
-    mat = _Counted(matrix, n)
+    mat = CountedMatrix(matrix, n)
     phase = det_phase(mat) if count_function is None else scalar_phase(count_function)
-    n_boxes = 0
-
-    def poles_in(box: Rectangle) -> int:
-        return int(np.count_nonzero(box.contains(pole_arr))) if pole_arr.size else 0
-
-    def count(box: Rectangle) -> tuple[int | None, int, complex | None]:
-        w = winding_number(phase, box.boundary)
-        if not w.resolved:
-            return None, 0, w.trouble
-        return w.winding + poles_in(box), w.winding, None
-
-    def split(box: Rectangle, cnt: int) -> list[tuple[Rectangle, int]] | None:
-        for f in SPLIT_FRACTIONS:
-            b1, b2 = box.split(f)
-            c1, _, _ = count(b1)
-            if c1 is None:
-                continue
-            c2, _, _ = count(b2)
-            if c2 is None or c1 + c2 != cnt or c1 < 0 or c2 < 0:
-                continue
-            return [(b1, c1), (b2, c2)]
-        return None
-
-    def multiplicities(found: list[_Found]) -> None:
-        pts = np.array([f.s for f in found])
-        for i, f in enumerate(found):
-            scale = max(abs(f.s), 1.0)
-            others = np.delete(pts, i)
-            dist = list(np.abs(others - f.s))
-            coincident = 0
-            if pole_arr.size:
-                dp = np.abs(pole_arr - f.s)
-                coincident = int(np.count_nonzero(dp <= cluster_tol * scale))
-                dist += list(dp[dp > cluster_tol * scale])
-            rad = MULTIPLICITY_RADIUS * scale
-            if dist:
-                rad = min(rad, 0.3 * min(dist))
-            m = local_multiplicity(phase, f.s, rad)
-            f.mult = max(int(m) + coincident, 1) if m is not None else f.mult
-
-    def cluster(s: np.ndarray, v: np.ndarray, res: np.ndarray) -> list[_Found]:
-        order = np.argsort(res)
-        groups: list[list[int]] = []
-        for i in order:
-            for g in groups:
-                if abs(s[i] - s[g[0]]) <= cluster_tol * max(abs(s[g[0]]), 1.0):
-                    g.append(i)
-                    break
-            else:
-                groups.append([i])
-        out = []
-        means = np.array([np.mean(s[g]) for g in groups])
-        multi = [k for k, g in enumerate(groups) if len(g) > 1]
-        if multi:
-            b, db = matrix_and_derivative(mat, means[multi], poles=pole_arr)
-            rm, vm = residuals(b, db, means[multi])
-        for k, g in enumerate(groups):
-            best = g[0]
-            cand = _Found(complex(s[best]), v[best], float(res[best]), len(g))
-            if k in multi:
-                j = multi.index(k)
-                if rm[j] <= cand.res:
-                    cand = _Found(complex(means[k]), vm[j], float(rm[j]), len(g))
-            out.append(cand)
-        return out
-
-    def solve_box(box: Rectangle, cnt: int, depth: int) -> list[_Found]:
-        nonlocal n_boxes
-        if cnt <= 0:
-            return []
-        if cnt > max_per_box and depth < max_depth:
-            kids = split(box, cnt)
-            if kids is not None:
-                return [f for b, c in kids for f in solve_box(b, c, depth + 1)]
-        n_boxes += 1
-        out = beyn(mat, box, cnt, n=n, n_quad=n_quad, n_probe=n_probe, rank_tol=rank_tol, seed=seed)
-        found: list[_Found] = []
-        if out.ok and out.eigenvalues.size:
-            s, v, res = newton_refine(mat, out.eigenvalues, out.eigenvectors, poles=pole_arr, tol=tol, max_iter=max_newton)
-            keep = np.isfinite(s) & (res <= tol) & box.contains(s, margin=1e-9 * box.half_diagonal)
-            if keep.any():
-                found = cluster(s[keep], v[keep], res[keep])
-                multiplicities(found)
-        total = sum(f.mult for f in found)
-        if total == cnt or depth >= max_depth:
-            return found
-        kids = split(box, cnt)
-        if kids is None:
-            return found
-        return [f for b, c in kids for f in solve_box(b, c, depth + 1)]
+    boxes = BoxSolver(mat, phase, pole_arr, n=n, n_quad=n_quad, n_probe=n_probe, max_per_box=max_per_box,
+                      max_depth=max_depth, seed=seed, max_newton=max_newton, rank_tol=rank_tol, tol=tol,
+                      cluster_tol=cluster_tol)
 
     margin = boundary_margin * min(region.width, region.height)
     deltas = [0.0] + [(1.0 if i % 2 == 0 else -1.0) * 2.0 * margin * (i // 2 + 1) for i in range(max_moves)]
     notes: list[str] = []
-    found: list[_Found] = []
+    found: list[Found] = []
     contour = region
     expected: int | None = None
     winding = 0
@@ -384,13 +267,13 @@ def solve_nep(
                 notes.append(f"pole {p:.6g} within {margin:.3g} of the boundary of {contour.to_dict()}")
                 expected = None
                 continue
-        cnt, winding, trouble = count(contour)
+        cnt, winding, trouble = boxes.count(contour)
         if cnt is None:
             notes.append(f"count function unresolved on the boundary near s = {trouble:.6g}")
             expected = None
             continue
         expected = cnt
-        found = solve_box(contour, cnt, 0) if cnt > 0 else []
+        found = boxes.solve(contour, cnt, 0) if cnt > 0 else []
         found = [f for f in found if contour.contains(f.s)]
         if found and not last:
             d = contour.distance_to_boundary(np.array([f.s for f in found]))
@@ -402,7 +285,7 @@ def solve_nep(
 
     moved = contour != region
     # global de-duplication (boxes share edges)
-    uniq: list[_Found] = []
+    uniq: list[Found] = []
     for f in sorted(found, key=lambda f: f.res):
         if all(abs(f.s - g.s) > cluster_tol * max(abs(g.s), 1.0) for g in uniq):
             uniq.append(f)
@@ -438,7 +321,7 @@ def solve_nep(
         moved=bool(moved),
         note="; ".join(notes) if notes else "count matches",
         winding=int(winding) if resolved else 0,
-        poles_inside=poles_in(contour),
+        poles_inside=boxes.poles_in(contour),
     )
     return NEPResult(
         eigenvalues=frozen(ev, complex),
@@ -449,6 +332,6 @@ def solve_nep(
         certificate=cert,
         region=region,
         tol=tol,
-        n_boxes=n_boxes,
+        n_boxes=boxes.n_boxes,
         n_evaluations=mat.points,
     )

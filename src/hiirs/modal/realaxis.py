@@ -21,8 +21,8 @@ from typing import Callable, Sequence
 
 import numpy as np
 from scipy.optimize import brentq
-from scipy.special import jn_zeros
 
+from hiirs.elements.pipeline import bessel_zero_points
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.refine import matrix_and_derivative, residuals
@@ -100,6 +100,10 @@ class RealResult:
 def pipeline_singular_points(nu: float, radius: float, s_min: float) -> np.ndarray:
     """Accumulation points ``s_k = -nu j_{2,k}^2 / r^2`` of a dissipative line.
 
+    The same as :func:`hiirs.elements.pipeline.bessel_zero_points` with ``order = 2``
+    (what :meth:`hiirs.elements.Pipeline.singular_points` reports as essential
+    singularities).
+
     Parameters
     ----------
     nu : float
@@ -113,20 +117,13 @@ def pipeline_singular_points(nu: float, radius: float, s_min: float) -> np.ndarr
     -------
     numpy.ndarray of float, shape (m,)
         All ``s_k >= s_min``, in decreasing order (closest to 0 first).
+
+    Raises
+    ------
+    ConfigError
+        For a non-positive or non-finite ``nu`` or ``radius``, or ``s_min >= 0``.
     """
-    for name, v in (("nu", nu), ("radius", radius)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ConfigError(name, v, "a finite number > 0")
-    if not (isinstance(s_min, (int, float)) and math.isfinite(s_min) and s_min < 0):
-        raise ConfigError("s_min", s_min, "a finite number < 0")
-    scale = nu / radius**2
-    k = 4
-    while True:
-        z = jn_zeros(2, k)
-        s = -scale * z**2
-        if s[-1] < s_min:
-            return s[s >= s_min]
-        k *= 2
+    return bessel_zero_points(2, nu, radius, s_min)
 
 
 def _validate_interval(interval: Sequence[float]) -> tuple[float, float]:

@@ -1,0 +1,185 @@
+"""Mode labels from the roles of the degrees of freedom.
+
+A mechanical model says which of its DOFs play which role
+(:attr:`hiirs.mechanics.MechanicalModel.dof_roles`: ``"heave"``, ``"roll"``,
+``"pitch"``, ``"wheel"``). The labeller never looks at DOF names; it is given one role
+per shape component (``None`` for a component without a role) and derives the
+characters a mode can have:
+
+==========================  ==========================  =================================
+character                   needs                       score (components in own units)
+==========================  ==========================  =================================
+``bounce``                  one heave DOF ``h``         ``|h|``
+``roll``                    one roll DOF ``r``          ``|r|``
+``pitch``                   one pitch DOF ``p``         ``|p|``
+``wheel hop synchronous``   two wheel DOFs ``a, b``     ``|a + b| / 2``
+``wheel hop oppositional``  two wheel DOFs ``a, b``     ``|a - b| / 2``
+``wheel hop``               one wheel DOF ``a``         ``|a|``
+==========================  ==========================  =================================
+
+Scores are relative to the largest component of the shape, as in the paper's Table 3
+(components compared in their own units, m and rad).
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Sequence
+
+import numpy as np
+
+from hiirs.errors import ModelError
+from hiirs.mechanics.model import DOF_ROLES
+
+__all__ = ["component_roles", "label_mode", "assign_labels"]
+
+#: Roles in the order their components are compared for the dominant one.
+_DOMINANCE_ORDER = ("wheel", "heave", "roll", "pitch")
+#: Label of the body roles that need exactly one DOF.
+_BODY_LABELS = (("heave", "bounce"), ("roll", "roll"), ("pitch", "pitch"))
+
+
+def component_roles(mechanics, dof_indices: Sequence[int] | None = None) -> tuple[str | None, ...]:
+    """The role of each degree of freedom of a mechanical model, for the labeller.
+
+    Parameters
+    ----------
+    mechanics : MechanicalModel
+        Model whose :attr:`~hiirs.mechanics.MechanicalModel.dof_roles` are read.
+    dof_indices : sequence of int, optional
+        DOFs to report, in this order; default every DOF in model order.
+
+    Returns
+    -------
+    tuple of (str or None)
+        One entry per DOF: its role (one of :data:`hiirs.mechanics.DOF_ROLES`) or
+        ``None`` if it plays none.
+    """
+    roles: list[str | None] = [None] * mechanics.n_dof
+    for role in DOF_ROLES:
+        for i in mechanics.role_indices(role):
+            if roles[i] is None:
+                roles[i] = role
+    idx = range(mechanics.n_dof) if dof_indices is None else dof_indices
+    return tuple(roles[int(i)] for i in idx)
+
+
+def _positions(roles: Sequence[str | None], m: int, what: str) -> dict[str, list[int]]:
+    roles = tuple(roles)
+    if len(roles) != m:
+        raise ModelError(f"roles: got {len(roles)} roles for {what} of length {m}, expected equal lengths")
+    pos: dict[str, list[int]] = {r: [] for r in DOF_ROLES}
+    for i, r in enumerate(roles):
+        if r is None:
+            continue
+        if r not in pos:
+            raise ModelError(f"roles[{i}]: got {r!r}, expected one of {list(DOF_ROLES)} or None")
+        pos[r].append(i)
+    return pos
+
+
+def _characters(pos: dict[str, list[int]]) -> list[tuple[str, Callable[[np.ndarray], float]]]:
+    """``(label, score)`` of every character the roles allow, in assignment order."""
+    out: list[tuple[str, Callable[[np.ndarray], float]]] = []
+    for role, label in _BODY_LABELS:
+        if len(pos[role]) == 1:
+            i = pos[role][0]
+            out.append((label, lambda v, i=i: abs(v[i])))
+    wheels = pos["wheel"]
+    if len(wheels) == 2:
+        a, b = wheels
+        out.append(("wheel hop synchronous", lambda v: abs(v[a] + v[b]) / 2))
+        out.append(("wheel hop oppositional", lambda v: abs(v[a] - v[b]) / 2))
+    elif len(wheels) == 1:
+        a = wheels[0]
+        out.append(("wheel hop", lambda v: abs(v[a])))
+    return out
+
+
+def label_mode(shape: np.ndarray, roles: Sequence[str | None], index: int) -> str:
+    """Label one mode from its shape.
+
+    Among the components that play a role, the largest in magnitude decides: heave ->
+    ``"bounce"``, roll -> ``"roll"``, pitch -> ``"pitch"``; a wheel -> with two wheels
+    ``"wheel hop synchronous"`` if ``Re(other / dominant wheel) >= 0`` else
+    ``"wheel hop oppositional"``, otherwise ``"wheel hop"``. Components are compared in
+    their own units (m and rad), as in the paper's Table 3. Without any role the label
+    is ``"mode {index}"``.
+
+    Parameters
+    ----------
+    shape : array_like of complex, shape (m,)
+        Mode shape (any normalisation).
+    roles : sequence of (str or None), length m
+        Role of each component (:func:`component_roles`), ``None`` for none.
+    index : int
+        1-based mode number used for generic labels.
+
+    Returns
+    -------
+    str
+    """
+    v = np.asarray(shape, dtype=complex).ravel()
+    pos = _positions(roles, v.size, "a shape")
+    order = [(role, i) for role in _DOMINANCE_ORDER for i in pos[role]]
+    if not order:
+        return f"mode {index}"
+    sub = np.array([v[i] for _, i in order])
+    dom_role, dom = order[int(np.argmax(np.abs(sub)))]
+    if dom_role != "wheel":
+        return dict(_BODY_LABELS)[dom_role]
+    wheels = pos["wheel"]
+    if len(wheels) != 2:
+        return "wheel hop"
+    wl, wr = v[wheels[0]], v[wheels[1]]
+    ref, other = (wl, wr) if abs(wl) >= abs(wr) else (wr, wl)
+    return "wheel hop synchronous" if (other / ref).real >= 0 else "wheel hop oppositional"
+
+
+def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None]) -> tuple[str, ...]:
+    """Label a set of modes together, each label used at most once per set.
+
+    Each shape gets one score per character the roles allow (table in the module
+    docstring), relative to its largest component. The labels are assigned to maximise
+    the total score (linear sum assignment), so that two modes never share a label; a
+    mode left over when there are more modes than characters gets the label of
+    :func:`label_mode` with a number (``"wheel hop synchronous 2"``). Without any role
+    every mode is ``"mode k"``.
+
+    Parameters
+    ----------
+    shapes : sequence of array_like of complex, each of shape (m,)
+        Mode shapes (any normalisation).
+    roles : sequence of (str or None), length m
+        Role of each component (:func:`component_roles`), ``None`` for none.
+
+    Returns
+    -------
+    tuple of str
+        One label per shape, in order.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    roles = tuple(roles)
+    chars = _characters(_positions(roles, len(roles), "the roles"))
+    if not chars:
+        return tuple(f"mode {k + 1}" for k in range(len(shapes)))
+    scores = np.zeros((len(shapes), len(chars)))
+    for k, shape in enumerate(shapes):
+        v = np.asarray(shape, dtype=complex).ravel()
+        if v.size != len(roles):
+            raise ModelError(f"shapes[{k}]: length {v.size}, expected {len(roles)} (one per role)")
+        scores[k] = [score(v) for _, score in chars]
+        top = np.max(np.abs(v))
+        if top > 0:
+            scores[k] /= top
+    rows, cols = linear_sum_assignment(-scores)
+    labels: list[str | None] = [None] * len(shapes)
+    for r, c in zip(rows, cols):
+        labels[r] = chars[c][0]
+    used: dict[str, int] = {lab: 1 for lab in labels if lab is not None}
+    for k, lab in enumerate(labels):
+        if lab is None:
+            base = label_mode(shapes[k], roles, k + 1)
+            used[base] = used.get(base, 0) + 1
+            labels[k] = f"{base} {used[base]}" if used[base] > 1 else base
+    return tuple(labels)  # type: ignore[arg-type]

@@ -1,0 +1,171 @@
+"""Results of the modal analysis of a coupled system (:func:`hiirs.modal.modal_analysis`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.errors import ModelError
+from hiirs.modal._arrays import complex_to_dict
+from hiirs.modal.certificate import Certificate
+from hiirs.modal.modes import Mode
+from hiirs.modal.region import Rectangle
+from hiirs.modal.singular import SingularPoint
+
+__all__ = ["ModalAnalysis", "RealEigenvalue"]
+
+
+@dataclass(frozen=True)
+class RealEigenvalue:
+    """A real (overdamped) eigenvalue.
+
+    Attributes
+    ----------
+    s : float
+        1/s (negative: a decaying motion ``exp(s t)``).
+    residual : float
+        Relative residual of the scaled augmented matrix (of ``B`` without a network).
+    mechanical_fraction : float
+        ``||y|| / ||[y; p/sigma]||`` of its eigenvector (1 without a network).
+    kind : str
+        ``"vehicle"`` or ``"hydraulic"``.
+    """
+
+    s: float
+    residual: float
+    mechanical_fraction: float
+    kind: str
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation."""
+        return {"s": float(self.s), "residual": float(self.residual),
+                "mechanical_fraction": float(self.mechanical_fraction), "kind": self.kind,
+                "time_constant_s": float(-1.0 / self.s) if self.s != 0 else math.inf}
+
+
+@dataclass(frozen=True)
+class ModalAnalysis:
+    """Result of :func:`modal_analysis`.
+
+    Attributes
+    ----------
+    modes : tuple of Mode
+        Vehicle modes inside the (possibly moved) region, sorted by frequency; shapes
+        are the mechanical DOFs scaled so that the largest component is 1 (Table 3).
+    residuals : numpy.ndarray, shape (len(modes),)
+        Relative residuals of ``B(s) v = 0`` (definition in :mod:`hiirs.modal.refine`).
+    mechanical_fractions : numpy.ndarray, shape (len(modes),)
+    hydraulic_modes : tuple of Mode
+        Eigenvalues in the region whose eigenvector has a negligible mechanical part;
+        shapes are the node pressures (``dof_names`` = node names), label ``"hydraulic"``.
+    hydraulic_residuals, hydraulic_fractions : numpy.ndarray
+    real_eigenvalues : tuple of RealEigenvalue
+        Sign changes of ``det A`` on ``real_interval`` outside the excluded neighbourhoods.
+    real_poles : numpy.ndarray
+        Sign changes through infinity found on the real interval (not eigenvalues).
+    singular_points : tuple of SingularPoint
+        Singular points of the matrices on ``real_interval``.
+    excluded : numpy.ndarray, shape (m, 2)
+        Excluded neighbourhoods ``[lo, hi]`` of the real-axis search.
+    certificate : Certificate
+        Argument-principle count of the complex eigenvalues (``det A`` with a network,
+        ``det B`` without).
+    method : str
+        ``"stiffness"`` (Beyn/Newton on ``B``, certificate on ``det A``),
+        ``"augmented"`` (everything on the scaled augmented matrix, after the fast path
+        failed to certify) or ``"polynomial"`` (no network: ``B`` is quadratic).
+    region : Rectangle
+    real_interval : (float, float)
+    notes : tuple of str
+    """
+
+    modes: tuple[Mode, ...]
+    residuals: np.ndarray
+    mechanical_fractions: np.ndarray
+    hydraulic_modes: tuple[Mode, ...]
+    hydraulic_residuals: np.ndarray
+    hydraulic_fractions: np.ndarray
+    real_eigenvalues: tuple[RealEigenvalue, ...]
+    real_poles: np.ndarray
+    singular_points: tuple[SingularPoint, ...]
+    excluded: np.ndarray
+    certificate: Certificate
+    method: str
+    region: Rectangle
+    real_interval: tuple[float, float]
+    notes: tuple[str, ...] = ()
+
+    @property
+    def holds(self) -> bool:
+        """Whether the certificate holds."""
+        return bool(self.certificate.holds)
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of the vehicle modes, complex ``(len(modes),)``."""
+        return np.array([m.eigenvalue for m in self.modes], dtype=complex)
+
+    def mode(self, label: str) -> Mode:
+        """The (first) vehicle mode with a given label.
+
+        Parameters
+        ----------
+        label : str
+            :attr:`Mode.label` (``"bounce"``, ``"roll"``, …).
+
+        Returns
+        -------
+        Mode
+
+        Raises
+        ------
+        ModelError
+            If no vehicle mode has that label.
+        """
+        for m in self.modes:
+            if m.label == label:
+                return m
+        raise ModelError(f"no mode labelled {label!r}; found {[m.label for m in self.modes]}")
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation."""
+
+        def mode_dict(m: Mode, res: float, frac: float) -> dict[str, object]:
+            return {
+                "label": m.label,
+                "eigenvalue": complex_to_dict(m.eigenvalue),
+                "frequency_hz": float(m.frequency_hz),
+                "damping_ratio": float(m.damping_ratio),
+                "shape": {name: complex_to_dict(z) for name, z in zip(m.dof_names, m.shape)},
+                "multiplicity": int(m.multiplicity),
+                "residual": float(res),
+                "mechanical_fraction": float(frac),
+            }
+
+        c = self.certificate
+        return {
+            "modes": [mode_dict(m, r, f) for m, r, f in zip(self.modes, self.residuals, self.mechanical_fractions)],
+            "hydraulic_modes": [mode_dict(m, r, f) for m, r, f in
+                                zip(self.hydraulic_modes, self.hydraulic_residuals, self.hydraulic_fractions)],
+            "real_eigenvalues": [r.to_dict() for r in self.real_eigenvalues],
+            "real_poles": [float(x) for x in self.real_poles],
+            "singular_points": [p.to_dict() for p in self.singular_points],
+            "excluded": [[float(a), float(b)] for a, b in self.excluded],
+            "certificate": {
+                "expected": int(c.expected),
+                "found": int(c.found),
+                "holds": bool(c.holds),
+                "moved": bool(c.moved),
+                "note": c.note,
+                "contour": c.contour.to_dict(),
+                "winding": int(c.winding),
+                "poles_inside": int(c.poles_inside),
+            },
+            "method": self.method,
+            "region": self.region.to_dict(),
+            "real_interval": [float(self.real_interval[0]), float(self.real_interval[1])],
+            "notes": list(self.notes),
+        }
+

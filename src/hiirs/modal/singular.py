@@ -1,0 +1,86 @@
+"""Singular points of a coupled system's matrices on the negative real axis.
+
+Each network element declares where its own matrix is not analytic
+(:meth:`singular_points` of the element: a line's essential singularities and
+series-impedance zeros, the motor's impedance zero, an accumulator's pole). This module
+only collects them over the network, attributes each point to the elements that produce
+it and sorts them; the real-axis search excludes their neighbourhoods.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hiirs.errors import ConfigError
+
+__all__ = ["SingularPoint", "singular_points"]
+
+
+@dataclass(frozen=True)
+class SingularPoint:
+    """A point of the real axis where the system matrices are not analytic.
+
+    Attributes
+    ----------
+    s : float
+        Location in 1/s.
+    kind : str
+        ``"pipeline essential singularity"`` (``-nu j_{2,k}^2/r^2``),
+        ``"pipeline impedance zero"`` (``-nu j_{0,k}^2/r^2``, a pole of the line's
+        admittance parameters), ``"accumulator pole"`` (``-1/(RC)``) or
+        ``"motor impedance zero"`` (``Z_M(s) = 0``, a pole of its admittance parameters).
+    source : str
+        Names of the network elements that produce it (comma separated).
+    """
+
+    s: float
+    kind: str
+    source: str
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation."""
+        return {"s": float(self.s), "kind": self.kind, "source": self.source}
+
+
+def singular_points(system, s_min: float) -> tuple[SingularPoint, ...]:
+    """Singular points of the system matrices on ``[s_min, 0)``, as declared by each element.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        With or without a network (none without).
+    s_min : float
+        Most negative point of interest (< 0).
+
+    Returns
+    -------
+    tuple of SingularPoint
+        Sorted by decreasing ``s`` (closest to 0 first); points produced by several
+        elements (equal within 1e-12 relative) are listed once with every source.
+
+    Raises
+    ------
+    ConfigError
+        If ``s_min`` is not a finite number < 0.
+    """
+    if not (isinstance(s_min, (int, float)) and math.isfinite(s_min) and s_min < 0):
+        raise ConfigError("real_interval", s_min, "a lower end that is finite and < 0")
+    net = system.network
+    if net is None:
+        return ()
+    raw: list[tuple[float, str, str]] = []
+    for name, element in ([(b.name, b.element) for b in net.branches]
+                          + [(sh.name, sh.element) for sh in net.shunts]):
+        raw += [(float(p.s), p.kind, name) for p in element.singular_points(s_min)]
+    raw.sort(key=lambda t: (-t[0], t[1]))
+    out: list[list] = []
+    for s, kind, name in raw:
+        for item in out:
+            if item[1] == kind and abs(item[0] - s) <= 1e-12 * max(abs(s), 1.0):
+                if name not in item[2]:
+                    item[2].append(name)
+                break
+        else:
+            out.append([s, kind, [name]])
+    return tuple(SingularPoint(s, kind, ", ".join(names)) for s, kind, names in out)
