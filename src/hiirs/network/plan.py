@@ -260,15 +260,7 @@ class EliminationPlan:
         yp = np.zeros(shape + (self.n_ports, self.n_ports), dtype=np.complex128)
         for i, j, idx in self.port_entries:
             yp[..., i, j] = e[idx]
-        nb, ns = len(self.branch_slots), len(self.shunt_slots)
-        ypar = np.empty((4,) + shape + (nb,), dtype=np.complex128)
-        for b, k in enumerate(self.branch_slots):
-            for q in range(4):
-                ypar[q, ..., b] = vals[k][q]
-        ysh = np.empty(shape + (ns,), dtype=np.complex128)
-        for b, k in enumerate(self.shunt_slots):
-            ysh[..., b] = vals[k]
-        return Reduction(self, s, yp, logpiv, ypar, ysh, tuple(e))
+        return Reduction(self, s, yp, logpiv, tuple(e), tuple(vals))
 
 
 def compile_plan(network: Network) -> EliminationPlan:

@@ -6,6 +6,7 @@ See :mod:`hiirs.network.plan` for the plan itself.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -35,18 +36,38 @@ class Reduction:
         ``S``, complex: ``log det Y_ii`` (imaginary part modulo 2π), NaN where a pivot
         vanished or was not finite.
     branch_parameters : numpy.ndarray
-        ``(4,) + S + (n_branch,)``: ``y_ii, y_io, y_oi, y_oo`` of every branch.
+        ``(4,) + S + (n_branch,)``: ``y_ii, y_io, y_oi, y_oo`` of every branch (formed on
+        first use: the modal solver never needs it).
     shunt_admittance : numpy.ndarray
-        ``S + (n_shunt,)``.
+        ``S + (n_shunt,)`` (formed on first use).
     """
 
     plan: EliminationPlan
     s: np.ndarray
     port_admittance: np.ndarray
     log_pivots: np.ndarray
-    branch_parameters: np.ndarray
-    shunt_admittance: np.ndarray
     _entries: tuple
+    _values: tuple
+
+    @cached_property
+    def branch_parameters(self) -> np.ndarray:
+        """``(4,) + S + (n_branch,)``: the admittance parameters of every branch."""
+        shape = self.s.shape
+        out = np.empty((4,) + shape + (len(self.plan.branch_slots),), dtype=np.complex128)
+        for b, k in enumerate(self.plan.branch_slots):
+            for q in range(4):
+                out[q, ..., b] = self._values[k][q]
+        out.setflags(write=False)
+        return out
+
+    @cached_property
+    def shunt_admittance(self) -> np.ndarray:
+        """``S + (n_shunt,)``: the admittance of every shunt."""
+        out = np.empty(self.s.shape + (len(self.plan.shunt_slots),), dtype=np.complex128)
+        for b, k in enumerate(self.plan.shunt_slots):
+            out[..., b] = self._values[k]
+        out.setflags(write=False)
+        return out
 
     @property
     def network(self) -> Network:
