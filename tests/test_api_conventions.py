@@ -29,16 +29,6 @@ pytestmark = pytest.mark.filterwarnings("error")
 
 # Packages left out of the walk (none: the command line and the sweeps are public API too).
 SKIPPED_PACKAGES: tuple[str, ...] = ()
-#: Known gaps in undocumented parameters, expected to fail until their package is reworked.
-KNOWN_UNDOCUMENTED = {
-    name: "sweep/ being rewritten" for name in (
-        "hiirs.sweep.evaluate_designs", "hiirs.sweep.road_metrics", "hiirs.sweep.design_table",
-        "hiirs.sweep.batch.modal_metrics", "hiirs.sweep.designs.unit_to_values",
-        "hiirs.sweep.designs.grid_values", "hiirs.sweep.runner.Progress.update",
-        "hiirs.sweep.runner.evaluate_chunk", "hiirs.sweep.runner.parts_folder",
-        "hiirs.sweep.runner.read_csv", "hiirs.sweep.spec.sweepable_fields",
-    )
-}
 
 
 def _skipped(module_name: str) -> bool:
@@ -178,8 +168,7 @@ def test_the_walk_finds_the_public_api():
 
 def _documented_cases():
     for q, f in _public_callables():
-        marks = [pytest.mark.xfail(reason=KNOWN_UNDOCUMENTED[q], strict=False)] if q in KNOWN_UNDOCUMENTED else []
-        yield pytest.param(q, f, id=q, marks=marks)
+        yield pytest.param(q, f, id=q)
 
 
 def test_the_walk_covers_the_command_line_and_the_sweeps():
@@ -354,9 +343,10 @@ def test_every_public_frozen_dataclass_rejects_assignment(cls):
             setattr(obj, n, 0)
 
 
-def _array_fields(obj) -> dict[str, np.ndarray]:
-    return {fl.name: getattr(obj, fl.name) for fl in dataclasses.fields(obj)
-            if isinstance(getattr(obj, fl.name), np.ndarray)}
+def _array_fields(obj, derived=()) -> dict[str, np.ndarray]:
+    """Array-valued fields, and the named derived arrays (formed on first use and kept)."""
+    names = [fl.name for fl in dataclasses.fields(obj)] + list(derived)
+    return {n: getattr(obj, n) for n in names if isinstance(getattr(obj, n), np.ndarray)}
 
 
 @pytest.mark.parametrize("name, expected", [
@@ -365,7 +355,7 @@ def _array_fields(obj) -> dict[str, np.ndarray]:
     ("MechanicalModel", {"mass", "damping", "stiffness", "road_stiffness", "road_damping"}),
 ])
 def test_result_arrays_are_read_only(name, expected):
-    arrays = _array_fields(_instances()[name])
+    arrays = _array_fields(_instances()[name], expected)
     assert expected <= set(arrays)
     for field_name, arr in arrays.items():
         assert arr.flags.writeable is False, f"{name}.{field_name} is writeable"

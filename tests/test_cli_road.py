@@ -22,7 +22,7 @@ def test_road_json_both(capsys):
     assert set(data["suspensions"]) == {"hiirs", "traditional"}
     h = data["suspensions"]["hiirs"]
     np.testing.assert_allclose(h["speed_m_s"], 20.0, rtol=1e-14, atol=0)
-    for key in ("bounce_acc", "roll_acc", "deflection[left]", "tyre_load[right]"):
+    for key in ("heave_acc", "roll_acc", "travel[left]", "tyre_load[right]"):
         assert h["rms"][key] > 0.0
     assert set(h["stroke_usage_3sigma_over_half_stroke"]) == {"left", "right"}
     np.testing.assert_allclose(h["band_hz"], [0.5, 50.0], rtol=1e-14, atol=0)
@@ -32,20 +32,20 @@ def test_road_class_scaling_through_cli(capsys):
     argv = ["road", "--speed", "36", "--json", "--points", "400", "--suspension", "traditional"]
     b = _json(capsys, argv + ["--road-class", "B"])["suspensions"]["traditional"]
     c = _json(capsys, argv + ["--road-class", "C"])["suspensions"]["traditional"]
-    np.testing.assert_allclose(c["rms"]["bounce_acc"] / b["rms"]["bounce_acc"], 2.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(c["rms"]["heave_acc"] / b["rms"]["heave_acc"], 2.0, rtol=1e-12, atol=0)
 
 
 def test_road_coherent_has_no_roll(capsys):
     data = _json(capsys, ["road", "--road-class", "C", "--speed", "50", "--json", "--points", "400",
                           "--coherence", "coherent", "--suspension", "traditional"])
     r = data["suspensions"]["traditional"]["rms"]
-    np.testing.assert_allclose(r["roll_acc"], 0.0, rtol=0, atol=1e-7 * r["bounce_acc"])
+    np.testing.assert_allclose(r["roll_acc"], 0.0, rtol=0, atol=1e-7 * r["heave_acc"])
 
 
 def test_road_table(capsys):
     assert main(["road", "--road-class", "B", "--speed", "108", "--points", "400"]) == 0
     out = capsys.readouterr().out
-    assert "bounce acceleration RMS" in out and "traditional" in out and "tyre_load[left] RMS" in out
+    assert "heave_acc_rms" in out and "traditional" in out and "tyre_load[left]_rms" in out
 
 
 @pytest.mark.parametrize("argv", [

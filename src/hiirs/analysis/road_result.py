@@ -97,47 +97,6 @@ class RoadResponse:
         """Speed in km/h."""
         return ms_to_kmh(self.speed)
 
-    # ---- former names, kept while the callers move to the catalogue's names
-    @property
-    def bounce_rms(self) -> float:
-        """Deprecated name of :attr:`heave_acc_rms`."""
-        return self.heave_acc_rms
-
-    @property
-    def roll_rms(self) -> float:
-        """Deprecated name of :attr:`roll_acc_rms`."""
-        return self.roll_acc_rms
-
-    @property
-    def bounce_peak_hz(self) -> float:
-        """Deprecated name of :attr:`heave_acc_peak_hz`."""
-        return self.heave_acc_peak_hz
-
-    @property
-    def roll_peak_hz(self) -> float:
-        """Deprecated name of :attr:`roll_acc_peak_hz`."""
-        return self.roll_acc_peak_hz
-
-    @property
-    def bounce_peak_interior(self) -> bool:
-        """Deprecated name of :attr:`heave_acc_peak_interior`."""
-        return self.heave_acc_peak_interior
-
-    @property
-    def roll_peak_interior(self) -> bool:
-        """Deprecated name of :attr:`roll_acc_peak_interior`."""
-        return self.roll_acc_peak_interior
-
-    @property
-    def bounce_weighted_rms(self) -> float:
-        """Deprecated name of :attr:`heave_acc_rms_wk`."""
-        return self.heave_acc_rms_wk
-
-    @property
-    def roll_weighted_rms(self) -> float:
-        """Deprecated name of :attr:`roll_acc_rms_we`."""
-        return self.roll_acc_rms_we
-
     def to_dict(self, *, include_psd: bool = False) -> dict:
         """Plain-Python summary (JSON-serialisable); PSD arrays only on request.
 

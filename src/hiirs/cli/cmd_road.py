@@ -7,6 +7,7 @@ from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.common import load_from_args, print_json
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
+from hiirs.outputs import unit_of
 
 NAME = "road"
 HELP = "RMS body accelerations, deflections and tyre loads on a random road"
@@ -16,8 +17,9 @@ def register(sub, parent) -> None:
     p = sub.add_parser(NAME, parents=[parent], help=HELP,
                        description="One-sided PSDs (Eq. 55) of the response to a random two-track "
                                    "ISO 8608 road; RMS values over the configured analysis band, "
-                                   "PSD peak frequencies, ISO 2631-1 weighted RMS (Wk bounce, "
-                                   "We roll), suspension deflection and dynamic tyre load.")
+                                   "PSD peak frequencies, ISO 2631-1 weighted RMS (Wk heave, "
+                                   "We roll), suspension travel and dynamic tyre load; "
+                                   "quantities named as in hiirs.outputs.")
     p.add_argument("--road-class", required=True, metavar="CLASS",
                    help="ISO 8608 road class, A..H (B: G_d(n0) = 64e-6 m^3)")
     p.add_argument("--speed", required=True, type=float, metavar="KMH", help="vehicle speed in km/h (> 0)")
@@ -32,17 +34,18 @@ def register(sub, parent) -> None:
 
 def _rows(res) -> list[tuple[str, str, float]]:
     d = res.to_dict()
-    rows = [("bounce acceleration RMS", "m/s^2", res.bounce_rms),
-            ("roll acceleration RMS", "rad/s^2", res.roll_rms),
-            ("bounce weighted RMS (Wk)", "m/s^2", res.bounce_weighted_rms),
-            ("roll weighted RMS (We)", "rad/s^2", res.roll_weighted_rms),
-            ("bounce PSD peak" + ("" if res.bounce_peak_interior else " (band edge)"), "Hz", res.bounce_peak_hz),
-            ("roll PSD peak" + ("" if res.roll_peak_interior else " (band edge)"), "Hz", res.roll_peak_hz)]
+    edge = {True: "", False: " (band edge)"}
+    rows = [("heave_acc_rms", unit_of("heave_acc_rms"), res.heave_acc_rms),
+            ("roll_acc_rms", unit_of("roll_acc_rms"), res.roll_acc_rms),
+            ("heave_acc_rms_wk", unit_of("heave_acc_rms_wk"), res.heave_acc_rms_wk),
+            ("roll_acc_rms_we", unit_of("roll_acc_rms_we"), res.roll_acc_rms_we),
+            ("heave_acc_peak_hz" + edge[bool(res.heave_acc_peak_interior)], "Hz", res.heave_acc_peak_hz),
+            ("roll_acc_peak_hz" + edge[bool(res.roll_acc_peak_interior)], "Hz", res.roll_acc_peak_hz)]
     for name, value in d["rms"].items():
-        if name.startswith(("deflection", "tyre_load")):
-            rows.append((f"{name} RMS", d["units"][name], value))
+        if name.startswith(("travel[", "tyre_load[")):
+            rows.append((f"{name}_rms", d["units"][name], value))
     for cyl, value in res.stroke_usage.items():
-        rows.append((f"stroke usage 3 sigma/(stroke/2) [{cyl}]", "-", value))
+        rows.append((f"stroke_usage[{cyl}]", unit_of("stroke_usage[x]"), value))
     return rows
 
 

@@ -134,6 +134,27 @@ class Reduction:
             return q_in[..., 0], q_out[..., 0]
         return q_in, q_out
 
+    def branch_flow(self, k: int, node_pressures: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Inlet and outlet flow of one branch (without forming every branch's parameters).
+
+        Parameters
+        ----------
+        k : int
+            Index of the branch in ``network.branches``.
+        node_pressures : numpy.ndarray
+            ``S + (N, m)`` from :meth:`node_pressures`.
+
+        Returns
+        -------
+        inlet, outlet : numpy.ndarray
+            Each ``S + (m,)``.
+        """
+        p = np.asarray(node_pressures, dtype=np.complex128)
+        plan = self.plan
+        yii, yio, yoi, yoo = (np.asarray(v)[..., None] for v in self._values[plan.branch_slots[k]])
+        pi, po = p[..., plan.branch_inlets[k], :], p[..., plan.branch_outlets[k], :]
+        return yii * pi + yio * po, -(yoi * pi + yoo * po)
+
     def shunt_flows(self, node_pressures: np.ndarray) -> np.ndarray:
         """Flow into every shunt, ``S + (n_shunt,)`` or ``S + (n_shunt, m)``, in m³/s.
 

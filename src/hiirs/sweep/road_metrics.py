@@ -1,8 +1,8 @@
 """Road metrics of a batch of designs: catalogue statistics, powers and their ratio.
 
 Every design of a :class:`~hiirs.sweep.batch.DesignBatch` is evaluated at once
-(arrays ``(nfreq, n_design, …)``) by :func:`batch_response`: the steps of
-:func:`hiirs.system.frequency_response` with the flows of the needed branches only. A
+(arrays ``(nfreq, n_design, …)``) by :func:`hiirs.system.frequency_response`, which
+forms branch flows only when asked (the motors' flows, here). A
 quantity's transfer function is :func:`hiirs.outputs.transfer`; its PSD is the cross
 density ``Re Σ conj(H_j) S_jk H_k`` (:func:`hiirs.energy.power.cross_density`); RMS
 values, weighted RMS values and peak frequencies are :func:`hiirs.spectra.band_rms`,
@@ -30,9 +30,9 @@ from hiirs.energy.power import cross_density
 from hiirs.errors import ConfigError
 from hiirs.spectra import band_integral, band_rms, peak_frequency
 from hiirs.sweep.batch import DesignBatch
-from hiirs.system.response import FrequencyResponse
+from hiirs.system.response import frequency_response
 
-__all__ = ["PEAK_BAND", "road_metrics", "harvested_power_density", "road_power_density", "batch_response"]
+__all__ = ["PEAK_BAND", "road_metrics", "harvested_power_density", "road_power_density"]
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -40,57 +40,6 @@ def _readonly(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
 
-
-def batch_response(system, f: np.ndarray, branches) -> FrequencyResponse:
-    """The frequency response of a batched system, with the flows of some branches only.
-
-    The steps of :func:`hiirs.system.frequency_response` — the system's own network
-    reduction (:meth:`~hiirs.system.CoupledSystem.solve_network`), port impedance
-    (:meth:`~hiirs.system.CoupledSystem.port_impedance_map`) and mechanics — with the
-    back substitution to every node pressure, but branch flows only for ``branches``
-    (a sweep needs the motors' flows; the flows of every branch would cost more than the
-    rest of the response together).
-
-    Parameters
-    ----------
-    system : CoupledSystem
-        With a network; any design shape ``D``.
-    f : numpy.ndarray
-        Frequencies in Hz, ``(nfreq,)``.
-    branches : sequence of str
-        Branches whose inlet and outlet flows are wanted.
-
-    Returns
-    -------
-    FrequencyResponse
-        Arrays ``(nfreq,) + D + (…, n_road)``; ``branch_names`` are ``branches`` only and
-        there are no shunt flows.
-    """
-    s = 2j * np.pi * np.asarray(f, dtype=float)
-    design = system.design_shape
-    sd = np.broadcast_to(s.reshape(s.shape + (1,) * len(design)), s.shape + design)
-    ss = sd[..., None, None]
-    mech = system.mechanics
-    net = system.network
-    sol = system.solve_network(sd)
-    zw = system.port_impedance_map(sd, sol)
-    w = system.displacement_map
-    b = mech.dynamic_stiffness(sd) + ss * (np.swapaxes(w, -1, -2) @ zw)
-    forcing = np.broadcast_to(mech.road_forcing(sd), sd.shape + mech.road_stiffness.shape[-2:])
-    h = np.linalg.solve(b, forcing)
-    p_nodes = sol.node_pressures(ss * (zw @ h))
-    names = tuple(br.name for br in net.branches)
-    idx = [names.index(n) for n in branches]
-    plan = system.plan
-    pi = p_nodes[..., [plan.branch_inlets[k] for k in idx], :]
-    po = p_nodes[..., [plan.branch_outlets[k] for k in idx], :]
-    yii, yio, yoi, yoo = (y[..., idx, None] for y in sol.branch_parameters)
-    q_in = yii * pi + yio * po
-    q_out = -(yoi * pi + yoo * po)
-    empty = np.zeros(sd.shape + (0, len(mech.road_names)), dtype=np.complex128)
-    return FrequencyResponse(_readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
-                             tuple(branches), (), _readonly(h), _readonly(p_nodes), _readonly(q_in),
-                             _readonly(q_out), _readonly(empty), net.aliases)
 
 def harvested_power_density(response, system, psd: np.ndarray) -> np.ndarray:
     """Density of the mean electrical power in every motor's load resistance, W/Hz.
@@ -201,8 +150,7 @@ def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], 
             quantities[outputs.output_name(base, index)] = None
         elif base == "stroke_usage":
             quantities[outputs.output_name("travel", index)] = None
-    flows = [i for b, i, st in parsed.values() if b == "flow" and st is not None]
-    resp = batch_response(system, f, tuple(dict.fromkeys(motors + flows)))
+    resp = frequency_response(system, 2j * np.pi * np.asarray(f, dtype=float))
     h = {q: outputs.transfer(resp, mech, q) for q in quantities}
     results = []
     for psd in psds:

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 from hiirs.io import atomic_write_text
+from hiirs.network.reduction import Reduction
 from hiirs.system.coupled import CoupledSystem
 
 __all__ = ["FrequencyResponse", "frequency_response"]
@@ -53,10 +55,33 @@ class FrequencyResponse:
     shunt_names: tuple[str, ...]
     displacement: np.ndarray
     node_pressure: np.ndarray
-    branch_inlet_flow: np.ndarray
-    branch_outlet_flow: np.ndarray
-    shunt_flow: np.ndarray
-    aliases: tuple[tuple[str, str], ...] = ()
+    aliases: tuple[tuple[str, str], ...]
+    _reduction: Reduction | None
+
+    @cached_property
+    def _flows(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._reduction is None:
+            empty = _readonly(np.zeros(self.node_pressure.shape, dtype=np.complex128))
+            return empty, empty
+        q_in, q_out = self._reduction.branch_flows(self.node_pressure)
+        return _readonly(q_in), _readonly(q_out)
+
+    @property
+    def branch_inlet_flow(self) -> np.ndarray:
+        """``(nfreq,) + D + (n_branch, n_road)``: flow entering each branch, m³/s per m (formed on first use)."""
+        return self._flows[0]
+
+    @property
+    def branch_outlet_flow(self) -> np.ndarray:
+        """``(nfreq,) + D + (n_branch, n_road)``: flow leaving each branch, m³/s per m (formed on first use)."""
+        return self._flows[1]
+
+    @cached_property
+    def shunt_flow(self) -> np.ndarray:
+        """``(nfreq,) + D + (n_shunt, n_road)``: flow into each shunt, m³/s per m (formed on first use)."""
+        if self._reduction is None:
+            return _readonly(np.zeros(self.node_pressure.shape, dtype=np.complex128))
+        return _readonly(self._reduction.shunt_flows(self.node_pressure))
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -132,8 +157,12 @@ class FrequencyResponse:
             raise ModelError(f"unknown branch {branch!r}; known: {list(self.branch_names)}")
         if end not in ("inlet", "outlet"):
             raise ModelError(f"end: got {end!r}, expected 'inlet' or 'outlet'")
-        arr = self.branch_inlet_flow if end == "inlet" else self.branch_outlet_flow
-        return arr[..., self.branch_names.index(branch), :]
+        k = self.branch_names.index(branch)
+        if "_flows" in self.__dict__ or self._reduction is None:
+            arr = self.branch_inlet_flow if end == "inlet" else self.branch_outlet_flow
+            return arr[..., k, :]
+        q_in, q_out = self._reduction.branch_flow(k, self.node_pressure)
+        return _readonly(q_in if end == "inlet" else q_out)
 
     def to_csv(self, path, *, kinds: tuple[str, ...] = ("displacement",)) -> None:
         """Write magnitudes and phases of every DOF, node pressure and branch inlet flow.
@@ -203,8 +232,7 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
         h = np.linalg.solve(mech.dynamic_stiffness(sd), forcing)
         empty = np.zeros(sd.shape + (0, len(mech.road_names)), dtype=np.complex128)
         return FrequencyResponse(_readonly(s), mech.dof_names, mech.road_names, (), (), (),
-                                 _readonly(h), _readonly(empty), _readonly(empty),
-                                 _readonly(empty), _readonly(empty))
+                                 _readonly(h), _readonly(empty), (), None)
     sol = system.solve_network(sd)
     zw = system.port_impedance_map(sd, sol)  # Z W, (nfreq, D, n_port, n)
     w = system.displacement_map
@@ -212,10 +240,7 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     h = np.linalg.solve(b, forcing)
     p_port = ss * (zw @ h)
     p_nodes = sol.node_pressures(p_port)
-    q_in, q_out = sol.branch_flows(p_nodes)
-    q_sh = sol.shunt_flows(p_nodes)
     return FrequencyResponse(
         _readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
         tuple(br.name for br in net.branches), tuple(sh.name for sh in net.shunts),
-        _readonly(h), _readonly(p_nodes), _readonly(q_in), _readonly(q_out), _readonly(q_sh),
-        net.aliases)
+        _readonly(h), _readonly(p_nodes), net.aliases, sol)
