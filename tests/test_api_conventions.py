@@ -218,7 +218,7 @@ def _entry_point_calls():
     from hiirs.calibration.targets import builtin_target
     from hiirs.config import load_config
     from hiirs.energy import road_mean_power
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
     from hiirs.system import frequency_response
 
     cfg, system, spectrum, coherence = _model()
@@ -257,7 +257,7 @@ def _instances() -> dict[str, object]:
     from hiirs.analysis.random_response import road_response, road_transfer
     from hiirs.config import build_traditional
     from hiirs.energy import energy_balance, mean_power, motor_response, power_spectra, road_mean_power
-    from hiirs.modal.analysis import SystemMatrices, modal_analysis, singular_points
+    from hiirs.modal.solver import SystemMatrices, modal_analysis, singular_points
     from hiirs.modal.certificate import rectangle_winding, scalar_phase
     from hiirs.modal.region import DEFAULT_MODAL_REGION
     from hiirs.road import input_psd_matrix, synthesize_two_track

@@ -13,7 +13,7 @@ from hiirs.calibration.fit import current_value
 from hiirs.calibration.targets import builtin_target, modes_target, target_from_json
 from hiirs.config import load_config, with_overrides
 from hiirs.errors import ConfigError
-from hiirs.modal.analysis import modal_analysis
+from hiirs.modal.solver import modal_analysis
 from hiirs.config import build_system
 
 

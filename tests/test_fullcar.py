@@ -61,7 +61,7 @@ def test_traditional_full_car_frf_equals_state_space():
 
 
 def test_traditional_full_car_modes_equal_state_matrix_eigenvalues():
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
 
     mech = vehicle_model(full_car_vehicle(CAR))
     res = modal_analysis(CoupledSystem(mech, None, ()))

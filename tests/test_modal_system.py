@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-import hiirs.modal.analysis as analysis_mod
+import hiirs.modal.solver as analysis_mod
 from hiirs.config import build_system, build_traditional, load_config
 from hiirs.errors import ConfigError
 from hiirs.modal import (DEFAULT_MODAL_REGION, Rectangle, SystemMatrices, modal_analysis, plot_determinant_map,
@@ -128,7 +128,7 @@ def test_count_function_is_the_augmented_determinant(system):
     diff = ld - (la + 1j * np.angle(sign))
     assert np.ptp(diff.real) < 1e-9
     assert np.max(np.abs(np.angle(np.exp(1j * (diff.imag - diff.imag[0]))))) < 1e-9
-    np.testing.assert_allclose(mats.stiffness_matrix(s), system.dynamic_stiffness(s), rtol=1e-12,
+    np.testing.assert_allclose(mats.dynamic_stiffness(s), system.dynamic_stiffness(s), rtol=1e-12,
                                atol=1e-12 * np.abs(system.dynamic_stiffness(s)).max())
     # det A = det Y_nodal * det B (the docstring identity, checked numerically)
     dy = np.linalg.det(nodal_admittance(system.network, s))

@@ -102,7 +102,7 @@ def test_invalid_value_names_the_key():
 
 
 def test_modal_metrics_per_design():
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
     keys = ["components.ha.mean_pressure"]
     values = np.array([[1.5e6]])
     got = modal_metrics(CFG, keys, values, ["bounce_frequency_hz", "roll_damping_ratio"])

@@ -9,7 +9,7 @@ from hiirs.config import load_config
 from hiirs.elements import Accumulator
 from hiirs.errors import ConfigError, ModelError
 from hiirs.mechanics import RigidBody, Strut, Vehicle, half_car_model, vehicle_model
-from hiirs.modal.analysis import modal_analysis
+from hiirs.modal.solver import modal_analysis
 from hiirs.models import QUARTER_CAR, quarter_car, three_strut_vehicle
 from hiirs.system import frequency_response
 

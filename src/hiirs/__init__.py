@@ -24,7 +24,7 @@ _LAZY = {
     "build_system": "hiirs.config",
     "build_traditional": "hiirs.config",
     "frequency_response": "hiirs.system",
-    "modal_analysis": "hiirs.modal.analysis",
+    "modal_analysis": "hiirs.modal.solver",
     "road_response": "hiirs.analysis.random_response",
     "road_mean_power": "hiirs.energy",
     "reproduce": "hiirs.report",

@@ -4,30 +4,42 @@ from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
+from typing import IO
 
-__all__ = ["atomic_write_text", "atomic_write_bytes", "json_default"]
+__all__ = ["atomic_open", "atomic_write_text", "atomic_write_bytes", "json_default"]
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+@contextmanager
+def atomic_open(path: str | os.PathLike, mode: str = "w") -> Iterator[IO]:
+    """Open a temporary file beside ``path``; on a clean exit it replaces ``path``.
 
     Readers see either the old file or the complete new one; the temporary file is
-    removed when writing fails.
+    removed when the block raises (an interrupt included), and nothing is left at
+    ``path``.
 
     Parameters
     ----------
     path : str or path-like
         File to write (parent folders are created).
-    data : bytes
-        Content.
+    mode : {"w", "wb"}
+        Text (UTF-8) or binary.
+
+    Yields
+    ------
+    file object
+        Write to it; it is flushed, synced and renamed into place on exit.
     """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode: got {mode!r}, expected 'w' or 'wb'")
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
+        with os.fdopen(fd, mode, **({"encoding": "utf-8"} if mode == "w" else {})) as f:
+            yield f
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)
@@ -37,6 +49,20 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
         except FileNotFoundError:
             pass
         raise
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_open`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created).
+    data : bytes
+        Content.
+    """
+    with atomic_open(path, "wb") as f:
+        f.write(data)
 
 
 def atomic_write_text(path: str | os.PathLike, text: str) -> None:

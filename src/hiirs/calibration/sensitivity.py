@@ -57,7 +57,7 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     """
     from hiirs.analysis.random_response import road_response
     from hiirs.energy import road_mean_power
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
     from hiirs.road.settings import coherence_model, road_spectrum
 
     system = build_system(cfg)

@@ -90,7 +90,7 @@ def system_modes(cfg: Config):
     tuple of Mode
         :attr:`hiirs.modal.ModalAnalysis.modes` over the default modal region.
     """
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
 
     return modal_analysis(build_system(cfg)).modes
 

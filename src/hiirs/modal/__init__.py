@@ -21,7 +21,7 @@ from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
 from hiirs.modal.singular import SingularPoint, singular_points
-from hiirs.modal.analysis import modal_analysis
+from hiirs.modal.solver import modal_analysis
 
 __all__ = [
     "Certificate",

@@ -109,7 +109,7 @@ class SystemMatrices:
         """
         return self.plan.nodal_admittance(_points(s))
 
-    def stiffness_matrix(self, s: np.ndarray) -> np.ndarray:
+    def dynamic_stiffness(self, s: np.ndarray) -> np.ndarray:
         """``B(s) = s^2 M + s C + K + s W^T Y_port^{-1} W`` (Eq. 10), shape ``(k, n, n)``.
 
         Parameters

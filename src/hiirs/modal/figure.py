@@ -14,7 +14,7 @@ import os
 
 import numpy as np
 
-from hiirs.modal.analysis import modal_analysis
+from hiirs.modal.solver import modal_analysis
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis

@@ -180,7 +180,7 @@ def _shape_text(v) -> str:
 
 def modes_section(cfg: Config, ctx: dict) -> Section:
     from hiirs import paperdata
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
     from hiirs.modal.figure import plot_determinant_map
 
     hiirs, trad = _systems(cfg, ctx)

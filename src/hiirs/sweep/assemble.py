@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 from pathlib import Path
 from types import MappingProxyType
 
 import numpy as np
 
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.io import atomic_write_text
+from hiirs.io import atomic_open, atomic_write_text
 from hiirs.sweep.pareto import pareto_mask, plot_fronts
 from hiirs.sweep.spec import SweepSpec
 
@@ -167,30 +166,18 @@ def assemble(spec: SweepSpec, parts: Path, n_chunks: int, n_design: int, out: Pa
     for name, m in flags:
         counts[name] = int(m.sum())
     columns = tuple(header + [n for n, _ in flags])
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as w:
-            w.write(",".join(columns) + "\n")
-            row = 0
-            for k in range(n_chunks):
-                with open(chunk_path(parts, k), encoding="utf-8") as fh:
-                    fh.readline()
-                    for line in fh:
-                        if not line.strip():
-                            continue
-                        extra = "".join("," + ("1" if m[row] else "0") for _, m in flags)
-                        w.write(line.rstrip("\n") + extra + "\n")
-                        row += 1
-            w.flush()
-            os.fsync(w.fileno())
-        os.replace(tmp, out)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
+    with atomic_open(out, "w") as w:
+        w.write(",".join(columns) + "\n")
+        row = 0
+        for k in range(n_chunks):
+            with open(chunk_path(parts, k), encoding="utf-8") as fh:
+                fh.readline()
+                for line in fh:
+                    if not line.strip():
+                        continue
+                    extra = "".join("," + ("1" if m[row] else "0") for _, m in flags)
+                    w.write(line.rstrip("\n") + extra + "\n")
+                    row += 1
     if pareto_png is not None and panels:
         plot_fronts(panels, pareto_png)
     return columns, MappingProxyType(counts)

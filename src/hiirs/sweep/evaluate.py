@@ -3,7 +3,7 @@
 Road metrics are computed in blocks of about ``block_points`` frequency × design points
 (each block one :class:`~hiirs.sweep.batch.DesignBatch`, a single array computation), so
 memory stays bounded whatever the number of designs. Modal metrics come from
-:func:`hiirs.modal.analysis.modal_analysis`, one design at a time (the eigenvalue search
+:func:`hiirs.modal.solver.modal_analysis`, one design at a time (the eigenvalue search
 is iterative and per design).
 """
 
@@ -89,7 +89,7 @@ def modal_metrics(config: Config, keys, values, metrics) -> Mapping[str, np.ndar
         Metric -> ``(n_design,)`` read-only array; a mode that is not found (e.g.
         overdamped) gives NaN.
     """
-    from hiirs.modal.analysis import modal_analysis
+    from hiirs.modal.solver import modal_analysis
 
     values = np.asarray(values, dtype=float)
     out = {m: np.full(values.shape[0], np.nan) for m in metrics}

@@ -178,7 +178,7 @@ def modal_analysis(
         rres = np.asarray(res.residuals)
     else:
         method = "stiffness"
-        res = solve_nep(mats.stiffness_matrix, region, count_function=mats.count_function,
+        res = solve_nep(mats.dynamic_stiffness, region, count_function=mats.count_function,
                         tol=tol, n_quad=n_quad)
         if res.certificate.holds:
             s = np.asarray(res.eigenvalues)
