@@ -28,7 +28,7 @@ from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import frequency_response
 
 __all__ = [
-    "PARAMETERS",
+    "TRADEOFF_PARAMETERS",
     "TradeoffResult",
     "replace_elements",
     "with_design",
@@ -36,7 +36,7 @@ __all__ = [
 ]
 
 #: Design variables understood by :func:`with_design`.
-PARAMETERS = ("load_resistance", "displacement", "accumulator_pressure_scale")
+TRADEOFF_PARAMETERS = ("load_resistance", "displacement", "accumulator_pressure_scale")
 #: The comfort quantities of a trade-off (catalogue names, :mod:`hiirs.outputs`).
 COMFORT = ("heave_acc", "roll_acc")
 
@@ -112,7 +112,7 @@ def with_design(system: CoupledSystem, parameter: str, value: float) -> CoupledS
     if parameter == "accumulator_pressure_scale":
         return replace_elements(system, Accumulator,
                                 lambda a: replace(a, mean_pressure=a.mean_pressure * value))
-    raise ConfigError("tradeoff.parameter", parameter, f"one of {PARAMETERS}")
+    raise ConfigError("tradeoff.parameter", parameter, f"one of {TRADEOFF_PARAMETERS}")
 
 
 @dataclass(frozen=True, eq=False)

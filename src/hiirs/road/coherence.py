@@ -28,6 +28,7 @@ from hiirs.errors import ConfigError, ModelError
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 
 __all__ = [
+    "assemble_psd_matrix",
     "CoherenceModel",
     "IsotropicCoherence",
     "FullyCoherent",
@@ -231,9 +232,36 @@ def input_psd_matrix(
         raise ModelError(f"coherence model returned shape {gamma.shape}, expected {f_arr.shape}")
     if not np.all(np.abs(gamma) <= 1.0):
         raise ModelError("coherence model returned values outside [-1, 1]")
-    s = np.empty((f_arr.size, 2, 2), dtype=np.complex128)
-    s[:, 0, 0] = s_d
-    s[:, 1, 1] = s_d
-    s[:, 0, 1] = gamma * s_d
-    s[:, 1, 0] = gamma * s_d
-    return s
+    return assemble_psd_matrix(s_d, f_arr, {(0, 1): gamma}, np.zeros(2))
+
+
+def assemble_psd_matrix(s_d: NDArray, f: NDArray, gamma: dict, delays: NDArray) -> NDArray[np.complex128]:
+    """``S_jk = γ_jk S_D exp(−j 2π f (τ_k − τ_j))``, the one assembly of a road PSD matrix.
+
+    Parameters
+    ----------
+    s_d : numpy.ndarray
+        Track PSD ``S_D(f)``, ``(nfreq,)``, m²/Hz.
+    f : numpy.ndarray
+        Frequencies in Hz, ``(nfreq,)``.
+    gamma : dict
+        ``(j, k) -> γ_jk(f)`` for ``j < k`` (``(nfreq,)`` each); the diagonal is 1.
+    delays : numpy.ndarray
+        ``τ_i`` in s, ``(r,)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq, r, r)``, complex128, Hermitian.
+    """
+    r = len(delays)
+    out = np.empty((f.size, r, r), dtype=np.complex128)
+    for j in range(r):
+        out[:, j, j] = s_d
+        for k in range(j + 1, r):
+            val = gamma[(j, k)] * s_d
+            if delays[k] != delays[j]:
+                val = val * np.exp(-2j * np.pi * f * (delays[k] - delays[j]))
+            out[:, j, k] = val
+            out[:, k, j] = np.conj(val)
+    return out

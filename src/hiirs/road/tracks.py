@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ModelError
-from hiirs.road.coherence import CoherenceModel
+from hiirs.road.coherence import CoherenceModel, assemble_psd_matrix
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 
 __all__ = ["track_psd_matrix", "coherence_at_distance"]
@@ -87,15 +87,9 @@ def track_psd_matrix(spectrum: RoadSpectrum, coherence: CoherenceModel,
     pos = np.asarray(positions, dtype=np.float64)
     if pos.ndim != 2 or pos.shape[1] != 2 or pos.shape[0] == 0 or not np.all(np.isfinite(pos)):
         raise ModelError(f"positions: shape {pos.shape}, expected finite (r, 2) wheel positions")
-    s_d = spectrum.temporal_psd(f_arr, u)
     n = f_arr / u
-    tau = (pos[:, 0].max() - pos[:, 0]) / u
     r = pos.shape[0]
-    out = np.empty((f_arr.size, r, r), dtype=np.complex128)
-    for j in range(r):
-        for k in range(j, r):
-            gamma = coherence_at_distance(coherence, abs(pos[j, 1] - pos[k, 1]), n)
-            val = gamma * s_d * np.exp(-2j * np.pi * f_arr * (tau[k] - tau[j]))
-            out[:, j, k] = val
-            out[:, k, j] = np.conj(val)
-    return out
+    gamma = {(j, k): coherence_at_distance(coherence, abs(pos[j, 1] - pos[k, 1]), n)
+             for j in range(r) for k in range(j + 1, r)}
+    return assemble_psd_matrix(spectrum.temporal_psd(f_arr, u), f_arr, gamma,
+                               (pos[:, 0].max() - pos[:, 0]) / u)

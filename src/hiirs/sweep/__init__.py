@@ -16,8 +16,8 @@ from hiirs.sweep.designs import design_table
 from hiirs.sweep.evaluate import evaluate_designs, modal_metrics
 from hiirs.sweep.metrics import MODAL_METRICS, check_metric, metric_catalogue
 from hiirs.sweep.road_metrics import road_metrics
-from hiirs.sweep.spec import Parameter, RoadCase, SweepSpec, load_spec, parse_spec
+from hiirs.sweep.spec import SweptParameter, RoadCase, SweepSpec, load_spec, parse_spec
 
 __all__ = ["DesignBatch", "build_batch", "evaluate_designs", "modal_metrics", "road_metrics",
-           "design_table", "MODAL_METRICS", "check_metric", "metric_catalogue", "Parameter",
+           "design_table", "MODAL_METRICS", "check_metric", "metric_catalogue", "SweptParameter",
            "RoadCase", "SweepSpec", "load_spec", "parse_spec"]

@@ -20,17 +20,17 @@ import warnings
 import numpy as np
 from scipy.stats import qmc
 
-from hiirs.sweep.spec import Parameter, SweepSpec
+from hiirs.sweep.spec import SweptParameter, SweepSpec
 
 __all__ = ["design_table", "unit_to_values", "grid_values"]
 
 
-def grid_values(p: Parameter, default_points: int) -> np.ndarray:
+def grid_values(p: SweptParameter, default_points: int) -> np.ndarray:
     """The grid values of one parameter.
 
     Parameters
     ----------
-    p : Parameter
+    p : SweptParameter
     default_points : int
         Points of a range without its own ``points``.
 
@@ -52,12 +52,12 @@ def grid_values(p: Parameter, default_points: int) -> np.ndarray:
     return v
 
 
-def unit_to_values(p: Parameter, u: np.ndarray) -> np.ndarray:
+def unit_to_values(p: SweptParameter, u: np.ndarray) -> np.ndarray:
     """Map unit-cube coordinates to parameter values.
 
     Parameters
     ----------
-    p : Parameter
+    p : SweptParameter
     u : numpy.ndarray
         Coordinates in [0, 1).
 

@@ -20,11 +20,11 @@ from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
 
-__all__ = ["Parameter", "sweepable_fields", "si_value", "parse_parameter", "check_keys", "int_value"]
+__all__ = ["SweptParameter", "sweepable_fields", "si_value", "parse_parameter", "check_keys", "int_value"]
 
 
 @dataclass(frozen=True)
-class Parameter:
+class SweptParameter:
     """One swept parameter, values in SI units.
 
     Attributes
@@ -168,7 +168,7 @@ def si_value(key: str, value, unit: str, bound: str) -> float:
     return v
 
 
-def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: str) -> Parameter:
+def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: str) -> SweptParameter:
     """One ``[[parameters]]`` table, validated.
 
     Parameters
@@ -184,7 +184,7 @@ def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: s
 
     Returns
     -------
-    Parameter
+    SweptParameter
     """
     prefix = f"parameters.{k}"
     if not isinstance(table, Mapping):
@@ -204,7 +204,7 @@ def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: s
         if not isinstance(vals, list) or not vals:
             raise ConfigError(f"{prefix}.values", vals, "a non-empty list of values")
         values = tuple(si_value(f"{prefix}.values.{j}", v, unit, bound) for j, v in enumerate(vals))
-        return Parameter(key, unit, None, None, "linear", values, None)
+        return SweptParameter(key, unit, None, None, "linear", values, None)
     for end in ("low", "high"):
         if end not in table:
             raise ConfigError(f"{prefix}.{end}", None, f"a value in {unit} (or give values = [...])")
@@ -222,4 +222,4 @@ def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: s
         if method != "grid":
             raise ConfigError(f"{prefix}.points", table["points"], "no points unless sampling.method = 'grid'")
         points = int_value(table, prefix, "points", None, 1)
-    return Parameter(key, unit, low, high, scale, (), points)
+    return SweptParameter(key, unit, low, high, scale, (), points)

@@ -22,10 +22,10 @@ from hiirs.analysis.road_transfer import PEAK_BAND
 from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
 from hiirs.errors import ConfigError
-from hiirs.sweep.keys import Parameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
+from hiirs.sweep.keys import SweptParameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
 from hiirs.sweep.metrics import check_metric, is_modal, is_peak
 
-__all__ = ["SAMPLING_METHODS", "Parameter", "RoadCase", "SweepSpec", "load_spec", "parse_spec",
+__all__ = ["SAMPLING_METHODS", "SweptParameter", "RoadCase", "SweepSpec", "load_spec", "parse_spec",
            "sweepable_fields", "PARETO_DEFAULTS"]
 
 SAMPLING_METHODS = ("grid", "lhs", "sobol")
@@ -67,7 +67,7 @@ class SweepSpec:
 
     Attributes
     ----------
-    parameters : tuple of Parameter
+    parameters : tuple of SweptParameter
     method : str
         ``"grid"``, ``"lhs"`` or ``"sobol"``.
     n : int
@@ -100,7 +100,7 @@ class SweepSpec:
         The specification as read (for fingerprints), read-only.
     """
 
-    parameters: tuple[Parameter, ...]
+    parameters: tuple[SweptParameter, ...]
     method: str
     n: int
     seed: int
