@@ -25,7 +25,7 @@ N_FREQ = 10_000
 N_LOOP = 500
 REPEATS = 3
 RTOL = 1e-10
-TARGET_RATIO = 50.0
+TARGET_RATIO = 60.0
 
 
 def _rel_diff(a: np.ndarray, b: np.ndarray) -> float:

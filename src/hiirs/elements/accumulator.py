@@ -10,7 +10,8 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements.base import as_s
-from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
+from hiirs.elements.declaration import (ElementType, Field, SingularPoint, no_singular_points,
+                                        validate_fields)
 from hiirs.errors import ConfigError
 
 __all__ = ["Accumulator", "Compliance"]
@@ -95,7 +96,7 @@ class Accumulator:
         pole = self.pole
         if np.ndim(pole) or not (math.isfinite(pole) and s_min <= pole < 0):
             return ()
-        return (SingularPoint(float(pole), "accumulator pole"),)
+        return (SingularPoint(float(pole), "accumulator pole", ""),)
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s C / (1 + s R C)`` in m³/(Pa·s), shape ``s.shape``.
@@ -134,20 +135,8 @@ class Compliance:
     def __post_init__(self) -> None:
         validate_fields(self)
 
-    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
-        """None: the admittance ``s V / β`` is entire.
-
-        Parameters
-        ----------
-        s_min : float
-            Most negative point of interest (< 0).
-
-        Returns
-        -------
-        tuple of SingularPoint
-            Empty.
-        """
-        return ()
+    #: the matrix is entire in ``s``: no singular points
+    singular_points = no_singular_points
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s V / β`` in m³/(Pa·s), shape ``s.shape``.

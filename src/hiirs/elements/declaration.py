@@ -27,7 +27,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError
 
-__all__ = ["Field", "ElementType", "SingularPoint", "validate_fields", "frozen_value", "check_bound",
+__all__ = ["Field", "ElementType", "SingularPoint", "validate_fields", "frozen_value", "check_bound", "no_singular_points",
            "BOUNDS", "ENERGY_CATEGORIES"]
 
 #: The bounds a numeric field may declare.
@@ -141,18 +141,53 @@ class ElementType:
 
 @dataclass(frozen=True)
 class SingularPoint:
-    """A point of the real ``s`` axis where an element's matrix is not analytic.
+    """A point of the real ``s`` axis where a matrix is not analytic.
+
+    An element declares its own (``source`` empty: it does not know its name in a
+    network); :func:`hiirs.modal.singular_points` collects them over a network and names
+    the elements that produce each point.
 
     Attributes
     ----------
     s : float
         Location in 1/s.
     kind : str
-        What it is (``"pipeline essential singularity"``, ``"accumulator pole"`` …).
+        ``"pipeline essential singularity"`` (``-nu j_{2,k}^2/r^2``),
+        ``"pipeline impedance zero"`` (``-nu j_{0,k}^2/r^2``, a pole of the line's
+        admittance parameters), ``"accumulator pole"`` (``-1/(RC)``) or
+        ``"motor impedance zero"`` (``Z_M(s) = 0``, a pole of its admittance parameters).
+    source : str
+        Names of the network elements that produce it (comma separated; empty when an
+        element reports its own).
     """
 
     s: float
     kind: str
+    source: str
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready representation."""
+        return {"s": float(self.s), "kind": self.kind, "source": self.source}
+
+
+def no_singular_points(element: object, s_min: float) -> tuple[SingularPoint, ...]:
+    """The ``singular_points`` of an element whose matrix is entire in ``s`` (none).
+
+    Assign it as the method of such an element type (``singular_points = no_singular_points``).
+
+    Parameters
+    ----------
+    element : object
+        The element (unused).
+    s_min : float
+        Most negative point of interest (< 0).
+
+    Returns
+    -------
+    tuple of SingularPoint
+        Empty.
+    """
+    return ()
 
 
 def frozen_value(value: object, key: str) -> float | np.ndarray:

@@ -104,7 +104,7 @@ class MotorGenerator:
         if not self.inertia > 0:
             return ()
         z0 = -self.torque_constant * self.speed_to_current / self.inertia
-        return (SingularPoint(float(z0), "motor impedance zero"),) if s_min <= z0 < 0 else ()
+        return (SingularPoint(float(z0), "motor impedance zero", ""),) if s_min <= z0 < 0 else ()
 
     @property
     def flow_to_speed(self) -> float:

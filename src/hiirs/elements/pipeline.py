@@ -199,9 +199,9 @@ class Pipeline:
         if np.ndim(nu) or np.ndim(self.radius) or not nu > 0:
             return ()
         nu, r = float(nu), float(self.radius)
-        return (tuple(SingularPoint(float(x), "pipeline essential singularity")
+        return (tuple(SingularPoint(float(x), "pipeline essential singularity", "")
                       for x in bessel_zero_points(2, nu, r, s_min))
-                + tuple(SingularPoint(float(x), "pipeline impedance zero")
+                + tuple(SingularPoint(float(x), "pipeline impedance zero", "")
                         for x in bessel_zero_points(0, nu, r, s_min)))
 
     @property

@@ -8,7 +8,8 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements.base import _stack2, as_s
-from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
+from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
+                                        validate_fields)
 
 __all__ = ["Resistance", "Leakage"]
 
@@ -36,20 +37,8 @@ class Resistance:
     def __post_init__(self) -> None:
         validate_fields(self)
 
-    def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
-        """None: the matrix is constant in ``s``.
-
-        Parameters
-        ----------
-        s_min : float
-            Most negative point of interest (< 0).
-
-        Returns
-        -------
-        tuple of SingularPoint
-            Empty.
-        """
-        return ()
+    #: the matrix is entire in ``s``: no singular points
+    singular_points = no_singular_points
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
         """Transfer matrix ``[[1, -R], [0, 1]]``.

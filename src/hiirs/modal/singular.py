@@ -10,37 +10,10 @@ it and sorts them; the real-axis search excludes their neighbourhoods.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
+from hiirs.elements.declaration import SingularPoint
 from hiirs.errors import ConfigError
 
 __all__ = ["SingularPoint", "singular_points"]
-
-
-@dataclass(frozen=True)
-class SingularPoint:
-    """A point of the real axis where the system matrices are not analytic.
-
-    Attributes
-    ----------
-    s : float
-        Location in 1/s.
-    kind : str
-        ``"pipeline essential singularity"`` (``-nu j_{2,k}^2/r^2``),
-        ``"pipeline impedance zero"`` (``-nu j_{0,k}^2/r^2``, a pole of the line's
-        admittance parameters), ``"accumulator pole"`` (``-1/(RC)``) or
-        ``"motor impedance zero"`` (``Z_M(s) = 0``, a pole of its admittance parameters).
-    source : str
-        Names of the network elements that produce it (comma separated).
-    """
-
-    s: float
-    kind: str
-    source: str
-
-    def to_dict(self) -> dict[str, object]:
-        """JSON-ready representation."""
-        return {"s": float(self.s), "kind": self.kind, "source": self.source}
 
 
 def singular_points(system, s_min: float) -> tuple[SingularPoint, ...]:
