@@ -17,10 +17,10 @@ from hiirs.modal import (
     DEFAULT_MODAL_REGION,
     Rectangle,
     find_real_eigenvalues,
-    pipeline_singular_points,
     solve_nep,
     winding_number,
 )
+from hiirs.elements.pipeline import bessel_zero_points
 from hiirs.modal.certificate import det_phase
 
 # ----------------------------------------------------------------- helpers
@@ -304,10 +304,10 @@ def test_real_axis_rejects_complex_matrix():
 
 
 def test_pipeline_singular_points():
-    pts = pipeline_singular_points(0.05 / 870.0, 0.008, -130.0)
+    pts = bessel_zero_points(2, 0.05 / 870.0, 0.008, -130.0)
     assert_allclose(pts, [-23.7, -63.6, -121.0], rtol=5e-3, atol=0)
     with pytest.raises(ConfigError, match="radius"):
-        pipeline_singular_points(1e-5, -0.008, -130.0)
+        bessel_zero_points(2, 1e-5, -0.008, -130.0)
 
 
 def test_solver_rejects_bad_input():

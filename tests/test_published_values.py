@@ -10,7 +10,7 @@ import pytest
 
 from hiirs.analysis.comparison import undamped_body_frequencies
 from hiirs.config import build_traditional, load_config
-from hiirs.modal.realaxis import pipeline_singular_points
+from hiirs.elements.pipeline import bessel_zero_points
 from hiirs.road import RoadSpectrum
 
 DATA = Path(__file__).parent / "data" / "published_values.csv"
@@ -29,7 +29,7 @@ def _computed(quantity: str) -> float:
         return f["roll" if "roll" in quantity else "bounce"]
     if quantity.startswith("pipeline_singular_point_"):
         line = cfg.component("line")
-        pts = pipeline_singular_points(line.fluid.kinematic_viscosity, line.radius, -200.0)
+        pts = bessel_zero_points(2, line.fluid.kinematic_viscosity, line.radius, -200.0)
         return float(sorted(pts, reverse=True)[int(quantity[-1]) - 1])
     if quantity.startswith("iso8608_class_"):
         spec = RoadSpectrum.iso8608(quantity[-1])

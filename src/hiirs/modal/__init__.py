@@ -16,7 +16,7 @@ from hiirs.modal.certificate import Certificate, WindingResult, winding_number
 from hiirs.modal.labels import assign_labels, component_roles, label_mode
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
-from hiirs.modal.realaxis import RealResult, find_real_eigenvalues, pipeline_singular_points
+from hiirs.modal.realaxis import RealResult, find_real_eigenvalues
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
@@ -43,7 +43,6 @@ __all__ = [
     "modal_quantities",
     "modes_from_result",
     "normalise_shape",
-    "pipeline_singular_points",
     "plot_determinant_map",
     "singular_points",
     "solve_nep",

@@ -22,7 +22,6 @@ from typing import Callable, Sequence
 import numpy as np
 from scipy.optimize import brentq
 
-from hiirs.elements.pipeline import bessel_zero_points
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.refine import matrix_and_derivative, residuals
@@ -30,7 +29,6 @@ from hiirs.modal.refine import matrix_and_derivative, residuals
 __all__ = [
     "RealResult",
     "find_real_eigenvalues",
-    "pipeline_singular_points",
     "DEFAULT_EXCLUSION",
     "DEFAULT_N_GRID",
     "DEFAULT_XTOL",
@@ -95,35 +93,6 @@ class RealResult:
             "interval": [float(self.interval[0]), float(self.interval[1])],
             "n_grid": int(self.n_grid),
         }
-
-
-def pipeline_singular_points(nu: float, radius: float, s_min: float) -> np.ndarray:
-    """Accumulation points ``s_k = -nu j_{2,k}^2 / r^2`` of a dissipative line.
-
-    The same as :func:`hiirs.elements.pipeline.bessel_zero_points` with ``order = 2``
-    (what :meth:`hiirs.elements.Pipeline.singular_points` reports as essential
-    singularities).
-
-    Parameters
-    ----------
-    nu : float
-        Kinematic viscosity, m^2/s (> 0).
-    radius : float
-        Internal pipe radius, m (> 0).
-    s_min : float
-        Most negative ``s`` of interest, 1/s (< 0).
-
-    Returns
-    -------
-    numpy.ndarray of float, shape (m,)
-        All ``s_k >= s_min``, in decreasing order (closest to 0 first).
-
-    Raises
-    ------
-    ConfigError
-        For a non-positive or non-finite ``nu`` or ``radius``, or ``s_min >= 0``.
-    """
-    return bessel_zero_points(2, nu, radius, s_min)
 
 
 def _validate_interval(interval: Sequence[float]) -> tuple[float, float]:
