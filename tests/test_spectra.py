@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from hiirs.errors import ModelError
+from hiirs.errors import ConfigError, ModelError
 from hiirs.road.coherence import FullyCoherent, Independent, IsotropicCoherence, input_psd_matrix
 from hiirs.road.spectrum import RoadSpectrum
 from hiirs.spectra import band_rms, peak_frequency, response_psd
@@ -136,7 +136,7 @@ def test_band_rms_rejects_bad_input():
     f = np.linspace(0.0, 10.0, 11)
     with pytest.raises(ModelError):
         band_rms(f, np.ones(10), (1.0, 2.0))
-    with pytest.raises(ModelError):
+    with pytest.raises(ConfigError, match="band"):  # a bad band is a ConfigError everywhere
         band_rms(f, np.ones(11), (2.0, 1.0))
     with pytest.raises(ModelError):
         band_rms(f, np.ones(11), (1.0, 11.0))
@@ -173,8 +173,8 @@ def test_peak_frequency_resonance_and_band_edges():
 
 def test_peak_frequency_rejects_bad_input():
     f = np.linspace(0.0, 10.0, 11)
-    with pytest.raises(ModelError):
-        peak_frequency(f, np.ones(11), (0.0, 2.0))  # log refinement needs f_lo > 0
+    with pytest.raises(ConfigError, match="band"):
+        peak_frequency(f, np.ones(11), (0.0, 2.0))  # a band needs f_lo > 0
     assert_allclose(peak_frequency(f, np.exp(-(np.log(np.maximum(f, 1e-3) / 4.0) ** 2)), (1.0, 9.0)), 4.0, rtol=1e-12, atol=0.0)
     g = np.array([1.0, 2.0, 3.0])
     with pytest.raises(ModelError):

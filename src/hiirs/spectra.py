@@ -8,10 +8,12 @@ S_i = sum_jk conj(H_ij) S_jk H_ik = H_i^* S H_i^T.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hiirs.errors import ModelError
+from hiirs.errors import ConfigError, ModelError
 
 __all__ = ["response_psd", "band_integral", "band_rms", "peak_frequency"]
 
@@ -80,6 +82,37 @@ def response_psd(H: ArrayLike, S: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
+def check_band(key: str, band: object) -> tuple[float, float]:
+    """A validated frequency band, the one check of a band in hiirs.
+
+    Parameters
+    ----------
+    key : str
+        Name of the argument or configuration key, for the error message.
+    band : object
+        ``(f_lo, f_hi)`` in Hz.
+
+    Returns
+    -------
+    tuple of float
+        ``(f_lo, f_hi)`` with ``0 < f_lo < f_hi``, finite.
+
+    Raises
+    ------
+    ConfigError
+        For anything else.
+    """
+    try:
+        lo, hi = float(band[0]), float(band[1])  # type: ignore[index]
+        if len(band) != 2:  # type: ignore[arg-type]
+            raise ValueError
+    except (TypeError, IndexError, ValueError):
+        raise ConfigError(key, band, "a pair (f_lo, f_hi) of frequencies in Hz") from None
+    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
+        raise ConfigError(key, band, "0 < f_lo < f_hi, finite, in Hz")
+    return lo, hi
+
+
 def _check_grid(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
     f_arr = np.asarray(f, dtype=np.float64)
     p_arr = np.asarray(psd, dtype=np.float64)
@@ -91,12 +124,7 @@ def _check_grid(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> tupl
         raise ModelError("f and psd must be finite")
     if np.any(np.diff(f_arr) <= 0.0):
         raise ModelError("f must be strictly increasing")
-    try:
-        lo, hi = (float(band[0]), float(band[1]))
-    except (TypeError, IndexError, ValueError) as exc:
-        raise ModelError(f"band must be a pair (f_lo, f_hi), got {band!r}") from exc
-    if not (lo < hi):
-        raise ModelError(f"band must satisfy f_lo < f_hi, got {band!r}")
+    lo, hi = check_band("band", band)
     if lo < f_arr[0] or hi > f_arr[-1]:
         raise ModelError(f"band {band!r} is not inside the frequency grid [{f_arr[0]}, {f_arr[-1]}]")
     return f_arr, p_arr, lo, hi

@@ -41,7 +41,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.analysis.road_result import RoadResponse, finish_response
-from hiirs.analysis.road_transfer import PEAK_BAND, RoadTransfer, check_band, road_transfer
+from hiirs.analysis.road_transfer import PEAK_BAND, RoadTransfer, road_transfer
+from hiirs.spectra import check_band
 from hiirs.comfort.iso2631 import weighted_rms
 from hiirs.errors import ModelError
 from hiirs.road.coherence import CoherenceModel, input_psd_matrix

@@ -17,7 +17,8 @@ from numpy.typing import ArrayLike, NDArray
 from hiirs import outputs
 from hiirs.analysis.road_response import (HEAVE_WEIGHTING, PEAK_BAND, ROLL_WEIGHTING, RoadResponse,
                                           finish_response)
-from hiirs.analysis.road_transfer import check_band, check_grid, output_names, output_transfers
+from hiirs.analysis.road_transfer import check_grid, output_names, output_transfers
+from hiirs.spectra import check_band
 from hiirs.comfort.iso2631 import weighting_magnitude
 from hiirs.errors import ModelError
 from hiirs.road.coherence import CoherenceModel

@@ -22,12 +22,13 @@ system, so a set of speeds and classes costs one FRF evaluation per system.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from hiirs.spectra import check_band
 
 from hiirs import outputs
 from hiirs.errors import ConfigError, ModelError
@@ -44,35 +45,6 @@ def _readonly(a: ArrayLike, dtype=np.float64) -> NDArray:
     arr = np.array(a, dtype=dtype, copy=True)
     arr.setflags(write=False)
     return arr
-
-
-def check_band(key: str, band: object) -> tuple[float, float]:
-    """A validated frequency band.
-
-    Parameters
-    ----------
-    key : str
-        Name of the argument, for the error message.
-    band : object
-        ``(f_lo, f_hi)`` in Hz.
-
-    Returns
-    -------
-    tuple of float
-        ``(f_lo, f_hi)`` with ``0 < f_lo < f_hi``, finite.
-
-    Raises
-    ------
-    ConfigError
-        For anything else.
-    """
-    try:
-        lo, hi = float(band[0]), float(band[1])  # type: ignore[index]
-    except (TypeError, IndexError, ValueError):
-        raise ConfigError(key, band, "a pair (f_lo, f_hi) of frequencies in Hz") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
-        raise ConfigError(key, band, "0 < f_lo < f_hi, finite, in Hz")
-    return lo, hi
 
 
 def check_grid(f: ArrayLike) -> NDArray[np.float64]:

@@ -27,7 +27,7 @@ def readonly(a) -> np.ndarray:
 
 
 def check_band(band) -> tuple[float, float]:
-    """A validated band ``(f_lo, f_hi)`` in Hz.
+    """A validated band ``(f_lo, f_hi)`` in Hz (:func:`hiirs.spectra.check_band` keyed ``band``).
 
     Parameters
     ----------
@@ -38,19 +38,8 @@ def check_band(band) -> tuple[float, float]:
     -------
     tuple of float
         ``(f_lo, f_hi)``.
-
-    Raises
-    ------
-    ConfigError
-        For anything else.
     """
-    try:
-        lo, hi = float(band[0]), float(band[1])
-    except (TypeError, IndexError, ValueError):
-        raise ConfigError("band", band, "a pair (f_lo, f_hi) in Hz with 0 < f_lo < f_hi") from None
-    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
-        raise ConfigError("band", band, "a pair (f_lo, f_hi) in Hz with 0 < f_lo < f_hi")
-    return lo, hi
+    return spectra.check_band("band", band)
 
 
 def band_integral(f: np.ndarray, y: np.ndarray, band: tuple[float, float]) -> np.ndarray:

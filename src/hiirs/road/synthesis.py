@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import dataclasses
 
-import math
 import os
 import tempfile
 from dataclasses import dataclass
@@ -38,6 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.coherence import CoherenceModel
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
+from hiirs.spectra import check_band
 
 __all__ = ["RoadProfile", "synthesize_two_track", "synthesize_from_psd"]
 
@@ -224,7 +224,7 @@ def synthesize_two_track(
     length = check_positive_finite("road.length", length)
     dx = check_positive_finite("road.dx", dx)
     seed = _check_rng_seed(seed)
-    n_lo, n_hi = _check_band("road.n_band", n_band)
+    n_lo, n_hi = check_band("road.n_band", n_band)
     n = _n_samples("road.length", length, dx)
     dn = 1.0 / (n * dx)
     k_all = np.arange(1, (n - 1) // 2 + 1)  # strictly below Nyquist
@@ -245,16 +245,6 @@ def synthesize_two_track(
     rng = np.random.default_rng(seed)
     z = _harmonic_sum(factor, k, n, rng)
     return RoadProfile(x=dx * np.arange(n), left=z[:, 0], right=z[:, 1])
-
-
-def _check_band(key: str, band: object) -> tuple[float, float]:
-    try:
-        lo, hi = (float(band[0]), float(band[1]))  # type: ignore[index]
-    except (TypeError, IndexError, ValueError) as exc:
-        raise ConfigError(key, band, "a pair (lo, hi) with 0 < lo < hi") from exc
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
-        raise ConfigError(key, band, "a pair (lo, hi) with 0 < lo < hi, finite")
-    return lo, hi
 
 
 def synthesize_from_psd(
