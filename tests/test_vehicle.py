@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from hiirs.config import load_config
-from hiirs.elements import Accumulator
-from hiirs.errors import ConfigError, ModelError
+from hiirs.elements import Accumulator, element_type
+from hiirs.errors import ArgumentError, ConfigError, ModelError
 from hiirs.mechanics import RigidBody, Strut, Vehicle, half_car_model, vehicle_model
 from hiirs.modal.solver import modal_analysis
 from hiirs.models import QUARTER_CAR, quarter_car, three_strut_vehicle
@@ -110,5 +110,7 @@ def test_bad_vehicles_are_rejected_with_the_field_named():
         RigidBody(500.0, (("roll", "r"),), 100.0, 0.0)
     with pytest.raises(ConfigError, match="unsprung_mass"):
         Strut("b", "w", 0.0, 0.0, -1.0, 2e4, 0.0, 2e5, 0.0)
-    with pytest.raises(ModelError, match="Vehicle"):
+    with pytest.raises(ArgumentError, match="Vehicle"):
         vehicle_model("not a vehicle")
+    with pytest.raises(TypeError, match="expected a hiirs element"):
+        element_type(3.0)

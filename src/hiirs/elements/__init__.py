@@ -24,6 +24,7 @@ from hiirs.elements.fluid import Fluid
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
 from hiirs.elements.declaration import ElementType, Field, SingularPoint
+from hiirs.errors import ArgumentError
 from hiirs.elements.resistance import Leakage, Resistance
 
 #: configuration type name -> element class (the one list of element types)
@@ -45,12 +46,13 @@ def element_type(element: object) -> ElementType:
 
     Raises
     ------
-    TypeError
-        For an object that is not a declared element.
+    ArgumentError
+        For an object that is not a declared element (a ``TypeError``).
     """
     etype = getattr(type(element), "TYPE", None)
     if not isinstance(etype, ElementType):
-        raise TypeError(f"{element!r} is not a hiirs element (its class declares no TYPE)")
+        raise ArgumentError(f"element: got {type(element).__name__} {element!r}, expected a hiirs element "
+                            "(a class with a TYPE declaration)")
     return etype
 
 

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.errors import ConfigError, ModelError
+from hiirs.errors import ArgumentError, ConfigError
 from hiirs.elements.base import check_positive
 from hiirs.mechanics.model import Cylinder, MechanicalModel, body_point_coefficients
 
@@ -269,7 +269,7 @@ def vehicle_model(vehicle: Vehicle) -> MechanicalModel:
         cylinder row per strut (named after it), DOF roles ``wheel`` and the body's.
     """
     if not isinstance(vehicle, Vehicle):
-        raise ModelError(f"vehicle: got {type(vehicle).__name__}, expected a hiirs Vehicle")
+        raise ArgumentError(f"vehicle: got {type(vehicle).__name__}, expected a hiirs Vehicle")
     struts = vehicle.struts
     nw = len(struts)
     n = nw + len(vehicle.body.dofs)

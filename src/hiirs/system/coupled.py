@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.elements.base import as_s
-from hiirs.errors import ModelError
+from hiirs.errors import ArgumentError, ModelError
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.network.graph import Network
 from hiirs.network.plan import EliminationPlan, Reduction, compile_plan
@@ -89,7 +89,7 @@ class CoupledSystem:
     def __post_init__(self) -> None:
         object.__setattr__(self, "chambers", tuple(self.chambers))
         if not isinstance(self.mechanics, MechanicalModel):
-            raise ModelError(f"mechanics: got {type(self.mechanics).__name__}, expected a MechanicalModel")
+            raise ArgumentError(f"mechanics: got {type(self.mechanics).__name__}, expected a MechanicalModel")
         if self.network is None:
             if self.chambers:
                 raise ModelError("chambers given without a network")
