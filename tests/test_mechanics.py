@@ -144,6 +144,6 @@ def test_bad_mechanical_values():
     with pytest.raises(ConfigError, match="sprung_mass"):
         HalfCar(-1.0, 1.0, CAR.left, CAR.right)
     with pytest.raises(ModelError, match="mass"):
-        MechanicalModel(("a",), [[-1.0]], [[0.0]], [[1.0]], [[0.0]], [[0.0]], ("r",), (), ())
+        MechanicalModel(("a",), [[-1.0]], [[0.0]], [[1.0]], [[0.0]], [[0.0]], ("r",), (), (), ((0.0, 0.0),))
     with pytest.raises(ModelError, match="stiffness"):
-        MechanicalModel(("a",), [[1.0]], [[0.0]], [[np.nan]], [[0.0]], [[0.0]], ("r",), (), ())
+        MechanicalModel(("a",), [[1.0]], [[0.0]], [[np.nan]], [[0.0]], [[0.0]], ("r",), (), (), ((0.0, 0.0),))

@@ -45,7 +45,8 @@ from hiirs.analysis.road_transfer import PEAK_BAND, RoadTransfer, road_transfer
 from hiirs.spectra import check_band
 from hiirs.comfort.iso2631 import weighted_rms
 from hiirs.errors import ModelError
-from hiirs.road.coherence import CoherenceModel, input_psd_matrix
+from hiirs.road.coherence import CoherenceModel
+from hiirs.road.tracks import track_psd_matrix
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.spectra import band_rms, peak_frequency, response_psd
 from hiirs.system import CoupledSystem
@@ -66,39 +67,29 @@ def _peak_interior(f: NDArray, psd: NDArray, peak_band: tuple[float, float]) -> 
 
 
 def road_input_psd(road_spectrum: RoadSpectrum, coherence: CoherenceModel, speed: float,
-                   f: ArrayLike, n_road: int) -> NDArray[np.complex128]:
-    """The road input PSD matrix for a model with ``n_road`` inputs.
+                   f: ArrayLike, wheel_positions) -> NDArray[np.complex128]:
+    """The road input PSD matrix of wheels at ``wheel_positions`` (any number of them).
 
     Parameters
     ----------
     road_spectrum : RoadSpectrum
         Roughness spectrum of each track.
     coherence : CoherenceModel
-        Left/right coherence (two inputs only).
+        Lateral coherence model.
     speed : float
-        m/s.
+        Vehicle speed in m/s (> 0).
     f : array_like
         Frequencies in Hz, ``(nfreq,)``.
-    n_road : int
-        1 (one track) or 2 (two tracks).
+    wheel_positions : sequence of (float, float)
+        ``(x, y)`` of each wheel (``MechanicalModel.wheel_positions``).
 
     Returns
     -------
     numpy.ndarray
-        ``(nfreq, n_road, n_road)``, one-sided, m²/Hz.
-
-    Raises
-    ------
-    ModelError
-        For another number of inputs (give the matrix to :func:`road_response_from_psd`).
+        ``(nfreq, r, r)``, one-sided, m²/Hz (:func:`hiirs.road.tracks.track_psd_matrix`:
+        lateral coherence by track distance, exact wheelbase delay).
     """
-    if n_road == 2:
-        return input_psd_matrix(road_spectrum, coherence, speed, f)
-    if n_road == 1:
-        u = check_positive_finite("speed", speed)
-        return road_spectrum.temporal_psd(np.asarray(f, dtype=np.float64), u)[:, None, None].astype(np.complex128)
-    raise ModelError(f"a road spectrum and a coherence define one or two tracks, the model has {n_road} "
-                     "road inputs: give the input PSD matrix to road_response_from_psd")
+    return track_psd_matrix(road_spectrum, coherence, wheel_positions, speed, f)
 
 
 def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, speed: float,
@@ -197,6 +188,6 @@ def road_response(system: CoupledSystem | RoadTransfer, road_spectrum: RoadSpect
         check_band("band", band)
         check_band("peak_band", peak_band)
         tr = road_transfer(system, f, nodes=nodes, branches=branches)
-    s_in = road_input_psd(road_spectrum, coherence, u, tr.f, tr.h.shape[-1])
+    s_in = road_input_psd(road_spectrum, coherence, u, tr.f, tr.wheel_positions)
     return road_response_from_psd(tr, s_in, speed=u, band=band, peak_band=peak_band,
                                   strokes=strokes, road_coefficient=road_spectrum.coefficient)

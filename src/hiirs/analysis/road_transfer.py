@@ -160,6 +160,8 @@ class RoadTransfer:
         Struts with a ``travel[...]`` output (the cylinders).
     road_names : tuple of str
         The road inputs, in the order of the last axis of :attr:`h`.
+    wheel_positions : tuple of (float, float)
+        Where the wheel of each road input meets the road (``MechanicalModel.wheel_positions``).
     """
 
     f: NDArray[np.float64]
@@ -167,7 +169,8 @@ class RoadTransfer:
     units: tuple[str, ...]
     h: NDArray[np.complex128]
     cylinders: tuple[str, ...]
-    road_names: tuple[str, ...] = ()
+    road_names: tuple[str, ...]
+    wheel_positions: tuple[tuple[float, float], ...]
 
     def index(self, name: str) -> int:
         """Position of an output by name.
@@ -221,4 +224,4 @@ def road_transfer(system: CoupledSystem, f: ArrayLike, *, nodes: Sequence[str] =
     h = output_transfers(system, resp, names)
     return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),
                         _readonly(h, np.complex128), tuple(c.name for c in system.mechanics.cylinders),
-                        system.mechanics.road_names)
+                        system.mechanics.road_names, system.mechanics.wheel_positions)

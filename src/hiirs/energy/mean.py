@@ -208,8 +208,8 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float, *,
     -------
     PowerResult
     """
-    from hiirs.road import input_psd_matrix
+    from hiirs.road.tracks import wheel_positions_psd
 
     f = log_grid(band, n_freq)
-    return mean_power(power_spectra(system, f, input_psd_matrix(spectrum, coherence, speed, f)),
-                      band)
+    return mean_power(power_spectra(system, f, wheel_positions_psd(system.mechanics, spectrum, coherence,
+                                                                   speed, f)), band)

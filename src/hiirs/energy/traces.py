@@ -96,7 +96,8 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     -------
     PowerTrace
     """
-    from hiirs.road import input_psd_matrix, synthesize_from_psd
+    from hiirs.road import synthesize_from_psd
+    from hiirs.road.tracks import wheel_positions_psd
 
     lo, hi = check_band(band)
     if not (dt > 0 and duration > 0):
@@ -111,7 +112,7 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     if np.count_nonzero(sel) < 2:
         raise ConfigError("duration", duration, f"a record long enough for harmonics in {band}")
     k, fk = k_all[sel], fk_all[sel]
-    psd = input_psd_matrix(spectrum, coherence, speed, fk)
+    psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, fk)
     t, road = synthesize_from_psd(fk, psd, duration, dt, seed)
     mr = motor_response(system, frequency_response(system, 2j * np.pi * fk))
     z = np.fft.rfft(road, axis=0)  # (n//2+1, n_road)

@@ -179,7 +179,7 @@ def tradeoff_study(system: CoupledSystem, parameter: str, values: Sequence[float
     -------
     TradeoffResult
     """
-    from hiirs.road import input_psd_matrix
+    from hiirs.road.tracks import wheel_positions_psd
     from hiirs.spectra import band_rms, response_psd
 
     band = check_band(band)
@@ -188,7 +188,7 @@ def tradeoff_study(system: CoupledSystem, parameter: str, values: Sequence[float
         raise ConfigError("tradeoff.values", values, "a non-empty 1-D sequence of numbers")
     f = log_grid(band, n_freq)
     s = 2j * np.pi * f
-    psd = input_psd_matrix(spectrum, coherence, speed, f)
+    psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     out = np.zeros((4, vals.size))
     for i, v in enumerate(vals):
         sys_i = with_design(system, parameter, float(v))

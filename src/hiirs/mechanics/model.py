@@ -83,6 +83,10 @@ class MechanicalModel:
         ``(role, dof name)`` pairs, role one of :data:`DOF_ROLES` (``("heave", "y_b")``);
         a role may name several DOFs (every wheel). Analyses find the DOFs they need
         by role (:meth:`role_indices`).
+    wheel_positions : tuple of (float, float)
+        ``(x, y)`` in m (x forward, y left of the centre of gravity) of the wheel behind
+        each road input, in the order of ``road_names``: where each wheel meets the road
+        (the road model's lateral coherence and wheelbase delay).
 
     Notes
     -----
@@ -100,6 +104,7 @@ class MechanicalModel:
     road_names: tuple[str, ...]
     cylinders: tuple[Cylinder, ...]
     dof_roles: tuple[tuple[str, str], ...]
+    wheel_positions: tuple[tuple[float, float], ...]
 
     def __post_init__(self) -> None:
         n = len(self.dof_names)
@@ -108,6 +113,14 @@ class MechanicalModel:
         object.__setattr__(self, "road_names", tuple(self.road_names))
         object.__setattr__(self, "cylinders", tuple(self.cylinders))
         object.__setattr__(self, "dof_roles", tuple((str(r), str(d)) for r, d in self.dof_roles))
+        try:
+            pos = tuple((float(x), float(y)) for x, y in self.wheel_positions)
+        except (TypeError, ValueError):
+            raise ModelError(f"wheel_positions: got {self.wheel_positions!r}, expected (x, y) pairs") from None
+        if len(pos) != len(self.road_names) or not np.all(np.isfinite(pos)):
+            raise ModelError(f"wheel_positions: got {self.wheel_positions!r}, expected one finite (x, y) "
+                             f"per road input {list(self.road_names)}")
+        object.__setattr__(self, "wheel_positions", pos)
         for role, dof in self.dof_roles:
             if role not in DOF_ROLES:
                 raise ModelError(f"dof_roles: role {role!r}, expected one of {list(DOF_ROLES)}")
@@ -137,6 +150,7 @@ class MechanicalModel:
             return NotImplemented
         return (self.dof_names == other.dof_names and self.road_names == other.road_names
                 and self.cylinders == other.cylinders and self.dof_roles == other.dof_roles
+                and self.wheel_positions == other.wheel_positions
                 and all(np.array_equal(getattr(self, f), getattr(other, f))
                         for f in ("mass", "damping", "stiffness", "road_stiffness", "road_damping")))
 

@@ -295,4 +295,4 @@ def vehicle_model(vehicle: Vehicle) -> MechanicalModel:
     cylinders = tuple(Cylinder(s.name, g) for s, g in zip(struts, rows))
     roles = tuple(("wheel", s.wheel_dof) for s in struts) + vehicle.body.dofs
     return MechanicalModel(vehicle.dof_names, m, c, k, kr, cr, tuple(s.name for s in struts),
-                           cylinders, roles)
+                           cylinders, roles, tuple((s.x, s.y) for s in struts))

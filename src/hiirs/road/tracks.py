@@ -26,7 +26,7 @@ from hiirs.errors import ModelError
 from hiirs.road.coherence import CoherenceModel, assemble_psd_matrix
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 
-__all__ = ["track_psd_matrix", "coherence_at_distance"]
+__all__ = ["track_psd_matrix", "coherence_at_distance", "wheel_positions_psd"]
 
 
 def coherence_at_distance(model: CoherenceModel, distance: float, n: NDArray) -> NDArray:
@@ -93,3 +93,30 @@ def track_psd_matrix(spectrum: RoadSpectrum, coherence: CoherenceModel,
              for j in range(r) for k in range(j + 1, r)}
     return assemble_psd_matrix(spectrum.temporal_psd(f_arr, u), f_arr, gamma,
                                (pos[:, 0].max() - pos[:, 0]) / u)
+
+
+def wheel_positions_psd(mechanics, spectrum: RoadSpectrum, coherence: CoherenceModel, speed: float,
+                        f: ArrayLike) -> NDArray[np.complex128]:
+    """The road input PSD matrix of a vehicle, from where its wheels meet the road.
+
+    Parameters
+    ----------
+    mechanics : MechanicalModel
+        Its ``wheel_positions`` (one per road input) place the wheels.
+    spectrum : RoadSpectrum
+        Road-roughness spectrum (the same for every track).
+    coherence : CoherenceModel
+        Lateral coherence model of the road.
+    speed : float
+        Vehicle speed in m/s (> 0).
+    f : array_like, shape (nfreq,)
+        Frequencies in Hz.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq, r, r)``, complex128, Hermitian; for the half car (wheels at ``y = ±b``,
+        ``x = 0``) the two-track matrix of :func:`hiirs.road.coherence.input_psd_matrix`
+        with the track ``2b``.
+    """
+    return track_psd_matrix(spectrum, coherence, mechanics.wheel_positions, speed, f)

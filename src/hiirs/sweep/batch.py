@@ -241,7 +241,8 @@ def _mechanics(config: Config, groups, nd: int) -> MechanicalModel:
     cyls = tuple(Cylinder(c.name, stack(lambda m, n=c.name: m.cylinder(n).kinematics)) for c in m0.cylinders)
     return MechanicalModel(m0.dof_names, stack(lambda m: m.mass), stack(lambda m: m.damping),
                            stack(lambda m: m.stiffness), stack(lambda m: m.road_stiffness),
-                           stack(lambda m: m.road_damping), m0.road_names, cyls, m0.dof_roles)
+                           stack(lambda m: m.road_damping), m0.road_names, cyls, m0.dof_roles,
+                           m0.wheel_positions)
 
 
 def build_batch(config: Config, keys, values) -> DesignBatch:
