@@ -17,16 +17,15 @@ import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from hiirs.config.circuit import build_circuit, build_components
-from hiirs.config.model import (AnalysisSettings, Assumption, Config, CylinderSpec,
-                                RoadSettings, TraditionalSuspension)
-from hiirs.config.schema import CYLINDER_NAMES, FIELDS, WHEEL_NAMES
+from hiirs.config.circuit import build_circuit, build_components, leakage_branch_name
+from hiirs.config.model import AnalysisSettings, Assumption, Config, CylinderSpec, RoadSettings
+from hiirs.config.schema import CYLINDER_NAMES, FIELDS
+from hiirs.config.vehicle import read_traditional, read_vehicle, strut_names, traditional_mechanics, vehicle_mechanics
 from hiirs.config.tables import check_band, check_keys, fields, string, subtable
 from hiirs.config.tomlout import dumps
 from hiirs.config.tree import PRESETS, apply_override, merge_trees, read_preset, read_toml
 from hiirs.elements import Fluid
 from hiirs.errors import ConfigError
-from hiirs.mechanics import HalfCar, WheelStation, half_car_model, traditional_half_car
 from hiirs.system import CoupledSystem
 
 __all__ = ["PRESETS", "load_config", "with_overrides", "read_toml", "parse_config", "apply_override", "read_preset",
@@ -88,21 +87,26 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
 # ----------------------------------------------------------------------------- parsing
 
 
-def _vehicle(tree: Mapping) -> HalfCar:
-    veh = subtable(tree, "", "vehicle")
-    body = fields(veh, "vehicle", FIELDS["vehicle"], extra=WHEEL_NAMES)
-    wheels = {side: WheelStation(damper=0.0, **fields(subtable(veh, "vehicle", side), f"vehicle.{side}",
-                                                     FIELDS["wheel"]))
-              for side in WHEEL_NAMES}
-    return HalfCar(body["sprung_mass"], body["roll_inertia"], **wheels)
-
-
-def _cylinders(tree: Mapping) -> dict[str, CylinderSpec]:
+def _cylinders(tree: Mapping, struts: tuple[str, ...]) -> dict[str, CylinderSpec]:
+    """One cylinder per ``[cylinders.<strut>]`` table; each must sit in a strut of the vehicle."""
     table = subtable(tree, "", "cylinders")
-    check_keys(table, "cylinders", CYLINDER_NAMES)
+    check_keys(table, "cylinders", struts)
+    names = CYLINDER_NAMES if set(struts) == set(CYLINDER_NAMES) else tuple(table)
+    if not names:
+        raise ConfigError("cylinders", {}, f"at least one [cylinders.<strut>] table, strut of {list(struts)}")
     return {name: CylinderSpec(**fields(subtable(table, "cylinders", name), f"cylinders.{name}",
                                         FIELDS["cylinder"]))
-            for name in CYLINDER_NAMES}
+            for name in names}
+
+
+def _check_chambers_joined(network, chambers, leakage: set[str]) -> None:
+    """Every chamber must be joined to the circuit by something besides its piston leakage."""
+    joined = {n for b in network.branches if b.name not in leakage for n in (b.inlet, b.outlet)}
+    joined |= {sh.node for sh in network.shunts}
+    for ch in chambers:
+        if ch.node not in joined:
+            raise ConfigError("circuit", ch.node, f"an element joining chamber {ch.node!r} to the circuit "
+                              "(it is joined to nothing but its own piston leakage)")
 
 
 def _assumptions(tree: Mapping, effective: Mapping) -> tuple[Assumption, ...]:
@@ -159,13 +163,13 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
     if "description" in meta and not isinstance(meta["description"], str):
         raise ConfigError("meta.description", meta["description"], "a string")
 
-    vehicle = _vehicle(tree)
-    trad = TraditionalSuspension(**fields(subtable(tree, "", "traditional"), "traditional",
-                                          FIELDS["traditional"]))
+    vehicle = read_vehicle(tree)
+    trad = read_traditional(tree, vehicle)
     fluid = Fluid(**fields(subtable(tree, "", "fluid"), "fluid", FIELDS["fluid"]))
-    cylinders = _cylinders(tree)
+    cylinders = _cylinders(tree, strut_names(vehicle))
     built, kinds = build_components(tree, fluid)
     network, chambers = build_circuit(tree, built, kinds, fluid, cylinders)
+    _check_chambers_joined(network, chambers, {leakage_branch_name(c) for c in cylinders})
     road = RoadSettings(**fields(subtable(tree, "", "road"), "road", FIELDS["road"]))
     analysis = AnalysisSettings(**fields(subtable(tree, "", "analysis"), "analysis", FIELDS["analysis"]))
     check_band(analysis.band_low, analysis.band_high, "analysis.band_high", tree["analysis"]["band_high"])
@@ -176,7 +180,7 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
 
 
 def build_system(config: Config) -> CoupledSystem:
-    """The HIIRS-equipped half car of a configuration.
+    """The HIIRS-equipped vehicle of a configuration.
 
     Parameters
     ----------
@@ -186,10 +190,11 @@ def build_system(config: Config) -> CoupledSystem:
     Returns
     -------
     CoupledSystem
-        Half car of ``config.vehicle`` (paper Eq. 2, with the vehicle's own wheel-station
-        springs and dampers) coupled to ``config.network`` through ``config.chambers``.
+        The vehicle of ``config.vehicle`` (the half car of paper Eq. 2, or any body on
+        struts) with its own springs and dampers, coupled to ``config.network`` through
+        ``config.chambers``.
     """
-    return CoupledSystem(half_car_model(config.vehicle), config.network, config.chambers)
+    return CoupledSystem(vehicle_mechanics(config.vehicle), config.network, config.chambers)
 
 
 def build_traditional(config: Config) -> CoupledSystem:
@@ -205,6 +210,4 @@ def build_traditional(config: Config) -> CoupledSystem:
     CoupledSystem
         Purely mechanical system (``network`` is None).
     """
-    t = config.traditional
-    mech = traditional_half_car(config.vehicle, spring_stiffness=t.spring_stiffness, damper=t.damper)
-    return CoupledSystem(mech, None)
+    return CoupledSystem(traditional_mechanics(config.vehicle, config.traditional), None)

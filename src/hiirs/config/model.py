@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from hiirs.elements import Fluid
 from hiirs.errors import ConfigError
-from hiirs.mechanics import HalfCar
+from hiirs.mechanics import HalfCar, Vehicle
 from hiirs.network import Network
 from hiirs.system import Chamber
 
@@ -16,10 +16,22 @@ __all__ = ["TraditionalSuspension", "CylinderSpec", "RoadSettings", "AnalysisSet
 
 @dataclass(frozen=True)
 class TraditionalSuspension:
-    """Conventional spring and damper per side (N/m, N·s/m) for the comparison car."""
+    """The comparison car's conventional suspension.
+
+    Attributes
+    ----------
+    spring_stiffness : float
+        Spring of every strut in N/m.
+    damper : float
+        Damper of every strut in N·s/m.
+    anti_roll_bars : tuple of (str, float)
+        Stiffness (N/m) of the vehicle's anti-roll bars by name, for a general vehicle
+        (``()``: the bars as the vehicle declares them; the half car has none).
+    """
 
     spring_stiffness: float
     damper: float
+    anti_roll_bars: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -81,8 +93,9 @@ class Config:
     ----------
     name : str
         ``meta.name``.
-    vehicle : HalfCar
-        HIIRS car (its wheel stations have no passive damper).
+    vehicle : HalfCar or Vehicle
+        HIIRS car: the paper's half car (its wheel stations have no passive damper), or a
+        general vehicle on struts (:mod:`hiirs.config.vehicle`).
     traditional : TraditionalSuspension
     fluid : Fluid
     cylinders : tuple of (str, CylinderSpec)
@@ -98,7 +111,7 @@ class Config:
     """
 
     name: str
-    vehicle: HalfCar
+    vehicle: HalfCar | Vehicle
     traditional: TraditionalSuspension
     fluid: Fluid
     cylinders: tuple[tuple[str, CylinderSpec], ...]
