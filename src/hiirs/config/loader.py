@@ -28,7 +28,7 @@ from hiirs.elements import Fluid
 from hiirs.errors import ConfigError
 from hiirs.system import CoupledSystem
 
-__all__ = ["PRESETS", "load_config", "with_overrides", "read_toml", "parse_config", "apply_override", "read_preset",
+__all__ = ["PRESETS", "load_config", "load_preset", "with_overrides", "read_toml", "parse_config", "apply_override", "read_preset",
            "build_system", "build_traditional"]
 
 _TOP = {"base", "meta", "vehicle", "traditional", "fluid", "cylinders", "components",
@@ -82,6 +82,26 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
     for assignment in overrides:
         tree = apply_override(tree, assignment)
     return parse_config(tree, source=source)
+
+
+def load_preset(name: str, overrides: Iterable[str] = ()) -> Config:
+    """A built-in preset by name, with overrides.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`PRESETS` (``"paper"``, ``"full_car_hiirs"``, ``"roll_plane_his"`` …).
+    overrides : iterable of str
+        ``dotted.key=value`` assignments, applied in order before validation.
+
+    Returns
+    -------
+    Config
+    """
+    tree = read_preset(name)
+    for assignment in overrides:
+        tree = apply_override(tree, assignment)
+    return parse_config(tree, source=f"preset {name}")
 
 
 # ----------------------------------------------------------------------------- parsing
