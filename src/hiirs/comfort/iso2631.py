@@ -25,11 +25,12 @@ Wj    0.4    100    inf    inf    -     3.75    0.91  5.32  0.91
 ====  =====  =====  =====  =====  ====  ======  ====  ====  ====
 
 All frequencies in Hz.  Wk: vertical (z) seat acceleration; Wd: horizontal
-(x, y); We: rotational acceleration (rad/s^2, used here for roll); Wc:
-seat-back x; Wf: motion sickness; Wj: vertical head vibration, recumbent.
-The weightings return the factor applied to the acceleration (or angular
-acceleration) spectrum; multiplying factors k (ISO 2631-1 clause 8.2) are not
-included.
+(x, y); We: rotational acceleration on the seat surface (rad/s^2; roll, pitch
+and yaw: rx, ry, rz); Wc: seat-back x; Wf: motion sickness; Wj: vertical head
+vibration, recumbent.  The weightings return the factor applied to the
+acceleration (or angular acceleration) spectrum; the multiplying factors k
+(ISO 2631-1 clauses 7.2.3 and 8.2.3) and the vibration total value of several
+axes are in :mod:`hiirs.comfort.vtv`, which uses these weightings.
 """
 
 from __future__ import annotations
