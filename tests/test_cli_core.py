@@ -13,6 +13,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from hiirs.output import split_column
+
 from hiirs.cli.main import main
 from hiirs.config import build_system, load_config
 from hiirs.config.units import to_si
@@ -91,8 +93,8 @@ def test_frf_writes_csv_and_png_atomically(capsys, tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["x.csv", "x.png"]  # no temp files
     assert png_path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     with open(csv_path, newline="") as fh:
-        rows = list(csv.reader(fh))
-    header, data = rows[0], np.array(rows[1:], dtype=float)
+        rows = [r for r in csv.reader(fh) if not r[0].startswith("#")]
+    header, data = [split_column(h)[0] for h in rows[0]], np.array(rows[1:], dtype=float)
     assert data.shape[0] == 40
     f = np.geomspace(0.5, 20, 40)
     assert_allclose(data[:, 0], f, rtol=1e-11, atol=0)
@@ -106,8 +108,9 @@ def test_frf_traditional_acceleration(tmp_path):
     out = tmp_path / "t.csv"
     assert main(["frf", "--out", str(out), "--suspension", "traditional", "--points", "5",
                  "--kind", "acceleration", "--spacing", "lin"]) == 0
-    header = out.read_text().splitlines()[0].split(",")
-    assert "y_b_acc/left_abs" in header
+    lines = [x for x in out.read_text().splitlines() if not x.startswith("#")]
+    header = lines[0].split(",")
+    assert "y_b_acc/left_abs [m/m/s^2]" in header
     assert not any(h.startswith("p[") for h in header)
 
 

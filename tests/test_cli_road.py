@@ -50,7 +50,6 @@ def test_road_table(capsys):
 
 @pytest.mark.parametrize("argv", [
     ["road", "--road-class", "Q", "--speed", "72"],
-    ["road", "--road-class", "b", "--speed", "72"],
     ["road", "--road-class", "B", "--speed", "0"],
     ["road", "--road-class", "B", "--speed", "-10"],
     ["road", "--road-class", "B", "--speed", "nan"],

@@ -98,7 +98,7 @@ def test_csv_roundtrip_and_atomic_write(tmp_path):
     target.write_text("old content\n")
     assert p.to_csv(target) == target
     assert [q.name for q in tmp_path.iterdir()] == ["road.csv"]  # no temporary left behind
-    assert target.read_text().splitlines()[0] == "x_m,left_m,right_m"
+    assert target.read_text().splitlines()[0] == "x [m],left [m],right [m]"  # no provenance outside a command
     back = RoadProfile.from_csv(target)
     assert_allclose(back.x, p.x, rtol=0.0, atol=0.0)
     assert_allclose(back.left, p.left, rtol=0.0, atol=0.0)

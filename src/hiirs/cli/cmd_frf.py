@@ -1,16 +1,33 @@
-"""``hiirs frf``: frequency response of the coupled system, as CSV (and PNG)."""
+"""``hiirs frf``: frequency response of the coupled system, as CSV (and PNG).
+
+The response is computed and written in blocks of frequencies, so the memory stays
+bounded whatever ``--points``; the size of the CSV is checked before anything is
+computed (``--max-output``).
+"""
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
-from hiirs.cli.common import add_grid_options, frequency_grid, load_from_args
+from hiirs.cli.common import add_grid_options, check_outputs, count, frequency_grid, load_from_args
 from hiirs.config import build_system, build_traditional
+from hiirs.errors import ConfigError
+from hiirs.output import atomic_open, column, current
+from hiirs.output.guards import format_bytes
 from hiirs.plotting import plot_frf
 from hiirs.system import frequency_response
 
 #: body roles whose DOFs are rotations (plotted in rad per m of road)
 ROTATION_ROLES = ("roll", "pitch")
+#: frequencies computed and written together
+BLOCK = 2048
+#: points of the plotted response at most (a plot needs no more)
+PLOT_POINTS = 2000
+#: bytes of one CSV cell, for the size estimate (12 significant digits, sign, exponent, comma)
+CELL_BYTES = 19
+_POWER = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}
 
 NAME = "frf"
 HELP = "frequency response to every road input"
@@ -19,26 +36,102 @@ HELP = "frequency response to every road input"
 def register(sub, parent) -> None:
     p = sub.add_parser(NAME, parents=[parent], help=HELP,
                        description="Transfer functions of every degree of freedom, node pressure and "
-                                   "branch flow per unit road displacement (magnitude and phase).")
+                                   "branch flow per unit road displacement (magnitude and phase); "
+                                   "columns 'name/road_abs [unit]' and 'name/road_deg [deg]'.")
     add_grid_options(p, f_min=0.1, f_max=50.0, points=1000, spacing="log")
     p.add_argument("--suspension", choices=("hiirs", "traditional"), default="hiirs",
                    help="which car (default hiirs)")
-    p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write")
+    p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write ('-': standard output)")
     p.add_argument("--png", metavar="PNG", default=None, help="also plot the DOF magnitudes")
     p.add_argument("--kind", choices=("displacement", "velocity", "acceleration"), default="displacement",
                    help="response of the DOFs in the CSV and plot (default displacement)")
+    p.add_argument("--outputs", metavar="NAMES", default=None,
+                   help="comma-separated outputs to write: DOF names, p[<node>], q[<branch>]; '*' matches "
+                        "any text, e.g. 'y_b,p[*]' (default: all)")
+    p.add_argument("--max-output", metavar="GB", type=float, default=10.0,
+                   help="refuse to write a CSV estimated larger than this (default 10 GB)")
+
+
+def _catalogue(system, kind: str) -> list[tuple[str, str, str, int]]:
+    """(name, unit, family, index) of every output of the system."""
+    mech = system.mechanics
+    rot = {mech.dof_names[i] for role in ROTATION_ROLES for i in mech.role_indices(role)}
+    out = [(n, ("rad/m" if n in rot else "m/m") + _POWER[kind], "dof", i) for i, n in enumerate(mech.dof_names)]
+    net = system.network
+    if net is not None:
+        resp = frequency_response(system, np.array([2j * np.pi]))
+        out += [(f"p[{n}]", "Pa/m", "p", k) for k, n in enumerate(resp.node_names)]
+        out += [(f"q[{n}]", "m^3/s/m", "q", k) for k, n in enumerate(resp.branch_names)]
+    return out
+
+
+def _select(catalogue, text: str | None):
+    if text is None:
+        return catalogue
+    chosen = []
+    for item in (t.strip() for t in text.split(",")):
+        if not item:
+            continue
+        pattern = re.compile("^" + ".*".join(re.escape(p) for p in item.split("*")) + "$")
+        hits = [c for c in catalogue if pattern.match(c[0]) and c not in chosen]
+        if not hits and not any(pattern.match(c[0]) for c in catalogue):
+            raise ConfigError("--outputs", item, f"an output name or pattern; known: "
+                                                 f"{', '.join(c[0] for c in catalogue[:12])}"
+                                                 + (" ..." if len(catalogue) > 12 else ""))
+        chosen += hits
+    if not chosen:
+        raise ConfigError("--outputs", text, "at least one output")
+    return chosen
+
+
+def _block_columns(resp, chosen, kind: str) -> list[np.ndarray]:
+    cols = [resp.frequency_hz]
+    for name, _, family, k in chosen:
+        if family == "dof":
+            h = resp.dof(name, kind)
+        elif family == "p":
+            h = resp.node_pressure[:, k, :]
+        else:
+            h = resp.branch_inlet_flow[:, k, :]
+        for j in range(len(resp.road_names)):
+            cols += [np.abs(h[:, j]), np.degrees(np.angle(h[:, j]))]
+    return cols
 
 
 def run(args) -> int:
+    check_outputs(args, "out", "png", stdout=("out",))
     cfg = load_from_args(args)
-    f = frequency_grid(args)
     system = build_system(cfg) if args.suspension == "hiirs" else build_traditional(cfg)
-    resp = frequency_response(system, 2j * np.pi * f)
-    resp.to_csv(args.out, kinds=(args.kind,))
+    chosen = _select(_catalogue(system, args.kind), args.outputs)
+    roads = system.mechanics.road_names
+    n_cols = 1 + 2 * len(roads) * len(chosen)
+    if not (isinstance(args.max_output, float) and args.max_output > 0):
+        raise ConfigError("--max-output", args.max_output, "a positive size in GB")
+    size = float(args.points) * n_cols * CELL_BYTES
+    if size > args.max_output * 1e9:
+        raise ConfigError("--points", args.points,
+                          f"fewer points or --outputs: the CSV would be about {format_bytes(size)}, above "
+                          f"the limit of {args.max_output:g} GB (--max-output)")
+    f = frequency_grid(args)
+    header = [column("f_hz", "Hz")]
+    suffix = "" if args.kind == "displacement" else f"_{args.kind[:3]}"
+    for name, unit, family, _ in chosen:
+        shown = name + suffix if family == "dof" else name
+        for road in roads:
+            header += [column(f"{shown}/{road}_abs", unit), column(f"{shown}/{road}_deg", "deg")]
+    prov = current()
+    with atomic_open(args.out, "w") as fh:
+        fh.write(prov.csv_comment() + ",".join(header) + "\n")
+        for a in range(0, f.size, BLOCK):
+            resp = frequency_response(system, 2j * np.pi * f[a:a + BLOCK])
+            block = np.column_stack(_block_columns(resp, chosen, args.kind))
+            fh.write("".join(",".join(f"{v:.12g}" for v in row) + "\n" for row in block))
     if args.png:
         mech = system.mechanics
         rotations = tuple(mech.dof_names[i] for role in ROTATION_ROLES for i in mech.role_indices(role))
-        plot_frf(resp, args.png, kind=args.kind, title=f"{cfg.name}: {args.suspension} FRF",
-                 rotations=rotations)
-    print(f"wrote {args.out}" + (f" and {args.png}" if args.png else ""))
+        fp = f if f.size <= PLOT_POINTS else f[np.linspace(0, f.size - 1, PLOT_POINTS).astype(int)]
+        plot_frf(frequency_response(system, 2j * np.pi * fp), args.png, kind=args.kind,
+                 title=f"{prov.label}: {args.suspension} FRF", rotations=rotations)
+    if args.out != "-":
+        print(f"wrote {args.out}" + (f" and {args.png}" if args.png else ""))
     return 0

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 from hiirs.analysis.random_response import kmh_to_ms
-from hiirs.cli.common import load_from_args, parse_list, print_json
+from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
 from hiirs.config import build_system
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError
+from hiirs.output.guards import check_memory
 from hiirs.road.settings import coherence_model, road_spectrum
 
 NAME = "power"
@@ -18,11 +19,11 @@ def register(sub, parent) -> None:
                        description="Exact mean powers (integrals of cross-spectra over the band): "
                                    "electrical power in each load, and the power dissipated in every "
                                    "element of the circuit.")
-    p.add_argument("--road-class", required=True, help="ISO 8608 class A..H")
+    p.add_argument("--road-class", required=True, type=road_class, metavar="CLASS", help="ISO 8608 class A..H")
     p.add_argument("--speed", required=True, help="speed(s) in km/h, comma-separated, e.g. 36,72,108")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the road inputs (default: the configuration's road.coherence)")
-    p.add_argument("--points", type=int, default=4000, help="log-spaced frequencies in the band (default 4000)")
+    p.add_argument("--points", type=count, default=4000, help="log-spaced frequencies in the band (default 4000)")
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -35,6 +36,7 @@ def run(args) -> int:
     speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     if args.points < 16:
         raise ConfigError("--points", args.points, "at least 16")
+    check_memory(args.points * 16.0 * 2000, "the power spectra", "--points", args.points, "fewer points")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coherence = coherence_model(cfg.road, args.coherence)
     system = build_system(cfg)
@@ -42,7 +44,8 @@ def run(args) -> int:
                                n_freq=args.points) for v in speeds_ms]
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band),
-                    "speeds_kmh": speeds, "results": [r.to_dict() for r in results]})
+                    "coherence": args.coherence or cfg.road.coherence, "speeds_kmh": speeds,
+                    "results": [dict(r.to_dict(), speed_kmh=v) for v, r in zip(speeds, results)]})
         return 0
     print(f"Class {args.road_class} road, band {cfg.analysis.band[0]:g}-{cfg.analysis.band[1]:g} Hz, "
           f"{args.coherence or cfg.road.coherence} {'/'.join(system.mechanics.road_names)} coherence")

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import dataclasses
 import sys
+from pathlib import Path
 
 from hiirs.cli.common import load_from_args
+from hiirs.output import check_output_path, current, set_current
 from hiirs.report import reproduce
 
 NAME = "reproduce"
@@ -20,8 +23,19 @@ def register(sub, parent) -> None:
 
 
 def run(args) -> int:
+    check_output_path(Path(args.out) / "results.json", "--out")
     cfg = load_from_args(args)
-    result = reproduce(cfg, args.out, quiet=args.quiet)
+    # the output folder is left out of the recorded command line, so that runs of one
+    # configuration into two folders give byte-identical results.json
+    prov = current()
+    cmd = list(prov.command)
+    if "--out" in cmd[:-1]:
+        i = cmd.index("--out")
+        del cmd[i:i + 2]
+    cmd = [c for c in cmd if not c.startswith("--out=")]
+    prov = dataclasses.replace(prov, command=tuple(cmd))
+    set_current(prov)
+    result = reproduce(cfg, args.out, quiet=args.quiet, provenance=prov)
     if not args.quiet:
         print(f"wrote {len(result.files)} files to {args.out}/ (report.html, report.md, results.json) "
               f"in {result.elapsed:.1f} s")

@@ -1,12 +1,14 @@
-"""``hiirs road``: response of the car(s) to a random ISO 8608 road at one speed."""
+"""``hiirs road``: response of the car(s) to a random ISO 8608 road at one or more speeds."""
 
 from __future__ import annotations
 
 from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.cli.common import load_from_args, print_json
+from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
+from hiirs.output import unit_text
+from hiirs.output.guards import check_memory
 from hiirs.outputs import unit_of
 
 NAME = "road"
@@ -20,14 +22,15 @@ def register(sub, parent) -> None:
                                    "PSD peak frequencies, ISO 2631-1 weighted RMS (Wk heave, "
                                    "We roll), suspension travel and dynamic tyre load; "
                                    "quantities named as in hiirs.outputs.")
-    p.add_argument("--road-class", required=True, metavar="CLASS",
+    p.add_argument("--road-class", required=True, metavar="CLASS", type=road_class,
                    help="ISO 8608 road class, A..H (B: G_d(n0) = 64e-6 m^3)")
-    p.add_argument("--speed", required=True, type=float, metavar="KMH", help="vehicle speed in km/h (> 0)")
+    p.add_argument("--speed", required=True, metavar="KMH",
+                   help="vehicle speed(s) in km/h (> 0), comma-separated, e.g. 36,72,108")
     p.add_argument("--suspension", choices=("hiirs", "traditional", "both"), default="both",
                    help="which car (default both)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the road inputs (default: road.coherence of the configuration)")
-    p.add_argument("--points", type=int, default=4000,
+    p.add_argument("--points", type=count, default=4000,
                    help="log-spaced frequencies over the band (default 4000)")
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
@@ -41,39 +44,58 @@ def _rows(res) -> list[tuple[str, str, float]]:
             ("roll_acc_rms_we", unit_of("roll_acc_rms_we"), res.roll_acc_rms_we),
             ("heave_acc_peak_hz" + edge[bool(res.heave_acc_peak_interior)], "Hz", res.heave_acc_peak_hz),
             ("roll_acc_peak_hz" + edge[bool(res.roll_acc_peak_interior)], "Hz", res.roll_acc_peak_hz)]
+    rows = [(n, unit_text(u), v) for n, u, v in rows]
     for name, value in d["rms"].items():
         if name.startswith(("travel[", "tyre_load[")):
-            rows.append((f"{name}_rms", d["units"][name], value))
+            rows.append((f"{name}_rms", unit_text(d["units"][name]), value))
     for cyl, value in res.stroke_usage.items():
-        rows.append((f"stroke_usage[{cyl}]", unit_of("stroke_usage[x]"), value))
+        rows.append((f"stroke_usage[{cyl}]", unit_text(unit_of("stroke_usage[x]")), value))
     return rows
+
+
+def _dict(res) -> dict:
+    d = res.to_dict()
+    d["units"] = {k: unit_text(u) for k, u in d["units"].items()}
+    return d
 
 
 def run(args) -> int:
     cfg = load_from_args(args)
     spectrum = road_spectrum(cfg.road, args.road_class)
-    speed = kmh_to_ms(args.speed, "--speed")
+    speeds = parse_list(args.speed, "--speed")
+    speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     coh = coherence_model(cfg.road, args.coherence)
     if args.points < 16:
         raise ConfigError("--points", args.points, "an integer >= 16")
+    check_memory(args.points * 16.0 * 400, "the road response", "--points", args.points, "fewer points")
     band = cfg.analysis.band
     f = frequency_grid(band, args.points, PEAK_BAND)
     builders = {"hiirs": build_system, "traditional": build_traditional}
     names = ("hiirs", "traditional") if args.suspension == "both" else (args.suspension,)
     strokes = {name: spec.stroke for name, spec in cfg.cylinders}
-    results = {}
-    for name in names:
-        tr = road_transfer(builders[name](cfg), f)
-        results[name] = road_response(tr, spectrum, coh, speed, band=band, peak_band=PEAK_BAND,
-                                      strokes={k: v for k, v in strokes.items() if k in tr.cylinders})
+    transfers = {name: road_transfer(builders[name](cfg), f) for name in names}
+    per_speed = []
+    for speed in speeds_ms:
+        per_speed.append({name: road_response(tr, spectrum, coh, speed, band=band, peak_band=PEAK_BAND,
+                                              strokes={k: v for k, v in strokes.items() if k in tr.cylinders})
+                          for name, tr in transfers.items()})
     coherence_name = args.coherence or cfg.road.coherence
     if args.json:
-        print_json({"road_class": args.road_class, "speed_kmh": args.speed,
-                    "coherence": coherence_name,
-                    "suspensions": {k: v.to_dict() for k, v in results.items()}})
+        doc = {"road_class": args.road_class, "speeds_kmh": speeds, "coherence": coherence_name,
+               "results": [{"speed_kmh": v, "suspensions": {k: _dict(r) for k, r in res.items()}}
+                           for v, res in zip(speeds, per_speed)]}
+        if len(speeds) == 1:
+            doc.update(doc["results"][0])
+        print_json(doc)
         return 0
+    for v, results in zip(speeds, per_speed):
+        _print_table(args, spectrum, v, coherence_name, band, names, results)
+    return 0
+
+
+def _print_table(args, spectrum, speed, coherence_name, band, names, results) -> None:
     print(f"Class {args.road_class} road (G_d(n0) = {spectrum.coefficient:.3g} m^3), "
-          f"{args.speed:g} km/h, {coherence_name} coherence, band {band[0]:g}-{band[1]:g} Hz, "
+          f"{speed:g} km/h, {coherence_name} coherence, band {band[0]:g}-{band[1]:g} Hz, "
           f"peaks searched in {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz")
     table = {k: _rows(v) for k, v in results.items()}
     first = table[names[0]]
@@ -81,4 +103,3 @@ def run(args) -> int:
     print(f"{'quantity':<{width}}{'unit':<9}" + "".join(f"{n:>14}" for n in names))
     for i, (label, unit, _) in enumerate(first):
         print(f"{label:<{width}}{unit:<9}" + "".join(f"{table[n][i][2]:>14.5g}" for n in names))
-    return 0

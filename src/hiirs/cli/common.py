@@ -1,4 +1,11 @@
-"""Options and helpers shared by every command."""
+"""Options and helpers shared by every command.
+
+Every command loads its configuration through :func:`load_from_args` (which registers
+the provenance stamped on its outputs), checks its output paths with
+:func:`check_outputs` before computing anything, and writes through
+:func:`write_json`, :func:`print_json` and :func:`write_csv` (atomic, ``-`` for
+standard output, provenance and units in every file).
+"""
 
 from __future__ import annotations
 
@@ -10,14 +17,51 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError
-from hiirs.io import atomic_write_text, json_default
+from hiirs.output import atomic_open, check_output_path, column, current, from_config, json_default, set_current
+from hiirs.output.guards import check_memory, set_memory_limit
+from hiirs.output.provenance import SCHEMA_VERSION
 
-__all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options",
-           "write_json", "print_json", "parse_list"]
+__all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options", "check_outputs",
+           "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
+           "road_class"]
+
+
+def count(text: str) -> int:
+    """An argparse type for counts: ``4000`` or ``1e8`` (an integral number).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    int
+    """
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}") from None
+    if not np.isfinite(v) or v != int(v) or abs(v) > 1e18:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}")
+    return int(v)
+
+
+def road_class(text: str) -> str:
+    """An argparse type for an ISO 8608 road class: ``b`` and ``B`` are class B.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+    """
+    return text.strip().upper()
 
 
 def config_parent() -> argparse.ArgumentParser:
-    """A parent parser with ``--config FILE`` and repeated ``--set key=value``.
+    """A parent parser with ``--config FILE``, repeated ``--set key=value`` and ``--memory-limit``.
 
     Returns
     -------
@@ -29,11 +73,16 @@ def config_parent() -> argparse.ArgumentParser:
     p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
                    help="override a configuration value, e.g. --set components.ha.mean_pressure='1.2 MPa'"
                         " (repeatable)")
+    p.add_argument("--memory-limit", metavar="GB", type=float, default=None,
+                   help="refuse computations estimated to need more memory (default: half the RAM, "
+                        "at most 8 GB; or HIIRS_MEMORY_LIMIT_GB)")
     return p
 
 
 def load_from_args(args: argparse.Namespace) -> Config:
     """The configuration named by ``--config`` with every ``--set`` applied.
+
+    Also registers the provenance of the command's outputs and its memory limit.
 
     Parameters
     ----------
@@ -44,7 +93,33 @@ def load_from_args(args: argparse.Namespace) -> Config:
     -------
     Config
     """
-    return load_config(args.config, args.overrides)
+    set_memory_limit(getattr(args, "memory_limit", None))
+    cfg = load_config(args.config, args.overrides)
+    set_current(from_config(cfg, args.overrides, config_file=args.config))
+    return cfg
+
+
+def check_outputs(args: argparse.Namespace, *names: str, stdout: tuple[str, ...] = ()) -> None:
+    """Check the output paths named by options ``names`` before any computation starts.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+    *names : str
+        Attribute names of path options (``"out"``, ``"png"``); unset ones are skipped.
+    stdout : tuple of str
+        Those of ``names`` that accept ``-`` (standard output).
+    """
+    seen = {}
+    for name in names:
+        value = getattr(args, name, None)
+        if value is None:
+            continue
+        key = "--" + name.replace("_", "-")
+        check_output_path(value, key, allow_stdout=name in stdout)
+        if value != "-" and value in seen:
+            raise ConfigError(key, value, f"a path other than the one of {seen[value]}")
+        seen[value] = key
 
 
 def add_grid_options(p: argparse.ArgumentParser, *, f_min: float, f_max: float, points: int,
@@ -64,18 +139,20 @@ def add_grid_options(p: argparse.ArgumentParser, *, f_min: float, f_max: float, 
     """
     p.add_argument("--f-min", type=float, default=f_min, help=f"lowest frequency in Hz (default {f_min})")
     p.add_argument("--f-max", type=float, default=f_max, help=f"highest frequency in Hz (default {f_max})")
-    p.add_argument("--points", type=int, default=points, help=f"number of frequencies (default {points})")
+    p.add_argument("--points", type=count, default=points, help=f"number of frequencies (default {points})")
     p.add_argument("--spacing", choices=("lin", "log"), default=spacing,
                    help=f"linear or logarithmic spacing (default {spacing})")
 
 
-def frequency_grid(args: argparse.Namespace) -> np.ndarray:
-    """The frequency grid in Hz from the grid options, validated.
+def frequency_grid(args: argparse.Namespace, bytes_per_point: float = 0.0) -> np.ndarray:
+    """The frequency grid in Hz from the grid options, validated and its memory checked.
 
     Parameters
     ----------
     args : argparse.Namespace
         Parsed arguments with ``f_min``, ``f_max``, ``points`` and ``spacing``.
+    bytes_per_point : float
+        Estimated memory per frequency of what will be computed on the grid.
 
     Returns
     -------
@@ -85,7 +162,8 @@ def frequency_grid(args: argparse.Namespace) -> np.ndarray:
     Raises
     ------
     ConfigError
-        For a non-positive ``--f-min``, ``--f-max <= --f-min`` or fewer than 2 points.
+        For a non-positive ``--f-min``, ``--f-max <= --f-min``, fewer than 2 points, or
+        more points than the memory limit allows.
     """
     if not (np.isfinite(args.f_min) and args.f_min > 0):
         raise ConfigError("--f-min", args.f_min, "a positive frequency in Hz")
@@ -93,6 +171,8 @@ def frequency_grid(args: argparse.Namespace) -> np.ndarray:
         raise ConfigError("--f-max", args.f_max, f"a frequency above --f-min ({args.f_min} Hz)")
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
+    check_memory(float(args.points) * max(bytes_per_point, 8.0), "the response", "--points", args.points,
+                 "fewer points")
     if args.spacing == "log":
         return np.geomspace(args.f_min, args.f_max, args.points)
     return np.linspace(args.f_min, args.f_max, args.points)
@@ -124,8 +204,31 @@ def parse_list(text: str, key: str, cast=float) -> list:
     return out
 
 
-def write_json(path, data) -> None:
-    """Write ``data`` as indented JSON atomically.
+def json_document(data) -> str:
+    """``data`` as indented JSON with the schema version and the current provenance.
+
+    Parameters
+    ----------
+    data : object
+        JSON-serialisable data (numpy values included); a dict gets ``schema_version``
+        and ``provenance`` keys.
+
+    Returns
+    -------
+    str
+        The JSON text, ending in a newline.
+    """
+    if isinstance(data, dict):
+        data = dict(data)
+        data.setdefault("schema_version", SCHEMA_VERSION)
+        prov = current()
+        if prov is not None:
+            data.setdefault("provenance", prov.to_dict())
+    return json.dumps(data, indent=2, sort_keys=True, default=json_default) + "\n"
+
+
+def write_json(path, data, key: str = "--out") -> None:
+    """Write ``data`` as indented JSON atomically (``-``: standard output), with provenance.
 
     Parameters
     ----------
@@ -133,16 +236,46 @@ def write_json(path, data) -> None:
         File to write.
     data : object
         JSON-serialisable data (numpy values included).
+    key : str
+        The option that named the path.
     """
-    atomic_write_text(path, json.dumps(data, indent=2, sort_keys=True, default=json_default) + "\n")
+    with atomic_open(path, "w", key=key) as f:
+        f.write(json_document(data))
 
 
 def print_json(data) -> None:
-    """Print ``data`` as indented JSON on standard output.
+    """Print ``data`` as indented JSON on standard output, with provenance.
 
     Parameters
     ----------
     data : object
         JSON-serialisable data (numpy values included).
     """
-    sys.stdout.write(json.dumps(data, indent=2, sort_keys=True, default=json_default) + "\n")
+    sys.stdout.write(json_document(data))
+
+
+def write_csv(path, columns, key: str = "--out", rows_per_block: int = 65536) -> None:
+    """Write columns as CSV: provenance comments, ``name [unit]`` headers, streamed rows.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (``-``: standard output), atomically.
+    columns : sequence of (str, str, array_like)
+        Name, unit (pint syntax) and values of each column, all of one length.
+    key : str
+        The option that named the path.
+    rows_per_block : int
+        Rows formatted at once (bounds the memory of the text).
+    """
+    prov = current()
+    header = ",".join(column(n, u) for n, u, _ in columns)
+    arrays = [np.asarray(v) for _, _, v in columns]
+    n = arrays[0].shape[0] if arrays else 0
+    with atomic_open(path, "w", key=key) as f:
+        if prov is not None:
+            f.write(prov.csv_comment())
+        f.write(header + "\n")
+        for a in range(0, n, rows_per_block):
+            block = np.column_stack([x[a:a + rows_per_block] for x in arrays])
+            f.write("".join(",".join(f"{v:.12g}" for v in row) + "\n" for row in block))

@@ -5,11 +5,14 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import shlex
 import sys
 
 from hiirs import __version__
 from hiirs.cli.common import config_parent
 from hiirs.errors import HiirsError
+from hiirs.output.provenance import set_command, set_current
+from hiirs.output.signals import exit_code, handle_termination
 
 __all__ = ["main", "COMMANDS"]
 
@@ -64,23 +67,48 @@ def main(argv: list[str] | None = None) -> int:
         The exit code.
     """
     _file_backend()
+    argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     args = parser.parse_args(argv)
+    set_command(["hiirs", *argv])
+    set_current(None)
     try:
-        return int(args._runners[args.command](args) or 0)
+        with handle_termination():
+            return int(args._runners[args.command](args) or 0)
     except HiirsError as exc:
-        sys.stderr.write(f"hiirs {args.command}: error: {exc}\n")
+        sys.stderr.write(f"hiirs {args.command}: error: {_one_line(exc)}\n")
+        return 2
+    except MemoryError:
+        sys.stderr.write(f"hiirs {args.command}: error: out of memory; ask for a smaller computation "
+                         "(fewer points or designs) or lower --memory-limit\n")
         return 2
     except OSError as exc:
         if isinstance(exc, BrokenPipeError):  # output piped into a command that stopped reading
             os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
             return 1
         where = f" {exc.filename!r}" if exc.filename else ""
-        sys.stderr.write(f"hiirs {args.command}: error: cannot access{where}: {exc.strerror or exc}\n")
+        sys.stderr.write(f"hiirs {args.command}: error: cannot write or read{where}: {exc.strerror or exc}\n")
         return 2
-    except KeyboardInterrupt:
-        sys.stderr.write("hiirs: interrupted\n")
-        return 130
+    except KeyboardInterrupt as exc:
+        code = exit_code(exc)
+        sys.stderr.write(f"hiirs {args.command}: interrupted{_resume_hint(exc, argv)}\n")
+        return code
+    finally:
+        set_current(None)
+
+
+def _one_line(exc: BaseException) -> str:
+    return " ".join(str(exc).split())
+
+
+def _resume_hint(exc: BaseException, argv: list[str]) -> str:
+    """``; 3 finished chunks kept in X; resume with: hiirs sweep ... --resume`` for a sweep."""
+    kept = getattr(exc, "kept", None)
+    if kept is None:
+        return ""
+    n, parts = kept
+    cmd = ["hiirs", *argv] + ([] if "--resume" in argv else ["--resume"])
+    return f"; {n} finished chunk(s) kept in {parts}; resume with: {shlex.join(cmd)}"
 
 
 if __name__ == "__main__":  # pragma: no cover

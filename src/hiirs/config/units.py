@@ -27,6 +27,19 @@ def _target(unit: str) -> pint.Quantity:
     return ureg.Quantity(1.0, unit)
 
 
+def _is_cycle_frequency(unit: str) -> bool:
+    """Whether a field's unit is a frequency in cycles (Hz, kHz), not an angular one."""
+    try:
+        return _target(unit).dimensionality == _target("Hz").dimensionality and not _has_angle(_target(unit))
+    except Exception:  # pragma: no cover - an unknown unit of a field is a programming error
+        return False
+
+
+def _has_angle(q) -> bool:
+    """Whether a quantity is written with an angle (rad/s, rpm, deg/s, rev/min)."""
+    return "radian" in dict(q.to_root_units().unit_items())
+
+
 def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -> float:
     """Convert a configuration value to a float in the SI unit ``unit``.
 
@@ -46,6 +59,11 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
     Returns
     -------
     float
+
+    Notes
+    -----
+    In a field in Hz an angular frequency is converted as one: ``"3000 rpm"`` is 50 Hz,
+    ``"314.159 rad/s"`` is 50 Hz (pint alone would read both as 314 Hz).
 
     Raises
     ------
@@ -69,6 +87,10 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
                 v = float(q.magnitude)
             elif q.dimensionality != target.dimensionality:
                 raise ConfigError(key, value, f"a quantity with the dimension of {unit}")
+            elif _is_cycle_frequency(unit) and _has_angle(q):
+                # pint takes rad/s and Hz both as 1/s: an angular frequency (rad/s, rpm,
+                # deg/s) in a field in Hz is converted through revolutions per second
+                v = float(ureg.Quantity(q.to("revolution/second").magnitude, "Hz").to(unit).magnitude)
             else:
                 if per_revolution and not any(u in _ANGLE_UNITS for u, _ in q.unit_items()):
                     q = q / ureg.revolution

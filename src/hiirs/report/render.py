@@ -80,6 +80,14 @@ def _inline_md(text: str) -> str:
     return "\n".join(out)
 
 
+def _inline_span(text: str) -> str:
+    """Inline Markdown (code, bold, italics) of one line, escaped, without a paragraph."""
+    x = html.escape(" ".join(text.split()))
+    x = re.sub(r"`([^`]+)`", r"<code>\1</code>", x)
+    x = re.sub(r"\*\*([^*]+)\*\*", r"<b>\1</b>", x)
+    return re.sub(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])", r"<i>\1</i>", x)
+
+
 def _html_table(t: Table) -> str:
     head = "".join(f"<th>{html.escape(c)}</th>" for c in t.columns)
     rows = []
@@ -126,7 +134,7 @@ def to_html(title: str, preamble: str, sections: list[Section]) -> str:
         for f in s.figures:
             data = base64.b64encode(f.png).decode("ascii")
             body.append(f'<figure><img alt="{html.escape(f.title)}" src="data:image/png;base64,{data}">'
-                        f"<figcaption><b>{html.escape(f.title)}.</b> {html.escape(f.caption)}</figcaption></figure>")
+                        f"<figcaption><b>{html.escape(f.title)}.</b> {_inline_span(f.caption)}</figcaption></figure>")
     return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
             f"<title>{html.escape(title)}</title><style>{_CSS}</style></head><body>\n"
             + "\n".join(body) + "\n</body></html>\n")

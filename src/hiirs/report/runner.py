@@ -15,7 +15,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from hiirs.config import Config
-from hiirs.io import atomic_write_bytes, atomic_write_text, json_default
+from hiirs.output import atomic_write_bytes, atomic_write_text, current, from_config, json_default
+from hiirs.output.provenance import SCHEMA_VERSION, Provenance
 from hiirs.report.document import Section
 from hiirs.report.progress import Progress
 from hiirs.report.render import to_html, to_markdown
@@ -44,10 +45,20 @@ class ReproductionRun:
     elapsed: float
 
 
-def _preamble(cfg: Config) -> str:
-    return (
+def _provenance_text(prov: Provenance) -> str:
+    overrides = ("**Overrides applied:** " + ", ".join(f"`{o}`" for o in prov.overrides)
+                 if prov.overrides else "**Overrides applied:** none")
+    source = f"file `{prov.config_file}`" if prov.config_file else "the built-in preset"
+    return (f"{overrides}\n\n"
+            f"- configuration `{prov.configuration}` from {source}, SHA-256 `{prov.config_sha256[:16]}`\n"
+            f"- hiirs {prov.hiirs_version}, schema {prov.schema_version}\n"
+            + (f"- command `{' '.join(prov.command)}`\n" if prov.command else ""))
+
+
+def _preamble(cfg: Config, prov: Provenance) -> str:
+    return _provenance_text(prov) + "\n" + (
         "This report is produced by `hiirs reproduce` from the configuration "
-        f"`{cfg.name}`. Every table shows the paper's value, the value computed here and "
+        f"`{prov.label}`. Every table shows the paper's value, the value computed here and "
         "the relative difference; cells where the paper contradicts itself are flagged "
         "with the reason. Values the paper does not state are listed, with the reason for "
         "each, in the section *Assumed parameters*. Equations as implemented and the "
@@ -55,7 +66,8 @@ def _preamble(cfg: Config) -> str:
     )
 
 
-def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=None) -> ReproductionRun:
+def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=None,
+              provenance: Provenance | None = None) -> ReproductionRun:
     """Run the analyses and write ``report.html``, ``report.md``, ``results.json``, CSVs and PNGs.
 
     Parameters
@@ -69,6 +81,9 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
         The analyses; default :data:`hiirs.report.steps.STEPS`. Each callable takes
         ``(cfg, context)`` and returns a :class:`Section`; ``context`` is a dict shared
         by the steps (results of earlier steps).
+    provenance : Provenance, optional
+        Stamped on every file and shown at the top of the report; default: the current
+        command's (:func:`hiirs.output.current`), else that of ``cfg`` without overrides.
 
     Returns
     -------
@@ -76,7 +91,12 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
     """
     if steps is None:
         from hiirs.report.steps import STEPS as steps
+    prov = provenance or current() or from_config(cfg)
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        from hiirs.output import OutputPathError
+
+        raise OutputPathError("--out", str(out_dir), "a folder (it is a file)")
     out.mkdir(parents=True, exist_ok=True)
     progress = Progress(len(steps), quiet=quiet)
     context: dict = {}
@@ -97,13 +117,14 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
         sections.append(section)
         progress.finish(title, ok, time.perf_counter() - t0)
     files: list[str] = []
-    results = {"configuration": cfg.name, "failed": failed,
+    results = {"configuration": cfg.name, "failed": failed, "schema_version": SCHEMA_VERSION,
+               "provenance": prov.to_dict(),
                "sections": {s.key: {"title": s.title, "error": s.error, "numbers": s.numbers,
                                     "tables": {t.key: t.to_records() for t in s.tables}}
                             for s in sections}}
     for s in sections:
         for t in s.tables:
-            atomic_write_text(out / f"{t.key}.csv", t.to_csv())
+            atomic_write_text(out / f"{t.key}.csv", prov.csv_comment() + t.to_csv())
             files.append(f"{t.key}.csv")
         for f in s.figures:
             atomic_write_bytes(out / f"{f.key}.png", f.png)
@@ -112,8 +133,8 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
                       json.dumps(results, indent=2, sort_keys=True, default=json_default,
                                  allow_nan=True) + "\n")
     title = "hiirs: reproduction of the HIIRS frequency-domain paper"
-    atomic_write_text(out / "report.md", to_markdown(title, _preamble(cfg), sections))
-    atomic_write_text(out / "report.html", to_html(title, _preamble(cfg), sections))
+    atomic_write_text(out / "report.md", to_markdown(title, _preamble(cfg, prov), sections))
+    atomic_write_text(out / "report.html", to_html(title, _preamble(cfg, prov), sections))
     files += ["results.json", "report.md", "report.html"]
     elapsed = progress.close()
     return ReproductionRun(tuple(sections), tuple(files), tuple(failed), elapsed)

@@ -27,7 +27,6 @@ from __future__ import annotations
 import dataclasses
 
 import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -86,39 +85,37 @@ class RoadProfile:
         for fld, value in zip(dataclasses.fields(self), (x, left, right)):
             object.__setattr__(self, fld.name, value)
 
-    def to_csv(self, path: str | os.PathLike[str]) -> Path:
-        """Write the profile as CSV (columns x_m, left_m, right_m), atomically.
+    def to_csv(self, path: str | os.PathLike[str], *, rows_per_block: int = 65536) -> Path:
+        """Write the profile as CSV (columns ``x [m]``, ``left [m]``, ``right [m]``), atomically.
 
-        The file is first written to a temporary file in the target directory
-        and then moved into place with ``os.replace``, so readers never see a
-        partial file.
+        Rows are formatted and written in blocks (bounded memory); the provenance of
+        the current command comes first as ``#`` comment lines. The file is written
+        through :func:`hiirs.output.atomic_open` (a temporary file renamed into place).
 
         Parameters
         ----------
         path : str or os.PathLike
-            Destination file; its directory must exist.
+            Destination file (``-``: standard output).
+        rows_per_block : int
+            Rows formatted at once.
 
         Returns
         -------
         pathlib.Path
             The path written.
         """
-        target = Path(path)
-        directory = target.parent if str(target.parent) else Path(".")
-        data = np.column_stack((self.x, self.left, self.right))
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
-        try:
-            with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-                fh.write("x_m,left_m,right_m\n")
+        from hiirs.output import atomic_open, column, current
+
+        prov = current()
+        with atomic_open(path, "w") as fh:
+            if prov is not None:
+                fh.write(prov.csv_comment())
+            fh.write(",".join(column(f.name, "m") for f in dataclasses.fields(self)) + "\n")
+            for a in range(0, self.x.size, rows_per_block):
+                data = np.column_stack((self.x[a:a + rows_per_block], self.left[a:a + rows_per_block],
+                                        self.right[a:a + rows_per_block]))
                 np.savetxt(fh, data, delimiter=",", fmt="%.17g")
-            os.replace(tmp_name, target)
-        except BaseException:
-            try:
-                os.unlink(tmp_name)
-            except FileNotFoundError:
-                pass
-            raise
-        return target
+        return Path(path)
 
     @classmethod
     def from_csv(cls, path: str | os.PathLike[str]) -> RoadProfile:
@@ -127,14 +124,18 @@ class RoadProfile:
         Parameters
         ----------
         path : str or os.PathLike
-            CSV file with header ``x_m,left_m,right_m``.
+            CSV file: ``#`` comment lines, a header of three columns, then rows.
 
         Returns
         -------
         RoadProfile
             The profile (read-only arrays).
         """
-        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+        with open(path, encoding="utf-8") as fh:
+            line = fh.readline()
+            while line.startswith("#"):
+                line = fh.readline()
+            data = np.loadtxt(fh, delimiter=",", ndmin=2, comments="#")
         if data.shape[1] != 3:
             raise ModelError(f"{path}: expected 3 columns, got {data.shape[1]}")
         return cls(x=data[:, 0], left=data[:, 1], right=data[:, 2])

@@ -1,0 +1,277 @@
+"""Safe output files: atomic replacement of regular files only, the umask honoured.
+
+Every file hiirs writes goes through :func:`atomic_open`:
+
+* the content goes to a temporary file beside the target and is renamed into place on
+  success, so a reader sees the old file or the complete new one, never half of it;
+* only a regular file (or a new path) is replaced: a FIFO, a device, a socket or a
+  folder at the path is refused with :class:`OutputPathError` (exit code 2 on the
+  command line), never replaced by a file;
+* a symbolic link is written *through*: its target is replaced and the link kept;
+* a new file gets the mode ``0666 & ~umask`` (``0644`` under umask 022); a replaced
+  file keeps its mode;
+* ``-`` is standard output (for CSV and JSON);
+* an error names the file the user asked for, never the temporary file.
+"""
+
+from __future__ import annotations
+
+import os
+import stat
+import sys
+import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
+from pathlib import Path
+from typing import IO
+
+from hiirs.errors import ConfigError
+
+__all__ = ["STDOUT", "OutputPathError", "check_output_path", "atomic_open", "atomic_write_bytes",
+           "atomic_write_text", "json_default", "new_file_mode"]
+
+#: the path that means standard output
+STDOUT = "-"
+
+
+class OutputPathError(ConfigError):
+    """An output path that cannot be written safely (a FIFO, a device, a folder ...)."""
+
+
+def new_file_mode() -> int:
+    """The mode of a new file under the process umask (``0o644`` under umask 022).
+
+    Returns
+    -------
+    int
+    """
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return 0o666 & ~mask
+
+
+def _kind(mode: int) -> str:
+    for test, name in ((stat.S_ISFIFO, "a FIFO"), (stat.S_ISCHR, "a character device"),
+                       (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"),
+                       (stat.S_ISDIR, "a folder")):
+        if test(mode):
+            return name
+    return "not a regular file"
+
+
+def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdout: bool = False,
+                      create_parents: bool = True) -> Path | None:
+    """Check that ``path`` can be written as a file, before any computation starts.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The output file.
+    key : str
+        The option that named it (for the message).
+    allow_stdout : bool
+        Accept ``-`` (standard output); returns ``None`` for it.
+    create_parents : bool
+        Whether missing parent folders will be created (then an ancestor that is a file
+        is refused); otherwise the parent must exist.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file that will be replaced (a symbolic link resolved to its target), or
+        ``None`` for standard output.
+
+    Raises
+    ------
+    OutputPathError
+        For ``-`` where standard output is not allowed, a FIFO, device, socket or
+        folder at the path, a parent that is not a folder, or a read-only folder.
+    """
+    text = os.fspath(path)
+    if text == STDOUT:
+        if allow_stdout:
+            return None
+        raise OutputPathError(key, text, "a file path ('-' for standard output is only for CSV and JSON)")
+    if not text or text.endswith(("/", os.sep)):
+        raise OutputPathError(key, text, "a file path (not a folder)")
+    target = Path(os.path.realpath(text)) if os.path.islink(text) else Path(text)
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    except NotADirectoryError:
+        st = None
+    except OSError as exc:
+        raise OutputPathError(key, text, f"a writable path ({exc.strerror})") from None
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise OutputPathError(key, text, f"a regular file or a new path (it is {_kind(st.st_mode)}; "
+                                         "hiirs never replaces it)")
+    parent = target.parent
+    probe = parent
+    while not probe.exists():
+        if not create_parents:
+            raise OutputPathError(key, text, f"a path in an existing folder ({str(parent)!r} does not exist)")
+        if probe.parent == probe:
+            break
+        probe = probe.parent
+    if probe.exists() and not probe.is_dir():
+        raise OutputPathError(key, text, f"a path inside a folder ({str(probe)!r} is a file)")
+    if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
+        raise OutputPathError(key, text, f"a path in a writable folder ({str(probe)!r} is not writable)")
+    return target
+
+
+class _Unclosable:
+    """Standard output handed out by :func:`atomic_open` for ``-`` (flushed, not closed)."""
+
+    def __init__(self, stream) -> None:
+        self._stream = stream
+
+    def write(self, data) -> int:
+        """Write to the stream.
+
+        Parameters
+        ----------
+        data : str or bytes
+
+        Returns
+        -------
+        int
+        """
+        return self._stream.write(data)
+
+    def flush(self) -> None:
+        """Flush the stream."""
+        self._stream.flush()
+
+
+@contextmanager
+def atomic_open(path: str | os.PathLike, mode: str = "w", *, key: str = "--out") -> Iterator[IO]:
+    """Open a temporary file beside ``path``; on a clean exit it replaces ``path``.
+
+    Readers see either the old file or the complete new one; the temporary file is
+    removed when the block raises (an interrupt included), and nothing is left at
+    ``path``. See the module docstring for FIFOs, devices, links, modes and ``-``.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created); ``-`` is standard output.
+    mode : {"w", "wb"}
+        Text (UTF-8) or binary.
+    key : str
+        The option that named the path, for error messages.
+
+    Yields
+    ------
+    file object
+        Write to it; it is flushed, synced and renamed into place on exit.
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"mode: got {mode!r}, expected 'w' or 'wb'")
+    target = check_output_path(path, key, allow_stdout=True)
+    if target is None:
+        stream = sys.stdout if mode == "w" else sys.stdout.buffer
+        out = _Unclosable(stream)
+        yield out
+        out.flush()
+        return
+    shown = os.fspath(path)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, shown) from None
+    try:
+        try:
+            old = os.stat(target).st_mode & 0o7777
+        except OSError:
+            old = new_file_mode()
+        os.fchmod(fd, old)
+        with os.fdopen(fd, mode, **({"encoding": "utf-8", "newline": "\n"} if mode == "w" else {})) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+    except BaseException as exc:
+        try:
+            os.unlink(tmp)
+        except FileNotFoundError:
+            pass
+        if isinstance(exc, OSError) and not isinstance(exc, ConfigError) and exc.filename == tmp:
+            raise OSError(exc.errno, exc.strerror, shown) from None
+        raise
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes, *, key: str = "--out") -> None:
+    """Write ``data`` to ``path`` atomically (see :func:`atomic_open`).
+
+    A PNG gets a text chunk with the provenance of the current command
+    (:func:`hiirs.output.provenance.current`), when there is one.
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created).
+    data : bytes
+        Content.
+    key : str
+        The option that named the path, for error messages.
+    """
+    from hiirs.output.provenance import current, png_with_provenance
+
+    prov = current()
+    if prov is not None:
+        data = png_with_provenance(data, prov)
+    with atomic_open(path, "wb", key=key) as f:
+        f.write(data)
+
+
+def atomic_write_text(path: str | os.PathLike, text: str, *, key: str = "--out") -> None:
+    """Write UTF-8 ``text`` to ``path`` atomically (see :func:`atomic_open`).
+
+    Parameters
+    ----------
+    path : str or path-like
+        File to write (parent folders are created); ``-`` is standard output.
+    text : str
+        Content, encoded as UTF-8.
+    key : str
+        The option that named the path, for error messages.
+    """
+    with atomic_open(path, "w", key=key) as f:
+        f.write(text)
+
+
+def json_default(o):
+    """``json.dumps`` fallback for numpy arrays and scalars and complex numbers.
+
+    Parameters
+    ----------
+    o : object
+        Object that :mod:`json` cannot serialise by itself.
+
+    Returns
+    -------
+    object
+        A list for an array, a Python scalar for a numpy scalar, ``{"re": x, "im": y}``
+        for a complex number.
+
+    Raises
+    ------
+    TypeError
+        For any other object (as :func:`json.dumps` expects).
+    """
+    import numpy as np
+
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, np.bool_):
+        return bool(o)
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    if isinstance(o, (complex, np.complexfloating)):
+        return {"re": float(o.real), "im": float(o.imag)}
+    if isinstance(o, Path):
+        return str(o)
+    raise TypeError(f"not JSON-serialisable: {type(o).__name__}")

@@ -1,0 +1,125 @@
+"""The output layer: atomic replacement of regular files only, the umask, '-', clear errors."""
+
+from __future__ import annotations
+
+import errno
+import os
+import stat
+
+import pytest
+
+from hiirs.cli.main import main
+from hiirs.output import OutputPathError, atomic_open, atomic_write_text, check_output_path
+from hiirs.output import files as files_mod
+
+FRF = ["frf", "--points", "5", "--outputs", "y_b"]
+
+
+def _one_line_error(err: str, *needles: str) -> None:
+    assert err.count("\n") == 1 and "Traceback" not in err, err
+    for n in needles:
+        assert n in err, (n, err)
+
+
+def test_fifo_is_refused_not_replaced(tmp_path, capsys):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    assert main([*FRF, "--out", str(fifo)]) == 2
+    _one_line_error(capsys.readouterr().err, "--out", "FIFO")
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
+
+
+def test_device_is_refused(tmp_path, monkeypatch):
+    """A character device (simulated by the stat of a temporary file, never a real device)."""
+    target = tmp_path / "dev"
+    target.write_text("x")
+    real = os.stat
+
+    class Fake:
+        st_mode = stat.S_IFCHR | 0o666
+
+    monkeypatch.setattr(files_mod.os, "stat", lambda p, *a, **k: Fake() if str(p) == str(target) else real(p))
+    with pytest.raises(OutputPathError, match="character device"):
+        check_output_path(target)
+
+
+def test_folder_is_refused(tmp_path):
+    with pytest.raises(OutputPathError, match="folder"):
+        atomic_write_text(tmp_path, "x")
+
+
+def test_symlink_is_written_through(tmp_path, capsys):
+    real = tmp_path / "real.csv"
+    real.write_text("old\n")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    assert main([*FRF, "--out", str(link)]) == 0
+    assert link.is_symlink() and os.readlink(link) == str(real)
+    assert "y_b/left_abs [m/m]" in real.read_text()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.csv", "real.csv"]
+
+
+def test_new_file_mode_follows_umask(tmp_path):
+    old = os.umask(0o022)
+    try:
+        atomic_write_text(tmp_path / "a.txt", "x")
+        os.umask(0o077)
+        atomic_write_text(tmp_path / "b.txt", "x")
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(os.stat(tmp_path / "a.txt").st_mode) == 0o644
+    assert stat.S_IMODE(os.stat(tmp_path / "b.txt").st_mode) == 0o600
+
+
+def test_replaced_file_keeps_its_mode(tmp_path):
+    p = tmp_path / "a.txt"
+    p.write_text("old")
+    p.chmod(0o640)
+    atomic_write_text(p, "new")
+    assert stat.S_IMODE(os.stat(p).st_mode) == 0o640 and p.read_text() == "new"
+
+
+def test_dash_is_standard_output(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main([*FRF, "--out", "-"]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith("# schema_version") and "f_hz [Hz]" in out
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_png_dash_is_refused(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main([*FRF, "--out", "x.csv", "--png", "-"]) == 2
+    _one_line_error(capsys.readouterr().err, "--png")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_parent_is_a_file(tmp_path, capsys):
+    (tmp_path / "afile").write_text("x")
+    assert main([*FRF, "--out", str(tmp_path / "afile" / "x.csv")]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err, "--out", "is a file")
+    assert "File exists" not in err
+
+
+def test_failing_write_names_the_file_not_the_temporary(tmp_path, monkeypatch):
+    def fail(src, dst):
+        raise OSError(errno.ENOSPC, "No space left on device", src, None, dst)
+
+    monkeypatch.setattr(files_mod.os, "replace", fail)
+    target = tmp_path / "out.csv"
+    with pytest.raises(OSError) as exc:
+        with atomic_open(target) as f:
+            f.write("x")
+    assert exc.value.filename == str(target) and ".tmp" not in str(exc.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_output_checked_before_computing(tmp_path, capsys, monkeypatch):
+    import hiirs.cli.cmd_frf as cmd
+
+    monkeypatch.setattr(cmd, "frequency_response", lambda *a: pytest.fail("computed before the check"))
+    os.mkfifo(tmp_path / "p.png")
+    assert main([*FRF, "--out", str(tmp_path / "x.csv"), "--png", str(tmp_path / "p.png")]) == 2
+    assert not (tmp_path / "x.csv").exists()
