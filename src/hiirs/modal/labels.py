@@ -15,6 +15,11 @@ character                   needs                       score (components in own
 ``wheel hop synchronous``   two wheel DOFs ``a, b``     ``|a + b| / 2``
 ``wheel hop oppositional``  two wheel DOFs ``a, b``     ``|a - b| / 2``
 ``wheel hop``               one wheel DOF ``a``         ``|a|``
+``heave``                   heave with pitch (a full    ``|h|`` (the full car's word for
+                            car)                        the half car's bounce)
+``<axle> wheel hop          four wheels on two axles    ``|l + r| / 2`` of the axle's
+in-phase`` / ``anti-phase`` (positions known)           left and right wheel, ``|l − r|/2``
+``warp``                    four wheels on two axles    ``|FL − FR − RL + RR| / 4``
 ==========================  ==========================  =================================
 
 Scores are relative to the largest component of the shape, as in the paper's Table 3
@@ -30,7 +35,7 @@ import numpy as np
 from hiirs.errors import ModelError
 from hiirs.mechanics.model import DOF_ROLES
 
-__all__ = ["component_roles", "label_mode", "assign_labels"]
+__all__ = ["component_roles", "component_positions", "label_mode", "assign_labels"]
 
 #: Roles in the order their components are compared for the dominant one.
 _DOMINANCE_ORDER = ("wheel", "heave", "roll", "pitch")
@@ -63,6 +68,48 @@ def component_roles(mechanics, dof_indices: Sequence[int] | None = None) -> tupl
     return tuple(roles[int(i)] for i in idx)
 
 
+def component_positions(mechanics) -> tuple[tuple[float, float] | None, ...]:
+    """Where each wheel DOF meets the road (``None`` for other DOFs), for the labeller.
+
+    Parameters
+    ----------
+    mechanics : MechanicalModel
+        Its tyres (:meth:`~hiirs.mechanics.MechanicalModel.tyre`) tie each road input,
+        and so each wheel position, to a wheel DOF.
+
+    Returns
+    -------
+    tuple
+        One entry per DOF: ``(x, y)`` in m or ``None``.
+    """
+    out: list[tuple[float, float] | None] = [None] * mechanics.n_dof
+    wheels = set(mechanics.role_indices("wheel"))
+    for road, pos in zip(mechanics.road_names, mechanics.wheel_positions):
+        try:
+            d = mechanics.tyre(road)[0]
+        except ModelError:
+            return (None,) * mechanics.n_dof
+        if d in wheels:
+            out[d] = pos
+    return tuple(out)
+
+
+def _axles(wheels: list[int], positions) -> dict[str, tuple[int, int]] | None:
+    """``{"front": (left, right), "rear": (left, right)}`` of four wheels on two axles."""
+    if positions is None or len(wheels) != 4 or any(positions[i] is None for i in wheels):
+        return None
+    xs = sorted({positions[i][0] for i in wheels})
+    if len(xs) != 2:
+        return None
+    out = {}
+    for axle, x in (("front", xs[1]), ("rear", xs[0])):
+        pair = sorted((i for i in wheels if positions[i][0] == x), key=lambda i: -positions[i][1])
+        if len(pair) != 2 or not positions[pair[0]][1] > 0 > positions[pair[1]][1]:
+            return None
+        out[axle] = (pair[0], pair[1])
+    return out
+
+
 def _positions(roles: Sequence[str | None], m: int, what: str) -> dict[str, list[int]]:
     roles = tuple(roles)
     if len(roles) != m:
@@ -77,15 +124,24 @@ def _positions(roles: Sequence[str | None], m: int, what: str) -> dict[str, list
     return pos
 
 
-def _characters(pos: dict[str, list[int]]) -> list[tuple[str, Callable[[np.ndarray], float]]]:
+def _characters(pos: dict[str, list[int]], positions=None) -> list[tuple[str, Callable[[np.ndarray], float]]]:
     """``(label, score)`` of every character the roles allow, in assignment order."""
     out: list[tuple[str, Callable[[np.ndarray], float]]] = []
     for role, label in _BODY_LABELS:
         if len(pos[role]) == 1:
             i = pos[role][0]
+            if role == "heave" and len(pos["pitch"]) == 1:
+                label = "heave"
             out.append((label, lambda v, i=i: abs(v[i])))
     wheels = pos["wheel"]
-    if len(wheels) == 2:
+    axles = _axles(wheels, positions)
+    if axles is not None:
+        for axle, (a, b) in axles.items():
+            out.append((f"{axle} wheel hop in-phase", lambda v, a=a, b=b: abs(v[a] + v[b]) / 2))
+            out.append((f"{axle} wheel hop anti-phase", lambda v, a=a, b=b: abs(v[a] - v[b]) / 2))
+        (fl, fr), (rl, rr) = axles["front"], axles["rear"]
+        out.append(("warp", lambda v: abs(v[fl] - v[fr] - v[rl] + v[rr]) / 4))
+    elif len(wheels) == 2:
         a, b = wheels
         out.append(("wheel hop synchronous", lambda v: abs(v[a] + v[b]) / 2))
         out.append(("wheel hop oppositional", lambda v: abs(v[a] - v[b]) / 2))
@@ -135,7 +191,8 @@ def label_mode(shape: np.ndarray, roles: Sequence[str | None], index: int) -> st
     return "wheel hop synchronous" if (other / ref).real >= 0 else "wheel hop oppositional"
 
 
-def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None]) -> tuple[str, ...]:
+def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None],
+                  positions: Sequence[tuple[float, float] | None] | None = None) -> tuple[str, ...]:
     """Label a set of modes together, each label used at most once per set.
 
     Each shape gets one score per character the roles allow (table in the module
@@ -151,6 +208,10 @@ def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None]) -> 
         Mode shapes (any normalisation).
     roles : sequence of (str or None), length m
         Role of each component (:func:`component_roles`), ``None`` for none.
+    positions : sequence of ((float, float) or None), length m, optional
+        Wheel positions per component (:func:`component_positions`); with four wheels on
+        two axles they give the front/rear, in-phase/anti-phase and warp characters.
+        None (the default): positions unknown.
 
     Returns
     -------
@@ -160,7 +221,9 @@ def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None]) -> 
     from scipy.optimize import linear_sum_assignment
 
     roles = tuple(roles)
-    chars = _characters(_positions(roles, len(roles), "the roles"))
+    if positions is not None and len(tuple(positions)) != len(roles):
+        raise ModelError(f"positions: got {len(tuple(positions))}, expected {len(roles)} (one per role)")
+    chars = _characters(_positions(roles, len(roles), "the roles"), None if positions is None else tuple(positions))
     if not chars:
         return tuple(f"mode {k + 1}" for k in range(len(shapes)))
     scores = np.zeros((len(shapes), len(chars)))

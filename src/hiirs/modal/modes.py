@@ -117,7 +117,8 @@ class Mode:
 
 
 def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Sequence[str],
-                      roles: Sequence[str | None] | None = None) -> tuple[Mode, ...]:
+                      roles: Sequence[str | None] | None = None,
+                      positions: Sequence[tuple[float, float] | None] | None = None) -> tuple[Mode, ...]:
     """Build :class:`Mode` objects from an eigen-solution.
 
     Parameters
@@ -133,6 +134,9 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     roles : sequence of (str or None), length m, optional
         Their roles (:func:`component_roles`), from which the labels are derived;
         default None: no roles, every mode is labelled ``"mode k"``.
+    positions : sequence of ((float, float) or None), length m, optional
+        Wheel positions per DOF (:func:`hiirs.modal.labels.component_positions`), for the
+        labels of a four-wheeled car; default None (unknown).
 
     Returns
     -------
@@ -163,7 +167,7 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     if bad or len(set(idx)) != len(idx):
         raise ConfigError("dof_indices", tuple(idx), f"distinct integers in [0, {n})")
     shapes = [normalise_shape(vecs[k, idx]) for k in range(ev.size)]
-    labels = assign_labels(shapes, role_list)
+    labels = assign_labels(shapes, role_list, None if positions is None else [positions[i] for i in idx])
     modes = []
     for k, lam in enumerate(ev):
         f, z = modal_quantities(lam)

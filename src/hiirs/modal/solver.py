@@ -53,7 +53,7 @@ import numpy as np
 from hiirs.errors import ConfigError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import component_roles
+from hiirs.modal.labels import component_positions, component_roles
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import solve_nep
 from hiirs.modal.realaxis import find_real_eigenvalues
@@ -208,7 +208,8 @@ def modal_analysis(
             self.eigenvalues, self.eigenvectors, self.multiplicities = e, v, m
 
     modes = modes_from_result(_R(ev[idx_v], vecs[idx_v].reshape(idx_v.size, n), mult[idx_v]),
-                              range(n), names, component_roles(mech)) if idx_v.size else ()
+                              range(n), names, component_roles(mech), component_positions(mech)) \
+        if idx_v.size else ()
     idx_h = np.flatnonzero(~veh)
     hyd: list[Mode] = []
     for k in idx_h:
