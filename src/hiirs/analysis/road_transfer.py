@@ -109,11 +109,11 @@ def output_names(system: CoupledSystem, nodes: Sequence[str] = (),
     Returns
     -------
     tuple of str
-        ``heave_acc``, ``roll_acc`` (if the model has roll), ``travel[<strut>]`` per
+        ``heave_acc``, ``roll_acc`` and ``pitch_acc`` (if the model has them), ``travel[<strut>]`` per
         cylinder, ``tyre_load[<strut>]`` per road input, then the pressures and flows.
     """
     mech = system.mechanics
-    names = ["heave_acc"] + (["roll_acc"] if mech.has_role("roll") else [])
+    names = ["heave_acc"] + [f"{r}_acc" for r in ("roll", "pitch") if mech.has_role(r)]
     names += [outputs.output_name("travel", c.name) for c in mech.cylinders]
     names += [outputs.output_name("tyre_load", r) for r in mech.road_names]
     names += [outputs.output_name("pressure", n) for n in nodes]

@@ -59,7 +59,8 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
     Parameters
     ----------
     path : str or Path, optional
-        A TOML file; ``None`` loads the built-in ``paper`` preset.
+        A TOML file, or the name of a built-in preset (:data:`PRESETS`, when no file of
+        that name exists); ``None`` loads the built-in ``paper`` preset.
     overrides : iterable of str
         ``dotted.key=value`` assignments, applied in order before validation.
 
@@ -73,9 +74,10 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
         For an unreadable file or any invalid content; the message names the key, the
         value and what was expected.
     """
-    if path is None:
-        tree = read_preset("paper")
-        source = "preset paper"
+    if path is None or (isinstance(path, str) and path in PRESETS and not Path(path).exists()):
+        name = "paper" if path is None else path
+        tree = read_preset(name)
+        source = f"preset {name}"
     else:
         tree = read_toml(path, "--config")
         source = str(path)

@@ -21,7 +21,7 @@ from hiirs.report.document import Section
 from hiirs.report.progress import Progress
 from hiirs.report.render import to_html, to_markdown
 
-__all__ = ["ReproductionRun", "reproduce"]
+__all__ = ["ReproductionRun", "reproduce", "write_report"]
 
 
 @dataclass(frozen=True)
@@ -56,7 +56,7 @@ def _provenance_text(prov: Provenance) -> str:
 
 
 def _preamble(cfg: Config, prov: Provenance) -> str:
-    return _provenance_text(prov) + "\n" + (
+    return (
         "This report is produced by `hiirs reproduce` from the configuration "
         f"`{prov.label}`. Every table shows the paper's value, the value computed here and "
         "the relative difference; cells where the paper contradicts itself are flagged "
@@ -92,6 +92,35 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
     if steps is None:
         from hiirs.report.steps import STEPS as steps
     prov = provenance or current() or from_config(cfg)
+    return write_report(cfg, out_dir, steps=steps, title="hiirs: reproduction of the HIIRS frequency-domain paper",
+                        intro=_preamble(cfg, prov), quiet=quiet, provenance=prov)
+
+
+def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: str, quiet: bool,
+                 provenance: Provenance | None) -> ReproductionRun:
+    """Run report steps and write the report folder (the engine of every hiirs report).
+
+    Parameters
+    ----------
+    cfg : Config
+    out_dir : path-like
+        Created if missing; existing files of the same names are replaced atomically.
+    steps : sequence of (key, title, callable)
+        Each callable takes ``(cfg, context)`` and returns a :class:`Section`.
+    title : str
+        Title of the report.
+    intro : str
+        Markdown shown under the provenance at the top.
+    quiet : bool
+        No progress output.
+    provenance : Provenance or None
+        Stamped on every file; None: the current command's, else that of ``cfg``.
+
+    Returns
+    -------
+    ReproductionRun
+    """
+    prov = provenance or current() or from_config(cfg)
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         from hiirs.output import OutputPathError
@@ -102,8 +131,8 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
     context: dict = {}
     sections: list[Section] = []
     failed: list[str] = []
-    for key, title, fn in steps:
-        progress.start(title)
+    for key, step_title, fn in steps:
+        progress.start(step_title)
         t0 = time.perf_counter()
         try:
             section = fn(cfg, context)
@@ -111,11 +140,11 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
         except Exception as exc:  # a failed analysis must not stop the others
             tb = traceback.extract_tb(exc.__traceback__)
             where = f" (at {Path(tb[-1].filename).name}:{tb[-1].lineno})" if tb else ""
-            section = Section(key, title, error=f"{type(exc).__name__}: {exc}{where}")
+            section = Section(key, step_title, error=f"{type(exc).__name__}: {exc}{where}")
             failed.append(key)
             ok = False
         sections.append(section)
-        progress.finish(title, ok, time.perf_counter() - t0)
+        progress.finish(step_title, ok, time.perf_counter() - t0)
     files: list[str] = []
     results = {"configuration": cfg.name, "failed": failed, "schema_version": SCHEMA_VERSION,
                "provenance": prov.to_dict(),
@@ -132,9 +161,9 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
     atomic_write_text(out / "results.json",
                       json.dumps(results, indent=2, sort_keys=True, default=json_default,
                                  allow_nan=True) + "\n")
-    title = "hiirs: reproduction of the HIIRS frequency-domain paper"
-    atomic_write_text(out / "report.md", to_markdown(title, _preamble(cfg, prov), sections))
-    atomic_write_text(out / "report.html", to_html(title, _preamble(cfg, prov), sections))
+    preamble = _provenance_text(prov) + "\n" + intro
+    atomic_write_text(out / "report.md", to_markdown(title, preamble, sections))
+    atomic_write_text(out / "report.html", to_html(title, preamble, sections))
     files += ["results.json", "report.md", "report.html"]
     elapsed = progress.close()
     return ReproductionRun(tuple(sections), tuple(files), tuple(failed), elapsed)

@@ -1,0 +1,60 @@
+"""``hiirs report``: the design report of any configuration (modes, FRF, road, power, cornering)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from hiirs.cli.common import load_from_args, parse_list, road_class
+from hiirs.errors import ConfigError
+from hiirs.output import check_output_path, current
+from hiirs.report.design import ROLL_ARM, TURN_DURATION, design_steps
+from hiirs.report.runner import write_report
+
+NAME = "report"
+HELP = "design report of any configuration against its traditional car"
+
+
+def register(sub, parent) -> None:
+    p = sub.add_parser(NAME, parents=[parent], help=HELP,
+                       description="Certified modes, frequency response, random road response "
+                                   "(ISO 8608, lateral coherence, wheelbase delay; ISO 2631-1 "
+                                   "vibration total value), harvested power and energy balance, "
+                                   f"roll gradient (CG {ROLL_ARM:g} m above the roll axis, "
+                                   f"{TURN_DURATION:g} s turn) and sensitivities of the "
+                                   "configuration, each against its traditional car: report.html "
+                                   "(self-contained), report.md, results.json, CSVs and PNGs.")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--road-class", default="B,C", metavar="CLASSES",
+                   help="ISO 8608 classes, comma-separated (default B,C)")
+    p.add_argument("--speed", default="36,72,108", metavar="KMH",
+                   help="speeds in km/h, comma-separated (default 36,72,108)")
+    p.add_argument("--quiet", action="store_true", help="no progress output")
+
+
+def run(args) -> int:
+    check_output_path(Path(args.out) / "results.json", "--out")
+    classes = [road_class(c) for c in parse_list(args.road_class, "--road-class", str)]
+    speeds = parse_list(args.speed, "--speed")
+    if any(not v > 0 for v in speeds):
+        raise ConfigError("--speed", args.speed, "positive speeds in km/h")
+    cfg = load_from_args(args)
+    from hiirs.road.settings import road_spectrum
+
+    for c in classes:
+        road_spectrum(cfg.road, c)  # an unknown class is rejected before anything runs
+    intro = (f"Design report of the configuration `{cfg.name}` produced by `hiirs report`: every "
+             "analysis for this vehicle and circuit, against the same vehicle on the conventional "
+             "suspension of its `[traditional]` table. Stated assumptions of the configuration are "
+             "listed by `hiirs config assumptions`; the equations are in `docs/model.md` and "
+             "`docs/full-car.md`.")
+    result = write_report(cfg, args.out, steps=design_steps(classes, speeds),
+                          title=f"hiirs design report: {cfg.name}", intro=intro, quiet=args.quiet,
+                          provenance=current())
+    if not args.quiet:
+        print(f"wrote {len(result.files)} files to {args.out}/ in {result.elapsed:.1f} s")
+    if result.failed:
+        sys.stderr.write(f"hiirs report: {len(result.failed)} analysis(es) failed: "
+                         f"{', '.join(result.failed)} (see the report)\n")
+        return 1
+    return 0
