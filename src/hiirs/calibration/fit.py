@@ -122,7 +122,8 @@ def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
     base : Config
         The configuration whose parameters are adjusted (its values are the start).
     max_evaluations : int
-        Budget of model evaluations for scipy's trust-region reflective method.
+        Model evaluations at most, a hard cap (the finite-difference Jacobian's
+        evaluations included); at the cap the best point evaluated is returned.
 
     Returns
     -------
@@ -141,19 +142,24 @@ def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
         hi.append(p.to_unit(p.high))
     x0, lo, hi = np.array(x0), np.array(lo), np.array(hi)
     span = hi - lo
-    n_eval = 0
+    if target.check is not None:
+        target.check(base)
+    seen: list[tuple] = []  # (cost, x, model, residuals) of every evaluation
 
     def values_of(x):
         return [p.from_unit(float(xi)) for p, xi in zip(params, x)]
 
     def resid(x):
-        nonlocal n_eval
-        n_eval += 1
+        if len(seen) >= max_evaluations:
+            raise _Budget()
         try:
             cfg = with_overrides(base, parameter_overrides(params, values_of(x)))
-            return target.residuals(cfg)
+            model = tuple(target.compute(cfg))
+            r = target.residuals_of(model)
         except HiirsError:
-            return np.full(len(target.values), REJECTED_RESIDUAL)
+            model, r = (None,) * len(target.values), np.full(len(target.values), REJECTED_RESIDUAL)
+        seen.append((0.5 * float(r @ r), np.array(x, dtype=float), model, r))
+        return r
 
     # work in coordinates scaled to [0, 1] so that one step size suits every parameter
     def scaled(u):
@@ -161,16 +167,24 @@ def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
 
     u0 = (x0 - lo) / span
     r0 = scaled(u0)
-    sol = least_squares(scaled, u0, bounds=(np.zeros_like(u0), np.ones_like(u0)), method="trf",
-                        diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0)
-    x = lo + sol.x * span
+    try:
+        sol = least_squares(scaled, u0, bounds=(np.zeros_like(u0), np.ones_like(u0)), method="trf",
+                            diff_step=1e-3, max_nfev=max_evaluations, x_scale=1.0)
+        success, message = bool(sol.success), str(sol.message)
+        jac = sol
+    except _Budget:
+        success, message, jac = False, f"stopped at the budget of {max_evaluations} evaluations", None
+    cost, x, model, fun = min(seen, key=lambda e: e[0])  # the best point evaluated
     vals = values_of(x)
-    at_bound = tuple(bool(u <= 1e-6 or u >= 1 - 1e-6) for u in sol.x)
-    stderr = _stderr(sol, span, params, vals, at_bound)
-    cfg = with_overrides(base, parameter_overrides(params, vals))
-    model = target.compute(cfg)
+    u = (x - lo) / span
+    at_bound = tuple(bool(ui <= 1e-6 or ui >= 1 - 1e-6) for ui in u)
+    stderr = _stderr(jac, span, params, vals, at_bound) if jac is not None else [math.nan] * len(params)
     return CalibrationResult(
         target.name, tuple(params), tuple(values_of(x0)), tuple(vals), tuple(stderr), at_bound,
         target.labels, target.values, tuple(None if v is None else float(v) for v in model),
-        tuple(float(r) for r in sol.fun), tuple(float(r) for r in r0), float(sol.cost),
-        bool(sol.success), str(sol.message), n_eval + 1)
+        tuple(float(r) for r in fun), tuple(float(r) for r in r0), float(cost),
+        success, message, len(seen))
+
+
+class _Budget(Exception):
+    """The evaluation budget of a fit is spent."""

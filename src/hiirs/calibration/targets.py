@@ -41,6 +41,9 @@ class Target:
         ``compute(cfg) -> tuple of float or None`` (None for a missing quantity), same order.
     log : tuple of bool
         Per value: residual ``log(model/target)`` instead of ``(model − target)/target``.
+    check : callable or None
+        ``check(cfg)`` raises :class:`ConfigError` for a target the model of ``cfg``
+        cannot have (an unknown mode label); called before a fit starts.
     """
 
     name: str
@@ -48,6 +51,7 @@ class Target:
     values: tuple[float, ...]
     compute: Callable[[Config], tuple]
     log: tuple[bool, ...]
+    check: Callable[[Config], None] | None = None
 
     def residuals(self, cfg: Config) -> np.ndarray:
         """Relative residuals, shape ``(len(values),)``.
@@ -65,7 +69,20 @@ class Target:
         -------
         numpy.ndarray, shape (len(values),)
         """
-        model = self.compute(cfg)
+        return self.residuals_of(self.compute(cfg))
+
+    def residuals_of(self, model) -> np.ndarray:
+        """Relative residuals of model values computed by :attr:`compute`.
+
+        Parameters
+        ----------
+        model : sequence of float or None
+            One per target value.
+
+        Returns
+        -------
+        numpy.ndarray, shape (len(values),)
+        """
         out = np.empty(len(self.values))
         for k, (m, t, lg) in enumerate(zip(model, self.values, self.log)):
             if m is None or not math.isfinite(m) or (lg and m <= 0):
@@ -120,6 +137,8 @@ def modes_target(name: str, modes: dict[str, dict]) -> Target:
     """
     labels, values = [], []
     for label, d in modes.items():
+        if not isinstance(d, dict):
+            raise ConfigError(f"{name}.{label}", d, "an object with frequency_hz and/or damping_ratio")
         for q in ("frequency_hz", "damping_ratio"):
             if q in d:
                 v = d[q]
@@ -139,7 +158,13 @@ def modes_target(name: str, modes: dict[str, dict]) -> Target:
             out.append(None if m is None else float(getattr(m, q)))
         return tuple(out)
 
-    return Target(name, tuple(labels), tuple(values), compute, (False,) * len(labels))
+    def check(cfg: Config) -> None:
+        known = sorted({m.label for m in system_modes(cfg)})
+        for label in modes:
+            if label not in known:
+                raise ConfigError(f"{name}.{label}", label, f"a mode label of the model: {known}")
+
+    return Target(name, tuple(labels), tuple(values), compute, (False,) * len(labels), check)
 
 
 def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
@@ -244,6 +269,11 @@ def target_from_json(path: str | Path) -> Target:
     if "modes" in data:
         if not isinstance(data["modes"], dict):
             raise ConfigError("modes", data["modes"], "an object keyed by mode label")
+        for label, d in data["modes"].items():
+            unknown = sorted(set(d) - {"frequency_hz", "damping_ratio"}) if isinstance(d, dict) else []
+            if unknown:
+                raise ConfigError(f"modes.{label}.{unknown[0]}", d[unknown[0]],
+                                  "no such key; a mode has frequency_hz and/or damping_ratio")
         parts.append(modes_target("modes", data["modes"]))
     if "power" in data:
         cases = []
@@ -266,4 +296,9 @@ def combine(parts: list[Target], name: str) -> Target:
     def compute(cfg: Config) -> tuple:
         return tuple(x for p in parts for x in p.compute(cfg))
 
-    return Target(name, labels, values, compute, tuple(g for p in parts for g in p.log))
+    def check(cfg: Config) -> None:
+        for p in parts:
+            if p.check is not None:
+                p.check(cfg)
+
+    return Target(name, labels, values, compute, tuple(g for p in parts for g in p.log), check)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
-from hiirs.cli.common import load_from_args, print_json, write_json
+from hiirs.cli.common import check_outputs, load_from_args, print_json, write_json
 
 NAME = "calibrate"
 HELP = "fit unstated parameters to the paper's tables or to your own measurements"
@@ -23,12 +23,14 @@ def register(sub, parent) -> None:
                         "{'modes': {label: {frequency_hz, damping_ratio}}, 'power': [...]} (default table3)")
     p.add_argument("--params", default=DEFAULT_PARAMS,
                    help=f"comma-separated parameter names (default {DEFAULT_PARAMS})")
-    p.add_argument("--max-evaluations", type=int, default=60, help="model evaluations at most (default 60)")
+    p.add_argument("--max-evaluations", type=int, default=60,
+                   help="model evaluations at most, a hard cap (default 60)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--save", metavar="FILE", default=None, help="also write the result as JSON")
 
 
 def run(args) -> int:
+    check_outputs(args, "save", stdout=("save",))
     params = tuple(parameter(n.strip()) for n in args.params.split(",") if n.strip())
     if args.target in ("table3", "table7") or "," in args.target and not args.target.endswith(".json"):
         target = builtin_target(args.target)
@@ -36,7 +38,7 @@ def run(args) -> int:
         target = target_from_json(args.target)
     res = calibrate(target, params, load_from_args(args), max_evaluations=args.max_evaluations)
     if args.save:
-        write_json(args.save, res.to_dict())
+        write_json(args.save, res.to_dict(), key="--save")
     if args.json:
         print_json(res.to_dict())
         return 0

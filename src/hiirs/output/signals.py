@@ -23,21 +23,27 @@ def _raise_terminated(signum, frame):
 
 @contextmanager
 def handle_termination():
-    """Within the block, SIGTERM raises :class:`Terminated`; the old handler is restored after.
+    """Within the block SIGTERM raises :class:`Terminated` and SIGINT :class:`KeyboardInterrupt`.
+
+    SIGINT is handled even when the process was started with it ignored (a background
+    job of a shell), so that ``kill -INT`` or an IDE's stop button always stops the
+    command cleanly. The old handlers are restored after the block.
 
     Yields
     ------
     None
     """
     try:
-        old = signal.signal(signal.SIGTERM, _raise_terminated)
+        old_term = signal.signal(signal.SIGTERM, _raise_terminated)
+        old_int = signal.signal(signal.SIGINT, signal.default_int_handler)
     except ValueError:  # not the main thread: leave signals alone
         yield
         return
     try:
         yield
     finally:
-        signal.signal(signal.SIGTERM, old)
+        signal.signal(signal.SIGTERM, old_term)
+        signal.signal(signal.SIGINT, old_int)
 
 
 def exit_code(exc: BaseException) -> int:

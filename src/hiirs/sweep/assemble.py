@@ -15,12 +15,12 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.io import atomic_open, atomic_write_text
+from hiirs.output import atomic_open, atomic_write_text, column, current, split_column
 from hiirs.sweep.pareto import pareto_mask, plot_fronts
 from hiirs.sweep.spec import SweepSpec
 
 __all__ = ["PARETO_COMFORT", "PARETO_ROLL", "parts_folder", "chunk_path", "prepare_parts", "read_csv",
-           "assemble"]
+           "column_unit", "assemble"]
 
 PARETO_COMFORT = "pareto_comfort_power"
 PARETO_ROLL = "pareto_roll_bounce"
@@ -84,23 +84,66 @@ def prepare_parts(parts: Path, manifest: dict, resume: bool) -> None:
     atomic_write_text(mpath, json.dumps(manifest, indent=1, sort_keys=True) + "\n")
 
 
-def read_csv(path: str | os.PathLike) -> tuple[list[str], np.ndarray]:
-    """Header and values of a sweep CSV.
+def read_csv(path: str | os.PathLike, *, units: bool = False):
+    """Header and values of a sweep CSV (``#`` comment lines skipped, units split off).
 
     Parameters
     ----------
     path : path-like
+    units : bool
+        Also return the unit of each column.
 
     Returns
     -------
     header : list of str
+        Column names without their units.
     values : numpy.ndarray
         Float array, one row per design.
+    units : list of str or None
+        Only when ``units`` is true: the unit of each column (``None`` if not given).
     """
     with open(path, encoding="utf-8") as fh:
-        header = fh.readline().strip().split(",")
+        line = fh.readline()
+        while line.startswith("#"):
+            line = fh.readline()
+        split = [split_column(h) for h in line.strip().split(",")]
+        header = [n for n, _ in split]
         rows = [[float(x) for x in line.split(",")] for line in fh if line.strip()]
-    return header, np.array(rows, dtype=float).reshape(len(rows), len(header))
+    values = np.array(rows, dtype=float).reshape(len(rows), len(header))
+    if units:
+        return header, values, [u for _, u in split]
+    return header, values
+
+
+def column_unit(spec: SweepSpec, name: str) -> str | None:
+    """The unit of a column of a sweep's output (``None`` when it has none).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    name : str
+        ``design``, a swept key, a metric (``heave_acc_rms`` or ``heave_acc_rms@B_72kmh``)
+        or a Pareto flag.
+
+    Returns
+    -------
+    str or None
+    """
+    from hiirs.outputs import unit_of
+    from hiirs.sweep.metrics import MODAL_METRICS
+
+    units = {p.key: p.unit for p in spec.parameters}
+    if name in units:
+        return units[name]
+    if name in ("design", PARETO_COMFORT, PARETO_ROLL):
+        return "1"
+    base = name.split("@")[0]
+    if base in MODAL_METRICS or base.endswith("_hz"):
+        return "Hz" if base.endswith("_hz") else "1"
+    try:
+        return unit_of(base)
+    except Exception:  # a name the catalogue does not know: no unit claimed
+        return None
 
 
 def assemble(spec: SweepSpec, parts: Path, n_chunks: int, n_design: int, out: Path,
@@ -166,8 +209,12 @@ def assemble(spec: SweepSpec, parts: Path, n_chunks: int, n_design: int, out: Pa
     for name, m in flags:
         counts[name] = int(m.sum())
     columns = tuple(header + [n for n, _ in flags])
+    prov = current()
     with atomic_open(out, "w") as w:
-        w.write(",".join(columns) + "\n")
+        if prov is not None:
+            w.write(prov.csv_comment())
+        w.write(",".join(c if column_unit(spec, c) is None else column(c, column_unit(spec, c))
+                         for c in columns) + "\n")
         row = 0
         for k in range(n_chunks):
             with open(chunk_path(parts, k), encoding="utf-8") as fh:

@@ -3,10 +3,16 @@
 Each runs an iterable of tasks through a function (``evaluate_chunk``) and hands every
 result to ``done(index, text)`` in the calling process. At most ``2 × workers`` tasks are
 in flight at once, so the memory of the calling process stays bounded.
+
+An interrupt (or any error) in the calling process stops a local pool at once: its
+workers are terminated (killed if they do not stop within a second) and joined, so no
+process outlives the sweep. The workers ignore SIGINT themselves: Ctrl-C in a terminal
+reaches the whole process group, and only the calling process acts on it.
 """
 
 from __future__ import annotations
 
+import signal
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
@@ -44,7 +50,8 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
     """
     import multiprocessing
 
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_worker_init)
     try:
         inflight = set()
         it = iter(tasks)
@@ -61,9 +68,28 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
             for fut in finished:
                 done(*fut.result())
     except BaseException:
-        ex.shutdown(wait=False, cancel_futures=True)
+        _stop_pool(ex)
         raise
     ex.shutdown(wait=True)
+
+
+def _worker_init() -> None:
+    """Workers leave SIGINT to the calling process (which stops them)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
+    """Terminate and join every worker of a pool, then shut it down without waiting."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout)
+        if p.is_alive():  # pragma: no cover - a worker that ignores SIGTERM
+            p.kill()
+            p.join(timeout)
+    ex.shutdown(wait=False, cancel_futures=True)
 
 
 def run_dask(tasks, done: Callable, work: Callable, scheduler) -> int:

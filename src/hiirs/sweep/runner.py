@@ -24,7 +24,16 @@ Back ends
     this process writes them, so no shared file system is needed.
 
 At most ``2 × workers`` chunks are in flight at once, so the memory of the process
-running the sweep stays bounded whatever the number of chunks.
+running the sweep stays bounded whatever the number of chunks. The size of the design
+table is checked against the memory limit before it is made, and the output paths
+before anything is computed.
+
+Interrupts
+----------
+SIGINT or SIGTERM (to the main process alone or to the whole process group) stops the
+workers, keeps the finished chunks and re-raises the interrupt with ``kept = (chunks,
+work folder)`` attached, from which the command line prints the ``--resume`` command.
+A run that fails before any chunk is finished removes the work folder it created.
 """
 
 from __future__ import annotations
@@ -40,7 +49,8 @@ import numpy as np
 
 from hiirs.config import parse_config
 from hiirs.errors import ConfigError
-from hiirs.io import atomic_write_text
+from hiirs.output import atomic_write_text, check_output_path
+from hiirs.output.guards import check_memory
 from hiirs.sweep.assemble import assemble, chunk_path, parts_folder, prepare_parts, read_csv
 from hiirs.sweep.backends import run_dask, run_pool, run_serial
 from hiirs.sweep.designs import design_table
@@ -139,6 +149,16 @@ class SweepResult:
     backend: str
 
 
+def _remove_parts(parts: Path) -> None:
+    for p in parts.glob("chunk-*.csv"):
+        p.unlink()
+    (parts / "manifest.json").unlink(missing_ok=True)
+    try:
+        parts.rmdir()
+    except OSError:
+        pass
+
+
 def _tasks(spec: SweepSpec, designs: np.ndarray, pending: list[int], block_points: int):
     cs = spec.chunk_size
     for k in pending:
@@ -146,6 +166,32 @@ def _tasks(spec: SweepSpec, designs: np.ndarray, pending: list[int], block_point
         yield ChunkTask(k, start, spec.config.toml, spec.keys, designs[start:start + cs],
                         spec.metrics, spec.roads, spec.n_freq, spec.band, spec.coherence,
                         block_points)
+
+
+def design_count(spec: SweepSpec) -> int:
+    """The number of designs of a sweep, computed without making the design table.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+
+    Returns
+    -------
+    int
+    """
+    if spec.method != "grid":
+        return int(spec.n)
+    n = 1
+    for p in spec.parameters:
+        n *= len(p.values) if p.values else (p.points if p.points is not None else spec.n)
+    return int(n)
+
+
+def _check_size(spec: SweepSpec) -> None:
+    nd = design_count(spec)
+    d = max(1, len(spec.parameters))
+    key = "sampling.n" if spec.method != "grid" else "sampling.n / parameters.*.points"
+    check_memory(float(nd) * (96.0 + 16.0 * d), f"the table of {nd:.3g} designs", key, nd, "fewer designs")
 
 
 def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, scheduler=None,
@@ -187,11 +233,16 @@ def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, schedule
     out_path = Path(out) if out is not None else Path(spec.output)
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ConfigError("--workers", workers, "a positive integer")
+    check_output_path(out_path, "--out")
+    if pareto_png is not None:
+        check_output_path(pareto_png, "--pareto")
+    _check_size(spec)
     designs = design_table(spec)
     nd = designs.shape[0]
     cs = spec.chunk_size
     n_chunks = max(1, -(-nd // cs))
     parts = parts_folder(out_path)
+    created = not parts.exists()
     manifest = {"fingerprint": spec.fingerprint(), "n_design": nd, "chunk_size": cs,
                 "columns": ["design", *spec.keys, *spec.metric_columns()]}
     prepare_parts(parts, manifest, resume)
@@ -208,26 +259,28 @@ def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, schedule
 
     tasks = _tasks(spec, designs, pending, block_points)
     n_local = workers if workers is not None else (os.cpu_count() or 1)
+    backend = "serial"
     try:
         if scheduler is not None:
             backend = "dask"
             run_dask(tasks, done, evaluate_chunk, scheduler)
         elif n_local == 1 or len(pending) <= 1:
-            backend = "serial"
             run_serial(tasks, done, evaluate_chunk)
         else:
             backend = "process"
             run_pool(tasks, done, evaluate_chunk, min(n_local, len(pending)))
-    finally:
+    except KeyboardInterrupt as exc:
         progress.close()
+        exc.kept = (sum(1 for _ in parts.glob("chunk-*.csv")), str(parts))
+        raise
+    except BaseException:
+        progress.close()
+        if created and not any(parts.glob("chunk-*.csv")):
+            _remove_parts(parts)
+        raise
+    progress.close()
     columns, counts = assemble(spec, parts, n_chunks, nd, out_path, pareto_png)
     if not keep_parts:
-        for p in parts.glob("chunk-*.csv"):
-            p.unlink()
-        (parts / "manifest.json").unlink(missing_ok=True)
-        try:
-            parts.rmdir()
-        except OSError:
-            pass
+        _remove_parts(parts)
     return SweepResult(out_path, nd, n_chunks, len(pending), len(finished), columns, counts,
                        time.perf_counter() - t0, backend)
