@@ -104,3 +104,33 @@ def test_chamber_joined_to_nothing_is_rejected():
     tree["assumptions"] = {k: v for k, v in tree["assumptions"].items() if not k.startswith("circuit")}
     with pytest.raises(ConfigError, match="joined to nothing"):
         parse_config(tree)
+
+
+def test_full_car_sweep_equals_each_design():
+    """The batched sweep of a full car (component and strut keys) equals each design alone."""
+    from hiirs.analysis.road_response import road_response_from_psd
+    from hiirs.analysis.road_transfer import road_transfer
+    from hiirs.config import with_overrides
+    from hiirs.energy import road_mean_power
+    from hiirs.energy.band import log_grid
+    from hiirs.road.settings import coherence_model, road_spectrum
+    from hiirs.road.tracks import wheel_positions_psd
+    from hiirs.sweep.evaluate import evaluate_designs
+    from hiirs.sweep.spec import RoadCase
+
+    cfg = load_preset("full_car_hiirs")
+    keys = ("components.ha.mean_pressure", "vehicle.struts.rear_left.spring_stiffness")
+    values = np.array([[1.2e6, 25e3], [2.5e6, 40e3]])
+    metrics = ("heave_acc_rms", "pitch_acc_rms", "travel[rear_left]_rms", "harvested_power")
+    band, n = (0.5, 50.0), 300
+    got = evaluate_designs(cfg, keys, values, metrics, (RoadCase("C", 72.0),), n_freq=n, band=band)
+    f = log_grid(band, n)
+    spec, coh = road_spectrum(cfg.road, "C"), coherence_model(cfg.road, None)
+    for d, (p, k) in enumerate(values):
+        one = build_system(with_overrides(cfg, [f"{keys[0]}={float(p)!r}", f"{keys[1]}={float(k)!r}"]))
+        res = road_response_from_psd(road_transfer(one, f), wheel_positions_psd(one.mechanics, spec, coh, 20.0, f),
+                                     speed=20.0, band=band)
+        for m in metrics[:3]:
+            np.testing.assert_allclose(got[m][d], res.rms[m.removesuffix("_rms")], rtol=1e-10, atol=0)
+        power = road_mean_power(one, spec, coh, 20.0, band=band, n_freq=n)
+        np.testing.assert_allclose(got["harvested_power"][d], np.sum(power.harvested), rtol=1e-10, atol=0)

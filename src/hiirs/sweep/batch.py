@@ -29,7 +29,8 @@ from hiirs.config import Config
 from hiirs.config.schema import FIELDS
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
-from hiirs.mechanics import half_car_model
+from hiirs.config.vehicle import strut_names, vehicle_mechanics
+from hiirs.mechanics import Vehicle, half_car_model, vehicle_model
 from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
 from hiirs.mechanics.model import Cylinder, MechanicalModel
 from hiirs.network import Branch, Network, Shunt
@@ -145,6 +146,7 @@ def _split_keys(config: Config, keys, values: np.ndarray) -> dict[str, dict[str,
     """Swept keys by owner: components, fluid, cylinders, vehicle (body and struts)."""
     comps = {name for name, _ in config.components}
     cyls = {name for name, _ in config.cylinders}
+    struts = set(strut_names(config.vehicle)) if isinstance(config.vehicle, Vehicle) else set()
     groups: dict[str, dict[str, dict[str, np.ndarray]]] = {"components": {}, "fluid": {}, "cylinders": {},
                                                          "vehicle": {}}
     for j, key in enumerate(keys):
@@ -160,6 +162,8 @@ def _split_keys(config: Config, keys, values: np.ndarray) -> dict[str, dict[str,
             groups["vehicle"].setdefault("", {})[parts[1]] = col
         elif parts[0] == "vehicle" and len(parts) == 3 and parts[1] in HALF_CAR_STRUTS:
             groups["vehicle"].setdefault(parts[1], {})[parts[2]] = col
+        elif parts[0] == "vehicle" and len(parts) == 4 and parts[1] == "struts" and parts[2] in struts:
+            groups["vehicle"].setdefault(parts[2], {})[parts[3]] = col
         else:
             raise ConfigError(key, None, "a sweepable key (components.*, cylinders.*, vehicle.*, fluid.*)")
     return groups
@@ -219,10 +223,25 @@ def _network(config: Config, groups) -> Network:
     return Network(net.ports, net.nodes, tuple(branches), tuple(shunts), net.aliases)
 
 
+def _general_design(car: Vehicle, veh: dict, d: int) -> MechanicalModel:
+    """Design ``d`` of a general vehicle: body fields (``""``) and strut fields by strut name."""
+    body = {_BODY_KEYS.get(f, f): float(v[d]) for f, v in veh.get("", {}).items()}
+    struts = tuple(_replace(s, {f: float(v[d]) for f, v in veh[s.name].items()}, f"vehicle.struts.{s.name}")
+                   if s.name in veh else s for s in car.struts)
+    return vehicle_model(replace(car, body=_replace(car.body, body, "vehicle") if body else car.body,
+                                 struts=struts))
+
+
+#: configuration key of a body field -> the RigidBody field
+_BODY_KEYS = {"sprung_mass": "mass"}
+
+
 def _mechanics(config: Config, groups, nd: int) -> MechanicalModel:
     car = config.vehicle
     veh = groups["vehicle"]
-    if veh:
+    if veh and isinstance(car, Vehicle):
+        models = [_general_design(car, veh, d) for d in range(nd)]
+    elif veh:
         models = []
         for d in range(nd):
             struts = {}
@@ -232,7 +251,7 @@ def _mechanics(config: Config, groups, nd: int) -> MechanicalModel:
             body = {f: float(v[d]) for f, v in veh.get("", {}).items()}
             models.append(half_car_model(_replace(car, {**struts, **body}, "vehicle")))
     else:
-        models = [half_car_model(car)]
+        models = [vehicle_mechanics(car)]
     m0 = models[0]
 
     def stack(get):

@@ -16,7 +16,8 @@ import numpy as np
 
 from hiirs.config import Config, build_system, with_overrides
 from hiirs.energy.power import log_grid
-from hiirs.road.coherence import input_psd_matrix
+from hiirs.config.vehicle import vehicle_mechanics
+from hiirs.road.tracks import wheel_positions_psd
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.sweep.batch import build_batch
@@ -47,11 +48,12 @@ def road_input_psds(config: Config, roads, coherence: str | None, f: np.ndarray)
     Returns
     -------
     tuple of numpy.ndarray
-        ``(nfreq, 2, 2)`` each, m²/Hz.
+        ``(nfreq, r, r)`` each (``r`` road inputs), m²/Hz.
     """
     coh = coherence_model(config.road, coherence)
-    return tuple(input_psd_matrix(road_spectrum(config.road, r.road_class), coh,
-                                  kmh_to_ms(r.speed_kmh, "metrics.roads.speed_kmh"), f) for r in roads)
+    mech = vehicle_mechanics(config.vehicle)
+    return tuple(wheel_positions_psd(mech, road_spectrum(config.road, r.road_class), coh,
+                                     kmh_to_ms(r.speed_kmh, "metrics.roads.speed_kmh"), f) for r in roads)
 
 
 def design_system(config: Config, keys, row):

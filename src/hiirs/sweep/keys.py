@@ -18,6 +18,8 @@ from hiirs.config.schema import FIELDS
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
+from hiirs.config.vehicle import BODY_FIELDS, STRUT_FIELDS
+from hiirs.mechanics import Vehicle
 from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
 
 __all__ = ["SweptParameter", "sweepable_fields", "si_value", "parse_parameter", "check_keys", "int_value"]
@@ -130,11 +132,21 @@ def sweepable_fields(config: Config) -> dict[str, tuple[str, str]]:
     for cyl, _ in config.cylinders:
         for fld, ub in FIELDS["cylinder"].items():
             out[f"cylinders.{cyl}.{fld}"] = ub
-    for fld, ub in FIELDS["vehicle"].items():
-        out[f"vehicle.{fld}"] = ub
-    for strut in HALF_CAR_STRUTS:
-        for fld, ub in FIELDS["wheel"].items():
-            out[f"vehicle.{strut}.{fld}"] = ub
+    if isinstance(config.vehicle, Vehicle):
+        roles = {r for r, _ in config.vehicle.body.dofs}
+        for fld, ub in BODY_FIELDS.items():
+            if fld == "sprung_mass" or fld.removesuffix("_inertia") in roles:
+                out[f"vehicle.{fld}"] = ub
+        for strut in config.vehicle.struts:
+            for fld, ub in STRUT_FIELDS.items():
+                if fld not in ("x", "y"):  # positions move the wheels on the road: not swept
+                    out[f"vehicle.struts.{strut.name}.{fld}"] = ub
+    else:
+        for fld, ub in FIELDS["vehicle"].items():
+            out[f"vehicle.{fld}"] = ub
+        for strut in HALF_CAR_STRUTS:
+            for fld, ub in FIELDS["wheel"].items():
+                out[f"vehicle.{strut}.{fld}"] = ub
     for fld, ub in FIELDS["fluid"].items():
         out[f"fluid.{fld}"] = ub
     return out

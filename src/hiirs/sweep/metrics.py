@@ -16,17 +16,16 @@ from types import MappingProxyType
 from hiirs import outputs
 from hiirs.config import Config
 from hiirs.errors import ConfigError, ModelError
-from hiirs.mechanics import half_car_model
+from hiirs.config.vehicle import vehicle_mechanics
 
 __all__ = ["MODAL_METRICS", "POWER_METRICS", "PEAK_METRICS", "metric_catalogue", "check_metric",
            "is_modal", "is_peak"]
 
 #: Metrics of the modes of the coupled system (independent of the road).
 MODAL_METRICS = MappingProxyType({
-    "bounce_frequency_hz": "natural frequency of the bounce mode, Hz",
-    "bounce_damping_ratio": "damping ratio of the bounce mode",
-    "roll_frequency_hz": "natural frequency of the roll mode, Hz",
-    "roll_damping_ratio": "damping ratio of the roll mode",
+    f"{label}_{what}": f"{text} of the {label} mode" + (", Hz" if what == "frequency_hz" else "")
+    for label in ("bounce", "heave", "roll", "pitch", "warp")  # the half car's bounce is a full car's heave
+    for what, text in (("frequency_hz", "natural frequency"), ("damping_ratio", "damping ratio"))
 })
 #: Powers and their ratio (no index).
 POWER_METRICS = ("harvested_power", "road_power", "efficiency")
@@ -94,7 +93,7 @@ def check_metric(config: Config, name: object, key: str = "metrics.names") -> st
         base, index, stat = outputs.split_name(name)  # type: ignore[arg-type]
     except ModelError:
         raise ConfigError(key, name, hint) from None
-    mech = half_car_model(config.vehicle)
+    mech = vehicle_mechanics(config.vehicle)
     cylinders = [c for c, _ in config.cylinders]
     net = config.network
     if base in outputs.POWERS:
@@ -128,7 +127,7 @@ def metric_catalogue(config: Config) -> dict[str, str]:
         Metric name -> description with its unit; any other statistic of a catalogue
         quantity (:func:`check_metric`) is accepted too.
     """
-    mech = half_car_model(config.vehicle)
+    mech = vehicle_mechanics(config.vehicle)
     out: dict[str, str] = {}
     bodies = ["heave_acc"] + (["roll_acc"] if mech.has_role("roll") else [])
     for q in bodies:

@@ -186,11 +186,15 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
                            "pareto"})
     cfg_path = tree.get("config")
     if cfg_path is not None and (not isinstance(cfg_path, str) or not cfg_path):
-        raise ConfigError("config", cfg_path, "a path to a configuration TOML file")
+        raise ConfigError("config", cfg_path, "a path to a configuration TOML file or a preset name")
     overrides = tree.get("overrides", [])
     if not isinstance(overrides, list) or not all(isinstance(o, str) for o in overrides):
         raise ConfigError("overrides", overrides, "a list of 'key=value' strings")
-    resolved_cfg = None if cfg_path is None else str(base / cfg_path)
+    from hiirs.config import PRESETS
+
+    # a built-in preset by name, unless a file of that name sits beside the spec
+    resolved_cfg = None if cfg_path is None else (
+        cfg_path if cfg_path in PRESETS and not (base / cfg_path).exists() else str(base / cfg_path))
     if config is None:
         try:
             config = load_config(resolved_cfg, overrides)
