@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from hiirs.cli.common import load_from_args, print_json
+from hiirs.cli.common import load_from_args, print_json, region
 from hiirs.config import build_system, build_traditional
 from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
 
@@ -24,6 +24,8 @@ def register(sub, parent) -> None:
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--png", metavar="FILE", default=None,
                    help="also write the determinant map with the roots marked (Figure 6)")
+    p.add_argument("--region", type=region, default=DEFAULT_MODAL_REGION, metavar="RE_MIN,RE_MAX,IM_MIN,IM_MAX",
+                   help="search rectangle of s in 1/s (default: the modal region above)")
 
 
 def _cx(z: complex, digits: int = 3) -> str:
@@ -58,7 +60,7 @@ def _table(res) -> str:
 def run(args) -> int:
     cfg = load_from_args(args)
     system = build_system(cfg) if args.suspension == "hiirs" else build_traditional(cfg)
-    res = modal_analysis(system)
+    res = modal_analysis(system, args.region)
     if args.png:
         from hiirs.modal.figure import plot_determinant_map
 

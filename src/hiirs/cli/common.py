@@ -16,14 +16,14 @@ import sys
 import numpy as np
 
 from hiirs.config import Config, load_config
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, HiirsError
 from hiirs.output import atomic_open, check_output_path, column, current, from_config, json_default, set_current
 from hiirs.output.guards import check_memory, set_memory_limit
 from hiirs.output.provenance import SCHEMA_VERSION
 
 __all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
-           "road_class"]
+           "road_class", "region"]
 
 
 def count(text: str) -> int:
@@ -44,6 +44,29 @@ def count(text: str) -> int:
     if not np.isfinite(v) or v != int(v) or abs(v) > 1e18:
         raise argparse.ArgumentTypeError(f"expected a whole number, got {text!r}")
     return int(v)
+
+
+def region(text: str):
+    """An argparse type for a search rectangle ``RE_MIN,RE_MAX,IM_MIN,IM_MAX`` of s in 1/s.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    hiirs.modal.region.Rectangle
+    """
+    from hiirs.modal.region import Rectangle
+
+    try:
+        parts = [float(x) for x in text.split(",")]
+        if len(parts) != 4:
+            raise ValueError("four numbers")
+        return Rectangle(*parts)
+    except (ValueError, TypeError, HiirsError) as exc:
+        raise argparse.ArgumentTypeError(f"expected RE_MIN,RE_MAX,IM_MIN,IM_MAX in 1/s "
+                                         f"(e.g. -120,-0.05,1,160): {exc}") from None
 
 
 def road_class(text: str) -> str:

@@ -20,8 +20,15 @@ __all__ = ["main", "COMMANDS"]
 COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes", "cmd_sweep", "cmd_report")
 
 
+class _Parser(argparse.ArgumentParser):
+    """Usage errors as one line (``hiirs frf: error: ...``, exit code 2); ``-h`` shows the usage."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="hiirs",
         description="Frequency-domain models of hydraulically interconnected regenerative suspensions.")
     parser.add_argument("--version", action="version", version=f"hiirs {__version__}")

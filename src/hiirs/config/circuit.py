@@ -206,6 +206,9 @@ def build_circuit(tree: Mapping, built: dict, kinds: dict, fluid: Fluid,
         check_keys(ch, key, ["name", "from", "to", "segments"])
         name = string(ch, key, "name")
         a, b = _ends(ch, key, ("from", "to"), known)
+        if a == b:
+            raise ConfigError(f"{key}.to", b, f"a node other than its start {a!r} (a chain from a node "
+                                              "to itself carries no flow)")
         segs = ch.get("segments")
         if not isinstance(segs, list) or not segs:
             raise ConfigError(f"{key}.segments", segs, "a non-empty list of components")

@@ -6,12 +6,18 @@ value as written and what was expected.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable, Mapping
 
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
 __all__ = ["check_keys", "quantity", "fields", "subtable", "string", "rekey", "check_band"]
+
+
+#: magnitudes beyond which a value in this SI unit is taken for a typing error
+ABSURD = {"kg": 1e6, "kg*m**2": 1e7, "m/s": 1e5, "m": 1e4, "N/m": 1e10, "N*s/m": 1e8, "Hz": 1e6,
+          "Pa": 1e13, "kg/m**3": 1e5}
 
 
 def check_keys(table: Mapping, prefix: str, allowed: Iterable[str]) -> None:
@@ -29,8 +35,11 @@ def check_keys(table: Mapping, prefix: str, allowed: Iterable[str]) -> None:
     allowed = set(allowed)
     for k in table:
         if k not in allowed:
-            raise ConfigError(f"{prefix}.{k}" if prefix else k, table[k],
-                              f"no such key; allowed: {sorted(allowed)}")
+            close = difflib.get_close_matches(str(k), sorted(allowed), n=3, cutoff=0.6)
+            hint = (f"did you mean {' or '.join(repr(c) for c in close)}?" if close else
+                    f"allowed: {sorted(allowed)}" if len(allowed) <= 12 else
+                    f"one of {len(allowed)} keys (hiirs config show lists them)")
+            raise ConfigError(f"{prefix}.{k}" if prefix else k, table[k], f"no such key; {hint}")
 
 
 def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: str) -> float | str:
@@ -55,7 +64,9 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
     """
     key = f"{prefix}.{name}"
     if name not in table:
-        raise ConfigError(key, None, "a value" + (f" in {unit}" if unit else ""))
+        raise ConfigError(key, None, "a value" + (f" in {unit}" if unit else "")
+                          + f" (missing: add {key}, or start the file with base = \"paper\" to take "
+                            "every value you do not set from the preset)")
     value = table[name]
     if unit is None:
         options = bound.split("|")
@@ -69,6 +80,8 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
         raise ConfigError(key, value, "a non-negative value")
     if bound == "fraction" and not 0 < v <= 1:
         raise ConfigError(key, value, "a value in (0, 1]")
+    if abs(v) > ABSURD.get(unit, 1e15):
+        raise ConfigError(key, value, f"a physically plausible value (at most {ABSURD.get(unit, 1e15):g} {unit})")
     return v
 
 

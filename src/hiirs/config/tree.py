@@ -61,9 +61,15 @@ def read_toml(path: str | Path, key: str) -> dict:
         The parsed tree.
     """
     try:
-        text = Path(path).read_text("utf-8")
+        data = Path(path).read_bytes()
     except OSError as exc:
         raise ConfigError(key, str(path), f"a readable file ({exc.strerror})") from None
+    try:
+        text = data.decode("utf-8-sig")  # a byte-order mark is allowed and dropped
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise ConfigError(key, str(path), f"a UTF-8 text file (byte 0x{data[exc.start]:02x} on line {line} "
+                                          "is not UTF-8; save the file as UTF-8)") from None
     try:
         return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

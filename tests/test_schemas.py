@@ -1,0 +1,48 @@
+"""Every JSON output validates against its schema in schemas/ and carries the schema version."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+jsonschema = pytest.importorskip("jsonschema")
+
+from hiirs.cli.main import main  # noqa: E402
+
+SCHEMAS = Path(__file__).resolve().parents[1] / "schemas"
+
+
+def _check(doc: dict, name: str) -> None:
+    schema = json.loads((SCHEMAS / f"{name}.schema.json").read_text())
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.validate(doc, schema)
+    assert doc["schema_version"] == "1.0"
+
+
+@pytest.mark.parametrize("name, argv", [
+    ("road", ["road", "--road-class", "C", "--speed", "54,72", "--points", "64", "--json"]),
+    ("road", ["road", "--road-class", "C", "--speed", "54", "--points", "64", "--json", "--set",
+              "vehicle.sprung_mass=1500"]),
+    ("power", ["power", "--road-class", "C", "--speed", "54", "--points", "64", "--json"]),
+    ("modes", ["modes", "--json"]),
+])
+def test_printed_json(capsys, name, argv):
+    main(argv)
+    _check(json.loads(capsys.readouterr().out), name)
+
+
+def test_calibrate_save(tmp_path, capsys):
+    out = tmp_path / "fit.json"
+    assert main(["calibrate", "--params", "la_mean_pressure", "--max-evaluations", "3",
+                 "--save", str(out)]) == 0
+    _check(json.loads(out.read_text()), "calibrate")
+
+
+def test_results_json(tmp_path, monkeypatch):
+    import hiirs.report.steps as steps
+
+    monkeypatch.setattr(steps, "STEPS", steps.STEPS[:1])
+    assert main(["reproduce", "--quiet", "--out", str(tmp_path)]) == 0
+    _check(json.loads((tmp_path / "results.json").read_text()), "results")
