@@ -27,7 +27,6 @@ parameters is evaluated on one column and broadcast.
 from __future__ import annotations
 
 import cmath
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -228,39 +227,29 @@ class EliminationPlan:
         scalar = s.size == 1
         vals = self._element_values(s, scalar)
         e = self._initial(vals)
+        broken = False
         if scalar:
-            logpiv = 0j
             for p, cols, ups in self.program:
                 piv = e[p]
                 if piv == 0 or not cmath.isfinite(piv):
-                    logpiv = complex(math.nan, math.nan)
+                    broken = True
                     break
-                logpiv += cmath.log(piv)
                 inv = 1.0 / piv
                 fs = [e[a] * inv for a in cols]
                 for t, fi, b, fresh in ups:
                     e[t] = -fs[fi] * e[b] if fresh else e[t] - fs[fi] * e[b]
-            logpiv = np.full(s.shape, logpiv, dtype=np.complex128)
         else:
-            logpiv = np.zeros(s.shape, dtype=np.complex128)
-            prod = np.ones(s.shape, dtype=np.complex128)
             with np.errstate(all="ignore"):
-                for step, (p, cols, ups) in enumerate(self.program):
-                    piv = e[p]
-                    prod = prod * piv
-                    if step % 4 == 3:
-                        logpiv = logpiv + np.log(prod)
-                        prod = np.ones(s.shape, dtype=np.complex128)
-                    inv = 1.0 / piv
+                for p, cols, ups in self.program:
+                    inv = 1.0 / e[p]
                     fs = [e[a] * inv for a in cols]
                     for t, fi, b, fresh in ups:
                         e[t] = -fs[fi] * e[b] if fresh else e[t] - fs[fi] * e[b]
-                logpiv = logpiv + np.log(prod)
         shape = s.shape
         yp = np.zeros(shape + (self.n_ports, self.n_ports), dtype=np.complex128)
         for i, j, idx in self.port_entries:
             yp[..., i, j] = e[idx]
-        return Reduction(self, s, yp, logpiv, tuple(e), tuple(vals))
+        return Reduction(self, s, yp, tuple(e), tuple(vals), broken)
 
 
 def compile_plan(network: Network) -> EliminationPlan:

@@ -9,6 +9,9 @@ from dataclasses import dataclass
 from functools import cached_property
 from typing import TYPE_CHECKING
 
+import cmath
+import math
+
 import numpy as np
 
 from hiirs.errors import ModelError
@@ -45,9 +48,34 @@ class Reduction:
     plan: EliminationPlan
     s: np.ndarray
     port_admittance: np.ndarray
-    log_pivots: np.ndarray
     _entries: tuple
     _values: tuple
+    _broken: bool
+
+    @cached_property
+    def log_pivots(self) -> np.ndarray:
+        """``S``, complex: ``log det Y_ii``, the sum of the pivots' logarithms (formed on
+        first use; NaN where a pivot vanished or was not finite)."""
+        shape = self.s.shape
+        pivots = [self._entries[p] for p, _, _ in self.plan.program]
+        if self.s.size == 1:
+            if self._broken:
+                return np.full(shape, complex(math.nan, math.nan), dtype=np.complex128)
+            total = 0j
+            for piv in pivots:
+                total += cmath.log(piv)
+            return np.full(shape, total, dtype=np.complex128)
+        logpiv = np.zeros(shape, dtype=np.complex128)
+        prod = np.ones(shape, dtype=np.complex128)
+        with np.errstate(all="ignore"):
+            for step, piv in enumerate(pivots):
+                prod = prod * piv
+                if step % 4 == 3:  # a product of four pivots neither overflows nor underflows
+                    logpiv = logpiv + np.log(prod)
+                    prod = np.ones(shape, dtype=np.complex128)
+            logpiv = logpiv + np.log(prod)
+        logpiv.setflags(write=False)
+        return logpiv
 
     @cached_property
     def branch_parameters(self) -> np.ndarray:
@@ -96,15 +124,19 @@ class Reduction:
             p = p[..., None]
         if p.shape[nd:nd + 1] != (npt,):
             raise ModelError(f"port_pressures: shape {p.shape} does not end in ({npt},) or ({npt}, m)")
-        out = np.zeros(np.broadcast_shapes(p.shape[:-2], self.s.shape) + (plan.n_nodes, p.shape[-1]),
-                       dtype=np.complex128)
-        out[..., :npt, :] = p
+        lead = np.broadcast_shapes(p.shape[:-2], self.s.shape)
+        # node axis first while substituting: every node's block is contiguous
+        work = np.zeros((plan.n_nodes,) + lead + (p.shape[-1],), dtype=np.complex128)
+        work[:npt] = np.moveaxis(p, -2, 0)
         e = self._entries
+        tmp = np.empty(lead + (p.shape[-1],), dtype=np.complex128)
         for k, pivot, row in reversed(plan.steps):
-            acc = 0.0
+            acc = work[k]
             for j, idx in row:
-                acc = acc + np.asarray(e[idx])[..., None] * out[..., j, :]
-            out[..., k, :] = -acc / np.asarray(e[pivot])[..., None]
+                np.multiply(np.asarray(e[idx])[..., None], work[j], out=tmp)
+                acc += tmp
+            acc /= -np.asarray(e[pivot])[..., None]
+        out = np.moveaxis(work, 0, -2)
         return out[..., 0] if vec else out
 
     def branch_flows(self, node_pressures: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

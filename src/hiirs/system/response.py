@@ -39,8 +39,10 @@ class FrequencyResponse:
     dof_names, road_names, node_names, branch_names, shunt_names : tuple of str
     displacement : numpy.ndarray
         ``(nfreq,) + D + (n_dof, n_road)``.
-    node_pressure : numpy.ndarray
-        ``(nfreq,) + D + (n_node, n_road)`` in Pa/m (empty node axis without a network).
+    port_pressure : numpy.ndarray
+        ``(nfreq,) + D + (n_port, n_road)`` in Pa/m: the chamber pressures (empty port axis
+        without a network); ``node_pressure`` (every node, ports first) is formed from them
+        on first use.
     branch_inlet_flow, branch_outlet_flow : numpy.ndarray
         ``(nfreq,) + D + (n_branch, n_road)`` in m³/s per m.
     shunt_flow : numpy.ndarray
@@ -54,9 +56,16 @@ class FrequencyResponse:
     branch_names: tuple[str, ...]
     shunt_names: tuple[str, ...]
     displacement: np.ndarray
-    node_pressure: np.ndarray
+    port_pressure: np.ndarray
     aliases: tuple[tuple[str, str], ...]
     _reduction: Reduction | None
+
+    @cached_property
+    def node_pressure(self) -> np.ndarray:
+        """``(nfreq,) + D + (n_node, n_road)``: every node's pressure in Pa per m (formed on first use)."""
+        if self._reduction is None:
+            return self.port_pressure
+        return _readonly(self._reduction.node_pressures(self.port_pressure))
 
     @cached_property
     def _flows(self) -> tuple[np.ndarray, np.ndarray]:
@@ -239,8 +248,7 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     b = mech.dynamic_stiffness(sd) + ss * (np.swapaxes(w, -1, -2) @ zw)
     h = np.linalg.solve(b, forcing)
     p_port = ss * (zw @ h)
-    p_nodes = sol.node_pressures(p_port)
     return FrequencyResponse(
         _readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
         tuple(br.name for br in net.branches), tuple(sh.name for sh in net.shunts),
-        _readonly(h), _readonly(p_nodes), net.aliases, sol)
+        _readonly(h), _readonly(p_port), net.aliases, sol)
