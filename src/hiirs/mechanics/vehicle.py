@@ -217,26 +217,6 @@ class Vehicle:
         """Wheel DOFs (strut order), then the body's."""
         return tuple(s.wheel_dof for s in self.struts) + tuple(n for _, n in self.body.dofs)
 
-    def body_point_row(self, x: float, y: float) -> np.ndarray:
-        """Vertical displacement of the body point above ``(x, y)`` per DOF, shape ``(n,)``.
-
-        Parameters
-        ----------
-        x, y : float
-            Position from the centre of gravity in m (x forward, y left).
-
-        Returns
-        -------
-        numpy.ndarray
-            ``z(x, y) = z_b − y θ − x φ`` as a row over :attr:`dof_names`.
-        """
-        nw = len(self.struts)
-        row = np.zeros(nw + len(self.body.dofs))
-        coef = body_point_coefficients(x, y)
-        for k, (role, _) in enumerate(self.body.dofs):
-            row[nw + k] = coef[role]
-        return row
-
     def compression_row(self, k: int) -> np.ndarray:
         """Compression of strut ``k`` per DOF: its wheel minus the body point above it.
 
@@ -250,7 +230,11 @@ class Vehicle:
         numpy.ndarray, shape (n,)
         """
         s = self.struts[k]
-        row = -self.body_point_row(s.x, s.y)
+        nw = len(self.struts)
+        row = np.zeros(nw + len(self.body.dofs))
+        coef = body_point_coefficients(s.x, s.y)
+        for j, (role, _) in enumerate(self.body.dofs):
+            row[nw + j] = -coef[role]
         row[k] = 1.0
         return row
 
