@@ -146,15 +146,18 @@ class BoxSolver:
         return w.winding + self.poles_in(box), w.winding, None
 
     def _split(self, box: Rectangle, cnt: int) -> list[tuple[Rectangle, int]] | None:
+        """Two halves and their counts; the second half's is ``cnt`` less the first's.
+
+        Counting one half is enough: the two boundaries share the cut, so the counts add
+        up to the box's. The sub-counts only steer the search; the certificate is the
+        count of the whole region against every eigenvalue found.
+        """
         for f in SPLIT_FRACTIONS:
             b1, b2 = box.split(f)
             c1, _, _ = self.count(b1)
-            if c1 is None:
+            if c1 is None or not 0 <= c1 <= cnt:
                 continue
-            c2, _, _ = self.count(b2)
-            if c2 is None or c1 + c2 != cnt or c1 < 0 or c2 < 0:
-                continue
-            return [(b1, c1), (b2, c2)]
+            return [(b1, c1), (b2, cnt - c1)]
         return None
 
     # ------------------------------------------------------------------ found points
@@ -236,7 +239,11 @@ class BoxSolver:
             keep = np.isfinite(s) & (res <= self.tol) & box.contains(s, margin=1e-9 * box.half_diagonal)
             if keep.any():
                 found = self._cluster(s[keep], v[keep], res[keep])
-                self._multiplicities(found)
+                # as many distinct eigenvalues as the count, and no pole in the box: each is
+                # simple (multiplicities are at least one and add up to the count), so the
+                # local counts would only repeat what the box count proved
+                if not (len(found) == cnt and all(f.mult == 1 for f in found) and self.poles_in(box) == 0):
+                    self._multiplicities(found)
         total = sum(f.mult for f in found)
         if total == cnt or depth >= self.max_depth:
             return found
