@@ -134,3 +134,35 @@ def test_full_car_sweep_equals_each_design():
             np.testing.assert_allclose(got[m][d], res.rms[m.removesuffix("_rms")], rtol=1e-10, atol=0)
         power = road_mean_power(one, spec, coh, 20.0, band=band, n_freq=n)
         np.testing.assert_allclose(got["harvested_power"][d], np.sum(power.harvested), rtol=1e-10, atol=0)
+
+
+FRONT_ONLY = '''
+[[circuit.chains]]
+name = "front_a"
+from = "front_left_upper"
+to = "front_right_lower"
+segments = ["line", "check_valve", "line", "ha", "line", "motor", "line", "la", "line", "check_valve", "line"]
+
+[[circuit.chains]]
+name = "front_b"
+from = "front_right_upper"
+to = "front_left_lower"
+segments = ["line", "check_valve", "line", "ha", "line", "motor", "line", "la", "line", "check_valve", "line"]
+'''
+
+
+@pytest.mark.parametrize("body, match", [
+    ('[cylinders.middle]\nupper_area = "2e-3 m^2"\nlower_area = "1.6e-3 m^2"\nstroke = "0.1 m"\n'
+     'leakage_resistance = "1e12 Pa*s/m^3"\n', "cylinders.middle"),
+    (FRONT_ONLY, "joined to nothing"),
+    (FRONT_ONLY.replace('from = "front_left_upper"', 'from = "middle_upper"'), "from"),
+    ('[vehicle.anti_roll_bars.front]\nstruts = ["front_left", "boot"]\nstiffness = "1 kN/m"\n', "anti_roll_bars"),
+])
+def test_bad_full_car_file_is_a_one_line_error(tmp_path, capsys, body, match):
+    from hiirs.cli.main import main
+
+    path = tmp_path / "car.toml"
+    path.write_text('base = "full_car_hiirs"\n' + body, "utf-8")
+    assert main(["modes", "--config", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err and match in err
