@@ -136,6 +136,89 @@ class RoadResponse:
             out["psd"] = {k: v.tolist() for k, v in self.psd.items()}
         return out
 
+    def to_dataframe(self):
+        """The RMS value of every output with its unit (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``output`` (catalogue names), columns ``rms`` and ``unit``; ``attrs``
+            holds the speed (m/s), the band (Hz) and the road coefficient (m³).
+
+        Raises
+        ------
+        hiirs.output.frames.MissingDependencyError
+            Without pandas.
+        """
+        from hiirs.output import unit_text
+        from hiirs.output.frames import require
+
+        pd = require("pandas", "RoadResponse.to_dataframe()")
+        names = list(self.rms)
+        df = pd.DataFrame({"rms": [self.rms[n] for n in names],
+                           "unit": [unit_text(self.units[n]) for n in names]},
+                          index=pd.Index(names, name="output"))
+        df.attrs.update(speed_m_s=self.speed, band_hz=tuple(self.band), road_coefficient_m3=self.road_coefficient)
+        return df
+
+    def to_xarray(self):
+        """The PSD of every output as an :class:`xarray.Dataset` (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per output (catalogue names) over the coordinate ``frequency``
+            (Hz); each has the attributes ``units`` (its squared unit per Hz) and ``rms``
+            (over :attr:`band`, in its unit).
+
+        Raises
+        ------
+        hiirs.output.frames.MissingDependencyError
+            Without xarray.
+        """
+        from hiirs.output import unit_text
+        from hiirs.output.frames import require
+
+        xr = require("xarray", "RoadResponse.to_xarray()")
+        data = {n: ("frequency", v, {"units": f"({unit_text(self.units[n])})^2/Hz", "rms": self.rms[n]})
+                for n, v in self.psd.items()}
+        return xr.Dataset(data, coords={"frequency": ("frequency", self.f, {"units": "Hz"})},
+                          attrs={"speed_m_s": self.speed, "band_hz": list(self.band),
+                                 "road_coefficient_m3": self.road_coefficient,
+                                 "description": "one-sided PSD per Hz"})
+
+    def _repr_html_(self) -> str:
+        """Summary, RMS values with units, and a figure of the acceleration PSDs."""
+        from hiirs.output import html, unit_text
+        from hiirs.plotting import new_figure
+
+        summary = [("speed", f"{html.number(self.speed_kmh, 4)} km/h"),
+                   ("band", f"{html.number(self.band[0], 4)} .. {html.number(self.band[1], 4)} Hz"),
+                   ("road coefficient G_d(n0)", f"{html.number(self.road_coefficient)} m^3"),
+                   ("heave_acc peak", f"{html.number(self.heave_acc_peak_hz, 4)} Hz"),
+                   ("heave_acc_rms_wk", f"{html.number(self.heave_acc_rms_wk)} m/s^2")]
+        if "roll_acc" in self.rms:
+            summary += [("roll_acc peak", f"{html.number(self.roll_acc_peak_hz, 4)} Hz"),
+                        ("roll_acc_rms_we", f"{html.number(self.roll_acc_rms_we)} rad/s^2")]
+        summary += [(f"stroke_usage[{k}]", v) for k, v in self.stroke_usage.items()]
+        rms = [(n, v, unit_text(self.units[n])) for n, v in self.rms.items()]
+        parts = [html.table(summary, caption="random road response"),
+                 html.table(rms, header=("output", "RMS", "unit"), caption="RMS over the band")]
+        shown = [n for n in ("heave_acc", "roll_acc", "pitch_acc") if n in self.psd]
+        if shown and len(self.f) > 1 and np.all(self.f > 0):
+            fig = new_figure((5, 3))
+            ax = fig.add_subplot()
+            for n in shown:
+                ax.loglog(self.f, self.psd[n], label=f"{n} [({unit_text(self.units[n])})^2/Hz]")
+            ax.axvspan(*self.band, color="0.9", zorder=0)
+            ax.set_xlabel("frequency [Hz]")
+            ax.set_ylabel("PSD")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+            fig.tight_layout()
+            parts.append(html.figure(fig, "acceleration PSDs"))
+        return html.block("RoadResponse", *parts)
+
 
 def finish_response(f: NDArray, speed: float, band, peak_band, coef: float, names, units,
                     psd: NDArray, rms: NDArray, peaks: Mapping[str, tuple[float, bool]],

@@ -6,7 +6,7 @@ import sys
 import tomllib
 
 from hiirs.cli.common import load_from_args
-from hiirs.config.tree import read_preset, read_toml
+from hiirs.config.tree import leaves, read_preset, read_toml
 
 NAME = "config"
 HELP = "show the effective configuration"
@@ -22,18 +22,6 @@ def register(sub, parent) -> None:
                    help="TOML configuration (default: the built-in paper preset)")
     p.add_argument("--set", metavar="KEY=VALUE", action="append", default=[], dest="overrides",
                    help="override a configuration value (repeatable)")
-
-
-def _leaves(tree, prefix: str = "") -> dict:
-    out = {}
-    items = tree.items() if isinstance(tree, dict) else enumerate(tree)
-    for k, v in items:
-        key = f"{prefix}.{k}" if prefix else str(k)
-        if isinstance(v, dict) or (isinstance(v, list) and v and all(isinstance(x, dict) for x in v)):
-            out.update(_leaves(v, key))
-        else:
-            out[key] = v
-    return out
 
 
 def _show(v) -> str:
@@ -54,7 +42,7 @@ def diff_lines(effective: dict, preset: dict) -> list[str]:
     -------
     list of str
     """
-    a, b = _leaves(preset), _leaves(effective)
+    a, b = leaves(preset), leaves(effective)
     lines = []
     for key in sorted(set(a) | set(b)):
         if key not in b:

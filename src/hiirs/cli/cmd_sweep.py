@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hiirs.output import from_config, set_current
+from hiirs.output.frames import check_parquet
 from hiirs.output.guards import set_memory_limit
 from hiirs.sweep.runner import run_sweep
 from hiirs.sweep.spec import load_spec
@@ -33,17 +34,23 @@ def register(sub, parent) -> None:
                    help="no progress (otherwise a bar on a terminal, plain lines every 10 s elsewhere)")
     p.add_argument("--pareto", metavar="PNG", default=None, help="plot the Pareto fronts")
     p.add_argument("--keep-parts", action="store_true", help="keep the chunk files after assembling")
+    p.add_argument("--parquet", metavar="PATH", default=None,
+                   help="also write the table as Parquet (needs pyarrow: pip install 'hiirs[io]')")
 
 
 def run(args) -> int:
     set_memory_limit(args.memory_limit)
+    if args.parquet is not None:
+        check_parquet(args.parquet)  # pyarrow and the path, before anything is computed
     spec = load_spec(args.spec, config_path=args.config, overrides=tuple(args.overrides))
     set_current(from_config(spec.config, spec.overrides, config_file=spec.config_path))
     res = run_sweep(spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
                     resume=args.resume, quiet=args.quiet, pareto_png=args.pareto,
                     keep_parts=args.keep_parts)
+    if args.parquet is not None:
+        res.to_parquet(args.parquet)
     fronts = ", ".join(f"{k}: {v}" for k, v in res.pareto.items()) or "none"
     print(f"{res.n_design} designs in {res.n_chunks} chunks ({res.computed} computed, "
           f"{res.skipped} resumed, {res.backend}) in {res.seconds:.1f} s -> {res.path}; "
-          f"Pareto rows {fronts}")
+          f"Pareto rows {fronts}" + (f"; Parquet -> {args.parquet}" if args.parquet else ""))
     return 0

@@ -164,6 +164,50 @@ class Config:
         """
         return _lookup(self.cylinders, "cylinders", name)
 
+    def _rows(self) -> list[tuple[str, str, str | None]]:
+        """``(key, value as written, assumption reason or None)`` of every effective value."""
+        import tomllib
+
+        from hiirs.config.tomlout import dumps
+        from hiirs.config.tree import leaves
+
+        tree = tomllib.loads(self.toml)
+        reasons = {a.key: a.reason for a in self.assumptions}
+        out = []
+        for key, v in leaves({k: t for k, t in tree.items() if k != "assumptions"}).items():
+            text = v if isinstance(v, str) else dumps({"v": v})[4:].strip()
+            out.append((key, text, reasons.get(key)))
+        return out
+
+    def to_dataframe(self):
+        """The effective values and their assumptions as a table (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``key`` (dotted, as ``hiirs config show`` writes it), columns ``value``
+            (as written, units included) and ``assumption`` (the reason of a stated
+            assumption, missing otherwise).
+        """
+        from hiirs.output.frames import require
+
+        pd = require("pandas", "Config.to_dataframe()")
+        rows = self._rows()
+        return pd.DataFrame({"value": [v for _, v, _ in rows], "assumption": [a for _, _, a in rows]},
+                            index=pd.Index([k for k, _, _ in rows], name="key"))
+
+    def _repr_html_(self) -> str:
+        """The effective values (assumed ones marked) and the assumptions with their reasons."""
+        from hiirs.output import html
+
+        rows = self._rows()
+        values = html.table([(k, v, "assumed" if a else "") for k, v, a in rows],
+                            header=("key", "value", ""), caption=f"effective values ({len(rows)})")
+        assumed = html.table([(a.key, a.value, a.reason) for a in self.assumptions],
+                             header=("key", "value", "reason"),
+                             caption=f"assumptions ({len(self.assumptions)})")
+        return html.block(f"Config {self.name}", values, assumed)
+
 
 def _lookup(pairs: tuple[tuple[str, object], ...], table: str, name: str):
     for key, value in pairs:

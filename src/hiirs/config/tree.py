@@ -16,7 +16,7 @@ from pathlib import Path
 
 from hiirs.errors import ConfigError
 
-__all__ = ["PRESETS", "read_preset", "read_toml", "merge_trees", "apply_override"]
+__all__ = ["PRESETS", "read_preset", "read_toml", "merge_trees", "apply_override", "leaves"]
 
 PRESETS = ("paper", "full_car_hiirs", "full_car_shared_motor", "roll_plane_his", "pitch_plane_his")
 
@@ -163,4 +163,30 @@ def apply_override(tree: dict, assignment: str) -> dict:
         node[last] = value
     else:
         raise ConfigError(key, text, "a key inside a table")
+    return out
+
+
+def leaves(tree, prefix: str = "") -> dict:
+    """Every leaf of a tree by dotted key; arrays of tables are indexed (``circuit.chains.0.name``).
+
+    Parameters
+    ----------
+    tree : mapping or list
+        A configuration tree (or part of one).
+    prefix : str
+        Dotted key of ``tree``.
+
+    Returns
+    -------
+    dict
+        Dotted key -> value as written (a list of values stays one leaf).
+    """
+    out = {}
+    items = tree.items() if isinstance(tree, Mapping) else enumerate(tree)
+    for k, v in items:
+        key = f"{prefix}.{k}" if prefix else str(k)
+        if isinstance(v, Mapping) or (isinstance(v, list) and v and all(isinstance(x, Mapping) for x in v)):
+            out.update(leaves(v, key))
+        else:
+            out[key] = v
     return out

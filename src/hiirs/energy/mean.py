@@ -138,6 +138,83 @@ class PowerResult:
             "hydraulic_efficiency": _floats(self.hydraulic_efficiency),
         }
 
+    def _entries(self) -> list[tuple[str, str, object, str]]:
+        """``(group, name, value, unit)`` of every mean power (values of shape ``D``)."""
+        out = []
+        for group, arr in (("harvested", self.harvested), ("internal_resistance", self.internal),
+                           ("motor_loss", self.motor_loss)):
+            out += [(group, m, _scalar(np.asarray(arr)[..., k]), "W") for k, m in enumerate(self.motor_names)]
+        for group, arr, what in (("road_input", self.road_input, "tyre"), ("tyre_damping", self.tyre_damping, "tyre"),
+                                 ("hydraulic_input", self.hydraulic_input, "port")):
+            arr = np.asarray(arr)
+            out += [(group, f"{what} {k}", _scalar(arr[..., k]), "W") for k in range(arr.shape[-1])]
+        out.append(("suspension_damping", "total", self.suspension_damping, "W"))
+        out += [("branch", k, v, "W") for k, v in self.branch.items()]
+        out += [("shunt", k, v, "W") for k, v in self.shunt.items()]
+        out += [("category", k, v, "W") for k, v in self.categories.items()]
+        out += [("total", "harvested", self.total_harvested, "W"), ("total", "input", self.total_input, "W"),
+                ("total", "dissipated", self.total_dissipated, "W"),
+                ("efficiency", "load / road input", self.efficiency, "1"),
+                ("efficiency", "load / hydraulic input", self.hydraulic_efficiency, "1")]
+        return out
+
+    def to_dataframe(self):
+        """Every mean power as a table (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``(group, name)`` — groups ``harvested``, ``internal_resistance``,
+            ``motor_loss`` (by motor), ``road_input``, ``tyre_damping``,
+            ``hydraulic_input``, ``suspension_damping``, ``branch``, ``shunt``,
+            ``category``, ``total``, ``efficiency`` — and ``(design, group, name)`` for a
+            batch; columns ``value`` and ``unit`` (W, or 1 for an efficiency).
+
+        Raises
+        ------
+        hiirs.output.frames.MissingDependencyError
+            Without pandas.
+        """
+        from hiirs.output.frames import require
+
+        pd = require("pandas", "PowerResult.to_dataframe()")
+        entries = self._entries()
+        shape = np.shape(self.total_input)
+        if not shape:
+            idx = pd.MultiIndex.from_tuples([(g, n) for g, n, _, _ in entries], names=["group", "name"])
+            df = pd.DataFrame({"value": [float(v) for _, _, v, _ in entries],
+                               "unit": [u for _, _, _, u in entries]}, index=idx)
+        else:
+            rows = [(d, g, n, float(np.asarray(v)[d]), u) for d in np.ndindex(shape) for g, n, v, u in entries]
+            rows = [(d[0] if len(d) == 1 else d, g, n, v, u) for d, g, n, v, u in rows]
+            df = pd.DataFrame(rows, columns=["design", "group", "name", "value", "unit"]).set_index(
+                ["design", "group", "name"])
+        df.attrs["band_hz"] = tuple(self.band)
+        return df
+
+    def _repr_html_(self) -> str:
+        """Totals, efficiencies, power per motor and dissipation by kind (a bar chart for one design)."""
+        from hiirs.output import html
+
+        entries = self._entries()
+        head = [(f"{g}: {n}", v, u) for g, n, v, u in entries if g in ("total", "efficiency", "harvested")]
+        cats = [(n, v, u) for g, n, v, u in entries if g == "category"]
+        parts = [html.table([("band", f"{html.number(self.band[0], 4)} .. {html.number(self.band[1], 4)} Hz")]
+                            + head, caption="mean power"),
+                 html.table(cats, header=("dissipated in", "mean power", "unit"), caption="by kind")]
+        if not np.shape(self.total_input) and cats:
+            from hiirs.plotting import new_figure
+
+            fig = new_figure((4.5, 0.3 * len(cats) + 1.0))
+            ax = fig.add_subplot()
+            ax.barh([n for n, _, _ in cats], [float(v) for _, v, _ in cats], color="tab:orange")
+            ax.invert_yaxis()
+            ax.set_xlabel("mean power [W]")
+            ax.tick_params(labelsize=7)
+            fig.tight_layout()
+            parts.append(html.figure(fig, "dissipation by kind"))
+        return html.block("PowerResult", *parts)
+
 
 def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> PowerResult:
     """Integrate power densities over a band (trapezoidal rule, edges interpolated).

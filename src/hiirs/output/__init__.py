@@ -4,7 +4,9 @@ Every command writes through this package (``hiirs.io`` is the same API under it
 name): :mod:`hiirs.output.files` (atomic replacement of regular files only, the umask,
 ``-`` for standard output), :mod:`hiirs.output.provenance` (what every JSON, CSV, figure
 and report carries), :mod:`hiirs.output.guards` (memory estimates checked before
-allocating).
+allocating). For notebooks and the data ecosystem: :mod:`hiirs.output.html` (the one HTML
+table and inline figure behind every result's ``_repr_html_``) and
+:mod:`hiirs.output.frames` (pandas, xarray and Parquet, optional: ``pip install hiirs[io]``).
 """
 
 from hiirs.output.files import (STDOUT, OutputPathError, atomic_open, atomic_write_bytes, atomic_write_text,

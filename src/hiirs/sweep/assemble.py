@@ -20,7 +20,7 @@ from hiirs.sweep.pareto import pareto_mask, plot_fronts
 from hiirs.sweep.spec import SweepSpec
 
 __all__ = ["PARETO_COMFORT", "PARETO_ROLL", "parts_folder", "chunk_path", "prepare_parts", "read_csv",
-           "column_unit", "assemble"]
+           "read_frame", "column_unit", "assemble"]
 
 PARETO_COMFORT = "pareto_comfort_power"
 PARETO_ROLL = "pareto_roll_bounce"
@@ -113,6 +113,47 @@ def read_csv(path: str | os.PathLike, *, units: bool = False):
     if units:
         return header, values, [u for _, u in split]
     return header, values
+
+
+def read_frame(path: str | os.PathLike):
+    """A sweep CSV as a :class:`pandas.DataFrame` (needs ``pip install hiirs[io]``).
+
+    Parameters
+    ----------
+    path : path-like
+        A CSV written by a sweep.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ``design``; one column per swept key and metric (names without units),
+        Pareto flags as booleans. ``attrs["units"]`` maps each column to its unit and
+        ``attrs["provenance"]`` holds the provenance comments of the file.
+    """
+    from hiirs.output.frames import require
+
+    pd = require("pandas", "SweepResult.to_dataframe()")
+    prov: dict = {}
+    with open(path, encoding="utf-8") as fh:
+        for line in fh:
+            if not line.startswith("#"):
+                break
+            key, _, text = line[1:].strip().partition(": ")
+            try:
+                prov[key] = json.loads(text)
+            except ValueError:
+                prov[key] = text
+    header, values, units = read_csv(path, units=True)
+    df = pd.DataFrame(values, columns=header)
+    for c in header:
+        if c == "design":
+            df[c] = df[c].astype("int64")
+        elif c in (PARETO_COMFORT, PARETO_ROLL):
+            df[c] = df[c] != 0
+    df = df.set_index("design") if "design" in header else df
+    df.attrs["units"] = {c: u for c, u in zip(header, units)}
+    df.attrs["provenance"] = prov
+    return df
 
 
 def column_unit(spec: SweepSpec, name: str) -> str | None:

@@ -51,7 +51,7 @@ from hiirs.config import parse_config
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_write_text, check_output_path
 from hiirs.output.guards import check_memory
-from hiirs.sweep.assemble import assemble, chunk_path, parts_folder, prepare_parts, read_csv
+from hiirs.sweep.assemble import assemble, chunk_path, parts_folder, prepare_parts, read_csv, read_frame
 from hiirs.sweep.backends import run_dask, run_pool, run_serial
 from hiirs.sweep.designs import design_table
 from hiirs.sweep.evaluate import DEFAULT_BLOCK_POINTS, evaluate_designs
@@ -147,6 +147,41 @@ class SweepResult:
     pareto: Mapping
     seconds: float
     backend: str
+
+    def to_dataframe(self):
+        """The output table, read back from :attr:`path` (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            As :func:`hiirs.sweep.assemble.read_frame`: index ``design``, one column per
+            swept key and metric, units in ``attrs["units"]``.
+        """
+        return read_frame(self.path)
+
+    def to_parquet(self, path: str | os.PathLike) -> None:
+        """Write the output table as Parquet (atomically; needs pyarrow: ``pip install hiirs[io]``).
+
+        Parameters
+        ----------
+        path : str or path-like
+            The Parquet file; its metadata holds the units and the current provenance.
+        """
+        from hiirs.output.frames import write_parquet
+
+        df = self.to_dataframe()
+        write_parquet(df, path, units=df.attrs["units"])
+
+    def _repr_html_(self) -> str:
+        """What the run did: designs, chunks, back end, output columns and Pareto rows."""
+        from hiirs.output import html
+
+        rows = [("output", str(self.path)), ("designs", self.n_design),
+                ("chunks", f"{self.n_chunks} ({self.computed} computed, {self.skipped} resumed)"),
+                ("back end", self.backend), ("seconds", self.seconds),
+                ("columns", ", ".join(self.columns))]
+        rows += [(f"Pareto rows: {k}", v) for k, v in self.pareto.items()]
+        return html.block("SweepResult", html.table(rows, caption="sweep"))
 
 
 def _remove_parts(parts: Path) -> None:

@@ -213,6 +213,96 @@ class FrequencyResponse:
         atomic_write_text(path, "\n".join(lines) + "\n")
 
 
+    def _design_dims(self) -> tuple[str, ...]:
+        """Names of the design axes: ``()``, ``("design",)``, or ``design_0, design_1 ...``."""
+        nd = self.displacement.ndim - 3
+        return ("design",) if nd == 1 else tuple(f"design_{k}" for k in range(nd))
+
+    def to_xarray(self, *, hydraulics: bool = True):
+        """The response as an :class:`xarray.Dataset` (needs ``pip install hiirs[io]``).
+
+        Parameters
+        ----------
+        hydraulics : bool, optional
+            Also the node pressures, branch flows and shunt flows (formed on first use);
+            default True.
+
+        Returns
+        -------
+        xarray.Dataset
+            ``displacement`` with dims ``(frequency, [design,] dof, road)`` (complex, m or
+            rad per m of road input); with ``hydraulics`` also ``node_pressure`` (dim
+            ``node``, Pa/m), ``branch_inlet_flow`` and ``branch_outlet_flow`` (dim
+            ``branch``, m³/s per m) and ``shunt_flow`` (dim ``shunt``). Coordinates:
+            ``frequency`` in Hz, ``s`` in rad/s along it, the design index, the names of the
+            DOFs, roads, nodes, branches and shunts; every variable has a ``units``
+            attribute.
+
+        Raises
+        ------
+        hiirs.output.frames.MissingDependencyError
+            Without xarray.
+        """
+        from hiirs.output.frames import require
+
+        xr = require("xarray", "FrequencyResponse.to_xarray()")
+        design = self._design_dims()
+        lead = ("frequency", *design)
+        shape = self.displacement.shape[1:1 + len(design)]
+        coords = {"frequency": ("frequency", self.frequency_hz, {"units": "Hz"}),
+                  "s": ("frequency", self.s, {"units": "rad/s"}),
+                  "dof": list(self.dof_names), "road": list(self.road_names)}
+        coords.update({d: np.arange(n) for d, n in zip(design, shape)})
+        data = {"displacement": ((*lead, "dof", "road"), self.displacement,
+                                 {"units": "m/m (rad/m for a rotation)"})}
+        if hydraulics:
+            coords.update(node=list(self.node_names), branch=list(self.branch_names),
+                          shunt=list(self.shunt_names))
+            data["node_pressure"] = ((*lead, "node", "road"), self.node_pressure, {"units": "Pa/m"})
+            data["branch_inlet_flow"] = ((*lead, "branch", "road"), self.branch_inlet_flow, {"units": "m^3/s/m"})
+            data["branch_outlet_flow"] = ((*lead, "branch", "road"), self.branch_outlet_flow,
+                                          {"units": "m^3/s/m"})
+            data["shunt_flow"] = ((*lead, "shunt", "road"), self.shunt_flow, {"units": "m^3/s/m"})
+        return xr.Dataset(data, coords=coords, attrs={"description": "transfer functions per m of road input"})
+
+    def _repr_html_(self) -> str:
+        """A summary table (sizes, band, peak of each DOF) and a figure of the DOF magnitudes."""
+        from hiirs.output import html
+
+        f = self.frequency_hz
+        design = self.displacement.shape[1:self.displacement.ndim - 2]
+        rows = [("frequencies", f"{len(f)}, {html.number(f.min(), 4)} .. {html.number(f.max(), 4)} Hz"
+                 if len(f) else "0"),
+                ("designs", int(np.prod(design)) if design else 1),
+                ("degrees of freedom", ", ".join(self.dof_names)), ("road inputs", ", ".join(self.road_names)),
+                ("nodes / branches / shunts", f"{len(self.node_names)} / {len(self.branch_names)} / "
+                                              f"{len(self.shunt_names)}")]
+        first = self.displacement[(slice(None),) + (0,) * len(design)]  # design 0
+        mag = np.abs(first)
+        peaks = []
+        for k, name in enumerate(self.dof_names):
+            if len(f) and len(self.road_names):
+                i, j = np.unravel_index(np.argmax(mag[:, k, :]), mag.shape[::2])
+                peaks.append((name, self.road_names[j], float(mag[i, k, j]), float(f[i])))
+        parts = [html.table(rows, caption="frequency response"),
+                 html.table(peaks, header=("dof", "from road", "peak |H| [m/m or rad/m]", "at [Hz]"),
+                            caption="peaks" + (" (design 0)" if design else ""))]
+        if len(f) > 1 and np.all(f > 0):
+            from hiirs.plotting import new_figure
+
+            fig = new_figure((5, 3))
+            ax = fig.add_subplot()
+            for k, name in enumerate(self.dof_names):
+                ax.loglog(f, mag[:, k, 0], label=name)
+            ax.set_xlabel("frequency [Hz]")
+            ax.set_ylabel(f"|H| from {self.road_names[0]} road [m/m, rad/m]")
+            ax.grid(True, which="both", alpha=0.3)
+            ax.legend(fontsize=7)
+            fig.tight_layout()
+            parts.append(html.figure(fig, "frequency response magnitudes"))
+        return html.block("FrequencyResponse", *parts)
+
+
 def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyResponse:
     """Transfer functions ``H = B⁻¹ F`` (Eq. 43) and of every hydraulic quantity.
 
