@@ -332,5 +332,7 @@ def test_a_bad_band_is_a_config_error(low, high):
     tree["analysis"]["band_high"] = high
     with pytest.raises(ConfigError) as info:
         parse_config(tree)
-    assert info.value.key == "analysis.band_high"
-    assert info.value.value == high
+    # a complete file: both edges were written by the user, the message names both
+    assert info.value.key == "analysis.band_low .. analysis.band_high"
+    assert str(info.value) == (f"analysis.band_low .. analysis.band_high: got {low} .. {high}, "
+                               "expected band_low < band_high")

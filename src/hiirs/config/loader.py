@@ -21,7 +21,7 @@ from hiirs.config.circuit import build_circuit, build_components, leakage_branch
 from hiirs.config.model import AnalysisSettings, Assumption, Config, CylinderSpec, RoadSettings
 from hiirs.config.schema import CYLINDER_NAMES, FIELDS
 from hiirs.config.vehicle import read_traditional, read_vehicle, strut_names, traditional_mechanics, vehicle_mechanics
-from hiirs.config.tables import check_band, check_keys, fields, string, subtable
+from hiirs.config.tables import BandError, check_band, check_keys, fields, string, subtable
 from hiirs.config.tomlout import dumps
 from hiirs.config.tree import PRESETS, apply_override, merge_trees, read_preset, read_toml
 from hiirs.elements import Fluid
@@ -48,9 +48,10 @@ def with_overrides(config: Config, overrides: Iterable[str]) -> Config:
     Config
     """
     tree = tomllib.loads(config.toml)
+    overrides = tuple(overrides)
     for assignment in overrides:
         tree = apply_override(tree, assignment)
-    return parse_config(tree, source=f"{config.name} with overrides")
+    return _parse(tree, f"{config.name} with overrides", overrides, {a.key: a.reason for a in config.assumptions})
 
 
 def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -> Config:
@@ -74,16 +75,19 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
         For an unreadable file or any invalid content; the message names the key, the
         value and what was expected.
     """
+    inherited = None
     if path is None or (isinstance(path, str) and path in PRESETS and not Path(path).exists()):
         name = "paper" if path is None else path
         tree = read_preset(name)
         source = f"preset {name}"
+        inherited = tree.get("assumptions")
     else:
         tree = read_toml(path, "--config")
         source = str(path)
+    overrides = tuple(overrides)
     for assignment in overrides:
         tree = apply_override(tree, assignment)
-    return parse_config(tree, source=source)
+    return _parse(tree, source, overrides, inherited)
 
 
 def load_preset(name: str, overrides: Iterable[str] = ()) -> Config:
@@ -101,9 +105,23 @@ def load_preset(name: str, overrides: Iterable[str] = ()) -> Config:
     Config
     """
     tree = read_preset(name)
+    inherited = tree.get("assumptions")
+    overrides = tuple(overrides)
     for assignment in overrides:
         tree = apply_override(tree, assignment)
-    return parse_config(tree, source=f"preset {name}")
+    return _parse(tree, f"preset {name}", overrides, inherited)
+
+
+def _parse(tree: Mapping, source: str, overrides: tuple[str, ...], inherited) -> Config:
+    """:func:`parse_config`, an inverted band naming the band keys set by ``overrides``."""
+    try:
+        return parse_config(tree, source=source, inherited_assumptions=inherited)
+    except BandError as exc:
+        keys = {a.partition("=")[0].strip() for a in overrides}
+        changed = [k for k in exc.keys if k in keys or k.rpartition(".")[0] in keys]
+        if not changed:
+            raise
+        raise exc.with_changed(changed) from None
 
 
 # ----------------------------------------------------------------------------- parsing
@@ -131,7 +149,8 @@ def _check_chambers_joined(network, chambers, leakage: set[str]) -> None:
                               "(it is joined to nothing but its own piston leakage)")
 
 
-def _assumptions(tree: Mapping, effective: Mapping) -> tuple[Assumption, ...]:
+def _assumptions(tree: Mapping, effective: Mapping, inherited: Mapping) -> tuple[Assumption, ...]:
+    """The stated assumptions; an inherited one whose key is gone is dropped, a user's is an error."""
     table = tree.get("assumptions", {})
     if not isinstance(table, Mapping):
         raise ConfigError("assumptions", table, "a table of 'dotted.key' = 'reason'")
@@ -146,13 +165,27 @@ def _assumptions(tree: Mapping, effective: Mapping) -> tuple[Assumption, ...]:
             elif isinstance(node, Mapping) and p in node:
                 node = node[p]
             else:
-                raise ConfigError(f"assumptions.{key}", reason, "a key that exists in the configuration")
+                node = _MISSING
+                break
+        if node is _MISSING:
+            if inherited.get(key) == reason:  # the preset's (or the overridden configuration's) entry
+                continue
+            raise ConfigError(f"assumptions.{key}", reason, "a key that exists in the configuration")
         out.append(Assumption(key, node if isinstance(node, str) else dumps({"v": node})[4:].strip(), reason))
     return tuple(out)
 
 
-def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
+_MISSING = object()
+
+
+def parse_config(tree: Mapping, *, source: str = "<tree>", inherited_assumptions: Mapping | None = None) -> Config:
     """Validate a raw configuration tree and build every value.
+
+    An ``[assumptions]`` entry names a key of the configuration. One that comes from a
+    lower layer — the preset of ``base``, or ``inherited_assumptions`` — and whose key
+    is gone (an array of the preset replaced, e.g. ``[[circuit.chains]]``) is dropped,
+    from :attr:`Config.assumptions` and from the effective TOML; one written in the
+    tree's own ``[assumptions]`` that names a missing key is an error.
 
     Parameters
     ----------
@@ -160,6 +193,10 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
         As read from TOML (after overrides).
     source : str
         Where it came from, for messages.
+    inherited_assumptions : mapping, optional
+        ``key -> reason`` of the assumptions of the layer ``tree`` was made from (the
+        preset it is, or the configuration it overrides); an entry of ``tree`` equal to
+        one of them is dropped when its key is gone.
 
     Returns
     -------
@@ -173,11 +210,20 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
     """
     if not isinstance(tree, Mapping):
         raise ConfigError("<root>", tree, "a table")
+    inherited = dict(inherited_assumptions or {})
+    changed: list[str] = []
     if "base" in tree:
         base = tree["base"]
         if not isinstance(base, str) or base not in PRESETS:
             raise ConfigError("base", base, f"one of {list(PRESETS)}")
-        tree = merge_trees(read_preset(base), {k: v for k, v in tree.items() if k != "base"})
+        user = {k: v for k, v in tree.items() if k != "base"}
+        preset = read_preset(base)
+        own = user.get("assumptions", {}) if isinstance(user.get("assumptions", {}), Mapping) else {}
+        inherited.update({k: r for k, r in preset.get("assumptions", {}).items() if k not in own})
+        analysis_user = user.get("analysis", {})
+        changed = [f"analysis.{k}" for k in ("band_low", "band_high")
+                   if isinstance(analysis_user, Mapping) and k in analysis_user]
+        tree = merge_trees(preset, user)
     check_keys(tree, "", _TOP)
     meta = subtable(tree, "", "meta")
     check_keys(meta, "meta", ["name", "description"])
@@ -194,9 +240,13 @@ def parse_config(tree: Mapping, *, source: str = "<tree>") -> Config:
     _check_chambers_joined(network, chambers, {leakage_branch_name(c) for c in cylinders})
     road = RoadSettings(**fields(subtable(tree, "", "road"), "road", FIELDS["road"]))
     analysis = AnalysisSettings(**fields(subtable(tree, "", "analysis"), "analysis", FIELDS["analysis"]))
-    check_band(analysis.band_low, analysis.band_high, "analysis.band_high", tree["analysis"]["band_high"])
+    check_band(analysis.band_low, analysis.band_high, written=(tree["analysis"]["band_low"],
+                                                               tree["analysis"]["band_high"]), changed=changed)
     effective = {k: v for k, v in tree.items() if k != "base"}
-    assumptions = _assumptions(tree, effective)
+    assumptions = _assumptions(tree, effective, inherited)
+    if len(assumptions) != len(effective.get("assumptions", {})):  # entries of a lower layer dropped
+        kept = {a.key for a in assumptions}
+        effective["assumptions"] = {k: r for k, r in effective["assumptions"].items() if k in kept}
     return Config(name, vehicle, trad, fluid, tuple(cylinders.items()), tuple(built.items()),
                   network, chambers, road, analysis, assumptions, dumps(effective))
 

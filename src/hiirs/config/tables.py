@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
-__all__ = ["check_keys", "quantity", "fields", "subtable", "string", "rekey", "check_band"]
+__all__ = ["check_keys", "quantity", "fields", "subtable", "string", "rekey", "BandError", "check_band"]
 
 
 #: magnitudes beyond which a value in this SI unit is taken for a typing error
@@ -179,23 +179,79 @@ def rekey(exc: ConfigError, prefix: str, written: Mapping) -> ConfigError:
     return ConfigError(f"{prefix}.{field}", written.get(field, exc.value), exc.expected)
 
 
-def check_band(low: float, high: float, key: str, written: object = None) -> None:
+def _shown(v: float, written: object) -> str:
+    """A band edge as written, with its value in Hz when it was written otherwise."""
+    hz = f"{v:g} Hz"
+    if written is None or isinstance(written, (int, float)) or str(written).strip() == hz:
+        return hz
+    return f"{written} (= {hz})"
+
+
+class BandError(ConfigError):
+    """A frequency band whose upper edge is not above its lower edge.
+
+    The message names both keys (``analysis.band_low .. analysis.band_high: got 60 Hz
+    .. 50 Hz, expected band_low < band_high``) and, when known, the one the user changed;
+    :attr:`key` is that key, or both joined by `` .. ``.
+
+    Parameters
+    ----------
+    keys : tuple of str
+        Dotted keys of the lower and the upper edge.
+    low, high : float
+        The edges in Hz.
+    written : tuple
+        The edges as written (``None``: not written).
+    changed : iterable of str
+        The keys among ``keys`` that the user set (a ``--set`` or the user's own file
+        over a preset); empty when unknown.
+    """
+
+    def __init__(self, keys: tuple[str, str], low: float, high: float, written: tuple = (None, None),
+                 changed: Iterable[str] = ()) -> None:
+        self.keys, self.low, self.high, self.written = tuple(keys), low, high, tuple(written)
+        self.changed = tuple(k for k in keys if k in set(changed))
+        both = f"{keys[0]} .. {keys[1]}"
+        value = f"{_shown(low, written[0])} .. {_shown(high, written[1])}"
+        expected = f"{keys[0].rsplit('.', 1)[-1]} < {keys[1].rsplit('.', 1)[-1]}"
+        super().__init__(self.changed[0] if len(self.changed) == 1 else both, value, expected)
+        hint = f" (you set {' and '.join(self.changed)})" if self.changed else ""
+        self.args = (f"{both}: got {value}, expected {expected}{hint}",)
+
+    def with_changed(self, changed: Iterable[str]) -> "BandError":
+        """The same error, naming also ``changed`` among the keys the user set.
+
+        Parameters
+        ----------
+        changed : iterable of str
+            Further keys the user set.
+
+        Returns
+        -------
+        BandError
+        """
+        return BandError(self.keys, self.low, self.high, self.written, (*self.changed, *changed))
+
+
+def check_band(low: float, high: float, keys: tuple[str, str] = ("analysis.band_low", "analysis.band_high"),
+               written: tuple = (None, None), changed: Iterable[str] = ()) -> None:
     """Reject a frequency band whose upper edge is not above its lower edge.
 
     Parameters
     ----------
     low, high : float
         Band edges in Hz.
-    key : str
-        Dotted key of the upper edge, for the message (``"analysis.band_high"``).
-    written : object, optional
-        The upper edge as written (``high`` when omitted).
+    keys : tuple of str
+        Dotted keys of the lower and the upper edge, both named in the message.
+    written : tuple, optional
+        The edges as written (their values in Hz when omitted).
+    changed : iterable of str, optional
+        The keys the user set, named in the message when known.
 
     Raises
     ------
-    ConfigError
+    BandError
         If ``high <= low`` (or either is NaN).
     """
     if not high > low:
-        raise ConfigError(key, high if written is None else written,
-                          f"a frequency above the lower band edge ({low:g} Hz)")
+        raise BandError(keys, low, high, written, changed)

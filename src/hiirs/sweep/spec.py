@@ -21,6 +21,7 @@ from types import MappingProxyType
 from hiirs.analysis.road_transfer import PEAK_BAND
 from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
+from hiirs.config.tables import check_band
 from hiirs.errors import ConfigError
 from hiirs.sweep.keys import SweptParameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
 from hiirs.sweep.metrics import check_metric, is_modal, is_peak
@@ -248,8 +249,9 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         lo = si_value("metrics.band_low", met["band_low"], "Hz", "positive")
     if "band_high" in met:
         hi = si_value("metrics.band_high", met["band_high"], "Hz", "positive")
-    if not hi > lo:
-        raise ConfigError("metrics.band_high", hi, f"a frequency above the band's low end {lo} Hz")
+    band_keys = tuple(f"metrics.{k}" if k in met else f"analysis.{k}" for k in ("band_low", "band_high"))
+    check_band(lo, hi, band_keys, (met.get("band_low"), met.get("band_high")),
+               changed=[k for k in band_keys if k.startswith("metrics.")])
     if any(is_peak(m) for m in names) and not (lo <= PEAK_BAND[0] and hi >= PEAK_BAND[1]):
         raise ConfigError("metrics.band_low", lo, f"a band covering {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz "
                           "for the peak metrics")
