@@ -74,3 +74,54 @@ def test_json_target_combines_modes_and_power(tmp_path):
 def test_parameter_overrides_length_mismatch():
     with pytest.raises(ConfigError, match=r"parameters: got \(1.0, 2.0\), expected one value per parameter \(1\)"):
         parameter_overrides((parameter("line_length"),), (1.0, 2.0))
+
+
+# ----------------------------------------------------------------------------- tornado chart
+
+def _sensitivity_result():
+    from hiirs.calibration.parameters import PARAMETERS
+    from hiirs.calibration.sensitivity import METRICS, SensitivityResult
+
+    base = {k: 1.0 + i for i, k in enumerate(METRICS)}
+    base["roll_damping_ratio"] = None  # a mode not found at the base configuration
+    params = PARAMETERS[:3]
+    low = tuple({k: (None if v is None else v * (1 - 0.1 * (j + 1))) for k, v in base.items()} for j in range(3))
+    high = tuple({k: (None if v is None else v * (1 + 0.05 * (j + 1))) for k, v in base.items()}
+                 for j in range(3))
+    low[0]["bounce_frequency_hz"] = None  # the bounce mode lost at one end
+    return SensitivityResult(base, params, low, high)
+
+
+def test_tornado_panels_have_unit_labels_and_no_mode_text_on_power():
+    import sys
+
+    from matplotlib.text import Text
+
+    from hiirs.calibration.sensitivity import METRICS, MODE_METRICS, tornado_figure
+
+    fig = tornado_figure(_sensitivity_result())
+    axes = fig.axes
+    assert len(axes) == len(METRICS)
+    for ax, (k, (label, unit)) in zip(axes, METRICS.items()):
+        xlabel = ax.get_xlabel()
+        assert label in xlabel and (f"[{unit}]" in xlabel)
+        texts = " ".join(t.get_text() for t in ax.findobj(Text))
+        if k in MODE_METRICS:
+            assert "mode not found" in ax.get_title()
+        else:
+            assert "mode not found" not in texts
+    power = axes[list(METRICS).index("harvested_power")]
+    assert power.get_xlabel() == "change of harvested power, C 108 km/h from base [W]"
+    assert "base 7 W" in power.get_title()
+    bars = [p.get_width() for p in power.patches]
+    np.testing.assert_allclose(sorted(bars), sorted([-0.7, -1.4, -2.1, 0.35, 0.7, 1.05]), rtol=1e-12, atol=1e-12)
+    assert "not found" in axes[list(METRICS).index("roll_damping_ratio")].get_title()
+    pyplot = sys.modules.get("matplotlib.pyplot")
+    assert pyplot is None or pyplot.get_fignums() == []
+    assert fig.canvas.manager is None  # not a pyplot figure
+
+
+def test_tornado_png_is_a_png():
+    from hiirs.calibration.sensitivity import tornado_png
+
+    assert tornado_png(_sensitivity_result()).startswith(b"\x89PNG\r\n\x1a\n")

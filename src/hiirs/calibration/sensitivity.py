@@ -14,16 +14,16 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import matplotlib.pyplot as plt
 import numpy as np
 
 from hiirs import paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
-from hiirs.plotting import figure_png
+from hiirs.plotting import figure_png, subplots
 from hiirs.road.speed import kmh_to_ms
 
-__all__ = ["METRICS", "headline_metrics", "SensitivityResult", "sensitivity", "tornado_png"]
+__all__ = ["METRICS", "MODE_METRICS", "headline_metrics", "SensitivityResult", "sensitivity", "tornado_figure",
+           "tornado_png"]
 
 #: name -> (label, unit)
 METRICS = {
@@ -35,6 +35,10 @@ METRICS = {
     "roll_acc_rms_reduction": ("RMS roll reduction vs traditional, B 72 km/h", "1"),
     "harvested_power": ("harvested power, C 108 km/h", "W"),
 }
+
+#: the metrics of a mode (``None`` when the mode is not found)
+MODE_METRICS = frozenset({"bounce_frequency_hz", "bounce_damping_ratio", "roll_frequency_hz",
+                          "roll_damping_ratio"})
 
 
 def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -> dict[str, float]:
@@ -135,8 +139,54 @@ def sensitivity(base: Config, *, parameters: tuple[Parameter, ...] = PARAMETERS,
     return SensitivityResult(base_metrics, tuple(parameters), tuple(lows), tuple(highs))
 
 
+def _unit(unit: str) -> str:
+    return "[1]" if unit in ("", "1") else f"[{unit}]"
+
+
+def tornado_figure(result: SensitivityResult):
+    """Tornado chart: change of each metric from its base value at each parameter's range ends.
+
+    One panel per metric of :data:`METRICS`, its x axis labelled with the metric's unit;
+    the parameters are sorted by their largest effect. A panel of a mode metric
+    (:data:`MODE_METRICS`) says that a missing bar is a mode not found; no other panel
+    does. Drawn without pyplot (:func:`hiirs.plotting.subplots`).
+
+    Parameters
+    ----------
+    result : SensitivityResult
+        Base, low-end and high-end metrics of every parameter.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    keys = list(METRICS)
+    fig, axes = subplots(len(keys), 1, figsize=(8, 2.1 * len(keys)), squeeze=False)
+    names = [p.name for p in result.parameters]
+    y = np.arange(len(names))
+    for ax, k in zip(axes[:, 0], keys):
+        b = np.nan if result.base[k] is None else result.base[k]
+        lo = np.array([np.nan if d[k] is None else d[k] for d in result.low], dtype=float) - b
+        hi = np.array([np.nan if d[k] is None else d[k] for d in result.high], dtype=float) - b
+        order = np.argsort(-np.nan_to_num(np.maximum(abs(lo), abs(hi))))
+        ax.barh(y, lo[order], color="tab:blue", label="at low end")
+        ax.barh(y, hi[order], color="tab:orange", alpha=0.7, label="at high end")
+        ax.set_yticks(y, [names[i] for i in order], fontsize=7)
+        ax.axvline(0, color="k", lw=0.8)
+        label, unit = METRICS[k]
+        shown = "not found" if result.base[k] is None else f"{b:.4g}" + ("" if unit in ("", "1") else f" {unit}")
+        note = "; missing bar: mode not found" if k in MODE_METRICS else ""
+        ax.set_title(f"{label} (base {shown}{note})", fontsize=9)
+        ax.set_xlabel(f"change of {label} from base {_unit(unit)}", fontsize=8)
+        ax.invert_yaxis()
+        ax.tick_params(axis="x", labelsize=7)
+    axes[0, 0].legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
 def tornado_png(result: SensitivityResult) -> bytes:
-    """Tornado chart: change of each metric (relative to base) at each parameter's range ends.
+    """The tornado chart of :func:`tornado_figure` as PNG.
 
     Parameters
     ----------
@@ -148,24 +198,4 @@ def tornado_png(result: SensitivityResult) -> bytes:
     bytes
         PNG image, one panel per metric (a mode that was not found gives no bar).
     """
-    keys = list(METRICS)
-    fig, axes = plt.subplots(len(keys), 1, figsize=(8, 2.0 * len(keys)))
-    names = [p.name for p in result.parameters]
-    y = np.arange(len(names))
-    for ax, k in zip(axes, keys):
-        b = np.nan if result.base[k] is None else result.base[k]
-        lo = np.array([np.nan if d[k] is None else d[k] for d in result.low]) - b
-        hi = np.array([np.nan if d[k] is None else d[k] for d in result.high]) - b
-        order = np.argsort(-np.nan_to_num(np.maximum(abs(lo), abs(hi))))
-        ax.barh(y, lo[order], color="tab:blue", label="at low end")
-        ax.barh(y, hi[order], color="tab:orange", alpha=0.7, label="at high end")
-        ax.set_yticks(y, [names[i] for i in order], fontsize=7)
-        ax.axvline(0, color="k", lw=0.8)
-        label, unit = METRICS[k]
-        ax.set_title(f"{label} (base {b:.4g} {unit if unit != '1' else ''}; missing bar: mode not found)",
-                     fontsize=9)
-        ax.invert_yaxis()
-        ax.tick_params(axis="x", labelsize=7)
-    axes[0].legend(fontsize=7, loc="lower right")
-    fig.tight_layout()
-    return figure_png(fig)
+    return figure_png(tornado_figure(result))
