@@ -19,6 +19,7 @@ class.
 """
 
 from hiirs.elements.accumulator import Accumulator, Compliance
+from hiirs.elements.check_valve import CheckValve
 from hiirs.elements.base import SeriesElement, ShuntElement, as_s, shunt_transfer
 from hiirs.elements.fluid import Fluid
 from hiirs.elements.motor import MotorGenerator
@@ -29,7 +30,7 @@ from hiirs.elements.resistance import Leakage, Resistance
 
 #: configuration type name -> element class (the one list of element types)
 ELEMENT_TYPES = {cls.TYPE.name: cls for cls in (Pipeline, Resistance, Leakage, Accumulator,
-                                                 Compliance, MotorGenerator)}
+                                                 Compliance, MotorGenerator, CheckValve)}
 
 
 def element_type(element: object) -> ElementType:

@@ -1,0 +1,223 @@
+"""What a time-domain law is: states, terminal flows, node capacitance, and its linearisation.
+
+A law describes one network element in the time domain. It has ``n_terminals`` (2 for
+a series element: inlet, outlet; 1 for a shunt) and ``n_states`` internal states ``x``.
+Given the pressures ``p`` of its terminal nodes it gives
+
+* the flows ``q`` each terminal node sends into the element (``[Q_in, −Q_out]`` for a
+  series element, the drawn flow for a shunt; the sign convention of
+  :func:`hiirs.network.plan.admittance_parameters`), and
+* the state derivatives ``ẋ``;
+
+and it adds the lumped capacitance ``capacitance[j]`` (m³/Pa) to the node of terminal
+``j`` (a line's end volumes, a compliance): the simulator owns the node pressures.
+
+Linearised at its operating point ``(p0, x0)`` a law has the admittance matrix
+(:func:`law_admittance`)
+
+``Y(s) = ∂q/∂p + ∂q/∂x (sI − ∂ẋ/∂x)⁻¹ ∂ẋ/∂p + s diag(capacitance)``,
+
+which must equal the admittance parameters of the element's ``transfer(s)`` (series) or
+its ``admittance(s)`` (shunt): the test that the frequency-domain model is the
+linearisation of the time-domain law.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+import numpy as np
+
+from hiirs.elements.base import as_s
+from hiirs.errors import ModelError
+
+__all__ = ["Law", "LinearLaw", "StateLimit", "law_admittance", "readonly"]
+
+
+def readonly(a: object, dtype: type = np.float64) -> np.ndarray:
+    """A read-only contiguous copy of ``a``.
+
+    Parameters
+    ----------
+    a : array_like
+        Values.
+    dtype : type
+        Element type of the copy.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    arr = np.array(a, dtype=dtype, copy=True)
+    arr.setflags(write=False)
+    return arr
+
+
+@dataclass(frozen=True)
+class StateLimit:
+    """A bound a state must respect (the simulator stops with ``ModelError`` beyond it).
+
+    Parameters
+    ----------
+    state : int
+        Index of the state within the law.
+    low, high : float
+        The admissible open interval.
+    message_low, message_high : str
+        What happened when the state leaves it below / above.
+    """
+
+    state: int
+    low: float
+    high: float
+    message_low: str
+    message_high: str
+
+
+class Law(Protocol):
+    """The interface of a time-domain law (see the module docstring)."""
+
+    n_terminals: int
+    n_states: int
+    capacitance: np.ndarray
+    p0: np.ndarray
+    x0: np.ndarray
+    is_linear: bool
+    limits: tuple[StateLimit, ...]
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Terminal flows ``q`` and ``ẋ`` for terminal pressures ``p`` and states ``x``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(n_terminals,)`` in Pa.
+        x : numpy.ndarray
+            ``(n_states,)``.
+        """
+        ...
+
+    def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(∂q/∂p, ∂q/∂x, ∂ẋ/∂p, ∂ẋ/∂x)`` at ``(p, x)``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(n_terminals,)`` in Pa.
+        x : numpy.ndarray
+            ``(n_states,)``.
+        """
+        ...
+
+
+@dataclass(frozen=True, eq=False)
+class LinearLaw:
+    """A linear law ``ẋ = A x + B p``, ``q = C x + D p`` (deviations from the operating point).
+
+    Parameters
+    ----------
+    a, b, c, d : array_like
+        ``(n_x, n_x)``, ``(n_x, n_t)``, ``(n_t, n_x)``, ``(n_t, n_t)``.
+    capacitance : array_like
+        ``(n_t,)`` capacitance added to each terminal's node, m³/Pa.
+    x0 : array_like
+        ``(n_x,)`` states at the operating point (``A x0 = 0`` need not hold: the law
+        is written for the deviation ``x − x0``).
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    capacitance: np.ndarray
+    x0: np.ndarray
+
+    is_linear = True
+    limits: tuple[StateLimit, ...] = ()
+
+    def __post_init__(self) -> None:
+        nt = np.asarray(self.d).shape[0]
+        nx = np.asarray(self.x0).size
+        shapes = {"a": (nx, nx), "b": (nx, nt), "c": (nt, nx), "d": (nt, nt), "capacitance": (nt,)}
+        for name, shape in shapes.items():
+            arr = np.asarray(getattr(self, name), dtype=np.float64)
+            if arr.size != int(np.prod(shape)):
+                raise ModelError(f"linear law: {name} of shape {arr.shape}, expected {shape}")
+            object.__setattr__(self, name, readonly(arr.reshape(shape)))
+        object.__setattr__(self, "x0", readonly(np.asarray(self.x0, dtype=np.float64).reshape(nx)))
+
+    @property
+    def n_terminals(self) -> int:
+        """Number of terminal nodes."""
+        return self.d.shape[0]
+
+    @property
+    def n_states(self) -> int:
+        """Number of internal states."""
+        return self.x0.size
+
+    @property
+    def p0(self) -> np.ndarray:
+        """Terminal pressures of the operating point (zero: the law acts on deviations)."""
+        return np.zeros(self.n_terminals)
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Terminal flows and state derivatives.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(n_terminals,)`` terminal pressures (deviations), Pa.
+        x : numpy.ndarray
+            ``(n_states,)`` states.
+
+        Returns
+        -------
+        q, xdot : numpy.ndarray
+        """
+        dx = np.asarray(x) - self.x0
+        return self.c @ dx + self.d @ p, self.a @ dx + self.b @ p
+
+    def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The constant matrices ``(D, C, B, A)``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            Terminal pressures (unused).
+        x : numpy.ndarray
+            States (unused).
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(∂q/∂p, ∂q/∂x, ∂ẋ/∂p, ∂ẋ/∂x)``.
+        """
+        return self.d, self.c, self.b, self.a
+
+
+def law_admittance(law: Law, s: np.ndarray) -> np.ndarray:
+    """The admittance matrix of a law linearised at its operating point, ``s.shape + (n_t, n_t)``.
+
+    Parameters
+    ----------
+    law : Law
+        Any law (linear or not; a nonlinear one is linearised at ``(p0, x0)``).
+    s : array_like
+        Laplace variable in rad/s (complex), any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex; for a series element ``[[y_ii, y_io], [y_oi, y_oo]]`` as
+        :func:`hiirs.network.plan.admittance_parameters`, for a shunt ``(1, 1)``.
+    """
+    s = as_s(s)
+    dq_dp, dq_dx, dx_dp, dx_dx = (np.asarray(m, dtype=np.float64) for m in law.jacobian(law.p0, law.x0))
+    y = np.broadcast_to(dq_dp, s.shape + dq_dp.shape).astype(np.complex128)
+    if law.n_states:
+        eye = np.eye(law.n_states)
+        resolvent = np.linalg.solve(s[..., None, None] * eye - dx_dx, np.broadcast_to(dx_dp, s.shape + dx_dp.shape))
+        y = y + dq_dx @ resolvent
+    return y + s[..., None, None] * np.diag(law.capacitance)

@@ -1,0 +1,208 @@
+"""Time-domain laws of the shunts: the gas accumulator behind its valve, the compliance.
+
+**Accumulator.** The oil volume ``V`` in the accumulator is the state. The gas, charged
+to ``p_p`` in ``V_p``, reaches the operating pressure ``p̄`` slowly (isothermally): it
+then occupies ``V̄_g = p_p V_p / p̄`` and the oil ``V̄ = V_p − V̄_g``. About that state it
+compresses polytropically,
+
+``p_g(V) = p̄ (V̄_g / (V_p − V))^γ``,    ``V̇ = q = (p − p_g(V)) / R_v``,
+
+so that ``dp_g/dV = γ p̄ / V̄_g = 1/C`` with ``C = p_p V_p / (γ p̄²)``: linearised, the shunt
+admittance is ``s C / (1 + s R_v C)``, the element's ``admittance(s)``. (Charging
+polytropically from the pre-charge, ``p V^γ = p_p V_p^γ``, would give
+``C = V_p (p_p/p̄)^{1/γ} / (γ p̄)``, which is the frequency model's only for γ = 1.)
+The accumulator *empties* when ``V`` reaches 0 (the node pressure has fallen to the
+gas pressure with no oil left) and *bottoms* when the gas volume ``V_p − V`` falls to
+``BOTTOM_FRACTION · V_p``; the simulator stops with a :class:`~hiirs.errors.ModelError`
+naming the element.
+
+The linear law uses the same state with ``p_g = (V − V̄)/C`` (pressures are deviations).
+
+**Compliance.** ``Y = s V/β``: a capacitance ``V/β`` added to its node, no state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.errors import ModelError
+from hiirs.timedomain.base import LinearLaw, StateLimit, readonly
+
+__all__ = ["GasAccumulatorLaw", "accumulator_law", "compliance_law", "BOTTOM_FRACTION"]
+
+#: gas volume (fraction of V_p) at which an accumulator counts as bottomed
+BOTTOM_FRACTION = 1e-3
+
+
+def _scalar(element: object) -> None:
+    if any(np.ndim(getattr(element, f.name)) for f in type(element).TYPE.fields if f.unit is not None):
+        raise ModelError("a time-domain law needs scalar element fields (no design axis)")
+
+
+@dataclass(frozen=True, eq=False)
+class GasAccumulatorLaw:
+    """Polytropic gas accumulator behind a linear valve (state: the oil volume).
+
+    Parameters
+    ----------
+    pressure : float
+        Operating pressure ``p̄`` (absolute), Pa, at least the pre-charge.
+    precharge_pressure, precharge_volume, polytropic_index, valve_resistance : float
+        The element's ``p_p`` (Pa), ``V_p`` (m³), γ and ``R_v`` (Pa·s/m³, > 0).
+    name : str
+        For error messages.
+    """
+
+    pressure: float
+    precharge_pressure: float
+    precharge_volume: float
+    polytropic_index: float
+    valve_resistance: float
+    name: str
+
+    is_linear = False
+    n_terminals = 1
+    n_states = 1
+
+    @property
+    def gas_volume(self) -> float:
+        """``V̄_g = p_p V_p / p̄`` in m³."""
+        return self.precharge_pressure * self.precharge_volume / self.pressure
+
+    @property
+    def capacitance(self) -> np.ndarray:
+        """No volume at the node itself (the gas is behind the valve)."""
+        return readonly(np.zeros(1))
+
+    @property
+    def p0(self) -> np.ndarray:
+        """``[p̄]``."""
+        return readonly([self.pressure])
+
+    @property
+    def x0(self) -> np.ndarray:
+        """``[V̄]``, the oil volume at the operating point."""
+        return readonly([self.precharge_volume - self.gas_volume])
+
+    @property
+    def limits(self) -> tuple[StateLimit, ...]:
+        """Empty at ``V = 0``, bottomed at ``V = (1 − BOTTOM_FRACTION) V_p``."""
+        return (StateLimit(0, 0.0, (1.0 - BOTTOM_FRACTION) * self.precharge_volume,
+                           f"accumulator {self.name!r} emptied (no oil left)",
+                           f"accumulator {self.name!r} bottomed (gas volume below "
+                           f"{BOTTOM_FRACTION:g} of its pre-charge volume)"),)
+
+    def gas_pressure(self, volume: np.ndarray) -> np.ndarray:
+        """``p_g(V)`` in Pa.
+
+        Parameters
+        ----------
+        volume : array_like
+            Oil volume in m³.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        gas = self.precharge_volume - np.asarray(volume, dtype=np.float64)
+        return self.pressure * (self.gas_volume / gas) ** self.polytropic_index
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Drawn flow and ``V̇``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(1,)`` node pressure, Pa (absolute).
+        x : numpy.ndarray
+            ``(1,)`` oil volume, m³.
+
+        Returns
+        -------
+        q, xdot : numpy.ndarray
+        """
+        q = (p[0] - float(self.gas_pressure(x[0]))) / self.valve_resistance
+        return np.array([q]), np.array([q])
+
+    def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Derivatives of the drawn flow and ``V̇``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(1,)`` Pa.
+        x : numpy.ndarray
+            ``(1,)`` m³.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+        """
+        slope = self.polytropic_index * float(self.gas_pressure(x[0])) / (self.precharge_volume - x[0])
+        g = 1.0 / self.valve_resistance
+        return np.array([[g]]), np.array([[-g * slope]]), np.array([[g]]), np.array([[-g * slope]])
+
+
+def accumulator_law(element: object, linear: bool, pressure: float | None, name: str = "accumulator"):
+    """The accumulator's law: linearised about its mean pressure, or the polytropic gas law.
+
+    Parameters
+    ----------
+    element : Accumulator
+        Scalar fields, ``valve_resistance > 0``.
+    linear : bool
+        True: ``p_g = (V − V̄)/C`` about ``mean_pressure`` (deviations).
+    pressure : float or None
+        Operating pressure of the nonlinear law (``None``: the element's ``mean_pressure``).
+    name : str
+        Element name for messages.
+
+    Returns
+    -------
+    LinearLaw or GasAccumulatorLaw
+
+    Raises
+    ------
+    ModelError
+        For a valve of zero resistance (the gas pressure would be algebraic), or an
+        operating pressure below the pre-charge (the accumulator would be empty).
+    """
+    _scalar(element)
+    if not element.valve_resistance > 0:
+        raise ModelError(f"accumulator {name!r}: the time-domain law needs a valve resistance > 0")
+    p_bar = float(element.mean_pressure if (linear or pressure is None) else pressure)
+    if p_bar < element.precharge_pressure:
+        raise ModelError(f"accumulator {name!r}: operating pressure {p_bar!r} Pa below its pre-charge "
+                         f"{element.precharge_pressure!r} Pa: it would start empty")
+    law = GasAccumulatorLaw(p_bar, float(element.precharge_pressure), float(element.precharge_volume),
+                            float(element.polytropic_index), float(element.valve_resistance), name)
+    if not linear:
+        return law
+    c = element.capacitance
+    g = 1.0 / element.valve_resistance
+    return LinearLaw([[-g / c]], [[g]], [[-g / c]], [[g]], [0.0], law.x0)
+
+
+def compliance_law(element: object, linear: bool, pressure: float | None, name: str = "compliance") -> LinearLaw:
+    """A capacitance ``V/β`` at the node.
+
+    Parameters
+    ----------
+    element : Compliance
+        Scalar fields.
+    linear : bool
+        Unused (the law is linear).
+    pressure : float or None
+        Unused.
+    name : str
+        Unused.
+
+    Returns
+    -------
+    LinearLaw
+    """
+    _scalar(element)
+    return LinearLaw(np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), [[0.0]],
+                     [element.volume / element.bulk_modulus], np.zeros(0))

@@ -1,0 +1,148 @@
+"""Time-domain laws of the resistive elements: resistance, leakage and the check valve.
+
+``Resistance`` and ``Leakage``: ``q = Δp / R`` (linear, no state). ``CheckValve``: the
+regularised one-way law of :class:`hiirs.elements.CheckValve` (``q(Δp)``, no state);
+linearised about ``Δp̄`` it is the resistance ``1/g(Δp̄)`` of the element's
+``transfer(s)``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.errors import ModelError
+from hiirs.timedomain.base import LinearLaw, StateLimit, readonly
+
+__all__ = ["CheckValveLaw", "conductance_law", "resistance_law", "check_valve_law"]
+
+
+def conductance_law(conductance: float) -> LinearLaw:
+    """A linear conductance between two terminals, ``q = g (p_in − p_out)``.
+
+    Parameters
+    ----------
+    conductance : float
+        ``g`` in m³/(s·Pa).
+
+    Returns
+    -------
+    LinearLaw
+        Without states.
+    """
+    g = float(conductance)
+    return LinearLaw(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)),
+                     g * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros(2), np.zeros(0))
+
+
+def resistance_law(element: object, linear: bool, pressure: float | None) -> LinearLaw:
+    """``q = Δp / R`` for a ``resistance`` or ``leakage`` element.
+
+    Parameters
+    ----------
+    element : Resistance or Leakage
+        The element (scalar ``resistance``).
+    linear : bool
+        Unused: the law is linear.
+    pressure : float or None
+        Unused.
+
+    Returns
+    -------
+    LinearLaw
+    """
+    if np.ndim(element.resistance):
+        raise ModelError("a time-domain law needs scalar element fields (no design axis)")
+    return conductance_law(1.0 / element.resistance)
+
+
+@dataclass(frozen=True, eq=False)
+class CheckValveLaw:
+    """The regularised one-way law ``q(Δp)`` of a :class:`~hiirs.elements.CheckValve`.
+
+    Parameters
+    ----------
+    valve : CheckValve
+        The element (scalar fields).
+    """
+
+    valve: object
+
+    is_linear = False
+    n_terminals = 2
+    n_states = 0
+    limits: tuple[StateLimit, ...] = ()
+
+    @property
+    def capacitance(self) -> np.ndarray:
+        """No volume: zeros."""
+        return readonly(np.zeros(2))
+
+    @property
+    def p0(self) -> np.ndarray:
+        """Operating point ``[Δp̄, 0]``."""
+        return readonly([float(self.valve.operating_pressure_drop), 0.0])
+
+    @property
+    def x0(self) -> np.ndarray:
+        """No states."""
+        return readonly(np.zeros(0))
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Flows ``[q, −q]`` for terminal pressures ``p``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2,)`` inlet and outlet pressure, Pa.
+        x : numpy.ndarray
+            Empty.
+
+        Returns
+        -------
+        q, xdot : numpy.ndarray
+        """
+        q = float(self.valve.flow(p[0] - p[1]))
+        return np.array([q, -q]), np.zeros(0)
+
+    def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``∂q/∂p = g [[1, −1], [−1, 1]]`` with ``g = dq/dΔp``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2,)`` Pa.
+        x : numpy.ndarray
+            Empty.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+        """
+        g = float(self.valve.conductance(p[0] - p[1]))
+        return (g * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 0)), np.zeros((0, 2)),
+                np.zeros((0, 0)))
+
+
+def check_valve_law(element: object, linear: bool, pressure: float | None) -> LinearLaw | CheckValveLaw:
+    """The check valve's law: its linearisation at ``Δp̄`` (``linear``) or the one-way law.
+
+    Parameters
+    ----------
+    element : CheckValve
+        Scalar fields.
+    linear : bool
+        True: the conductance at the operating point (acting on deviations).
+    pressure : float or None
+        Unused.
+
+    Returns
+    -------
+    LinearLaw or CheckValveLaw
+    """
+    if any(np.ndim(getattr(element, f.name)) for f in type(element).TYPE.fields if f.unit is not None):
+        raise ModelError("a time-domain law needs scalar element fields (no design axis)")
+    if linear:
+        return conductance_law(float(element.conductance(element.operating_pressure_drop)))
+    return CheckValveLaw(element)

@@ -1,0 +1,174 @@
+"""Time-domain laws: their linearisation is each element's transfer / admittance."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hiirs.config import load_config
+from hiirs.elements import ELEMENT_TYPES, Accumulator, CheckValve, Compliance, Fluid, MotorGenerator
+from hiirs.errors import ModelError
+from hiirs.network.plan import admittance_parameters
+from hiirs.timedomain import LAWS, LawOptions, LineModel, law_admittance, time_domain_law
+from hiirs.timedomain.storage import BOTTOM_FRACTION
+
+CFG = load_config()
+FLUID = CFG.component("line").fluid
+S = 2j * np.pi * np.geomspace(0.01, 1e3, 60)
+S_COMPLEX = np.array([-3.0 + 40j, -0.5 + 2j, 10.0 + 0.3j, 250j])
+
+
+def _valve(law="linear", **kw):
+    base = dict(law=law, resistance=5e8, discharge_coefficient=0.7, orifice_area=2e-5,
+                cracking_pressure=2e4, reverse_conductance=1e-12, regularisation=1e3,
+                operating_pressure_drop=3e5, fluid=FLUID)
+    base.update(kw)
+    return CheckValve(**base)
+
+
+def _y_of_element(el, s):
+    if type(el).TYPE.kind == "shunt":
+        return el.admittance(s)[..., None, None]
+    y = admittance_parameters(el.transfer(s))
+    return np.stack([np.stack(y[:2], -1), np.stack(y[2:], -1)], -2)
+
+
+LINEAR_ELEMENTS = {
+    "check_valve": CFG.component("check_valve"),
+    "ha": CFG.component("ha"),
+    "la": CFG.component("la"),
+    "motor": CFG.component("motor"),
+    "motor_outlet": MotorGenerator(1e-5, 5e-4, 0.25, 0.25, 10.0, 0.6, 0.95, 0.9, "outlet"),
+    "motor_no_inertia": MotorGenerator(1e-5, 0.0, 0.25, 0.25, 10.0, 0.6, 0.95, 0.9, "drain"),
+    "motor_open_circuit": MotorGenerator(1e-5, 5e-4, 0.25, 0.25, np.inf, 0.6, 0.95, 0.9, "drain"),
+    "compliance": Compliance(1e-4, 1.4e9),
+    "valve_open": _valve(),
+    "valve_orifice": _valve("orifice"),
+    "valve_at_cracking": _valve(operating_pressure_drop=2e4),
+}
+
+
+def test_every_element_type_has_a_law():
+    assert set(LAWS) == set(ELEMENT_TYPES)
+
+
+@pytest.mark.parametrize("name", sorted(LINEAR_ELEMENTS))
+@pytest.mark.parametrize("linear", [True, False])
+def test_linearised_law_is_the_frequency_model(name, linear):
+    el = LINEAR_ELEMENTS[name]
+    law = time_domain_law(el, LawOptions(linear=linear), name)
+    for s in (S, S_COMPLEX):
+        expected = _y_of_element(el, s)
+        got = law_admittance(law, s)
+        scale = np.abs(expected).max(axis=(-1, -2), keepdims=True)
+        np.testing.assert_allclose(got / scale, expected / scale, rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", ["valve_open", "valve_orifice", "valve_at_cracking", "ha", "la"])
+def test_nonlinear_jacobian_is_the_derivative_of_the_law(name):
+    law = time_domain_law(LINEAR_ELEMENTS[name], LawOptions(linear=False), name)
+    rng = np.random.default_rng(1)
+    for _ in range(5):
+        p = law.p0 + rng.normal(0, 2e4, law.n_terminals)
+        x = law.x0 * (1 + rng.normal(0, 1e-2, law.n_states))
+        dq_dp, dq_dx, dx_dp, dx_dx = law.jacobian(p, x)
+        for j in range(law.n_terminals):
+            h = 1.0
+            e = np.zeros(law.n_terminals)
+            e[j] = h
+            qp, xp = law.evaluate(p + e, x)
+            qm, xm = law.evaluate(p - e, x)
+            np.testing.assert_allclose((qp - qm) / (2 * h), dq_dp[:, j], rtol=1e-5, atol=1e-20)
+            np.testing.assert_allclose((xp - xm) / (2 * h), dx_dp[:, j], rtol=1e-5, atol=1e-20)
+        for j in range(law.n_states):
+            h = 1e-9 * max(abs(x[j]), 1e-6)
+            e = np.zeros(law.n_states)
+            e[j] = h
+            qp, xp = law.evaluate(p, x + e)
+            qm, xm = law.evaluate(p, x - e)
+            np.testing.assert_allclose((qp - qm) / (2 * h), dq_dx[:, j], rtol=1e-5, atol=1e-20)
+            np.testing.assert_allclose((xp - xm) / (2 * h), dx_dx[:, j], rtol=1e-5, atol=1e-20)
+
+
+@pytest.mark.parametrize("law", ["linear", "orifice"])
+def test_check_valve_regularisation_converges(law):
+    dp = np.linspace(-2e5, 5e5, 2001)
+    pc, gr, r = 2e4, 1e-12, 5e8
+    k = 0.7 * 2e-5 * np.sqrt(2 / FLUID.density)
+    x = np.maximum(dp - pc, 0.0)
+    ideal = (x / r if law == "linear" else k * np.sqrt(x)) + gr * dp
+    errors = []
+    for p_reg in (1e4, 1e3, 1e2, 1e1):
+        v = _valve(law, regularisation=p_reg)
+        err = np.abs(v.flow(dp) - ideal).max()
+        bound = p_reg / (2 * r) if law == "linear" else k * np.sqrt(p_reg / 2)
+        assert err <= bound * (1 + 1e-9)
+        errors.append(err)
+    assert np.all(np.diff(errors) < 0)
+    # one way: the reverse flow is the leakage only
+    v = _valve(law, regularisation=1.0)
+    bound = 1.0 / (2 * r) if law == "linear" else k * np.sqrt(0.5)
+    np.testing.assert_allclose(v.flow(-1e5), -1e5 * gr, rtol=0, atol=bound)
+
+
+def test_check_valve_linear_transfer_is_its_small_signal_resistance():
+    v = _valve(operating_pressure_drop=4e5)
+    np.testing.assert_allclose(-v.transfer(1j)[0, 1], 1 / (1 / 5e8 + 1e-12), rtol=1e-5, atol=0)
+    closed = _valve(cracking_pressure=3e5, operating_pressure_drop=0.0)
+    # closed: the leakage, plus the regularisation's tail (p_reg² / (4 p_c² R))
+    np.testing.assert_allclose(closed.conductance(0.0), 1e-12 + 1e3 ** 2 / (4 * 3e5 ** 2 * 5e8), rtol=1e-6, atol=0)
+
+
+def test_accumulator_limits_and_errors():
+    ha = CFG.component("ha")
+    law = time_domain_law(ha, LawOptions(linear=False), "ha")
+    (lim,) = law.limits
+    assert lim.low == 0.0 and lim.high == pytest.approx((1 - BOTTOM_FRACTION) * ha.precharge_volume, rel=1e-12)
+    assert "'ha'" in lim.message_low and "emptied" in lim.message_low
+    assert "'ha'" in lim.message_high and "bottomed" in lim.message_high
+    # the operating point: oil volume after isothermal charging, gas at the mean pressure
+    np.testing.assert_allclose(law.gas_pressure(law.x0[0]), ha.mean_pressure, rtol=1e-12, atol=0)
+    with pytest.raises(ModelError, match="'ha'.*below its pre-charge"):
+        time_domain_law(ha, LawOptions(linear=False, pressure=0.5e6), "ha")
+    no_valve = Accumulator(0.8e6, 4e-4, 1.77e6, 1.4, 0.0)
+    with pytest.raises(ModelError, match="'x'.*valve resistance"):
+        time_domain_law(no_valve, LawOptions(), "x")
+
+
+def test_line_model_accuracy_stability_passivity():
+    line = CFG.component("line")
+    f = np.geomspace(0.1, 50.0, 300)
+    s = 2j * np.pi * f
+    exact = line.transfer(s)
+    for segments in (1, 2, 4):
+        law = time_domain_law(line, LawOptions(line=LineModel(segments=segments)), "line")
+        y = law_admittance(law, s)
+        y11, y12, y21, y22 = y[:, 0, 0], y[:, 0, 1], y[:, 1, 0], y[:, 1, 1]
+        model = np.stack([-y11 / y12, 1 / y12, -y21 + y22 * y11 / y12, -y22 / y12], -1).reshape(-1, 2, 2)
+        assert np.abs(np.abs(model) / np.abs(exact) - 1).max() < 0.01
+        assert np.degrees(np.abs(np.angle(model / exact))).max() < 1.0
+        assert np.linalg.eigvals(law.a).real.max() < 0
+        grid = 2j * np.pi * np.geomspace(1e-3, 1e5, 400)
+        yg = law_admittance(law, grid)
+        herm = 0.5 * (yg + np.conj(np.swapaxes(yg, -1, -2)))
+        scale = np.abs(yg).max(axis=(-1, -2))
+        assert np.all(np.linalg.eigvalsh(herm).min(-1) >= -1e-12 * scale)
+
+
+def test_line_friction_poles_include_the_exact_laminar_ones():
+    from scipy import special
+
+    from hiirs.timedomain import friction_model
+
+    line = CFG.component("line")
+    fm = friction_model(line, LineModel())
+    nu, r = line.fluid.kinematic_viscosity, line.radius
+    np.testing.assert_allclose(fm.poles[:fm.n_exact], nu * special.jn_zeros(2, fm.n_exact) ** 2 / r ** 2,
+                               rtol=1e-12, atol=0)
+    assert np.all(fm.residues >= 0) and fm.inertance >= 0
+    lossless = Fluid(870.0, 0.0, 1.4e9)
+    line0 = type(line)(line.length, line.inner_diameter, lossless, line.wall_thickness, line.wall_modulus)
+    law = time_domain_law(line0, LawOptions(), "line")
+    y = law_admittance(law, S[:5])
+    expected = _y_of_element(line0, S[:5])
+    assert np.abs(y / expected - 1).max() < 1e-2
