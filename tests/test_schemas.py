@@ -36,8 +36,12 @@ def test_printed_json(capsys, name, argv):
 def test_calibrate_save(tmp_path, capsys):
     out = tmp_path / "fit.json"
     assert main(["calibrate", "--params", "la_mean_pressure", "--max-evaluations", "3",
-                 "--save", str(out)]) == 0
-    _check(json.loads(out.read_text()), "calibrate")
+                 "--save", str(out), "--json"]) == 0
+    saved = json.loads(out.read_text())
+    _check(saved, "calibrate")
+    printed = json.loads(capsys.readouterr().out)
+    _check(printed, "calibrate")
+    assert printed == saved
 
 
 def test_results_json(tmp_path, monkeypatch):
@@ -46,3 +50,25 @@ def test_results_json(tmp_path, monkeypatch):
     monkeypatch.setattr(steps, "STEPS", steps.STEPS[:1])
     assert main(["reproduce", "--quiet", "--out", str(tmp_path)]) == 0
     _check(json.loads((tmp_path / "results.json").read_text()), "results")
+
+
+def test_report_results_json(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["report", "--config", "roll_plane_his", "--out", str(out), "--road-class", "C",
+                 "--speed", "72", "--quiet"]) == 0
+    doc = json.loads((out / "results.json").read_text())
+    _check(doc, "results")
+    assert doc["failed"] == [] and doc["configuration"] == "roll_plane_his"
+    assert doc["provenance"]["command"][:2] == ["hiirs", "report"]
+    assert {"modes", "road", "power"} <= set(doc["sections"])
+
+
+def test_every_json_command_has_a_schema_and_a_test():
+    """The README of schemas/ lists every schema file, and each is exercised above."""
+    listed = (SCHEMAS / "README.md").read_text()
+    tested = {"road", "power", "modes", "calibrate", "results"}
+    files = {p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json")}
+    assert files == tested
+    for name in files:
+        assert f"`{name}.schema.json`" in listed
+    assert "hiirs report" in listed
