@@ -322,3 +322,47 @@ def test_missing_package_is_one_clear_line(frf, monkeypatch):
     assert "pip install 'hiirs[io]'" in msg
     with pytest.raises(MissingDependencyError, match="pandas"):
         require("pandas", "x")
+
+
+# ----------------------------------------------------------------------------- calibration and reports
+
+def test_calibration_result():
+    from hiirs.calibration.fit import CalibrationResult
+    from hiirs.calibration.parameters import PARAMETERS
+
+    p = PARAMETERS[:2]
+    res = CalibrationResult("table3", p, (1e6, 2e5), (1.77e6, 1.0e5), (2.5e4, float("nan")), (False, True),
+                            ("bounce <f>", "roll f"), (1.2, 2.3), (1.21, 2.28), (0.01, -0.02), (0.1, 0.2),
+                            2.5e-4, True, "ok", 17)
+    text = res._repr_html_()
+    _is_html(text, "CalibrationResult")
+    assert "<td>1.77e+06</td>" in text and "<td>NaN</td>" in text and "bounce &lt;f&gt;" in text
+    assert "17 evaluations" in text
+    pytest.importorskip("pandas")
+    df = res.to_dataframe()
+    np.testing.assert_allclose(df["value"].to_numpy(), [1.77e6, 1.0e5], rtol=0, atol=0)
+    assert list(df.index) == [q.name for q in p] and df["at_bound"].tolist() == [False, True]
+
+
+def test_sensitivity_result():
+    from hiirs.calibration.parameters import PARAMETERS
+    from hiirs.calibration.sensitivity import METRICS, SensitivityResult
+
+    base = {k: 0.5 + i for i, k in enumerate(METRICS)}
+    ends = tuple({k: 1.1 * v for k, v in base.items()} for _ in PARAMETERS[:2])
+    res = SensitivityResult(base, PARAMETERS[:2], ends, ends)
+    text = res._repr_html_()
+    _is_html(text, "SensitivityResult")
+    assert f"<td>{html.number(base['harvested_power'])}</td><td>W</td>" in text and "data:image/png" in text
+
+
+def test_reproduction_run():
+    from hiirs.report.document import Section
+    from hiirs.report.runner import ReproductionRun
+
+    run = ReproductionRun((Section("modes", "Free <vibration>"), Section("road", "Road")), ("a.csv", "b.png"),
+                          ("road",), 12.25)
+    text = run._repr_html_()
+    _is_html(text, "ReproductionRun")
+    assert "Free &lt;vibration&gt;" in text and "<td>road</td><td>Road</td><td>failed</td>" in text
+    assert "2 files in 12.2 s" in text

@@ -83,6 +83,37 @@ class CalibrationResult:
             "n_evaluations": self.n_evaluations,
         }
 
+    def to_dataframe(self):
+        """The fitted parameters as a table (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index ``parameter``; columns ``unit``, ``low``, ``high``, ``initial``,
+            ``value``, ``stderr`` (SI) and ``at_bound``.
+        """
+        from hiirs.output.frames import require
+
+        pd = require("pandas", "CalibrationResult.to_dataframe()")
+        return pd.DataFrame({"unit": [p.unit for p in self.parameters], "low": [p.low for p in self.parameters],
+                             "high": [p.high for p in self.parameters], "initial": list(self.initial),
+                             "value": list(self.values), "stderr": list(self.stderr),
+                             "at_bound": list(self.at_bound)},
+                            index=pd.Index([p.name for p in self.parameters], name="parameter"))
+
+    def _repr_html_(self) -> str:
+        """Fitted parameters with their uncertainty, and the residual of each target quantity."""
+        from hiirs.output import html
+
+        params = html.table([(p.name, v, e, p.unit, b) for p, v, e, b in
+                             zip(self.parameters, self.values, self.stderr, self.at_bound)],
+                            header=("parameter", "value", "stderr", "unit", "at bound"), caption="fitted values")
+        res = html.table(list(zip(self.labels, self.target_values, self.model_values, self.residuals)),
+                         header=("quantity", "target", "model", "residual"),
+                         caption=f"target {self.target}: cost {html.number(self.cost)}, "
+                                 f"{self.n_evaluations} evaluations, {'converged' if self.success else 'not converged'}")
+        return html.block("CalibrationResult", params, res)
+
 
 def current_value(cfg: Config, p: Parameter) -> float:
     """The value of ``p`` in the configuration (its first key), in SI."""

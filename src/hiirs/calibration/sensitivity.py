@@ -111,6 +111,15 @@ class SensitivityResult:
                                 "metrics_low": lo, "metrics_high": hi, "reason": p.reason}
                                for p, lo, hi in zip(self.parameters, self.low, self.high)]}
 
+    def _repr_html_(self) -> str:
+        """The base value of every metric with its unit, and the tornado chart."""
+        from hiirs.output import html
+
+        rows = [(label, self.base[k], unit) for k, (label, unit) in METRICS.items()]
+        return html.block("SensitivityResult", html.table(rows, header=("metric", "base", "unit"),
+                                                          caption=f"{len(self.parameters)} parameters"),
+                          html.figure(tornado_figure(self), "tornado chart"))
+
 
 def sensitivity(base: Config, *, parameters: tuple[Parameter, ...] = PARAMETERS,
                 n_freq: int = 1500) -> SensitivityResult:

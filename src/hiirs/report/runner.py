@@ -44,6 +44,15 @@ class ReproductionRun:
     failed: tuple[str, ...]
     elapsed: float
 
+    def _repr_html_(self) -> str:
+        """The sections (failed ones marked), the files written and the time taken."""
+        from hiirs.output import html
+
+        rows = [(s.key, s.title, "failed" if s.key in self.failed else "ok") for s in self.sections]
+        return html.block("ReproductionRun", html.table(rows, header=("section", "title", ""),
+                                                        caption=f"{len(self.files)} files in "
+                                                                f"{html.number(self.elapsed, 3)} s"))
+
 
 def _provenance_text(prov: Provenance) -> str:
     overrides = ("**Overrides applied:** " + ", ".join(f"`{o}`" for o in prov.overrides)
