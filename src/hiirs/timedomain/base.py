@@ -85,6 +85,7 @@ class Law(Protocol):
     x0: np.ndarray
     is_linear: bool
     limits: tuple[StateLimit, ...]
+    scale: np.ndarray
 
     def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Terminal flows ``q`` and ``ẋ`` for terminal pressures ``p`` and states ``x``.
@@ -124,6 +125,11 @@ class LinearLaw:
     x0 : array_like
         ``(n_x,)`` states at the operating point (``A x0 = 0`` need not hold: the law
         is written for the deviation ``x − x0``).
+    limits : tuple of StateLimit
+        Bounds of the states (none for a linear law).
+    scale : array_like or None
+        ``(n_x,)`` typical magnitude of each state (for the integrator's absolute
+        tolerance; ``None``: ones).
     """
 
     a: np.ndarray
@@ -135,6 +141,7 @@ class LinearLaw:
 
     is_linear = True
     limits: tuple[StateLimit, ...] = ()
+    scale: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         nt = np.asarray(self.d).shape[0]
@@ -146,6 +153,8 @@ class LinearLaw:
                 raise ModelError(f"linear law: {name} of shape {arr.shape}, expected {shape}")
             object.__setattr__(self, name, readonly(arr.reshape(shape)))
         object.__setattr__(self, "x0", readonly(np.asarray(self.x0, dtype=np.float64).reshape(nx)))
+        scale = np.ones(nx) if self.scale is None else np.asarray(self.scale, dtype=np.float64).reshape(nx)
+        object.__setattr__(self, "scale", readonly(scale))
 
     @property
     def n_terminals(self) -> int:

@@ -215,4 +215,5 @@ def pipeline_law(pipeline: object, settings: LineModel) -> LinearLaw:
             a[right, q] = 1.0 / cap
     c[0, 0] = 1.0                       # the inlet node sends Q_1 into the line
     c[1, (n - 1) * per] = -1.0          # the outlet node receives Q_n
-    return LinearLaw(a, b, c, np.zeros((2, 2)), np.full(2, 0.5 * cap), np.zeros(nx))
+    scale = np.concatenate([np.full(n * per, 1e-4), np.full(n - 1, 1e5)])   # m³/s, Pa
+    return LinearLaw(a, b, c, np.zeros((2, 2)), np.full(2, 0.5 * cap), np.zeros(nx), scale=scale)

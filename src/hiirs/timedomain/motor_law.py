@@ -109,7 +109,7 @@ def motor_law(element: object, linear: bool, pressure: float | None) -> MotorLaw
     if j > 0:
         c = np.array([[1.0 / to_speed], [-out / to_speed]])
         return MotorLaw([[-element.torque_constant * ki / j]], [[torque / j, -torque / j]], c,
-                        np.zeros((2, 2)), np.zeros(2), [0.0], **extra)
+                        np.zeros((2, 2)), np.zeros(2), [0.0], scale=[10.0], **extra)
     damping = float(element.torque_constant) * ki
     if not damping > 0:
         raise ModelError("motor without inertia and without electrical load: its speed is undetermined")

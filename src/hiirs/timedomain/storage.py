@@ -67,6 +67,11 @@ class GasAccumulatorLaw:
     n_states = 1
 
     @property
+    def scale(self) -> np.ndarray:
+        """Typical oil volume change, m³."""
+        return readonly([1e-5])
+
+    @property
     def gas_volume(self) -> float:
         """``V̄_g = p_p V_p / p̄`` in m³."""
         return self.precharge_pressure * self.precharge_volume / self.pressure
@@ -182,7 +187,7 @@ def accumulator_law(element: object, linear: bool, pressure: float | None, name:
         return law
     c = element.capacitance
     g = 1.0 / element.valve_resistance
-    return LinearLaw([[-g / c]], [[g]], [[-g / c]], [[g]], [0.0], law.x0)
+    return LinearLaw([[-g / c]], [[g]], [[-g / c]], [[g]], [0.0], law.x0, scale=[1e-5])
 
 
 def compliance_law(element: object, linear: bool, pressure: float | None, name: str = "compliance") -> LinearLaw:

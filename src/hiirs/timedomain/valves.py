@@ -75,6 +75,11 @@ class CheckValveLaw:
     limits: tuple[StateLimit, ...] = ()
 
     @property
+    def scale(self) -> np.ndarray:
+        """No states."""
+        return readonly(np.zeros(0))
+
+    @property
     def capacitance(self) -> np.ndarray:
         """No volume: zeros."""
         return readonly(np.zeros(2))

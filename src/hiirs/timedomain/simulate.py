@@ -1,0 +1,248 @@
+"""Integrate the coupled system over a road input (``scipy.integrate.solve_ivp``).
+
+The road elevation under each wheel is a periodic record (:class:`RoadInput`, from
+:func:`hiirs.road.synthesize_wheel_tracks` or samples of
+:func:`hiirs.road.synthesize_from_psd`), interpolated by a periodic cubic spline
+(``ξ`` and ``ξ̇`` both continuous; the interpolation error of a harmonic ``f`` is about
+``(2π f dt)⁴ / 384`` of its amplitude). The assembled system
+(:func:`hiirs.timedomain.assemble.assemble`) is integrated by an implicit method with
+its exact sparse Jacobian (constant for the linear laws): the line and valve time
+constants (tens of µs) make the system stiff.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate, interpolate
+
+from hiirs.errors import ModelError
+from hiirs.system.coupled import CoupledSystem
+from hiirs.timedomain.assemble import Assembly, assemble
+from hiirs.timedomain.base import readonly
+from hiirs.timedomain.laws import LawOptions
+
+__all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS"]
+
+#: methods given the Jacobian (the others are explicit)
+IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+
+
+@dataclass(frozen=True, eq=False)
+class RoadInput:
+    """A periodic road record under each wheel, evaluable at any time.
+
+    Parameters
+    ----------
+    dt : float
+        Sample interval in s.
+    elevation : numpy.ndarray
+        ``(N, r)`` samples ``ξ(k dt)``, m; the record repeats with period ``N dt``.
+    """
+
+    dt: float
+    elevation: np.ndarray
+
+    def __post_init__(self) -> None:
+        z = np.asarray(self.elevation, dtype=np.float64)
+        if z.ndim != 2 or z.shape[0] < 4 or not np.all(np.isfinite(z)) or not self.dt > 0:
+            raise ModelError("road input: expected finite samples of shape (N >= 4, r) and dt > 0")
+        object.__setattr__(self, "elevation", readonly(z))
+        t = self.dt * np.arange(z.shape[0] + 1)
+        spline = interpolate.CubicSpline(t, np.vstack([z, z[:1]]), bc_type="periodic", axis=0)
+        object.__setattr__(self, "_spline", spline)
+        object.__setattr__(self, "_dspline", spline.derivative())
+
+    @classmethod
+    def from_tracks(cls, tracks: object) -> RoadInput:
+        """From :class:`hiirs.road.wheels.WheelTracks` (columns in its wheel order).
+
+        Parameters
+        ----------
+        tracks : WheelTracks
+            The wheel records.
+
+        Returns
+        -------
+        RoadInput
+        """
+        return cls(float(tracks.dt), tracks.elevation)
+
+    @property
+    def period(self) -> float:
+        """``N dt`` in s."""
+        return self.elevation.shape[0] * self.dt
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        """``u = [ξ, ξ̇]`` at times ``t`` (any real times: the record is periodic).
+
+        Parameters
+        ----------
+        t : float or array_like
+            Times in s.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(2 r,)`` for a scalar ``t``, ``(2 r, nt)`` for an array.
+        """
+        tt = np.mod(np.asarray(t, dtype=np.float64), self.period)
+        u = np.concatenate([self._spline(tt), self._dspline(tt)], axis=-1)
+        return u.T if u.ndim == 2 else u
+
+
+@dataclass(frozen=True, eq=False)
+class Simulation:
+    """A simulated response (read-only arrays, samples first).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(nt,)`` s.
+    dof_names, node_names, branch_names, shunt_names, motor_names : tuple of str
+    displacement, velocity, acceleration : numpy.ndarray
+        ``(nt, n_dof)`` (m, m/s, m/s² or rad, …).
+    node_pressure : numpy.ndarray
+        ``(nt, n_node)`` Pa (deviations for the linear laws).
+    branch_flow : numpy.ndarray
+        ``(nt, n_branch)`` flow entering each branch at its inlet, m³/s.
+    shunt_flow : numpy.ndarray
+        ``(nt, n_shunt)`` m³/s drawn by each shunt.
+    electrical_power : numpy.ndarray
+        ``(nt, n_motor)`` W delivered to each motor's load (the branches in ``motor_names``).
+    n_rhs, n_jac : int
+        Right-hand side and Jacobian evaluations.
+    wall_time : float
+        s spent in ``solve_ivp``.
+    """
+
+    t: np.ndarray
+    dof_names: tuple[str, ...]
+    node_names: tuple[str, ...]
+    branch_names: tuple[str, ...]
+    shunt_names: tuple[str, ...]
+    motor_names: tuple[str, ...]
+    displacement: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    node_pressure: np.ndarray
+    branch_flow: np.ndarray
+    shunt_flow: np.ndarray
+    electrical_power: np.ndarray
+    n_rhs: int
+    n_jac: int
+    wall_time: float
+
+
+def _events(asm: Assembly) -> tuple[list, list[str]]:
+    events, messages = [], []
+    for sl in asm.nonlinear:
+        for lim in sl.law.limits:
+            k = sl.states.start + lim.state
+            for sign, bound, msg in ((1.0, lim.low, lim.message_low), (-1.0, lim.high, lim.message_high)):
+                def ev(t, z, k=k, sign=sign, bound=bound):
+                    return sign * (z[k] - bound)
+                ev.terminal = True
+                events.append(ev)
+                messages.append(msg)
+    return events, messages
+
+
+def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats: tuple) -> Simulation:
+    n = asm.n_dof
+    net = asm.system.network
+    zd = asm.derivative(z, road(t))
+    ps = asm.pressure_slice
+    p = z[ps]
+    flows = {"branch": [], "shunt": []}
+    motors, power = [], []
+    for sl in asm.slots:
+        x = z[sl.states]
+        pn = p[sl.nodes]
+        if sl.law.is_linear:
+            q0 = sl.law.c[0] @ (x - sl.law.x0[:, None]) + sl.law.d[0] @ (pn - asm.reference_pressure)
+        else:
+            q0 = np.array([sl.law.evaluate(pn[:, k], x[:, k])[0][0] for k in range(t.size)])
+        flows[sl.kind].append(q0)
+        if hasattr(sl.law, "electrical_power"):
+            motors.append(sl.name)
+            power.append(sl.law.electrical_power(sl.law.speed(pn.T - asm.reference_pressure, x.T)))
+    stack = lambda rows: readonly(np.array(rows).T if rows else np.zeros((t.size, 0)))  # noqa: E731
+    mech = asm.system.mechanics
+    return Simulation(readonly(t), mech.dof_names, net.all_nodes, tuple(b.name for b in net.branches),
+                      tuple(s.name for s in net.shunts), tuple(motors), readonly(z[:n].T), readonly(z[n:2 * n].T),
+                      readonly(zd[n:2 * n].T), readonly(p.T), stack(flows["branch"]), stack(flows["shunt"]),
+                      stack(power), *stats)
+
+
+def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray,
+             chamber_capacitance: Mapping[str, float], *, options: LawOptions | None = None,
+             method: str = "Radau", rtol: float = 1e-6, atol: float = 1e-6,
+             max_step: float = np.inf) -> Simulation:
+    """Simulate the coupled system from rest at the operating point.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        One design with a network (as built by :func:`hiirs.config.build_system`).
+    road : RoadInput
+        Road elevation under each wheel, columns in ``system.mechanics.road_names`` order.
+    t_span : tuple of float
+        ``(t0, t1)`` in s (any real times; the road record is periodic).
+    t_eval : array_like
+        Output times within ``t_span``.
+    chamber_capacitance : mapping
+        Port node -> chamber compliance in m³/Pa
+        (:func:`hiirs.timedomain.assemble.chamber_capacitances`).
+    options : LawOptions, optional
+        Linear laws (default) or nonlinear ones about a charge pressure.
+    method : str
+        ``solve_ivp`` method: ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact
+        Jacobian) or an explicit one (``"RK45"``, ``"DOP853"``).
+    rtol : float
+        Relative tolerance.
+    atol : float
+        Absolute tolerance relative to each state's typical magnitude (1 cm, 0.1 m/s,
+        0.1 MPa, and each law's state scale).
+    max_step : float
+        Largest step in s.
+
+    Returns
+    -------
+    Simulation
+
+    Raises
+    ------
+    ModelError
+        When an accumulator empties or bottoms (the message names it and the time), or
+        when the integration fails.
+    """
+    import time
+
+    asm = assemble(system, chamber_capacitance, options)
+    if road.elevation.shape[1] != len(system.mechanics.road_names):
+        raise ModelError(f"road input has {road.elevation.shape[1]} wheels, the system "
+                         f"{len(system.mechanics.road_names)}")
+    t_eval = np.asarray(t_eval, dtype=np.float64)
+    events, messages = _events(asm)
+    kw = {}
+    if method in IMPLICIT_METHODS:
+        dense = method == "LSODA"      # LSODA takes dense Jacobians only
+        if asm.nonlinear:
+            kw["jac"] = (lambda t, z: asm.jacobian(z).toarray()) if dense else (lambda t, z: asm.jacobian(z))
+        else:
+            jac = asm.jacobian(asm.z0)
+            kw["jac"] = (lambda t, z, m=jac.toarray(): m) if dense else jac
+    start = time.perf_counter()
+    sol = integrate.solve_ivp(lambda t, z: asm.derivative(z, road(t)), t_span, asm.z0, method=method,
+                              t_eval=t_eval, rtol=rtol, atol=atol * asm.scale, events=events or None,
+                              max_step=max_step, **kw)
+    wall = time.perf_counter() - start
+    if sol.status == 1:
+        hit = [k for k, te in enumerate(sol.t_events) if te.size]
+        raise ModelError(f"{messages[hit[0]]} at t = {sol.t_events[hit[0]][0]:.6g} s")
+    if not sol.success:
+        raise ModelError(f"time integration failed: {sol.message}")
+    return _outputs(asm, sol.t, sol.y, road, (int(sol.nfev), int(sol.njev), wall))
