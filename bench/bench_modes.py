@@ -95,6 +95,15 @@ def main() -> None:
     for z in ref:
         d = np.min(np.abs(nm - z)) / abs(z) if nm.size else np.inf
         print(f"  mode {z.real:9.4f}{z.imag:+9.4f}i   nearest Nelder-Mead point: relative distance {d:.1e}")
+    try:
+        import flint  # noqa: F401
+    except ModuleNotFoundError:
+        print("rigorous certificate: skipped (python-flint not installed: pip install 'hiirs[rigorous]')")
+        return
+    t_rig, rig = best(lambda: modal_analysis(system, rigorous=True), repeats=1)
+    print(f"rigorous certificate (ball arithmetic, incl. the adaptive solve): {t_rig:.1f} s, "
+          f"{'PROVEN' if rig.rigorous.holds else 'NOT PROVEN'}: {rig.rigorous.region.count} eigenvalues, "
+          f"largest enclosure radius {max(e.radius for e in rig.rigorous.enclosures):.1e}")
 
 
 if __name__ == "__main__":

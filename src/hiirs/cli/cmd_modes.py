@@ -22,6 +22,8 @@ def register(sub, parent) -> None:
     p.add_argument("--suspension", choices=("hiirs", "traditional"), default="hiirs",
                    help="which car (default hiirs)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--rigorous", action="store_true",
+                   help="also prove the count and enclose each eigenvalue in ball arithmetic (python-flint)")
     p.add_argument("--png", metavar="FILE", default=None,
                    help="also write the determinant map with the roots marked (Figure 6)")
     p.add_argument("--region", type=region, default=DEFAULT_MODAL_REGION, metavar="RE_MIN,RE_MAX,IM_MIN,IM_MAX",
@@ -54,13 +56,27 @@ def _table(res) -> str:
                                                                    for p in res.singular_points))
     for note in res.notes:
         lines.append(f"note: {note}")
+    if res.rigorous is not None:
+        rg = res.rigorous
+        lines.append(f"rigorous: {'PROVEN' if rg.holds else 'NOT PROVEN'} ({rg.seconds:.1f} s, "
+                     f"{rg.region.pieces} contour pieces): {rg.note}")
+        for e in rg.enclosures + rg.real_enclosures:
+            lines.append(f"  |s - ({_cx(e.center, 12)})| <= {e.radius:.2e}: {e.note}")
     return "\n".join(lines)
 
 
 def run(args) -> int:
     cfg = load_from_args(args)
     system = build_system(cfg) if args.suspension == "hiirs" else build_traditional(cfg)
-    res = modal_analysis(system, args.region)
+    if args.rigorous:
+        from hiirs.elements.ball import flint
+
+        try:
+            flint()
+        except ModuleNotFoundError as exc:
+            sys.stderr.write(f"hiirs modes: error: {exc}\n")
+            return 2
+    res = modal_analysis(system, args.region, rigorous=args.rigorous)
     if args.png:
         from hiirs.modal.figure import plot_determinant_map
 
@@ -78,5 +94,8 @@ def run(args) -> int:
     if not res.holds:
         sys.stderr.write(f"hiirs modes: WARNING: the eigenvalue count is NOT certified: found "
                          f"{res.certificate.found}, expected {res.certificate.expected}: {res.certificate.note}\n")
+        return 1
+    if res.rigorous is not None and not res.rigorous.holds:
+        sys.stderr.write(f"hiirs modes: WARNING: the rigorous certificate is NOT proven: {res.rigorous.note}\n")
         return 1
     return 0

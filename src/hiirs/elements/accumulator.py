@@ -9,6 +9,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from hiirs.elements import ball
 from hiirs.elements.base import as_s
 from hiirs.elements.declaration import (ElementType, Field, SingularPoint, no_singular_points,
                                         validate_fields)
@@ -110,6 +111,27 @@ class Accumulator:
         c = self.capacitance
         return s * c / (1.0 + s * (self.valve_resistance * c))
 
+    def ball_admittance(self, s):
+        """The admittance ``s C / (1 + s R C)`` on a complex ball (rigorous enclosure).
+
+        ``C = p_p V_p / (γ P̄²)`` is formed in ball arithmetic from the fields.
+
+        Parameters
+        ----------
+        s : flint.acb
+            A ball of Laplace variables in rad/s.
+
+        Returns
+        -------
+        flint.acb
+            Contains the admittance at every point of ``s``.
+        """
+        ball.require_scalar("accumulator", self.precharge_pressure, self.precharge_volume,
+                            self.mean_pressure, self.polytropic_index, self.valve_resistance)
+        c = (ball.exact(self.precharge_pressure) * ball.exact(self.precharge_volume)
+             / (ball.exact(self.polytropic_index) * ball.exact(self.mean_pressure) ** 2))
+        return s * c / (1 + s * (ball.exact(self.valve_resistance) * c))
+
 
 @dataclass(frozen=True)
 class Compliance:
@@ -147,3 +169,19 @@ class Compliance:
             Laplace variable in rad/s (complex), any shape.
         """
         return as_s(s) * (self.volume / self.bulk_modulus)
+
+    def ball_admittance(self, s):
+        """The admittance ``s V / β`` on a complex ball (rigorous enclosure).
+
+        Parameters
+        ----------
+        s : flint.acb
+            A ball of Laplace variables in rad/s.
+
+        Returns
+        -------
+        flint.acb
+            Contains the admittance at every point of ``s``.
+        """
+        ball.require_scalar("compliance", self.volume, self.bulk_modulus)
+        return s * (ball.exact(self.volume) / ball.exact(self.bulk_modulus))

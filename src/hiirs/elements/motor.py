@@ -8,6 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from hiirs.elements import ball
 from hiirs.elements.base import _stack2, as_s
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.errors import ConfigError
@@ -143,3 +144,35 @@ class MotorGenerator:
         one = np.ones(z.shape)
         out_flow = self.volumetric_efficiency if self.leakage_path == "drain" else 1.0
         return _stack2(one, -z, 0.0 * one, out_flow * one)
+
+    def ball_transfer(self, s):
+        """The transfer matrix (Eq. 37) on a complex ball (rigorous enclosure).
+
+        ``Z_M = 4π² η_v / (D² η_m) · (k_t k_e / (R_e + R_in) + J s)`` formed in ball
+        arithmetic from the fields (an open circuit, ``R_e = inf``, drops the first term).
+
+        Parameters
+        ----------
+        s : flint.acb
+            A ball of Laplace variables in rad/s.
+
+        Returns
+        -------
+        tuple of flint.acb
+            ``(T11, T12, T21, T22)``, each containing the exact entry at every point of ``s``.
+        """
+        fl = ball.flint()
+        ball.require_scalar("motor", self.displacement, self.inertia, self.torque_constant,
+                            self.speed_constant, self.load_resistance, self.internal_resistance,
+                            self.volumetric_efficiency, self.total_efficiency)
+        eta_v = ball.exact(self.volumetric_efficiency)
+        d = ball.exact(self.displacement)
+        gain = 4 * fl.arb.pi() ** 2 * eta_v / (d ** 2 * ball.exact(self.total_efficiency))
+        if math.isinf(float(self.load_resistance)):
+            electric = fl.arb(0)
+        else:
+            electric = (ball.exact(self.torque_constant) * ball.exact(self.speed_constant)
+                        / (ball.exact(self.load_resistance) + ball.exact(self.internal_resistance)))
+        z = gain * (electric + ball.exact(self.inertia) * s)
+        out_flow = eta_v if self.leakage_path == "drain" else fl.arb(1)
+        return fl.acb(1), -z, fl.acb(0), fl.acb(out_flow)

@@ -33,6 +33,7 @@ from typing import ClassVar
 import numpy as np
 from scipy import special
 
+from hiirs.elements import ball
 from hiirs.elements.base import _stack2, as_s
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.elements.fluid import Fluid
@@ -260,3 +261,47 @@ class Pipeline:
         series = (f.density * self.length / self.area) * sq * shc
         shunt = (self.area * self.length / (f.density * a ** 2)) * s * shc
         return _stack2(ch, -series, -shunt, ch)
+
+    def ball_transfer(self, s):
+        """The transfer matrix of Eq. 19 on a complex ball (rigorous enclosure).
+
+        The same formulas as :meth:`transfer`, written through entire functions so that
+        no branch is chosen: with ``u = r² s / (4ν)``,
+        ``s q = (8ν/r²) ₀F₁(;1;u) / ₀F₁(;3;u)`` (that is ``s I0(x)/I2(x)``),
+        ``cosh Γ = ₀F₁(;1/2;Γ²/4)`` and ``sinh Γ / Γ = ₀F₁(;3/2;Γ²/4)``.
+
+        Parameters
+        ----------
+        s : flint.acb or flint.acb_series
+            A ball of Laplace variables in rad/s (or a power series in them: Taylor
+            coefficients).
+
+        Returns
+        -------
+        tuple of flint.acb
+            ``(T11, T12, T21, T22)``, each containing the exact entry at every point of ``s``.
+        """
+        fl = ball.flint()
+        f = self.fluid
+        ball.require_scalar("pipeline", self.length, self.inner_diameter, self.wall_thickness,
+                            self.wall_modulus, f.density, f.dynamic_viscosity, f.bulk_modulus)
+        rho, mu, beta = ball.exact(f.density), ball.exact(f.dynamic_viscosity), ball.exact(f.bulk_modulus)
+        length, r = ball.exact(self.length), ball.exact(self.inner_diameter) / 2
+        area = fl.arb.pi() * r ** 2
+        if math.isinf(float(self.wall_modulus)):
+            wall = fl.arb(0)
+        else:
+            wall = 2 * r * beta / (ball.exact(self.wall_thickness) * ball.exact(self.wall_modulus))
+        a2 = beta / rho / (1 + wall)  # wave speed squared (Eq. 20)
+        if float(f.dynamic_viscosity) == 0.0:
+            sq = s
+        else:
+            nu = mu / rho
+            u = s * (r ** 2 / (4 * nu))
+            sq = (8 * nu / r ** 2) * ball.hyp0f1(u, 1) / ball.hyp0f1(u, 3)
+        g4 = s * sq * (length ** 2 / a2) / 4  # Γ²/4
+        ch = ball.hyp0f1(g4, fl.arb(1) / 2)
+        shc = ball.hyp0f1(g4, fl.arb(3) / 2)
+        series = (rho * length / area) * sq * shc
+        shunt = (area * length / (rho * a2)) * s * shc
+        return ch, -series, -shunt, ch

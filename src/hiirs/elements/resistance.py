@@ -7,6 +7,7 @@ from typing import ClassVar
 
 import numpy as np
 
+from hiirs.elements import ball
 from hiirs.elements.base import _stack2, as_s
 from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
                                         validate_fields)
@@ -56,6 +57,23 @@ class Resistance:
         s = as_s(s)
         one = np.ones(s.shape)
         return _stack2(one, -self.resistance * one, 0.0 * one, one)
+
+    def ball_transfer(self, s):
+        """The transfer matrix ``[[1, -R], [0, 1]]`` as complex balls.
+
+        Parameters
+        ----------
+        s : flint.acb
+            A ball of Laplace variables in rad/s (unused: frequency independent).
+
+        Returns
+        -------
+        tuple of flint.acb
+            ``(T11, T12, T21, T22)``, exact.
+        """
+        fl = ball.flint()
+        ball.require_scalar(self.TYPE.name, self.resistance)
+        return fl.acb(1), fl.acb(-ball.exact(self.resistance)), fl.acb(0), fl.acb(1)
 
 
 @dataclass(frozen=True)

@@ -79,6 +79,8 @@ class ModalAnalysis:
     region : Rectangle
     real_interval : (float, float)
     notes : tuple of str
+    rigorous : RigorousCertificate or None
+        The ball-arithmetic proof (:mod:`hiirs.modal.rigorous`) when requested.
     """
 
     modes: tuple[Mode, ...]
@@ -96,6 +98,7 @@ class ModalAnalysis:
     region: Rectangle
     real_interval: tuple[float, float]
     notes: tuple[str, ...] = ()
+    rigorous: object | None = None
 
     @property
     def holds(self) -> bool:
@@ -167,5 +170,5 @@ class ModalAnalysis:
             "region": self.region.to_dict(),
             "real_interval": [float(self.real_interval[0]), float(self.real_interval[1])],
             "notes": list(self.notes),
-        }
+        } | ({} if self.rigorous is None else {"rigorous": self.rigorous.to_dict()})
 

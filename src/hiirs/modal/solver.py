@@ -117,6 +117,7 @@ def modal_analysis(
     exclusion: float = DEFAULT_EXCLUSION,
     hydraulic_threshold: float = DEFAULT_HYDRAULIC_THRESHOLD,
     dof_names: Sequence[str] | None = None,
+    rigorous: bool = False,
 ) -> ModalAnalysis:
     """Certified modes of a coupled system in a region of the ``s`` plane.
 
@@ -144,6 +145,10 @@ def modal_analysis(
     dof_names : sequence of str, optional
         Names of the mechanical DOFs in the mode shapes; default the mechanical
         model's. The labels come from the model's DOF roles, not from names.
+    rigorous : bool, optional
+        Also prove the count and enclose every eigenvalue in ball arithmetic
+        (:func:`hiirs.modal.rigorous.rigorous_certificate`, needs python-flint, the
+        ``rigorous`` extra); the proof is ``result.rigorous``. Default False.
 
     Returns
     -------
@@ -251,6 +256,11 @@ def modal_analysis(
 
     if not res.certificate.holds:
         notes.append("CERTIFICATE DOES NOT HOLD: eigenvalues may be missing or spurious")
+    proof = None
+    if rigorous:
+        from hiirs.modal.rigorous import rigorous_certificate
+
+        proof = rigorous_certificate(system, res.certificate.contour, ev, [r.s for r in real])
     return ModalAnalysis(
         modes=tuple(modes),
         residuals=frozen(rres[idx_v], float),
@@ -267,4 +277,5 @@ def modal_analysis(
         region=region,
         real_interval=interval if interval is not None else (math.nan, math.nan),
         notes=tuple(notes),
+        rigorous=proof,
     )
