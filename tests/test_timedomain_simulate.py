@@ -6,7 +6,9 @@ import numpy as np
 import pytest
 
 from hiirs.config import build_system, load_config
-from hiirs.elements import element_type
+from hiirs.elements import Compliance, element_type
+from hiirs.network import Network, Shunt
+from hiirs.system import CoupledSystem
 from hiirs.errors import ModelError
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
@@ -53,6 +55,16 @@ def test_linear_limit_equals_the_frequency_model():
         "motor_flow": relative_rms_error(sim.branch_flow[:, motor], ref.branch_flow[:, motor]),
     }
     assert max(errors.values()) < 0.01, errors
+    # the difference is the chamber compliance the frequency model lacks: with it (a
+    # Compliance shunt at each port) the two agree to the line model's accuracy
+    beta = cfg.fluid.bulk_modulus
+    shunts = tuple(Shunt(f"chamber:{p}", Compliance(caps[p] * beta, beta), p) for p in net.ports)
+    with_chambers = CoupledSystem(mech, Network(net.ports, net.nodes, net.branches, net.shunts + shunts,
+                                                net.aliases), system.chambers)
+    ref2 = periodic_response(with_chambers, tracks.elevation, DT)
+    assert relative_rms_error(sim.acceleration[:, heave], ref2.acceleration[:, heave]) < 1e-3
+    assert relative_rms_error(sim.node_pressure[:, port], ref2.node_pressure[:, port]) < 1e-3
+    assert relative_rms_error(sim.branch_flow[:, motor], ref2.branch_flow[:, motor]) < 1e-3
     assert sim.electrical_power.shape == (ref.t.size, 2) and np.all(sim.electrical_power >= 0)
     assert not sim.acceleration.flags.writeable
 
