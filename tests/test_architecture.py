@@ -57,3 +57,16 @@ def test_the_checks_can_fail(tmp_path):
     code = _code(bad)
     assert {m.group(0) for m in HALF_CAR_LITERALS.finditer(code)} == {'"theta"'}
     assert re.search(r"/\s*3\.6\b", code)
+
+
+def test_the_docs_table_of_element_types_is_the_declarations():
+    """docs/configuration.md lists every element type with exactly its declared fields."""
+    from hiirs.elements import ELEMENT_TYPES
+
+    doc = (SRC.parents[1] / "docs" / "configuration.md").read_text("utf-8")
+    rows = {m.group(1): m.group(2) for m in re.finditer(r"^\| `([a-z_]+)` \| (.+) \|$", doc, re.MULTILINE)}
+    for name, cls in ELEMENT_TYPES.items():
+        assert name in rows, f"element type {name!r} missing from the table in docs/configuration.md"
+        listed = re.findall(r"^`([a-z_]+)`|, `([a-z_]+)`", rows[name])
+        fields = [a or b for a, b in listed]
+        assert fields == list(cls.TYPE.field_names), (name, fields)
