@@ -101,7 +101,7 @@ def test_frf_writes_csv_and_png_atomically(capsys, tmp_path):
     ref = frequency_response(build_system(load_config()), 2j * np.pi * f)
     col = header.index("y_b/left_abs")
     assert_allclose(data[:, col], np.abs(ref.dof("y_b")[:, 0]), rtol=1e-11, atol=0)
-    assert "p[left_upper]/right_abs" in header
+    assert "pressure[left_upper]/right_abs" in header
 
 
 def test_frf_traditional_acceleration(tmp_path):
@@ -111,7 +111,7 @@ def test_frf_traditional_acceleration(tmp_path):
     lines = [x for x in out.read_text().splitlines() if not x.startswith("#")]
     header = lines[0].split(",")
     assert "y_b_acc/left_abs [m/m/s^2]" in header
-    assert not any(h.startswith("p[") for h in header)
+    assert not any(h.startswith("pressure[") for h in header)
 
 
 @pytest.mark.skipif(not HIIRS.exists(), reason="console script not installed next to python")

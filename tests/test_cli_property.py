@@ -28,7 +28,7 @@ OUT = st.sampled_from(["o.csv", "-", "afile/o.csv", "sub/o.csv", "", "dir/"])
 COMMANDS = st.one_of(
     st.tuples(st.just(["config"]), st.sampled_from(["show", "diff", "assumptions", "bad"])).map(
         lambda t: t[0] + [t[1]]),
-    st.tuples(NUM, OUT, st.sampled_from(["", "y_b", "p[*]", "nope", "*"])).map(
+    st.tuples(NUM, OUT, st.sampled_from(["", "y_b", "pressure[*]", "nope", "*"])).map(
         lambda t: ["frf", "--points", t[0], "--out", t[1]] + (["--outputs", t[2]] if t[2] else [])),
     st.tuples(CLS, SPEED, NUM).map(lambda t: ["road", "--road-class", t[0], "--speed", t[1], "--points", t[2],
                                               "--json"]),

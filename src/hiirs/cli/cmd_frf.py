@@ -11,11 +11,12 @@ import re
 
 import numpy as np
 
-from hiirs.cli.common import add_grid_options, check_outputs, count, frequency_grid, load_from_args
+from hiirs.cli.common import add_grid_options, check_outputs, frequency_grid, load_from_args
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, column, current
 from hiirs.output.guards import format_bytes
+from hiirs.outputs import output_name, unit_of
 from hiirs.plotting import plot_frf
 from hiirs.system import frequency_response
 
@@ -47,7 +48,7 @@ def register(sub, parent) -> None:
                    help="response of the DOFs in the CSV and plot (default displacement)")
     p.add_argument("--outputs", metavar="NAMES", default=None,
                    help="comma-separated outputs to write: DOF names, p[<node>], q[<branch>]; '*' matches "
-                        "any text, e.g. 'y_b,p[*]' (default: all)")
+                        "any text, e.g. 'y_b,pressure[*]' (default: all)")
     p.add_argument("--max-output", metavar="GB", type=float, default=10.0,
                    help="refuse to write a CSV estimated larger than this (default 10 GB)")
 
@@ -60,8 +61,10 @@ def _catalogue(system, kind: str) -> list[tuple[str, str, str, int]]:
     net = system.network
     if net is not None:
         resp = frequency_response(system, np.array([2j * np.pi]))
-        out += [(f"p[{n}]", "Pa/m", "p", k) for k, n in enumerate(resp.node_names)]
-        out += [(f"q[{n}]", "m^3/s/m", "q", k) for k, n in enumerate(resp.branch_names)]
+        out += [(output_name("pressure", n), f"{unit_of('pressure[x]')}/m", "p", k)
+                for k, n in enumerate(resp.node_names)]
+        out += [(output_name("flow", n), f"{unit_of('flow[x]')}/m", "q", k)
+                for k, n in enumerate(resp.branch_names)]
     return out
 
 

@@ -200,13 +200,13 @@ class FrequencyResponse:
         for k, node in enumerate(self.node_names):
             for j, road in enumerate(self.road_names):
                 h = self.node_pressure[:, k, j]
-                cols.append((f"p[{node}]/{road}_abs", np.abs(h)))
-                cols.append((f"p[{node}]/{road}_deg", np.degrees(np.angle(h))))
+                cols.append((f"pressure[{node}]/{road}_abs", np.abs(h)))
+                cols.append((f"pressure[{node}]/{road}_deg", np.degrees(np.angle(h))))
         for k, br in enumerate(self.branch_names):
             for j, road in enumerate(self.road_names):
                 h = self.branch_inlet_flow[:, k, j]
-                cols.append((f"q[{br}]/{road}_abs", np.abs(h)))
-                cols.append((f"q[{br}]/{road}_deg", np.degrees(np.angle(h))))
+                cols.append((f"flow[{br}]/{road}_abs", np.abs(h)))
+                cols.append((f"flow[{br}]/{road}_deg", np.degrees(np.angle(h))))
         lines = [",".join(c[0] for c in cols)]
         data = np.column_stack([c[1] for c in cols])
         lines += [",".join(f"{v:.12g}" for v in row) for row in data]
