@@ -366,3 +366,17 @@ def test_reproduction_run():
     _is_html(text, "ReproductionRun")
     assert "Free &lt;vibration&gt;" in text and "<td>road</td><td>Road</td><td>failed</td>" in text
     assert "2 files in 12.2 s" in text
+
+
+def test_modal_analysis_views():
+    from hiirs.config import build_system, load_config
+    from hiirs.modal.solver import modal_analysis
+
+    res = modal_analysis(build_system(load_config()), real_interval=None)
+    text = res._repr_html_()
+    assert "certificate holds" in text and "bounce" in text and "<table" in text
+    pd = pytest.importorskip("pandas")
+    df = res.to_dataframe()
+    assert isinstance(df, pd.DataFrame) and list(df["label"])[:2] == ["bounce", "roll"]
+    np.testing.assert_allclose(df["frequency_hz"].to_numpy(), [m.frequency_hz for m in res.modes], rtol=0, atol=0)
+    assert df.attrs["units"]["frequency_hz"] == "Hz" and df.attrs["certificate"] is True

@@ -132,6 +132,54 @@ class ModalAnalysis:
                 return m
         raise ModelError(f"no mode labelled {label!r}; found {[m.label for m in self.modes]}")
 
+    def to_dataframe(self):
+        """The vehicle and hydraulic modes as a table (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per mode: ``kind`` (vehicle or hydraulic), ``label``, ``eigenvalue``
+            (complex, 1/s), ``frequency_hz``, ``damping_ratio``, ``multiplicity``,
+            ``residual``, ``mechanical_fraction``; ``attrs["units"]`` gives each column's unit
+            and ``attrs["certificate"]`` whether the count holds.
+        """
+        from hiirs.output.frames import require
+
+        pd = require("pandas", "ModalAnalysis.to_dataframe()")
+        rows = [("vehicle", m, r, f) for m, r, f in zip(self.modes, self.residuals, self.mechanical_fractions)]
+        rows += [("hydraulic", m, r, f) for m, r, f in
+                 zip(self.hydraulic_modes, self.hydraulic_residuals, self.hydraulic_fractions)]
+        df = pd.DataFrame({
+            "kind": [k for k, _, _, _ in rows],
+            "label": [m.label for _, m, _, _ in rows],
+            "eigenvalue": [complex(m.eigenvalue) for _, m, _, _ in rows],
+            "frequency_hz": [float(m.frequency_hz) for _, m, _, _ in rows],
+            "damping_ratio": [float(m.damping_ratio) for _, m, _, _ in rows],
+            "multiplicity": [int(m.multiplicity) for _, m, _, _ in rows],
+            "residual": [float(r) for _, _, r, _ in rows],
+            "mechanical_fraction": [float(f) for _, _, _, f in rows],
+        })
+        df.attrs["units"] = {"eigenvalue": "1/s", "frequency_hz": "Hz", "damping_ratio": "1",
+                             "multiplicity": "1", "residual": "1", "mechanical_fraction": "1"}
+        df.attrs["certificate"] = bool(self.holds)
+        return df
+
+    def _repr_html_(self) -> str:
+        """The modes (label, eigenvalue, frequency, damping) and the certificate."""
+        from hiirs.output import html
+
+        c = self.certificate
+        rows = [(m.label, f"{m.eigenvalue.real:.4f} {m.eigenvalue.imag:+.4f}i", m.frequency_hz, m.damping_ratio)
+                for m in self.modes]
+        rows += [(f"hydraulic: {m.label}", f"{m.eigenvalue.real:.4f} {m.eigenvalue.imag:+.4f}i", m.frequency_hz,
+                  m.damping_ratio) for m in self.hydraulic_modes]
+        verdict = (f"certificate {'holds' if c.holds else 'DOES NOT HOLD'}: {c.found} of {c.expected} "
+                   f"eigenvalues in the contour ({self.method}); {len(self.real_eigenvalues)} real eigenvalues, "
+                   f"{len(self.singular_points)} singular points excluded")
+        return html.block("Modal analysis",
+                          html.table(rows, header=("mode", "eigenvalue [1/s]", "f_n [Hz]", "zeta [1]"),
+                                     caption=verdict))
+
     def to_dict(self) -> dict[str, object]:
         """JSON-ready representation."""
 
