@@ -380,3 +380,12 @@ def test_modal_analysis_views():
     assert isinstance(df, pd.DataFrame) and list(df["label"])[:2] == ["bounce", "roll"]
     np.testing.assert_allclose(df["frequency_hz"].to_numpy(), [m.frequency_hz for m in res.modes], rtol=0, atol=0)
     assert df.attrs["units"]["frequency_hz"] == "Hz" and df.attrs["certificate"] is True
+
+
+def test_power_spectra_to_xarray(spectra):
+    xr = pytest.importorskip("xarray")
+    ds = spectra.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    np.testing.assert_array_equal(ds["harvested"].to_numpy(), spectra.harvested)
+    np.testing.assert_array_equal(ds["branch_density"].to_numpy(), spectra.branch)
+    assert ds["harvested"].attrs["units"] == "W/Hz" and list(ds["motor"].to_numpy()) == list(spectra.motor_names)

@@ -181,6 +181,34 @@ class PowerSpectra:
         return (self.tyre_damping.sum(axis=-1) + self.suspension_damping
                 + self.branch.sum(axis=-1) + self.shunt.sum(axis=-1))
 
+    def to_xarray(self):
+        """The power densities as an xarray Dataset over frequency (needs ``pip install hiirs[io]``).
+
+        Returns
+        -------
+        xarray.Dataset
+            One variable per density (``branch_density``, ``shunt_density`` for the
+            elements' absorbed power), dims ``frequency`` (Hz), the design axis ``design``
+            for a batch, and ``road``, ``port``, ``branch``, ``shunt`` or ``motor``; each
+            variable's ``attrs["units"]`` (W/Hz, A²/Hz, (m³/s)²/Hz).
+        """
+        from hiirs.output.frames import require
+
+        xr = require("xarray", "PowerSpectra.to_xarray()")
+        design = ("design",) if self.design_shape else ()
+        spec = {"road_input": ("road", "W/Hz"), "tyre_damping": ("road", "W/Hz"),
+                "suspension_damping": (None, "W/Hz"), "hydraulic_input": ("port", "W/Hz"),
+                "branch": ("branch", "W/Hz"), "shunt": ("shunt", "W/Hz"), "harvested": ("motor", "W/Hz"),
+                "internal": ("motor", "W/Hz"), "motor_loss": ("motor", "W/Hz"),
+                "current_psd": ("motor", "A^2/Hz"), "flow_psd": ("motor", "(m^3/s)^2/Hz")}
+        data = {f"{name}_density" if name in ("branch", "shunt") else name:
+                (("frequency",) + design + ((axis,) if axis else ()), np.asarray(getattr(self, name)),
+                 {"units": unit}) for name, (axis, unit) in spec.items()}
+        coords = {"frequency": ("frequency", self.f, {"units": "Hz"}), "road": list(self.road_names),
+                  "port": list(self.port_names), "branch": list(self.branch_names),
+                  "shunt": list(self.shunt_names), "motor": list(self.motor_names)}
+        return xr.Dataset(data, coords=coords)
+
 
 def _mechanical_densities(mech: MechanicalModel, s: np.ndarray, hy: np.ndarray, psd: np.ndarray):
     """Road input and tyre damping per tyre, suspension damping: the mechanics' balance."""
