@@ -1,9 +1,9 @@
 """Random command lines: success, or a one-line error with exit code 2; no traceback, no
 partial file, no ``.parts`` debris.
 
-Commands and options are drawn from the cheap commands (config, frf, road, power,
-road-profile, calibrate's up-front checks) with values good and bad; each example runs
-in its own empty folder.
+Commands and options are drawn from every command with values good and bad (the
+expensive ones, sweep, report and reproduce, only with arguments they reject before
+computing); each example runs in its own empty folder.
 """
 
 from __future__ import annotations
@@ -37,6 +37,13 @@ COMMANDS = st.one_of(
                                                  "--dx", t[2], "--out", t[3]]),
     st.tuples(st.sampled_from(["table9", "x.json", "table3"]), st.sampled_from(["nope", ""]), OUT).map(
         lambda t: ["calibrate", "--target", t[0], "--params", t[1], "--save", t[2], "--max-evaluations", "1"]),
+    st.sampled_from(["-120,-0.05,1,160", "1,2,3", "x", "0,-1,1,2", "-150,0,0.5,nan"]).map(
+        lambda r: ["modes", "--json", f"--region={r}"]),
+    st.tuples(st.sampled_from(["nope.toml", "afile"]), OUT).map(lambda t: ["sweep", "--spec", t[0], "--out", t[1]]),
+    # the design report and the reproduction only with arguments they reject up front (a run takes seconds)
+    st.tuples(st.sampled_from(["0", "-5", "nan", "x", "72,"]), CLS, OUT).map(
+        lambda t: ["report", "--out", t[2] or "r", "--speed", t[0], "--road-class", t[1]]),
+    st.just(["reproduce", "--out", "afile/x"]),
 )
 
 
