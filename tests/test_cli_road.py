@@ -22,9 +22,10 @@ def test_road_json_both(capsys):
     assert set(data["suspensions"]) == {"hiirs", "traditional"}
     h = data["suspensions"]["hiirs"]
     np.testing.assert_allclose(h["speed_m_s"], 20.0, rtol=1e-14, atol=0)
-    for key in ("heave_acc", "roll_acc", "travel[left]", "tyre_load[right]"):
-        assert h["rms"][key] > 0.0
-    assert set(h["stroke_usage_3sigma_over_half_stroke"]) == {"left", "right"}
+    for key in ("heave_acc_rms", "roll_acc_rms", "travel[left]_rms", "tyre_load[right]_rms", "heave_acc_rms_wk"):
+        assert h["values"][key] > 0.0
+    assert {"stroke_usage[left]", "stroke_usage[right]"} <= set(h["values"])
+    assert h["units"]["heave_acc_rms_wk"] == "m/s^2" and h["units"]["stroke_usage[left]"] == "1"
     np.testing.assert_allclose(h["band_hz"], [0.5, 50.0], rtol=1e-14, atol=0)
 
 
@@ -32,14 +33,14 @@ def test_road_class_scaling_through_cli(capsys):
     argv = ["road", "--speed", "36", "--json", "--points", "400", "--suspension", "traditional"]
     b = _json(capsys, argv + ["--road-class", "B"])["suspensions"]["traditional"]
     c = _json(capsys, argv + ["--road-class", "C"])["suspensions"]["traditional"]
-    np.testing.assert_allclose(c["rms"]["heave_acc"] / b["rms"]["heave_acc"], 2.0, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(c["values"]["heave_acc_rms"] / b["values"]["heave_acc_rms"], 2.0, rtol=1e-12, atol=0)
 
 
 def test_road_coherent_has_no_roll(capsys):
     data = _json(capsys, ["road", "--road-class", "C", "--speed", "50", "--json", "--points", "400",
                           "--coherence", "coherent", "--suspension", "traditional"])
-    r = data["suspensions"]["traditional"]["rms"]
-    np.testing.assert_allclose(r["roll_acc"], 0.0, rtol=0, atol=1e-7 * r["heave_acc"])
+    r = data["suspensions"]["traditional"]["values"]
+    np.testing.assert_allclose(r["roll_acc_rms"], 0.0, rtol=0, atol=1e-7 * r["heave_acc_rms"])
 
 
 def test_road_table(capsys):
@@ -77,3 +78,29 @@ def test_road_profile(tmp_path, capsys):
     first = out.read_bytes()
     assert main(argv) == 0
     assert out.read_bytes() == first  # seeded
+
+
+def test_one_name_per_quantity_across_commands(capsys, tmp_path):
+    """road --json, the sweep CSV and the catalogue spell the weighted heave RMS alike."""
+    from hiirs import outputs
+
+    road = _json(capsys, ["road", "--road-class", "B", "--speed", "72", "--json", "--points", "200",
+                          "--suspension", "hiirs"])["suspensions"]["hiirs"]["values"]
+    for name in road:
+        outputs.split_name(name)  # every key is a catalogue name
+    spec = tmp_path / "s.toml"
+    spec.write_text('''[[parameters]]
+key = "components.ha.mean_pressure"
+values = ["1.5 MPa", "2 MPa"]
+
+[sampling]
+method = "grid"
+
+[metrics]
+names = ["heave_acc_rms_wk", "travel[left]_rms"]
+roads = [{class = "B", speed_kmh = 72}]
+n_freq = 64
+''', "utf-8")
+    assert main(["sweep", "--spec", str(spec), "--out", str(tmp_path / "s.csv")]) == 0
+    header = [ln for ln in (tmp_path / "s.csv").read_text("utf-8").splitlines() if not ln.startswith("#")][0]
+    assert "heave_acc_rms_wk [m/s^2]" in header and "heave_acc_rms_wk" in road

@@ -159,8 +159,8 @@ def test_result_is_frozen_and_serialisable(transfers):
     with pytest.raises(ValueError):
         r.psd["heave_acc"][0] = 0.0
     d = json.loads(json.dumps(r.to_dict()))
-    np.testing.assert_allclose(d["rms"]["heave_acc"], r.heave_acc_rms, rtol=1e-15, atol=0)
-    assert d["units"]["roll_acc"] == "rad/s^2"
+    np.testing.assert_allclose(d["values"]["heave_acc_rms"], r.heave_acc_rms, rtol=1e-15, atol=0)
+    assert d["units"]["roll_acc_rms"] == "rad/s^2"
     assert isinstance(transfers["hiirs"], RoadTransfer)
 
 

@@ -15,6 +15,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ModelError
+from hiirs.outputs import unit_of
 from hiirs.road.speed import ms_to_kmh
 from hiirs.road.spectrum import check_positive_finite
 
@@ -110,26 +111,29 @@ class RoadResponse:
         Returns
         -------
         dict
-            Speeds, bands, road coefficient, RMS values with their units (catalogue
-            names), peak frequencies, ISO 2631 weighted RMS values and stroke figures
+            Speeds, bands, road coefficient, and ``values``: every statistic under its
+            catalogue name (``heave_acc_rms``, ``travel[left]_rms``, ``heave_acc_rms_wk``,
+            ``heave_acc_peak_hz``, ``stroke_usage[left]`` …, the names of
+            :mod:`hiirs.outputs`, as in sweeps and reports) with ``units`` under the same
+            names; ``peak_interior`` says whether each peak lies inside the peak band
             (plain floats, lists and dicts).
         """
+        values = {f"{name}_rms": value for name, value in self.rms.items()}
+        values.update({"heave_acc_rms_wk": self.heave_acc_rms_wk, "heave_acc_peak_hz": self.heave_acc_peak_hz})
+        if "roll_acc" in self.rms:
+            values.update({"roll_acc_rms_we": self.roll_acc_rms_we, "roll_acc_peak_hz": self.roll_acc_peak_hz})
+        values.update({f"stroke_usage[{k}]": v for k, v in self.stroke_usage.items()})
         out = {
             "speed_m_s": self.speed,
             "speed_kmh": self.speed_kmh,
             "band_hz": list(self.band),
             "peak_band_hz": list(self.peak_band),
             "road_coefficient_m3": self.road_coefficient,
-            "rms": dict(self.rms),
-            "units": dict(self.units),
-            "heave_acc_peak_hz": self.heave_acc_peak_hz,
-            "roll_acc_peak_hz": self.roll_acc_peak_hz,
-            "heave_acc_peak_interior": self.heave_acc_peak_interior,
-            "roll_acc_peak_interior": self.roll_acc_peak_interior,
-            "heave_acc_rms_wk": self.heave_acc_rms_wk,
-            "roll_acc_rms_we": self.roll_acc_rms_we,
+            "values": values,
+            "units": {name: unit_of(name) for name in values},
+            "peak_interior": {"heave_acc_peak_hz": self.heave_acc_peak_interior,
+                              "roll_acc_peak_hz": self.roll_acc_peak_interior},
             "stroke_m": dict(self.stroke),
-            "stroke_usage_3sigma_over_half_stroke": dict(self.stroke_usage),
         }
         if include_psd:
             out["f_hz"] = self.f.tolist()

@@ -9,7 +9,6 @@ from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
-from hiirs.outputs import unit_of
 
 NAME = "road"
 HELP = "RMS body accelerations, deflections and tyre loads on a random road"
@@ -36,21 +35,10 @@ def register(sub, parent) -> None:
 
 
 def _rows(res) -> list[tuple[str, str, float]]:
+    """Every statistic of the JSON's ``values``, by its catalogue name, with its unit."""
     d = res.to_dict()
-    edge = {True: "", False: " (band edge)"}
-    rows = [("heave_acc_rms", unit_of("heave_acc_rms"), res.heave_acc_rms),
-            ("roll_acc_rms", unit_of("roll_acc_rms"), res.roll_acc_rms),
-            ("heave_acc_rms_wk", unit_of("heave_acc_rms_wk"), res.heave_acc_rms_wk),
-            ("roll_acc_rms_we", unit_of("roll_acc_rms_we"), res.roll_acc_rms_we),
-            ("heave_acc_peak_hz" + edge[bool(res.heave_acc_peak_interior)], "Hz", res.heave_acc_peak_hz),
-            ("roll_acc_peak_hz" + edge[bool(res.roll_acc_peak_interior)], "Hz", res.roll_acc_peak_hz)]
-    rows = [(n, unit_text(u), v) for n, u, v in rows]
-    for name, value in d["rms"].items():
-        if name.startswith(("travel[", "tyre_load[")):
-            rows.append((f"{name}_rms", unit_text(d["units"][name]), value))
-    for cyl, value in res.stroke_usage.items():
-        rows.append((f"stroke_usage[{cyl}]", unit_text(unit_of("stroke_usage[x]")), value))
-    return rows
+    edge = {name: "" if inside else " (band edge)" for name, inside in d["peak_interior"].items()}
+    return [(name + edge.get(name, ""), unit_text(d["units"][name]), value) for name, value in d["values"].items()]
 
 
 def _dict(res) -> dict:

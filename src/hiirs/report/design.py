@@ -119,7 +119,7 @@ def road_section(cfg: Config, ctx: dict) -> Section:
                 for key, value in res.rms.items():
                     if key.startswith(("travel[", "tyre_load[")):
                         rows.append((name, cls, kmh, f"{key}_rms", value))
-                numbers[f"{name}/{cls}/{kmh:g}"] = {"rms": dict(res.rms), "vibration_total_value": vtv}
+                numbers[f"{name}/{cls}/{kmh:g}"] = {**res.to_dict()["values"], "vibration_total_value": vtv}
     table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "value"), tuple(rows))
     return Section("road", "Random road response", "ISO 8608 roads, the configuration's lateral "
                    "coherence between tracks and the exact wheelbase delay between front and rear "
