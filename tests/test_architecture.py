@@ -70,3 +70,10 @@ def test_the_docs_table_of_element_types_is_the_declarations():
         listed = re.findall(r"^`([a-z_]+)`|, `([a-z_]+)`", rows[name])
         fields = [a or b for a, b in listed]
         assert fields == list(cls.TYPE.field_names), (name, fields)
+
+
+def test_no_citation_of_files_the_repository_does_not_have():
+    """The report and the docs cite docs/model.md for the errata, never a NOTES file."""
+    root = SRC.parents[1]
+    texts = [p.read_text("utf-8") for p in MODULES] + [p.read_text("utf-8") for p in (root / "docs").glob("*.md")]
+    assert not any("NOTES" in t for t in texts)

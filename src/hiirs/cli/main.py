@@ -14,7 +14,7 @@ from hiirs.errors import HiirsError
 from hiirs.output.provenance import set_command, set_current
 from hiirs.output.signals import exit_code, handle_termination
 
-__all__ = ["main", "COMMANDS"]
+__all__ = ["main", "entry", "COMMANDS"]
 
 #: command modules under hiirs.cli, each with NAME, HELP, register(sub, parent), run(args)
 COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes", "cmd_locus", "cmd_sweep", "cmd_report")
@@ -99,9 +99,30 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt as exc:
         code = exit_code(exc)
         sys.stderr.write(f"hiirs {args.command}: interrupted{_resume_hint(exc, argv)}\n")
+        _STATE["interrupted"] = True
         return code
     finally:
         set_current(None)
+
+
+#: whether the last run of :func:`main` was interrupted (read by :func:`entry`)
+_STATE = {"interrupted": False}
+
+
+def entry() -> None:
+    """The ``hiirs`` console command: :func:`main`, then exit with its code.
+
+    After an interrupt the process ends at once (``os._exit``, streams flushed): the
+    shutdown hooks of a stopped worker pool would otherwise write tracebacks after the
+    one line that was printed. Every output was already written atomically or not at all.
+    """
+    _STATE["interrupted"] = False
+    code = main()
+    if _STATE["interrupted"]:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    sys.exit(code)
 
 
 def _one_line(exc: BaseException) -> str:
@@ -119,4 +140,4 @@ def _resume_hint(exc: BaseException, argv: list[str]) -> str:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    entry()
