@@ -6,10 +6,9 @@ exit within 5 s with code 130 (SIGINT) or 143 (SIGTERM), one line naming the
 ``--resume`` command, no traceback, the finished chunks kept, and no child process left
 (checked in ``/proc``).
 
-The count of tries: a try costs 5-8 s on a loaded 2-core machine (interpreter start,
-spawning two workers, the first chunk), so 20 tries would add over two minutes to a suite
-of about one; the suite runs 3 (two SIGINT, one SIGTERM). ``HIIRS_INTERRUPT_TRIES=20``
-runs the full acceptance count.
+The count of tries: the issue asks for 20 of 20, and the suite runs 20 (a try costs 3-8 s:
+interpreter start, two workers spawned, the first chunk; about a minute in all);
+``HIIRS_INTERRUPT_TRIES`` sets another count.
 """
 
 from __future__ import annotations
@@ -41,7 +40,7 @@ path = "out.csv"
 chunk_size = 2
 """
 
-TRIES = int(os.environ.get("HIIRS_INTERRUPT_TRIES", "3"))
+TRIES = int(os.environ.get("HIIRS_INTERRUPT_TRIES", "20"))
 
 
 def _children(pid: int) -> set[int]:
