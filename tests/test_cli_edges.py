@@ -20,3 +20,11 @@ def test_caption_markdown_is_rendered_not_shown():
     fig = Figure("f", "a figure", b"\x89PNG\r\n\x1a\n", "the `heave_acc` PSD")
     html = to_html("t", "", [Section("s", "S", "", (), (fig,), {})])
     assert "<code>heave_acc</code>" in html and "`heave_acc`" not in html
+
+
+def test_frf_outputs_selects_columns(tmp_path):
+    out = tmp_path / "frf.csv"
+    assert main(["frf", "--points", "8", "--outputs", "y_b,pressure[left_*]", "--out", str(out)]) == 0
+    header = [ln for ln in out.read_text("utf-8").splitlines() if not ln.startswith("#")][0].split(",")
+    names = {h.split("/")[0] for h in header[1:]}
+    assert names == {"y_b", "pressure[left_upper]", "pressure[left_lower]"}
