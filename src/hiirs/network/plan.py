@@ -148,6 +148,7 @@ class EliminationPlan:
     program: tuple
     steps: tuple
     port_entries: tuple[tuple[int, int, int], ...]
+    port_blocks: tuple[tuple[int, ...], ...]
 
     # ------------------------------------------------------------------ element values
     def _element_values(self, s, scalar: bool) -> list:
@@ -314,4 +315,22 @@ def compile_plan(network: Network) -> EliminationPlan:
         tuple(k for k, _, _ in branches), tuple(k for k, _ in shunts),
         tuple(i for _, i, _ in branches), tuple(o for _, _, o in branches),
         tuple(i for _, i in shunts), tuple(stamps), len(ids), initial, tuple(program),
-        tuple(steps), ports)
+        tuple(steps), ports, _components(n_ports, ports))
+
+
+def _components(n_ports: int, entries) -> tuple[tuple[int, ...], ...]:
+    """Groups of ports joined by the reduced admittance (independent circuits), in port order."""
+    parent = list(range(n_ports))
+
+    def root(i: int) -> int:
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    for i, j, _ in entries:
+        parent[root(i)] = root(j)
+    groups: dict[int, list[int]] = {}
+    for i in range(n_ports):
+        groups.setdefault(root(i), []).append(i)
+    return tuple(tuple(g) for g in sorted(groups.values()))

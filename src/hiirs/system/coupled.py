@@ -176,7 +176,15 @@ class CoupledSystem:
         s = as_s(s)
         w = self._w
         yp = solution.port_admittance
-        return np.linalg.solve(yp, np.broadcast_to(w, yp.shape[:-2] + w.shape[-2:]))
+        blocks = self._plan.port_blocks
+        wb = np.broadcast_to(w, yp.shape[:-2] + w.shape[-2:])
+        if len(blocks) == 1:
+            return np.linalg.solve(yp, wb)
+        out = np.empty(wb.shape, dtype=np.complex128)  # independent circuits: one solve per block
+        for b in blocks:
+            idx = np.array(b)
+            out[..., idx, :] = np.linalg.solve(yp[..., idx[:, None], idx[None, :]], wb[..., idx, :])
+        return out
 
     def hydraulic_damping(self, s: np.ndarray, solution: Reduction | None = None) -> np.ndarray:
         """``Wᵀ Z(s) W``, the frequency-dependent damping added by the circuit, ``s.shape + (n, n)``.
