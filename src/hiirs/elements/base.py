@@ -8,7 +8,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError
 
-__all__ = ["SeriesElement", "ShuntElement", "as_s", "shunt_transfer", "check_positive"]
+__all__ = ["SeriesElement", "ShuntElement", "as_s", "shunt_transfer", "check_positive", "resistance_transfer"]
 
 
 @runtime_checkable
@@ -118,6 +118,26 @@ def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,
     if bad.any():
         raise ConfigError(f"{owner}.{name}", flat[bad][0].item(),
                           "a non-negative number" if allow_zero else "a positive number")
+
+
+def resistance_transfer(s: np.ndarray, resistance) -> np.ndarray:
+    """Transfer matrix ``[[1, −R], [0, 1]]`` of a resistance of negligible volume.
+
+    Parameters
+    ----------
+    s : array_like
+        Complex frequencies in rad/s, any shape (the matrix does not depend on them).
+    resistance : float or array_like
+        ``R`` in Pa·s/m³ (an array broadcasts with ``s``: a design axis).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``s.shape + (2, 2)`` (broadcast with ``resistance``), complex128.
+    """
+    s = as_s(s)
+    one = np.ones(s.shape)
+    return _stack2(one, -resistance * one, 0.0 * one, one)
 
 
 def _stack2(t11, t12, t21, t22) -> np.ndarray:

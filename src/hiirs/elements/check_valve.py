@@ -29,7 +29,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import _stack2, as_s
+from hiirs.elements.base import resistance_transfer
 from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
@@ -153,7 +153,4 @@ class CheckValve:
         numpy.ndarray
             Shape ``s.shape + (2, 2)``, complex128.
         """
-        s = as_s(s)
-        one = np.ones(s.shape)
-        r = 1.0 / self.conductance(self.operating_pressure_drop)
-        return _stack2(one, -r * one, 0.0 * one, one)
+        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))

@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements import ball
-from hiirs.elements.base import _stack2, as_s
+from hiirs.elements.base import resistance_transfer
 from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
                                         validate_fields)
 
@@ -54,9 +54,7 @@ class Resistance:
         numpy.ndarray
             Shape ``s.shape + (2, 2)``, complex128.
         """
-        s = as_s(s)
-        one = np.ones(s.shape)
-        return _stack2(one, -self.resistance * one, 0.0 * one, one)
+        return resistance_transfer(s, self.resistance)
 
     def ball_transfer(self, s):
         """The transfer matrix ``[[1, -R], [0, 1]]`` as complex balls.
