@@ -182,9 +182,14 @@ class EliminationPlan:
 
     def _initial(self, vals: list) -> list:
         e: list = [0.0] * self.n_entries
+        first = [True] * self.n_entries
         for idx, k, par in self.stamps:
             v = vals[k] if par < 0 else vals[k][par]
-            e[idx] = e[idx] + v
+            if first[idx]:  # the first value stamped into an entry is taken as it is (0 + v = v)
+                e[idx] = v
+                first[idx] = False
+            else:
+                e[idx] = e[idx] + v
         return e
 
     # ------------------------------------------------------------------ evaluations
