@@ -56,7 +56,7 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
 
 def frf_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.outputs import transfer
-    from hiirs.plotting import new_figure
+    from hiirs.plotting import figure_png, new_figure
     from hiirs.system import frequency_response
 
     f = np.geomspace(cfg.analysis.band_low, min(cfg.analysis.band_high, 30.0), 600)
@@ -74,19 +74,11 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
     ax.set_ylabel("|H| per m of road input [m/s², rad/s² per m]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=7)
-    buf = _png(fig)
+    buf = figure_png(fig)
     return Section("frf", "Frequency response", "Body accelerations per metre of a road rise "
                    "under every wheel at once (no delay), HIIRS against the traditional car.", (),
                    (Figure("frf", "Body acceleration transfer functions", buf,
                            "Magnitudes; quantities named as in hiirs.outputs."),), numbers)
-
-
-def _png(fig) -> bytes:
-    import io
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    return buf.getvalue()
 
 
 def road_section(cfg: Config, ctx: dict) -> Section:
