@@ -173,7 +173,6 @@ class CoupledSystem:
         numpy.ndarray
             Complex.
         """
-        s = as_s(s)
         w = self._w
         yp = solution.port_admittance
         blocks = self._plan.port_blocks
