@@ -8,7 +8,7 @@ from pathlib import Path
 from hiirs.cli.common import load_from_args, parse_list, road_class
 from hiirs.errors import ConfigError
 from hiirs.output import check_output_path, current
-from hiirs.report.design import ROLL_ARM, TURN_DURATION, design_steps
+from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
 from hiirs.report.runner import write_report
 
 NAME = "report"
@@ -29,6 +29,10 @@ def register(sub, parent) -> None:
                    help="ISO 8608 classes, comma-separated (default B,C)")
     p.add_argument("--speed", default="36,72,108", metavar="KMH",
                    help="speeds in km/h, comma-separated (default 36,72,108)")
+    p.add_argument("--linearisation", choices=LINEARISATIONS, default="linear",
+                   help="linear: every element about its configured operating point (default); statistical: "
+                        "the road, power and sensitivity sections take the HIIRS circuit at the fixed point of "
+                        "its statistical linearisation on each road (docs/statistical-linearisation.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output")
 
 
@@ -43,12 +47,22 @@ def run(args) -> int:
 
     for c in classes:
         road_spectrum(cfg.road, c)  # an unknown class is rejected before anything runs
+    statistical = args.linearisation == "statistical"
+    if statistical:
+        from hiirs.statlin.fixedpoint import supported_charge
+
+        supported_charge(cfg)  # a circuit without one charge pressure is rejected as by `hiirs road`
     intro = (f"Design report of the configuration `{cfg.name}` produced by `hiirs report`: every "
              "analysis for this vehicle and circuit, against the same vehicle on the conventional "
              "suspension of its `[traditional]` table. Stated assumptions of the configuration are "
              "listed by `hiirs config assumptions`; the equations are in `docs/model.md` and "
              "`docs/full-car.md`.")
-    result = write_report(cfg, args.out, steps=design_steps(classes, speeds),
+    if statistical:
+        intro += (" **Linearisation: statistical.** The road, power and sensitivity sections take the HIIRS "
+                  "circuit at the fixed point of its statistical linearisation on each road "
+                  "(`docs/statistical-linearisation.md`); the modes, the frequency response and the cornering "
+                  "are those of the configured linear model.")
+    result = write_report(cfg, args.out, steps=design_steps(classes, speeds, args.linearisation),
                           title=f"hiirs design report: {cfg.name}", intro=intro, quiet=args.quiet,
                           provenance=current())
     if not args.quiet:

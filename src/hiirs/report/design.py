@@ -5,6 +5,14 @@
 configuration describes (half car, full car, any interconnection): nothing here names a
 DOF, a strut or a circuit. Every comparison is against the configuration's traditional
 car (``[traditional]``: the same vehicle on conventional springs, dampers and bars).
+
+With ``linearisation="statistical"`` the road, power and sensitivity sections take the
+HIIRS car's circuit at the fixed point of its statistical linearisation on each road
+(:func:`hiirs.statlin.fixedpoint.fixed_point`, docs/statistical-linearisation.md): RMS
+values of the equivalent linear circuit, the harvested power of the mean motor flow
+plus the fluctuations', and the mean pressures. The modes, the frequency response and
+the cornering stay those of the configured linear model (they have no road to
+linearise about).
 """
 
 from __future__ import annotations
@@ -15,9 +23,10 @@ from collections.abc import Sequence
 import numpy as np
 
 from hiirs.config import Config, build_system, build_traditional
+from hiirs.errors import ConfigError
 from hiirs.report.document import Figure, Section, Table
 
-__all__ = ["design_steps", "ROLL_ARM", "TURN_DURATION", "SENSITIVITY_STEP"]
+__all__ = ["design_steps", "LINEARISATIONS", "ROLL_ARM", "TURN_DURATION", "SENSITIVITY_STEP"]
 
 #: Height of the centre of gravity above the roll axis for the roll gradient (m), stated.
 ROLL_ARM = 0.5
@@ -25,12 +34,45 @@ ROLL_ARM = 0.5
 TURN_DURATION = 5.0
 #: Relative step of the local sensitivities.
 SENSITIVITY_STEP = 0.1
+#: How the road, power and sensitivity sections treat the circuit's nonlinear elements.
+LINEARISATIONS = ("linear", "statistical")
 
 
 def _systems(cfg: Config, ctx: dict):
     if "systems" not in ctx:
         ctx["systems"] = {"hiirs": build_system(cfg), "traditional": build_traditional(cfg)}
     return ctx["systems"]
+
+
+def _statistical(ctx: dict) -> bool:
+    return ctx["linearisation"] == "statistical"
+
+
+def _fixed_point(cfg: Config, ctx: dict, cls: str, kmh: float):
+    """The HIIRS car's statistical fixed point on one road, computed once per report."""
+    from hiirs.road.settings import coherence_model, road_spectrum
+    from hiirs.road.speed import kmh_to_ms
+    from hiirs.statlin.fixedpoint import fixed_point
+
+    cache = ctx.setdefault("fixed_points", {})
+    if (cls, kmh) not in cache:
+        cache[(cls, kmh)] = fixed_point(cfg, road_spectrum(cfg.road, cls), coherence_model(cfg.road, None),
+                                        kmh_to_ms(kmh))
+    return cache[(cls, kmh)]
+
+
+def _road_systems(cfg: Config, ctx: dict, cls: str, kmh: float):
+    """The systems the road analyses take on one road: the HIIRS car's equivalent circuit
+    at its fixed point under the statistical linearisation, else the configured ones."""
+    systems = dict(_systems(cfg, ctx))
+    if _statistical(ctx):
+        systems["hiirs"] = _fixed_point(cfg, ctx, cls, kmh).equivalent
+    return systems
+
+
+_STATISTICAL_NOTE = (" The HIIRS car is taken at the fixed point of its statistical linearisation on each road "
+                     "(`docs/statistical-linearisation.md`): every check valve and accumulator replaced by its "
+                     "Gaussian equivalent, the mean pressures solved beside it.")
 
 
 def _body_quantities(mech) -> list[str]:
@@ -94,11 +136,15 @@ def road_section(cfg: Config, ctx: dict) -> Section:
     coh = coherence_model(cfg.road, None)
     rows, numbers = [], {}
     axes = {"heave_acc": ("z", "rms_wk"), "roll_acc": ("rx", "rms_we"), "pitch_acc": ("ry", "rms_we")}
-    for name, system in _systems(cfg, ctx).items():
-        tr = road_transfer(system, f)
+    transfers: dict = {}
+    for name in _systems(cfg, ctx):
         for cls in ctx["classes"]:
             spec = road_spectrum(cfg.road, cls)
             for kmh in ctx["speeds"]:
+                system = _road_systems(cfg, ctx, cls, kmh)[name]
+                if id(system) not in transfers:
+                    transfers[id(system)] = road_transfer(system, f)
+                tr = transfers[id(system)]
                 u = kmh_to_ms(kmh)
                 res = road_response_from_psd(tr, wheel_positions_psd(system.mechanics, spec, coh, u, f),
                                              speed=u, band=band)
@@ -112,12 +158,16 @@ def road_section(cfg: Config, ctx: dict) -> Section:
                     if key.startswith(("travel[", "tyre_load[")):
                         rows.append((name, cls, kmh, f"{key}_rms", value))
                 numbers[f"{name}/{cls}/{kmh:g}"] = {**res.to_dict()["values"], "vibration_total_value": vtv}
+    text = ("ISO 8608 roads, the configuration's lateral "
+            "coherence between tracks and the exact wheelbase delay between front and rear "
+            f"wheels; RMS over {band[0]:g}–{band[1]:g} Hz. The vibration total value combines "
+            "the ISO 2631-1 weighted body accelerations at the centre of gravity with the "
+            "standard's multiplying factors (seat, comfort).")
+    if _statistical(ctx):
+        numbers["linearisation"] = "statistical"
+        text += _STATISTICAL_NOTE
     table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "value"), tuple(rows))
-    return Section("road", "Random road response", "ISO 8608 roads, the configuration's lateral "
-                   "coherence between tracks and the exact wheelbase delay between front and rear "
-                   f"wheels; RMS over {band[0]:g}–{band[1]:g} Hz. The vibration total value combines "
-                   "the ISO 2631-1 weighted body accelerations at the centre of gravity with the "
-                   "standard's multiplying factors (seat, comfort).", (table,), (), numbers)
+    return Section("road", "Random road response", text, (table,), (), numbers)
 
 
 def _weighted(f, psd, quantity: str, band) -> float:
@@ -131,23 +181,44 @@ def power_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.road.settings import coherence_model, road_spectrum
     from hiirs.road.speed import kmh_to_ms
 
-    system = _systems(cfg, ctx)["hiirs"]
     coh = coherence_model(cfg.road, None)
-    rows, numbers = [], {}
+    rows, numbers, means = [], {}, []
     for cls in ctx["classes"]:
         for kmh in ctx["speeds"]:
+            system = _road_systems(cfg, ctx, cls, kmh)["hiirs"]
             p = road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(kmh),
                                 band=cfg.analysis.band, n_freq=4000)
             harvested = np.atleast_1d(p.harvested)
+            numbers[f"{cls}/{kmh:g}"] = p.to_dict()
+            if _statistical(ctx):
+                fp = _fixed_point(cfg, ctx, cls, kmh)
+                _, mean_flow = fp.motor_means()
+                harvested = harvested + np.array([mean_flow[m] for m in p.motor_names])
+                numbers[f"{cls}/{kmh:g}"] = {
+                    "fluctuation": p.to_dict(), "harvested_power_mean_flow_w": dict(mean_flow),
+                    "total_harvested_w": float(np.sum(harvested)), "iterations": fp.iterations,
+                    "mean_pressure_pa": dict(fp.mean_pressure)}
+                means += [(cls, kmh, node, value) for node, value in fp.mean_pressure.items()]
             rows.append((cls, kmh, "road_power", float(np.sum(p.road_input))))
             rows += [(cls, kmh, f"harvested_power[{m}]", float(v)) for m, v in zip(p.motor_names, harvested)]
+            if _statistical(ctx):
+                rows += [(cls, kmh, f"harvested_power_mean_flow[{m}]", mean_flow[m]) for m in p.motor_names]
             rows += [(cls, kmh, f"dissipated[{k}]", float(v)) for k, v in p.categories.items()]
-            numbers[f"{cls}/{kmh:g}"] = p.to_dict()
     table = Table("power", "Harvested power and the energy balance (W)", ("class", "speed_kmh", "quantity", "W"),
                   tuple(rows))
-    return Section("power", "Harvested power and energy balance", "Exact mean powers from the "
-                   "current and flow PSDs; the dissipation by element category closes the balance "
-                   "with the road input (`docs/energy.md`).", (table,), (), numbers)
+    text = ("Exact mean powers from the current and flow PSDs; the dissipation by element category closes the "
+            "balance with the road input (`docs/energy.md`).")
+    if not _statistical(ctx):
+        return Section("power", "Harvested power and energy balance", text, (table,), (), numbers)
+    numbers["linearisation"] = "statistical"
+    text += (_STATISTICAL_NOTE + " The harvested power is the mean motor flow's (listed as "
+             "`harvested_power_mean_flow`) plus the fluctuations'. The road power and the dissipation are those "
+             "of the equivalent linear circuit: its check valves' dissipation includes the power the rectifier "
+             "turns into the mean flow, so the mean flow's electrical power is part of it, not added to the "
+             "balance.")
+    pressures = Table("mean_pressure", "Mean pressures at the fixed point (Pa)", ("class", "speed_kmh", "node", "Pa"),
+                      tuple(means))
+    return Section("power", "Harvested power and energy balance", text, (table, pressures), (), numbers)
 
 
 def cornering_section(cfg: Config, ctx: dict) -> Section:
@@ -180,6 +251,12 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
     spec, coh, u = road_spectrum(cfg.road, cls), coherence_model(cfg.road, None), kmh_to_ms(kmh)
 
     def metric(c: Config) -> float:
+        if _statistical(ctx):
+            from hiirs.statlin.fixedpoint import fixed_point
+
+            fp = fixed_point(c, spec, coh, u)
+            p = road_mean_power(fp.equivalent, spec, coh, u, band=cfg.analysis.band, n_freq=1500)
+            return float(np.sum(p.harvested)) + float(sum(fp.motor_means()[1].values()))
         p = road_mean_power(build_system(c), spec, coh, u, band=cfg.analysis.band, n_freq=1500)
         return float(np.sum(p.harvested)) if np.size(p.harvested) else float(np.sum(p.road_input))
 
@@ -198,13 +275,18 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
             rows.append((f"components.{name}.{fld.name}", (new - base) / base / SENSITIVITY_STEP, ""))
     table = Table("sensitivity", f"Elasticity of the harvested (or road) power, Class {cls} at {kmh:g} km/h",
                   ("parameter", "elasticity", "note"), tuple(rows))
-    return Section("sensitivity", "Sensitivities", f"Relative change of the mean harvested power "
-                   f"(the road input power without a motor) per relative change of each component "
-                   f"parameter, by a {100 * SENSITIVITY_STEP:g} % step.", (table,), (),
-                   {"base": base, "elasticities": {r[0]: r[1] for r in rows}})
+    text = (f"Relative change of the mean harvested power (the road input power without a motor) per relative "
+            f"change of each component parameter, by a {100 * SENSITIVITY_STEP:g} % step.")
+    numbers = {"base": base, "elasticities": {r[0]: r[1] for r in rows}}
+    if _statistical(ctx):
+        text += (" Each variant is taken at its own statistical fixed point (`docs/statistical-linearisation.md`); "
+                 "a variant the method cannot take (accumulator mean pressures no longer equal, no fixed point) "
+                 "is listed as not computed, with the reason.")
+        numbers["linearisation"] = "statistical"
+    return Section("sensitivity", "Sensitivities", text, (table,), (), numbers)
 
 
-def design_steps(classes: Sequence[str], speeds_kmh: Sequence[float]) -> tuple:
+def design_steps(classes: Sequence[str], speeds_kmh: Sequence[float], linearisation: str = "linear") -> tuple:
     """The analyses of the design report, for the road classes and speeds asked for.
 
     Parameters
@@ -213,19 +295,31 @@ def design_steps(classes: Sequence[str], speeds_kmh: Sequence[float]) -> tuple:
         ISO 8608 classes (``"B"``, ``"C"``).
     speeds_kmh : sequence of float
         Speeds in km/h.
+    linearisation : str
+        One of :data:`LINEARISATIONS`: ``"linear"`` (the configured model, default) or
+        ``"statistical"`` (the road, power and sensitivity sections at the HIIRS car's
+        statistical fixed point on each road).
 
     Returns
     -------
     tuple of (str, str, callable)
         ``(key, title, step)`` as :func:`hiirs.report.reproduce` takes them; each step
         takes ``(cfg, context)``.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown ``linearisation``.
     """
+    if linearisation not in LINEARISATIONS:
+        raise ConfigError("--linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
     cls, spd = tuple(classes), tuple(float(v) for v in speeds_kmh)
 
     def with_roads(step):
         def run(cfg, ctx):
             ctx.setdefault("classes", cls)
             ctx.setdefault("speeds", spd)
+            ctx.setdefault("linearisation", linearisation)
             return step(cfg, ctx)
         return run
 

@@ -18,29 +18,28 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from types import MappingProxyType
 
 import numpy as np
 
 from hiirs.analysis.road_response import road_response
 from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.config import build_system
-from hiirs.elements import Compliance, element_type
+from hiirs.elements import Compliance
 from hiirs.energy import road_mean_power
 from hiirs.energy.band import log_grid
-from hiirs.errors import ModelError
+from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.mean import mean_circuit, solve_mean
-from hiirs.statlin.result import AccumulatorState, StatLinResult, ValveState
+from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.network.graph import Shunt
-from hiirs.network.plan import admittance_parameters
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
 from hiirs.timedomain.assemble import chamber_capacitances
 from hiirs.timedomain.operating import charge_pressure_of, check_charge_pressure
 
-__all__ = ["statistical_linearisation", "equivalent_system", "chamber_shunts"]
+__all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_charge", "equivalent_system",
+           "chamber_shunts"]
 
 #: the smallest damping factor of the σ update
 MIN_DAMPING = 1.0 / 16.0
@@ -54,11 +53,24 @@ def _equivalent_valve(valve, conductance: float):
     return dataclasses.replace(unit, resistance=opened / extra)
 
 
-def _equivalent_accumulator(acc, compliance: float):
-    """An accumulator whose linear capacitance ``p_p V_p/(γ P̄²)`` is ``compliance``."""
+def _equivalent_accumulator(acc, compliance: float, name: str):
+    """An accumulator whose linear capacitance ``p_p V_p/(γ P̄²)`` is ``compliance``.
+
+    Raises
+    ------
+    ModelError
+        When that needs ``P̄`` below the pre-charge: a compliance larger than the gas at
+        its full pre-charge volume has, i.e. the accumulator emptied of oil, which the
+        polytropic law of a Gaussian gas pressure does not represent.
+    """
     p_eff = math.sqrt(float(acc.precharge_pressure * acc.precharge_volume)
                       / (float(acc.polytropic_index) * float(compliance)))
-    return dataclasses.replace(acc, mean_pressure=p_eff)
+    try:
+        return dataclasses.replace(acc, mean_pressure=p_eff)
+    except ConfigError:
+        raise ModelError(f"accumulator {name!r}: equivalent compliance {float(compliance):.4g} m^3/Pa exceeds "
+                         f"that of its gas at the pre-charge {float(acc.precharge_pressure):.6g} Pa (the "
+                         "accumulator runs empty of oil; the Gaussian gas model does not hold)") from None
 
 
 def chamber_shunts(system: CoupledSystem, strokes, bulk_modulus: float) -> tuple[Shunt, ...]:
@@ -107,7 +119,7 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
     acc_c = {name: eq.gain for (name, *_), eq in zip(circuit.accumulators, solution.gases)}
     branches = tuple(dataclasses.replace(b, element=_equivalent_valve(b.element, valve_g[b.name]))
                      if b.name in valve_g else b for b in net.branches)
-    shunts = tuple(dataclasses.replace(s, element=_equivalent_accumulator(s.element, acc_c[s.name]))
+    shunts = tuple(dataclasses.replace(s, element=_equivalent_accumulator(s.element, acc_c[s.name], s.name))
                    if s.name in acc_c else s for s in net.shunts) + tuple(extra_shunts)
     return CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches, shunts=shunts),
                          system.chambers)
@@ -157,6 +169,95 @@ def _parameters(solution) -> np.ndarray:
     return np.array([e.gain for e in solution.valves] + [e.gain for e in solution.gases])
 
 
+def supported_charge(cfg) -> float:
+    """The charge pressure of a configuration the statistical linearisation can take, Pa.
+
+    Parameters
+    ----------
+    cfg : hiirs.config.Config
+
+    Returns
+    -------
+    float
+        The accumulators' common mean pressure.
+
+    Raises
+    ------
+    ConfigError
+        When the circuit has no accumulator, when the accumulators' mean pressures differ
+        (the paper preset: a charged circuit at rest has one pressure), or when the
+        charge does not exceed a pre-charge; the message of ``hiirs simulate``.
+    """
+    system = build_system(cfg)
+    charge = charge_pressure_of(system)
+    check_charge_pressure(system, charge)
+    return charge
+
+
+def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
+                n_freq: int = 600, charge_pressure: float | None = None, chamber_compliance: bool = True,
+                bridge_legs: bool = True) -> FixedPoint:
+    """The fixed point of the mean and fluctuation problems (parameters as :func:`statistical_linearisation`).
+
+    Parameters
+    ----------
+    cfg : hiirs.config.Config
+    spectrum : hiirs.road.RoadSpectrum
+    coherence : hiirs.road coherence model
+    speed : float
+        m/s.
+    tol : float
+    max_iter : int
+    n_freq : int
+    charge_pressure : float, optional
+    chamber_compliance : bool
+    bridge_legs : bool
+
+    Returns
+    -------
+    FixedPoint
+
+    Raises
+    ------
+    ModelError
+        If the fixed point (or a mean problem) does not converge, or the Gaussian model
+        breaks down (a gas pressure reaching zero).
+    ConfigError
+        For a circuit without one charge pressure (:func:`supported_charge`).
+    """
+    band = cfg.analysis.band
+    system = build_system(cfg)
+    charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
+    check_charge_pressure(system, charge)
+    strokes = {n: c.stroke for n, c in cfg.cylinders}
+    circuit = mean_circuit(system, chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus), charge,
+                           bridge_legs=bridge_legs)
+    extra = chamber_shunts(system, strokes, cfg.fluid.bulk_modulus) if chamber_compliance else ()
+    f = log_grid(band, n_freq)
+    psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
+    target = _sigmas(system, circuit, f, psd, band)
+    sig = tuple(np.zeros_like(t) for t in target)
+    history: list[float] = []
+    damping, start, previous = 1.0, None, None
+    for it in range(1, max_iter + 1):
+        sol, sig = _mean_step(circuit, sig, target, damping, start)
+        start = sol.pressure
+        params = _parameters(sol)
+        if previous is not None:
+            change = float(np.max(np.abs(params - previous) / np.abs(previous)))
+            if history and change > history[-1]:
+                damping = max(0.5 * damping, MIN_DAMPING)
+            history.append(change)
+            if change <= tol:
+                return FixedPoint(system, circuit, sol, equivalent_system(system, circuit, sol, extra), charge,
+                                  it, tuple(history), float(tol))
+        previous = params
+        target = _sigmas(equivalent_system(system, circuit, sol, extra), circuit, f, psd, band)
+    raise ModelError(f"statistical linearisation of {cfg.name!r} did not converge in {max_iter} iterations: "
+                     f"largest relative change of an equivalent parameter {history[-1]:.3g} "
+                     f"(tolerance {tol:g})")
+
+
 def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
                               n_freq: int = 600, charge_pressure: float | None = None,
                               chamber_compliance: bool = True, bridge_legs: bool = True) -> StatLinResult:
@@ -193,47 +294,16 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
 
     Raises
     ------
-    ModelError
-        If the fixed point (or a mean problem) does not converge, or the Gaussian model
-        breaks down (a gas pressure reaching zero).
+    ModelError, ConfigError
+        As :func:`fixed_point`.
     """
+    fp = fixed_point(cfg, spectrum, coherence, speed, tol=tol, max_iter=max_iter, n_freq=n_freq,
+                     charge_pressure=charge_pressure, chamber_compliance=chamber_compliance,
+                     bridge_legs=bridge_legs)
     band = cfg.analysis.band
-    system = build_system(cfg)
-    charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
-    check_charge_pressure(system, charge)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    circuit = mean_circuit(system, chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus), charge,
-                           bridge_legs=bridge_legs)
-    extra = chamber_shunts(system, strokes, cfg.fluid.bulk_modulus) if chamber_compliance else ()
+    circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
     f = log_grid(band, n_freq)
-    psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
-    target = _sigmas(system, circuit, f, psd, band)
-    sig = tuple(np.zeros_like(t) for t in target)
-    history: list[float] = []
-    damping, start, previous = 1.0, None, None
-    for it in range(1, max_iter + 1):
-        sol, sig = _mean_step(circuit, sig, target, damping, start)
-        start = sol.pressure
-        params = _parameters(sol)
-        if previous is not None:
-            change = float(np.max(np.abs(params - previous) / np.abs(previous)))
-            if history and change > history[-1]:
-                damping = max(0.5 * damping, MIN_DAMPING)
-            history.append(change)
-            if change <= tol:
-                return _result(cfg, system, circuit, sol, extra, (spectrum, coherence, speed, f, psd), charge,
-                               it, history, tol)
-        previous = params
-        target = _sigmas(equivalent_system(system, circuit, sol, extra), circuit, f, psd, band)
-    raise ModelError(f"statistical linearisation of {cfg.name!r} did not converge in {max_iter} iterations: "
-                     f"largest relative change of an equivalent parameter {history[-1]:.3g} "
-                     f"(tolerance {tol:g})")
-
-
-def _result(cfg, system, circuit, sol, extra, road, charge, iterations, history, tol) -> StatLinResult:
-    spectrum, coherence, speed, f, psd = road
-    band = cfg.analysis.band
-    eq = equivalent_system(system, circuit, sol, extra)
+    psd = wheel_positions_psd(fp.system.mechanics, spectrum, coherence, speed, f)
     sig_v, sig_g, *_ = _sigmas(eq, circuit, f, psd, band)
     p = sol.pressure
     valves = []
@@ -245,24 +315,9 @@ def _result(cfg, system, circuit, sol, extra, road, charge, iterations, history,
         valves.append(ValveState(name, mu, float(s), e.mean, e.gain, float(opened)))
     accs = tuple(AccumulatorState(name, float(p[k]), float(s), e.gain, float(a.precharge_volume) - e.mean)
                  for (name, a, k), e, s in zip(circuit.accumulators, sol.gases, sig_g))
-    flows, harvested = {}, 0.0
-    net = system.network
-    for b in net.branches:
-        if element_type(b.element).name != "motor":
-            continue
-        i, o = net.node_index(b.inlet), net.node_index(b.outlet)
-        q = _branch_dc_flow(b.element, p[i], p[o])
-        flows[b.name] = q
-        current = float(b.element.speed_to_current) * float(b.element.flow_to_speed) * q
-        harvested += float(b.element.load_resistance) * current ** 2 if math.isfinite(b.element.load_resistance) else 0.0
+    flows, powers = fp.motor_means()
+    harvested = float(sum(powers.values()))
     response = road_response(eq, spectrum, coherence, speed, frequency_grid(band), band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
-    return StatLinResult(cfg.name, float(speed), charge, MappingProxyType(dict(zip(circuit.nodes, map(float, p)))),
-                         tuple(valves), accs, MappingProxyType(flows), harvested, response, power, iterations,
-                         tuple(history), float(tol), eq)
-
-
-def _branch_dc_flow(element, p_in: float, p_out: float) -> float:
-    """DC inlet flow of a linear series element."""
-    y = [complex(np.asarray(v).ravel()[0]) for v in admittance_parameters(element.transfer(np.array([1e-3j])))]
-    return (y[0] * p_in + y[1] * p_out).real
+    return StatLinResult(cfg.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
+                         harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq)

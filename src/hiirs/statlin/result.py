@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from types import MappingProxyType
 
-__all__ = ["ValveState", "AccumulatorState", "StatLinResult"]
+import numpy as np
+
+from hiirs.elements import element_type
+from hiirs.network.plan import admittance_parameters
+
+__all__ = ["ValveState", "AccumulatorState", "StatLinResult", "FixedPoint"]
 
 
 @dataclass(frozen=True)
@@ -139,3 +146,68 @@ class StatLinResult:
                       "sigma": "Pa", "mean_flow": "m**3/s", "conductance": "m**3/(s*Pa)",
                       "compliance": "m**3/Pa", "mean_oil_volume": "m**3", "open_fraction": "1"},
         }
+
+
+@dataclass(frozen=True, eq=False)
+class FixedPoint:
+    """The converged equivalent circuit, before its response statistics are formed.
+
+    Parameters
+    ----------
+    system : hiirs.system.CoupledSystem
+        The configuration's system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    solution : hiirs.statlin.mean.MeanSolution
+        The mean state at the fixed point.
+    equivalent : hiirs.system.CoupledSystem
+        The equivalent linear system (:func:`equivalent_system`, with the chamber shunts).
+    charge_pressure : float
+        Pa.
+    iterations : int
+    history : tuple of float
+        Largest relative change of an equivalent parameter at each iteration.
+    tolerance : float
+    """
+
+    system: object
+    circuit: object
+    solution: object
+    equivalent: object
+    charge_pressure: float
+    iterations: int
+    history: tuple[float, ...]
+    tolerance: float
+
+    @property
+    def mean_pressure(self) -> Mapping[str, float]:
+        """Node -> mean pressure, Pa (every node of the network)."""
+        return MappingProxyType(dict(zip(self.circuit.nodes, map(float, self.solution.pressure))))
+
+    def motor_means(self) -> tuple[Mapping[str, float], Mapping[str, float]]:
+        """Each motor's mean inlet flow and the electrical power of that mean flow.
+
+        Returns
+        -------
+        flows : Mapping
+            Motor branch -> mean inlet flow, m³/s.
+        powers : Mapping
+            Motor branch -> ``R_e (k_e/(R_e + R_in) · 2π η_v/D · Q̄)²``, W (zero for an open circuit).
+        """
+        flows, powers = {}, {}
+        net = self.system.network
+        p = self.solution.pressure
+        for b in net.branches:
+            if element_type(b.element).name != "motor":
+                continue
+            q = _branch_dc_flow(b.element, p[net.node_index(b.inlet)], p[net.node_index(b.outlet)])
+            flows[b.name] = q
+            current = float(b.element.speed_to_current) * float(b.element.flow_to_speed) * q
+            load = float(b.element.load_resistance)
+            powers[b.name] = load * current ** 2 if math.isfinite(load) else 0.0
+        return MappingProxyType(flows), MappingProxyType(powers)
+
+
+def _branch_dc_flow(element, p_in: float, p_out: float) -> float:
+    """DC inlet flow of a linear series element."""
+    y = [complex(np.asarray(v).ravel()[0]) for v in admittance_parameters(element.transfer(np.array([1e-3j])))]
+    return (y[0] * p_in + y[1] * p_out).real

@@ -164,7 +164,8 @@ def column_unit(spec: SweepSpec, name: str) -> str | None:
     spec : SweepSpec
     name : str
         ``design``, a swept key, a metric (``heave_acc_rms`` or ``heave_acc_rms@B_72kmh``),
-        ``modal_certified`` or a Pareto flag.
+        ``modal_certified``, a Pareto flag, or a statistical sweep's ``mean_pressure[<node>]``,
+        ``statlin_converged`` or ``statlin_iterations``.
 
     Returns
     -------
@@ -172,6 +173,7 @@ def column_unit(spec: SweepSpec, name: str) -> str | None:
     """
     from hiirs.outputs import unit_of
     from hiirs.sweep.metrics import MODAL_CERTIFIED, MODAL_METRICS
+    from hiirs.sweep.statistical import MEAN_PRESSURE, STATLIN_CONVERGED, STATLIN_ITERATIONS
 
     units = {p.key: p.unit for p in spec.parameters}
     if name in units:
@@ -179,6 +181,10 @@ def column_unit(spec: SweepSpec, name: str) -> str | None:
     if name in ("design", PARETO_COMFORT, PARETO_ROLL, MODAL_CERTIFIED):
         return "1"
     base = name.split("@")[0]
+    if base in (STATLIN_CONVERGED, STATLIN_ITERATIONS):
+        return "1"
+    if base.startswith(f"{MEAN_PRESSURE}["):
+        return "Pa"
     if base in MODAL_METRICS or base.endswith("_hz"):
         return "Hz" if base.endswith("_hz") else "1"
     try:

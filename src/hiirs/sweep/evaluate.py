@@ -145,7 +145,8 @@ def _column(metric: str, road: RoadCase, n_roads: int) -> str:
 
 def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCase, ...], *,
                      n_freq: int, band: tuple[float, float], coherence: str | None = None,
-                     block_points: int = DEFAULT_BLOCK_POINTS) -> Mapping[str, np.ndarray]:
+                     block_points: int = DEFAULT_BLOCK_POINTS,
+                     linearisation: str = "linear") -> Mapping[str, np.ndarray]:
     """Every metric column of every design.
 
     Parameters
@@ -168,6 +169,10 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
         Coherence model name (default the configuration's).
     block_points : int, optional
         Frequency × design points evaluated together.
+    linearisation : str, optional
+        ``"linear"`` (default) or ``"statistical"``: the road metrics of each design at
+        its statistical fixed point on each road (:mod:`hiirs.sweep.statistical`), with
+        the mean pressures and ``statlin_converged`` / ``statlin_iterations`` after them.
 
     Returns
     -------
@@ -181,7 +186,16 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
     rm = [m for m in metrics if not is_modal(m)]
     mm = [m for m in metrics if is_modal(m)]
     cols: dict[str, np.ndarray] = {}
-    if rm:
+    if rm and linearisation == "statistical":
+        from hiirs.sweep.statistical import statistical_columns, statistical_metrics
+
+        f = log_grid(band, n_freq)
+        found = statistical_metrics(config, keys, values, rm, roads, f, road_input_psds(config, roads, coherence, f),
+                                    band, coherence=coherence)
+        rm = [*rm, *statistical_columns(config)]
+        for (j, m), a in found.items():
+            cols[_column(m, roads[j], len(roads))] = a
+    elif rm:
         f = log_grid(band, n_freq)
         psds = road_input_psds(config, roads, coherence, f)
         for m in rm:

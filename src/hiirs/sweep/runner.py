@@ -76,6 +76,7 @@ class ChunkTask:
     band: tuple[float, float]
     coherence: str | None
     block_points: int
+    linearisation: str
 
 
 _CONFIGS: dict[int, object] = {}
@@ -109,7 +110,7 @@ def evaluate_chunk(task: ChunkTask) -> tuple[int, str]:
     cfg = _config(task.config_toml)
     cols = evaluate_designs(cfg, task.keys, task.values, task.metrics, task.roads,
                             n_freq=task.n_freq, band=task.band, coherence=task.coherence,
-                            block_points=task.block_points)
+                            block_points=task.block_points, linearisation=task.linearisation)
     names = list(cols)
     lines = [",".join(["design", *task.keys, *names])]
     arrays = [cols[c] for c in names]
@@ -200,7 +201,7 @@ def _tasks(spec: SweepSpec, designs: np.ndarray, pending: list[int], block_point
         start = k * cs
         yield ChunkTask(k, start, spec.config.toml, spec.keys, designs[start:start + cs],
                         spec.metrics, spec.roads, spec.n_freq, spec.band, spec.coherence,
-                        block_points)
+                        block_points, spec.linearisation)
 
 
 def design_count(spec: SweepSpec) -> int:

@@ -6,6 +6,10 @@ preset, plus optional ``overrides``), the parameters to vary (``[[parameters]]``
 (``[metrics]``, catalogue names, see :mod:`hiirs.sweep.metrics`), where to write it
 (``[output]``) and which columns span the Pareto fronts (``[pareto]``). Every unknown
 key is rejected; every error is a :class:`~hiirs.errors.ConfigError` naming the key.
+
+``metrics.linearisation = "statistical"`` computes the road metrics of each design at
+the fixed point of its statistical linearisation (:mod:`hiirs.sweep.statistical`), with
+the mean pressures and a convergence flag as extra columns.
 """
 
 from __future__ import annotations
@@ -26,10 +30,12 @@ from hiirs.errors import ConfigError
 from hiirs.sweep.keys import SweptParameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
 from hiirs.sweep.metrics import MODAL_CERTIFIED, check_metric, is_modal, is_peak
 
-__all__ = ["SAMPLING_METHODS", "SweptParameter", "RoadCase", "SweepSpec", "load_spec", "parse_spec",
+__all__ = ["SAMPLING_METHODS", "LINEARISATIONS", "SweptParameter", "RoadCase", "SweepSpec", "load_spec", "parse_spec",
            "sweepable_fields", "PARETO_DEFAULTS"]
 
 SAMPLING_METHODS = ("grid", "lhs", "sobol")
+#: ``metrics.linearisation``: the configured linear model, or the statistical fixed point per design.
+LINEARISATIONS = ("linear", "statistical")
 _COHERENCES = ("isotropic", "coherent", "independent")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 #: Default columns of the Pareto fronts, first present wins.
@@ -99,6 +105,8 @@ class SweepSpec:
         The loaded base configuration.
     source : Mapping
         The specification as read (for fingerprints), read-only.
+    linearisation : str
+        ``metrics.linearisation``, one of :data:`LINEARISATIONS` (default ``"linear"``).
     """
 
     parameters: tuple[SweptParameter, ...]
@@ -120,6 +128,7 @@ class SweepSpec:
     overrides: tuple[str, ...]
     config: Config
     source: Mapping = field(repr=False)
+    linearisation: str = "linear"
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -140,8 +149,10 @@ class SweepSpec:
         """Output columns of the metrics: road metrics once per road (suffixed
         ``@<class>_<speed>kmh`` when there are several roads), then modal metrics and,
         with them, ``modal_certified`` (1 where the design's mode count was established,
-        0 where the design is flagged)."""
-        return _columns(self.metrics, self.roads)
+        0 where the design is flagged). With ``linearisation = "statistical"`` the road
+        metrics are followed by each node's ``mean_pressure[<node>]``, ``statlin_converged``
+        and ``statlin_iterations``, once per road."""
+        return _columns(self.metrics, self.roads, _extra_columns(self.config, self.linearisation))
 
     def fingerprint(self) -> str:
         """SHA-256 of everything that determines the rows (spec and configuration)."""
@@ -226,7 +237,8 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         seen.add(p.key)
 
     met = _table(tree, "metrics", required=True)
-    check_keys(met, "metrics", {"names", "roads", "coherence", "n_freq", "band_low", "band_high"})
+    check_keys(met, "metrics", {"names", "roads", "coherence", "n_freq", "band_low", "band_high",
+                                "linearisation"})
     names = met.get("names")
     if not isinstance(names, list) or not names:
         raise ConfigError("metrics.names", names, "a non-empty list of metric names")
@@ -258,6 +270,12 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("metrics.band_low", lo, f"a band covering {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz "
                           "for the peak metrics")
 
+    linearisation = met.get("linearisation", "linear")
+    if linearisation not in LINEARISATIONS:
+        raise ConfigError("metrics.linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
+    if linearisation == "statistical":
+        _check_statistical(config, names, parameters)
+
     out = _table(tree, "output")
     check_keys(out, "output", {"path", "chunk_size"})
     path = out.get("path", "sweep.csv")
@@ -265,7 +283,7 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("output.path", path, "a file path")
     chunk = int_value(out, "output", "chunk_size", 500, 1)
 
-    cols = _columns(names, roads)
+    cols = _columns(names, roads, _extra_columns(config, linearisation))
     par = _table(tree, "pareto")
     check_keys(par, "pareto", {"comfort", "power", "roll", "bounce"})
     first = roads[0].label if len(roads) > 1 else None
@@ -289,14 +307,40 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     return SweepSpec(parameters, method, n, seed, tuple(names), roads, coherence, n_freq,
                      (float(lo), float(hi)), base / path, chunk, chosen["comfort"], chosen["power"],
                      chosen["roll"], chosen["bounce"], cfg_path, tuple(overrides), config,
-                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))))
+                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation)
 
 
-def _columns(names, roads) -> tuple[str, ...]:
-    cols = []
-    for m in names:
+def _check_statistical(config: Config, names, parameters) -> None:
+    """What ``metrics.linearisation = "statistical"`` needs: road metrics only, a charged circuit,
+    no accumulator mean pressure swept (the charge is the accumulators' common one)."""
+    from hiirs.elements import element_type
+    from hiirs.statlin.fixedpoint import supported_charge
+
+    for j, m in enumerate(names):
         if is_modal(m):
-            continue
+            raise ConfigError(f"metrics.names.{j}", m, "a road metric with metrics.linearisation = 'statistical' "
+                              "(the modes are those of the linear model: sweep them with linearisation 'linear')")
+    supported_charge(config)
+    accumulators = {name for name, el in config.components if element_type(el).name == "accumulator"}
+    for k, p in enumerate(parameters):
+        parts = p.key.split(".")
+        if len(parts) == 3 and parts[0] == "components" and parts[1] in accumulators and parts[2] == "mean_pressure":
+            raise ConfigError(f"parameters.{k}.key", p.key, "a key other than an accumulator's mean_pressure with "
+                              "metrics.linearisation = 'statistical' (the circuit's charge is the accumulators' "
+                              "common mean pressure, and the mean pressures under the road are results)")
+
+
+def _extra_columns(config: Config, linearisation: str) -> tuple[str, ...]:
+    if linearisation != "statistical":
+        return ()
+    from hiirs.sweep.statistical import statistical_columns
+
+    return statistical_columns(config)
+
+
+def _columns(names, roads, extra=()) -> tuple[str, ...]:
+    cols = []
+    for m in [*(m for m in names if not is_modal(m)), *extra]:
         cols += [m] if len(roads) == 1 else [f"{m}@{r.label}" for r in roads]
     modal = [m for m in names if is_modal(m)]
     cols += modal + ([MODAL_CERTIFIED] if modal else [])
