@@ -265,11 +265,7 @@ class EliminationPlan:
                         e[t] = -fs[fi] * e[b] if fresh else e[t] - fs[fi] * e[b]
                     if self.kept[n]:
                         store[n] = [e[t] for t, _, _, _ in ups]
-        shape = s.shape
-        yp = np.zeros(shape + (self.n_ports, self.n_ports), dtype=np.complex128)
-        for i, j, idx in self.port_entries:
-            yp[..., i, j] = e[idx]
-        return Reduction(self, s, yp, tuple(e), tuple(vals), broken)
+        return Reduction(self, s, tuple(e), tuple(vals), broken)
 
 
 def compile_plan(network: Network) -> EliminationPlan:

@@ -34,7 +34,8 @@ class Reduction:
         Complex frequencies, shape ``S``.
     port_admittance : numpy.ndarray
         ``S + (n_port, n_port)``: flow injected at each port per unit port pressure, all
-        internal nodes free of injection.
+        internal nodes free of injection (formed on first use; :meth:`port_entries` gives
+        the entries of some ports without forming it).
     log_pivots : numpy.ndarray
         ``S``, complex: ``log det Y_ii`` (imaginary part modulo 2π), NaN where a pivot
         vanished or was not finite.
@@ -47,10 +48,36 @@ class Reduction:
 
     plan: EliminationPlan
     s: np.ndarray
-    port_admittance: np.ndarray
     _entries: tuple
     _values: tuple
     _broken: bool
+
+    @cached_property
+    def port_admittance(self) -> np.ndarray:
+        """``S + (n_port, n_port)``: the reduced admittance (formed on first use)."""
+        n = self.plan.n_ports
+        yp = np.zeros(self.s.shape + (n, n), dtype=np.complex128)
+        for i, j, idx in self.plan.port_entries:
+            yp[..., i, j] = self._entries[idx]
+        return yp
+
+    def port_entries(self, ports: tuple[int, ...]) -> list[list]:
+        """Entries of the port admittance among some ports, without forming the matrix.
+
+        Parameters
+        ----------
+        ports : tuple of int
+            Port indices.
+
+        Returns
+        -------
+        list of list
+            ``out[a][b]`` is ``Y_port[ports[a], ports[b]]``: an array of shape ``S`` (or a
+            complex number, for an entry independent of ``s``; ``0j`` for an entry that is
+            structurally zero). Read them only.
+        """
+        where = {(i, j): idx for i, j, idx in self.plan.port_entries}
+        return [[self._entries[where[(i, j)]] if (i, j) in where else 0j for j in ports] for i in ports]
 
     @cached_property
     def log_pivots(self) -> np.ndarray:

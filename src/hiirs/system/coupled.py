@@ -23,7 +23,8 @@ from hiirs.errors import ArgumentError, ModelError
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.network.graph import Network
 from hiirs.network.plan import EliminationPlan, Reduction, compile_plan
-from hiirs.system.small import SMALL_STACK, small_inverse
+from hiirs.system.small import SMALL_STACK, small_inverse, small_inverse_entries
+from hiirs.system.stacked import nonzero_entries, real_product
 
 __all__ = ["Chamber", "CoupledSystem"]
 
@@ -96,6 +97,7 @@ class CoupledSystem:
                 raise ModelError("chambers given without a network")
             object.__setattr__(self, "_plan", None)
             object.__setattr__(self, "_w", np.zeros((0, self.mechanics.n_dof)))
+            object.__setattr__(self, "_w_common", None)
             return
         ports = self.network.ports
         nodes = [c.node for c in self.chambers]
@@ -105,6 +107,8 @@ class CoupledSystem:
             self.mechanics.cylinder(c.cylinder)
         object.__setattr__(self, "_plan", compile_plan(self.network))
         object.__setattr__(self, "_w", self._displacement_map())
+        w = self._w.reshape((-1,) + self._w.shape[-2:])
+        object.__setattr__(self, "_w_common", w[0] if np.all(w == w[:1]) else None)
 
     def _displacement_map(self) -> np.ndarray:
         mech = self.mechanics
@@ -119,6 +123,12 @@ class CoupledSystem:
             w[..., k, :] = rows[port]
         w.setflags(write=False)
         return w
+
+    @property
+    def long_stack_ready(self) -> bool:
+        """Whether :meth:`stacked_matrices` applies: a network, and one displacement map
+        ``W`` for every design (the chamber areas and kinematics do not vary)."""
+        return self._w_common is not None
 
     @property
     def plan(self) -> EliminationPlan | None:
@@ -197,6 +207,66 @@ class CoupledSystem:
                 out[..., rows, :] = np.linalg.solve(y, wb[..., rows, :])
         return out
 
+    def stacked_matrices(self, s: np.ndarray, solution: Reduction,
+                         out: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """``B(s)`` and ``Z(s) W`` stored with the stack axes last, for a long stack.
+
+        The same quantities as :meth:`dynamic_stiffness` and :meth:`port_impedance_map`
+        (equal to rounding), laid out ``(rows, columns) + S`` (:mod:`hiirs.system.stacked`):
+        ``Z`` of each circuit by the explicit inverse of its port admittance entries
+        (:func:`~hiirs.system.small.small_inverse_entries`, once for bitwise-equal
+        circuits), ``Z W`` and ``Wᵀ (Z W)`` as real matrix products on the real and
+        imaginary parts (``W`` is real), the mechanics added on the non-zero entries of
+        ``M``, ``C`` and ``K``.
+
+        Parameters
+        ----------
+        s : numpy.ndarray
+            Complex frequencies in rad/s, shape ``S`` (the design axes last).
+        solution : Reduction
+            The network reduced at the same ``s``.
+        out : numpy.ndarray, optional
+            ``(n, n) + S``, complex, each row contiguous (the first columns of an augmented
+            matrix): receives ``B`` (a new array when omitted).
+
+        Returns
+        -------
+        b : numpy.ndarray
+            ``(n, n) + S``, complex: ``s² M + s C + K + s Wᵀ Z W`` (``out`` if given).
+        zw : numpy.ndarray
+            ``(n_ports, n) + S``, complex: ``Z W``.
+
+        Raises
+        ------
+        ModelError
+            Without a network, or when ``W`` differs between designs (see
+            :attr:`long_stack_ready`; use :meth:`dynamic_stiffness` then).
+        """
+        if self._w_common is None:
+            raise ModelError("stacked_matrices: needs a network and one displacement map for every design")
+        w = self._w_common
+        npt, n = w.shape
+        zw = np.empty((npt, n) + s.shape, dtype=np.complex128)   # every port is in one circuit
+        done: list[tuple[list, np.ndarray]] = []   # (entries of Y, Y^-1) of the circuits so far
+        for blk in self._plan.port_blocks:
+            y = solution.port_entries(blk)
+            zi = next((z for y0, z in done if _same_entries(y0, y)), None)
+            if zi is None:
+                zi = small_inverse_entries(y, s.shape)
+                done.append((y, zi))
+            wt = np.ascontiguousarray(w[list(blk)].T)
+            for k, port in enumerate(blk):
+                real_product(wt, zi[k], zw[port])
+        b = np.empty((n, n) + s.shape, dtype=np.complex128) if out is None else out
+        real_product(np.ascontiguousarray(w.T), zw, b)
+        b *= s
+        mech = self.mechanics
+        nz, (m, c, k) = nonzero_entries(s.ndim, mech.mass, mech.damping, mech.stiffness)
+        s2 = s * s
+        for a, mi, ci, ki in zip(nz, m, c, k):
+            b[a // n, a % n] += (s2 * mi + s * ci) + ki   # s² M + s C + K, as dynamic_stiffness
+        return b, zw
+
     def hydraulic_damping(self, s: np.ndarray, solution: Reduction | None = None) -> np.ndarray:
         """``Wᵀ Z(s) W``, the frequency-dependent damping added by the circuit, ``s.shape + (n, n)``.
 
@@ -274,3 +344,8 @@ class CoupledSystem:
         out[..., n:n + npt, :n] = -s[..., None, None] * w
         out[..., n:, n:] = y
         return out
+
+
+def _same_entries(a: list, b: list) -> bool:
+    """Whether two nested lists of entries are bitwise equal."""
+    return all(np.array_equal(x, y) for ra, rb in zip(a, b) for x, y in zip(ra, rb))

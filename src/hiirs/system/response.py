@@ -12,6 +12,8 @@ from hiirs.errors import ModelError
 from hiirs.io import atomic_write_text
 from hiirs.network.reduction import Reduction
 from hiirs.system.coupled import CoupledSystem
+from hiirs.system.small import SMALL_STACK
+from hiirs.system.stacked import eliminate, nonzero_entries
 
 __all__ = ["FrequencyResponse", "frequency_response"]
 
@@ -324,24 +326,68 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     design = system.design_shape
     sd = np.broadcast_to(s.reshape(s.shape + (1,) * len(design)), s.shape + design)
     mech = system.mechanics
-    forcing = np.broadcast_to(mech.road_forcing(sd), sd.shape + mech.road_stiffness.shape[-2:])
     net = system.network
-    ss = sd[..., None, None]
     if net is None:
-        h = np.linalg.solve(mech.dynamic_stiffness(sd), forcing)
+        h = np.linalg.solve(mech.dynamic_stiffness(sd), _forcing(mech, sd))
         empty = np.zeros(sd.shape + (0, len(mech.road_names)), dtype=np.complex128)
         return FrequencyResponse(_readonly(s), mech.dof_names, mech.road_names, (), (), (),
                                  _readonly(h), _readonly(empty), (), None)
     sol = system.solve_network(sd)
+    if sd.size >= SMALL_STACK and system.long_stack_ready:
+        h, p_port = _long_stack(system, sd, sol)
+    else:
+        h, p_port = _short_stack(system, sd, sol)
+    return FrequencyResponse(
+        _readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
+        tuple(br.name for br in net.branches), tuple(sh.name for sh in net.shunts),
+        _readonly(h), _readonly(p_port), net.aliases, sol)
+
+
+def _long_stack(system: CoupledSystem, sd: np.ndarray, sol: Reduction) -> tuple[np.ndarray, np.ndarray]:
+    """``H`` and the port pressures with the stack last (:mod:`hiirs.system.stacked`): on
+    thousands of frequencies several times faster than one LAPACK call per frequency.
+    The frequencies whose elimination is rejected are solved again by :func:`_short_stack`."""
+    mech = system.mechanics
+    n, r = mech.road_stiffness.shape[-2:]
+    aug = np.empty((n, n + r) + sd.shape, dtype=np.complex128)   # [B | K_r + s C_r]
+    _, zw = system.stacked_matrices(sd, sol, out=aug[:, :n])
+    aug[:, n:] = 0.0
+    nz, (kr, cr) = nonzero_entries(sd.ndim, mech.road_stiffness, mech.road_damping)
+    for a, ki, ci in zip(nz, kr, cr):
+        aug[a // r, n + a % r] = ki + sd * ci
+    h, rejected = eliminate(aug, n)
+    p_port = np.empty((zw.shape[0], r) + sd.shape, dtype=np.complex128)   # s Z W H
+    np.multiply(zw[:, 0, None], h[0], out=p_port)
+    term = np.empty_like(p_port)
+    for d in range(1, n):
+        np.multiply(zw[:, d, None], h[d], out=term)
+        p_port += term
+    p_port *= sd
+    h, p_port = np.moveaxis(h, (0, 1), (-2, -1)), np.moveaxis(p_port, (0, 1), (-2, -1))
+    if np.any(rejected):
+        again = np.any(rejected.reshape(rejected.shape[0], -1), axis=1)   # those frequencies, every design
+        sub = sd[again]
+        h_again, p_again = _short_stack(system, sub, system.solve_network(sub))
+        h, p_port = np.array(h), np.array(p_port)
+        h[again], p_port[again] = h_again, p_again
+    return h, p_port
+
+
+def _short_stack(system: CoupledSystem, sd: np.ndarray, sol: Reduction) -> tuple[np.ndarray, np.ndarray]:
+    """``H`` and the port pressures by LAPACK, one call per frequency (the scalar path)."""
+    mech = system.mechanics
+    ss = sd[..., None, None]
     zw = system.port_impedance_map(sd, sol)  # Z W, (nfreq, D, n_port, n)
     w = system.displacement_map
     b = np.swapaxes(w, -1, -2) @ zw          # B = s²M + sC + K + s Wᵀ Z W, in place
     b *= ss
     b += mech.dynamic_stiffness(sd)
-    h = np.linalg.solve(b, forcing)
+    h = np.linalg.solve(b, _forcing(mech, sd))
     p_port = zw @ h
     p_port *= ss
-    return FrequencyResponse(
-        _readonly(s), mech.dof_names, mech.road_names, net.all_nodes,
-        tuple(br.name for br in net.branches), tuple(sh.name for sh in net.shunts),
-        _readonly(h), _readonly(p_port), net.aliases, sol)
+    return h, p_port
+
+
+def _forcing(mech, sd: np.ndarray) -> np.ndarray:
+    """``K_r + s C_r``, shape ``sd.shape + (n, n_road)``."""
+    return np.broadcast_to(mech.road_forcing(sd), sd.shape + mech.road_stiffness.shape[-2:])
