@@ -319,6 +319,13 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     -------
     FrequencyResponse
         Arrays ``(nfreq,) + system.design_shape + (..., n_road)``.
+
+    Notes
+    -----
+    On :data:`~hiirs.system.small.SMALL_STACK` points or more, with one displacement map
+    for every design (``system.long_stack_ready``), ``B`` is formed and solved with the
+    frequencies last (:mod:`hiirs.system.stacked`); otherwise, and at the frequencies that
+    elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
     """
     s = np.atleast_1d(as_s(s))
     if s.ndim != 1:
