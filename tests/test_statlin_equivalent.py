@@ -17,7 +17,7 @@ import pytest
 from hiirs.config import load_preset
 from hiirs.errors import ModelError
 from hiirs.statlin.equivalent import (gas_equivalent, gaussian_expectation, leg_equivalent, ramp_equivalent,
-                                     valve_equivalent)
+                                     stick_fraction, valve_equivalent)
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -141,3 +141,33 @@ def test_rectifier_leg_against_monte_carlo(valve, law, sigma, jump):
     np.testing.assert_allclose(0.5 / eq.gain, r_leg, rtol=RTOL, atol=0.0)
     with pytest.raises(ModelError, match="zero standard deviation"):
         leg_equivalent(v, 0.0, jump)
+
+
+@pytest.mark.parametrize("stick", [0.0, 0.15, 0.3])
+@pytest.mark.parametrize("sigma,jump", [(6e-5, 0.7e6), (2e-4, 0.8e6)])
+def test_sticking_leg_against_monte_carlo(valve, sigma, jump, stick):
+    """A flow held at zero a fraction P of the time, Gaussian otherwise, of total σ: each valve's
+    mean flow √(1 − P) σ/√(2π), the kurtosis 3/(1 − P); the gain is the relay's."""
+    rng = np.random.default_rng(11)
+    q = np.where(rng.random(N) < stick, 0.0, sigma / np.sqrt(1.0 - stick) * rng.standard_normal(N))
+    eq = leg_equivalent(valve, sigma, jump, stick=stick)
+    np.testing.assert_allclose(eq.mean, np.maximum(q, 0.0).mean(), rtol=RTOL, atol=0.0)
+    np.testing.assert_allclose(q.std(), sigma, rtol=RTOL, atol=0.0)
+    np.testing.assert_allclose((q ** 4).mean() / q.var() ** 2, 3.0 / (1.0 - stick), rtol=2 * RTOL, atol=0.0)
+    np.testing.assert_allclose(eq.gain, leg_equivalent(valve, sigma, jump).gain, rtol=1e-15, atol=0.0)
+    with pytest.raises(ModelError, match="stick fraction 1.0"):
+        leg_equivalent(valve, sigma, jump, stick=1.0)
+
+
+def test_stick_fraction():
+    """``P = x/(1 + x)``, ``x = 2 ν⁺ J √(π/2)/σ_ṗ``; the Rayleigh mean of ``1/|slope|`` at a crossing."""
+    jump, rate, stuck = 0.79e6, 8.1, 4.0e7
+    x = 2.0 * rate * jump * np.sqrt(np.pi / 2.0) / stuck
+    np.testing.assert_allclose(stick_fraction(jump, rate, stuck), x / (1.0 + x), rtol=1e-15, atol=0.0)
+    # the slope at an up-crossing is Rayleigh (density ∝ v exp(−v²/2σ²)): E[J/v] = J √(π/2)/σ
+    v = stuck * np.sqrt(-2.0 * np.log(np.random.default_rng(3).random(N)))
+    np.testing.assert_allclose(jump * np.mean(1.0 / v), jump * np.sqrt(np.pi / 2.0) / stuck, rtol=RTOL, atol=0.0)
+    assert stick_fraction(0.0, rate, stuck) == 0.0 and stick_fraction(jump, 0.0, stuck) == 0.0
+    assert stick_fraction(2 * jump, rate, stuck) > stick_fraction(jump, rate, stuck)
+    with pytest.raises(ModelError, match="stuck pressure rate 0.0"):
+        stick_fraction(jump, rate, 0.0)

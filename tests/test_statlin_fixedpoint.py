@@ -2,16 +2,23 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from hiirs.config import build_system, load_preset
-from hiirs.errors import ModelError
+from hiirs.energy.band import log_grid
+from hiirs.errors import ConfigError, ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
-from hiirs.statlin.fixedpoint import equivalent_system, statistical_linearisation
+from hiirs.road.tracks import wheel_positions_psd
+from hiirs.spectra import band_integral, response_psd
+from hiirs.statlin.fixedpoint import equivalent_system, fixed_point, statistical_linearisation
 from hiirs.statlin.mean import mean_circuit, solve_mean
-from hiirs.statlin.equivalent import gas_equivalent, valve_equivalent
+from hiirs.statlin.equivalent import gas_equivalent, stick_fraction, valve_equivalent
+from hiirs.system import CoupledSystem
+from hiirs.system.response import frequency_response
 from hiirs.timedomain.assemble import chamber_capacitances
 from hiirs.timedomain.operating import operating_point
 
@@ -176,3 +183,43 @@ def test_trapped_oil_takes_its_volume_per_reversal(setup):
     held = leg_equivalent(v, 8e-5, 0.7e6, crossing_rate=8.0, trapped_compliance=2e-13)
     np.testing.assert_allclose(free.mean - held.mean, 2e-13 * 0.7e6 * 8.0, rtol=1e-12, atol=0.0)
     np.testing.assert_allclose(held.gain, free.gain, rtol=1e-15, atol=0.0)
+
+
+def test_stick_slip_law_is_its_own_fixed_point(setup):
+    """The stick-slip leg law: each leg's stick fraction recomputed from the converged circuit with the
+    left strut locked (its two legs closed), and its valves' mean flow √(1 − P) σ_q/√(2π) − C J ν⁺."""
+    cfg = setup[0]
+    spectrum, coh, speed = road_spectrum(cfg.road, "C"), coherence_model(cfg.road), kmh_to_ms(72.0, "v")
+    fp = fixed_point(cfg, spectrum, coh, speed, leg_law="stick-slip")
+    assert fp.leg_law == "stick-slip" and fp.iterations < 30
+    relay = fixed_point(cfg, spectrum, coh, speed)
+    assert relay.leg_law == "relay" and relay.leg_stick == (0.0,) * 4
+    circuit, eq = fp.circuit, fp.equivalent
+    legs = {circuit.nodes[n]: k for k, (n, _, _) in enumerate(circuit.legs)}
+    assert circuit.leg_ports[legs["ra_1"]] == ("left_upper",) and circuit.leg_ports[legs["rb_2"]] == ("left_lower",)
+    f = log_grid(cfg.analysis.band, 600)
+    psd = wheel_positions_psd(eq.mechanics, spectrum, coh, speed, f)
+    closed = {"va_1_hp", "va_lp_1", "vb_2_hp", "vb_lp_2"}
+    net = eq.network
+    stuck = CoupledSystem(eq.mechanics, dataclasses.replace(net, branches=tuple(
+        dataclasses.replace(b, element=dataclasses.replace(b.element, resistance=1e300)) if b.name in closed else b
+        for b in net.branches)), eq.chambers)
+    h = frequency_response(stuck, 2j * np.pi * f).node_pressure[:, list(circuit.nodes).index("ra_1"), :]
+    rate_p = np.sqrt(band_integral(f, response_psd(h[:, None, :], psd)[:, 0] * (2 * np.pi * f) ** 2,
+                                   cfg.analysis.band))
+    resp = frequency_response(eq, 2j * np.pi * f)
+    sq = response_psd((resp.flow("va_1_hp") - resp.flow("va_lp_1"))[:, None, :], psd)[:, 0]
+    var = band_integral(f, sq, cfg.analysis.band)
+    nu = np.sqrt(band_integral(f, sq * f ** 2, cfg.analysis.band) / var)
+    p = fp.mean_pressure
+    jump = p["hp"] - p["lp"] + 2 * float(cfg.component("check_valve").cracking_pressure)
+    stick = fp.leg_stick[legs["ra_1"]]
+    np.testing.assert_allclose(stick, stick_fraction(jump, nu, rate_p), rtol=1e-3, atol=0)
+    assert 0.1 < stick < 0.5
+    mean = np.sqrt(1 - stick) * np.sqrt(var) / np.sqrt(2 * np.pi) - circuit.trapped[legs["ra_1"]] * jump * nu
+    k = [name for name, *_ in circuit.valves].index("va_1_hp")
+    np.testing.assert_allclose(fp.solution.valves[k].mean, mean, rtol=1e-3, atol=0)
+    # sticking lowers the pumped flow, so the harvested power
+    assert sum(fp.motor_means()[1].values()) < sum(relay.motor_means()[1].values())
+    with pytest.raises(ConfigError, match="leg_law"):
+        fixed_point(cfg, spectrum, coh, speed, leg_law="hysteresis")

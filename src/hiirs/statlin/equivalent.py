@@ -26,6 +26,10 @@ an :class:`Equivalent`.
   term the jump ``J = p_hi − p_lo + 2 p_c`` across ``q = 0``; each of the two valves is
   given the conductance ``1/(2 R_leg)``. The oil trapped between the valves takes
   ``C J`` per reversal (the mean flow less ``C J ν⁺``, ``ν⁺`` the up-crossing rate).
+  With a stick fraction ``P`` (:func:`stick_fraction`: the node held in the dead band,
+  the chamber's flow zero, while the locked strut's force swings the node across ``J``)
+  the flow is zero a fraction ``P`` of the time and Gaussian otherwise, with the same
+  total variance: each valve passes ``√(1 − P) σ/√(2π)``.
 * :func:`gas_equivalent`: the polytropic gas volume ``G(p) = Ḡ (p̄/p)^{1/γ}`` of an
   accumulator charged isothermally to ``p̄`` (the gas law of
   :mod:`hiirs.timedomain.storage`), by Gauss–Hermite quadrature: the mean gas volume and
@@ -43,8 +47,8 @@ from scipy.special import ndtr
 
 from hiirs.errors import ModelError
 
-__all__ = ["Equivalent", "ramp_equivalent", "valve_equivalent", "leg_equivalent", "gas_equivalent",
-           "gaussian_expectation"]
+__all__ = ["Equivalent", "ramp_equivalent", "valve_equivalent", "leg_equivalent", "stick_fraction",
+           "gas_equivalent", "gaussian_expectation"]
 
 #: Gauss–Hermite order of :func:`gas_equivalent` (nodes reach ±5.5 σ)
 GAS_ORDER = 12
@@ -189,7 +193,7 @@ def valve_equivalent(valve, mu: float, sigma: float) -> Equivalent:
 
 
 def leg_equivalent(valve, sigma: float, jump: float, *, crossing_rate: float = 0.0,
-                   trapped_compliance: float = 0.0) -> Equivalent:
+                   trapped_compliance: float = 0.0, stick: float = 0.0) -> Equivalent:
     """Mean flow and equivalent valve conductance of a rectifier leg driven by a Gaussian flow.
 
     The oil trapped between the two valves (compliance ``C``) is compressed by ``J``
@@ -209,14 +213,19 @@ def leg_equivalent(valve, sigma: float, jump: float, *, crossing_rate: float = 0
         ``ν⁺``: zero up-crossings of the flow per second.
     trapped_compliance : float
         ``C``: oil compliance between the valves (node, line, chamber), m³/Pa.
+    stick : float
+        ``P`` in [0, 1): the fraction of time the node sticks in the dead band
+        (:func:`stick_fraction`); 0, the relay, passes every reversal at once.
 
     Returns
     -------
     Equivalent
-        ``mean`` = ``σ/√(2π) − C J ν⁺`` (m³/s, through each valve in its direction),
-        ``gain`` = ``1/(2 R_leg)`` (m³/(s·Pa), the conductance of each valve).
+        ``mean`` = ``√(1 − P) σ/√(2π) − C J ν⁺`` (m³/s, through each valve in its
+        direction), ``gain`` = ``1/(2 R_leg)`` (m³/(s·Pa), the conductance of each valve).
     """
     _, sigma = _check(0.0, sigma)
+    if not 0.0 <= float(stick) < 1.0:
+        raise ModelError(f"rectifier leg: stick fraction {stick!r}, expected a value in [0, 1)")
     if sigma == 0.0:
         raise ModelError("rectifier leg: a flow of zero standard deviation has no equivalent resistance")
     if valve.law == "linear":
@@ -226,7 +235,40 @@ def leg_equivalent(valve, sigma: float, jump: float, *, crossing_rate: float = 0
         opened = float(valve.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
     r_leg = opened + max(float(jump), 0.0) / (sigma * _SQRT2PI)
     jump = max(float(jump), 0.0)
-    return Equivalent(sigma / _SQRT2PI - float(trapped_compliance) * jump * float(crossing_rate), 0.5 / r_leg)
+    return Equivalent(math.sqrt(1.0 - float(stick)) * sigma / _SQRT2PI
+                      - float(trapped_compliance) * jump * float(crossing_rate), 0.5 / r_leg)
+
+
+def stick_fraction(jump: float, crossing_rate: float, stuck_rate: float) -> float:
+    """Fraction of time a rectifier leg's node sticks in the dead band.
+
+    Each zero crossing of the chamber's flow (``2 ν⁺`` per second of slip) leaves the
+    node at one valve's cracking pressure with its strut locked by the trapped oil. The
+    node sticks until the locked strut's force has swung it across the dead band ``J``.
+    With the stuck node pressure Gaussian of rate σ ``σ_ṗ``, the slope at a level
+    crossing is Rayleigh-distributed (Rice), so the mean traverse time is
+    ``τ = J E[1/|ṗ|] = J √(π/2)/σ_ṗ``. Sticking ``τ`` after each of ``2 ν⁺ (1 − P)``
+    crossings per second gives ``P = x/(1 + x)``, ``x = 2 ν⁺ τ``.
+
+    Parameters
+    ----------
+    jump : float
+        ``J = p_hi − p_lo + 2 p_c``, Pa.
+    crossing_rate : float
+        ``ν⁺``: zero up-crossings per second of the flow while it slips.
+    stuck_rate : float
+        ``σ_ṗ``: standard deviation of the node pressure's rate with the leg's strut
+        locked (its legs closed), Pa/s (> 0).
+
+    Returns
+    -------
+    float
+        ``P`` in [0, 1).
+    """
+    if not (math.isfinite(stuck_rate) and stuck_rate > 0.0):
+        raise ModelError(f"rectifier leg: stuck pressure rate {stuck_rate!r}, expected a finite value > 0 Pa/s")
+    x = 2.0 * max(float(crossing_rate), 0.0) * max(float(jump), 0.0) * math.sqrt(0.5 * math.pi) / float(stuck_rate)
+    return x / (1.0 + x)
 
 
 @lru_cache(maxsize=4)

@@ -30,6 +30,7 @@ from hiirs.energy.band import log_grid
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
+from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.network.graph import Shunt
@@ -39,10 +40,14 @@ from hiirs.timedomain.assemble import chamber_capacitances
 from hiirs.timedomain.operating import charge_pressure_of, check_charge_pressure
 
 __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_charge", "equivalent_system",
-           "chamber_shunts"]
+           "chamber_shunts", "LEG_LAWS"]
 
 #: the smallest damping factor of the σ update
 MIN_DAMPING = 1.0 / 16.0
+#: rectifier leg laws: the relay (every reversal passed at once, less the trapped oil's
+#: ``C J``), or the relay that sticks in the dead band a fraction of the time
+#: (:func:`~hiirs.statlin.equivalent.stick_fraction`)
+LEG_LAWS = ("relay", "stick-slip")
 
 
 def _equivalent_valve(valve, conductance: float):
@@ -147,6 +152,44 @@ def _sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, .
     return sig[:nv], sig[nv:nv + na], sig[nv + na:], rate
 
 
+def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
+    """σ of each leg node's pressure rate with its strut locked: the legs of every chamber
+    of its cylinder closed (valves at their reverse conductance), Pa/s."""
+    cylinder = {ch.node: ch.cylinder for ch in system.chambers}
+    groups: dict = {}
+    for k, ports in enumerate(circuit.leg_ports):
+        cyls = {cylinder[p] for p in ports if p in cylinder}
+        if len(cyls) != 1:
+            raise ModelError(f"rectifier leg at node {circuit.nodes[circuit.legs[k][0]]!r}: the stick-slip law needs "
+                             f"its trapped oil to reach the chambers of one cylinder (found {sorted(cyls)})")
+        groups.setdefault(cyls.pop(), []).append(k)
+    rates = np.zeros(len(circuit.legs))
+    s = 2j * np.pi * f
+    for legs in groups.values():
+        closed = {circuit.valves[i][0] for k in legs for i in circuit.legs[k][1:]}
+        net = system.network
+        branches = tuple(dataclasses.replace(b, element=_equivalent_valve(b.element, b.element.reverse_conductance))
+                         if b.name in closed else b for b in net.branches)
+        resp = frequency_response(CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches),
+                                                system.chambers), s)
+        h = np.stack([resp.node_pressure[:, resp.node_names.index(circuit.nodes[circuit.legs[k][0]]), :]
+                      for k in legs], axis=1)
+        rate = band_integral(f, response_psd(h, psd) * (2.0 * np.pi * f[:, None]) ** 2, band)
+        rates[legs] = np.sqrt(np.maximum(np.asarray(rate, dtype=np.float64), 0.0))
+    return rates
+
+
+def _stick(system: CoupledSystem, circuit, pressure, rate, f, psd, band) -> np.ndarray:
+    """Each leg's stick fraction (:func:`~hiirs.statlin.equivalent.stick_fraction`) about the mean ``pressure``."""
+    stuck = _stuck_rates(system, circuit, f, psd, band)
+    out = []
+    for k, (_, a, b) in enumerate(circuit.legs):
+        jump = pressure[circuit.valves[a][3]] - pressure[circuit.valves[b][2]] \
+            + 2.0 * float(circuit.valves[a][1].cracking_pressure)
+        out.append(stick_fraction(jump, rate[k], stuck[k]))
+    return np.array(out)
+
+
 def _mean_step(circuit, sig, target, damping, start):
     """The mean problem at ``σ + d (σ_target − σ)``, halving ``d`` (from ``damping``) while it has no solution.
 
@@ -196,7 +239,7 @@ def supported_charge(cfg) -> float:
 
 def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
                 n_freq: int = 600, charge_pressure: float | None = None, chamber_compliance: bool = True,
-                bridge_legs: bool = True) -> FixedPoint:
+                bridge_legs: bool = True, leg_law: str = "relay") -> FixedPoint:
     """The fixed point of the mean and fluctuation problems (parameters as :func:`statistical_linearisation`).
 
     Parameters
@@ -212,6 +255,7 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
     charge_pressure : float, optional
     chamber_compliance : bool
     bridge_legs : bool
+    leg_law : str
 
     Returns
     -------
@@ -225,6 +269,9 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
     ConfigError
         For a circuit without one charge pressure (:func:`supported_charge`).
     """
+    if leg_law not in LEG_LAWS:
+        raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
+    stick = leg_law == "stick-slip"
     band = cfg.analysis.band
     system = build_system(cfg)
     charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
@@ -235,24 +282,28 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
     extra = chamber_shunts(system, strokes, cfg.fluid.bulk_modulus) if chamber_compliance else ()
     f = log_grid(band, n_freq)
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
-    target = _sigmas(system, circuit, f, psd, band)
+    target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
     sig = tuple(np.zeros_like(t) for t in target)
     history: list[float] = []
     damping, start, previous = 1.0, None, None
     for it in range(1, max_iter + 1):
         sol, sig = _mean_step(circuit, sig, target, damping, start)
         start = sol.pressure
-        params = _parameters(sol)
+        params = (_parameters(sol), sig[4])
         if previous is not None:
-            change = float(np.max(np.abs(params - previous) / np.abs(previous)))
+            # relative for the conductances and compliances, absolute for the stick fractions
+            change = max(float(np.max(np.abs(params[0] - previous[0]) / np.abs(previous[0]))),
+                         float(np.max(np.abs(params[1] - previous[1]), initial=0.0)))
             if history and change > history[-1]:
                 damping = max(0.5 * damping, MIN_DAMPING)
             history.append(change)
             if change <= tol:
                 return FixedPoint(system, circuit, sol, equivalent_system(system, circuit, sol, extra), charge,
-                                  it, tuple(history), float(tol))
+                                  it, tuple(history), float(tol), leg_law, tuple(map(float, sig[4])))
         previous = params
-        target = _sigmas(equivalent_system(system, circuit, sol, extra), circuit, f, psd, band)
+        eq = equivalent_system(system, circuit, sol, extra)
+        target = _sigmas(eq, circuit, f, psd, band)
+        target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
     raise ModelError(f"statistical linearisation of {cfg.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
                      f"(tolerance {tol:g})")
@@ -260,7 +311,8 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
 
 def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
                               n_freq: int = 600, charge_pressure: float | None = None,
-                              chamber_compliance: bool = True, bridge_legs: bool = True) -> StatLinResult:
+                              chamber_compliance: bool = True, bridge_legs: bool = True,
+                              leg_law: str = "relay") -> StatLinResult:
     """Statistical linearisation of a configuration's circuit on a random road.
 
     Parameters
@@ -287,6 +339,10 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
     bridge_legs : bool
         Model each rectifier leg as driven by its chamber's Gaussian flow (default); False:
         every valve driven by its own Gaussian pressure drop.
+    leg_law : str
+        One of :data:`LEG_LAWS`: ``"relay"`` (default) or ``"stick-slip"`` (each leg's
+        mean flow with its node sticking in the dead band,
+        docs/statistical-linearisation.md Section 2).
 
     Returns
     -------
@@ -299,7 +355,7 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
     """
     fp = fixed_point(cfg, spectrum, coherence, speed, tol=tol, max_iter=max_iter, n_freq=n_freq,
                      charge_pressure=charge_pressure, chamber_compliance=chamber_compliance,
-                     bridge_legs=bridge_legs)
+                     bridge_legs=bridge_legs, leg_law=leg_law)
     band = cfg.analysis.band
     circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
     f = log_grid(band, n_freq)
@@ -311,7 +367,8 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
         mu = float(p[i] - p[o])
         x = mu - float(v.cracking_pressure)
         a = x / s if s > 0 else math.copysign(math.inf, x)
-        opened = 0.5 if circuit.leg_of(k) is not None else 0.5 * math.erfc(-a / math.sqrt(2.0))
+        leg = circuit.leg_of(k)
+        opened = 0.5 * (1.0 - fp.leg_stick[leg]) if leg is not None else 0.5 * math.erfc(-a / math.sqrt(2.0))
         valves.append(ValveState(name, mu, float(s), e.mean, e.gain, float(opened)))
     accs = tuple(AccumulatorState(name, float(p[k]), float(s), e.gain, float(a.precharge_volume) - e.mean)
                  for (name, a, k), e, s in zip(circuit.accumulators, sol.gases, sig_g))
@@ -320,4 +377,4 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
     response = road_response(eq, spectrum, coherence, speed, frequency_grid(band), band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
     return StatLinResult(cfg.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
-                         harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq)
+                         harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law)

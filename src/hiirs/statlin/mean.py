@@ -15,7 +15,8 @@ conserved and fixes the pressure level. With node pressures ``P`` (absolute, Pa)
   whatever the pressures; the node then sits half the time at each side, so its mean
   pressure is ``(P_hi + P_lo)/2`` (the leg's equation in place of its node balance, which
   the two equal flows satisfy already); the oil trapped between the valves takes
-  ``C J ν⁺`` of each valve's mean flow;
+  ``C J ν⁺`` of each valve's mean flow; with a stick fraction ``P`` each valve passes
+  ``√(1 − P) σ_q/√(2π)`` (the ``"stick-slip"`` leg law of :mod:`hiirs.statlin.fixedpoint`);
 * an **accumulator** carries no mean flow, so its mean gas pressure is its node's mean
   pressure; it holds the mean oil volume ``V_p − E[G]`` (:func:`gas_equivalent`);
 * a **linear shunt** (a compliance) carries no mean flow.
@@ -78,6 +79,8 @@ class MeanCircuit:
     trapped : tuple of float
         Each leg's oil compliance between its valves (its node and the nodes joined to
         it by branches that conduct better than its open valve: line and chamber), m³/Pa.
+    leg_ports : tuple of tuple of str
+        The chamber ports among each leg's trapped nodes (its strut's chambers).
     """
 
     nodes: tuple[str, ...]
@@ -88,6 +91,7 @@ class MeanCircuit:
     charge_pressure: float
     legs: tuple[tuple[int, int, int], ...] = ()
     trapped: tuple[float, ...] = ()
+    leg_ports: tuple[tuple[str, ...], ...] = ()
 
     def leg_of(self, valve: int) -> int | None:
         """The leg (index into ``legs``) a valve belongs to, or None.
@@ -153,8 +157,8 @@ def _legs(valves, n: int) -> tuple[tuple[int, int, int], ...]:
     return tuple(legs)
 
 
-def _trapped(g: np.ndarray, oil: np.ndarray, node: int, valve_g: float) -> float:
-    """Oil compliance of the nodes joined to ``node`` by linear branches conducting more than ``valve_g``."""
+def _trapped(g: np.ndarray, node: int, valve_g: float) -> set[int]:
+    """The nodes joined to ``node`` by linear branches conducting more than ``valve_g``."""
     seen, stack = {node}, [node]
     while stack:
         k = stack.pop()
@@ -162,7 +166,7 @@ def _trapped(g: np.ndarray, oil: np.ndarray, node: int, valve_g: float) -> float
             if m not in seen:
                 seen.add(int(m))
                 stack.append(int(m))
-    return float(sum(oil[k] for k in seen))
+    return seen
 
 
 def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressure: float, *,
@@ -225,17 +229,20 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
         c[k, k] += float(cap)
     valves = tuple(valves)
     legs = _legs(valves, n) if bridge_legs else ()
-    trapped = tuple(_trapped(g, np.diag(c), node, float(valves[a][1].conductance(valves[a][1].operating_pressure_drop)))
-                    for node, a, _ in legs)
+    reach = [_trapped(g, node, float(valves[a][1].conductance(valves[a][1].operating_pressure_drop)))
+             for node, a, _ in legs]
+    oil = np.diag(c)
+    trapped = tuple(float(sum(oil[k] for k in seen)) for seen in reach)
+    leg_ports = tuple(tuple(nodes[k] for k in sorted(seen) if nodes[k] in net.ports) for seen in reach)
     w = np.asarray(system.displacement_map, dtype=np.float64)
     ports = [net.node_index(p) for p in net.ports]
     c[np.ix_(ports, ports)] += w @ np.linalg.solve(np.asarray(system.mechanics.stiffness, dtype=np.float64), w.T)
     for a in (g, c):
         a.setflags(write=False)
-    return MeanCircuit(nodes, g, c, valves, tuple(accs), float(charge_pressure), legs, trapped)
+    return MeanCircuit(nodes, g, c, valves, tuple(accs), float(charge_pressure), legs, trapped, leg_ports)
 
 
-def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rate) -> tuple[Equivalent, ...]:
+def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rate, leg_stick) -> tuple[Equivalent, ...]:
     out = []
     for k, ((_, v, i, o), s) in enumerate(zip(circuit.valves, valve_sigma)):
         leg = circuit.leg_of(k)
@@ -245,12 +252,12 @@ def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rat
         _, a, b = circuit.legs[leg]
         jump = p[circuit.valves[a][3]] - p[circuit.valves[b][2]] + 2.0 * float(v.cracking_pressure)
         out.append(leg_equivalent(v, leg_sigma[leg], jump, crossing_rate=leg_rate[leg],
-                                  trapped_compliance=circuit.trapped[leg]))
+                                  trapped_compliance=circuit.trapped[leg], stick=leg_stick[leg]))
     return tuple(out)
 
 
-def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigma, leg_rate):
-    valves = _valves(circuit, p, valve_sigma, leg_sigma, leg_rate)
+def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigma, leg_rate, leg_stick):
+    valves = _valves(circuit, p, valve_sigma, leg_sigma, leg_rate, leg_stick)
     gases = tuple(gas_equivalent(p[k], s, charge_pressure=circuit.charge_pressure,
                                  gas_volume=circuit.charged_gas_volume(a), polytropic_index=float(a.polytropic_index),
                                  name=name)
@@ -285,7 +292,7 @@ def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigm
     return valves, gases, np.concatenate([kcl, legs @ p, [vol]]), np.vstack([jac, legs, vol_row])
 
 
-def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_rate=(),
+def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_rate=(), leg_stick=(),
                start: np.ndarray | None = None, *,
                tol: float = 1e-10, max_iter: int = 60) -> MeanSolution:
     """Mean node pressures for given standard deviations of the valves' and gases' inputs.
@@ -302,6 +309,9 @@ def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_r
     leg_rate : sequence of float
         Zero up-crossings per second of each leg's flow (default none: the trapped oil
         is not counted).
+    leg_stick : sequence of float
+        Each leg's stick fraction (:func:`~hiirs.statlin.equivalent.stick_fraction`;
+        default none: the relay, no sticking).
     start : numpy.ndarray, optional
         Initial mean pressures (default: every node at the charge).
     tol : float
@@ -320,6 +330,7 @@ def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_r
     """
     p0 = circuit.charge_pressure
     leg_rate = tuple(leg_rate) if len(leg_rate) else (0.0,) * len(circuit.legs)
+    leg_stick = tuple(leg_stick) if len(leg_stick) else (0.0,) * len(circuit.legs)
     p = np.full(len(circuit.nodes), p0) if start is None else np.array(start, dtype=np.float64)
     scale_q = max(float(np.abs(np.diag(circuit.conductance)).max()), 1e-30) * p0
     vol_scale = max(float(np.abs(circuit.compliance).sum()) * p0, 1e-30)
@@ -331,14 +342,15 @@ def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_r
     def merit(res):
         return float(np.linalg.norm(row * res))
 
-    valves, gases, res, jac = _state(circuit, p, valve_sigma, gas_sigma, leg_sigma, leg_rate)
+    valves, gases, res, jac = _state(circuit, p, valve_sigma, gas_sigma, leg_sigma, leg_rate, leg_stick)
     for it in range(1, max_iter + 1):
         step = np.linalg.lstsq(row[:, None] * jac * p0, -row * res, rcond=None)[0] * p0
         lam, m0 = 1.0, merit(res)
         while True:
             trial = p + lam * step
             try:
-                t_valves, t_gases, t_res, t_jac = _state(circuit, trial, valve_sigma, gas_sigma, leg_sigma, leg_rate)
+                t_valves, t_gases, t_res, t_jac = _state(circuit, trial, valve_sigma, gas_sigma, leg_sigma, leg_rate,
+                                                              leg_stick)
                 ok = merit(t_res) <= (1.0 - 1e-4 * lam) * m0 or lam < 1e-3
             except ModelError:
                 ok = False

@@ -32,7 +32,8 @@ class ValveState:
     conductance : float
         Equivalent conductance ``E[dq/dΔp]``, m³/(s·Pa).
     open_fraction : float
-        ``Φ((μ − p_c)/σ)``: the fraction of time the valve is above its cracking pressure.
+        ``Φ((μ − p_c)/σ)``: the fraction of time the valve is above its cracking pressure
+        (a rectifier leg's valve: ``(1 − P)/2``, ``P`` its stick fraction).
     """
 
     name: str
@@ -100,6 +101,8 @@ class StatLinResult:
     system : hiirs.system.CoupledSystem
         The equivalent linear system (valves at their equivalent conductances,
         accumulators at their equivalent compliances).
+    leg_law : str
+        The rectifier legs' law, ``"relay"`` or ``"stick-slip"``.
     """
 
     config_name: str
@@ -116,6 +119,7 @@ class StatLinResult:
     history: tuple[float, ...]
     tolerance: float
     system: object
+    leg_law: str
 
     @property
     def harvested_power(self) -> float:
@@ -130,7 +134,8 @@ class StatLinResult:
         dict
         """
         return {
-            "linearisation": "statistical", "config": self.config_name, "speed_m_s": self.speed,
+            "linearisation": "statistical", "leg_law": self.leg_law, "config": self.config_name,
+            "speed_m_s": self.speed,
             "charge_pressure_pa": self.charge_pressure, "iterations": self.iterations,
             "history": list(self.history), "tolerance": self.tolerance,
             "harvested_power": self.harvested_power, "harvested_power_mean_flow": self.harvested_mean,
@@ -167,6 +172,10 @@ class FixedPoint:
     history : tuple of float
         Largest relative change of an equivalent parameter at each iteration.
     tolerance : float
+    leg_law : str
+        ``"relay"`` or ``"stick-slip"`` (:data:`hiirs.statlin.fixedpoint.LEG_LAWS`).
+    leg_stick : tuple of float
+        Each rectifier leg's stick fraction (zeros for the relay), order of ``circuit.legs``.
     """
 
     system: object
@@ -177,6 +186,8 @@ class FixedPoint:
     iterations: int
     history: tuple[float, ...]
     tolerance: float
+    leg_law: str
+    leg_stick: tuple[float, ...]
 
     @property
     def mean_pressure(self) -> Mapping[str, float]:
