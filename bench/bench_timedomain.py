@@ -5,23 +5,27 @@ Run: ``python bench/bench_timedomain.py [--skip-paper]``.
 **Paper preset, linear laws.** The HIIRS half car of the built-in preset on a
 synthesised ISO class C road at 20 m/s (0.5–50 Hz, 1 ms samples), simulated by
 
-* ``Radau`` and ``BDF`` given the exact sparse Jacobian (constant for the linear laws),
+* ``RadauIIA``, the simulator's own Radau IIA (:mod:`hiirs.timedomain.radau`: the
+  Jacobian's constant part factorised once per step size, the nonlinear block by a
+  small Schur complement), the default,
+* ``Radau`` and ``BDF`` of ``solve_ivp`` given the exact sparse Jacobian (constant for the linear laws),
 * ``LSODA`` given the dense Jacobian (LSODA takes no sparse one), on a shorter span,
 * the explicit Runge–Kutta ``RK45`` baseline, on a shorter span,
 
-and ``Radau`` once more with the nonlinear laws about a 1.77 MPa charge pressure (both
-accumulators there). For the runs over the full span it prints the RMS difference of
+and ``RadauIIA`` and ``Radau`` once more with the nonlinear laws about a 1.77 MPa charge
+pressure (both accumulators there). For the runs over the full span it prints the RMS difference of
 the body heave acceleration from the frequency model's steady response to the same
-realisation (last period of two). Exits with status 1 if the Radau run misses the 1 %
+realisation (last period of two). Exits with status 1 if a Radau run misses the 1 %
 linear-limit target.
 
 **Physical preset, nonlinear laws** (the issue's benchmark). 30 s of class C at
 72 km/h on ``physical_hiirs`` (two four-valve rectifiers, one-way valves, polytropic
-gas) from the charged operating point with ``Radau`` (``rtol = atol = 1e-3``: tightened
+gas) from the charged operating point with ``RadauIIA`` and ``solve_ivp``'s ``Radau``
+(``rtol = atol = 1e-3``: tightened
 tenfold it moves the mean power and the RMS accelerations by less than 1e-4 relative,
 ``tests/test_timedomain_physical.py``), against the explicit ``RK45`` on a short span of
-the same run. Target: at least 1 simulated second per wall-clock second on one core; a miss is
-reported, not a failure.
+the same run. Target: at least 1 simulated second per wall-clock second on one core (the
+BLAS threads are held to one) for the default method; a miss is reported, not a failure.
 
 For every run: simulated seconds per wall-clock second, right-hand-side evaluations,
 and the peak resident memory of the process so far (``resource.getrusage``).
@@ -29,20 +33,27 @@ and the peak resident memory of the process so far (``resource.getrusage``).
 
 from __future__ import annotations
 
-import resource
-import sys
+import os
 
-import numpy as np
+# the target is for one core: the linear algebra's threads are held to one before numpy loads
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from hiirs.config import build_system, load_config
-from hiirs.road import RoadSpectrum
-from hiirs.road.settings import coherence_model
-from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.timedomain import LawOptions
-from hiirs.timedomain.assemble import assemble, chamber_capacitances
-from hiirs.timedomain.linear_limit import periodic_response, relative_rms_error
-from hiirs.timedomain.operating import charge_pressure_of, operating_point
-from hiirs.timedomain.simulate import RoadInput, simulate
+import resource  # noqa: E402
+import sys  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from hiirs.config import build_system, load_config  # noqa: E402
+from hiirs.road import RoadSpectrum  # noqa: E402
+from hiirs.road.settings import coherence_model  # noqa: E402
+from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
+from hiirs.timedomain import LawOptions  # noqa: E402
+from hiirs.timedomain.assemble import assemble, chamber_capacitances  # noqa: E402
+from hiirs.timedomain.linear_limit import periodic_response, relative_rms_error  # noqa: E402
+from hiirs.timedomain.methods import DEFAULT_METHOD  # noqa: E402
+from hiirs.timedomain.operating import charge_pressure_of, operating_point  # noqa: E402
+from hiirs.timedomain.simulate import RoadInput, simulate  # noqa: E402
 
 PERIOD = 4.0
 DT = 1e-3
@@ -80,8 +91,10 @@ def paper_runs() -> int:
     ref = periodic_response(system, tracks.elevation, DT)
     heave = system.mechanics.role_index("heave")
     status = 0
-    runs = [("Radau", 2 * PERIOD, None), ("BDF", 2 * PERIOD, None), ("LSODA", SHORT, None),
-            ("RK45", SHORT, None), ("Radau", 2 * PERIOD, LawOptions(linear=False, pressure=1.77e6))]
+    runs = [("RadauIIA", 2 * PERIOD, None), ("Radau", 2 * PERIOD, None), ("BDF", 2 * PERIOD, None),
+            ("LSODA", SHORT, None), ("RK45", SHORT, None),
+            ("RadauIIA", 2 * PERIOD, LawOptions(linear=False, pressure=1.77e6)),
+            ("Radau", 2 * PERIOD, LawOptions(linear=False, pressure=1.77e6))]
     print(HEADER)
     for method, span, opts in runs:
         t_eval = PERIOD + ref.t if span == 2 * PERIOD else np.linspace(0.0, span, 51)
@@ -97,7 +110,7 @@ def paper_runs() -> int:
         if span == 2 * PERIOD and opts is None:
             e = relative_rms_error(sim.acceleration[:, heave], ref.acceleration[:, heave])
             err = f"{e:.2e}"
-            if method == "Radau" and e > TARGET:
+            if method in ("Radau", DEFAULT_METHOD) and e > TARGET:
                 status = 1
         _row(label, span, sim, err)
     return status
@@ -119,16 +132,19 @@ def physical_runs() -> None:
                                      band=cfg.analysis.band)
     road = RoadInput.from_tracks(tracks)
     print(HEADER)
-    for method, span in (("Radau", PHYSICAL_SPAN), ("RK45", PHYSICAL_RK45_SPAN)):
+    rates = {}
+    for method, span in ((DEFAULT_METHOD, PHYSICAL_SPAN), ("Radau", PHYSICAL_SPAN), ("RK45", PHYSICAL_RK45_SPAN)):
         sim = simulate(system, road, (0.0, span), np.linspace(0.0, span, int(round(span / DT)) + 1), caps,
                        options=opts, method=method, rtol=PHYSICAL_RTOL, atol=PHYSICAL_RTOL, initial_state=op.state)
         _row(f"{method} physical", span, sim)
-        if method == "Radau":
-            rate = span / sim.wall_time
-            verdict = "met" if rate >= REAL_TIME else "MISSED"
-            print(f"  target >= {REAL_TIME:g} simulated s per wall-clock s: {verdict} ({rate:.3f}); "
-                  f"{sim.n_rhs / span:.0f} RHS and {sim.n_jac / span:.0f} Jacobians per simulated s; "
+        rates[method] = span / sim.wall_time
+        if span == PHYSICAL_SPAN:
+            print(f"  {sim.n_rhs / span:.0f} RHS and {sim.n_jac / span:.0f} Jacobians per simulated s; "
                   f"mean electrical power {sim.electrical_power[sim.t >= 2.0].sum(axis=1).mean():.1f} W")
+    rate = rates[DEFAULT_METHOD]
+    verdict = "met" if rate >= REAL_TIME else "MISSED"
+    print(f"target >= {REAL_TIME:g} simulated s per wall-clock s ({DEFAULT_METHOD}, the default): {verdict} "
+          f"({rate:.3f}); {rate / rates['Radau']:.2f}x solve_ivp's Radau, {rate / rates['RK45']:.0f}x RK45")
 
 
 def main(argv: list[str]) -> int:

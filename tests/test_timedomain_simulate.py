@@ -37,13 +37,14 @@ def _motor_branch(system):
     return next(k for k, b in enumerate(system.network.branches) if element_type(b.element).name == "motor")
 
 
-def test_linear_limit_equals_the_frequency_model():
+@pytest.mark.parametrize("method", ["RadauIIA", "Radau"])
+def test_linear_limit_equals_the_frequency_model(method):
     cfg, system, caps = _setup()
     tracks = _tracks(cfg, system, PERIOD)
     ref = periodic_response(system, tracks.elevation, DT)
     # one period of warm-up (the record is periodic), then one period compared
     sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 2 * PERIOD), PERIOD + ref.t, caps,
-                   method="Radau", rtol=1e-5, atol=1e-5)
+                   method=method, rtol=1e-5, atol=1e-5)
     mech, net = system.mechanics, system.network
     heave, roll = mech.role_index("heave"), mech.role_index("roll")
     port = net.node_index(net.ports[0])

@@ -18,6 +18,7 @@ from hiirs.errors import ConfigError
 from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.road.speed import kmh_to_ms
+from hiirs.timedomain.methods import DEFAULT_METHOD, METHODS
 
 NAME = "simulate"
 HELP = "time-domain simulation: time series, PNG traces and a JSON summary"
@@ -33,7 +34,6 @@ BYTES_PER_STATE_SAMPLE = 24.0
 CELL_CHARS = 19.0
 FILES = ("summary.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
          "motor_speed.png", "electrical_power.png")
-METHODS = ("Radau", "BDF", "LSODA", "RK45", "DOP853")
 
 
 def register(sub, parent) -> None:
@@ -77,7 +77,8 @@ def register(sub, parent) -> None:
     p.add_argument("--rtol", type=float, default=1e-5, help="relative tolerance (default 1e-5)")
     p.add_argument("--atol", type=float, default=1e-5,
                    help="absolute tolerance relative to each state's typical size (default 1e-5)")
-    p.add_argument("--method", choices=METHODS, default="Radau", help="integrator (default Radau)")
+    p.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
+                   help=f"integrator (default {DEFAULT_METHOD}: Radau IIA on the Jacobian's split form)")
     p.add_argument("--max-output", metavar="GB", type=float, default=2.0,
                    help="refuse runs whose time-series CSV would exceed this size (default 2 GB)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,

@@ -27,7 +27,8 @@ from scipy import sparse
 
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
-from hiirs.timedomain.base import Law
+from hiirs.timedomain.base import Law, readonly
+from hiirs.timedomain.groups import by_batch_key, law_group
 from hiirs.timedomain.laws import LawOptions, time_domain_law
 
 __all__ = ["Assembly", "LawSlot", "assemble", "chamber_capacitances"]
@@ -136,11 +137,17 @@ class Assembly:
             batches.append((type(members[0].law).batched(tuple(sl.law for sl in members)), pr, inv))
             rows.append(np.repeat(pr, 2, axis=1).ravel())   # per law: (a,a) (a,b) (b,a) (b,b)
             cols.append(np.tile(pr, (1, 2)).ravel())
+        object.__setattr__(self, "_bc", readonly(np.hstack([self.b, self.c[:, None]])))
+        object.__setattr__(self, "_groups", tuple(law_group(members, ps.start, self.node_capacitance)
+                                                 for members in by_batch_key(nonlinear)))
         object.__setattr__(self, "_nonlinear", nonlinear)
         object.__setattr__(self, "_plan", tuple(plan))
         object.__setattr__(self, "_batches", tuple(batches))
         object.__setattr__(self, "_pattern", (np.concatenate(rows).astype(np.intp) if rows else np.zeros(0, np.intp),
                                               np.concatenate(cols).astype(np.intp) if cols else np.zeros(0, np.intp)))
+        r, c = self._pattern
+        s = np.unique(np.concatenate([r, c]))
+        object.__setattr__(self, "_block_map", (readonly(s), np.searchsorted(s, r) * s.size + np.searchsorted(s, c)))
 
     @property
     def nonlinear(self) -> tuple[LawSlot, ...]:
@@ -162,27 +169,17 @@ class Assembly:
         numpy.ndarray
             The shape of ``z``.
         """
-        if z.ndim == 2:
-            out = self.a @ z + self.b @ u + self.c[:, None]
-            if self._nonlinear:
-                for k in range(z.shape[1]):
-                    self._add_nonlinear(z[:, k], out[:, k])
-            return out
-        out = self.a @ z + self.b @ u + self.c
-        if self._nonlinear:
-            self._add_nonlinear(z, out)
+        if z.ndim == 1:
+            return self.derivative(z[:, None], np.asarray(u)[:, None])[:, 0]
+        out = self.a @ z
+        out += self._bc @ np.vstack([u, np.ones((1, z.shape[1]))])       # B u + c
+        m = z.shape[1]
+        for law, p_rows, x_rows, touched, incidence in self._groups:   # every law of a group at once
+            q, xd = law.evaluate(z[p_rows], z[x_rows])                  # (n_t, k, m), (n_s, k, m)
+            out[touched] += incidence @ q.reshape(-1, m)
+            if x_rows.size:
+                out[x_rows.ravel()] += xd.reshape(-1, m)
         return out
-
-    def _add_nonlinear(self, z: np.ndarray, out: np.ndarray) -> None:
-        """Add every nonlinear law's terms to ``out`` (the nodes of one law are distinct)."""
-        for sl, pr, inv, xr in self._plan:
-            q, xd = sl.law.evaluate(z[pr], z[sl.states])
-            out[pr] -= q * inv
-            out[sl.states] += xd
-        for batch, pr, inv in self._batches:  # q from terminal a to b of each law, at once
-            q = batch.flow(z[pr[:, 0]] - z[pr[:, 1]])
-            np.add.at(out, pr[:, 0], -q * inv[:, 0])
-            np.add.at(out, pr[:, 1], q * inv[:, 1])
 
     def jacobian(self, z: np.ndarray) -> sparse.csc_matrix:
         """``∂ż/∂z`` at ``z`` (exact: the linear part plus each nonlinear law's blocks).
@@ -198,6 +195,42 @@ class Assembly:
         """
         if not self._nonlinear:
             return self.a.tocsc()
+        base, pos, indices, indptr = self._csc
+        data = base.copy()
+        np.add.at(data, pos, self._law_values(z))
+        n = self.z0.size
+        return sparse.csc_matrix((data, indices, indptr), shape=(n, n))
+
+    @property
+    def nonlinear_indices(self) -> np.ndarray:
+        """The states ``S`` the nonlinear laws' Jacobian blocks sit on (rows and columns):
+        outside ``S × S`` the Jacobian is the constant ``a``."""
+        return self._block_map[0]
+
+    def nonlinear_block(self, z: np.ndarray) -> np.ndarray:
+        """The nonlinear laws' part of the Jacobian on ``S × S`` (:attr:`nonlinear_indices`), dense.
+
+        ``jacobian(z) = a + P N Pᵀ`` with ``N`` this block and ``P`` the columns of the
+        identity at ``S``.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            ``(n_z,)``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(|S|, |S|)``.
+        """
+        s, where = self._block_map
+        block = np.zeros(s.size * s.size)
+        if where.size:
+            np.add.at(block, where, self._law_values(z))
+        return block.reshape(s.size, s.size)
+
+    def _law_values(self, z: np.ndarray) -> np.ndarray:
+        """The nonlinear laws' Jacobian values at ``z``, in the order of ``_pattern``."""
         vals = []
         for sl, pr, inv, xr in self._plan:
             dq_dp, dq_dx, dx_dp, dx_dx = sl.law.jacobian(z[pr], z[sl.states])
@@ -206,11 +239,7 @@ class Assembly:
         for batch, pr, inv in self._batches:  # -g/C [[1, -1], [-1, 1]] per law, rows scaled by 1/C
             g = batch.conductance(z[pr[:, 0]] - z[pr[:, 1]])
             vals.append((-g[:, None] * np.array([1.0, -1.0, -1.0, 1.0]) * np.repeat(inv, 2, axis=1)).ravel())
-        base, pos, indices, indptr = self._csc
-        data = base.copy()
-        np.add.at(data, pos, np.concatenate(vals))
-        n = self.z0.size
-        return sparse.csc_matrix((data, indices, indptr), shape=(n, n))
+        return np.concatenate(vals) if vals else np.zeros(0)
 
     @property
     def _csc(self) -> tuple:

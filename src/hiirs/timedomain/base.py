@@ -105,9 +105,15 @@ class Law(Protocol):
         Parameters
         ----------
         p : numpy.ndarray
-            ``(n_terminals,)`` in Pa.
+            ``(n_terminals,)`` or ``(n_terminals, m)`` in Pa: a trailing axis holds ``m``
+            points evaluated at once (the integrator's stages).
         x : numpy.ndarray
-            ``(n_states,)``.
+            ``(n_states,)`` or ``(n_states, m)``.
+
+        Returns
+        -------
+        q, xdot : numpy.ndarray
+            ``(n_terminals, ...)`` and ``(n_states, ...)``, the trailing shape of ``p``.
         """
         ...
 
@@ -275,15 +281,16 @@ class LinearLaw:
         Parameters
         ----------
         p : numpy.ndarray
-            ``(n_terminals,)`` terminal pressures (deviations), Pa.
+            ``(n_terminals, ...)`` terminal pressures (deviations), Pa.
         x : numpy.ndarray
-            ``(n_states,)`` states.
+            ``(n_states, ...)`` states (the trailing shape of ``p``).
 
         Returns
         -------
         q, xdot : numpy.ndarray
         """
-        dx = np.asarray(x) - self.x0
+        x = np.asarray(x)
+        dx = x - self.x0.reshape(self.x0.shape + (1,) * (x.ndim - 1))
         return self.c @ dx + self.d @ p, self.a @ dx + self.b @ p
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -24,11 +24,12 @@ from hiirs.timedomain.assemble import Assembly, assemble
 from hiirs.timedomain.base import readonly
 from hiirs.timedomain.energy import EnergyRecord, augment, energy_record, energy_terms
 from hiirs.timedomain.laws import LawOptions
+from hiirs.timedomain.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
+from hiirs.timedomain.radau import Bound, SplitJacobian, radau
 
-__all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS"]
+__all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS", "METHODS", "DEFAULT_METHOD"]
 
-#: methods given the Jacobian (the others are explicit)
-IMPLICIT_METHODS = ("Radau", "BDF", "LSODA")
+
 
 
 @dataclass(frozen=True, eq=False)
@@ -53,9 +54,7 @@ class RoadInput:
         object.__setattr__(self, "elevation", readonly(z))
         t = self.dt * np.arange(z.shape[0] + 1)
         spline = interpolate.CubicSpline(t, np.vstack([z, z[:1]]), bc_type="periodic", axis=0)
-        object.__setattr__(self, "_spline", spline)
-        object.__setattr__(self, "_dspline", spline.derivative())
-        # the integrator asks one time at a time: the interval's polynomial coefficients of
+        # the integrator asks a few times at once: the interval's polynomial coefficients of
         # [ξ, ξ̇] (highest power first, local variable t − k dt), evaluated by Horner's rule
         c = spline.c                                   # (4, N, r)
         dc = np.stack([3.0 * c[0], 2.0 * c[1], c[2]])  # (3, N, r), the derivative
@@ -108,9 +107,14 @@ class RoadInput:
             x = tt - k * self.dt
             c = self._coef[k]
             return ((c[0] * x + c[1]) * x + c[2]) * x + c[3]
+        if np.size(t) == 1 and np.ndim(t) == 1:          # the integrator's single point
+            return self(t[0])[:, None]
         tt = np.mod(np.asarray(t, dtype=np.float64), self.period)
-        u = np.concatenate([self._spline(tt), self._dspline(tt)], axis=-1)
-        return u.T
+        k = np.minimum((tt / self.dt).astype(np.intp), self._coef.shape[0] - 1)
+        x = (tt - k * self.dt)[..., None]
+        c = self._coef[k]                                # (..., 4, 2r)
+        u = ((c[..., 0, :] * x + c[..., 1, :]) * x + c[..., 2, :]) * x + c[..., 3, :]
+        return u.T if u.ndim == 2 else np.moveaxis(u, -1, 0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,18 +167,44 @@ class Simulation:
     energy: EnergyRecord | None = None
 
 
-def _events(asm: Assembly) -> tuple[list, list[str]]:
-    events, messages = [], []
+def _bounds(asm: Assembly) -> tuple[list[Bound], list[str]]:
+    """Every nonlinear law's state limits as terminal bounds, with their messages."""
+    bounds, messages = [], []
     for sl in asm.nonlinear:
         for lim in sl.law.limits:
             k = sl.states.start + lim.state
-            for sign, bound, msg in ((1.0, lim.low, lim.message_low), (-1.0, lim.high, lim.message_high)):
-                def ev(t, z, k=k, sign=sign, bound=bound):
-                    return sign * (z[k] - bound)
-                ev.terminal = True
-                events.append(ev)
+            for bound, msg in ((lim.low, lim.message_low), (lim.high, lim.message_high)):
+                bounds.append(Bound(k, float(bound)))
                 messages.append(msg)
-    return events, messages
+    return bounds, messages
+
+
+def _events(bounds: list[Bound]) -> list:
+    """The bounds as ``solve_ivp`` terminal events."""
+    events = []
+    for b in bounds:
+        def ev(t, z, k=b.index, bound=b.value):
+            return z[k] - bound
+        ev.terminal = True
+        events.append(ev)
+    return events
+
+
+def _columns(fun: Callable) -> Callable:
+    """``fun(t, z)`` of one point as the column-wise ``fun(t, Z)`` :func:`radau` calls."""
+    return lambda t, zz: np.stack([fun(t[k], zz[:, k]) for k in range(t.size)], axis=1)
+
+
+def _road_held(road: Callable) -> Callable:
+    """``road(t)``, kept for the last array of times: the Newton iterations of one step
+    ask the same stage times again."""
+    held: list = [None, None]
+
+    def at(t: np.ndarray) -> np.ndarray:
+        if held[0] is not t:
+            held[0], held[1] = t, road(t)
+        return held[1]
+    return at
 
 
 def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats: tuple) -> Simulation:
@@ -191,7 +221,7 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
         if sl.law.is_linear:
             q0 = sl.law.c[0] @ (x - sl.law.x0[:, None]) + sl.law.d[0] @ (pn - asm.reference_pressure)
         else:
-            q0 = np.array([sl.law.evaluate(pn[:, k], x[:, k])[0][0] for k in range(t.size)])
+            q0 = np.asarray(sl.law.evaluate(pn, x)[0])[0]          # every sample at once
         flows[sl.kind].append(q0)
         if hasattr(sl.law, "electrical_power"):
             motors.append(sl.name)
@@ -207,7 +237,7 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
 
 def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray,
              chamber_capacitance: Mapping[str, float], *, options: LawOptions | None = None,
-             method: str = "Radau", rtol: float = 1e-6, atol: float = 1e-6,
+             method: str = DEFAULT_METHOD, rtol: float = 1e-6, atol: float = 1e-6,
              max_step: float = np.inf, progress: Callable[[float], None] | None = None,
              energy: bool = False, initial_state: np.ndarray | None = None) -> Simulation:
     """Simulate the coupled system from rest at the operating point.
@@ -229,8 +259,10 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     options : LawOptions, optional
         Linear laws (default) or nonlinear ones about a charge pressure.
     method : str
-        ``solve_ivp`` method: ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact
-        Jacobian) or an explicit one (``"RK45"``, ``"DOP853"``).
+        ``"RadauIIA"`` (the default: :func:`hiirs.timedomain.radau.radau`, Radau IIA on
+        the Jacobian's constant part and its nonlinear block), or a ``solve_ivp`` method:
+        ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
+        one (``"RK45"``, ``"DOP853"``).
     rtol : float
         Relative tolerance.
     atol : float
@@ -265,16 +297,18 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     if road.n_wheels != len(system.mechanics.road_names):
         raise ModelError(f"road input has {road.n_wheels} wheels, the system "
                          f"{len(system.mechanics.road_names)}")
+    if method not in METHODS:
+        raise ModelError(f"method: {method!r}, expected one of {', '.join(METHODS)}")
     t_eval = np.asarray(t_eval, dtype=np.float64)
-    events, messages = _events(asm)
-    kw = {}
+    bounds, messages = _bounds(asm)
+    jac = None
     if method in IMPLICIT_METHODS:
-        dense = method == "LSODA"      # LSODA takes dense Jacobians only
         if asm.nonlinear:
-            kw["jac"] = (lambda t, z: asm.jacobian(z).toarray()) if dense else (lambda t, z: asm.jacobian(z))
+            jac = (lambda t, z: asm.jacobian(z).toarray()) if method == "LSODA" else (lambda t, z: asm.jacobian(z))
         else:
-            jac = asm.jacobian(asm.z0)
-            kw["jac"] = (lambda t, z, m=jac.toarray(): m) if dense else jac
+            const = asm.jacobian(asm.z0)
+            jac = (lambda t, z, m=const.toarray(): m) if method == "LSODA" else const
+
     def rhs(t, z):
         if progress is not None:
             progress(t)
@@ -283,22 +317,41 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     fun, z0, scale = rhs, asm.z0, asm.scale
     if energy:
         terms = energy_terms(asm)
-        fun, jac, z0, scale = augment(terms, rhs, kw.get("jac"), road)
-        kw.update({"jac": jac} if "jac" in kw else {})
+        fun, jac, z0, scale = augment(terms, rhs, jac, road)
     if initial_state is not None:
         given = np.asarray(initial_state, dtype=np.float64)
         if given.shape != asm.z0.shape or not np.all(np.isfinite(given)):
             raise ModelError(f"initial_state: shape {given.shape}, expected finite values of shape {asm.z0.shape}")
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
     start = time.perf_counter()
-    sol = integrate.solve_ivp(fun, t_span, z0, method=method,
-                              t_eval=t_eval, rtol=rtol, atol=atol * scale, events=events or None,
-                              max_step=max_step, **kw)
-    wall = time.perf_counter() - start
-    if sol.status == 1:
-        hit = [k for k, te in enumerate(sol.t_events) if te.size]
-        raise ModelError(f"{messages[hit[0]]} at t = {sol.t_events[hit[0]][0]:.6g} s")
-    if not sol.success:
-        raise ModelError(f"time integration failed: {sol.message}")
-    sim = _outputs(asm, sol.t, sol.y[:asm.z0.size], road, (int(sol.nfev), int(sol.njev), wall))
-    return replace(sim, energy=energy_record(terms, sol.t, sol.y, road)) if energy else sim
+    if method == OWN_METHOD:
+        if energy:       # the extended system: its full Jacobian, one point at a time
+            cols = _columns(fun)
+            split = jac if callable(jac) else (lambda t, z, m=jac: m)
+        else:            # the assembly's own: every stage at once, the constant part split off
+            held = _road_held(road)
+            cols = lambda t, zz: asm.derivative(zz, held(t))  # noqa: E731
+            split = SplitJacobian(asm.a, asm.nonlinear_indices, asm.nonlinear_block)
+        try:
+            run = radau(cols, split, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
+                        newton_early_stop=not energy, max_step=max_step,
+                        bounds=bounds, progress=None if energy else progress)
+        except RuntimeError as exc:
+            raise ModelError(f"time integration failed: {exc}") from None
+        wall = time.perf_counter() - start
+        if run.event is not None:
+            raise ModelError(f"{messages[run.event]} at t = {run.t_event:.6g} s")
+        t_out, y_out, n_rhs, n_jac = run.t, run.y, run.n_rhs, run.n_jac
+    else:
+        sol = integrate.solve_ivp(fun, t_span, z0, method=method, t_eval=t_eval, rtol=rtol, atol=atol * scale,
+                                  events=_events(bounds) or None, max_step=max_step,
+                                  **({"jac": jac} if jac is not None else {}))
+        wall = time.perf_counter() - start
+        if sol.status == 1:
+            hit = [k for k, te in enumerate(sol.t_events) if te.size]
+            raise ModelError(f"{messages[hit[0]]} at t = {sol.t_events[hit[0]][0]:.6g} s")
+        if not sol.success:
+            raise ModelError(f"time integration failed: {sol.message}")
+        t_out, y_out, n_rhs, n_jac = sol.t, sol.y, int(sol.nfev), int(sol.njev)
+    sim = _outputs(asm, t_out, y_out[:asm.z0.size], road, (int(n_rhs), int(n_jac), wall))
+    return replace(sim, energy=energy_record(terms, t_out, y_out, road)) if energy else sim

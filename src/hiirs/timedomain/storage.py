@@ -23,7 +23,7 @@ The linear law uses the same state with ``p_g = (V − V̄)/C`` (pressures are d
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
@@ -122,16 +122,41 @@ class GasAccumulatorLaw:
         Parameters
         ----------
         p : numpy.ndarray
-            ``(1,)`` node pressure, Pa (absolute).
+            ``(1, ...)`` node pressure, Pa (absolute).
         x : numpy.ndarray
-            ``(1,)`` oil volume, m³.
+            ``(1, ...)`` oil volume, m³ (the trailing shape of ``p``).
 
         Returns
         -------
         q, xdot : numpy.ndarray
+            ``(1, ...)`` each.
         """
-        q = (p[0] - float(self.gas_pressure(x[0]))) / self.valve_resistance
-        return np.array([q]), np.array([q])
+        q = ((np.asarray(p[0], dtype=np.float64) - self.gas_pressure(x[0])) / self.valve_resistance)[None]
+        return q, q.copy()
+
+    @property
+    def batch_key(self) -> tuple:
+        """Every gas accumulator evaluates together (:meth:`batched`)."""
+        return ("gas_accumulator",)
+
+    @staticmethod
+    def batched(laws: tuple) -> GasAccumulatorLaw:
+        """Several accumulators as one law whose fields are ``(k, 1)`` columns.
+
+        Its :meth:`evaluate` takes ``(1, k, m)`` pressures and volumes: the fields
+        broadcast against the ``k`` accumulators and the ``m`` samples.
+
+        Parameters
+        ----------
+        laws : tuple of GasAccumulatorLaw
+
+        Returns
+        -------
+        GasAccumulatorLaw
+        """
+        numeric = [f.name for f in fields(laws[0]) if f.name != "name"]
+        return replace(laws[0], name=", ".join(law.name for law in laws),
+                       **{n: np.array([[float(getattr(law, n))] for law in laws]) for n in numeric})
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Derivatives of the drawn flow and ``V̇``.

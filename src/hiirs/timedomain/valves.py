@@ -104,16 +104,17 @@ class CheckValveLaw:
         Parameters
         ----------
         p : numpy.ndarray
-            ``(2,)`` inlet and outlet pressure, Pa.
+            ``(2, ...)`` inlet and outlet pressure, Pa.
         x : numpy.ndarray
-            Empty.
+            Empty, ``(0, ...)``.
 
         Returns
         -------
         q, xdot : numpy.ndarray
+            ``(2, ...)`` and ``(0, ...)``.
         """
-        q = float(self.valve.flow(p[0] - p[1]))
-        return np.array([q, -q]), np.zeros(0)
+        q = self.valve.flow(np.asarray(p[0], dtype=np.float64) - p[1])
+        return np.stack([q, -q]), np.zeros((0,) + q.shape)
 
     @property
     def batch_key(self) -> tuple:
@@ -233,6 +234,8 @@ class CheckValveBatch:
             raise ModelError("a check-valve batch needs valves of one law")
         numeric = [f.name for f in type(valves[0]).TYPE.fields if f.unit is not None]
         self.valve = replace(valves[0], **{n: np.array([float(getattr(v, n)) for v in valves]) for n in numeric})
+        # the same fields as a column, to broadcast against (k, m) samples
+        self._column = replace(self.valve, **{n: getattr(self.valve, n)[:, None] for n in numeric})
 
     def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
         """``q(Δp)`` of every valve, m³/s (``(k,)`` for ``(k,)`` pressure drops)."""
@@ -241,3 +244,21 @@ class CheckValveBatch:
     def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
         """``dq/dΔp`` of every valve, m³/(s·Pa)."""
         return self.valve.conductance(pressure_drop)
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Terminal flows of every valve at ``m`` samples (:meth:`CheckValveLaw.evaluate` stacked).
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, m)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, m)``, no states.
+
+        Returns
+        -------
+        q, xdot : numpy.ndarray
+            ``(2, k, m)`` and ``(0, k, m)``.
+        """
+        q = self._column.flow(p[0] - p[1])
+        return np.stack([q, -q]), x

@@ -1,0 +1,54 @@
+"""The nonlinear laws of an assembly in groups that the right-hand side evaluates at once.
+
+Laws with equal ``batch_key`` (and equal numbers of terminals and states) form one group
+and are evaluated by one call of their class's ``batched(laws)`` law, on every law of
+the group and every sample at once; a law without one is a group of its own. Each group
+carries the pressure and state rows it reads and an incidence matrix that takes its
+terminal flows to ``ṗ = −q/C`` at their nodes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hiirs.timedomain.base import Law
+
+__all__ = ["by_batch_key", "law_group"]
+
+
+def by_batch_key(slots: tuple) -> list[list]:
+    """The nonlinear slots in groups that evaluate together: equal ``batch_key`` (and
+    shape), or alone."""
+    groups: dict = {}
+    for k, sl in enumerate(slots):
+        key = getattr(sl.law, "batch_key", None)
+        key = (k,) if key is None else (key, sl.law.n_terminals, sl.law.n_states)
+        groups.setdefault(key, []).append(sl)
+    return list(groups.values())
+
+
+class _Alone:
+    """One law without a batch form, with the batch's ``(n, 1, m)`` calling convention."""
+
+    def __init__(self, law: Law) -> None:
+        self.law = law
+
+    def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        q, xd = self.law.evaluate(p[:, 0], x[:, 0])
+        return np.asarray(q)[:, None], np.asarray(xd)[:, None]
+
+
+def law_group(members: list, pressure_start: int, capacitance: np.ndarray) -> tuple:
+    """What the right-hand side needs of one group: the evaluating law, the pressure rows
+    ``(n_t, k)`` and state rows ``(n_s, k)`` it reads, and the incidence matrix that
+    takes its terminal flows to ``ṗ`` (``−1/C`` of the terminal's node)."""
+    laws = tuple(sl.law for sl in members)
+    law = type(laws[0]).batched(laws) if hasattr(type(laws[0]), "batched") else _Alone(laws[0])
+    p_rows = np.array([pressure_start + sl.nodes for sl in members], dtype=np.intp).T        # (n_t, k)
+    x_rows = np.array([np.arange(sl.states.start, sl.states.stop) for sl in members], dtype=np.intp).T
+    x_rows = x_rows.reshape(laws[0].n_states, len(members))
+    touched = np.unique(p_rows)
+    incidence = np.zeros((touched.size, p_rows.size))
+    inv = 1.0 / capacitance[p_rows - pressure_start]
+    np.add.at(incidence, (np.searchsorted(touched, p_rows.ravel()), np.arange(p_rows.size)), -inv.ravel())
+    return law, p_rows, x_rows, touched, incidence
