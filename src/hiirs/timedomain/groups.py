@@ -18,7 +18,18 @@ __all__ = ["by_batch_key", "law_group"]
 
 def by_batch_key(slots: tuple) -> list[list]:
     """The nonlinear slots in groups that evaluate together: equal ``batch_key`` (and
-    shape), or alone."""
+    numbers of terminals and states), or alone.
+
+    Parameters
+    ----------
+    slots : tuple of LawSlot
+        The assembly's nonlinear slots.
+
+    Returns
+    -------
+    list of list of LawSlot
+        In the order of their first member.
+    """
     groups: dict = {}
     for k, sl in enumerate(slots):
         key = getattr(sl.law, "batch_key", None)
@@ -39,9 +50,25 @@ class _Alone:
 
 
 def law_group(members: list, pressure_start: int, capacitance: np.ndarray) -> tuple:
-    """What the right-hand side needs of one group: the evaluating law, the pressure rows
-    ``(n_t, k)`` and state rows ``(n_s, k)`` it reads, and the incidence matrix that
-    takes its terminal flows to ``ṗ`` (``−1/C`` of the terminal's node)."""
+    """What the right-hand side needs of one group.
+
+    Parameters
+    ----------
+    members : list of LawSlot
+        One group of :func:`by_batch_key`.
+    pressure_start : int
+        Index of the first node pressure in the state.
+    capacitance : numpy.ndarray
+        ``(n_node,)`` node capacitances, m³/Pa.
+
+    Returns
+    -------
+    tuple
+        The evaluating law (``evaluate(p (n_t, k, m), x (n_s, k, m))``), the pressure rows
+        ``(n_t, k)`` and state rows ``(n_s, k)`` it reads, the pressure rows it writes and
+        the incidence matrix that takes its terminal flows there (``−1/C`` of the
+        terminal's node).
+    """
     laws = tuple(sl.law for sl in members)
     law = type(laws[0]).batched(laws) if hasattr(type(laws[0]), "batched") else _Alone(laws[0])
     p_rows = np.array([pressure_start + sl.nodes for sl in members], dtype=np.intp).T        # (n_t, k)

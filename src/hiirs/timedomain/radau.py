@@ -202,7 +202,7 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
 
     t = t0
     f = f_cols(np.array([t]), y[:, None])[:, 0]
-    h_abs, _ = initial_step(f_cols, t, y, f, t1 - t0, max_step, rtol, atol)
+    h_abs = initial_step(f_cols, t, y, f, t1 - t0, max_step, rtol, atol)
     h_abs_old = error_norm_old = None
     newton_tol = max(10.0 * _EPS / rtol, min(0.03, rtol ** 0.5))
     faccon = 1.0             # theta/(1 - theta) of the last Newton iteration

@@ -185,6 +185,18 @@ class _Split:
 
 
 def algebra_for(jac: object, n: int) -> _General | _Split:
-    """The iteration-matrix form for ``jac``: a :class:`SplitJacobian`, or a callable
-    ``jac(t, y)`` returning a sparse matrix or an array."""
+    """The iteration-matrix form for ``jac``.
+
+    Parameters
+    ----------
+    jac : SplitJacobian or callable
+        A split Jacobian, or ``jac(t, y)`` returning a sparse matrix or an array.
+    n : int
+        Number of states.
+
+    Returns
+    -------
+    object
+        With ``update(t, y)``, ``factor(c)``, ``cheap`` and ``levels``.
+    """
     return _Split(jac, n) if isinstance(jac, SplitJacobian) else _General(jac, n)

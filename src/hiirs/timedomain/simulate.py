@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import integrate, interpolate
+from scipy import integrate, interpolate, sparse
 
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
@@ -190,11 +190,6 @@ def _events(bounds: list[Bound]) -> list:
     return events
 
 
-def _columns(fun: Callable) -> Callable:
-    """``fun(t, z)`` of one point as the column-wise ``fun(t, Z)`` :func:`radau` calls."""
-    return lambda t, zz: np.stack([fun(t[k], zz[:, k]) for k in range(t.size)], axis=1)
-
-
 def _road_held(road: Callable) -> Callable:
     """``road(t)``, kept for the last array of times: the Newton iterations of one step
     ask the same stage times again."""
@@ -325,17 +320,24 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
     start = time.perf_counter()
     if method == OWN_METHOD:
-        if energy:       # the extended system: its full Jacobian, one point at a time
-            cols = _columns(fun)
-            split = jac if callable(jac) else (lambda t, z, m=jac: m)
-        else:            # the assembly's own: every stage at once, the constant part split off
-            held = _road_held(road)
-            cols = lambda t, zz: asm.derivative(zz, held(t))  # noqa: E731
-            split = SplitJacobian(asm.a, asm.nonlinear_indices, asm.nonlinear_block)
+        # every stage at once, the Jacobian's constant part split off; the energy
+        # quadratures (augment) feed nothing back: their Jacobian rows are zero
+        held = _road_held(road)
+        nz = asm.z0.size
+        constant = asm.a
+        if energy:
+            def cols(t, zz):
+                u = held(t)
+                return np.vstack([asm.derivative(zz[:nz], u), terms.rates(zz[:nz], u)])
+            constant = sparse.block_diag((asm.a, sparse.csr_matrix((z0.size - nz, z0.size - nz))), format="csr")
+        else:
+            def cols(t, zz):
+                return asm.derivative(zz, held(t))
+        split = SplitJacobian(constant, asm.nonlinear_indices, lambda zz: asm.nonlinear_block(zz[:nz]))
         try:
             run = radau(cols, split, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
                         newton_early_stop=not energy, max_step=max_step,
-                        bounds=bounds, progress=None if energy else progress)
+                        bounds=bounds, progress=progress)
         except RuntimeError as exc:
             raise ModelError(f"time integration failed: {exc}") from None
         wall = time.perf_counter() - start
