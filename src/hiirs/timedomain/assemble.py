@@ -110,16 +110,13 @@ class Assembly:
         # sparsity pattern (the values are filled at every call)
         ps = self.pressure_slice
         nonlinear = tuple(sl for sl in self.slots if not sl.law.is_linear)
-        # stateless two-terminal laws that evaluate together (batch_key, batched: the
-        # check valves) form groups; every other law is evaluated on its own
-        groups: dict = {}
-        single = []
-        for sl in nonlinear:
-            key = getattr(sl.law, "batch_key", None)
-            if key is not None and sl.law.n_states == 0 and sl.law.n_terminals == 2:
-                groups.setdefault(key, []).append(sl)
-            else:
-                single.append(sl)
+        # the groups of like laws (groups.by_batch_key) serve the right-hand side; for the
+        # Jacobian a stateless two-terminal group (the check valves) is one batch through
+        # its conductance, every other law gives its own blocks
+        groups = by_batch_key(nonlinear)
+        batched = [g for g in groups if getattr(g[0].law, "batch_key", None) is not None
+                   and g[0].law.n_states == 0 and g[0].law.n_terminals == 2]
+        single = [sl for g in groups if not any(g is b for b in batched) for sl in g]
         plan, rows, cols = [], [], []
         for sl in single:
             pr = ps.start + sl.nodes
@@ -131,7 +128,7 @@ class Assembly:
                 rows.append(rr.ravel())
                 cols.append(cc.ravel())
         batches = []
-        for members in groups.values():
+        for members in batched:
             pr = np.array([ps.start + sl.nodes for sl in members], dtype=np.intp)       # (k, 2)
             inv = np.array([1.0 / self.node_capacitance[sl.nodes] for sl in members])  # (k, 2)
             batches.append((type(members[0].law).batched(tuple(sl.law for sl in members)), pr, inv))
@@ -139,7 +136,7 @@ class Assembly:
             cols.append(np.tile(pr, (1, 2)).ravel())
         object.__setattr__(self, "_bc", readonly(np.hstack([self.b, self.c[:, None]])))
         object.__setattr__(self, "_groups", tuple(law_group(members, ps.start, self.node_capacitance)
-                                                 for members in by_batch_key(nonlinear)))
+                                                 for members in groups))
         object.__setattr__(self, "_nonlinear", nonlinear)
         object.__setattr__(self, "_plan", tuple(plan))
         object.__setattr__(self, "_batches", tuple(batches))

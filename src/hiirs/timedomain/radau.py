@@ -96,8 +96,9 @@ class RadauRun:
     t_event : float or None
         Where it was reached (s).
     n_rhs, n_jac, n_lu, n_steps, n_rejected : int
-        Right-hand-side columns evaluated, Jacobians, LU factorisations (real and
-        complex counted apart), accepted and rejected steps.
+        Right-hand-side columns evaluated, Jacobians, iteration-matrix factorisations
+        (real and complex counted apart; for a split Jacobian those of the small Schur
+        complement, the sparse ones being one per step size), accepted and rejected steps.
     """
 
     t: np.ndarray
@@ -177,8 +178,7 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
         counts["rhs"] += t.size
         if progress is not None:
             progress(float(t.max()))
-        out = fun(t, ys)
-        return out
+        return fun(t, ys)
 
     algebra = algebra_for(jac, n)
 
@@ -209,8 +209,7 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
     jacobian(t, y)
     current_jac = True
     lu_real = lu_complex = None
-    q_prev = None            # the previous step's collocation polynomial, for the Newton start
-    h_prev = t_prev = None
+    previous = None          # the previous step's collocation polynomial, for the Newton start
     event = t_event = None
 
     while t < t1:
@@ -227,11 +226,8 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
             t_new = min(t + on_grid(h_abs), t1)
             h = t_new - t
             h_abs = h
-            if q_prev is None:
-                z0 = np.zeros((3, n))
-            else:                                   # extrapolate the previous polynomial
-                x = (t + h * _C - t_prev) / h_prev
-                z0 = (q_prev @ np.vstack([x, x * x, x ** 3])).T + (y_prev - y)
+            # Newton starts from the previous step's polynomial, extrapolated
+            z0 = np.zeros((3, n)) if previous is None else (previous(t + h * _C) - y[:, None]).T
             scale = atol + np.abs(y) * rtol
             converged = False
             while not converged:
@@ -283,8 +279,7 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
         else:
             current_jac = False
         h_abs_old, error_norm_old = h_start, error_norm
-        q = z.T @ _P                                  # (n, 3): y(t) = y_old + Q [x, x², x³]
-        dense = _Dense(t, h, y, q)
+        dense = _Dense(t, h, y, z.T @ _P)
         # terminal bounds crossed within the step
         if bound_idx.size:
             g_new = y_new[bound_idx] - bound_val
@@ -303,7 +298,7 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
             k_eval += 1
         if event is not None:
             break
-        y_prev, t_prev, h_prev, q_prev = y, t, h, q
+        previous = dense
         t, y, f = t_new, y_new, f_new
         h_abs = h_abs * fac
 
@@ -312,14 +307,16 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
 
 
 class _Dense:
-    """The step's collocation polynomial."""
+    """The step's collocation polynomial ``y(t) = y_old + Q [x, x², x³]``, ``x = (t − t_old)/h``."""
 
     def __init__(self, t_old: float, h: float, y_old: np.ndarray, q: np.ndarray) -> None:
         self.t_old, self.h, self.y_old, self.q = t_old, h, y_old, q
 
-    def __call__(self, t: float) -> np.ndarray:
-        x = (t - self.t_old) / self.h
-        return self.y_old + self.q @ np.array([x, x * x, x * x * x])
+    def __call__(self, t: float | np.ndarray) -> np.ndarray:
+        """``(n,)`` at a time, ``(n, m)`` at ``m`` times."""
+        x = (np.asarray(t, dtype=np.float64) - self.t_old) / self.h
+        y = self.q @ np.stack([x, x * x, x * x * x])
+        return y + (self.y_old if x.ndim == 0 else self.y_old[:, None])
 
 
 def _collocation(fun: Callable, t: float, y: np.ndarray, h: float, z0: np.ndarray, scale: np.ndarray,
