@@ -90,6 +90,38 @@ def test_nonlinear_jacobian_is_the_derivative_of_the_law(name):
             np.testing.assert_allclose((xp - xm) / (2 * h), dx_dx[:, j], rtol=1e-5, atol=1e-20)
 
 
+@pytest.mark.parametrize("name", ["valve_open", "valve_orifice", "ha", "la"])
+def test_nonlinear_jacobian_takes_a_trailing_axis(name):
+    # the Jacobian at m points at once is the Jacobian at each point, stacked on a last axis
+    law = time_domain_law(LINEAR_ELEMENTS[name], LawOptions(linear=False), name)
+    rng = np.random.default_rng(4)
+    m = 5
+    p = law.p0[:, None] + rng.normal(0, 2e4, (law.n_terminals, m))
+    x = law.x0[:, None] * (1 + rng.normal(0, 1e-2, (law.n_states, m)))
+    stacked = law.jacobian(p, x)
+    for k in range(m):
+        for got, ref in zip(stacked, law.jacobian(p[:, k], x[:, k])):
+            assert got.shape == np.shape(ref) + (m,)
+            np.testing.assert_allclose(got[..., k], ref, rtol=1e-14, atol=0)
+
+
+@pytest.mark.parametrize("law", ["linear", "orifice"])
+def test_a_valve_batch_of_unlike_valves_is_each_valve(law):
+    from hiirs.timedomain.valves import CheckValveLaw
+    valves = (_valve(law), _valve(law, cracking_pressure=5e4, orifice_area=3e-5), _valve(law, resistance=2e8))
+    laws = tuple(CheckValveLaw(v) for v in valves)
+    batch = CheckValveLaw.batched(laws)
+    rng = np.random.default_rng(8)
+    p = rng.normal(2e6, 1e5, (2, len(valves), 4))
+    q, _ = batch.evaluate(p, np.zeros((0, len(valves), 4)))
+    blocks = batch.jacobian(p, np.zeros((0, len(valves), 4)))
+    for k, single in enumerate(laws):
+        q_k, _ = single.evaluate(p[:, k], np.zeros((0, 4)))
+        np.testing.assert_allclose(q[:, k], q_k, rtol=1e-14, atol=0)
+        for got, ref in zip(blocks, single.jacobian(p[:, k], np.zeros((0, 4)))):
+            np.testing.assert_allclose(got[:, :, k], ref, rtol=1e-14, atol=0)
+
+
 @pytest.mark.parametrize("law", ["linear", "orifice"])
 def test_check_valve_regularisation_converges(law):
     dp = np.linspace(-2e5, 5e5, 2001)

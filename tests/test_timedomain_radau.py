@@ -1,5 +1,5 @@
 """The simulator's Radau IIA integrator (hiirs.timedomain.radau): analytic cases, scipy's
-Radau as the independent reference, the split Jacobian's Schur solve, bounds and errors."""
+Radau as the independent reference, the split Jacobian's Woodbury solve, bounds and errors."""
 
 from __future__ import annotations
 
@@ -33,9 +33,9 @@ def test_stiff_linear_system_against_the_matrix_exponential():
     assert run.event is None and run.n_steps > 0 and run.n_rhs > run.n_steps
 
 
-def test_split_and_general_forms_against_scipy():
-    # van der Pol with a linear chain attached: the nonlinearity sits on two states only
-    n, mu = 12, 50.0
+def _van_der_pol_chain(mu):
+    """van der Pol (``mu``) on states 0-1 driving a stable linear chain: the split form."""
+    n = 12
     a = sparse.lil_matrix((n, n))
     a[0, 1] = 1.0
     for k in range(2, n):
@@ -43,7 +43,6 @@ def test_split_and_general_forms_against_scipy():
         a[k, k - 1] = 3.0
     a[1, n - 1] = 0.5
     a = a.tocsc()
-    s = np.array([0, 1])
 
     def fun(t, y):
         out = a @ y
@@ -53,14 +52,23 @@ def test_split_and_general_forms_against_scipy():
     def block(y):
         return np.array([[0.0, 0.0], [-2.0 * mu * y[0] * y[1] - 1.0, mu * (1.0 - y[0] ** 2)]])
 
+    y0 = np.zeros(n)
+    y0[0] = 2.0
+    return fun, SplitJacobian(a, np.array([0, 1]), block), y0
+
+
+def test_split_and_general_forms_against_scipy():
+    # van der Pol with a linear chain attached: the nonlinearity sits on two states only
+    fun, split_jac, y0 = _van_der_pol_chain(50.0)
+    a, s, block = split_jac.constant, split_jac.indices, split_jac.block
+    n = y0.size
+
     def jac(t, y):
         j = a.tolil()
         j[1, 0] += block(y)[1, 0]
         j[1, 1] += block(y)[1, 1]
         return j.tocsc()
 
-    y0 = np.zeros(n)
-    y0[0] = 2.0
     t = np.linspace(0.0, 3.0, 61)
     atol = np.full(n, 1e-8)
     split = radau(fun, SplitJacobian(a, s, block), (0.0, 3.0), y0, t, rtol=1e-6, atol=atol, newton_early_stop=True)
@@ -74,7 +82,7 @@ def test_split_and_general_forms_against_scipy():
     assert split.n_jac == split.n_steps + 1 and general.n_jac < general.n_steps
 
 
-def test_the_schur_solve_is_the_dense_solve():
+def test_the_woodbury_solve_is_the_dense_solve():
     rng = np.random.default_rng(7)
     n, s = 30, np.array([3, 8, 17, 29])
     a = sparse.random(n, n, density=0.15, random_state=3, format="csc") - 5.0 * sparse.eye(n, format="csc")
@@ -92,6 +100,56 @@ def test_the_schur_solve_is_the_dense_solve():
     assert algebra.levels == 2
     algebra.factor(3.7)
     assert algebra.levels == 2
+
+
+def test_a_split_jacobian_without_a_block_is_its_constant_part():
+    n = 6
+    a = sparse.diags([-np.arange(1.0, n + 1.0), np.ones(n - 1)], [0, 1], format="csc")
+    algebra = ra._Split(SplitJacobian(a, np.zeros(0, dtype=int), lambda y: np.zeros((0, 0))), n)
+    algebra.update(0.0, np.zeros(n))
+    b = np.arange(1.0, n + 1.0)
+    np.testing.assert_allclose(algebra.factor(2.5).solve(b), np.linalg.solve(2.5 * np.eye(n) - a.toarray(), b),
+                               rtol=1e-13, atol=0)
+
+
+def test_a_run_reuses_the_factorisations_of_its_step_sizes():
+    # every step size lies exactly on the grid, so each size visited is factorised once
+    # (real and complex), however often the limit cycle comes back to it
+    fun, split, y0 = _van_der_pol_chain(5.0)
+    made = []
+    original = ra._Split.__init__
+
+    def spy(self, *args):
+        original(self, *args)
+        made.append(self)
+
+    ra._Split.__init__ = spy
+    try:
+        run = radau(fun, split, (0.0, 60.0), y0, np.linspace(0.0, 60.0, 7), rtol=1e-6,
+                    atol=np.full(y0.size, 1e-8), newton_early_stop=True)
+    finally:
+        ra._Split.__init__ = original
+    (algebra,) = made
+    sizes = {float(f"{(rd._MU_COMPLEX / c).real if isinstance(c, complex) else rd._MU_REAL / c:.12g}")
+             for c in algebra.cache}
+    exponents = np.log2(np.array(sorted(sizes))) * rc.GRID
+    off_grid = np.abs(exponents - np.round(exponents)) > 1e-9
+    assert off_grid.sum() <= 1                         # the last step, cut to the end of the span
+    assert algebra.levels == len(algebra.cache) == 2 * len(sizes)     # each size factorised once
+    assert run.n_steps > 5 * len(sizes)              # a limit cycle: the sizes come back
+
+
+def test_a_right_hand_side_not_finite_at_a_step_start_is_an_error():
+    # finite on the stages of the first step, not at its end: the derivative at the start of
+    # the second step (which comes with its first Newton iteration) is not finite
+    def fun(t, y):
+        out = -np.ones_like(y)
+        out[:, t > 0.3] = np.nan
+        return out
+    jac = lambda t, y: sparse.csc_matrix((1, 1))               # noqa: E731
+    with pytest.raises(RuntimeError, match="not finite|step size"):
+        radau(fun, jac, (0.0, 1.0), np.ones(1), np.array([0.0, 1.0]), rtol=1e-6, atol=np.array([1e-9]),
+              newton_early_stop=True, max_step=0.25)
 
 
 def test_dense_output_between_steps():

@@ -107,12 +107,13 @@ class CheckValve:
             m³/s, the broadcast shape.
         """
         dp = np.asarray(pressure_drop, dtype=np.float64)
-        ramp = 0.5 * ((dp - self.cracking_pressure) + np.hypot(dp - self.cracking_pressure, self.regularisation))
+        x = dp - self.cracking_pressure
+        twice_ramp = x + np.hypot(x, self.regularisation)
         if self.law == "linear":
-            opened = ramp / self.resistance
-        else:
-            opened = (self.discharge_coefficient * self.orifice_area
-                      * np.sqrt(2.0 * ramp / self.fluid.density))
+            opened = twice_ramp * (0.5 / self.resistance)
+        else:               # C_d A sqrt(2 ramp/ρ)
+            opened = np.sqrt(twice_ramp) * (self.discharge_coefficient * self.orifice_area
+                                            / np.sqrt(self.fluid.density))
         return opened + self.reverse_conductance * dp
 
     def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:

@@ -110,41 +110,49 @@ class Assembly:
         # sparsity pattern (the values are filled at every call)
         ps = self.pressure_slice
         nonlinear = tuple(sl for sl in self.slots if not sl.law.is_linear)
-        # the groups of like laws (groups.by_batch_key) serve the right-hand side; for the
-        # Jacobian a stateless two-terminal group (the check valves) is one batch through
-        # its conductance, every other law gives its own blocks
+        # the groups of like laws (groups.by_batch_key) serve the right-hand side and the
+        # Jacobian: each group's law is evaluated, and differentiated, on all its members at once
         groups = by_batch_key(nonlinear)
-        batched = [g for g in groups if getattr(g[0].law, "batch_key", None) is not None
-                   and g[0].law.n_states == 0 and g[0].law.n_terminals == 2]
-        single = [sl for g in groups if not any(g is b for b in batched) for sl in g]
-        plan, rows, cols = [], [], []
-        for sl in single:
-            pr = ps.start + sl.nodes
-            xr = np.arange(sl.states.start, sl.states.stop)
-            inv = 1.0 / self.node_capacitance[sl.nodes]
-            plan.append((sl, pr, inv, xr))
-            for r_idx, c_idx in ((pr, pr), (pr, xr), (xr, pr), (xr, xr)):
-                rr, cc = np.meshgrid(r_idx, c_idx, indexing="ij")
-                rows.append(rr.ravel())
-                cols.append(cc.ravel())
-        batches = []
-        for members in batched:
-            pr = np.array([ps.start + sl.nodes for sl in members], dtype=np.intp)       # (k, 2)
-            inv = np.array([1.0 / self.node_capacitance[sl.nodes] for sl in members])  # (k, 2)
-            batches.append((type(members[0].law).batched(tuple(sl.law for sl in members)), pr, inv))
-            rows.append(np.repeat(pr, 2, axis=1).ravel())   # per law: (a,a) (a,b) (b,a) (b,b)
-            cols.append(np.tile(pr, (1, 2)).ravel())
-        object.__setattr__(self, "_bc", readonly(np.hstack([self.b, self.c[:, None]])))
         object.__setattr__(self, "_groups", tuple(law_group(members, ps.start, self.node_capacitance)
                                                  for members in groups))
-        object.__setattr__(self, "_nonlinear", nonlinear)
+        # where each group's Jacobian blocks go: (∂q/∂p, ∂q/∂x, ∂ẋ/∂p, ∂ẋ/∂x) of shape
+        # (a, b, k); the flow rows are scaled by −1/C of their node afterwards (the scale
+        # depends on the row only: flow blocks sit on pressure rows, the others on state rows)
+        plan, rows, cols = [], [], []
+        for _, p_rows, x_rows, _, _ in self._groups:
+            blocks = []
+            for j, (r_idx, c_idx) in enumerate(((p_rows, p_rows), (p_rows, x_rows), (x_rows, p_rows),
+                                                (x_rows, x_rows))):
+                shape = (r_idx.shape[0], c_idx.shape[0], r_idx.shape[1])
+                if not shape[0] * shape[1]:
+                    continue
+                rows.append(np.broadcast_to(r_idx[:, None, :], shape).ravel())
+                cols.append(np.broadcast_to(c_idx[None, :, :], shape).ravel())
+                blocks.append(j)
+            plan.append(tuple(blocks))
         object.__setattr__(self, "_plan", tuple(plan))
-        object.__setattr__(self, "_batches", tuple(batches))
         object.__setattr__(self, "_pattern", (np.concatenate(rows).astype(np.intp) if rows else np.zeros(0, np.intp),
                                               np.concatenate(cols).astype(np.intp) if cols else np.zeros(0, np.intp)))
+        object.__setattr__(self, "_c_column", readonly(self.c[:, None]))
+        # one matrix takes the road input and every group's terminal flows and state
+        # derivatives to ż: [B, then per group its incidence and the identity on its states]
+        columns = [self.b]
+        for _, p_rows, x_rows, touched, incidence in self._groups:
+            flows = np.zeros((self.z0.size, incidence.shape[1]))
+            flows[touched] = incidence
+            states = np.zeros((self.z0.size, x_rows.size))
+            states[x_rows.ravel(), np.arange(x_rows.size)] = 1.0
+            columns += [flows, states]
+        object.__setattr__(self, "_scatter", readonly(np.hstack(columns)))
+        object.__setattr__(self, "_nonlinear", nonlinear)
         r, c = self._pattern
         s = np.unique(np.concatenate([r, c]))
         object.__setattr__(self, "_block_map", (readonly(s), np.searchsorted(s, r) * s.size + np.searchsorted(s, c)))
+        # the scale of each row of the laws' values: −1/C on a pressure row, 1 on a state row
+        row_scale = np.ones(self.z0.size)
+        row_scale[ps] = -1.0 / self.node_capacitance
+        object.__setattr__(self, "_row_scale", readonly(row_scale))
+        object.__setattr__(self, "_block_scale", readonly(row_scale[s][:, None]))
 
     @property
     def nonlinear(self) -> tuple[LawSlot, ...]:
@@ -168,14 +176,14 @@ class Assembly:
         """
         if z.ndim == 1:
             return self.derivative(z[:, None], np.asarray(u)[:, None])[:, 0]
-        out = self.a @ z
-        out += self._bc @ np.vstack([u, np.ones((1, z.shape[1]))])       # B u + c
         m = z.shape[1]
-        for law, p_rows, x_rows, touched, incidence in self._groups:   # every law of a group at once
-            q, xd = law.evaluate(z[p_rows], z[x_rows])                  # (n_t, k, m), (n_s, k, m)
-            out[touched] += incidence @ q.reshape(-1, m)
-            if x_rows.size:
-                out[x_rows.ravel()] += xd.reshape(-1, m)
+        parts = [u]
+        for law, p_rows, x_rows, _, _ in self._groups:           # every law of a group at once
+            q, xd = law.evaluate(z[p_rows], z[x_rows])             # (n_t, k, m), (n_s, k, m)
+            parts += [q.reshape(-1, m), xd.reshape(-1, m)]
+        out = self.a @ z
+        out += self._scatter @ np.concatenate(parts)                # B u and the laws' terms
+        out += self._c_column
         return out
 
     def jacobian(self, z: np.ndarray) -> sparse.csc_matrix:
@@ -194,7 +202,7 @@ class Assembly:
             return self.a.tocsc()
         base, pos, indices, indptr = self._csc
         data = base.copy()
-        np.add.at(data, pos, self._law_values(z))
+        np.add.at(data, pos, self._law_values(z) * self._row_scale[self._pattern[0]])
         n = self.z0.size
         return sparse.csc_matrix((data, indices, indptr), shape=(n, n))
 
@@ -221,21 +229,19 @@ class Assembly:
             ``(|S|, |S|)``.
         """
         s, where = self._block_map
-        block = np.zeros(s.size * s.size)
-        if where.size:
-            np.add.at(block, where, self._law_values(z))
-        return block.reshape(s.size, s.size)
+        if not where.size:
+            return np.zeros((s.size, s.size))
+        block = np.bincount(where, self._law_values(z), s.size * s.size).reshape(s.size, s.size)
+        block *= self._block_scale
+        return block
 
     def _law_values(self, z: np.ndarray) -> np.ndarray:
-        """The nonlinear laws' Jacobian values at ``z``, in the order of ``_pattern``."""
+        """The nonlinear laws' Jacobian values at ``z``, in the order of ``_pattern``, before
+        their rows are scaled (``_row_scale``)."""
         vals = []
-        for sl, pr, inv, xr in self._plan:
-            dq_dp, dq_dx, dx_dp, dx_dx = sl.law.jacobian(z[pr], z[sl.states])
-            for blk in (-np.asarray(dq_dp) * inv[:, None], -np.asarray(dq_dx) * inv[:, None], dx_dp, dx_dx):
-                vals.append(np.asarray(blk, dtype=np.float64).ravel())
-        for batch, pr, inv in self._batches:  # -g/C [[1, -1], [-1, 1]] per law, rows scaled by 1/C
-            g = batch.conductance(z[pr[:, 0]] - z[pr[:, 1]])
-            vals.append((-g[:, None] * np.array([1.0, -1.0, -1.0, 1.0]) * np.repeat(inv, 2, axis=1)).ravel())
+        for (law, p_rows, x_rows, _, _), blocks in zip(self._groups, self._plan):
+            derivatives = law.jacobian(z[p_rows][..., None], z[x_rows][..., None])   # (a, b, k, 1) each
+            vals += [derivatives[j].ravel() for j in blocks]
         return np.concatenate(vals) if vals else np.zeros(0)
 
     @property

@@ -11,14 +11,15 @@ cost of a step for the simulator's system, 161 states of which ten carry the non
 laws:
 
 * the iteration matrices ``c I − J`` (:mod:`hiirs.timedomain.radau_algebra`) come from
-  a :class:`SplitJacobian`: the constant part off the nonlinear states is factorised
-  once per step size and kept, the nonlinear block enters through a small Schur
-  complement, so a new Jacobian after every step costs a 10 × 10 inverse;
-* step sizes are rounded down to powers of ``2^(1/GRID)``, so that factorisations of
-  one size are reused across the run;
+  a :class:`SplitJacobian`: the constant part is factorised once per step size and
+  kept, the nonlinear block enters by the Woodbury identity, so a new Jacobian after
+  every step costs a 10 × 10 solve;
+* step sizes are rounded down to powers of ``2^(1/GRID)`` and the step is that size
+  exactly, so that factorisations of one size are found again across the run;
 * the three stages of a Newton iteration are evaluated in one call of a right-hand
   side vectorised over columns (``fun(t, Y)`` with ``t`` of shape ``(m,)`` and ``Y``
-  of shape ``(n, m)``);
+  of shape ``(n, m)``), the first iteration of a step with the derivative at the step's
+  start as a fourth column;
 * terminal events are state bounds ``y_k = b``, located on the dense output.
 """
 
@@ -53,8 +54,12 @@ _T = np.array([[0.09443876248897524, -0.14125529502095421, 0.03002919410514742],
 _TI = np.array([[4.17871859155190428, 0.32768282076106237, 0.52337644549944951],
                 [-4.17871859155190428, -0.32768282076106237, 0.47662355450055044],
                 [0.50287263494578682, -2.57192694985560522, 0.59603920482822492]])
-_TI_REAL = _TI[0]
-_TI_COMPLEX = _TI[1] + 1j * _TI[2]
+#: the inverse Radau matrix in the W coordinates, in real block form: ``μ`` on the
+#: real stage, ``(Re, Im)`` of ``(α + iβ)(w1 + i w2)`` on the complex pair
+_LAM = np.array([[_MU_REAL, 0.0, 0.0],
+                 [0.0, _MU_COMPLEX.real, -_MU_COMPLEX.imag],
+                 [0.0, _MU_COMPLEX.imag, _MU_COMPLEX.real]])
+_TI_T = np.ascontiguousarray(_TI.T)
 #: dense output: the collocation polynomial's coefficients from the stages
 _P = np.array([[13.0 / 3.0 + 7.0 * _S6 / 3.0, -23.0 / 3.0 - 22.0 * _S6 / 3.0, 10.0 / 3.0 + 5.0 * _S6],
                [13.0 / 3.0 - 7.0 * _S6 / 3.0, -23.0 / 3.0 + 22.0 * _S6 / 3.0, 10.0 / 3.0 - 5.0 * _S6],
@@ -97,8 +102,8 @@ class RadauRun:
         Where it was reached (s).
     n_rhs, n_jac, n_lu, n_steps, n_rejected : int
         Right-hand-side columns evaluated, Jacobians, iteration-matrix factorisations
-        (real and complex counted apart; for a split Jacobian those of the small Schur
-        complement, the sparse ones being one per step size), accepted and rejected steps.
+        (real and complex counted apart; for a split Jacobian the small dense solves, the
+        sparse factorisations being one per step size), accepted and rejected steps.
     """
 
     t: np.ndarray
@@ -190,11 +195,10 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
         counts["lu"] += 1
         return algebra.factor(c)
 
-    out_t, out_y = [], []
+    out_y = []
     k_eval = 0
     if t_eval.size and t_eval[0] == t0:
-        out_t.append(t0)
-        out_y.append(y.copy())
+        out_y.append(y.copy()[:, None])
         k_eval = 1
     bound_idx = np.array([b.index for b in bounds], dtype=np.intp)
     bound_val = np.array([b.value for b in bounds], dtype=np.float64)
@@ -213,29 +217,38 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
     event = t_event = None
 
     while t < t1:
-        min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+        min_step = 10.0 * math.ulp(t)
         h_start = h_abs                             # the step's first trial, the next "old" step
         if h_abs > max_step:
             h_abs, h_abs_old, error_norm_old = max_step, None, None
         elif h_abs < min_step:
             h_abs, h_abs_old, error_norm_old = min_step, None, None
         rejected = False
+        abs_y = np.abs(y)
+        scale = atol + abs_y * rtol
         while True:
             if h_abs < min_step:
                 raise RuntimeError(f"step size below the rounding limit at t = {t:.9g} s")
-            t_new = min(t + on_grid(h_abs), t1)
-            h = t_new - t
+            # the step is the grid size itself (not t_new − t, which differs in the last
+            # bits with t: the factorisations of a size would not be found again)
+            h = on_grid(h_abs)
+            t_new = t + h
+            if t_new >= t1:
+                t_new, h = t1, t1 - t
             h_abs = h
             # Newton starts from the previous step's polynomial, extrapolated
             z0 = np.zeros((3, n)) if previous is None else (previous(t + h * _C) - y[:, None]).T
-            scale = atol + np.abs(y) * rtol
             converged = False
             while not converged:
                 if lu_real is None or lu_complex is None:
                     lu_real = factor(_MU_REAL / h)
                     lu_complex = factor(_MU_COMPLEX / h)
-                converged, n_iter, z, rate, faccon = _collocation(f_cols, t, y, h, z0, scale, newton_tol, lu_real,
-                                                                  lu_complex, faccon, newton_early_stop)
+                converged, n_iter, z, rate, faccon, f_start = _collocation(
+                    f_cols, t, y, h, z0, scale, newton_tol, lu_real, lu_complex, faccon, newton_early_stop, f is None)
+                if f is None:
+                    f = f_start
+                    if not np.all(np.isfinite(f)):
+                        raise RuntimeError(f"right-hand side not finite at t = {t:.9g} s")
                 if not converged:
                     if current_jac:
                         break
@@ -250,12 +263,12 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
             y_new = y + z[-1]
             ze = (z.T @ _E) / h
             error = lu_real.solve(f + ze)
-            scale = atol + np.maximum(np.abs(y), np.abs(y_new)) * rtol
-            error_norm = rms(error / scale)
+            error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
+            error_norm = rms(error / error_scale)
             safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
             if rejected and error_norm > 1.0:
                 error = lu_real.solve(f_cols(np.array([t]), (y + error)[:, None])[:, 0] + ze)
-                error_norm = rms(error / scale)
+                error_norm = rms(error / error_scale)
             if error_norm > 1.0:
                 h_abs *= max(MIN_FACTOR, safety * predict_factor(h_abs, h_abs_old, error_norm, error_norm_old))
                 lu_real = lu_complex = None
@@ -272,7 +285,6 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
             fac = 1.0
         else:
             lu_real = lu_complex = None
-        f_new = f_cols(np.array([t_new]), y_new[:, None])[:, 0]
         if recompute_jac:
             jacobian(t_new, y_new)
             current_jac = True
@@ -283,8 +295,8 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
         # terminal bounds crossed within the step
         if bound_idx.size:
             g_new = y_new[bound_idx] - bound_val
-            crossed = np.flatnonzero(np.sign(g_new) != np.sign(g_old))
-            if crossed.size:
+            crossed = np.flatnonzero(np.sign(g_new) != np.sign(g_old)) if (g_new * g_old <= 0.0).any() else ()
+            if len(crossed):
                 roots = [optimize.brentq(lambda s, k=k: dense(s)[bound_idx[k]] - bound_val[k], t, t_new,
                                          xtol=4 * _EPS * max(1.0, abs(t_new)))
                          if g_old[k] != 0.0 else t for k in crossed]
@@ -292,17 +304,17 @@ def radau(fun: Callable[[np.ndarray, np.ndarray], np.ndarray], jac: Callable[[fl
                 event, t_event = int(crossed[first]), float(roots[first])
             g_old = g_new
         stop = t_event if event is not None else t_new
-        while k_eval < t_eval.size and t_eval[k_eval] <= stop:
-            out_t.append(t_eval[k_eval])
-            out_y.append(dense(t_eval[k_eval]))
-            k_eval += 1
+        k_stop = int(np.searchsorted(t_eval, stop, side="right"))
+        if k_stop > k_eval:                      # the outputs within the step, at once
+            out_y.append(dense(t_eval[k_eval:k_stop]))
+            k_eval = k_stop
         if event is not None:
             break
         previous = dense
-        t, y, f = t_new, y_new, f_new
+        t, y, f = t_new, y_new, None        # f at t_new comes with the next step's first iteration
         h_abs = h_abs * fac
 
-    return RadauRun(np.array(out_t), np.array(out_y).T.reshape(n, len(out_t)), event, t_event,
+    return RadauRun(t_eval[:k_eval].copy(), np.hstack(out_y) if out_y else np.zeros((n, 0)), event, t_event,
                     counts["rhs"], counts["jac"], counts["lu"], counts["steps"], counts["rejected"])
 
 
@@ -315,13 +327,19 @@ class _Dense:
     def __call__(self, t: float | np.ndarray) -> np.ndarray:
         """``(n,)`` at a time, ``(n, m)`` at ``m`` times."""
         x = (np.asarray(t, dtype=np.float64) - self.t_old) / self.h
-        y = self.q @ np.stack([x, x * x, x * x * x])
-        return y + (self.y_old if x.ndim == 0 else self.y_old[:, None])
+        if x.ndim == 0:
+            xf = float(x)
+            return self.q @ np.array([xf, xf * xf, xf * xf * xf]) + self.y_old
+        powers = np.empty((3,) + x.shape)
+        powers[0] = x
+        np.multiply(x, x, out=powers[1])
+        np.multiply(powers[1], x, out=powers[2])
+        return self.q @ powers + self.y_old[:, None]
 
 
 def _collocation(fun: Callable, t: float, y: np.ndarray, h: float, z0: np.ndarray, scale: np.ndarray,
-                 tol: float, lu_real: object, lu_complex: object, faccon: float,
-                 early_stop: bool) -> tuple[bool, int, np.ndarray, float | None, float]:
+                 tol: float, lu_real: object, lu_complex: object, faccon: float, early_stop: bool,
+                 with_start: bool) -> tuple[bool, int, np.ndarray, float | None, float, np.ndarray | None]:
     """The simplified Newton iteration on the transformed stages, with RADAU5's stopping rule.
 
     The contraction ``θ`` of the iteration is estimated from successive increments
@@ -329,45 +347,49 @@ def _collocation(fun: Callable, t: float, y: np.ndarray, h: float, z0: np.ndarra
     ``θ/(1 − θ) ‖ΔW‖ ≤ tol``. Before ``θ`` is known, the factor ``θ/(1 − θ)`` of the
     previous step stands for it (``faccon``, relaxed by the power 0.8 as in Hairer's
     RADAU5), so that a step whose first increment is already small ends after one
-    iteration (``early_stop``; otherwise after two at least). The iteration fails when ``θ ≥ 0.99`` or when the remaining iterations
-    cannot reach the tolerance at the present ``θ``.
+    iteration (``early_stop``; otherwise after two at least). The iteration fails when
+    ``θ ≥ 0.99``, when the remaining iterations cannot reach the tolerance at the present
+    ``θ``, or when the right-hand side is not finite. With ``with_start`` the first call
+    of ``fun`` also evaluates ``fun(t, y)``.
 
     Returns
     -------
-    converged, iterations, Z, θ (None after one iteration), faccon
+    converged, iterations, Z, θ (None after one iteration), faccon, ``fun(t, y)`` (or None)
     """
-    m_real = _MU_REAL / h
-    m_complex = _MU_COMPLEX / h
+    lam_t = _LAM.T / h
     w = _TI @ z0
     z = z0
     times = t + h * _C
     dw = np.empty_like(w)
     faccon = max(faccon, _EPS) ** 0.8
-    dw_norm_old = theta = thq_old = None
+    dw_norm_old = theta = thq_old = f_start = None
     k = 0
     for k in range(NEWTON_MAXITER):
-        f = fun(times, y[:, None] + z.T)              # (n, 3)
-        if not np.all(np.isfinite(f)):
-            return False, k + 1, z, theta, faccon
-        f_real = f @ _TI_REAL - m_real * w[0]
-        f_complex = f @ _TI_COMPLEX - m_complex * (w[1] + 1j * w[2])
-        dw[0] = lu_real.solve(f_real)
-        dwc = lu_complex.solve(f_complex)
-        dw[1] = dwc.real
-        dw[2] = dwc.imag
+        if with_start and k == 0:
+            f4 = fun(np.concatenate([[t], times]), np.column_stack([y, y[:, None] + z.T]))
+            f, f_start = f4[:, 1:], f4[:, 0]
+        else:
+            f = fun(times, y[:, None] + z.T)          # (n, 3)
+        # the transformed residuals: column 0 real, columns 1-2 the complex pair
+        r = f @ _TI_T - w.T @ lam_t
+        f_complex = np.ascontiguousarray(r[:, 1:]).view(np.complex128)[:, 0]
+        dw[0] = lu_real.solve(r[:, 0])
+        dw[1:] = lu_complex.solve(f_complex).view(np.float64).reshape(-1, 2).T
         dw_norm = rms(dw / scale)
+        if not math.isfinite(dw_norm):
+            return False, k + 1, z, theta, faccon, f_start
         if dw_norm_old is not None:
             thq = dw_norm / dw_norm_old
             theta = thq if thq_old is None else math.sqrt(thq * thq_old)
             thq_old = thq
             if theta >= 0.99:
-                return False, k + 1, z, theta, faccon
+                return False, k + 1, z, theta, faccon, f_start
             faccon = theta / (1.0 - theta)
             if faccon * dw_norm * theta ** (NEWTON_MAXITER - 1 - k) > tol:   # would not converge in time
-                return False, k + 1, z, theta, faccon
+                return False, k + 1, z, theta, faccon, f_start
         dw_norm_old = max(dw_norm, _EPS)
         w += dw
         z = _T @ w
         if faccon * dw_norm <= tol and (k > 0 or early_stop):
-            return True, k + 1, z, theta, faccon
-    return False, k + 1, z, theta, faccon
+            return True, k + 1, z, theta, faccon, f_start
+    return False, k + 1, z, theta, faccon, f_start

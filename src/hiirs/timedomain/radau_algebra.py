@@ -6,11 +6,12 @@ Jacobian is cheap to factorise, ``levels`` counts the sparse factorisations):
 
 * :class:`_General`: a full sparse Jacobian, its values written on a fixed CSC pattern
   with the diagonal and factorised by SuperLU at every ``factor``;
-* :class:`_Split`: a :class:`SplitJacobian`, constant but for a dense block on a few
-  states ``S``. ``c I − A`` off those states (``I``) is factorised once per ``c`` (the
-  integrator's step sizes lie on a grid, so a few hundred factorisations serve a whole
-  run) and a new Jacobian costs only the inverse of the small Schur complement
-  ``Σ = c I − A_SS − N(y) − A_SI (c I − A_II)⁻¹ A_IS``.
+* :class:`_Split`: a :class:`SplitJacobian` ``J = A + P N(y) Pᵀ``, constant but for a
+  dense block ``N`` on a few states ``S`` (``P`` the identity's columns there).
+  ``M = c I − A`` is factorised once per ``c`` (the integrator's step sizes lie on a
+  grid, so a few hundred factorisations serve a whole run), with ``U = M⁻¹ P`` and
+  ``H = Pᵀ U``; a new Jacobian costs the small solve ``K = (I − N H)⁻¹ N``, and
+  ``(c I − J)⁻¹ b = y + U K y_S`` with ``y = M⁻¹ b`` (the Woodbury identity).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy import sparse
+from scipy.linalg import lapack
 from scipy.sparse.linalg import splu
 
 __all__ = ["SplitJacobian", "algebra_for"]
@@ -30,9 +32,9 @@ class SplitJacobian:
     """A Jacobian ``J(y) = A + P N(y) Pᵀ``: constant but for a dense block on a few states.
 
     The iteration matrices ``c I − J`` then share their large part for every ``c``:
-    :func:`hiirs.timedomain.radau.radau` factorises ``c I − A`` off those states once
-    per step size (its step sizes lie on a grid, so the factorisations are reused) and,
-    whenever the Jacobian changes, only the small Schur complement on them.
+    :func:`hiirs.timedomain.radau.radau` factorises ``c I − A`` once per step size (its
+    step sizes lie on a grid, so the factorisations are reused) and, whenever the
+    Jacobian changes, solves only a small dense system on those states.
 
     Parameters
     ----------
@@ -115,73 +117,76 @@ class _General:
 
 
 class _Level:
-    """``c I − A`` off the block's states, factorised, and the Schur complement's constant part."""
+    """``M = c I − A`` factorised, with ``U = M⁻¹ P`` and ``H = Pᵀ M⁻¹ P`` on the block's states."""
 
-    def __init__(self, c: complex, a_ii: sparse.csc_matrix, diagonal: np.ndarray, a_is: np.ndarray,
-                 a_si: np.ndarray, a_ss: np.ndarray) -> None:
-        m = a_ii.astype(np.complex128 if isinstance(c, complex) else np.float64)
+    def __init__(self, c: complex, a: sparse.csc_matrix, diagonal: np.ndarray, outer: np.ndarray) -> None:
+        m = a.astype(np.complex128 if isinstance(c, complex) else np.float64)
         np.negative(m.data, out=m.data)
         m.data[diagonal] += c
         self.lu = splu(m)
-        self.g = self.lu.solve(-a_is) if a_is.shape[1] else np.zeros((a_ii.shape[0], 0))  # M_II⁻¹ M_IS
-        self.a_si = a_si
-        self.sigma0 = c * np.eye(a_ss.shape[0]) - a_ss + a_si @ self.g
+        columns = np.zeros((a.shape[0], outer.size), dtype=m.dtype)
+        columns[outer, np.arange(outer.size)] = 1.0
+        self.u = self.lu.solve(columns) if outer.size else columns
+        self.h = self.u[outer]
 
 
-class _SchurSolve:
-    """``(c I − J) x = b`` by the Schur complement on the block's states."""
+class _WoodburySolve:
+    """``(c I − J) x = b`` for ``J = A + P N Pᵀ``: ``x = y + U K y_S`` with ``y = M⁻¹ b``
+    and ``K = (I − N H)⁻¹ N`` (the Woodbury identity; ``U K`` is formed once)."""
 
-    def __init__(self, level: _Level, sigma_inv: np.ndarray, inner: np.ndarray, outer: np.ndarray) -> None:
-        self.level, self.sigma_inv, self.inner, self.outer = level, sigma_inv, inner, outer
+    def __init__(self, lu: object, uk: np.ndarray, outer: np.ndarray) -> None:
+        self.lu, self.uk, self.outer = lu, uk, outer
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        lev = self.level
-        y = lev.lu.solve(b[self.inner])
-        xs = self.sigma_inv @ (b[self.outer] + lev.a_si @ y)
-        x = np.empty_like(b)
-        x[self.inner] = y - lev.g @ xs
-        x[self.outer] = xs
-        return x
+        y = self.lu.solve(b)
+        y += self.uk @ y[self.outer]
+        return y
 
 
 class _Split:
     """Iteration matrices of a :class:`SplitJacobian`: one sparse factorisation per step
-    size (kept for the last ``MAX_LEVELS`` of them) and a dense Schur complement per Jacobian."""
+    size (kept for the last ``MAX_LEVELS`` of them) and a small dense solve per Jacobian."""
 
-    #: sizes kept: the step sizes of a run span about a factor 50, some 45 grid sizes,
-    #: each with a real and a complex factorisation
-    MAX_LEVELS = 256
-    #: a new Jacobian costs a small dense inverse
+    #: sizes kept: the step sizes of a run span some 13 octaves, 16 grid sizes each
+    #: (radau_control.GRID), each with a real and a complex factorisation
+    MAX_LEVELS = 1024
+    #: a new Jacobian costs a small dense solve
     cheap = True
 
     def __init__(self, split: SplitJacobian, n: int) -> None:
         a = sparse.csc_matrix(split.constant)
-        outer = np.asarray(split.indices, dtype=np.intp)
-        inner = np.setdiff1d(np.arange(n), outer)
-        a_ii = a[inner][:, inner].tocsc()
-        self.pattern = _Pattern(a_ii)
-        self.a_ii = sparse.csc_matrix((np.zeros(self.pattern.indices.size), self.pattern.indices,
-                                       self.pattern.indptr), shape=a_ii.shape)
-        self.a_ii.data[self.pattern.positions] = a_ii.data
-        self.a_is = a[inner][:, outer].toarray()
-        self.a_si = a[outer][:, inner].toarray()
-        self.a_ss = a[outer][:, outer].toarray()
-        self.inner, self.outer, self.split = inner, outer, split
+        self.pattern = _Pattern(a)
+        self.a = sparse.csc_matrix((np.zeros(self.pattern.indices.size), self.pattern.indices,
+                                    self.pattern.indptr), shape=a.shape)
+        self.a.data[self.pattern.positions] = a.data
+        self.outer, self.split = np.asarray(split.indices, dtype=np.intp), split
+        self.eye = np.eye(self.outer.size)
         self.cache: dict = {}
         self.levels = 0
 
     def update(self, t: float, y: np.ndarray) -> None:
         self.block = np.asarray(self.split.block(y), dtype=np.float64)
+        self.block_complex = self.block.astype(np.complex128)
 
-    def factor(self, c: complex) -> _SchurSolve:
+    def factor(self, c: complex) -> _WoodburySolve:
         level = self.cache.pop(c, None)
         if level is None:
-            level = _Level(c, self.a_ii, self.pattern.diagonal, self.a_is, self.a_si, self.a_ss)
+            level = _Level(c, self.a, self.pattern.diagonal, self.outer)
             self.levels += 1
             if len(self.cache) >= self.MAX_LEVELS:
                 self.cache.pop(next(iter(self.cache)))
         self.cache[c] = level                   # the most recently used last
-        return _SchurSolve(level, np.linalg.inv(level.sigma0 - self.block), self.inner, self.outer)
+        if not self.outer.size:                 # linear laws only: J = A
+            return _WoodburySolve(level.lu, level.u, self.outer)
+        # K = (I − N H)⁻¹ N by LAPACK's gesv (numpy's solve costs more in checks than in work)
+        if isinstance(c, complex):
+            block, gesv = self.block_complex, lapack.zgesv
+        else:
+            block, gesv = self.block, lapack.dgesv
+        k, info = gesv(self.eye - block @ level.h, block)[2:]
+        if info:
+            raise np.linalg.LinAlgError(f"singular iteration matrix (c = {c!r})")
+        return _WoodburySolve(level.lu, level.u @ k, self.outer)
 
 
 def algebra_for(jac: object, n: int) -> _General | _Split:

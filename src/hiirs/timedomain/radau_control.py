@@ -16,7 +16,7 @@ __all__ = ["EPS", "GRID", "initial_step", "on_grid", "predict_factor", "rms"]
 EPS = float(np.finfo(float).eps)
 
 #: step sizes are powers of 2^(1/GRID): the factorisations of one size are reused
-GRID = 8
+GRID = 16
 
 
 def on_grid(h: float) -> float:
@@ -31,7 +31,7 @@ def on_grid(h: float) -> float:
     -------
     float
     """
-    return float(2.0 ** (np.floor(np.log2(h) * GRID) / GRID))
+    return 2.0 ** (math.floor(math.log2(h) * GRID) / GRID)
 
 
 def rms(x: np.ndarray) -> float:

@@ -192,11 +192,17 @@ def _events(bounds: list[Bound]) -> list:
 
 def _road_held(road: Callable) -> Callable:
     """``road(t)``, kept for the last array of times: the Newton iterations of one step
-    ask the same stage times again."""
+    ask the same stage times again, the first of them with the step's start time in front."""
     held: list = [None, None]
 
     def at(t: np.ndarray) -> np.ndarray:
-        if held[0] is not t:
+        if held[0] is t:
+            return held[1]
+        last = held[0]
+        offset = 0 if last is None else last.size - t.size
+        if offset > 0 and t.size and last.tolist()[offset:] == t.tolist():
+            held[0], held[1] = t, held[1][:, offset:]
+        else:
             held[0], held[1] = t, road(t)
         return held[1]
     return at

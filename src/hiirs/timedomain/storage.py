@@ -24,6 +24,7 @@ The linear law uses the same state with ``p_g = (V − V̄)/C`` (pressures are d
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -73,7 +74,7 @@ class GasAccumulatorLaw:
         """Typical oil volume change, m³."""
         return readonly([1e-5])
 
-    @property
+    @cached_property
     def gas_volume(self) -> float:
         """``V̄_g = p_p V_p / p̄`` in m³."""
         return self.precharge_pressure * self.precharge_volume / self.pressure
@@ -164,17 +165,21 @@ class GasAccumulatorLaw:
         Parameters
         ----------
         p : numpy.ndarray
-            ``(1,)`` Pa.
+            ``(1, ...)`` Pa.
         x : numpy.ndarray
-            ``(1,)`` m³.
+            ``(1, ...)`` m³ (the trailing shape of ``p``).
 
         Returns
         -------
         tuple of numpy.ndarray
+            ``(1, 1, ...)`` each.
         """
-        slope = self.polytropic_index * float(self.gas_pressure(x[0])) / (self.precharge_volume - x[0])
+        v = np.asarray(x[0], dtype=np.float64)
         g = 1.0 / self.valve_resistance
-        return np.array([[g]]), np.array([[-g * slope]]), np.array([[g]]), np.array([[-g * slope]])
+        slope = self.polytropic_index * self.gas_pressure(v) / (self.precharge_volume - v)
+        dq_dp = (slope * 0.0 + g)[None, None]            # g, in the shape of the samples
+        dq_dx = (-g * slope)[None, None]
+        return dq_dp, dq_dx, dq_dp, dq_dx
 
 
     def gas_work(self, volume: np.ndarray) -> np.ndarray:

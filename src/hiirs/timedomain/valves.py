@@ -142,17 +142,16 @@ class CheckValveLaw:
         Parameters
         ----------
         p : numpy.ndarray
-            ``(2,)`` Pa.
+            ``(2, ...)`` Pa.
         x : numpy.ndarray
-            Empty.
+            ``(0, ...)``, no states.
 
         Returns
         -------
         tuple of numpy.ndarray
+            ``(2, 2, ...)``, ``(2, 0, ...)``, ``(0, 2, ...)``, ``(0, 0, ...)``.
         """
-        g = float(self.valve.conductance(p[0] - p[1]))
-        return (g * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros((2, 0)), np.zeros((0, 2)),
-                np.zeros((0, 0)))
+        return valve_blocks(self.valve.conductance(p[0] - p[1]))
 
 
     def dissipation(self, p: np.ndarray, x: np.ndarray) -> np.ndarray:
@@ -217,6 +216,27 @@ def check_valve_law(element: object, linear: bool, pressure: float | None) -> Li
     return CheckValveLaw(element)
 
 
+def valve_blocks(g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The Jacobian blocks of a stateless two-terminal law of conductance ``g``.
+
+    Parameters
+    ----------
+    g : array_like
+        ``dq/dΔp`` in m³/(s·Pa), any shape ``...``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``g [[1, −1], [−1, 1]]`` of shape ``(2, 2, ...)`` and the empty state blocks.
+    """
+    g = np.asarray(g, dtype=np.float64)
+    return (np.multiply.outer(_INCIDENCE, g), np.zeros((2, 0) + g.shape), np.zeros((0, 2) + g.shape),
+            np.zeros((0, 0) + g.shape))
+
+
+_INCIDENCE = np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+
 class CheckValveBatch:
     """Several check valves of one law as one element with array fields.
 
@@ -234,8 +254,13 @@ class CheckValveBatch:
             raise ModelError("a check-valve batch needs valves of one law")
         numeric = [f.name for f in type(valves[0]).TYPE.fields if f.unit is not None]
         self.valve = replace(valves[0], **{n: np.array([float(getattr(v, n)) for v in valves]) for n in numeric})
-        # the same fields as a column, to broadcast against (k, m) samples
-        self._column = replace(self.valve, **{n: getattr(self.valve, n)[:, None] for n in numeric})
+        # the same fields as a column, to broadcast against (k, m) samples; a field equal
+        # in every valve stays a scalar (the arithmetic on it is then Python's, not numpy's)
+        self._column = replace(self.valve, **{n: self._shared(getattr(self.valve, n)) for n in numeric})
+
+    @staticmethod
+    def _shared(values: np.ndarray) -> float | np.ndarray:
+        return float(values[0]) if np.all(values == values[0]) else values[:, None]
 
     def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
         """``q(Δp)`` of every valve, m³/s (``(k,)`` for ``(k,)`` pressure drops)."""
@@ -261,4 +286,24 @@ class CheckValveBatch:
             ``(2, k, m)`` and ``(0, k, m)``.
         """
         q = self._column.flow(p[0] - p[1])
-        return np.stack([q, -q]), x
+        flows = np.empty((2,) + q.shape)
+        flows[0] = q
+        np.negative(q, out=flows[1])
+        return flows, x
+
+    def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`CheckValveLaw.jacobian` of every valve.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            ``(2, 2, k, ...)`` and the empty state blocks.
+        """
+        return valve_blocks(self._column.conductance(p[0] - p[1]))
