@@ -151,7 +151,7 @@ class Assembly:
         # the scale of each row of the laws' values: −1/C on a pressure row, 1 on a state row
         row_scale = np.ones(self.z0.size)
         row_scale[ps] = -1.0 / self.node_capacitance
-        object.__setattr__(self, "_row_scale", readonly(row_scale))
+        object.__setattr__(self, "_value_scale", readonly(row_scale[r]))
         object.__setattr__(self, "_block_scale", readonly(row_scale[s][:, None]))
 
     @property
@@ -202,7 +202,7 @@ class Assembly:
             return self.a.tocsc()
         base, pos, indices, indptr = self._csc
         data = base.copy()
-        np.add.at(data, pos, self._law_values(z) * self._row_scale[self._pattern[0]])
+        np.add.at(data, pos, self._law_values(z) * self._value_scale)
         n = self.z0.size
         return sparse.csc_matrix((data, indices, indptr), shape=(n, n))
 
@@ -237,7 +237,7 @@ class Assembly:
 
     def _law_values(self, z: np.ndarray) -> np.ndarray:
         """The nonlinear laws' Jacobian values at ``z``, in the order of ``_pattern``, before
-        their rows are scaled (``_row_scale``)."""
+        their rows are scaled (``_value_scale``, ``_block_scale``)."""
         vals = []
         for (law, p_rows, x_rows, _, _), blocks in zip(self._groups, self._plan):
             derivatives = law.jacobian(z[p_rows][..., None], z[x_rows][..., None])   # (a, b, k, 1) each

@@ -240,8 +240,9 @@ _INCIDENCE = np.array([[1.0, -1.0], [-1.0, 1.0]])
 class CheckValveBatch:
     """Several check valves of one law as one element with array fields.
 
-    The simulator's right-hand side calls :meth:`flow` once for all of them instead of
-    once per valve (each call costs microseconds of Python, the arithmetic nanoseconds).
+    The simulator's right-hand side and Jacobian call :meth:`evaluate` and :meth:`jacobian`
+    once for all of them instead of once per valve (each call costs microseconds of Python,
+    the arithmetic nanoseconds).
 
     Parameters
     ----------
@@ -253,22 +254,14 @@ class CheckValveBatch:
         if len({v.law for v in valves}) != 1:
             raise ModelError("a check-valve batch needs valves of one law")
         numeric = [f.name for f in type(valves[0]).TYPE.fields if f.unit is not None]
-        self.valve = replace(valves[0], **{n: np.array([float(getattr(v, n)) for v in valves]) for n in numeric})
-        # the same fields as a column, to broadcast against (k, m) samples; a field equal
-        # in every valve stays a scalar (the arithmetic on it is then Python's, not numpy's)
-        self._column = replace(self.valve, **{n: self._shared(getattr(self.valve, n)) for n in numeric})
+        # the fields as a column, to broadcast against (k, m) samples; a field equal in
+        # every valve stays a scalar (the arithmetic on it is then Python's, not numpy's)
+        self._column = replace(valves[0], **{n: self._shared(np.array([float(getattr(v, n)) for v in valves]))
+                                             for n in numeric})
 
     @staticmethod
     def _shared(values: np.ndarray) -> float | np.ndarray:
         return float(values[0]) if np.all(values == values[0]) else values[:, None]
-
-    def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """``q(Δp)`` of every valve, m³/s (``(k,)`` for ``(k,)`` pressure drops)."""
-        return self.valve.flow(pressure_drop)
-
-    def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """``dq/dΔp`` of every valve, m³/(s·Pa)."""
-        return self.valve.conductance(pressure_drop)
 
     def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Terminal flows of every valve at ``m`` samples (:meth:`CheckValveLaw.evaluate` stacked).
