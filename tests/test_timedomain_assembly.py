@@ -8,6 +8,7 @@ from hiirs.config import build_system, load_config
 from hiirs.timedomain import LawOptions
 from hiirs.timedomain.assemble import assemble, chamber_capacitances
 from hiirs.timedomain.operating import charge_pressure_of, operating_point
+from hiirs.timedomain.semilinear import split_assembly
 
 
 def _physical():
@@ -53,3 +54,28 @@ def test_batched_valves_equal_each_law_on_its_own():
         np.testing.assert_allclose(asm.derivative(z, u), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
         got = asm.jacobian(z).toarray()
         np.testing.assert_allclose(got, ref_jac, rtol=1e-12, atol=1e-12 * np.abs(ref_jac).max())
+
+
+def test_the_semilinear_split_is_the_assembled_system():
+    # ż = a z + g(t) + P φ(z_S): the right-hand side, and J(z) = a + P ∂φ/∂z_S Pᵀ, at a
+    # batch of states (the integrator's stages)
+    asm, z0 = _physical()
+    rng = np.random.default_rng(11)
+    ps = asm.pressure_slice
+    zs = np.repeat(np.asarray(z0, dtype=float)[:, None], 4, axis=1)
+    zs[ps] += rng.normal(0.0, 2e5, (ps.stop - ps.start, 4))
+    u = rng.normal(0.0, 0.01, (asm.b.shape[1], 4))
+    times = np.array([0.1, 0.2, 0.3, 0.4])
+    system = split_assembly(asm, lambda t: u[:, np.searchsorted(times, t)])
+    s = system.indices
+    np.testing.assert_array_equal(s, asm.nonlinear_indices)
+    got = system.rhs(times, zs)
+    ref = asm.derivative(zs, u)
+    np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+    _, jac = system.nonlinear(zs[s])
+    assert jac.shape == (4, s.size, s.size)
+    for k in range(4):
+        _, ref_jac = _reference(asm, zs[:, k], u[:, k])
+        full = asm.a.toarray()
+        full[np.ix_(s, s)] += jac[k]
+        np.testing.assert_allclose(full, ref_jac, rtol=1e-12, atol=1e-12 * np.abs(ref_jac).max())

@@ -122,6 +122,31 @@ def test_a_valve_batch_of_unlike_valves_is_each_valve(law):
             np.testing.assert_allclose(got[:, :, k], ref, rtol=1e-14, atol=0)
 
 
+def _batches(law):
+    """The simulator's two nonlinear groups, with inputs ``(p, x)`` at three samples."""
+    from hiirs.timedomain.valves import CheckValveLaw
+    rng = np.random.default_rng(9)
+    valves = CheckValveLaw.batched((CheckValveLaw(_valve(law)),
+                                    CheckValveLaw(_valve(law, cracking_pressure=5e4, orifice_area=3e-5))))
+    yield valves, rng.normal(2e6, 1e5, (2, 2, 3)), np.zeros((0, 2, 3))
+    gas = tuple(time_domain_law(LINEAR_ELEMENTS[n], LawOptions(linear=False), n) for n in ("ha", "la"))
+    p0 = np.array([float(g.p0[0]) for g in gas])[None, :, None]
+    x0 = np.array([float(g.x0[0]) for g in gas])[None, :, None]
+    yield type(gas[0]).batched(gas), p0 + rng.normal(0.0, 1e5, (1, 2, 3)), x0 * (1 + rng.normal(0, 1e-2, (1, 2, 3)))
+
+
+@pytest.mark.parametrize("law", ["linear", "orifice"])
+def test_a_group_law_gives_its_terms_and_jacobian_at_once(law):
+    # terms(p, x) is evaluate and jacobian in one call, value for value
+    for batch, p, x in _batches(law):
+        q, xd, blocks = batch.terms(p, x)
+        q_ref, xd_ref = batch.evaluate(p, x)
+        np.testing.assert_array_equal(q, q_ref)
+        np.testing.assert_array_equal(xd, xd_ref)
+        for got, ref in zip(blocks, batch.jacobian(p, x)):
+            np.testing.assert_allclose(np.broadcast_to(got, np.shape(ref)), ref, rtol=1e-15, atol=0)
+
+
 @pytest.mark.parametrize("law", ["linear", "orifice"])
 def test_check_valve_regularisation_converges(law):
     dp = np.linspace(-2e5, 5e5, 2001)

@@ -100,17 +100,3 @@ def test_nonlinear_laws_need_a_charge_pressure():
     tracks = _tracks(cfg, system, 1.0)
     with pytest.raises(ModelError, match="charge pressure"):
         simulate(system, RoadInput.from_tracks(tracks), (0.0, 0.1), [0.1], caps, options=LawOptions(linear=False))
-
-
-def test_the_held_road_serves_the_stages_after_the_start_point():
-    from hiirs.timedomain.simulate import RoadInput, _road_held
-    rng = np.random.default_rng(2)
-    road = RoadInput(1e-3, rng.normal(0.0, 0.01, (64, 2)))
-    held = _road_held(road)
-    first = np.array([0.0101, 0.0102, 0.0105, 0.0109])
-    stages = first[1:].copy()               # the same stage times, a new array
-    np.testing.assert_array_equal(held(first), road(first))
-    np.testing.assert_array_equal(held(stages), road(stages))
-    np.testing.assert_array_equal(held(stages), road(stages))
-    other = np.array([0.0102, 0.0105, 0.0110])   # not a suffix: evaluated afresh
-    np.testing.assert_array_equal(held(other), road(other))

@@ -107,14 +107,7 @@ class CheckValve:
             m³/s, the broadcast shape.
         """
         dp = np.asarray(pressure_drop, dtype=np.float64)
-        x = dp - self.cracking_pressure
-        twice_ramp = x + np.hypot(x, self.regularisation)
-        if self.law == "linear":
-            opened = twice_ramp * (0.5 / self.resistance)
-        else:               # C_d A sqrt(2 ramp/ρ)
-            opened = np.sqrt(twice_ramp) * (self.discharge_coefficient * self.orifice_area
-                                            / np.sqrt(self.fluid.density))
-        return opened + self.reverse_conductance * dp
+        return self._flow(dp, *self._opening(dp))
 
     def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
         """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa).
@@ -130,8 +123,40 @@ class CheckValve:
             Positive, the broadcast shape.
         """
         dp = np.asarray(pressure_drop, dtype=np.float64)
+        return self._conductance(*self._opening(dp))
+
+    def flow_and_conductance(self, pressure_drop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`flow` and :meth:`conductance` at once (their common terms computed once).
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp`` in Pa.
+
+        Returns
+        -------
+        q, g : numpy.ndarray
+            m³/s and m³/(s·Pa), the broadcast shape.
+        """
+        dp = np.asarray(pressure_drop, dtype=np.float64)
+        x, root = self._opening(dp)
+        return self._flow(dp, x, root), self._conductance(x, root)
+
+    def _opening(self, dp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``x = Δp − p_c`` and ``√(x² + p_reg²)``: the smoothed switch's ramp is ``(x + √…)/2``."""
         x = dp - self.cracking_pressure
-        root = np.hypot(x, self.regularisation)
+        return x, np.hypot(x, self.regularisation)
+
+    def _flow(self, dp: np.ndarray, x: np.ndarray, root: np.ndarray) -> np.ndarray:
+        twice_ramp = x + root
+        if self.law == "linear":
+            opened = twice_ramp * (0.5 / self.resistance)
+        else:               # C_d A sqrt(2 ramp/ρ)
+            opened = np.sqrt(twice_ramp) * (self.discharge_coefficient * self.orifice_area
+                                            / np.sqrt(self.fluid.density))
+        return opened + self.reverse_conductance * dp
+
+    def _conductance(self, x: np.ndarray, root: np.ndarray) -> np.ndarray:
         d_ramp = 0.5 * (1.0 + x / root)
         if self.law == "linear":
             opened = d_ramp / self.resistance

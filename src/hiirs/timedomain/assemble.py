@@ -134,8 +134,8 @@ class Assembly:
         object.__setattr__(self, "_pattern", (np.concatenate(rows).astype(np.intp) if rows else np.zeros(0, np.intp),
                                               np.concatenate(cols).astype(np.intp) if cols else np.zeros(0, np.intp)))
         object.__setattr__(self, "_c_column", readonly(self.c[:, None]))
-        # one matrix takes the road input and every group's terminal flows and state
-        # derivatives to ż: [B, then per group its incidence and the identity on its states]
+        # one matrix takes the state, the road input and every group's terminal flows and
+        # state derivatives to ż: [a, B, then per group its incidence and the identity on its states]
         columns = [self.b]
         for _, p_rows, x_rows, touched, incidence in self._groups:
             flows = np.zeros((self.z0.size, incidence.shape[1]))
@@ -143,16 +143,17 @@ class Assembly:
             states = np.zeros((self.z0.size, x_rows.size))
             states[x_rows.ravel(), np.arange(x_rows.size)] = 1.0
             columns += [flows, states]
-        object.__setattr__(self, "_scatter", readonly(np.hstack(columns)))
+        # with the linear part in front: one sparse product gives ż − c from [z, u, terms]
+        object.__setattr__(self, "_whole", sparse.hstack([sparse.csr_matrix(self.a), sparse.csr_matrix(
+            np.hstack(columns))], format="csr"))
         object.__setattr__(self, "_nonlinear", nonlinear)
         r, c = self._pattern
         s = np.unique(np.concatenate([r, c]))
-        object.__setattr__(self, "_block_map", (readonly(s), np.searchsorted(s, r) * s.size + np.searchsorted(s, c)))
+        object.__setattr__(self, "_block_map", (readonly(s, np.intp), np.searchsorted(s, r) * s.size + np.searchsorted(s, c)))
         # the scale of each row of the laws' values: −1/C on a pressure row, 1 on a state row
         row_scale = np.ones(self.z0.size)
         row_scale[ps] = -1.0 / self.node_capacitance
         object.__setattr__(self, "_value_scale", readonly(row_scale[r]))
-        object.__setattr__(self, "_block_scale", readonly(row_scale[s][:, None]))
 
     @property
     def nonlinear(self) -> tuple[LawSlot, ...]:
@@ -177,12 +178,11 @@ class Assembly:
         if z.ndim == 1:
             return self.derivative(z[:, None], np.asarray(u)[:, None])[:, 0]
         m = z.shape[1]
-        parts = [u]
+        parts = [z, u]
         for law, p_rows, x_rows, _, _ in self._groups:           # every law of a group at once
             q, xd = law.evaluate(z[p_rows], z[x_rows])             # (n_t, k, m), (n_s, k, m)
             parts += [q.reshape(-1, m), xd.reshape(-1, m)]
-        out = self.a @ z
-        out += self._scatter @ np.concatenate(parts)                # B u and the laws' terms
+        out = self._whole @ np.concatenate(parts)                   # a z, B u and the laws' terms
         out += self._c_column
         return out
 
@@ -202,7 +202,7 @@ class Assembly:
             return self.a.tocsc()
         base, pos, indices, indptr = self._csc
         data = base.copy()
-        np.add.at(data, pos, self._law_values(z) * self._value_scale)
+        np.add.at(data, pos, self._law_values(z[:, None])[:, 0] * self._value_scale)
         n = self.z0.size
         return sparse.csc_matrix((data, indices, indptr), shape=(n, n))
 
@@ -212,37 +212,15 @@ class Assembly:
         outside ``S × S`` the Jacobian is the constant ``a``."""
         return self._block_map[0]
 
-    def nonlinear_block(self, z: np.ndarray) -> np.ndarray:
-        """The nonlinear laws' part of the Jacobian on ``S × S`` (:attr:`nonlinear_indices`), dense.
-
-        ``jacobian(z) = a + P N Pᵀ`` with ``N`` this block and ``P`` the columns of the
-        identity at ``S``.
-
-        Parameters
-        ----------
-        z : numpy.ndarray
-            ``(n_z,)``.
-
-        Returns
-        -------
-        numpy.ndarray
-            ``(|S|, |S|)``.
-        """
-        s, where = self._block_map
-        if not where.size:
-            return np.zeros((s.size, s.size))
-        block = np.bincount(where, self._law_values(z), s.size * s.size).reshape(s.size, s.size)
-        block *= self._block_scale
-        return block
-
     def _law_values(self, z: np.ndarray) -> np.ndarray:
-        """The nonlinear laws' Jacobian values at ``z``, in the order of ``_pattern``, before
-        their rows are scaled (``_value_scale``, ``_block_scale``)."""
+        """The nonlinear laws' Jacobian values at the ``m`` columns of ``z``, ``(n_values, m)``
+        in the order of ``_pattern``, before their rows are scaled (``_value_scale``)."""
+        m = z.shape[1]
         vals = []
         for (law, p_rows, x_rows, _, _), blocks in zip(self._groups, self._plan):
-            derivatives = law.jacobian(z[p_rows][..., None], z[x_rows][..., None])   # (a, b, k, 1) each
-            vals += [derivatives[j].ravel() for j in blocks]
-        return np.concatenate(vals) if vals else np.zeros(0)
+            derivatives = law.jacobian(z[p_rows], z[x_rows])   # (a, b, k, m) each
+            vals += [derivatives[j].reshape(-1, m) for j in blocks]
+        return np.concatenate(vals) if vals else np.zeros((0, m))
 
     @property
     def _csc(self) -> tuple:

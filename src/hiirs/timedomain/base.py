@@ -42,7 +42,7 @@ import numpy as np
 from hiirs.elements.base import as_s
 from hiirs.errors import ModelError
 
-__all__ = ["Law", "LinearLaw", "StateLimit", "law_admittance", "readonly"]
+__all__ = ["Law", "LinearLaw", "StateLimit", "batch_column", "law_admittance", "readonly"]
 
 
 def readonly(a: object, dtype: type = np.float64) -> np.ndarray:
@@ -62,6 +62,23 @@ def readonly(a: object, dtype: type = np.float64) -> np.ndarray:
     arr = np.array(a, dtype=dtype, copy=True)
     arr.setflags(write=False)
     return arr
+
+
+def batch_column(values: object) -> float | np.ndarray:
+    """One field of a batch of laws: a ``(k, 1)`` column, or a float when every law has
+    the same value (the arithmetic on it is then Python's scalar, not an array's).
+
+    Parameters
+    ----------
+    values : array_like
+        ``(k,)`` the field of each law.
+
+    Returns
+    -------
+    float or numpy.ndarray
+    """
+    v = np.asarray(values, dtype=np.float64)
+    return float(v[0]) if np.all(v == v[0]) else v[:, None]
 
 
 @dataclass(frozen=True)

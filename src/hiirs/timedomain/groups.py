@@ -48,6 +48,10 @@ class _Alone:
         q, xd = self.law.evaluate(p[:, 0], x[:, 0])
         return np.asarray(q)[:, None], np.asarray(xd)[:, None]
 
+    def terms(self, p: np.ndarray, x: np.ndarray) -> tuple:
+        q, xd = self.evaluate(p, x)
+        return q, xd, self.jacobian(p, x)
+
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple:
         extra = p.ndim - 1                      # the group's axes: (k = 1, ...)
         return tuple(np.asarray(b, dtype=np.float64).reshape(np.shape(b) + (1,) * extra)
@@ -69,8 +73,9 @@ def law_group(members: list, pressure_start: int, capacitance: np.ndarray) -> tu
     Returns
     -------
     tuple
-        The evaluating law (``evaluate(p (n_t, k, m), x (n_s, k, m))``, and its Jacobian
-        blocks ``jacobian(p (n_t, k, 1), x (n_s, k, 1))`` of shape ``(a, b, k, 1)``), the pressure rows
+        The evaluating law (``evaluate(p (n_t, k, m), x (n_s, k, m))``, its Jacobian
+        blocks ``jacobian(p, x)`` of shape ``(a, b, k, m)``, and ``terms(p, x)``: both at
+        once), the pressure rows
         ``(n_t, k)`` and state rows ``(n_s, k)`` it reads, the pressure rows it writes and
         the incidence matrix that takes its terminal flows there (``−1/C`` of the
         terminal's node).

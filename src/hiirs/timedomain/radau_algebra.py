@@ -1,207 +1,164 @@
-"""The linear algebra of :mod:`hiirs.timedomain.radau`: the iteration matrices ``c I − J``.
+"""The linear algebra of :mod:`hiirs.timedomain.radau`: what a step size fixes.
 
-Two forms, one interface (``update(t, y)`` takes a new Jacobian, ``factor(c)`` returns
-an object whose ``solve(b)`` solves ``(c I − J) x = b``, ``cheap`` says whether a new
-Jacobian is cheap to factorise, ``levels`` counts the sparse factorisations):
+The system is :class:`~hiirs.timedomain.semilinear.Semilinear`, ``ẏ = A y + g(t) + P
+φ(Pᵀ y)`` with ``φ`` on a few states ``S`` (``P`` the identity's columns there). In the
+transformed stage variables ``W = (T⁻¹ ⊗ I) Z`` the collocation equations are
 
-* :class:`_General`: a full sparse Jacobian, its values written on a fixed CSC pattern
-  with the diagonal and factorised by SuperLU at every ``factor``;
-* :class:`_Split`: a :class:`SplitJacobian` ``J = A + P N(y) Pᵀ``, constant but for a
-  dense block ``N`` on a few states ``S`` (``P`` the identity's columns there).
-  ``M = c I − A`` is factorised once per ``c`` (the integrator's step sizes lie on a
-  grid, so a few hundred factorisations serve a whole run), with ``U = M⁻¹ P`` and
-  ``H = Pᵀ U``; a new Jacobian costs the small solve ``K = (I − N H)⁻¹ N``, and
-  ``(c I − J)⁻¹ b = y + U K y_S`` with ``y = M⁻¹ b`` (the Woodbury identity).
+``𝕄₀ W = (T⁻¹ 1) ⊗ A y + (T⁻¹ ⊗ I) g + Q₁ Φ``,   ``𝕄₀ = Λ/h ⊗ I − I ⊗ A``,
+
+with ``Φ = (φ(σ_i))_i`` at the stage values ``σ_i`` on ``S``, ``Q₁ = T⁻¹ ⊗ P`` and
+``σ = 1 ⊗ y_S + Q₂ W``, ``Q₂ = T ⊗ Pᵀ``. ``𝕄₀`` is block-diagonal: ``M_0 = (μ_0/h) I −
+A`` on the real eigen-component of the inverse Radau matrix and ``M_1 = (μ_1/h) I − A``
+on its complex pair. Per step size :class:`StepMatrices` holds, kept across the run
+(the step sizes lie on a grid):
+
+* ``M_0`` and ``M_1`` factorised by SuperLU, ``U_k = M_k⁻¹ P`` and ``H_k = Pᵀ U_k``;
+* ``E = Q₂ 𝕄₀⁻¹ Q₁`` (``3|S| × 3|S|``): the stage values' response on ``S`` to ``Φ``;
+* ``𝕄₀⁻¹ Q₁`` as two dense matrices (the real component, and the complex pair with
+  its real and imaginary parts on interleaved rows), which give ``W`` from ``Φ``.
+
+The linear part then costs two sparse solves per step, and the Newton iteration on the
+``3|S|`` values ``σ`` (:mod:`hiirs.timedomain.radau_newton`) dense work on ``S`` only.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 from scipy import sparse
 from scipy.linalg import lapack
 from scipy.sparse.linalg import splu
 
-__all__ = ["SplitJacobian", "algebra_for"]
+from hiirs.timedomain.radau_tableau import MU_COMPLEX, MU_REAL, T, TI
 
+__all__ = ["IterationMatrices", "StepMatrices"]
 
-@dataclass(frozen=True, eq=False)
-class SplitJacobian:
-    """A Jacobian ``J(y) = A + P N(y) Pᵀ``: constant but for a dense block on a few states.
-
-    The iteration matrices ``c I − J`` then share their large part for every ``c``:
-    :func:`hiirs.timedomain.radau.radau` factorises ``c I − A`` once per step size (its
-    step sizes lie on a grid, so the factorisations are reused) and, whenever the
-    Jacobian changes, solves only a small dense system on those states.
-
-    Parameters
-    ----------
-    constant : scipy.sparse matrix
-        ``(n, n)`` the constant part ``A``.
-    indices : numpy.ndarray
-        The states ``S`` (increasing) of the varying block.
-    block : callable
-        ``block(y) -> (|S|, |S|)``: the varying part ``N(y)``.
-    """
-
-    constant: object
-    indices: np.ndarray
-    block: Callable[[np.ndarray], np.ndarray]
-
-
-class _Pattern:
-    """A CSC pattern with its diagonal, and where a Jacobian's entries go in it."""
-
-    def __init__(self, jac: sparse.csc_matrix) -> None:
-        n = jac.shape[0]
-        j = jac.tocoo()
-        key = np.concatenate([j.col.astype(np.int64) * n + j.row, np.arange(n, dtype=np.int64) * (n + 1)])
-        uniq, where = np.unique(key, return_inverse=True)
-        self.n = n
-        self.indices = (uniq % n).astype(np.int32)
-        self.indptr = np.searchsorted(uniq // n, np.arange(n + 1)).astype(np.int32)
-        self.diagonal = where[j.nnz:]
-        self.source = (jac.indptr.copy(), jac.indices.copy())
-        # positions of the Jacobian's own CSC entries (its coo order is its data order)
-        self.positions = where[:j.nnz]
-
-    def matches(self, jac: sparse.csc_matrix) -> bool:
-        indptr, indices = self.source
-        return (jac.indptr.size == indptr.size and jac.indices.size == indices.size
-                and np.array_equal(jac.indptr, indptr) and np.array_equal(jac.indices, indices))
-
-
-def _jacobian_data(jac: object, pattern: _Pattern | None) -> tuple[np.ndarray, _Pattern]:
-    """The values of ``J`` on its pattern (a new pattern when its structure changed)."""
-    m = sparse.csc_matrix(jac) if not (sparse.issparse(jac) and jac.format == "csc") else jac
-    if not m.has_canonical_format:
-        m = m.copy()
-        m.sum_duplicates()
-    if pattern is None or not pattern.matches(m):
-        pattern = _Pattern(m)
-    data = np.zeros(pattern.indices.size)
-    data[pattern.positions] = m.data
-    return data, pattern
-
-
-class _General:
-    """Iteration matrices from a full sparse Jacobian, factorised by SuperLU."""
-
-    #: a new Jacobian costs a sparse factorisation
-    cheap = False
-
-    def __init__(self, jac: Callable, n: int) -> None:
-        self.jac, self.n = jac, n
-        self.pattern = None
-        self.matrices: dict = {}
-        self.levels = 0
-
-    def update(self, t: float, y: np.ndarray) -> None:
-        self.jdata, self.pattern = _jacobian_data(self.jac(t, y), self.pattern)
-
-    def factor(self, c: complex) -> object:
-        # c I - J written into one matrix per pattern and type, refilled in place
-        pattern, cplx = self.pattern, isinstance(c, complex)
-        held = self.matrices.get(cplx)
-        if held is None or held[0] is not pattern:
-            dtype = np.complex128 if cplx else np.float64
-            held = self.matrices[cplx] = (pattern, sparse.csc_matrix(
-                (np.zeros(pattern.indices.size, dtype), pattern.indices, pattern.indptr), shape=(self.n, self.n)))
-        m = held[1]
-        np.negative(self.jdata, out=m.data, casting="unsafe")
-        m.data[pattern.diagonal] += c
-        self.levels += 1
-        return splu(m)
+#: the complex eigen-component's weights of the stages: ``T⁻¹[1] + i T⁻¹[2]``
+_TI_COMPLEX = TI[1] + 1j * TI[2]
 
 
 class _Level:
     """``M = c I − A`` factorised, with ``U = M⁻¹ P`` and ``H = Pᵀ M⁻¹ P`` on the block's states."""
 
-    def __init__(self, c: complex, a: sparse.csc_matrix, diagonal: np.ndarray, outer: np.ndarray) -> None:
-        m = a.astype(np.complex128 if isinstance(c, complex) else np.float64)
-        np.negative(m.data, out=m.data)
-        m.data[diagonal] += c
-        self.lu = splu(m)
-        columns = np.zeros((a.shape[0], outer.size), dtype=m.dtype)
+    def __init__(self, c: complex, a: sparse.csc_matrix, outer: np.ndarray) -> None:
+        dtype = np.complex128 if isinstance(c, complex) else np.float64
+        self.lu = splu(sparse.csc_matrix(c * sparse.identity(a.shape[0], dtype=dtype, format="csc") - a))
+        columns = np.zeros((a.shape[0], outer.size), dtype=dtype)
         columns[outer, np.arange(outer.size)] = 1.0
         self.u = self.lu.solve(columns) if outer.size else columns
         self.h = self.u[outer]
 
 
-class _WoodburySolve:
-    """``(c I − J) x = b`` for ``J = A + P N Pᵀ``: ``x = y + U K y_S`` with ``y = M⁻¹ b``
-    and ``K = (I − N H)⁻¹ N`` (the Woodbury identity; ``U K`` is formed once)."""
-
-    def __init__(self, lu: object, uk: np.ndarray, outer: np.ndarray) -> None:
-        self.lu, self.uk, self.outer = lu, uk, outer
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        y = self.lu.solve(b)
-        y += self.uk @ y[self.outer]
-        return y
-
-
-class _Split:
-    """Iteration matrices of a :class:`SplitJacobian`: one sparse factorisation per step
-    size (kept for the last ``MAX_LEVELS`` of them) and a small dense solve per Jacobian."""
-
-    #: sizes kept: the step sizes of a run span some 13 octaves, 16 grid sizes each
-    #: (radau_control.GRID), each with a real and a complex factorisation
-    MAX_LEVELS = 1024
-    #: a new Jacobian costs a small dense solve
-    cheap = True
-
-    def __init__(self, split: SplitJacobian, n: int) -> None:
-        a = sparse.csc_matrix(split.constant)
-        self.pattern = _Pattern(a)
-        self.a = sparse.csc_matrix((np.zeros(self.pattern.indices.size), self.pattern.indices,
-                                    self.pattern.indptr), shape=a.shape)
-        self.a.data[self.pattern.positions] = a.data
-        self.outer, self.split = np.asarray(split.indices, dtype=np.intp), split
-        self.eye = np.eye(self.outer.size)
-        self.cache: dict = {}
-        self.levels = 0
-
-    def update(self, t: float, y: np.ndarray) -> None:
-        self.block = np.asarray(self.split.block(y), dtype=np.float64)
-        self.block_complex = self.block.astype(np.complex128)
-
-    def factor(self, c: complex) -> _WoodburySolve:
-        level = self.cache.pop(c, None)
-        if level is None:
-            level = _Level(c, self.a, self.pattern.diagonal, self.outer)
-            self.levels += 1
-            if len(self.cache) >= self.MAX_LEVELS:
-                self.cache.pop(next(iter(self.cache)))
-        self.cache[c] = level                   # the most recently used last
-        if not self.outer.size:                 # linear laws only: J = A
-            return _WoodburySolve(level.lu, level.u, self.outer)
-        # K = (I − N H)⁻¹ N by LAPACK's gesv (numpy's solve costs more in checks than in work)
-        if isinstance(c, complex):
-            block, gesv = self.block_complex, lapack.zgesv
-        else:
-            block, gesv = self.block, lapack.dgesv
-        k, info = gesv(self.eye - block @ level.h, block)[2:]
-        if info:
-            raise np.linalg.LinAlgError(f"singular iteration matrix (c = {c!r})")
-        return _WoodburySolve(level.lu, level.u @ k, self.outer)
-
-
-def algebra_for(jac: object, n: int) -> _General | _Split:
-    """The iteration-matrix form for ``jac``.
+class StepMatrices:
+    """What a step size ``h`` fixes: ``M_0``, ``M_1`` factorised, ``U_k``, ``H_k`` and ``E``.
 
     Parameters
     ----------
-    jac : SplitJacobian or callable
-        A split Jacobian, or ``jac(t, y)`` returning a sparse matrix or an array.
-    n : int
-        Number of states.
-
-    Returns
-    -------
-    object
-        With ``update(t, y)``, ``factor(c)``, ``cheap`` and ``levels``.
+    h : float
+        The step size.
+    a : scipy.sparse.csc_matrix
+        ``(n, n)`` the Jacobian's constant part.
+    outer : numpy.ndarray
+        The block's states ``S``.
     """
-    return _Split(jac, n) if isinstance(jac, SplitJacobian) else _General(jac, n)
+
+    def __init__(self, h: float, a: sparse.csc_matrix, outer: np.ndarray) -> None:
+        self.real = _Level(MU_REAL / h, a, outer)
+        self.complex = _Level(MU_COMPLEX / h, a, outer)
+        self.outer = outer
+        n, s = a.shape[0], outer.size
+        # On S the increment is read as ξ = [x_0 on S, (Re, Im) of x_1 on S interleaved]
+        # (3|S|, the complex array's own layout); the stages' values there are v = T̂ ξ.
+        t_hat = np.zeros((3, s, s, 3))
+        t_hat[:, np.arange(s), np.arange(s), :] = T[:, None, :]
+        t_hat = t_hat.reshape(3 * s, s, 3)
+        self.t_hat = np.concatenate([t_hat[:, :, 0], t_hat[:, :, 1:].reshape(3 * s, 2 * s)], axis=1)
+        # E[i, :, j, :] = T[i, 0] T⁻¹[0, j] H_0 + Re((T[i, 1] − i T[i, 2]) (T⁻¹[1, j] + i T⁻¹[2, j]) H_1)
+        real = np.multiply.outer(T[:, 0], TI[0])
+        cplx = np.multiply.outer(T[:, 1] - 1j * T[:, 2], _TI_COMPLEX)
+        e = (real[:, None, :, None] * self.real.h.real[None, :, None, :]
+             + (cplx[:, None, :, None] * self.complex.h[None, :, None, :]).real)
+        self.e = e.reshape(3 * s, 3 * s)
+        # E's column blocks transposed, (3, |S|, 3|S|): (E D)ᵀ = Σ_j D_jᵀ E_jᵀ row block by
+        # row block, the C-order layout of the Fortran-order E D that LAPACK takes
+        self.e_t = np.ascontiguousarray(e.reshape(3 * s, 3, s).transpose(1, 2, 0))
+        self.eye = np.eye(3 * s)
+        # 𝕄₀⁻¹ Q₁ u: U_0 (T⁻¹[0] ⊗ I) u, and U_1 ((T⁻¹[1] + i T⁻¹[2]) ⊗ I) u with its
+        # real and imaginary parts on interleaved rows (the complex array's layout)
+        self.w_real = np.concatenate([TI[0, j] * self.real.u for j in range(3)], axis=1)
+        w_complex = np.concatenate([_TI_COMPLEX[j] * self.complex.u for j in range(3)], axis=1)
+        self.w_complex = np.stack([w_complex.real, w_complex.imag], axis=1).reshape(2 * n, 3 * s)
+
+    def start(self, block: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+        """``b ↦ (M_0 − P N Pᵀ)⁻¹ b``: the real eigenvalue's matrix with one block ``N``
+        (the error estimate's, with the Jacobian at the step's start).
+
+        Parameters
+        ----------
+        block : numpy.ndarray
+            ``(|S|, |S|)``.
+
+        Returns
+        -------
+        callable
+        """
+        lu, outer = self.real.lu, self.outer
+        if not outer.size:
+            return lu.solve
+        # x = y + U (I − N H)⁻¹ N y_S with y = M⁻¹ b (the Woodbury identity)
+        capacitance = np.eye(outer.size) - block @ self.real.h
+        u = self.real.u
+
+        def solve(b: np.ndarray) -> np.ndarray:
+            y = lu.solve(b)
+            k, info = lapack.dgesv(capacitance, block @ y[outer])[2:]
+            if info:
+                raise np.linalg.LinAlgError("singular iteration matrix at a step's start")
+            y += u @ k
+            return y
+        return solve
+
+
+class IterationMatrices:
+    """The :class:`StepMatrices` of the step sizes visited, the most recent ``MAX_SIZES`` kept.
+
+    Parameters
+    ----------
+    linear : scipy.sparse matrix
+        ``(n, n)`` the system's linear part ``A``.
+    indices : numpy.ndarray
+        The states ``S`` of its nonlinear part.
+    """
+
+    #: sizes kept: the step sizes of a run span some 13 octaves, 16 grid sizes each
+    #: (radau_control.GRID)
+    MAX_SIZES = 512
+
+    def __init__(self, linear: object, indices: np.ndarray) -> None:
+        self.a = sparse.csc_matrix(linear, dtype=np.float64)
+        self.outer = np.asarray(indices, dtype=np.intp)
+        self.cache: dict = {}
+        #: sparse factorisations made (two per step size)
+        self.levels = 0
+
+    def step(self, h: float) -> StepMatrices:
+        """The matrices of step size ``h``.
+
+        Parameters
+        ----------
+        h : float
+            The step size.
+
+        Returns
+        -------
+        StepMatrices
+        """
+        matrices = self.cache.pop(h, None)
+        if matrices is None:
+            matrices = StepMatrices(h, self.a, self.outer)
+            self.levels += 2
+            if len(self.cache) >= self.MAX_SIZES:
+                self.cache.pop(next(iter(self.cache)))
+        self.cache[h] = matrices                 # the most recently used last
+        return matrices

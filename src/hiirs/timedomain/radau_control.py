@@ -87,7 +87,9 @@ def initial_step(fun: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, span:
 
 def predict_factor(h_abs: float, h_abs_old: float | None, error_norm: float, error_norm_old: float | None) -> float:
     """The factor on the step from this error norm and, when known, the previous step's
-    (Gustafsson's predictive controller; infinite for a zero error).
+    (Gustafsson's predictive controller; infinite for a zero error). A previous error of
+    zero says nothing of the error's growth and is not used (the controller's ratio
+    would be zero: a zero step).
 
     Parameters
     ----------
@@ -104,7 +106,7 @@ def predict_factor(h_abs: float, h_abs_old: float | None, error_norm: float, err
     -------
     float
     """
-    if error_norm_old is None or h_abs_old is None or error_norm == 0.0:
+    if error_norm_old is None or h_abs_old is None or error_norm == 0.0 or error_norm_old == 0.0:
         multiplier = 1.0
     else:
         multiplier = h_abs / h_abs_old * (error_norm_old / error_norm) ** 0.25

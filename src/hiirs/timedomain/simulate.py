@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import integrate, interpolate, sparse
+from scipy import integrate, interpolate
 
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
@@ -25,7 +25,8 @@ from hiirs.timedomain.base import readonly
 from hiirs.timedomain.energy import EnergyRecord, augment, energy_record, energy_terms
 from hiirs.timedomain.laws import LawOptions
 from hiirs.timedomain.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
-from hiirs.timedomain.radau import Bound, SplitJacobian, radau
+from hiirs.timedomain.radau import Bound, radau
+from hiirs.timedomain.semilinear import split_assembly
 
 __all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS", "METHODS", "DEFAULT_METHOD"]
 
@@ -111,10 +112,14 @@ class RoadInput:
             return self(t[0])[:, None]
         tt = np.mod(np.asarray(t, dtype=np.float64), self.period)
         k = np.minimum((tt / self.dt).astype(np.intp), self._coef.shape[0] - 1)
-        x = (tt - k * self.dt)[..., None]
-        c = self._coef[k]                                # (..., 4, 2r)
-        u = ((c[..., 0, :] * x + c[..., 1, :]) * x + c[..., 2, :]) * x + c[..., 3, :]
+        # the cubic on each knot interval, [x³, x², x, 1] times its coefficients (4, 2r)
+        powers = (tt - k * self.dt)[..., None, None] ** _POWERS       # (..., 1, 4)
+        u = (powers @ self._coef[k])[..., 0, :]
         return u.T if u.ndim == 2 else np.moveaxis(u, -1, 0)
+
+
+#: the powers of a knot interval's cubic, highest first (the order of RoadInput's coefficients)
+_POWERS = np.array([3.0, 2.0, 1.0, 0.0])
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,24 +193,6 @@ def _events(bounds: list[Bound]) -> list:
         ev.terminal = True
         events.append(ev)
     return events
-
-
-def _road_held(road: Callable) -> Callable:
-    """``road(t)``, kept for the last array of times: the Newton iterations of one step
-    ask the same stage times again, the first of them with the step's start time in front."""
-    held: list = [None, None]
-
-    def at(t: np.ndarray) -> np.ndarray:
-        if held[0] is t:
-            return held[1]
-        last = held[0]
-        offset = 0 if last is None else last.size - t.size
-        if offset > 0 and t.size and last.tolist()[offset:] == t.tolist():
-            held[0], held[1] = t, held[1][:, offset:]
-        else:
-            held[0], held[1] = t, road(t)
-        return held[1]
-    return at
 
 
 def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats: tuple) -> Simulation:
@@ -326,24 +313,12 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
     start = time.perf_counter()
     if method == OWN_METHOD:
-        # every stage at once, the Jacobian's constant part split off; the energy
-        # quadratures (augment) feed nothing back: their Jacobian rows are zero
-        held = _road_held(road)
-        nz = asm.z0.size
-        constant = asm.a
-        if energy:
-            def cols(t, zz):
-                u = held(t)
-                return np.vstack([asm.derivative(zz[:nz], u), terms.rates(zz[:nz], u)])
-            constant = sparse.block_diag((asm.a, sparse.csr_matrix((z0.size - nz, z0.size - nz))), format="csr")
-        else:
-            def cols(t, zz):
-                return asm.derivative(zz, held(t))
-        split = SplitJacobian(constant, asm.nonlinear_indices, lambda zz: asm.nonlinear_block(zz[:nz]))
+        # the semilinear form: the linear laws' matrix, the road's forcing and the
+        # nonlinear laws on their states; the energy quadratures ride along as passengers
+        passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
         try:
-            run = radau(cols, split, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
-                        newton_early_stop=not energy, max_step=max_step,
-                        bounds=bounds, progress=progress)
+            run = radau(split_assembly(asm, road), passengers, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
+                        max_step=max_step, bounds=bounds, progress=progress)
         except RuntimeError as exc:
             raise ModelError(f"time integration failed: {exc}") from None
         wall = time.perf_counter() - start

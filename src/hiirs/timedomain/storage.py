@@ -29,7 +29,7 @@ from functools import cached_property
 import numpy as np
 
 from hiirs.errors import ModelError
-from hiirs.timedomain.base import LinearLaw, StateLimit, readonly
+from hiirs.timedomain.base import LinearLaw, StateLimit, batch_column, readonly
 
 __all__ = ["GasAccumulatorLaw", "accumulator_law", "compliance_law", "BOTTOM_FRACTION"]
 
@@ -114,8 +114,12 @@ class GasAccumulatorLaw:
         -------
         numpy.ndarray
         """
-        gas = self.precharge_volume - np.asarray(volume, dtype=np.float64)
-        return self.pressure * (self.gas_volume / gas) ** self.polytropic_index
+        return self._gas(np.asarray(volume, dtype=np.float64))[1]
+
+    def _gas(self, volume: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The gas volume ``V_p − V`` and its pressure."""
+        gas = self.precharge_volume - volume
+        return gas, self.pressure * (self.gas_volume / gas) ** self.polytropic_index
 
     def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Drawn flow and ``V̇``.
@@ -142,7 +146,8 @@ class GasAccumulatorLaw:
 
     @staticmethod
     def batched(laws: tuple) -> GasAccumulatorLaw:
-        """Several accumulators as one law whose fields are ``(k, 1)`` columns.
+        """Several accumulators as one law whose fields are ``(k, 1)`` columns (a field
+        equal in every accumulator stays a float: :func:`~hiirs.timedomain.base.batch_column`).
 
         Its :meth:`evaluate` takes ``(1, k, m)`` pressures and volumes: the fields
         broadcast against the ``k`` accumulators and the ``m`` samples.
@@ -157,7 +162,30 @@ class GasAccumulatorLaw:
         """
         numeric = [f.name for f in fields(laws[0]) if f.name != "name"]
         return replace(laws[0], name=", ".join(law.name for law in laws),
-                       **{n: np.array([[float(getattr(law, n))] for law in laws]) for n in numeric})
+                       **{n: batch_column([float(getattr(law, n)) for law in laws]) for n in numeric})
+
+    def terms(self, p: np.ndarray, x: np.ndarray) -> tuple:
+        """:meth:`evaluate` and :meth:`jacobian` at once (the gas pressure computed once).
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(1, ...)`` node pressure, Pa (absolute).
+        x : numpy.ndarray
+            ``(1, ...)`` oil volume, m³.
+
+        Returns
+        -------
+        q, xdot, blocks
+            As :meth:`evaluate`, then the four blocks of :meth:`jacobian`.
+        """
+        gas, pg = self._gas(np.asarray(x[0], dtype=np.float64))
+        q = ((np.asarray(p[0], dtype=np.float64) - pg) / self.valve_resistance)[None]
+        g = 1.0 / self.valve_resistance
+        dq_dp = np.empty((1,) + q.shape)
+        dq_dp[...] = g
+        dq_dx = (-g * (self.polytropic_index * pg / gas))[None, None]
+        return q, q.copy(), (dq_dp, dq_dx, dq_dp, dq_dx)
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Derivatives of the drawn flow and ``V̇``.

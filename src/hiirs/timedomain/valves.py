@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from hiirs.errors import ModelError
-from hiirs.timedomain.base import LinearLaw, StateLimit, readonly
+from hiirs.timedomain.base import LinearLaw, StateLimit, batch_column, readonly
 
 __all__ = ["CheckValveLaw", "conductance_law", "resistance_law", "check_valve_law"]
 
@@ -256,12 +256,8 @@ class CheckValveBatch:
         numeric = [f.name for f in type(valves[0]).TYPE.fields if f.unit is not None]
         # the fields as a column, to broadcast against (k, m) samples; a field equal in
         # every valve stays a scalar (the arithmetic on it is then Python's, not numpy's)
-        self._column = replace(valves[0], **{n: self._shared(np.array([float(getattr(v, n)) for v in valves]))
+        self._column = replace(valves[0], **{n: batch_column([float(getattr(v, n)) for v in valves])
                                              for n in numeric})
-
-    @staticmethod
-    def _shared(values: np.ndarray) -> float | np.ndarray:
-        return float(values[0]) if np.all(values == values[0]) else values[:, None]
 
     def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Terminal flows of every valve at ``m`` samples (:meth:`CheckValveLaw.evaluate` stacked).
@@ -283,6 +279,27 @@ class CheckValveBatch:
         flows[0] = q
         np.negative(q, out=flows[1])
         return flows, x
+
+    def terms(self, p: np.ndarray, x: np.ndarray) -> tuple:
+        """:meth:`evaluate` and :meth:`jacobian` at once (the law's common terms computed once).
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, m)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, m)``, no states.
+
+        Returns
+        -------
+        q, xdot, blocks
+            As :meth:`evaluate`, then the four blocks of :meth:`jacobian`.
+        """
+        q, g = self._column.flow_and_conductance(p[0] - p[1])
+        flows = np.empty((2,) + q.shape)
+        flows[0] = q
+        np.negative(q, out=flows[1])
+        return flows, x, valve_blocks(g)
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`CheckValveLaw.jacobian` of every valve.

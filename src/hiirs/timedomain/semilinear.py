@@ -1,0 +1,127 @@
+"""The simulator's system in the integrator's form: ``ẏ = A y + g(t) + P φ(Pᵀ y)``.
+
+Outside a few states ``S`` (``P`` the identity's columns there: the nodes and states the
+nonlinear laws read and write) the assembled system is linear: ``A`` is the linear
+laws' sparse matrix, ``g(t) = B u(t) + c`` the road's forcing, and ``φ`` the nonlinear
+laws' terms on ``S`` as a function of the states on ``S`` alone.
+:func:`hiirs.timedomain.radau.radau` integrates this form: its Newton iteration works on
+the ``3|S|`` stage values on ``S`` (:mod:`hiirs.timedomain.radau_newton`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import sparse
+
+__all__ = ["Semilinear", "split_assembly"]
+
+
+@dataclass(frozen=True, eq=False)
+class Semilinear:
+    """``ẏ = A y + g(t) + P φ(Pᵀ y)``, with ``φ`` and its Jacobian on the states ``S``.
+
+    Parameters
+    ----------
+    linear : scipy.sparse matrix
+        ``(n, n)`` the linear part ``A``.
+    indices : numpy.ndarray
+        The states ``S`` (increasing) that ``φ`` reads and writes.
+    forcing : callable
+        ``forcing(t) -> (n, m)``: ``g`` at the ``m`` times ``t``.
+    nonlinear : callable
+        ``nonlinear(Y_S) -> (φ, J)`` at the ``m`` columns of ``Y_S`` (``(|S|, m)``):
+        ``φ`` of shape ``(|S|, m)`` and ``∂φ/∂y_S`` of shape ``(m, |S|, |S|)``.
+    """
+
+    linear: object
+    indices: np.ndarray
+    forcing: Callable[[np.ndarray], np.ndarray]
+    nonlinear: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]]
+
+    def rhs(self, t: np.ndarray, y: np.ndarray) -> np.ndarray:
+        """``ẏ`` at ``m`` points.
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            ``(m,)`` times.
+        y : numpy.ndarray
+            ``(n, m)`` states.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n, m)``.
+        """
+        out = self.linear @ y
+        out += self.forcing(t)
+        if self.indices.size:
+            out[self.indices] += self.nonlinear(y[self.indices])[0]
+        return out
+
+
+class _LawsOnS:
+    """The nonlinear law groups of an :class:`~hiirs.timedomain.assemble.Assembly`, read
+    and written on ``S``: ``φ`` and its Jacobian in one pass over the groups."""
+
+    def __init__(self, asm: object) -> None:
+        s, cells = asm._block_map
+        self.s = s.size
+        self.groups = []
+        scatter = []
+        for (law, p_rows, x_rows, touched, incidence), blocks in zip(asm._groups, asm._plan):
+            self.groups.append((law, np.searchsorted(s, p_rows), np.searchsorted(s, x_rows), blocks))
+            flows = np.zeros((s.size, incidence.shape[1]))
+            flows[np.searchsorted(s, touched)] = incidence
+            states = np.zeros((s.size, x_rows.size))
+            states[np.searchsorted(s, x_rows.ravel()), np.arange(x_rows.size)] = 1.0
+            scatter += [flows, states]
+        # the groups' terminal flows and state derivatives to φ (their rows lie in S)
+        self.scatter = np.hstack(scatter) if scatter else np.zeros((s.size, 0))
+        # the laws' Jacobian values to the cells of ∂φ/∂y_S, row-scaled (−1/C on a
+        # pressure row); a cell may gather several values (two valves on one node)
+        self.gather = np.zeros((cells.size, s.size * s.size))
+        self.gather[np.arange(cells.size), cells] = asm._value_scale
+
+    def __call__(self, y_s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        m = y_s.shape[1]
+        parts, values = [], []
+        for law, p_pos, x_pos, blocks in self.groups:
+            # the terminal flows (n_t, k, m), the state derivatives (n_s, k, m) and the
+            # Jacobian blocks (a, b, k, m) of every law of the group at once
+            q, xd, derivatives = law.terms(y_s[p_pos], y_s[x_pos])
+            parts += [q.reshape(-1, m), xd.reshape(-1, m)]
+            values += [derivatives[j].reshape(-1, m) for j in blocks]
+        if not parts:
+            return np.zeros((0, m)), np.zeros((m, 0, 0))
+        phi = self.scatter @ np.concatenate(parts)
+        jac = (np.concatenate(values).T @ self.gather).reshape(m, self.s, self.s)
+        return phi, jac
+
+
+def split_assembly(asm: object, road: Callable[[np.ndarray], np.ndarray]) -> Semilinear:
+    """An assembly and its road input as a :class:`Semilinear` system.
+
+    Parameters
+    ----------
+    asm : Assembly
+        The assembled system.
+    road : callable
+        ``road(t) -> (2 r, m)``: the input ``u = [ξ, ξ̇]`` at the times ``t``.
+
+    Returns
+    -------
+    Semilinear
+        Its right-hand side equals ``asm.derivative(z, road(t))``.
+    """
+    b, c = asm.b, asm.c[:, None]
+
+    def forcing(t: np.ndarray) -> np.ndarray:
+        out = b @ road(t)
+        out += c
+        return out
+
+    return Semilinear(sparse.csr_matrix(asm.a), asm.nonlinear_indices, forcing, _LawsOnS(asm))
