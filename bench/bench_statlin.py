@@ -12,7 +12,7 @@ and its iterations counted, with each leg law of ``hiirs.statlin.fixedpoint.LEG_
 laws, ``rtol = 1e-4``) is timed on Class C at 72 km/h, or on every road with
 ``--all`` (about 7 minutes), and the two are compared: RMS heave and roll
 acceleration, mean harvested power, mean pressures at the motor's ports and the
-chambers, against the issue's criteria (10 %, 15 %, 5 %), for both leg laws.
+chambers, against the acceptance criteria (10 %, 15 %, 5 %), for both leg laws.
 
 Last, the legs of the rectifier on Class C at 72 km/h (1.5 s start-up, 4 s): each
 leg's mean valve flow, the fraction of time its valve to the high side passes more than
@@ -45,7 +45,7 @@ from hiirs.road.speed import kmh_to_ms
 from hiirs.statlin.fixedpoint import LEG_LAWS, statistical_linearisation
 from hiirs.timedomain.validity import CLASSES, SPEEDS_KMH, validate_linear
 
-#: the issue's accuracy criteria (relative)
+#: the accuracy criteria (relative)
 CRITERIA = {"heave_acc_rms": 0.10, "roll_acc_rms": 0.10, "harvested_power": 0.15, "pressure": 0.05}
 MAX_ITERATIONS = 30
 MAX_SECONDS = 1.0

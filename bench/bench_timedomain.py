@@ -6,8 +6,8 @@ Run: ``python bench/bench_timedomain.py [--skip-paper]``.
 synthesised ISO class C road at 20 m/s (0.5–50 Hz, 1 ms samples), simulated by
 
 * ``RadauIIA``, the simulator's own Radau IIA (:mod:`hiirs.timedomain.radau`: the
-  Jacobian's constant part factorised once per step size, the nonlinear block by a
-  small Schur complement), the default,
+  linear part's matrices factorised once per step size, Newton's method on the
+  nonlinear laws' states alone), the default,
 * ``Radau`` and ``BDF`` of ``solve_ivp`` given the exact sparse Jacobian (constant for the linear laws),
 * ``LSODA`` given the dense Jacobian (LSODA takes no sparse one), on a shorter span,
 * the explicit Runge–Kutta ``RK45`` baseline, on a shorter span,
@@ -18,7 +18,7 @@ the body heave acceleration from the frequency model's steady response to the sa
 realisation (last period of two). Exits with status 1 if a Radau run misses the 1 %
 linear-limit target.
 
-**Physical preset, nonlinear laws** (the issue's benchmark). 30 s of class C at
+**Physical preset, nonlinear laws** (the real-time benchmark). 30 s of class C at
 72 km/h on ``physical_hiirs`` (two four-valve rectifiers, one-way valves, polytropic
 gas) from the charged operating point with ``RadauIIA`` and ``solve_ivp``'s ``Radau``
 (``rtol = atol = 1e-3``: tightened
