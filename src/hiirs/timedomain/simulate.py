@@ -144,9 +144,10 @@ class Simulation:
     motor_speed : numpy.ndarray
         ``(nt, n_motor)`` shaft speed of each motor, rad/s (positive in the forward direction).
     n_rhs, n_jac : int
-        Right-hand side and Jacobian evaluations.
+        Right-hand side and Jacobian evaluations (``RadauIIA``: columns, as
+        :class:`~hiirs.timedomain.radau.RadauRun` counts them).
     wall_time : float
-        s spent in ``solve_ivp``.
+        s spent in the integrator.
     energy : EnergyRecord or None
         Cumulative and stored energies (``simulate(..., energy=True)``; its
         ``balance()`` is the energy balance of :mod:`hiirs.timedomain.energy`).
