@@ -110,6 +110,26 @@ def test_stacked_rates_equal_each_law_one_by_one():
                                    rtol=1e-12, atol=0)
 
 
+def test_grouped_rates_of_the_rectifier_equal_each_law_one_by_one():
+    # the eight check valves' dissipation is one call of their batch
+    from hiirs.timedomain.operating import charge_pressure_of
+    cfg = load_config("physical_hiirs")
+    system = build_system(cfg)
+    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+    asm = assemble(system, caps, LawOptions(linear=False, pressure=charge_pressure_of(system)))
+    terms = energy_terms(asm)
+    rng = np.random.default_rng(6)
+    z = asm.z0 + asm.scale * rng.normal(size=asm.z0.size)       # valves open and shut
+    fast = terms.rates(z, np.zeros(2 * len(system.mechanics.road_names)))
+    row = 2 * len(terms.tyres) + 1
+    for sl in asm.slots:
+        p, x, _ = terms._law_inputs(sl, z)
+        one = sl.law.dissipation(p, x)
+        np.testing.assert_allclose(fast[row:row + one.size], one, rtol=1e-12, atol=1e-12 * np.abs(fast).max())
+        row += one.size
+    assert row == fast.size
+
+
 def _line_spectrum_power(system, elevation, dt):
     """Mean power by category of the frequency model for a periodic record (its harmonics)."""
     n = elevation.shape[0]

@@ -115,9 +115,11 @@ def test_a_valve_batch_of_unlike_valves_is_each_valve(law):
     p = rng.normal(2e6, 1e5, (2, len(valves), 4))
     q, _ = batch.evaluate(p, np.zeros((0, len(valves), 4)))
     blocks = batch.jacobian(p, np.zeros((0, len(valves), 4)))
+    dissipated = batch.dissipation(p, np.zeros((0, len(valves), 4)))
     for k, single in enumerate(laws):
         q_k, _ = single.evaluate(p[:, k], np.zeros((0, 4)))
         np.testing.assert_allclose(q[:, k], q_k, rtol=1e-14, atol=0)
+        np.testing.assert_allclose(dissipated[:, k], single.dissipation(p[:, k], np.zeros((0, 4))), rtol=1e-14, atol=0)
         for got, ref in zip(blocks, single.jacobian(p[:, k], np.zeros((0, 4)))):
             np.testing.assert_allclose(got[:, :, k], ref, rtol=1e-14, atol=0)
 

@@ -39,6 +39,7 @@ from scipy import sparse
 from hiirs.errors import ModelError
 from hiirs.timedomain.assemble import Assembly
 from hiirs.timedomain.base import readonly
+from hiirs.timedomain.groups import by_batch_key, law_group
 from hiirs.timedomain.energy_result import DISSIPATION_ORDER, STORAGE_CATEGORIES, EnergyRecord, TimeEnergyBalance
 
 __all__ = ["EnergyTerms", "EnergyRecord", "TimeEnergyBalance", "energy_terms", "augment", "energy_record",
@@ -64,7 +65,10 @@ class _LinearForms:
     rows : numpy.ndarray
         Position of each form's rate in the rate vector.
     nonlinear : tuple
-        ``(slot, rows)`` of the laws evaluated one by one.
+        ``(law, p_rows, x_rows, rows)`` per group of like nonlinear laws
+        (:func:`~hiirs.timedomain.groups.law_group`): the group's law, the pressure and
+        state rows it reads, ``(n_t, k)`` and ``(n_s, k)``, and the rates it gives,
+        ``(n_cat, k)``; a group's dissipation is one call.
     """
 
     index: np.ndarray
@@ -79,11 +83,12 @@ def _stack_forms(assembly: Assembly, first_row: int) -> _LinearForms:
     index, offset, blocks, starts, rows, nonlinear = [], [], [], [], [], []
     row, size = first_row, 0
     ps = assembly.pressure_slice
+    nonlinear_rows = {}
     for sl in assembly.slots:
         law = sl.law
         n_cat = len(law.dissipation_categories)
         if not law.is_linear:
-            nonlinear.append((sl, np.arange(row, row + n_cat)))
+            nonlinear_rows[sl.name] = np.arange(row, row + n_cat)
             row += n_cat
             continue
         idx = np.concatenate([np.arange(sl.states.start, sl.states.stop), ps.start + sl.nodes])
@@ -96,6 +101,9 @@ def _stack_forms(assembly: Assembly, first_row: int) -> _LinearForms:
             rows.append(row)
             size += idx.size
             row += 1
+    for members in by_batch_key(tuple(sl for sl in assembly.slots if not sl.law.is_linear)):
+        law, p_rows, x_rows, _, _ = law_group(members, ps.start, assembly.node_capacitance)
+        nonlinear.append((law, p_rows, x_rows, np.stack([nonlinear_rows[sl.name] for sl in members], axis=1)))
     cat = (lambda a, dt: np.concatenate(a).astype(dt) if a else np.zeros(0, dtype=dt))  # noqa: E731
     matrix = sparse.block_diag(blocks, format="csr") if blocks else sparse.csr_matrix((0, 0))
     return _LinearForms(cat(index, np.intp), cat(offset, np.float64), matrix, np.array(starts, dtype=np.intp),
@@ -177,8 +185,9 @@ class EnergyTerms:
         if fm.rows.size:
             w = z[fm.index] - fm.offset.reshape((-1,) + (1,) * (z.ndim - 1))
             out[fm.rows] = np.add.reduceat(w * (fm.matrix @ w), fm.starts, axis=0)
-        for sl, rows in fm.nonlinear:
-            out[rows] = np.asarray(sl.law.dissipation(*self._law_inputs(sl, z)[:2]), dtype=np.float64)
+        zz = z if z.ndim > 1 else z[:, None]     # the groups' fields broadcast on a sample axis
+        for law, p_rows, x_rows, rows in fm.nonlinear:          # every law of a group at once
+            out[rows] = law.dissipation(zz[p_rows], zz[x_rows]).reshape(rows.shape + z.shape[1:])
         return out
 
     def stored(self, z: np.ndarray, u: np.ndarray) -> np.ndarray:

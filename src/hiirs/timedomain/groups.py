@@ -52,6 +52,9 @@ class _Alone:
         q, xd = self.evaluate(p, x)
         return q, xd, self.jacobian(p, x)
 
+    def dissipation(self, p: np.ndarray, x: np.ndarray) -> np.ndarray:
+        return np.asarray(self.law.dissipation(p[:, 0], x[:, 0]), dtype=np.float64)[:, None]
+
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple:
         extra = p.ndim - 1                      # the group's axes: (k = 1, ...)
         return tuple(np.asarray(b, dtype=np.float64).reshape(np.shape(b) + (1,) * extra)

@@ -231,10 +231,7 @@ def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.
             newton = collocation(counted, t, y[:n], step, h, z0[:, :n], scale[:n], newton_tol, faccon, first)
             faccon = newton.faccon
             if first:
-                f_sys, block_start = newton.f_start, newton.block_start
-                if passengers is not None:
-                    f_sys = np.concatenate([f_sys, passengers(np.array([t]), y[:n, None])[:, 0]])
-                f = f_sys
+                f, block_start = newton.f_start, newton.block_start
                 if not np.isfinite(f).all():
                     raise RuntimeError(f"right-hand side not finite at t = {t:.9g} s")
             if not newton.converged:
@@ -243,7 +240,15 @@ def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.
                 continue
             z, n_iter = newton.z, newton.iterations
             if passengers is not None:                 # the same collocation, from the stages
-                rates = passengers(t + h * _C, y[:n, None] + z.T)
+                stages = y[:n, None] + z.T
+                if f.size == n:                        # their rates at the step's start too
+                    rates = passengers(np.concatenate(([t], t + h * _C)), np.column_stack([y[:n], stages]))
+                    f = np.concatenate([f, rates[:, 0]])
+                    if not np.isfinite(f).all():
+                        raise RuntimeError(f"right-hand side not finite at t = {t:.9g} s")
+                    rates = rates[:, 1:]
+                else:
+                    rates = passengers(t + h * _C, stages)
                 z = np.hstack([z, h * (_A_RADAU @ rates.T)])
             y_new = y + z[-1]
             ze = (z.T @ _E) / h

@@ -280,6 +280,24 @@ class CheckValveBatch:
         np.negative(q, out=flows[1])
         return flows, x
 
+    def dissipation(self, p: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """:meth:`CheckValveLaw.dissipation` of every valve, ``Δp q(Δp)`` in W.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(1, k, ...)``.
+        """
+        dp = np.asarray(p[0], dtype=np.float64) - p[1]
+        return (dp * self._column.flow(dp))[None]
+
     def terms(self, p: np.ndarray, x: np.ndarray) -> tuple:
         """:meth:`evaluate` and :meth:`jacobian` at once (the law's common terms computed once).
 
