@@ -237,6 +237,14 @@ def valve_blocks(g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.
 _INCIDENCE = np.array([[1.0, -1.0], [-1.0, 1.0]])
 
 
+def _terminal_flows(q: np.ndarray) -> np.ndarray:
+    """``[q, −q]``: the flow in at the inlet and out at the outlet, ``(2, ...)``."""
+    flows = np.empty((2,) + q.shape)
+    flows[0] = q
+    np.negative(q, out=flows[1])
+    return flows
+
+
 class CheckValveBatch:
     """Several check valves of one law as one element with array fields.
 
@@ -274,11 +282,7 @@ class CheckValveBatch:
         q, xdot : numpy.ndarray
             ``(2, k, m)`` and ``(0, k, m)``.
         """
-        q = self._column.flow(p[0] - p[1])
-        flows = np.empty((2,) + q.shape)
-        flows[0] = q
-        np.negative(q, out=flows[1])
-        return flows, x
+        return _terminal_flows(self._column.flow(p[0] - p[1])), x
 
     def dissipation(self, p: np.ndarray, x: np.ndarray) -> np.ndarray:
         """:meth:`CheckValveLaw.dissipation` of every valve, ``Δp q(Δp)`` in W.
@@ -314,10 +318,7 @@ class CheckValveBatch:
             As :meth:`evaluate`, then the four blocks of :meth:`jacobian`.
         """
         q, g = self._column.flow_and_conductance(p[0] - p[1])
-        flows = np.empty((2,) + q.shape)
-        flows[0] = q
-        np.negative(q, out=flows[1])
-        return flows, x, valve_blocks(g)
+        return _terminal_flows(q), x, valve_blocks(g)
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """:meth:`CheckValveLaw.jacobian` of every valve.
