@@ -39,7 +39,7 @@ from scipy import sparse
 from hiirs.errors import ModelError
 from hiirs.timedomain.assemble import Assembly
 from hiirs.timedomain.base import readonly
-from hiirs.timedomain.groups import by_batch_key, law_group
+from hiirs.timedomain.groups import by_batch_key
 from hiirs.timedomain.energy_result import DISSIPATION_ORDER, STORAGE_CATEGORIES, EnergyRecord, TimeEnergyBalance
 
 __all__ = ["EnergyTerms", "EnergyRecord", "TimeEnergyBalance", "energy_terms", "augment", "energy_record",
@@ -101,8 +101,8 @@ def _stack_forms(assembly: Assembly, first_row: int) -> _LinearForms:
             rows.append(row)
             size += idx.size
             row += 1
-    for members in by_batch_key(tuple(sl for sl in assembly.slots if not sl.law.is_linear)):
-        law, p_rows, x_rows, _, _ = law_group(members, ps.start, assembly.node_capacitance)
+    # the assembly's groups of like laws (by_batch_key of its nonlinear slots, in that order)
+    for members, (law, p_rows, x_rows, _, _) in zip(by_batch_key(assembly.nonlinear), assembly._groups, strict=True):
         nonlinear.append((law, p_rows, x_rows, np.stack([nonlinear_rows[sl.name] for sl in members], axis=1)))
     cat = (lambda a, dt: np.concatenate(a).astype(dt) if a else np.zeros(0, dtype=dt))  # noqa: E731
     matrix = sparse.block_diag(blocks, format="csr") if blocks else sparse.csr_matrix((0, 0))

@@ -58,9 +58,9 @@ class StepMatrices:
     h : float
         The step size.
     a : scipy.sparse.csc_matrix
-        ``(n, n)`` the Jacobian's constant part.
+        ``(n, n)`` the system's linear part ``A``.
     outer : numpy.ndarray
-        The block's states ``S``.
+        The states ``S`` of its nonlinear part.
     """
 
     def __init__(self, h: float, a: sparse.csc_matrix, outer: np.ndarray) -> None:

@@ -70,17 +70,11 @@ class _LawsOnS:
     def __init__(self, asm: object) -> None:
         s, cells = asm._block_map
         self.s = s.size
-        self.groups = []
-        scatter = []
-        for (law, p_rows, x_rows, touched, incidence), blocks in zip(asm._groups, asm._plan):
-            self.groups.append((law, np.searchsorted(s, p_rows), np.searchsorted(s, x_rows), blocks))
-            flows = np.zeros((s.size, incidence.shape[1]))
-            flows[np.searchsorted(s, touched)] = incidence
-            states = np.zeros((s.size, x_rows.size))
-            states[np.searchsorted(s, x_rows.ravel()), np.arange(x_rows.size)] = 1.0
-            scatter += [flows, states]
-        # the groups' terminal flows and state derivatives to φ (their rows lie in S)
-        self.scatter = np.hstack(scatter) if scatter else np.zeros((s.size, 0))
+        self.groups = [(law, np.searchsorted(s, p_rows), np.searchsorted(s, x_rows), blocks)
+                       for (law, p_rows, x_rows, _, _), blocks in zip(asm._groups, asm._plan)]
+        # the groups' terminal flows and state derivatives to φ: the assembly's own
+        # columns for them (after those of z and u), on their rows, which lie in S
+        self.scatter = asm._whole[s][:, asm.z0.size + asm.b.shape[1]:].toarray()
         # the laws' Jacobian values to the cells of ∂φ/∂y_S, row-scaled (−1/C on a
         # pressure row); a cell may gather several values (two valves on one node)
         self.gather = np.zeros((cells.size, s.size * s.size))

@@ -181,11 +181,7 @@ class GasAccumulatorLaw:
         """
         gas, pg = self._gas(np.asarray(x[0], dtype=np.float64))
         q = ((np.asarray(p[0], dtype=np.float64) - pg) / self.valve_resistance)[None]
-        g = 1.0 / self.valve_resistance
-        dq_dp = np.empty((1,) + q.shape)
-        dq_dp[...] = g
-        dq_dx = (-g * (self.polytropic_index * pg / gas))[None, None]
-        return q, q.copy(), (dq_dp, dq_dx, dq_dp, dq_dx)
+        return q, q.copy(), self._blocks(gas, pg)
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Derivatives of the drawn flow and ``V̇``.
@@ -202,10 +198,15 @@ class GasAccumulatorLaw:
         tuple of numpy.ndarray
             ``(1, 1, ...)`` each.
         """
-        v = np.asarray(x[0], dtype=np.float64)
+        return self._blocks(*self._gas(np.asarray(x[0], dtype=np.float64)))
+
+    def _blocks(self, gas: np.ndarray, pg: np.ndarray) -> tuple:
+        """The four Jacobian blocks from the gas volume and pressure: ``∂q/∂p = 1/R_v`` (in
+        the shape of the samples), ``∂q/∂V = −γ p_g/(R_v (V_p − V))``; ``V̇ = q``."""
         g = 1.0 / self.valve_resistance
-        slope = self.polytropic_index * self.gas_pressure(v) / (self.precharge_volume - v)
-        dq_dp = (slope * 0.0 + g)[None, None]            # g, in the shape of the samples
+        slope = self.polytropic_index * pg / gas
+        dq_dp = np.empty((1, 1) + slope.shape)
+        dq_dp[...] = g
         dq_dx = (-g * slope)[None, None]
         return dq_dp, dq_dx, dq_dp, dq_dx
 
