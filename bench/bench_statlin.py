@@ -2,12 +2,12 @@
 
 Run: ``python bench/bench_statlin.py [--all] [--duration S] [--warmup S]``.
 
-For every road of the validity table (``hiirs.timedomain.validity``: ISO 8608 Class B
+For every road of the validity table (``hiirs.analysis.validity``: ISO 8608 Class B
 and C at 36, 72 and 108 km/h, ``physical_hiirs``) the statistical linearisation
 (:func:`hiirs.statlin.fixedpoint.statistical_linearisation`) is timed (best of three)
 and its iterations counted, with each leg law of ``hiirs.statlin.fixedpoint.LEG_LAWS``
 (the relay, the default, and the stick-slip law). Then the time-domain run that it stands for
-(:func:`hiirs.timedomain.validity.validate_linear`: the same road synthesised with seed
+(:func:`hiirs.analysis.validity.validate_linear`: the same road synthesised with seed
 1, ``warmup + duration`` simulated from the charged operating point with the nonlinear
 laws, ``rtol = 1e-4``) is timed on Class C at 72 km/h, or on every road with
 ``--all`` (about 7 minutes), and the two are compared: RMS heave and roll
@@ -36,14 +36,14 @@ import numpy as np
 
 from hiirs.config import build_system, load_config
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.timedomain.assemble import chamber_capacitances
-from hiirs.timedomain.laws import LawOptions
-from hiirs.timedomain.operating import charge_pressure_of, operating_point
-from hiirs.timedomain.simulate import RoadInput, simulate
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.laws.options import LawOptions
+from hiirs.system.operating import charge_pressure_of, operating_point
+from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.statlin.fixedpoint import LEG_LAWS, statistical_linearisation
-from hiirs.timedomain.validity import CLASSES, SPEEDS_KMH, validate_linear
+from hiirs.analysis.validity import CLASSES, SPEEDS_KMH, validate_linear
 
 #: the accuracy criteria (relative)
 CRITERIA = {"heave_acc_rms": 0.10, "roll_acc_rms": 0.10, "harvested_power": 0.15, "pressure": 0.05}

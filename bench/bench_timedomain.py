@@ -5,7 +5,7 @@ Run: ``python bench/bench_timedomain.py [--skip-paper]``.
 **Paper preset, linear laws.** The HIIRS half car of the built-in preset on a
 synthesised ISO class C road at 20 m/s (0.5–50 Hz, 1 ms samples), simulated by
 
-* ``RadauIIA``, the simulator's own Radau IIA (:mod:`hiirs.timedomain.radau`: the
+* ``RadauIIA``, the simulator's own Radau IIA (:mod:`hiirs.numerics.ode.radau`: the
   linear part's matrices factorised once per step size, Newton's method on the
   nonlinear laws' states alone), the default,
 * ``Radau`` and ``BDF`` of ``solve_ivp`` given the exact sparse Jacobian (constant for the linear laws),
@@ -52,12 +52,12 @@ from hiirs.config import build_system, load_config  # noqa: E402
 from hiirs.road import RoadSpectrum  # noqa: E402
 from hiirs.road.settings import coherence_model  # noqa: E402
 from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
-from hiirs.timedomain import LawOptions  # noqa: E402
-from hiirs.timedomain.assemble import assemble, chamber_capacitances  # noqa: E402
-from hiirs.timedomain.linear_limit import periodic_response, relative_rms_error  # noqa: E402
-from hiirs.timedomain.methods import DEFAULT_METHOD  # noqa: E402
-from hiirs.timedomain.operating import charge_pressure_of, operating_point  # noqa: E402
-from hiirs.timedomain.simulate import RoadInput, simulate  # noqa: E402
+from hiirs.laws import LawOptions  # noqa: E402
+from hiirs.system.assemble import assemble, chamber_capacitances  # noqa: E402
+from hiirs.analysis.linear_limit import periodic_response, relative_rms_error  # noqa: E402
+from hiirs.numerics.ode.methods import DEFAULT_METHOD  # noqa: E402
+from hiirs.system.operating import charge_pressure_of, operating_point  # noqa: E402
+from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
 
 PERIOD = 4.0
 DT = 1e-3

@@ -128,7 +128,7 @@ def test_console_script_bad_config_and_show(tmp_path):
 
 
 def test_frf_png_of_the_traditional_car_labels_rotations_by_role(tmp_path, monkeypatch):
-    import hiirs.plotting as plotting
+    import hiirs.output.plotting as plotting
 
     seen = {}
     real = plotting.plot_frf

@@ -16,7 +16,7 @@ from hiirs.cli.main import main
 from hiirs.config import build_system, load_config
 from hiirs.output.provenance import split_column
 from hiirs.system.response import frequency_response
-from hiirs.timedomain.summary import band_rms
+from hiirs.analysis.time_summary import band_rms
 
 FIGURES = ("acceleration.png", "pressure.png", "motor_speed.png", "electrical_power.png")
 
@@ -196,7 +196,7 @@ def test_output_folder_checked_before_computing(tmp_path, capsys):
 
 
 def test_interrupt_during_the_run_leaves_no_output(tmp_path, capsys, monkeypatch):
-    import hiirs.timedomain.simulate as sim_mod
+    import hiirs.simulation.simulate as sim_mod
 
     real = sim_mod.simulate
 
@@ -244,7 +244,7 @@ def test_interrupt_while_writing_keeps_the_old_files(tmp_path, capsys, monkeypat
     out = tmp_path / "out"
     assert _run(["--sine", "1", "0.01", "--duration", "0.3", "--linear", "--out", str(out)], capsys)[0] == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    import hiirs.timedomain.traces as traces
+    import hiirs.analysis.time_traces as traces
 
     real = traces.atomic_open
     opened = []

@@ -8,8 +8,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from hiirs.elements import (Accumulator, Compliance, Fluid, MotorGenerator, Pipeline, Resistance,
-                            shunt_transfer)
+from hiirs.elements import Accumulator, Compliance, Fluid, MotorGenerator, Pipeline, Resistance, shunt_transfer
 from hiirs.errors import ConfigError
 
 S = np.concatenate([2j * np.pi * np.geomspace(0.01, 1e3, 25), [0.0, -3.0 + 4.0j, 17.0 - 2.0j]])

@@ -1,4 +1,4 @@
-"""The long-stack frequency response (hiirs.system.stacked) against LAPACK and the per-frequency path."""
+"""The long-stack frequency response (hiirs.numerics.stacked) against LAPACK and the per-frequency path."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from hiirs.config import build_system, load_config, load_preset
 from hiirs.errors import ModelError
 from hiirs.system import frequency_response
 from hiirs.system.response import _short_stack
-from hiirs.system.stacked import PIVOT_THRESHOLD, eliminate, nonzero_entries, real_product, solve_last
+from hiirs.numerics.stacked import PIVOT_THRESHOLD, eliminate, nonzero_entries, real_product, solve_last
 
 
 def _last(a):

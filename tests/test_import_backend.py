@@ -2,7 +2,7 @@
 
 Run in a fresh interpreter with ``MPLBACKEND`` naming a non-interactive backend other
 than Agg (``svg`` needs no display): every module under ``hiirs`` is imported, then a
-figure is written through :mod:`hiirs.plotting`, and the backend must still be ``svg``.
+figure is written through :mod:`hiirs.output.plotting`, and the backend must still be ``svg``.
 """
 
 from __future__ import annotations
@@ -35,7 +35,7 @@ _SCRIPT = textwrap.dedent("""
     after_import = matplotlib.get_backend()
 
     from hiirs.config import build_system, load_config
-    from hiirs.plotting import plot_frf
+    from hiirs.output.plotting import plot_frf
     from hiirs.system import frequency_response
 
     response = frequency_response(build_system(load_config()), 2j * np.pi * np.geomspace(0.5, 20.0, 20))
@@ -67,4 +67,4 @@ def test_importing_every_module_and_plotting_keeps_the_backend(tmp_path):
     assert out["after_import"] == out["before"]
     assert out["after_figure"] == out["before"]
     assert out["png"]
-    assert out["pyplot_figures"] == 0  # figures of hiirs.plotting are not registered with pyplot
+    assert out["pyplot_figures"] == 0  # figures of hiirs.output.plotting are not registered with pyplot

@@ -8,8 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
-from hiirs.elements import (Accumulator, Fluid, MotorGenerator, Pipeline, Resistance,
-                            shunt_transfer)
+from hiirs.elements import Accumulator, Fluid, MotorGenerator, Pipeline, Resistance, shunt_transfer
 from hiirs.errors import NetworkError
 from hiirs.network import Branch, Network, Shunt, admittance_parameters, chain, solve_network
 from hiirs.network.solve import nodal_admittance

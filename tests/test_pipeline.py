@@ -12,7 +12,7 @@ from scipy.optimize import minimize_scalar
 from scipy.signal import find_peaks
 
 from hiirs.elements import Fluid, Pipeline
-from hiirs.elements.pipeline import viscous_factor
+from hiirs.laws.viscous import viscous_factor
 from reference.scalar_core import lossless_transfer, pipeline_transfer_mp
 
 OIL = Fluid(870.0, 0.05, 1.4e9)

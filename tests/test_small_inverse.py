@@ -1,11 +1,11 @@
-"""Explicit inverses of small matrix stacks (hiirs.system.small) against LAPACK."""
+"""Explicit inverses of small matrix stacks (hiirs.numerics.small) against LAPACK."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from hiirs.system.small import small_inverse, small_inverse_entries
+from hiirs.numerics.small import small_inverse, small_inverse_entries
 
 
 @pytest.mark.parametrize("n", [1, 2, 3, 4, 5])

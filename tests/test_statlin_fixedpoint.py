@@ -19,8 +19,8 @@ from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.equivalent import gas_equivalent, stick_fraction, valve_equivalent
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
-from hiirs.timedomain.assemble import chamber_capacitances
-from hiirs.timedomain.operating import operating_point
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.system.operating import operating_point
 
 pytestmark = pytest.mark.filterwarnings("error")
 

@@ -79,9 +79,9 @@ def test_simulation_converges_with_the_tolerance():
     """Tightening rtol and atol tenfold moves every RMS and the mean power by < 0.5 %."""
     from hiirs.road.settings import coherence_model
     from hiirs.road.wheels import synthesize_wheel_tracks
-    from hiirs.timedomain import LawOptions
-    from hiirs.timedomain.assemble import chamber_capacitances
-    from hiirs.timedomain.simulate import RoadInput, simulate
+    from hiirs.laws import LawOptions
+    from hiirs.system.assemble import chamber_capacitances
+    from hiirs.simulation.simulate import RoadInput, simulate
 
     # the paper preset's circuit with both accumulators at the charge pressure, the
     # nonlinear laws about it (as bench/bench_timedomain.py)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from hiirs.config import build_system, load_config
-from hiirs.timedomain import LawOptions
-from hiirs.timedomain.assemble import assemble, chamber_capacitances
-from hiirs.timedomain.operating import charge_pressure_of, operating_point
-from hiirs.timedomain.semilinear import split_assembly
+from hiirs.laws import LawOptions
+from hiirs.system.assemble import assemble, chamber_capacitances
+from hiirs.system.operating import charge_pressure_of, operating_point
+from hiirs.simulation.split import split_assembly
 
 
 def _physical():

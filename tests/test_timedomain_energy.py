@@ -17,10 +17,10 @@ from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.system import CoupledSystem
-from hiirs.timedomain import LawOptions
-from hiirs.timedomain.assemble import assemble, chamber_capacitances
-from hiirs.timedomain.energy import DISSIPATION_ORDER, STORAGE_CATEGORIES, energy_terms
-from hiirs.timedomain.simulate import RoadInput, simulate
+from hiirs.laws import LawOptions
+from hiirs.system.assemble import assemble, chamber_capacitances
+from hiirs.simulation.energy import DISSIPATION_ORDER, STORAGE_CATEGORIES, energy_terms
+from hiirs.simulation.simulate import RoadInput, simulate
 
 DT = 1e-3
 CHARGE = 1.77e6
@@ -112,7 +112,7 @@ def test_stacked_rates_equal_each_law_one_by_one():
 
 def test_grouped_rates_of_the_rectifier_equal_each_law_one_by_one():
     # the eight check valves' dissipation is one call of their batch
-    from hiirs.timedomain.operating import charge_pressure_of
+    from hiirs.system.operating import charge_pressure_of
     cfg = load_config("physical_hiirs")
     system = build_system(cfg)
     caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
@@ -182,7 +182,7 @@ def test_an_energy_window_must_be_an_output_time():
 
 
 def test_the_balance_closes_on_the_physical_rectifier():
-    from hiirs.timedomain.operating import charge_pressure_of, operating_point
+    from hiirs.system.operating import charge_pressure_of, operating_point
 
     cfg = load_config("physical_hiirs")
     system = build_system(cfg)

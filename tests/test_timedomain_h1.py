@@ -20,8 +20,8 @@ from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.system import frequency_response
-from hiirs.timedomain.assemble import chamber_capacitances
-from hiirs.timedomain.simulate import RoadInput, simulate
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.simulation.simulate import RoadInput, simulate
 
 DT, PERIOD, WARM, FS_OUT = 1e-3, 8.0, 3.0, 250.0
 

@@ -12,9 +12,9 @@ from hiirs.errors import ConfigError
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.timedomain.inputs import BumpInput, SineInput, SynthesisedRoad
-from hiirs.timedomain.simulate import RoadInput
-from hiirs.timedomain.wheel_series import WheelSeries, read_wheel_csv
+from hiirs.simulation.inputs import BumpInput, SineInput, SynthesisedRoad
+from hiirs.simulation.simulate import RoadInput
+from hiirs.simulation.wheel_series import WheelSeries, read_wheel_csv
 
 
 @pytest.fixture(scope="module")

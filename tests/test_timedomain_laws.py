@@ -9,8 +9,9 @@ from hiirs.config import load_config
 from hiirs.elements import ELEMENT_TYPES, Accumulator, CheckValve, Compliance, Fluid, MotorGenerator
 from hiirs.errors import ModelError
 from hiirs.network.plan import admittance_parameters
-from hiirs.timedomain import LAWS, LawOptions, LineModel, law_admittance, time_domain_law
-from hiirs.timedomain.storage import BOTTOM_FRACTION
+from hiirs.elements import LAWS, time_domain_law
+from hiirs.laws import LawOptions, LineModel, law_admittance
+from hiirs.laws.storage import BOTTOM_FRACTION
 
 CFG = load_config()
 FLUID = CFG.component("line").fluid
@@ -107,7 +108,7 @@ def test_nonlinear_jacobian_takes_a_trailing_axis(name):
 
 @pytest.mark.parametrize("law", ["linear", "orifice"])
 def test_a_valve_batch_of_unlike_valves_is_each_valve(law):
-    from hiirs.timedomain.valves import CheckValveLaw
+    from hiirs.laws.valves import CheckValveLaw
     valves = (_valve(law), _valve(law, cracking_pressure=5e4, orifice_area=3e-5), _valve(law, resistance=2e8))
     laws = tuple(CheckValveLaw(v) for v in valves)
     batch = CheckValveLaw.batched(laws)
@@ -126,7 +127,7 @@ def test_a_valve_batch_of_unlike_valves_is_each_valve(law):
 
 def _batches(law):
     """The simulator's two nonlinear groups, with inputs ``(p, x)`` at three samples."""
-    from hiirs.timedomain.valves import CheckValveLaw
+    from hiirs.laws.valves import CheckValveLaw
     rng = np.random.default_rng(9)
     valves = CheckValveLaw.batched((CheckValveLaw(_valve(law)),
                                     CheckValveLaw(_valve(law, cracking_pressure=5e4, orifice_area=3e-5))))
@@ -217,7 +218,7 @@ def test_line_model_accuracy_stability_passivity():
 def test_line_friction_poles_include_the_exact_laminar_ones():
     from scipy import special
 
-    from hiirs.timedomain import friction_model
+    from hiirs.laws import friction_model
 
     line = CFG.component("line")
     fm = friction_model(line, LineModel())
@@ -268,7 +269,7 @@ def test_absorbed_power_is_dissipation_plus_stored_energy_rate(name, linear):
 
 def test_line_dissipation_is_its_friction_and_storage_its_inertances_and_volumes():
     law = _line_law(segments=3)
-    fm = __import__("hiirs.timedomain", fromlist=["friction_model"]).friction_model(CFG.component("line"), LineModel())
+    fm = __import__("hiirs.laws", fromlist=["friction_model"]).friction_model(CFG.component("line"), LineModel())
     assert law.dissipation_categories == ("pipelines",) and law.storage_category == "lines"
     rng = np.random.default_rng(2)
     x = np.asarray(law.scale) * rng.normal(size=law.n_states)

@@ -11,11 +11,11 @@ from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.timedomain import LawOptions
-from hiirs.timedomain.assemble import assemble, chamber_capacitances
-from hiirs.timedomain.operating import GRAVITY, charge_pressure_of, operating_point
-from hiirs.timedomain.simulate import RoadInput, simulate
-from hiirs.timedomain.summary import summarize
+from hiirs.laws import LawOptions
+from hiirs.system.assemble import assemble, chamber_capacitances
+from hiirs.system.operating import GRAVITY, charge_pressure_of, operating_point
+from hiirs.simulation.simulate import RoadInput, simulate
+from hiirs.analysis.time_summary import summarize
 
 DT = 1e-3
 

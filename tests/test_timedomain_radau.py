@@ -1,4 +1,4 @@
-"""The simulator's Radau IIA integrator (hiirs.timedomain.radau): analytic cases, scipy's
+"""The simulator's Radau IIA integrator (hiirs.numerics.ode.radau): analytic cases, scipy's
 Radau as the independent reference, the reduced Newton iteration against Newton's method
 on the whole system written out densely, passengers, bounds and errors."""
 
@@ -10,11 +10,11 @@ from scipy import sparse
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from hiirs.timedomain import radau_algebra as ra
-from hiirs.timedomain import radau_control as rc
-from hiirs.timedomain import radau_newton as rn
-from hiirs.timedomain import radau_tableau as rt
-from hiirs.timedomain.radau import Bound, Semilinear, radau
+from hiirs.numerics.ode import radau_algebra as ra
+from hiirs.numerics.ode import radau_control as rc
+from hiirs.numerics.ode import radau_newton as rn
+from hiirs.numerics.ode import radau_tableau as rt
+from hiirs.numerics.ode.radau import Bound, Semilinear, radau
 
 
 def _system(a, indices=(), nonlinear=None, forcing=None):

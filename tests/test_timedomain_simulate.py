@@ -13,10 +13,10 @@ from hiirs.errors import ModelError
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.timedomain import LawOptions
-from hiirs.timedomain.assemble import chamber_capacitances
-from hiirs.timedomain.linear_limit import periodic_response, relative_rms_error
-from hiirs.timedomain.simulate import RoadInput, simulate
+from hiirs.laws import LawOptions
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.analysis.linear_limit import periodic_response, relative_rms_error
+from hiirs.simulation.simulate import RoadInput, simulate
 
 PERIOD, DT = 4.0, 1e-3
 

@@ -14,8 +14,8 @@ from hiirs.config import build_system, load_config
 from hiirs.elements import CheckValve, Fluid, Resistance
 from hiirs.errors import ModelError
 from hiirs.network import Branch, Network
-from hiirs.timedomain.simulate import Simulation
-from hiirs.timedomain.summary import DEFAULT_VAPOUR_PRESSURE, band_rms, summarize
+from hiirs.simulation.simulate import Simulation
+from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, band_rms, summarize
 
 DT, T_END, DISCARD = 1e-3, 6.0, 2.0
 P_C = 30e3

@@ -12,7 +12,7 @@ from hiirs.config import build_system, load_config
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.timedomain.validity import validate_linear
+from hiirs.analysis.validity import validate_linear
 
 SHORT = dict(duration=0.5, warmup=0.25)
 

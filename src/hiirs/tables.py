@@ -141,7 +141,7 @@ class Table:
         path : str or path-like
             CSV file to write.
         """
-        from hiirs.io import atomic_write_text
+        from hiirs.output.files import atomic_write_text
 
         atomic_write_text(path, self.to_csv())
 

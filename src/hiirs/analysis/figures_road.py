@@ -20,7 +20,7 @@ import numpy as np
 from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional
-from hiirs.plotting import save_figure
+from hiirs.output.plotting import save_figure
 
 __all__ = ["plot_speed_psd", "plot_comparison_psd", "write_road_figures"]
 

@@ -194,7 +194,7 @@ class RoadResponse:
     def _repr_html_(self) -> str:
         """Summary, RMS values with units, and a figure of the acceleration PSDs."""
         from hiirs.output import html, unit_text
-        from hiirs.plotting import new_figure
+        from hiirs.output.plotting import new_figure
 
         summary = [("speed", f"{html.number(self.speed_kmh, 4)} km/h"),
                    ("band", f"{html.number(self.band[0], 4)} .. {html.number(self.band[1], 4)} Hz"),

@@ -19,7 +19,7 @@ import numpy as np
 from hiirs import paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
-from hiirs.plotting import figure_png, subplots
+from hiirs.output.plotting import figure_png, subplots
 from hiirs.road.speed import kmh_to_ms
 
 __all__ = ["METRICS", "MODE_METRICS", "headline_metrics", "SensitivityResult", "sensitivity", "tornado_figure",
@@ -158,7 +158,7 @@ def tornado_figure(result: SensitivityResult):
     One panel per metric of :data:`METRICS`, its x axis labelled with the metric's unit;
     the parameters are sorted by their largest effect. A panel of a mode metric
     (:data:`MODE_METRICS`) says that a missing bar is a mode not found; no other panel
-    does. Drawn without pyplot (:func:`hiirs.plotting.subplots`).
+    does. Drawn without pyplot (:func:`hiirs.output.plotting.subplots`).
 
     Parameters
     ----------

@@ -17,7 +17,7 @@ from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, column, current
 from hiirs.output.guards import format_bytes
 from hiirs.outputs import output_name, unit_of
-from hiirs.plotting import plot_frf
+from hiirs.output.plotting import plot_frf
 from hiirs.system import frequency_response
 
 #: body roles whose DOFs are rotations (plotted in rad per m of road)

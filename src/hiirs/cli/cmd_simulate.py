@@ -18,7 +18,7 @@ from hiirs.errors import ConfigError
 from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.road.speed import kmh_to_ms
-from hiirs.timedomain.methods import DEFAULT_METHOD, METHODS
+from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
 
 NAME = "simulate"
 HELP = "time-domain simulation: time series, PNG traces and a JSON summary"
@@ -124,8 +124,8 @@ def _positive(key: str, text: str, unit: str) -> float:
 
 def _road_input(args, cfg, mech, speed: float):
     """The input, its natural duration and its description for the summary."""
-    from hiirs.timedomain.inputs import BumpInput, SineInput, SynthesisedRoad
-    from hiirs.timedomain.wheel_series import read_wheel_csv
+    from hiirs.simulation.inputs import BumpInput, SineInput, SynthesisedRoad
+    from hiirs.simulation.wheel_series import read_wheel_csv
 
     if args.road_class is not None:
         from hiirs.road.settings import road_spectrum
@@ -172,11 +172,11 @@ def run(args) -> int:
     for name in FILES:
         check_output_path(out / name, "--out")
     _check(args)
-    from hiirs.timedomain.assemble import assemble, chamber_capacitances
-    from hiirs.timedomain.laws import LawOptions
-    from hiirs.timedomain.simulate import simulate
-    from hiirs.timedomain.summary import DEFAULT_VAPOUR_PRESSURE, summarize
-    from hiirs.timedomain.traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
+    from hiirs.system.assemble import assemble, chamber_capacitances
+    from hiirs.laws.options import LawOptions
+    from hiirs.simulation.simulate import simulate
+    from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
+    from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
 
     cfg = load_from_args(args)
     p_vap = DEFAULT_VAPOUR_PRESSURE if args.vapour_pressure is None else \
@@ -251,7 +251,7 @@ def run(args) -> int:
 
 def _charge_pressure(args, system) -> float:
     """``--charge-pressure``, else the one the configuration states (its accumulators' mean pressure)."""
-    from hiirs.timedomain.operating import charge_pressure_of
+    from hiirs.system.operating import charge_pressure_of
 
     if args.charge_pressure is not None:
         return _positive("--charge-pressure", args.charge_pressure, "Pa")
@@ -264,7 +264,7 @@ def _charge_pressure(args, system) -> float:
 
 def _operating_point(system, charge: float, caps, strokes, options):
     """The static operating point of the charged circuit (errors keyed to ``--charge-pressure``)."""
-    from hiirs.timedomain.operating import operating_point
+    from hiirs.system.operating import operating_point
 
     try:
         return operating_point(system, charge, caps, strokes, options=options)
@@ -280,7 +280,7 @@ def _parquet(columns):
 
     try:
         require("pyarrow", "the Parquet time series")
-        from hiirs.timedomain.traces import parquet_frame
+        from hiirs.analysis.time_traces import parquet_frame
 
         return parquet_frame(columns)
     except MissingDependencyError:

@@ -9,7 +9,7 @@ from hiirs.cli.common import load_from_args, parse_list, print_json, road_class,
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, check_output_path, current
-from hiirs.timedomain.validity import CLASSES, SPEEDS_KMH, validate_linear
+from hiirs.analysis.validity import CLASSES, SPEEDS_KMH, validate_linear
 
 NAME = "validate-linear"
 HELP = "where the linear model holds: frequency model against the nonlinear time-domain simulation"

@@ -20,51 +20,24 @@ class.
 
 from hiirs.elements.accumulator import Accumulator, Compliance
 from hiirs.elements.check_valve import CheckValve
-from hiirs.elements.base import SeriesElement, ShuntElement, as_s, shunt_transfer
+from hiirs.elements.base import SeriesElement, ShuntElement, shunt_transfer
 from hiirs.elements.fluid import Fluid
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
 from hiirs.elements.declaration import ElementType, Field, SingularPoint
-from hiirs.errors import ArgumentError
+from hiirs.elements.registry import ELEMENT_TYPES, LAWS, element_type, time_domain_law
 from hiirs.elements.resistance import Leakage, Resistance
-
-#: configuration type name -> element class (the one list of element types)
-ELEMENT_TYPES = {cls.TYPE.name: cls for cls in (Pipeline, Resistance, Leakage, Accumulator,
-                                                 Compliance, MotorGenerator, CheckValve)}
-
-
-def element_type(element: object) -> ElementType:
-    """The declaration of an element's type.
-
-    Parameters
-    ----------
-    element : object
-        An element (any object whose class has a ``TYPE`` declaration).
-
-    Returns
-    -------
-    ElementType
-
-    Raises
-    ------
-    ArgumentError
-        For an object that is not a declared element (a ``TypeError``).
-    """
-    etype = getattr(type(element), "TYPE", None)
-    if not isinstance(etype, ElementType):
-        raise ArgumentError(f"element: got {type(element).__name__} {element!r}, expected a hiirs element "
-                            "(a class with a TYPE declaration)")
-    return etype
-
 
 __all__ = [
     "ELEMENT_TYPES",
+    "LAWS",
     "ElementType",
     "Field",
     "Leakage",
     "SingularPoint",
     "element_type",
     "Accumulator",
+    "CheckValve",
     "Compliance",
     "Fluid",
     "MotorGenerator",
@@ -72,6 +45,6 @@ __all__ = [
     "Resistance",
     "SeriesElement",
     "ShuntElement",
-    "as_s",
     "shunt_transfer",
+    "time_domain_law",
 ]

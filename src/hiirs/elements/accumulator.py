@@ -10,10 +10,12 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements import ball
-from hiirs.elements.base import as_s, law_options
+from hiirs.numerics.arrays import as_s
+from hiirs.elements.base import law_options
 from hiirs.elements.declaration import (ElementType, Field, SingularPoint, no_singular_points,
                                         validate_fields)
 from hiirs.errors import ConfigError
+from hiirs.laws.storage import accumulator_law, compliance_law
 
 __all__ = ["Accumulator", "Compliance"]
 
@@ -114,22 +116,20 @@ class Accumulator:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """The polytropic gas behind its valve, oil volume as the state (or its linearisation).
 
-        The law object lives in :mod:`hiirs.timedomain.storage`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.storage`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.LinearLaw or hiirs.timedomain.storage.GasAccumulatorLaw
+        hiirs.laws.LinearLaw or hiirs.laws.storage.GasAccumulatorLaw
         """
-        from hiirs.timedomain.storage import accumulator_law
-
         opts = law_options(options)
         return accumulator_law(self, opts.linear, opts.pressure, name or self.TYPE.name)
 
@@ -195,22 +195,20 @@ class Compliance:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """A capacitance ``V/β`` at the node (linear, no state).
 
-        The law object lives in :mod:`hiirs.timedomain.storage`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.storage`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.LinearLaw
+        hiirs.laws.LinearLaw
         """
-        from hiirs.timedomain.storage import compliance_law
-
         opts = law_options(options)
         return compliance_law(self, opts.linear, opts.pressure, name or self.TYPE.name)
 

@@ -6,10 +6,10 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from hiirs.errors import ConfigError
+from hiirs.laws.options import LawOptions
+from hiirs.numerics.arrays import as_s, stack2
 
-__all__ = ["SeriesElement", "ShuntElement", "as_s", "shunt_transfer", "check_positive", "resistance_transfer",
-           "law_options"]
+__all__ = ["SeriesElement", "ShuntElement", "shunt_transfer", "resistance_transfer", "law_options"]
 
 
 @runtime_checkable
@@ -42,22 +42,6 @@ class ShuntElement(Protocol):
         ...
 
 
-def as_s(s: object) -> np.ndarray:
-    """Return the Laplace variable as a complex128 array (a scalar becomes 0-d).
-
-    Parameters
-    ----------
-    s : array_like
-        Complex frequencies in rad/s, any shape.
-
-    Returns
-    -------
-    numpy.ndarray
-        ``complex128`` array of the same shape.
-    """
-    return np.asarray(s, dtype=np.complex128)
-
-
 def shunt_transfer(admittance: np.ndarray) -> np.ndarray:
     """Two-port transfer matrix of a shunt admittance inserted in a chain (paper Eq. 27).
 
@@ -80,47 +64,6 @@ def shunt_transfer(admittance: np.ndarray) -> np.ndarray:
     return t
 
 
-def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,
-                   allow_inf: bool = False) -> None:
-    """Raise :class:`ConfigError` unless ``value`` is positive (and finite).
-
-    ``value`` may be a real number or an array of them (a design axis); every entry is
-    checked and the first offending one is named.
-
-    Parameters
-    ----------
-    owner : str
-        Element or table the value belongs to (first part of the error key).
-    name : str
-        Name of the value (second part of the error key, ``owner.name``).
-    value : float or array_like of float
-        Value(s) to check; booleans and complex numbers are rejected.
-    allow_zero : bool, optional
-        Accept 0 (default False: strictly positive).
-    allow_inf : bool, optional
-        Accept ``+inf`` (default False: finite). NaN is never accepted.
-
-    Raises
-    ------
-    ConfigError
-        Naming ``owner.name`` and the first offending entry.
-    """
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ConfigError(f"{owner}.{name}", value, "a real number") from None
-    if isinstance(value, (bool, np.bool_)) or np.iscomplexobj(np.asarray(value)):
-        raise ConfigError(f"{owner}.{name}", value, "a real number")
-    flat = arr.ravel()
-    bad_nan = np.isnan(flat) | (np.isinf(flat) & (not allow_inf))
-    if bad_nan.any():
-        raise ConfigError(f"{owner}.{name}", flat[bad_nan][0].item(), "a finite number")
-    bad = (flat < 0) | ((flat == 0) & (not allow_zero))
-    if bad.any():
-        raise ConfigError(f"{owner}.{name}", flat[bad][0].item(),
-                          "a non-negative number" if allow_zero else "a positive number")
-
-
 def resistance_transfer(s: np.ndarray, resistance) -> np.ndarray:
     """Transfer matrix ``[[1, −R], [0, 1]]`` of a resistance of negligible volume.
 
@@ -138,19 +81,7 @@ def resistance_transfer(s: np.ndarray, resistance) -> np.ndarray:
     """
     s = as_s(s)
     one = np.ones(s.shape)
-    return _stack2(one, -resistance * one, 0.0 * one, one)
-
-
-def _stack2(t11, t12, t21, t22) -> np.ndarray:
-    """Stack four broadcastable arrays into a ``(..., 2, 2)`` complex128 array."""
-    t11, t12, t21, t22 = np.broadcast_arrays(*(np.asarray(x, dtype=np.complex128)
-                                               for x in (t11, t12, t21, t22)))
-    out = np.empty(t11.shape + (2, 2), dtype=np.complex128)
-    out[..., 0, 0] = t11
-    out[..., 0, 1] = t12
-    out[..., 1, 0] = t21
-    out[..., 1, 1] = t22
-    return out
+    return stack2(one, -resistance * one, 0.0 * one, one)
 
 
 def law_options(options: object = None) -> object:
@@ -158,13 +89,11 @@ def law_options(options: object = None) -> object:
 
     Parameters
     ----------
-    options : hiirs.timedomain.LawOptions or None
+    options : hiirs.laws.LawOptions or None
         Options given to an element's ``law``.
 
     Returns
     -------
-    hiirs.timedomain.LawOptions
+    hiirs.laws.LawOptions
     """
-    from hiirs.timedomain.laws import LawOptions   # lazy: hiirs.timedomain imports the elements
-
     return LawOptions() if options is None else options

@@ -33,6 +33,7 @@ from hiirs.elements.base import law_options, resistance_transfer
 from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
+from hiirs.laws.valves import check_valve_law
 
 __all__ = ["CheckValve"]
 
@@ -169,22 +170,20 @@ class CheckValve:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """The regularised one-way law ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
 
-        The law object lives in :mod:`hiirs.timedomain.valves`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.valves`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.LinearLaw or hiirs.timedomain.valves.CheckValveLaw
+        hiirs.laws.LinearLaw or hiirs.laws.valves.CheckValveLaw
         """
-        from hiirs.timedomain.valves import check_valve_law
-
         opts = law_options(options)
         return check_valve_law(self, opts.linear, opts.pressure)
 

@@ -9,9 +9,11 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements import ball
-from hiirs.elements.base import _stack2, as_s, law_options
+from hiirs.numerics.arrays import stack2, as_s
+from hiirs.elements.base import law_options
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.errors import ConfigError
+from hiirs.laws.motor import motor_law
 
 __all__ = ["MotorGenerator"]
 
@@ -110,22 +112,20 @@ class MotorGenerator:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """Shaft speed as the state, ``J ω̇ = η_m Δp D/(2π) − k_t I`` (linear: the same law either way).
 
-        The law object lives in :mod:`hiirs.timedomain.motor_law`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.motor`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.motor_law.MotorLaw
+        hiirs.laws.motor.MotorLaw
         """
-        from hiirs.timedomain.motor_law import motor_law
-
         opts = law_options(options)
         return motor_law(self, opts.linear, opts.pressure)
 
@@ -165,7 +165,7 @@ class MotorGenerator:
         z = self.impedance(s)
         one = np.ones(z.shape)
         out_flow = self.volumetric_efficiency if self.leakage_path == "drain" else 1.0
-        return _stack2(one, -z, 0.0 * one, out_flow * one)
+        return stack2(one, -z, 0.0 * one, out_flow * one)
 
     def ball_transfer(self, s):
         """The transfer matrix (Eq. 37) on a complex ball (rigorous enclosure).

@@ -34,67 +34,15 @@ import numpy as np
 from scipy import special
 
 from hiirs.elements import ball
-from hiirs.elements.base import _stack2, as_s, law_options
+from hiirs.numerics.arrays import stack2, as_s
+from hiirs.elements.base import law_options
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
+from hiirs.laws.line import pipeline_law
+from hiirs.laws.viscous import viscous_factor
 
-__all__ = ["Pipeline", "viscous_factor", "bessel_zero_points"]
-
-_SERIES_RADIUS = 4.0
-_N_SERIES = 30
-
-
-def _series_h(x2: np.ndarray) -> np.ndarray:
-    """``x² I0(x)/I2(x)`` from the power series in ``u = x²/4`` (accurate for |x| < 4)."""
-    u = x2 / 4.0
-    num = np.zeros_like(u)
-    den = np.zeros_like(u)
-    term0 = np.ones_like(u)  # u^k/(k!)^2
-    term2 = np.full_like(u, 0.5)  # u^k/(k!(k+2)!)
-    for k in range(_N_SERIES):
-        num = num + term0
-        den = den + term2
-        term0 = term0 * u / ((k + 1) ** 2)
-        term2 = term2 * u / ((k + 1) * (k + 3))
-    return 4.0 * num / den
-
-
-def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> np.ndarray:
-    """Return ``s · q(s) = s I0(x)/I2(x)`` with ``x = r sqrt(s/ν)``, in rad/s.
-
-    It tends to ``s`` for ``ν → 0`` (the lossless line) and to ``8ν/r²`` for ``s → 0``.
-
-    Parameters
-    ----------
-    s : array_like
-        Complex frequencies in rad/s, any shape.
-    radius : float or array_like
-        Inner radius r in m (an array broadcasts with ``s``: a design axis).
-    kinematic_viscosity : float or array_like
-        ν in m²/s (zero gives exactly ``s``); broadcasts like ``radius``.
-
-    Returns
-    -------
-    numpy.ndarray
-        complex128, the broadcast shape of ``s``, ``radius`` and ``kinematic_viscosity``.
-    """
-    s, r, nu = np.broadcast_arrays(as_s(s), np.asarray(radius, dtype=np.float64),
-                                   np.asarray(kinematic_viscosity, dtype=np.float64))
-    out = np.empty(s.shape, dtype=np.complex128)
-    lossless = nu == 0.0
-    out[lossless] = s[lossless]
-    scale = np.where(lossless, 1.0, nu) / r ** 2
-    x2 = s / scale  # x² = r² s / ν
-    small = (np.abs(x2) < _SERIES_RADIUS ** 2) & ~lossless
-    if np.any(small):
-        out[small] = scale[small] * _series_h(x2[small])
-    big = ~small & ~lossless
-    if np.any(big):
-        x = np.sqrt(x2[big])
-        out[big] = s[big] * special.ive(0, x) / special.ive(2, x)
-    return out
-
+__all__ = ["Pipeline", "bessel_zero_points"]
 
 def bessel_zero_points(order: int, nu: float, radius: float, s_min: float) -> np.ndarray:
     """Points ``s_k = -nu j_{order,k}^2 / r^2`` of a dissipative line on ``[s_min, 0)``.
@@ -208,22 +156,20 @@ class Pipeline:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """The π-section line with frequency-dependent friction (``options.line`` its settings).
 
-        The law object lives in :mod:`hiirs.timedomain.line`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.line`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.LinearLaw
+        hiirs.laws.LinearLaw
         """
-        from hiirs.timedomain.line import pipeline_law
-
         return pipeline_law(self, law_options(options).line)
 
     @property
@@ -281,7 +227,7 @@ class Pipeline:
         ch, shc = _cosh_sinhc(gamma2)
         series = (f.density * self.length / self.area) * sq * shc
         shunt = (self.area * self.length / (f.density * a ** 2)) * s * shc
-        return _stack2(ch, -series, -shunt, ch)
+        return stack2(ch, -series, -shunt, ch)
 
     def ball_transfer(self, s):
         """The transfer matrix of Eq. 19 on a complex ball (rigorous enclosure).

@@ -11,6 +11,7 @@ from hiirs.elements import ball
 from hiirs.elements.base import law_options, resistance_transfer
 from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
                                         validate_fields)
+from hiirs.laws.valves import resistance_law
 
 __all__ = ["Resistance", "Leakage"]
 
@@ -59,22 +60,20 @@ class Resistance:
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """``q = Δp / R``, a linear conductance (the same law linear or not).
 
-        The law object lives in :mod:`hiirs.timedomain.valves`; this method is where the element
-        chooses it (the function ``hiirs.timedomain.time_domain_law`` asks it).
+        The law object lives in :mod:`hiirs.laws.valves`; this method is where the element
+        chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
 
         Parameters
         ----------
-        options : hiirs.timedomain.LawOptions, optional
+        options : hiirs.laws.LawOptions, optional
             Linear (default) or nonlinear laws, charge pressure, line model.
         name : str
             The element's name in its network (for messages).
 
         Returns
         -------
-        hiirs.timedomain.LinearLaw
+        hiirs.laws.LinearLaw
         """
-        from hiirs.timedomain.valves import resistance_law
-
         opts = law_options(options)
         return resistance_law(self, opts.linear, opts.pressure)
 

@@ -137,7 +137,7 @@ class EnergyBalance:
                  if self.relative_error.size else None)]
         parts = [html.table(rows, caption="energy balance")]
         if self.input_density.ndim == 1 and len(self.f) > 1 and np.all(self.f > 0):
-            from hiirs.plotting import new_figure
+            from hiirs.output.plotting import new_figure
 
             fig = new_figure((5, 3))
             ax = fig.add_subplot()

@@ -203,7 +203,7 @@ class PowerResult:
                             + head, caption="mean power"),
                  html.table(cats, header=("dissipated in", "mean power", "unit"), caption="by kind")]
         if not np.shape(self.total_input) and cats:
-            from hiirs.plotting import new_figure
+            from hiirs.output.plotting import new_figure
 
             fig = new_figure((4.5, 0.3 * len(cats) + 1.0))
             ax = fig.add_subplot()

@@ -12,7 +12,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from hiirs.energy.tradeoff import TradeoffResult
-from hiirs.io import atomic_write_bytes
+from hiirs.output.files import atomic_write_bytes
 from hiirs.outputs import unit_of
 from hiirs.road.speed import ms_to_kmh
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from hiirs.errors import ConfigError
-from hiirs.elements.base import check_positive
+from hiirs.numerics.arrays import check_positive
 from hiirs.mechanics.vehicle import AntiRollBar, RigidBody, Strut, Vehicle
 
 __all__ = ["Corner", "FullCar", "FULL_CAR_STRUTS", "FULL_CAR_BODY", "full_car_vehicle", "AXLES"]

@@ -13,7 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 
 
-from hiirs.elements.base import check_positive
+from hiirs.numerics.arrays import check_positive
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.mechanics.vehicle import RigidBody, Strut, Vehicle, vehicle_model
 

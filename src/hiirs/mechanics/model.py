@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.elements.base import as_s
+from hiirs.numerics.arrays import as_s
 from hiirs.errors import ModelError
 from hiirs.mechanics.cylinder import Cylinder
 

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.errors import ArgumentError, ConfigError
-from hiirs.elements.base import check_positive
+from hiirs.numerics.arrays import check_positive
 from hiirs.mechanics.model import Cylinder, MechanicalModel, body_point_coefficients
 
 __all__ = ["Strut", "RigidBody", "AntiRollBar", "Vehicle", "vehicle_model", "BODY_ROLES"]

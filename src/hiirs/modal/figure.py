@@ -18,7 +18,7 @@ from hiirs.modal.solver import modal_analysis
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis
-from hiirs.plotting import save_figure, subplots
+from hiirs.output.plotting import save_figure, subplots
 
 __all__ = ["plot_determinant_map", "determinant_map"]
 

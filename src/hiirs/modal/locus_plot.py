@@ -1,6 +1,6 @@
 """The root-locus figure: eigenvalues in the s plane and natural frequencies along the parameter.
 
-Drawn on a figure of its own (:func:`hiirs.plotting.new_figure`, no pyplot state);
+Drawn on a figure of its own (:func:`hiirs.output.plotting.new_figure`, no pyplot state);
 matplotlib is imported only here.
 """
 
@@ -10,7 +10,7 @@ import os
 
 import numpy as np
 
-from hiirs.plotting import new_figure, save_figure
+from hiirs.output.plotting import new_figure, save_figure
 
 __all__ = ["plot_root_locus"]
 

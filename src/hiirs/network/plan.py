@@ -34,7 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.elements import element_type
-from hiirs.elements.base import as_s
+from hiirs.numerics.arrays import as_s
 from hiirs.errors import ModelError
 from hiirs.network.graph import Network
 from hiirs.network.reduction import Reduction

@@ -1,6 +1,6 @@
 """The output layer: safe files, provenance, units in headers, resource guards.
 
-Every command writes through this package (``hiirs.io`` is the same API under its old
+Every command writes through this package (``hiirs.output.files`` is the same API under its old
 name): :mod:`hiirs.output.files` (atomic replacement of regular files only, the umask,
 ``-`` for standard output), :mod:`hiirs.output.provenance` (what every JSON, CSV, figure
 and report carries), :mod:`hiirs.output.guards` (memory estimates checked before

@@ -2,7 +2,7 @@
 
 Every result's ``_repr_html_`` is built from these few functions, so all of them look
 alike and escape alike: :func:`table` (rows of cells, every cell escaped), :func:`number`
-(one spelling of a value), :func:`figure` (a figure of :func:`hiirs.plotting.new_figure`
+(one spelling of a value), :func:`figure` (a figure of :func:`hiirs.output.plotting.new_figure`
 embedded as a base64 PNG, no pyplot state) and :func:`block` (a title and its parts).
 """
 
@@ -97,7 +97,7 @@ def figure(fig, alt: str = "figure") -> str:
     Parameters
     ----------
     fig : matplotlib.figure.Figure
-        Made with :func:`hiirs.plotting.new_figure` or :func:`hiirs.plotting.subplots`.
+        Made with :func:`hiirs.output.plotting.new_figure` or :func:`hiirs.output.plotting.subplots`.
     alt : str
         Alternative text.
 
@@ -105,7 +105,7 @@ def figure(fig, alt: str = "figure") -> str:
     -------
     str
     """
-    from hiirs.plotting import figure_png
+    from hiirs.output.plotting import figure_png
 
     data = base64.b64encode(figure_png(fig)).decode("ascii")
     return (f'<img alt="{html.escape(alt)}" style="max-width:36em" '

@@ -98,7 +98,7 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
 
 def frf_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.outputs import transfer
-    from hiirs.plotting import figure_png, new_figure
+    from hiirs.output.plotting import figure_png, new_figure
     from hiirs.system import frequency_response
 
     f = np.geomspace(cfg.analysis.band_low, min(cfg.analysis.band_high, 30.0), 600)

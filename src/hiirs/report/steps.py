@@ -14,7 +14,7 @@ import numpy as np
 
 from hiirs import outputs
 from hiirs.config import Config, build_system, build_traditional
-from hiirs.plotting import figure_png
+from hiirs.output.plotting import figure_png
 from hiirs.report.document import COMPARISON_COLUMNS, Figure, Section, Table, comparison_row
 from hiirs.report.timedomain_section import timedomain_section
 from hiirs.road.settings import coherence_model, road_spectrum

@@ -2,7 +2,7 @@
 
 The paper's model is linear: every check valve a resistance in both directions, the
 accumulators at assumed mean pressures. This section runs
-:func:`hiirs.timedomain.validity.validate_linear` on the ``physical_hiirs`` preset (the
+:func:`hiirs.analysis.validity.validate_linear` on the ``physical_hiirs`` preset (the
 paper's car with the rectifiers of Figure 1), whatever configuration the report is for,
 on short records so that ``make reproduce`` stays quick; ``hiirs validate-linear`` gives
 the full table (Class B and C at 36, 72 and 108 km/h over 16 s) and ``docs/time-domain.md``
@@ -43,7 +43,7 @@ def timedomain_section(cfg: Config, ctx: dict) -> Section:
     -------
     Section
     """
-    from hiirs.timedomain.validity import validate_linear
+    from hiirs.analysis.validity import validate_linear
 
     phys = load_config("physical_hiirs")
     table = validate_linear(phys, classes=REPORT_CLASSES, speeds_kmh=REPORT_SPEEDS_KMH, duration=REPORT_DURATION,

@@ -32,7 +32,7 @@ an :class:`Equivalent`.
   total variance: each valve passes ``√(1 − P) σ/√(2π)``.
 * :func:`gas_equivalent`: the polytropic gas volume ``G(p) = Ḡ (p̄/p)^{1/γ}`` of an
   accumulator charged isothermally to ``p̄`` (the gas law of
-  :mod:`hiirs.timedomain.storage`), by Gauss–Hermite quadrature: the mean gas volume and
+  :mod:`hiirs.laws.storage`), by Gauss–Hermite quadrature: the mean gas volume and
   the equivalent compliance ``E[−G'(p)] = E[G/(γ p)]``.
 """
 

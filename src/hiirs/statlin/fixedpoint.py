@@ -36,8 +36,8 @@ from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, Va
 from hiirs.network.graph import Shunt
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
-from hiirs.timedomain.assemble import chamber_capacitances
-from hiirs.timedomain.operating import charge_pressure_of, check_charge_pressure
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.system.operating import charge_pressure_of, check_charge_pressure
 
 __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_charge", "equivalent_system",
            "chamber_shunts", "LEG_LAWS"]

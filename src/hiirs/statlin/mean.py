@@ -26,7 +26,7 @@ The volume equation: the oil stored in the node compliances (the line ends,
 displaced volume (the mean pressures shift the car's static position,
 ``ȳ = −K⁻¹ Wᵀ (P̄ − p̄₀)``, which sends ``W ȳ`` out of the chambers) and the
 accumulators' oil add up to what the charged circuit held at the charge pressure
-``p̄₀`` (the operating point of :mod:`hiirs.timedomain.operating`).
+``p̄₀`` (the operating point of :mod:`hiirs.system.operating`).
 
 The ``n`` node balances (one of them dependent) and the volume equation are solved by
 Newton's method (least-squares steps on the scaled system); its Jacobian is exact,
@@ -179,7 +179,7 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
         One design, with a network.
     chamber_capacitance : mapping
         Port -> oil compliance of its chamber, m³/Pa
-        (:func:`hiirs.timedomain.assemble.chamber_capacitances`).
+        (:func:`hiirs.system.assemble.chamber_capacitances`).
     charge_pressure : float
         Pa.
     bridge_legs : bool

@@ -20,6 +20,7 @@ import warnings
 import numpy as np
 from scipy.stats import qmc
 
+from hiirs.config import Config, build_system, with_overrides
 from hiirs.sweep.spec import SweptParameter, SweepSpec
 
 __all__ = ["design_table", "unit_to_values", "grid_values"]
@@ -104,3 +105,21 @@ def design_table(spec: SweepSpec) -> np.ndarray:
             warnings.simplefilter("ignore", UserWarning)
             u = sampler.random(spec.n)
     return np.column_stack([unit_to_values(p, u[:, k]) for k, p in enumerate(params)])
+
+
+def design_system(config: Config, keys, row):
+    """The scalar system of one design (via overrides).
+
+    Parameters
+    ----------
+    config : Config
+    keys : sequence of str
+    row : sequence of float
+        SI values of ``keys``.
+
+    Returns
+    -------
+    CoupledSystem
+    """
+    cfg = with_overrides(config, [f"{k}={float(v)!r}" for k, v in zip(keys, row)])
+    return build_system(cfg)

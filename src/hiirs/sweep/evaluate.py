@@ -15,13 +15,14 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hiirs.config import Config, build_system, with_overrides
+from hiirs.config import Config
 from hiirs.energy.power import log_grid
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.sweep.batch import build_batch
+from hiirs.sweep.designs import design_system
 from hiirs.sweep.metrics import MODAL_CERTIFIED, is_modal
 from hiirs.sweep.road_metrics import road_metrics
 from hiirs.sweep.spec import RoadCase
@@ -55,24 +56,6 @@ def road_input_psds(config: Config, roads, coherence: str | None, f: np.ndarray)
     mech = vehicle_mechanics(config.vehicle)
     return tuple(wheel_positions_psd(mech, road_spectrum(config.road, r.road_class), coh,
                                      kmh_to_ms(r.speed_kmh, "metrics.roads.speed_kmh"), f) for r in roads)
-
-
-def design_system(config: Config, keys, row):
-    """The scalar system of one design (via overrides).
-
-    Parameters
-    ----------
-    config : Config
-    keys : sequence of str
-    row : sequence of float
-        SI values of ``keys``.
-
-    Returns
-    -------
-    CoupledSystem
-    """
-    cfg = with_overrides(config, [f"{k}={float(v)!r}" for k, v in zip(keys, row)])
-    return build_system(cfg)
 
 
 def modal_metrics(config: Config, keys, values, metrics) -> Mapping[str, np.ndarray]:

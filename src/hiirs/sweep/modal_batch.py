@@ -43,6 +43,8 @@ from hiirs.modal.labels import component_positions, component_roles
 from hiirs.modal.modes import modes_from_result
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.solver import DEFAULT_HYDRAULIC_THRESHOLD, modal_analysis
+from hiirs.sweep.batch import build_batch
+from hiirs.sweep.designs import design_system
 from hiirs.sweep.modal_count import STEP, grid_phases, port_matrices, ratio_windings
 from hiirs.sweep.modal_newton import found_modes, mechanical_fractions, newton
 from hiirs.sweep.modal_tree import typical_steps, unit_coordinates, visit_order
@@ -131,8 +133,6 @@ def _probe_weights(values, centre: int, mats, build_values, z) -> np.ndarray:
 
 def _without_circuit(config, keys, values, region, tol, t0) -> ModalSweep:
     """A car without a circuit: its modes are the roots of a polynomial, solved per design."""
-    from hiirs.sweep.evaluate import design_system
-
     res = [modal_analysis(design_system(config, keys, row), region, real_interval=None, tol=tol)
            for row in values]
     m = max(1, max(len(r.modes) for r in res))
@@ -176,9 +176,6 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
     -------
     ModalSweep
     """
-    from hiirs.sweep.batch import build_batch
-    from hiirs.sweep.evaluate import design_system
-
     t0 = time.perf_counter()
     values = np.asarray(values, dtype=float)
     if values.ndim != 2 or values.shape[1] != len(keys) or values.shape[0] == 0:

@@ -59,7 +59,7 @@ def plot_fronts(panels, path) -> None:
     """
     import matplotlib.pyplot as plt
 
-    from hiirs.plotting import save_figure
+    from hiirs.output.plotting import save_figure
 
     fig, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.2), squeeze=False)
     for ax, (x, y, mask, xl, yl) in zip(axes[0], panels):

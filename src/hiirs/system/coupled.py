@@ -18,13 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.elements.base import as_s
+from hiirs.numerics.arrays import as_s
 from hiirs.errors import ArgumentError, ModelError
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.network.graph import Network
 from hiirs.network.plan import EliminationPlan, Reduction, compile_plan
-from hiirs.system.small import SMALL_STACK, small_inverse, small_inverse_entries
-from hiirs.system.stacked import nonzero_entries, real_product
+from hiirs.numerics.small import SMALL_STACK, small_inverse, small_inverse_entries
+from hiirs.numerics.stacked import nonzero_entries, real_product
 
 __all__ = ["Chamber", "CoupledSystem"]
 
@@ -196,7 +196,7 @@ class CoupledSystem:
             rows = slice(idx[0], idx[-1] + 1) if contiguous else idx
             y = yp[..., rows, rows] if contiguous else yp[..., idx[:, None], idx[None, :]]
             if idx.size in (1, 2, 4) and y.size >= SMALL_STACK * idx.size ** 2:
-                # a long stack: explicit inverse (hiirs.system.small), then Z W; an identical
+                # a long stack: explicit inverse (hiirs.numerics.small), then Z W; an identical
                 # circuit (a full car's other axle) has a bitwise equal block: inverted once
                 zi = next((z for y0, z in done if y0.shape == y.shape and np.array_equal(y0, y)), None)
                 if zi is None:
@@ -212,9 +212,9 @@ class CoupledSystem:
         """``B(s)`` and ``Z(s) W`` stored with the stack axes last, for a long stack.
 
         The same quantities as :meth:`dynamic_stiffness` and :meth:`port_impedance_map`
-        (equal to rounding), laid out ``(rows, columns) + S`` (:mod:`hiirs.system.stacked`):
+        (equal to rounding), laid out ``(rows, columns) + S`` (:mod:`hiirs.numerics.stacked`):
         ``Z`` of each circuit by the explicit inverse of its port admittance entries
-        (:func:`~hiirs.system.small.small_inverse_entries`, once for bitwise-equal
+        (:func:`~hiirs.numerics.small.small_inverse_entries`, once for bitwise-equal
         circuits), ``Z W`` and ``Wᵀ (Z W)`` as real matrix products on the real and
         imaginary parts (``W`` is real), the mechanics added on the non-zero entries of
         ``M``, ``C`` and ``K``.

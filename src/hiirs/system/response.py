@@ -7,13 +7,13 @@ from functools import cached_property
 
 import numpy as np
 
-from hiirs.elements.base import as_s
+from hiirs.numerics.arrays import as_s
 from hiirs.errors import ModelError
-from hiirs.io import atomic_write_text
+from hiirs.output.files import atomic_write_text
 from hiirs.network.reduction import Reduction
 from hiirs.system.coupled import CoupledSystem
-from hiirs.system.small import SMALL_STACK
-from hiirs.system.stacked import eliminate, nonzero_entries
+from hiirs.numerics.small import SMALL_STACK
+from hiirs.numerics.stacked import eliminate, nonzero_entries
 
 __all__ = ["FrequencyResponse", "frequency_response"]
 
@@ -290,7 +290,7 @@ class FrequencyResponse:
                  html.table(peaks, header=("dof", "from road", "peak |H| [m/m or rad/m]", "at [Hz]"),
                             caption="peaks" + (" (design 0)" if design else ""))]
         if len(f) > 1 and np.all(f > 0):
-            from hiirs.plotting import new_figure
+            from hiirs.output.plotting import new_figure
 
             fig = new_figure((5, 3))
             ax = fig.add_subplot()
@@ -322,9 +322,9 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
 
     Notes
     -----
-    On :data:`~hiirs.system.small.SMALL_STACK` points or more, with one displacement map
+    On :data:`~hiirs.numerics.small.SMALL_STACK` points or more, with one displacement map
     for every design (``system.long_stack_ready``), ``B`` is formed and solved with the
-    frequencies last (:mod:`hiirs.system.stacked`); otherwise, and at the frequencies that
+    frequencies last (:mod:`hiirs.numerics.stacked`); otherwise, and at the frequencies that
     elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
     """
     s = np.atleast_1d(as_s(s))
@@ -351,7 +351,7 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
 
 
 def _long_stack(system: CoupledSystem, sd: np.ndarray, sol: Reduction) -> tuple[np.ndarray, np.ndarray]:
-    """``H`` and the port pressures with the stack last (:mod:`hiirs.system.stacked`): on
+    """``H`` and the port pressures with the stack last (:mod:`hiirs.numerics.stacked`): on
     thousands of frequencies several times faster than one LAPACK call per frequency.
     The frequencies whose elimination is rejected are solved again by :func:`_short_stack`."""
     mech = system.mechanics

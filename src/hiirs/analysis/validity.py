@@ -1,0 +1,338 @@
+"""Where the linear model holds: the frequency model against the nonlinear simulation.
+
+For each road (ISO 8608 class and speed) the frequency-domain model of a configuration
+(every check valve linearised at its ``operating_pressure_drop``, the accumulators at
+their assumed mean pressures) and a time-domain simulation of the same configuration
+with the nonlinear laws (one-way valves, polytropic gas), started from the static
+operating point of the charged circuit (:mod:`hiirs.system.operating`), are put side
+by side:
+
+* ``harvested_power`` (W): the frequency model's mean electrical power
+  (:func:`hiirs.energy.road_mean_power`) against the simulated mean;
+* ``heave_acc_rms``, ``roll_acc_rms``: RMS over the configuration's analysis band, the
+  frequency model's integral of the PSD against the simulated record's band RMS
+  (:func:`hiirs.analysis.time_summary.summarize`);
+* ``pressure[<node>]`` at every accumulator node and every chamber: the frequency
+  model's assumed mean (an accumulator's ``mean_pressure``; the charge pressure
+  elsewhere) against the simulated mean.
+
+The road realisation is synthesised (seeded) over ``warmup + duration``; the first
+``warmup`` seconds are the start-up transient and are left out. The run also reports
+whether the mean pressures settled (the relative change of each accumulator's mean
+pressure between the two halves of the window), the slowest (most negative) shaft
+speed of each motor against what the valves' reverse leakage can drive backwards, and
+the cavitation time.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+
+import numpy as np
+
+from hiirs.config import build_system
+from hiirs.config.model import Config
+from hiirs.elements import element_type
+from hiirs.energy import road_mean_power
+from hiirs.errors import ConfigError
+from hiirs.road.settings import coherence_model, road_spectrum
+from hiirs.road.speed import kmh_to_ms
+from hiirs.road.wheels import synthesize_wheel_tracks
+from hiirs.analysis.road_response import road_response
+from hiirs.analysis.road_transfer import frequency_grid
+from hiirs.system.assemble import chamber_capacitances
+from hiirs.laws.options import LawOptions
+from hiirs.system.operating import charge_pressure_of, check_charge_pressure, operating_point
+from hiirs.simulation.simulate import RoadInput, simulate
+from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
+
+__all__ = ["Comparison", "ValidityCase", "ValidityTable", "validate_linear", "CLASSES", "SPEEDS_KMH"]
+
+#: the validity table's roads: ISO 8608 classes and speeds in km/h
+CLASSES = ("B", "C")
+SPEEDS_KMH = (36.0, 72.0, 108.0)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """One quantity of the frequency model against the simulation.
+
+    Parameters
+    ----------
+    name : str
+        Catalogue name (``harvested_power``, ``heave_acc_rms``, ``pressure[<node>]``).
+    unit : str
+        SI unit.
+    frequency : float
+        The frequency-domain model's value.
+    time : float
+        The simulated value.
+    """
+
+    name: str
+    unit: str
+    frequency: float
+    time: float
+
+    @property
+    def difference(self) -> float:
+        """``time − frequency``."""
+        return self.time - self.frequency
+
+    @property
+    def relative(self) -> float:
+        """``(time − frequency) / |frequency|`` (NaN for a zero reference)."""
+        return self.difference / abs(self.frequency) if self.frequency else float("nan")
+
+
+@dataclass(frozen=True)
+class ValidityCase:
+    """One road of the table.
+
+    Parameters
+    ----------
+    road_class : str
+    speed_kmh : float
+    comparisons : tuple of Comparison
+    settling : float
+        Largest relative change of an accumulator's mean pressure between the two
+        halves of the window.
+    motor_min_speed : mapping
+        Motor -> its lowest shaft speed over the run, rad/s.
+    reverse_allowance : mapping
+        Motor -> the backward speed the check valves' reverse leakage could drive at
+        most (``Σ g_r · (p_max − p_min) · ω/Q``), rad/s.
+    cavitation_time : float
+        s in the window with some node below the vapour pressure.
+    wall_time : float
+        s of the simulation.
+    n_rhs : int
+        Right-hand side evaluations.
+    """
+
+    road_class: str
+    speed_kmh: float
+    comparisons: tuple[Comparison, ...]
+    settling: float
+    motor_min_speed: Mapping[str, float]
+    reverse_allowance: Mapping[str, float]
+    cavitation_time: float
+    wall_time: float
+    n_rhs: int
+
+    def comparison(self, name: str) -> Comparison:
+        """The comparison named ``name``.
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        Comparison
+        """
+        for c in self.comparisons:
+            if c.name == name:
+                return c
+        raise KeyError(name)
+
+    @property
+    def turns_backwards(self) -> bool:
+        """Whether some motor turned backwards beyond its reverse-leakage allowance."""
+        return any(self.motor_min_speed[m] < -self.reverse_allowance[m] for m in self.motor_min_speed)
+
+
+@dataclass(frozen=True)
+class ValidityTable:
+    """The validity table (see the module docstring).
+
+    Parameters
+    ----------
+    config_name : str
+    charge_pressure : float
+        Pa.
+    duration, warmup : float
+        s of the compared window, s of start-up left out.
+    seed : int
+    rtol : float
+        The integrator's tolerance.
+    vapour_pressure : float
+        Pa.
+    cases : tuple of ValidityCase
+    """
+
+    config_name: str
+    charge_pressure: float
+    duration: float
+    warmup: float
+    seed: int
+    rtol: float
+    vapour_pressure: float
+    cases: tuple[ValidityCase, ...]
+
+    def to_dict(self) -> dict:
+        """JSON-serialisable form, units under ``units``.
+
+        Returns
+        -------
+        dict
+        """
+        units = {}
+        cases = []
+        for c in self.cases:
+            units.update({k.name: k.unit for k in c.comparisons})
+            cases.append({
+                "road_class": c.road_class, "speed_kmh": c.speed_kmh,
+                "frequency": {k.name: k.frequency for k in c.comparisons},
+                "time": {k.name: k.time for k in c.comparisons},
+                "difference": {k.name: k.difference for k in c.comparisons},
+                "relative_difference": {k.name: k.relative for k in c.comparisons},
+                "settling": c.settling, "motor_min_speed_rad_s": dict(c.motor_min_speed),
+                "reverse_allowance_rad_s": dict(c.reverse_allowance), "turns_backwards": c.turns_backwards,
+                "cavitation_time_s": c.cavitation_time, "wall_time_s": c.wall_time, "rhs_evaluations": c.n_rhs})
+        return {"config": self.config_name, "charge_pressure_pa": self.charge_pressure,
+                "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
+                "vapour_pressure_pa": self.vapour_pressure, "units": units, "cases": cases}
+
+    def table(self) -> str:
+        """The side-by-side table as plain text (one row per road and quantity).
+
+        Returns
+        -------
+        str
+        """
+        lines = [f"{'road':<10}{'quantity':<26}{'unit':<9}{'frequency':>12}{'time':>12}{'difference':>12}"
+                 f"{'rel. %':>9}"]
+        for c in self.cases:
+            road = f"{c.road_class} {c.speed_kmh:g}"
+            for k in c.comparisons:
+                lines.append(f"{road:<10}{k.name:<26}{k.unit:<9}{k.frequency:>12.5g}{k.time:>12.5g}"
+                             f"{k.difference:>12.4g}{100 * k.relative:>9.1f}")
+            speeds = ", ".join(f"{m} {v:.3g} rad/s (allowance {c.reverse_allowance[m]:.3g})"
+                               for m, v in c.motor_min_speed.items())
+            lines.append(f"{road:<10}lowest motor speed: {speeds}; mean pressures settle to "
+                         f"{100 * c.settling:.2f} %; cavitation {c.cavitation_time:.3g} s")
+        return "\n".join(lines)
+
+
+def _assumed_pressures(system, charge: float) -> dict[str, float]:
+    """Node -> the frequency model's assumed mean pressure (accumulator nodes and chambers)."""
+    out = {}
+    for sh in system.network.shunts:
+        if "mean_pressure" in {f.name for f in element_type(sh.element).fields}:
+            out[sh.node] = float(sh.element.mean_pressure)
+    for port in system.network.ports:
+        out.setdefault(port, charge)
+    return out
+
+
+def _reverse_allowance(system, sim) -> dict[str, float]:
+    """Motor -> backward speed the valves' reverse leakage can drive at most, rad/s."""
+    spread = float(sim.node_pressure.max() - sim.node_pressure.min())
+    leak = sum(float(b.element.reverse_conductance) for b in system.network.branches
+               if element_type(b.element).name == "check_valve")
+    motors = {b.name: b.element for b in system.network.branches}
+    return {m: leak * spread * float(motors[m].flow_to_speed) for m in sim.motor_names}
+
+
+def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float, *, duration: float,
+          warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float) -> ValidityCase:
+    band = cfg.analysis.band
+    speed = kmh_to_ms(speed_kmh, "--speeds")
+    spectrum = road_spectrum(cfg.road, road_class)
+    coherence = coherence_model(cfg.road)
+    power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
+    resp = road_response(system, spectrum, coherence, speed, frequency_grid(band), band=band)
+    strokes = {n: c.stroke for n, c in cfg.cylinders}
+    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
+    op = operating_point(system, charge, caps, strokes)
+    span = warmup + duration
+    tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
+                                     band=band)
+    t_eval = dt * np.arange(int(round(span / dt)) + 1)
+    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, span), t_eval, caps,
+                   options=LawOptions(linear=False, pressure=charge), rtol=rtol, atol=rtol,
+                   initial_state=op.state)
+    summ = summarize(sim, system, discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
+    comps = [Comparison("harvested_power", "W", float(power_f), float(summ.values["harvested_power"])),
+             Comparison("heave_acc_rms", "m/s**2", float(resp.heave_acc_rms), float(summ.values["heave_acc_rms"]))]
+    if system.mechanics.has_role("roll"):
+        comps.append(Comparison("roll_acc_rms", "rad/s**2", float(resp.roll_acc_rms),
+                                float(summ.values["roll_acc_rms"])))
+    assumed = _assumed_pressures(system, charge)
+    for node, p_assumed in assumed.items():
+        comps.append(Comparison(f"pressure[{node}]", "Pa", p_assumed, float(summ.mean_pressure[f"pressure[{node}]"])))
+    keep = sim.t >= warmup - 1e-9
+    half = np.count_nonzero(keep) // 2
+    settle = 0.0
+    for sh in system.network.shunts:
+        if sh.node in assumed and sh.node not in system.network.ports:
+            p = sim.node_pressure[keep, sim.node_names.index(sh.node)]
+            a, b = p[:half].mean(), p[half:].mean()
+            settle = max(settle, abs(b - a) / abs(b))
+    min_speed = {m: float(sim.motor_speed[:, k].min()) for k, m in enumerate(sim.motor_names)}
+    return ValidityCase(road_class, float(speed_kmh), tuple(comps), float(settle), MappingProxyType(min_speed),
+                        MappingProxyType(_reverse_allowance(system, sim)), float(summ.cavitation_time), sim.wall_time, sim.n_rhs)
+
+
+def validate_linear(cfg: Config, *, classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
+                    duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
+                    dt: float = 1e-3, charge_pressure: float | None = None,
+                    vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
+                    progress: Callable[[str], None] | None = None) -> ValidityTable:
+    """The frequency model against the nonlinear simulation on every road.
+
+    Parameters
+    ----------
+    cfg : Config
+        The configuration (the ``physical_hiirs`` preset for the rectifier).
+    classes : sequence of str
+        ISO 8608 classes.
+    speeds_kmh : sequence of float
+        Speeds in km/h.
+    duration : float
+        Compared window, s (> 0).
+    warmup : float
+        Start-up left out, s (>= 0).
+    seed : int
+        Seed of the road synthesis (the same realisation for every case of one class).
+    rtol : float
+        Tolerance of the integrator (relative, and absolute in state scales).
+    dt : float
+        Road sample and output step, s.
+    charge_pressure : float, optional
+        Pa; default the accumulators' common mean pressure
+        (:func:`hiirs.system.operating.charge_pressure_of`).
+    vapour_pressure : float
+        Pa absolute, for the cavitation time.
+    progress : callable, optional
+        Called with a line of text before each road.
+
+    Returns
+    -------
+    ValidityTable
+
+    Raises
+    ------
+    ConfigError
+        For a bad duration, warm-up, tolerance or charge pressure.
+    """
+    for key, value, ok, expected in (("--duration", duration, duration > 0, "a duration > 0 s"),
+                                     ("--warmup", warmup, warmup >= 0, "a start-up interval >= 0 s"),
+                                     ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)")):
+        if not (np.isfinite(value) and ok):
+            raise ConfigError(key, value, expected)
+    system = build_system(cfg)
+    charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
+    check_charge_pressure(system, charge)
+    cases = []
+    for cls in classes:
+        for v in speeds_kmh:
+            if progress is not None:
+                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated")
+            cases.append(_case(cfg, system, cls, v, charge, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
+                               dt=dt, vapour_pressure=vapour_pressure))
+    return ValidityTable(cfg.name, charge, float(duration), float(warmup), int(seed), float(rtol),
+                         float(vapour_pressure), tuple(cases))

@@ -1,0 +1,64 @@
+"""The viscous factor of a dissipative line (Eqs. 16–20): ``s q(s) = s I0(x)/I2(x)``, ``x = r sqrt(s/ν)``."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import special
+
+from hiirs.numerics.arrays import as_s
+
+__all__ = ["viscous_factor"]
+
+_SERIES_RADIUS = 4.0
+_N_SERIES = 30
+
+
+def _series_h(x2: np.ndarray) -> np.ndarray:
+    """``x² I0(x)/I2(x)`` from the power series in ``u = x²/4`` (accurate for |x| < 4)."""
+    u = x2 / 4.0
+    num = np.zeros_like(u)
+    den = np.zeros_like(u)
+    term0 = np.ones_like(u)  # u^k/(k!)^2
+    term2 = np.full_like(u, 0.5)  # u^k/(k!(k+2)!)
+    for k in range(_N_SERIES):
+        num = num + term0
+        den = den + term2
+        term0 = term0 * u / ((k + 1) ** 2)
+        term2 = term2 * u / ((k + 1) * (k + 3))
+    return 4.0 * num / den
+
+
+def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> np.ndarray:
+    """Return ``s · q(s) = s I0(x)/I2(x)`` with ``x = r sqrt(s/ν)``, in rad/s.
+
+    It tends to ``s`` for ``ν → 0`` (the lossless line) and to ``8ν/r²`` for ``s → 0``.
+
+    Parameters
+    ----------
+    s : array_like
+        Complex frequencies in rad/s, any shape.
+    radius : float or array_like
+        Inner radius r in m (an array broadcasts with ``s``: a design axis).
+    kinematic_viscosity : float or array_like
+        ν in m²/s (zero gives exactly ``s``); broadcasts like ``radius``.
+
+    Returns
+    -------
+    numpy.ndarray
+        complex128, the broadcast shape of ``s``, ``radius`` and ``kinematic_viscosity``.
+    """
+    s, r, nu = np.broadcast_arrays(as_s(s), np.asarray(radius, dtype=np.float64),
+                                   np.asarray(kinematic_viscosity, dtype=np.float64))
+    out = np.empty(s.shape, dtype=np.complex128)
+    lossless = nu == 0.0
+    out[lossless] = s[lossless]
+    scale = np.where(lossless, 1.0, nu) / r ** 2
+    x2 = s / scale  # x² = r² s / ν
+    small = (np.abs(x2) < _SERIES_RADIUS ** 2) & ~lossless
+    if np.any(small):
+        out[small] = scale[small] * _series_h(x2[small])
+    big = ~small & ~lossless
+    if np.any(big):
+        x = np.sqrt(x2[big])
+        out[big] = s[big] * special.ive(0, x) / special.ive(2, x)
+    return out

@@ -1,0 +1,1 @@
+"""Integrators: hiirs's own Radau IIA on a semilinear system, and the method names."""
