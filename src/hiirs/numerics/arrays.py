@@ -67,7 +67,18 @@ def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,
 
 
 def stack2(t11, t12, t21, t22) -> np.ndarray:
-    """Stack four broadcastable arrays into a ``(..., 2, 2)`` complex128 array."""
+    """Stack four broadcastable arrays into a ``(..., 2, 2)`` complex128 array.
+
+    Parameters
+    ----------
+    t11, t12, t21, t22 : array_like
+        The entries, broadcast together.
+
+    Returns
+    -------
+    numpy.ndarray
+        complex128, the broadcast shape ``+ (2, 2)``.
+    """
     t11, t12, t21, t22 = np.broadcast_arrays(*(np.asarray(x, dtype=np.complex128)
                                                for x in (t11, t12, t21, t22)))
     out = np.empty(t11.shape + (2, 2), dtype=np.complex128)
