@@ -54,10 +54,8 @@ def response_psd(H: ArrayLike, S: ArrayLike) -> NDArray[np.float64]:
     For a Hermitian S the form is real; the imaginary part is rounding only and
     is dropped after the check above.  Negative real parts within the same
     tolerance (cancellation, e.g. fully coherent inputs with H_i1 = -H_i2) are
-    set to 0.  Evaluated with one ``numpy.einsum`` over all frequencies
-    (no Python loop); for nfreq = 2000, nout = 5 the plain einsum measured
-    ~0.6 ms, faster than ``optimize=True`` (~1.3 ms) or a matmul
-    formulation (~0.9 ms).
+    set to 0.  Evaluated with one plain ``numpy.einsum`` over all frequencies
+    (no Python loop).
     """
     h = np.asarray(H, dtype=np.complex128)
     s = np.asarray(S, dtype=np.complex128)
