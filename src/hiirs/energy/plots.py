@@ -6,13 +6,12 @@ PNG files (matplotlib, Agg backend) written atomically, from
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 
 import numpy as np
 
 from hiirs.energy.tradeoff import TradeoffResult
-from hiirs.output.files import atomic_write_bytes
+from hiirs.output.plotting import new_figure, save_figure
 from hiirs.outputs import unit_of
 from hiirs.road.speed import ms_to_kmh
 
@@ -22,12 +21,6 @@ __all__ = ["plot_power_vs_load", "plot_power_vs_comfort"]
 _LABELS = {"load_resistance": "load resistance $R_e$ (Ω)",
            "displacement": "motor displacement $D$ (cm³/rev)",
            "accumulator_pressure_scale": "accumulator mean pressure scale (–)"}
-
-
-def _png(fig) -> bytes:
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=120)
-    return buf.getvalue()
 
 
 def _xvals(r: TradeoffResult) -> np.ndarray:
@@ -44,11 +37,7 @@ def plot_power_vs_load(result: TradeoffResult, path) -> None:
     path : str or os.PathLike
         Output file, written atomically.
     """
-    from matplotlib.figure import Figure
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = Figure(figsize=(6, 4))
-    FigureCanvasAgg(fig)
+    fig = new_figure((6, 4))
     ax = fig.add_subplot(1, 1, 1)
     x = _xvals(result)
     ax.plot(x, result.harvested, "o-", label="harvested power")
@@ -63,7 +52,7 @@ def plot_power_vs_load(result: TradeoffResult, path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
-    atomic_write_bytes(path, _png(fig))
+    save_figure(fig, path)
 
 
 def plot_power_vs_comfort(results: Sequence[TradeoffResult], path) -> None:
@@ -75,11 +64,7 @@ def plot_power_vs_comfort(results: Sequence[TradeoffResult], path) -> None:
     path : str or os.PathLike
         Output file, written atomically.
     """
-    from matplotlib.figure import Figure
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-
-    fig = Figure(figsize=(10, 4))
-    FigureCanvasAgg(fig)
+    fig = new_figure((10, 4))
     axes = [fig.add_subplot(1, 2, k + 1) for k in range(2)]
     for r in results:
         for ax, rms in zip(axes, (r.heave_acc_rms, r.roll_acc_rms)):
@@ -93,4 +78,4 @@ def plot_power_vs_comfort(results: Sequence[TradeoffResult], path) -> None:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    atomic_write_bytes(path, _png(fig))
+    save_figure(fig, path)
