@@ -118,7 +118,7 @@ class ValveState:
 def check_valve_states(sim, network, linear: bool) -> tuple[ValveState, ...]:
     """Each check valve's open state on the output samples.
 
-    A branch is a check valve when its element type is ``check_valve``; it is open
+    A branch is a check valve when its element type declares ``one_way``; it is open
     while ``Δp > cracking_pressure``. With the linear laws the pressures are deviations
     and the valve's operating pressure drop is added back.
 
@@ -135,7 +135,7 @@ def check_valve_states(sim, network, linear: bool) -> tuple[ValveState, ...]:
     """
     out = []
     for b in network.branches:
-        if element_type(b.element).name != "check_valve":
+        if not element_type(b.element).one_way:
             continue
         el = b.element
         dp = sim.node_pressure[:, network.node_index(b.inlet)] - sim.node_pressure[:, network.node_index(b.outlet)]

@@ -120,7 +120,7 @@ def parquet_frame(columns: Sequence[tuple[str, str, np.ndarray]]):
 def _chamber_and_accumulator_nodes(system) -> list[tuple[str, str]]:
     nodes = [(c.node, f"chamber {c.node}") for c in system.chambers]
     for sh in system.network.shunts:
-        if element_type(sh.element).name == "accumulator":
+        if element_type(sh.element).gas_storage:
             nodes.append((sh.node, f"accumulator {sh.name} ({sh.node})"))
     return nodes
 

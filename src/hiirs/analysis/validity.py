@@ -232,7 +232,7 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
     """Motor -> backward speed the valves' reverse leakage can drive at most, rad/s."""
     spread = float(sim.node_pressure.max() - sim.node_pressure.min())
     leak = sum(float(b.element.reverse_conductance) for b in system.network.branches
-               if element_type(b.element).name == "check_valve")
+               if element_type(b.element).one_way)
     motors = {b.name: b.element for b in system.network.branches}
     return {m: leak * spread * float(motors[m].flow_to_speed) for m in sim.motor_names}
 

@@ -206,7 +206,7 @@ def run(args) -> int:
     options = LawOptions(linear=args.linear, pressure=charge)
     n_states = assemble(system, caps, options).z0.size
     net = system.network
-    motors = sum(element_type(b.element).name == "motor" for b in net.branches)
+    motors = sum(element_type(b.element).harvests for b in net.branches)
     n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
               + len(net.branches) + len(net.shunts) + 2 * motors)
     csv_bytes = (n + 1) * n_cols * CELL_CHARS

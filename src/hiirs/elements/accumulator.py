@@ -54,7 +54,7 @@ class Accumulator:
          Field("mean_pressure", "Pa", "positive", "mean working pressure P̄ (Eq. 22)", True),
          Field("polytropic_index", "dimensionless", "positive", "polytropic index γ", False),
          Field("valve_resistance", "Pa*s/m**3", "nonnegative", "linear resistance of its valve", False)),
-        "accumulator_valves", False, False)
+        "accumulator_valves", False, False, gas_storage=True)
 
     precharge_pressure: float
     precharge_volume: float

@@ -91,6 +91,21 @@ class ElementType:
         Whether the constructor takes the circuit's :class:`~hiirs.elements.Fluid`.
     frequency_independent : bool
         Whether its matrix is the same at every ``s`` (evaluated once by the engine).
+    one_way : bool
+        A valve that conducts forward above its ``cracking_pressure`` and backward only
+        through its ``reverse_conductance`` (the element has both and an
+        ``operating_pressure_drop``): the time-domain summary counts its opening, the
+        linear-validity check its reverse leakage.
+    gas_storage : bool
+        Stores oil against a gas charge (the element has ``precharge_pressure``,
+        ``precharge_volume`` and an operating-point ``mean_pressure``): its node's
+        pressure is traced beside the chambers', and its ``mean_pressure`` is the
+        circuit's charge, not a design variable, under the statistical linearisation.
+    harvests : bool
+        Converts hydraulic power into electrical power at a load (the element has
+        ``flow_to_speed``, ``speed_to_current`` and ``load_resistance``): its speed and
+        electrical power are output columns, the electrical power of its mean flow is
+        counted by the statistical linearisation.
     """
 
     name: str
@@ -99,6 +114,9 @@ class ElementType:
     energy_category: str
     uses_fluid: bool
     frequency_independent: bool
+    one_way: bool = False
+    gas_storage: bool = False
+    harvests: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in ("series", "shunt"):

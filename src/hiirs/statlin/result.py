@@ -208,7 +208,7 @@ class FixedPoint:
         net = self.system.network
         p = self.solution.pressure
         for b in net.branches:
-            if element_type(b.element).name != "motor":
+            if not element_type(b.element).harvests:
                 continue
             q = _branch_dc_flow(b.element, p[net.node_index(b.inlet)], p[net.node_index(b.outlet)])
             flows[b.name] = q

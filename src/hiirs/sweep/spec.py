@@ -321,7 +321,7 @@ def _check_statistical(config: Config, names, parameters) -> None:
             raise ConfigError(f"metrics.names.{j}", m, "a road metric with metrics.linearisation = 'statistical' "
                               "(the modes are those of the linear model: sweep them with linearisation 'linear')")
     supported_charge(config)
-    accumulators = {name for name, el in config.components if element_type(el).name == "accumulator"}
+    accumulators = {name for name, el in config.components if element_type(el).gas_storage}
     for k, p in enumerate(parameters):
         parts = p.key.split(".")
         if len(parts) == 3 and parts[0] == "components" and parts[1] in accumulators and parts[2] == "mean_pressure":
