@@ -25,7 +25,7 @@ from hiirs.system.coupled import CoupledSystem
 __all__ = ["PowerResult", "mean_power", "road_mean_power"]
 
 #: Categories listed in :attr:`PowerResult.categories` even when nothing dissipates there.
-_ALWAYS_LISTED = ("pipelines", "valves", "leakage", "accumulator_valves")
+_ALWAYS_LISTED = tuple(c for c in ENERGY_CATEGORIES if c not in (MOTOR_CATEGORY, "compliances"))
 
 
 def _scalar(v):

@@ -196,18 +196,24 @@ class PowerSpectra:
 
         xr = require("xarray", "PowerSpectra.to_xarray()")
         design = ("design",) if self.design_shape else ()
-        spec = {"road_input": ("road", "W/Hz"), "tyre_damping": ("road", "W/Hz"),
-                "suspension_damping": (None, "W/Hz"), "hydraulic_input": ("port", "W/Hz"),
-                "branch": ("branch", "W/Hz"), "shunt": ("shunt", "W/Hz"), "harvested": ("motor", "W/Hz"),
-                "internal": ("motor", "W/Hz"), "motor_loss": ("motor", "W/Hz"),
-                "current_psd": ("motor", "A^2/Hz"), "flow_psd": ("motor", "(m^3/s)^2/Hz")}
+        # each axis is named by the names that label it (``motor_names`` -> ``motor``)
+        spec = {"road_input": ("road_names", "W/Hz"), "tyre_damping": ("road_names", "W/Hz"),
+                "suspension_damping": (None, "W/Hz"), "hydraulic_input": ("port_names", "W/Hz"),
+                "branch": ("branch_names", "W/Hz"), "shunt": ("shunt_names", "W/Hz"),
+                "harvested": ("motor_names", "W/Hz"), "internal": ("motor_names", "W/Hz"),
+                "motor_loss": ("motor_names", "W/Hz"), "current_psd": ("motor_names", "A^2/Hz"),
+                "flow_psd": ("motor_names", "(m^3/s)^2/Hz")}
         data = {f"{name}_density" if name in ("branch", "shunt") else name:
-                (("frequency",) + design + ((axis,) if axis else ()), np.asarray(getattr(self, name)),
-                 {"units": unit}) for name, (axis, unit) in spec.items()}
-        coords = {"frequency": ("frequency", self.f, {"units": "Hz"}), "road": list(self.road_names),
-                  "port": list(self.port_names), "branch": list(self.branch_names),
-                  "shunt": list(self.shunt_names), "motor": list(self.motor_names)}
+                (("frequency",) + design + ((_axis(names),) if names else ()), np.asarray(getattr(self, name)),
+                 {"units": unit}) for name, (names, unit) in spec.items()}
+        coords = {"frequency": ("frequency", self.f, {"units": "Hz"})}
+        coords.update({_axis(n): list(getattr(self, n)) for n in dict.fromkeys(n for n, _ in spec.values() if n)})
         return xr.Dataset(data, coords=coords)
+
+
+def _axis(names: str) -> str:
+    """The xarray dimension labelled by the attribute ``names`` (``"road_names"`` -> ``"road"``)."""
+    return names.removesuffix("_names")
 
 
 def _mechanical_densities(mech: MechanicalModel, s: np.ndarray, hy: np.ndarray, psd: np.ndarray):

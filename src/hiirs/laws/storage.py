@@ -270,7 +270,7 @@ class GasAccumulatorLaw:
         return self.gas_work(v) - reference * (v - self.x0[0])
 
 
-def accumulator_law(element: object, linear: bool, pressure: float | None, name: str = "accumulator"):
+def accumulator_law(element: object, linear: bool, pressure: float | None, name: str = ""):
     """The accumulator's law: linearised about its mean pressure, or the polytropic gas law.
 
     Parameters
@@ -282,7 +282,7 @@ def accumulator_law(element: object, linear: bool, pressure: float | None, name:
     pressure : float or None
         Operating pressure of the nonlinear law (``None``: the element's ``mean_pressure``).
     name : str
-        Element name for messages.
+        Element name for messages (default: its type's name).
 
     Returns
     -------
@@ -295,6 +295,7 @@ def accumulator_law(element: object, linear: bool, pressure: float | None, name:
         operating pressure below the pre-charge (the accumulator would be empty).
     """
     _scalar(element)
+    name = name or type(element).TYPE.name
     if not element.valve_resistance > 0:
         raise ModelError(f"accumulator {name!r}: the time-domain law needs a valve resistance > 0")
     p_bar = float(element.mean_pressure if (linear or pressure is None) else pressure)
@@ -311,7 +312,7 @@ def accumulator_law(element: object, linear: bool, pressure: float | None, name:
                      category=type(element).TYPE.energy_category, storage=[[1.0 / c]], storage_category="gas")
 
 
-def compliance_law(element: object, linear: bool, pressure: float | None, name: str = "compliance") -> LinearLaw:
+def compliance_law(element: object, linear: bool, pressure: float | None, name: str = "") -> LinearLaw:
     """A capacitance ``V/β`` at the node.
 
     Parameters

@@ -119,7 +119,7 @@ class CheckValveLaw:
     @property
     def batch_key(self) -> tuple:
         """Laws with equal keys are evaluated together (:meth:`batched`)."""
-        return ("check_valve", self.valve.law)
+        return (type(self).__name__, self.valve.law)
 
     @staticmethod
     def batched(laws: tuple) -> CheckValveBatch:

@@ -13,14 +13,16 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs.elements.declaration import ENERGY_CATEGORIES
 from hiirs.errors import ModelError
 
 __all__ = ["EnergyRecord", "TimeEnergyBalance", "DISSIPATION_ORDER", "STORAGE_CATEGORIES"]
 
 #: dissipation categories in the order of :attr:`hiirs.energy.PowerResult.categories`
-DISSIPATION_ORDER = ("tyre_damping", "suspension_damping", "pipelines", "valves", "leakage",
-                     "accumulator_valves", "compliances", "motor_losses", "internal_resistance",
-                     "load_resistance")
+#: (the elements' categories but the motors' hydraulic losses, which are split into three)
+DISSIPATION_ORDER = ("tyre_damping", "suspension_damping",
+                     *(c for c in ENERGY_CATEGORIES if c != "motor_hydraulic"),
+                     "motor_losses", "internal_resistance", "load_resistance")
 #: what is stored
 STORAGE_CATEGORIES = ("kinetic", "springs", "tyres", "oil", "gas", "lines", "motor_shaft")
 

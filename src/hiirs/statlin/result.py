@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 from types import MappingProxyType
 
 import numpy as np
@@ -37,11 +37,11 @@ class ValveState:
     """
 
     name: str
-    mean_pressure_drop: float
-    sigma: float
-    mean_flow: float
-    conductance: float
-    open_fraction: float
+    mean_pressure_drop: float = field(metadata={"unit": "Pa"})
+    sigma: float = field(metadata={"unit": "Pa"})
+    mean_flow: float = field(metadata={"unit": "m**3/s"})
+    conductance: float = field(metadata={"unit": "m**3/(s*Pa)"})
+    open_fraction: float = field(metadata={"unit": "1"})
 
 
 @dataclass(frozen=True)
@@ -63,10 +63,15 @@ class AccumulatorState:
     """
 
     name: str
-    mean_pressure: float
-    sigma: float
-    compliance: float
-    mean_oil_volume: float
+    mean_pressure: float = field(metadata={"unit": "Pa"})
+    sigma: float = field(metadata={"unit": "Pa"})
+    compliance: float = field(metadata={"unit": "m**3/Pa"})
+    mean_oil_volume: float = field(metadata={"unit": "m**3"})
+
+
+#: the units of the fields of :class:`ValveState` and :class:`AccumulatorState`
+_FIELD_UNITS = {f.name: f.metadata["unit"] for cls in (ValveState, AccumulatorState) for f in fields(cls)
+                if "unit" in f.metadata}
 
 
 @dataclass(frozen=True, eq=False)
@@ -148,8 +153,7 @@ class StatLinResult:
             "accumulators": [dict(a.__dict__) for a in self.accumulators],
             "units": {"harvested_power": "W", "heave_acc_rms": "m/s**2", "roll_acc_rms": "rad/s**2",
                       "mean_pressure": "Pa", "motor_mean_flow": "m**3/s", "mean_pressure_drop": "Pa",
-                      "sigma": "Pa", "mean_flow": "m**3/s", "conductance": "m**3/(s*Pa)",
-                      "compliance": "m**3/Pa", "mean_oil_volume": "m**3", "open_fraction": "1"},
+                      **_FIELD_UNITS},
         }
 
 

@@ -27,7 +27,7 @@ import numpy as np
 
 from hiirs.config import Config
 from hiirs.config.schema import FIELDS
-from hiirs.elements import element_type
+from hiirs.elements import Leakage, element_type
 from hiirs.errors import ConfigError
 from hiirs.config.vehicle import strut_names, vehicle_mechanics
 from hiirs.mechanics import Vehicle, half_car_model, vehicle_model
@@ -114,7 +114,7 @@ def leakage_branch(config: Config, cylinder: str) -> int:
     ports = {ch.node for ch in config.chambers if ch.cylinder == cylinder}
     name = leakage_branch_name(cylinder)
     found = [k for k, b in enumerate(config.network.branches)
-             if b.name == name and element_type(b.element).energy_category == "leakage"
+             if b.name == name and element_type(b.element).energy_category == Leakage.TYPE.energy_category
              and {b.inlet, b.outlet} == ports]
     if len(found) != 1:
         raise ConfigError(f"cylinders.{cylinder}.leakage_resistance", cylinder,
