@@ -14,7 +14,8 @@ Every method accepts any complex ``s`` (not only ``jω``) of any shape.
 Each element class declares what it is once, in its ``TYPE`` attribute
 (:class:`~hiirs.elements.declaration.ElementType`: fields with units and bounds, series
 or shunt, energy category); :data:`ELEMENT_TYPES` maps every configuration type name to
-its class. Analyses ask the element (``TYPE``, ``singular_points``), never switch on its
+its class. Analyses ask the element (``TYPE``, ``singular_points``, ``time_domain_law``,
+``statistical_equivalent``), never switch on its
 class.
 """
 
@@ -25,7 +26,7 @@ from hiirs.elements.fluid import Fluid
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
 from hiirs.elements.declaration import ElementType, Field, SingularPoint
-from hiirs.elements.registry import ELEMENT_TYPES, LAWS, element_type, time_domain_law
+from hiirs.elements.registry import ELEMENT_TYPES, LAWS, element_type, statistical_equivalent, time_domain_law
 from hiirs.elements.resistance import Leakage, Resistance
 
 __all__ = [
@@ -47,4 +48,5 @@ __all__ = [
     "ShuntElement",
     "shunt_transfer",
     "time_domain_law",
+    "statistical_equivalent",
 ]

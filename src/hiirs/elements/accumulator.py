@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
-
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -11,10 +11,11 @@ import numpy as np
 
 from hiirs.elements import ball
 from hiirs.numerics.arrays import as_s
-from hiirs.elements.base import law_options
+from hiirs.elements.base import law_options, linear_equivalent
 from hiirs.elements.declaration import (ElementType, Field, SingularPoint, no_singular_points,
                                         validate_fields)
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, ModelError
+from hiirs.laws.equivalent import GasEquivalent
 from hiirs.laws.storage import accumulator_law, compliance_law
 
 __all__ = ["Accumulator", "Compliance"]
@@ -133,6 +134,37 @@ class Accumulator:
         opts = law_options(options)
         return accumulator_law(self, opts.linear, opts.pressure, name or self.TYPE.name)
 
+    def statistical_equivalent(self) -> GasEquivalent:
+        """Its polytropic gas under a Gaussian pressure, for the statistical linearisation.
+
+        Returns
+        -------
+        hiirs.laws.equivalent.GasEquivalent
+            The charge, γ, the valve and the capacitance, and the accumulator of a given
+            compliance (its ``mean_pressure`` moved to ``√(p_p V_p/(γ C))``).
+        """
+        return GasEquivalent(self, self.precharge_pressure, self.precharge_volume, self.polytropic_index,
+                             self.valve_resistance, self.capacitance, self._of_compliance)
+
+    def _of_compliance(self, compliance: float, name: str = "") -> Accumulator:
+        """The accumulator whose linear capacitance ``p_p V_p/(γ P̄²)`` is ``compliance``.
+
+        Raises
+        ------
+        ModelError
+            When that needs ``P̄`` below the pre-charge: a compliance larger than the gas at
+            its full pre-charge volume has, i.e. the accumulator emptied of oil, which the
+            polytropic law of a Gaussian gas pressure does not represent.
+        """
+        p_eff = math.sqrt(float(self.precharge_pressure * self.precharge_volume)
+                          / (float(self.polytropic_index) * float(compliance)))
+        try:
+            return dataclasses.replace(self, mean_pressure=p_eff)
+        except ConfigError:
+            raise ModelError(f"accumulator {name!r}: equivalent compliance {float(compliance):.4g} m^3/Pa exceeds "
+                             f"that of its gas at the pre-charge {float(self.precharge_pressure):.6g} Pa (the "
+                             "accumulator runs empty of oil; the Gaussian gas model does not hold)") from None
+
     def ball_admittance(self, s):
         """The admittance ``s C / (1 + s R C)`` on a complex ball (rigorous enclosure).
 
@@ -181,6 +213,8 @@ class Compliance:
 
     #: the matrix is entire in ``s``: no singular points
     singular_points = no_singular_points
+    #: a linear law: its own statistical equivalent
+    statistical_equivalent = linear_equivalent
 
     def admittance(self, s: np.ndarray) -> np.ndarray:
         """Shunt admittance ``s V / β`` in m³/(Pa·s), shape ``s.shape``.

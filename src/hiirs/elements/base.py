@@ -6,10 +6,12 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from hiirs.laws.equivalent import LinearEquivalent
 from hiirs.laws.options import LawOptions
 from hiirs.numerics.arrays import as_s, stack2
 
-__all__ = ["SeriesElement", "ShuntElement", "shunt_transfer", "resistance_transfer", "law_options"]
+__all__ = ["SeriesElement", "ShuntElement", "shunt_transfer", "resistance_transfer", "law_options",
+           "linear_equivalent"]
 
 
 @runtime_checkable
@@ -97,3 +99,21 @@ def law_options(options: object = None) -> object:
     hiirs.laws.LawOptions
     """
     return LawOptions() if options is None else options
+
+
+def linear_equivalent(element: object) -> LinearEquivalent:
+    """The ``statistical_equivalent`` of a linear element: itself.
+
+    Assign it as the method of a linear element type
+    (``statistical_equivalent = linear_equivalent``).
+
+    Parameters
+    ----------
+    element : object
+        The element.
+
+    Returns
+    -------
+    hiirs.laws.equivalent.LinearEquivalent
+    """
+    return LinearEquivalent(element)

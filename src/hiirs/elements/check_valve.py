@@ -24,6 +24,8 @@ law) gives ``g = 1/R + g_r``.
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -33,6 +35,7 @@ from hiirs.elements.base import law_options, resistance_transfer
 from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
+from hiirs.laws.equivalent import OneWayEquivalent
 from hiirs.laws.valves import check_valve_law
 
 __all__ = ["CheckValve"]
@@ -201,3 +204,32 @@ class CheckValve:
             Shape ``s.shape + (2, 2)``, complex128.
         """
         return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+
+    def statistical_equivalent(self) -> OneWayEquivalent:
+        """Its one-way law under a Gaussian input, for the statistical linearisation.
+
+        Returns
+        -------
+        hiirs.laws.equivalent.OneWayEquivalent
+            The regularised law (:meth:`flow`, :meth:`conductance`), the open valve's
+            resistance seen by a Gaussian flow (``R`` for the linear law,
+            ``ρ/(C_d A)² σ √(2/π)`` for the orifice law) and the linear-law valve of a
+            given small-signal conductance at ``Δp̄``.
+        """
+        return OneWayEquivalent(self, self.flow, self.conductance, self.cracking_pressure, self.regularisation,
+                                self.reverse_conductance, self.conductance(self.operating_pressure_drop),
+                                self._open_resistance, self._linear_valve)
+
+    def _open_resistance(self, sigma: float) -> float:
+        """``E[h'(|q|)]`` of the open valve for a Gaussian flow of standard deviation ``sigma`` (m³/s)."""
+        if self.law == "linear":
+            return float(self.resistance)
+        k = float(self.discharge_coefficient * self.orifice_area)
+        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
+
+    def _linear_valve(self, conductance: float) -> CheckValve:
+        """A linear-law valve whose small-signal conductance at its operating point is ``conductance``."""
+        unit = dataclasses.replace(self, law="linear", resistance=1.0)
+        opened = float(unit.conductance(self.operating_pressure_drop)) - float(self.reverse_conductance)
+        extra = max(float(conductance) - float(self.reverse_conductance), 1e-300)
+        return dataclasses.replace(unit, resistance=opened / extra)

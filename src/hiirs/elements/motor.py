@@ -10,7 +10,7 @@ import numpy as np
 
 from hiirs.elements import ball
 from hiirs.numerics.arrays import stack2, as_s
-from hiirs.elements.base import law_options
+from hiirs.elements.base import law_options, linear_equivalent
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.errors import ConfigError
 from hiirs.laws.motor import motor_law
@@ -108,6 +108,9 @@ class MotorGenerator:
             return ()
         z0 = -self.torque_constant * self.speed_to_current / self.inertia
         return (SingularPoint(float(z0), "motor impedance zero", ""),) if s_min <= z0 < 0 else ()
+
+    #: a linear law: its own statistical equivalent
+    statistical_equivalent = linear_equivalent
 
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """Shaft speed as the state, ``J ω̇ = η_m Δp D/(2π) − k_t I`` (linear: the same law either way).

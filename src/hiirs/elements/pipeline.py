@@ -35,7 +35,7 @@ from scipy import special
 
 from hiirs.elements import ball
 from hiirs.numerics.arrays import stack2, as_s
-from hiirs.elements.base import law_options
+from hiirs.elements.base import law_options, linear_equivalent
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
@@ -152,6 +152,9 @@ class Pipeline:
                       for x in bessel_zero_points(2, nu, r, s_min))
                 + tuple(SingularPoint(float(x), "pipeline impedance zero", "")
                         for x in bessel_zero_points(0, nu, r, s_min)))
+
+    #: a linear law: its own statistical equivalent
+    statistical_equivalent = linear_equivalent
 
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """The π-section line with frequency-dependent friction (``options.line`` its settings).

@@ -8,7 +8,7 @@ from typing import ClassVar
 import numpy as np
 
 from hiirs.elements import ball
-from hiirs.elements.base import law_options, resistance_transfer
+from hiirs.elements.base import law_options, linear_equivalent, resistance_transfer
 from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
                                         validate_fields)
 from hiirs.laws.valves import resistance_law
@@ -41,6 +41,8 @@ class Resistance:
 
     #: the matrix is entire in ``s``: no singular points
     singular_points = no_singular_points
+    #: a linear law: its own statistical equivalent
+    statistical_equivalent = linear_equivalent
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
         """Transfer matrix ``[[1, -R], [0, 1]]``.

@@ -24,7 +24,7 @@ import numpy as np
 from hiirs.analysis.road_response import road_response
 from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.config import build_system
-from hiirs.elements import Compliance
+from hiirs.elements import Compliance, statistical_equivalent
 from hiirs.energy import road_mean_power
 from hiirs.energy.band import log_grid
 from hiirs.errors import ConfigError, ModelError
@@ -51,31 +51,14 @@ LEG_LAWS = ("relay", "stick-slip")
 
 
 def _equivalent_valve(valve, conductance: float):
-    """A linear-law valve whose small-signal conductance at its operating point is ``conductance``."""
-    unit = dataclasses.replace(valve, law="linear", resistance=1.0)
-    opened = float(unit.conductance(valve.operating_pressure_drop)) - float(valve.reverse_conductance)
-    extra = max(float(conductance) - float(valve.reverse_conductance), 1e-300)
-    return dataclasses.replace(unit, resistance=opened / extra)
+    """The linear element of small-signal conductance ``conductance`` its one-way valve's class declares."""
+    return statistical_equivalent(valve).linear(conductance)
 
 
 def _equivalent_accumulator(acc, compliance: float, name: str):
-    """An accumulator whose linear capacitance ``p_p V_p/(γ P̄²)`` is ``compliance``.
-
-    Raises
-    ------
-    ModelError
-        When that needs ``P̄`` below the pre-charge: a compliance larger than the gas at
-        its full pre-charge volume has, i.e. the accumulator emptied of oil, which the
-        polytropic law of a Gaussian gas pressure does not represent.
-    """
-    p_eff = math.sqrt(float(acc.precharge_pressure * acc.precharge_volume)
-                      / (float(acc.polytropic_index) * float(compliance)))
-    try:
-        return dataclasses.replace(acc, mean_pressure=p_eff)
-    except ConfigError:
-        raise ModelError(f"accumulator {name!r}: equivalent compliance {float(compliance):.4g} m^3/Pa exceeds "
-                         f"that of its gas at the pre-charge {float(acc.precharge_pressure):.6g} Pa (the "
-                         "accumulator runs empty of oil; the Gaussian gas model does not hold)") from None
+    """The linear element of compliance ``compliance`` its gas store's class declares (a
+    :class:`~hiirs.errors.ModelError` where the Gaussian gas model does not reach it)."""
+    return statistical_equivalent(acc).linear(compliance, name)
 
 
 def chamber_shunts(system: CoupledSystem, strokes, bulk_modulus: float) -> tuple[Shunt, ...]:
@@ -139,7 +122,7 @@ def _sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, .
     cols = [h[:, i, :] - h[:, o, :] for (_, _, i, o) in circuit.valves]
     shunts = {sh.name: sh.element for sh in system.network.shunts}
     for name, _, k in circuit.accumulators:
-        acc = shunts[name]
+        acc = statistical_equivalent(shunts[name])
         cols.append(h[:, k, :] / (1.0 + s[:, None] * float(acc.valve_resistance) * float(acc.capacitance)))
     for _, a, b in circuit.legs:
         cols.append(resp.flow(circuit.valves[a][0]) - resp.flow(circuit.valves[b][0]))

@@ -41,16 +41,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.elements import element_type
+from hiirs.elements import statistical_equivalent
 from hiirs.errors import ModelError
 from hiirs.network.plan import admittance_parameters
 from hiirs.statlin.equivalent import Equivalent, gas_equivalent, leg_equivalent, valve_equivalent
 
-__all__ = ["MeanCircuit", "MeanSolution", "mean_circuit", "solve_mean", "NONLINEAR_SERIES", "NONLINEAR_SHUNTS"]
+__all__ = ["MeanCircuit", "MeanSolution", "mean_circuit", "solve_mean"]
 
-#: element types whose mean flow is nonlinear (the others' laws are linear)
-NONLINEAR_SERIES = ("check_valve",)
-NONLINEAR_SHUNTS = ("accumulator",)
 _OMEGA0 = 1e-3
 
 
@@ -115,13 +112,15 @@ class MeanCircuit:
 
         Parameters
         ----------
-        accumulator : hiirs.elements.Accumulator
+        accumulator : object
+            A gas-storage element (its statistical equivalent a
+            :class:`~hiirs.laws.equivalent.GasEquivalent`).
 
         Returns
         -------
         float
         """
-        return float(accumulator.precharge_pressure * accumulator.precharge_volume / self.charge_pressure)
+        return statistical_equivalent(accumulator).charged_volume(self.charge_pressure)
 
 
 @dataclass(frozen=True, eq=False)
@@ -206,7 +205,7 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
     valves, accs = [], []
     for b in net.branches:
         i, o = net.node_index(b.inlet), net.node_index(b.outlet)
-        if element_type(b.element).name in NONLINEAR_SERIES:
+        if statistical_equivalent(b.element).nonlinear:     # a one-way valve
             valves.append((b.name, b.element, i, o))
             continue
         y = np.array([complex(np.asarray(v).ravel()[0]) for v in admittance_parameters(b.element.transfer(s0))])
@@ -216,7 +215,7 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
         c[o, o] += 0.5 * stored
     for sh in net.shunts:
         k = net.node_index(sh.node)
-        if element_type(sh.element).name in NONLINEAR_SHUNTS:
+        if statistical_equivalent(sh.element).nonlinear:    # a gas store
             accs.append((sh.name, sh.element, k))
             continue
         y = complex(np.asarray(sh.element.admittance(s0)).ravel()[0])
@@ -229,7 +228,7 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
         c[k, k] += float(cap)
     valves = tuple(valves)
     legs = _legs(valves, n) if bridge_legs else ()
-    reach = [_trapped(g, node, float(valves[a][1].conductance(valves[a][1].operating_pressure_drop)))
+    reach = [_trapped(g, node, float(statistical_equivalent(valves[a][1]).operating_conductance))
              for node, a, _ in legs]
     oil = np.diag(c)
     trapped = tuple(float(sum(oil[k] for k in seen)) for seen in reach)
