@@ -14,7 +14,7 @@ the cylinder names by :func:`chamber_ports`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator, Mapping
 
 from hiirs.elements import ELEMENT_TYPES
 from hiirs.elements.declaration import Field as ElementField
@@ -66,11 +66,26 @@ FIELDS: dict[str, dict[str, Field]] = {
     },
 }
 
+class _ComponentTypes(Mapping):
+    """Component type -> its fields, read from :data:`~hiirs.elements.ELEMENT_TYPES` at each use."""
+
+    def __getitem__(self, name: str) -> dict[str, Field]:
+        return _spec(ELEMENT_TYPES[name].TYPE.fields)
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(list(ELEMENT_TYPES))
+
+    def __len__(self) -> int:
+        return len(ELEMENT_TYPES)
+
+    def __repr__(self) -> str:
+        return f"COMPONENT_TYPES({sorted(self)})"
+
+
 #: component type -> its fields, from the element declarations (every element type,
-#: series or shunt, may be a component)
-COMPONENT_TYPES: dict[str, dict[str, Field]] = {
-    name: _spec(cls.TYPE.fields) for name, cls in ELEMENT_TYPES.items()
-}
+#: series or shunt, may be a component; a live view: a type added to ``ELEMENT_TYPES``
+#: is a component type)
+COMPONENT_TYPES: Mapping[str, dict[str, Field]] = _ComponentTypes()
 
 #: ``[vehicle.<name>]`` wheel stations and ``[cylinders.<name>]`` cylinders: the half car's struts
 WHEEL_NAMES: tuple[str, ...] = HALF_CAR_STRUTS
