@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
@@ -50,6 +51,36 @@ def test_no_name_prefix_recognition_and_one_speed_conversion():
     assert not offenders, "\n".join(offenders)
 
 
+#: ``element_type(x).name ==`` / ``!=`` / ``in``, or the same on a class's ``TYPE``: a switch on a type name
+TYPE_NAME_TEST = re.compile(r"""(element_type\((?:[^()]|\([^()]*\))*\)|\.TYPE)\.name\s*(==|!=|not\s+in\b|in\b)""")
+
+
+def _type_name_literals(source: str, names) -> list[tuple[int, str]]:
+    """(line, value) of every string constant equal to one of ``names``; docstrings and other bare
+    string statements (prose) are not code."""
+    tree = ast.parse(source)
+    prose = {id(node.value) for node in ast.walk(tree)
+             if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)}
+    return sorted((node.lineno, node.value) for node in ast.walk(tree)
+                  if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names
+                  and id(node) not in prose)
+
+
+@pytest.mark.parametrize("path", [p for p in MODULES if SRC / "elements" not in p.parents],
+                         ids=lambda p: str(p.relative_to(SRC)))
+def test_element_types_are_not_named_outside_their_classes(path):
+    """Outside ``elements/`` no code names an element type or compares a type's name: an analysis asks
+    the element's declaration (``TYPE`` capabilities, ``time_domain_law``, ``statistical_equivalent``),
+    and the configuration maps a file's ``type = "..."`` through ``ELEMENT_TYPES``."""
+    from hiirs.elements import ELEMENT_TYPES
+
+    source = path.read_text("utf-8")
+    found = _type_name_literals(source, set(ELEMENT_TYPES))
+    assert not found, f"{path.relative_to(SRC)} names element types {found}: ask the element's declaration"
+    tests = [m.group(0) for m in TYPE_NAME_TEST.finditer(_code(path))]
+    assert not tests, f"{path.relative_to(SRC)} switches on a type name {tests}: ask the element's declaration"
+
+
 def test_the_checks_can_fail(tmp_path):
     bad = tmp_path / "m.py"
     bad.write_text('"""doc "y_b" is fine here."""\nx = "theta"  # and "left" here\nv = d / 3.6\n'
@@ -57,6 +88,22 @@ def test_the_checks_can_fail(tmp_path):
     code = _code(bad)
     assert {m.group(0) for m in HALF_CAR_LITERALS.finditer(code)} == {'"theta"'}
     assert re.search(r"/\s*3\.6\b", code)
+
+
+def test_the_element_type_checks_can_fail(tmp_path):
+    """A planted type switch is found; prose, comments and labels that merely contain a name are not."""
+    bad = tmp_path / "m.py"
+    bad.write_text('"""The "accumulator" in a docstring is prose."""\n'
+                   'def f(b, net):\n'
+                   '    """So is "motor" here."""\n'
+                   '    label = f"accumulator {b.name}"  # a "check_valve" in a comment\n'
+                   '    if element_type(b.element).name == "check_valve":\n'
+                   '        return label\n'
+                   '    return [x for x in net.shunts if type(x).TYPE.name != kind]\n', "utf-8")
+    assert _type_name_literals(bad.read_text("utf-8"), {"accumulator", "motor", "check_valve"}) == \
+        [(5, "check_valve")]
+    found = [m.group(2) for m in TYPE_NAME_TEST.finditer(_code(bad))]
+    assert found == ["==", "!="]
 
 
 def test_the_docs_table_of_element_types_is_the_declarations():
