@@ -124,7 +124,18 @@ class OneWayEquivalent:
                               trapped_compliance=trapped_compliance, stick=stick)
 
     def linear(self, conductance: float) -> object:
-        """The linear element of small-signal conductance ``conductance`` (m³/(s·Pa))."""
+        """The linear element that stands for the valve in the fluctuation problem.
+
+        Parameters
+        ----------
+        conductance : float
+            Its small-signal conductance, m³/(s·Pa).
+
+        Returns
+        -------
+        object
+            An element of the valve's type.
+        """
         return self.linearised(conductance)
 
 
@@ -159,7 +170,18 @@ class GasEquivalent:
     nonlinear: ClassVar[bool] = True
 
     def charged_volume(self, charge_pressure: float) -> float:
-        """Gas volume when filled isothermally to ``charge_pressure`` (Pa), m³."""
+        """Gas volume when filled isothermally to the charge.
+
+        Parameters
+        ----------
+        charge_pressure : float
+            Pa.
+
+        Returns
+        -------
+        float
+            ``p_p V_p / p̄``, m³.
+        """
         return float(self.precharge_pressure * self.precharge_volume / charge_pressure)
 
     def mean(self, mu: float, sigma: float, charge_pressure: float, name: str = "") -> Equivalent:
@@ -184,5 +206,23 @@ class GasEquivalent:
                               polytropic_index=float(self.polytropic_index), name=name)
 
     def linear(self, compliance: float, name: str = "") -> object:
-        """The linear element of compliance ``compliance`` (m³/Pa)."""
+        """The linear element that stands for the store in the fluctuation problem.
+
+        Parameters
+        ----------
+        compliance : float
+            Its compliance, m³/Pa.
+        name : str
+            For messages.
+
+        Returns
+        -------
+        object
+            An element of the store's type.
+
+        Raises
+        ------
+        hiirs.errors.ModelError
+            Where the gas model does not reach that compliance.
+        """
         return self.linearised(compliance, name)
