@@ -21,7 +21,6 @@ import numpy as np
 from hiirs.elements import element_type
 from hiirs.elements.motor import MotorGenerator
 from hiirs.energy.band import readonly
-from hiirs.energy.power import MOTOR_CATEGORY
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import FrequencyResponse
@@ -32,8 +31,7 @@ __all__ = ["MotorResponse", "motor_branches", "motor_response"]
 def motor_branches(system: CoupledSystem) -> tuple[tuple[str, MotorGenerator], ...]:
     """Names and elements of every motor-generator branch, in network order.
 
-    A motor is a branch whose element type declares the energy category
-    ``"motor_hydraulic"``.
+    A motor is a branch whose element type declares ``harvests``.
 
     Parameters
     ----------
@@ -47,7 +45,7 @@ def motor_branches(system: CoupledSystem) -> tuple[tuple[str, MotorGenerator], .
     if system.network is None:
         return ()
     return tuple((b.name, b.element) for b in system.network.branches
-                 if element_type(b.element).energy_category == MOTOR_CATEGORY)
+                 if element_type(b.element).harvests)
 
 
 @dataclass(frozen=True, eq=False)

@@ -113,7 +113,7 @@ def tyre_stations(mech: MechanicalModel) -> tuple[tuple[int, int, object, object
 
 
 def _is_motor(element) -> bool:
-    return element_type(element).energy_category == MOTOR_CATEGORY
+    return element_type(element).harvests
 
 
 @dataclass(frozen=True, eq=False)
