@@ -23,8 +23,8 @@ and every mean power below is such an integral of a *power density* (W/Hz):
   absorbed hydraulic power less both (volumetric and mechanical losses).
 
 Each element reports its dissipation under the energy category its type declares
-(:attr:`hiirs.elements.ElementType.energy_category`); a motor-generator is an element of
-category ``"motor_hydraulic"``. Band means are in :mod:`hiirs.energy.mean`.
+(:attr:`hiirs.elements.ElementType.energy_category`); a motor-generator is an element whose
+type declares ``harvests`` (its losses are of category ``"motor_hydraulic"``). Band means are in :mod:`hiirs.energy.mean`.
 
 Shapes: one design gives densities ``(nfreq, k)`` (``k`` tyres, ports, branches …); a
 batched system (a design axis ``D``, see :func:`hiirs.system.frequency_response`) gives
