@@ -38,6 +38,9 @@ def test_half_car_names_only_in_the_half_car_builder(path):
 
 
 def test_no_name_prefix_recognition_and_one_speed_conversion():
+    from hiirs.elements import ELEMENT_TYPES
+
+    classes = "|".join(sorted(cls.__name__ for cls in ELEMENT_TYPES.values()))
     offenders = []
     for path in MODULES:
         code = _code(path)
@@ -45,7 +48,7 @@ def test_no_name_prefix_recognition_and_one_speed_conversion():
             offenders.append(f"{path.relative_to(SRC)}: leakage recognised by its name")
         if re.search(r"/\s*3\.6\b", code) and path != SRC / "road" / "speed.py":
             offenders.append(f"{path.relative_to(SRC)}: inline km/h conversion (use hiirs.road.speed.kmh_to_ms)")
-        if re.search(r"isinstance\([^)]*\b(Pipeline|Resistance|Leakage|Accumulator|Compliance|MotorGenerator)\b", code) \
+        if re.search(rf"isinstance\([^)]*\b({classes})\b", code) \
                 and path.parent != SRC / "elements":
             offenders.append(f"{path.relative_to(SRC)}: switches on an element class (ask its TYPE)")
     assert not offenders, "\n".join(offenders)
