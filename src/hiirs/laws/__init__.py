@@ -7,10 +7,13 @@
 * :mod:`~hiirs.laws.valves` (resistance, leakage, check valve), :mod:`~hiirs.laws.storage`
   (accumulator, compliance), :mod:`~hiirs.laws.motor` and :mod:`~hiirs.laws.line` (the
   state-space line with frequency-dependent friction; its target :mod:`~hiirs.laws.viscous`);
-* :mod:`~hiirs.laws.groups`: like laws grouped for one call.
+* :mod:`~hiirs.laws.groups`: like laws grouped for one call;
+* :mod:`~hiirs.laws.equivalent`: what the statistical linearisation needs of an element
+  (linear, one-way or gas equivalent), its maths in :mod:`~hiirs.laws.gaussian`.
 
 Each element class chooses its law in its ``time_domain_law`` method
-(:func:`hiirs.elements.time_domain_law`); this package knows no element class.
+(:func:`hiirs.elements.time_domain_law`) and builds its equivalent in its
+``statistical_equivalent`` method; this package knows no element class.
 """
 
 from hiirs.laws.base import Law, LinearLaw, StateLimit, law_admittance
