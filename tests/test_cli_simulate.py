@@ -172,7 +172,7 @@ def test_progress_bar_on_stderr(tmp_path, capsys):
     (["--sine", "1", "0.01", "--linear", "--duration", "1e4", "--max-output", "0.001"], "--max-output"),
     (["--csv", "does-not-exist.csv", "--linear"], "--csv"),
     (["--config", "physical_hiirs", "--sine", "1", "0.01", "--charge-pressure", "0.5 MPa"],
-     "below its pre-charge"),
+     "above the pre-charge 800000 Pa of accumulator"),
 ])
 def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, message):
     out = tmp_path / "out"

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from hiirs.cli.main import main
-from hiirs.config import build_system, load_config
+from hiirs.config import build_model, build_system, load_config
 from hiirs.energy import road_mean_power
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.analysis.validity import validate_linear
 
@@ -19,7 +19,9 @@ SHORT = dict(duration=0.5, warmup=0.25)
 
 @pytest.fixture(scope="module")
 def table():
-    return validate_linear(load_config("physical_hiirs"), classes=("C",), speeds_kmh=(72.0,), **SHORT)
+    cfg = load_config("physical_hiirs")
+    return validate_linear(build_model(cfg), cfg.road, cfg.analysis.band, classes=("C",), speeds_kmh=(72.0,),
+                           **SHORT)
 
 
 def test_frequency_side_is_the_frequency_model(table):
@@ -81,6 +83,9 @@ def test_bad_input_is_one_line_exit_2(argv, key, capsys):
 
 
 def test_bad_charge_pressure_in_python():
+    cfg = load_config("physical_hiirs")
     with pytest.raises(ConfigError, match="accumulator 'ha'"):
-        validate_linear(load_config("physical_hiirs"), classes=("C",), speeds_kmh=(72.0,), charge_pressure=0.7e6,
-                        **SHORT)
+        build_model(cfg, charge_pressure=0.7e6)
+    with pytest.raises(ModelError, match="linear"):
+        validate_linear(build_model(cfg, linear=True), cfg.road, cfg.analysis.band, classes=("C",),
+                        speeds_kmh=(72.0,), **SHORT)

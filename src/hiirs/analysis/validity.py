@@ -32,19 +32,16 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hiirs.config import build_system
-from hiirs.config.model import Config
+from hiirs.config.model import RoadSettings
 from hiirs.elements import element_type
 from hiirs.energy import road_mean_power
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
 from hiirs.analysis.road_transfer import frequency_grid
-from hiirs.system.assemble import chamber_capacitances
-from hiirs.laws.options import LawOptions
-from hiirs.system.operating import charge_pressure_of, check_charge_pressure, operating_point
+from hiirs.system.physical import PhysicalModel
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 
@@ -237,24 +234,19 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
     return {m: leak * spread * float(motors[m].flow_to_speed) for m in sim.motor_names}
 
 
-def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float, *, duration: float,
+def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed_kmh: float, *, duration: float,
           warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float) -> ValidityCase:
-    band = cfg.analysis.band
+    system, charge = model.system, model.charge_pressure
     speed = kmh_to_ms(speed_kmh, "--speeds")
-    spectrum = road_spectrum(cfg.road, road_class)
-    coherence = coherence_model(cfg.road)
+    spectrum = road_spectrum(road, road_class)
+    coherence = coherence_model(road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
     resp = road_response(system, spectrum, coherence, speed, frequency_grid(band), band=band)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    op = operating_point(system, charge, caps, strokes)
     span = warmup + duration
     tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
                                      band=band)
     t_eval = dt * np.arange(int(round(span / dt)) + 1)
-    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, span), t_eval, caps,
-                   options=LawOptions(linear=False, pressure=charge), rtol=rtol, atol=rtol,
-                   initial_state=op.state)
+    sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, rtol=rtol, atol=rtol)
     summ = summarize(sim, system, discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
     comps = [Comparison("harvested_power", "W", float(power_f), float(summ.values["harvested_power"])),
              Comparison("heave_acc_rms", "m/s**2", float(resp.heave_acc_rms), float(summ.values["heave_acc_rms"]))]
@@ -277,17 +269,22 @@ def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float,
                         MappingProxyType(_reverse_allowance(system, sim)), float(summ.cavitation_time), sim.wall_time, sim.n_rhs)
 
 
-def validate_linear(cfg: Config, *, classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
+def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float, float], *,
+                    classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
                     duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
-                    dt: float = 1e-3, charge_pressure: float | None = None,
-                    vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
+                    dt: float = 1e-3, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
                     progress: Callable[[str], None] | None = None) -> ValidityTable:
     """The frequency model against the nonlinear simulation on every road.
 
     Parameters
     ----------
-    cfg : Config
-        The configuration (the ``physical_hiirs`` preset for the rectifier).
+    model : PhysicalModel
+        Charged (nonlinear laws, :func:`hiirs.config.build_model`; the ``physical_hiirs``
+        preset for the rectifier). Its system is the frequency model.
+    road : RoadSettings
+        The roads' waviness, coherence and track (``cfg.road``).
+    band : tuple of float
+        Analysis band in Hz (``cfg.analysis.band``).
     classes : sequence of str
         ISO 8608 classes.
     speeds_kmh : sequence of float
@@ -302,9 +299,6 @@ def validate_linear(cfg: Config, *, classes: Sequence[str] = CLASSES, speeds_kmh
         Tolerance of the integrator (relative, and absolute in state scales).
     dt : float
         Road sample and output step, s.
-    charge_pressure : float, optional
-        Pa; default the accumulators' common mean pressure
-        (:func:`hiirs.system.operating.charge_pressure_of`).
     vapour_pressure : float
         Pa absolute, for the cavitation time.
     progress : callable, optional
@@ -317,22 +311,23 @@ def validate_linear(cfg: Config, *, classes: Sequence[str] = CLASSES, speeds_kmh
     Raises
     ------
     ConfigError
-        For a bad duration, warm-up, tolerance or charge pressure.
+        For a bad duration, warm-up or tolerance.
+    ModelError
+        For a model with the linear laws.
     """
     for key, value, ok, expected in (("--duration", duration, duration > 0, "a duration > 0 s"),
                                      ("--warmup", warmup, warmup >= 0, "a start-up interval >= 0 s"),
                                      ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)")):
         if not (np.isfinite(value) and ok):
             raise ConfigError(key, value, expected)
-    system = build_system(cfg)
-    charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
-    check_charge_pressure(system, charge)
+    if model.linear:
+        raise ModelError("validate_linear: the model's laws are linear (build it with a charge pressure)")
     cases = []
     for cls in classes:
         for v in speeds_kmh:
             if progress is not None:
                 progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated")
-            cases.append(_case(cfg, system, cls, v, charge, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
+            cases.append(_case(model, road, band, cls, v, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
                                dt=dt, vapour_pressure=vapour_pressure))
-    return ValidityTable(cfg.name, charge, float(duration), float(warmup), int(seed), float(rtol),
+    return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
                          float(vapour_pressure), tuple(cases))

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
-from hiirs.config import build_system
+from hiirs.config import build_model, build_system
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory
@@ -69,7 +69,9 @@ def run(args) -> int:
 
 def _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence) -> int:
     """``--linearisation statistical``: the fixed point at each speed."""
-    fps = [statistical_linearisation(cfg, spectrum, coherence, v, n_freq=min(args.points, 600)) for v in speeds_ms]
+    model = build_model(cfg)
+    fps = [statistical_linearisation(model, spectrum, coherence, v, band=cfg.analysis.band,
+                                     n_freq=min(args.points, 600)) for v in speeds_ms]
     coh = args.coherence or cfg.road.coherence
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band), "coherence": coh,

@@ -5,7 +5,7 @@ from __future__ import annotations
 from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
-from hiirs.config import build_system, build_traditional
+from hiirs.config import build_model, build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
@@ -70,9 +70,10 @@ def run(args) -> int:
     transfers = {name: road_transfer(builders[name](cfg), f) for name in names
                  if not (statistical and name == "hiirs")}
     per_speed, fixed_points = [], []
+    model = build_model(cfg) if statistical and "hiirs" in names else None
     for speed in speeds_ms:
-        if statistical and "hiirs" in names:
-            fixed_points.append(statistical_linearisation(cfg, spectrum, coh, speed))
+        if model is not None:
+            fixed_points.append(statistical_linearisation(model, spectrum, coh, speed, band=band))
             transfers["hiirs"] = road_transfer(fixed_points[-1].system, f)
         per_speed.append({name: road_response(transfers[name], spectrum, coh, speed, band=band,
                                               peak_band=PEAK_BAND,

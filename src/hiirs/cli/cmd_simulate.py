@@ -11,7 +11,6 @@ from pathlib import Path
 import numpy as np
 
 from hiirs.cli.common import count, json_document, load_from_args, road_class
-from hiirs.config import build_system
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
@@ -172,11 +171,8 @@ def run(args) -> int:
     for name in FILES:
         check_output_path(out / name, "--out")
     _check(args)
-    from hiirs.system.assemble import assemble, chamber_capacitances
-    from hiirs.laws.options import LawOptions
     from hiirs.simulation.simulate import simulate
     from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
-    from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
 
     cfg = load_from_args(args)
     p_vap = DEFAULT_VAPOUR_PRESSURE if args.vapour_pressure is None else \
@@ -186,61 +182,31 @@ def run(args) -> int:
     except ValueError:
         raise ConfigError("--speed", args.speed, "a speed in km/h") from None
     speed = kmh_to_ms(kmh, "--speed")
-    system = build_system(cfg)
-    mech = system.mechanics
-    charge = None if args.linear else _charge_pressure(args, system)
-    road, natural, described = _road_input(args, cfg, mech, speed)
-    duration = natural if args.duration is None else args.duration
-    n = int(math.floor(duration / args.dt + 1e-9))
-    if n < 4:
-        raise ConfigError("--duration", duration, f"at least 4 steps of --dt = {args.dt:g} s")
-    t = args.dt * np.arange(n + 1)
-    if args.discard is not None:
-        discard = args.discard
-    else:   # a bump meets a car at rest: no start-up transient to leave out
-        discard = 0.0 if described["kind"] == "bump" else min(MAX_DISCARD, DISCARD_FRACTION * duration)
-    if not discard < 0.9 * duration:
-        raise ConfigError("--discard", discard, f"a start-up interval shorter than the run ({duration:g} s)")
-    strokes = {name: spec.stroke for name, spec in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    options = LawOptions(linear=args.linear, pressure=charge)
-    n_states = assemble(system, caps, options).z0.size
-    net = system.network
-    motors = sum(element_type(b.element).name == "motor" for b in net.branches)
-    n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
-              + len(net.branches) + len(net.shunts) + 2 * motors)
-    csv_bytes = (n + 1) * n_cols * CELL_CHARS
-    if csv_bytes > args.max_output * 1e9:
-        raise ConfigError("--duration", duration,
-                          f"a shorter run or a larger --dt: the CSV would be about {format_bytes(csv_bytes)}, "
-                          f"above --max-output {args.max_output:g} GB")
-    check_memory((n + 1) * (n_states + n_cols) * BYTES_PER_STATE_SAMPLE, "the simulated states", "--duration",
-                 duration, "a shorter run or a larger --dt")
-    op = None if args.linear else _operating_point(system, charge, caps, strokes, options)
+    model = _model(args, cfg)
+    system = model.system
+    road, natural, described = _road_input(args, cfg, system.mechanics, speed)
+    t, duration, discard = _times(args, natural, described["kind"])
+    _check_size(model, t.size - 1, duration, args.max_output)
+    op = model.operating_point
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(0.0, float(t[-1])) if show else None
     try:
-        sim = simulate(system, road, (0.0, float(t[-1])), t, caps, options=options, method=args.method,
-                       rtol=args.rtol, atol=args.atol, max_step=road.max_step, progress=bar, energy=args.energy,
+        sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
+                       max_step=road.max_step, progress=bar, energy=args.energy,
                        initial_state=None if op is None else op.state)
     finally:
         if bar is not None:
             bar.close()
     summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=args.linear,
                         vapour_pressure=p_vap)
-    columns = time_series_columns(sim, system, road)
     doc = summary.to_dict()
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
-                  "charge_pressure_pa": charge, "duration_s": float(t[-1]), "dt_s": args.dt, "discard_s": discard,
-                  "method": args.method, "rtol": args.rtol, "atol": args.atol, "rhs_evaluations": sim.n_rhs,
-                  "jacobian_evaluations": sim.n_jac, "wall_time_s": sim.wall_time,
-                  "wheels": list(mech.road_names), "operating_point": None if op is None else op.to_dict()}
-    files = {"summary.json": json_document(doc), "timeseries.csv": csv_text(columns)}
-    frame = _parquet(columns)
-    if frame is not None:
-        files["timeseries.parquet"] = parquet_bytes(*frame)
-    files.update(trace_figures(sim, system, title=f"{cfg.name}: {described['kind']}", absolute=not args.linear))
-    written = write_outputs(out, files, key="--out")
+                  "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
+                  "discard_s": discard, "method": args.method, "rtol": args.rtol, "atol": args.atol,
+                  "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac, "wall_time_s": sim.wall_time,
+                  "wheels": list(system.mechanics.road_names),
+                  "operating_point": None if op is None else op.to_dict()}
+    written = _write(out, args, cfg, sim, system, road, doc, described["kind"])
     v = summary.values
     print(f"simulated {t[-1]:g} s in {sim.wall_time:.1f} s ({sim.n_rhs} RHS evaluations); "
           f"heave_acc_rms {v.get('heave_acc_rms', math.nan):.4g} m/s^2, harvested_power "
@@ -249,25 +215,70 @@ def run(args) -> int:
     return 0
 
 
-def _charge_pressure(args, system) -> float:
-    """``--charge-pressure``, else the one the configuration states (its accumulators' mean pressure)."""
+def _times(args, natural: float, kind: str) -> tuple[np.ndarray, float, float]:
+    """The output times, the duration asked for and the start-up interval left out of the summary."""
+    duration = natural if args.duration is None else args.duration
+    n = int(math.floor(duration / args.dt + 1e-9))
+    if n < 4:
+        raise ConfigError("--duration", duration, f"at least 4 steps of --dt = {args.dt:g} s")
+    if args.discard is not None:
+        discard = args.discard
+    else:   # a bump meets a car at rest: no start-up transient to leave out
+        discard = 0.0 if kind == "bump" else min(MAX_DISCARD, DISCARD_FRACTION * duration)
+    if not discard < 0.9 * duration:
+        raise ConfigError("--discard", discard, f"a start-up interval shorter than the run ({duration:g} s)")
+    return args.dt * np.arange(n + 1), duration, discard
+
+
+def _check_size(model, n: int, duration: float, max_output: float) -> None:
+    """Refuse a run whose CSV or simulated states would be too large (``n`` steps)."""
+    system = model.system
+    mech, net = system.mechanics, system.network
+    n_states = model.assembly().z0.size
+    motors = sum(element_type(b.element).name == "motor" for b in net.branches)
+    n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
+              + len(net.branches) + len(net.shunts) + 2 * motors)
+    csv_bytes = (n + 1) * n_cols * CELL_CHARS
+    if csv_bytes > max_output * 1e9:
+        raise ConfigError("--duration", duration,
+                          f"a shorter run or a larger --dt: the CSV would be about {format_bytes(csv_bytes)}, "
+                          f"above --max-output {max_output:g} GB")
+    check_memory((n + 1) * (n_states + n_cols) * BYTES_PER_STATE_SAMPLE, "the simulated states", "--duration",
+                 duration, "a shorter run or a larger --dt")
+
+
+def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> list:
+    """summary.json, the time series (CSV, Parquet when it can) and the PNG traces, all at once."""
+    from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
+
+    columns = time_series_columns(sim, system, road)
+    files = {"summary.json": json_document(doc), "timeseries.csv": csv_text(columns)}
+    frame = _parquet(columns)
+    if frame is not None:
+        files["timeseries.parquet"] = parquet_bytes(*frame)
+    files.update(trace_figures(sim, system, title=f"{cfg.name}: {kind}", absolute=not args.linear))
+    return write_outputs(out, files, key="--out")
+
+
+def _model(args, cfg):
+    """The physical model: linear, or charged to ``--charge-pressure`` (else the configuration's)."""
+    from hiirs.config import build_model
     from hiirs.system.operating import charge_pressure_of
 
+    base = build_model(cfg, linear=True)
+    if args.linear:
+        return base
     if args.charge_pressure is not None:
-        return _positive("--charge-pressure", args.charge_pressure, "Pa")
+        charge = _positive("--charge-pressure", args.charge_pressure, "Pa")
+    else:
+        try:
+            charge = charge_pressure_of(base.system)
+        except ConfigError as exc:
+            raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. "
+                                                         f"'1.77 MPa') or --linear; the configuration states "
+                                                         f"none ({exc})") from None
     try:
-        return charge_pressure_of(system)
-    except ConfigError as exc:
-        raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. '1.77 MPa') "
-                                                     f"or --linear; the configuration states none ({exc})") from None
-
-
-def _operating_point(system, charge: float, caps, strokes, options):
-    """The static operating point of the charged circuit (errors keyed to ``--charge-pressure``)."""
-    from hiirs.system.operating import operating_point
-
-    try:
-        return operating_point(system, charge, caps, strokes, options=options)
+        return base.with_charge(charge)
     except ConfigError as exc:
         if exc.key != "charge_pressure":
             raise

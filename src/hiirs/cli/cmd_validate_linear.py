@@ -6,6 +6,7 @@ import sys
 from pathlib import Path
 
 from hiirs.cli.common import load_from_args, parse_list, print_json, road_class, write_json
+from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, check_output_path, current
@@ -71,9 +72,11 @@ def run(args) -> int:
     if args.charge_pressure is not None:
         charge = to_si("--charge-pressure", args.charge_pressure, "Pa")
     cfg = load_from_args(args)
+    model = build_model(cfg, charge_pressure=charge)
     progress = None if (args.quiet or json_path == "-") else (lambda line: print(line, file=sys.stderr))
-    table = validate_linear(cfg, classes=classes, speeds_kmh=speeds, duration=args.duration, warmup=args.warmup,
-                            seed=args.seed, rtol=args.rtol, charge_pressure=charge, progress=progress)
+    table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
+                            duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
+                            progress=progress)
     data = table.to_dict()
     if json_path == "-":
         print_json(data)

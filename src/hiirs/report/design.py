@@ -52,12 +52,15 @@ def _fixed_point(cfg: Config, ctx: dict, cls: str, kmh: float):
     """The HIIRS car's statistical fixed point on one road, computed once per report."""
     from hiirs.road.settings import coherence_model, road_spectrum
     from hiirs.road.speed import kmh_to_ms
+    from hiirs.config import build_model
     from hiirs.statlin.fixedpoint import fixed_point
 
     cache = ctx.setdefault("fixed_points", {})
     if (cls, kmh) not in cache:
-        cache[(cls, kmh)] = fixed_point(cfg, road_spectrum(cfg.road, cls), coherence_model(cfg.road, None),
-                                        kmh_to_ms(kmh))
+        if "physical_model" not in ctx:
+            ctx["physical_model"] = build_model(cfg)
+        cache[(cls, kmh)] = fixed_point(ctx["physical_model"], road_spectrum(cfg.road, cls),
+                                        coherence_model(cfg.road, None), kmh_to_ms(kmh), band=cfg.analysis.band)
     return cache[(cls, kmh)]
 
 
@@ -252,9 +255,10 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
 
     def metric(c: Config) -> float:
         if _statistical(ctx):
+            from hiirs.config import build_model
             from hiirs.statlin.fixedpoint import fixed_point
 
-            fp = fixed_point(c, spec, coh, u)
+            fp = fixed_point(build_model(c), spec, coh, u, band=c.analysis.band)
             p = road_mean_power(fp.equivalent, spec, coh, u, band=cfg.analysis.band, n_freq=1500)
             return float(np.sum(p.harvested)) + float(sum(fp.motor_means()[1].values()))
         p = road_mean_power(build_system(c), spec, coh, u, band=cfg.analysis.band, n_freq=1500)

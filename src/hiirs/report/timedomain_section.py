@@ -11,7 +11,7 @@ quotes it.
 
 from __future__ import annotations
 
-from hiirs.config import Config, load_config
+from hiirs.config import Config, build_model, load_config
 from hiirs.report.document import Section, Table
 
 __all__ = ["timedomain_section", "REPORT_CLASSES", "REPORT_SPEEDS_KMH", "REPORT_DURATION", "REPORT_WARMUP",
@@ -46,7 +46,7 @@ def timedomain_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.analysis.validity import validate_linear
 
     phys = load_config("physical_hiirs")
-    table = validate_linear(phys, classes=REPORT_CLASSES, speeds_kmh=REPORT_SPEEDS_KMH, duration=REPORT_DURATION,
+    table = validate_linear(build_model(phys), phys.road, phys.analysis.band, classes=REPORT_CLASSES, speeds_kmh=REPORT_SPEEDS_KMH, duration=REPORT_DURATION,
                             warmup=REPORT_WARMUP, rtol=REPORT_RTOL)
     rows = []
     for case in table.cases:

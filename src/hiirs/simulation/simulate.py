@@ -4,26 +4,25 @@ The road elevation under each wheel is a periodic record (:class:`RoadInput`, fr
 :func:`hiirs.road.synthesize_wheel_tracks` or samples of
 :func:`hiirs.road.synthesize_from_psd`), interpolated by a periodic cubic spline
 (``ξ`` and ``ξ̇`` both continuous; the interpolation error of a harmonic ``f`` is about
-``(2π f dt)⁴ / 384`` of its amplitude). The assembled system
-(:func:`hiirs.system.assemble.assemble`) is integrated by an implicit method with
+``(2π f dt)⁴ / 384`` of its amplitude). The physical model's assembled system
+(:meth:`hiirs.system.physical.PhysicalModel.assembly`) is integrated by an implicit method with
 its exact sparse Jacobian (constant for the linear laws): the line and valve time
 constants (tens of µs) make the system stiff.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import integrate, interpolate
 
 from hiirs.errors import ModelError
-from hiirs.system.coupled import CoupledSystem
-from hiirs.system.assemble import Assembly, assemble
+from hiirs.system.assemble import Assembly
+from hiirs.system.physical import PhysicalModel
 from hiirs.laws.base import readonly
 from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy_terms
-from hiirs.laws.options import LawOptions
 from hiirs.numerics.ode.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
 from hiirs.numerics.ode.radau import Bound, radau
 from hiirs.simulation.split import split_assembly
@@ -224,29 +223,24 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
                       stack(power), stack(speed), *stats)
 
 
-def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray,
-             chamber_capacitance: Mapping[str, float], *, options: LawOptions | None = None,
+def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray, *,
              method: str = DEFAULT_METHOD, rtol: float = 1e-6, atol: float = 1e-6,
              max_step: float = np.inf, progress: Callable[[float], None] | None = None,
              energy: bool = False, initial_state: np.ndarray | None = None) -> Simulation:
-    """Simulate the coupled system from rest at the operating point.
+    """Simulate the physical model from its operating point.
 
     Parameters
     ----------
-    system : CoupledSystem
-        One design with a network (as built by :func:`hiirs.config.build_system`).
+    model : PhysicalModel
+        The coupled system with its chambers' oil and its laws, linear or nonlinear about a
+        charge pressure (as built by :func:`hiirs.config.build_model`).
     road : RoadInput or any input of :mod:`hiirs.simulation.inputs`
-        Road elevation under each wheel, columns in ``system.mechanics.road_names`` order:
+        Road elevation under each wheel, columns in ``mechanics.road_names`` order:
         an object with ``n_wheels`` and ``road(t) -> [ξ, ξ̇]`` (as :meth:`RoadInput.__call__`).
     t_span : tuple of float
         ``(t0, t1)`` in s (any real times; the road record is periodic).
     t_eval : array_like
         Output times within ``t_span``.
-    chamber_capacitance : mapping
-        Port node -> chamber compliance in m³/Pa
-        (:func:`hiirs.system.assemble.chamber_capacitances`).
-    options : LawOptions, optional
-        Linear laws (default) or nonlinear ones about a charge pressure.
     method : str
         ``"RadauIIA"`` (the default: :func:`hiirs.numerics.ode.radau.radau`, Radau IIA on
         the Jacobian's constant part and its nonlinear block), or a ``solve_ivp`` method:
@@ -266,9 +260,10 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         Also integrate every dissipation and the road work with the states (quadrature
         states) and record the stored energies: ``Simulation.energy``.
     initial_state : array_like, optional
-        ``(n_z,)`` state at ``t0`` (default: the assembly's rest state, every node at the
-        reference pressure); the static operating point of a charged circuit is
-        :attr:`hiirs.system.operating.OperatingPoint.state`.
+        ``(n_z,)`` state at ``t0`` (default :attr:`PhysicalModel.initial_state
+        <hiirs.system.physical.PhysicalModel.initial_state>`: the static operating point of
+        the charged circuit, or rest for the linear laws); ``model.assembly().z0`` is the
+        uniform state, every node at the charge pressure.
 
     Returns
     -------
@@ -282,10 +277,10 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     """
     import time
 
-    asm = assemble(system, chamber_capacitance, options)
-    if road.n_wheels != len(system.mechanics.road_names):
-        raise ModelError(f"road input has {road.n_wheels} wheels, the system "
-                         f"{len(system.mechanics.road_names)}")
+    asm = model.assembly()
+    n_wheels = len(model.system.mechanics.road_names)
+    if road.n_wheels != n_wheels:
+        raise ModelError(f"road input has {road.n_wheels} wheels, the system {n_wheels}")
     if method not in METHODS:
         raise ModelError(f"method: {method!r}, expected one of {', '.join(METHODS)}")
     t_eval = np.asarray(t_eval, dtype=np.float64)
@@ -307,6 +302,8 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     if energy:
         terms = energy_terms(asm)
         fun, jac, z0, scale = augment(terms, rhs, jac, road)
+    if initial_state is None:
+        initial_state = model.initial_state
     if initial_state is not None:
         given = np.asarray(initial_state, dtype=np.float64)
         if given.shape != asm.z0.shape or not np.all(np.isfinite(given)):

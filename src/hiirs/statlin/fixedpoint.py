@@ -23,8 +23,7 @@ import numpy as np
 
 from hiirs.analysis.road_response import road_response
 from hiirs.analysis.road_transfer import frequency_grid
-from hiirs.config import build_system
-from hiirs.elements import Compliance
+from hiirs.config import build_model
 from hiirs.energy import road_mean_power
 from hiirs.energy.band import log_grid
 from hiirs.errors import ConfigError, ModelError
@@ -33,14 +32,12 @@ from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
-from hiirs.network.graph import Shunt
 from hiirs.system import CoupledSystem
+from hiirs.system.physical import PhysicalModel
 from hiirs.system.response import frequency_response
-from hiirs.system.assemble import chamber_capacitances
-from hiirs.system.operating import charge_pressure_of, check_charge_pressure
 
 __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_charge", "equivalent_system",
-           "chamber_shunts", "LEG_LAWS"]
+           "LEG_LAWS"]
 
 #: the smallest damping factor of the σ update
 MIN_DAMPING = 1.0 / 16.0
@@ -78,27 +75,6 @@ def _equivalent_accumulator(acc, compliance: float, name: str):
                          "accumulator runs empty of oil; the Gaussian gas model does not hold)") from None
 
 
-def chamber_shunts(system: CoupledSystem, strokes, bulk_modulus: float) -> tuple[Shunt, ...]:
-    """The chambers' oil compliance at mid-stroke as shunts (the simulator's, docs/time-domain.md Section 3).
-
-    Parameters
-    ----------
-    system : CoupledSystem
-    strokes : mapping
-        Cylinder -> full stroke, m.
-    bulk_modulus : float
-        Pa.
-
-    Returns
-    -------
-    tuple of Shunt
-        ``chamber[<port>]``: a :class:`~hiirs.elements.Compliance` of ``A · stroke/2`` at each port.
-    """
-    return tuple(Shunt(f"chamber[{ch.node}]", Compliance(float(ch.area) * 0.5 * float(strokes[ch.cylinder]),
-                                                         float(bulk_modulus)), ch.node)
-                 for ch in system.chambers)
-
-
 def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tuple = ()) -> CoupledSystem:
     """The system with every nonlinear element replaced by its equivalent linear element.
 
@@ -111,7 +87,7 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
     solution : hiirs.statlin.mean.MeanSolution
         The mean state (equivalent gains).
     extra_shunts : tuple of Shunt
-        Added to the network (:func:`chamber_shunts`).
+        Added to the network (:meth:`hiirs.system.physical.PhysicalModel.chamber_shunts`).
 
     Returns
     -------
@@ -231,28 +207,26 @@ def supported_charge(cfg) -> float:
         (the paper preset: a charged circuit at rest has one pressure), or when the
         charge does not exceed a pre-charge; the message of ``hiirs simulate``.
     """
-    system = build_system(cfg)
-    charge = charge_pressure_of(system)
-    check_charge_pressure(system, charge)
-    return charge
+    return build_model(cfg).charge_pressure
 
 
-def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
-                n_freq: int = 600, charge_pressure: float | None = None, chamber_compliance: bool = True,
+def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band: tuple[float, float],
+                tol: float = 1e-4, max_iter: int = 30, n_freq: int = 600, chamber_compliance: bool = True,
                 bridge_legs: bool = True, leg_law: str = "relay") -> FixedPoint:
     """The fixed point of the mean and fluctuation problems (parameters as :func:`statistical_linearisation`).
 
     Parameters
     ----------
-    cfg : hiirs.config.Config
+    model : PhysicalModel
     spectrum : hiirs.road.RoadSpectrum
     coherence : hiirs.road coherence model
     speed : float
         m/s.
+    band : tuple of float
+        Hz.
     tol : float
     max_iter : int
     n_freq : int
-    charge_pressure : float, optional
     chamber_compliance : bool
     bridge_legs : bool
     leg_law : str
@@ -267,19 +241,15 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
         If the fixed point (or a mean problem) does not converge, or the Gaussian model
         breaks down (a gas pressure reaching zero).
     ConfigError
-        For a circuit without one charge pressure (:func:`supported_charge`).
+        For an unknown leg law.
     """
     if leg_law not in LEG_LAWS:
         raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
     stick = leg_law == "stick-slip"
-    band = cfg.analysis.band
-    system = build_system(cfg)
-    charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
-    check_charge_pressure(system, charge)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    circuit = mean_circuit(system, chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus), charge,
-                           bridge_legs=bridge_legs)
-    extra = chamber_shunts(system, strokes, cfg.fluid.bulk_modulus) if chamber_compliance else ()
+    system = model.system
+    circuit = mean_circuit(model, bridge_legs=bridge_legs)
+    charge = circuit.charge_pressure
+    extra = model.chamber_shunts() if chamber_compliance else ()
     f = log_grid(band, n_freq)
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
@@ -304,38 +274,40 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
         eq = equivalent_system(system, circuit, sol, extra)
         target = _sigmas(eq, circuit, f, psd, band)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
-    raise ModelError(f"statistical linearisation of {cfg.name!r} did not converge in {max_iter} iterations: "
+    raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
                      f"(tolerance {tol:g})")
 
 
-def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, max_iter: int = 30,
-                              n_freq: int = 600, charge_pressure: float | None = None,
-                              chamber_compliance: bool = True, bridge_legs: bool = True,
+def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: float, *,
+                              band: tuple[float, float], tol: float = 1e-4, max_iter: int = 30,
+                              n_freq: int = 600, chamber_compliance: bool = True, bridge_legs: bool = True,
                               leg_law: str = "relay") -> StatLinResult:
-    """Statistical linearisation of a configuration's circuit on a random road.
+    """Statistical linearisation of a physical model's circuit on a random road.
 
     Parameters
     ----------
-    cfg : hiirs.config.Config
-        A configuration whose circuit has check valves and/or accumulators (``physical_hiirs``).
+    model : PhysicalModel
+        Charged (:func:`hiirs.config.build_model`), its circuit with check valves and/or
+        accumulators (``physical_hiirs``).
     spectrum : hiirs.road.RoadSpectrum
         Roughness spectrum of each track.
     coherence : hiirs.road coherence model
         Between the tracks.
     speed : float
         m/s.
+    band : tuple of float
+        Analysis band in Hz (``cfg.analysis.band``): the σ integrals and the responses.
     tol : float
         Convergence: largest relative change of an equivalent parameter.
     max_iter : int
         Iterations allowed.
     n_freq : int
         Log-spaced frequencies of the σ integrals over the analysis band.
-    charge_pressure : float, optional
-        Pa; default the accumulators' common mean pressure.
     chamber_compliance : bool
         Add each chamber's oil compliance at mid-stroke to the equivalent circuit, as the
-        simulator has it (:func:`chamber_shunts`); the configuration's linear model has none.
+        simulator has it (:meth:`~hiirs.system.physical.PhysicalModel.chamber_shunts`); the
+        configuration's linear model has none.
     bridge_legs : bool
         Model each rectifier leg as driven by its chamber's Gaussian flow (default); False:
         every valve driven by its own Gaussian pressure drop.
@@ -353,10 +325,8 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
     ModelError, ConfigError
         As :func:`fixed_point`.
     """
-    fp = fixed_point(cfg, spectrum, coherence, speed, tol=tol, max_iter=max_iter, n_freq=n_freq,
-                     charge_pressure=charge_pressure, chamber_compliance=chamber_compliance,
-                     bridge_legs=bridge_legs, leg_law=leg_law)
-    band = cfg.analysis.band
+    fp = fixed_point(model, spectrum, coherence, speed, band=band, tol=tol, max_iter=max_iter, n_freq=n_freq,
+                     chamber_compliance=chamber_compliance, bridge_legs=bridge_legs, leg_law=leg_law)
     circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
     f = log_grid(band, n_freq)
     psd = wheel_positions_psd(fp.system.mechanics, spectrum, coherence, speed, f)
@@ -376,5 +346,5 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
     harvested = float(sum(powers.values()))
     response = road_response(eq, spectrum, coherence, speed, frequency_grid(band), band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
-    return StatLinResult(cfg.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
+    return StatLinResult(model.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
                          harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law)

@@ -37,13 +37,16 @@ accumulator's equivalent compliance.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from types import MappingProxyType
 
 import numpy as np
 
 from hiirs.elements import element_type
 from hiirs.errors import ModelError
 from hiirs.network.plan import admittance_parameters
+from hiirs.system.operating import accumulator_charges
+from hiirs.system.physical import PhysicalModel
 from hiirs.statlin.equivalent import Equivalent, gas_equivalent, leg_equivalent, valve_equivalent
 
 __all__ = ["MeanCircuit", "MeanSolution", "mean_circuit", "solve_mean", "NONLINEAR_SERIES", "NONLINEAR_SHUNTS"]
@@ -81,6 +84,8 @@ class MeanCircuit:
         it by branches that conduct better than its open valve: line and chamber), m³/Pa.
     leg_ports : tuple of tuple of str
         The chamber ports among each leg's trapped nodes (its strut's chambers).
+    gas_volumes : mapping
+        Accumulator name -> its gas volume at the charge, m³.
     """
 
     nodes: tuple[str, ...]
@@ -92,6 +97,7 @@ class MeanCircuit:
     legs: tuple[tuple[int, int, int], ...] = ()
     trapped: tuple[float, ...] = ()
     leg_ports: tuple[tuple[str, ...], ...] = ()
+    gas_volumes: Mapping[str, float] = field(default_factory=dict)
 
     def leg_of(self, valve: int) -> int | None:
         """The leg (index into ``legs``) a valve belongs to, or None.
@@ -110,18 +116,20 @@ class MeanCircuit:
                 return k
         return None
 
-    def charged_gas_volume(self, accumulator) -> float:
+    def charged_gas_volume(self, name: str) -> float:
         """Gas volume of an accumulator filled isothermally to the charge, m³.
 
         Parameters
         ----------
-        accumulator : hiirs.elements.Accumulator
+        name : str
+            The accumulator's shunt name.
 
         Returns
         -------
         float
+            As the static operating point has it (:func:`hiirs.system.operating.accumulator_charges`).
         """
-        return float(accumulator.precharge_pressure * accumulator.precharge_volume / self.charge_pressure)
+        return self.gas_volumes[name]
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,19 +177,14 @@ def _trapped(g: np.ndarray, node: int, valve_g: float) -> set[int]:
     return seen
 
 
-def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressure: float, *,
-                 bridge_legs: bool = True) -> MeanCircuit:
-    """The DC description of a system's circuit.
+def mean_circuit(model: PhysicalModel, *, bridge_legs: bool = True) -> MeanCircuit:
+    """The DC description of a physical model's circuit.
 
     Parameters
     ----------
-    system : hiirs.system.CoupledSystem
-        One design, with a network.
-    chamber_capacitance : mapping
-        Port -> oil compliance of its chamber, m³/Pa
-        (:func:`hiirs.system.assemble.chamber_capacitances`).
-    charge_pressure : float
-        Pa.
+    model : PhysicalModel
+        Charged (its charge pressure, its chambers' compliance, its accumulators'
+        charged gas volumes: :func:`hiirs.system.operating.accumulator_charges`).
     bridge_legs : bool
         Treat the rectifier legs as legs (flow-driven); False: every valve on its own
         (pressure-driven).
@@ -193,11 +196,12 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
     Raises
     ------
     ModelError
-        Without a network, for a design batch, or for a linear shunt with a DC conductance.
+        For linear laws, or for a linear shunt with a DC conductance.
     """
+    if model.linear:
+        raise ModelError("the mean problem needs a charged model (a charge pressure)")
+    system, charge_pressure = model.system, model.charge_pressure
     net = system.network
-    if net is None or system.design_shape:
-        raise ModelError("the mean problem needs one design with a hydraulic network")
     nodes = net.all_nodes
     n = len(nodes)
     g = np.zeros((n, n))
@@ -224,7 +228,7 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
             raise ModelError(f"shunt {sh.name!r}: a DC conductance {y.real:.3g} m^3/(s*Pa) to the reference is "
                              "not supported by the mean problem")
         c[k, k] += y.imag / _OMEGA0
-    for port, cap in chamber_capacitance.items():
+    for port, cap in model.capacitances.items():
         k = net.node_index(port)
         c[k, k] += float(cap)
     valves = tuple(valves)
@@ -239,7 +243,9 @@ def mean_circuit(system, chamber_capacitance: Mapping[str, float], charge_pressu
     c[np.ix_(ports, ports)] += w @ np.linalg.solve(np.asarray(system.mechanics.stiffness, dtype=np.float64), w.T)
     for a in (g, c):
         a.setflags(write=False)
-    return MeanCircuit(nodes, g, c, valves, tuple(accs), float(charge_pressure), legs, trapped, leg_ports)
+    gas = {a.name: a.gas_volume for a in accumulator_charges(system, charge_pressure)}
+    return MeanCircuit(nodes, g, c, valves, tuple(accs), float(charge_pressure), legs, trapped, leg_ports,
+                       MappingProxyType(gas))
 
 
 def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rate, leg_stick) -> tuple[Equivalent, ...]:
@@ -259,7 +265,7 @@ def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rat
 def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigma, leg_rate, leg_stick):
     valves = _valves(circuit, p, valve_sigma, leg_sigma, leg_rate, leg_stick)
     gases = tuple(gas_equivalent(p[k], s, charge_pressure=circuit.charge_pressure,
-                                 gas_volume=circuit.charged_gas_volume(a), polytropic_index=float(a.polytropic_index),
+                                 gas_volume=circuit.charged_gas_volume(name), polytropic_index=float(a.polytropic_index),
                                  name=name)
                   for (name, a, k), s in zip(circuit.accumulators, gas_sigma))
     n = p.size
@@ -285,8 +291,8 @@ def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigm
     ones = np.ones(n)
     vol = float(ones @ circuit.compliance @ (p - circuit.charge_pressure))
     vol_row = ones @ circuit.compliance
-    for (_, a, k), eq in zip(circuit.accumulators, gases):
-        vol += circuit.charged_gas_volume(a) - eq.mean
+    for (name, _, k), eq in zip(circuit.accumulators, gases):
+        vol += circuit.charged_gas_volume(name) - eq.mean
         vol_row = vol_row.copy()
         vol_row[k] += eq.gain
     return valves, gases, np.concatenate([kcl, legs @ p, [vol]]), np.vstack([jac, legs, vol_row])
@@ -334,8 +340,8 @@ def solve_mean(circuit: MeanCircuit, valve_sigma, gas_sigma, leg_sigma=(), leg_r
     p = np.full(len(circuit.nodes), p0) if start is None else np.array(start, dtype=np.float64)
     scale_q = max(float(np.abs(np.diag(circuit.conductance)).max()), 1e-30) * p0
     vol_scale = max(float(np.abs(circuit.compliance).sum()) * p0, 1e-30)
-    for (_, a, _) in circuit.accumulators:
-        vol_scale += circuit.charged_gas_volume(a)
+    for (name, _, _) in circuit.accumulators:
+        vol_scale += circuit.charged_gas_volume(name)
     row = np.concatenate([np.full(len(circuit.nodes), 1.0 / scale_q), np.full(len(circuit.legs), 1.0 / p0),
                           [1.0 / vol_scale]])
 

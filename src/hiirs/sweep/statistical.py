@@ -21,7 +21,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from hiirs.config import Config, with_overrides
+from hiirs.config import Config, build_model, with_overrides
 from hiirs.elements import element_type
 from hiirs.errors import ModelError
 from hiirs.network import Branch, Network, Shunt
@@ -154,7 +154,7 @@ def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndar
         points, ok = [], []
         for d, cfg in enumerate(configs):
             try:
-                points.append(fixed_point(cfg, spectrum, coh, speed))
+                points.append(fixed_point(build_model(cfg), spectrum, coh, speed, band=cfg.analysis.band))
             except ModelError:  # a flagged row: NaN metrics, statlin_converged = 0
                 continue
             ok.append(d)

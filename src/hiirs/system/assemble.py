@@ -32,7 +32,7 @@ from hiirs.laws.groups import by_batch_key, law_group
 from hiirs.laws.options import LawOptions
 from hiirs.elements import time_domain_law
 
-__all__ = ["Assembly", "LawSlot", "assemble", "chamber_capacitances"]
+__all__ = ["Assembly", "LawSlot", "assemble"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -245,31 +245,6 @@ class Assembly:
         return cached
 
 
-def chamber_capacitances(system: CoupledSystem, strokes: Mapping[str, float], bulk_modulus: float) -> dict[str, float]:
-    """Each chamber's oil compliance at mid-stroke, ``A · stroke/2 / β``.
-
-    Parameters
-    ----------
-    system : CoupledSystem
-        With a network.
-    strokes : mapping
-        Cylinder name -> full stroke in m.
-    bulk_modulus : float
-        Oil bulk modulus β in Pa.
-
-    Returns
-    -------
-    dict
-        Port node -> capacitance in m³/Pa.
-    """
-    out = {}
-    for ch in system.chambers:
-        if ch.cylinder not in strokes:
-            raise ModelError(f"chamber {ch.node!r}: no stroke given for cylinder {ch.cylinder!r}")
-        out[ch.node] = float(ch.area) * 0.5 * float(strokes[ch.cylinder]) / float(bulk_modulus)
-    return out
-
-
 def assemble(system: CoupledSystem, chamber_capacitance: Mapping[str, float],
              options: LawOptions | None = None) -> Assembly:
     """Assemble the coupled system's first-order form.
@@ -279,7 +254,8 @@ def assemble(system: CoupledSystem, chamber_capacitance: Mapping[str, float],
     system : CoupledSystem
         One design, with a network.
     chamber_capacitance : mapping
-        Port node -> chamber capacitance in m³/Pa (:func:`chamber_capacitances`).
+        Port node -> chamber capacitance in m³/Pa
+        (:attr:`hiirs.system.physical.PhysicalModel.capacitances`).
     options : LawOptions, optional
         Linear (default) or nonlinear laws.
 

@@ -40,10 +40,9 @@ from hiirs.errors import ConfigError, ModelError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.assemble import Assembly, assemble
 from hiirs.laws.base import readonly
-from hiirs.laws.options import LawOptions
 
-__all__ = ["AccumulatorCharge", "OperatingPoint", "operating_point", "charge_pressure_of", "check_charge_pressure",
-           "GRAVITY"]
+__all__ = ["AccumulatorCharge", "OperatingPoint", "operating_point", "accumulator_charges", "charge_pressure_of",
+           "check_charge_pressure", "GRAVITY"]
 
 #: standard gravity, m/s²
 GRAVITY = 9.80665
@@ -234,25 +233,41 @@ def _refine(asm: Assembly, z: np.ndarray, n_road: int) -> tuple[np.ndarray, floa
     return z, res, _MAX_NEWTON
 
 
-def operating_point(system: CoupledSystem, charge_pressure: float, chamber_capacitance: Mapping[str, float],
-                    strokes: Mapping[str, float], *, options: LawOptions | None = None,
-                    refine: bool = True) -> OperatingPoint:
-    """The static operating point of the circuit charged to ``charge_pressure``.
+def accumulator_charges(system: CoupledSystem, charge_pressure: float) -> tuple[AccumulatorCharge, ...]:
+    """Every pre-charged accumulator filled isothermally to the charge pressure.
 
     Parameters
     ----------
     system : CoupledSystem
-        One design with a network.
+        With a network.
     charge_pressure : float
-        ``p₀`` in Pa absolute; above every accumulator's pre-charge.
-    chamber_capacitance : mapping
-        Port node -> chamber compliance, m³/Pa
-        (:func:`hiirs.system.assemble.chamber_capacitances`).
-    strokes : mapping
-        Cylinder name -> full stroke in m (the chambers' oil volume at mid-stroke).
-    options : LawOptions, optional
-        The nonlinear laws' settings; ``linear`` must be False and ``pressure`` is set to
-        ``charge_pressure`` (default: ``LawOptions(linear=False, pressure=p₀)``).
+        ``p₀`` in Pa absolute.
+
+    Returns
+    -------
+    tuple of AccumulatorCharge
+        Gas volume ``p_p V_p / p₀`` and oil volume ``V_p − V_g`` of each, in shunt order.
+    """
+    p0 = float(charge_pressure)
+    out = []
+    for name, node, el in _precharged(system):
+        vg = float(el.precharge_pressure) * float(el.precharge_volume) / p0
+        out.append(AccumulatorCharge(name, node, float(el.precharge_pressure), vg, float(el.precharge_volume) - vg))
+    return tuple(out)
+
+
+def operating_point(assembly: Assembly, chamber_volume: Mapping[str, float], *,
+                    refine: bool = True) -> OperatingPoint:
+    """The static operating point of the circuit charged to the assembly's reference pressure.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        The nonlinear laws about the charge pressure ``p₀``
+        (:meth:`hiirs.system.physical.PhysicalModel.assembly`).
+    chamber_volume : mapping
+        Port node -> the chamber's oil volume at mid-stroke, m³
+        (:attr:`hiirs.system.physical.PhysicalModel.chamber_volumes`).
     refine : bool
         Refine the uniform state to ``ż = 0`` (see the module docstring).
 
@@ -266,35 +281,25 @@ def operating_point(system: CoupledSystem, charge_pressure: float, chamber_capac
         For a charge pressure that is not finite and positive, or at or below an
         accumulator's pre-charge (the message names the accumulator).
     ModelError
-        When the refinement does not converge.
+        For linear laws, or when the refinement does not converge.
     """
-    p0 = float(charge_pressure)
-    check_charge_pressure(system, p0)
-    base = options if options is not None else LawOptions(linear=False)
-    if base.linear:
+    if assembly.options.linear:
         raise ModelError("operating_point: the charged operating point is one of the nonlinear laws "
                          "(options.linear must be False)")
-    opts = LawOptions(linear=False, pressure=p0, line=base.line)
-    asm = assemble(system, chamber_capacitance, opts)
+    system = assembly.system
+    p0 = float(assembly.reference_pressure)
+    check_charge_pressure(system, p0)
     mech, net = system.mechanics, system.network
-    ps = asm.pressure_slice
-    z0 = np.array(asm.z0)
-    z, res, iters = (_refine(asm, z0, len(mech.road_names)) if refine else (z0, float("nan"), 0))
-    accs = []
-    for name, node, el in _precharged(system):
-        vg = float(el.precharge_pressure) * float(el.precharge_volume) / p0
-        accs.append(AccumulatorCharge(name, node, float(el.precharge_pressure), vg, float(el.precharge_volume) - vg))
-    oil = {}
-    for ch in system.chambers:
-        if ch.cylinder not in strokes:
-            raise ModelError(f"chamber {ch.node!r}: no stroke given for cylinder {ch.cylinder!r}")
-        oil[ch.node] = float(ch.area) * 0.5 * float(strokes[ch.cylinder])
+    ps = assembly.pressure_slice
+    z0 = np.array(assembly.z0)
+    z, res, iters = (_refine(assembly, z0, len(mech.road_names)) if refine else (z0, float("nan"), 0))
+    oil = {ch.node: float(chamber_volume[ch.node]) for ch in system.chambers}
     w = np.asarray(system.displacement_map)
     preload = -w.T @ np.full(w.shape[0], p0)
     vertical = np.zeros(mech.n_dof)
     for role in ("heave", "wheel"):
         vertical[list(mech.role_indices(role))] = 1.0
     static = np.linalg.solve(mech.stiffness, preload - GRAVITY * (mech.mass @ vertical))
-    return OperatingPoint(p0, readonly(z), net.all_nodes, readonly(z[ps]), tuple(accs), MappingProxyType(oil),
-                          mech.dof_names, readonly(preload), readonly(static),
+    return OperatingPoint(p0, readonly(z), net.all_nodes, readonly(z[ps]), accumulator_charges(system, p0),
+                          MappingProxyType(oil), mech.dof_names, readonly(preload), readonly(static),
                           float(np.max(np.abs(z[ps] - z0[ps]))), res, iters)
