@@ -34,11 +34,8 @@ import time
 
 import numpy as np
 
-from hiirs.config import build_system, load_config
+from hiirs.config import build_model, load_config
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.system.assemble import chamber_capacitances
-from hiirs.laws.options import LawOptions
-from hiirs.system.operating import charge_pressure_of, operating_point
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
@@ -52,12 +49,13 @@ MAX_SECONDS = 1.0
 MIN_SPEED_UP = 50.0
 
 
-def _statistical(cfg, road_class: str, speed_kmh: float, leg_law: str):
+def _statistical(cfg, model, road_class: str, speed_kmh: float, leg_law: str):
     spectrum, coherence = road_spectrum(cfg.road, road_class), coherence_model(cfg.road)
     best, result = float("inf"), None
     for _ in range(3):
         t0 = time.perf_counter()
-        result = statistical_linearisation(cfg, spectrum, coherence, kmh_to_ms(speed_kmh, "speed"), leg_law=leg_law)
+        result = statistical_linearisation(model, spectrum, coherence, kmh_to_ms(speed_kmh, "speed"),
+                                           band=cfg.analysis.band, leg_law=leg_law)
         best = min(best, time.perf_counter() - t0)
     return result, best
 
@@ -69,20 +67,15 @@ def _values(fp) -> dict[str, float]:
     return out
 
 
-def _legs(cfg, fp, sticky, warmup: float = 1.5, duration: float = 4.0, dt: float = 1e-3) -> None:
+def _legs(cfg, model, fp, sticky, warmup: float = 1.5, duration: float = 4.0, dt: float = 1e-3) -> None:
     """Each rectifier leg's flow statistics, simulated (Class C, 72 km/h) against the fixed points
     ``fp`` (relay) and ``sticky`` (stick-slip law)."""
-    system = build_system(cfg)
+    system = model.system
     spectrum, coherence, speed = road_spectrum(cfg.road, "C"), coherence_model(cfg.road), kmh_to_ms(72.0, "speed")
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    charge = charge_pressure_of(system)
-    op = operating_point(system, charge, caps, strokes)
     tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, warmup + duration,
                                      dt, 1, band=cfg.analysis.band)
     t_eval = dt * np.arange(int(round((warmup + duration) / dt)) + 1)
-    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, warmup + duration), t_eval, caps,
-                   options=LawOptions(linear=False, pressure=charge), rtol=1e-4, atol=1e-4, initial_state=op.state)
+    sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, warmup + duration), t_eval, rtol=1e-4, atol=1e-4)
     keep = sim.t >= warmup
     flows = {v.name: v.mean_flow for v in fp.valves}
     sticky_flows = {v.name: v.mean_flow for v in sticky.valves}
@@ -118,6 +111,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--warmup", type=float, default=2.0, help="start-up left out, s")
     args = ap.parse_args(argv)
     cfg = load_config("physical_hiirs", ())
+    model = build_model(cfg)
     ok = True
     fixed = {}
     print(f"{'road':<9}{'leg law':<12}{'iterations':>11}{'wall s':>9}{'harvested W':>13}{'heave m/s2':>12}"
@@ -125,14 +119,14 @@ def main(argv: list[str] | None = None) -> int:
     for cls in CLASSES:
         for v in SPEEDS_KMH:
             for law in LEG_LAWS:
-                fp, wall = _statistical(cfg, cls, v, law)
+                fp, wall = _statistical(cfg, model, cls, v, law)
                 fixed[(cls, v, law)] = (fp, wall)
                 ok &= fp.iterations < MAX_ITERATIONS and wall < MAX_SECONDS
                 print(f"{cls} {v:<7g}{law:<12}{fp.iterations:>11d}{wall:>9.3f}{fp.harvested_power:>13.4g}"
                       f"{float(fp.response.heave_acc_rms):>12.4g}{float(fp.response.roll_acc_rms):>13.4g}"
                       f"{fp.mean_pressure['motor_in'] / 1e6:>14.4f}{fp.mean_pressure['motor_out'] / 1e6:>15.4f}")
     classes, speeds = (CLASSES, SPEEDS_KMH) if args.all else (("C",), (72.0,))
-    table = validate_linear(cfg, classes=classes, speeds_kmh=speeds, duration=args.duration, warmup=args.warmup,
+    table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds, duration=args.duration, warmup=args.warmup,
                             progress=lambda line: print(line, file=sys.stderr, flush=True))
     print(f"\nside by side with the nonlinear simulation ({args.warmup:g} s start-up, {args.duration:g} s compared, "
           f"rtol {table.rtol:g}, seed {table.seed}):")
@@ -155,7 +149,7 @@ def main(argv: list[str] | None = None) -> int:
             ok &= speed_up >= MIN_SPEED_UP
             print(f"{road:<9}wall time: simulation {case.wall_time:.1f} s, statistical linearisation ({law}) "
                   f"{wall:.3f} s ({speed_up:.0f}x; target >= {MIN_SPEED_UP:g}x)")
-    _legs(cfg, fixed[("C", 72.0, "relay")][0], fixed[("C", 72.0, "stick-slip")][0])
+    _legs(cfg, model, fixed[("C", 72.0, "relay")][0], fixed[("C", 72.0, "stick-slip")][0])
     if not ok:
         print("a target (iterations, time per point, speed-up) was missed", file=sys.stderr)
     return 0 if ok else 1

@@ -48,15 +48,12 @@ import sys  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from hiirs.config import build_system, load_config  # noqa: E402
+from hiirs.config import build_model, load_config  # noqa: E402
 from hiirs.road import RoadSpectrum  # noqa: E402
 from hiirs.road.settings import coherence_model  # noqa: E402
 from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
-from hiirs.laws import LawOptions  # noqa: E402
-from hiirs.system.assemble import assemble, chamber_capacitances  # noqa: E402
 from hiirs.analysis.linear_limit import periodic_response, relative_rms_error  # noqa: E402
 from hiirs.numerics.ode.methods import DEFAULT_METHOD  # noqa: E402
-from hiirs.system.operating import charge_pressure_of, operating_point  # noqa: E402
 from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
 
 PERIOD = 4.0
@@ -86,9 +83,9 @@ HEADER = f"{'method':<24}{'span s':>8}{'sim s / wall s':>16}{'rhs evals':>11}{'h
 
 def paper_runs() -> int:
     cfg = load_config()
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    asm = assemble(system, caps)
+    model = build_model(cfg, linear=True)
+    system = model.system
+    asm = model.assembly()
     print(f"paper system: {asm.z0.size} states, Jacobian {asm.a.nnz} non-zeros")
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
                                      system.mechanics.wheel_positions, 20.0, PERIOD, DT, 3, band=(0.5, 50.0))
@@ -98,21 +95,21 @@ def paper_runs() -> int:
     status = 0
     runs = [("RadauIIA", 2 * PERIOD, None), ("Radau", 2 * PERIOD, None), ("BDF", 2 * PERIOD, None),
             ("LSODA", SHORT, None), ("RK45", SHORT, None),
-            ("RadauIIA", 2 * PERIOD, LawOptions(linear=False, pressure=1.77e6)),
-            ("Radau", 2 * PERIOD, LawOptions(linear=False, pressure=1.77e6))]
+            ("RadauIIA", 2 * PERIOD, 1.77e6), ("Radau", 2 * PERIOD, 1.77e6)]
     print(HEADER)
-    for method, span, opts in runs:
+    for method, span, charge in runs:
         t_eval = PERIOD + ref.t if span == 2 * PERIOD else np.linspace(0.0, span, 51)
-        if opts is not None:
-            system_nl = build_system(load_config(None, ("components.la.mean_pressure=1.77 MPa",)))
-            sim = simulate(system_nl, road, (0.0, span), t_eval, caps, options=opts, method=method,
-                           rtol=RTOL, atol=ATOL)
+        if charge is not None:
+            charged = build_model(load_config(None, ("components.la.mean_pressure=1.77 MPa",)),
+                                  charge_pressure=charge)
+            sim = simulate(charged, road, (0.0, span), t_eval, method=method, rtol=RTOL, atol=ATOL,
+                           initial_state=charged.assembly().z0)      # from the uniform charge
             label = f"{method} nonlinear"
         else:
-            sim = simulate(system, road, (0.0, span), t_eval, caps, method=method, rtol=RTOL, atol=ATOL)
+            sim = simulate(model, road, (0.0, span), t_eval, method=method, rtol=RTOL, atol=ATOL)
             label = method
         err = ""
-        if span == 2 * PERIOD and opts is None:
+        if span == 2 * PERIOD and charge is None:
             e = relative_rms_error(sim.acceleration[:, heave], ref.acceleration[:, heave])
             err = f"{e:.2e}"
             if method in ("Radau", DEFAULT_METHOD) and e > TARGET:
@@ -123,13 +120,8 @@ def paper_runs() -> int:
 
 def physical_runs() -> None:
     cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    p0 = charge_pressure_of(system)
-    opts = LawOptions(linear=False, pressure=p0)
-    op = operating_point(system, p0, caps, strokes, options=opts)
-    asm = assemble(system, caps, opts)
+    model = build_model(cfg)
+    system, p0, asm = model.system, model.charge_pressure, model.assembly()
     print(f"\nphysical_hiirs: {asm.z0.size} states, {len(asm.nonlinear)} nonlinear laws, charge {p0 / 1e6:g} MPa; "
           f"class C at {PHYSICAL_SPEED * 3.6:g} km/h, rtol = atol = {PHYSICAL_RTOL:g}")
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
@@ -140,8 +132,8 @@ def physical_runs() -> None:
     rates: dict = {}
     runs = [(DEFAULT_METHOD, PHYSICAL_SPAN)] * REPEATS + [("Radau", PHYSICAL_SPAN), ("RK45", PHYSICAL_RK45_SPAN)]
     for method, span in runs:
-        sim = simulate(system, road, (0.0, span), np.linspace(0.0, span, int(round(span / DT)) + 1), caps,
-                       options=opts, method=method, rtol=PHYSICAL_RTOL, atol=PHYSICAL_RTOL, initial_state=op.state)
+        sim = simulate(model, road, (0.0, span), np.linspace(0.0, span, int(round(span / DT)) + 1), method=method,
+                       rtol=PHYSICAL_RTOL, atol=PHYSICAL_RTOL)
         _row(f"{method} physical", span, sim)
         first = method not in rates
         rates.setdefault(method, []).append(span / sim.wall_time)

@@ -10,7 +10,7 @@ import pytest
 from hiirs.analysis.random_response import road_response, road_transfer
 from hiirs.analysis.road_transfer import PEAK_BAND, frequency_grid
 from hiirs.cli.main import main
-from hiirs.config import load_config
+from hiirs.config import build_model, load_config
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.statlin.fixedpoint import statistical_linearisation
 
@@ -27,7 +27,8 @@ def _json(capsys, argv):
 @pytest.fixture(scope="module")
 def fixed_point():
     cfg = load_config("physical_hiirs", ())
-    return cfg, statistical_linearisation(cfg, road_spectrum(cfg.road, "C"), coherence_model(cfg.road), 20.0)
+    return cfg, statistical_linearisation(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
+                                          20.0, band=cfg.analysis.band)
 
 
 def test_road_statistical_json_is_the_api(capsys, fixed_point):

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from hiirs.config import build_system, load_preset
+from hiirs.config import build_model, load_preset
 from hiirs.energy.band import log_grid
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
@@ -19,8 +19,6 @@ from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.equivalent import gas_equivalent, stick_fraction, valve_equivalent
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
-from hiirs.system.assemble import chamber_capacitances
-from hiirs.system.operating import operating_point
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -30,15 +28,13 @@ P0 = 1.77e6
 @pytest.fixture(scope="module")
 def setup():
     cfg = load_preset("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    return cfg, system, strokes, caps, mean_circuit(system, caps, P0, bridge_legs=False)
+    model = build_model(cfg, charge_pressure=P0)
+    return cfg, model.system, model, model.capacitances, mean_circuit(model, bridge_legs=False)
 
 
 def _fixed_point(cfg, bridge_legs=True, **kw):
-    return statistical_linearisation(cfg, road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
-                                     kmh_to_ms(72.0, "v"), bridge_legs=bridge_legs, **kw)
+    return statistical_linearisation(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
+                                     kmh_to_ms(72.0, "v"), band=cfg.analysis.band, bridge_legs=bridge_legs, **kw)
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +43,8 @@ def class_c_72(setup):
 
 
 def test_the_rectifier_legs_are_found(setup):
-    _, system, _, caps, circuit = setup
-    legs = mean_circuit(system, caps, P0).legs
+    _, system, model, caps, circuit = setup
+    legs = mean_circuit(model).legs
     names = {(circuit.nodes[n], circuit.valves[a][0], circuit.valves[b][0]) for n, a, b in legs}
     assert names == {("ra_1", "va_1_hp", "va_lp_1"), ("ra_4", "va_4_hp", "va_lp_4"),
                      ("rb_3", "vb_3_hp", "vb_lp_3"), ("rb_2", "vb_2_hp", "vb_lp_2")}
@@ -57,9 +53,9 @@ def test_the_rectifier_legs_are_found(setup):
 
 def test_mean_problem_at_rest_is_the_static_operating_point(setup):
     """σ = 0: the valves' creep sets the same pressure differences as the simulator's static point."""
-    cfg, system, strokes, caps, circuit = setup
+    cfg, system, model, caps, circuit = setup
     sol = solve_mean(circuit, np.zeros(len(circuit.valves)), np.zeros(len(circuit.accumulators)))
-    op = operating_point(system, P0, caps, strokes)
+    op = model.operating_point
     p_op = {n: p for n, p in zip(op.node_names, op.node_pressure)}
     p = dict(zip(circuit.nodes, sol.pressure))
     for node in ("hp", "motor_in", "motor_out", "lp"):
@@ -83,7 +79,7 @@ def test_mean_problem_balances_every_node_and_the_oil_volume(setup):
     np.testing.assert_allclose(net, 0.0, rtol=0.0, atol=1e-12)
     stored = np.ones(p.size) @ circuit.compliance @ (p - P0)
     for (name, a, k), s in zip(circuit.accumulators, sg):
-        g0 = circuit.charged_gas_volume(a)
+        g0 = circuit.charged_gas_volume(name)
         stored += g0 - gas_equivalent(p[k], s, charge_pressure=P0, gas_volume=g0,
                                       polytropic_index=a.polytropic_index).mean
     np.testing.assert_allclose(stored, 0.0, rtol=0.0, atol=1e-13)
@@ -167,8 +163,8 @@ def test_equivalent_system_has_the_requested_elements(setup, class_c_72):
 
 def test_trapped_oil_of_each_leg_is_its_line_and_chamber(setup):
     """Node, line and chamber: the valves' open conductance separates them from the rest."""
-    cfg, system, strokes, caps, _ = setup
-    circuit = mean_circuit(system, caps, P0)
+    cfg, system, model, caps, _ = setup
+    circuit = mean_circuit(model)
     line = 1.0616e-13
     by_node = {circuit.nodes[n]: c for (n, _, _), c in zip(circuit.legs, circuit.trapped)}
     np.testing.assert_allclose(by_node["ra_1"], line + caps["left_upper"], rtol=1e-3, atol=0.0)
@@ -190,9 +186,10 @@ def test_stick_slip_law_is_its_own_fixed_point(setup):
     left strut locked (its two legs closed), and its valves' mean flow √(1 − P) σ_q/√(2π) − C J ν⁺."""
     cfg = setup[0]
     spectrum, coh, speed = road_spectrum(cfg.road, "C"), coherence_model(cfg.road), kmh_to_ms(72.0, "v")
-    fp = fixed_point(cfg, spectrum, coh, speed, leg_law="stick-slip")
+    model, band = build_model(cfg), cfg.analysis.band
+    fp = fixed_point(model, spectrum, coh, speed, band=band, leg_law="stick-slip")
     assert fp.leg_law == "stick-slip" and fp.iterations < 30
-    relay = fixed_point(cfg, spectrum, coh, speed)
+    relay = fixed_point(model, spectrum, coh, speed, band=band)
     assert relay.leg_law == "relay" and relay.leg_stick == (0.0,) * 4
     circuit, eq = fp.circuit, fp.equivalent
     legs = {circuit.nodes[n]: k for k, (n, _, _) in enumerate(circuit.legs)}
@@ -222,4 +219,4 @@ def test_stick_slip_law_is_its_own_fixed_point(setup):
     # sticking lowers the pumped flow, so the harvested power
     assert sum(fp.motor_means()[1].values()) < sum(relay.motor_means()[1].values())
     with pytest.raises(ConfigError, match="leg_law"):
-        fixed_point(cfg, spectrum, coh, speed, leg_law="hysteresis")
+        fixed_point(model, spectrum, coh, speed, band=band, leg_law="hysteresis")

@@ -11,7 +11,7 @@ import pytest
 from hiirs.analysis.road_response import road_response_from_psd
 from hiirs.analysis.road_transfer import road_transfer
 from hiirs.cli.main import main
-from hiirs.config import load_config, with_overrides
+from hiirs.config import build_model, load_config, with_overrides
 from hiirs.energy import road_mean_power
 from hiirs.energy.band import log_grid
 from hiirs.errors import ModelError
@@ -62,7 +62,9 @@ def sweep(tmp_path_factory):
 def preset_point():
     cfg = load_config("physical_hiirs", ())
     spectrum, coh = road_spectrum(cfg.road, "C"), coherence_model(cfg.road)
-    return cfg, statistical_linearisation(cfg, spectrum, coh, SPEED), fixed_point(cfg, spectrum, coh, SPEED)
+    model = build_model(cfg)
+    return (cfg, statistical_linearisation(model, spectrum, coh, SPEED, band=cfg.analysis.band),
+            fixed_point(model, spectrum, coh, SPEED, band=cfg.analysis.band))
 
 
 def test_sweep_columns_and_units(sweep):
@@ -83,7 +85,8 @@ def test_a_failed_fixed_point_is_a_flagged_row(sweep):
         cfg = with_overrides(base, [f"components.la.precharge_pressure={float(pp)!r}",
                                    f"components.motor.load_resistance={float(r)!r}"])
         try:
-            fixed_point(cfg, road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED)
+            fixed_point(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED,
+                        band=cfg.analysis.band)
         except ModelError:
             failed[d] = True
     assert failed.tolist() == [False, False, True, False]    # the low-pressure accumulator runs empty
@@ -130,7 +133,8 @@ def test_the_other_design_is_its_own_fixed_point(sweep):
     row = int(np.flatnonzero((cols["components.la.precharge_pressure"] == 1e5)
                              & (cols["components.motor.load_resistance"] == 20.0))[0])
     cfg = with_overrides(load_config("physical_hiirs", ()), ["components.motor.load_resistance=20.0"])
-    fp = fixed_point(cfg, road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED)
+    fp = fixed_point(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED,
+                     band=cfg.analysis.band)
     for node, p in fp.mean_pressure.items():
         np.testing.assert_allclose(cols[f"mean_pressure[{node}]"][row], p, rtol=1e-12, atol=0)
 

@@ -79,22 +79,21 @@ def test_simulation_converges_with_the_tolerance():
     """Tightening rtol and atol tenfold moves every RMS and the mean power by < 0.5 %."""
     from hiirs.road.settings import coherence_model
     from hiirs.road.wheels import synthesize_wheel_tracks
-    from hiirs.laws import LawOptions
-    from hiirs.system.assemble import chamber_capacitances
+    from hiirs.config import build_model
     from hiirs.simulation.simulate import RoadInput, simulate
 
     # the paper preset's circuit with both accumulators at the charge pressure, the
     # nonlinear laws about it (as bench/bench_timedomain.py)
     cfg = load_config(None, ("components.la.mean_pressure=1.77 MPa",))
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+    model = build_model(cfg, charge_pressure=1.77e6)
+    system = model.system
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
                                      system.mechanics.wheel_positions, SPEED, 4.0, 1e-3, 3, band=BAND)
     t = np.linspace(0.0, 1.0, 1001)
     results = []
     for tol in (1e-5, 1e-6):
-        sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 1.0), t, caps,
-                       options=LawOptions(linear=False, pressure=1.77e6), rtol=tol, atol=tol, energy=True)
+        sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, 1.0), t, rtol=tol, atol=tol, energy=True,
+                       initial_state=model.assembly().z0)
         rms = {name: np.sqrt(np.mean((a - a.mean(axis=0)) ** 2, axis=0))
                for name, a in (("acceleration", sim.acceleration), ("node_pressure", sim.node_pressure),
                                ("branch_flow", sim.branch_flow), ("shunt_flow", sim.shunt_flow),

@@ -4,21 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from hiirs.config import build_system, load_config
-from hiirs.laws import LawOptions
-from hiirs.system.assemble import assemble, chamber_capacitances
-from hiirs.system.operating import charge_pressure_of, operating_point
+from hiirs.config import build_model, load_config
 from hiirs.simulation.split import split_assembly
 
 
 def _physical():
-    cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    p0 = charge_pressure_of(system)
-    opts = LawOptions(linear=False, pressure=p0)
-    return assemble(system, caps, opts), operating_point(system, p0, caps, strokes, options=opts).state
+    model = build_model(load_config("physical_hiirs"))
+    return model.assembly(), model.operating_point.state
 
 
 def _reference(asm, z, u):

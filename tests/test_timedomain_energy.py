@@ -8,17 +8,12 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from hiirs.config import build_system, load_config
-from hiirs.elements import Compliance
+from hiirs.config import build_model, load_config
 from hiirs.energy import power_spectra
 from hiirs.errors import ModelError
-from hiirs.network import Network, Shunt
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.system import CoupledSystem
-from hiirs.laws import LawOptions
-from hiirs.system.assemble import assemble, chamber_capacitances
 from hiirs.simulation.energy import DISSIPATION_ORDER, STORAGE_CATEGORIES, energy_terms
 from hiirs.simulation.simulate import RoadInput, simulate
 
@@ -28,10 +23,10 @@ NONLINEAR = ("components.la.mean_pressure=1.77 MPa",)
 
 
 def _setup(overrides=()):
+    """The configuration, its system and its physical model with the linear laws."""
     cfg = load_config(None, overrides)
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    return cfg, system, caps
+    model = build_model(cfg, linear=True)
+    return cfg, model.system, model
 
 
 def _tracks(cfg, system, duration, seed=3):
@@ -63,16 +58,16 @@ def _check_closure(sim):
 
 
 def test_the_balance_closes_with_the_linear_laws():
-    cfg, system, caps = _setup()
+    cfg, system, model = _setup()
     road = RoadInput.from_tracks(_tracks(cfg, system, 4.0))
     t = np.linspace(0.0, 1.0, 1001)
-    sim = simulate(system, road, (0.0, 1.0), t, caps, rtol=1e-5, atol=1e-5, energy=True)
+    sim = simulate(model, road, (0.0, 1.0), t, rtol=1e-5, atol=1e-5, energy=True)
     bal = _check_closure(sim)
     assert {"pipelines", "valves", "leakage", "accumulator_valves", "motor_losses", "internal_resistance",
             "load_resistance"} <= {k for k, v in bal.dissipated.items() if v > 0}
     assert {"kinetic", "springs", "tyres", "oil", "gas", "lines", "motor_shaft"} == set(bal.stored_change)
     # the default run carries no energy record, and the states are the same
-    plain = simulate(system, road, (0.0, 1.0), t, caps, rtol=1e-5, atol=1e-5)
+    plain = simulate(model, road, (0.0, 1.0), t, rtol=1e-5, atol=1e-5)
     assert plain.energy is None
     heave = system.mechanics.role_index("heave")
     np.testing.assert_allclose(sim.acceleration[:, heave], plain.acceleration[:, heave], rtol=0,
@@ -80,18 +75,20 @@ def test_the_balance_closes_with_the_linear_laws():
 
 
 def test_the_balance_closes_with_the_nonlinear_laws():
-    cfg, system, caps = _setup(NONLINEAR)
+    cfg, system, model = _setup(NONLINEAR)
+    charged = model.with_charge(CHARGE)
     road = RoadInput.from_tracks(_tracks(cfg, system, 4.0))
-    sim = simulate(system, road, (0.0, 1.0), np.linspace(0.0, 1.0, 1001), caps,
-                   options=LawOptions(linear=False, pressure=CHARGE), rtol=1e-5, atol=1e-5, energy=True)
+    # from the uniform charge (not the refined operating point)
+    sim = simulate(charged, road, (0.0, 1.0), np.linspace(0.0, 1.0, 1001), rtol=1e-5, atol=1e-5, energy=True,
+                   initial_state=charged.assembly().z0)
     bal = _check_closure(sim)
     assert bal.stored_change["gas"] != 0 and bal.dissipated["accumulator_valves"] > 0
 
 
 def test_stacked_rates_equal_each_law_one_by_one():
-    cfg, system, caps = _setup(NONLINEAR)
-    for options in (None, LawOptions(linear=False, pressure=CHARGE)):
-        asm = assemble(system, caps, options)
+    cfg, system, model = _setup(NONLINEAR)
+    for m in (model, model.with_charge(CHARGE)):
+        asm = m.assembly()
         terms = energy_terms(asm)
         rng = np.random.default_rng(4)
         z = asm.z0 + 1e-2 * asm.scale * rng.normal(size=asm.z0.size)
@@ -112,11 +109,9 @@ def test_stacked_rates_equal_each_law_one_by_one():
 
 def test_grouped_rates_of_the_rectifier_equal_each_law_one_by_one():
     # the eight check valves' dissipation is one call of their batch
-    from hiirs.system.operating import charge_pressure_of
-    cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    asm = assemble(system, caps, LawOptions(linear=False, pressure=charge_pressure_of(system)))
+    model = build_model(load_config("physical_hiirs"))
+    system = model.system
+    asm = model.assembly()
     terms = energy_terms(asm)
     rng = np.random.default_rng(6)
     z = asm.z0 + asm.scale * rng.normal(size=asm.z0.size)       # valves open and shut
@@ -150,19 +145,15 @@ def _line_spectrum_power(system, elevation, dt):
 
 def test_mean_dissipation_equals_the_spectral_balance_in_the_linear_limit():
     period = 2.0
-    cfg, system, caps = _setup()
+    cfg, system, model = _setup()
     tracks = _tracks(cfg, system, period)
     # one period of warm-up, then one period of the periodic steady state
-    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 2 * period), np.linspace(period, 2 * period, 201),
-                   caps, rtol=1e-5, atol=1e-5, energy=True)
+    sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, 2 * period), np.linspace(period, 2 * period, 201),
+                   rtol=1e-5, atol=1e-5, energy=True)
     bal = sim.energy.balance()
     assert bal.relative_residual < 1e-3
     # the frequency model with the chamber compliances the simulator has (docs/time-domain.md, section 4)
-    net, beta = system.network, cfg.fluid.bulk_modulus
-    shunts = tuple(Shunt(f"chamber:{p}", Compliance(caps[p] * beta, beta), p) for p in net.ports)
-    with_chambers = CoupledSystem(system.mechanics, Network(net.ports, net.nodes, net.branches, net.shunts + shunts,
-                                                            net.aliases), system.chambers)
-    spectral = _line_spectrum_power(with_chambers, tracks.elevation, DT)
+    spectral = _line_spectrum_power(model.compliant_system(), tracks.elevation, DT)
     td = dict(bal.mean_power, road_work=bal.road_work / period)
     # 1e-3: the simulation reproduces the frequency model to ~5e-5 in amplitude (section 4),
     # so powers to ~1e-4; the lines to their model's accuracy (|T12| within 0.12 %: 2.5e-3)
@@ -174,26 +165,18 @@ def test_mean_dissipation_equals_the_spectral_balance_in_the_linear_limit():
 
 
 def test_an_energy_window_must_be_an_output_time():
-    cfg, system, caps = _setup()
+    cfg, system, model = _setup()
     road = RoadInput.from_tracks(_tracks(cfg, system, 1.0))
-    sim = simulate(system, road, (0.0, 0.05), np.linspace(0.0, 0.05, 6), caps, rtol=1e-4, atol=1e-4, energy=True)
+    sim = simulate(model, road, (0.0, 0.05), np.linspace(0.0, 0.05, 6), rtol=1e-4, atol=1e-4, energy=True)
     with pytest.raises(ModelError, match=r"time 0\.013 s is not an output time"):
         sim.energy.balance(0.013, 0.05)
 
 
 def test_the_balance_closes_on_the_physical_rectifier():
-    from hiirs.system.operating import charge_pressure_of, operating_point
-
     cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    p0 = charge_pressure_of(system)
-    op = operating_point(system, p0, caps, strokes)
-    road = RoadInput.from_tracks(_tracks(cfg, system, 4.0))
-    sim = simulate(system, road, (0.0, 0.25), np.linspace(0.0, 0.25, 251), caps,
-                   options=LawOptions(linear=False, pressure=p0), rtol=1e-5, atol=1e-5, energy=True,
-                   initial_state=op.state)
+    model = build_model(cfg)                       # charged: from its static operating point
+    road = RoadInput.from_tracks(_tracks(cfg, model.system, 4.0))
+    sim = simulate(model, road, (0.0, 0.25), np.linspace(0.0, 0.25, 251), rtol=1e-5, atol=1e-5, energy=True)
     bal = _check_closure(sim)
     # the one-way valves are nonlinear laws: their dissipation is Δp q(Δp)
     valves = [n for n, v in bal.dissipated_by_element.items() if "valves" in v]

@@ -15,12 +15,11 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from hiirs.config import build_system, load_config
+from hiirs.config import build_model, load_config
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.system import frequency_response
-from hiirs.system.assemble import chamber_capacitances
 from hiirs.simulation.simulate import RoadInput, simulate
 
 DT, PERIOD, WARM, FS_OUT = 1e-3, 8.0, 3.0, 250.0
@@ -29,15 +28,15 @@ DT, PERIOD, WARM, FS_OUT = 1e-3, 8.0, 3.0, 250.0
 @pytest.mark.parametrize("sign, role", [(1.0, "heave"), (-1.0, "roll")])
 def test_h1_estimates_from_the_linear_simulation_match_the_frf(sign, role):
     cfg = load_config()
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+    model = build_model(cfg, linear=True)
+    system = model.system
     mech = system.mechanics
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road, "coherent"),
                                      mech.wheel_positions, 20.0, PERIOD, DT, 11, band=(0.3, 50.0))
     elevation = tracks.elevation * np.array([1.0, sign])
     road = RoadInput(DT, elevation)
     t = WARM + np.arange(int(PERIOD * FS_OUT)) / FS_OUT
-    sim = simulate(system, road, (0.0, WARM + PERIOD), t, caps, method="Radau", rtol=1e-6, atol=1e-6)
+    sim = simulate(model, road, (0.0, WARM + PERIOD), t, method="Radau", rtol=1e-6, atol=1e-6)
     x = road(t)[road.n_wheels]                     # the left wheel's road velocity (flat spectrum)
     y = sim.acceleration[:, mech.role_index(role)]
     kw = dict(fs=FS_OUT, window="boxcar", nperseg=t.size, noverlap=0, detrend=False)

@@ -6,14 +6,12 @@ import numpy as np
 import pytest
 
 from hiirs.cli.main import main
-from hiirs.config import build_system, load_config
+from hiirs.config import build_model, load_config
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.wheels import synthesize_wheel_tracks
-from hiirs.laws import LawOptions
-from hiirs.system.assemble import assemble, chamber_capacitances
-from hiirs.system.operating import GRAVITY, charge_pressure_of, operating_point
+from hiirs.system.operating import GRAVITY, charge_pressure_of
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import summarize
 
@@ -21,26 +19,23 @@ DT = 1e-3
 
 
 def _setup(overrides=()):
+    """The configuration, its system and its physical model with the linear laws (charged by the tests)."""
     cfg = load_config("physical_hiirs", overrides)
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    return cfg, system, strokes, caps
+    model = build_model(cfg, linear=True)
+    return cfg, model.system, model
 
 
-def _run(cfg, system, strokes, caps, road_class, speed_kmh, span, seed=1):
-    p0 = charge_pressure_of(system)
-    op = operating_point(system, p0, caps, strokes)
+def _run(cfg, system, model, road_class, speed_kmh, span, seed=1):
+    charged = model.with_charge(charge_pressure_of(system))
     tracks = synthesize_wheel_tracks(road_spectrum(cfg.road, road_class), coherence_model(cfg.road),
                                      system.mechanics.wheel_positions, speed_kmh / 3.6, span, DT, seed,
                                      band=cfg.analysis.band)
-    return simulate(system, RoadInput.from_tracks(tracks), (0.0, span), DT * np.arange(int(round(span / DT)) + 1),
-                    caps, options=LawOptions(linear=False, pressure=p0), rtol=1e-4, atol=1e-4,
-                    initial_state=op.state)
+    return simulate(charged, RoadInput.from_tracks(tracks), (0.0, span), DT * np.arange(int(round(span / DT)) + 1),
+                    rtol=1e-4, atol=1e-4)
 
 
 def test_topology_two_four_valve_rectifiers_and_one_motor():
-    _, system, _, _ = _setup()
+    _, system, _ = _setup()
     net = system.network
     kinds = [element_type(b.element).name for b in net.branches]
     assert kinds.count("check_valve") == 8 and kinds.count("motor") == 1
@@ -66,7 +61,7 @@ def test_frequency_domain_commands_run(argv, capsys):
 
 
 def test_valves_linearised_wide_open_as_the_paper():
-    _, system, _, _ = _setup()
+    _, system, _ = _setup()
     for b in system.network.branches:
         if element_type(b.element).name == "check_valve":
             g = float(b.element.conductance(b.element.operating_pressure_drop))
@@ -74,11 +69,12 @@ def test_valves_linearised_wide_open_as_the_paper():
 
 
 def test_operating_point_is_static_and_charged():
-    _, system, strokes, caps = _setup()
+    _, system, model = _setup()
     p0 = charge_pressure_of(system)
     assert p0 == pytest.approx(1.77e6, rel=1e-12, abs=0)
-    op = operating_point(system, p0, caps, strokes)
-    asm = assemble(system, caps, LawOptions(linear=False, pressure=p0))
+    charged = model.with_charge(p0)
+    op = charged.operating_point
+    asm = charged.assembly()
     rate = asm.derivative(np.asarray(op.state), np.zeros(4)) / asm.scale
     assert np.max(np.abs(rate)) < 1e-7
     # the refinement is a small correction of the uniform charge (the valves' regularised leakage)
@@ -101,12 +97,12 @@ def test_operating_point_is_static_and_charged():
 
 
 def test_at_rest_the_operating_point_stays_put():
-    cfg, system, strokes, caps = _setup()
-    p0 = charge_pressure_of(system)
-    op = operating_point(system, p0, caps, strokes)
+    cfg, system, model = _setup()
+    charged = model.with_charge(charge_pressure_of(system))
+    op = charged.operating_point
     flat = RoadInput(DT, np.zeros((64, 2)))
-    sim = simulate(system, flat, (0.0, 0.5), np.linspace(0.0, 0.5, 11), caps,
-                   options=LawOptions(linear=False, pressure=p0), rtol=1e-6, atol=1e-6, initial_state=op.state)
+    sim = simulate(charged, flat, (0.0, 0.5), np.linspace(0.0, 0.5, 11), rtol=1e-6, atol=1e-6,
+                   initial_state=op.state)
     np.testing.assert_allclose(sim.node_pressure, np.broadcast_to(op.node_pressure, sim.node_pressure.shape),
                                rtol=0, atol=1.0)
     n = system.mechanics.n_dof
@@ -116,22 +112,22 @@ def test_at_rest_the_operating_point_stays_put():
 
 @pytest.mark.parametrize("charge, name", [("0.5 MPa", "ha"), ("0.8 MPa", "ha"), ("0.05 MPa", "ha")])
 def test_charge_below_or_at_a_precharge_is_rejected(charge, name):
-    _, system, strokes, caps = _setup()
+    _, system, model = _setup()
     from hiirs.config.units import to_si
 
     with pytest.raises(ConfigError, match=rf"charge_pressure: got .*expected above the pre-charge .* of accumulator "
                                           rf"'{name}'"):
-        operating_point(system, to_si("charge", charge, "Pa"), caps, strokes)
+        model.with_charge(to_si("charge", charge, "Pa"))
 
 
 def test_empty_low_pressure_accumulator_is_rejected():
-    _, system, strokes, caps = _setup(("components.ha.precharge_pressure=0.05e6",))
+    _, system, model = _setup(("components.ha.precharge_pressure=0.05e6",))
     with pytest.raises(ConfigError, match="accumulator 'la'"):
-        operating_point(system, 0.1e6, caps, strokes)
+        model.with_charge(0.1e6)
 
 
 def test_accumulators_at_different_mean_pressures_need_a_charge_pressure():
-    _, system, _, _ = _setup(("components.la.mean_pressure=1.0e6",))
+    _, system, _ = _setup(("components.la.mean_pressure=1.0e6",))
     with pytest.raises(ConfigError, match=r"la.mean_pressure: got 1000000.0, expected the charge pressure "):
         charge_pressure_of(system)
 
@@ -145,8 +141,8 @@ def test_negative_cracking_pressure_is_a_one_line_error(capsys):
 
 @pytest.mark.parametrize("road_class, speed", [("B", 36.0), ("C", 108.0)])
 def test_rectified_motor_never_turns_backwards(road_class, speed):
-    cfg, system, strokes, caps = _setup()
-    sim = _run(cfg, system, strokes, caps, road_class, speed, 1.0)
+    cfg, system, model = _setup()
+    sim = _run(cfg, system, model, road_class, speed, 1.0)
     motor = sim.motor_names.index("motor")
     q = sim.branch_flow[:, sim.branch_names.index("motor")]
     # what the valves' reverse leakage could drive backwards at most
@@ -173,13 +169,12 @@ def test_mean_pressures_settle():
     means also vary with the local roughness of the record: ``validate-linear`` reports
     the change between the halves of its window.)
     """
-    cfg, system, strokes, caps = _setup()
+    cfg, system, model = _setup()
     p0 = charge_pressure_of(system)
-    op = operating_point(system, p0, caps, strokes)
+    charged = model.with_charge(p0)
     t = DT * np.arange(500)
     elevation = 0.01 * np.column_stack([np.sin(2 * np.pi * 2 * t), np.sin(2 * np.pi * 2 * t + np.pi / 2)])
-    sim = simulate(system, RoadInput(DT, elevation), (0.0, 5.0), DT * np.arange(5001), caps,
-                   options=LawOptions(linear=False, pressure=p0), rtol=1e-4, atol=1e-4, initial_state=op.state)
+    sim = simulate(charged, RoadInput(DT, elevation), (0.0, 5.0), DT * np.arange(5001), rtol=1e-4, atol=1e-4)
     fourth, fifth = (sim.t >= 3.0) & (sim.t < 4.0), sim.t >= 4.0
     for node in ("motor_in", "motor_out", "left_upper", "left_lower", "right_upper", "right_lower"):
         p = sim.node_pressure[:, sim.node_names.index(node)]
@@ -193,8 +188,8 @@ def test_regularisation_width_changes_little():
     """10 kPa (the preset) against 2 kPa: harvested power and mean pressures within 1 %."""
     out = {}
     for width in ("2 kPa", "10 kPa"):
-        cfg, system, strokes, caps = _setup((f'components.check_valve.regularisation="{width}"',))
-        sim = _run(cfg, system, strokes, caps, "C", 72.0, 0.6)
+        cfg, system, model = _setup((f'components.check_valve.regularisation="{width}"',))
+        sim = _run(cfg, system, model, "C", 72.0, 0.6)
         out[width] = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
     a, b = out["2 kPa"], out["10 kPa"]
     assert b.values["harvested_power"] == pytest.approx(a.values["harvested_power"], rel=0.01, abs=0)
@@ -204,15 +199,13 @@ def test_regularisation_width_changes_little():
 
 def test_tolerance_1e3_is_converged():
     """rtol = atol = 1e-3 (the benchmark's) against 1e-4: power, RMS and mean pressures within 0.5 %."""
-    cfg, system, strokes, caps = _setup()
-    p0 = charge_pressure_of(system)
-    op = operating_point(system, p0, caps, strokes)
+    cfg, system, model = _setup()
+    charged = model.with_charge(charge_pressure_of(system))
     tracks = synthesize_wheel_tracks(road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
                                      system.mechanics.wheel_positions, 20.0, 0.6, DT, 1, band=cfg.analysis.band)
     out = {}
     for tol in (1e-3, 1e-4):
-        sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 0.6), DT * np.arange(601), caps,
-                       options=LawOptions(linear=False, pressure=p0), rtol=tol, atol=tol, initial_state=op.state)
+        sim = simulate(charged, RoadInput.from_tracks(tracks), (0.0, 0.6), DT * np.arange(601), rtol=tol, atol=tol)
         out[tol] = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
     a, b = out[1e-3], out[1e-4]
     for name in ("harvested_power", "heave_acc_rms", "roll_acc_rms"):

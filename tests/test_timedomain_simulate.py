@@ -5,16 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hiirs.config import build_system, load_config
-from hiirs.elements import Compliance, element_type
-from hiirs.network import Network, Shunt
-from hiirs.system import CoupledSystem
+from hiirs.config import build_model, load_config
+from hiirs.elements import element_type
 from hiirs.errors import ModelError
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.laws import LawOptions
-from hiirs.system.assemble import chamber_capacitances
+from hiirs.system.assemble import assemble
 from hiirs.analysis.linear_limit import periodic_response, relative_rms_error
 from hiirs.simulation.simulate import RoadInput, simulate
 
@@ -22,10 +20,10 @@ PERIOD, DT = 4.0, 1e-3
 
 
 def _setup(overrides=()):
+    """The configuration, its system and its physical model with the linear laws."""
     cfg = load_config(None, overrides)
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    return cfg, system, caps
+    model = build_model(cfg, linear=True)
+    return cfg, model.system, model
 
 
 def _tracks(cfg, system, duration, seed=3):
@@ -39,11 +37,11 @@ def _motor_branch(system):
 
 @pytest.mark.parametrize("method", ["RadauIIA", "Radau"])
 def test_linear_limit_equals_the_frequency_model(method):
-    cfg, system, caps = _setup()
+    cfg, system, model = _setup()
     tracks = _tracks(cfg, system, PERIOD)
     ref = periodic_response(system, tracks.elevation, DT)
     # one period of warm-up (the record is periodic), then one period compared
-    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 2 * PERIOD), PERIOD + ref.t, caps,
+    sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, 2 * PERIOD), PERIOD + ref.t,
                    method=method, rtol=1e-5, atol=1e-5)
     mech, net = system.mechanics, system.network
     heave, roll = mech.role_index("heave"), mech.role_index("roll")
@@ -58,11 +56,7 @@ def test_linear_limit_equals_the_frequency_model(method):
     assert max(errors.values()) < 0.01, errors
     # the difference is the chamber compliance the frequency model lacks: with it (a
     # Compliance shunt at each port) the two agree to the line model's accuracy
-    beta = cfg.fluid.bulk_modulus
-    shunts = tuple(Shunt(f"chamber:{p}", Compliance(caps[p] * beta, beta), p) for p in net.ports)
-    with_chambers = CoupledSystem(mech, Network(net.ports, net.nodes, net.branches, net.shunts + shunts,
-                                                net.aliases), system.chambers)
-    ref2 = periodic_response(with_chambers, tracks.elevation, DT)
+    ref2 = periodic_response(model.compliant_system(), tracks.elevation, DT)
     assert relative_rms_error(sim.acceleration[:, heave], ref2.acceleration[:, heave]) < 1e-3
     assert relative_rms_error(sim.node_pressure[:, port], ref2.node_pressure[:, port]) < 1e-3
     assert relative_rms_error(sim.branch_flow[:, motor], ref2.branch_flow[:, motor]) < 1e-3
@@ -72,13 +66,13 @@ def test_linear_limit_equals_the_frequency_model(method):
 
 def test_nonlinear_laws_at_small_amplitude_are_the_linear_ones():
     p_bar = 1.77e6
-    cfg, system, caps = _setup(("components.la.mean_pressure=1.77 MPa",))
+    cfg, system, model = _setup(("components.la.mean_pressure=1.77 MPa",))
     tracks = _tracks(cfg, system, 1.0)
     road = RoadInput(DT, 1e-3 * tracks.elevation)
     t = np.linspace(0.0, 1.0, 201)
-    lin = simulate(system, road, (0.0, 1.0), t, caps, rtol=1e-7, atol=1e-9)
-    non = simulate(system, road, (0.0, 1.0), t, caps, options=LawOptions(linear=False, pressure=p_bar),
-                   rtol=1e-7, atol=1e-9)
+    lin = simulate(model, road, (0.0, 1.0), t, rtol=1e-7, atol=1e-9)
+    charged = model.with_charge(p_bar)
+    non = simulate(charged, road, (0.0, 1.0), t, rtol=1e-7, atol=1e-9, initial_state=charged.assembly().z0)
     heave = system.mechanics.role_index("heave")
     np.testing.assert_allclose(non.acceleration[:, heave], lin.acceleration[:, heave], rtol=0,
                                atol=1e-3 * np.abs(lin.acceleration[:, heave]).max())
@@ -87,16 +81,16 @@ def test_nonlinear_laws_at_small_amplitude_are_the_linear_ones():
 
 
 def test_an_accumulator_that_bottoms_is_named():
-    cfg, system, caps = _setup(("components.la.mean_pressure=1.77 MPa", "components.ha.precharge_volume=0.002 L",
-                                "components.la.precharge_volume=0.002 L"))
+    cfg, system, model = _setup(("components.la.mean_pressure=1.77 MPa", "components.ha.precharge_volume=0.002 L",
+                                 "components.la.precharge_volume=0.002 L"))
     tracks = _tracks(cfg, system, 1.0)
+    charged = model.with_charge(1.77e6)
     with pytest.raises(ModelError, match=r"accumulator '[^']+' (bottomed|emptied) .* at t = "):
-        simulate(system, RoadInput(DT, 20 * tracks.elevation), (0.0, 1.0), np.linspace(0, 1, 11), caps,
-                 options=LawOptions(linear=False, pressure=1.77e6), rtol=1e-5, atol=1e-5)
+        simulate(charged, RoadInput(DT, 20 * tracks.elevation), (0.0, 1.0), np.linspace(0, 1, 11), rtol=1e-5,
+                 atol=1e-5, initial_state=charged.assembly().z0)
 
 
 def test_nonlinear_laws_need_a_charge_pressure():
-    cfg, system, caps = _setup()
-    tracks = _tracks(cfg, system, 1.0)
+    cfg, system, model = _setup()
     with pytest.raises(ModelError, match="charge pressure"):
-        simulate(system, RoadInput.from_tracks(tracks), (0.0, 0.1), [0.1], caps, options=LawOptions(linear=False))
+        assemble(system, model.capacitances, LawOptions(linear=False))

@@ -7,8 +7,8 @@ The main entry points are available from the top level (imported on first use)::
     car = hiirs.build_system(cfg)
     h = hiirs.frequency_response(car, 2j * np.pi * f)
     modes = hiirs.modal_analysis(car)
-    model = hiirs.build_model(cfg)                 # with the chambers' oil, the charge and the laws
-    sim = hiirs.simulate(model, road, (0.0, 10.0), t)
+    model = hiirs.build_model(hiirs.load_config("physical_hiirs"))   # chambers' oil, charge, laws
+    sim = hiirs.simulate(model, hiirs.RoadInput(dt, elevation), (0.0, 10.0), t)
 """
 
 from __future__ import annotations
@@ -25,10 +25,12 @@ _LAZY = {
     "with_overrides": "hiirs.config",
     "build_system": "hiirs.config",
     "build_model": "hiirs.config",
+    "PhysicalModel": "hiirs.system.physical",
     "build_traditional": "hiirs.config",
     "frequency_response": "hiirs.system",
     "modal_analysis": "hiirs.modal.solver",
     "simulate": "hiirs.simulation.simulate",
+    "RoadInput": "hiirs.simulation.simulate",
     "road_response": "hiirs.analysis.random_response",
     "road_mean_power": "hiirs.energy",
     "reproduce": "hiirs.report",

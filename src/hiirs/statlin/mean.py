@@ -28,6 +28,12 @@ displaced volume (the mean pressures shift the car's static position,
 accumulators' oil add up to what the charged circuit held at the charge pressure
 ``p̄₀`` (the operating point of :mod:`hiirs.system.operating`).
 
+This is not the static operating point of :mod:`hiirs.system.operating` (``ż = 0`` of
+the exact laws at rest): it is the balance of the means under Gaussian fluctuations of
+size ``σ``, which at ``σ = 0`` comes to the same pressures up to the valves'
+regularisation. The two share the physical model's chamber compliance and charge and the
+accumulators' charged gas volumes (:func:`hiirs.system.operating.accumulator_charges`).
+
 The ``n`` node balances (one of them dependent) and the volume equation are solved by
 Newton's method (least-squares steps on the scaled system); its Jacobian is exact,
 because ``∂E[q]/∂μ`` is the valve's equivalent gain and ``∂E[G]/∂μ`` minus the

@@ -38,7 +38,7 @@ import numpy as np
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, ModelError
 from hiirs.system.coupled import CoupledSystem
-from hiirs.system.assemble import Assembly, assemble
+from hiirs.system.assemble import Assembly
 from hiirs.laws.base import readonly
 
 __all__ = ["AccumulatorCharge", "OperatingPoint", "operating_point", "accumulator_charges", "charge_pressure_of",
