@@ -143,6 +143,7 @@ def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndar
     extra = statistical_columns(config)
     build_batch(config, keys, values)  # every design's values checked (and errors keyed) as in the linear sweep
     configs = [with_overrides(config, [f"{k}={float(v)!r}" for k, v in zip(keys, row)]) for row in values]
+    models = [build_model(cfg) for cfg in configs]
     wanted = list(dict.fromkeys([*metrics, *(("harvested_power", "road_power") if "efficiency" in metrics else ())]))
     coh = coherence_model(config.road, coherence)
     out: dict[tuple[int, str], np.ndarray] = {}
@@ -152,9 +153,9 @@ def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndar
         spectrum = road_spectrum(config.road, road.road_class)
         speed = kmh_to_ms(road.speed_kmh, "metrics.roads.speed_kmh")
         points, ok = [], []
-        for d, cfg in enumerate(configs):
+        for d, (cfg, model) in enumerate(zip(configs, models)):
             try:
-                points.append(fixed_point(build_model(cfg), spectrum, coh, speed, band=cfg.analysis.band))
+                points.append(fixed_point(model, spectrum, coh, speed, band=cfg.analysis.band))
             except ModelError:  # a flagged row: NaN metrics, statlin_converged = 0
                 continue
             ok.append(d)
