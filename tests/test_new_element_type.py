@@ -17,7 +17,7 @@ from typing import ClassVar
 import numpy as np
 import pytest
 
-from hiirs.config import build_system, load_preset
+from hiirs.config import build_model, build_system, load_preset
 from hiirs.config.schema import COMPONENT_TYPES
 from hiirs.elements import ELEMENT_TYPES, LAWS, Fluid, element_type, statistical_equivalent, time_domain_law
 from hiirs.elements.base import linear_equivalent, resistance_transfer
@@ -32,7 +32,6 @@ from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.statlin.fixedpoint import statistical_linearisation
-from hiirs.system.assemble import chamber_capacitances
 from hiirs.system.response import frequency_response
 
 pytestmark = pytest.mark.filterwarnings("error")
@@ -161,12 +160,12 @@ def test_simulation_is_that_of_its_resistance(orifice):
     dt, duration = 2e-3, 1.0
     runs = []
     for c in (cfg, ref):
-        system = build_system(c)
-        caps = chamber_capacitances(system, {n: cy.stroke for n, cy in c.cylinders}, c.fluid.bulk_modulus)
+        model = build_model(c, linear=True)
+        system = model.system
         tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(c.road),
                                          system.mechanics.wheel_positions, 20.0, duration, dt, 5, band=(0.5, 50.0))
         t = dt * np.arange(int(duration / dt) + 1)
-        runs.append(simulate(system, RoadInput.from_tracks(tracks), (0.0, duration), t, caps,
+        runs.append(simulate(model, RoadInput.from_tracks(tracks), (0.0, duration), t,
                              rtol=1e-6, atol=1e-6, energy=True))
     a, b = runs
     assert (a.n_rhs, a.n_jac) == (b.n_rhs, b.n_jac)
@@ -182,8 +181,8 @@ def test_statistical_linearisation_is_that_of_its_resistance(orifice):
     """In the physical circuit's hp line: the fixed point keeps the orifice as it is (linear)."""
     cfg, ref = _with_orifice("physical_hiirs", "damper", {4: ["line", "orifice"]})
     spectrum, coherence = road_spectrum(cfg.road, "C"), coherence_model(cfg.road)
-    a = statistical_linearisation(cfg, spectrum, coherence, 20.0)
-    b = statistical_linearisation(ref, spectrum, coherence, 20.0)
+    a = statistical_linearisation(build_model(cfg), spectrum, coherence, 20.0, band=cfg.analysis.band)
+    b = statistical_linearisation(build_model(ref), spectrum, coherence, 20.0, band=ref.analysis.band)
     assert a.iterations == b.iterations
     np.testing.assert_allclose(a.harvested_power, b.harvested_power, rtol=1e-12, atol=0.0)
     np.testing.assert_allclose([v.mean_flow for v in a.valves], [v.mean_flow for v in b.valves], rtol=1e-12,
