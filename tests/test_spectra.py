@@ -138,9 +138,9 @@ def test_band_rms_rejects_bad_input():
         band_rms(f, np.ones(10), (1.0, 2.0))
     with pytest.raises(ConfigError, match="band"):  # a bad band is a ConfigError everywhere
         band_rms(f, np.ones(11), (2.0, 1.0))
-    with pytest.raises(ModelError):
+    with pytest.raises(ConfigError, match="band"):  # a band outside the grid
         band_rms(f, np.ones(11), (1.0, 11.0))
-    with pytest.raises(ModelError):
+    with pytest.raises(ConfigError, match="f"):  # a grid is checked by FrequencyGrid
         band_rms(f[::-1], np.ones(11), (1.0, 2.0))
     with pytest.raises(ModelError):
         band_rms(f, -np.ones(11), (1.0, 2.0))

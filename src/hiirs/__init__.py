@@ -5,7 +5,8 @@ The main entry points are available from the top level (imported on first use)::
     import hiirs
     cfg = hiirs.load_config()                      # the paper's preset, or a TOML file
     car = hiirs.build_system(cfg)
-    h = hiirs.frequency_response(car, 2j * np.pi * f)
+    grid = hiirs.FrequencyGrid.log(0.1, 50.0, 1000)   # Hz; also .w (rad/s) and .s (= jω)
+    h = hiirs.frequency_response(car, grid)
     modes = hiirs.modal_analysis(car)
 """
 
@@ -24,6 +25,7 @@ _LAZY = {
     "build_system": "hiirs.config",
     "build_traditional": "hiirs.config",
     "frequency_response": "hiirs.system",
+    "FrequencyGrid": "hiirs.numerics.grid",
     "modal_analysis": "hiirs.modal.solver",
     "road_response": "hiirs.analysis.random_response",
     "road_mean_power": "hiirs.energy",

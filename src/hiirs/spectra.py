@@ -8,14 +8,13 @@ S_i = sum_jk conj(H_ij) S_jk H_ik = H_i^* S H_i^T.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hiirs.errors import ConfigError, ModelError
+from hiirs.errors import ModelError
+from hiirs.numerics.grid import as_grid, check_band
 
-__all__ = ["response_psd", "band_integral", "band_rms", "peak_frequency"]
+__all__ = ["response_psd", "band_integral", "band_rms", "peak_frequency", "check_band"]
 
 #: Relative tolerance on the imaginary part (and on negative rounding) of a
 #: quadratic form, relative to sum_jk |H_ij| |S_jk| |H_ik|.
@@ -82,52 +81,15 @@ def response_psd(H: ArrayLike, S: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
-def check_band(key: str, band: object) -> tuple[float, float]:
-    """A validated frequency band, the one check of a band in hiirs.
-
-    Parameters
-    ----------
-    key : str
-        Name of the argument or configuration key, for the error message.
-    band : object
-        ``(f_lo, f_hi)`` in Hz.
-
-    Returns
-    -------
-    tuple of float
-        ``(f_lo, f_hi)`` with ``0 < f_lo < f_hi``, finite.
-
-    Raises
-    ------
-    ConfigError
-        For anything else.
-    """
-    try:
-        lo, hi = float(band[0]), float(band[1])  # type: ignore[index]
-        if len(band) != 2:  # type: ignore[arg-type]
-            raise ValueError
-    except (TypeError, IndexError, ValueError):
-        raise ConfigError(key, band, "a pair (f_lo, f_hi) of frequencies in Hz") from None
-    if not (math.isfinite(lo) and math.isfinite(hi) and 0.0 < lo < hi):
-        raise ConfigError(key, band, "0 < f_lo < f_hi, finite, in Hz")
-    return lo, hi
-
-
 def _check_grid(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
-    f_arr = np.asarray(f, dtype=np.float64)
+    grid = as_grid(f)
     p_arr = np.asarray(psd, dtype=np.float64)
-    if f_arr.ndim != 1 or f_arr.size < 2:
-        raise ModelError(f"f must be one-dimensional with at least 2 points, got shape {f_arr.shape}")
-    if p_arr.ndim not in (1, 2) or p_arr.shape[0] != f_arr.size:
-        raise ModelError(f"psd must have shape (nfreq,) or (nfreq, nout) with nfreq={f_arr.size}, got {p_arr.shape}")
-    if not (np.all(np.isfinite(f_arr)) and np.all(np.isfinite(p_arr))):
-        raise ModelError("f and psd must be finite")
-    if np.any(np.diff(f_arr) <= 0.0):
-        raise ModelError("f must be strictly increasing")
-    lo, hi = check_band("band", band)
-    if lo < f_arr[0] or hi > f_arr[-1]:
-        raise ModelError(f"band {band!r} is not inside the frequency grid [{f_arr[0]}, {f_arr[-1]}]")
-    return f_arr, p_arr, lo, hi
+    if p_arr.ndim not in (1, 2) or p_arr.shape[0] != grid.n:
+        raise ModelError(f"psd must have shape (nfreq,) or (nfreq, nout) with nfreq={grid.n}, got {p_arr.shape}")
+    if not np.all(np.isfinite(p_arr)):
+        raise ModelError("psd must be finite")
+    lo, hi = grid.check(band)
+    return grid.f, p_arr, lo, hi
 
 
 def _band_samples(f: NDArray[np.float64], p: NDArray[np.float64], lo: float, hi: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -152,8 +114,8 @@ def band_integral(f: ArrayLike, density: ArrayLike, band: tuple[float, float]) -
 
     Parameters
     ----------
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz.
+    f : FrequencyGrid or array_like, shape (nfreq,)
+        The frequency grid (strictly increasing frequencies in Hz).
     density : array_like, shape (nfreq,) or (nfreq, nout)
         Values per Hz (e.g. W/Hz), finite; negative values allowed.
     band : tuple of float
@@ -167,7 +129,9 @@ def band_integral(f: ArrayLike, density: ArrayLike, band: tuple[float, float]) -
     Raises
     ------
     ModelError
-        For inconsistent shapes, a non-increasing grid or a band outside the grid.
+        For inconsistent shapes.
+    ConfigError
+        For a bad grid (:class:`~hiirs.numerics.grid.FrequencyGrid`) or a band outside it.
     """
     f_arr, p_arr, lo, hi = _check_grid(f, density, band)
     fb, pb = _band_samples(f_arr, p_arr, lo, hi)
@@ -181,8 +145,8 @@ def band_rms(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray
 
     Parameters
     ----------
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz.
+    f : FrequencyGrid or array_like, shape (nfreq,)
+        The frequency grid (strictly increasing frequencies in Hz).
     psd : array_like, shape (nfreq,) or (nfreq, nout)
         One-sided PSD per Hz, >= 0 (unit^2/Hz).
     band : tuple of float
@@ -196,8 +160,9 @@ def band_rms(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray
     Raises
     ------
     ModelError
-        For inconsistent shapes, a non-increasing grid, a band outside the grid
-        or negative PSD values.
+        For inconsistent shapes or negative PSD values.
+    ConfigError
+        For a bad grid or a band outside it.
 
     Notes
     -----
@@ -217,8 +182,8 @@ def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> N
 
     Parameters
     ----------
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz.
+    f : FrequencyGrid or array_like, shape (nfreq,)
+        The frequency grid (strictly increasing frequencies in Hz).
     psd : array_like, shape (nfreq,) or (nfreq, nout)
         PSD values (any unit), >= 0.
     band : tuple of float

@@ -8,6 +8,7 @@ from functools import cached_property
 import numpy as np
 
 from hiirs.numerics.arrays import as_s
+from hiirs.numerics.grid import FrequencyGrid, rad_to_hz
 from hiirs.errors import ModelError
 from hiirs.output.files import atomic_write_text
 from hiirs.network.reduction import Reduction
@@ -97,7 +98,7 @@ class FrequencyResponse:
     @property
     def frequency_hz(self) -> np.ndarray:
         """``Im(s) / 2π`` in Hz, shape ``(nfreq,)``."""
-        return self.s.imag / (2 * np.pi)
+        return rad_to_hz(self.s.imag)
 
     def _s(self) -> np.ndarray:
         """``s`` shaped to broadcast against ``(nfreq,) + D + (n_road,)``."""
@@ -305,15 +306,16 @@ class FrequencyResponse:
         return html.block("FrequencyResponse", *parts)
 
 
-def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyResponse:
+def frequency_response(system: CoupledSystem, s: FrequencyGrid | np.ndarray) -> FrequencyResponse:
     """Transfer functions ``H = B⁻¹ F`` (Eq. 43) and of every hydraulic quantity.
 
     Parameters
     ----------
     system : CoupledSystem
         One design, or a batch (``system.design_shape == (n_design,)``).
-    s : array_like
-        Complex frequencies in rad/s, shape ``(nfreq,)`` (any complex values, not only jω).
+    s : FrequencyGrid or array_like
+        A frequency grid (evaluated at its ``s = jω``), or complex frequencies in rad/s,
+        shape ``(nfreq,)`` (any complex values, not only jω: the modal solver's).
 
     Returns
     -------
@@ -327,7 +329,7 @@ def frequency_response(system: CoupledSystem, s: np.ndarray) -> FrequencyRespons
     frequencies last (:mod:`hiirs.numerics.stacked`); otherwise, and at the frequencies that
     elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
     """
-    s = np.atleast_1d(as_s(s))
+    s = np.atleast_1d(as_s(s.s if isinstance(s, FrequencyGrid) else s))
     if s.ndim != 1:
         raise ModelError(f"s: shape {s.shape}, expected a 1-D array of frequencies")
     design = system.design_shape

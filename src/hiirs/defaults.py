@@ -1,0 +1,147 @@
+"""The defaults of the analyses: one registry keyed ``"module.name"``, read at call time.
+
+Every default an analysis, a command or the report falls back on when not told otherwise
+is here (as python-control's ``config.defaults``): a function reads
+``defaults.get("frequency.band")`` when called, so :func:`set_defaults` (or the context
+manager :func:`defaults_set`) changes what every later call uses, and
+:func:`reset_defaults` restores the values below.
+
+Keys
+----
+``frequency.band``
+    Band in Hz of the energy analyses and of the default grid (the paper's range of
+    validity, section 3.2.2).
+``frequency.points``
+    Points of the default log grid over ``frequency.band`` (mean powers, road responses).
+``road.peak_band``
+    Band in Hz searched for the heave and roll "natural frequency" (PSD peak).
+``energy.tradeoff_points``
+    Points of the grid of a design-variable sweep of the mean power.
+``cli.frf_band``, ``cli.frf_points``, ``cli.frf_spacing``
+    Grid options of ``hiirs frf``.
+``cli.road_points``, ``cli.power_points``
+    ``--points`` of ``hiirs road`` and ``hiirs power``.
+``report.frf_band``, ``report.frf_points``
+    Grid of the report's transfer-function figure.
+``report.design_frf_f_max``, ``report.design_frf_points``
+    Upper end (capped to the analysis band) and points of the design section's FRF.
+``report.design_power_points``
+    Points of the design section's harvested-power spectrum.
+``report.road_points``
+    Points of the grid of the road-response figures.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from types import MappingProxyType
+
+from hiirs.errors import ConfigError
+
+__all__ = ["DEFAULTS", "get", "set_defaults", "reset_defaults", "defaults_set", "current"]
+
+#: The registry's initial values (read-only); :func:`current` gives those in force.
+DEFAULTS: Mapping[str, object] = MappingProxyType({
+    "frequency.band": (0.5, 50.0),
+    "frequency.points": 4000,
+    "road.peak_band": (0.5, 4.0),
+    "energy.tradeoff_points": 1500,
+    "cli.frf_band": (0.1, 50.0),
+    "cli.frf_points": 1000,
+    "cli.frf_spacing": "log",
+    "cli.road_points": 4000,
+    "cli.power_points": 4000,
+    "report.frf_band": (0.1, 50.0),
+    "report.frf_points": 1200,
+    "report.design_frf_f_max": 30.0,
+    "report.design_frf_points": 600,
+    "report.design_power_points": 2000,
+    "report.road_points": 2000,
+})
+
+_values: dict[str, object] = dict(DEFAULTS)
+
+
+def _known(key: str) -> str:
+    if key not in DEFAULTS:
+        raise ConfigError(key, key, f"a key of hiirs.defaults ({', '.join(sorted(DEFAULTS))})")
+    return key
+
+
+def get(key: str) -> object:
+    """The value in force of a default.
+
+    Parameters
+    ----------
+    key : str
+        ``"module.name"``, one of :data:`DEFAULTS`.
+
+    Returns
+    -------
+    object
+        The value (set by :func:`set_defaults`, else the initial one).
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key.
+    """
+    return _values[_known(key)]
+
+
+def current() -> Mapping[str, object]:
+    """Every default in force, read-only.
+
+    Returns
+    -------
+    Mapping
+        Key to value.
+    """
+    return MappingProxyType(dict(_values))
+
+
+def set_defaults(values: Mapping[str, object]) -> None:
+    """Change defaults for every later call (until :func:`reset_defaults`).
+
+    Parameters
+    ----------
+    values : Mapping
+        Key (``"module.name"``) to new value; every key must be known.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown key (nothing is changed then).
+    """
+    for key in values:
+        _known(key)
+    _values.update(values)
+
+
+def reset_defaults() -> None:
+    """Restore every default to its initial value (:data:`DEFAULTS`)."""
+    _values.clear()
+    _values.update(DEFAULTS)
+
+
+@contextmanager
+def defaults_set(values: Mapping[str, object]) -> Iterator[None]:
+    """Change defaults inside a ``with`` block, restoring those in force before on exit.
+
+    Parameters
+    ----------
+    values : Mapping
+        Key (``"module.name"``) to value, as for :func:`set_defaults`.
+
+    Yields
+    ------
+    None
+    """
+    saved = dict(_values)
+    set_defaults(values)
+    try:
+        yield
+    finally:
+        _values.clear()
+        _values.update(saved)
