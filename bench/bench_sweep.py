@@ -25,7 +25,7 @@ import numpy as np
 from hiirs.config import build_system, load_config, with_overrides
 from hiirs.road.coherence import input_psd_matrix
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.energy.power import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.road.speed import kmh_to_ms
 from hiirs.sweep import evaluate_designs
 from hiirs.sweep.runner import run_sweep
@@ -89,7 +89,7 @@ def main() -> None:
     cfg = load_config()
     band = cfg.analysis.band
     nd, nf = a.designs, a.freqs
-    f = log_grid(band, nf)
+    f = FrequencyGrid.from_band(band, nf).f
     values = designs(nd)
 
     # scalar loop on a subset

@@ -18,7 +18,8 @@ import time
 import numpy as np
 
 from hiirs.analysis.comparison import compare
-from hiirs.analysis.random_response import PEAK_BAND, frequency_grid
+from hiirs import defaults
+from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.road.speed import kmh_to_ms
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional, load_config
@@ -63,7 +64,7 @@ def scalar_loop(cfg, f):
 
 def main() -> int:
     cfg = load_config()
-    f = frequency_grid(cfg.analysis.band, POINTS, PEAK_BAND)
+    f = FrequencyGrid.from_band(union_band(cfg.analysis.band, defaults.get("road.peak_band")), POINTS).f
     assert f[0] == cfg.analysis.band[0] and f[-1] == cfg.analysis.band[1]
     times = []
     for _ in range(REPEATS):

@@ -260,6 +260,7 @@ def _instances() -> dict[str, object]:
     from hiirs.modal.solver import SystemMatrices, modal_analysis, singular_points
     from hiirs.modal.certificate import rectangle_winding, scalar_phase
     from hiirs.modal.region import DEFAULT_MODAL_REGION
+    from hiirs.numerics.grid import FrequencyGrid
     from hiirs.road import input_psd_matrix, synthesize_two_track
     from hiirs.system import frequency_response
 
@@ -271,7 +272,7 @@ def _instances() -> dict[str, object]:
     roots = [
         cfg, system, build_traditional(cfg), system.mechanics.state_space(), response,
         system.solve_network(s), modal_analysis(system, real_interval=None),
-        road_mean_power(system, spectrum, coherence, 20.0, n_freq=200), spectra,
+        road_mean_power(system, spectrum, coherence, 20.0, FrequencyGrid.log(0.5, 50.0, 200)), spectra,
         mean_power(spectra), energy_balance(spectra), motor_response(system, response),
         road_transfer(system, f), road_response(system, spectrum, coherence, 20.0, f, band=(0.5, 50.0)),
         synthesize_two_track(spectrum, coherence, 64.0, 0.25, seed=1, n_band=(0.05, 1.9)),

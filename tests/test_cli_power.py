@@ -9,6 +9,7 @@ import numpy as np
 from hiirs.cli.main import main
 from hiirs.config import build_system, load_config
 from hiirs.energy import road_mean_power
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.road.settings import coherence_model, road_spectrum
 
 
@@ -18,7 +19,7 @@ def test_json_matches_the_api(capsys):
     assert out["speeds_kmh"] == [36.0, 108.0]
     cfg = load_config()
     ref = road_mean_power(build_system(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
-                          108 / 3.6, band=cfg.analysis.band, n_freq=600)
+                          108 / 3.6, FrequencyGrid.from_band(cfg.analysis.band, 600))
     np.testing.assert_allclose(out["results"][1]["total_harvested_w"], ref.total_harvested, rtol=1e-12, atol=0)
     assert out["results"][0]["total_harvested_w"] < out["results"][1]["total_harvested_w"]
 

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from hiirs.analysis.random_response import road_response, road_transfer
-from hiirs.analysis.road_transfer import PEAK_BAND, frequency_grid
+from hiirs import defaults
+from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.cli.main import main
 from hiirs.config import load_config
 from hiirs.road.settings import coherence_model, road_spectrum
@@ -35,7 +36,7 @@ def test_road_statistical_json_is_the_api(capsys, fixed_point):
     data = _json(capsys, ["road", *PHYS, "--road-class", "C", "--speed", "72", "--points", "600",
                           "--linearisation", "statistical", "--json"])
     assert data["linearisation"] == "statistical"
-    f = frequency_grid(cfg.analysis.band, 600, PEAK_BAND)
+    f = FrequencyGrid.from_band(union_band(cfg.analysis.band, defaults.get("road.peak_band")), 600).f
     ref = road_response(road_transfer(fp.system, f), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), 20.0,
                         band=cfg.analysis.band)
     h = data["suspensions"]["hiirs"]["values"]

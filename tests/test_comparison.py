@@ -11,7 +11,8 @@ import pytest
 from hiirs import paperdata
 from hiirs.analysis.comparison import compare, paper_class_ratio_violations
 from hiirs.analysis.figures_road import write_road_figures
-from hiirs.analysis.random_response import frequency_grid
+from hiirs import defaults
+from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.config import load_config
 from hiirs.errors import ConfigError
 
@@ -25,7 +26,7 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def comp(cfg):
-    return compare(cfg, f=frequency_grid(cfg.analysis.band, 2000))
+    return compare(cfg, f=FrequencyGrid.from_band(union_band(cfg.analysis.band, defaults.get("road.peak_band")), 2000))
 
 
 def test_table_shapes(comp):
@@ -116,7 +117,7 @@ def test_bad_arguments(cfg):
 
 
 def test_figures_written(cfg, tmp_path):
-    paths = write_road_figures(cfg, tmp_path, f=frequency_grid(cfg.analysis.band, 200))
+    paths = write_road_figures(cfg, tmp_path, f=FrequencyGrid.from_band(union_band(cfg.analysis.band, defaults.get("road.peak_band")), 200))
     assert sorted(paths) == ["figure7", "figure8", "figure9"]
     for p in paths.values():
         assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

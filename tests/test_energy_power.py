@@ -10,7 +10,6 @@ from scipy import integrate, linalg, special
 
 from hiirs.energy import (
     energy_balance,
-    log_grid,
     mean_power,
     motor_response,
     power_spectra,
@@ -18,6 +17,7 @@ from hiirs.energy import (
 )
 from hiirs.config import build_system, build_traditional, load_config, with_overrides
 from hiirs.errors import ConfigError, ModelError
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.road import FullyCoherent, Independent, IsotropicCoherence, RoadSpectrum, input_psd_matrix
 from hiirs.system import frequency_response
 
@@ -82,7 +82,7 @@ def test_traditional_damper_power_matches_lyapunov(coherence, sigma):
     assert lo / val < 1e-12 and hi / val < 1e-9
     assert val == pytest.approx(expected, rel=1e-6, abs=0.0)
     # and the total road input equals the damper power (no other dissipation)
-    f = log_grid((1e-3, 1e3), 20000)
+    f = FrequencyGrid.from_band((1e-3, 1e3), 20000).f
     res = mean_power(power_spectra(trad, f, input_psd_matrix(ROAD, coherence, SPEED, f)),
                      (1e-3, 1e3))
     assert res.total_input == pytest.approx(res.suspension_damping, rel=1e-9, abs=0.0)
@@ -93,7 +93,7 @@ def test_traditional_damper_power_matches_lyapunov(coherence, sigma):
 def test_hiirs_energy_balance(overrides):
     hiirs, _ = build(*overrides)
     band = (0.5, 50.0)
-    f = log_grid(band, 1500)
+    f = FrequencyGrid.from_band(band, 1500).f
     psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
     sp = power_spectra(hiirs, f, psd)
     bal = energy_balance(sp, band)
@@ -124,7 +124,7 @@ def test_hiirs_energy_balance(overrides):
 
 def test_accumulator_shunt_power_is_valve_dissipation():
     hiirs, _ = build()
-    f = log_grid((0.5, 50.0), 400)
+    f = FrequencyGrid.from_band((0.5, 50.0), 400).f
     psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
     resp = frequency_response(hiirs, 2j * np.pi * f)
     sp = power_spectra(hiirs, f, psd, resp)
@@ -138,7 +138,7 @@ def test_harvested_power_against_scalar_reference():
     """Per-frequency loop: dense solve of the augmented system, hand-built 2x2 PSD."""
     hiirs, _ = build()
     band = (0.5, 50.0)
-    f = log_grid(band, 300)
+    f = FrequencyGrid.from_band(band, 300).f
     res = mean_power(power_spectra(hiirs, f, input_psd_matrix(
         ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)), band)
     net = hiirs.network
@@ -203,8 +203,8 @@ def test_errors():
         motor_response(trad, frequency_response(trad, 2j * np.pi * np.array([1.0])))
     with pytest.raises(ConfigError):
         road_mean_power(hiirs, ROAD, Independent(), SPEED, band=(5.0, 1.0))
-    f = log_grid((1.0, 10.0), 10)
-    with pytest.raises(ModelError):
+    f = FrequencyGrid.from_band((1.0, 10.0), 10).f
+    with pytest.raises(ConfigError, match="band"):  # a band outside the grid
         mean_power(power_spectra(hiirs, f, input_psd_matrix(ROAD, Independent(), SPEED, f)),
                    (0.5, 10.0))
 
@@ -215,7 +215,7 @@ def test_power_result_mappings_are_read_only():
     from hiirs.road import IsotropicCoherence, RoadSpectrum
 
     r = road_mean_power(build_system(load_config()), RoadSpectrum.iso8608("C"),
-                        IsotropicCoherence(1.8, 1.0), 20.0, band=(0.5, 50.0), n_freq=200)
+                        IsotropicCoherence(1.8, 1.0), 20.0, FrequencyGrid.log(0.5, 50.0, 200))
     for mapping in (r.branch, r.shunt, r.categories):
         with pytest.raises(TypeError):
             mapping["x"] = 1.0
@@ -233,7 +233,7 @@ def test_batched_system_matches_each_design():
     mech = dataclasses.replace(one.mechanics, **{k: np.stack([getattr(one.mechanics, k),
                                                                getattr(two.mechanics, k)]) for k in fields})
     batch = CoupledSystem(mech, one.network, one.chambers)
-    f = log_grid((0.5, 50.0), 300)
+    f = FrequencyGrid.from_band((0.5, 50.0), 300).f
     psd = input_psd_matrix(ROAD, IsotropicCoherence(1.8, 1.0), SPEED, f)
     sp = power_spectra(batch, f, psd)
     assert sp.design_shape == (2,) and sp.branch.shape == (300, 2, len(one.network.branches))

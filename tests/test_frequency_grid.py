@@ -62,7 +62,7 @@ def test_equality_is_of_the_frequencies():
     (lambda: FrequencyGrid.linear(1.0, 2.0, True), "points"),
     (lambda: FrequencyGrid.from_band((1.0,), 10), "band"),
     (lambda: FrequencyGrid.from_band((1.0, 2.0), 10, "given"), "spacing"),
-    (lambda: FrequencyGrid.from_hz([1.0]), "f"),
+    (lambda: FrequencyGrid.from_hz([]), "f"),
     (lambda: FrequencyGrid.from_hz([[1.0, 2.0]]), "f"),
     (lambda: FrequencyGrid.from_hz([1.0, 1.0]), "f"),
     (lambda: FrequencyGrid.from_hz([2.0, 1.0]), "f"),

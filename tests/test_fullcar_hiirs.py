@@ -112,7 +112,7 @@ def test_full_car_sweep_equals_each_design():
     from hiirs.analysis.road_transfer import road_transfer
     from hiirs.config import with_overrides
     from hiirs.energy import road_mean_power
-    from hiirs.energy.band import log_grid
+    from hiirs.numerics.grid import FrequencyGrid
     from hiirs.road.settings import coherence_model, road_spectrum
     from hiirs.road.tracks import wheel_positions_psd
     from hiirs.sweep.evaluate import evaluate_designs
@@ -124,7 +124,7 @@ def test_full_car_sweep_equals_each_design():
     metrics = ("heave_acc_rms", "pitch_acc_rms", "travel[rear_left]_rms", "harvested_power")
     band, n = (0.5, 50.0), 300
     got = evaluate_designs(cfg, keys, values, metrics, (RoadCase("C", 72.0),), n_freq=n, band=band)
-    f = log_grid(band, n)
+    f = FrequencyGrid.from_band(band, n).f
     spec, coh = road_spectrum(cfg.road, "C"), coherence_model(cfg.road, None)
     for d, (p, k) in enumerate(values):
         one = build_system(with_overrides(cfg, [f"{keys[0]}={float(p)!r}", f"{keys[1]}={float(k)!r}"]))
@@ -132,7 +132,7 @@ def test_full_car_sweep_equals_each_design():
                                      speed=20.0, band=band)
         for m in metrics[:3]:
             np.testing.assert_allclose(got[m][d], res.rms[m.removesuffix("_rms")], rtol=1e-10, atol=0)
-        power = road_mean_power(one, spec, coh, 20.0, band=band, n_freq=n)
+        power = road_mean_power(one, spec, coh, 20.0, FrequencyGrid.from_band(band, n))
         np.testing.assert_allclose(got["harvested_power"][d], np.sum(power.harvested), rtol=1e-10, atol=0)
 
 

@@ -8,7 +8,9 @@ import json
 import numpy as np
 import pytest
 
-from hiirs.analysis.random_response import (PEAK_BAND, RoadTransfer, frequency_grid, kmh_to_ms, road_response, road_response_loop, road_transfer)
+from hiirs import defaults
+from hiirs.numerics.grid import FrequencyGrid, union_band
+from hiirs.analysis.random_response import (RoadTransfer, kmh_to_ms, road_response, road_response_loop, road_transfer)
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional, load_config
 from hiirs.errors import ConfigError, ModelError
@@ -24,7 +26,7 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def grid():
-    return frequency_grid(BAND, 1500)
+    return FrequencyGrid.from_band(union_band(BAND, defaults.get("road.peak_band")), 1500).f
 
 
 @pytest.fixture(scope="module")
@@ -100,8 +102,8 @@ def test_coherent_rms_scales_with_sqrt_speed(transfers):
 
 def test_matches_scalar_reference(cfg):
     system = build_system(cfg)
-    f = frequency_grid(BAND, 120)
-    kw = dict(band=(0.7, 40.0), peak_band=PEAK_BAND, nodes=("left_upper", "a.x6"),
+    f = FrequencyGrid.from_band(union_band(BAND, defaults.get("road.peak_band")), 120).f
+    kw = dict(band=(0.7, 40.0), peak_band=defaults.get("road.peak_band"), nodes=("left_upper", "a.x6"),
               branches=("a.6",), strokes={"left": 0.15})
     sp = RoadSpectrum.iso8608("C")
     coh = IsotropicCoherence(1.8, 1.0)

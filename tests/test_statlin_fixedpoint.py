@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from hiirs.config import build_system, load_preset
-from hiirs.energy.band import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
@@ -197,7 +197,7 @@ def test_stick_slip_law_is_its_own_fixed_point(setup):
     circuit, eq = fp.circuit, fp.equivalent
     legs = {circuit.nodes[n]: k for k, (n, _, _) in enumerate(circuit.legs)}
     assert circuit.leg_ports[legs["ra_1"]] == ("left_upper",) and circuit.leg_ports[legs["rb_2"]] == ("left_lower",)
-    f = log_grid(cfg.analysis.band, 600)
+    f = FrequencyGrid.from_band(cfg.analysis.band, 600).f
     psd = wheel_positions_psd(eq.mechanics, spectrum, coh, speed, f)
     closed = {"va_1_hp", "va_lp_1", "vb_2_hp", "vb_lp_2"}
     net = eq.network

@@ -13,7 +13,7 @@ from hiirs.analysis.road_transfer import road_transfer
 from hiirs.cli.main import main
 from hiirs.config import load_config, with_overrides
 from hiirs.energy import road_mean_power
-from hiirs.energy.band import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ModelError
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.tracks import wheel_positions_psd
@@ -111,14 +111,14 @@ def test_a_sweep_row_is_the_single_design_fixed_point(sweep, preset_point):
     np.testing.assert_allclose(cols["harvested_power"][row], result.harvested_power, rtol=1e-4, atol=0)
     # the same equivalent circuit, evaluated per design on the sweep's grid: equal to rounding
     band = cfg.analysis.band
-    f = log_grid(band, N_FREQ)
+    f = FrequencyGrid.from_band(band, N_FREQ).f
     spectrum, coh = road_spectrum(cfg.road, "C"), coherence_model(cfg.road)
     res = road_response_from_psd(road_transfer(fp.equivalent, f),
                                  wheel_positions_psd(fp.equivalent.mechanics, spectrum, coh, SPEED, f),
                                  speed=SPEED, band=band)
     for name in ("heave_acc_rms", "roll_acc_rms", "travel[left]_rms"):
         np.testing.assert_allclose(cols[name][row], res.rms[name.removesuffix("_rms")], rtol=1e-9, atol=0)
-    p = road_mean_power(fp.equivalent, spectrum, coh, SPEED, band=band, n_freq=N_FREQ)
+    p = road_mean_power(fp.equivalent, spectrum, coh, SPEED, FrequencyGrid.from_band(band, N_FREQ))
     total = p.total_harvested + result.harvested_mean
     np.testing.assert_allclose(cols["harvested_power"][row], total, rtol=1e-9, atol=0)
     np.testing.assert_allclose(cols["road_power"][row], float(np.sum(p.road_input)), rtol=1e-9, atol=0)

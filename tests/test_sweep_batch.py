@@ -7,7 +7,7 @@ from hiirs.analysis.random_response import road_response
 from hiirs.config import build_system, load_config, with_overrides
 from hiirs.energy import road_mean_power
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.energy.power import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.road.speed import kmh_to_ms
 from hiirs.sweep import build_batch, evaluate_designs, modal_metrics
 from hiirs.sweep.spec import RoadCase
@@ -24,13 +24,13 @@ METRICS = ["heave_acc_rms", "roll_acc_rms", "heave_acc_rms_wk", "roll_acc_rms_we
 def reference(keys, row, road: RoadCase, coherence=None):
     cfg = with_overrides(CFG, [f"{k}={float(v)!r}" for k, v in zip(keys, row)])
     system = build_system(cfg)
-    f = log_grid(BAND, NF)
+    f = FrequencyGrid.from_band(BAND, NF).f
     coh = coherence_model(cfg.road, coherence)
     spec = road_spectrum(cfg.road, road.road_class)
     u = kmh_to_ms(road.speed_kmh)
     strokes = {side: c.stroke for side, c in cfg.cylinders}
     rr = road_response(system, spec, coh, u, f, band=BAND, strokes=strokes)
-    pw = road_mean_power(system, spec, coh, u, band=BAND, n_freq=NF)
+    pw = road_mean_power(system, spec, coh, u, FrequencyGrid.from_band(BAND, NF))
     return {"heave_acc_rms": rr.heave_acc_rms, "roll_acc_rms": rr.roll_acc_rms,
             "heave_acc_rms_wk": rr.heave_acc_rms_wk, "roll_acc_rms_we": rr.roll_acc_rms_we,
             "heave_acc_peak_hz": rr.heave_acc_peak_hz, "roll_acc_peak_hz": rr.roll_acc_peak_hz,

@@ -15,20 +15,28 @@ Keys
     Points of the default log grid over ``frequency.band`` (mean powers, road responses).
 ``road.peak_band``
     Band in Hz searched for the heave and roll "natural frequency" (PSD peak).
+``road.figure_points``
+    Points of the grid of the road-response figures (Figures 7-9).
 ``energy.tradeoff_points``
     Points of the grid of a design-variable sweep of the mean power.
+``calibration.power_points``
+    Points of the grid of a calibration target's harvested powers.
 ``cli.frf_band``, ``cli.frf_points``, ``cli.frf_spacing``
     Grid options of ``hiirs frf``.
 ``cli.road_points``, ``cli.power_points``
     ``--points`` of ``hiirs road`` and ``hiirs power``.
 ``report.frf_band``, ``report.frf_points``
     Grid of the report's transfer-function figure.
+``report.power_points``, ``report.tradeoff_points``
+    Points of the grids of the report's Table 7 powers and of its design-variable sweeps.
+``report.design_metric_points``
+    Points of the grid of the design section's harvested-power metric.
+``report.sensitivity_points``
+    Points of the grid of the report's sensitivity study.
 ``report.design_frf_f_max``, ``report.design_frf_points``
     Upper end (capped to the analysis band) and points of the design section's FRF.
 ``report.design_power_points``
     Points of the design section's harvested-power spectrum.
-``report.road_points``
-    Points of the grid of the road-response figures.
 """
 
 from __future__ import annotations
@@ -46,18 +54,23 @@ DEFAULTS: Mapping[str, object] = MappingProxyType({
     "frequency.band": (0.5, 50.0),
     "frequency.points": 4000,
     "road.peak_band": (0.5, 4.0),
+    "road.figure_points": 2000,
     "energy.tradeoff_points": 1500,
     "cli.frf_band": (0.1, 50.0),
     "cli.frf_points": 1000,
     "cli.frf_spacing": "log",
     "cli.road_points": 4000,
     "cli.power_points": 4000,
+    "calibration.power_points": 1500,
     "report.frf_band": (0.1, 50.0),
     "report.frf_points": 1200,
+    "report.power_points": 3000,
+    "report.tradeoff_points": 800,
+    "report.design_metric_points": 1500,
+    "report.sensitivity_points": 1200,
     "report.design_frf_f_max": 30.0,
     "report.design_frf_points": 600,
     "report.design_power_points": 2000,
-    "report.road_points": 2000,
 })
 
 _values: dict[str, object] = dict(DEFAULTS)

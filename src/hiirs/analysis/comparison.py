@@ -21,7 +21,9 @@ import scipy.linalg
 
 from hiirs import paperdata
 from hiirs.analysis.paper_tables import case_label, paper_class_ratio_violations, table5, table6
-from hiirs.analysis.random_response import PEAK_BAND, RoadResponse, frequency_grid, road_response, road_transfer
+from hiirs import defaults
+from hiirs.analysis.random_response import RoadResponse, road_response, road_transfer
+from hiirs.numerics.grid import rad_to_hz, resolve_grid
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.tables import Table
@@ -119,13 +121,13 @@ def undamped_body_frequencies(mech) -> dict[str, float]:
     out = {}
     for name, role in (("bounce", "heave"), ("roll", "roll")):
         k = int(np.argmax(energy[mech.role_index(role)]))
-        out[name] = float(np.sqrt(max(lam[k], 0.0)) / (2 * np.pi))
+        out[name] = float(rad_to_hz(np.sqrt(max(lam[k], 0.0))))
     return out
 
 
 def compare(cfg, classes: Sequence[str] = paperdata.TABLE5_ROAD_CLASSES,
             speeds_kmh: Sequence[float] = paperdata.TABLE56_SPEEDS_KMH, f=None, *,
-            band: tuple[float, float] | None = None, peak_band: tuple[float, float] = PEAK_BAND,
+            band: tuple[float, float] | None = None, peak_band: tuple[float, float] | None = None,
             coherence: str | None = None, table6_class: str = paperdata.TABLE6_ROAD_CLASS) -> Comparison:
     """Tables 5 and 6: HIIRS vs traditional for road classes and speeds.
 
@@ -137,12 +139,13 @@ def compare(cfg, classes: Sequence[str] = paperdata.TABLE5_ROAD_CLASSES,
         ISO 8608 classes (default those of Table 5, B and C).
     speeds_kmh : sequence of float
         Speeds in km/h (> 0; default 36, 72, 108).
-    f : array_like, optional
-        Frequency grid in Hz; default :func:`frequency_grid` of the band, 4000 points.
+    f : FrequencyGrid or array_like, optional
+        Frequency grid in Hz; default the log grid of ``hiirs.defaults`` ``frequency.points``
+        points spanning the band and the peak band.
     band : tuple of float, optional
         RMS band in Hz; default ``cfg.analysis.band``.
-    peak_band : tuple of float
-        Band of the PSD-peak search, Hz.
+    peak_band : tuple of float, optional
+        Band of the PSD-peak search, Hz; default ``hiirs.defaults`` ``road.peak_band``.
     coherence : str, optional
         Overrides ``cfg.road.coherence`` (isotropic, coherent, independent).
     table6_class : str
@@ -164,12 +167,13 @@ def compare(cfg, classes: Sequence[str] = paperdata.TABLE5_ROAD_CLASSES,
     speeds_ms = [kmh_to_ms(v, "speed_kmh") for v in speeds]
     spectra = {c: road_spectrum(cfg.road, c) for c in classes}
     coh = coherence_model(cfg.road, coherence)
-    f_arr = frequency_grid(band, 4000, peak_band) if f is None else np.asarray(f, dtype=np.float64)
+    peak_band = defaults.get("road.peak_band") if peak_band is None else peak_band
+    grid, band = resolve_grid(f, band, cover=(peak_band,))
     strokes = {name: spec.stroke for name, spec in cfg.cylinders}
     systems = {"hiirs": build_system(cfg), "traditional": build_traditional(cfg)}
     responses: dict[tuple[str, str, float], RoadResponse] = {}
     for susp, system in systems.items():
-        tr = road_transfer(system, f_arr)
+        tr = road_transfer(system, grid)
         cyl_strokes = {k: v for k, v in strokes.items() if k in tr.cylinders}
         for c in classes:
             for v, u in zip(speeds, speeds_ms):
@@ -179,4 +183,4 @@ def compare(cfg, classes: Sequence[str] = paperdata.TABLE5_ROAD_CLASSES,
     t5 = table5(responses, classes, speeds, peak_band)
     t6 = table6(responses, table6_class, speeds, peak_band, undamped)
     return Comparison(t5, t6, MappingProxyType(responses), MappingProxyType(undamped),
-                      f_arr, band)  # type: ignore[arg-type]
+                      grid.f, band)  # type: ignore[arg-type]

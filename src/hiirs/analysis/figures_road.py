@@ -17,7 +17,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
+from hiirs import defaults
+from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
+from hiirs.numerics.grid import FrequencyGrid, as_grid, union_band
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.config import build_system, build_traditional
 from hiirs.output.plotting import save_figure
@@ -29,8 +31,12 @@ _LABELS = (("heave_acc", "bounce acceleration PSD [(m/s²)²/Hz]"),
            ("roll_acc", "roll acceleration PSD [(rad/s²)²/Hz]"))
 
 
-def _grid(cfg, f):
-    return frequency_grid(cfg.analysis.band, 2000, PEAK_BAND) if f is None else np.asarray(f, float)
+def _road_grid(cfg, f) -> FrequencyGrid:
+    """The grid given, or the report's road grid over the analysis band and the peak band."""
+    if f is not None:
+        return as_grid(f)
+    span = union_band(cfg.analysis.band, defaults.get("road.peak_band"))
+    return FrequencyGrid.from_band(span, defaults.get("road.figure_points"))
 
 
 def plot_speed_psd(cfg, road_class: str, path: str | os.PathLike, *,
@@ -53,10 +59,11 @@ def plot_speed_psd(cfg, road_class: str, path: str | os.PathLike, *,
     -------
     pathlib.Path
     """
-    f_arr = _grid(cfg, f)
+    grid = _road_grid(cfg, f)
+    f_arr = grid.f
     spectrum = road_spectrum(cfg.road, road_class)
     coh = coherence_model(cfg.road)
-    tr = road_transfer(build_system(cfg), f_arr)
+    tr = road_transfer(build_system(cfg), grid)
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     for v in speeds_kmh:
         r = road_response(tr, spectrum, coh, kmh_to_ms(v), band=cfg.analysis.band)
@@ -97,11 +104,12 @@ def plot_comparison_psd(cfg, path: str | os.PathLike, *, road_class: str = "B",
     pathlib.Path
         ``path``.
     """
-    f_arr = _grid(cfg, f)
+    grid = _road_grid(cfg, f)
+    f_arr = grid.f
     spectrum = road_spectrum(cfg.road, road_class)
     coh = coherence_model(cfg.road)
-    trs = {"HIIRS": road_transfer(build_system(cfg), f_arr),
-           "traditional": road_transfer(build_traditional(cfg), f_arr)}
+    trs = {"HIIRS": road_transfer(build_system(cfg), grid),
+           "traditional": road_transfer(build_traditional(cfg), grid)}
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for i, v in enumerate(speeds_kmh):

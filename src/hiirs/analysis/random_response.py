@@ -3,7 +3,8 @@
 The implementation is split by concept:
 
 * :mod:`hiirs.analysis.road_transfer`: the outputs' transfer functions, evaluated once
-  per system (:func:`road_transfer`, :class:`RoadTransfer`, :func:`frequency_grid`);
+  per system (:func:`road_transfer`, :class:`RoadTransfer`) on a
+  :class:`~hiirs.numerics.grid.FrequencyGrid`;
 * :mod:`hiirs.analysis.road_response`: PSDs, RMS values, peak frequencies, weighted RMS
   and stroke usage for a road (:func:`road_response`, :class:`RoadResponse`);
 * :mod:`hiirs.analysis.road_response_loop`: the slow per-frequency reference
@@ -18,11 +19,10 @@ Outputs and statistics carry the names of the catalogue :mod:`hiirs.outputs`
 from hiirs.analysis.road_response import (HEAVE_WEIGHTING, ROLL_WEIGHTING, RoadResponse,
                                           road_response, road_response_from_psd)
 from hiirs.analysis.road_response_loop import road_response_loop
-from hiirs.analysis.road_transfer import PEAK_BAND, RoadTransfer, frequency_grid, road_transfer
+from hiirs.analysis.road_transfer import RoadTransfer, road_transfer
 from hiirs.road.speed import kmh_to_ms
 
 __all__ = [
-    "PEAK_BAND",
     "HEAVE_WEIGHTING",
     "ROLL_WEIGHTING",
     "RoadTransfer",
@@ -31,6 +31,5 @@ __all__ = [
     "road_response",
     "road_response_from_psd",
     "road_response_loop",
-    "frequency_grid",
     "kmh_to_ms",
 ]

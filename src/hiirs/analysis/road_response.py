@@ -19,7 +19,7 @@ of :mod:`hiirs.analysis.road_transfer` (``heave_acc``, ``roll_acc``, ``travel[<s
 ``tyre_load[<strut>]``, ``pressure[<node>]``, ``flow[<branch>]``) and
 
 * ``heave_acc_peak_hz``, ``roll_acc_peak_hz``: frequency of the maximum of the
-  acceleration PSD inside ``peak_band`` (default :data:`PEAK_BAND`, 0.5-4 Hz: the body
+  acceleration PSD inside ``peak_band`` (default ``hiirs.defaults`` ``road.peak_band``, 0.5-4 Hz: the body
   modes, below the wheel hop), refined by a log-log parabola
   (:func:`hiirs.spectra.peak_frequency`); the "natural frequency" of the paper's
   Tables 5-6. If the maximum lies on an edge of the band ``*_peak_interior`` is False
@@ -41,7 +41,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.analysis.road_result import RoadResponse, finish_response
-from hiirs.analysis.road_transfer import PEAK_BAND, RoadTransfer, road_transfer
+from hiirs import defaults
+from hiirs.analysis.road_transfer import RoadTransfer, road_transfer
+from hiirs.numerics.grid import FrequencyGrid, as_grid, resolve_grid
 from hiirs.spectra import check_band
 from hiirs.comfort.iso2631 import weighted_rms
 from hiirs.errors import ModelError
@@ -51,7 +53,7 @@ from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.spectra import band_rms, peak_frequency, response_psd
 from hiirs.system import CoupledSystem
 
-__all__ = ["PEAK_BAND", "HEAVE_WEIGHTING", "ROLL_WEIGHTING", "RoadResponse", "road_response",
+__all__ = ["HEAVE_WEIGHTING", "ROLL_WEIGHTING", "RoadResponse", "road_response",
            "road_response_from_psd", "road_input_psd", "finish_response"]
 
 #: ISO 2631-1 weightings applied to body heave and roll acceleration.
@@ -93,7 +95,8 @@ def road_input_psd(road_spectrum: RoadSpectrum, coherence: CoherenceModel, speed
 
 
 def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, speed: float,
-                           band: tuple[float, float], peak_band: tuple[float, float] = PEAK_BAND,
+                           band: tuple[float, float] | None = None,
+                           peak_band: tuple[float, float] | None = None,
                            strokes: Mapping[str, float] | None = None,
                            road_coefficient: float = math.nan) -> RoadResponse:
     """PSDs and statistics of every output for a given road input PSD matrix (Eq. 55).
@@ -107,10 +110,11 @@ def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, spee
         positive semidefinite, ``r`` the number of road inputs.
     speed : float
         Vehicle speed in m/s (> 0), recorded in the result.
-    band : tuple of float
-        RMS band in Hz.
+    band : tuple of float, optional
+        RMS band in Hz; default the band of the transfer's grid.
     peak_band : tuple of float, optional
-        Band of the "natural frequency" search, Hz (default :data:`PEAK_BAND`).
+        Band of the "natural frequency" search, Hz (default ``hiirs.defaults``
+        ``road.peak_band``).
     strokes : mapping of str to float, optional
         Full stroke in m per cylinder, for ``stroke_usage``.
     road_coefficient : float, optional
@@ -121,9 +125,10 @@ def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, spee
     RoadResponse
     """
     u = check_positive_finite("speed", speed)
-    band = check_band("band", band)
-    peak_band = check_band("peak_band", peak_band)
-    f_arr = transfer.f
+    grid = transfer.grid
+    band = grid.check(band)
+    peak_band = grid.check(defaults.get("road.peak_band") if peak_band is None else peak_band, "peak_band")
+    f_arr = grid.f
     psd = response_psd(transfer.h, input_psd)  # (nfreq, nout)
     rms = band_rms(f_arr, psd, band)
     acc = [n for n in ("heave_acc", "roll_acc") if n in transfer.names]
@@ -138,8 +143,8 @@ def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, spee
 
 
 def road_response(system: CoupledSystem | RoadTransfer, road_spectrum: RoadSpectrum,
-                  coherence: CoherenceModel, speed: float, f: ArrayLike | None = None, *,
-                  band: tuple[float, float], peak_band: tuple[float, float] = PEAK_BAND,
+                  coherence: CoherenceModel, speed: float, grid: FrequencyGrid | ArrayLike | None = None, *,
+                  band: tuple[float, float] | None = None, peak_band: tuple[float, float] | None = None,
                   nodes: Sequence[str] = (), branches: Sequence[str] = (),
                   strokes: Mapping[str, float] | None = None) -> RoadResponse:
     """PSDs and RMS values of the response to a random road (Eq. 55).
@@ -148,7 +153,7 @@ def road_response(system: CoupledSystem | RoadTransfer, road_spectrum: RoadSpect
     ----------
     system : CoupledSystem or RoadTransfer
         The car, or transfer functions already evaluated by :func:`road_transfer`
-        (then ``f`` must be omitted or equal to its grid, and ``nodes`` /
+        (then ``grid`` must be omitted or equal to its grid, and ``nodes`` /
         ``branches`` are those of the transfer).
     road_spectrum : RoadSpectrum
         Roughness spectrum of each track.
@@ -156,14 +161,17 @@ def road_response(system: CoupledSystem | RoadTransfer, road_spectrum: RoadSpect
         Left/right coherence γ(n) (two road inputs).
     speed : float
         Vehicle speed in m/s (> 0).
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz covering ``band`` and ``peak_band``
-        (e.g. :func:`frequency_grid`); log spacing with >= 2000 points over 0.5-50 Hz
-        resolves the body and wheel resonances to well below 0.1 %.
-    band : tuple of float
-        RMS band in Hz (keyword, no default; the configuration's ``analysis.band``).
-    peak_band : tuple of float
-        Band of the "natural frequency" search, Hz (default :data:`PEAK_BAND`).
+    grid : FrequencyGrid or array_like, optional
+        The frequency grid (Hz) covering ``band`` and ``peak_band``; log spacing with
+        >= 2000 points over 0.5-50 Hz resolves the body and wheel resonances to well below
+        0.1 %. Default (with a system): the log grid of ``hiirs.defaults``
+        ``frequency.points`` points spanning ``band`` and ``peak_band``.
+    band : tuple of float, optional
+        RMS band in Hz (the configuration's ``analysis.band``); default the grid's band
+        (without a grid, ``hiirs.defaults`` ``frequency.band``).
+    peak_band : tuple of float, optional
+        Band of the "natural frequency" search, Hz (default ``hiirs.defaults``
+        ``road.peak_band``).
     nodes, branches : sequence of str
         Network node pressures / branch inlet flows to add (only with a system).
     strokes : mapping of str to float, optional
@@ -174,20 +182,17 @@ def road_response(system: CoupledSystem | RoadTransfer, road_spectrum: RoadSpect
     RoadResponse
     """
     u = check_positive_finite("speed", speed)
+    peak_band = check_band("peak_band", defaults.get("road.peak_band") if peak_band is None else peak_band)
     if isinstance(system, RoadTransfer):
         tr = system
-        if f is not None:
-            f_arr = np.asarray(f, dtype=np.float64)
-            if f_arr.shape != tr.f.shape or not np.array_equal(f_arr, tr.f):
-                raise ModelError("f differs from the grid of the given RoadTransfer")
+        if grid is not None and as_grid(grid) != tr.grid:
+            raise ModelError("grid differs from the grid of the given RoadTransfer")
         if nodes or branches:
             raise ModelError("nodes/branches must be chosen in road_transfer when a RoadTransfer is given")
     else:
-        if f is None:
-            raise ModelError("f is required when a system is given")
-        check_band("band", band)
-        check_band("peak_band", peak_band)
-        tr = road_transfer(system, f, nodes=nodes, branches=branches)
+        grid, band = resolve_grid(grid, band, cover=(peak_band,))
+        grid.check(peak_band, "peak_band")
+        tr = road_transfer(system, grid, nodes=nodes, branches=branches)
     s_in = road_input_psd(road_spectrum, coherence, u, tr.f, tr.wheel_positions)
     return road_response_from_psd(tr, s_in, speed=u, band=band, peak_band=peak_band,
                                   strokes=strokes, road_coefficient=road_spectrum.coefficient)

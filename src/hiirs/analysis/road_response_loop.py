@@ -14,10 +14,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hiirs import outputs
-from hiirs.analysis.road_response import (HEAVE_WEIGHTING, PEAK_BAND, ROLL_WEIGHTING, RoadResponse,
-                                          finish_response)
-from hiirs.analysis.road_transfer import check_grid, output_names, output_transfers
+from hiirs import defaults, outputs
+from hiirs.analysis.road_response import HEAVE_WEIGHTING, ROLL_WEIGHTING, RoadResponse, finish_response
+from hiirs.analysis.road_transfer import output_names, output_transfers
+from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.spectra import check_band
 from hiirs.comfort.iso2631 import weighting_magnitude
 from hiirs.errors import ModelError
@@ -66,8 +66,8 @@ def _peak(f: NDArray, p: NDArray, peak_band: tuple[float, float]) -> tuple[float
 
 
 def road_response_loop(system: CoupledSystem, road_spectrum: RoadSpectrum,
-                       coherence: CoherenceModel, speed: float, f: ArrayLike, *,
-                       band: tuple[float, float], peak_band: tuple[float, float] = PEAK_BAND,
+                       coherence: CoherenceModel, speed: float, grid: FrequencyGrid | ArrayLike | None = None, *,
+                       band: tuple[float, float] | None = None, peak_band: tuple[float, float] | None = None,
                        nodes: Sequence[str] = (), branches: Sequence[str] = (),
                        strokes: Mapping[str, float] | None = None) -> RoadResponse:
     """Slow reference of :func:`~hiirs.analysis.road_response.road_response`.
@@ -82,12 +82,14 @@ def road_response_loop(system: CoupledSystem, road_spectrum: RoadSpectrum,
         Left/right coherence γ(n).
     speed : float
         Vehicle speed in m/s (> 0).
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz covering ``band`` and ``peak_band``.
-    band : tuple of float
-        RMS band ``(f_lo, f_hi)`` in Hz (keyword, no default).
+    grid : FrequencyGrid or array_like, optional
+        The frequency grid (Hz) covering ``band`` and ``peak_band``; default as for
+        :func:`~hiirs.analysis.road_response.road_response`.
+    band : tuple of float, optional
+        RMS band ``(f_lo, f_hi)`` in Hz; default the grid's band.
     peak_band : tuple of float, optional
-        Band of the "natural frequency" search, Hz (default :data:`PEAK_BAND`).
+        Band of the "natural frequency" search, Hz (default ``hiirs.defaults``
+        ``road.peak_band``).
     nodes, branches : sequence of str, optional
         Network node pressures / branch inlet flows to add as outputs.
     strokes : mapping of str to float, optional
@@ -99,14 +101,15 @@ def road_response_loop(system: CoupledSystem, road_spectrum: RoadSpectrum,
         Same fields as :func:`~hiirs.analysis.road_response.road_response`.
     """
     u = check_positive_finite("speed", speed)
-    band = check_band("band", band)
-    peak_band = check_band("peak_band", peak_band)
-    f_arr = check_grid(f)
+    peak_band = check_band("peak_band", defaults.get("road.peak_band") if peak_band is None else peak_band)
+    grid, band = resolve_grid(grid, band, cover=(peak_band,))
+    peak_band = grid.check(peak_band, "peak_band")
+    f_arr = grid.f
     names = output_names(system, tuple(nodes), tuple(branches))
     nr = len(system.mechanics.road_names)
     rows = []
-    for fk in f_arr:
-        resp = frequency_response(system, np.array([2j * np.pi * fk]))
+    for k, fk in enumerate(f_arr):
+        resp = frequency_response(system, grid.s[k:k + 1])
         hk = output_transfers(system, resp, names)[0]
         s2 = _input_matrix(road_spectrum, coherence, fk, u, nr)
         rows.append([float(np.real(np.conj(hk[o]) @ s2 @ hk[o])) for o in range(hk.shape[0])])

@@ -15,7 +15,8 @@ The outputs are the catalogue's quantities (:mod:`hiirs.outputs`), named as ther
 
 Each transfer function is :func:`hiirs.outputs.transfer` of one frequency response;
 the road may have any number ``r`` of inputs. The transfer functions do not depend on
-speed or road class: :func:`road_transfer` evaluates them once on a frequency grid and
+speed or road class: :func:`road_transfer` evaluates them once on a frequency grid
+(:class:`~hiirs.numerics.grid.FrequencyGrid`) and
 :func:`hiirs.analysis.road_response.road_response` accepts the result in place of the
 system, so a set of speeds and classes costs one FRF evaluation per system.
 """
@@ -28,72 +29,17 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hiirs.spectra import check_band
-
 from hiirs import outputs
 from hiirs.errors import ConfigError, ModelError
+from hiirs.numerics.grid import FrequencyGrid, as_grid
 from hiirs.system import CoupledSystem, frequency_response
 
-__all__ = ["PEAK_BAND", "RoadTransfer", "road_transfer", "output_names", "output_transfers",
-           "frequency_grid", "check_band", "check_grid"]
-
-#: Band (Hz) searched for the heave and roll "natural frequency" (PSD peak).
-PEAK_BAND = (0.5, 4.0)
-
+__all__ = ["RoadTransfer", "road_transfer", "output_names", "output_transfers"]
 
 def _readonly(a: ArrayLike, dtype=np.float64) -> NDArray:
     arr = np.array(a, dtype=dtype, copy=True)
     arr.setflags(write=False)
     return arr
-
-
-def check_grid(f: ArrayLike) -> NDArray[np.float64]:
-    """A validated frequency grid.
-
-    Parameters
-    ----------
-    f : array_like
-        Frequencies in Hz.
-
-    Returns
-    -------
-    numpy.ndarray
-        One-dimensional, at least 3 points, strictly increasing, finite, > 0.
-
-    Raises
-    ------
-    ModelError, ConfigError
-        For a wrong shape or values.
-    """
-    f_arr = np.asarray(f, dtype=np.float64)
-    if f_arr.ndim != 1 or f_arr.size < 3:
-        raise ModelError(f"f must be one-dimensional with at least 3 points, got shape {f_arr.shape}")
-    if not np.all(np.isfinite(f_arr)) or np.any(f_arr <= 0.0) or np.any(np.diff(f_arr) <= 0.0):
-        raise ConfigError("f", "grid", "strictly increasing, finite frequencies > 0 in Hz")
-    return f_arr
-
-
-def frequency_grid(band: tuple[float, float], points: int = 4000,
-                   peak_band: tuple[float, float] = PEAK_BAND) -> NDArray[np.float64]:
-    """Log-spaced grid (Hz) spanning both the RMS band and the peak band.
-
-    Parameters
-    ----------
-    band, peak_band : tuple of float
-        (f_lo, f_hi) in Hz, 0 < f_lo < f_hi.
-    points : int
-        Number of frequencies (>= 16).
-
-    Returns
-    -------
-    numpy.ndarray
-        ``points`` frequencies from the lower to the upper end of both bands.
-    """
-    lo_b, hi_b = check_band("band", band)
-    lo_p, hi_p = check_band("peak_band", peak_band)
-    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) or points < 16:
-        raise ConfigError("points", points, "an integer >= 16")
-    return np.geomspace(min(lo_b, lo_p), max(hi_b, hi_p), int(points))
 
 
 def output_names(system: CoupledSystem, nodes: Sequence[str] = (),
@@ -172,6 +118,11 @@ class RoadTransfer:
     road_names: tuple[str, ...]
     wheel_positions: tuple[tuple[float, float], ...]
 
+    @property
+    def grid(self) -> FrequencyGrid:
+        """The frequency grid of :attr:`f`."""
+        return FrequencyGrid.from_hz(self.f)
+
     def index(self, name: str) -> int:
         """Position of an output by name.
 
@@ -196,7 +147,7 @@ class RoadTransfer:
             raise ModelError(f"unknown output {name!r}; known: {list(self.names)}") from None
 
 
-def road_transfer(system: CoupledSystem, f: ArrayLike, *, nodes: Sequence[str] = (),
+def road_transfer(system: CoupledSystem, f: FrequencyGrid | ArrayLike, *, nodes: Sequence[str] = (),
                   branches: Sequence[str] = ()) -> RoadTransfer:
     """Evaluate the FRF once and assemble the transfer functions of every output.
 
@@ -205,8 +156,8 @@ def road_transfer(system: CoupledSystem, f: ArrayLike, *, nodes: Sequence[str] =
     system : CoupledSystem
         HIIRS (with network) or traditional car, one design; the body must have a heave
         DOF (roll is optional).
-    f : array_like, shape (nfreq,)
-        Strictly increasing frequencies in Hz, > 0.
+    f : FrequencyGrid or array_like, shape (nfreq,)
+        The frequency grid (strictly increasing frequencies in Hz, > 0).
     nodes, branches : sequence of str
         Network nodes (pressure) and branches (inlet flow) to include.
 
@@ -214,12 +165,15 @@ def road_transfer(system: CoupledSystem, f: ArrayLike, *, nodes: Sequence[str] =
     -------
     RoadTransfer
     """
-    f_arr = check_grid(f)
+    grid = as_grid(f)
+    if grid.f[0] <= 0.0:
+        raise ConfigError("f", "grid", "strictly increasing, finite frequencies > 0 in Hz")
+    f_arr = grid.f
     if (nodes or branches) and system.network is None:
         raise ModelError("pressures and flows need a system with a hydraulic network")
     if system.design_shape:
         raise ModelError("road_transfer: one design, not a batch (see hiirs.sweep)")
-    resp = frequency_response(system, 2j * np.pi * f_arr)
+    resp = frequency_response(system, grid)
     names = output_names(system, tuple(nodes), tuple(branches))
     h = output_transfers(system, resp, names)
     return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),

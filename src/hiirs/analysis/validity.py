@@ -41,7 +41,6 @@ from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
-from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.system.assemble import chamber_capacitances
 from hiirs.laws.options import LawOptions
 from hiirs.system.operating import charge_pressure_of, check_charge_pressure, operating_point
@@ -244,7 +243,7 @@ def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float,
     spectrum = road_spectrum(cfg.road, road_class)
     coherence = coherence_model(cfg.road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
-    resp = road_response(system, spectrum, coherence, speed, frequency_grid(band), band=band)
+    resp = road_response(system, spectrum, coherence, speed, band=band)
     strokes = {n: c.stroke for n, c in cfg.cylinders}
     caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
     op = operating_point(system, charge, caps, strokes)

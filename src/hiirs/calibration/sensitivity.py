@@ -19,6 +19,7 @@ import numpy as np
 from hiirs import paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.plotting import figure_png, subplots
 from hiirs.road.speed import kmh_to_ms
 
@@ -71,7 +72,7 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
             out[f"{m.label}_frequency_hz"] = float(m.frequency_hz)
             out[f"{m.label}_damping_ratio"] = float(m.damping_ratio)
     band = cfg.analysis.band
-    f = np.geomspace(band[0], band[1], n_freq)
+    f = FrequencyGrid.from_band(band, n_freq)
     coh = coherence_model(cfg.road)
     spec_b = road_spectrum(cfg.road, paperdata.TABLE6_ROAD_CLASS)
     u = kmh_to_ms(paperdata.REDUCTION_TEXT_SPEED_KMH)
@@ -83,7 +84,7 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
     out["roll_acc_rms_reduction"] = 1.0 - rh.roll_acc_rms / traditional_rms[1]
     out["harvested_power"] = road_mean_power(
         system, road_spectrum(cfg.road, paperdata.TABLE7_ROAD_CLASS), coh,
-        kmh_to_ms(paperdata.TABLE7_SPEEDS_KMH[-1]), band=band, n_freq=n_freq).total_harvested
+        kmh_to_ms(paperdata.TABLE7_SPEEDS_KMH[-1]), f).total_harvested
     return out
 
 

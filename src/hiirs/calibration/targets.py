@@ -16,7 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.config import Config, build_system
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError
 
 __all__ = ["Target", "modes_target", "power_target", "target_from_json", "builtin_target",
@@ -206,8 +208,8 @@ def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
 
         system = build_system(cfg)
         coh = coherence_model(cfg.road)
-        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(v),
-                                     band=cfg.analysis.band, n_freq=1500).total_harvested
+        grid = FrequencyGrid.from_band(cfg.analysis.band, defaults.get("calibration.power_points"))
+        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(v), grid).total_harvested
                      for cls, v, _ in cases)
 
     labels = tuple(f"power Class {c} {v:g} km/h" for c, v, _ in cases)

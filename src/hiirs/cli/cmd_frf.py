@@ -11,13 +11,15 @@ import re
 
 import numpy as np
 
-from hiirs.cli.common import add_grid_options, check_outputs, frequency_grid, load_from_args
+from hiirs import defaults
+from hiirs.cli.common import add_grid_options, check_outputs, grid_from_args, load_from_args
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, column, current
 from hiirs.output.guards import format_bytes
 from hiirs.outputs import output_name, unit_of
 from hiirs.output.plotting import plot_frf
+from hiirs.numerics.grid import hz_to_s
 from hiirs.system import frequency_response
 
 #: body roles whose DOFs are rotations (plotted in rad per m of road)
@@ -39,7 +41,9 @@ def register(sub, parent) -> None:
                        description="Transfer functions of every degree of freedom, node pressure and "
                                    "branch flow per unit road displacement (magnitude and phase); "
                                    "columns 'name/road_abs [unit]' and 'name/road_deg [deg]'.")
-    add_grid_options(p, f_min=0.1, f_max=50.0, points=1000, spacing="log")
+    f_min, f_max = defaults.get("cli.frf_band")
+    add_grid_options(p, f_min=f_min, f_max=f_max, points=defaults.get("cli.frf_points"),
+                     spacing=defaults.get("cli.frf_spacing"))
     p.add_argument("--suspension", choices=("hiirs", "traditional"), default="hiirs",
                    help="which car (default hiirs)")
     p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write ('-': standard output)")
@@ -60,7 +64,7 @@ def _catalogue(system, kind: str) -> list[tuple[str, str, str, int]]:
     out = [(n, ("rad/m" if n in rot else "m/m") + _POWER[kind], "dof", i) for i, n in enumerate(mech.dof_names)]
     net = system.network
     if net is not None:
-        resp = frequency_response(system, np.array([2j * np.pi]))
+        resp = frequency_response(system, hz_to_s([1.0]))
         out += [(output_name("pressure", n), f"{unit_of('pressure[x]')}/m", "p", k)
                 for k, n in enumerate(resp.node_names)]
         out += [(output_name("flow", n), f"{unit_of('flow[x]')}/m", "q", k)
@@ -115,7 +119,8 @@ def run(args) -> int:
         raise ConfigError("--points", args.points,
                           f"fewer points or --outputs: the CSV would be about {format_bytes(size)}, above "
                           f"the limit of {args.max_output:g} GB (--max-output)")
-    f = frequency_grid(args)
+    grid = grid_from_args(args)
+    f = grid.f
     header = [column("f_hz", "Hz")]
     suffix = "" if args.kind == "displacement" else f"_{args.kind[:3]}"
     for name, unit, family, _ in chosen:
@@ -126,14 +131,14 @@ def run(args) -> int:
     with atomic_open(args.out, "w") as fh:
         fh.write(prov.csv_comment() + ",".join(header) + "\n")
         for a in range(0, f.size, BLOCK):
-            resp = frequency_response(system, 2j * np.pi * f[a:a + BLOCK])
+            resp = frequency_response(system, grid.s[a:a + BLOCK])
             block = np.column_stack(_block_columns(resp, chosen, args.kind))
             fh.write("".join(",".join(f"{v:.12g}" for v in row) + "\n" for row in block))
     if args.png:
         mech = system.mechanics
         rotations = tuple(mech.dof_names[i] for role in ROTATION_ROLES for i in mech.role_indices(role))
-        fp = f if f.size <= PLOT_POINTS else f[np.linspace(0, f.size - 1, PLOT_POINTS).astype(int)]
-        plot_frf(frequency_response(system, 2j * np.pi * fp), args.png, kind=args.kind,
+        sp = grid.s if f.size <= PLOT_POINTS else grid.s[np.linspace(0, f.size - 1, PLOT_POINTS).astype(int)]
+        plot_frf(frequency_response(system, sp), args.png, kind=args.kind,
                  title=f"{prov.label}: {args.suspension} FRF", rotations=rotations)
     if args.out != "-":
         print(f"wrote {args.out}" + (f" and {args.png}" if args.png else ""))

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
 from hiirs.config import build_system
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.guards import check_memory
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.statlin.fixedpoint import statistical_linearisation
@@ -24,7 +26,8 @@ def register(sub, parent) -> None:
     p.add_argument("--speed", required=True, help="speed(s) in km/h, comma-separated, e.g. 36,72,108")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the road inputs (default: the configuration's road.coherence)")
-    p.add_argument("--points", type=count, default=4000, help="log-spaced frequencies in the band (default 4000)")
+    points = defaults.get("cli.power_points")
+    p.add_argument("--points", type=count, default=points, help=f"log-spaced frequencies in the band (default {points})")
     p.add_argument("--linearisation", choices=("linear", "statistical"), default="linear",
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the Gaussian equivalent circuit at its fixed point, whose harvested power adds the "
@@ -47,8 +50,8 @@ def run(args) -> int:
     if args.linearisation == "statistical":
         return _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence)
     system = build_system(cfg)
-    results = [road_mean_power(system, spectrum, coherence, v, band=cfg.analysis.band,
-                               n_freq=args.points) for v in speeds_ms]
+    grid = FrequencyGrid.from_band(cfg.analysis.band, args.points)
+    results = [road_mean_power(system, spectrum, coherence, v, grid) for v in speeds_ms]
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band),
                     "coherence": args.coherence or cfg.road.coherence, "speeds_kmh": speeds,

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
+from hiirs import defaults
+from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
+from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
 from hiirs.config import build_system, build_traditional
@@ -30,8 +32,9 @@ def register(sub, parent) -> None:
                    help="which car (default both)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the road inputs (default: road.coherence of the configuration)")
-    p.add_argument("--points", type=count, default=4000,
-                   help="log-spaced frequencies over the band (default 4000)")
+    points = defaults.get("cli.road_points")
+    p.add_argument("--points", type=count, default=points,
+                   help=f"log-spaced frequencies over the band (default {points})")
     p.add_argument("--linearisation", choices=("linear", "statistical"), default="linear",
                    help="linear: every element about its configured operating point (default); statistical: "
                         "check valves and accumulators replaced by their Gaussian equivalents at the fixed "
@@ -62,20 +65,21 @@ def run(args) -> int:
         raise ConfigError("--points", args.points, "an integer >= 16")
     check_memory(args.points * 16.0 * 400, "the road response", "--points", args.points, "fewer points")
     band = cfg.analysis.band
-    f = frequency_grid(band, args.points, PEAK_BAND)
+    peak_band = defaults.get("road.peak_band")
+    grid = FrequencyGrid.from_band(union_band(band, peak_band), args.points)
     builders = {"hiirs": build_system, "traditional": build_traditional}
     names = ("hiirs", "traditional") if args.suspension == "both" else (args.suspension,)
     strokes = {name: spec.stroke for name, spec in cfg.cylinders}
     statistical = args.linearisation == "statistical"
-    transfers = {name: road_transfer(builders[name](cfg), f) for name in names
+    transfers = {name: road_transfer(builders[name](cfg), grid) for name in names
                  if not (statistical and name == "hiirs")}
     per_speed, fixed_points = [], []
     for speed in speeds_ms:
         if statistical and "hiirs" in names:
             fixed_points.append(statistical_linearisation(cfg, spectrum, coh, speed))
-            transfers["hiirs"] = road_transfer(fixed_points[-1].system, f)
+            transfers["hiirs"] = road_transfer(fixed_points[-1].system, grid)
         per_speed.append({name: road_response(transfers[name], spectrum, coh, speed, band=band,
-                                              peak_band=PEAK_BAND,
+                                              peak_band=peak_band,
                                               strokes={k: v for k, v in strokes.items()
                                                        if k in transfers[name].cylinders})
                           for name in names})
@@ -109,7 +113,7 @@ def print_fixed_point(fp) -> None:
 def _print_table(args, spectrum, speed, coherence_name, band, names, results) -> None:
     print(f"Class {args.road_class} road (G_d(n0) = {spectrum.coefficient:.3g} m^3), "
           f"{speed:g} km/h, {coherence_name} coherence, band {band[0]:g}-{band[1]:g} Hz, "
-          f"peaks searched in {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz")
+          f"peaks searched in {defaults.get('road.peak_band')[0]:g}-{defaults.get('road.peak_band')[1]:g} Hz")
     table = {k: _rows(v) for k, v in results.items()}
     first = table[names[0]]
     width = max(len(r[0]) for r in first) + 2

@@ -17,11 +17,12 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output import atomic_open, check_output_path, column, current, from_config, json_default, set_current
 from hiirs.output.guards import check_memory, set_memory_limit
 from hiirs.output.provenance import SCHEMA_VERSION
 
-__all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options", "check_outputs",
+__all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
            "road_class", "region"]
 
@@ -167,8 +168,8 @@ def add_grid_options(p: argparse.ArgumentParser, *, f_min: float, f_max: float, 
                    help=f"linear or logarithmic spacing (default {spacing})")
 
 
-def frequency_grid(args: argparse.Namespace, bytes_per_point: float = 0.0) -> np.ndarray:
-    """The frequency grid in Hz from the grid options, validated and its memory checked.
+def grid_from_args(args: argparse.Namespace, bytes_per_point: float = 0.0) -> FrequencyGrid:
+    """The frequency grid from the grid options, validated and its memory checked.
 
     Parameters
     ----------
@@ -179,8 +180,8 @@ def frequency_grid(args: argparse.Namespace, bytes_per_point: float = 0.0) -> np
 
     Returns
     -------
-    numpy.ndarray
-        Frequencies in Hz.
+    FrequencyGrid
+        Log- or linearly spaced (``--spacing``).
 
     Raises
     ------
@@ -196,9 +197,8 @@ def frequency_grid(args: argparse.Namespace, bytes_per_point: float = 0.0) -> np
         raise ConfigError("--points", args.points, "an integer of at least 2")
     check_memory(float(args.points) * max(bytes_per_point, 8.0), "the response", "--points", args.points,
                  "fewer points")
-    if args.spacing == "log":
-        return np.geomspace(args.f_min, args.f_max, args.points)
-    return np.linspace(args.f_min, args.f_max, args.points)
+    spacing = "log" if args.spacing == "log" else "linear"
+    return FrequencyGrid.from_band((args.f_min, args.f_max), args.points, spacing, key="--f-min")
 
 
 def parse_list(text: str, key: str, cast=float) -> list:

@@ -18,7 +18,6 @@ after the frequency axis (densities) or in front (means).
 """
 
 from hiirs.energy.balance import EnergyBalance, energy_balance
-from hiirs.energy.band import DEFAULT_BAND, log_grid
 from hiirs.energy.mean import PowerResult, mean_power, road_mean_power
 from hiirs.energy.motor import MotorResponse, motor_branches, motor_response
 from hiirs.energy.plots import plot_power_vs_comfort, plot_power_vs_load
@@ -28,7 +27,6 @@ from hiirs.energy.traces import PowerTrace, power_trace
 from hiirs.energy.tradeoff import TradeoffResult, replace_elements, tradeoff_study, with_design
 
 __all__ = [
-    "DEFAULT_BAND",
     "EnergyBalance",
     "MotorResponse",
     "PowerResult",
@@ -38,7 +36,6 @@ __all__ = [
     "TradeoffResult",
     "cross_density",
     "energy_balance",
-    "log_grid",
     "mean_power",
     "motor_branches",
     "motor_response",

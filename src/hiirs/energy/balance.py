@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs.energy.band import DEFAULT_BAND, band_integral, check_band, readonly
+from hiirs.energy.band import band_integral, readonly
+from hiirs.numerics.grid import resolve_grid
 from hiirs.energy.power import PowerSpectra
 
 __all__ = ["EnergyBalance", "energy_balance"]
@@ -152,20 +153,20 @@ class EnergyBalance:
         return html.block("EnergyBalance", *parts)
 
 
-def energy_balance(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> EnergyBalance:
+def energy_balance(spectra: PowerSpectra, band: tuple[float, float] | None = None) -> EnergyBalance:
     """Check the power balance of :class:`PowerSpectra` per frequency and over ``band``.
 
     Parameters
     ----------
     spectra : PowerSpectra
-    band : tuple of float
-        ``(f_lo, f_hi)`` in Hz, inside the grid of ``spectra``.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` in Hz, inside the grid of ``spectra``; default the grid's band.
 
     Returns
     -------
     EnergyBalance
     """
-    band = check_band(band)
+    band = resolve_grid(spectra.f, band)[1]
     sp = spectra
     inp = sp.road_input.sum(axis=-1)
     dis = sp.dissipated()

@@ -18,7 +18,8 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.elements.declaration import ENERGY_CATEGORIES
-from hiirs.energy.band import DEFAULT_BAND, band_integral, check_band, log_grid, readonly
+from hiirs.energy.band import band_integral, readonly
+from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.power import MOTOR_CATEGORY, PowerSpectra, power_spectra
 from hiirs.system.coupled import CoupledSystem
 
@@ -216,22 +217,22 @@ class PowerResult:
         return html.block("PowerResult", *parts)
 
 
-def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) -> PowerResult:
+def mean_power(spectra: PowerSpectra, band: tuple[float, float] | None = None) -> PowerResult:
     """Integrate power densities over a band (trapezoidal rule, edges interpolated).
 
     Parameters
     ----------
     spectra : PowerSpectra
         Densities on a grid covering ``band`` (one design or a batch).
-    band : tuple of float
-        ``(f_lo, f_hi)`` in Hz; default 0.5–50 Hz.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` in Hz inside the grid of ``spectra``; default the grid's band.
 
     Returns
     -------
     PowerResult
         Shapes as described there (``D`` of ``spectra`` in front).
     """
-    band = check_band(band)
+    band = resolve_grid(spectra.f, band)[1]
     sp = spectra
 
     def integ(a):
@@ -264,8 +265,8 @@ def mean_power(spectra: PowerSpectra, band: tuple[float, float] = DEFAULT_BAND) 
         categories=MappingProxyType(cats), motor_names=sp.motor_names)
 
 
-def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float, *,
-                    band: tuple[float, float] = DEFAULT_BAND, n_freq: int = 4000) -> PowerResult:
+def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float,
+                    grid: FrequencyGrid | None = None, *, band: tuple[float, float] | None = None) -> PowerResult:
     """Mean powers for a road spectrum, a coherence model between the tracks and a speed.
 
     Parameters
@@ -276,10 +277,12 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float, *,
     coherence : hiirs.road coherence model (``.coherence(n)``)
     speed : float
         Vehicle speed in m/s.
-    band : tuple of float
-        ``(f_lo, f_hi)`` in Hz; default 0.5–50 Hz.
-    n_freq : int
-        Number of log-spaced frequencies (trapezoidal rule on them).
+    grid : FrequencyGrid, optional
+        Frequencies of the trapezoidal rule; default the log grid of ``hiirs.defaults``
+        ``frequency.points`` points over ``band``.
+    band : tuple of float, optional
+        ``(f_lo, f_hi)`` in Hz inside the grid; default the grid's band (without a grid,
+        ``hiirs.defaults`` ``frequency.band``, 0.5–50 Hz).
 
     Returns
     -------
@@ -287,6 +290,6 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float, *,
     """
     from hiirs.road.tracks import wheel_positions_psd
 
-    f = log_grid(band, n_freq)
-    return mean_power(power_spectra(system, f, wheel_positions_psd(system.mechanics, spectrum, coherence,
-                                                                   speed, f)), band)
+    grid, band = resolve_grid(grid, band)
+    return mean_power(power_spectra(system, grid, wheel_positions_psd(system.mechanics, spectrum, coherence,
+                                                                      speed, grid.f)), band)

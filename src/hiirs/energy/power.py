@@ -42,20 +42,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.elements import element_type
-from hiirs.energy.band import DEFAULT_BAND, log_grid, readonly
+from hiirs.energy.band import readonly
+from hiirs.numerics.grid import FrequencyGrid, as_grid
 from hiirs.errors import ConfigError, ModelError
 from hiirs.mechanics.model import MechanicalModel
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import FrequencyResponse, frequency_response
 
 __all__ = [
-    "DEFAULT_BAND",
     "MOTOR_CATEGORY",
     "PowerSpectra",
     "cross_density",
     "tyre_stations",
     "power_spectra",
-    "log_grid",
 ]
 
 #: The energy category of a motor-generator: the elements whose electrical power is counted.
@@ -233,7 +232,7 @@ def _mechanical_densities(mech: MechanicalModel, s: np.ndarray, hy: np.ndarray, 
     return np.stack(road_in, axis=-1), np.stack(tyre_d, axis=-1), susp
 
 
-def power_spectra(system: CoupledSystem, f: np.ndarray, psd: np.ndarray,
+def power_spectra(system: CoupledSystem, f: FrequencyGrid | np.ndarray, psd: np.ndarray,
                   response: FrequencyResponse | None = None) -> PowerSpectra:
     """Power densities of every element for a road input PSD matrix.
 
@@ -241,29 +240,30 @@ def power_spectra(system: CoupledSystem, f: np.ndarray, psd: np.ndarray,
     ----------
     system : CoupledSystem
         With or without a hydraulic network; one design or a batch (design axis ``D``).
-    f : array_like
-        Frequencies in Hz, shape ``(nfreq,)``, > 0.
+    f : FrequencyGrid or array_like
+        The frequency grid (frequencies in Hz, shape ``(nfreq,)``, > 0).
     psd : array_like
         One-sided road displacement PSD matrix per Hz, ``(nfreq, n_road, n_road)`` in m²/Hz
         (e.g. :func:`hiirs.road.input_psd_matrix`), the same for every design.
     response : FrequencyResponse, optional
-        ``frequency_response(system, 2πi f)`` if already computed.
+        ``frequency_response(system, grid)`` if already computed.
 
     Returns
     -------
     PowerSpectra
         Densities ``(nfreq,) + D + (k,)`` (see :class:`PowerSpectra`).
     """
-    f = np.asarray(f, dtype=float)
-    if f.ndim != 1 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+    grid = as_grid(f)
+    f = grid.f
+    if f[0] <= 0:
         raise ConfigError("f", f, "a 1-D array of finite frequencies > 0 in Hz")
     psd = np.asarray(psd, dtype=np.complex128)
     mech = system.mechanics
     nr = len(mech.road_names)
     if psd.shape != (f.size, nr, nr):
         raise ModelError(f"psd: shape {psd.shape}, expected {(f.size, nr, nr)}")
-    s = 2j * np.pi * f
-    resp = response if response is not None else frequency_response(system, s)
+    s = grid.s
+    resp = response if response is not None else frequency_response(system, grid)
     if resp.s.shape != s.shape or not np.allclose(resp.s, s, rtol=1e-12, atol=0):
         raise ModelError("response was computed at other frequencies than f")
     hy = resp.displacement  # (nfreq,) + D + (n, r)

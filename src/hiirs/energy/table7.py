@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs import paperdata
-from hiirs.energy.band import DEFAULT_BAND, check_band, readonly
+from hiirs.energy.band import readonly
+from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.mean import road_mean_power
 from hiirs.road.speed import kmh_to_ms
 from hiirs.system.coupled import CoupledSystem
@@ -62,18 +63,19 @@ class Table7:
                 "note": paperdata.table7_inconsistency_note()}
 
 
-def table7(system: CoupledSystem, *, band: tuple[float, float] = DEFAULT_BAND,
-           track: float = 1.8, n_freq: int = 4000, coherence=None) -> Table7:
+def table7(system: CoupledSystem, grid: FrequencyGrid | None = None, *, band: tuple[float, float] | None = None,
+           track: float = 1.8, coherence=None) -> Table7:
     """Mean harvested power on the paper's Table 7 road at its speeds (:mod:`hiirs.paperdata`).
 
     Parameters
     ----------
     system : CoupledSystem
-    band : tuple of float
-        Hz; default 0.5–50 Hz.
+    grid : FrequencyGrid, optional
+        Frequencies of the mean powers (:func:`~hiirs.energy.road_mean_power`'s default).
+    band : tuple of float, optional
+        Hz; default the grid's band (without a grid, ``hiirs.defaults`` ``frequency.band``).
     track : float
         Wheel track L in m for the isotropic coherence of Eq. (54) (the preset's 1.8 m).
-    n_freq : int
     coherence : coherence model, optional
         Overrides the isotropic coherence.
 
@@ -86,7 +88,8 @@ def table7(system: CoupledSystem, *, band: tuple[float, float] = DEFAULT_BAND,
     spec = RoadSpectrum.iso8608(paperdata.TABLE7_ROAD_CLASS)
     coh = coherence if coherence is not None else IsotropicCoherence(track, spec.waviness)
     speeds = paperdata.TABLE7_SPEEDS_KMH
-    p = np.array([road_mean_power(system, spec, coh, kmh_to_ms(v), band=band, n_freq=n_freq)
+    grid, band = resolve_grid(grid, band)
+    p = np.array([road_mean_power(system, spec, coh, kmh_to_ms(v), grid, band=band)
                   .total_harvested for v in speeds])
     return Table7(speeds, readonly(p), paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W,
-                  check_band(band))
+                  band)

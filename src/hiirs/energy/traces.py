@@ -20,8 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.energy.motor import motor_response
-from hiirs.energy.band import DEFAULT_BAND, check_band, readonly
+from hiirs.energy.band import readonly
+from hiirs.numerics.grid import hz_to_s
+from hiirs.spectra import check_band
 from hiirs.errors import ConfigError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import frequency_response
@@ -72,7 +75,7 @@ class PowerTrace:
 
 
 def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, duration: float,
-                dt: float, seed: int, band: tuple[float, float] = DEFAULT_BAND) -> PowerTrace:
+                dt: float, seed: int, band: tuple[float, float] | None = None) -> PowerTrace:
     """Synthesise a road record and the resulting motor flow, current and power.
 
     Parameters
@@ -89,8 +92,9 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
         Sample interval in s; ``1/(2 dt)`` must exceed ``band[1]``.
     seed : int
         Seed of ``numpy.random.default_rng``.
-    band : tuple of float
-        Harmonics ``f_lo <= k/T <= f_hi`` are synthesised (Hz).
+    band : tuple of float, optional
+        Harmonics ``f_lo <= k/T <= f_hi`` are synthesised (Hz); default ``hiirs.defaults``
+        ``frequency.band``.
 
     Returns
     -------
@@ -99,7 +103,7 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     from hiirs.road import synthesize_from_psd
     from hiirs.road.tracks import wheel_positions_psd
 
-    lo, hi = check_band(band)
+    lo, hi = check_band("band", defaults.get("frequency.band") if band is None else band)
     if not (dt > 0 and duration > 0):
         raise ConfigError("dt", dt, "positive dt and duration in s")
     if hi >= 0.5 / dt:
@@ -114,7 +118,7 @@ def power_trace(system: CoupledSystem, spectrum, coherence, speed: float, *, dur
     k, fk = k_all[sel], fk_all[sel]
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, fk)
     t, road = synthesize_from_psd(fk, psd, duration, dt, seed)
-    mr = motor_response(system, frequency_response(system, 2j * np.pi * fk))
+    mr = motor_response(system, frequency_response(system, hz_to_s(fk)))
     z = np.fft.rfft(road, axis=0)  # (n//2+1, n_road)
 
     def apply(h: np.ndarray) -> np.ndarray:  # h (nk, n_motor, n_road)

@@ -19,7 +19,8 @@ from hiirs import outputs
 from hiirs.elements import element_type
 from hiirs.elements.accumulator import Accumulator
 from hiirs.elements.motor import MotorGenerator
-from hiirs.energy.band import DEFAULT_BAND, check_band, log_grid, readonly
+from hiirs.energy.band import readonly
+from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.mean import mean_power
 from hiirs.energy.power import power_spectra
 from hiirs.errors import ConfigError, ModelError
@@ -158,8 +159,8 @@ class TradeoffResult:
 
 
 def tradeoff_study(system: CoupledSystem, parameter: str, values: Sequence[float], spectrum,
-                   coherence, speed: float, *, band: tuple[float, float] = DEFAULT_BAND,
-                   n_freq: int = 1500) -> TradeoffResult:
+                   coherence, speed: float, grid: FrequencyGrid | None = None, *,
+                   band: tuple[float, float] | None = None) -> TradeoffResult:
     """Sweep a design variable (see :func:`with_design`).
 
     Parameters
@@ -170,10 +171,12 @@ def tradeoff_study(system: CoupledSystem, parameter: str, values: Sequence[float
     spectrum, coherence : road spectrum and coherence model
     speed : float
         m/s.
-    band : tuple of float
-        Hz, for both the mean power and the RMS accelerations.
-    n_freq : int
-        Log-spaced frequencies in the band.
+    grid : FrequencyGrid, optional
+        Frequencies of the integrals; default the log grid of ``hiirs.defaults``
+        ``energy.tradeoff_points`` points over ``band``.
+    band : tuple of float, optional
+        Hz, for both the mean power and the RMS accelerations; default the grid's band
+        (without a grid, ``hiirs.defaults`` ``frequency.band``).
 
     Returns
     -------
@@ -182,18 +185,17 @@ def tradeoff_study(system: CoupledSystem, parameter: str, values: Sequence[float
     from hiirs.road.tracks import wheel_positions_psd
     from hiirs.spectra import band_rms, response_psd
 
-    band = check_band(band)
+    grid, band = resolve_grid(grid, band, points="energy.tradeoff_points")
     vals = np.asarray(values, dtype=float)
     if vals.ndim != 1 or vals.size == 0:
         raise ConfigError("tradeoff.values", values, "a non-empty 1-D sequence of numbers")
-    f = log_grid(band, n_freq)
-    s = 2j * np.pi * f
+    f = grid.f
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     out = np.zeros((4, vals.size))
     for i, v in enumerate(vals):
         sys_i = with_design(system, parameter, float(v))
-        resp = frequency_response(sys_i, s)
-        res = mean_power(power_spectra(sys_i, f, psd, resp), band)
+        resp = frequency_response(sys_i, grid)
+        res = mean_power(power_spectra(sys_i, grid, psd, resp), band)
         acc = np.stack([outputs.transfer(resp, sys_i.mechanics, q) for q in COMFORT], axis=1)
         rms = band_rms(f, response_psd(acc, psd), band)
         out[:, i] = res.total_harvested, res.total_input, rms[0], rms[1]

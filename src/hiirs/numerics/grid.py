@@ -14,9 +14,10 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hiirs import defaults
 from hiirs.errors import ArgumentError, ConfigError
 
-__all__ = ["FrequencyGrid", "as_grid", "check_band", "hz_to_rad", "hz_to_s", "rad_to_hz", "union_band", "SPACINGS"]
+__all__ = ["FrequencyGrid", "as_grid", "check_band", "hz_to_rad", "hz_to_s", "rad_to_hz", "union_band", "resolve_grid", "SPACINGS"]
 
 #: How a grid was built: log-spaced (``numpy.geomspace``), linear (``numpy.linspace``) or given.
 SPACINGS = ("log", "linear", "given")
@@ -151,7 +152,7 @@ class FrequencyGrid:
 
     __slots__ = ("_f", "_spacing", "_w", "_s")
 
-    def __init__(self, f: ArrayLike, spacing: str = "given", *, key: str = "f", min_points: int = 2) -> None:
+    def __init__(self, f: ArrayLike, spacing: str = "given", *, key: str = "f", min_points: int = 1) -> None:
         if spacing not in SPACINGS:
             raise ConfigError("spacing", spacing, f"one of {', '.join(SPACINGS)}")
         try:
@@ -245,7 +246,7 @@ class FrequencyGrid:
         Parameters
         ----------
         f : array_like
-            1-D, at least 2 points, strictly increasing, finite, >= 0.
+            1-D, at least 1 point, strictly increasing, finite, >= 0.
         key : str
             Name of the frequencies in an error message.
 
@@ -365,3 +366,36 @@ def as_grid(f: FrequencyGrid | ArrayLike, key: str = "f") -> FrequencyGrid:
     if isinstance(f, (str, bytes)) or f is None:
         raise ArgumentError(f"{key}: got {f!r}, expected a FrequencyGrid or an array of frequencies in Hz")
     return FrequencyGrid.from_hz(f, key=key)
+
+
+def resolve_grid(grid: FrequencyGrid | ArrayLike | None = None, band: tuple[float, float] | None = None, *,
+                 cover: tuple[tuple[float, float], ...] = (), points: str = "frequency.points",
+                 key: str = "band") -> tuple[FrequencyGrid, tuple[float, float]]:
+    """The grid of an analysis and its band, uniformly for every analysis.
+
+    Parameters
+    ----------
+    grid : FrequencyGrid or array_like, optional
+        The grid (an array of Hz is made one); ``None``: the log grid of
+        ``defaults.get(points)`` points spanning ``band`` (``defaults.get("frequency.band")``
+        when ``None``) and every band of ``cover``.
+    band : tuple of float, optional
+        The analysis band in Hz, inside the grid; ``None``: the grid's band.
+    cover : tuple of tuple of float
+        Further bands the default grid must span (a peak band).
+    points : str
+        Key of :mod:`hiirs.defaults` giving the number of points of the default grid.
+    key : str
+        Name of the band in an error message.
+
+    Returns
+    -------
+    tuple
+        ``(grid, band)``, the band validated and inside the grid.
+    """
+    if grid is None:
+        span = defaults.get("frequency.band") if band is None else band
+        grid = FrequencyGrid.from_band(union_band(span, *cover, key=key), defaults.get(points), key=key)
+        return grid, (grid.check(band, key) if band is not None else check_band(key, span))
+    grid = as_grid(grid)
+    return grid, grid.check(band, key)

@@ -22,7 +22,9 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.config import Config, build_system, build_traditional
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError
 from hiirs.report.document import Figure, Section, Table
 
@@ -101,12 +103,14 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.output.plotting import figure_png, new_figure
     from hiirs.system import frequency_response
 
-    f = np.geomspace(cfg.analysis.band_low, min(cfg.analysis.band_high, 30.0), 600)
+    grid = FrequencyGrid.log(cfg.analysis.band_low, min(cfg.analysis.band_high, defaults.get("report.design_frf_f_max")),
+                             defaults.get("report.design_frf_points"))
+    f = grid.f
     fig = new_figure((8, 4.5))
     ax = fig.add_subplot(1, 1, 1)
     numbers = {}
     for name, system in _systems(cfg, ctx).items():
-        h = frequency_response(system, 2j * np.pi * f)
+        h = frequency_response(system, grid)
         uniform = np.ones(len(system.mechanics.road_names))
         for q in _body_quantities(system.mechanics):
             mag = np.abs(transfer(h, system.mechanics, q) @ uniform)
@@ -132,7 +136,7 @@ def road_section(cfg: Config, ctx: dict) -> Section:
     from hiirs.road.tracks import wheel_positions_psd
 
     band = cfg.analysis.band
-    f = np.geomspace(band[0], band[1], 2000)
+    f = FrequencyGrid.from_band(band, defaults.get("report.design_power_points")).f
     coh = coherence_model(cfg.road, None)
     rows, numbers = [], {}
     axes = {"heave_acc": ("z", "rms_wk"), "roll_acc": ("rx", "rms_we"), "pitch_acc": ("ry", "rms_we")}
@@ -187,7 +191,7 @@ def power_section(cfg: Config, ctx: dict) -> Section:
         for kmh in ctx["speeds"]:
             system = _road_systems(cfg, ctx, cls, kmh)["hiirs"]
             p = road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(kmh),
-                                band=cfg.analysis.band, n_freq=4000)
+                                band=cfg.analysis.band)
             harvested = np.atleast_1d(p.harvested)
             numbers[f"{cls}/{kmh:g}"] = p.to_dict()
             if _statistical(ctx):
@@ -249,15 +253,16 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
 
     cls, kmh = ctx["classes"][-1], ctx["speeds"][-1]
     spec, coh, u = road_spectrum(cfg.road, cls), coherence_model(cfg.road, None), kmh_to_ms(kmh)
+    grid = FrequencyGrid.from_band(cfg.analysis.band, defaults.get("report.design_metric_points"))
 
     def metric(c: Config) -> float:
         if _statistical(ctx):
             from hiirs.statlin.fixedpoint import fixed_point
 
             fp = fixed_point(c, spec, coh, u)
-            p = road_mean_power(fp.equivalent, spec, coh, u, band=cfg.analysis.band, n_freq=1500)
+            p = road_mean_power(fp.equivalent, spec, coh, u, grid)
             return float(np.sum(p.harvested)) + float(sum(fp.motor_means()[1].values()))
-        p = road_mean_power(build_system(c), spec, coh, u, band=cfg.analysis.band, n_freq=1500)
+        p = road_mean_power(build_system(c), spec, coh, u, grid)
         return float(np.sum(p.harvested)) if np.size(p.harvested) else float(np.sum(p.road_input))
 
     base = metric(cfg)

@@ -12,8 +12,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
-from hiirs import outputs
+from hiirs import defaults, outputs
 from hiirs.config import Config, build_system, build_traditional
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.plotting import figure_png
 from hiirs.report.document import COMPARISON_COLUMNS, Figure, Section, Table, comparison_row
 from hiirs.report.timedomain_section import timedomain_section
@@ -70,9 +71,9 @@ def assumptions_section(cfg: Config, ctx: dict) -> Section:
 # ----------------------------------------------------------------------------- FRF
 def frf_section(cfg: Config, ctx: dict) -> Section:
     hiirs, trad = _systems(cfg, ctx)
-    f = np.geomspace(0.1, 50.0, 1200)
-    s = 2j * np.pi * f
-    rh, rt = frequency_response(hiirs, s), frequency_response(trad, s)
+    grid = FrequencyGrid.from_band(defaults.get("report.frf_band"), defaults.get("report.frf_points"))
+    f = grid.f
+    rh, rt = frequency_response(hiirs, grid), frequency_response(trad, grid)
     ctx["frf"] = (f, rh, rt)
     fig, axes = plt.subplots(2, 1, figsize=(7.5, 6), sharex=True)
     numbers = {}
@@ -94,8 +95,8 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
                    "Bounce acceleration for equal left/right road inputs, roll acceleration for "
                    "opposite inputs of ±0.5 m (1 m left–right difference), per metre."),)
     text = ("Transfer functions `H = B(s)⁻¹ F(s)` (Eq. 43) of the coupled system and of the "
-            "traditional car (Table 6 springs and dampers), evaluated on 1200 log-spaced "
-            "frequencies. `hiirs frf` writes every DOF, node pressure and flow as CSV.")
+            "traditional car (Table 6 springs and dampers), evaluated on "
+            f"{grid.n} log-spaced frequencies. `hiirs frf` writes every DOF, node pressure and flow as CSV.")
     return Section("frf", "Frequency response (Section 3.2.1)", text, (), figs, numbers)
 
 
@@ -110,7 +111,8 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     coh = coherence_model(cfg.road)
     band = cfg.analysis.band
     speeds = paperdata.TABLE7_SPEEDS_KMH
-    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), band=band, n_freq=3000) for v in speeds]
+    grid = FrequencyGrid.from_band(band, defaults.get("report.power_points"))
+    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), grid) for v in speeds]
     rows = []
     for v, r, p_tab, p_con in zip(speeds, results, paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W):
         flag = "" if p_tab == p_con else f"the conclusion says {p_con} W"
@@ -139,16 +141,17 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                    "Inverse-FFT realisations with random phases (seeds 2021, 2022, 2023) of `R_e I²` summed over "
                    "the motors; its time average converges to the exact mean of Table 7.")]
     u72 = kmh_to_ms(72.0)
+    sweep_grid = FrequencyGrid.from_band(band, defaults.get("report.tradeoff_points"))
     sweep = tradeoff_study(hiirs, "load_resistance", np.geomspace(0.5, 200, 25), spec, coh,
-                           u72, band=band, n_freq=800)
+                           u72, sweep_grid)
     figs.append(Figure("power_vs_load", "Harvested power against load resistance",
                        _png_from_writer(plot_power_vs_load, sweep),
                        "Class C, 72 km/h; the optimum is marked."))
     sweeps = [sweep,
               tradeoff_study(hiirs, "displacement", np.geomspace(3e-6, 30e-6, 9), spec, coh, u72,
-                             band=band, n_freq=800),
+                             sweep_grid),
               tradeoff_study(hiirs, "accumulator_pressure_scale", np.geomspace(1.0, 3.0, 9), spec, coh,
-                             u72, band=band, n_freq=800)]
+                             u72, sweep_grid)]
     figs.append(Figure("power_vs_comfort", "Harvested power against ride comfort",
                        _png_from_writer(plot_power_vs_comfort, sweeps),
                        "Class C, 72 km/h: RMS heave (bounce) and roll acceleration against harvested power as "
@@ -324,7 +327,7 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
     from hiirs import paperdata
     from hiirs.calibration.sensitivity import METRICS, sensitivity, tornado_png
 
-    res = sensitivity(cfg, n_freq=1200)
+    res = sensitivity(cfg, n_freq=defaults.get("report.sensitivity_points"))
     rows = []
     for p, lo, hi in zip(res.parameters, res.low, res.high):
         for k in METRICS:

@@ -22,11 +22,10 @@ import math
 import numpy as np
 
 from hiirs.analysis.road_response import road_response
-from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.config import build_system
 from hiirs.elements import Compliance
 from hiirs.energy import road_mean_power
-from hiirs.energy.band import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
@@ -280,7 +279,7 @@ def fixed_point(cfg, spectrum, coherence, speed: float, *, tol: float = 1e-4, ma
     circuit = mean_circuit(system, chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus), charge,
                            bridge_legs=bridge_legs)
     extra = chamber_shunts(system, strokes, cfg.fluid.bulk_modulus) if chamber_compliance else ()
-    f = log_grid(band, n_freq)
+    f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
     sig = tuple(np.zeros_like(t) for t in target)
@@ -358,7 +357,7 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
                      bridge_legs=bridge_legs, leg_law=leg_law)
     band = cfg.analysis.band
     circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
-    f = log_grid(band, n_freq)
+    f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(fp.system.mechanics, spectrum, coherence, speed, f)
     sig_v, sig_g, *_ = _sigmas(eq, circuit, f, psd, band)
     p = sol.pressure
@@ -374,7 +373,7 @@ def statistical_linearisation(cfg, spectrum, coherence, speed: float, *, tol: fl
                  for (name, a, k), e, s in zip(circuit.accumulators, sol.gases, sig_g))
     flows, powers = fp.motor_means()
     harvested = float(sum(powers.values()))
-    response = road_response(eq, spectrum, coherence, speed, frequency_grid(band), band=band)
+    response = road_response(eq, spectrum, coherence, speed, band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
     return StatLinResult(cfg.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
                          harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law)

@@ -16,7 +16,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.config import Config
-from hiirs.energy.power import log_grid
+from hiirs.numerics.grid import FrequencyGrid
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.road.settings import coherence_model, road_spectrum
@@ -172,14 +172,14 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
     if rm and linearisation == "statistical":
         from hiirs.sweep.statistical import statistical_columns, statistical_metrics
 
-        f = log_grid(band, n_freq)
+        f = FrequencyGrid.from_band(band, n_freq).f
         found = statistical_metrics(config, keys, values, rm, roads, f, road_input_psds(config, roads, coherence, f),
                                     band, coherence=coherence)
         rm = [*rm, *statistical_columns(config)]
         for (j, m), a in found.items():
             cols[_column(m, roads[j], len(roads))] = a
     elif rm:
-        f = log_grid(band, n_freq)
+        f = FrequencyGrid.from_band(band, n_freq).f
         psds = road_input_psds(config, roads, coherence, f)
         for m in rm:
             for r in roads:

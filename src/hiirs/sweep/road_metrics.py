@@ -22,17 +22,17 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hiirs import outputs
-from hiirs.analysis.road_transfer import PEAK_BAND
+from hiirs import defaults, outputs
 from hiirs.comfort.iso2631 import weighting_magnitude
 from hiirs.energy.motor import motor_branches
 from hiirs.energy.power import cross_density
 from hiirs.errors import ConfigError
+from hiirs.numerics.grid import hz_to_s
 from hiirs.spectra import band_integral, band_rms, peak_frequency
 from hiirs.sweep.batch import DesignBatch
 from hiirs.system.response import frequency_response
 
-__all__ = ["PEAK_BAND", "road_metrics", "harvested_power_density", "road_power_density"]
+__all__ = ["road_metrics", "harvested_power_density", "road_power_density"]
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -107,7 +107,7 @@ def _weighting(f: np.ndarray, stat: str) -> np.ndarray:
 
 
 def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], metrics: Sequence[str],
-                 band: tuple[float, float], *, peak_band: tuple[float, float] = PEAK_BAND
+                 band: tuple[float, float], *, peak_band: tuple[float, float] | None = None
                  ) -> tuple[Mapping[str, np.ndarray], ...]:
     """Road metrics of every design of a batch, for each road input PSD matrix.
 
@@ -115,7 +115,7 @@ def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], 
     ----------
     batch : DesignBatch
     f : numpy.ndarray
-        Frequencies in Hz, ``(nfreq,)`` (e.g. :func:`hiirs.energy.power.log_grid`).
+        Frequencies in Hz, ``(nfreq,)`` (e.g. a :class:`~hiirs.numerics.grid.FrequencyGrid`'s ``f``).
     psds : sequence of numpy.ndarray
         Road input PSD matrices, each ``(nfreq, n_road, n_road)``.
     metrics : sequence of str
@@ -123,7 +123,7 @@ def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], 
     band : tuple of float
         RMS and power band in Hz.
     peak_band : tuple of float, optional
-        Band of the ``*_peak_hz`` metrics (default :data:`PEAK_BAND`).
+        Band of the ``*_peak_hz`` metrics (default ``hiirs.defaults`` ``road.peak_band``).
 
     Returns
     -------
@@ -135,6 +135,7 @@ def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], 
     ConfigError
         For a power metric of a configuration without a motor-generator.
     """
+    peak_band = defaults.get("road.peak_band") if peak_band is None else peak_band
     system = batch.system
     mech = system.mechanics
     nd = batch.n_design
@@ -150,7 +151,7 @@ def road_metrics(batch: DesignBatch, f: np.ndarray, psds: Sequence[np.ndarray], 
             quantities[outputs.output_name(base, index)] = None
         elif base == "stroke_usage":
             quantities[outputs.output_name("travel", index)] = None
-    resp = frequency_response(system, 2j * np.pi * np.asarray(f, dtype=float))
+    resp = frequency_response(system, hz_to_s(f))
     h = {q: outputs.transfer(resp, mech, q) for q in quantities}
     results = []
     for psd in psds:

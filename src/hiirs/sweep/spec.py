@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
 
-from hiirs.analysis.road_transfer import PEAK_BAND
+from hiirs import defaults
 from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
 from hiirs.config.tables import check_band
@@ -266,8 +266,9 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     band_keys = tuple(f"metrics.{k}" if k in met else f"analysis.{k}" for k in ("band_low", "band_high"))
     check_band(lo, hi, band_keys, (met.get("band_low"), met.get("band_high")),
                changed=[k for k in band_keys if k.startswith("metrics.")])
-    if any(is_peak(m) for m in names) and not (lo <= PEAK_BAND[0] and hi >= PEAK_BAND[1]):
-        raise ConfigError("metrics.band_low", lo, f"a band covering {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz "
+    peak_lo, peak_hi = defaults.get("road.peak_band")
+    if any(is_peak(m) for m in names) and not (lo <= peak_lo and hi >= peak_hi):
+        raise ConfigError("metrics.band_low", lo, f"a band covering {peak_lo:g}-{peak_hi:g} Hz "
                           "for the peak metrics")
 
     linearisation = met.get("linearisation", "linear")
