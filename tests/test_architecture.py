@@ -77,3 +77,41 @@ def test_no_citation_of_files_the_repository_does_not_have():
     root = SRC.parents[1]
     texts = [p.read_text("utf-8") for p in MODULES] + [p.read_text("utf-8") for p in (root / "docs").glob("*.md")]
     assert not any("NOTES" in t for t in texts)
+
+
+#: ``2π`` written out: a conversion between Hz and rad/s belongs to the frequency grid
+#: (``hiirs.numerics.grid``: ``hz_to_rad``, ``hz_to_s``, ``rad_to_hz``).
+TWO_PI = re.compile(r"\b2(?:\.0)?j?\s*\*\s*np\.pi\b")
+#: Where 2π is not a conversion of a frequency grid, with the reason.
+TWO_PI_ALLOWED = {
+    SRC / "numerics" / "grid.py": "the conversions themselves",
+    SRC / "road" / "coherence.py": "the phase exp(-j 2π f τ) of a wheelbase delay τ",
+    SRC / "road" / "synthesis.py": "random phases uniform on [0, 2π)",
+    SRC / "modal" / "contour.py": "the 1/(2πj) of Cauchy's integral formula",
+    SRC / "modal" / "certificate.py": "angle wrapping, winding numbers and a circle's parametrisation",
+    SRC / "modal" / "refine.py": "the roots of unity of a Cauchy circle",
+    SRC / "sweep" / "modal_count.py": "a winding number (total phase change / 2π)",
+}
+GRID_BUILDERS = re.compile(r"^\s*def\s+(frequency_grid|log_grid)\s*\(", re.MULTILINE)
+
+
+def test_two_pi_only_in_the_frequency_grid_and_justified_physics():
+    offenders = [f"{p.relative_to(SRC)}: {m.group(0)!r}" for p in MODULES if p not in TWO_PI_ALLOWED
+                 for m in TWO_PI.finditer(_code(p))]
+    assert not offenders, "inline 2π (use hiirs.numerics.grid.hz_to_rad / hz_to_s / rad_to_hz):\n" + "\n".join(offenders)
+    assert all(TWO_PI.search(_code(p)) for p in TWO_PI_ALLOWED), "an allowed site no longer needs its entry"
+
+
+def test_only_the_frequency_grid_builds_frequency_grids():
+    offenders = [f"{p.relative_to(SRC)}: def {m.group(1)}" for p in MODULES if p != SRC / "numerics" / "grid.py"
+                 for m in GRID_BUILDERS.finditer(_code(p))]
+    assert not offenders, "a grid is a hiirs.numerics.grid.FrequencyGrid:\n" + "\n".join(offenders)
+
+
+def test_the_two_pi_and_grid_checks_can_fail(tmp_path):
+    bad = tmp_path / "m.py"
+    bad.write_text('"""2 * np.pi in a docstring is fine."""\ns = 2j * np.pi * f  # 2*np.pi here too\n'
+                   'w = 2.0 *np.pi * f\nv = 2*np.pi\n\ndef log_grid(band, n):\n    pass\n', "utf-8")
+    code = _code(bad)
+    assert len(TWO_PI.findall(code)) == 3
+    assert GRID_BUILDERS.findall(code) == ["log_grid"]

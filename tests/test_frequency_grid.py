@@ -13,7 +13,7 @@ from hiirs.numerics.grid import FrequencyGrid, as_grid, check_band, hz_to_rad, h
 def test_constructors_are_bitwise_numpy():
     g = FrequencyGrid.log(0.1, 50.0, 1000)
     assert np.array_equal(g.f, np.geomspace(0.1, 50.0, 1000))
-    assert (g.spacing, g.n, len(g), g.band) == ("log", 1000, 1000, (0.1, 50.0))
+    assert (g.spacing, g.n, g.band) == ("log", 1000, (0.1, 50.0))
     lin = FrequencyGrid.linear(1.0, 2.0, 11)
     assert np.array_equal(lin.f, np.linspace(1.0, 2.0, 11)) and lin.spacing == "linear"
     assert FrequencyGrid.from_band((0.5, 50.0), 400) == FrequencyGrid.log(0.5, 50.0, 400)

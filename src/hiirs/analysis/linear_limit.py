@@ -16,6 +16,7 @@ import numpy as np
 
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import frequency_response
+from hiirs.numerics.grid import hz_to_s
 from hiirs.laws.base import readonly
 
 __all__ = ["PeriodicResponse", "periodic_response", "relative_rms_error"]
@@ -64,7 +65,7 @@ def periodic_response(system: CoupledSystem, elevation: np.ndarray, dt: float) -
     spec = np.fft.rfft(z, axis=0)                     # (nf, r)
     k = np.flatnonzero(np.any(np.abs(spec) > 1e-14 * np.abs(spec).max(), axis=1))
     k = k[k > 0]
-    s = 2j * np.pi * k / (n * dt)
+    s = hz_to_s(k) / (n * dt)                         # s at the harmonics k / (n dt)
     fr = frequency_response(system, s)
 
     def series(h: np.ndarray) -> np.ndarray:          # h: (nf_used, m, r)

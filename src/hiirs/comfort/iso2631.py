@@ -43,6 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.spectra import band_rms
+from hiirs.numerics.grid import hz_to_s
 
 __all__ = ["WeightingParameters", "WEIGHTINGS", "weighting", "weighting_magnitude", "weighted_rms"]
 
@@ -122,7 +123,7 @@ def weighting(f: ArrayLike, name: str) -> NDArray[np.complex128]:
     f_arr = np.asarray(f, dtype=np.float64)
     if not np.all(np.isfinite(f_arr)) or np.any(f_arr < 0.0):
         raise ConfigError("f", f, "finite frequencies >= 0 in Hz")
-    p = 2j * np.pi * f_arr
+    p = hz_to_s(f_arr)
     w1, w2 = 2 * math.pi * prm.f1, 2 * math.pi * prm.f2
     # High-pass written in p to stay finite at f = 0: p^2 / (p^2 + sqrt2 w1 p + w1^2).
     h = p**2 / (p**2 + math.sqrt(2.0) * w1 * p + w1**2)

@@ -23,6 +23,7 @@ from hiirs.elements.motor import MotorGenerator
 from hiirs.energy.band import readonly
 from hiirs.energy.power import MOTOR_CATEGORY
 from hiirs.errors import ModelError
+from hiirs.numerics.grid import rad_to_hz
 from hiirs.system.coupled import CoupledSystem
 from hiirs.system.response import FrequencyResponse
 
@@ -100,7 +101,7 @@ class MotorResponse:
     @property
     def frequency_hz(self) -> np.ndarray:
         """``Im(s) / 2π`` in Hz, shape ``(nfreq,)``."""
-        return self.s.imag / (2.0 * np.pi)
+        return rad_to_hz(self.s.imag)
 
     @property
     def load_resistance(self) -> np.ndarray:

@@ -46,6 +46,7 @@ from scipy import optimize, special
 
 from hiirs.laws.viscous import viscous_factor
 from hiirs.errors import ModelError
+from hiirs.numerics.grid import hz_to_rad, hz_to_s
 from hiirs.laws.base import LinearLaw, readonly
 
 __all__ = ["LineModel", "FrictionModel", "friction_model", "pipeline_law"]
@@ -135,11 +136,11 @@ def _fit(radius: float, nu: float, exact: int, tail: int, lo: float, hi: float) 
     b_exact = n_exact * scale
     m_exact = np.full(exact, 4.0 * scale)
     f = np.geomspace(lo, hi, 400)
-    s = 2j * np.pi * f
+    s = hz_to_s(f)
     target = viscous_factor(s, radius, nu)
     base = s + 8.0 * scale + (m_exact * s[:, None] / (s[:, None] + b_exact)).sum(1)
     first = 1.5 * (b_exact[-1] if exact else scale * special.jn_zeros(2, 1)[0] ** 2)
-    b_tail = np.geomspace(first, max(2 * np.pi * hi * 30.0, 10 * first), tail) if tail else np.zeros(0)
+    b_tail = np.geomspace(first, max(float(hz_to_rad(hi)) * 30.0, 10 * first), tail) if tail else np.zeros(0)
     cols = np.column_stack([s[:, None] / (s[:, None] + b_tail), s])
     w = 1.0 / np.abs(target)
     lhs = np.vstack([(cols * w[:, None]).real, (cols * w[:, None]).imag])

@@ -18,6 +18,7 @@ from hiirs.modal.solver import modal_analysis
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis
+from hiirs.numerics.grid import rad_to_hz
 from hiirs.output.plotting import save_figure, subplots
 
 __all__ = ["plot_determinant_map", "determinant_map"]
@@ -80,25 +81,25 @@ def plot_determinant_map(system, path: str | os.PathLike, region: Rectangle = DE
     re, im, ld = determinant_map(system, region, points=points)
     fig, ax = subplots(figsize=(7.5, 5.5))
     lo, hi = np.nanpercentile(ld, [1, 99])
-    mesh = ax.pcolormesh(re, im / (2 * np.pi), ld, shading="auto", cmap="viridis", vmin=lo, vmax=hi)
+    mesh = ax.pcolormesh(re, rad_to_hz(im), ld, shading="auto", cmap="viridis", vmin=lo, vmax=hi)
     fig.colorbar(mesh, ax=ax, label="log10 |det| (scaled, median 0)")
     # each root numbered at its marker, the numbers explained in a key
     key = []
     for k, m in enumerate(analysis.modes):
-        x, y = m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi)
+        x, y = m.eigenvalue.real, rad_to_hz(m.eigenvalue.imag)
         ax.plot(x, y, "o", mfc="none", mec="red", ms=10, mew=2)
         ax.annotate(str(k + 1), (x, y), textcoords="offset points", xytext=(-22, 14 + 12 * (k % 2)),
                     color="white", fontsize=8, fontweight="bold",
                     arrowprops={"arrowstyle": "-", "color": "white", "lw": 0.6})
         key.append(f"{k + 1}  {m.label}: {m.eigenvalue.real:.2f}{m.eigenvalue.imag:+.2f}i")
     for m in analysis.hydraulic_modes:
-        ax.plot(m.eigenvalue.real, m.eigenvalue.imag / (2 * np.pi), "s", mfc="none", mec="orange", ms=9, mew=2)
+        ax.plot(m.eigenvalue.real, rad_to_hz(m.eigenvalue.imag), "s", mfc="none", mec="orange", ms=9, mew=2)
     if key:
         ax.text(0.02, 0.97, "\n".join(key), transform=ax.transAxes, va="top", color="white", fontsize=8,
                 bbox={"facecolor": "black", "alpha": 0.35, "linewidth": 0})
     sp = [p.s for p in analysis.singular_points if region.re_min <= p.s <= region.re_max]
     if sp:
-        ax.plot(sp, np.full(len(sp), region.im_min / (2 * np.pi)), "x", color="white", ms=7,
+        ax.plot(sp, np.full(len(sp), rad_to_hz(region.im_min)), "x", color="white", ms=7,
                 label="singular points (real axis)")
         ax.legend(loc="upper right", fontsize=8)
     ax.set_xlabel("Re s [1/s]")

@@ -43,6 +43,7 @@ from hiirs.modal.labels import assign_labels, component_positions, component_rol
 from hiirs.modal.modes import normalise_shape
 from hiirs.modal.refine import newton_refine
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
+from hiirs.numerics.grid import rad_to_hz
 
 __all__ = ["RootLocus", "root_locus", "DEFAULT_CROSSING_DISTANCE", "continue_modes"]
 
@@ -112,7 +113,7 @@ class RootLocus:
     @property
     def frequency_hz(self) -> np.ndarray:
         """Natural frequencies ``|s| / 2 pi``, ``(n_steps, n_tracks)`` Hz (NaN: no mode)."""
-        return frozen(np.abs(self.eigenvalues) / (2.0 * np.pi), float)
+        return frozen(rad_to_hz(np.abs(self.eigenvalues)), float)
 
     @property
     def damping_ratio(self) -> np.ndarray:

@@ -198,12 +198,7 @@ class FrequencyGrid:
 
         Parameters
         ----------
-        f_min, f_max : float
-            Ends in Hz, ``0 < f_min < f_max``.
-        n : int
-            Number of points (>= 2).
-        key : str
-            Name of the ends in an error message.
+        f_min, f_max, n, key : as for :meth:`log`
 
         Returns
         -------
@@ -331,9 +326,6 @@ class FrequencyGrid:
         if lo < self._f[0] or hi > self._f[-1]:
             raise ConfigError(key, band, f"a band inside the frequency grid [{self._f[0]:g}, {self._f[-1]:g}] Hz")
         return lo, hi
-
-    def __len__(self) -> int:
-        return self.n
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, FrequencyGrid):

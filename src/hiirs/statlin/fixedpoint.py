@@ -25,7 +25,7 @@ from hiirs.analysis.road_response import road_response
 from hiirs.config import build_system
 from hiirs.elements import Compliance
 from hiirs.energy import road_mean_power
-from hiirs.numerics.grid import FrequencyGrid
+from hiirs.numerics.grid import FrequencyGrid, hz_to_rad, hz_to_s
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
@@ -132,7 +132,7 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
 def _sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
     """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
     road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice)."""
-    s = 2j * np.pi * f
+    s = hz_to_s(f)
     resp = frequency_response(system, s)
     h = resp.node_pressure[:, [resp.node_names.index(n) for n in circuit.nodes], :]   # (nfreq, n_node, n_road)
     cols = [h[:, i, :] - h[:, o, :] for (_, _, i, o) in circuit.valves]
@@ -163,7 +163,7 @@ def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
                              f"its trapped oil to reach the chambers of one cylinder (found {sorted(cyls)})")
         groups.setdefault(cyls.pop(), []).append(k)
     rates = np.zeros(len(circuit.legs))
-    s = 2j * np.pi * f
+    s = hz_to_s(f)
     for legs in groups.values():
         closed = {circuit.valves[i][0] for k in legs for i in circuit.legs[k][1:]}
         net = system.network
@@ -173,7 +173,7 @@ def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
                                                 system.chambers), s)
         h = np.stack([resp.node_pressure[:, resp.node_names.index(circuit.nodes[circuit.legs[k][0]]), :]
                       for k in legs], axis=1)
-        rate = band_integral(f, response_psd(h, psd) * (2.0 * np.pi * f[:, None]) ** 2, band)
+        rate = band_integral(f, response_psd(h, psd) * hz_to_rad(f[:, None]) ** 2, band)
         rates[legs] = np.sqrt(np.maximum(np.asarray(rate, dtype=np.float64), 0.0))
     return rates
 

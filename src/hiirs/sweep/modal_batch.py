@@ -48,6 +48,7 @@ from hiirs.sweep.designs import design_system
 from hiirs.sweep.modal_count import STEP, grid_phases, port_matrices, ratio_windings
 from hiirs.sweep.modal_newton import found_modes, mechanical_fractions, newton
 from hiirs.sweep.modal_tree import typical_steps, unit_coordinates, visit_order
+from hiirs.numerics.grid import rad_to_hz
 
 __all__ = ["ModalSweep", "modal_sweep", "DEFAULT_GRID", "BLOCK_DESIGNS"]
 
@@ -111,7 +112,7 @@ class ModalSweep:
         has = hit.any(axis=1)
         lam = self.eigenvalues[np.arange(first.size), first]
         with np.errstate(all="ignore"):
-            val = np.abs(lam) / (2.0 * np.pi) if what == "frequency_hz" else -lam.real / np.abs(lam)
+            val = rad_to_hz(np.abs(lam)) if what == "frequency_hz" else -lam.real / np.abs(lam)
         return np.where(has, val, np.nan)
 
 

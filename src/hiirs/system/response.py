@@ -314,8 +314,7 @@ def frequency_response(system: CoupledSystem, s: FrequencyGrid | np.ndarray) -> 
     system : CoupledSystem
         One design, or a batch (``system.design_shape == (n_design,)``).
     s : FrequencyGrid or array_like
-        A frequency grid (evaluated at its ``s = jω``), or complex frequencies in rad/s,
-        shape ``(nfreq,)`` (any complex values, not only jω: the modal solver's).
+        A grid (at its ``s = jω``), or complex frequencies ``(nfreq,)`` in rad/s (any, not only jω).
 
     Returns
     -------
@@ -324,10 +323,9 @@ def frequency_response(system: CoupledSystem, s: FrequencyGrid | np.ndarray) -> 
 
     Notes
     -----
-    On :data:`~hiirs.numerics.small.SMALL_STACK` points or more, with one displacement map
-    for every design (``system.long_stack_ready``), ``B`` is formed and solved with the
-    frequencies last (:mod:`hiirs.numerics.stacked`); otherwise, and at the frequencies that
-    elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
+    On :data:`~hiirs.numerics.small.SMALL_STACK` points or more, with one displacement map for every design
+    (``system.long_stack_ready``), ``B`` is formed and solved with the frequencies last (:mod:`hiirs.numerics.stacked`);
+    otherwise, and where elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
     """
     s = np.atleast_1d(as_s(s.s if isinstance(s, FrequencyGrid) else s))
     if s.ndim != 1:
