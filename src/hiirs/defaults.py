@@ -19,8 +19,9 @@ Keys
     Points of the grid of the road-response figures (Figures 7-9).
 ``energy.tradeoff_points``
     Points of the grid of a design-variable sweep of the mean power.
-``calibration.power_points``
-    Points of the grid of a calibration target's harvested powers.
+``calibration.power_points``, ``calibration.metric_points``
+    Points of the grids of a calibration target's harvested powers and of the
+    sensitivity study's headline metrics.
 ``cli.frf_band``, ``cli.frf_points``, ``cli.frf_spacing``
     Grid options of ``hiirs frf``.
 ``cli.road_points``, ``cli.power_points``
@@ -62,6 +63,7 @@ DEFAULTS: Mapping[str, object] = MappingProxyType({
     "cli.road_points": 4000,
     "cli.power_points": 4000,
     "calibration.power_points": 1500,
+    "calibration.metric_points": 1500,
     "report.frf_band": (0.1, 50.0),
     "report.frf_points": 1200,
     "report.power_points": 3000,

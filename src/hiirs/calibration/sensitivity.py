@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiirs import paperdata
+from hiirs import defaults, paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
 from hiirs.numerics.grid import FrequencyGrid
@@ -42,14 +42,15 @@ MODE_METRICS = frozenset({"bounce_frequency_hz", "bounce_damping_ratio", "roll_f
                           "roll_damping_ratio"})
 
 
-def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -> dict[str, float]:
+def headline_metrics(cfg: Config, *, n_freq: int | None = None, traditional_rms=None) -> dict[str, float]:
     """The headline results of a configuration (see the module docstring).
 
     Parameters
     ----------
     cfg : Config
-    n_freq : int
-        Log-spaced frequencies over the analysis band for the random responses.
+    n_freq : int, optional
+        Log-spaced frequencies over the analysis band for the random responses; default
+        ``hiirs.defaults`` ``calibration.metric_points``.
     traditional_rms : (float, float), optional
         RMS heave and roll acceleration of the traditional car (Class B, 72 km/h), to
         reuse when only hydraulic parameters change.
@@ -72,7 +73,7 @@ def headline_metrics(cfg: Config, *, n_freq: int = 1500, traditional_rms=None) -
             out[f"{m.label}_frequency_hz"] = float(m.frequency_hz)
             out[f"{m.label}_damping_ratio"] = float(m.damping_ratio)
     band = cfg.analysis.band
-    f = FrequencyGrid.from_band(band, n_freq)
+    f = FrequencyGrid.from_band(band, defaults.get("calibration.metric_points") if n_freq is None else n_freq)
     coh = coherence_model(cfg.road)
     spec_b = road_spectrum(cfg.road, paperdata.TABLE6_ROAD_CLASS)
     u = kmh_to_ms(paperdata.REDUCTION_TEXT_SPEED_KMH)
@@ -123,7 +124,7 @@ class SensitivityResult:
 
 
 def sensitivity(base: Config, *, parameters: tuple[Parameter, ...] = PARAMETERS,
-                n_freq: int = 1500) -> SensitivityResult:
+                n_freq: int | None = None) -> SensitivityResult:
     """Vary each parameter over its plausible range, one at a time.
 
     Parameters
@@ -131,7 +132,8 @@ def sensitivity(base: Config, *, parameters: tuple[Parameter, ...] = PARAMETERS,
     base : Config
         The configuration varied.
     parameters : tuple of Parameter
-    n_freq : int
+    n_freq : int, optional
+        As for :func:`headline_metrics`.
 
     Returns
     -------

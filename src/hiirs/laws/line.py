@@ -46,7 +46,7 @@ from scipy import optimize, special
 
 from hiirs.laws.viscous import viscous_factor
 from hiirs.errors import ModelError
-from hiirs.numerics.grid import hz_to_rad, hz_to_s
+from hiirs.numerics.grid import FrequencyGrid, hz_to_rad
 from hiirs.laws.base import LinearLaw, readonly
 
 __all__ = ["LineModel", "FrictionModel", "friction_model", "pipeline_law"]
@@ -135,8 +135,7 @@ def _fit(radius: float, nu: float, exact: int, tail: int, lo: float, hi: float) 
     n_exact = special.jn_zeros(2, exact) ** 2 if exact else np.zeros(0)
     b_exact = n_exact * scale
     m_exact = np.full(exact, 4.0 * scale)
-    f = np.geomspace(lo, hi, 400)
-    s = hz_to_s(f)
+    s = FrequencyGrid.log(lo, hi, 400).s
     target = viscous_factor(s, radius, nu)
     base = s + 8.0 * scale + (m_exact * s[:, None] / (s[:, None] + b_exact)).sum(1)
     first = 1.5 * (b_exact[-1] if exact else scale * special.jn_zeros(2, 1)[0] ** 2)
