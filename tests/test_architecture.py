@@ -81,11 +81,17 @@ def test_no_citation_of_files_the_repository_does_not_have():
 
 #: ``2π`` written out: a conversion between Hz and rad/s belongs to the frequency grid
 #: (``hiirs.numerics.grid``: ``hz_to_rad``, ``hz_to_s``, ``rad_to_hz``).
-TWO_PI = re.compile(r"\b2(?:\.0)?j?\s*\*\s*np\.pi\b")
+TWO_PI = re.compile(r"\b2(?:\.0)?j?\s*\*\s*(?:np|math)\.pi\b")
 #: Where 2π is not a conversion of a frequency grid, with the reason.
 TWO_PI_ALLOWED = {
     SRC / "numerics" / "grid.py": "the conversions themselves",
     SRC / "road" / "coherence.py": "the phase exp(-j 2π f τ) of a wheelbase delay τ",
+    SRC / "road" / "wheels.py": "the same delay's phase, applied to a synthesised record",
+    SRC / "elements" / "motor.py": "radians per revolution of the motor's displacement",
+    SRC / "laws" / "motor.py": "radians per revolution of the motor's displacement",
+    SRC / "simulation" / "inputs.py": "a sine's angular frequency and a road wave's wavenumber 2π/L",
+    SRC / "statlin" / "equivalent.py": "the Gaussian density's sqrt(2π)",
+    SRC / "comfort" / "iso2631.py": "the corner frequencies of the ISO 2631-1 weighting filters (the standard's formula)",
     SRC / "road" / "synthesis.py": "random phases uniform on [0, 2π)",
     SRC / "modal" / "contour.py": "the 1/(2πj) of Cauchy's integral formula",
     SRC / "modal" / "certificate.py": "angle wrapping, winding numbers and a circle's parametrisation",
@@ -111,7 +117,7 @@ def test_only_the_frequency_grid_builds_frequency_grids():
 def test_the_two_pi_and_grid_checks_can_fail(tmp_path):
     bad = tmp_path / "m.py"
     bad.write_text('"""2 * np.pi in a docstring is fine."""\ns = 2j * np.pi * f  # 2*np.pi here too\n'
-                   'w = 2.0 *np.pi * f\nv = 2*np.pi\n\ndef log_grid(band, n):\n    pass\n', "utf-8")
+                   'w = 2.0 *np.pi * f\nv = 2*math.pi\n\ndef log_grid(band, n):\n    pass\n', "utf-8")
     code = _code(bad)
     assert len(TWO_PI.findall(code)) == 3
     assert GRID_BUILDERS.findall(code) == ["log_grid"]

@@ -17,6 +17,7 @@ import numpy as np
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import complex_to_dict, frozen
 from hiirs.modal.labels import assign_labels, component_roles, label_mode
+from hiirs.numerics.grid import rad_to_hz
 
 __all__ = [
     "Mode",
@@ -45,7 +46,7 @@ def modal_quantities(eigenvalue: complex) -> tuple[float, float]:
     lam = complex(eigenvalue)
     mag = abs(lam)
     zeta = -lam.real / mag if mag > 0 else math.nan
-    return mag / (2.0 * math.pi), zeta
+    return float(rad_to_hz(mag)), zeta
 
 
 #: Components whose magnitudes differ by less than this (relative) count as tied.

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hiirs.errors import ConfigError
+from hiirs.numerics.grid import hz_to_rad
 
 __all__ = ["Rectangle", "DEFAULT_MODAL_REGION"]
 
@@ -252,4 +253,4 @@ class Rectangle:
 
 
 #: Region used for vehicle modes: damping rates up to 150 1/s, 0.5 rad/s to 30 Hz.
-DEFAULT_MODAL_REGION = Rectangle(-150.0, 0.0, 0.5, 2.0 * math.pi * 30.0)
+DEFAULT_MODAL_REGION = Rectangle(-150.0, 0.0, 0.5, float(hz_to_rad(30.0)))
