@@ -26,9 +26,10 @@ def main(out: Path) -> None:
     car = hiirs.build_system(cfg)                            # HIIRS-equipped half car
     trad = hiirs.build_traditional(cfg)                      # 80 kN/m, 4400 N·s/m per side
 
-    # 1. frequency response: any complex s, vectorised
-    f = np.geomspace(0.3, 60.0, 1500)
-    h, ht = hiirs.frequency_response(car, 2j * np.pi * f), hiirs.frequency_response(trad, 2j * np.pi * f)
+    # 1. frequency response on a frequency grid (or at any complex s), vectorised
+    grid = hiirs.FrequencyGrid.log(0.3, 60.0, 1500)
+    f = grid.f
+    h, ht = hiirs.frequency_response(car, grid), hiirs.frequency_response(trad, grid)
     fig, ax = plt.subplots(figsize=(6, 3.5))
     # heave (the paper's bounce) acceleration, both tracks in phase (catalogue: hiirs.outputs)
     ax.loglog(f, np.abs(transfer(h, car.mechanics, "heave_acc").sum(axis=1)), label="HIIRS")
