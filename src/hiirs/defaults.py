@@ -23,7 +23,7 @@ Keys
     Points of the grids of a calibration target's harvested powers and of the
     sensitivity study's headline metrics.
 ``cli.frf_band``, ``cli.frf_points``, ``cli.frf_spacing``
-    Grid options of ``hiirs frf``.
+    Grid options of ``hiirs frf``; ``cli.frf_plot_points``: points of its plot at most.
 ``cli.road_points``, ``cli.power_points``
     ``--points`` of ``hiirs road`` and ``hiirs power``.
 ``report.frf_band``, ``report.frf_points``
@@ -60,6 +60,7 @@ DEFAULTS: Mapping[str, object] = MappingProxyType({
     "cli.frf_band": (0.1, 50.0),
     "cli.frf_points": 1000,
     "cli.frf_spacing": "log",
+    "cli.frf_plot_points": 2000,
     "cli.road_points": 4000,
     "cli.power_points": 4000,
     "calibration.power_points": 1500,

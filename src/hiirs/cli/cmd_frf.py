@@ -26,8 +26,6 @@ from hiirs.system import frequency_response
 ROTATION_ROLES = ("roll", "pitch")
 #: frequencies computed and written together
 BLOCK = 2048
-#: points of the plotted response at most (a plot needs no more)
-PLOT_POINTS = 2000
 #: bytes of one CSV cell, for the size estimate (12 significant digits, sign, exponent, comma)
 CELL_BYTES = 19
 _POWER = {"displacement": "", "velocity": "/s", "acceleration": "/s^2"}
@@ -137,7 +135,8 @@ def run(args) -> int:
     if args.png:
         mech = system.mechanics
         rotations = tuple(mech.dof_names[i] for role in ROTATION_ROLES for i in mech.role_indices(role))
-        sp = grid.s if f.size <= PLOT_POINTS else grid.s[np.linspace(0, f.size - 1, PLOT_POINTS).astype(int)]
+        most = defaults.get("cli.frf_plot_points")   # a plot needs no more
+        sp = grid.s if f.size <= most else grid.s[np.linspace(0, f.size - 1, most).astype(int)]
         plot_frf(frequency_response(system, sp), args.png, kind=args.kind,
                  title=f"{prov.label}: {args.suspension} FRF", rotations=rotations)
     if args.out != "-":
