@@ -15,7 +15,6 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import matplotlib.pyplot as plt
-import numpy as np
 
 from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
