@@ -107,3 +107,19 @@ def test_defaults_registry():
         defaults.get("frequency.colour")
     with pytest.raises(ConfigError):
         defaults.set_defaults({"nope": 1})
+
+
+def test_resolve_grid_gives_every_analysis_the_same_defaults():
+    from hiirs.numerics.grid import resolve_grid
+
+    g, band = resolve_grid()
+    assert g == FrequencyGrid.log(0.5, 50.0, 4000) and band == (0.5, 50.0)
+    g, band = resolve_grid(None, (1.0, 30.0), cover=((0.5, 4.0),))
+    assert g.band == (0.5, 30.0) and band == (1.0, 30.0)
+    with defaults.defaults_set({"frequency.points": 100}):
+        assert resolve_grid()[0].n == 100
+    g2, band2 = resolve_grid(g.f)
+    assert g2 == g and band2 == g.band
+    with pytest.raises(ConfigError) as exc:
+        resolve_grid(g, (0.1, 2.0))
+    assert exc.value.key == "band"

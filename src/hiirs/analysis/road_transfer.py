@@ -25,6 +25,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -118,9 +119,9 @@ class RoadTransfer:
     road_names: tuple[str, ...]
     wheel_positions: tuple[tuple[float, float], ...]
 
-    @property
+    @cached_property
     def grid(self) -> FrequencyGrid:
-        """The frequency grid of :attr:`f`."""
+        """The frequency grid of :attr:`f` (built on first use)."""
         return FrequencyGrid.from_hz(self.f)
 
     def index(self, name: str) -> int:
