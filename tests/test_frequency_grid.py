@@ -41,6 +41,10 @@ def test_arrays_are_read_only_copies_and_the_grid_is_immutable():
             a[0] = 0.0
     with pytest.raises(AttributeError):
         g.spacing = "log"  # type: ignore[misc]
+    import pickle
+
+    back = pickle.loads(pickle.dumps(g))
+    assert back == g and back.spacing == g.spacing and not back.f.flags.writeable
 
 
 def test_equality_is_of_the_frequencies():

@@ -172,6 +172,9 @@ class FrequencyGrid:
     def __setattr__(self, name, value):
         raise AttributeError(f"FrequencyGrid is immutable (cannot set {name!r})")
 
+    def __reduce__(self):
+        return (type(self), (self._f, self._spacing))
+
     @classmethod
     def log(cls, f_min: float, f_max: float, n: int, *, key: str = "band") -> FrequencyGrid:
         """``n`` log-spaced frequencies from ``f_min`` to ``f_max`` (``numpy.geomspace``).
