@@ -40,7 +40,6 @@ from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
-from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.system.physical import PhysicalModel
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
@@ -241,7 +240,7 @@ def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed
     spectrum = road_spectrum(road, road_class)
     coherence = coherence_model(road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
-    resp = road_response(system, spectrum, coherence, speed, frequency_grid(band), band=band)
+    resp = road_response(system, spectrum, coherence, speed, band=band)
     span = warmup + duration
     tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
                                      band=band)

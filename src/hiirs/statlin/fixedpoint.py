@@ -22,11 +22,10 @@ import math
 import numpy as np
 
 from hiirs.analysis.road_response import road_response
-from hiirs.analysis.road_transfer import frequency_grid
 from hiirs.config import build_model
 from hiirs.elements import statistical_equivalent
 from hiirs.energy import road_mean_power
-from hiirs.energy.band import log_grid
+from hiirs.numerics.grid import FrequencyGrid, hz_to_rad, hz_to_s
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
@@ -93,7 +92,7 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
 def _sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
     """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
     road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice)."""
-    s = 2j * np.pi * f
+    s = hz_to_s(f)
     resp = frequency_response(system, s)
     h = resp.node_pressure[:, [resp.node_names.index(n) for n in circuit.nodes], :]   # (nfreq, n_node, n_road)
     cols = [h[:, i, :] - h[:, o, :] for (_, _, i, o) in circuit.valves]
@@ -124,7 +123,7 @@ def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
                              f"its trapped oil to reach the chambers of one cylinder (found {sorted(cyls)})")
         groups.setdefault(cyls.pop(), []).append(k)
     rates = np.zeros(len(circuit.legs))
-    s = 2j * np.pi * f
+    s = hz_to_s(f)
     for legs in groups.values():
         closed = {circuit.valves[i][0] for k in legs for i in circuit.legs[k][1:]}
         net = system.network
@@ -134,7 +133,7 @@ def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
                                                 system.chambers), s)
         h = np.stack([resp.node_pressure[:, resp.node_names.index(circuit.nodes[circuit.legs[k][0]]), :]
                       for k in legs], axis=1)
-        rate = band_integral(f, response_psd(h, psd) * (2.0 * np.pi * f[:, None]) ** 2, band)
+        rate = band_integral(f, response_psd(h, psd) * hz_to_rad(f[:, None]) ** 2, band)
         rates[legs] = np.sqrt(np.maximum(np.asarray(rate, dtype=np.float64), 0.0))
     return rates
 
@@ -234,7 +233,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     circuit = mean_circuit(model, bridge_legs=bridge_legs)
     charge = circuit.charge_pressure
     extra = model.chamber_shunts() if chamber_compliance else ()
-    f = log_grid(band, n_freq)
+    f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
     sig = tuple(np.zeros_like(t) for t in target)
@@ -312,7 +311,7 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
     fp = fixed_point(model, spectrum, coherence, speed, band=band, tol=tol, max_iter=max_iter, n_freq=n_freq,
                      chamber_compliance=chamber_compliance, bridge_legs=bridge_legs, leg_law=leg_law)
     circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
-    f = log_grid(band, n_freq)
+    f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(fp.system.mechanics, spectrum, coherence, speed, f)
     sig_v, sig_g, *_ = _sigmas(eq, circuit, f, psd, band)
     p = sol.pressure
@@ -328,7 +327,7 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
                  for (name, a, k), e, s in zip(circuit.accumulators, sol.gases, sig_g))
     flows, powers = fp.motor_means()
     harvested = float(sum(powers.values()))
-    response = road_response(eq, spectrum, coherence, speed, frequency_grid(band), band=band)
+    response = road_response(eq, spectrum, coherence, speed, band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
     return StatLinResult(model.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
                          harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law)
