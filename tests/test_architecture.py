@@ -140,7 +140,7 @@ TWO_PI_ALLOWED = {
     SRC / "elements" / "motor.py": "radians per revolution of the motor's displacement",
     SRC / "laws" / "motor.py": "radians per revolution of the motor's displacement",
     SRC / "simulation" / "inputs.py": "a sine's angular frequency and a road wave's wavenumber 2π/L",
-    SRC / "statlin" / "equivalent.py": "the Gaussian density's sqrt(2π)",
+    SRC / "laws" / "gaussian.py": "the Gaussian density's sqrt(2π)",
     SRC / "comfort" / "iso2631.py": "the corner frequencies of the ISO 2631-1 weighting filters (the standard's formula)",
     SRC / "road" / "synthesis.py": "random phases uniform on [0, 2π)",
     SRC / "modal" / "contour.py": "the 1/(2πj) of Cauchy's integral formula",
