@@ -16,7 +16,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("system",),
     ("config", "energy", "modal", "models"),
     ("simulation",),
-    ("analysis", "statlin"),
+    ("analysis", "statlin", "export"),
     ("sweep", "calibration", "report", "cli"),
 )
 LAYER_OF = {part: i for i, parts in enumerate(LAYERS) for part in parts}

@@ -20,6 +20,7 @@ __all__ = ["main", "entry", "COMMANDS"]
 COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes", "cmd_locus", "cmd_sweep", "cmd_report")
 COMMANDS += ("cmd_validate_linear",)
 COMMANDS += ("cmd_simulate",)
+COMMANDS += ("cmd_export",)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -1,0 +1,392 @@
+"""The coupled system's linear model as a rational LTI system ``x' = A x + B u``, ``y = C x + D u``.
+
+Built from the time-domain assembly with the linear laws (:func:`hiirs.system.assemble.assemble`
+with ``LawOptions(linear=True)``): every line is the rational π-section model of
+:mod:`hiirs.laws.line` (its settings ``line``), every chamber carries its oil compliance
+``A · stroke/2 / β`` (:func:`hiirs.system.assemble.chamber_capacitances`), as in the
+time-domain simulation. The frequency response :func:`hiirs.system.frequency_response` of
+``build_system(cfg)`` has no chamber compliance: compare the export with the response of the
+system with one :class:`~hiirs.elements.Compliance` of that volume at every port
+(:func:`with_chamber_compliance`).
+
+* **States**: deviations from the operating point of the assembly's state (DOF
+  displacements and velocities, node pressures, the laws' states). A quantity the dynamics
+  conserve whatever the road does (the oil volume of a closed circuit: a zero eigenvalue
+  the road cannot excite) is removed by eliminating one state per conserved quantity
+  (listed in ``metadata["eliminated_states"]``; still seen in the outputs): the model is then
+  stable.
+* **Inputs**: the road elevation at each wheel, m; where a tyre has damping, also that
+  road's rate ``road_rate[<wheel>]``, m/s (a tyre load then has a direct term in it).
+* **Outputs**: the body accelerations of the roles the vehicle has (``heave_acc``,
+  ``roll_acc``, ``pitch_acc``), ``travel[<strut>]``, ``tyre_load[<wheel>]``,
+  ``pressure[<node>]`` (deviations) and ``motor_speed[<motor>]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import linalg
+
+from hiirs.errors import ModelError
+from hiirs.laws.base import readonly
+from hiirs.laws.line import LineModel
+from hiirs.laws.motor import MotorLaw
+from hiirs.laws.options import LawOptions
+from hiirs.system.assemble import Assembly, assemble, chamber_capacitances
+from hiirs.system.coupled import CoupledSystem
+
+__all__ = ["Channel", "LinearModel", "linear_statespace", "statespace_from_config", "with_chamber_compliance"]
+
+#: a left null vector of the scaled ``A`` below this fraction of its largest singular value is a conserved quantity
+NULL_TOLERANCE = 1e-10
+_ROT = ("roll", "pitch")
+
+
+@dataclass(frozen=True)
+class Channel:
+    """One input, output or state.
+
+    Parameters
+    ----------
+    name : str
+    unit : str
+        SI unit (``"m/s^2"``, ``"Pa"``, ``"1"``).
+    description : str
+    """
+
+    name: str
+    unit: str
+    description: str = ""
+
+    def to_dict(self) -> dict:
+        """The channel as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+        """
+        return {"name": self.name, "unit": self.unit, "description": self.description}
+
+
+@dataclass(frozen=True, eq=False)
+class LinearModel:
+    """``x' = A x + B u``, ``y = C x + D u`` with named, unit-carrying channels (read-only arrays).
+
+    Parameters
+    ----------
+    a, b, c, d : numpy.ndarray
+        ``(n, n)``, ``(n, m)``, ``(p, n)``, ``(p, m)``.
+    inputs, outputs, states : tuple of Channel
+    metadata : dict
+        JSON-ready: conventions, line model, eliminated states, reduction.
+    """
+
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    d: np.ndarray
+    inputs: tuple[Channel, ...]
+    outputs: tuple[Channel, ...]
+    states: tuple[Channel, ...]
+    metadata: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name in "abcd":
+            object.__setattr__(self, name, readonly(np.asarray(getattr(self, name), dtype=np.float64)))
+        n, m, p = len(self.states), len(self.inputs), len(self.outputs)
+        for name, shape in zip("abcd", ((n, n), (n, m), (p, n), (p, m))):
+            if getattr(self, name).shape != shape:
+                raise ModelError(f"state space: {name.upper()} has shape {getattr(self, name).shape}, expected {shape}")
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """The eigenvalues of ``A`` (the poles), 1/s."""
+        return np.linalg.eigvals(self.a)
+
+    def output_index(self, name: str) -> int:
+        """The row of an output by name.
+
+        Parameters
+        ----------
+        name : str
+
+        Returns
+        -------
+        int
+        """
+        names = [o.name for o in self.outputs]
+        if name not in names:
+            raise ModelError(f"unknown output {name!r}; known: {names[:8]}{' ...' if len(names) > 8 else ''}")
+        return names.index(name)
+
+    def frequency_response(self, f: np.ndarray, block: int = 64) -> np.ndarray:
+        """``C (jω − A)⁻¹ B + D`` at frequencies ``f``, shape ``(nf, p, m)``.
+
+        Parameters
+        ----------
+        f : array_like
+            Frequencies in Hz.
+        block : int
+            Frequencies solved together.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex.
+        """
+        s = 2j * np.pi * np.asarray(f, dtype=np.float64).ravel()
+        eye = np.eye(self.a.shape[0])
+        out = np.empty((s.size,) + self.d.shape, dtype=np.complex128)
+        for k in range(0, s.size, block):
+            sk = s[k:k + block]
+            x = np.linalg.solve(sk[:, None, None] * eye - self.a, np.broadcast_to(self.b, (sk.size,) + self.b.shape))
+            out[k:k + block] = self.c @ x + self.d
+        return out
+
+    def road_transfer(self, f: np.ndarray) -> np.ndarray:
+        """The response per metre of each road elevation, ``(nf, p, n_wheel)``: a rate input
+        ``road_rate[w]`` folded in as ``s`` times its column.
+
+        Parameters
+        ----------
+        f : array_like
+            Frequencies in Hz.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex.
+        """
+        h = self.frequency_response(f)
+        s = 2j * np.pi * np.asarray(f, dtype=np.float64).ravel()
+        names = [i.name for i in self.inputs]
+        roads = [k for k, n in enumerate(names) if n.startswith("road[")]
+        out = h[:, :, roads].copy()
+        for j, k in enumerate(roads):
+            rate = "road_rate[" + names[k][len("road["):]
+            if rate in names:
+                out[:, :, j] += s[:, None] * h[:, :, names.index(rate)]
+        return out
+
+    def to_scipy(self):
+        """The model as a :class:`scipy.signal.StateSpace`.
+
+        Returns
+        -------
+        scipy.signal.StateSpace
+        """
+        from scipy import signal
+
+        return signal.StateSpace(np.array(self.a), np.array(self.b), np.array(self.c), np.array(self.d))
+
+    def to_control(self):
+        """The model as a python-control ``StateSpace`` (needs ``pip install control``).
+
+        Returns
+        -------
+        control.StateSpace
+        """
+        try:
+            import control
+        except ImportError:
+            raise ModelError("python-control is not installed (pip install control)") from None
+        return control.ss(np.array(self.a), np.array(self.b), np.array(self.c), np.array(self.d),
+                          inputs=[i.name for i in self.inputs], outputs=[o.name for o in self.outputs],
+                          states=[x.name for x in self.states])
+
+
+def with_chamber_compliance(system: CoupledSystem, chamber_capacitance: dict[str, float],
+                            bulk_modulus: float) -> CoupledSystem:
+    """The system with a compliance shunt ``chamber[<port>]`` at every port (the export's convention).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    chamber_capacitance : dict
+        Port -> m³/Pa (:func:`hiirs.system.assemble.chamber_capacitances`).
+    bulk_modulus : float
+        Pa.
+
+    Returns
+    -------
+    CoupledSystem
+    """
+    from hiirs.elements import Compliance
+    from hiirs.network import Network, Shunt
+
+    net = system.network
+    extra = tuple(Shunt(f"chamber[{p}]", Compliance(chamber_capacitance[p] * bulk_modulus, bulk_modulus), p)
+                  for p in net.ports)
+    return CoupledSystem(system.mechanics, Network(net.ports, net.nodes, net.branches, net.shunts + extra,
+                                                   net.aliases), system.chambers)
+
+
+def _state_channels(asm: Assembly) -> list[Channel]:
+    mech = asm.system.mechanics
+    rot = {mech.dof_names[i] for r in _ROT for i in mech.role_indices(r)}
+    out = [Channel(f"y[{d}]", "rad" if d in rot else "m", "DOF displacement") for d in mech.dof_names]
+    out += [Channel(f"v[{d}]", "rad/s" if d in rot else "m/s", "DOF velocity") for d in mech.dof_names]
+    out += [Channel(f"pressure[{n}]", "Pa", "node pressure") for n in asm.system.network.all_nodes]
+    for sl in asm.slots:
+        out += _law_states(sl, asm.options.line)
+    return out
+
+
+def _law_states(slot, line: LineModel) -> list[Channel]:
+    """Names and units of one law's states, from what the law stores."""
+    law, n = slot.law, slot.law.n_states
+    kind = getattr(law, "storage_category", "")
+    if kind == "lines":
+        seg = line.segments
+        per = (n - (seg - 1)) // seg
+        out = []
+        for j in range(seg):
+            out.append(Channel(f"{slot.name}.q{j + 1}", "m^3/s", "line section flow"))
+            out += [Channel(f"{slot.name}.q{j + 1}.i{k + 1}", "m^3/s", "line friction-term flow")
+                    for k in range(per - 1)]
+        return out + [Channel(f"{slot.name}.p{j + 1}", "Pa", "line internal pressure") for j in range(seg - 1)]
+    if kind == "gas" and n == 1:
+        return [Channel(f"{slot.name}.gas_volume", "m^3", "accumulator gas volume")]
+    if isinstance(law, MotorLaw) and n == 1:
+        return [Channel(f"{slot.name}.speed", "rad/s", "motor shaft speed")]
+    return [Channel(f"{slot.name}.x{k + 1}", "1", "law state") for k in range(n)]
+
+
+def _input_channels(mech) -> tuple[list[Channel], list[int]]:
+    """The road elevations, then the rates of the roads whose tyre has damping (their columns of ``u = [ξ, ξ̇]``)."""
+    r = len(mech.road_names)
+    chans = [Channel(f"road[{w}]", "m", "road elevation under the wheel") for w in mech.road_names]
+    cols = list(range(r))
+    for j, w in enumerate(mech.road_names):
+        if np.any(np.asarray(mech.road_damping)[:, j] != 0):
+            chans.append(Channel(f"road_rate[{w}]", "m/s", "rate of the road elevation (tyre damping)"))
+            cols.append(r + j)
+    return chans, cols
+
+
+def _output_rows(asm: Assembly, a: np.ndarray, b: np.ndarray) -> tuple[list[Channel], np.ndarray, np.ndarray]:
+    """Every output as a row of ``C`` and ``D`` on the assembly's state and ``u = [ξ, ξ̇]``."""
+    mech, net = asm.system.mechanics, asm.system.network
+    n, nz, r = mech.n_dof, a.shape[0], len(mech.road_names)
+    chans, c_rows, d_rows = [], [], []
+
+    def add(ch: Channel, c_row, d_row=None) -> None:
+        chans.append(ch)
+        c_rows.append(c_row)
+        d_rows.append(np.zeros(2 * r) if d_row is None else d_row)
+
+    for role in ("heave", "roll", "pitch"):
+        if mech.has_role(role):
+            k = mech.role_index(role)
+            add(Channel(f"{role}_acc", "rad/s^2" if role in _ROT else "m/s^2", f"body {role} acceleration"),
+                a[n + k], b[n + k])
+    for cyl in mech.cylinders:
+        add(Channel(f"travel[{cyl.name}]", "m", "suspension travel (compression positive)"),
+            np.concatenate([cyl.kinematics, np.zeros(nz - n)]))
+    for j, w in enumerate(mech.road_names):
+        dof, kt, ct = mech.tyre(w)
+        row, drow = np.zeros(nz), np.zeros(2 * r)
+        row[dof], row[n + dof] = -kt, -ct
+        drow[j], drow[r + j] = kt, ct
+        add(Channel(f"tyre_load[{w}]", "N", "dynamic tyre load"), row, drow)
+    ps = asm.pressure_slice
+    for k, node in enumerate(net.all_nodes):
+        add(Channel(f"pressure[{node}]", "Pa", "node pressure (deviation)"), np.eye(nz)[ps.start + k])
+    for sl in asm.slots:
+        if isinstance(sl.law, MotorLaw):
+            row = np.zeros(nz)
+            if sl.law.n_states:
+                row[sl.states.start] = 1.0
+            else:
+                row[ps.start + sl.nodes] = sl.law.speed_per_pressure * np.array([1.0, -1.0])
+            add(Channel(f"motor_speed[{sl.name}]", "rad/s", "motor shaft speed"), row)
+    return chans, np.array(c_rows), np.array(d_rows)
+
+
+def _conserved(a: np.ndarray, b: np.ndarray, scale: np.ndarray) -> np.ndarray:
+    """``(k, n)`` conserved quantities ``l`` (``lᵀ A = 0``) as rows, in the scaled state; ModelError
+    if the road drives one (a pure integrator of the input)."""
+    a_s = a * scale[None, :] / scale[:, None]
+    b_s = b / scale[:, None]
+    u, sv, _ = np.linalg.svd(a_s)
+    null = u[:, sv < NULL_TOLERANCE * sv[0]].T
+    if null.size and np.abs(null @ b_s).max() > 1e-8 * np.abs(b_s).max():
+        raise ModelError("the linear model has a neutral mode the road drives (an integrator); "
+                         "it cannot be exported as a stable model")
+    return null
+
+
+def _eliminate(a, b, c, scale, names):
+    """Remove one state per conserved quantity; returns the matrices on the kept states and the kept indices."""
+    ell = _conserved(a, b, scale)
+    n = a.shape[0]
+    if not ell.size:
+        return a, b, c, np.arange(n), []
+    _, _, piv = linalg.qr(ell, pivoting=True)
+    gone = np.sort(piv[:ell.shape[0]])
+    keep = np.setdiff1d(np.arange(n), gone)
+    # scaled: ℓ_P ẑ_P + ℓ_R ẑ_R = 0  ->  z_P = S_P (−ℓ_P⁻¹ ℓ_R) S_R⁻¹ z_R
+    m = -np.linalg.solve(ell[:, gone], ell[:, keep])
+    m = scale[gone][:, None] * m / scale[keep][None, :]
+    a_r = a[np.ix_(keep, keep)] + a[np.ix_(keep, gone)] @ m
+    c_r = c[:, keep] + c[:, gone] @ m
+    return a_r, b[keep], c_r, keep, [names[i] for i in gone]
+
+
+def linear_statespace(system: CoupledSystem, chamber_capacitance: dict[str, float],
+                      line: LineModel | None = None) -> LinearModel:
+    """The linear model of a coupled system (see the module docstring).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        One design with a network.
+    chamber_capacitance : dict
+        Port -> chamber compliance in m³/Pa.
+    line : LineModel, optional
+        Settings of the rational line model (default :class:`~hiirs.laws.line.LineModel`).
+
+    Returns
+    -------
+    LinearModel
+    """
+    line = LineModel() if line is None else line
+    asm = assemble(system, chamber_capacitance, LawOptions(linear=True, line=line))
+    a = asm.a.toarray()
+    states = _state_channels(asm)
+    inputs, cols = _input_channels(system.mechanics)
+    outputs, c, d = _output_rows(asm, a, asm.b)
+    b, d = asm.b[:, cols], d[:, cols]
+    a, b, c, keep, gone = _eliminate(a, b, c, np.asarray(asm.scale, dtype=np.float64), [s.name for s in states])
+    ev = np.linalg.eigvals(a)
+    meta = {"form": "x' = A x + B u, y = C x + D u; states are deviations from the operating point",
+            "laws": "linear (each element linearised at its operating point)",
+            "line_model": {"segments": line.segments, "exact_poles": line.exact_poles,
+                           "tail_poles": line.tail_poles, "fit_band_hz": list(line.fit_band)},
+            "chamber_compliance": {p: float(v) for p, v in chamber_capacitance.items()},
+            "road_rates": "inputs" if len(inputs) > len(system.mechanics.road_names) else "none (no tyre damping)",
+            "eliminated_states": gone, "max_real_eigenvalue": float(ev.real.max()),
+            "stable": bool(ev.real.max() < 0), "order": int(a.shape[0])}
+    return LinearModel(a, b, c, d, tuple(inputs), tuple(outputs), tuple(states[i] for i in keep), meta)
+
+
+def statespace_from_config(cfg, line: LineModel | None = None) -> LinearModel:
+    """The linear model of a configuration's HIIRS car, chamber compliances from its strokes and fluid.
+
+    Parameters
+    ----------
+    cfg : Config
+    line : LineModel, optional
+        Settings of the rational line model.
+
+    Returns
+    -------
+    LinearModel
+    """
+    from hiirs.config import build_system
+
+    system = build_system(cfg)
+    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+    return linear_statespace(system, caps, line)
