@@ -21,6 +21,7 @@ COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrat
 COMMANDS += ("cmd_validate_linear",)
 COMMANDS += ("cmd_simulate",)
 COMMANDS += ("cmd_export",)
+COMMANDS += ("cmd_circuit",)
 
 
 class _Parser(argparse.ArgumentParser):
