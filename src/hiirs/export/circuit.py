@@ -72,8 +72,9 @@ def _branch(ax, b, x: float, y: float, sign: int) -> None:
     else:
         arts = sym.box(ax, x, y, 0.4, 0.22, kind)
     dy = 0.34 if kind == "check_valve" else 0.22
-    arts.append(sym.label(ax, x - (0.3 if kind == "motor" else 0.0), y + (0.45 if kind == "motor" else dy), b.name,
-                          ha="right" if kind == "motor" else "center"))
+    # a motor's name sits beside its shaft, centred
+    shift = 0.3 + 0.025 * len(b.name) if kind == "motor" else 0.0
+    arts.append(sym.label(ax, x - shift, y + (0.45 if kind == "motor" else dy), b.name))
     arts.append(sym.label(ax, x, y - 0.25, kind.replace("_", " "), fontsize=5, color="0.4"))
     sym.tag(arts, f"element:{b.name}")
 
@@ -111,9 +112,9 @@ def _terminals(ax, net, chambers, lay) -> None:
             if t in (p.start, p.end):
                 arts.append(ax.plot([x], [lay.lane[k]], "o", ms=2.5, color="black")[0])
         if t in ports:
-            arts.append(sym.label(ax, x + 0.07, -0.05, t, rotation=90, ha="left", va="top", fontsize=5.5))
+            arts.append(sym.label(ax, x + 0.08, -0.05, t, rotation=90, va="top", fontsize=5.5))
         else:
-            arts.append(sym.label(ax, x + 0.05, 0.05, t, ha="left", va="bottom", fontsize=6, fontweight="bold"))
+            arts.append(sym.label(ax, x + 0.05 + 0.028 * len(t), 0.05, t, va="bottom", fontsize=6, fontweight="bold"))
             for i, s in enumerate(shunts.get(t, ())):
                 _shunt(ax, s, x - 0.3 - 0.35 * i, 0.0)
                 arts.append(sym.wire(ax, [x - 0.3 - 0.35 * i, x], [0.0, 0.0]))

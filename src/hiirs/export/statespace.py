@@ -182,7 +182,8 @@ class LinearModel:
         return signal.StateSpace(np.array(self.a), np.array(self.b), np.array(self.c), np.array(self.d))
 
     def to_control(self):
-        """The model as a python-control ``StateSpace`` (needs ``pip install control``).
+        """The model as a python-control ``StateSpace`` (needs ``pip install control``); its signal
+        names are the channels' with ``.`` written ``_`` (python-control refuses dots).
 
         Returns
         -------
@@ -192,9 +193,11 @@ class LinearModel:
             import control
         except ImportError:
             raise ModelError("python-control is not installed (pip install control)") from None
-        return control.ss(np.array(self.a), np.array(self.b), np.array(self.c), np.array(self.d),
-                          inputs=[i.name for i in self.inputs], outputs=[o.name for o in self.outputs],
-                          states=[x.name for x in self.states])
+        names = {}
+        for group, chans in (("inputs", self.inputs), ("outputs", self.outputs), ("states", self.states)):
+            safe = [c.name.replace(".", "_") for c in chans]        # python-control refuses '.' in names
+            names[group] = safe if len(set(safe)) == len(safe) else len(safe)
+        return control.ss(np.array(self.a), np.array(self.b), np.array(self.c), np.array(self.d), **names)
 
 
 def with_chamber_compliance(system: CoupledSystem, chamber_capacitance: dict[str, float],

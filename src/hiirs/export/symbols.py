@@ -11,10 +11,9 @@ import numpy as np
 from matplotlib import patches
 from matplotlib.lines import Line2D
 
-__all__ = ["LINE", "tag", "wire", "label", "pipeline", "orifice", "check_valve", "accumulator", "compliance",
+__all__ = ["tag", "wire", "label", "pipeline", "orifice", "check_valve", "accumulator", "compliance",
            "motor_generator", "cylinder", "box"]
 
-LINE = {"color": "black", "lw": 1.0, "solid_capstyle": "butt"}
 FONT = 6.5
 
 
@@ -35,42 +34,50 @@ def tag(artists, gid: str) -> list:
     return list(artists)
 
 
-def wire(ax, xs, ys, **style) -> Line2D:
+def wire(ax, xs, ys, lw: float = 1.0, ls="-", color="black") -> Line2D:
     """A working line through the points.
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
     xs, ys : sequence of float
-    **style
-        Line2D properties over :data:`LINE` (``ls``, ``lw``, ``color``).
+    lw : float
+        Line width in points.
+    ls : str or tuple
+        Line style.
+    color : str
 
     Returns
     -------
     matplotlib.lines.Line2D
     """
-    line = Line2D(xs, ys, **{**LINE, **style})
+    line = Line2D(xs, ys, lw=lw, ls=ls, color=color, solid_capstyle="butt")
     ax.add_line(line)
     return line
 
 
-def label(ax, x, y, text, **kw):
-    """Plain text (no mathtext), small.
+def label(ax, x, y, text, fontsize: float = FONT, color="black", rotation: float = 0.0, va="center",
+          fontweight="normal"):
+    """Plain text (no mathtext) centred at ``(x, y)`` (``va`` may move it vertically).
 
     Parameters
     ----------
     ax : matplotlib.axes.Axes
     x, y : float
     text : str
-    **kw
-        Text properties (``ha``, ``va``, ``rotation``, ``fontsize``, ``color``).
+    fontsize : float
+    color : str
+    rotation : float
+        Degrees.
+    va : {"center", "top", "bottom"}
+    fontweight : str
 
     Returns
     -------
     matplotlib.text.Text
     """
-    opts = {"fontsize": FONT, "ha": "center", "va": "center", "parse_math": False, **kw}
-    return ax.text(x, y, text, **opts)
+    return ax.text(x, y, text, fontsize=fontsize, color=color, rotation=rotation, va=va, ha="center",
+                   fontweight=fontweight, parse_math=False)
 
 
 def pipeline(ax, x, y, sign, half=0.45) -> list:
