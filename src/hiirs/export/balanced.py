@@ -17,7 +17,7 @@ import numpy as np
 from scipy import linalg
 
 from hiirs.errors import ModelError
-from hiirs.export.statespace import Channel, LinearModel
+from hiirs.export.model import Channel, LinearModel
 
 __all__ = ["hankel_singular_values", "balanced_truncation"]
 

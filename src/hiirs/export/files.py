@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from hiirs.errors import ConfigError
-from hiirs.export.statespace import Channel, LinearModel
+from hiirs.export.model import Channel, LinearModel
 from hiirs.output import SCHEMA_VERSION, atomic_open, atomic_write_bytes, current, json_default
 
 __all__ = ["FORMATS", "write_statespace", "read_statespace", "load_statespace"]
