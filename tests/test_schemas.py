@@ -72,3 +72,9 @@ def test_every_json_command_has_a_schema_and_a_test():
     for name in files:
         assert f"`{name}.schema.json`" in listed
     assert "hiirs report" in listed
+
+
+def test_statespace_json(tmp_path, capsys):
+    out = tmp_path / "model.json"
+    assert main(["export", "statespace", "--out", str(out), "--order", "12"]) == 0
+    _check(json.loads(out.read_text()), "statespace")

@@ -28,6 +28,7 @@ _LAZY = {
     "road_response": "hiirs.analysis.random_response",
     "road_mean_power": "hiirs.energy",
     "reproduce": "hiirs.report",
+    "load_statespace": "hiirs.export",
 }
 
 __all__ = ["ArgumentError", "ConfigError", "HiirsError", "ModelError", "NetworkError", "__version__", *_LAZY]
