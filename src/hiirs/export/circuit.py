@@ -54,7 +54,7 @@ def _series(ax, net, lay, k: int, y: float) -> None:
         dot = ax.plot([xn], [y], "o", ms=2.5, color="black")[0]
         sym.tag([dot, sym.label(ax, xn, y - 0.13, node, fontsize=5.5, color="0.25")], f"node:{node}")
         for i, s in enumerate(shunts.get(node, ())):
-            _shunt(ax, s, xn + 0.32 * i, y)
+            _shunt(ax, s, xn + 0.36 * i, y, i)
 
 
 def _branch(ax, b, x: float, y: float, sign: int) -> None:
@@ -79,17 +79,17 @@ def _branch(ax, b, x: float, y: float, sign: int) -> None:
     sym.tag(arts, f"element:{b.name}")
 
 
-def _shunt(ax, s, x: float, y: float) -> None:
+def _shunt(ax, s, x: float, y: float, level: int = 0) -> None:
+    """A shunt standing on its node at ``(x, y)``; ``level`` staggers the labels of neighbours."""
     kind = element_type(s.element).name
     if kind == "accumulator":
         arts = sym.accumulator(ax, x, y + 0.12)
-        top = y + 0.12 + 0.62
     elif kind == "compliance":
         arts = sym.compliance(ax, x, y + 0.12)
-        top = y + 0.5
     else:
         arts = sym.box(ax, x, y + 0.4, 0.3, 0.2, kind)
-        top = y + 0.55
+    top = y + 0.74
+    top += 0.3 * level
     arts += [sym.wire(ax, [x, x], [y, y + 0.12]), sym.label(ax, x, top + 0.1, s.name),
              sym.label(ax, x, top + 0.22, kind, fontsize=5, color="0.4")]
     sym.tag(arts, f"element:{s.name}")
@@ -116,8 +116,8 @@ def _terminals(ax, net, chambers, lay) -> None:
         else:
             arts.append(sym.label(ax, x + 0.05 + 0.028 * len(t), 0.05, t, va="bottom", fontsize=6, fontweight="bold"))
             for i, s in enumerate(shunts.get(t, ())):
-                _shunt(ax, s, x - 0.3 - 0.35 * i, 0.0)
-                arts.append(sym.wire(ax, [x - 0.3 - 0.35 * i, x], [0.0, 0.0]))
+                _shunt(ax, s, x - 0.3 - 0.36 * i, 0.0, i)
+                arts.append(sym.wire(ax, [x - 0.3 - 0.36 * i, x], [0.0, 0.0]))
         sym.tag(arts, f"node:{t}")
     cyl = {}
     for c in chambers:

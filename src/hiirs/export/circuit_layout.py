@@ -187,15 +187,15 @@ def _columns(order: list[str], paths: list[Path], slots: list[float]) -> dict[st
     return x
 
 
-def _lanes(paths: list[Path], x: dict[str, float], tall: list[bool]) -> list[float]:
-    """Greedy stacking: shorter lanes nearer the cylinders; a tall lane keeps ``TALL`` slots."""
+def _lanes(paths: list[Path], x: dict[str, float], tall: list[int]) -> list[float]:
+    """Greedy stacking: shorter lanes nearer the cylinders; a lane keeps ``tall[k]`` slots."""
     taken: list[list[tuple[float, float]]] = []
     lane = [0.0] * len(paths)
     order = sorted(range(len(paths)), key=lambda k: (abs(x[paths[k].end] - x[paths[k].start]), k))
     for k in order:
         lo, hi = sorted((x[paths[k].start], x[paths[k].end]))
         lo, hi = lo - 0.2, hi + 0.2
-        h = TALL if tall[k] else 1
+        h = tall[k]
         slot = 0
         while True:
             while len(taken) < slot + h:
@@ -229,8 +229,12 @@ def layout(net, chambers, strut_y: dict[str, float], strut_x: dict[str, float], 
     paths = _paths(net)
     order = _order(net, paths, {"chambers": chambers, "y": strut_y, "x": strut_x})
     x = _columns(order, paths, [sum(weight(p, tall_branches)) for p in paths])
-    shunt_nodes = {s.node for s in net.shunts}
-    tall = [bool(set(p.nodes) & shunt_nodes) or any(b in tall_branches for b, _ in p.branches) for p in paths]
+    count: dict[str, int] = {}
+    for s in net.shunts:
+        count[s.node] = count.get(s.node, 0) + 1
+    # slots of each lane: one, TALL with a shunt or a motor above it, one more per further shunt at a node
+    tall = [max([1] + [TALL if any(b in tall_branches for b, _ in p.branches) else 1]
+                + [TALL + count[n] - 1 for n in p.nodes if n in count]) for p in paths]
     lane = _lanes(paths, x, tall)
     depth = -min(lane) if lane else SLOT
     return Layout(x, tuple(paths), tuple(lane), max(x.values()) if x else 0.0, depth, frozenset(tall_branches))
