@@ -89,15 +89,15 @@ class LinearModel:
             raise ModelError(f"unknown output {name!r}; known: {names[:8]}{' ...' if len(names) > 8 else ''}")
         return names.index(name)
 
-    def frequency_response(self, f: np.ndarray, block: int = 64) -> np.ndarray:
+    def frequency_response(self, f: np.ndarray, block: int | None = None) -> np.ndarray:
         """``C (jω − A)⁻¹ B + D`` at frequencies ``f``, shape ``(nf, p, m)``.
 
         Parameters
         ----------
         f : array_like
             Frequencies in Hz.
-        block : int
-            Frequencies solved together.
+        block : int, optional
+            Frequencies solved together (default: as many as fit in about 64 MB).
 
         Returns
         -------
@@ -106,6 +106,7 @@ class LinearModel:
         """
         s = 2j * np.pi * np.asarray(f, dtype=np.float64).ravel()
         eye = np.eye(self.a.shape[0])
+        block = max(1, int(4e6 // max(eye.size, 1))) if block is None else int(block)
         out = np.empty((s.size,) + self.d.shape, dtype=np.complex128)
         for k in range(0, s.size, block):
             sk = s[k:k + block]
