@@ -147,6 +147,7 @@ TWO_PI_ALLOWED = {
     SRC / "modal" / "certificate.py": "angle wrapping, winding numbers and a circle's parametrisation",
     SRC / "modal" / "refine.py": "the roots of unity of a Cauchy circle",
     SRC / "sweep" / "modal_count.py": "a winding number (total phase change / 2π)",
+    SRC / "export" / "symbols.py": "the wave of a line's symbol in the circuit schematic",
 }
 GRID_BUILDERS = re.compile(r"^\s*def\s+(frequency_grid|log_grid)\s*\(", re.MULTILINE)
 

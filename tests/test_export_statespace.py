@@ -12,9 +12,8 @@ import pytest
 import hiirs
 from hiirs import outputs
 from hiirs.cli.main import main
-from hiirs.export import (balanced_truncation, load_statespace, read_statespace, statespace_from_config,
-                          with_chamber_compliance)
-from hiirs.system.assemble import chamber_capacitances
+from hiirs.numerics.grid import hz_to_s
+from hiirs.export import balanced_truncation, load_statespace, read_statespace, statespace_from_config
 
 SCHEMAS = Path(__file__).resolve().parents[1] / "schemas"
 F = np.geomspace(0.1, 50.0, 160)
@@ -22,10 +21,8 @@ F = np.geomspace(0.1, 50.0, 160)
 
 def _exact(cfg):
     """The exact FRF with the export's convention: the chamber compliances as shunts at the ports."""
-    system = hiirs.build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    ref = hiirs.frequency_response(with_chamber_compliance(system, caps, cfg.fluid.bulk_modulus), 2j * np.pi * F)
-    return system, ref
+    model = hiirs.build_model(cfg, linear=True)
+    return model.system, model.frequency_response(hz_to_s(F), chamber_compliance=True)
 
 
 @pytest.fixture(scope="module")

@@ -55,7 +55,7 @@ class Accumulator:
          Field("mean_pressure", "Pa", "positive", "mean working pressure P̄ (Eq. 22)", True),
          Field("polytropic_index", "dimensionless", "positive", "polytropic index γ", False),
          Field("valve_resistance", "Pa*s/m**3", "nonnegative", "linear resistance of its valve", False)),
-        "accumulator_valves", False, False, gas_storage=True)
+        "accumulator_valves", False, False, gas_storage=True, symbol="gas_accumulator")
 
     precharge_pressure: float
     precharge_volume: float
@@ -203,7 +203,7 @@ class Compliance:
         "compliance", "shunt",
         (Field("volume", "m**3", "positive", "fluid volume V", False),
          Field("bulk_modulus", "Pa", "positive", "effective bulk modulus β", False)),
-        "compliances", False, False)
+        "compliances", False, False, symbol="capacity")
 
     volume: float
     bulk_modulus: float

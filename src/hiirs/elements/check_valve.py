@@ -77,7 +77,7 @@ class CheckValve:
          Field("reverse_conductance", "m**3/(s*Pa)", "nonnegative", "reverse leakage conductance g_r", False),
          Field("regularisation", "Pa", "positive", "width p_reg of the smoothed switch", False),
          Field("operating_pressure_drop", "Pa", "nonnegative", "Δp̄ the linear model is taken about", True)),
-        "valves", True, True, one_way=True)
+        "valves", True, True, one_way=True, symbol="check")
 
     law: str
     resistance: float

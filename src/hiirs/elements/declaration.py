@@ -106,6 +106,11 @@ class ElementType:
         ``flow_to_speed``, ``speed_to_current`` and ``load_resistance``): its speed and
         electrical power are output columns, the electrical power of its mean flow is
         counted by the statistical linearisation.
+    symbol : str
+        Its ISO 1219-1 symbol in a circuit schematic: ``"line"``, ``"orifice"``,
+        ``"leak"`` (a dashed orifice), ``"check"`` (ball and seat along the flow),
+        ``"motor_generator"``, ``"gas_accumulator"``, ``"capacity"``, or ``"box"`` (a
+        labelled box, for a type without a symbol of its own).
     """
 
     name: str
@@ -117,6 +122,7 @@ class ElementType:
     one_way: bool = False
     gas_storage: bool = False
     harvests: bool = False
+    symbol: str = "box"
 
     def __post_init__(self) -> None:
         if self.kind not in ("series", "shunt"):

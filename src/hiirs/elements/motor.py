@@ -71,7 +71,7 @@ class MotorGenerator:
          Field("volumetric_efficiency", "dimensionless", "fraction", "η_v", False),
          Field("total_efficiency", "dimensionless", "fraction", "η_m (the paper's η_v η_p)", False),
          Field("leakage_path", None, "drain|outlet", "where the leakage (1 − η_v) Q_M goes", False)),
-        "motor_hydraulic", False, False, harvests=True)
+        "motor_hydraulic", False, False, harvests=True, symbol="motor_generator")
 
     displacement: float
     inertia: float

@@ -118,7 +118,7 @@ class Pipeline:
          Field("inner_diameter", "m", "positive", "inner diameter d = 2r", False),
          Field("wall_thickness", "m", "positive", "wall thickness t_p (Eq. 20)", False),
          Field("wall_modulus", "Pa", "positive_or_inf", "Young's modulus E of the wall (Eq. 20)", False)),
-        "pipelines", True, False)
+        "pipelines", True, False, symbol="line")
 
     length: float
     inner_diameter: float

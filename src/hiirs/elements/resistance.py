@@ -32,7 +32,7 @@ class Resistance:
     TYPE: ClassVar[ElementType] = ElementType(
         "resistance", "series",
         (Field("resistance", "Pa*s/m**3", "positive", "linear pressure-loss coefficient R", False),),
-        "valves", False, True)
+        "valves", False, True, symbol="orifice")
 
     resistance: float
 
@@ -113,4 +113,4 @@ class Leakage(Resistance):
     TYPE: ClassVar[ElementType] = ElementType(
         "leakage", "series",
         (Field("resistance", "Pa*s/m**3", "positive", "piston leakage resistance R_l", False),),
-        "leakage", False, True)
+        "leakage", False, True, symbol="leak")

@@ -4,9 +4,8 @@ schematic."""
 
 from hiirs.export.balanced import balanced_truncation, hankel_singular_values
 from hiirs.export.files import load_statespace, read_statespace, write_statespace
-from hiirs.export.statespace import (Channel, LinearModel, linear_statespace, statespace_from_config,
-                                     with_chamber_compliance)
+from hiirs.export.statespace import Channel, LinearModel, linear_statespace, statespace_from_config
 
-__all__ = ["Channel", "LinearModel", "linear_statespace", "statespace_from_config", "with_chamber_compliance",
+__all__ = ["Channel", "LinearModel", "linear_statespace", "statespace_from_config",
            "balanced_truncation", "hankel_singular_values", "write_statespace", "read_statespace",
            "load_statespace"]

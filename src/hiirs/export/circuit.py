@@ -58,34 +58,35 @@ def _series(ax, net, lay, k: int, y: float) -> None:
 
 
 def _branch(ax, b, x: float, y: float, sign: int) -> None:
-    kind = element_type(b.element).name
-    el = b.element
-    if kind == "pipeline":
-        arts = sym.pipeline(ax, x, y, sign)
-    elif kind in ("resistance", "leakage"):
-        arts = sym.orifice(ax, x, y, sign, dashed=kind == "leakage")
-    elif kind == "check_valve":
-        arts = sym.check_valve(ax, x, y, sign)
-    elif kind == "motor":
+    etype = element_type(b.element)
+    symbol, el = etype.symbol, b.element
+    if symbol == "line":
+        arts = sym.line(ax, x, y, sign)
+    elif symbol in ("orifice", "leak"):
+        arts = sym.orifice(ax, x, y, sign, dashed=symbol == "leak")
+    elif symbol == "check":
+        arts = sym.check(ax, x, y, sign)
+    elif symbol == "motor_generator":
         r = float(el.load_resistance)
         arts = sym.motor_generator(ax, x, y, sign, "open circuit" if math.isinf(r) else f"R_e = {r:.3g} ohm")
     else:
-        arts = sym.box(ax, x, y, 0.4, 0.22, kind)
-    dy = 0.34 if kind == "check_valve" else 0.22
+        arts = sym.box(ax, x, y, 0.4, 0.22, etype.name)
+    dy = 0.34 if symbol == "check" else 0.22
     # a motor's name sits beside its shaft, centred
-    shift = 0.3 + 0.025 * len(b.name) if kind == "motor" else 0.0
-    arts.append(sym.label(ax, x - shift, y + (0.45 if kind == "motor" else dy), b.name))
-    arts.append(sym.label(ax, x, y - 0.25, kind.replace("_", " "), fontsize=5, color="0.4"))
+    shift = 0.3 + 0.025 * len(b.name) if symbol == "motor_generator" else 0.0
+    arts.append(sym.label(ax, x - shift, y + (0.45 if symbol == "motor_generator" else dy), b.name))
+    arts.append(sym.label(ax, x, y - 0.25, etype.name.replace("_", " "), fontsize=5, color="0.4"))
     sym.tag(arts, f"element:{b.name}")
 
 
 def _shunt(ax, s, x: float, y: float, level: int = 0) -> None:
     """A shunt standing on its node at ``(x, y)``; ``level`` staggers the labels of neighbours."""
-    kind = element_type(s.element).name
-    if kind == "accumulator":
-        arts = sym.accumulator(ax, x, y + 0.12)
-    elif kind == "compliance":
-        arts = sym.compliance(ax, x, y + 0.12)
+    etype = element_type(s.element)
+    kind = etype.name
+    if etype.symbol == "gas_accumulator":
+        arts = sym.gas_accumulator(ax, x, y + 0.12)
+    elif etype.symbol == "capacity":
+        arts = sym.capacity(ax, x, y + 0.12)
     else:
         arts = sym.box(ax, x, y + 0.4, 0.3, 0.2, kind)
     top = y + 0.74
@@ -165,7 +166,7 @@ def draw_circuit(cfg):
     net, chambers = cfg.network, cfg.chambers
     mech = build_system(cfg).mechanics
     pos = dict(zip(mech.road_names, mech.wheel_positions))
-    tall = {b.name for b in net.branches if element_type(b.element).name == "motor"}
+    tall = {b.name for b in net.branches if element_type(b.element).harvests}
     lay = layout(net, chambers, {k: v[1] for k, v in pos.items()}, {k: v[0] for k, v in pos.items()}, tall)
     margin = 0.9
     width = max(lay.width + 2 * margin, 6.5)

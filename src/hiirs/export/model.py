@@ -8,6 +8,7 @@ import numpy as np
 
 from hiirs.errors import ModelError
 from hiirs.laws.base import readonly
+from hiirs.numerics.grid import hz_to_s
 
 __all__ = ["Channel", "LinearModel"]
 
@@ -104,7 +105,7 @@ class LinearModel:
         numpy.ndarray
             Complex.
         """
-        s = 2j * np.pi * np.asarray(f, dtype=np.float64).ravel()
+        s = hz_to_s(np.asarray(f, dtype=np.float64).ravel())
         eye = np.eye(self.a.shape[0])
         block = max(1, int(4e6 // max(eye.size, 1))) if block is None else int(block)
         out = np.empty((s.size,) + self.d.shape, dtype=np.complex128)
@@ -129,7 +130,7 @@ class LinearModel:
             Complex.
         """
         h = self.frequency_response(f)
-        s = 2j * np.pi * np.asarray(f, dtype=np.float64).ravel()
+        s = hz_to_s(np.asarray(f, dtype=np.float64).ravel())
         names = [i.name for i in self.inputs]
         roads = [k for k, n in enumerate(names) if n.startswith("road[")]
         out = h[:, :, roads].copy()

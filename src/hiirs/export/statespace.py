@@ -1,13 +1,13 @@
 """The coupled system's linear model as a rational LTI system ``x' = A x + B u``, ``y = C x + D u``.
 
 Built from the time-domain assembly with the linear laws (:func:`hiirs.system.assemble.assemble`
-with ``LawOptions(linear=True)``): every line is the rational π-section model of
-:mod:`hiirs.laws.line` (its settings ``line``), every chamber carries its oil compliance
-``A · stroke/2 / β`` (:func:`hiirs.system.assemble.chamber_capacitances`), as in the
+of a linear :class:`~hiirs.system.physical.PhysicalModel`): every line is the rational
+π-section model of :mod:`hiirs.laws.line` (the model's ``line`` settings), every chamber
+carries its oil compliance ``A · stroke/2 / β`` (``model.capacitances``), as in the
 time-domain simulation. The frequency response :func:`hiirs.system.frequency_response` of
-``build_system(cfg)`` has no chamber compliance: compare the export with the response of the
-system with one :class:`~hiirs.elements.Compliance` of that volume at every port
-(:func:`with_chamber_compliance`).
+``build_system(cfg)`` has no chamber compliance: compare the export with
+``model.frequency_response(s, chamber_compliance=True)``, the system with one
+:class:`~hiirs.elements.Compliance` of that volume at every port.
 
 * **States**: deviations from the operating point of the assembly's state (DOF
   displacements and velocities, node pressures, the laws' states). A quantity the dynamics
@@ -31,41 +31,15 @@ from hiirs.errors import ModelError
 from hiirs.export.model import Channel, LinearModel
 from hiirs.laws.line import LineModel
 from hiirs.laws.motor import MotorLaw
-from hiirs.laws.options import LawOptions
-from hiirs.system.assemble import Assembly, assemble, chamber_capacitances
-from hiirs.system.coupled import CoupledSystem
+from hiirs.config import Config, build_model
+from hiirs.system.assemble import Assembly
+from hiirs.system.physical import PhysicalModel
 
-__all__ = ["Channel", "LinearModel", "linear_statespace", "statespace_from_config", "with_chamber_compliance"]
+__all__ = ["Channel", "LinearModel", "linear_statespace", "statespace_from_config"]
 
 #: a left null vector of the scaled ``A`` below this fraction of its largest singular value is a conserved quantity
 NULL_TOLERANCE = 1e-10
 _ROT = ("roll", "pitch")
-
-
-def with_chamber_compliance(system: CoupledSystem, chamber_capacitance: dict[str, float],
-                            bulk_modulus: float) -> CoupledSystem:
-    """The system with a compliance shunt ``chamber[<port>]`` at every port (the export's convention).
-
-    Parameters
-    ----------
-    system : CoupledSystem
-    chamber_capacitance : dict
-        Port -> m³/Pa (:func:`hiirs.system.assemble.chamber_capacitances`).
-    bulk_modulus : float
-        Pa.
-
-    Returns
-    -------
-    CoupledSystem
-    """
-    from hiirs.elements import Compliance
-    from hiirs.network import Network, Shunt
-
-    net = system.network
-    extra = tuple(Shunt(f"chamber[{p}]", Compliance(chamber_capacitance[p] * bulk_modulus, bulk_modulus), p)
-                  for p in net.ports)
-    return CoupledSystem(system.mechanics, Network(net.ports, net.nodes, net.branches, net.shunts + extra,
-                                                   net.aliases), system.chambers)
 
 
 def _state_channels(asm: Assembly) -> list[Channel]:
@@ -187,25 +161,22 @@ def _eliminate(a, b, c, scale, names, first: int = 0):
     return a_r, b[keep], c_r, keep, [names[i] for i in gone]
 
 
-def linear_statespace(system: CoupledSystem, chamber_capacitance: dict[str, float],
-                      line: LineModel | None = None) -> LinearModel:
-    """The linear model of a coupled system (see the module docstring).
+def linear_statespace(model: PhysicalModel) -> LinearModel:
+    """The linear model of a physical model's linear laws (see the module docstring).
 
     Parameters
     ----------
-    system : CoupledSystem
-        One design with a network.
-    chamber_capacitance : dict
-        Port -> chamber compliance in m³/Pa.
-    line : LineModel, optional
-        Settings of the rational line model (default :class:`~hiirs.laws.line.LineModel`).
+    model : PhysicalModel
+        One design with a network; its linear laws are taken (``model.linearised()``), with
+        its chambers' compliance and its line settings.
 
     Returns
     -------
     LinearModel
     """
-    line = LineModel() if line is None else line
-    asm = assemble(system, chamber_capacitance, LawOptions(linear=True, line=line))
+    model = model.linearised()
+    system, line, chamber_capacitance = model.system, model.line, model.capacitances
+    asm = model.assembly()
     a = asm.a.toarray()
     states = _state_channels(asm)
     inputs, cols = _input_channels(system.mechanics)
@@ -225,7 +196,7 @@ def linear_statespace(system: CoupledSystem, chamber_capacitance: dict[str, floa
     return LinearModel(a, b, c, d, tuple(inputs), tuple(outputs), tuple(states[i] for i in keep), meta)
 
 
-def statespace_from_config(cfg, line: LineModel | None = None) -> LinearModel:
+def statespace_from_config(cfg: Config, line: LineModel | None = None) -> LinearModel:
     """The linear model of a configuration's HIIRS car, chamber compliances from its strokes and fluid.
 
     Parameters
@@ -238,8 +209,4 @@ def statespace_from_config(cfg, line: LineModel | None = None) -> LinearModel:
     -------
     LinearModel
     """
-    from hiirs.config import build_system
-
-    system = build_system(cfg)
-    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
-    return linear_statespace(system, caps, line)
+    return linear_statespace(build_model(cfg, linear=True, line=line))

@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib import patches
 from matplotlib.lines import Line2D
 
-__all__ = ["tag", "wire", "label", "pipeline", "orifice", "check_valve", "accumulator", "compliance",
+__all__ = ["tag", "wire", "label", "line", "orifice", "check", "gas_accumulator", "capacity",
            "motor_generator", "cylinder", "box"]
 
 FONT = 6.5
@@ -80,7 +80,7 @@ def label(ax, x, y, text, fontsize: float = FONT, color="black", rotation: float
                    fontweight=fontweight, parse_math=False)
 
 
-def pipeline(ax, x, y, sign, half=0.45) -> list:
+def line(ax, x, y, sign, half=0.45) -> list:
     """A line: a heavier working line over the slot with a wave mark (its distributed inertia).
 
     Parameters
@@ -123,7 +123,7 @@ def orifice(ax, x, y, sign, dashed=False) -> list:
     return out
 
 
-def check_valve(ax, x, y, sign) -> list:
+def check(ax, x, y, sign) -> list:
     """A ball against its seat (ISO 1219-1): the seat's apex upstream, free flow pushes the ball
     off the seat, ``sign`` the free-flow direction (also shown by an arrow above).
 
@@ -150,7 +150,7 @@ def check_valve(ax, x, y, sign) -> list:
     return out + [ball, arrow]
 
 
-def accumulator(ax, x, y, height=0.62) -> list:
+def gas_accumulator(ax, x, y, height=0.62) -> list:
     """A gas-loaded accumulator (ISO 1219-1): an upright capsule with its separator and the
     gas triangle above it, its port at the bottom at ``(x, y)``.
 
@@ -176,7 +176,7 @@ def accumulator(ax, x, y, height=0.62) -> list:
     return [wire(ax, [x, x], [y, y + 0.1]), body, wire(ax, [x - w / 2, x + w / 2], [mid, mid]), tri]
 
 
-def compliance(ax, x, y) -> list:
+def capacity(ax, x, y) -> list:
     """A lumped volume (hose or chamber compliance): a small closed tank on its port.
 
     Parameters
