@@ -18,7 +18,8 @@ def register(sub, parent) -> None:
                                    f"(Re s in [{DEFAULT_MODAL_REGION.re_min:g}, {DEFAULT_MODAL_REGION.re_max:g}], "
                                    f"Im s in [{DEFAULT_MODAL_REGION.im_min:g}, {DEFAULT_MODAL_REGION.im_max:.4g}] rad/s), "
                                    "counted by the argument principle, plus the real eigenvalues on the "
-                                   "negative real axis. Exit code 1 if the count is not certified.")
+                                   "negative real axis, counted on thin boxes around it. Exit code 1 if a count is "
+                                   "not certified.")
     p.add_argument("--suspension", choices=("hiirs", "traditional"), default="hiirs",
                    help="which car (default hiirs)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -32,6 +33,15 @@ def register(sub, parent) -> None:
 
 def _cx(z: complex, digits: int = 3) -> str:
     return f"{z.real:.{digits}f}{z.imag:+.{digits}f}i"
+
+
+def _distinct(xs) -> list[str]:
+    """Real numbers with 4 decimals, or as many more as tell close neighbours apart."""
+    for d in range(4, 16):
+        text = [f"{x:.{d}f}" for x in xs]
+        if len(set(text)) == len(set(xs)):
+            return text
+    return [repr(float(x)) for x in xs]
 
 
 def _table(res) -> str:
@@ -49,8 +59,16 @@ def _table(res) -> str:
     lines.append(f"certificate: {'holds' if c.holds else 'DOES NOT HOLD'} - found {c.found} of {c.expected} "
                  f"eigenvalues in the contour{' (moved)' if c.moved else ''}; {c.note} [method {res.method}]")
     if res.real_eigenvalues:
-        lines.append("real eigenvalues [1/s]: " + ", ".join(f"{r.s:.4f}" + (" (hydraulic)" if r.kind == "hydraulic"
-                                                                           else "") for r in res.real_eigenvalues))
+        text = _distinct([r.s for r in res.real_eigenvalues])
+        lines.append("real eigenvalues [1/s]: " + ", ".join(t + (" (hydraulic)" if r.kind == "hydraulic" else "")
+                                                           for t, r in zip(text, res.real_eigenvalues)))
+    rc = res.real_certificate
+    if rc is not None:
+        lines.append(f"real-axis count: {rc.note} (found {rc.found} of "
+                     f"{rc.expected if rc.expected is not None else '?'})")
+        if rc.near_axis.size:
+            lines.append("complex eigenvalues near the real axis [1/s]: "
+                         + ", ".join(_cx(z, 4) for z in rc.near_axis if z.imag > 0))
     if res.singular_points:
         lines.append("excluded singular points [1/s]: " + ", ".join(f"{p.s:.3f} ({p.kind})"
                                                                    for p in res.singular_points))
@@ -94,6 +112,10 @@ def run(args) -> int:
     if not res.holds:
         sys.stderr.write(f"hiirs modes: WARNING: the eigenvalue count is NOT certified: found "
                          f"{res.certificate.found}, expected {res.certificate.expected}: {res.certificate.note}\n")
+        return 1
+    if res.real_certified is False:
+        sys.stderr.write(f"hiirs modes: WARNING: the list of real eigenvalues is NOT certified complete: "
+                         f"{res.real_certificate.note}\n")
         return 1
     if res.rigorous is not None and not res.rigorous.holds:
         sys.stderr.write(f"hiirs modes: WARNING: the rigorous certificate is NOT proven: {res.rigorous.note}\n")

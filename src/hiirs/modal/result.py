@@ -81,6 +81,10 @@ class ModalAnalysis:
     notes : tuple of str
     rigorous : RigorousCertificate or None
         The ball-arithmetic proof (:mod:`hiirs.modal.rigorous`) when requested.
+    real_certificate : RealCertificate or None
+        Whether ``real_eigenvalues`` is complete: the argument principle on a thin box
+        around each segment of ``real_interval`` between the excluded neighbourhoods
+        (:mod:`hiirs.modal.realcert`); None when the real axis was not searched.
     """
 
     modes: tuple[Mode, ...]
@@ -99,11 +103,17 @@ class ModalAnalysis:
     real_interval: tuple[float, float]
     notes: tuple[str, ...] = ()
     rigorous: object | None = None
+    real_certificate: object | None = None
 
     @property
     def holds(self) -> bool:
         """Whether the certificate holds."""
         return bool(self.certificate.holds)
+
+    @property
+    def real_certified(self) -> bool | None:
+        """Whether the real list is certified complete (None when the real axis was not searched)."""
+        return None if self.real_certificate is None else bool(self.real_certificate.certified)
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -174,7 +184,8 @@ class ModalAnalysis:
         rows += [(f"hydraulic: {m.label}", f"{m.eigenvalue.real:.4f} {m.eigenvalue.imag:+.4f}i", m.frequency_hz,
                   m.damping_ratio) for m in self.hydraulic_modes]
         verdict = (f"certificate {'holds' if c.holds else 'DOES NOT HOLD'}: {c.found} of {c.expected} "
-                   f"eigenvalues in the contour ({self.method}); {len(self.real_eigenvalues)} real eigenvalues, "
+                   f"eigenvalues in the contour ({self.method}); {len(self.real_eigenvalues)} real eigenvalues "
+                   f"({'not searched' if self.real_certificate is None else self.real_certificate.note}), "
                    f"{len(self.singular_points)} singular points excluded")
         return html.block("Modal analysis",
                           html.table(rows, header=("mode", "eigenvalue [1/s]", "f_n [Hz]", "zeta [1]"),
@@ -218,5 +229,6 @@ class ModalAnalysis:
             "region": self.region.to_dict(),
             "real_interval": [float(self.real_interval[0]), float(self.real_interval[1])],
             "notes": list(self.notes),
-        } | ({} if self.rigorous is None else {"rigorous": self.rigorous.to_dict()})
+        } | ({} if self.rigorous is None else {"rigorous": self.rigorous.to_dict()}) | (
+            {} if self.real_certificate is None else {"real_certificate": self.real_certificate.to_dict()})
 

@@ -56,7 +56,9 @@ from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.labels import component_positions, component_roles
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import solve_nep
+from hiirs.modal.certificate import scalar_phase
 from hiirs.modal.realaxis import find_real_eigenvalues
+from hiirs.modal.realcert import DEFAULT_HALF_HEIGHT, ZERO_GAP, RealCertificate, certify_real_axis, real_segments
 from hiirs.modal.refine import matrix_and_derivative, residuals
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
@@ -84,6 +86,8 @@ DEFAULT_REAL_GRID = 1000
 DEFAULT_HYDRAULIC_THRESHOLD = 1e-2
 #: Relative half-width of the excluded neighbourhood of each singular point.
 DEFAULT_EXCLUSION = 1e-3
+#: Uniform grid of the sign-change scan of each part the real-axis refinement looks at.
+REFINE_GRID = 400
 
 
 # --------------------------------------------------------------------------- driver
@@ -106,6 +110,60 @@ def _mode_residuals(matrix, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return residuals(b, db, s)
 
 
+def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
+    """Count the eigenvalues around each real segment and refine the real list to match."""
+    net = mats.network is not None
+    matrix = mats.real_count_matrix if net else mats.mechanical
+    segs = real_segments(interval, rr.excluded, zero_gap=ZERO_GAP if net else 0.0)
+    singular = list(sing) + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
+
+    def search(lo: float, hi: float) -> np.ndarray:
+        return find_real_eigenvalues(matrix, (lo, hi), n_grid=REFINE_GRID).roots
+
+    def leaf(box: Rectangle) -> np.ndarray:
+        if net:
+            return solve_nep(mats.augmented_matrix, box, count_function=mats.count_function,
+                             singular=sing).eigenvalues
+        return solve_nep(mats.mechanical, box).eigenvalues
+
+    return certify_real_axis(scalar_phase(mats.count_function), search, segs, rr.roots,
+                             half_height=half_height, poles=poles, singular=singular, leaf=leaf)
+
+
+def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float,
+               hydraulic_threshold: float, half_height: float):
+    """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes."""
+    sp = singular_points(system, interval[0])
+    pts = [p.s for p in sp if interval[0] <= p.s <= interval[1]]
+    notes: list[str] = []
+    net = system.network is not None
+    rr = find_real_eigenvalues(mats.real_count_matrix if net else mats.mechanical, interval,
+                               singular_points=pts, n_grid=real_grid, exclusion=exclusion)
+    poles = np.asarray(rr.poles)
+    if interval[1] == 0.0 and net:
+        at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
+        if at0.any():
+            poles = poles[~at0]
+            notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
+                         "circuit without static compliance); not a vibration mode, left out")
+    sing = tuple((complex(p.s), float(len(p.source.split(", ")))) for p in sp)
+    cert = _real_certificate(mats, interval, rr, poles, sing, half_height)
+    if not cert.certified:
+        notes.append(f"REAL EIGENVALUES NOT CERTIFIED: {cert.note}")
+    real: list[RealEigenvalue] = []
+    roots = np.asarray(cert.roots, dtype=complex)
+    if not net:
+        res, _ = _mode_residuals(mats.mechanical, roots)
+        real = [RealEigenvalue(float(x.real), float(r), 1.0, "vehicle") for x, r in zip(roots, res)]
+    elif roots.size:
+        res, vec = _mode_residuals(mats.augmented_matrix, roots)
+        frac = np.linalg.norm(vec[:, :mats.n], axis=1)
+        real = [RealEigenvalue(float(x.real), float(r), float(f),
+                               "vehicle" if f >= hydraulic_threshold else "hydraulic")
+                for x, r, f in zip(roots, res, frac)]
+    return sp, real, poles, np.asarray(rr.excluded), cert, notes
+
+
 def modal_analysis(
     system,
     region: Rectangle = DEFAULT_MODAL_REGION,
@@ -118,6 +176,7 @@ def modal_analysis(
     hydraulic_threshold: float = DEFAULT_HYDRAULIC_THRESHOLD,
     dof_names: Sequence[str] | None = None,
     rigorous: bool = False,
+    real_half_height: float | None = None,
 ) -> ModalAnalysis:
     """Certified modes of a coupled system in a region of the ``s`` plane.
 
@@ -149,13 +208,19 @@ def modal_analysis(
         Also prove the count and enclose every eigenvalue in ball arithmetic
         (:func:`hiirs.modal.rigorous.rigorous_certificate`, needs python-flint, the
         ``rigorous`` extra); the proof is ``result.rigorous``. Default False.
+    real_half_height : float, optional
+        Half-height ``h`` of the boxes ``[lo, hi] x [-h, h]`` on which the real list is
+        counted (:mod:`hiirs.modal.realcert`); default ``min(region.im_min, 1)``, so that
+        the boxes reach the region (0.5 for the default region), or 0.5 if the region
+        starts at or below the real axis.
 
     Returns
     -------
     ModalAnalysis
         ``result.certificate.holds`` tells whether every eigenvalue in the contour was
         found; when it does not hold the result still lists what was found and the
-        note says why.
+        note says why. ``result.real_certificate.certified`` tells the same of the real
+        eigenvalues on ``real_interval``.
 
     Raises
     ------
@@ -226,34 +291,16 @@ def modal_analysis(
                         dof_names=tuple(system.network.all_nodes), multiplicity=int(mult[k])))
 
     # real axis
-    sp = singular_points(system, interval[0]) if interval is not None else ()
+    sp: tuple[SingularPoint, ...] = ()
     real: list[RealEigenvalue] = []
-    poles = np.zeros(0)
-    excl = np.zeros((0, 2))
+    poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
-        pts = [p.s for p in sp if interval[0] <= p.s <= interval[1]]
-        if system.network is None:
-            rr = find_real_eigenvalues(mats.mechanical, interval, n_grid=real_grid, exclusion=exclusion)
-            for x, r in zip(rr.roots, rr.residuals):
-                real.append(RealEigenvalue(float(x), float(r), 1.0, "vehicle"))
-        else:
-            rr = find_real_eigenvalues(mats.real_count_matrix, interval, singular_points=pts,
-                                       n_grid=real_grid, exclusion=exclusion)
-            roots = np.asarray(rr.roots, dtype=complex)
-            if roots.size:
-                r_res, r_vec = _mode_residuals(mats.augmented_matrix, roots)
-                r_fr = np.linalg.norm(r_vec[:, :n], axis=1)
-                for x, r, f in zip(rr.roots, r_res, r_fr):
-                    real.append(RealEigenvalue(float(x), float(r), float(f),
-                                               "vehicle" if f >= hydraulic_threshold else "hydraulic"))
-        poles = np.asarray(rr.poles)
-        excl = np.asarray(rr.excluded)
-        if interval[1] == 0.0 and system.network is not None:
-            at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
-            if at0.any():
-                poles = poles[~at0]
-                notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
-                             "circuit without static compliance); not a vibration mode, left out")
+        h = real_half_height if real_half_height is not None else (
+            min(region.im_min, 1.0) if region.im_min > 0 else DEFAULT_HALF_HEIGHT)
+        sp, real, poles, excl, real_cert, real_notes = _real_axis(
+            system, mats, interval, real_grid=real_grid, exclusion=exclusion,
+            hydraulic_threshold=hydraulic_threshold, half_height=h)
+        notes += real_notes
 
     if not res.certificate.holds:
         notes.append("CERTIFICATE DOES NOT HOLD: eigenvalues may be missing or spurious")
@@ -279,4 +326,5 @@ def modal_analysis(
         real_interval=interval if interval is not None else (math.nan, math.nan),
         notes=tuple(notes),
         rigorous=proof,
+        real_certificate=real_cert,
     )
