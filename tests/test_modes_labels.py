@@ -127,18 +127,115 @@ def test_modes_from_augmented_vector_uses_mechanical_part():
     assert [m.label for m in modes_from_result(_Augmented(), [1, 2, 3, 4], NAMES)] == ["mode 1", "mode 2"]
 
 
-def test_assign_labels_never_repeats_a_label():
+def test_labels_are_per_mode_and_repeats_are_numbered_by_frequency():
     from hiirs.modal.modes import assign_labels
 
+    mass = np.diag([60.0, 60.0, 1400.0, 625.0])
     shapes = [np.array([1, 1, 0.85 - 0.22j, 0]),      # bounce with strong wheel participation
               np.array([-0.85, 0.85, 0, 1]),           # roll
               np.array([-1, 1, 0, -0.1 - 0.05j]),      # wheel hop oppositional
               np.array([1, 1, -0.05, 0]),              # wheel hop synchronous
               np.array([1, 0.9, 0.01, 0])]             # a fifth, synchronous again
-    labels = assign_labels(shapes, ROLES)
-    assert labels == ("bounce", "roll", "wheel hop oppositional", "wheel hop synchronous",
-                      "wheel hop synchronous 2")
+    lam = np.array([10j, 14j, 50j, 60j, 55j])
+    labels = assign_labels(shapes, ROLES, mass=mass, eigenvalues=lam)
+    # the two synchronous modes share the base label, numbered by frequency (55j before 60j)
+    assert labels == ("bounce", "roll", "wheel hop oppositional", "wheel hop synchronous (2)",
+                      "wheel hop synchronous (1)")
+    # a mode's label does not depend on the other modes
+    for shape, lab in zip(shapes, labels):
+        assert assign_labels([shape], ROLES, mass=mass) == (lab.split(" (")[0],)
+    # without masses the components are compared in their own units: the first is a wheel mode
+    assert assign_labels(shapes[:1], ROLES) == ("wheel hop synchronous",)
     assert assign_labels(shapes[:2], (None, None, None, None)) == ("mode 1", "mode 2")
+
+
+def test_a_mode_whose_participation_sits_in_the_circuit_is_hydraulic():
+    from hiirs.modal.labels import HYDRAULIC_SHARE, assign_labels
+
+    roll = np.array([-0.1, 0.1, 0, 1])
+    assert label_mode(roll, ROLES, 1, hydraulic_share=HYDRAULIC_SHARE) == "hydraulic roll"
+    assert label_mode(roll, ROLES, 1, hydraulic_share=0.59) == "roll"
+    # a hydraulic roll beside the roll: neither is renamed because of the other
+    assert assign_labels([roll, roll], ROLES, hydraulic_shares=[0.8, 0.1]) == ("hydraulic roll", "roll")
+
+
+def test_four_wheel_characters_by_axle_energy_and_phase():
+    from hiirs.modal.labels import assign_labels
+
+    roles = ("heave", "pitch", "roll", "wheel", "wheel", "wheel", "wheel")
+    positions = (None, None, None, (1.3, 0.9), (1.3, -0.9), (-1.5, 0.9), (-1.5, -0.9))
+    cases = {
+        "front wheel hop in-phase": [1, 1, 0.1, 0.1], "front wheel hop anti-phase": [1, -1, 0.2, -0.2],
+        "rear wheel hop in-phase": [0, 0, 1, 1], "rear wheel hop anti-phase": [0.3, -0.3, -1, 1],
+        "wheel hop in-phase": [1, 1, 0.9, 0.9], "wheel hop in-phase, axles opposed": [1, 1, -0.84, -0.84],
+        "wheel hop anti-phase": [1, -1, 1, -1], "warp": [1, -1, -1, 1],
+    }
+    for want, wheels in cases.items():
+        shape = np.array([0.01, 0.0, 0.0] + wheels, dtype=complex)
+        assert assign_labels([shape], roles, positions) == (want,), want
+
+
+@pytest.fixture(scope="module")
+def preset_modes():
+    from hiirs.config import build_system, load_config
+    from hiirs.modal import modal_analysis
+
+    out = {}
+    for name, sets in (("paper", []), ("full_car_hiirs", []), ("full_car_shared_motor", []),
+                       ("roll_plane_his", []), ("pitch_plane_his", []), ("physical_hiirs", []),
+                       ("fifth", ["components.la.mean_pressure=0.45 MPa", "components.ha.mean_pressure=2.4 MPa"])):
+        cfg = load_config(None if name in ("paper", "fifth") else name, sets)
+        out[name] = modal_analysis(build_system(cfg), real_interval=None).modes
+    return out
+
+
+def test_preset_labels(preset_modes):
+    def labels(name):
+        return [m.label for m in preset_modes[name]]
+
+    assert labels("paper") == ["bounce", "roll", "wheel hop oppositional", "wheel hop synchronous"]
+    assert labels("full_car_hiirs") == ["hydraulic warp", "heave", "pitch", "roll", "wheel hop anti-phase",
+                                        "rear wheel hop in-phase", "front wheel hop in-phase", "warp"]
+    assert labels("full_car_shared_motor") == ["pitch", "roll", "heave", "wheel hop anti-phase",
+                                               "wheel hop in-phase, axles opposed", "warp", "wheel hop in-phase"]
+    assert labels("roll_plane_his") == ["pitch", "heave", "roll", "wheel hop in-phase, axles opposed",
+                                        "wheel hop in-phase", "warp", "wheel hop anti-phase"]
+    assert labels("pitch_plane_his") == ["heave", "roll", "pitch", "wheel hop anti-phase", "wheel hop in-phase",
+                                         "wheel hop in-phase, axles opposed", "warp"]
+    assert labels("physical_hiirs") == ["bounce", "roll", "wheel hop oppositional", "wheel hop synchronous",
+                                        "hydraulic wheel hop synchronous"]
+
+
+def test_full_car_slow_warp_is_hydraulic_and_the_wheel_warp_keeps_its_name(preset_modes):
+    modes = {m.label: m for m in preset_modes["full_car_hiirs"]}
+    slow, fast = modes["hydraulic warp"], modes["warp"]
+    assert slow.frequency_hz == pytest.approx(1.19, abs=0.01) and slow.damping_ratio > 0.9
+    assert fast.frequency_hz == pytest.approx(9.50, abs=0.01)
+    w = slow.shape[:4]
+    np.testing.assert_allclose(np.abs(w), 1.0, atol=1e-3)
+    np.testing.assert_allclose((w / w[0]).real, [1, -1, -1, 1], atol=1e-2)
+    assert np.max(np.abs(slow.shape[4:])) < 1e-2           # the body at rest
+    # the mode moving both axles anti-phase is not named after the front axle
+    both = modes["wheel hop anti-phase"].shape[:4]
+    assert np.min(np.abs(both)) > 0.9
+
+
+def test_fifth_nearly_hydraulic_half_car_mode_does_not_take_roll(preset_modes):
+    modes = preset_modes["fifth"]
+    assert [m.label for m in modes] == ["hydraulic roll", "bounce", "roll", "wheel hop oppositional",
+                                        "wheel hop synchronous"]
+    hyd = modes[0]
+    assert hyd.frequency_hz == pytest.approx(1.47, abs=0.01) and hyd.damping_ratio > 0.7
+    assert modes[2].frequency_hz == pytest.approx(2.75, abs=0.01)
+
+
+def test_label_inputs_without_a_network_have_no_hydraulic_share():
+    from hiirs.config import build_traditional, load_config
+    from hiirs.modal.labels import label_inputs
+
+    system = build_traditional(load_config())
+    mass, shares = label_inputs(system, np.array([-3 + 10j, -20 + 50j]), np.ones((2, 4), complex))
+    assert mass.shape == (4, 4) and np.all(shares == 0.0)
 
 
 def test_tied_wheel_hop_scores_do_not_follow_rounding():

@@ -19,7 +19,7 @@ tolerance. Otherwise the step is re-solved by a full ``modal_analysis`` and its 
 matched to the tracks (linear sum assignment on the distance to the prediction); a mode
 that enters the region starts a new track, a track whose mode leaves it is NaN there.
 
-Labels come from the shapes at each step (:func:`hiirs.modal.labels.assign_labels`, as
+Labels come from the shapes and energies at each step (:func:`hiirs.modal.labels.assign_labels`, as
 for one analysis), so a label can change along a track; such changes are listed, and so
 are *crossings*: two tracked eigenvalues within ``crossing_distance`` (relative to the
 larger modulus) of each other at a step. Purely hydraulic modes (which ``B(s)`` cannot
@@ -39,7 +39,7 @@ from hiirs.modal._arrays import frozen
 from hiirs.modal.certificate import rectangle_winding, scalar_phase
 from hiirs.modal.singular import count_singularities
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import assign_labels, component_positions, component_roles
+from hiirs.modal.labels import assign_labels, component_positions, component_roles, label_inputs
 from hiirs.modal.modes import normalise_shape
 from hiirs.modal.refine import newton_refine
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
@@ -311,7 +311,9 @@ def root_locus(systems: Sequence, values: Sequence[float], *, key: str = "parame
     for k, (h, hv) in enumerate(zip(hist_s, hist_v)):
         live = np.flatnonzero(np.isfinite(h))
         lab = [""] * nt
-        for j, name in zip(live, assign_labels([normalise_shape(hv[j]) for j in live], roles, positions)):
+        mass, shares = label_inputs(systems[k], h[live], hv[live])
+        for j, name in zip(live, assign_labels([normalise_shape(hv[j]) for j in live], roles, positions,
+                                               mass=mass, hydraulic_shares=shares, eigenvalues=h[live])):
             lab[j] = name
         labels.append(tuple(lab))
     changes = tuple((k, j, labels[k - 1][j], labels[k][j]) for k in range(1, len(labels)) for j in range(nt)

@@ -130,7 +130,9 @@ class Mode:
 
 def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Sequence[str],
                       roles: Sequence[str | None] | None = None,
-                      positions: Sequence[tuple[float, float] | None] | None = None) -> tuple[Mode, ...]:
+                      positions: Sequence[tuple[float, float] | None] | None = None, *,
+                      mass: np.ndarray | None = None,
+                      hydraulic_shares: Sequence[float] | None = None) -> tuple[Mode, ...]:
     """Build :class:`Mode` objects from an eigen-solution.
 
     Parameters
@@ -149,13 +151,19 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     positions : sequence of ((float, float) or None), length m, optional
         Wheel positions per DOF (:func:`hiirs.modal.labels.component_positions`), for the
         labels of a four-wheeled car; default None (unknown).
+    mass : array_like, shape (m, m), optional
+        Mass matrix of the mechanical DOFs (in the order of ``dof_indices``), for the
+        kinetic energies the labels compare; default None (components in own units).
+    hydraulic_shares : sequence of float, optional
+        The circuit's share of each mode's participation
+        (:func:`hiirs.modal.labels.hydraulic_shares`); default None (none).
 
     Returns
     -------
     tuple of Mode
-        In the order of ``result.eigenvalues``, labelled together by
-        :func:`assign_labels` (no two modes share a label); generic labels are
-        numbered from 1.
+        In the order of ``result.eigenvalues``, each labelled from its own shape and
+        energy by :func:`assign_labels` (modes of one character numbered by frequency);
+        generic labels are numbered from 1.
 
     Raises
     ------
@@ -179,7 +187,8 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
     if bad or len(set(idx)) != len(idx):
         raise ConfigError("dof_indices", tuple(idx), f"distinct integers in [0, {n})")
     shapes = [normalise_shape(vecs[k, idx]) for k in range(ev.size)]
-    labels = assign_labels(shapes, role_list, None if positions is None else [positions[i] for i in idx])
+    labels = assign_labels(shapes, role_list, None if positions is None else [positions[i] for i in idx],
+                           mass=mass, hydraulic_shares=hydraulic_shares, eigenvalues=ev)
     modes = []
     for k, lam in enumerate(ev):
         f, z = modal_quantities(lam)

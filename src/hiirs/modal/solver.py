@@ -53,7 +53,7 @@ import numpy as np
 from hiirs.errors import ConfigError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import component_positions, component_roles
+from hiirs.modal.labels import component_positions, component_roles, label_inputs
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import solve_nep
 from hiirs.modal.certificate import scalar_phase
@@ -108,6 +108,32 @@ def _mode_residuals(matrix, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.zeros(0), np.zeros((0, 0), complex)
     b, db = matrix_and_derivative(matrix, s)
     return residuals(b, db, s)
+
+
+def _split_modes(system, ev: np.ndarray, mult: np.ndarray, vecs: np.ndarray, full, veh: np.ndarray, names):
+    """Vehicle modes (labelled, by frequency) and purely hydraulic modes, with their indices."""
+    mech = system.mechanics
+    n = mech.n_dof
+    order = np.argsort([abs(z) for z in ev[veh]], kind="stable")
+    idx_v = np.flatnonzero(veh)[order]
+
+    class _R:  # minimal eigen-solution for modes_from_result
+        def __init__(self, e, v, m):
+            self.eigenvalues, self.eigenvectors, self.multiplicities = e, v, m
+
+    shapes_v = vecs[idx_v].reshape(idx_v.size, n)
+    mass, shares = label_inputs(system, ev[idx_v], shapes_v)
+    modes = modes_from_result(_R(ev[idx_v], shapes_v, mult[idx_v]), range(n), names, component_roles(mech),
+                              component_positions(mech), mass=mass, hydraulic_shares=shares) \
+        if idx_v.size else ()
+    idx_h = np.flatnonzero(~veh)
+    hyd: list[Mode] = []
+    for k in idx_h:
+        f, z = modal_quantities(ev[k])
+        hyd.append(Mode(eigenvalue=complex(ev[k]), frequency_hz=f, damping_ratio=z,
+                        shape=frozen(normalise_shape(full[k, n:]), complex), label="hydraulic",
+                        dof_names=tuple(system.network.all_nodes), multiplicity=int(mult[k])))
+    return tuple(modes), hyd, idx_v, idx_h
 
 
 def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
@@ -269,26 +295,9 @@ def modal_analysis(
         fr = np.linalg.norm(full[:, :n], axis=1) / np.maximum(np.linalg.norm(full, axis=1), 1e-300)
 
     ev = np.asarray(res.eigenvalues)
-    mult = np.asarray(res.multiplicities)
-    veh = fr >= hydraulic_threshold
-    order = np.argsort([abs(z) for z in ev[veh]], kind="stable")
-    idx_v = np.flatnonzero(veh)[order]
-
-    class _R:  # minimal eigen-solution for modes_from_result
-        def __init__(self, e, v, m):
-            self.eigenvalues, self.eigenvectors, self.multiplicities = e, v, m
-
-    modes = modes_from_result(_R(ev[idx_v], vecs[idx_v].reshape(idx_v.size, n), mult[idx_v]),
-                              range(n), names, component_roles(mech), component_positions(mech)) \
-        if idx_v.size else ()
-    idx_h = np.flatnonzero(~veh)
-    hyd: list[Mode] = []
-    for k in idx_h:
-        f, z = modal_quantities(ev[k])
-        p = full[k, n:]
-        hyd.append(Mode(eigenvalue=complex(ev[k]), frequency_hz=f, damping_ratio=z,
-                        shape=frozen(normalise_shape(p), complex), label="hydraulic",
-                        dof_names=tuple(system.network.all_nodes), multiplicity=int(mult[k])))
+    modes, hyd, idx_v, idx_h = _split_modes(system, ev, np.asarray(res.multiplicities), vecs,
+                                            full if system.network is not None else None,
+                                            fr >= hydraulic_threshold, names)
 
     # real axis
     sp: tuple[SingularPoint, ...] = ()

@@ -39,7 +39,7 @@ import numpy as np
 from hiirs.errors import ConfigError
 from hiirs.modal.certificate import wrap_phase
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import component_positions, component_roles
+from hiirs.modal.labels import component_positions, component_roles, label_inputs
 from hiirs.modal.modes import modes_from_result
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.solver import DEFAULT_HYDRAULIC_THRESHOLD, modal_analysis
@@ -312,6 +312,7 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
             with np.errstate(all="ignore"):
                 _, _, vh = np.linalg.svd(sysb.dynamic_stiffness(s))
             shapes = np.conj(vh[..., -1, :])
+            mass, shares = label_inputs(sysb, s, shapes)
             for i, d in enumerate(blk):
                 veh = np.flatnonzero(fr[:, i] >= hydraulic_threshold)
                 veh = veh[np.argsort(np.abs(s[veh, i]), kind="stable")]
@@ -321,7 +322,8 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
                 class _R:
                     eigenvalues, eigenvectors = s[veh, i], shapes[veh, i, :]
 
-                modes = modes_from_result(_R, range(n), names, roles, positions)
+                modes = modes_from_result(_R, range(n), names, roles, positions,
+                                          mass=mass if mass.ndim == 2 else mass[i], hydraulic_shares=shares[veh, i])
                 eig[d, :veh.size] = [mo.eigenvalue for mo in modes]
                 lab[d, :veh.size] = [mo.label for mo in modes]
     certified = count >= 0
