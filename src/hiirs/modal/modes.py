@@ -26,6 +26,8 @@ __all__ = [
     "label_mode",
     "assign_labels",
     "modes_from_result",
+    "modal_assurance",
+    "match_modes",
 ]
 
 
@@ -205,3 +207,70 @@ def modes_from_result(result: object, dof_indices: Sequence[int], dof_names: Seq
             )
         )
     return tuple(modes)
+
+
+def _shape_matrix(modes, what: str) -> np.ndarray:
+    rows = [np.asarray(m.shape if isinstance(m, Mode) else m, dtype=complex).ravel() for m in modes]
+    if not rows or len({r.size for r in rows}) != 1:
+        raise ModelError(f"{what}: got {len(rows)} shapes of lengths {sorted({r.size for r in rows})}, "
+                         "expected one or more of one length")
+    return np.array(rows)
+
+
+def modal_assurance(a: Sequence, b: Sequence, weight: np.ndarray | None = None) -> np.ndarray:
+    """Modal assurance criterion between two sets of mode shapes (same DOFs).
+
+    ``MAC_ij = |a_iᴴ W b_j|² / ((a_iᴴ W a_i)(b_jᴴ W b_j))``: 1 for the same shape, 0 for
+    ``W``-orthogonal shapes, independent of normalisation and complex scale.
+
+    Parameters
+    ----------
+    a, b : sequence of Mode or array_like of complex, each of shape (m,)
+        The shapes (e.g. ``analysis.modes`` of two cars with the same DOFs).
+    weight : array_like, shape (m, m), optional
+        ``W``, e.g. the mass matrix (energy-weighted); default identity.
+
+    Returns
+    -------
+    numpy.ndarray of float, shape (len(a), len(b))
+
+    Raises
+    ------
+    ModelError
+        If the shapes are empty or of different lengths.
+    """
+    x, y = _shape_matrix(a, "a"), _shape_matrix(b, "b")
+    if x.shape[1] != y.shape[1]:
+        raise ModelError(f"b: shapes of length {y.shape[1]}, expected {x.shape[1]} (those of a)")
+    w = np.eye(x.shape[1]) if weight is None else np.asarray(weight, dtype=float)
+    if w.shape != (x.shape[1], x.shape[1]):
+        raise ModelError(f"weight: got shape {w.shape}, expected {(x.shape[1], x.shape[1])}")
+    cross = np.conj(x) @ w @ y.T
+    na = np.real(np.einsum("ij,jk,ik->i", np.conj(x), w, x))
+    nb = np.real(np.einsum("ij,jk,ik->i", np.conj(y), w, y))
+    return np.abs(cross) ** 2 / np.outer(na, nb)
+
+
+def match_modes(a: Sequence, b: Sequence, weight: np.ndarray | None = None,
+                min_mac: float = 0.9) -> tuple[tuple[int, int, float], ...]:
+    """Pair the modes of two analyses by shape (largest total MAC), not by label.
+
+    Parameters
+    ----------
+    a, b : sequence of Mode or array_like
+        As :func:`modal_assurance`.
+    weight : array_like, shape (m, m), optional
+        As :func:`modal_assurance`.
+    min_mac : float, optional
+        Pairs below this MAC are left out (no like in the other set); default 0.9.
+
+    Returns
+    -------
+    tuple of (int, int, float)
+        ``(i, j, MAC_ij)`` in increasing ``i``.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    mac = modal_assurance(a, b, weight)
+    rows, cols = linear_sum_assignment(-mac)
+    return tuple((int(i), int(j), float(mac[i, j])) for i, j in zip(rows, cols) if mac[i, j] >= min_mac)
