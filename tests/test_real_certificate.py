@@ -12,7 +12,7 @@ from hiirs.errors import ConfigError
 from hiirs.modal.certificate import det_phase
 from hiirs.modal.nep import solve_nep
 from hiirs.modal.realaxis import find_real_eigenvalues
-from hiirs.modal.realcert import certify_real_axis, real_segments
+from hiirs.modal.realcert import certify_real_axis, real_segments, scan_roots
 
 #: A close pair 1e-7 apart, a lone root, and a pole of B (declared, excluded) between.
 PAIR = (-10.0123456789, -10.0123456789 + 1e-7)
@@ -30,8 +30,8 @@ def planted(s):
     return out
 
 
-def search_of(matrix):
-    return lambda lo, hi: find_real_eigenvalues(matrix, (lo, hi), n_grid=400).roots
+def values_of(matrix):
+    return lambda x: np.real(np.linalg.det(matrix(np.asarray(x, dtype=complex))))
 
 
 def test_planted_close_pair_missed_by_the_grid_found_by_the_count():
@@ -40,7 +40,7 @@ def test_planted_close_pair_missed_by_the_grid_found_by_the_count():
     assert scan.roots.size == 1 and scan.roots[0] == pytest.approx(LONE, abs=1e-12)   # the pair is missed
     segs = real_segments(interval, scan.excluded)
     assert len(segs) == 2 and segs[0][1] < POLE < segs[1][0]
-    cert = certify_real_axis(det_phase(planted), search_of(planted), segs, scan.roots,
+    cert = certify_real_axis(det_phase(planted), values_of(planted), segs, scan.roots,
                              singular=[(complex(POLE), 1.0)])
     assert cert.certified and cert.expected == cert.found == 3
     np.testing.assert_allclose(cert.roots, [PAIR[0], PAIR[1], LONE], rtol=0, atol=1e-12)
@@ -59,10 +59,10 @@ def test_complex_pair_next_to_the_axis_is_counted_and_found_or_flagged():
 
     segs = real_segments((-12.0, 0.0))
     roots = find_real_eigenvalues(matrix, (-12.0, 0.0)).roots
-    flagged = certify_real_axis(det_phase(matrix), search_of(matrix), segs, roots)   # no complex solver
+    flagged = certify_real_axis(det_phase(matrix), values_of(matrix), segs, roots)   # no complex solver
     assert not flagged.certified and flagged.expected == 3 and flagged.found == 1
     assert flagged.note.startswith("NOT CERTIFIED") and "2 counted eigenvalue(s) not found" in flagged.note
-    found = certify_real_axis(det_phase(matrix), search_of(matrix), segs, roots,
+    found = certify_real_axis(det_phase(matrix), values_of(matrix), segs, roots,
                               leaf=lambda box: solve_nep(matrix, box).eigenvalues)
     assert found.certified and found.found == 3
     np.testing.assert_allclose(sorted(found.near_axis, key=lambda z: z.imag), [np.conj(zc), zc], atol=1e-10)
@@ -71,8 +71,15 @@ def test_complex_pair_next_to_the_axis_is_counted_and_found_or_flagged():
 def test_a_count_below_what_was_found_is_not_certified():
     segs = real_segments((-30.0, 0.0), [(POLE - 0.02, POLE + 0.02)])
     spurious = [LONE, -5.0]   # -5 is not a root
-    cert = certify_real_axis(det_phase(planted), search_of(planted), segs, spurious)
+    cert = certify_real_axis(det_phase(planted), values_of(planted), segs, spurious)
     assert not cert.certified and "more eigenvalues found than counted" in cert.note
+
+
+def test_scan_zooms_into_a_dip_where_a_close_pair_hides():
+    f = values_of(planted)
+    assert scan_roots(f, -15.0, -5.0, zoom=0).size == 0           # 801 samples do not see the pair
+    np.testing.assert_allclose(scan_roots(f, -15.0, -5.0), PAIR, rtol=0, atol=1e-12)
+    assert scan_roots(f, -15.0, 0.0, known=[LONE]).size == 2       # the known root is not found again
 
 
 def test_segments_and_options():
@@ -82,7 +89,7 @@ def test_segments_and_options():
     with pytest.raises(ConfigError, match="interval"):
         real_segments((0.0, -1.0))
     with pytest.raises(ConfigError, match="half_height"):
-        certify_real_axis(det_phase(planted), search_of(planted), [(-1.0, 0.0)], [], half_height=0.0)
+        certify_real_axis(det_phase(planted), values_of(planted), [(-1.0, 0.0)], [], half_height=0.0)
 
 
 # ------------------------------------------------------------------ coupled systems

@@ -16,8 +16,9 @@ list gets the same kind of count as the complex region (:mod:`hiirs.modal.certif
    adaptively as for the complex region.
 3. **Refine** where the count exceeds the roots found: the box is cut across the real
    axis (the winding of the left part is counted; the right part has the rest, as the
-   shared cut cancels) and the parts that still lack roots are scanned again with the
-   sign-change search on their own, much finer grid, down to ``1e-10`` relative width.
+   shared cut cancels) and the parts that still lack roots are scanned again on their own,
+   finer grid (:func:`scan_roots`: sign changes, and zooming into dips of ``|f|`` where two
+   roots closer than the spacing hide), down to ``1e-10`` relative width.
    A part no wider than ``2 h`` is also searched for complex eigenvalues (the certified
    solver on that box), which the count includes.
 4. **Verdict.** The real list is *certified* when on every segment the roots found plus
@@ -43,7 +44,7 @@ from hiirs.modal._arrays import frozen
 from hiirs.modal.certificate import PhaseFunction, boundary_grid, winding_number
 from hiirs.modal.region import Rectangle
 
-__all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "real_segments",
+__all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "real_segments", "scan_roots",
            "DEFAULT_HALF_HEIGHT", "ZERO_GAP", "MIN_RELATIVE_WIDTH", "MAX_BOXES"]
 
 #: Half-height of the boxes around the segments (1/s) when the region does not give one.
@@ -56,6 +57,12 @@ MIN_RELATIVE_WIDTH = 1e-10
 MAX_BOXES = 400
 #: Two real roots closer than this (relative) are one root found twice.
 SAME_ROOT = 1e-11
+#: Uniform samples of one scan of a part.
+SCAN_POINTS = 801
+#: Levels of zooming into a dip of ``|f|`` without a sign change (a close pair).
+ZOOM_DEPTH = 5
+#: Dips zoomed into per scan of a part (the sharpest first).
+ZOOM_DIPS = 2
 #: Cut positions tried, as fractions of a part's width (a cut through an unseen root
 #: cannot be resolved; the next is tried).
 _CUTS = (0.5, 0.382, 0.618, 0.27, 0.73)
@@ -166,11 +173,80 @@ def real_segments(interval: Sequence[float], excluded=(), *, zero_gap: float = 0
     return tuple((lo, hi) for lo, hi in out if hi > lo)
 
 
+def _bisect(values: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray, flo: np.ndarray) -> np.ndarray:
+    """Vectorised bisection of brackets ``[lo, hi]`` (sign of ``f(lo)`` is ``flo``'s) to rounding."""
+    for _ in range(64):
+        wide = (hi - lo) > 4.0 * np.finfo(float).eps * np.maximum(np.abs(lo), 1.0)
+        if not wide.any():
+            break
+        mid = 0.5 * (lo + hi)
+        fm = np.asarray(values(mid), dtype=float)
+        left = np.sign(fm) == np.sign(flo)
+        lo, hi = np.where(wide & left, mid, lo), np.where(wide & ~left, mid, hi)
+        hi = np.where(fm == 0, mid, hi)
+        lo = np.where(fm == 0, mid, lo)
+    return 0.5 * (lo + hi)
+
+
+def scan_roots(values: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, known: Sequence[float] = (),
+               *, n: int = SCAN_POINTS, zoom: int = ZOOM_DEPTH) -> np.ndarray:
+    """Sign changes of a real function on ``[lo, hi]`` not explained by known roots, zooming into dips.
+
+    ``f`` is sampled at ``n`` uniform points; each sign change whose bracket holds no known
+    root is bisected to rounding. Where ``|f|`` dips (a local minimum with no sign change
+    next to it and no known root, the sharpest :data:`ZOOM_DIPS` of them) two roots closer
+    than the spacing may hide: the two intervals beside the dip are scanned again the same
+    way, ``zoom`` levels deep.
+
+    Parameters
+    ----------
+    values : callable
+        ``values(x)``, real ``f`` at real points (sign and magnitude), NaN where not finite.
+    lo, hi : float
+    known : sequence of float, optional
+        Roots already found.
+    n : int, optional
+        Samples; default :data:`SCAN_POINTS`.
+    zoom : int, optional
+        Zoom levels; default :data:`ZOOM_DEPTH`.
+
+    Returns
+    -------
+    numpy.ndarray of float
+        New roots, sorted.
+    """
+    x = np.linspace(lo, hi, int(n))
+    f = np.asarray(values(x), dtype=float)
+    kn = np.sort(np.asarray(tuple(known), dtype=float))
+
+    def has_known(a, b):
+        i = np.searchsorted(kn, a)
+        return (i < kn.size) & (kn[np.minimum(i, max(kn.size - 1, 0))] <= b) if kn.size else np.zeros(np.shape(a), bool)
+
+    ok = np.isfinite(f)
+    brk = np.flatnonzero(ok[:-1] & ok[1:] & (np.sign(f[:-1]) * np.sign(f[1:]) < 0))
+    brk = brk[~has_known(x[brk], x[brk + 1])]
+    out = list(x[(f == 0) & ~has_known(x, x)])
+    if brk.size:
+        out += list(_bisect(values, x[brk], x[brk + 1], f[brk]))
+    if zoom > 0 and x.size >= 3:
+        a = np.abs(f)
+        i = np.arange(1, x.size - 1)
+        dip = ok[i - 1] & ok[i] & ok[i + 1] & (a[i] < a[i - 1]) & (a[i] < a[i + 1]) \
+            & (np.sign(f[i - 1]) == np.sign(f[i])) & (np.sign(f[i + 1]) == np.sign(f[i])) \
+            & ~has_known(x[i - 1], x[i + 1])
+        cand = i[dip]
+        sharp = a[cand] / np.maximum(np.minimum(a[cand - 1], a[cand + 1]), np.finfo(float).tiny)
+        for j in cand[np.argsort(sharp)][:ZOOM_DIPS]:
+            out += list(scan_roots(values, x[j - 1], x[j + 1], list(kn) + out, n=n, zoom=zoom - 1))
+    return np.sort(np.asarray(out, dtype=float))
+
+
 class _Segment:
     """Counting and refinement on one segment (state of :func:`certify_real_axis`)."""
 
-    def __init__(self, phase, search, leaf, half_height, singular, roots) -> None:
-        self.phase, self.search, self.leaf, self.h = phase, search, leaf, half_height
+    def __init__(self, phase, values, leaf, half_height, singular, roots) -> None:
+        self.phase, self.values, self.leaf, self.h = phase, values, leaf, half_height
         self.singular = tuple(singular)
         self.roots = sorted(float(x) for x in roots)
         self.complex: list[complex] = []
@@ -211,7 +287,7 @@ class _Segment:
                     self.trouble = f"more eigenvalues found than counted on [{lo:.9g}, {hi:.9g}]"
                     return False
                 continue
-            self.add_roots(self.search(lo, hi))
+            self.add_roots(scan_roots(self.values, lo, hi, self.roots))
             if not leafed and self.leaf is not None and hi - lo <= 2.0 * self.h and self.known(lo, hi) < k:
                 self.add_complex(Rectangle(lo, hi, -self.h, self.h))
                 leafed = True
@@ -234,7 +310,7 @@ class _Segment:
         return True
 
 
-def certify_real_axis(phase: PhaseFunction, search: Callable[[float, float], np.ndarray],
+def certify_real_axis(phase: PhaseFunction, values: Callable[[np.ndarray], np.ndarray],
                       segments: Sequence[tuple[float, float]], roots: Sequence[float], *,
                       half_height: float = DEFAULT_HALF_HEIGHT, poles: Sequence[float] = (),
                       singular: Sequence[tuple[complex, float]] = (),
@@ -246,9 +322,9 @@ def certify_real_axis(phase: PhaseFunction, search: Callable[[float, float], np.
     phase : callable
         Phase of the count function (:func:`~hiirs.modal.certificate.scalar_phase`),
         analytic in every box except at ``poles``.
-    search : callable
-        ``search(lo, hi)`` returns the real roots found on ``[lo, hi]`` by a sign-change
-        scan (e.g. :func:`~hiirs.modal.realaxis.find_real_eigenvalues` there).
+    values : callable
+        ``values(x)``: the count function at real points as real numbers (its sign changes
+        are the real roots; :func:`scan_roots`), NaN where not finite.
     segments : sequence of (float, float)
         Where to count (:func:`real_segments`).
     roots : sequence of float
@@ -271,7 +347,7 @@ def certify_real_axis(phase: PhaseFunction, search: Callable[[float, float], np.
     h = float(half_height)
     if not (math.isfinite(h) and h > 0):
         raise ConfigError("half_height", half_height, "a finite number > 0")
-    state = _Segment(phase, search, leaf, h, singular, roots)
+    state = _Segment(phase, values, leaf, h, singular, roots)
     initial = list(state.roots)
     segs, notes = [], []
     for lo, hi in segments:

@@ -86,8 +86,6 @@ DEFAULT_REAL_GRID = 1000
 DEFAULT_HYDRAULIC_THRESHOLD = 1e-2
 #: Relative half-width of the excluded neighbourhood of each singular point.
 DEFAULT_EXCLUSION = 1e-3
-#: Uniform grid of the sign-change scan of each part the real-axis refinement looks at.
-REFINE_GRID = 400
 
 
 # --------------------------------------------------------------------------- driver
@@ -139,12 +137,11 @@ def _split_modes(system, ev: np.ndarray, mult: np.ndarray, vecs: np.ndarray, ful
 def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
     """Count the eigenvalues around each real segment and refine the real list to match."""
     net = mats.network is not None
-    matrix = mats.real_count_matrix if net else mats.mechanical
     segs = real_segments(interval, rr.excluded, zero_gap=ZERO_GAP if net else 0.0)
     singular = list(sing) + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
 
-    def search(lo: float, hi: float) -> np.ndarray:
-        return find_real_eigenvalues(matrix, (lo, hi), n_grid=REFINE_GRID).roots
+    def values(x: np.ndarray) -> np.ndarray:
+        return np.real(mats.count_function(np.asarray(x, dtype=float).astype(complex)))
 
     def leaf(box: Rectangle) -> np.ndarray:
         if net:
@@ -152,7 +149,7 @@ def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_heig
                              singular=sing).eigenvalues
         return solve_nep(mats.mechanical, box).eigenvalues
 
-    return certify_real_axis(scalar_phase(mats.count_function), search, segs, rr.roots,
+    return certify_real_axis(scalar_phase(mats.count_function), values, segs, rr.roots,
                              half_height=half_height, poles=poles, singular=singular, leaf=leaf)
 
 
