@@ -358,5 +358,6 @@ def rigorous_certificate(system, region: Rectangle, eigenvalues, real_eigenvalue
     n_real = sum(e.proven for e in real)
     if real:
         notes.append(f"real axis: {n_real} of {len(real)} eigenvalues enclosed (each disc proven to hold one; "
-                     "completeness on the interval not proven)")
+                     "completeness on the interval not proven; it is counted by the adaptive real-axis "
+                     "certificate)")
     return RigorousCertificate(count, encl, real, holds, "; ".join(notes), time.perf_counter() - t0)
