@@ -154,7 +154,7 @@ def test_a_mode_whose_participation_sits_in_the_circuit_is_hydraulic():
 
     roll = np.array([-0.1, 0.1, 0, 1])
     assert label_mode(roll, ROLES, 1, hydraulic_share=HYDRAULIC_SHARE) == "hydraulic roll"
-    assert label_mode(roll, ROLES, 1, hydraulic_share=0.59) == "roll"
+    assert label_mode(roll, ROLES, 1, hydraulic_share=0.66) == "roll"
     # a hydraulic roll beside the roll: neither is renamed because of the other
     assert assign_labels([roll, roll], ROLES, hydraulic_shares=[0.8, 0.1]) == ("hydraulic roll", "roll")
 

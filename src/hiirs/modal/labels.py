@@ -54,8 +54,10 @@ __all__ = ["component_roles", "component_positions", "label_mode", "assign_label
 
 #: Scores (relative to the largest of their kind) that differ by less are ties.
 SCORE_RESOLUTION = 1e-6
-#: Share of the circuit in a mode's participation from which the mode is hydraulic.
-HYDRAULIC_SHARE = 0.6
+#: Share of the circuit in a mode's participation from which the mode is hydraulic: twice
+#: the mechanics' (inertia and damping). Vehicle modes of the presets sit at 0.02-0.56; a
+#: wheel hop's share grows with the line length (fluid inertia), to 0.65 at 1.5 m lines.
+HYDRAULIC_SHARE = 2.0 / 3.0
 #: Share of the wheels' kinetic energy from which a four-wheel mode belongs to one axle.
 ONE_AXLE_SHARE = 0.8
 #: Label of each body role (the half car's bounce is ``"heave"`` on a body that pitches).
