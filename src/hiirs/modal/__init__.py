@@ -2,8 +2,10 @@
 
 ``solve_nep`` finds every eigenvalue of ``B(s) v = 0`` in a rectangle and checks
 the count against the argument principle; ``find_real_eigenvalues`` brackets
-real eigenvalues on an interval; ``modes_from_result`` turns eigenpairs into
-vibration modes (paper Eq. 40), labelled from the roles of the DOFs;
+real eigenvalues on an interval (counted on thin boxes, :mod:`hiirs.modal.realcert`);
+``modes_from_result`` turns eigenpairs into vibration modes (paper Eq. 40), labelled from
+the roles of the DOFs and where each mode's energy sits; ``match_modes`` pairs the modes of
+two analyses by shape;
 ``modal_analysis`` applies them to a coupled system (Tables 2-3) and
 ``plot_determinant_map`` draws Figure 6.
 """
@@ -14,9 +16,10 @@ import os
 
 from hiirs.modal.certificate import Certificate, WindingResult, winding_number
 from hiirs.modal.labels import assign_labels, component_roles, label_mode
-from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
+from hiirs.modal.modes import Mode, match_modes, modal_assurance, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.realaxis import RealResult, find_real_eigenvalues
+from hiirs.modal.realcert import RealCertificate
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
@@ -29,6 +32,7 @@ __all__ = [
     "ModalAnalysis",
     "Mode",
     "NEPResult",
+    "RealCertificate",
     "RealEigenvalue",
     "RealResult",
     "Rectangle",
@@ -39,7 +43,9 @@ __all__ = [
     "assign_labels",
     "component_roles",
     "label_mode",
+    "match_modes",
     "modal_analysis",
+    "modal_assurance",
     "modal_quantities",
     "modes_from_result",
     "normalise_shape",
