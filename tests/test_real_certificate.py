@@ -92,6 +92,19 @@ def test_segments_and_options():
         certify_real_axis(det_phase(planted), values_of(planted), [(-1.0, 0.0)], [], half_height=0.0)
 
 
+def test_modal_analysis_half_height_option():
+    from hiirs.config import build_traditional, load_config
+    from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
+    from hiirs.modal.region import Rectangle
+
+    system = build_traditional(load_config())
+    with pytest.raises(ConfigError, match="real_half_height"):
+        modal_analysis(system, real_half_height=-1.0)
+    assert modal_analysis(system, real_half_height=0.2).real_certificate.half_height == 0.2
+    low = Rectangle(DEFAULT_MODAL_REGION.re_min, 0.0, 1e-3, 10.0)
+    assert modal_analysis(system, low).real_certificate.half_height == 0.1
+
+
 # ------------------------------------------------------------------ coupled systems
 PRESETS = ("paper", "full_car_hiirs", "full_car_shared_motor", "physical_hiirs", "pitch_plane_his",
            "roll_plane_his")

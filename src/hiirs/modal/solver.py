@@ -28,7 +28,9 @@ repeated on the scaled augmented matrix, which finds every zero of ``det A``.
 
 Real (overdamped) eigenvalues are bracketed on ``real_interval`` by sign changes of the
 same scaled determinant (:func:`hiirs.modal.find_real_eigenvalues`), with the
-neighbourhoods of every singular point excluded and listed.
+neighbourhoods of every singular point excluded and listed; the list is then counted on a
+thin box around each segment between them and refined until it matches
+(:mod:`hiirs.modal.realcert`, ``result.real_certificate``).
 
 The scaled augmented matrix ``diag(I, rho) A(s) diag(I, sigma)`` (pressures in units of
 ``sigma`` Pa per m of displacement, volume-flow rows multiplied by ``rho``) has the same
@@ -134,6 +136,15 @@ def _split_modes(system, ev: np.ndarray, mult: np.ndarray, vecs: np.ndarray, ful
     return tuple(modes), hyd, idx_v, idx_h
 
 
+def _half_height(value: float | None, region: Rectangle) -> float:
+    """``h`` of the real-axis boxes: given, or the region's ``im_min`` within [0.1, 1]."""
+    if value is None:
+        return min(max(region.im_min, 0.1), 1.0) if region.im_min > 0 else DEFAULT_HALF_HEIGHT
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError("real_half_height", value, "a finite number > 0 (1/s)")
+    return float(value)
+
+
 def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
     """Count the eigenvalues around each real segment and refine the real list to match."""
     net = mats.network is not None
@@ -233,9 +244,9 @@ def modal_analysis(
         ``rigorous`` extra); the proof is ``result.rigorous``. Default False.
     real_half_height : float, optional
         Half-height ``h`` of the boxes ``[lo, hi] x [-h, h]`` on which the real list is
-        counted (:mod:`hiirs.modal.realcert`); default ``min(region.im_min, 1)``, so that
-        the boxes reach the region (0.5 for the default region), or 0.5 if the region
-        starts at or below the real axis.
+        counted (:mod:`hiirs.modal.realcert`); default the region's ``im_min`` clipped to
+        [0.1, 1], so that the boxes reach the region (0.5 for the default region), or 0.5
+        if the region starts at or below the real axis.
 
     Returns
     -------
@@ -301,8 +312,7 @@ def modal_analysis(
     real: list[RealEigenvalue] = []
     poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
-        h = real_half_height if real_half_height is not None else (
-            min(region.im_min, 1.0) if region.im_min > 0 else DEFAULT_HALF_HEIGHT)
+        h = _half_height(real_half_height, region)
         sp, real, poles, excl, real_cert, real_notes = _real_axis(
             system, mats, interval, real_grid=real_grid, exclusion=exclusion,
             hydraulic_threshold=hydraulic_threshold, half_height=h)
