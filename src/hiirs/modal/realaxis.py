@@ -10,7 +10,9 @@ grid are bracketed, shrunk by vectorised bisection and finished with
 :func:`scipy.optimize.brentq`. A sign change at which ``log|det B|`` rises instead
 of falling (a pole) is reported separately. Neighbourhoods of accumulation points
 (``singular_points``), where infinitely many roots cluster, are excluded and
-listed. Roots of even multiplicity (no sign change) are not found.
+listed. Roots of even multiplicity (no sign change) and two roots closer than the grid
+spacing are not found here; :mod:`hiirs.modal.realcert` counts the roots of each segment
+and finds those.
 """
 
 from __future__ import annotations
