@@ -28,7 +28,9 @@ repeated on the scaled augmented matrix, which finds every zero of ``det A``.
 
 Real (overdamped) eigenvalues are bracketed on ``real_interval`` by sign changes of the
 same scaled determinant (:func:`hiirs.modal.find_real_eigenvalues`), with the
-neighbourhoods of every singular point excluded and listed.
+neighbourhoods of every singular point excluded and listed; the list is then counted on a
+thin box around each segment between them and refined until it matches
+(:mod:`hiirs.modal.realcert`, ``result.real_certificate``).
 
 The scaled augmented matrix ``diag(I, rho) A(s) diag(I, sigma)`` (pressures in units of
 ``sigma`` Pa per m of displacement, volume-flow rows multiplied by ``rho``) has the same
@@ -53,10 +55,12 @@ import numpy as np
 from hiirs.errors import ConfigError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import component_positions, component_roles
+from hiirs.modal.labels import component_positions, component_roles, label_inputs
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import solve_nep
+from hiirs.modal.certificate import scalar_phase
 from hiirs.modal.realaxis import find_real_eigenvalues
+from hiirs.modal.realcert import DEFAULT_HALF_HEIGHT, ZERO_GAP, RealCertificate, certify_real_axis, real_segments
 from hiirs.modal.refine import matrix_and_derivative, residuals
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
@@ -106,6 +110,94 @@ def _mode_residuals(matrix, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return residuals(b, db, s)
 
 
+def _split_modes(system, ev: np.ndarray, mult: np.ndarray, vecs: np.ndarray, full, veh: np.ndarray, names):
+    """Vehicle modes (labelled, by frequency) and purely hydraulic modes, with their indices."""
+    mech = system.mechanics
+    n = mech.n_dof
+    order = np.argsort([abs(z) for z in ev[veh]], kind="stable")
+    idx_v = np.flatnonzero(veh)[order]
+
+    class _R:  # minimal eigen-solution for modes_from_result
+        def __init__(self, e, v, m):
+            self.eigenvalues, self.eigenvectors, self.multiplicities = e, v, m
+
+    shapes_v = vecs[idx_v].reshape(idx_v.size, n)
+    mass, shares = label_inputs(system, ev[idx_v], shapes_v)
+    modes = modes_from_result(_R(ev[idx_v], shapes_v, mult[idx_v]), range(n), names, component_roles(mech),
+                              component_positions(mech), mass=mass, hydraulic_shares=shares) \
+        if idx_v.size else ()
+    idx_h = np.flatnonzero(~veh)
+    hyd: list[Mode] = []
+    for k in idx_h:
+        f, z = modal_quantities(ev[k])
+        hyd.append(Mode(eigenvalue=complex(ev[k]), frequency_hz=f, damping_ratio=z,
+                        shape=frozen(normalise_shape(full[k, n:]), complex), label="hydraulic",
+                        dof_names=tuple(system.network.all_nodes), multiplicity=int(mult[k])))
+    return tuple(modes), hyd, idx_v, idx_h
+
+
+def _half_height(value: float | None, region: Rectangle) -> float:
+    """``h`` of the real-axis boxes: given, or the region's ``im_min`` within [0.1, 1]."""
+    if value is None:
+        return min(max(region.im_min, 0.1), 1.0) if region.im_min > 0 else DEFAULT_HALF_HEIGHT
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise ConfigError("real_half_height", value, "a finite number > 0 (1/s)")
+    return float(value)
+
+
+def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
+    """Count the eigenvalues around each real segment and refine the real list to match."""
+    net = mats.network is not None
+    segs = real_segments(interval, rr.excluded, zero_gap=ZERO_GAP if net else 0.0)
+    singular = list(sing) + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
+
+    def values(x: np.ndarray) -> np.ndarray:
+        return np.real(mats.count_function(np.asarray(x, dtype=float).astype(complex)))
+
+    def leaf(box: Rectangle) -> np.ndarray:
+        if net:
+            return solve_nep(mats.augmented_matrix, box, count_function=mats.count_function,
+                             singular=sing).eigenvalues
+        return solve_nep(mats.mechanical, box).eigenvalues
+
+    return certify_real_axis(scalar_phase(mats.count_function), values, segs, rr.roots,
+                             half_height=half_height, poles=poles, singular=singular, leaf=leaf)
+
+
+def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float,
+               hydraulic_threshold: float, half_height: float):
+    """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes."""
+    sp = singular_points(system, interval[0])
+    pts = [p.s for p in sp if interval[0] <= p.s <= interval[1]]
+    notes: list[str] = []
+    net = system.network is not None
+    rr = find_real_eigenvalues(mats.real_count_matrix if net else mats.mechanical, interval,
+                               singular_points=pts, n_grid=real_grid, exclusion=exclusion)
+    poles = np.asarray(rr.poles)
+    if interval[1] == 0.0 and net:
+        at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
+        if at0.any():
+            poles = poles[~at0]
+            notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
+                         "circuit without static compliance); not a vibration mode, left out")
+    sing = tuple((complex(p.s), float(len(p.source.split(", ")))) for p in sp)
+    cert = _real_certificate(mats, interval, rr, poles, sing, half_height)
+    if not cert.certified:
+        notes.append(f"REAL EIGENVALUES NOT CERTIFIED: {cert.note}")
+    real: list[RealEigenvalue] = []
+    roots = np.asarray(cert.roots, dtype=complex)
+    if not net:
+        res, _ = _mode_residuals(mats.mechanical, roots)
+        real = [RealEigenvalue(float(x.real), float(r), 1.0, "vehicle") for x, r in zip(roots, res)]
+    elif roots.size:
+        res, vec = _mode_residuals(mats.augmented_matrix, roots)
+        frac = np.linalg.norm(vec[:, :mats.n], axis=1)
+        real = [RealEigenvalue(float(x.real), float(r), float(f),
+                               "vehicle" if f >= hydraulic_threshold else "hydraulic")
+                for x, r, f in zip(roots, res, frac)]
+    return sp, real, poles, np.asarray(rr.excluded), cert, notes
+
+
 def modal_analysis(
     system,
     region: Rectangle = DEFAULT_MODAL_REGION,
@@ -118,6 +210,7 @@ def modal_analysis(
     hydraulic_threshold: float = DEFAULT_HYDRAULIC_THRESHOLD,
     dof_names: Sequence[str] | None = None,
     rigorous: bool = False,
+    real_half_height: float | None = None,
 ) -> ModalAnalysis:
     """Certified modes of a coupled system in a region of the ``s`` plane.
 
@@ -149,13 +242,19 @@ def modal_analysis(
         Also prove the count and enclose every eigenvalue in ball arithmetic
         (:func:`hiirs.modal.rigorous.rigorous_certificate`, needs python-flint, the
         ``rigorous`` extra); the proof is ``result.rigorous``. Default False.
+    real_half_height : float, optional
+        Half-height ``h`` of the boxes ``[lo, hi] x [-h, h]`` on which the real list is
+        counted (:mod:`hiirs.modal.realcert`); default the region's ``im_min`` clipped to
+        [0.1, 1], so that the boxes reach the region (0.5 for the default region), or 0.5
+        if the region starts at or below the real axis.
 
     Returns
     -------
     ModalAnalysis
         ``result.certificate.holds`` tells whether every eigenvalue in the contour was
         found; when it does not hold the result still lists what was found and the
-        note says why.
+        note says why. ``result.real_certificate.certified`` tells the same of the real
+        eigenvalues on ``real_interval``.
 
     Raises
     ------
@@ -204,56 +303,20 @@ def modal_analysis(
         fr = np.linalg.norm(full[:, :n], axis=1) / np.maximum(np.linalg.norm(full, axis=1), 1e-300)
 
     ev = np.asarray(res.eigenvalues)
-    mult = np.asarray(res.multiplicities)
-    veh = fr >= hydraulic_threshold
-    order = np.argsort([abs(z) for z in ev[veh]], kind="stable")
-    idx_v = np.flatnonzero(veh)[order]
-
-    class _R:  # minimal eigen-solution for modes_from_result
-        def __init__(self, e, v, m):
-            self.eigenvalues, self.eigenvectors, self.multiplicities = e, v, m
-
-    modes = modes_from_result(_R(ev[idx_v], vecs[idx_v].reshape(idx_v.size, n), mult[idx_v]),
-                              range(n), names, component_roles(mech), component_positions(mech)) \
-        if idx_v.size else ()
-    idx_h = np.flatnonzero(~veh)
-    hyd: list[Mode] = []
-    for k in idx_h:
-        f, z = modal_quantities(ev[k])
-        p = full[k, n:]
-        hyd.append(Mode(eigenvalue=complex(ev[k]), frequency_hz=f, damping_ratio=z,
-                        shape=frozen(normalise_shape(p), complex), label="hydraulic",
-                        dof_names=tuple(system.network.all_nodes), multiplicity=int(mult[k])))
+    modes, hyd, idx_v, idx_h = _split_modes(system, ev, np.asarray(res.multiplicities), vecs,
+                                            full if system.network is not None else None,
+                                            fr >= hydraulic_threshold, names)
 
     # real axis
-    sp = singular_points(system, interval[0]) if interval is not None else ()
+    sp: tuple[SingularPoint, ...] = ()
     real: list[RealEigenvalue] = []
-    poles = np.zeros(0)
-    excl = np.zeros((0, 2))
+    poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
-        pts = [p.s for p in sp if interval[0] <= p.s <= interval[1]]
-        if system.network is None:
-            rr = find_real_eigenvalues(mats.mechanical, interval, n_grid=real_grid, exclusion=exclusion)
-            for x, r in zip(rr.roots, rr.residuals):
-                real.append(RealEigenvalue(float(x), float(r), 1.0, "vehicle"))
-        else:
-            rr = find_real_eigenvalues(mats.real_count_matrix, interval, singular_points=pts,
-                                       n_grid=real_grid, exclusion=exclusion)
-            roots = np.asarray(rr.roots, dtype=complex)
-            if roots.size:
-                r_res, r_vec = _mode_residuals(mats.augmented_matrix, roots)
-                r_fr = np.linalg.norm(r_vec[:, :n], axis=1)
-                for x, r, f in zip(rr.roots, r_res, r_fr):
-                    real.append(RealEigenvalue(float(x), float(r), float(f),
-                                               "vehicle" if f >= hydraulic_threshold else "hydraulic"))
-        poles = np.asarray(rr.poles)
-        excl = np.asarray(rr.excluded)
-        if interval[1] == 0.0 and system.network is not None:
-            at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
-            if at0.any():
-                poles = poles[~at0]
-                notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
-                             "circuit without static compliance); not a vibration mode, left out")
+        h = _half_height(real_half_height, region)
+        sp, real, poles, excl, real_cert, real_notes = _real_axis(
+            system, mats, interval, real_grid=real_grid, exclusion=exclusion,
+            hydraulic_threshold=hydraulic_threshold, half_height=h)
+        notes += real_notes
 
     if not res.certificate.holds:
         notes.append("CERTIFICATE DOES NOT HOLD: eigenvalues may be missing or spurious")
@@ -279,4 +342,5 @@ def modal_analysis(
         real_interval=interval if interval is not None else (math.nan, math.nan),
         notes=tuple(notes),
         rigorous=proof,
+        real_certificate=real_cert,
     )
