@@ -44,6 +44,27 @@ RENAMED = {
     "power_c108_w": "harvested_power",
     "max_power_c108_w": "max_harvested_power",
 }
+#: Real eigenvalues that the real axis's completeness count found since 0.1, where the
+#: 0.1 grid saw none (a close pair, 6.3e-5 1/s apart): taken out of the new list before
+#: comparing, so that every stored root is still compared in order, and each must be found
+#: exactly once (tests/data/README.md).
+ADDED_REAL_ROOTS = {("modes", "numbers", "hiirs", "real_eigenvalues"): (-63.74902516277542, -63.7489625422155)}
+
+
+def _without_added_roots(sections):
+    """The new results with the roots of :data:`ADDED_REAL_ROOTS` taken out of their lists."""
+    out = json.loads(json.dumps(sections))
+    for path, roots in ADDED_REAL_ROOTS.items():
+        parent = out
+        for key in path[:-1]:
+            parent = parent[key]
+        kept = list(parent[path[-1]])
+        for root in roots:
+            hits = [r for r in kept if _same(("s",), root, r["s"])]
+            assert len(hits) == 1, f"{'/'.join(path)}: the added root {root!r} found {len(hits)} times"
+            kept.remove(hits[0])
+        parent[path[-1]] = kept
+    return out
 
 
 def _renamed(obj):
@@ -92,7 +113,7 @@ def results(tmp_path_factory):
 
 def test_every_stored_number_unchanged(results):
     old = dict(_leaves(_renamed(json.loads(STORED.read_text("utf-8"))["sections"])))
-    new = dict(_leaves(results["sections"]))
+    new = dict(_leaves(_without_added_roots(results["sections"])))
     missing = sorted("/".join(p) for p in old if p not in new)
     assert not missing, f"{len(missing)} stored values no longer produced, e.g. {missing[:5]}"
     changed = ["/".join(p) + f": {old[p]!r} -> {new[p]!r}" for p in old if not _same(p, old[p], new[p])]
@@ -106,6 +127,16 @@ def test_renaming_is_explicit():
                                 "rows": [{"quantity": "heave_acc_rms", "note": "bounce_rms here"}]}
     with pytest.raises(AssertionError):  # two keys of one mapping may not become one
         _renamed({"bounce_rms": 1.0, "heave_acc_rms": 2.0})
+
+
+def test_added_roots_are_taken_out_once():
+    key = next(iter(ADDED_REAL_ROOTS))
+    roots = ADDED_REAL_ROOTS[key]
+    sections = {key[0]: {key[1]: {key[2]: {key[3]: [{"s": -1.0}, {"s": roots[0]}, {"s": roots[1]}]}}}}
+    assert _without_added_roots(sections)[key[0]][key[1]][key[2]][key[3]] == [{"s": -1.0}]
+    sections[key[0]][key[1]][key[2]][key[3]].pop()
+    with pytest.raises(AssertionError, match="found 0 times"):
+        _without_added_roots(sections)
 
 
 def test_comparison_is_strict():

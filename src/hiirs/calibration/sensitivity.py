@@ -19,6 +19,7 @@ import numpy as np
 from hiirs import defaults, paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
+from hiirs.modal.labels import base_label
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.plotting import figure_png, subplots
 from hiirs.road.speed import kmh_to_ms
@@ -69,9 +70,10 @@ def headline_metrics(cfg: Config, *, n_freq: int | None = None, traditional_rms=
     system = build_system(cfg)
     out: dict[str, float | None] = {k: None for k in METRICS}
     for m in modal_analysis(system, real_interval=None).modes:
-        if m.label in ("bounce", "roll") and out[f"{m.label}_frequency_hz"] is None:
-            out[f"{m.label}_frequency_hz"] = float(m.frequency_hz)
-            out[f"{m.label}_damping_ratio"] = float(m.damping_ratio)
+        label = base_label(m.label)      # a repeated label: its lowest-frequency mode
+        if label in ("bounce", "roll") and out[f"{label}_frequency_hz"] is None:
+            out[f"{label}_frequency_hz"] = float(m.frequency_hz)
+            out[f"{label}_damping_ratio"] = float(m.damping_ratio)
     band = cfg.analysis.band
     f = FrequencyGrid.from_band(band, defaults.get("calibration.metric_points") if n_freq is None else n_freq)
     coh = coherence_model(cfg.road)

@@ -42,6 +42,8 @@ that a label does not follow the last bits of a shape.
 """
 from __future__ import annotations
 
+import re
+
 from typing import Sequence
 
 import numpy as np
@@ -49,7 +51,7 @@ import numpy as np
 from hiirs.errors import ModelError
 from hiirs.mechanics.model import DOF_ROLES
 
-__all__ = ["component_roles", "component_positions", "label_mode", "assign_labels", "hydraulic_shares",
+__all__ = ["base_label", "component_roles", "component_positions", "label_mode", "assign_labels", "hydraulic_shares",
            "label_inputs", "HYDRAULIC_SHARE", "ONE_AXLE_SHARE"]
 
 #: Scores (relative to the largest of their kind) that differ by less are ties.
@@ -221,6 +223,26 @@ def label_mode(shape: np.ndarray, roles: Sequence[str | None], index: int,
     else:
         base = _wheel_label(v, wheels, _axles(wheels, None if positions is None else tuple(positions)), w)
     return f"hydraulic {base}" if hydraulic_share >= HYDRAULIC_SHARE else base
+
+
+_REPEAT = re.compile(r" \((\d+)\)$")
+
+
+def base_label(label: str) -> str:
+    """A label without the number of its repeat: ``"roll (2)"`` -> ``"roll"``.
+
+    A metric or target that names a mode by its base label (``bounce_frequency_hz``) takes
+    the lowest-frequency mode of that base label, ``"bounce (1)"``, where the label repeats.
+
+    Parameters
+    ----------
+    label : str
+
+    Returns
+    -------
+    str
+    """
+    return _REPEAT.sub("", label)
 
 
 def assign_labels(shapes: Sequence[np.ndarray], roles: Sequence[str | None],

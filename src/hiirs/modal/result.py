@@ -10,6 +10,7 @@ import numpy as np
 from hiirs.errors import ModelError
 from hiirs.modal._arrays import complex_to_dict
 from hiirs.modal.certificate import Certificate
+from hiirs.modal.labels import base_label
 from hiirs.modal.modes import Mode
 from hiirs.modal.region import Rectangle
 from hiirs.modal.singular import SingularPoint
@@ -121,12 +122,13 @@ class ModalAnalysis:
         return np.array([m.eigenvalue for m in self.modes], dtype=complex)
 
     def mode(self, label: str) -> Mode:
-        """The (first) vehicle mode with a given label.
+        """The vehicle mode with a given label, or of that base label the lowest in frequency.
 
         Parameters
         ----------
         label : str
-            :attr:`Mode.label` (``"bounce"``, ``"roll"``, …).
+            :attr:`Mode.label` (``"bounce"``, ``"roll"``, …); a base label (``"roll"``)
+            names ``"roll (1)"`` where the label repeats (:func:`~hiirs.modal.labels.base_label`).
 
         Returns
         -------
@@ -140,6 +142,9 @@ class ModalAnalysis:
         for m in self.modes:
             if m.label == label:
                 return m
+        repeats = sorted((m for m in self.modes if base_label(m.label) == label), key=lambda m: m.frequency_hz)
+        if repeats:
+            return repeats[0]
         raise ModelError(f"no mode labelled {label!r}; found {[m.label for m in self.modes]}")
 
     def to_dataframe(self):

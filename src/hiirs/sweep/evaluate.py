@@ -18,6 +18,7 @@ import numpy as np
 from hiirs.config import Config
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.config.vehicle import vehicle_mechanics
+from hiirs.modal.labels import base_label
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
@@ -110,8 +111,9 @@ def modal_metrics_loop(config: Config, keys, values, metrics) -> Mapping[str, np
     for d, row in enumerate(values):
         res = modal_analysis(design_system(config, keys, row), real_interval=None)
         by_label = {}
-        for mode in res.modes:
+        for mode in sorted(res.modes, key=lambda m: m.frequency_hz):
             by_label.setdefault(mode.label, mode)
+            by_label.setdefault(base_label(mode.label), mode)     # a repeated label: its lowest mode
         for m in metrics:
             label, _, what = m.partition("_")
             mode = by_label.get(label)

@@ -39,7 +39,7 @@ import numpy as np
 from hiirs.errors import ConfigError
 from hiirs.modal.certificate import wrap_phase
 from hiirs.modal.evaluator import SystemMatrices
-from hiirs.modal.labels import component_positions, component_roles, label_inputs
+from hiirs.modal.labels import base_label, component_positions, component_roles, label_inputs
 from hiirs.modal.modes import modes_from_result
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.solver import DEFAULT_HYDRAULIC_THRESHOLD, modal_analysis
@@ -102,18 +102,23 @@ class ModalSweep:
         Returns
         -------
         numpy.ndarray of float, shape (n_design,)
-            The first mode with that label; NaN for a design without one.
+            The first mode with that label, or of that base label (``"bounce (1)"``,
+            :func:`~hiirs.modal.labels.base_label`); NaN for a design without one.
         """
         label, _, what = name.partition("_")
         if what not in ("frequency_hz", "damping_ratio"):
             raise ConfigError("metric", name, "<label>_frequency_hz or <label>_damping_ratio")
-        hit = self.labels == label
+        hit = (self.labels == label) | (_base_labels(self.labels) == label)   # "bounce (1)" answers "bounce"
         first = np.argmax(hit, axis=1)
         has = hit.any(axis=1)
         lam = self.eigenvalues[np.arange(first.size), first]
         with np.errstate(all="ignore"):
             val = rad_to_hz(np.abs(lam)) if what == "frequency_hz" else -lam.real / np.abs(lam)
         return np.where(has, val, np.nan)
+
+
+#: the base label of every entry of a label array
+_base_labels = np.frompyfunc(base_label, 1, 1)
 
 
 def _probe_weights(values, centre: int, mats, build_values, z) -> np.ndarray:
