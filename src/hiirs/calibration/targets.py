@@ -265,6 +265,9 @@ def target_from_json(path: str | Path) -> Target:
     ConfigError
         If the file cannot be read or parsed, or its content has another layout.
     """
+    from hiirs.output.files import check_input_path
+
+    check_input_path(path, "--target")  # a FIFO or a device would block or never end
     try:
         data = json.loads(Path(path).read_text("utf-8"))
     except (OSError, json.JSONDecodeError) as exc:

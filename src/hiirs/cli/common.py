@@ -11,17 +11,19 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.output import atomic_open, check_output_path, column, current, from_config, json_default, set_current
+from hiirs.config.tree import PRESETS
+from hiirs.output import atomic_open, check_input_path, check_output_path, column, current, from_config, json_default, set_current
 from hiirs.output.guards import check_memory, set_memory_limit
 from hiirs.output.provenance import SCHEMA_VERSION
 
-__all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options", "check_outputs",
+__all__ = ["config_parent", "load_from_args", "frequency_grid", "add_grid_options", "check_inputs", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
            "road_class", "region"]
 
@@ -120,6 +122,50 @@ def load_from_args(args: argparse.Namespace) -> Config:
     cfg = load_config(args.config, args.overrides)
     set_current(from_config(cfg, args.overrides, config_file=args.config))
     return cfg
+
+
+#: the built-in calibration targets, accepted by --target instead of a file (comma-separated)
+BUILTIN_TARGETS = ("table3", "table7")
+#: every option of any command that names an input file -> what it accepts instead of a file
+INPUT_OPTIONS = {
+    "config": ("a preset", lambda v: v in PRESETS, PRESETS),
+    "spec": (None, lambda v: False, ()),
+    "csv": (None, lambda v: False, ()),
+    "target": ("a built-in target", lambda v: all(t.strip() in BUILTIN_TARGETS for t in v.split(",")),
+               BUILTIN_TARGETS),
+}
+
+
+def check_inputs(args: argparse.Namespace) -> None:
+    """Check every input file named on the command line before anything opens it.
+
+    Called by :func:`hiirs.cli.main.main` for every command. Each option of
+    :data:`INPUT_OPTIONS` that is set must name a regular, readable file (a FIFO would
+    block the command forever, a device could be endless) or, for ``--config`` and
+    ``--target``, a built-in name; an unknown name is answered with the list of names.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of any command.
+
+    Raises
+    ------
+    ConfigError
+        Naming the option, the path and what it is.
+    """
+    for name, (what, builtin, names) in INPUT_OPTIONS.items():
+        value = getattr(args, name, None)
+        if not isinstance(value, str):
+            continue
+        key = "--" + name
+        if not os.path.lexists(value):
+            if builtin(value):
+                continue
+            if what is not None:
+                raise ConfigError(key, value, f"a file or {what}, one of {list(names)} (no file of that name "
+                                              "exists)")
+        check_input_path(value, key)
 
 
 def check_outputs(args: argparse.Namespace, *names: str, stdout: tuple[str, ...] = ()) -> None:

@@ -9,7 +9,7 @@ import shlex
 import sys
 
 from hiirs import __version__
-from hiirs.cli.common import config_parent
+from hiirs.cli.common import check_inputs, config_parent
 from hiirs.errors import HiirsError
 from hiirs.output.provenance import set_command, set_current
 from hiirs.output.signals import exit_code, handle_termination
@@ -83,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     set_current(None)
     try:
         with handle_termination():
+            check_inputs(args)
             return int(args._runners[args.command](args) or 0)
     except HiirsError as exc:
         sys.stderr.write(f"hiirs {args.command}: error: {_one_line(exc)}\n")

@@ -82,6 +82,9 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
         source = f"preset {name}"
         inherited = tree.get("assumptions")
     else:
+        if not Path(path).exists() and not Path(path).is_symlink():
+            raise ConfigError("--config", str(path), f"a TOML file or a preset, one of {list(PRESETS)} "
+                                                     "(no file of that name exists)")
         tree = read_toml(path, "--config")
         source = str(path)
     overrides = tuple(overrides)

@@ -128,7 +128,8 @@ def subtable(tree: Mapping, prefix: str, name: str) -> Mapping:
     """
     key = f"{prefix}.{name}" if prefix else name
     if name not in tree:
-        raise ConfigError(key, None, "a table")
+        raise ConfigError(key, None, f"a table (missing: add [{key}], or start the file with base = \"paper\" "
+                                     "to take every table you do not write from the preset)")
     v = tree[name]
     if not isinstance(v, Mapping):
         raise ConfigError(key, v, "a table")

@@ -61,6 +61,9 @@ def read_toml(path: str | Path, key: str) -> dict:
     dict
         The parsed tree.
     """
+    from hiirs.output.files import check_input_path
+
+    check_input_path(path, key)  # a FIFO or a device would block or never end
     try:
         data = Path(path).read_bytes()
     except OSError as exc:

@@ -27,7 +27,7 @@ from typing import IO
 
 from hiirs.errors import ConfigError
 
-__all__ = ["STDOUT", "OutputPathError", "check_output_path", "atomic_open", "atomic_write_bytes",
+__all__ = ["STDOUT", "OutputPathError", "check_input_path", "check_output_path", "atomic_open", "atomic_write_bytes",
            "atomic_write_text", "json_default", "new_file_mode"]
 
 #: the path that means standard output
@@ -57,6 +57,45 @@ def _kind(mode: int) -> str:
         if test(mode):
             return name
     return "not a regular file"
+
+
+def check_input_path(path: str | os.PathLike, key: str, *, allow_stdin: bool = False) -> Path | None:
+    """Check that ``path`` is a regular file that can be read, before it is opened.
+
+    Opening a FIFO blocks until a writer appears and a device can be endless, so only a
+    regular file (or a symbolic link to one) is read.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The input file.
+    key : str
+        The option that named it (for the message).
+    allow_stdin : bool
+        Accept ``-`` (standard input); returns ``None`` for it.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file, or ``None`` for standard input.
+
+    Raises
+    ------
+    ConfigError
+        For a missing path, a FIFO, device, socket or folder, or an unreadable file.
+    """
+    text = os.fspath(path)
+    if text == STDOUT and allow_stdin:
+        return None
+    try:
+        st = os.stat(text)
+    except OSError as exc:
+        raise ConfigError(key, text, f"a readable file ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ConfigError(key, text, f"a regular file (it is {_kind(st.st_mode)}; hiirs reads only regular files)")
+    if not os.access(text, os.R_OK):
+        raise ConfigError(key, text, "a readable file (permission denied)")
+    return Path(text)
 
 
 def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdout: bool = False,

@@ -113,6 +113,9 @@ def read_wheel_csv(path: str | os.PathLike, wheel_names: Sequence[str], key: str
         For a missing column, a row of the wrong length, a value that is not a number,
         non-finite values or times that do not increase (naming the column and row).
     """
+    from hiirs.output.files import check_input_path
+
+    check_input_path(path, key)  # a FIFO or a device would block or never end
     try:
         with open(path, encoding="utf-8") as f:
             lines = [(k, ln) for k, ln in enumerate(f.read().splitlines(), start=1)
