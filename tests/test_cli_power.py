@@ -26,7 +26,7 @@ def test_json_matches_the_api(capsys):
 def test_bad_speed_and_class(capsys):
     assert main(["power", "--road-class", "C", "--speed", "36,-5"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err == ["hiirs power: error: --speed: got -5.0, expected positive speeds in km/h"]
+    assert err == ["hiirs power: error: --speed: got -5.0, expected a vehicle speed with 0 < value <= 300 km/h"]
     assert main(["power", "--road-class", "Q", "--speed", "36"]) == 2
     assert "road.class: got 'Q'" in capsys.readouterr().err
     assert main(["power", "--road-class", "C", "--speed", "fast"]) == 2

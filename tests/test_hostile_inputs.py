@@ -72,3 +72,81 @@ def test_a_file_without_base_gets_the_base_hint(tmp_path, capsys):
     cfg = tmp_path / "partial.toml"
     cfg.write_text('[vehicle]\nsprung_mass = "1500 kg"\n', "utf-8")
     _one_line_error(capsys, ["config", "show", "--config", str(cfg)], 'base = "paper"')
+
+
+# ----------------------------------------------------------------------------- item 5: sizes first
+
+
+@pytest.mark.parametrize("argv, key", [
+    (["locus", "--param", "components.ha.mean_pressure", "--range", "1 MPa", "2 MPa", "--points", "1e9",
+      "--out", "{tmp}/l.png"], "--points"),
+    (["simulate", "--road-class", "C", "--linear", "--duration", "5000", "--max-output", "1000",
+      "--out", "{tmp}/s"], "--duration"),
+    (["simulate", "--road-class", "C", "--linear", "--dt", "1e-12", "--out", "{tmp}/s"], "--dt"),
+    (["simulate", "--sine", "1", "0.01", "--linear", "--duration", "1e9", "--out", "{tmp}/s"], "--duration"),
+    (["validate-linear", "--duration", "1e9"], "--duration"),
+    (["validate-linear", "--warmup", "1e9"], "--warmup"),
+    (["calibrate", "--global", "--popsize", "1e9"], "--popsize"),
+])
+def test_sizes_are_checked_before_anything_is_allocated(tmp_path, capsys, argv, key):
+    import resource
+
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    argv = [a.format(tmp=tmp_path) for a in argv]
+    if argv[0] == "calibrate":
+        argv[argv.index("1e9")] = "1000000000"
+    err = _one_line_error(capsys, argv, key)
+    assert "MemoryError" not in err and "out of memory" not in err
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 500_000   # kB: nothing large was allocated
+    assert not any(tmp_path.iterdir())
+
+
+# ----------------------------------------------------------------------------- item 7: validate-linear grid
+
+
+@pytest.mark.parametrize("duration, warmup", [(0.5, 0.2), (0.7, 0.2), (0.6, 0.1)])
+def test_validate_linear_grid_ends_inside_the_span(duration, warmup, capsys):
+    assert main(["validate-linear", "--road-class", "B", "--speed", "36", "--duration", str(duration),
+                 "--warmup", str(warmup), "--rtol", "1e-3", "--quiet"]) == 0
+    assert "harvested_power" in capsys.readouterr().out
+
+
+# ----------------------------------------------------------------------------- item 8: bounds
+
+
+@pytest.mark.parametrize("argv, key, words", [
+    (["road", "--road-class", "B", "--speed", "1e9"], "--speed", "300 km/h"),
+    (["power", "--road-class", "B", "--speed", "1e12"], "--speed", "300 km/h"),
+    (["report", "--out", "{tmp}/r", "--speed", "36,1000"], "--speed", "300 km/h"),
+    (["validate-linear", "--speed", "400"], "--speed", "300 km/h"),
+    (["simulate", "--sine", "1", "0.01", "--linear", "--speed", "500", "--out", "{tmp}/s"], "--speed", "300 km/h"),
+    (["simulate", "--sine", "1e6", "0.01", "--linear", "--out", "{tmp}/s"], "--sine", "Hz"),
+    (["simulate", "--sine", "1", "5 m", "--linear", "--out", "{tmp}/s"], "--sine", "1 m"),
+    (["simulate", "--road-class", "C", "--charge-pressure", "1e12 Pa", "--out", "{tmp}/s"], "--charge-pressure",
+     "Pa"),
+    (["validate-linear", "--charge-pressure", "1e12 Pa"], "--charge-pressure", "Pa"),
+    (["frf", "--f-max", "1e9", "--out", "{tmp}/f.csv"], "--f-max", "Hz"),
+    (["road-profile", "--road-class", "B", "--dx", "1e6", "--out", "{tmp}/p.csv"], "--dx", "m"),
+])
+def test_physical_values_on_the_command_line_have_bounds(tmp_path, capsys, argv, key, words):
+    _one_line_error(capsys, [a.format(tmp=tmp_path) for a in argv], key, words)
+    assert not any(tmp_path.iterdir())
+
+
+def test_n_max_above_nyquist_is_an_error_naming_the_limit(tmp_path, capsys):
+    _one_line_error(capsys, ["road-profile", "--road-class", "B", "--dx", "0.05", "--n-max", "30",
+                             "--out", str(tmp_path / "p.csv")], "--n-max", "Nyquist", "10 cycles/m")
+    assert main(["road-profile", "--road-class", "B", "--length", "20", "--n-max", "10",
+                 "--out", str(tmp_path / "p.csv")]) == 0
+
+
+# ----------------------------------------------------------------------------- item 12: one spelling
+
+
+def test_validate_linear_takes_the_common_option_names_and_the_old_ones(capsys):
+    from hiirs.cli.main import build_parser
+
+    parser = build_parser()
+    new = parser.parse_args(["validate-linear", "--road-class", "B,C", "--speed", "36"])
+    old = parser.parse_args(["validate-linear", "--classes", "B,C", "--speeds", "36"])
+    assert (new.classes, new.speeds) == (old.classes, old.speeds) == ("B,C", "36")

@@ -68,7 +68,7 @@ def test_json_has_units_provenance_and_differences(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, key", [
-    (["--speeds", "0"], "--speeds"),
+    (["--speeds", "0"], "--speed"),
     (["--rtol", "2"], "--rtol"),
     (["--duration", "-1"], "--duration"),
     (["--charge-pressure", "0.5 MPa"], "charge_pressure"),

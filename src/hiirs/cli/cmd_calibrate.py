@@ -5,10 +5,15 @@ from __future__ import annotations
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
 from hiirs.cli.common import check_outputs, load_from_args, print_json, write_json
+from hiirs.output.guards import check_memory
 
 NAME = "calibrate"
 HELP = "fit unstated parameters to the paper's tables or to your own measurements"
 DEFAULT_PARAMS = "ha_mean_pressure,la_mean_pressure,line_length"
+#: bytes per design of one generation of the global search (its system and its modal sweep)
+BYTES_PER_DESIGN = 2e5
+#: bytes kept per evaluated design (its values, model values and residuals)
+BYTES_PER_RECORD = 1e3
 
 
 def register(sub, parent) -> None:
@@ -49,6 +54,7 @@ def run(args) -> int:
     else:
         target = target_from_json(args.target)
     if args.global_search:
+        _check_size(args, len(params))
         return _global(args, target, params)
     res = calibrate(target, params, load_from_args(args), max_evaluations=args.max_evaluations)
     if args.save:
@@ -68,6 +74,15 @@ def run(args) -> int:
         print(f"{l:>38} {t:10.4g} {ms:>10} {r:+9.3f} {r0:+9.3f}")
     print(f"\ncost ½Σr² = {res.cost:.4g}; apply with: " + " ".join(f"--set {o}" for o in res.overrides))
     return 0
+
+
+def _check_size(args, n_params: int) -> None:
+    """Refuse a population or a number of generations whose designs would not fit in memory."""
+    designs = float(max(args.popsize, 1)) * n_params
+    check_memory(designs * BYTES_PER_DESIGN, "one generation of the global search", "--popsize", args.popsize,
+                 "a smaller population")
+    check_memory(designs * (max(args.generations, 0) + 1) * BYTES_PER_RECORD, "the record of every design",
+                 "--generations", args.generations, "fewer generations")
 
 
 def _global(args, target, params) -> int:

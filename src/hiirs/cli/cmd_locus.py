@@ -14,12 +14,15 @@ from hiirs.errors import ConfigError
 from hiirs.modal import DEFAULT_MODAL_REGION
 from hiirs.modal.locus import root_locus
 from hiirs.output import atomic_write_text, check_output_path, column, current
+from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import si_value, sweepable_fields
 
 NAME = "locus"
 HELP = "root locus: the certified modes tracked as one parameter varies"
 #: default number of parameter steps
 DEFAULT_POINTS = 40
+#: bytes per parameter step: its system (about 50 kB), its modes and its rows
+BYTES_PER_STEP = 1e5
 
 
 def register(sub, parent) -> None:
@@ -78,6 +81,8 @@ def run(args) -> int:
         raise ConfigError("--range", " ".join(args.range), f"LOW < HIGH (in {unit})")
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
+    check_memory(args.points * BYTES_PER_STEP, "the systems and modes of every step", "--points", args.points,
+                 "fewer points")
     values = np.linspace(low, high, args.points)
     systems = [build_system(with_overrides(cfg, [f"{args.param}={float(v)!r}"])) for v in values]
     locus = root_locus(systems, values, key=args.param, unit=unit, region=args.region)

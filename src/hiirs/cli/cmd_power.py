@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 from hiirs.analysis.random_response import kmh_to_ms
-from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
+from hiirs.cli.bounds import speeds_kmh
+from hiirs.cli.common import count, load_from_args, print_json, road_class
 from hiirs.config import build_system
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError
@@ -34,10 +35,7 @@ def register(sub, parent) -> None:
 
 def run(args) -> int:
     cfg = load_from_args(args)
-    speeds = parse_list(args.speed, "--speed")
-    for v in speeds:
-        if not v > 0:
-            raise ConfigError("--speed", v, "positive speeds in km/h")
+    speeds = speeds_kmh(args.speed, "--speed")
     speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     if args.points < 16:
         raise ConfigError("--points", args.points, "at least 16")

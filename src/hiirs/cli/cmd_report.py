@@ -5,8 +5,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import load_from_args, parse_list, road_class
-from hiirs.errors import ConfigError
 from hiirs.output import check_output_path, current
 from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
 from hiirs.report.runner import write_report
@@ -39,9 +39,7 @@ def register(sub, parent) -> None:
 def run(args) -> int:
     check_output_path(Path(args.out) / "results.json", "--out")
     classes = [road_class(c) for c in parse_list(args.road_class, "--road-class", str)]
-    speeds = parse_list(args.speed, "--speed")
-    if any(not v > 0 for v in speeds):
-        raise ConfigError("--speed", args.speed, "positive speeds in km/h")
+    speeds = speeds_kmh(args.speed, "--speed")
     cfg = load_from_args(args)
     from hiirs.road.settings import road_spectrum
 

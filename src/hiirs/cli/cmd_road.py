@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from hiirs.analysis.random_response import (PEAK_BAND, frequency_grid, kmh_to_ms, road_response, road_transfer)
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.cli.common import count, load_from_args, parse_list, print_json, road_class
+from hiirs.cli.bounds import speeds_kmh
+from hiirs.cli.common import count, load_from_args, print_json, road_class
 from hiirs.config import build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import unit_text
@@ -55,7 +56,7 @@ def _dict(res) -> dict:
 def run(args) -> int:
     cfg = load_from_args(args)
     spectrum = road_spectrum(cfg.road, args.road_class)
-    speeds = parse_list(args.speed, "--speed")
+    speeds = speeds_kmh(args.speed, "--speed")
     speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     coh = coherence_model(cfg.road, args.coherence)
     if args.points < 16:

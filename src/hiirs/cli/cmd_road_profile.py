@@ -7,7 +7,9 @@ import dataclasses
 import numpy as np
 
 from hiirs.road.settings import coherence_model, road_spectrum
+from hiirs.cli.bounds import check_physical
 from hiirs.cli.common import check_outputs, count, load_from_args, road_class
+from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory
 from hiirs.road import synthesize_two_track
 
@@ -30,17 +32,32 @@ def register(sub, parent) -> None:
     p.add_argument("--n-min", type=float, default=0.01,
                    help="lowest spatial frequency in cycles/m (default 0.01)")
     p.add_argument("--n-max", type=float, default=10.0,
-                   help="highest spatial frequency in cycles/m, kept below the Nyquist 1/(2 dx) "
-                        "(default 10)")
+                   help="highest spatial frequency in cycles/m, at most the Nyquist limit 1/(2 dx) "
+                        "(default 10; a larger value is an error)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the two tracks (default: road.coherence of the configuration)")
     p.add_argument("--out", required=True, metavar="CSV", help="CSV file to write ('-': standard output)")
 
 
+def _check_values(args) -> None:
+    """Bounds of --length, --dx, --n-min and --n-max; --n-max at most the Nyquist limit 1/(2 dx)."""
+    check_physical("--length", args.length, "road_length")
+    check_physical("--dx", args.dx, "spacing")
+    check_physical("--n-min", args.n_min, "spatial_frequency")
+    check_physical("--n-max", args.n_max, "spatial_frequency")
+    nyquist = 1.0 / (2.0 * args.dx)
+    if args.n_max > nyquist:
+        raise ConfigError("--n-max", args.n_max, f"at most the Nyquist limit 1/(2 dx) = {nyquist:g} cycles/m of "
+                                                 f"--dx {args.dx:g} m (or a smaller --dx)")
+    if not args.n_min < args.n_max:
+        raise ConfigError("--n-min", args.n_min, f"a spatial frequency below --n-max ({args.n_max:g} cycles/m)")
+
+
 def run(args) -> int:
     check_outputs(args, "out", stdout=("out",))
     cfg = load_from_args(args)
-    n = args.length / args.dx if args.dx > 0 and args.length > 0 else 0.0
+    _check_values(args)
+    n = args.length / args.dx
     check_memory(n * BYTES_PER_SAMPLE, "the profile", "--length", args.length, "a shorter profile or a larger --dx")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coh = coherence_model(cfg.road, args.coherence)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hiirs.cli.bounds import check_physical, speed_kmh
 from hiirs.cli.common import count, json_document, load_from_args, road_class
 from hiirs.config import build_system
 from hiirs.config.units import to_si
@@ -30,6 +31,10 @@ BUMP_SETTLE = 3.0
 DISCARD_FRACTION, MAX_DISCARD = 0.2, 2.0
 #: bytes per sample and state or column: the integrator's output, the results, the table
 BYTES_PER_STATE_SAMPLE = 24.0
+#: bytes per sample and wheel of a synthesised road record (the spectrum, the FFT, the tracks)
+SYNTHESIS_BYTES_PER_SAMPLE = 240.0
+#: default output step, s
+DEFAULT_DT = 1e-3
 #: characters per CSV cell
 CELL_CHARS = 19.0
 FILES = ("summary.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
@@ -61,7 +66,7 @@ def register(sub, parent) -> None:
     p.add_argument("--seed", type=count, default=0, help="seed of the synthesised road (default 0)")
     p.add_argument("--phase", choices=("in", "anti"), default="in",
                    help="sine: all wheels in phase, or the two sides in anti-phase (default in)")
-    p.add_argument("--dt", type=float, default=1e-3, metavar="S",
+    p.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
                    help="output and road-record step in s (default 0.001)")
     p.add_argument("--discard", type=float, default=None, metavar="S",
                    help=f"start-up interval left out of the summary, s (default {DISCARD_FRACTION:g} of the "
@@ -115,11 +120,12 @@ class _Progress:
         self.stream.flush()
 
 
-def _positive(key: str, text: str, unit: str) -> float:
+def _positive(key: str, text: str, unit: str, kind: str) -> float:
+    """A positive quantity with units, within the plausibility bounds of ``kind`` (hiirs.cli.bounds)."""
     v = to_si(key, text, unit)
     if not (math.isfinite(v) and v > 0):
         raise ConfigError(key, text, f"a positive quantity in {unit}")
-    return v
+    return check_physical(key, v, kind, text)
 
 
 def _road_input(args, cfg, mech, speed: float):
@@ -139,12 +145,13 @@ def _road_input(args, cfg, mech, speed: float):
         return road, duration, {"kind": "road", "road_class": args.road_class, "speed_m_s": speed,
                                 "seed": args.seed, "band_hz": list(road.band), "coherence": cfg.road.coherence}
     if args.sine is not None:
-        f, a = _positive("--sine", args.sine[0], "Hz"), _positive("--sine", args.sine[1], "m")
+        f, a = _positive("--sine", args.sine[0], "Hz", "frequency"), _positive("--sine", args.sine[1], "m", "amplitude")
         road = SineInput.pattern(f, a, mech, args.phase)
         return road, DEFAULT_DURATION, {"kind": "sine", "frequency_hz": f, "amplitude_m": a, "phase": args.phase,
                                         "phases_rad": dict(zip(road.wheel_names, road.phases))}
     if args.bump is not None:
-        h, length = _positive("--bump", args.bump[0], "m"), _positive("--bump", args.bump[1], "m")
+        h, length = (_positive("--bump", args.bump[0], "m", "amplitude"),
+                     _positive("--bump", args.bump[1], "m", "bump_length"))
         road = BumpInput.at_speed(h, length, speed, mech)
         return road, road.end + BUMP_SETTLE, {"kind": "bump", "shape": "half-cosine", "height_m": h,
                                               "length_m": length, "speed_m_s": speed, "start_s": road.start,
@@ -180,20 +187,20 @@ def run(args) -> int:
 
     cfg = load_from_args(args)
     p_vap = DEFAULT_VAPOUR_PRESSURE if args.vapour_pressure is None else \
-        _positive("--vapour-pressure", args.vapour_pressure, "Pa")
-    try:
-        kmh = float(args.speed)
-    except ValueError:
-        raise ConfigError("--speed", args.speed, "a speed in km/h") from None
-    speed = kmh_to_ms(kmh, "--speed")
+        _positive("--vapour-pressure", args.vapour_pressure, "Pa", "pressure")
+    speed = kmh_to_ms(speed_kmh(args.speed, "--speed"), "--speed")
     system = build_system(cfg)
     mech = system.mechanics
     charge = None if args.linear else _charge_pressure(args, system)
+    strokes = {name: spec.stroke for name, spec in cfg.cylinders}
+    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
+    options = LawOptions(linear=args.linear, pressure=charge)
+    n_states = assemble(system, caps, options).z0.size
+    if args.csv is None and args.bump is None:   # the duration is known: check before synthesising a road
+        _check_size(args, system, n_states, DEFAULT_DURATION if args.duration is None else args.duration)
     road, natural, described = _road_input(args, cfg, mech, speed)
     duration = natural if args.duration is None else args.duration
-    n = int(math.floor(duration / args.dt + 1e-9))
-    if n < 4:
-        raise ConfigError("--duration", duration, f"at least 4 steps of --dt = {args.dt:g} s")
+    n = _check_size(args, system, n_states, duration)
     t = args.dt * np.arange(n + 1)
     if args.discard is not None:
         discard = args.discard
@@ -201,21 +208,6 @@ def run(args) -> int:
         discard = 0.0 if described["kind"] == "bump" else min(MAX_DISCARD, DISCARD_FRACTION * duration)
     if not discard < 0.9 * duration:
         raise ConfigError("--discard", discard, f"a start-up interval shorter than the run ({duration:g} s)")
-    strokes = {name: spec.stroke for name, spec in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    options = LawOptions(linear=args.linear, pressure=charge)
-    n_states = assemble(system, caps, options).z0.size
-    net = system.network
-    motors = sum(element_type(b.element).name == "motor" for b in net.branches)
-    n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
-              + len(net.branches) + len(net.shunts) + 2 * motors)
-    csv_bytes = (n + 1) * n_cols * CELL_CHARS
-    if csv_bytes > args.max_output * 1e9:
-        raise ConfigError("--duration", duration,
-                          f"a shorter run or a larger --dt: the CSV would be about {format_bytes(csv_bytes)}, "
-                          f"above --max-output {args.max_output:g} GB")
-    check_memory((n + 1) * (n_states + n_cols) * BYTES_PER_STATE_SAMPLE, "the simulated states", "--duration",
-                 duration, "a shorter run or a larger --dt")
     op = None if args.linear else _operating_point(system, charge, caps, strokes, options)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(0.0, float(t[-1])) if show else None
@@ -249,12 +241,35 @@ def run(args) -> int:
     return 0
 
 
+def _check_size(args, system, n_states: int, duration: float) -> int:
+    """The number of steps of the run; a run too long for --max-output or the memory is refused first.
+
+    The error names ``--dt`` when it is below its default, else ``--duration``.
+    """
+    n_float = duration / args.dt
+    key, value = ("--dt", args.dt) if args.dt < DEFAULT_DT else ("--duration", duration)
+    mech, net = system.mechanics, system.network
+    motors = sum(element_type(b.element).name == "motor" for b in net.branches)
+    n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
+              + len(net.branches) + len(net.shunts) + 2 * motors)
+    csv_bytes = (n_float + 1) * n_cols * CELL_CHARS
+    if not csv_bytes <= args.max_output * 1e9:
+        raise ConfigError(key, value, f"a shorter run or a larger --dt: the CSV would be about "
+                                      f"{format_bytes(csv_bytes)}, above --max-output {args.max_output:g} GB")
+    per_sample = (n_states + n_cols) * BYTES_PER_STATE_SAMPLE + SYNTHESIS_BYTES_PER_SAMPLE * len(mech.road_names)
+    check_memory((n_float + 1) * per_sample, "the simulated states", key, value, "a shorter run or a larger --dt")
+    n = int(math.floor(n_float + 1e-9))
+    if n < 4:
+        raise ConfigError("--duration", duration, f"at least 4 steps of --dt = {args.dt:g} s")
+    return n
+
+
 def _charge_pressure(args, system) -> float:
     """``--charge-pressure``, else the one the configuration states (its accumulators' mean pressure)."""
     from hiirs.timedomain.operating import charge_pressure_of
 
     if args.charge_pressure is not None:
-        return _positive("--charge-pressure", args.charge_pressure, "Pa")
+        return _positive("--charge-pressure", args.charge_pressure, "Pa", "pressure")
     try:
         return charge_pressure_of(system)
     except ConfigError as exc:

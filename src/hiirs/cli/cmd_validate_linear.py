@@ -2,18 +2,25 @@
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
-from hiirs.cli.common import load_from_args, parse_list, print_json, road_class, write_json
+from hiirs.cli.bounds import check_physical, speeds_kmh
+from hiirs.cli.common import load_from_args, print_json, road_class, write_json
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, check_output_path, current
+from hiirs.output.guards import check_memory
 from hiirs.timedomain.validity import CLASSES, SPEEDS_KMH, validate_linear
 
 NAME = "validate-linear"
 HELP = "where the linear model holds: frequency model against the nonlinear time-domain simulation"
 
+#: output step of the simulations, s (that of hiirs.timedomain.validity.validate_linear)
+DT = 1e-3
+#: bytes per output sample of one road: the states, the traces, the synthesised tracks and the summary
+BYTES_PER_SAMPLE = 8.0e3
 #: the configuration used when --config is not given
 DEFAULT_CONFIG = "physical_hiirs"
 
@@ -28,10 +35,12 @@ def register(sub, parent) -> None:
                                    "accumulator and chamber pressures, with the differences; also the lowest motor "
                                    "speed, whether the mean pressures settled and the cavitation time. Without "
                                    f"--config the '{DEFAULT_CONFIG}' preset (two four-valve rectifiers) is used.")
-    p.add_argument("--classes", default=",".join(CLASSES), metavar="LIST",
-                   help=f"ISO 8608 classes, comma-separated (default {','.join(CLASSES)})")
-    p.add_argument("--speeds", default=",".join(f"{v:g}" for v in SPEEDS_KMH), metavar="KMH",
-                   help="speeds in km/h, comma-separated (default 36,72,108)")
+    p.add_argument("--road-class", "--classes", dest="classes", default=",".join(CLASSES), metavar="CLASSES",
+                   help=f"ISO 8608 classes, comma-separated (default {','.join(CLASSES)}; --classes is the "
+                        "old spelling)")
+    p.add_argument("--speed", "--speeds", dest="speeds", default=",".join(f"{v:g}" for v in SPEEDS_KMH),
+                   metavar="KMH", help="speeds in km/h, comma-separated (default 36,72,108; --speeds is the old "
+                                       "spelling)")
     p.add_argument("--duration", type=float, default=16.0, metavar="S",
                    help="simulated window compared, s (default 16)")
     p.add_argument("--warmup", type=float, default=2.0, metavar="S",
@@ -59,17 +68,28 @@ def _paths(args) -> tuple[Path | None, Path | None]:
     return None, None
 
 
+def _check_size(args, n_cases: int) -> None:
+    """Refuse a --duration or --warmup whose samples would not fit, before anything runs."""
+    for key, value in (("--duration", args.duration), ("--warmup", args.warmup)):
+        if not math.isfinite(value):
+            raise ConfigError(key, value, "a finite time in s")
+    samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / DT + 1
+    key, value = ("--duration", args.duration) if args.duration >= args.warmup else ("--warmup", args.warmup)
+    check_memory(samples * BYTES_PER_SAMPLE, "the simulated states of one road", key, value,
+                 "a shorter --duration and --warmup")
+
+
 def run(args) -> int:
     if args.config is None:
         args.config = DEFAULT_CONFIG
     json_path, text_path = _paths(args)
     classes = [road_class(c) for c in args.classes.split(",")]
-    speeds = parse_list(args.speeds, "--speeds")
-    if not speeds or any(not v > 0 for v in speeds):
-        raise ConfigError("--speeds", args.speeds, "positive speeds in km/h")
+    speeds = speeds_kmh(args.speeds, "--speed")
+    _check_size(args, len(classes) * len(speeds))
     charge = None
     if args.charge_pressure is not None:
-        charge = to_si("--charge-pressure", args.charge_pressure, "Pa")
+        charge = check_physical("--charge-pressure", to_si("--charge-pressure", args.charge_pressure, "Pa"),
+                                "pressure", args.charge_pressure)
     cfg = load_from_args(args)
     progress = None if (args.quiet or json_path == "-") else (lambda line: print(line, file=sys.stderr))
     table = validate_linear(cfg, classes=classes, speeds_kmh=speeds, duration=args.duration, warmup=args.warmup,

@@ -238,6 +238,9 @@ def frequency_grid(args: argparse.Namespace, bytes_per_point: float = 0.0) -> np
         raise ConfigError("--f-min", args.f_min, "a positive frequency in Hz")
     if not (np.isfinite(args.f_max) and args.f_max > args.f_min):
         raise ConfigError("--f-max", args.f_max, f"a frequency above --f-min ({args.f_min} Hz)")
+    from hiirs.cli.bounds import check_physical
+
+    check_physical("--f-max", args.f_max, "frequency")
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
     check_memory(float(args.points) * max(bytes_per_point, 8.0), "the response", "--points", args.points,

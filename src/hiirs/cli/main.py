@@ -90,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     except MemoryError:
         sys.stderr.write(f"hiirs {args.command}: error: out of memory; ask for a smaller computation "
-                         "(fewer points or designs) or lower --memory-limit\n")
+                         "(fewer points, designs or time steps) or lower --memory-limit\n")
         return 2
     except OSError as exc:
         if isinstance(exc, BrokenPipeError):  # output piped into a command that stopped reading

@@ -251,7 +251,8 @@ def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float,
     span = warmup + duration
     tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
                                      band=band)
-    t_eval = dt * np.arange(int(round(span / dt)) + 1)
+    # dt * n can round one ulp past warmup + duration (0.2 + 0.5): clip the grid to the span
+    t_eval = np.minimum(dt * np.arange(int(round(span / dt)) + 1), span)
     sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, span), t_eval, caps,
                    options=LawOptions(linear=False, pressure=charge), rtol=rtol, atol=rtol,
                    initial_state=op.state)

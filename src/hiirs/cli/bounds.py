@@ -1,0 +1,96 @@
+"""Plausibility bounds of the physical values given on the command line, in one place.
+
+Configuration values have bounds in their declarations (``hiirs.config.tables``); the
+options of the commands (``--speed``, ``--charge-pressure``, ``--sine`` …) are checked
+here, so that ``--speed 1e9`` is a one-line error stating the range rather than a number.
+"""
+
+from __future__ import annotations
+
+import math
+
+from hiirs.cli.common import parse_list
+from hiirs.errors import ConfigError
+
+__all__ = ["BOUNDS", "check_physical", "speeds_kmh", "speed_kmh"]
+
+#: kind -> (lowest, highest, unit, what): a value v is plausible when lowest < v <= highest
+BOUNDS = {
+    "speed": (0.0, 300.0, "km/h", "a vehicle speed"),
+    "pressure": (0.0, 1e8, "Pa", "an absolute pressure"),
+    "frequency": (0.0, 1e4, "Hz", "a frequency"),
+    "amplitude": (0.0, 1.0, "m", "a road amplitude"),
+    "bump_length": (0.0, 1e3, "m", "a bump length"),
+    "road_length": (0.0, 1e7, "m", "a road length"),
+    "spacing": (0.0, 100.0, "m", "a sample spacing"),
+    "spatial_frequency": (0.0, 1e4, "cycles/m", "a spatial frequency"),
+}
+
+
+def check_physical(key: str, value: float, kind: str, given: object = None) -> float:
+    """``value`` when it lies within the bounds of ``kind``, else a :class:`ConfigError`.
+
+    Parameters
+    ----------
+    key : str
+        The option (``"--speed"``), for the message.
+    value : float
+        The value in the unit of :data:`BOUNDS` (km/h for a speed, SI otherwise).
+    kind : str
+        A key of :data:`BOUNDS`.
+    given : object, optional
+        The value as written (``"1e12 Pa"``), for the message; default ``value``.
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ConfigError
+        For a non-finite value or one outside ``(lowest, highest]``; the message states both.
+    """
+    low, high, unit, what = BOUNDS[kind]
+    v = float(value)
+    if not (math.isfinite(v) and low < v <= high):
+        raise ConfigError(key, value if given is None else given, f"{what} with {low:g} < value <= {high:g} {unit}")
+    return v
+
+
+def speeds_kmh(text: str, key: str = "--speed") -> list[float]:
+    """Comma-separated speeds in km/h, each within the speed bounds.
+
+    Parameters
+    ----------
+    text : str
+        ``"36,72,108"``.
+    key : str
+        The option, for the message.
+
+    Returns
+    -------
+    list of float
+    """
+    speeds = parse_list(text, key)
+    if not speeds:
+        raise ConfigError(key, text, "at least one speed in km/h")
+    return [check_physical(key, v, "speed") for v in speeds]
+
+
+def speed_kmh(text: str, key: str = "--speed") -> float:
+    """One speed in km/h, within the speed bounds.
+
+    Parameters
+    ----------
+    text : str
+    key : str
+
+    Returns
+    -------
+    float
+    """
+    try:
+        v = float(text)
+    except ValueError:
+        raise ConfigError(key, text, "a speed in km/h") from None
+    return check_physical(key, v, "speed")
