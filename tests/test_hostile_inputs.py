@@ -150,3 +150,17 @@ def test_validate_linear_takes_the_common_option_names_and_the_old_ones(capsys):
     new = parser.parse_args(["validate-linear", "--road-class", "B,C", "--speed", "36"])
     old = parser.parse_args(["validate-linear", "--classes", "B,C", "--speeds", "36"])
     assert (new.classes, new.speeds) == (old.classes, old.speeds) == ("B,C", "36")
+
+
+def test_modes_png_at_a_fifo_names_png(tmp_path, capsys):
+    fifo = tmp_path / "p.fifo"
+    os.mkfifo(fifo)
+    err = _one_line_error(capsys, ["modes", "--png", str(fifo)], "--png", "FIFO")
+    assert "--out" not in err
+
+
+def test_frf_help_names_the_outputs_as_they_are_written(capsys):
+    with pytest.raises(SystemExit):
+        main(["frf", "-h"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "pressure[<node>], flow[<branch>]" in text and "p[<node>]" not in text

@@ -47,8 +47,8 @@ def register(sub, parent) -> None:
     p.add_argument("--kind", choices=("displacement", "velocity", "acceleration"), default="displacement",
                    help="response of the DOFs in the CSV and plot (default displacement)")
     p.add_argument("--outputs", metavar="NAMES", default=None,
-                   help="comma-separated outputs to write: DOF names, p[<node>], q[<branch>]; '*' matches "
-                        "any text, e.g. 'y_b,pressure[*]' (default: all)")
+                   help="comma-separated outputs to write: DOF names, pressure[<node>], flow[<branch>]; '*' "
+                        "matches any text, e.g. 'y_b,pressure[*]' (default: all)")
     p.add_argument("--max-output", metavar="GB", type=float, default=10.0,
                    help="refuse to write a CSV estimated larger than this (default 10 GB)")
 

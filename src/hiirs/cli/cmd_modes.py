@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from hiirs.cli.common import load_from_args, print_json, region
+from hiirs.cli.common import check_outputs, load_from_args, print_json, region
 from hiirs.config import build_system, build_traditional
 from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
 
@@ -66,6 +66,7 @@ def _table(res) -> str:
 
 
 def run(args) -> int:
+    check_outputs(args, "png")
     cfg = load_from_args(args)
     system = build_system(cfg) if args.suspension == "hiirs" else build_traditional(cfg)
     if args.rigorous:
