@@ -164,3 +164,71 @@ def test_frf_help_names_the_outputs_as_they_are_written(capsys):
         main(["frf", "-h"])
     text = " ".join(capsys.readouterr().out.split())
     assert "pressure[<node>], flow[<branch>]" in text and "p[<node>]" not in text
+
+
+# ----------------------------------------------------------------------------- item 6: reports as a whole
+
+
+def _cheap_steps(ran: list, out: Path | None = None):
+    from hiirs.report.document import Section, Table
+
+    def tables(cfg, ctx):
+        ran.append("tables")
+        if out is not None:   # something appears in the way while the report is computed
+            (out / "table5.csv").mkdir()
+        t = Table("table5", "Table 5", ("quantity", "value [1]"), (("a", 1.0),))
+        return Section("tables", "Tables", "ok", tables=(t,), numbers={"a": 1.0})
+
+    return (("tables", "Tables", tables),)
+
+
+@pytest.mark.parametrize("command", ["reproduce", "report"])
+@pytest.mark.parametrize("kind", ["folder", "fifo"])
+def test_a_report_with_an_unwritable_output_stops_before_computing(tmp_path, capsys, monkeypatch, command, kind):
+    import hiirs.report.design as design
+    import hiirs.report.steps as steps
+
+    ran: list = []
+    monkeypatch.setattr(steps, "STEPS", _cheap_steps(ran))
+    monkeypatch.setattr(design, "design_steps", lambda *a, **k: _cheap_steps(ran))
+    monkeypatch.setattr("hiirs.cli.cmd_report.design_steps", lambda *a, **k: _cheap_steps(ran))
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "table5.csv").mkdir() if kind == "folder" else os.mkfifo(out / "table5.csv")
+    err = _one_line_error(capsys, [command, "--out", str(out), "--quiet"], "--out", "table5.csv")
+    assert "Traceback" not in err and ran == []
+    assert sorted(p.name for p in out.iterdir()) == ["table5.csv"]
+
+
+def test_a_report_that_fails_late_leaves_nothing_half_written(tmp_path):
+    from hiirs.config import load_config
+    from hiirs.errors import ConfigError
+    from hiirs.report import reproduce
+
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "results.json").write_text("old\n", "utf-8")
+    ran: list = []
+    with pytest.raises(ConfigError, match="table5.csv"):
+        reproduce(load_config(), out, quiet=True, steps=_cheap_steps(ran, out))
+    assert ran == ["tables"]
+    assert sorted(p.name for p in out.iterdir()) == ["results.json", "table5.csv"]
+    assert (out / "results.json").read_text("utf-8") == "old\n"
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]   # no temporary folder left beside it
+
+
+def test_a_new_report_folder_appears_whole(tmp_path):
+    from hiirs.config import load_config
+    from hiirs.report import reproduce
+
+    out = tmp_path / "new" / "rep"
+    run = reproduce(load_config(), out, quiet=True, steps=_cheap_steps([]))
+    assert sorted(p.name for p in out.iterdir()) == sorted(run.files)
+    assert sorted(p.name for p in (tmp_path / "new").iterdir()) == ["rep"]
+    assert oct(out.stat().st_mode & 0o777) == oct(0o777 & ~_umask())
+
+
+def _umask() -> int:
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import load_from_args, parse_list, road_class
-from hiirs.output import check_output_path, current
+from hiirs.output import current
+from hiirs.output.folders import check_output_folder
 from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
 from hiirs.report.runner import write_report
 
@@ -37,7 +37,7 @@ def register(sub, parent) -> None:
 
 
 def run(args) -> int:
-    check_output_path(Path(args.out) / "results.json", "--out")
+    check_output_folder(args.out, "--out")   # every file of the folder, before anything is computed
     classes = [road_class(c) for c in parse_list(args.road_class, "--road-class", str)]
     speeds = speeds_kmh(args.speed, "--speed")
     cfg = load_from_args(args)

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import dataclasses
 import sys
-from pathlib import Path
 
 from hiirs.cli.common import load_from_args
-from hiirs.output import check_output_path, current, set_current
+from hiirs.output import current, set_current
+from hiirs.output.folders import check_output_folder
 from hiirs.report import reproduce
 
 NAME = "reproduce"
@@ -23,7 +23,7 @@ def register(sub, parent) -> None:
 
 
 def run(args) -> int:
-    check_output_path(Path(args.out) / "results.json", "--out")
+    check_output_folder(args.out, "--out")   # every file of the folder, before anything is computed
     cfg = load_from_args(args)
     # the output folder is left out of the recorded command line, so that runs of one
     # configuration into two folders give byte-identical results.json

@@ -2,8 +2,10 @@
 
 Each analysis is a step returning a :class:`Section`; a step that raises is recorded as
 a failed section (its error in the report and a non-zero exit code) and the others still
-run. Every file is written atomically, so the output folder never holds a half-written
-file; ``results.json`` holds every number and is identical between runs.
+run. The folder is written as a whole (:func:`hiirs.output.folders.atomic_folder`): its
+paths are checked before anything is computed, the files are built in a temporary folder
+beside it and moved into place at the end, so a report that fails late leaves nothing
+half-written; ``results.json`` holds every number and is identical between runs.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from pathlib import Path
 
 from hiirs.config import Config
 from hiirs.output import atomic_write_bytes, atomic_write_text, current, from_config, json_default
+from hiirs.output.folders import atomic_folder, check_output_folder
 from hiirs.output.provenance import SCHEMA_VERSION, Provenance
 from hiirs.report.document import Section
 from hiirs.report.progress import Progress
@@ -105,6 +108,24 @@ def reproduce(cfg: Config, out_dir: str | Path, *, quiet: bool = False, steps=No
                         intro=_preamble(cfg, prov), quiet=quiet, provenance=prov)
 
 
+def _write_files(out: Path, sections, results: dict, title: str, preamble: str, prov: Provenance) -> list[str]:
+    """Every file of the report into the folder ``out``; their names."""
+    files: list[str] = []
+    for s in sections:
+        for t in s.tables:
+            atomic_write_text(out / f"{t.key}.csv", prov.csv_comment() + t.to_csv())
+            files.append(f"{t.key}.csv")
+        for f in s.figures:
+            atomic_write_bytes(out / f"{f.key}.png", f.png)
+            files.append(f"{f.key}.png")
+    atomic_write_text(out / "results.json",
+                      json.dumps(results, indent=2, sort_keys=True, default=json_default,
+                                 allow_nan=True) + "\n")
+    atomic_write_text(out / "report.md", to_markdown(title, preamble, sections))
+    atomic_write_text(out / "report.html", to_html(title, preamble, sections))
+    return files + ["results.json", "report.md", "report.html"]
+
+
 def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: str, quiet: bool,
                  provenance: Provenance | None) -> ReproductionRun:
     """Run report steps and write the report folder (the engine of every hiirs report).
@@ -130,12 +151,7 @@ def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: 
     ReproductionRun
     """
     prov = provenance or current() or from_config(cfg)
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        from hiirs.output import OutputPathError
-
-        raise OutputPathError("--out", str(out_dir), "a folder (it is a file)")
-    out.mkdir(parents=True, exist_ok=True)
+    check_output_folder(out_dir, "--out")   # before anything is computed
     progress = Progress(len(steps), quiet=quiet)
     context: dict = {}
     sections: list[Section] = []
@@ -154,25 +170,12 @@ def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: 
             ok = False
         sections.append(section)
         progress.finish(step_title, ok, time.perf_counter() - t0)
-    files: list[str] = []
     results = {"configuration": cfg.name, "failed": failed, "schema_version": SCHEMA_VERSION,
                "provenance": prov.to_dict(),
                "sections": {s.key: {"title": s.title, "error": s.error, "numbers": s.numbers,
                                     "tables": {t.key: t.to_records() for t in s.tables}}
                             for s in sections}}
-    for s in sections:
-        for t in s.tables:
-            atomic_write_text(out / f"{t.key}.csv", prov.csv_comment() + t.to_csv())
-            files.append(f"{t.key}.csv")
-        for f in s.figures:
-            atomic_write_bytes(out / f"{f.key}.png", f.png)
-            files.append(f"{f.key}.png")
-    atomic_write_text(out / "results.json",
-                      json.dumps(results, indent=2, sort_keys=True, default=json_default,
-                                 allow_nan=True) + "\n")
-    preamble = _provenance_text(prov) + "\n" + intro
-    atomic_write_text(out / "report.md", to_markdown(title, preamble, sections))
-    atomic_write_text(out / "report.html", to_html(title, preamble, sections))
-    files += ["results.json", "report.md", "report.html"]
+    with atomic_folder(out_dir, "--out") as out:   # the folder as a whole, or nothing of it
+        files = _write_files(out, sections, results, title, _provenance_text(prov) + "\n" + intro, prov)
     elapsed = progress.close()
     return ReproductionRun(tuple(sections), tuple(files), tuple(failed), elapsed)
