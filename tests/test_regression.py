@@ -43,6 +43,8 @@ RENAMED = {
     "roll_rms_reduction": "roll_acc_rms_reduction",
     "power_c108_w": "harvested_power",
     "max_power_c108_w": "max_harvested_power",
+    # one spelling of units in every output (hiirs.output.unit_text)
+    "Pa*s/m**3": "Pa*s/m^3",
 }
 
 

@@ -109,6 +109,10 @@ class Table:
         Cells are str, float, int or None.
     note : str
         Markdown shown under the table.
+    units : tuple of (str or None), optional
+        The unit of each column (pint syntax, ``"1"`` for a ratio), written into the CSV
+        header as ``name [unit]``; ``None`` for a column of text or of a unit named in
+        another column (``unit``). JSON records and Markdown keep the bare names.
     """
 
     key: str
@@ -116,6 +120,18 @@ class Table:
     columns: tuple[str, ...]
     rows: tuple[tuple, ...]
     note: str = ""
+    units: tuple[str | None, ...] | None = None
+
+    def __post_init__(self) -> None:
+        if self.units is not None and len(self.units) != len(self.columns):
+            raise ValueError(f"table {self.key!r}: {len(self.units)} units for {len(self.columns)} columns")
+
+    def header(self) -> tuple[str, ...]:
+        """The CSV column headers: ``name [unit]`` where the column has a unit."""
+        from hiirs.output.provenance import column
+
+        units = self.units or (None,) * len(self.columns)
+        return tuple(c if u is None else column(c, u) for c, u in zip(self.columns, units))
 
     def to_csv(self) -> str:
         """CSV text (numbers with 10 significant digits, empty cells for None)."""
@@ -126,7 +142,7 @@ class Table:
                 return f"{v:.10g}"
             s = str(v)
             return f'"{s}"' if ("," in s or '"' in s) else s
-        lines = [",".join(self.columns)] + [",".join(cell(v) for v in r) for r in self.rows]
+        lines = [",".join(self.header())] + [",".join(cell(v) for v in r) for r in self.rows]
         return "\n".join(lines) + "\n"
 
     def to_records(self) -> list[dict]:

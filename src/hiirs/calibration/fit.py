@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import least_squares
 
+from hiirs.output.provenance import unit_text
 from hiirs.calibration.parameters import Parameter, parameter_overrides
 from hiirs.calibration.targets import Target
 from hiirs.config import Config, with_overrides
@@ -71,7 +72,7 @@ class CalibrationResult:
         """JSON-ready dictionary."""
         return {
             "target": self.target,
-            "parameters": [{"name": p.name, "keys": list(p.keys), "unit": p.unit,
+            "parameters": [{"name": p.name, "keys": list(p.keys), "unit": unit_text(p.unit),
                             "range": [p.low, p.high], "initial": a, "value": v, "stderr": e,
                             "at_bound": b}
                            for p, a, v, e, b in zip(self.parameters, self.initial, self.values,
@@ -95,7 +96,7 @@ class CalibrationResult:
         from hiirs.output.frames import require
 
         pd = require("pandas", "CalibrationResult.to_dataframe()")
-        return pd.DataFrame({"unit": [p.unit for p in self.parameters], "low": [p.low for p in self.parameters],
+        return pd.DataFrame({"unit": [unit_text(p.unit) for p in self.parameters], "low": [p.low for p in self.parameters],
                              "high": [p.high for p in self.parameters], "initial": list(self.initial),
                              "value": list(self.values), "stderr": list(self.stderr),
                              "at_bound": list(self.at_bound)},
@@ -105,7 +106,7 @@ class CalibrationResult:
         """Fitted parameters with their uncertainty, and the residual of each target quantity."""
         from hiirs.output import html
 
-        params = html.table([(p.name, v, e, p.unit, b) for p, v, e, b in
+        params = html.table([(p.name, v, e, unit_text(p.unit), b) for p, v, e, b in
                              zip(self.parameters, self.values, self.stderr, self.at_bound)],
                             header=("parameter", "value", "stderr", "unit", "at bound"), caption="fitted values")
         res = html.table(list(zip(self.labels, self.target_values, self.model_values, self.residuals)),

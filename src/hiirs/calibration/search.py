@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import differential_evolution
 
+from hiirs.output.provenance import unit_text
 from hiirs.calibration.fit import REJECTED_RESIDUAL, CalibrationResult, calibrate
 from hiirs.calibration.parameters import Parameter, parameter_overrides
 from hiirs.calibration.targets import Target
@@ -85,7 +86,7 @@ class GlobalSearchResult:
         """JSON-ready dictionary."""
         return {
             "target": self.target, "method": "differential evolution + least-squares polish",
-            "parameters": [{"name": p.name, "keys": list(p.keys), "unit": p.unit, "range": [p.low, p.high],
+            "parameters": [{"name": p.name, "keys": list(p.keys), "unit": unit_text(p.unit), "range": [p.low, p.high],
                             "value": v} for p, v in zip(self.parameters, self.values)],
             "residuals": [{"quantity": l, "target": t, "model": m, "residual": r}
                           for l, t, m, r in zip(self.labels, self.target_values, self.model_values,

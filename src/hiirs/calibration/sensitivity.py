@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hiirs.output.provenance import unit_text
 from hiirs import paperdata
 from hiirs.calibration.parameters import PARAMETERS, Parameter, parameter_overrides
 from hiirs.config import Config, build_system, build_traditional, with_overrides
@@ -107,7 +108,7 @@ class SensitivityResult:
     def to_dict(self) -> dict:
         """JSON-ready dictionary."""
         return {"base": self.base,
-                "parameters": [{"name": p.name, "unit": p.unit, "low": p.low, "high": p.high,
+                "parameters": [{"name": p.name, "unit": unit_text(p.unit), "low": p.low, "high": p.high,
                                 "metrics_low": lo, "metrics_high": hi, "reason": p.reason}
                                for p, lo, hi in zip(self.parameters, self.low, self.high)]}
 

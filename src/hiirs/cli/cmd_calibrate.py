@@ -5,6 +5,7 @@ from __future__ import annotations
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
 from hiirs.cli.common import check_outputs, load_from_args, print_json, write_json
+from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
 
 NAME = "calibrate"
@@ -66,7 +67,7 @@ def run(args) -> int:
           f"evaluations ({res.message})")
     print(f"\n{'parameter':>24} {'initial':>12} {'fitted':>12} {'± 1σ':>12}  unit")
     for p, a, v, e, b in zip(res.parameters, res.initial, res.values, res.stderr, res.at_bound):
-        print(f"{p.name:>24} {a:12.5g} {v:12.5g} {e:12.3g}  {p.unit}{'  (at range limit)' if b else ''}")
+        print(f"{p.name:>24} {a:12.5g} {v:12.5g} {e:12.3g}  {unit_text(p.unit)}{'  (at range limit)' if b else ''}")
     print(f"\n{'quantity':>38} {'target':>10} {'model':>10} {'residual':>9} {'initial':>9}")
     for l, t, m, r, r0 in zip(res.labels, res.target_values, res.model_values, res.residuals,
                                res.initial_residuals):
@@ -99,7 +100,7 @@ def _global(args, target, params) -> int:
           f"in {res.n_generations} generations ({res.n_flagged} flagged), {res.seconds:.0f} s; {res.message}")
     print(f"\n{'parameter':>24} {'best':>12}  {'range':>23}  unit")
     for p, v in zip(res.parameters, res.values):
-        print(f"{p.name:>24} {v:12.5g}  [{p.low:10.4g}, {p.high:10.4g}]  {p.unit}")
+        print(f"{p.name:>24} {v:12.5g}  [{p.low:10.4g}, {p.high:10.4g}]  {unit_text(p.unit)}")
     print(f"\n{'quantity':>38} {'target':>10} {'model':>10} {'residual':>9}")
     for l, t, m, r in zip(res.labels, res.target_values, res.model_values, res.residuals):
         ms = "missing" if m is None else f"{m:10.4g}"

@@ -37,7 +37,7 @@ SYNTHESIS_BYTES_PER_SAMPLE = 240.0
 DEFAULT_DT = 1e-3
 #: characters per CSV cell
 CELL_CHARS = 19.0
-FILES = ("summary.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
+FILES = ("summary.json", "timing.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
          "motor_speed.png", "electrical_power.png")
 
 
@@ -47,8 +47,8 @@ def register(sub, parent) -> None:
                                    "(docs/time-domain.md) over a road input: a synthesised ISO 8608 road "
                                    "under every wheel (--road-class), a sine (--sine), a half-cosine bump "
                                    "(--bump) or wheel elevations from a CSV file (--csv). Writes into --out: "
-                                   "timeseries.csv (and timeseries.parquet with pyarrow), PNG traces and "
-                                   "summary.json (RMS and ISO 2631-1 weighted accelerations, mean powers "
+                                   "timeseries.csv (and timeseries.parquet with pyarrow), PNG traces, "
+                                   "timing.json (the wall time) and summary.json (RMS and ISO 2631-1 weighted accelerations, mean powers "
                                    "and pressures, valve switches, cavitation and reverse-rotation time), "
                                    "all at the end: an interrupted run leaves the folder as it was.")
     src = p.add_mutually_exclusive_group(required=True)
@@ -225,9 +225,11 @@ def run(args) -> int:
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": charge, "duration_s": float(t[-1]), "dt_s": args.dt, "discard_s": discard,
                   "method": args.method, "rtol": args.rtol, "atol": args.atol, "rhs_evaluations": sim.n_rhs,
-                  "jacobian_evaluations": sim.n_jac, "wall_time_s": sim.wall_time,
+                  "jacobian_evaluations": sim.n_jac,
                   "wheels": list(mech.road_names), "operating_point": None if op is None else op.to_dict()}
-    files = {"summary.json": json_document(doc), "timeseries.csv": csv_text(columns)}
+    # the wall time apart from the results, so that two identical runs give identical summaries
+    files = {"summary.json": json_document(doc), "timing.json": json_document({"wall_time_s": sim.wall_time}),
+             "timeseries.csv": csv_text(columns)}
     frame = _parquet(columns)
     if frame is not None:
         files["timeseries.parquet"] = parquet_bytes(*frame)

@@ -12,6 +12,7 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from hiirs.output.provenance import unit_text
 from hiirs import outputs
 from hiirs.config import Config, build_system, build_traditional
 from hiirs.plotting import figure_png
@@ -121,10 +122,10 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                     "`R_e E[I²]` integrated exactly over the band from the current PSD.")
     cats = sorted(results[0].categories)
     flows = Table("power_balance", "Where the vibration power goes, Class C (W)",
-                  ("element", *[f"{v:g} km/h" for v in speeds]),
-                  tuple((c, *[float(r.categories[c]) for r in results]) for c in cats)
-                  + (("total from the road", *[r.total_input for r in results]),
-                     ("harvesting efficiency", *[r.efficiency for r in results])))
+                  ("element", "unit", *[f"{v:g} km/h" for v in speeds]),
+                  tuple((c, "W", *[float(r.categories[c]) for r in results]) for c in cats)
+                  + (("total from the road", "W", *[r.total_input for r in results]),
+                     ("harvesting efficiency", "1", *[r.efficiency for r in results])))
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
     for k, v in enumerate(speeds):
         tr = power_trace(hiirs, spec, coh, kmh_to_ms(v), duration=20.0, dt=1e-3, seed=2021 + k, band=band)
@@ -220,7 +221,8 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
     trows = tuple((m.label, float(complex(m.eigenvalue).real), float(complex(m.eigenvalue).imag),
                    float(m.frequency_hz), float(m.damping_ratio)) for m in mt.modes)
     tt = Table("modes_traditional", "Modes of the traditional car",
-               ("mode", "Re s", "Im s", "frequency_hz", "damping_ratio"), trows)
+               ("mode", "Re s", "Im s", "frequency_hz", "damping_ratio"), trows,
+               units=(None, "1/s", "1/s", "Hz", "1"))
     fig6 = _png_from_writer(lambda path: plot_determinant_map(hiirs, path, ma.region))
     figs = (Figure("figure6", "Figure 6: log|det| over the complex plane", fig6,
                    "The roots found by the certified solver are marked."),)
@@ -281,7 +283,8 @@ def calibration_section(cfg: Config, ctx: dict) -> Section:
 
     r0 = target.residuals(cfg)
     cost0 = 0.5 * float(r0 @ r0)
-    rows = [(lab, t, t * (1 + r), float(r)) for lab, t, r in zip(target.labels, target.values, r0)]
+    rows = [(lab, "Hz" if lab.endswith("frequency_hz") else "1", t, t * (1 + r), float(r))
+            for lab, t, r in zip(target.labels, target.values, r0)]
     # local optimality: the cost at ±5 % of each fitted parameter (within its range)
     checks = []
     for p in fitted:
@@ -289,18 +292,20 @@ def calibration_section(cfg: Config, ctx: dict) -> Section:
         for factor in (0.95, 1.05):
             w = min(max(v * factor, p.low), p.high)
             if w == v:
-                checks.append((p.name, v, w, cost0, "at range limit"))
+                checks.append((p.name, unit_text(p.unit), v, w, cost0, "at range limit"))
                 continue
             r = target.residuals(with_overrides(cfg, parameter_overrides((p,), (w,))))
-            checks.append((p.name, v, w, 0.5 * float(r @ r), ""))
+            checks.append((p.name, unit_text(p.unit), v, w, 0.5 * float(r @ r), ""))
     t_res = Table("calibration_table3", "Table 3 residuals of the configuration",
-                  ("quantity", "paper", "computed", "residual"), tuple(rows),
+                  ("quantity", "unit", "paper", "computed", "residual"), tuple(rows),
+                  units=(None, None, None, None, "1"),
                   note=f"Cost ½Σr² = {cost0:.4g}. Residuals are relative differences.")
     t_chk = Table("calibration_local_check", "Cost at ±5 % of each fitted parameter",
-                  ("parameter", "value", "perturbed", "cost", "note"), tuple(checks),
+                  ("parameter", "unit", "value", "perturbed", "cost", "note"), tuple(checks),
+                  units=(None, None, None, None, "1", None),
                   note="A fitted value is at a (local) least-squares optimum when every perturbation "
                        "raises the cost or is blocked by the parameter's range.")
-    is_min = all(c[3] >= cost0 - 1e-12 for c in checks)
+    is_min = all(c[4] >= cost0 - 1e-12 for c in checks)
     text = ("The preset's accumulator mean pressures and line length are the rounded result of "
             "`hiirs calibrate --target table3 --params ha_mean_pressure,la_mean_pressure,line_length` "
             "(bounded least squares on the relative errors of the four frequencies and damping "
@@ -315,7 +320,7 @@ def calibration_section(cfg: Config, ctx: dict) -> Section:
     return Section("calibration", "Calibration of the unstated parameters", text, (t_res, t_chk),
                    numbers={"residuals": dict(zip(target.labels, map(float, r0))), "cost": cost0,
                             "local_optimum": is_min,
-                            "checks": [dict(zip(("parameter", "value", "perturbed", "cost", "note"), c))
+                            "checks": [dict(zip(("parameter", "value", "perturbed", "cost", "note"), c[:1] + c[2:]))
                                        for c in checks]})
 
 
@@ -328,13 +333,15 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
     rows = []
     for p, lo, hi in zip(res.parameters, res.low, res.high):
         for k in METRICS:
-            rows.append((p.name, k, p.low, p.high, res.base[k], lo[k], hi[k]))
+            rows.append((p.name, k, unit_text(p.unit), p.low, p.high, unit_text(METRICS[k][1]), res.base[k], lo[k],
+                         hi[k]))
     t = Table("sensitivity", "Headline results at each end of each parameter's plausible range",
-              ("parameter", "metric", "low", "high", "base", "at low", "at high"), tuple(rows),
+              ("parameter", "metric", "parameter_unit", "low", "high", "metric_unit", "base", "at low", "at high"),
+              tuple(rows),
               note="One parameter at a time; the others at the preset's values.")
     ranges = Table("parameter_ranges", "Plausible ranges of the unstated parameters",
                    ("parameter", "keys", "unit", "low", "high", "reason"),
-                   tuple((p.name, ", ".join(p.keys), p.unit, p.low, p.high, p.reason) for p in res.parameters))
+                   tuple((p.name, ", ".join(p.keys), unit_text(p.unit), p.low, p.high, p.reason) for p in res.parameters))
     pmax = max(max(lo["harvested_power"], hi["harvested_power"]) for lo, hi in zip(res.low, res.high))
     need = paperdata.TABLE7_POWER_W[-1]
     claims = paperdata.REDUCTION_CLAIMS["section 3.2.2 and conclusion (72 km/h, Class B)"]

@@ -9,10 +9,18 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs.output.provenance import unit_text
 from hiirs.elements import element_type
 from hiirs.network.plan import admittance_parameters
 
 __all__ = ["ValveState", "AccumulatorState", "StatLinResult", "FixedPoint"]
+
+
+#: the unit of each quantity of :meth:`StatisticalLinearisation.to_dict` (pint syntax)
+UNITS = {"harvested_power": "W", "heave_acc_rms": "m/s**2", "roll_acc_rms": "rad/s**2",
+         "mean_pressure": "Pa", "motor_mean_flow": "m**3/s", "mean_pressure_drop": "Pa",
+         "sigma": "Pa", "mean_flow": "m**3/s", "conductance": "m**3/(s*Pa)",
+         "compliance": "m**3/Pa", "mean_oil_volume": "m**3", "open_fraction": "1"}
 
 
 @dataclass(frozen=True)
@@ -146,10 +154,7 @@ class StatLinResult:
             "motor_mean_flow": {k: float(v) for k, v in self.motor_mean_flow.items()},
             "valves": [dict(v.__dict__) for v in self.valves],
             "accumulators": [dict(a.__dict__) for a in self.accumulators],
-            "units": {"harvested_power": "W", "heave_acc_rms": "m/s**2", "roll_acc_rms": "rad/s**2",
-                      "mean_pressure": "Pa", "motor_mean_flow": "m**3/s", "mean_pressure_drop": "Pa",
-                      "sigma": "Pa", "mean_flow": "m**3/s", "conductance": "m**3/(s*Pa)",
-                      "compliance": "m**3/Pa", "mean_oil_volume": "m**3", "open_fraction": "1"},
+            "units": {k: unit_text(u) for k, u in UNITS.items()},
         }
 
 

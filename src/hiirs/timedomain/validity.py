@@ -32,6 +32,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs.output.provenance import unit_text
 from hiirs.config import build_system
 from hiirs.config.model import Config
 from hiirs.elements import element_type
@@ -194,7 +195,8 @@ class ValidityTable:
                 "cavitation_time_s": c.cavitation_time, "wall_time_s": c.wall_time, "rhs_evaluations": c.n_rhs})
         return {"config": self.config_name, "charge_pressure_pa": self.charge_pressure,
                 "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
-                "vapour_pressure_pa": self.vapour_pressure, "units": units, "cases": cases}
+                "vapour_pressure_pa": self.vapour_pressure,
+                "units": {k: unit_text(u) for k, u in units.items()}, "cases": cases}
 
     def table(self) -> str:
         """The side-by-side table as plain text (one row per road and quantity).
