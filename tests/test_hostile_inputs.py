@@ -232,3 +232,44 @@ def _umask() -> int:
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+# ----------------------------------------------------------------------------- item 10: units in report CSVs
+
+#: columns of text (names, notes, flags)
+TEXT_COLUMNS = {"case", "quantity", "unit", "flag", "mode", "dof", "element", "parameter", "metric", "note",
+                "keys", "reason", "parameter_unit", "metric_unit"}
+
+
+def test_every_report_csv_column_has_a_unit(tmp_path):
+    from hiirs.config import load_config
+    from hiirs.output.provenance import split_column
+    from hiirs.report import reproduce
+    from hiirs.report.steps import STEPS
+
+    steps = tuple(s for s in STEPS if s[0] in ("modes", "energy", "calibration"))
+    run = reproduce(load_config(), tmp_path, quiet=True, steps=steps)
+    assert not run.failed
+    seen = set()
+    for path in sorted(tmp_path.glob("*.csv")):
+        header = next(ln for ln in path.read_text("utf-8").splitlines() if not ln.startswith("#")).split(",")
+        names = [split_column(h) for h in header]
+        has_unit_column = any(n in ("unit", "parameter_unit") for n, _ in names)
+        for name, unit in names:
+            # a column states its unit in its header, or the rows state theirs in a unit column
+            assert unit is not None or name in TEXT_COLUMNS or has_unit_column, (path.name, name)
+            assert unit is None or "**" not in unit
+        seen.add(path.stem)
+    assert {"modes_traditional", "power_balance", "calibration_table3", "calibration_local_check"} <= seen
+
+
+def test_units_are_spelt_one_way_in_the_outputs(capsys):
+    import json
+
+    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "3", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["parameters"][0]["unit"] == "Pa*s/m^3"
+    assert "**" not in json.dumps(doc)
+    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "Pa*s/m^3" in out and "**" not in out

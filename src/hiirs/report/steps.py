@@ -214,7 +214,7 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
     t3 = Table("table3", "Table 3: natural frequency and damping ratio (Eq. 40)", COMPARISON_COLUMNS,
                tuple(rows3))
     t3s = Table("table3_shapes", "Table 3: mode shapes (largest component 1)",
-                ("mode", "dof", "paper", "computed"), tuple(shapes),
+                ("mode", "dof", "paper", "computed"), tuple(shapes), units=(None, None, "1", "1"),
                 note="Computed shapes are given for the eigenvalue with negative imaginary part, "
                      "the paper's sign. The extraction of the paper lost some signs (`0.210.23i`); "
                      "`hiirs.paperdata` says how each was read.")
