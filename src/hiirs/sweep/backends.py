@@ -79,7 +79,14 @@ def _worker_init() -> None:
 
 
 def _stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
-    """Terminate and join every worker of a pool, then shut it down without waiting."""
+    """Terminate and join every worker of a pool, then shut it down and let its queues go.
+
+    The pool's manager thread is joined (it closes the queues once the workers are gone),
+    so that the queues' semaphores are released with the pool: otherwise the process
+    ends with them registered and multiprocessing's resource tracker warns of leaked
+    semaphores after the one line of the interrupt.
+    """
+    thread = getattr(ex, "_executor_manager_thread", None)
     procs = list((getattr(ex, "_processes", None) or {}).values())
     for p in procs:
         if p.is_alive():
@@ -90,6 +97,8 @@ def _stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
             p.kill()
             p.join(timeout)
     ex.shutdown(wait=False, cancel_futures=True)
+    if thread is not None:
+        thread.join(timeout)
 
 
 def run_dask(tasks, done: Callable, work: Callable, scheduler) -> int:
