@@ -242,7 +242,7 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
 def _case(cfg: Config, system, road_class: str, speed_kmh: float, charge: float, *, duration: float,
           warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float) -> ValidityCase:
     band = cfg.analysis.band
-    speed = kmh_to_ms(speed_kmh, "--speeds")
+    speed = kmh_to_ms(speed_kmh, "--speed")
     spectrum = road_spectrum(cfg.road, road_class)
     coherence = coherence_model(cfg.road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
