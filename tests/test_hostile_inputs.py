@@ -238,20 +238,14 @@ def _umask() -> int:
 
 #: columns of text (names, notes, flags)
 TEXT_COLUMNS = {"case", "quantity", "unit", "flag", "mode", "dof", "element", "parameter", "metric", "note",
-                "keys", "reason", "parameter_unit", "metric_unit"}
+                "keys", "reason", "parameter_unit", "metric_unit", "car", "class", "node"}
 
 
-def test_every_report_csv_column_has_a_unit(tmp_path):
-    from hiirs.config import load_config
+def _csv_stems_with_units(folder: Path) -> set:
     from hiirs.output.provenance import split_column
-    from hiirs.report import reproduce
-    from hiirs.report.steps import STEPS
 
-    steps = tuple(s for s in STEPS if s[0] in ("modes", "energy", "calibration"))
-    run = reproduce(load_config(), tmp_path, quiet=True, steps=steps)
-    assert not run.failed
     seen = set()
-    for path in sorted(tmp_path.glob("*.csv")):
+    for path in sorted(folder.glob("*.csv")):
         header = next(ln for ln in path.read_text("utf-8").splitlines() if not ln.startswith("#")).split(",")
         names = [split_column(h) for h in header]
         has_unit_column = any(n in ("unit", "parameter_unit") for n, _ in names)
@@ -260,7 +254,25 @@ def test_every_report_csv_column_has_a_unit(tmp_path):
             assert unit is not None or name in TEXT_COLUMNS or has_unit_column, (path.name, name)
             assert unit is None or "**" not in unit
         seen.add(path.stem)
+    return seen
+
+
+def test_every_report_csv_column_has_a_unit(tmp_path):
+    from hiirs.config import load_config
+    from hiirs.report import reproduce
+    from hiirs.report.steps import STEPS
+
+    steps = tuple(s for s in STEPS if s[0] in ("modes", "energy", "calibration"))
+    run = reproduce(load_config(), tmp_path, quiet=True, steps=steps)
+    assert not run.failed
+    seen = _csv_stems_with_units(tmp_path)
     assert {"modes_traditional", "power_balance", "calibration_table3", "calibration_local_check"} <= seen
+
+
+def test_every_design_report_csv_column_has_a_unit(tmp_path):
+    assert main(["report", "--config", "roll_plane_his", "--out", str(tmp_path), "--road-class", "C",
+                 "--speed", "72", "--quiet"]) == 0
+    assert {"modes", "road", "power", "cornering", "sensitivity"} <= _csv_stems_with_units(tmp_path)
 
 
 def test_units_are_spelt_one_way_in_the_outputs(capsys):

@@ -23,7 +23,8 @@ from collections.abc import Sequence
 import numpy as np
 
 from hiirs.config import Config, build_system, build_traditional
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, HiirsError
+from hiirs.output.provenance import unit_text
 from hiirs.report.document import Figure, Section, Table
 
 __all__ = ["design_steps", "LINEARISATIONS", "ROLL_ARM", "TURN_DURATION", "SENSITIVITY_STEP"]
@@ -90,7 +91,8 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
         rows += [(name, m.label, m.frequency_hz, m.damping_ratio) for m in res.modes]
         rows.append((name, f"certificate: {'holds' if res.holds else 'DOES NOT HOLD'} "
                            f"({res.certificate.found} of {res.certificate.expected})", None, None))
-    table = Table("modes", "Certified modes", ("car", "mode", "frequency_hz", "damping_ratio"), tuple(rows))
+    table = Table("modes", "Certified modes", ("car", "mode", "frequency_hz", "damping_ratio"), tuple(rows),
+                  units=(None, None, "Hz", "1"))
     return Section("modes", "Vibration modes", "Certified modes in the default region "
                    "(argument-principle count of the augmented matrix, `docs/modes.md`); labels "
                    "from the shapes and the DOF roles.", (table,), (), numbers)
@@ -166,7 +168,8 @@ def road_section(cfg: Config, ctx: dict) -> Section:
     if _statistical(ctx):
         numbers["linearisation"] = "statistical"
         text += _STATISTICAL_NOTE
-    table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "value"), tuple(rows))
+    table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "unit", "value"),
+                  tuple(r[:4] + (_road_unit(r[3]),) + r[4:] for r in rows), units=(None, None, "km/h", None, None, None))
     return Section("road", "Random road response", text, (table,), (), numbers)
 
 
@@ -205,7 +208,7 @@ def power_section(cfg: Config, ctx: dict) -> Section:
                 rows += [(cls, kmh, f"harvested_power_mean_flow[{m}]", mean_flow[m]) for m in p.motor_names]
             rows += [(cls, kmh, f"dissipated[{k}]", float(v)) for k, v in p.categories.items()]
     table = Table("power", "Harvested power and the energy balance (W)", ("class", "speed_kmh", "quantity", "W"),
-                  tuple(rows))
+                  tuple(rows), units=(None, "km/h", None, "W"))
     text = ("Exact mean powers from the current and flow PSDs; the dissipation by element category closes the "
             "balance with the road input (`docs/energy.md`).")
     if not _statistical(ctx):
@@ -217,8 +220,20 @@ def power_section(cfg: Config, ctx: dict) -> Section:
              "turns into the mean flow, so the mean flow's electrical power is part of it, not added to the "
              "balance.")
     pressures = Table("mean_pressure", "Mean pressures at the fixed point (Pa)", ("class", "speed_kmh", "node", "Pa"),
-                      tuple(means))
+                      tuple(means), units=(None, "km/h", None, "Pa"))
     return Section("power", "Harvested power and energy balance", text, (table, pressures), (), numbers)
+
+
+def _road_unit(quantity: str) -> str:
+    """The unit of a row of the road table (the ISO 2631-1 vibration total value is in m/s^2)."""
+    from hiirs.outputs import unit_of
+
+    if quantity == "vibration_total_value":
+        return "m/s^2"
+    try:
+        return unit_text(unit_of(quantity))
+    except HiirsError:   # a quantity outside the catalogue: no unit rather than no section
+        return None
 
 
 def cornering_section(cfg: Config, ctx: dict) -> Section:
@@ -233,7 +248,7 @@ def cornering_section(cfg: Config, ctx: dict) -> Section:
         rows.append((name, turn, endless))
         numbers[name] = {"roll_gradient_deg_per_g": turn, "static_roll_gradient_deg_per_g": endless}
     table = Table("cornering", "Roll gradient (deg/g)", ("car", f"turn_of_{TURN_DURATION:g}_s", "static"),
-                  tuple(rows))
+                  tuple(rows), units=(None, "deg/g", "deg/g"))
     return Section("cornering", "Steady cornering", f"Body roll per g of lateral acceleration with "
                    f"the centre of gravity {ROLL_ARM:g} m above the roll axis (stated), over a "
                    f"{TURN_DURATION:g} s turn and in the static limit (fluid passed every valve and "
@@ -274,7 +289,7 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
                 continue
             rows.append((f"components.{name}.{fld.name}", (new - base) / base / SENSITIVITY_STEP, ""))
     table = Table("sensitivity", f"Elasticity of the harvested (or road) power, Class {cls} at {kmh:g} km/h",
-                  ("parameter", "elasticity", "note"), tuple(rows))
+                  ("parameter", "elasticity", "note"), tuple(rows), units=(None, "1", None))
     text = (f"Relative change of the mean harvested power (the road input power without a motor) per relative "
             f"change of each component parameter, by a {100 * SENSITIVITY_STEP:g} % step.")
     numbers = {"base": base, "elasticities": {r[0]: r[1] for r in rows}}
