@@ -192,7 +192,7 @@ def test_bad_values_raise_config_error_naming_key_value_expectation(path, value,
 
 def test_missing_value_message():
     tree = _tree_with("fluid.density", None, delete=True)
-    with pytest.raises(ConfigError, match=r"fluid\.density: got None, expected a value in kg/m\*\*3"):
+    with pytest.raises(ConfigError, match=r"fluid\.density: got None, expected a value in kg/m\^3"):
         parse_config(tree)
 
 

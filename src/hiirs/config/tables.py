@@ -9,6 +9,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Iterable, Mapping
 
+from hiirs.output.provenance import unit_text
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
@@ -64,7 +65,7 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
     """
     key = f"{prefix}.{name}"
     if name not in table:
-        raise ConfigError(key, None, "a value" + (f" in {unit}" if unit else "")
+        raise ConfigError(key, None, "a value" + (f" in {unit_text(unit)}" if unit else "")
                           + f" (missing: add {key}, or start the file with base = \"paper\" to take "
                             "every value you do not set from the preset)")
     value = table[name]
@@ -81,7 +82,7 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
     if bound == "fraction" and not 0 < v <= 1:
         raise ConfigError(key, value, "a value in (0, 1]")
     if abs(v) > ABSURD.get(unit, 1e15):
-        raise ConfigError(key, value, f"a physically plausible value (at most {ABSURD.get(unit, 1e15):g} {unit})")
+        raise ConfigError(key, value, f"a physically plausible value (at most {ABSURD.get(unit, 1e15):g} {unit_text(unit)})")
     return v
 
 

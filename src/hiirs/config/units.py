@@ -8,6 +8,7 @@ from functools import lru_cache
 
 import pint
 
+from hiirs.output.provenance import unit_text
 from hiirs.errors import ConfigError
 
 __all__ = ["to_si", "ureg"]
@@ -72,12 +73,12 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
         finite.
     """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ConfigError(key, value, f"a number or a quantity string in {unit}")
+        raise ConfigError(key, value, f"a number or a quantity string in {unit_text(unit)}")
     if isinstance(value, (int, float)):
         v = float(value)
     else:
         if _EXPONENT.search(value) or len(value) > 200:
-            raise ConfigError(key, value, f"a plain quantity in {unit} (no large or chained exponents)")
+            raise ConfigError(key, value, f"a plain quantity in {unit_text(unit)} (no large or chained exponents)")
         try:
             q = ureg.Quantity(value)
             if not isinstance(q, pint.Quantity):  # pint returned a bare number
@@ -86,7 +87,7 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
             if not dict(q.unit_items()):  # a number without any unit: already SI
                 v = float(q.magnitude)
             elif q.dimensionality != target.dimensionality:
-                raise ConfigError(key, value, f"a quantity with the dimension of {unit}")
+                raise ConfigError(key, value, f"a quantity with the dimension of {unit_text(unit)}")
             elif _is_cycle_frequency(unit) and _has_angle(q):
                 # pint takes rad/s and Hz both as 1/s: an angular frequency (rad/s, rpm,
                 # deg/s) in a field in Hz is converted through revolutions per second
@@ -98,7 +99,7 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
         except ConfigError:
             raise
         except Exception:  # pint raises many unrelated types (and OverflowError) for bad strings
-            raise ConfigError(key, value, f"a quantity in {unit}, e.g. '1.5 {unit}'") from None
+            raise ConfigError(key, value, f"a quantity in {unit_text(unit)}, e.g. '1.5 {unit_text(unit)}'") from None
     if not math.isfinite(v):
         raise ConfigError(key, value, "a finite number")
     return v

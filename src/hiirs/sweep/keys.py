@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass
 
+from hiirs.output.provenance import unit_text
 from hiirs.config import Config
 from hiirs.config.schema import FIELDS
 from hiirs.config.units import to_si
@@ -172,9 +173,9 @@ def si_value(key: str, value, unit: str, bound: str) -> float:
     """
     v = to_si(key, value, unit, per_revolution=unit.endswith("/revolution"))
     if bound == "positive" and not v > 0:
-        raise ConfigError(key, value, f"a positive value in {unit}")
+        raise ConfigError(key, value, f"a positive value in {unit_text(unit)}")
     if bound == "nonnegative" and not v >= 0:
-        raise ConfigError(key, value, f"a non-negative value in {unit}")
+        raise ConfigError(key, value, f"a non-negative value in {unit_text(unit)}")
     if bound == "fraction" and not 0 < v <= 1:
         raise ConfigError(key, value, "a value in (0, 1]")
     return v
@@ -219,11 +220,11 @@ def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: s
         return SweptParameter(key, unit, None, None, "linear", values, None)
     for end in ("low", "high"):
         if end not in table:
-            raise ConfigError(f"{prefix}.{end}", None, f"a value in {unit} (or give values = [...])")
+            raise ConfigError(f"{prefix}.{end}", None, f"a value in {unit_text(unit)} (or give values = [...])")
     low = si_value(f"{prefix}.low", table["low"], unit, bound)
     high = si_value(f"{prefix}.high", table["high"], unit, bound)
     if not high > low:
-        raise ConfigError(f"{prefix}.high", table["high"], f"a value above low ({low!r} {unit})")
+        raise ConfigError(f"{prefix}.high", table["high"], f"a value above low ({low!r} {unit_text(unit)})")
     scale = table.get("scale", "linear")
     if scale not in ("linear", "log"):
         raise ConfigError(f"{prefix}.scale", scale, "'linear' or 'log'")
