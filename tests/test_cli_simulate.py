@@ -44,8 +44,9 @@ def test_road_run_writes_every_file_with_provenance(tmp_path, capsys, paper):
     code, stdout, err = _run(["--road-class", "C", "--speed", "72", "--duration", "1", "--seed", "4", "--linear",
                               "--no-progress", "--out", str(out)], capsys)
     assert code == 0, err
-    assert err == "" and "wrote 7 files" in stdout
-    assert sorted(p.name for p in out.iterdir()) == sorted(("summary.json", "timeseries.csv", "timeseries.parquet")
+    assert err == "" and "wrote 8 files" in stdout
+    assert sorted(p.name for p in out.iterdir()) == sorted(("summary.json", "timing.json", "timeseries.csv",
+                                                            "timeseries.parquet")
                                                            + FIGURES)
     doc = json.loads((out / "summary.json").read_text("utf-8"))
     assert doc["provenance"]["command"][:2] == ["hiirs", "simulate"] and doc["run"]["laws"] == "linear"

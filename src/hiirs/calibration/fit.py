@@ -96,7 +96,8 @@ class CalibrationResult:
         from hiirs.output.frames import require
 
         pd = require("pandas", "CalibrationResult.to_dataframe()")
-        return pd.DataFrame({"unit": [unit_text(p.unit) for p in self.parameters], "low": [p.low for p in self.parameters],
+        return pd.DataFrame({"unit": [unit_text(p.unit) for p in self.parameters],
+                             "low": [p.low for p in self.parameters],
                              "high": [p.high for p in self.parameters], "initial": list(self.initial),
                              "value": list(self.values), "stderr": list(self.stderr),
                              "at_bound": list(self.at_bound)},

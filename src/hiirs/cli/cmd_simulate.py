@@ -48,7 +48,8 @@ def register(sub, parent) -> None:
                                    "under every wheel (--road-class), a sine (--sine), a half-cosine bump "
                                    "(--bump) or wheel elevations from a CSV file (--csv). Writes into --out: "
                                    "timeseries.csv (and timeseries.parquet with pyarrow), PNG traces, "
-                                   "timing.json (the wall time) and summary.json (RMS and ISO 2631-1 weighted accelerations, mean powers "
+                                   "timing.json (the wall time) and summary.json (RMS and ISO 2631-1 weighted "
+                                   "accelerations, mean powers "
                                    "and pressures, valve switches, cavitation and reverse-rotation time), "
                                    "all at the end: an interrupted run leaves the folder as it was.")
     src = p.add_mutually_exclusive_group(required=True)

@@ -19,7 +19,8 @@ import numpy as np
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.config.tree import PRESETS
-from hiirs.output import atomic_open, check_input_path, check_output_path, column, current, from_config, json_default, set_current
+from hiirs.output import (atomic_open, check_input_path, check_output_path, column, current, from_config,
+                          json_default, set_current)
 from hiirs.output.guards import check_memory, set_memory_limit
 from hiirs.output.provenance import SCHEMA_VERSION
 

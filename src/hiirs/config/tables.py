@@ -82,7 +82,8 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
     if bound == "fraction" and not 0 < v <= 1:
         raise ConfigError(key, value, "a value in (0, 1]")
     if abs(v) > ABSURD.get(unit, 1e15):
-        raise ConfigError(key, value, f"a physically plausible value (at most {ABSURD.get(unit, 1e15):g} {unit_text(unit)})")
+        raise ConfigError(key, value, f"a physically plausible value (at most {ABSURD.get(unit, 1e15):g} "
+                                      f"{unit_text(unit)})")
     return v
 
 

@@ -169,7 +169,8 @@ def road_section(cfg: Config, ctx: dict) -> Section:
         numbers["linearisation"] = "statistical"
         text += _STATISTICAL_NOTE
     table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "unit", "value"),
-                  tuple(r[:4] + (_road_unit(r[3]),) + r[4:] for r in rows), units=(None, None, "km/h", None, None, None))
+                  tuple(r[:4] + (_road_unit(r[3]),) + r[4:] for r in rows),
+                  units=(None, None, "km/h", None, None, None))
     return Section("road", "Random road response", text, (table,), (), numbers)
 
 

@@ -341,7 +341,8 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
               note="One parameter at a time; the others at the preset's values.")
     ranges = Table("parameter_ranges", "Plausible ranges of the unstated parameters",
                    ("parameter", "keys", "unit", "low", "high", "reason"),
-                   tuple((p.name, ", ".join(p.keys), unit_text(p.unit), p.low, p.high, p.reason) for p in res.parameters))
+                   tuple((p.name, ", ".join(p.keys), unit_text(p.unit), p.low, p.high, p.reason)
+                         for p in res.parameters))
     pmax = max(max(lo["harvested_power"], hi["harvested_power"]) for lo, hi in zip(res.low, res.high))
     need = paperdata.TABLE7_POWER_W[-1]
     claims = paperdata.REDUCTION_CLAIMS["section 3.2.2 and conclusion (72 km/h, Class B)"]
