@@ -33,6 +33,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.config.model import RoadSettings
+from hiirs.output.provenance import unit_text
 from hiirs.elements import element_type
 from hiirs.energy import road_mean_power
 from hiirs.errors import ConfigError, ModelError
@@ -190,7 +191,8 @@ class ValidityTable:
                 "cavitation_time_s": c.cavitation_time, "wall_time_s": c.wall_time, "rhs_evaluations": c.n_rhs})
         return {"config": self.config_name, "charge_pressure_pa": self.charge_pressure,
                 "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
-                "vapour_pressure_pa": self.vapour_pressure, "units": units, "cases": cases}
+                "vapour_pressure_pa": self.vapour_pressure,
+                "units": {k: unit_text(u) for k, u in units.items()}, "cases": cases}
 
     def table(self) -> str:
         """The side-by-side table as plain text (one row per road and quantity).
@@ -236,7 +238,7 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
 def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed_kmh: float, *, duration: float,
           warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float) -> ValidityCase:
     system, charge = model.system, model.charge_pressure
-    speed = kmh_to_ms(speed_kmh, "--speeds")
+    speed = kmh_to_ms(speed_kmh, "--speed")
     spectrum = road_spectrum(road, road_class)
     coherence = coherence_model(road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
@@ -244,7 +246,8 @@ def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed
     span = warmup + duration
     tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
                                      band=band)
-    t_eval = dt * np.arange(int(round(span / dt)) + 1)
+    # dt * n can round one ulp past warmup + duration (0.2 + 0.5): clip the grid to the span
+    t_eval = np.minimum(dt * np.arange(int(round(span / dt)) + 1), span)
     sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, rtol=rtol, atol=rtol)
     summ = summarize(sim, system, discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
     comps = [Comparison("harvested_power", "W", float(power_f), float(summ.values["harvested_power"])),

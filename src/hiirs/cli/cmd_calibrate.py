@@ -5,10 +5,16 @@ from __future__ import annotations
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
 from hiirs.cli.common import check_outputs, load_from_args, print_json, write_json
+from hiirs.output import unit_text
+from hiirs.output.guards import check_memory
 
 NAME = "calibrate"
 HELP = "fit unstated parameters to the paper's tables or to your own measurements"
 DEFAULT_PARAMS = "ha_mean_pressure,la_mean_pressure,line_length"
+#: bytes per design of one generation of the global search (its system and its modal sweep)
+BYTES_PER_DESIGN = 2e5
+#: bytes kept per evaluated design (its values, model values and residuals)
+BYTES_PER_RECORD = 1e3
 
 
 def register(sub, parent) -> None:
@@ -49,6 +55,7 @@ def run(args) -> int:
     else:
         target = target_from_json(args.target)
     if args.global_search:
+        _check_size(args, len(params))
         return _global(args, target, params)
     res = calibrate(target, params, load_from_args(args), max_evaluations=args.max_evaluations)
     if args.save:
@@ -60,7 +67,7 @@ def run(args) -> int:
           f"evaluations ({res.message})")
     print(f"\n{'parameter':>24} {'initial':>12} {'fitted':>12} {'± 1σ':>12}  unit")
     for p, a, v, e, b in zip(res.parameters, res.initial, res.values, res.stderr, res.at_bound):
-        print(f"{p.name:>24} {a:12.5g} {v:12.5g} {e:12.3g}  {p.unit}{'  (at range limit)' if b else ''}")
+        print(f"{p.name:>24} {a:12.5g} {v:12.5g} {e:12.3g}  {unit_text(p.unit)}{'  (at range limit)' if b else ''}")
     print(f"\n{'quantity':>38} {'target':>10} {'model':>10} {'residual':>9} {'initial':>9}")
     for l, t, m, r, r0 in zip(res.labels, res.target_values, res.model_values, res.residuals,
                                res.initial_residuals):
@@ -68,6 +75,15 @@ def run(args) -> int:
         print(f"{l:>38} {t:10.4g} {ms:>10} {r:+9.3f} {r0:+9.3f}")
     print(f"\ncost ½Σr² = {res.cost:.4g}; apply with: " + " ".join(f"--set {o}" for o in res.overrides))
     return 0
+
+
+def _check_size(args, n_params: int) -> None:
+    """Refuse a population or a number of generations whose designs would not fit in memory."""
+    designs = float(max(args.popsize, 1)) * n_params
+    check_memory(designs * BYTES_PER_DESIGN, "one generation of the global search", "--popsize", args.popsize,
+                 "a smaller population")
+    check_memory(designs * (max(args.generations, 0) + 1) * BYTES_PER_RECORD, "the record of every design",
+                 "--generations", args.generations, "fewer generations")
 
 
 def _global(args, target, params) -> int:
@@ -84,7 +100,7 @@ def _global(args, target, params) -> int:
           f"in {res.n_generations} generations ({res.n_flagged} flagged), {res.seconds:.0f} s; {res.message}")
     print(f"\n{'parameter':>24} {'best':>12}  {'range':>23}  unit")
     for p, v in zip(res.parameters, res.values):
-        print(f"{p.name:>24} {v:12.5g}  [{p.low:10.4g}, {p.high:10.4g}]  {p.unit}")
+        print(f"{p.name:>24} {v:12.5g}  [{p.low:10.4g}, {p.high:10.4g}]  {unit_text(p.unit)}")
     print(f"\n{'quantity':>38} {'target':>10} {'model':>10} {'residual':>9}")
     for l, t, m, r in zip(res.labels, res.target_values, res.model_values, res.residuals):
         ms = "missing" if m is None else f"{m:10.4g}"

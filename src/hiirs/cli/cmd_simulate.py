@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hiirs.cli.bounds import check_physical, speed_kmh
 from hiirs.cli.common import count, json_document, load_from_args, road_class
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
@@ -31,7 +32,11 @@ DISCARD_FRACTION, MAX_DISCARD = 0.2, 2.0
 BYTES_PER_STATE_SAMPLE = 24.0
 #: characters per CSV cell
 CELL_CHARS = 19.0
-FILES = ("summary.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
+#: bytes per sample and wheel of a synthesised road record (the spectrum, the FFT, the tracks)
+SYNTHESIS_BYTES_PER_SAMPLE = 240.0
+#: default output step, s
+DEFAULT_DT = 1e-3
+FILES = ("summary.json", "timing.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
          "motor_speed.png", "electrical_power.png")
 
 
@@ -41,8 +46,9 @@ def register(sub, parent) -> None:
                                    "(docs/time-domain.md) over a road input: a synthesised ISO 8608 road "
                                    "under every wheel (--road-class), a sine (--sine), a half-cosine bump "
                                    "(--bump) or wheel elevations from a CSV file (--csv). Writes into --out: "
-                                   "timeseries.csv (and timeseries.parquet with pyarrow), PNG traces and "
-                                   "summary.json (RMS and ISO 2631-1 weighted accelerations, mean powers "
+                                   "timeseries.csv (and timeseries.parquet with pyarrow), PNG traces, "
+                                   "timing.json (the wall time) and summary.json (RMS and ISO 2631-1 weighted "
+                                   "accelerations, mean powers "
                                    "and pressures, valve switches, cavitation and reverse-rotation time), "
                                    "all at the end: an interrupted run leaves the folder as it was.")
     src = p.add_mutually_exclusive_group(required=True)
@@ -60,7 +66,7 @@ def register(sub, parent) -> None:
     p.add_argument("--seed", type=count, default=0, help="seed of the synthesised road (default 0)")
     p.add_argument("--phase", choices=("in", "anti"), default="in",
                    help="sine: all wheels in phase, or the two sides in anti-phase (default in)")
-    p.add_argument("--dt", type=float, default=1e-3, metavar="S",
+    p.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
                    help="output and road-record step in s (default 0.001)")
     p.add_argument("--discard", type=float, default=None, metavar="S",
                    help=f"start-up interval left out of the summary, s (default {DISCARD_FRACTION:g} of the "
@@ -114,11 +120,12 @@ class _Progress:
         self.stream.flush()
 
 
-def _positive(key: str, text: str, unit: str) -> float:
+def _positive(key: str, text: str, unit: str, kind: str) -> float:
+    """A positive quantity with units, within the plausibility bounds of ``kind`` (hiirs.cli.bounds)."""
     v = to_si(key, text, unit)
     if not (math.isfinite(v) and v > 0):
         raise ConfigError(key, text, f"a positive quantity in {unit}")
-    return v
+    return check_physical(key, v, kind, text)
 
 
 def _road_input(args, cfg, mech, speed: float):
@@ -138,12 +145,13 @@ def _road_input(args, cfg, mech, speed: float):
         return road, duration, {"kind": "road", "road_class": args.road_class, "speed_m_s": speed,
                                 "seed": args.seed, "band_hz": list(road.band), "coherence": cfg.road.coherence}
     if args.sine is not None:
-        f, a = _positive("--sine", args.sine[0], "Hz"), _positive("--sine", args.sine[1], "m")
+        f, a = _positive("--sine", args.sine[0], "Hz", "frequency"), _positive("--sine", args.sine[1], "m", "amplitude")
         road = SineInput.pattern(f, a, mech, args.phase)
         return road, DEFAULT_DURATION, {"kind": "sine", "frequency_hz": f, "amplitude_m": a, "phase": args.phase,
                                         "phases_rad": dict(zip(road.wheel_names, road.phases))}
     if args.bump is not None:
-        h, length = _positive("--bump", args.bump[0], "m"), _positive("--bump", args.bump[1], "m")
+        h, length = (_positive("--bump", args.bump[0], "m", "amplitude"),
+                     _positive("--bump", args.bump[1], "m", "bump_length"))
         road = BumpInput.at_speed(h, length, speed, mech)
         return road, road.end + BUMP_SETTLE, {"kind": "bump", "shape": "half-cosine", "height_m": h,
                                               "length_m": length, "speed_m_s": speed, "start_s": road.start,
@@ -176,17 +184,15 @@ def run(args) -> int:
 
     cfg = load_from_args(args)
     p_vap = DEFAULT_VAPOUR_PRESSURE if args.vapour_pressure is None else \
-        _positive("--vapour-pressure", args.vapour_pressure, "Pa")
-    try:
-        kmh = float(args.speed)
-    except ValueError:
-        raise ConfigError("--speed", args.speed, "a speed in km/h") from None
-    speed = kmh_to_ms(kmh, "--speed")
+        _positive("--vapour-pressure", args.vapour_pressure, "Pa", "pressure")
+    speed = kmh_to_ms(speed_kmh(args.speed, "--speed"), "--speed")
     model = _model(args, cfg)
     system = model.system
+    if args.csv is None and args.bump is None:   # the duration is known: check before synthesising a road
+        _check_size(args, model, DEFAULT_DURATION if args.duration is None else args.duration)
     road, natural, described = _road_input(args, cfg, system.mechanics, speed)
     t, duration, discard = _times(args, natural, described["kind"])
-    _check_size(model, t.size - 1, duration, args.max_output)
+    _check_size(args, model, duration)
     op = model.operating_point
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = _Progress(0.0, float(t[-1])) if show else None
@@ -203,7 +209,7 @@ def run(args) -> int:
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
                   "discard_s": discard, "method": args.method, "rtol": args.rtol, "atol": args.atol,
-                  "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac, "wall_time_s": sim.wall_time,
+                  "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac,
                   "wheels": list(system.mechanics.road_names),
                   "operating_point": None if op is None else op.to_dict()}
     written = _write(out, args, cfg, sim, system, road, doc, described["kind"])
@@ -230,29 +236,35 @@ def _times(args, natural: float, kind: str) -> tuple[np.ndarray, float, float]:
     return args.dt * np.arange(n + 1), duration, discard
 
 
-def _check_size(model, n: int, duration: float, max_output: float) -> None:
-    """Refuse a run whose CSV or simulated states would be too large (``n`` steps)."""
+def _check_size(args, model, duration: float) -> None:
+    """Refuse a run whose CSV or simulated states would be too large, before it is run.
+
+    The error names ``--dt`` when it is below its default, else ``--duration``.
+    """
+    n_float = duration / args.dt
+    key, value = ("--dt", args.dt) if args.dt < DEFAULT_DT else ("--duration", duration)
     system = model.system
     mech, net = system.mechanics, system.network
     n_states = model.assembly().z0.size
     motors = sum(element_type(b.element).harvests for b in net.branches)
     n_cols = (4 + len(mech.road_names) + len(mech.cylinders) + 2 * mech.n_dof + len(net.all_nodes)
               + len(net.branches) + len(net.shunts) + 2 * motors)
-    csv_bytes = (n + 1) * n_cols * CELL_CHARS
-    if csv_bytes > max_output * 1e9:
-        raise ConfigError("--duration", duration,
-                          f"a shorter run or a larger --dt: the CSV would be about {format_bytes(csv_bytes)}, "
-                          f"above --max-output {max_output:g} GB")
-    check_memory((n + 1) * (n_states + n_cols) * BYTES_PER_STATE_SAMPLE, "the simulated states", "--duration",
-                 duration, "a shorter run or a larger --dt")
+    csv_bytes = (n_float + 1) * n_cols * CELL_CHARS
+    if not csv_bytes <= args.max_output * 1e9:
+        raise ConfigError(key, value, f"a shorter run or a larger --dt: the CSV would be about "
+                                      f"{format_bytes(csv_bytes)}, above --max-output {args.max_output:g} GB")
+    per_sample = (n_states + n_cols) * BYTES_PER_STATE_SAMPLE + SYNTHESIS_BYTES_PER_SAMPLE * len(mech.road_names)
+    check_memory((n_float + 1) * per_sample, "the simulated states", key, value, "a shorter run or a larger --dt")
 
 
 def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> list:
-    """summary.json, the time series (CSV, Parquet when it can) and the PNG traces, all at once."""
+    """summary.json, timing.json, the time series (CSV, Parquet when it can) and the PNG traces, all at once."""
     from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
 
     columns = time_series_columns(sim, system, road)
-    files = {"summary.json": json_document(doc), "timeseries.csv": csv_text(columns)}
+    # the wall time apart from the results, so that two identical runs give identical summaries
+    files = {"summary.json": json_document(doc), "timing.json": json_document({"wall_time_s": sim.wall_time}),
+             "timeseries.csv": csv_text(columns)}
     frame = _parquet(columns)
     if frame is not None:
         files["timeseries.parquet"] = parquet_bytes(*frame)
@@ -269,7 +281,7 @@ def _model(args, cfg):
     if args.linear:
         return base
     if args.charge_pressure is not None:
-        charge = _positive("--charge-pressure", args.charge_pressure, "Pa")
+        charge = _positive("--charge-pressure", args.charge_pressure, "Pa", "pressure")
     else:
         try:
             charge = charge_pressure_of(base.system)

@@ -11,18 +11,21 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 
 import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.config.tree import PRESETS
 from hiirs.numerics.grid import FrequencyGrid
-from hiirs.output import atomic_open, check_output_path, column, current, from_config, json_default, set_current
+from hiirs.output import (atomic_open, check_input_path, check_output_path, column, current, from_config,
+                          json_default, set_current)
 from hiirs.output.guards import check_memory, set_memory_limit
 from hiirs.output.provenance import SCHEMA_VERSION
 
-__all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_outputs",
+__all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_inputs", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
            "road_class", "region"]
 
@@ -123,6 +126,50 @@ def load_from_args(args: argparse.Namespace) -> Config:
     return cfg
 
 
+#: the built-in calibration targets, accepted by --target instead of a file (comma-separated)
+BUILTIN_TARGETS = ("table3", "table7")
+#: every option of any command that names an input file -> what it accepts instead of a file
+INPUT_OPTIONS = {
+    "config": ("a preset", lambda v: v in PRESETS, PRESETS),
+    "spec": (None, lambda v: False, ()),
+    "csv": (None, lambda v: False, ()),
+    "target": ("a built-in target", lambda v: all(t.strip() in BUILTIN_TARGETS for t in v.split(",")),
+               BUILTIN_TARGETS),
+}
+
+
+def check_inputs(args: argparse.Namespace) -> None:
+    """Check every input file named on the command line before anything opens it.
+
+    Called by :func:`hiirs.cli.main.main` for every command. Each option of
+    :data:`INPUT_OPTIONS` that is set must name a regular, readable file (a FIFO would
+    block the command forever, a device could be endless) or, for ``--config`` and
+    ``--target``, a built-in name; an unknown name is answered with the list of names.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments of any command.
+
+    Raises
+    ------
+    ConfigError
+        Naming the option, the path and what it is.
+    """
+    for name, (what, builtin, names) in INPUT_OPTIONS.items():
+        value = getattr(args, name, None)
+        if not isinstance(value, str):
+            continue
+        key = "--" + name
+        if not os.path.lexists(value):
+            if builtin(value):
+                continue
+            if what is not None:
+                raise ConfigError(key, value, f"a file or {what}, one of {list(names)} (no file of that name "
+                                              "exists)")
+        check_input_path(value, key)
+
+
 def check_outputs(args: argparse.Namespace, *names: str, stdout: tuple[str, ...] = ()) -> None:
     """Check the output paths named by options ``names`` before any computation starts.
 
@@ -193,6 +240,9 @@ def grid_from_args(args: argparse.Namespace, bytes_per_point: float = 0.0) -> Fr
         raise ConfigError("--f-min", args.f_min, "a positive frequency in Hz")
     if not (np.isfinite(args.f_max) and args.f_max > args.f_min):
         raise ConfigError("--f-max", args.f_max, f"a frequency above --f-min ({args.f_min} Hz)")
+    from hiirs.cli.bounds import check_physical
+
+    check_physical("--f-max", args.f_max, "frequency")
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
     check_memory(float(args.points) * max(bytes_per_point, 8.0), "the response", "--points", args.points,

@@ -24,7 +24,7 @@ from matplotlib import patches
 from hiirs.errors import ConfigError
 from hiirs.elements import element_type
 from hiirs.export import symbols as sym
-from hiirs.export.circuit_layout import PITCH, layout
+from hiirs.export.circuit_layout import layout
 from hiirs.output import atomic_write_bytes, atomic_write_text, current
 from hiirs.output.plotting import new_figure
 

@@ -9,6 +9,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs.output.provenance import unit_text
 from hiirs.elements import element_type
 from hiirs.network.plan import admittance_parameters
 
@@ -72,6 +73,9 @@ class AccumulatorState:
 #: the units of the fields of :class:`ValveState` and :class:`AccumulatorState`
 _FIELD_UNITS = {f.name: f.metadata["unit"] for cls in (ValveState, AccumulatorState) for f in fields(cls)
                 if "unit" in f.metadata}
+#: the unit of each quantity of :meth:`StatLinResult.to_dict` (pint syntax)
+UNITS = {"harvested_power": "W", "heave_acc_rms": "m/s**2", "roll_acc_rms": "rad/s**2",
+         "mean_pressure": "Pa", "motor_mean_flow": "m**3/s", "mean_pressure_drop": "Pa", **_FIELD_UNITS}
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,9 +155,7 @@ class StatLinResult:
             "motor_mean_flow": {k: float(v) for k, v in self.motor_mean_flow.items()},
             "valves": [dict(v.__dict__) for v in self.valves],
             "accumulators": [dict(a.__dict__) for a in self.accumulators],
-            "units": {"harvested_power": "W", "heave_acc_rms": "m/s**2", "roll_acc_rms": "rad/s**2",
-                      "mean_pressure": "Pa", "motor_mean_flow": "m**3/s", "mean_pressure_drop": "Pa",
-                      **_FIELD_UNITS},
+            "units": {k: unit_text(u) for k, u in UNITS.items()},
         }
 
 
