@@ -9,10 +9,9 @@ from __future__ import annotations
 
 import math
 
-from hiirs.cli.common import parse_list
 from hiirs.errors import ConfigError
 
-__all__ = ["BOUNDS", "check_physical", "speeds_kmh", "speed_kmh"]
+__all__ = ["BOUNDS", "parse_list", "check_physical", "speeds_kmh", "speed_kmh"]
 
 #: kind -> (lowest, highest, unit, what): a value v is plausible when lowest < v <= highest
 BOUNDS = {
@@ -25,6 +24,32 @@ BOUNDS = {
     "spacing": (0.0, 100.0, "m", "a sample spacing"),
     "spatial_frequency": (0.0, 1e4, "cycles/m", "a spatial frequency"),
 }
+
+
+def parse_list(text: str, key: str, cast=float) -> list:
+    """Split ``"36,72,108"`` into values; a bad item raises :class:`ConfigError`.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated values.
+    key : str
+        The option, for the message (``"--speed"``).
+    cast : callable
+        Converts one item (default :class:`float`).
+
+    Returns
+    -------
+    list
+    """
+    out = []
+    for item in text.split(","):
+        item = item.strip()
+        try:
+            out.append(cast(item))
+        except ValueError:
+            raise ConfigError(key, text, f"a comma-separated list of {cast.__name__} values") from None
+    return out
 
 
 def check_physical(key: str, value: float, kind: str, given: object = None) -> float:

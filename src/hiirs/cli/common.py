@@ -18,6 +18,7 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.cli.bounds import check_physical, parse_list
 from hiirs.config.tree import PRESETS
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output import (atomic_open, check_input_path, check_output_path, column, current, from_config,
@@ -240,8 +241,6 @@ def grid_from_args(args: argparse.Namespace, bytes_per_point: float = 0.0) -> Fr
         raise ConfigError("--f-min", args.f_min, "a positive frequency in Hz")
     if not (np.isfinite(args.f_max) and args.f_max > args.f_min):
         raise ConfigError("--f-max", args.f_max, f"a frequency above --f-min ({args.f_min} Hz)")
-    from hiirs.cli.bounds import check_physical
-
     check_physical("--f-max", args.f_max, "frequency")
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
@@ -249,32 +248,6 @@ def grid_from_args(args: argparse.Namespace, bytes_per_point: float = 0.0) -> Fr
                  "fewer points")
     spacing = "log" if args.spacing == "log" else "linear"
     return FrequencyGrid.from_band((args.f_min, args.f_max), args.points, spacing, key="--f-min")
-
-
-def parse_list(text: str, key: str, cast=float) -> list:
-    """Split ``"36,72,108"`` into values; a bad item raises :class:`ConfigError`.
-
-    Parameters
-    ----------
-    text : str
-        Comma-separated values.
-    key : str
-        The option, for the message (``"--speed"``).
-    cast : callable
-        Converts one item (default :class:`float`).
-
-    Returns
-    -------
-    list
-    """
-    out = []
-    for item in text.split(","):
-        item = item.strip()
-        try:
-            out.append(cast(item))
-        except ValueError:
-            raise ConfigError(key, text, f"a comma-separated list of {cast.__name__} values") from None
-    return out
 
 
 def json_document(data) -> str:
