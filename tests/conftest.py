@@ -1,7 +1,73 @@
-"""Shared pytest configuration."""
+"""Shared pytest configuration: Hypothesis profiles, the test tiers, shared expensive runs.
 
+Tiers (markers declared in ``pyproject.toml``):
+
+* unit: everything not marked below; ``pytest -m "not slow and not e2e"`` runs it alone.
+* ``slow``: independent slow references (ball arithmetic, reference loops, simulations
+  compared with the frequency model), by file in :data:`TIERS` or ``@pytest.mark.slow``.
+* ``e2e``: whole command runs (``reproduce``, ``report``, ``simulate``, ``sweep``,
+  ``validate-linear``, ``calibrate``) and subprocesses, by file in :data:`TIERS`.
+
+``make test`` (and CI) runs all three.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
 from hypothesis import settings
 
+# No profile has a deadline: a test's outcome must not depend on how busy the machine is.
+# "default" is Hypothesis' own profile (``--hypothesis-profile=default``), redefined here.
+settings.register_profile("default", settings.get_profile("default"), deadline=None)
 settings.register_profile("ci", deadline=None, derandomize=True, max_examples=200)
 settings.register_profile("dev", deadline=None)
 settings.load_profile("ci")
+
+#: Tier of each test file that is not a unit-test file (files absent here are unit tests).
+TIERS = {
+    # slow references
+    "test_rigorous.py": "slow",            # ball-arithmetic proof of the preset's eigenvalues
+    "test_timedomain_h1.py": "slow",       # long simulations estimated against the FRF
+    "test_modal_sweep.py": "slow",         # every design against its own certified analysis
+    "test_timedomain_physical.py": "slow",  # the physical rectifier simulated to steady state
+    # end to end: whole command runs and subprocesses
+    "test_reproduce.py": "e2e",
+    "test_regression.py": "e2e",
+    "test_schemas.py": "e2e",
+    "test_provenance.py": "e2e",
+    "test_design_report.py": "e2e",
+    "test_statlin_report_sweep.py": "e2e",
+    "test_validate_linear.py": "e2e",
+    "test_calibration_global.py": "e2e",
+    "test_cli_simulate.py": "e2e",
+    "test_cli_road.py": "e2e",             # runs a sweep
+    "test_cli_core.py": "e2e",             # runs the console script
+    "test_sweep_cli.py": "e2e",
+    "test_sweep_runner.py": "e2e",
+    "test_sweep_safety.py": "e2e",
+    "test_repr.py": "e2e",                 # runs sweeps for the result views
+    "test_interrupts.py": "e2e",
+    "test_import_backend.py": "e2e",
+    "test_layouts.py": "e2e",              # runs the quickstart example
+}
+TIER_MARKS = ("slow", "e2e")
+TESTS = Path(__file__).resolve().parent
+
+
+def pytest_collection_modifyitems(config, items):
+    stale = sorted(name for name in TIERS if not (TESTS / name).is_file())
+    if stale:
+        raise pytest.UsageError(f"tests/conftest.py TIERS names files that do not exist: {stale}")
+    for item in items:
+        tier = TIERS.get(item.path.name)
+        if tier is not None and item.get_closest_marker(tier) is None:
+            item.add_marker(getattr(pytest.mark, tier))
+        fn = getattr(item, "obj", None)
+        if getattr(fn, "is_hypothesis_test", False):
+            used = getattr(fn, "_hypothesis_internal_use_settings", None)
+            if used is not None and used.deadline is not None:
+                raise pytest.UsageError(f"{item.nodeid}: a Hypothesis deadline ({used.deadline}) makes the "
+                                        "outcome depend on the machine's load; use deadline=None")
+
