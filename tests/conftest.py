@@ -71,3 +71,22 @@ def pytest_collection_modifyitems(config, items):
                 raise pytest.UsageError(f"{item.nodeid}: a Hypothesis deadline ({used.deadline}) makes the "
                                         "outcome depend on the machine's load; use deadline=None")
 
+
+@pytest.fixture(scope="session")
+def reproduced_report(tmp_path_factory):
+    """The folder of one plain ``hiirs reproduce --out DIR --quiet`` run, shared by the session.
+
+    Read-only for the tests: at the end of the session every file must still be there,
+    unchanged, and no file added.
+    """
+    from hiirs.cli.main import main
+
+    out = tmp_path_factory.mktemp("reproduce")
+    assert main(["reproduce", "--out", str(out), "--quiet"]) == 0
+    before = _snapshot(out)
+    yield out
+    assert _snapshot(out) == before, "a test changed the shared reproduction report"
+
+
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}

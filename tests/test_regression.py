@@ -84,10 +84,9 @@ def _same(path, old, new) -> bool:
 
 
 @pytest.fixture(scope="module")
-def results(tmp_path_factory):
-    out = tmp_path_factory.mktemp("regression")
-    assert main(["reproduce", "--out", str(out), "--quiet"]) == 0
-    return json.loads((out / "results.json").read_text("utf-8"))
+def results(reproduced_report):
+    """The results of ``hiirs reproduce --out DIR --quiet`` (the session's shared run)."""
+    return json.loads((reproduced_report / "results.json").read_text("utf-8"))
 
 
 def test_every_stored_number_unchanged(results):

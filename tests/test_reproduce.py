@@ -32,16 +32,15 @@ def _numbers(obj):
 
 
 @pytest.fixture(scope="module")
-def two_runs(tmp_path_factory):
-    a = tmp_path_factory.mktemp("a")
+def two_runs(reproduced_report, tmp_path_factory):
+    """The session's shared run (read-only) and a second run of the same command."""
     b = tmp_path_factory.mktemp("b")
-    assert main(["reproduce", "--out", str(a), "--quiet"]) == 0
     assert main(["reproduce", "--out", str(b), "--quiet"]) == 0
-    return a, b
+    return reproduced_report, b
 
 
-def test_every_table_and_figure_written(two_runs):
-    out, _ = two_runs
+def test_every_table_and_figure_written(reproduced_report):
+    out = reproduced_report
     for t in EXPECTED_TABLES:
         assert (out / f"{t}.csv").stat().st_size > 0, t
     for f in EXPECTED_FIGURES:
@@ -49,8 +48,8 @@ def test_every_table_and_figure_written(two_runs):
     assert not [p.name for p in out.iterdir() if p.name.endswith(".tmp") or p.name.startswith(".")]
 
 
-def test_results_complete_and_finite(two_runs):
-    out, _ = two_runs
+def test_results_complete_and_finite(reproduced_report):
+    out = reproduced_report
     res = json.loads((out / "results.json").read_text())
     assert res["failed"] == []
     assert set(res["sections"]) == {key for key, _, _ in STEPS}
@@ -66,8 +65,8 @@ def test_results_complete_and_finite(two_runs):
             assert row["computed"] is not None and math.isfinite(row["computed"]), (t, row)
 
 
-def test_html_self_contained(two_runs):
-    out, _ = two_runs
+def test_html_self_contained(reproduced_report):
+    out = reproduced_report
     html = (out / "report.html").read_text()
     srcs = re.findall(r'(?:src|href)="([^"]*)"', html)
     assert srcs, "no figure embedded"

@@ -44,12 +44,9 @@ def test_calibrate_save(tmp_path, capsys):
     assert printed == saved
 
 
-def test_results_json(tmp_path, monkeypatch):
-    import hiirs.report.steps as steps
-
-    monkeypatch.setattr(steps, "STEPS", steps.STEPS[:1])
-    assert main(["reproduce", "--quiet", "--out", str(tmp_path)]) == 0
-    _check(json.loads((tmp_path / "results.json").read_text()), "results")
+def test_results_json(reproduced_report):
+    """The whole results.json of ``hiirs reproduce`` (the session's shared run)."""
+    _check(json.loads((reproduced_report / "results.json").read_text()), "results")
 
 
 def test_report_results_json(tmp_path, capsys):
