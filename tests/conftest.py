@@ -13,6 +13,7 @@ Tiers (markers declared in ``pyproject.toml``):
 
 from __future__ import annotations
 
+import tracemalloc
 from pathlib import Path
 
 import pytest
@@ -90,3 +91,23 @@ def reproduced_report(tmp_path_factory):
 
 def _snapshot(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture
+def peak_allocation():
+    """``measure(fn, *args)`` returns ``(fn(*args), peak bytes of traced allocations during the call)``.
+
+    A measure of work that does not depend on the machine's load (numpy's arrays are traced).
+    """
+    def measure(fn, *args, **kwargs):
+        started = not tracemalloc.is_tracing()      # already tracing under python -X tracemalloc
+        if started:
+            tracemalloc.start()
+        tracemalloc.reset_peak()
+        base = tracemalloc.get_traced_memory()[0]
+        try:
+            return fn(*args, **kwargs), tracemalloc.get_traced_memory()[1] - base
+        finally:
+            if started:
+                tracemalloc.stop()
+    return measure

@@ -1,13 +1,21 @@
-"""Resource guards: sizes checked before allocating, with the option to change named."""
+"""Resource guards: sizes checked before allocating, with the option to change named.
+
+"Before allocating" is checked on memory, not on time: the refused call's peak of traced
+allocations (numpy's arrays included) stays below ``PEAK_MB``, while each refused request
+would need gigabytes. Lazy imports of a first call are not counted: the call is made once
+before it is measured.
+"""
 
 from __future__ import annotations
 
 import textwrap
-import time
 
 import pytest
 
 from hiirs.cli.main import main
+
+
+PEAK_MB = 50.0
 
 
 def _one_line(err: str, *needles: str) -> None:
@@ -16,23 +24,25 @@ def _one_line(err: str, *needles: str) -> None:
         assert n in err, (n, err)
 
 
-def test_frf_1e8_points_refused_fast(tmp_path, capsys):
-    """Timed after one small run, so that the first import of the modules is not counted."""
+def test_frf_1e8_points_refused_fast(tmp_path, capsys, peak_allocation):
+    """Measured after one small run, so that the first import of the modules is not counted."""
     assert main(["frf", "--points", "2", "--out", str(tmp_path / "warm.csv")]) == 0
     (tmp_path / "warm.csv").unlink()
     capsys.readouterr()
-    t0 = time.perf_counter()
-    assert main(["frf", "--points", "1e8", "--out", str(tmp_path / "x.csv")]) == 2
-    assert time.perf_counter() - t0 < 2.0
+    code, peak = peak_allocation(main, ["frf", "--points", "1e8", "--out", str(tmp_path / "x.csv")])
+    assert code == 2
+    assert peak < PEAK_MB * 1e6, peak
     _one_line(capsys.readouterr().err, "--points", "--max-output", "GB")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_road_profile_too_long_refused(tmp_path, capsys):
-    t0 = time.perf_counter()
-    assert main(["road-profile", "--road-class", "B", "--length", "1e6", "--dx", "0.001",
-                 "--out", str(tmp_path / "r.csv")]) == 2
-    assert time.perf_counter() - t0 < 2.0
+def test_road_profile_too_long_refused(tmp_path, capsys, peak_allocation):
+    argv = ["road-profile", "--road-class", "B", "--length", "1e6", "--dx", "0.001", "--out", str(tmp_path / "r.csv")]
+    assert main(argv) == 2                                  # the first call imports
+    capsys.readouterr()
+    code, peak = peak_allocation(main, argv)
+    assert code == 2
+    assert peak < PEAK_MB * 1e6, peak
     _one_line(capsys.readouterr().err, "--length", "--dx", "--memory-limit")
     assert list(tmp_path.iterdir()) == []
 
@@ -46,7 +56,7 @@ def test_memory_limit_option(capsys):
     ('[sampling]\nmethod = "lhs"\nn = 1000000000000000\n', "sampling.n"),
     ('[sampling]\nmethod = "grid"\nn = 100000000\n', "sampling.n"),
 ])
-def test_huge_sweep_refused_before_allocating(tmp_path, capsys, sampling, key):
+def test_huge_sweep_refused_before_allocating(tmp_path, capsys, peak_allocation, sampling, key):
     spec = tmp_path / "s.toml"
     spec.write_text(textwrap.dedent("""
         [[parameters]]
@@ -59,8 +69,11 @@ def test_huge_sweep_refused_before_allocating(tmp_path, capsys, sampling, key):
         low = 1200
         high = 1600
         """) + sampling + '[metrics]\nnames = ["bounce_frequency_hz"]\n')
-    t0 = time.perf_counter()
-    assert main(["sweep", "--spec", str(spec), "--out", str(tmp_path / "o.csv"), "--quiet"]) == 2
-    assert time.perf_counter() - t0 < 5.0
+    argv = ["sweep", "--spec", str(spec), "--out", str(tmp_path / "o.csv"), "--quiet"]
+    assert main(argv) == 2                                  # the first call imports
+    capsys.readouterr()
+    code, peak = peak_allocation(main, argv)
+    assert code == 2
+    assert peak < PEAK_MB * 1e6, peak
     _one_line(capsys.readouterr().err, key, "fewer designs")
     assert [p.name for p in tmp_path.iterdir()] == ["s.toml"]
