@@ -89,6 +89,22 @@ def reproduced_report(tmp_path_factory):
     assert _snapshot(out) == before, "a test changed the shared reproduction report"
 
 
+#: The one ``hiirs report`` command line that several test files check (beside ``--out``).
+ROLL_PLANE_REPORT = ("report", "--config", "roll_plane_his", "--quiet", "--road-class", "C", "--speed", "72")
+
+
+@pytest.fixture(scope="session")
+def roll_plane_report(tmp_path_factory):
+    """The folder of one ``hiirs report`` run (:data:`ROLL_PLANE_REPORT`), shared read-only by the session."""
+    from hiirs.cli.main import main
+
+    out = tmp_path_factory.mktemp("roll_plane_report")
+    assert main([*ROLL_PLANE_REPORT, "--out", str(out)]) == 0
+    before = _snapshot(out)
+    yield out
+    assert _snapshot(out) == before, "a test changed the shared design report"
+
+
 def _snapshot(folder: Path) -> dict[str, bytes]:
     return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
 

@@ -10,11 +10,9 @@ from hiirs.cli.main import main
 
 
 @pytest.fixture(scope="module")
-def his_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("his")
-    assert main(["report", "--config", "roll_plane_his", "--out", str(out), "--quiet",
-                 "--road-class", "C", "--speed", "72"]) == 0
-    return out
+def his_report(roll_plane_report):
+    """``hiirs report --config roll_plane_his --quiet --road-class C --speed 72`` (the session's shared run)."""
+    return roll_plane_report
 
 
 def test_report_files_and_sections(his_report):

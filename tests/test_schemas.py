@@ -49,11 +49,9 @@ def test_results_json(reproduced_report):
     _check(json.loads((reproduced_report / "results.json").read_text()), "results")
 
 
-def test_report_results_json(tmp_path, capsys):
-    out = tmp_path / "rep"
-    assert main(["report", "--config", "roll_plane_his", "--out", str(out), "--road-class", "C",
-                 "--speed", "72", "--quiet"]) == 0
-    doc = json.loads((out / "results.json").read_text())
+def test_report_results_json(roll_plane_report):
+    """``hiirs report --config roll_plane_his --road-class C --speed 72 --quiet`` (the session's shared run)."""
+    doc = json.loads((roll_plane_report / "results.json").read_text())
     _check(doc, "results")
     assert doc["failed"] == [] and doc["configuration"] == "roll_plane_his"
     assert doc["provenance"]["command"][:2] == ["hiirs", "report"]

@@ -201,12 +201,13 @@ def test_report_rejects_a_circuit_without_one_charge(tmp_path, capsys, monkeypat
     assert not (tmp_path / "x").exists()
 
 
-def test_linear_is_the_report_default(tmp_path):
+def test_linear_is_the_report_default(tmp_path, roll_plane_report):
+    """The run without --linearisation is the session's shared one (the same command line)."""
+    linear = tmp_path / "r1"
+    assert main(["report", "--config", "roll_plane_his", "--out", str(linear), "--quiet", "--road-class", "C",
+                 "--speed", "72", "--linearisation", "linear"]) == 0
     docs = []
-    for extra in ([], ["--linearisation", "linear"]):
-        out = tmp_path / f"r{len(docs)}"
-        assert main(["report", "--config", "roll_plane_his", "--out", str(out), "--quiet", "--road-class", "C",
-                     "--speed", "72", *extra]) == 0
+    for out in (roll_plane_report, linear):
         docs.append(json.loads((out / "results.json").read_text("utf-8")))
         assert not (out / "mean_pressure.csv").exists()
         assert "Linearisation" not in (out / "report.md").read_text("utf-8")
