@@ -189,32 +189,41 @@ def test_mean_pressures_settle():
     assert sim.node_pressure[fifth, sim.node_names.index("motor_out")].mean() < 0.9 * p0
 
 
-def test_regularisation_width_changes_little():
+@pytest.fixture(scope="module")
+def preset_c72():
+    """The preset on Class C at 72 km/h: 0.6 s from the operating point, rtol = atol = 1e-4, summarised after 0.3 s.
+
+    Shared by the two tests that compare a variant against this run.
+    """
+    cfg, system, strokes, caps = _setup()
+    sim = _run(cfg, system, strokes, caps, "C", 72.0, 0.6)
+    return system, summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
+
+
+def test_regularisation_width_changes_little(preset_c72):
     """10 kPa (the preset) against 2 kPa: harvested power and mean pressures within 1 %."""
-    out = {}
-    for width in ("2 kPa", "10 kPa"):
-        cfg, system, strokes, caps = _setup((f'components.check_valve.regularisation="{width}"',))
-        sim = _run(cfg, system, strokes, caps, "C", 72.0, 0.6)
-        out[width] = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
+    preset, out = preset_c72[0], {"10 kPa": preset_c72[1]}
+    valves = [b.element for b in preset.network.branches if element_type(b.element).name == "check_valve"]
+    assert valves and all(v.regularisation == 10e3 for v in valves)        # the preset's width is 10 kPa
+    cfg, system, strokes, caps = _setup(('components.check_valve.regularisation="2 kPa"',))
+    sim = _run(cfg, system, strokes, caps, "C", 72.0, 0.6)
+    out["2 kPa"] = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
     a, b = out["2 kPa"], out["10 kPa"]
     assert b.values["harvested_power"] == pytest.approx(a.values["harvested_power"], rel=0.01, abs=0)
     for node in ("pressure[motor_in]", "pressure[motor_out]"):
         assert b.mean_pressure[node] == pytest.approx(a.mean_pressure[node], rel=0.01, abs=0)
 
 
-def test_tolerance_1e3_is_converged():
-    """rtol = atol = 1e-3 (the benchmark's) against 1e-4: power, RMS and mean pressures within 0.5 %."""
+def test_tolerance_1e3_is_converged(preset_c72):
+    """rtol = atol = 1e-3 (the benchmark's) against 1e-4 (the shared run): power, RMS and mean pressures within 0.5 %."""
     cfg, system, strokes, caps = _setup()
     p0 = charge_pressure_of(system)
     op = operating_point(system, p0, caps, strokes)
     tracks = synthesize_wheel_tracks(road_spectrum(cfg.road, "C"), coherence_model(cfg.road),
                                      system.mechanics.wheel_positions, 20.0, 0.6, DT, 1, band=cfg.analysis.band)
-    out = {}
-    for tol in (1e-3, 1e-4):
-        sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 0.6), DT * np.arange(601), caps,
-                       options=LawOptions(linear=False, pressure=p0), rtol=tol, atol=tol, initial_state=op.state)
-        out[tol] = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False)
-    a, b = out[1e-3], out[1e-4]
+    sim = simulate(system, RoadInput.from_tracks(tracks), (0.0, 0.6), DT * np.arange(601), caps,
+                   options=LawOptions(linear=False, pressure=p0), rtol=1e-3, atol=1e-3, initial_state=op.state)
+    a, b = summarize(sim, system, discard=0.3, band=cfg.analysis.band, linear=False), preset_c72[1]
     for name in ("harvested_power", "heave_acc_rms", "roll_acc_rms"):
         assert a.values[name] == pytest.approx(b.values[name], rel=5e-3, abs=0), name
     for name, value in b.mean_pressure.items():
