@@ -4,7 +4,8 @@ Tiers (markers declared in ``pyproject.toml``):
 
 * unit: everything not marked below; ``pytest -m "not slow and not e2e"`` runs it alone.
 * ``slow``: independent slow references (ball arithmetic, reference loops, simulations
-  compared with the frequency model), by file in :data:`TIERS` or ``@pytest.mark.slow``.
+  compared with the frequency model, calibration fits), by file in :data:`TIERS` or
+  ``@pytest.mark.slow``.
 * ``e2e``: whole command runs (``reproduce``, ``report``, ``simulate``, ``sweep``,
   ``validate-linear``, ``calibrate``) and subprocesses, by file in :data:`TIERS`.
 
@@ -33,6 +34,10 @@ TIERS = {
     "test_timedomain_h1.py": "slow",       # long simulations estimated against the FRF
     "test_modal_sweep.py": "slow",         # every design against its own certified analysis
     "test_timedomain_physical.py": "slow",  # the physical rectifier simulated to steady state
+    "test_timedomain.py": "slow",          # simulations against the spectral RMS, tolerance convergence
+    "test_timedomain_simulate.py": "slow",  # the linear limit against the frequency model
+    "test_timedomain_energy.py": "slow",   # energy balances of whole simulations
+    "test_calibration.py": "slow",         # fits that recover known parameters
     # end to end: whole command runs and subprocesses
     "test_reproduce.py": "e2e",
     "test_regression.py": "e2e",
