@@ -117,14 +117,20 @@ def test_frf_traditional_acceleration(tmp_path):
 @pytest.mark.skipif(not HIIRS.exists(), reason="console script not installed next to python")
 def test_console_script_bad_config_and_show(tmp_path):
     env = dict(os.environ, PYTHONWARNINGS="error")
-    bad = subprocess.run([str(HIIRS), "config", "show", "--set", "fluid.density=0"],
-                         capture_output=True, text=True, cwd=tmp_path, env=env, timeout=120)
-    assert bad.returncode == 2
-    _one_line_error(bad.stderr, "fluid.density", "0", "expected a positive value")
-    ok = subprocess.run([str(HIIRS), "config", "show"], capture_output=True, text=True,
-                        cwd=tmp_path, env=env, timeout=120)
-    assert ok.returncode == 0, ok.stderr
-    assert tomllib.loads(ok.stdout)["meta"]["name"] == "paper"
+    # the two commands run side by side (each is mostly interpreter start); the timeout only avoids a hang
+    procs = [subprocess.Popen([str(HIIRS), "config", "show", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True, cwd=tmp_path, env=env) for extra in (["--set", "fluid.density=0"], [])]
+    try:
+        (bad_out, bad_err), (ok_out, ok_err) = (p.communicate(timeout=300) for p in procs)
+    finally:
+        for p in procs:
+            if p.poll() is None:
+                p.kill()
+                p.communicate()
+    assert procs[0].returncode == 2
+    _one_line_error(bad_err, "fluid.density", "0", "expected a positive value")
+    assert procs[1].returncode == 0, ok_err
+    assert tomllib.loads(ok_out)["meta"]["name"] == "paper"
 
 
 def test_frf_png_of_the_traditional_car_labels_rotations_by_role(tmp_path, monkeypatch):
