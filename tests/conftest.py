@@ -14,6 +14,9 @@ Tiers (markers declared in ``pyproject.toml``):
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import tracemalloc
 from pathlib import Path
 
@@ -78,20 +81,56 @@ def pytest_collection_modifyitems(config, items):
                                         "outcome depend on the machine's load; use deadline=None")
 
 
+REPRODUCE = ("reproduce", "--quiet")     # beside --out DIR
+HANG = 900.0                             # seconds: only against a hung run, never a verdict
+
+
 @pytest.fixture(scope="session")
-def reproduced_report(tmp_path_factory):
+def _reproduce_runs(request, tmp_path_factory):
+    """The plain reproduce run in this process and, if a collected test asks for it, a second
+    run of the same command in a separate process, started first so that it runs alongside."""
+    from hiirs.cli.main import main
+
+    second = None
+    if any("second_reproduced_report" in getattr(item, "fixturenames", ()) for item in request.session.items):
+        folder = tmp_path_factory.mktemp("reproduce_second")
+        log = tmp_path_factory.mktemp("reproduce_second_log") / "output.txt"
+        with open(log, "w") as fh:
+            proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", REPRODUCE[0], "--out", str(folder),
+                                     *REPRODUCE[1:]], stdout=fh, stderr=subprocess.STDOUT,
+                                    env=dict(os.environ, PYTHONWARNINGS="error"))
+        second = (proc, folder, log)
+    try:
+        out = tmp_path_factory.mktemp("reproduce")
+        assert main([REPRODUCE[0], "--out", str(out), *REPRODUCE[1:]]) == 0
+        yield out, second
+    finally:
+        if second is not None and second[0].poll() is None:
+            second[0].kill()
+            second[0].wait()
+
+
+@pytest.fixture(scope="session")
+def reproduced_report(_reproduce_runs):
     """The folder of one plain ``hiirs reproduce --out DIR --quiet`` run, shared by the session.
 
     Read-only for the tests: at the end of the session every file must still be there,
     unchanged, and no file added.
     """
-    from hiirs.cli.main import main
-
-    out = tmp_path_factory.mktemp("reproduce")
-    assert main(["reproduce", "--out", str(out), "--quiet"]) == 0
+    out = _reproduce_runs[0]
     before = _snapshot(out)
     yield out
     assert _snapshot(out) == before, "a test changed the shared reproduction report"
+
+
+@pytest.fixture(scope="session")
+def second_reproduced_report(_reproduce_runs):
+    """The folder of a second ``hiirs reproduce --out DIR --quiet``, run in a separate process
+    (the console command's way) alongside the first; for the determinism check."""
+    proc, folder, log = _reproduce_runs[1]
+    code = proc.wait(timeout=HANG)
+    assert code == 0, log.read_text()
+    return folder
 
 
 #: The one ``hiirs report`` command line that several test files check (beside ``--out``).

@@ -32,11 +32,9 @@ def _numbers(obj):
 
 
 @pytest.fixture(scope="module")
-def two_runs(reproduced_report, tmp_path_factory):
-    """The session's shared run (read-only) and a second run of the same command."""
-    b = tmp_path_factory.mktemp("b")
-    assert main(["reproduce", "--out", str(b), "--quiet"]) == 0
-    return reproduced_report, b
+def two_runs(reproduced_report, second_reproduced_report):
+    """The session's shared run (read-only) and a second run of the same command (in another process)."""
+    return reproduced_report, second_reproduced_report
 
 
 def test_every_table_and_figure_written(reproduced_report):
