@@ -69,6 +69,9 @@ def pytest_collection_modifyitems(config, items):
     stale = sorted(name for name in TIERS if not (TESTS / name).is_file())
     if stale:
         raise pytest.UsageError(f"tests/conftest.py TIERS names files that do not exist: {stale}")
+    unknown = sorted(set(TIERS.values()) - set(TIER_MARKS))
+    if unknown:
+        raise pytest.UsageError(f"tests/conftest.py TIERS uses tiers without a marker: {unknown}")
     for item in items:
         tier = TIERS.get(item.path.name)
         if tier is not None and item.get_closest_marker(tier) is None:
