@@ -1,7 +1,176 @@
-"""Shared pytest configuration."""
+"""Shared pytest configuration: Hypothesis profiles, the test tiers, shared expensive runs.
 
+Tiers (markers declared in ``pyproject.toml``):
+
+* unit: everything not marked below; ``pytest -m "not slow and not e2e"`` runs it alone.
+* ``slow``: independent slow references (ball arithmetic, reference loops, simulations
+  compared with the frequency model, calibration fits), by file in :data:`TIERS` or
+  ``@pytest.mark.slow``.
+* ``e2e``: whole command runs (``reproduce``, ``report``, ``simulate``, ``sweep``,
+  ``validate-linear``, ``calibrate``) and subprocesses, by file in :data:`TIERS`.
+
+``make test`` (and CI) runs all three.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tracemalloc
+from pathlib import Path
+
+import pytest
 from hypothesis import settings
 
+# No profile has a deadline: a test's outcome must not depend on how busy the machine is.
+# "default" is Hypothesis' own profile (``--hypothesis-profile=default``), redefined here.
+settings.register_profile("default", settings.get_profile("default"), deadline=None)
 settings.register_profile("ci", deadline=None, derandomize=True, max_examples=200)
 settings.register_profile("dev", deadline=None)
 settings.load_profile("ci")
+
+#: Tier of each test file that is not a unit-test file (files absent here are unit tests).
+TIERS = {
+    # slow references
+    "test_rigorous.py": "slow",            # ball-arithmetic proof of the preset's eigenvalues
+    "test_timedomain_h1.py": "slow",       # long simulations estimated against the FRF
+    "test_modal_sweep.py": "slow",         # every design against its own certified analysis
+    "test_timedomain_physical.py": "slow",  # the physical rectifier simulated to steady state
+    "test_timedomain.py": "slow",          # simulations against the spectral RMS, tolerance convergence
+    "test_timedomain_simulate.py": "slow",  # the linear limit against the frequency model
+    "test_timedomain_energy.py": "slow",   # energy balances of whole simulations
+    "test_calibration.py": "slow",         # fits that recover known parameters
+    # end to end: whole command runs and subprocesses
+    "test_reproduce.py": "e2e",
+    "test_regression.py": "e2e",
+    "test_schemas.py": "e2e",
+    "test_provenance.py": "e2e",
+    "test_design_report.py": "e2e",
+    "test_statlin_report_sweep.py": "e2e",
+    "test_validate_linear.py": "e2e",
+    "test_calibration_global.py": "e2e",
+    "test_cli_simulate.py": "e2e",
+    "test_cli_road.py": "e2e",             # runs a sweep
+    "test_cli_core.py": "e2e",             # runs the console script
+    "test_sweep_cli.py": "e2e",
+    "test_sweep_runner.py": "e2e",
+    "test_sweep_safety.py": "e2e",
+    "test_repr.py": "e2e",                 # runs sweeps for the result views
+    "test_interrupts.py": "e2e",
+    "test_import_backend.py": "e2e",
+    "test_layouts.py": "e2e",              # runs the quickstart example
+}
+TIER_MARKS = ("slow", "e2e")
+TESTS = Path(__file__).resolve().parent
+
+
+def pytest_collection_modifyitems(config, items):
+    stale = sorted(name for name in TIERS if not (TESTS / name).is_file())
+    if stale:
+        raise pytest.UsageError(f"tests/conftest.py TIERS names files that do not exist: {stale}")
+    unknown = sorted(set(TIERS.values()) - set(TIER_MARKS))
+    if unknown:
+        raise pytest.UsageError(f"tests/conftest.py TIERS uses tiers without a marker: {unknown}")
+    for item in items:
+        tier = TIERS.get(item.path.name)
+        if tier is not None and item.get_closest_marker(tier) is None:
+            item.add_marker(getattr(pytest.mark, tier))
+        fn = getattr(item, "obj", None)
+        if getattr(fn, "is_hypothesis_test", False):
+            used = getattr(fn, "_hypothesis_internal_use_settings", None)
+            if used is not None and used.deadline is not None:
+                raise pytest.UsageError(f"{item.nodeid}: a Hypothesis deadline ({used.deadline}) makes the "
+                                        "outcome depend on the machine's load; use deadline=None")
+
+
+REPRODUCE = ("reproduce", "--quiet")     # beside --out DIR
+HANG = 900.0                             # seconds: only against a hung run, never a verdict
+
+
+@pytest.fixture(scope="session")
+def _reproduce_runs(request, tmp_path_factory):
+    """The plain reproduce run in this process and, if a collected test asks for it, a second
+    run of the same command in a separate process, started first so that it runs alongside."""
+    from hiirs.cli.main import main
+
+    second = None
+    if any("second_reproduced_report" in getattr(item, "fixturenames", ()) for item in request.session.items):
+        folder = tmp_path_factory.mktemp("reproduce_second")
+        log = tmp_path_factory.mktemp("reproduce_second_log") / "output.txt"
+        with open(log, "w") as fh:
+            proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", REPRODUCE[0], "--out", str(folder),
+                                     *REPRODUCE[1:]], stdout=fh, stderr=subprocess.STDOUT,
+                                    env=dict(os.environ, PYTHONWARNINGS="error"))
+        second = (proc, folder, log)
+    try:
+        out = tmp_path_factory.mktemp("reproduce")
+        assert main([REPRODUCE[0], "--out", str(out), *REPRODUCE[1:]]) == 0
+        yield out, second
+    finally:
+        if second is not None and second[0].poll() is None:
+            second[0].kill()
+            second[0].wait()
+
+
+@pytest.fixture(scope="session")
+def reproduced_report(_reproduce_runs):
+    """The folder of one plain ``hiirs reproduce --out DIR --quiet`` run, shared by the session.
+
+    Read-only for the tests: at the end of the session every file must still be there,
+    unchanged, and no file added.
+    """
+    out = _reproduce_runs[0]
+    before = _snapshot(out)
+    yield out
+    assert _snapshot(out) == before, "a test changed the shared reproduction report"
+
+
+@pytest.fixture(scope="session")
+def second_reproduced_report(_reproduce_runs):
+    """The folder of a second ``hiirs reproduce --out DIR --quiet``, run in a separate process
+    (the console command's way) alongside the first; for the determinism check."""
+    proc, folder, log = _reproduce_runs[1]
+    code = proc.wait(timeout=HANG)
+    assert code == 0, log.read_text()
+    return folder
+
+
+#: The one ``hiirs report`` command line that several test files check (beside ``--out``).
+ROLL_PLANE_REPORT = ("report", "--config", "roll_plane_his", "--quiet", "--road-class", "C", "--speed", "72")
+
+
+@pytest.fixture(scope="session")
+def roll_plane_report(tmp_path_factory):
+    """The folder of one ``hiirs report`` run (:data:`ROLL_PLANE_REPORT`), shared read-only by the session."""
+    from hiirs.cli.main import main
+
+    out = tmp_path_factory.mktemp("roll_plane_report")
+    assert main([*ROLL_PLANE_REPORT, "--out", str(out)]) == 0
+    before = _snapshot(out)
+    yield out
+    assert _snapshot(out) == before, "a test changed the shared design report"
+
+
+def _snapshot(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture
+def peak_allocation():
+    """``measure(fn, *args)`` returns ``(fn(*args), peak bytes of traced allocations during the call)``.
+
+    A measure of work that does not depend on the machine's load (numpy's arrays are traced).
+    """
+    def measure(fn, *args, **kwargs):
+        started = not tracemalloc.is_tracing()      # already tracing under python -X tracemalloc
+        if started:
+            tracemalloc.start()
+        tracemalloc.reset_peak()
+        base = tracemalloc.get_traced_memory()[0]
+        try:
+            return fn(*args, **kwargs), tracemalloc.get_traced_memory()[1] - base
+        finally:
+            if started:
+                tracemalloc.stop()
+    return measure

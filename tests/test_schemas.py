@@ -44,19 +44,14 @@ def test_calibrate_save(tmp_path, capsys):
     assert printed == saved
 
 
-def test_results_json(tmp_path, monkeypatch):
-    import hiirs.report.steps as steps
-
-    monkeypatch.setattr(steps, "STEPS", steps.STEPS[:1])
-    assert main(["reproduce", "--quiet", "--out", str(tmp_path)]) == 0
-    _check(json.loads((tmp_path / "results.json").read_text()), "results")
+def test_results_json(reproduced_report):
+    """The whole results.json of ``hiirs reproduce`` (the session's shared run)."""
+    _check(json.loads((reproduced_report / "results.json").read_text()), "results")
 
 
-def test_report_results_json(tmp_path, capsys):
-    out = tmp_path / "rep"
-    assert main(["report", "--config", "roll_plane_his", "--out", str(out), "--road-class", "C",
-                 "--speed", "72", "--quiet"]) == 0
-    doc = json.loads((out / "results.json").read_text())
+def test_report_results_json(roll_plane_report):
+    """``hiirs report --config roll_plane_his --road-class C --speed 72 --quiet`` (the session's shared run)."""
+    doc = json.loads((roll_plane_report / "results.json").read_text())
     _check(doc, "results")
     assert doc["failed"] == [] and doc["configuration"] == "roll_plane_his"
     assert doc["provenance"]["command"][:2] == ["hiirs", "report"]
