@@ -60,6 +60,11 @@ TIERS = {
     "test_interrupts.py": "e2e",
     "test_import_backend.py": "e2e",
     "test_layouts.py": "e2e",              # runs the quickstart example
+    "test_hostile_inputs.py": "e2e",       # bad command lines, FIFOs, report folders
+    "test_interrupt_quiet.py": "e2e",      # interrupted pool sweeps in subprocesses
+    "test_schemas_timedomain.py": "e2e",   # simulate and validate-linear outputs
+    "test_export_statespace.py": "e2e",    # hiirs export statespace
+    "test_circuit.py": "e2e",              # hiirs circuit on every preset
 }
 TIER_MARKS = ("slow", "e2e")
 TESTS = Path(__file__).resolve().parent

@@ -8,7 +8,6 @@ from pathlib import Path
 
 import pytest
 
-from hiirs.cli.main import main
 
 STORED = Path(__file__).parent / "data" / "results_v0.1.json"
 RTOL = 1e-10
