@@ -65,6 +65,7 @@ TIERS = {
     "test_schemas_timedomain.py": "e2e",   # simulate and validate-linear outputs
     "test_export_statespace.py": "e2e",    # hiirs export statespace
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
+    "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
 }
 TIER_MARKS = ("slow", "e2e")
 TESTS = Path(__file__).resolve().parent
