@@ -1,4 +1,4 @@
-"""Integrate the coupled system over a road input (``scipy.integrate.solve_ivp``).
+"""Integrate the coupled system over a road input (any integrator behind one driver).
 
 The road elevation under each wheel is a periodic record (:class:`RoadInput`, from
 :func:`hiirs.road.synthesize_wheel_tracks` or samples of
@@ -7,7 +7,9 @@ The road elevation under each wheel is a periodic record (:class:`RoadInput`, fr
 ``(2π f dt)⁴ / 384`` of its amplitude). The assembled system
 (:func:`hiirs.system.assemble.assemble`) is integrated by an implicit method with
 its exact sparse Jacobian (constant for the linear laws): the line and valve time
-constants (tens of µs) make the system stiff.
+constants (tens of µs) make the system stiff. hiirs's Radau IIA and ``solve_ivp``'s
+methods are ``OdeSolver``s stepped by one driver (:func:`hiirs.numerics.ode.driver.drive`:
+output times, the laws' state limits as terminal bounds, dense output).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy import integrate, interpolate
+from scipy import interpolate
 
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
@@ -25,7 +27,8 @@ from hiirs.laws.base import readonly
 from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy_terms
 from hiirs.laws.options import LawOptions
 from hiirs.numerics.ode.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
-from hiirs.numerics.ode.radau import Bound, radau
+from hiirs.numerics.ode.driver import Bound, drive, scipy_solver
+from hiirs.numerics.ode.radau import RadauIIA
 from hiirs.simulation.split import split_assembly
 
 __all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS", "METHODS", "DEFAULT_METHOD"]
@@ -185,17 +188,6 @@ def _bounds(asm: Assembly) -> tuple[list[Bound], list[str]]:
     return bounds, messages
 
 
-def _events(bounds: list[Bound]) -> list:
-    """The bounds as ``solve_ivp`` terminal events."""
-    events = []
-    for b in bounds:
-        def ev(t, z, k=b.index, bound=b.value):
-            return z[k] - bound
-        ev.terminal = True
-        events.append(ev)
-    return events
-
-
 def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats: tuple) -> Simulation:
     n = asm.n_dof
     net = asm.system.network
@@ -224,6 +216,22 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
                       stack(power), stack(speed), *stats)
 
 
+def _solver(method: str, asm: Assembly, road, fun, jac, passengers, t_span: tuple[float, float], z0: np.ndarray,
+            **options):
+    """The integrator of ``method`` on the assembled system (an ``OdeSolver``, for :func:`drive`).
+
+    ``RadauIIA`` takes the semilinear form (the linear laws' matrix, the road's forcing and
+    the nonlinear laws on their states), the energy quadratures riding along as
+    ``passengers``; ``solve_ivp``'s methods take ``fun`` and, the implicit ones, ``jac``.
+    """
+    if method == OWN_METHOD:
+        return RadauIIA(split_assembly(asm, road), passengers, t_span[0], z0, t_span[1], **options)
+    options.pop("progress")       # solve_ivp's methods report through the right-hand side
+    if jac is not None:
+        options["jac"] = jac
+    return scipy_solver(method, fun, t_span[0], z0, t_span[1], **options)
+
+
 def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray,
              chamber_capacitance: Mapping[str, float], *, options: LawOptions | None = None,
              method: str = DEFAULT_METHOD, rtol: float = 1e-6, atol: float = 1e-6,
@@ -248,7 +256,7 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
     options : LawOptions, optional
         Linear laws (default) or nonlinear ones about a charge pressure.
     method : str
-        ``"RadauIIA"`` (the default: :func:`hiirs.numerics.ode.radau.radau`, Radau IIA on
+        ``"RadauIIA"`` (the default: :class:`hiirs.numerics.ode.radau.RadauIIA`, Radau IIA on
         the Jacobian's constant part and its nonlinear block), or a ``solve_ivp`` method:
         ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
         one (``"RK45"``, ``"DOP853"``).
@@ -312,30 +320,17 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         if given.shape != asm.z0.shape or not np.all(np.isfinite(given)):
             raise ModelError(f"initial_state: shape {given.shape}, expected finite values of shape {asm.z0.shape}")
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
+    passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
     start = time.perf_counter()
-    if method == OWN_METHOD:
-        # the semilinear form: the linear laws' matrix, the road's forcing and the
-        # nonlinear laws on their states; the energy quadratures ride along as passengers
-        passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
-        try:
-            run = radau(split_assembly(asm, road), passengers, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
-                        max_step=max_step, bounds=bounds, progress=progress)
-        except RuntimeError as exc:
-            raise ModelError(f"time integration failed: {exc}") from None
-        wall = time.perf_counter() - start
-        if run.event is not None:
-            raise ModelError(f"{messages[run.event]} at t = {run.t_event:.6g} s")
-        t_out, y_out, n_rhs, n_jac = run.t, run.y, run.n_rhs, run.n_jac
-    else:
-        sol = integrate.solve_ivp(fun, t_span, z0, method=method, t_eval=t_eval, rtol=rtol, atol=atol * scale,
-                                  events=_events(bounds) or None, max_step=max_step,
-                                  **({"jac": jac} if jac is not None else {}))
-        wall = time.perf_counter() - start
-        if sol.status == 1:
-            hit = [k for k, te in enumerate(sol.t_events) if te.size]
-            raise ModelError(f"{messages[hit[0]]} at t = {sol.t_events[hit[0]][0]:.6g} s")
-        if not sol.success:
-            raise ModelError(f"time integration failed: {sol.message}")
-        t_out, y_out, n_rhs, n_jac = sol.t, sol.y, int(sol.nfev), int(sol.njev)
+    solver = _solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol, atol=atol * scale,
+                     max_step=max_step, progress=progress)
+    try:
+        run = drive(solver, t_eval, bounds)
+    except RuntimeError as exc:
+        raise ModelError(f"time integration failed: {exc}") from None
+    wall = time.perf_counter() - start
+    if run.event is not None:
+        raise ModelError(f"{messages[run.event]} at t = {run.t_event:.6g} s")
+    t_out, y_out, n_rhs, n_jac = run.t, run.y, run.nfev, run.njev
     sim = _outputs(asm, t_out, y_out[:asm.z0.size], road, (int(n_rhs), int(n_jac), wall))
     return replace(sim, energy=energy_record(terms, t_out, y_out, road)) if energy else sim

@@ -34,8 +34,9 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import optimize
+from scipy.integrate import OdeSolver
 
+from hiirs.numerics.ode.driver import Bound, drive
 from hiirs.numerics.ode.radau_algebra import IterationMatrices
 from hiirs.numerics.ode.radau_control import EPS as _EPS
 from hiirs.numerics.ode.radau_control import initial_step, on_grid, predict_factor, rms
@@ -48,26 +49,10 @@ from hiirs.numerics.ode.radau_tableau import MU_REAL as _MU_REAL
 from hiirs.numerics.ode.radau_tableau import P as _P
 from hiirs.numerics.ode.semilinear import Semilinear
 
-__all__ = ["Bound", "RadauRun", "Semilinear", "radau"]
+__all__ = ["Bound", "RadauIIA", "RadauRun", "Semilinear", "radau"]
 
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
-
-
-@dataclass(frozen=True)
-class Bound:
-    """A terminal event: the run stops where state ``index`` reaches ``value``.
-
-    Parameters
-    ----------
-    index : int
-        State index.
-    value : float
-        The bound.
-    """
-
-    index: int
-    value: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -103,12 +88,8 @@ class RadauRun:
     n_rejected: int
 
 
-
-def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.ndarray] | None,
-          t_span: tuple[float, float], y0: np.ndarray, t_eval: np.ndarray, *, rtol: float,
-          atol: np.ndarray, max_step: float, bounds: Sequence[Bound],
-          progress: Callable[[float], None] | None) -> RadauRun:
-    """Integrate ``y' = A y + g(t) + P φ(Pᵀ y)`` forward over ``t_span`` by Radau IIA (order 5).
+class RadauIIA(OdeSolver):
+    """Radau IIA (order 5) on ``y' = A y + g(t) + P φ(Pᵀ y)``, as a ``scipy.integrate.OdeSolver``.
 
     Parameters
     ----------
@@ -118,6 +99,220 @@ def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.
         ``passengers(t, Y) -> (n_p, m)``: the derivatives of ``n_p`` further states that
         depend on the system's states ``Y`` (``(n, m)``) and nothing feeds back from
         (quadratures), or None.
+    t0, t_bound : float
+        Start and end of the span, ``t_bound > t0``.
+    y0 : numpy.ndarray
+        ``(n + n_p,)`` state at ``t0``.
+    rtol : float
+        Relative tolerance (at least ``100 ε``).
+    atol : numpy.ndarray
+        ``(n + n_p,)`` absolute tolerances.
+    max_step : float, optional
+        Largest step; default none.
+    progress : callable or None, optional
+        Called with the end of every step tried.
+
+    Attributes
+    ----------
+    t, t_old, y, t_bound, direction, n, status, nfev, njev, nlu
+        As for ``scipy.integrate.OdeSolver``: ``nfev`` counts right-hand-side columns,
+        ``njev`` columns of the nonlinear part's Jacobian, ``nlu`` sparse factorisations.
+    n_steps, n_rejected : int
+        Accepted and rejected steps.
+
+    Raises
+    ------
+    ValueError
+        For an empty or backward span, a tolerance out of range or a state of the wrong size.
+    """
+
+    def __init__(self, system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.ndarray] | None,
+                 t0: float, y0: np.ndarray, t_bound: float, *, rtol: float, atol: np.ndarray,
+                 max_step: float = np.inf, progress: Callable[[float], None] | None = None) -> None:
+        t0, t1 = float(t0), float(t_bound)
+        self.y = np.array(y0, dtype=np.float64)
+        n_all = self.y.size
+        n = int(system.linear.shape[0])
+        atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
+        _check_arguments(t0, t1, rtol, atol, n_all, n, passengers is not None)
+        self.t, self.t_old, self.t_bound, self.direction = t0, None, t1, 1.0
+        self.n, self.status, self.vectorized = n_all, "running", True
+        self.nfev = self.njev = self.n_steps = self.n_rejected = 0
+        self._n, self._system, self._passengers, self._progress = n, system, passengers, progress
+        self.rtol, self.atol, self.max_step = rtol, atol, max_step
+        self._matrices = IterationMatrices(system.linear, system.indices)
+        self._counted = Semilinear(system.linear, system.indices, self._forcing, self._nonlinear)
+        self._f = self.fun(np.array([t0]), self.y[:, None])[:, 0]
+        self._h_abs = initial_step(self.fun, t0, self.y, self._f, t1 - t0, max_step, rtol, atol)
+        self._h_abs_old = self._error_norm_old = None
+        self._newton_tol = max(10.0 * _EPS / rtol, min(0.03, rtol ** 0.5))
+        self._faccon = 1.0         # theta/(1 - theta) of the last Newton iteration
+        self._block_start = None   # φ's Jacobian at the step's start (with f there)
+        self._previous = None      # the previous step's collocation polynomial, for the Newton start
+        self._dense = None
+
+    @property
+    def nlu(self) -> int:
+        """Sparse factorisations so far (a real and a complex one per step size visited)."""
+        return self._matrices.levels
+
+    def _nonlinear(self, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.njev += ys.shape[1]
+        self.nfev += ys.shape[1]
+        return self._system.nonlinear(ys)
+
+    def _forcing(self, t: np.ndarray) -> np.ndarray:
+        if not self._system.indices.size:    # a linear system: its stages are the forcing's
+            self.nfev += t.size
+        return self._system.forcing(t)
+
+    def fun(self, t: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """The whole right-hand side on columns, passengers included (counted).
+
+        Parameters
+        ----------
+        t : numpy.ndarray
+            ``(m,)`` times.
+        ys : numpy.ndarray
+            ``(n + n_p, m)`` states.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n + n_p, m)``.
+        """
+        self.nfev += t.size
+        out = self._system.rhs(t, ys[:self._n])
+        return out if self._passengers is None else np.vstack([out, self._passengers(t, ys[:self._n])])
+
+    def _step_impl(self) -> tuple[bool, str | None]:
+        t, y, n = self.t, self.y, self._n
+        min_step = 10.0 * math.ulp(t)
+        h_abs = self._h_abs
+        h_start = h_abs                             # the step's first trial, the next "old" step
+        if h_abs > self.max_step:
+            h_abs, self._h_abs_old, self._error_norm_old = self.max_step, None, None
+        elif h_abs < min_step:
+            h_abs, self._h_abs_old, self._error_norm_old = min_step, None, None
+        rejected = False
+        abs_y = np.abs(y)
+        scale = self.atol + abs_y * self.rtol
+        while True:
+            if h_abs < min_step:
+                return False, f"step size below the rounding limit at t = {t:.9g} s"
+            # the step is the grid size itself (not t_new − t, which differs in the last
+            # bits with t: the factorisations of a size would not be found again)
+            h = on_grid(h_abs)
+            t_new = t + h
+            if t_new >= self.t_bound:
+                t_new, h = self.t_bound, self.t_bound - t
+            h_abs = h
+            if self._progress is not None:
+                self._progress(t_new)
+            trial = self._trial(h, scale[:n])
+            if isinstance(trial, str):
+                return False, trial
+            if trial is None:
+                h_abs *= 0.5
+                self.n_rejected += 1
+                continue
+            z, step, n_iter = trial
+            y_new = y + z[-1]
+            error_norm, safety = self._error(step, z, h, y_new, abs_y, n_iter, rejected)
+            if error_norm > 1.0:
+                h_abs *= max(MIN_FACTOR, safety * predict_factor(h_abs, self._h_abs_old, error_norm,
+                                                                 self._error_norm_old))
+                rejected = True
+                self.n_rejected += 1
+                continue
+            break
+        self._accept(t_new, h, h_abs, h_start, y_new, z, error_norm, safety)
+        return True, None
+
+    def _trial(self, h: float, scale: np.ndarray):
+        """Newton's method on a trial step's stages (passengers appended): ``(z, step,
+        iterations)``, None if it did not converge, or the message of a failure."""
+        t, y, n = self.t, self.y, self._n
+        step = self._matrices.step(h)
+        # Newton starts from the previous step's polynomial, extrapolated
+        z0 = np.zeros((3, self.n)) if self._previous is None else self._previous.extrapolate(h)
+        first = self._block_start is None
+        newton = collocation(self._counted, t, y[:n], step, h, z0[:, :n], scale, self._newton_tol,
+                             self._faccon, first)
+        self._faccon = newton.faccon
+        if first:
+            self._f, self._block_start = newton.f_start, newton.block_start
+            if not np.isfinite(self._f).all():
+                return f"right-hand side not finite at t = {t:.9g} s"
+        if not newton.converged:
+            return None
+        z = newton.z
+        if self._passengers is not None:               # the same collocation, from the stages
+            stages = y[:n, None] + z.T
+            if self._f.size == n:                      # their rates at the step's start too
+                rates = self._passengers(np.concatenate(([t], t + h * _C)), np.column_stack([y[:n], stages]))
+                self._f = np.concatenate([self._f, rates[:, 0]])
+                if not np.isfinite(self._f).all():
+                    return f"right-hand side not finite at t = {t:.9g} s"
+                rates = rates[:, 1:]
+            else:
+                rates = self._passengers(t + h * _C, stages)
+            z = np.hstack([z, h * (_A_RADAU @ rates.T)])
+        return z, step, newton.iterations
+
+    def _error(self, step, z: np.ndarray, h: float, y_new: np.ndarray, abs_y: np.ndarray, n_iter: int,
+               rejected: bool) -> tuple[float, float]:
+        """The embedded error estimate's scaled norm, and the safety factor of the step control."""
+        ze = (z.T @ _E) / h
+        # the error estimate's filter takes the Jacobian at the step's start (none
+        # on the passengers: their rows of (μ/h − J)⁻¹ are h/μ)
+        filtered = _filter(step, self._block_start, self._n, h)
+        error = filtered(self._f + ze)
+        error_scale = self.atol + np.maximum(abs_y, np.abs(y_new)) * self.rtol
+        error_norm = rms(error / error_scale)
+        safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
+        if rejected and error_norm > 1.0:
+            error = filtered(self.fun(np.array([self.t]), (self.y + error)[:, None])[:, 0] + ze)
+            error_norm = rms(error / error_scale)
+        return error_norm, safety
+
+    def _accept(self, t_new: float, h: float, h_abs: float, h_start: float, y_new: np.ndarray, z: np.ndarray,
+                error_norm: float, safety: float) -> None:
+        self.n_steps += 1
+        fac = min(MAX_FACTOR, safety * predict_factor(h_abs, self._h_abs_old, error_norm, self._error_norm_old))
+        self._h_abs_old, self._error_norm_old = h_start, error_norm
+        self._dense = self._previous = Dense(self.t, h, self.y, z.T @ _P)
+        # f and the block at t_new come with the next step's first iteration
+        self.t, self.y, self._f, self._block_start = t_new, y_new, None, None
+        self._h_abs = h_abs * fac
+
+    def _dense_output_impl(self) -> Dense:
+        return self._dense
+
+
+def _check_arguments(t0: float, t1: float, rtol: float, atol: np.ndarray, n_all: int, n: int,
+                     passengers: bool) -> None:
+    if not t1 > t0:
+        raise ValueError(f"t_span: {(t0, t1)!r}, expected t0 < t1")
+    if not rtol >= 100 * _EPS or np.any(atol < 0):
+        raise ValueError(f"rtol = {rtol!r}: expected at least {100 * _EPS:.3g} (and atol >= 0)")
+    if (n_all <= n) if passengers else (n_all != n):
+        raise ValueError(f"y0: {n_all} states, expected the system's {n}"
+                         + (" and the passengers'" if passengers else ""))
+
+
+def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.ndarray] | None,
+          t_span: tuple[float, float], y0: np.ndarray, t_eval: np.ndarray, *, rtol: float,
+          atol: np.ndarray, max_step: float, bounds: Sequence[Bound],
+          progress: Callable[[float], None] | None) -> RadauRun:
+    """Integrate ``y' = A y + g(t) + P φ(Pᵀ y)`` forward over ``t_span`` by :class:`RadauIIA`.
+
+    Parameters
+    ----------
+    system : Semilinear
+        The system, of ``n`` states.
+    passengers : callable or None
+        As for :class:`RadauIIA`.
     t_span : tuple of float
         ``(t0, t1)``, ``t1 > t0``.
     y0 : numpy.ndarray
@@ -147,156 +342,11 @@ def radau(system: Semilinear, passengers: Callable[[np.ndarray, np.ndarray], np.
         For an empty or backward span, ``t_eval`` outside it or not increasing, or a
         tolerance out of range.
     """
-    t0, t1 = float(t_span[0]), float(t_span[1])
-    y = np.array(y0, dtype=np.float64)
-    n_all = y.size
-    n = int(system.linear.shape[0])
-    atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
-    t_eval = np.asarray(t_eval, dtype=np.float64)
-    if not t1 > t0:
-        raise ValueError(f"t_span: {t_span!r}, expected t0 < t1")
-    if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
-        raise ValueError("t_eval: expected increasing times within t_span")
-    if not rtol >= 100 * _EPS or np.any(atol < 0):
-        raise ValueError(f"rtol = {rtol!r}: expected at least {100 * _EPS:.3g} (and atol >= 0)")
-    if (n_all != n) if passengers is None else (n_all <= n):
-        raise ValueError(f"y0: {n_all} states, expected the system's {n}"
-                         + (" and the passengers'" if passengers is not None else ""))
-    matrices = IterationMatrices(system.linear, system.indices)
-    counts = {"rhs": 0, "jac": 0, "steps": 0, "rejected": 0}
-
-    def nonlinear(ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        counts["jac"] += ys.shape[1]
-        counts["rhs"] += ys.shape[1]
-        return system.nonlinear(ys)
-
-    def forcing(t: np.ndarray) -> np.ndarray:
-        if not system.indices.size:            # a linear system: its stages are the forcing's
-            counts["rhs"] += t.size
-        return system.forcing(t)
-
-    counted = Semilinear(system.linear, system.indices, forcing, nonlinear)
-
-    def f_all(t: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        """The whole right-hand side, passengers included."""
-        counts["rhs"] += t.size
-        out = system.rhs(t, ys[:n])
-        return out if passengers is None else np.vstack([out, passengers(t, ys[:n])])
-
-    out_y = []
-    k_eval = 0
-    if t_eval.size and t_eval[0] == t0:
-        out_y.append(y.copy()[:, None])
-        k_eval = 1
-    bound_idx = np.array([b.index for b in bounds], dtype=np.intp)
-    bound_val = np.array([b.value for b in bounds], dtype=np.float64)
-    g_old = y[bound_idx] - bound_val
-
-    t = t0
-    f = f_all(np.array([t]), y[:, None])[:, 0]
-    h_abs = initial_step(f_all, t, y, f, t1 - t0, max_step, rtol, atol)
-    h_abs_old = error_norm_old = None
-    newton_tol = max(10.0 * _EPS / rtol, min(0.03, rtol ** 0.5))
-    faccon = 1.0             # theta/(1 - theta) of the last Newton iteration
-    block_start = None       # φ's Jacobian at the step's start (with f there)
-    previous = None          # the previous step's collocation polynomial, for the Newton start
-    event = t_event = None
-
-    while t < t1:
-        min_step = 10.0 * math.ulp(t)
-        h_start = h_abs                             # the step's first trial, the next "old" step
-        if h_abs > max_step:
-            h_abs, h_abs_old, error_norm_old = max_step, None, None
-        elif h_abs < min_step:
-            h_abs, h_abs_old, error_norm_old = min_step, None, None
-        rejected = False
-        abs_y = np.abs(y)
-        scale = atol + abs_y * rtol
-        while True:
-            if h_abs < min_step:
-                raise RuntimeError(f"step size below the rounding limit at t = {t:.9g} s")
-            # the step is the grid size itself (not t_new − t, which differs in the last
-            # bits with t: the factorisations of a size would not be found again)
-            h = on_grid(h_abs)
-            t_new = t + h
-            if t_new >= t1:
-                t_new, h = t1, t1 - t
-            h_abs = h
-            if progress is not None:
-                progress(t_new)
-            step = matrices.step(h)
-            # Newton starts from the previous step's polynomial, extrapolated
-            z0 = np.zeros((3, n_all)) if previous is None else previous.extrapolate(h)
-            first = block_start is None
-            newton = collocation(counted, t, y[:n], step, h, z0[:, :n], scale[:n], newton_tol, faccon, first)
-            faccon = newton.faccon
-            if first:
-                f, block_start = newton.f_start, newton.block_start
-                if not np.isfinite(f).all():
-                    raise RuntimeError(f"right-hand side not finite at t = {t:.9g} s")
-            if not newton.converged:
-                h_abs *= 0.5
-                counts["rejected"] += 1
-                continue
-            z, n_iter = newton.z, newton.iterations
-            if passengers is not None:                 # the same collocation, from the stages
-                stages = y[:n, None] + z.T
-                if f.size == n:                        # their rates at the step's start too
-                    rates = passengers(np.concatenate(([t], t + h * _C)), np.column_stack([y[:n], stages]))
-                    f = np.concatenate([f, rates[:, 0]])
-                    if not np.isfinite(f).all():
-                        raise RuntimeError(f"right-hand side not finite at t = {t:.9g} s")
-                    rates = rates[:, 1:]
-                else:
-                    rates = passengers(t + h * _C, stages)
-                z = np.hstack([z, h * (_A_RADAU @ rates.T)])
-            y_new = y + z[-1]
-            ze = (z.T @ _E) / h
-            # the error estimate's filter takes the Jacobian at the step's start (none
-            # on the passengers: their rows of (μ/h − J)⁻¹ are h/μ)
-            filtered = _filter(step, block_start, n, h)
-            error = filtered(f + ze)
-            error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
-            error_norm = rms(error / error_scale)
-            safety = 0.9 * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter)
-            if rejected and error_norm > 1.0:
-                error = filtered(f_all(np.array([t]), (y + error)[:, None])[:, 0] + ze)
-                error_norm = rms(error / error_scale)
-            if error_norm > 1.0:
-                h_abs *= max(MIN_FACTOR, safety * predict_factor(h_abs, h_abs_old, error_norm, error_norm_old))
-                rejected = True
-                counts["rejected"] += 1
-                continue
-            break
-        counts["steps"] += 1
-        fac = min(MAX_FACTOR, safety * predict_factor(h_abs, h_abs_old, error_norm, error_norm_old))
-        h_abs_old, error_norm_old = h_start, error_norm
-        dense = Dense(t, h, y, z.T @ _P)
-        # terminal bounds crossed within the step
-        if bound_idx.size:
-            g_new = y_new[bound_idx] - bound_val
-            crossed = np.flatnonzero(np.sign(g_new) != np.sign(g_old)) if (g_new * g_old <= 0.0).any() else ()
-            if len(crossed):
-                roots = [optimize.brentq(lambda s, k=k: dense(s)[bound_idx[k]] - bound_val[k], t, t_new,
-                                         xtol=4 * _EPS * max(1.0, abs(t_new)))
-                         if g_old[k] != 0.0 else t for k in crossed]
-                earliest = int(np.argmin(roots))
-                event, t_event = int(crossed[earliest]), float(roots[earliest])
-            g_old = g_new
-        stop = t_event if event is not None else t_new
-        k_stop = int(np.searchsorted(t_eval, stop, side="right"))
-        if k_stop > k_eval:                      # the outputs within the step, at once
-            out_y.append(dense(t_eval[k_eval:k_stop]))
-            k_eval = k_stop
-        if event is not None:
-            break
-        previous = dense
-        # f and the block at t_new come with the next step's first iteration
-        t, y, f, block_start = t_new, y_new, None, None
-        h_abs = h_abs * fac
-
-    return RadauRun(t_eval[:k_eval].copy(), np.hstack(out_y) if out_y else np.zeros((n_all, 0)), event, t_event,
-                    counts["rhs"], counts["jac"], matrices.levels, counts["steps"], counts["rejected"])
+    solver = RadauIIA(system, passengers, t_span[0], y0, t_span[1], rtol=rtol, atol=atol, max_step=max_step,
+                      progress=progress)
+    run = drive(solver, t_eval, bounds)
+    return RadauRun(run.t, run.y, run.event, run.t_event, run.nfev, run.njev, run.nlu, solver.n_steps,
+                    solver.n_rejected)
 
 
 def _filter(step: object, block: np.ndarray, n: int, h: float) -> Callable[[np.ndarray], np.ndarray]:

@@ -1,0 +1,169 @@
+"""One driver for every integrator: output times, terminal state bounds, dense output.
+
+An integrator is anything with the interface of ``scipy.integrate.OdeSolver``:
+``step()``, ``dense_output()``, ``t``, ``t_old``, ``t_bound``, ``y``, ``status``,
+``nfev``, ``njev``, ``nlu``. :func:`drive` steps it to the end of its span (as
+``solve_ivp`` does), evaluates the dense output of each step at the output times within
+it and stops at the first state bound reached, located on the dense output.
+:func:`scipy_solver` makes one of ``solve_ivp``'s methods by name;
+:class:`hiirs.numerics.ode.radau.RadauIIA` is hiirs's own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import integrate, optimize
+
+__all__ = ["Bound", "Run", "drive", "scipy_solver", "SCIPY_METHODS"]
+
+#: ``solve_ivp``'s methods, by name
+SCIPY_METHODS = ("Radau", "BDF", "LSODA", "RK45", "RK23", "DOP853")
+_EPS = float(np.finfo(float).eps)
+
+
+@dataclass(frozen=True)
+class Bound:
+    """A terminal event: the run stops where state ``index`` reaches ``value``.
+
+    Parameters
+    ----------
+    index : int
+        State index.
+    value : float
+        The bound.
+    """
+
+    index: int
+    value: float
+
+
+@dataclass(frozen=True, eq=False)
+class Run:
+    """What :func:`drive` returns.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        ``(nt,)`` the output times reached.
+    y : numpy.ndarray
+        ``(n, nt)`` the states there.
+    event : int or None
+        Index into ``bounds`` of the bound that stopped the run, or None.
+    t_event : float or None
+        Where it was reached.
+    nfev, njev, nlu : int
+        The integrator's counts at the end of the run.
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    event: int | None
+    t_event: float | None
+    nfev: int
+    njev: int
+    nlu: int
+
+
+def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, **options):
+    """One of ``solve_ivp``'s integrators, as ``solve_ivp`` makes it.
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`SCIPY_METHODS`.
+    fun : callable
+        ``fun(t, y) -> (n,)``.
+    t0, t_bound : float
+        Start and end of the span.
+    y0 : numpy.ndarray
+        ``(n,)`` the initial state.
+    **options
+        The method's options (``rtol``, ``atol``, ``max_step``, ``jac``, ...).
+
+    Returns
+    -------
+    scipy.integrate.OdeSolver
+    """
+    if method not in SCIPY_METHODS:
+        raise ValueError(f"method: {method!r}, expected one of {', '.join(SCIPY_METHODS)}")
+    return getattr(integrate, method)(fun, float(t0), y0, float(t_bound), vectorized=False, **options)
+
+
+def _check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
+    if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
+        raise ValueError("t_eval: expected increasing times within t_span")
+
+
+def _first_bound(dense, bound_idx: np.ndarray, bound_val: np.ndarray, g_old: np.ndarray, g_new: np.ndarray,
+                 t_old: float, t: float) -> tuple[int | None, float | None]:
+    """The first bound crossed within a step and where, located on the step's dense output."""
+    if not (g_new * g_old <= 0.0).any():
+        return None, None
+    crossed = np.flatnonzero(np.sign(g_new) != np.sign(g_old))
+    if not crossed.size:
+        return None, None
+    roots = [optimize.brentq(lambda s, k=k: dense(s)[bound_idx[k]] - bound_val[k], t_old, t,
+                             xtol=4 * _EPS * max(1.0, abs(t)))
+             if g_old[k] != 0.0 else t_old for k in crossed]
+    earliest = int(np.argmin(roots))
+    return int(crossed[earliest]), float(roots[earliest])
+
+
+def drive(solver, t_eval: np.ndarray, bounds: Sequence[Bound] = ()) -> Run:
+    """Step an integrator to the end of its span: outputs at ``t_eval``, terminal bounds.
+
+    Parameters
+    ----------
+    solver : scipy.integrate.OdeSolver or the like
+        Forward in time (``t_bound > t``), not yet stepped.
+    t_eval : array_like
+        Increasing output times within ``[t, t_bound]``.
+    bounds : sequence of Bound, optional
+        Terminal events: the run stops where the first is reached.
+
+    Returns
+    -------
+    Run
+
+    Raises
+    ------
+    RuntimeError
+        When the integrator fails (its message).
+    ValueError
+        For output times outside the span or not increasing.
+    """
+    t_eval = np.asarray(t_eval, dtype=np.float64)
+    _check_times(t_eval, solver.t, solver.t_bound)
+    bound_idx = np.array([b.index for b in bounds], dtype=np.intp)
+    bound_val = np.array([b.value for b in bounds], dtype=np.float64)
+    g_old = solver.y[bound_idx] - bound_val
+    out_y = []
+    k_eval = 0
+    event = t_event = None
+    while solver.status == "running":
+        message = solver.step()
+        if solver.status == "failed":
+            raise RuntimeError(message)
+        dense = None
+        stop = solver.t
+        if bound_idx.size:
+            g_new = solver.y[bound_idx] - bound_val
+            if (g_new * g_old <= 0.0).any():
+                dense = solver.dense_output()
+                event, t_event = _first_bound(dense, bound_idx, bound_val, g_old, g_new, solver.t_old, solver.t)
+            g_old = g_new
+        if event is not None:
+            stop = t_event
+        k_stop = int(np.searchsorted(t_eval, stop, side="right"))
+        if k_stop > k_eval:                      # the outputs within the step, at once
+            if dense is None:
+                dense = solver.dense_output()
+            out_y.append(dense(t_eval[k_eval:k_stop]))
+            k_eval = k_stop
+        if event is not None:
+            break
+    y = np.hstack(out_y) if out_y else np.zeros((solver.y.size, 0))
+    return Run(t_eval[:k_eval].copy(), y, event, t_event, int(solver.nfev), int(solver.njev), int(solver.nlu))
