@@ -19,6 +19,8 @@ import numpy as np
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal.region import Rectangle
+from hiirs.numerics.phase import det_phase as phase_of_det
+from hiirs.numerics.phase import wrap_phase
 
 __all__ = [
     "boundary_grid",
@@ -120,20 +122,6 @@ class WindingResult:
     trouble: complex | None
 
 
-def wrap_phase(a: np.ndarray) -> np.ndarray:
-    """Phases (or phase differences) brought to ``[-pi, pi)``.
-
-    Parameters
-    ----------
-    a : array_like of float
-
-    Returns
-    -------
-    numpy.ndarray of float
-    """
-    return (np.asarray(a) + np.pi) % (2.0 * np.pi) - np.pi
-
-
 def winding_number(
     phase: PhaseFunction,
     curve: Callable[[np.ndarray], np.ndarray],
@@ -228,10 +216,7 @@ def det_phase(matrix: Callable[[np.ndarray], np.ndarray]) -> PhaseFunction:
             out = np.full(z.shape, np.nan)
             ok = np.all(np.isfinite(b), axis=(-2, -1))
             if ok.any():
-                sign, logabs = np.linalg.slogdet(b[ok])
-                good = (np.abs(sign) > 0) & np.isfinite(logabs)
-                vals = np.where(good, np.angle(sign), np.nan)
-                out[ok] = vals
+                out[ok] = phase_of_det(b[ok])
         return out
 
     return phase

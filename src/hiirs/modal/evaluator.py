@@ -23,6 +23,8 @@ import math
 
 import numpy as np
 
+from hiirs.numerics.phase import log_det
+
 __all__ = ["SystemMatrices"]
 
 
@@ -179,8 +181,8 @@ class SystemMatrices:
         mech = self.mechanical(s)
         with np.errstate(all="ignore"):
             if self.network is None:
-                sign, la = np.linalg.slogdet(mech)
-                out = la + 1j * np.angle(sign)
+                out = log_det(mech)
+                la = out.real
                 return np.where(np.isfinite(la) | (la == -np.inf), out - self._ref, np.nan)
             reduction = self.plan.run(s)
             logpiv = reduction.log_pivots
@@ -189,12 +191,13 @@ class SystemMatrices:
             out = np.full(s.shape, np.nan, dtype=complex)
             if ok.any():
                 ok = slice(None) if ok.all() else ok  # views, no copies, in the usual case
-                sign, la = np.linalg.slogdet(blk[ok])
+                ld = log_det(blk[ok])
+                la = ld.real
                 inner = self.n_nodes - self.n_ports
                 # scaling of the eliminated rows/columns: rho*sigma per internal node
                 la_tot = la + logpiv[ok].real + inner * math.log(self.rho * self.sigma)
-                ph = np.angle(sign) + logpiv[ok].imag
-                out[ok] = np.where(sign == 0, -np.inf + 0j, la_tot + 1j * ph)
+                ph = ld.imag + logpiv[ok].imag
+                out[ok] = np.where(la == -np.inf, -np.inf + 0j, la_tot + 1j * ph)
         return out - self._ref
 
     def count_function(self, s: np.ndarray) -> np.ndarray:

@@ -27,9 +27,9 @@ import math
 
 import numpy as np
 
-from hiirs.modal.certificate import wrap_phase
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import Rectangle
+from hiirs.numerics.phase import det_phase, wrap_phase
 
 __all__ = ["STEP", "MAX_DEPTH", "port_matrices", "design_phases", "grid_phases", "ratio_windings"]
 
@@ -87,10 +87,7 @@ def design_phases(mats: SystemMatrices, system, s: np.ndarray) -> np.ndarray:
         ``arg det`` modulo ``2 pi``; NaN where the determinant is zero or not finite.
     """
     blk, logpiv = port_matrices(mats, system, s)
-    with np.errstate(all="ignore"):
-        sign, _ = np.linalg.slogdet(blk)
-        ph = np.angle(sign) + logpiv.imag
-    return np.where(np.isfinite(ph) & (sign != 0), ph, np.nan)
+    return det_phase(blk, logpiv)
 
 
 def _blocked(mats: SystemMatrices, build, rows: np.ndarray, s: np.ndarray) -> np.ndarray:

@@ -5,38 +5,29 @@
 unlike ``B(s)`` it has no pole where the port admittance is singular, which near the
 real axis leaves ``B``'s Newton basins too small for a continuation step. The unknowns of
 one mode are ``(x, s)`` with the normalisation ``w^H x = 1`` (``w`` the start vector), so
-each step solves the bordered system
-
-    [[T(s), T'(s) x], [w^H, 0]] [dx; ds] = -[T(s) x; w^H x - 1].
-
-``T'`` is a forward difference with step ``1e-7 max(|s|, 1)``: it sets the speed of
-convergence, not the converged eigenvalue, which is fixed by the residual of
-:mod:`hiirs.modal.refine` (on ``T``).
+each step solves a bordered system (:mod:`hiirs.numerics.newton`). ``T'`` is a forward
+difference with step ``1e-7 max(|s|, 1)``: it sets the speed of convergence, not the
+converged eigenvalue, which is fixed by the residual (on ``T``).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from hiirs.modal.refine import residuals
 from hiirs.modal.region import Rectangle
+from hiirs.numerics.newton import forward_derivative, newton_eigenpairs
 
 __all__ = ["newton", "found_modes", "mechanical_fractions", "ITERATIONS"]
 
 #: Newton iterations at most.
 ITERATIONS = 12
-_H = 1e-7
-
-
-def _b_and_db(matrix, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    h = _H * np.maximum(np.abs(s), 1.0)
-    bb = matrix(np.concatenate([s, s + h]))
-    m = s.shape[0]
-    return bb[:m], (bb[m:] - bb[:m]) / h[..., None, None], h
 
 
 def newton(matrix, s: np.ndarray, v: np.ndarray, tol: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Refine eigenpairs of every design of a batch.
+
+    :func:`hiirs.numerics.newton.newton_eigenpairs` on the whole batch at once (the
+    matrix takes every design at its own points), ``T'`` a forward difference.
 
     Parameters
     ----------
@@ -47,7 +38,7 @@ def newton(matrix, s: np.ndarray, v: np.ndarray, tol: float) -> tuple[np.ndarray
     v : numpy.ndarray of complex, shape (m, nd, q)
         Start vectors.
     tol : float
-        Residual tolerance (:mod:`hiirs.modal.refine`'s residual).
+        Residual tolerance (:func:`hiirs.numerics.newton.residuals`).
 
     Returns
     -------
@@ -57,35 +48,8 @@ def newton(matrix, s: np.ndarray, v: np.ndarray, tol: float) -> tuple[np.ndarray
     converged : numpy.ndarray of bool, shape (m, nd)
         Residual at most ``tol``.
     """
-    s = np.array(s, dtype=complex)
-    v = np.array(v, dtype=complex)
-    m, nd, n = v.shape
-    v /= np.linalg.norm(v, axis=2, keepdims=True)
-    w = v.copy()
-    with np.errstate(all="ignore"):
-        for _ in range(ITERATIONS):
-            b, db, _ = _b_and_db(matrix, s)
-            jac = np.zeros((m, nd, n + 1, n + 1), dtype=complex)
-            jac[..., :n, :n] = b
-            jac[..., :n, n] = np.einsum("mdij,mdj->mdi", db, v)
-            jac[..., n, :n] = np.conj(w)
-            rhs = np.concatenate([-np.einsum("mdij,mdj->mdi", b, v),
-                                  (1.0 - np.einsum("mdi,mdi->md", np.conj(w), v))[..., None]], axis=-1)
-            try:
-                step = np.linalg.solve(jac, rhs[..., None])[..., 0]
-            except np.linalg.LinAlgError:  # one singular bordered matrix: solve the others
-                step = np.zeros_like(rhs)
-                for idx in np.ndindex(m, nd):
-                    try:
-                        step[idx] = np.linalg.solve(jac[idx], rhs[idx])
-                    except np.linalg.LinAlgError:
-                        pass
-            step[~np.all(np.isfinite(step), axis=-1)] = 0.0
-            v, s = v + step[..., :n], s + step[..., n]
-            if np.all(np.abs(step[..., n]) <= 1e-14 * np.maximum(np.abs(s), 1.0)):
-                break
-        b, db, _ = _b_and_db(matrix, s)
-        res, vec = residuals(b, db, s)
+    s, vec, res = newton_eigenpairs(lambda x: forward_derivative(matrix, x), s, v, max_iter=ITERATIONS,
+                                    each=False)
     return s, vec, np.isfinite(res) & (res <= tol)
 
 
