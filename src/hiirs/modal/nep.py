@@ -241,10 +241,7 @@ def solve_nep(
     if not np.all(np.isfinite(pole_arr)):
         raise ConfigError("poles", tuple(poles), "finite complex numbers")
 
-    probe = np.asarray(matrix(np.array([region.center], dtype=complex)))
-    if probe.ndim != 3 or probe.shape[0] != 1 or probe.shape[1] != probe.shape[2] or probe.shape[1] < 1:
-        raise ModelError(f"matrix: returned shape {probe.shape} for 1 point, expected (1, n, n)")
-    n = probe.shape[1]
+    n = _matrix_size(matrix, region)
     n_probe = n if n_probe is None else _check_int("n_probe", n_probe, 1)
     max_per_box = n if max_per_box is None else _check_int("max_per_box", max_per_box, 1)
     mat = CountedMatrix(matrix, n)
@@ -252,10 +249,48 @@ def solve_nep(
     boxes = BoxSolver(mat, phase, pole_arr, n=n, n_quad=n_quad, n_probe=n_probe, max_per_box=max_per_box,
                       max_depth=max_depth, seed=seed, max_newton=max_newton, rank_tol=rank_tol, tol=tol,
                       cluster_tol=cluster_tol, singular=tuple((complex(z), float(m)) for z, m in singular))
-
     margin = boundary_margin * min(region.width, region.height)
-    deltas = [0.0] + [(1.0 if i % 2 == 0 else -1.0) * 2.0 * margin * (i // 2 + 1) for i in range(max_moves)]
     notes: list[str] = []
+    contour, found, expected, winding = _search(boxes, region, pole_arr, margin, max_moves, notes)
+    uniq = _distinct(found, cluster_tol)
+    k = len(uniq)
+    ev = np.array([f.s for f in uniq], dtype=complex)
+    vecs = np.array([f.v for f in uniq], dtype=complex).reshape(k, n)
+    res = np.array([f.res for f in uniq], dtype=float)
+    mult = np.array([f.mult for f in uniq], dtype=int)
+    geo = _geometric_multiplicities(mat, ev, pole_arr, geometric_tol)
+    cert = _certificate(region, contour, expected, int(mult.sum()), bool(np.all(res <= tol)), winding,
+                        boxes.poles_in(contour), notes)
+    return NEPResult(
+        eigenvalues=frozen(ev, complex),
+        eigenvectors=frozen(vecs, complex),
+        residuals=frozen(res, float),
+        multiplicities=frozen(mult, int),
+        geometric_multiplicities=frozen(geo, int),
+        certificate=cert,
+        region=region,
+        tol=tol,
+        n_boxes=boxes.n_boxes,
+        n_evaluations=mat.points,
+    )
+
+
+def _matrix_size(matrix: MatrixFunction, region: Rectangle) -> int:
+    """``n`` of ``B(s)``, from one evaluation at the region's centre (the shape checked)."""
+    probe = np.asarray(matrix(np.array([region.center], dtype=complex)))
+    if probe.ndim != 3 or probe.shape[0] != 1 or probe.shape[1] != probe.shape[2] or probe.shape[1] < 1:
+        raise ModelError(f"matrix: returned shape {probe.shape} for 1 point, expected (1, n, n)")
+    return probe.shape[1]
+
+
+def _search(boxes: BoxSolver, region: Rectangle, pole_arr: np.ndarray, margin: float, max_moves: int,
+            notes: list[str]) -> tuple[Rectangle, list[Found], int | None, int]:
+    """Count and solve on the region, moving the contour off poles and eigenvalues near it.
+
+    Returns the contour, the eigenvalues found in it, the count (None if unresolved) and
+    the winding number; ``notes`` is appended to.
+    """
+    deltas = [0.0] + [(1.0 if i % 2 == 0 else -1.0) * 2.0 * margin * (i // 2 + 1) for i in range(max_moves)]
     found: list[Found] = []
     contour = region
     expected: int | None = None
@@ -288,28 +323,35 @@ def solve_nep(
                 notes.append(f"eigenvalue {z:.6g} within {margin:.3g} of the boundary")
                 continue
         break
+    return contour, found, expected, winding
 
-    moved = contour != region
-    # global de-duplication (boxes share edges)
+
+def _distinct(found: list[Found], cluster_tol: float) -> list[Found]:
+    """The eigenvalues once each (boxes share edges: the smallest residual kept), by modulus."""
     uniq: list[Found] = []
     for f in sorted(found, key=lambda f: f.res):
         if all(abs(f.s - g.s) > cluster_tol * max(abs(g.s), 1.0) for g in uniq):
             uniq.append(f)
     uniq.sort(key=lambda f: (abs(f.s), f.s.real, f.s.imag))
-    k = len(uniq)
-    ev = np.array([f.s for f in uniq], dtype=complex)
-    vecs = np.array([f.v for f in uniq], dtype=complex).reshape(k, n)
-    res = np.array([f.res for f in uniq], dtype=float)
-    mult = np.array([f.mult for f in uniq], dtype=int)
-    geo = np.zeros(k, dtype=int)
-    if k:
-        b, db = matrix_and_derivative(mat, ev, poles=pole_arr)
-        sv = np.linalg.svd(b, compute_uv=False)
-        denom = sv[:, 0] + np.maximum(np.abs(ev), 1.0) * np.linalg.norm(db, ord=2, axis=(-2, -1))
-        geo = np.maximum(np.sum(sv <= geometric_tol * denom[:, None], axis=1), 1)
-    n_found = int(mult.sum())
+    return uniq
+
+
+def _geometric_multiplicities(mat, ev: np.ndarray, pole_arr: np.ndarray, geometric_tol: float) -> np.ndarray:
+    """Singular values of ``B`` at each eigenvalue below ``geometric_tol`` of the residual's scale."""
+    if not ev.size:
+        return np.zeros(0, dtype=int)
+    b, db = matrix_and_derivative(mat, ev, poles=pole_arr)
+    sv = np.linalg.svd(b, compute_uv=False)
+    denom = sv[:, 0] + np.maximum(np.abs(ev), 1.0) * np.linalg.norm(db, ord=2, axis=(-2, -1))
+    return np.maximum(np.sum(sv <= geometric_tol * denom[:, None], axis=1), 1)
+
+
+def _certificate(region: Rectangle, contour: Rectangle, expected: int | None, n_found: int, within_tol: bool,
+                 winding: int, poles_inside: int, notes: list[str]) -> Certificate:
+    """Found = counted and every residual within tolerance, with the notes of the search."""
+    moved = contour != region
     resolved = expected is not None
-    ok = resolved and n_found == expected and bool(np.all(res <= tol))
+    ok = resolved and n_found == expected and within_tol
     if moved:
         notes.insert(0, f"contour moved by {contour.re_max - region.re_max:+.6g} on every side")
     if not resolved:
@@ -319,7 +361,7 @@ def solve_nep(
             f"found {n_found} eigenvalues (with multiplicity) but the argument principle gives {expected}"
             " (winding + known poles inside); missing poles or unresolved clusters?"
         )
-    cert = Certificate(
+    return Certificate(
         expected=int(expected) if expected is not None else -1,
         found=n_found,
         holds=bool(ok),
@@ -327,17 +369,5 @@ def solve_nep(
         moved=bool(moved),
         note="; ".join(notes) if notes else "count matches",
         winding=int(winding) if resolved else 0,
-        poles_inside=boxes.poles_in(contour),
-    )
-    return NEPResult(
-        eigenvalues=frozen(ev, complex),
-        eigenvectors=frozen(vecs, complex),
-        residuals=frozen(res, float),
-        multiplicities=frozen(mult, int),
-        geometric_multiplicities=frozen(geo, int),
-        certificate=cert,
-        region=region,
-        tol=tol,
-        n_boxes=boxes.n_boxes,
-        n_evaluations=mat.points,
+        poles_inside=poles_inside,
     )

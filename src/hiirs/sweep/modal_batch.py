@@ -37,12 +37,12 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.errors import ConfigError
-from hiirs.modal.certificate import wrap_phase
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.labels import component_positions, component_roles
 from hiirs.modal.modes import modes_from_result
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.solver import DEFAULT_HYDRAULIC_THRESHOLD, modal_analysis
+from hiirs.numerics.phase import phase_steps
 from hiirs.sweep.batch import build_batch
 from hiirs.sweep.designs import design_system
 from hiirs.sweep.modal_count import STEP, grid_phases, port_matrices, ratio_windings
@@ -127,7 +127,7 @@ def _probe_weights(values, centre: int, mats, build_values, z) -> np.ndarray:
     probes = np.asarray(probes)
     ph = grid_phases(mats, lambda rows: build_values(probes[rows]), probes.shape[0], z)
     r = ph[:, 1:] - ph[:, :1]
-    bad = np.sum(~(np.abs(wrap_phase(np.diff(r, axis=0))) < STEP), axis=0)
+    bad = np.sum(~(np.abs(phase_steps(r, axis=0)) < STEP), axis=0)
     return 1.0 + bad.astype(float)
 
 
@@ -148,6 +148,160 @@ def _without_circuit(config, keys, values, region, tol, t0) -> ModalSweep:
     stats = {"designs": len(res), "anchors": len(res), "continued": 0, "re-solved": 0,
              "flagged": int(np.sum(~cert)), "evaluations": 0, "seconds": time.perf_counter() - t0}
     return ModalSweep(eig, lab, cert, method, MappingProxyType(stats))
+
+
+@dataclass(eq=False)
+class _Continuation:
+    """A sweep's continuation state: every design's tracked eigenpairs, count and method."""
+
+    config: object
+    keys: tuple
+    values: np.ndarray
+    region: Rectangle
+    tol: float
+    hydraulic_threshold: float
+    mats: SystemMatrices
+    build: object                      # rows -> CoupledSystem with a design axis over them
+    track_s: list                      # all eigenvalues of a design in the region
+    track_v: list                      # their null vectors of the port block
+    count: np.ndarray                  # established count (-1: unknown)
+    method: np.ndarray
+
+    @classmethod
+    def start(cls, config, keys, values, region, tol, hydraulic_threshold, mats, build) -> _Continuation:
+        nd = values.shape[0]
+        return cls(config, tuple(keys), values, region, tol, hydraulic_threshold, mats, build, [None] * nd,
+                   [None] * nd, np.full(nd, -1, dtype=int), np.empty(nd, dtype=object))
+
+    def solve(self, d: int, how: str) -> None:
+        """A design's own certified analysis; its eigenpairs start its children's Newton."""
+        r = modal_analysis(design_system(self.config, self.keys, self.values[d]), self.region,
+                           real_interval=None, tol=self.tol, hydraulic_threshold=self.hydraulic_threshold)
+        found = tuple(r.modes) + tuple(r.hydraulic_modes)
+        s = np.array([mo.eigenvalue for mo in found], dtype=complex)
+        v = np.zeros((0, self.mats.n + self.mats.n_ports), dtype=complex)
+        if s.size:  # the null vectors, the start of the children's Newton
+            _, _, vh = np.linalg.svd(port_matrices(self.mats, self.build(np.full(s.size, d)), s[None, :])[0][0])
+            v = np.conj(vh[:, -1, :])
+        self.track_s[d], self.track_v[d] = s, v
+        self.count[d] = sum(mo.multiplicity for mo in found) if r.certificate.holds else -1
+        self.method[d] = how
+
+    def continue_from(self, blk: np.ndarray, par: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """Newton from the parents' modes; accept where the found modes are ``target`` many."""
+        m, q = self.track_s[par[0]].size, self.mats.n + self.mats.n_ports
+        if m:
+            sysb = self.build(blk)
+            s0 = np.stack([self.track_s[p] for p in par], axis=1)
+            v0 = np.stack([self.track_v[p] for p in par], axis=1)
+            s, v, conv = newton(lambda x: port_matrices(self.mats, sysb, x)[0], s0, v0, self.tol)
+            keep = found_modes(s, conv, self.region)
+        else:
+            s, v = np.zeros((0, blk.size), complex), np.zeros((0, blk.size, q), complex)
+            keep = np.zeros((0, blk.size), bool)
+        n_found = keep.sum(axis=0)
+        ok = (target >= 0) & (n_found == target)
+        for i in np.flatnonzero(ok):
+            d = blk[i]
+            self.track_s[d], self.track_v[d] = s[keep[:, i], i], v[keep[:, i], i, :]
+            self.count[d], self.method[d] = int(n_found[i]), "continued"
+        return ok
+
+    def grouped(self, ds: np.ndarray, par: np.ndarray, target: np.ndarray) -> np.ndarray:
+        """:meth:`continue_from` over blocks of designs whose parents track as many modes."""
+        ok = np.zeros(ds.size, bool)
+        m_of = np.array([self.track_s[p].size for p in par], dtype=int)
+        for m in np.unique(m_of):
+            sel = np.flatnonzero(m_of == m)
+            for a in range(0, sel.size, BLOCK_DESIGNS):
+                i = sel[a:a + BLOCK_DESIGNS]
+                ok[i] = self.continue_from(ds[i], par[i], target[i])
+        return ok
+
+    def level(self, level: np.ndarray, parent: np.ndarray, near: np.ndarray, t: np.ndarray,
+              phases: np.ndarray) -> int:
+        """Continue one level of the tree from its parents; returns the count's evaluations."""
+        par = parent[level]
+        known = self.count[par] >= 0
+        wind, resolved, spent = ratio_windings(self.mats, self.build, self.region, t, phases, level[known],
+                                               par[known])
+        target = np.full(level.size, -1, dtype=int)
+        target[np.flatnonzero(known)[resolved]] = (self.count[par[known]] + wind)[resolved]
+        ok = self.grouped(level, par, target)
+        self._retry(level, par, near, target, ok)
+        for i in np.flatnonzero(~ok):
+            self.solve(int(level[i]), "re-solved")
+        return spent
+
+    def _retry(self, level: np.ndarray, par: np.ndarray, near: np.ndarray, target: np.ndarray,
+               ok: np.ndarray) -> None:
+        """A design whose count is known but whose parent lacked a mode (one was born, or
+        Newton went astray): continue from a solved neighbour with that many modes (in place)."""
+        retry = np.flatnonzero(~ok & (target >= 0))
+        while retry.size:
+            alt = np.full(retry.size, -1, dtype=int)
+            for j, i in enumerate(retry):
+                for nb in near[level[i]]:
+                    if self.count[nb] == target[i] and self.track_s[nb].size == target[i] and nb != par[i]:
+                        alt[j] = nb
+                        break
+            has = alt >= 0
+            if has.any():
+                got = self.grouped(level[retry[has]], alt[has], target[retry[has]])
+                ok[retry[has][got]] = True
+            left = retry[~ok[retry]]
+            if left.size == 0:
+                break
+            self.solve(int(level[left[0]]), "re-solved")  # one own analysis, then retry the rest
+            ok[left[0]] = True
+            retry = left[1:]
+
+
+def _vehicle_modes(cont: _Continuation, mechanics) -> tuple[np.ndarray, np.ndarray]:
+    """Vehicle eigenvalues and labels of every design, as the solver forms them."""
+    roles, positions = component_roles(mechanics), component_positions(mechanics)
+    n, names = mechanics.n_dof, tuple(mechanics.dof_names)
+    nd = len(cont.track_s)
+    m_max = max(s.size for s in cont.track_s)
+    eig = np.full((nd, max(m_max, 1)), np.nan + 0j)
+    lab = np.full((nd, max(m_max, 1)), "", dtype=object)
+    sizes = np.array([s.size for s in cont.track_s])
+    for m in np.unique(sizes):
+        ds = np.flatnonzero(sizes == m)
+        if m == 0:
+            continue
+        for a in range(0, ds.size, BLOCK_DESIGNS):
+            blk = ds[a:a + BLOCK_DESIGNS]
+            s = np.stack([cont.track_s[d] for d in blk], axis=1)
+            v = np.stack([cont.track_v[d] for d in blk], axis=1)
+            sysb = cont.build(blk)
+            fr = mechanical_fractions(cont.mats, sysb, s, v)
+            # the shapes as the solver has them: the null vector of B(s) itself (the same
+            # direction as the port block's displacements, but labels of near-tied modes,
+            # e.g. a full car's wheel hops, follow the last bits of a shape)
+            with np.errstate(all="ignore"):
+                _, _, vh = np.linalg.svd(sysb.dynamic_stiffness(s))
+            shapes = np.conj(vh[..., -1, :])
+            for i, d in enumerate(blk):
+                veh = np.flatnonzero(fr[:, i] >= cont.hydraulic_threshold)
+                veh = veh[np.argsort(np.abs(s[veh, i]), kind="stable")]
+                if veh.size == 0:
+                    continue
+
+                class _R:
+                    eigenvalues, eigenvectors = s[veh, i], shapes[veh, i, :]
+
+                modes = modes_from_result(_R, range(n), names, roles, positions)
+                eig[d, :veh.size] = [mo.eigenvalue for mo in modes]
+                lab[d, :veh.size] = [mo.label for mo in modes]
+    return eig, lab
+
+
+def _check_sweep(keys, values: np.ndarray, n_grid) -> None:
+    if values.ndim != 2 or values.shape[1] != len(keys) or values.shape[0] == 0:
+        raise ConfigError("values", values.shape, f"(n_design >= 1, {len(keys)})")
+    if isinstance(n_grid, bool) or not isinstance(n_grid, int) or n_grid < 8 or n_grid % 2:
+        raise ConfigError("n_grid", n_grid, "an even number of intervals, at least 8")
 
 
 def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGION,
@@ -178,10 +332,7 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
     """
     t0 = time.perf_counter()
     values = np.asarray(values, dtype=float)
-    if values.ndim != 2 or values.shape[1] != len(keys) or values.shape[0] == 0:
-        raise ConfigError("values", values.shape, f"(n_design >= 1, {len(keys)})")
-    if isinstance(n_grid, bool) or not isinstance(n_grid, int) or n_grid < 8 or n_grid % 2:
-        raise ConfigError("n_grid", n_grid, "an even number of intervals, at least 8")
+    _check_sweep(keys, values, n_grid)
     nd = values.shape[0]
     u = unit_coordinates(values)
     centre = int(np.argmin(np.sum((u - u.mean(axis=0)) ** 2, axis=1)))
@@ -189,9 +340,6 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
     if base.network is None:
         return _without_circuit(config, keys, values, region, tol, t0)
     mats = SystemMatrices(base)
-    roles, positions = component_roles(base.mechanics), component_positions(base.mechanics)
-    n, names = base.mechanics.n_dof, tuple(base.mechanics.dof_names)
-    q = n + mats.n_ports
 
     def build_values(v):
         return build_batch(config, keys, v).system
@@ -205,123 +353,13 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
     roots, levels, parent, near = visit_order(values, weights)
     phases = grid_phases(mats, build, nd, z)
     evals = phases.size + (n_grid + 1) * (len(keys) + 1)
-
-    track_s: list = [None] * nd        # all eigenvalues of a design in the region
-    track_v: list = [None] * nd        # their null vectors of the port block
-    count = np.full(nd, -1, dtype=int)  # established count (-1: unknown)
-    method = np.empty(nd, dtype=object)
-
-    def solve_one(d: int, how: str) -> None:
-        r = modal_analysis(design_system(config, keys, values[d]), region, real_interval=None,
-                           tol=tol, hydraulic_threshold=hydraulic_threshold)
-        found = tuple(r.modes) + tuple(r.hydraulic_modes)
-        s = np.array([mo.eigenvalue for mo in found], dtype=complex)
-        v = np.zeros((0, q), dtype=complex)
-        if s.size:  # the null vectors, the start of the children's Newton
-            _, _, vh = np.linalg.svd(port_matrices(mats, build(np.full(s.size, d)), s[None, :])[0][0])
-            v = np.conj(vh[:, -1, :])
-        track_s[d], track_v[d] = s, v
-        count[d] = sum(mo.multiplicity for mo in found) if r.certificate.holds else -1
-        method[d] = how
-
+    cont = _Continuation.start(config, keys, values, region, tol, hydraulic_threshold, mats, build)
     for r0 in roots:
-        solve_one(int(r0), "anchor")
-    def continue_from(blk: np.ndarray, par: np.ndarray, target: np.ndarray) -> np.ndarray:
-        """Newton from the parents' modes; accept where the found modes are ``target`` many."""
-        m = track_s[par[0]].size
-        if m:
-            sysb = build(blk)
-            s0 = np.stack([track_s[p] for p in par], axis=1)
-            v0 = np.stack([track_v[p] for p in par], axis=1)
-            s, v, conv = newton(lambda x: port_matrices(mats, sysb, x)[0], s0, v0, tol)
-            keep = found_modes(s, conv, region)
-        else:
-            s, v = np.zeros((0, blk.size), complex), np.zeros((0, blk.size, q), complex)
-            keep = np.zeros((0, blk.size), bool)
-        n_found = keep.sum(axis=0)
-        ok = (target >= 0) & (n_found == target)
-        for i in np.flatnonzero(ok):
-            d = blk[i]
-            track_s[d], track_v[d] = s[keep[:, i], i], v[keep[:, i], i, :]
-            count[d], method[d] = int(n_found[i]), "continued"
-        return ok
-
-    def grouped(ds: np.ndarray, par: np.ndarray, target: np.ndarray) -> np.ndarray:
-        """:func:`continue_from` over blocks of designs whose parents track as many modes."""
-        ok = np.zeros(ds.size, bool)
-        m_of = np.array([track_s[p].size for p in par], dtype=int)
-        for m in np.unique(m_of):
-            sel = np.flatnonzero(m_of == m)
-            for a in range(0, sel.size, BLOCK_DESIGNS):
-                i = sel[a:a + BLOCK_DESIGNS]
-                ok[i] = continue_from(ds[i], par[i], target[i])
-        return ok
-
+        cont.solve(int(r0), "anchor")
     for level in levels:
-        par = parent[level]
-        known = count[par] >= 0
-        wind, resolved, spent = ratio_windings(mats, build, region, t, phases, level[known], par[known])
-        evals += spent
-        target = np.full(level.size, -1, dtype=int)
-        target[np.flatnonzero(known)[resolved]] = (count[par[known]] + wind)[resolved]
-        ok = grouped(level, par, target)
-        # a design whose count is known but whose parent lacked a mode (one was born, or
-        # Newton went astray): continue from a solved neighbour with that many modes
-        retry = np.flatnonzero(~ok & (target >= 0))
-        while retry.size:
-            alt = np.full(retry.size, -1, dtype=int)
-            for j, i in enumerate(retry):
-                for nb in near[level[i]]:
-                    if count[nb] == target[i] and track_s[nb].size == target[i] and nb != par[i]:
-                        alt[j] = nb
-                        break
-            has = alt >= 0
-            if has.any():
-                got = grouped(level[retry[has]], alt[has], target[retry[has]])
-                ok[retry[has][got]] = True
-            left = retry[~ok[retry]]
-            if left.size == 0:
-                break
-            solve_one(int(level[left[0]]), "re-solved")  # one own analysis, then retry the rest
-            ok[left[0]] = True
-            retry = left[1:]
-        for i in np.flatnonzero(~ok):
-            solve_one(int(level[i]), "re-solved")
-
-    # vehicle modes and labels, per design as the solver forms them
-    m_max = max(s.size for s in track_s)
-    eig = np.full((nd, max(m_max, 1)), np.nan + 0j)
-    lab = np.full((nd, max(m_max, 1)), "", dtype=object)
-    sizes = np.array([s.size for s in track_s])
-    for m in np.unique(sizes):
-        ds = np.flatnonzero(sizes == m)
-        if m == 0:
-            continue
-        for a in range(0, ds.size, BLOCK_DESIGNS):
-            blk = ds[a:a + BLOCK_DESIGNS]
-            s = np.stack([track_s[d] for d in blk], axis=1)
-            v = np.stack([track_v[d] for d in blk], axis=1)
-            sysb = build(blk)
-            fr = mechanical_fractions(mats, sysb, s, v)
-            # the shapes as the solver has them: the null vector of B(s) itself (the same
-            # direction as the port block's displacements, but labels of near-tied modes,
-            # e.g. a full car's wheel hops, follow the last bits of a shape)
-            with np.errstate(all="ignore"):
-                _, _, vh = np.linalg.svd(sysb.dynamic_stiffness(s))
-            shapes = np.conj(vh[..., -1, :])
-            for i, d in enumerate(blk):
-                veh = np.flatnonzero(fr[:, i] >= hydraulic_threshold)
-                veh = veh[np.argsort(np.abs(s[veh, i]), kind="stable")]
-                if veh.size == 0:
-                    continue
-
-                class _R:
-                    eigenvalues, eigenvectors = s[veh, i], shapes[veh, i, :]
-
-                modes = modes_from_result(_R, range(n), names, roles, positions)
-                eig[d, :veh.size] = [mo.eigenvalue for mo in modes]
-                lab[d, :veh.size] = [mo.label for mo in modes]
-    certified = count >= 0
+        evals += cont.level(level, parent, near, t, phases)
+    eig, lab = _vehicle_modes(cont, base.mechanics)
+    certified, method = cont.count >= 0, cont.method
     for a in (eig, lab, certified, method):
         a.setflags(write=False)
     stats = {"designs": nd, "anchors": int(np.sum(method == "anchor")),
@@ -329,4 +367,3 @@ def modal_sweep(config, keys, values, *, region: Rectangle = DEFAULT_MODAL_REGIO
              "re-solved": int(np.sum(method == "re-solved")), "flagged": int(np.sum(~certified)),
              "evaluations": int(evals), "seconds": time.perf_counter() - t0}
     return ModalSweep(eig, lab, certified, method, MappingProxyType(stats))
-

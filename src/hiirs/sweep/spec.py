@@ -198,6 +198,40 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     base = Path(base_dir)
     check_keys(tree, "", {"config", "overrides", "parameters", "sampling", "metrics", "output",
                            "pareto"})
+    cfg_path, overrides, config = _base_config(tree, base, config)
+    method, n, seed = _sampling(tree)
+    parameters = _parameters(tree, config, method)
+    met = _table(tree, "metrics", required=True)
+    check_keys(met, "metrics", {"names", "roads", "coherence", "n_freq", "band_low", "band_high",
+                                "linearisation"})
+    names, roads = _metric_names(met, config), _roads(met)
+    if any(not is_modal(m) for m in names) and not roads:
+        raise ConfigError("metrics.roads", met.get("roads", []), "at least one road for the road metrics")
+    coherence = met.get("coherence")
+    if coherence is not None and coherence not in _COHERENCES:
+        raise ConfigError("metrics.coherence", coherence, f"one of {list(_COHERENCES)}")
+    n_freq = int_value(met, "metrics", "n_freq", 1000, 16)
+    lo, hi = _band(met, config, names)
+    linearisation = met.get("linearisation", "linear")
+    if linearisation not in LINEARISATIONS:
+        raise ConfigError("metrics.linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
+    if linearisation == "statistical":
+        _check_statistical(config, names, parameters)
+    out = _table(tree, "output")
+    check_keys(out, "output", {"path", "chunk_size"})
+    path = out.get("path", "sweep.csv")
+    if not isinstance(path, str) or not path:
+        raise ConfigError("output.path", path, "a file path")
+    chunk = int_value(out, "output", "chunk_size", 500, 1)
+    chosen = _pareto(tree, _columns(names, roads, _extra_columns(config, linearisation)), roads)
+    return SweepSpec(parameters, method, n, seed, tuple(names), roads, coherence, n_freq,
+                     (float(lo), float(hi)), base / path, chunk, chosen["comfort"], chosen["power"],
+                     chosen["roll"], chosen["bounce"], cfg_path, tuple(overrides), config,
+                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation)
+
+
+def _base_config(tree: Mapping, base: Path, config: Config | None) -> tuple[str | None, list, Config]:
+    """``config`` (a file beside the spec, or a preset by name) and its ``overrides``, loaded."""
     cfg_path = tree.get("config")
     if cfg_path is not None and (not isinstance(cfg_path, str) or not cfg_path):
         raise ConfigError("config", cfg_path, "a path to a configuration TOML file or a preset name")
@@ -216,7 +250,11 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
             if exc.key == "--config":
                 raise ConfigError("config", cfg_path, exc.expected) from None
             raise
+    return cfg_path, overrides, config
 
+
+def _sampling(tree: Mapping) -> tuple[str, int | None, int]:
+    """``[sampling]``: the method, the number of samples (per key for a grid) and the seed."""
     sampling = _table(tree, "sampling")
     check_keys(sampling, "sampling", {"method", "n", "seed"})
     method = sampling.get("method", "grid")
@@ -224,7 +262,11 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("sampling.method", method, f"one of {list(SAMPLING_METHODS)}")
     n = int_value(sampling, "sampling", "n", None if method != "grid" else 5, 1)
     seed = int_value(sampling, "sampling", "seed", 0, 0)
+    return method, n, seed
 
+
+def _parameters(tree: Mapping, config: Config, method: str) -> tuple[SweptParameter, ...]:
+    """``[[parameters]]``: the swept keys, each once."""
     params = tree.get("parameters")
     if not isinstance(params, list) or not params:
         raise ConfigError("parameters", params, "at least one [[parameters]] table")
@@ -235,10 +277,10 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         if p.key in seen:
             raise ConfigError(f"parameters.{k}.key", p.key, "a key not swept twice")
         seen.add(p.key)
+    return parameters
 
-    met = _table(tree, "metrics", required=True)
-    check_keys(met, "metrics", {"names", "roads", "coherence", "n_freq", "band_low", "band_high",
-                                "linearisation"})
+
+def _metric_names(met: Mapping, config: Config) -> list:
     names = met.get("names")
     if not isinstance(names, list) or not names:
         raise ConfigError("metrics.names", names, "a non-empty list of metric names")
@@ -246,18 +288,21 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         check_metric(config, m, f"metrics.names.{j}")
     if len(set(names)) != len(names):
         raise ConfigError("metrics.names", names, "names without repetition")
+    return names
+
+
+def _roads(met: Mapping) -> tuple:
     roads_raw = met.get("roads", [])
     if not isinstance(roads_raw, list):
         raise ConfigError("metrics.roads", roads_raw, "a list of {class = 'B', speed_kmh = 72}")
     roads = tuple(_road(k, r) for k, r in enumerate(roads_raw))
     if len({r.label for r in roads}) != len(roads):
         raise ConfigError("metrics.roads", roads_raw, "distinct (class, speed) pairs")
-    if any(not is_modal(m) for m in names) and not roads:
-        raise ConfigError("metrics.roads", roads_raw, "at least one road for the road metrics")
-    coherence = met.get("coherence")
-    if coherence is not None and coherence not in _COHERENCES:
-        raise ConfigError("metrics.coherence", coherence, f"one of {list(_COHERENCES)}")
-    n_freq = int_value(met, "metrics", "n_freq", 1000, 16)
+    return roads
+
+
+def _band(met: Mapping, config: Config, names) -> tuple[float, float]:
+    """The metrics' frequency band (the analysis band unless given), covering the peak band if needed."""
     lo, hi = config.analysis.band
     if "band_low" in met:
         lo = si_value("metrics.band_low", met["band_low"], "Hz", "positive")
@@ -269,21 +314,11 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     if any(is_peak(m) for m in names) and not (lo <= PEAK_BAND[0] and hi >= PEAK_BAND[1]):
         raise ConfigError("metrics.band_low", lo, f"a band covering {PEAK_BAND[0]:g}-{PEAK_BAND[1]:g} Hz "
                           "for the peak metrics")
+    return lo, hi
 
-    linearisation = met.get("linearisation", "linear")
-    if linearisation not in LINEARISATIONS:
-        raise ConfigError("metrics.linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
-    if linearisation == "statistical":
-        _check_statistical(config, names, parameters)
 
-    out = _table(tree, "output")
-    check_keys(out, "output", {"path", "chunk_size"})
-    path = out.get("path", "sweep.csv")
-    if not isinstance(path, str) or not path:
-        raise ConfigError("output.path", path, "a file path")
-    chunk = int_value(out, "output", "chunk_size", 500, 1)
-
-    cols = _columns(names, roads, _extra_columns(config, linearisation))
+def _pareto(tree: Mapping, cols: tuple[str, ...], roads: tuple) -> dict:
+    """``[pareto]``: the column of each axis, given or the first default among the columns."""
     par = _table(tree, "pareto")
     check_keys(par, "pareto", {"comfort", "power", "roll", "bounce"})
     first = roads[0].label if len(roads) > 1 else None
@@ -304,10 +339,7 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
             chosen[name] = v
         else:
             chosen[name] = default(*cands)
-    return SweepSpec(parameters, method, n, seed, tuple(names), roads, coherence, n_freq,
-                     (float(lo), float(hi)), base / path, chunk, chosen["comfort"], chosen["power"],
-                     chosen["roll"], chosen["bounce"], cfg_path, tuple(overrides), config,
-                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation)
+    return chosen
 
 
 def _check_statistical(config: Config, names, parameters) -> None:
