@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import ast
+import io
 import re
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -16,6 +19,11 @@ HALF_CAR_LITERALS = re.compile(r"""(?<!side=)["'](y_b|theta|y_wl|y_wr|left|right
 #: Code (not prose): strip docstrings and comments before looking.
 _DOC = re.compile(r'("""|\'\'\')(?:.|\n)*?\1')
 MAX_LINES = 400
+#: Code lines (no docstring, comment or blank line) of a function at most.
+MAX_FUNCTION_LINES = 80
+#: Functions allowed over the limit for now: each is being rewritten elsewhere; empty it as they land.
+LONG_FUNCTIONS_ALLOWED = {"modal/solver.py:modal_analysis", "modal/realaxis.py:find_real_eigenvalues",
+                          "cli/cmd_simulate.py:run"}
 
 
 def _code(path: Path) -> str:
@@ -23,10 +31,73 @@ def _code(path: Path) -> str:
     return "\n".join(line.split("#", 1)[0] for line in text.splitlines())
 
 
+def _code_lines(source: str) -> set[int]:
+    """The line numbers that hold code: not blank, not only a comment, not in a docstring."""
+    tree = ast.parse(source)
+    doc: set[int] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
+            first = node.body[0]
+            if isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant) \
+                    and isinstance(first.value.value, str):
+                doc.update(range(first.lineno, first.end_lineno + 1))
+    skip = {tokenize.COMMENT, tokenize.NL, tokenize.NEWLINE, tokenize.INDENT, tokenize.DEDENT, tokenize.ENDMARKER}
+    lines: set[int] = set()
+    for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+        if tok.type not in skip:
+            lines.update(range(tok.start[0], tok.end[0] + 1))
+    return lines - doc
+
+
+def _function_lengths(source: str) -> dict[str, int]:
+    """Code lines of every function (methods as ``Class.method``, nested ones as ``outer.inner``)."""
+    code = _code_lines(source)
+    out: dict[str, int] = {}
+
+    def visit(node: ast.AST, prefix: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+                name = prefix + child.name
+                if not isinstance(child, ast.ClassDef):
+                    out[name] = len(code.intersection(range(child.lineno, child.end_lineno + 1)))
+                visit(child, name + ".")
+            else:
+                visit(child, prefix)
+
+    visit(ast.parse(source), "")
+    return out
+
+
+def _long_functions(path: Path, root: Path = SRC) -> dict[str, int]:
+    rel = path.relative_to(root).as_posix()
+    return {f"{rel}:{name}": n for name, n in _function_lengths(path.read_text("utf-8")).items()
+            if n > MAX_FUNCTION_LINES}
+
+
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(SRC)))
 def test_module_is_small(path):
-    n = len(path.read_text("utf-8").splitlines())
-    assert n <= MAX_LINES, f"{path.relative_to(SRC)} has {n} lines (limit {MAX_LINES}): split it by concept"
+    n = len(_code_lines(path.read_text("utf-8")))
+    assert n <= MAX_LINES, f"{path.relative_to(SRC)} has {n} code lines (limit {MAX_LINES}): split it by concept"
+
+
+def test_no_function_is_long():
+    found = {}
+    for path in MODULES:
+        found.update(_long_functions(path))
+    over = {k: n for k, n in found.items() if k not in LONG_FUNCTIONS_ALLOWED}
+    assert not over, (f"functions over {MAX_FUNCTION_LINES} code lines (split them by concept into named "
+                      f"helpers): {over}")
+    stale = LONG_FUNCTIONS_ALLOWED - set(found)
+    assert not stale, f"allowed long functions that are short now (remove them from the list): {sorted(stale)}"
+
+
+def test_the_length_checks_can_fail(tmp_path):
+    body = "\n".join(f"    x{i} = {i}  # a comment" for i in range(MAX_FUNCTION_LINES))
+    path = tmp_path / "m.py"
+    path.write_text(f'"""Module."""\n\n\ndef short():\n    """Doc.\n\n    More.\n    """\n\n    return 1\n\n\n'
+                    f'def long():\n    """Doc."""\n    # only a comment\n\n{body}\n    return 0\n', "utf-8")
+    assert _long_functions(path, tmp_path) == {"m.py:long": MAX_FUNCTION_LINES + 2}
+    assert len(_code_lines(path.read_text("utf-8"))) == 2 + MAX_FUNCTION_LINES + 2
 
 
 @pytest.mark.parametrize("path", [p for p in MODULES if p not in HALF_CAR_HOME],

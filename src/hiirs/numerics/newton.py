@@ -91,6 +91,8 @@ def forward_derivative(matrix: MatrixFunction, s: np.ndarray, *,
     matrix : callable
         ``s (k,) + D -> (k,) + D + (n, n)``: points stacked on the first axis.
     s : numpy.ndarray of complex, shape (k,) + D
+    step : float, optional
+        Relative step; default :data:`FORWARD_STEP`.
 
     Returns
     -------

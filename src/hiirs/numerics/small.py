@@ -1,10 +1,9 @@
 """Inverses of stacks of 1x1, 2x2 and 4x4 matrices by explicit formulas.
 
-``numpy.linalg.inv``/``solve`` call LAPACK once per matrix of a stack; for the port
-admittance of one circuit (2 ports in the paper's half car, 4 per axle in a full car)
-that call costs more than the arithmetic. Here the 2x2 inverse is the adjugate over the
-determinant and the 4x4 one the 2x2-block inverse through the Schur complement, each an
-element-wise formula over the stack: three times faster on 5000 frequencies.
+``numpy.linalg.inv``/``solve`` call LAPACK once per matrix of a stack; for matrices this
+small that call costs more than the arithmetic. Here the 2x2 inverse is the adjugate over
+the determinant and the 4x4 one the 2x2-block inverse through the Schur complement, each
+an element-wise formula over the stack (timings: ``docs/architecture.md``).
 
 The block formula does not pivot. It is exact unless the leading 2x2 block or its
 Schur complement is (nearly) singular, which a passive circuit's port admittance is not

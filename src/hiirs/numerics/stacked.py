@@ -3,12 +3,12 @@
 ``(n, m) + S`` instead of ``S + (n, m)``: every entry is one contiguous array over the
 stack (the frequencies, then any design axes), so that a formula written entry by entry
 costs a few element-wise operations, whatever the length of the stack. The frequency
-response of a long stack is formed in this layout (``CoupledSystem.stacked_matrices``).
+response of a long stack is formed in this layout.
 
-``numpy.linalg.solve`` on a stack ``S + (n, n)`` calls LAPACK once per matrix; for the
-full car's 7x7 dynamic stiffness those calls cost more than their arithmetic. In this
-layout Gaussian elimination is a few element-wise updates per row: about three times
-faster than LAPACK on 5000 frequencies, with results equal to rounding.
+``numpy.linalg.solve`` on a stack ``S + (n, n)`` calls LAPACK once per matrix; for small
+matrices those calls cost more than their arithmetic. In this layout Gaussian
+elimination is a few element-wise updates per row, with results equal to rounding
+(timings: ``docs/architecture.md``).
 
 The elimination keeps every pivot on the diagonal, and is accepted only where that is
 safe: at every step the diagonal entry's size (``|Re| + |Im|``, LAPACK's measure) is at

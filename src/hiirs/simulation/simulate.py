@@ -217,19 +217,18 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
 
 
 def _solver(method: str, asm: Assembly, road, fun, jac, passengers, t_span: tuple[float, float], z0: np.ndarray,
-            **options):
+            *, rtol: float, atol: np.ndarray, max_step: float, progress):
     """The integrator of ``method`` on the assembled system (an ``OdeSolver``, for :func:`drive`).
 
     ``RadauIIA`` takes the semilinear form (the linear laws' matrix, the road's forcing and
     the nonlinear laws on their states), the energy quadratures riding along as
-    ``passengers``; ``solve_ivp``'s methods take ``fun`` and, the implicit ones, ``jac``.
+    ``passengers``; ``solve_ivp``'s methods take ``fun`` (which reports ``progress``) and,
+    the implicit ones, ``jac``.
     """
     if method == OWN_METHOD:
-        return RadauIIA(split_assembly(asm, road), passengers, t_span[0], z0, t_span[1], **options)
-    options.pop("progress")       # solve_ivp's methods report through the right-hand side
-    if jac is not None:
-        options["jac"] = jac
-    return scipy_solver(method, fun, t_span[0], z0, t_span[1], **options)
+        return RadauIIA(split_assembly(asm, road), passengers, t_span[0], z0, t_span[1], rtol=rtol, atol=atol,
+                        max_step=max_step, progress=progress)
+    return scipy_solver(method, fun, t_span[0], z0, t_span[1], rtol=rtol, atol=atol, max_step=max_step, jac=jac)
 
 
 def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float], t_eval: np.ndarray,

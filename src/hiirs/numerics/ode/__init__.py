@@ -1,1 +1,1 @@
-"""Integrators: hiirs's own Radau IIA on a semilinear system, and the method names."""
+"""Integrators: hiirs's own Radau IIA on a semilinear system, the driver every method shares, and the method names."""

@@ -67,8 +67,9 @@ class Run:
     nlu: int
 
 
-def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, **options):
-    """One of ``solve_ivp``'s integrators, as ``solve_ivp`` makes it.
+def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *, rtol: float,
+                 atol: float | np.ndarray, max_step: float = np.inf, jac=None):
+    """One of ``solve_ivp``'s integrators, made as ``solve_ivp`` makes it.
 
     Parameters
     ----------
@@ -76,12 +77,20 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, **
         One of :data:`SCIPY_METHODS`.
     fun : callable
         ``fun(t, y) -> (n,)``.
-    t0, t_bound : float
-        Start and end of the span.
+    t0 : float
+        Start of the span.
     y0 : numpy.ndarray
         ``(n,)`` the initial state.
-    **options
-        The method's options (``rtol``, ``atol``, ``max_step``, ``jac``, ...).
+    t_bound : float
+        End of the span.
+    rtol : float
+        Relative tolerance.
+    atol : float or numpy.ndarray
+        Absolute tolerance(s).
+    max_step : float, optional
+        Largest step; default none.
+    jac : callable, matrix or None, optional
+        The Jacobian, for the implicit methods; default None (none given).
 
     Returns
     -------
@@ -89,6 +98,9 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, **
     """
     if method not in SCIPY_METHODS:
         raise ValueError(f"method: {method!r}, expected one of {', '.join(SCIPY_METHODS)}")
+    options = {"rtol": rtol, "atol": atol, "max_step": max_step}
+    if jac is not None:
+        options["jac"] = jac
     return getattr(integrate, method)(fun, float(t0), y0, float(t_bound), vectorized=False, **options)
 
 

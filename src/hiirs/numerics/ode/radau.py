@@ -6,9 +6,10 @@ stages, the embedded third-order error estimate, the predictive (Gustafsson) ste
 control and the cubic collocation polynomial as dense output, with the constants and
 control rules of ``scipy.integrate.Radau`` and, from Hairer's RADAU5, the Newton
 stopping rule that lets an iteration end after its first increment on the previous
-step's contraction. What differs from ``solve_ivp`` is that the method is made for the
-simulator's system (161 states, of which ten carry the nonlinear laws, whose switching
-valves stall a simplified Newton iteration):
+step's contraction. What differs from ``solve_ivp`` is that the method is made for a
+large sparse system of which a few states carry nonlinear terms, switching ones that
+stall a simplified Newton iteration (the simulator's; its figures are in
+``docs/time-domain.md``):
 
 * the system is semilinear, ``ẏ = A y + g(t) + P φ(Pᵀ y)``
   (:class:`~hiirs.numerics.ode.semilinear.Semilinear`); the linear part's matrices are
@@ -16,15 +17,20 @@ valves stall a simplified Newton iteration):
   linear part of a step is solved exactly by two sparse solves, and Newton's method runs
   on the ``3|S|`` stage values on ``S`` alone, with ``φ``'s Jacobian at each stage
   afresh at every iteration (:mod:`hiirs.numerics.ode.radau_newton`): the iterates of
-  Newton's method on the whole system, at the cost of the nonlinear laws and a small
+  Newton's method on the whole system, at the cost of the nonlinear part and a small
   dense solve;
 * step sizes are rounded down to powers of ``2^(1/GRID)`` and the step is that size
   exactly, so that factorisations of one size are found again across the run;
-* the laws are evaluated at the three stages in one call, the first iteration of a step
+* the nonlinear part is evaluated at the three stages in one call, the first iteration of a step
   with the step's start as a fourth column;
-* states that feed nothing back (``passengers``: the energy run's quadratures) are
-  integrated by the same collocation from the converged stages;
-* terminal events are state bounds ``y_k = b``, located on the dense output.
+* states that feed nothing back (``passengers``, e.g. quadratures) are
+  integrated by the same collocation from the converged stages.
+
+:class:`RadauIIA` has the interface of ``scipy.integrate.OdeSolver`` (``step``,
+``dense_output``, ``t``, ``y``, ``status``, ``nfev``, ``njev``, ``nlu``), so that
+:func:`hiirs.numerics.ode.driver.drive` steps it as it steps ``solve_ivp``'s methods
+(output times, terminal state bounds on the dense output); :func:`radau` is the two
+together.
 """
 
 from __future__ import annotations

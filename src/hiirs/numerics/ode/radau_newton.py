@@ -9,9 +9,9 @@ per step). Newton's method on ``σ``, with ``φ``'s Jacobian taken at each stage
 at every iteration, makes the same iterates as Newton's method on the whole system
 (the linear part is solved exactly at every iteration): ``Δσ = (I − E D)⁻¹ (σ_lin + E
 Φ − σ)``, ``D`` the stages' Jacobians, and the iterate ``W = W_lin + 𝕄₀⁻¹ Q₁ (Φ + D
-Δσ)``. An iteration costs one evaluation of the nonlinear laws at the three stages and a
-``3|S|``-square dense solve; a switching valve, whose conductance grows a thousandfold
-within a step, is followed as Newton's method follows it.
+Δσ)``. An iteration costs one evaluation of the nonlinear part at the three stages and a
+``3|S|``-square dense solve; a term that switches within a step (its derivative growing
+by orders of magnitude) is followed as Newton's method follows it.
 """
 
 from __future__ import annotations
