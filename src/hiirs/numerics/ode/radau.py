@@ -143,11 +143,14 @@ class RadauIIA(OdeSolver):
         _check_arguments(t0, t1, rtol, atol, n_all, n, passengers is not None)
         self.t, self.t_old, self.t_bound, self.direction = t0, None, t1, 1.0
         self.n, self.status, self.vectorized = n_all, "running", True
-        self.nfev = self.njev = self.n_steps = self.n_rejected = 0
+        self.n_steps = self.n_rejected = 0
         self._n, self._system, self._passengers, self._progress = n, system, passengers, progress
         self.rtol, self.atol, self.max_step = rtol, atol, max_step
         self._matrices = IterationMatrices(system.linear, system.indices)
-        self._counted = Semilinear(system.linear, system.indices, self._forcing, self._nonlinear)
+        # the counted parts hold no reference to the solver (no cycle: its factorisations
+        # are freed with it)
+        self._counts = _Counts(system)
+        self._counted = Semilinear(system.linear, system.indices, self._counts.forcing, self._counts.nonlinear)
         self._f = self.fun(np.array([t0]), self.y[:, None])[:, 0]
         self._h_abs = initial_step(self.fun, t0, self.y, self._f, t1 - t0, max_step, rtol, atol)
         self._h_abs_old = self._error_norm_old = None
@@ -162,15 +165,15 @@ class RadauIIA(OdeSolver):
         """Sparse factorisations so far (a real and a complex one per step size visited)."""
         return self._matrices.levels
 
-    def _nonlinear(self, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        self.njev += ys.shape[1]
-        self.nfev += ys.shape[1]
-        return self._system.nonlinear(ys)
+    @property
+    def nfev(self) -> int:
+        """Right-hand-side columns evaluated so far."""
+        return self._counts.rhs
 
-    def _forcing(self, t: np.ndarray) -> np.ndarray:
-        if not self._system.indices.size:    # a linear system: its stages are the forcing's
-            self.nfev += t.size
-        return self._system.forcing(t)
+    @property
+    def njev(self) -> int:
+        """Columns of the nonlinear part's Jacobian evaluated so far."""
+        return self._counts.jac
 
     def fun(self, t: np.ndarray, ys: np.ndarray) -> np.ndarray:
         """The whole right-hand side on columns, passengers included (counted).
@@ -187,7 +190,7 @@ class RadauIIA(OdeSolver):
         numpy.ndarray
             ``(n + n_p, m)``.
         """
-        self.nfev += t.size
+        self._counts.rhs += t.size
         out = self._system.rhs(t, ys[:self._n])
         return out if self._passengers is None else np.vstack([out, self._passengers(t, ys[:self._n])])
 
@@ -294,6 +297,23 @@ class RadauIIA(OdeSolver):
 
     def _dense_output_impl(self) -> Dense:
         return self._dense
+
+
+class _Counts:
+    """A system's forcing and nonlinear part, counting the columns they evaluate."""
+
+    def __init__(self, system: Semilinear) -> None:
+        self.system, self.rhs, self.jac = system, 0, 0
+
+    def nonlinear(self, ys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        self.jac += ys.shape[1]
+        self.rhs += ys.shape[1]
+        return self.system.nonlinear(ys)
+
+    def forcing(self, t: np.ndarray) -> np.ndarray:
+        if not self.system.indices.size:    # a linear system: its stages are the forcing's
+            self.rhs += t.size
+        return self.system.forcing(t)
 
 
 def _check_arguments(t0: float, t1: float, rtol: float, atol: np.ndarray, n_all: int, n: int,
