@@ -1,0 +1,267 @@
+"""Radau IIA compiled with numba (method ``"RadauIIA-numba"``): the numpy path's algorithm.
+
+:func:`radau_compiled` integrates the semilinear form ``ẏ = A y + g(t) + P φ(Pᵀ y)``
+as :func:`hiirs.numerics.ode.radau.radau` does, with the step loop, the Newton iteration,
+the error estimate, the step control and the dense output compiled
+(:mod:`hiirs.numerics.ode.compiled_loop`), ``φ`` a compiled function (a C pointer of
+:data:`SIGNATURE`, e.g. :data:`hiirs.laws.kernels.laws_on_s_pointer`) and ``g(t) = B
+u(t) + c`` with ``u`` a periodic piecewise cubic (the road's spline). What stays on the
+Python side runs once or rarely: the checks, the starting step
+(:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the matrices of
+each new step size (:class:`~hiirs.numerics.ode.radau_algebra.StepMatrices`, the numpy
+path's own: SuperLU's factors and the dense matrices on ``S``, copied into slots) and
+the location of a crossed bound (``brentq`` on the step's
+:class:`~hiirs.numerics.ode.radau_newton.Dense`). Not compiled: passengers (the energy
+run's quadratures) and a system without nonlinear states; the caller keeps the numpy
+path for them. ``AVAILABLE`` is False without numba.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize, sparse
+
+from hiirs.numerics.ode.radau import Bound, RadauRun
+from hiirs.numerics.ode.radau_algebra import StepMatrices
+from hiirs.numerics.ode.radau_control import EPS, initial_step
+from hiirs.numerics.ode.radau_newton import Dense
+from hiirs.numerics.ode.semilinear import Semilinear
+
+try:
+    import numba  # noqa: F401
+    AVAILABLE = True
+except ImportError:                               # pragma: no cover - exercised without numba
+    AVAILABLE = False
+
+__all__ = ["AVAILABLE", "CompiledForm", "radau_compiled"]
+
+#: step sizes whose matrices are kept (the least recently used is replaced)
+SLOTS = 128
+#: steps between the loop's returns when a progress display is given
+PAUSE_EVERY = 500
+
+
+@dataclass(frozen=True, eq=False)
+class CompiledForm:
+    """The compiled pieces of a :class:`~hiirs.numerics.ode.semilinear.Semilinear` system.
+
+    Parameters
+    ----------
+    nonlinear : tuple
+        ``(function, ints, floats)``: ``function(y_S, ints, floats, φ, J)`` compiled
+        (``numba.cfunc``), writing ``φ`` ``(|S|, m)`` and ``J`` ``(m, |S|, |S|)``.
+    forcing : tuple
+        ``(B (n, 2r), c (n,), coefficients (N, 4, 2r), dt, period)``: ``g(t) = B u(t) + c``
+        with ``u`` the periodic cubic of ``RoadInput``.
+    """
+
+    nonlinear: tuple
+    forcing: tuple
+
+
+class _Slots:
+    """The matrices of up to ``SLOTS`` step sizes, in the arrays the loop reads."""
+
+    def __init__(self, a: sparse.csc_matrix, outer: np.ndarray) -> None:
+        self.a, self.outer = a, outer
+        n, s, k = a.shape[0], outer.size, SLOTS
+        self.keys = np.full(k, np.nan)
+        self.used = np.zeros(k, dtype=np.int64)
+        self.dense = (np.zeros((k, 3 * s, 3 * s)), np.zeros((k, 3, s, 3 * s)), np.zeros((k, 3 * s, 3 * s)),
+                      np.zeros((k, n, 3 * s)), np.zeros((k, 2 * n, 3 * s)), np.zeros((k, n, s)),
+                      np.zeros((k, s, s)))
+        self.capacity = 4 * (a.nnz + n)          # grows when a factorisation fills more
+        self.real = self._pools(np.float64, self.capacity, None)
+        self.complex = self._pools(np.complex128, self.capacity, None)
+        self.levels = 0
+
+    def _pools(self, dtype: type, capacity: int, old: tuple | None) -> tuple:
+        n, k = self.a.shape[0], SLOTS
+        pools = (np.zeros((k, n + 1), np.int64), np.zeros((k, capacity), np.int64), np.zeros((k, capacity), dtype),
+                 np.ones((k, n), dtype), np.zeros((k, n + 1), np.int64), np.zeros((k, capacity), np.int64),
+                 np.zeros((k, capacity), dtype), np.ones((k, n), dtype), np.zeros((k, n), np.int64),
+                 np.zeros((k, n), np.int64))
+        if old is not None:
+            for new, was in zip(pools, old):
+                new[:, :was.shape[1]] = was
+        return pools
+
+    def fill(self, h: float) -> None:
+        """Make and keep the matrices of step size ``h``.
+
+        Parameters
+        ----------
+        h : float
+            The step size.
+        """
+        step = StepMatrices(h, self.a, self.outer)
+        self.levels += 2
+        empty = np.flatnonzero(np.isnan(self.keys))
+        k = int(empty[0]) if empty.size else int(np.argmin(self.used))
+        factors = [_factors(level.lu) for level in (step.real, step.complex)]
+        need = max(max(f[1].size, f[4].size) for f in factors)
+        if need > self.capacity:
+            self.capacity = max(2 * need, 2 * self.capacity)
+            self.real = self._pools(np.float64, self.capacity, self.real)
+            self.complex = self._pools(np.complex128, self.capacity, self.complex)
+        for pools, parts in zip((self.real, self.complex), factors):
+            for pool, part in zip(pools, parts):
+                pool[k, :part.size] = part
+        for pool, part in zip(self.dense, (step.e, step.e_t, step.t_hat, step.w_real, step.w_complex,
+                                           step.real.u.real, step.real.h.real)):
+            pool[k] = part
+        self.keys[k] = h
+        self.used[k] = self.used.max() + 1
+
+
+def _factors(lu: object) -> tuple:
+    """SuperLU's ``P_r M P_c = L U`` as the loop's arrays: L's and U's off-diagonal CSC
+    parts and diagonals, ``perm_r`` and ``perm_c``."""
+    out = []
+    for tri in (lu.L, lu.U):
+        tri = sparse.csc_matrix(tri)
+        coo = tri.tocoo()
+        off = coo.row != coo.col
+        rest = sparse.csc_matrix((coo.data[off], (coo.row[off], coo.col[off])), shape=tri.shape)
+        rest.sort_indices()
+        out += [rest.indptr.astype(np.int64), rest.indices.astype(np.int64), rest.data, tri.diagonal()]
+    return tuple(out) + (lu.perm_r.astype(np.int64), lu.perm_c.astype(np.int64))
+
+
+def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray, rtol: float,
+           atol: np.ndarray) -> None:
+    """``radau``'s argument checks (without passengers)."""
+    t0, t1 = float(t_span[0]), float(t_span[1])
+    if not t1 > t0:
+        raise ValueError(f"t_span: {t_span!r}, expected t0 < t1")
+    if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
+        raise ValueError("t_eval: expected increasing times within t_span")
+    if not rtol >= 100 * EPS or np.any(atol < 0):
+        raise ValueError(f"rtol = {rtol!r}: expected at least {100 * EPS:.3g} (and atol >= 0)")
+    if y0.size != system.linear.shape[0]:
+        raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]}")
+    if not system.indices.size:
+        raise ValueError("the compiled integrator needs a nonlinear part (use radau)")
+
+
+def _event(bounds: Sequence[Bound], t: float, t_new: float, h: float, y: np.ndarray, q: np.ndarray,
+           g_old: np.ndarray, y_new: np.ndarray) -> tuple[int, float, Dense]:
+    """The earliest bound crossed within the step, located as ``radau`` locates it."""
+    bound_idx = np.array([b.index for b in bounds], dtype=np.intp)
+    bound_val = np.array([b.value for b in bounds], dtype=np.float64)
+    dense = Dense(t, h, y, q)
+    g_new = y_new[bound_idx] - bound_val
+    crossed = np.flatnonzero(np.sign(g_new) != np.sign(g_old))
+    roots = [optimize.brentq(lambda s, k=k: dense(s)[bound_idx[k]] - bound_val[k], t, t_new,
+                             xtol=4 * EPS * max(1.0, abs(t_new)))
+             if g_old[k] != 0.0 else t for k in crossed]
+    earliest = int(np.argmin(roots))
+    return int(crossed[earliest]), float(roots[earliest]), dense
+
+
+def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, float], y0: np.ndarray,
+                   t_eval: np.ndarray, *, rtol: float, atol: np.ndarray, max_step: float,
+                   bounds: Sequence[Bound], progress: Callable[[float], None] | None) -> RadauRun:
+    """:func:`hiirs.numerics.ode.radau.radau` (without passengers) with the step loop compiled.
+
+    Parameters
+    ----------
+    system : Semilinear
+        The system, of ``n`` states (its ``rhs`` gives the starting step).
+    form : CompiledForm
+        Its nonlinear part and forcing, compiled.
+    t_span, y0, t_eval, rtol, atol, max_step, bounds
+        As :func:`~hiirs.numerics.ode.radau.radau`.
+    progress : callable or None
+        Called with the time reached every ``PAUSE_EVERY`` steps.
+
+    Returns
+    -------
+    RadauRun
+        As :func:`~hiirs.numerics.ode.radau.radau`'s, counts included.
+
+    Raises
+    ------
+    RuntimeError
+        When the step size falls below the rounding limit or the right-hand side is not finite.
+    ValueError
+        For the arguments :func:`~hiirs.numerics.ode.radau.radau` refuses, passengers
+        aside, and a system without a nonlinear part.
+    """
+    from hiirs.numerics.ode import compiled_loop as loop
+
+    t0, t1 = float(t_span[0]), float(t_span[1])
+    y = np.array(y0, dtype=np.float64)
+    n = y.size
+    atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
+    t_eval = np.ascontiguousarray(t_eval, dtype=np.float64)
+    _check(system, t_span, y, t_eval, rtol, atol)
+    a = sparse.csc_matrix(system.linear, dtype=np.float64)
+    csr = sparse.csr_matrix(a)
+    lin = (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(np.float64))
+    b, c, coef, dt, period = form.forcing
+    frc = (b, c, coef, np.array([period, dt]))
+    outer = np.asarray(system.indices, dtype=np.int64)
+    slots = _Slots(a, np.asarray(system.indices, dtype=np.intp))
+    n_rhs = 0
+
+    def f_all(tt: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        nonlocal n_rhs
+        n_rhs += tt.size
+        return system.rhs(tt, ys)
+
+    f = f_all(np.array([t0]), y[:, None])[:, 0]
+    h_abs = initial_step(f_all, t0, y, f, t1 - t0, max_step, rtol, atol)
+    fs = np.full(16, np.nan)
+    fs[[loop.F_T, loop.F_T1, loop.F_H_ABS, loop.F_FACCON, loop.F_RTOL, loop.F_MAX_STEP]] = (
+        t0, t1, h_abs, 1.0, rtol, max_step)
+    fs[loop.F_NEWTON_TOL] = max(10.0 * EPS / rtol, min(0.03, rtol ** 0.5))
+    ist = np.zeros(16, dtype=np.int64)
+    ist[loop.I_RHS] = n_rhs
+    ist[loop.I_PAUSE_EVERY] = PAUSE_EVERY if progress is not None else 0
+    out = np.zeros((n, t_eval.size))
+    if t_eval.size and t_eval[0] == t0:
+        out[:, 0] = y
+        ist[loop.I_K_EVAL] = 1
+    bound_idx = np.array([bd.index for bd in bounds], dtype=np.int64)
+    bound_val = np.array([bd.value for bd in bounds], dtype=np.float64)
+    s = outer.size
+    state = (y, f, np.zeros((s, s)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n), y[bound_idx] - bound_val)
+    event = t_event = None
+    while True:
+        status = _advance(loop, form, lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
+                          state, fs, ist)
+        if status == loop.NEED:
+            slots.fill(float(fs[loop.F_H]))
+        elif status == loop.PAUSE:
+            progress(float(fs[loop.F_T]))
+        else:
+            break
+    t = float(fs[loop.F_T])
+    if status == loop.EVENT:
+        event, t_event, dense = _event(bounds, t, float(fs[loop.F_T_NEW]), float(fs[loop.F_H]), y.copy(),
+                                       state[4].copy(), state[6], state[5])
+        k0 = int(ist[loop.I_K_EVAL])
+        k_stop = int(np.searchsorted(t_eval, t_event, side="right"))
+        if k_stop > k0:
+            out[:, k0:k_stop] = dense(t_eval[k0:k_stop])
+        ist[loop.I_K_EVAL] = max(k0, k_stop)
+    elif status in (loop.FAIL_STEP, loop.FAIL_FINITE):
+        what = "step size below the rounding limit" if status == loop.FAIL_STEP else "right-hand side not finite"
+        raise RuntimeError(f"{what} at t = {t:.9g} s")
+    elif status == loop.FAIL_SINGULAR:
+        raise np.linalg.LinAlgError("singular iteration matrix at a step's start")
+    k_eval = int(ist[loop.I_K_EVAL])
+    return RadauRun(t_eval[:k_eval].copy(), out[:, :k_eval], event, t_event, int(ist[loop.I_RHS]),
+                    int(ist[loop.I_JAC]), slots.levels, int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
+
+
+def _advance(loop: object, form: CompiledForm, lin: tuple, frc: tuple, slots: _Slots, outer: np.ndarray,
+             atol: np.ndarray, t_eval: np.ndarray, out: np.ndarray, bound_idx: np.ndarray,
+             bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray) -> int:
+    """One call of the compiled loop (until it returns)."""
+    return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.keys,
+                            slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))
