@@ -35,8 +35,6 @@ __all__ = ["AVAILABLE", "KIND_GAS", "KIND_VALVE", "SIGNATURE", "laws_on_s", "law
 #: group kinds
 KIND_VALVE, KIND_GAS = 0, 1
 #: parameters per law of each kind
-_VALVE_FIELDS = ("cracking", "regularisation", "orifice", "resistance", "orifice_flow", "orifice_gain",
-                 "reverse")
 _GAS_FIELDS = ("pressure", "gas_volume", "precharge_volume", "polytropic_index", "valve_resistance")
 _HEADER = 8
 

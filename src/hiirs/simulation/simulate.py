@@ -24,9 +24,10 @@ from hiirs.system.assemble import Assembly, assemble
 from hiirs.laws.base import readonly
 from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy_terms
 from hiirs.laws.options import LawOptions
-from hiirs.numerics.ode.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
+from hiirs.numerics.ode.methods import COMPILED_METHOD, DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
 from hiirs.numerics.ode.radau import Bound, radau
 from hiirs.simulation.split import split_assembly
+from hiirs.simulation.split_compiled import compiled_radau
 
 __all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS", "METHODS", "DEFAULT_METHOD"]
 
@@ -249,7 +250,9 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         Linear laws (default) or nonlinear ones about a charge pressure.
     method : str
         ``"RadauIIA"`` (the default: :func:`hiirs.numerics.ode.radau.radau`, Radau IIA on
-        the Jacobian's constant part and its nonlinear block), or a ``solve_ivp`` method:
+        the Jacobian's constant part and its nonlinear block), ``"RadauIIA-numba"`` (the
+        same with its step loop compiled, :mod:`hiirs.numerics.ode.compiled`, where numba
+        is installed and the run has no energy quadratures; else the former), or a ``solve_ivp`` method:
         ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
         one (``"RK45"``, ``"DOP853"``).
     rtol : float
@@ -313,13 +316,17 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
             raise ModelError(f"initial_state: shape {given.shape}, expected finite values of shape {asm.z0.shape}")
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
     start = time.perf_counter()
-    if method == OWN_METHOD:
+    if method in (OWN_METHOD, COMPILED_METHOD):
         # the semilinear form: the linear laws' matrix, the road's forcing and the
         # nonlinear laws on their states; the energy quadratures ride along as passengers
         passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
         try:
-            run = radau(split_assembly(asm, road), passengers, t_span, z0, t_eval, rtol=rtol, atol=atol * scale,
-                        max_step=max_step, bounds=bounds, progress=progress)
+            # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
+            run = None if method == OWN_METHOD or energy else compiled_radau(
+                asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step, bounds=bounds,
+                progress=progress)
+            run = run or radau(split_assembly(asm, road), passengers, t_span, z0, t_eval, rtol=rtol,
+                               atol=atol * scale, max_step=max_step, bounds=bounds, progress=progress)
         except RuntimeError as exc:
             raise ModelError(f"time integration failed: {exc}") from None
         wall = time.perf_counter() - start

@@ -12,9 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from hiirs.laws import kernels
-from hiirs.simulation.split import _LawsOnS
+from hiirs.simulation.split import _LawsOnS, split_assembly
 
-__all__ = ["packed_laws", "packed_forcing"]
+__all__ = ["compiled_radau", "packed_laws", "packed_forcing"]
 
 
 def packed_laws(asm: object) -> tuple[np.ndarray, np.ndarray] | None:
@@ -58,3 +58,49 @@ def packed_forcing(asm: object, road: object) -> tuple | None:
     b = asm.b.toarray() if hasattr(asm.b, "toarray") else np.asarray(asm.b)
     return (np.ascontiguousarray(b, dtype=np.float64), np.ascontiguousarray(asm.c, dtype=np.float64),
             np.ascontiguousarray(coef), float(road.dt), float(road.period))
+
+
+def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_eval: np.ndarray, *,
+                   rtol: float, atol: np.ndarray, max_step: float, bounds: list,
+                   progress: object) -> object | None:
+    """The run of :func:`hiirs.numerics.ode.compiled.radau_compiled` on the assembly, or
+    None where it does not apply (no numba, no nonlinear law, a law or a road input
+    without a compiled form).
+
+    Parameters
+    ----------
+    asm : Assembly
+        The assembled system.
+    road : object
+        The road input.
+    t_span : tuple of float
+        ``(t0, t1)``.
+    z0 : numpy.ndarray
+        State at ``t0``.
+    t_eval : numpy.ndarray
+        Output times.
+    rtol : float
+        Relative tolerance.
+    atol : numpy.ndarray
+        Absolute tolerances.
+    max_step : float
+        Largest step.
+    bounds : list of Bound
+        Terminal events.
+    progress : callable or None
+        Called with the time reached now and then.
+
+    Returns
+    -------
+    RadauRun or None
+    """
+    from hiirs.numerics.ode import compiled
+
+    if not (compiled.AVAILABLE and kernels.AVAILABLE) or not asm.nonlinear_indices.size:
+        return None
+    laws, forcing = packed_laws(asm), packed_forcing(asm, road)
+    if laws is None or forcing is None:
+        return None
+    form = compiled.CompiledForm((kernels.laws_on_s_pointer, *laws), forcing)
+    return compiled.radau_compiled(split_assembly(asm, road), form, t_span, z0, t_eval, rtol=rtol, atol=atol,
+                                   max_step=max_step, bounds=bounds, progress=progress)

@@ -173,8 +173,20 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
         The system, of ``n`` states (its ``rhs`` gives the starting step).
     form : CompiledForm
         Its nonlinear part and forcing, compiled.
-    t_span, y0, t_eval, rtol, atol, max_step, bounds
-        As :func:`~hiirs.numerics.ode.radau.radau`.
+    t_span : tuple of float
+        ``(t0, t1)``, ``t1 > t0``.
+    y0 : numpy.ndarray
+        ``(n,)`` state at ``t0``.
+    t_eval : numpy.ndarray
+        Increasing output times within ``t_span``.
+    rtol : float
+        Relative tolerance (at least ``100 ε``).
+    atol : numpy.ndarray
+        ``(n,)`` absolute tolerances.
+    max_step : float
+        Largest step (``numpy.inf`` for none).
+    bounds : sequence of Bound
+        Terminal events.
     progress : callable or None
         Called with the time reached every ``PAUSE_EVERY`` steps.
 

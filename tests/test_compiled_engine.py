@@ -1,0 +1,138 @@
+"""The compiled engine (method ``"RadauIIA-numba"``) against the numpy path it compiles."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+numba = pytest.importorskip("numba", reason="numba is not installed (optional extra hiirs[fast])")
+
+from hiirs.config import build_system, load_config  # noqa: E402
+from hiirs.laws import LawOptions, kernels  # noqa: E402
+from hiirs.numerics.ode import compiled  # noqa: E402
+from hiirs.numerics.ode.radau import radau  # noqa: E402
+from hiirs.road import RoadSpectrum  # noqa: E402
+from hiirs.road.settings import coherence_model  # noqa: E402
+from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
+from hiirs.simulation.simulate import RoadInput, _bounds, simulate  # noqa: E402
+from hiirs.simulation.split import _LawsOnS, split_assembly  # noqa: E402
+from hiirs.simulation.split_compiled import compiled_radau, packed_laws  # noqa: E402
+from hiirs.system.assemble import assemble, chamber_capacitances  # noqa: E402
+from hiirs.system.operating import charge_pressure_of, operating_point  # noqa: E402
+
+PRESETS = ("physical_hiirs", "paper", "full_car_hiirs", "full_car_shared_motor", "pitch_plane_his",
+           "roll_plane_his")
+
+
+def _physical(name: str = "physical_hiirs") -> tuple:
+    cfg = load_config(name)
+    system = build_system(cfg)
+    strokes = {n: c.stroke for n, c in cfg.cylinders}
+    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
+    p0 = charge_pressure_of(system)
+    opts = LawOptions(linear=False, pressure=p0)
+    op = operating_point(system, p0, caps, strokes, options=opts)
+    return cfg, system, caps, opts, op, assemble(system, caps, opts)
+
+
+@pytest.fixture(scope="module")
+def physical() -> tuple:
+    cfg, system, caps, opts, op, asm = _physical()
+    tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
+                                     system.mechanics.wheel_positions, 20.0, 4.0, 1e-3, 1, band=cfg.analysis.band)
+    return system, caps, opts, op, asm, RoadInput.from_tracks(tracks)
+
+
+def test_available_and_method_listed():
+    from hiirs.numerics.ode.methods import COMPILED_METHOD, METHODS
+    assert compiled.AVAILABLE and kernels.AVAILABLE
+    assert COMPILED_METHOD in METHODS
+
+
+def _nonlinear_assembly(name: str) -> tuple:
+    """The preset's nonlinear assembly and a state: at its operating point, or (a preset
+    whose accumulators disagree on the charge) about 1.77 MPa at rest."""
+    try:
+        _, _, _, _, op, asm = _physical(name)
+        return asm, op.state
+    except Exception:
+        cfg = load_config(name)
+        system = build_system(cfg)
+        caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+        asm = assemble(system, caps, LawOptions(linear=False, pressure=1.77e6))
+        return asm, np.asarray(asm.z0)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_kernels_equal_the_numpy_laws(name):
+    try:
+        asm, state = _nonlinear_assembly(name)
+    except Exception as exc:                       # pragma: no cover - a preset that does not build
+        pytest.skip(f"{name}: no nonlinear assembly ({exc})")
+    if not asm.nonlinear_indices.size:
+        pytest.skip(f"{name}: no nonlinear law")
+    packed = packed_laws(asm)
+    assert packed is not None, "every nonlinear law of the presets has a kernel"
+    laws, s = _LawsOnS(asm), asm.nonlinear_indices
+    rng = np.random.default_rng(1)
+    y_op = state[s]
+    # the operating point and states about it, a typical magnitude away (valves open and
+    # shut, accumulators charged and drawn)
+    columns = [y_op] + [y_op + rng.standard_normal(s.size) * asm.scale[s] for _ in range(8)]
+    ys = np.ascontiguousarray(np.column_stack(columns))
+    phi, jac = laws(ys)
+    phi_c, jac_c = np.empty_like(phi), np.empty((ys.shape[1], s.size, s.size))
+    kernels.laws_on_s(ys, *packed, phi_c, jac_c)
+    assert np.isfinite(phi).all() and np.isfinite(jac).all()
+    np.testing.assert_allclose(phi_c, phi, rtol=1e-12, atol=1e-12 * np.abs(phi).max())
+    np.testing.assert_allclose(jac_c, jac, rtol=1e-12, atol=1e-12 * np.abs(jac).max())
+
+
+def _runs(physical, span: float, rtol: float) -> tuple:
+    system, caps, opts, op, asm, road = physical
+    bounds, _ = _bounds(asm)
+    t_eval = np.linspace(0.0, span, int(round(span / 1e-3)) + 1)
+    kw = dict(rtol=rtol, atol=rtol * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    fast = compiled_radau(asm, road, (0.0, span), op.state, t_eval, **kw)
+    return fast, kw, t_eval
+
+
+def test_whole_run_equals_the_numpy_path(physical):
+    span = 1.0
+    fast, kw, t_eval = _runs(physical, span, 1e-3)
+    asm, road, op = physical[4], physical[5], physical[3]
+    ref = radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
+    assert (fast.n_steps, fast.n_rejected) == (ref.n_steps, ref.n_rejected), "same step sequence"
+    assert (fast.n_rhs, fast.n_jac, fast.n_lu) == (ref.n_rhs, ref.n_jac, ref.n_lu)
+    np.testing.assert_array_equal(fast.t, ref.t)
+    magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
+    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+
+
+def test_both_within_their_error_of_a_tight_run(physical):
+    span = 0.3
+    fast, kw, t_eval = _runs(physical, span, 1e-3)
+    asm, road, op = physical[4], physical[5], physical[3]
+    ref = radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
+    tight = _runs(physical, span, 1e-8)[0]
+    magnitude = np.abs(tight.y).max(axis=1, keepdims=True) + asm.scale[:, None]
+    err_fast = np.max(np.abs(fast.y - tight.y) / magnitude)
+    err_ref = np.max(np.abs(ref.y - tight.y) / magnitude)
+    # each within its integration error (rtol = 1e-3), and the two alike
+    assert err_fast < 1e-2 and err_ref < 1e-2
+    assert abs(err_fast - err_ref) < 0.1 * max(err_fast, err_ref) + 1e-12
+
+
+def test_simulate_dispatches_and_falls_back(physical):
+    system, caps, opts, op, asm, road = physical
+    t_eval = np.linspace(0.0, 0.1, 101)
+    args = (system, road, (0.0, 0.1), t_eval, caps)
+    kw = dict(options=opts, rtol=1e-3, atol=1e-3, initial_state=op.state)
+    own = simulate(*args, method="RadauIIA", **kw)
+    fast = simulate(*args, method="RadauIIA-numba", **kw)
+    assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac)
+    np.testing.assert_allclose(fast.node_pressure, own.node_pressure, rtol=1e-9, atol=1e-3)
+    # an energy run keeps the numpy path: the very same numbers
+    e_own = simulate(*args, method="RadauIIA", energy=True, **kw)
+    e_fast = simulate(*args, method="RadauIIA-numba", energy=True, **kw)
+    np.testing.assert_array_equal(e_fast.node_pressure, e_own.node_pressure)
