@@ -133,33 +133,12 @@ def _lu_solve(fac, k, b):
 
 @njit(cache=True)
 def _dense_solve(a, b):
-    """``a x = b`` by LU with partial pivoting (a copy of ``a``); ``ok`` False when singular."""
-    n = b.size
-    m = a.copy()
-    x = b.copy()
-    for j in range(n):
-        p = j
-        for i in range(j + 1, n):
-            if abs(m[i, j]) > abs(m[p, j]):
-                p = i
-        if m[p, j] == 0.0:
-            return x, False
-        if p != j:
-            for q in range(n):
-                m[j, q], m[p, q] = m[p, q], m[j, q]
-            x[j], x[p] = x[p], x[j]
-        for i in range(j + 1, n):
-            l = m[i, j] / m[j, j]
-            if l != 0.0:
-                for q in range(j + 1, n):
-                    m[i, q] -= l * m[j, q]
-                x[i] -= l * x[j]
-    for j in range(n - 1, -1, -1):
-        acc = x[j]
-        for q in range(j + 1, n):
-            acc -= m[j, q] * x[q]
-        x[j] = acc / m[j, j]
-    return x, True
+    """``a x = b`` by LAPACK's LU with partial pivoting (``dgesv``, as the numpy path);
+    ``ok`` False when ``a`` is singular."""
+    try:
+        return np.linalg.solve(a, b), True
+    except Exception:               # numba raises LinAlgError for a singular matrix
+        return b.copy(), False
 
 
 @njit(cache=True)
@@ -187,15 +166,16 @@ def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start):
         times[0] = t
     g_all = _forcing(frc, times)
     f_start = g_all[:, 0] + ay
-    g = g_all[:, times.size - 3:]
-    for i in range(3):
-        g[:, i] += ay
-    r = np.zeros((n, 3))
-    for j in range(3):
-        for i in range(3):
-            r[:, j] += g[:, i] * _TI[j, i]
-    x0 = _lu_solve(fac_r, slot, r[:, 0])
-    x1 = _lu_solve(fac_c, slot, r[:, 1] + 1j * r[:, 2])
+    off = times.size - 3
+    r0 = np.empty(n)
+    r1 = np.empty(n, dtype=np.complex128)
+    for q in range(n):
+        g0, g1, g2 = g_all[q, off] + ay[q], g_all[q, off + 1] + ay[q], g_all[q, off + 2] + ay[q]
+        r0[q] = g0 * _TI[0, 0] + g1 * _TI[0, 1] + g2 * _TI[0, 2]
+        r1[q] = complex(g0 * _TI[1, 0] + g1 * _TI[1, 1] + g2 * _TI[1, 2],
+                        g0 * _TI[2, 0] + g1 * _TI[2, 1] + g2 * _TI[2, 2])
+    x0 = _lu_solve(fac_r, slot, r0)
+    x1 = _lu_solve(fac_c, slot, r1)
     w_lin = np.empty((3, n))
     w_lin[0] = x0
     w_lin[1] = x1.real
@@ -245,25 +225,38 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
         rho = e @ big_phi
         rho += sigma_lin
         rho -= sigma
-        c_t = np.eye(3 * s)
+        # the Newton matrix I − E D, built in the layout LAPACK is given by the numpy
+        # path (c_tᵀ): entry [col, i s + a] is δ − Σ_b D_i[b, a] E_t[i, b, col]; D's zeros skipped
+        a_mat = np.eye(3 * s)
         for i in range(3):
-            c_t[i * s:(i + 1) * s] -= jac[i].T @ e_t[i]
-        d_sigma, ok = _dense_solve(np.ascontiguousarray(c_t.T), rho)
+            for bb in range(s):
+                for aa in range(s):
+                    d = jac[i, bb, aa]
+                    if d != 0.0:
+                        for col in range(3 * s):
+                            a_mat[col, i * s + aa] -= d * e_t[i, bb, col]
+        d_sigma, ok = _dense_solve(a_mat, rho)
         if not ok:
             return False, k + 1, _T @ w, faccon, f_start, block_start
         lin_phi = big_phi.copy()
         for i in range(3):
-            lin_phi[i * s:(i + 1) * s] += jac[i] @ d_sigma[i * s:(i + 1) * s]
+            for aa in range(s):
+                acc = 0.0
+                for bb in range(s):
+                    acc += jac[i, aa, bb] * d_sigma[i * s + bb]
+                lin_phi[i * s + aa] += acc
         w_new = w_lin.copy()
         w_new[0] += w_real @ lin_phi
         wc = w_cplx @ lin_phi
         for r in range(n):
             w_new[1, r] += wc[2 * r]
             w_new[2, r] += wc[2 * r + 1]
-        dw = w_new - w
+        acc = 0.0
         for i in range(3):
-            dw[i] /= scale
-        dw_norm = _rms(dw)
+            for r in range(n):
+                v = (w_new[i, r] - w[i, r]) / scale[r]
+                acc += v * v
+        dw_norm = math.sqrt(acc / (3 * n))
         if not math.isfinite(dw_norm):
             return False, k + 1, _T @ w, faccon, f_start, block_start
         if not math.isnan(dw_norm_old):
