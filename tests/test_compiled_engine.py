@@ -136,3 +136,27 @@ def test_simulate_dispatches_and_falls_back(physical):
     e_own = simulate(*args, method="RadauIIA", energy=True, **kw)
     e_fast = simulate(*args, method="RadauIIA-numba", energy=True, **kw)
     np.testing.assert_array_equal(e_fast.node_pressure, e_own.node_pressure)
+
+
+def test_a_crossed_bound_stops_both_alike(physical):
+    from hiirs.numerics.ode.radau import Bound
+    system, caps, opts, op, asm, road = physical
+    k = int(asm.nonlinear_indices[-1])             # an accumulator's oil volume
+    span = 0.5
+    t_eval = np.linspace(0.0, span, 501)
+    ref_free = radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, rtol=1e-3,
+                     atol=1e-3 * asm.scale, max_step=np.inf, bounds=[], progress=None)
+    # a bound the free run crosses: its volume's value midway between start and extreme
+    excursion = ref_free.y[k] - op.state[k]
+    j = int(np.argmax(np.abs(excursion)))
+    bounds = [Bound(0, -1.0), Bound(k, float(op.state[k] + 0.5 * excursion[j]))]
+    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    ref = radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
+    seen = []
+    fast = compiled_radau(asm, road, (0.0, span), op.state, t_eval, **{**kw, "progress": seen.append})
+    assert ref.event == fast.event == 1
+    assert abs(fast.t_event - ref.t_event) <= 1e-9 * span
+    np.testing.assert_array_equal(fast.t, ref.t)
+    magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
+    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+    assert seen == sorted(seen) and all(0.0 < t <= fast.t_event for t in seen)
