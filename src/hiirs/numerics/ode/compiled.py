@@ -39,7 +39,7 @@ except ImportError:                               # pragma: no cover - exercised
 __all__ = ["AVAILABLE", "CompiledForm", "radau_compiled"]
 
 #: step sizes whose matrices are kept (the least recently used is replaced)
-SLOTS = 128
+SLOTS = 256
 #: steps between the loop's returns when a progress display is given
 PAUSE_EVERY = 500
 

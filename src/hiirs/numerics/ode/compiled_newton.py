@@ -184,16 +184,10 @@ def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start):
 
 
 @njit(cache=True)
-def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, tol, faccon, with_start,
-                 outer, ist):
-    """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices: returns
-    ``(converged, iterations, z, faccon, f_start, block_start)``."""
-    e, e_t, t_hat, w_real, w_cplx = dense[0][slot], dense[1][slot], dense[2][slot], dense[3][slot], dense[4][slot]
-    s, n = outer.size, y.size
-    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start)
-    w = _TI @ z0
-    faccon = max(faccon, EPS) ** 0.8
-    y_s = y[outer]
+def _stage_values(t_hat, x0, x1, y_s, z0, outer):
+    """The stages' values on ``S`` without ``φ`` (``σ_lin = T̂ ξ + 1 ⊗ y_S``) and at the
+    starting guess, stage by stage."""
+    s = outer.size
     xi = np.empty(3 * s)
     for j in range(s):
         xi[j] = x0[outer[j]]
@@ -205,6 +199,21 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
         for j in range(s):
             sigma_lin[i * s + j] += y_s[j]
             sigma[i * s + j] = y_s[j] + z0[i, outer[j]]
+    return sigma_lin, sigma
+
+
+@njit(cache=True)
+def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, tol, faccon, with_start,
+                 outer, ist):
+    """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices: returns
+    ``(converged, iterations, z, faccon, f_start, block_start)``."""
+    e, e_t, t_hat, w_real, w_cplx = dense[0][slot], dense[1][slot], dense[2][slot], dense[3][slot], dense[4][slot]
+    s, n = outer.size, y.size
+    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start)
+    w = _TI @ z0
+    faccon = max(faccon, EPS) ** 0.8
+    y_s = y[outer]
+    sigma_lin, sigma = _stage_values(t_hat, x0, x1, y_s, z0, outer)
     block_start = np.zeros((s, s))
     dw_norm_old = thq_old = math.nan
     k = 0
