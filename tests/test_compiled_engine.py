@@ -160,3 +160,23 @@ def test_a_crossed_bound_stops_both_alike(physical):
     magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
     assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
     assert seen == sorted(seen) and all(0.0 < t <= fast.t_event for t in seen)
+
+
+def test_without_numba_the_method_is_the_numpy_path(physical, monkeypatch):
+    system, caps, opts, op, asm, road = physical
+    t_eval = np.linspace(0.0, 0.05, 51)
+    args = (system, road, (0.0, 0.05), t_eval, caps)
+    kw = dict(options=opts, rtol=1e-3, atol=1e-3, initial_state=op.state)
+    own = simulate(*args, method="RadauIIA", **kw)
+    monkeypatch.setattr(compiled, "AVAILABLE", False)
+    fallback = simulate(*args, method="RadauIIA-numba", **kw)
+    np.testing.assert_array_equal(fallback.node_pressure, own.node_pressure)
+    assert (fallback.n_rhs, fallback.n_jac) == (own.n_rhs, own.n_jac)
+
+
+def test_the_simulator_imports_without_loading_numba():
+    import subprocess
+    import sys
+    code = "import sys, hiirs.simulation.simulate; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from hiirs.laws import kernels
 from hiirs.simulation.split import _LawsOnS, split_assembly
 
 __all__ = ["compiled_radau", "packed_laws", "packed_forcing"]
@@ -31,6 +30,8 @@ def packed_laws(asm: object) -> tuple[np.ndarray, np.ndarray] | None:
     tuple of numpy.ndarray or None
         None when a group has no compiled kernel.
     """
+    from hiirs.laws import kernels               # numba loads only when the engine is asked for
+
     laws = _LawsOnS(asm)
     cells = asm._block_map[1]
     return kernels.pack(laws.groups, laws.scatter, cells, np.asarray(asm._value_scale), laws.s)
@@ -94,6 +95,7 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     -------
     RadauRun or None
     """
+    from hiirs.laws import kernels               # numba loads only when the engine is asked for
     from hiirs.numerics.ode import compiled
 
     if not (compiled.AVAILABLE and kernels.AVAILABLE) or not asm.nonlinear_indices.size:
