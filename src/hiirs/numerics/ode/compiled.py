@@ -119,15 +119,18 @@ class _Slots:
 
 def _factors(lu: object) -> tuple:
     """SuperLU's ``P_r M P_c = L U`` as the loop's arrays: L's and U's off-diagonal CSC
-    parts and diagonals, ``perm_r`` and ``perm_c``."""
+    parts and diagonals, ``perm_r`` and ``perm_c`` (the order of a column's entries does
+    not matter to the column-oriented solves)."""
     out = []
     for tri in (lu.L, lu.U):
-        tri = sparse.csc_matrix(tri)
-        coo = tri.tocoo()
-        off = coo.row != coo.col
-        rest = sparse.csc_matrix((coo.data[off], (coo.row[off], coo.col[off])), shape=tri.shape)
-        rest.sort_indices()
-        out += [rest.indptr.astype(np.int64), rest.indices.astype(np.int64), rest.data, tri.diagonal()]
+        n = tri.shape[0]
+        cols = np.repeat(np.arange(n), np.diff(tri.indptr))
+        off = tri.indices != cols
+        diagonal = np.ones(n, dtype=tri.dtype)
+        diagonal[cols[~off]] = tri.data[~off]
+        indptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(np.bincount(cols[off], minlength=n), out=indptr[1:])
+        out += [indptr, tri.indices[off].astype(np.int64), tri.data[off], diagonal]
     return tuple(out) + (lu.perm_r.astype(np.int64), lu.perm_c.astype(np.int64))
 
 
