@@ -180,3 +180,24 @@ def test_the_simulator_imports_without_loading_numba():
     code = "import sys, hiirs.simulation.simulate; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("name", ["paper", "pitch_plane_his", "full_car_hiirs"])
+def test_other_presets_run_as_the_numpy_path(name):
+    """The other presets with their nonlinear laws about 1.77 MPa, from rest: the same
+    counts and pressures over a short run."""
+    cfg = load_config(name)
+    system = build_system(cfg)
+    caps = chamber_capacitances(system, {n: c.stroke for n, c in cfg.cylinders}, cfg.fluid.bulk_modulus)
+    tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
+                                     system.mechanics.wheel_positions, 20.0, 2.0, 1e-3, 1, band=cfg.analysis.band)
+    road = RoadInput.from_tracks(tracks)
+    args = (system, road, (0.0, 0.1), np.linspace(0.0, 0.1, 101), caps)
+    kw = dict(options=LawOptions(linear=False, pressure=1.77e6), rtol=1e-3, atol=1e-3)
+    own = simulate(*args, method="RadauIIA", **kw)
+    fast = simulate(*args, method="RadauIIA-numba", **kw)
+    assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac)
+    np.testing.assert_allclose(fast.node_pressure, own.node_pressure, rtol=0,
+                               atol=1e-9 * np.abs(own.node_pressure).max())
+    np.testing.assert_allclose(fast.displacement, own.displacement, rtol=0,
+                               atol=1e-9 * np.abs(own.displacement).max())
