@@ -103,6 +103,10 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--numpy-span", type=float, default=10.0)
     parser.add_argument("--radau-span", type=float, default=3.0)
     args = parser.parse_args(argv)
+    from hiirs.numerics.ode import compiled
+    if not compiled.AVAILABLE:
+        print("numba is not installed (pip install hiirs[fast]): RadauIIA-numba would be the numpy path; skipped")
+        return 0
     print(f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {os.cpu_count()} cpus, load average "
           f"{', '.join(f'{x:.1f}' for x in os.getloadavg())}; physical_hiirs, class C at 72 km/h, "
           f"rtol = atol = {RTOL:g}, one BLAS thread")
