@@ -201,3 +201,26 @@ def test_other_presets_run_as_the_numpy_path(name):
                                atol=1e-9 * np.abs(own.node_pressure).max())
     np.testing.assert_allclose(fast.displacement, own.displacement, rtol=0,
                                atol=1e-9 * np.abs(own.displacement).max())
+
+
+def test_slots_evicted_and_grown_give_the_same_run(physical, monkeypatch):
+    """Two slots (every few steps a size is made again) whose factor pools start too
+    small (they grow): the same steps and outputs, only more factorisations."""
+    init = compiled._Slots.__init__
+
+    def small(self, a, outer):
+        init(self, a, outer)
+        self.capacity = 8
+        self.real = self._pools(np.float64, 8, None)
+        self.complex = self._pools(np.complex128, 8, None)
+
+    monkeypatch.setattr(compiled, "SLOTS", 2)
+    monkeypatch.setattr(compiled._Slots, "__init__", small)
+    span = 0.1
+    fast, kw, t_eval = _runs(physical, span, 1e-3)
+    asm, road, op = physical[4], physical[5], physical[3]
+    ref = radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
+    assert (fast.n_steps, fast.n_rejected, fast.n_rhs) == (ref.n_steps, ref.n_rejected, ref.n_rhs)
+    assert fast.n_lu > ref.n_lu
+    magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
+    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9

@@ -102,7 +102,7 @@ class _Slots:
         empty = np.flatnonzero(np.isnan(self.keys))
         k = int(empty[0]) if empty.size else int(np.argmin(self.used))
         factors = [_factors(level.lu) for level in (step.real, step.complex)]
-        need = max(max(f[1].size, f[4].size) for f in factors)
+        need = max(max(f[1].size, f[5].size) for f in factors)           # L's and U's off-diagonals
         if need > self.capacity:
             self.capacity = max(2 * need, 2 * self.capacity)
             self.real = self._pools(np.float64, self.capacity, self.real)
