@@ -252,8 +252,8 @@ def simulate(system: CoupledSystem, road: RoadInput, t_span: tuple[float, float]
         ``"RadauIIA"`` (the default: :func:`hiirs.numerics.ode.radau.radau`, Radau IIA on
         the Jacobian's constant part and its nonlinear block), ``"RadauIIA-numba"`` (the
         same with its step loop compiled, :mod:`hiirs.numerics.ode.compiled`, where numba
-        is installed and the run has no energy quadratures; else the former), or a ``solve_ivp`` method:
-        ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
+        is installed and the run has no energy quadratures; else the former), or a
+        ``solve_ivp`` method: ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
         one (``"RK45"``, ``"DOP853"``).
     rtol : float
         Relative tolerance.
