@@ -18,6 +18,7 @@ path for them. ``AVAILABLE`` is False without numba.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -277,6 +278,9 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
 def _advance(loop: object, form: CompiledForm, lin: tuple, frc: tuple, slots: _Slots, outer: np.ndarray,
              atol: np.ndarray, t_eval: np.ndarray, out: np.ndarray, bound_idx: np.ndarray,
              bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray) -> int:
-    """One call of the compiled loop (until it returns)."""
-    return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.keys,
-                            slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))
+    """One call of the compiled loop (until it returns); numba's notice that passing the
+    laws as a compiled function is an experimental feature is not shown."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
+        return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.keys,
+                                slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))
