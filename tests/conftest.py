@@ -41,6 +41,7 @@ TIERS = {
     "test_timedomain_simulate.py": "slow",  # the linear limit against the frequency model
     "test_timedomain_energy.py": "slow",   # energy balances of whole simulations
     "test_calibration.py": "slow",         # fits that recover known parameters
+    "test_compiled_engine.py": "slow",     # the compiled engine against the numpy path
     # end to end: whole command runs and subprocesses
     "test_reproduce.py": "e2e",
     "test_regression.py": "e2e",

@@ -25,10 +25,11 @@ from hiirs.system.assemble import Assembly
 from hiirs.system.physical import PhysicalModel
 from hiirs.laws.base import readonly
 from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy_terms
-from hiirs.numerics.ode.methods import DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
+from hiirs.numerics.ode.methods import COMPILED_METHOD, DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
 from hiirs.numerics.ode.driver import Bound, drive, scipy_solver
 from hiirs.numerics.ode.radau import RadauIIA
 from hiirs.simulation.split import split_assembly
+from hiirs.simulation.split_compiled import compiled_radau
 
 __all__ = ["RoadInput", "Simulation", "simulate", "IMPLICIT_METHODS", "METHODS", "DEFAULT_METHOD"]
 
@@ -224,7 +225,7 @@ def _solver(method: str, asm: Assembly, road, fun, jac, passengers, t_span: tupl
     ``passengers``; ``solve_ivp``'s methods take ``fun`` (which reports ``progress``) and,
     the implicit ones, ``jac``.
     """
-    if method == OWN_METHOD:
+    if method in (OWN_METHOD, COMPILED_METHOD):
         return RadauIIA(split_assembly(asm, road), passengers, t_span[0], z0, t_span[1], rtol=rtol, atol=atol,
                         max_step=max_step, progress=progress)
     return scipy_solver(method, fun, t_span[0], z0, t_span[1], rtol=rtol, atol=atol, max_step=max_step, jac=jac)
@@ -250,8 +251,10 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
         Output times within ``t_span``.
     method : str
         ``"RadauIIA"`` (the default: :class:`hiirs.numerics.ode.radau.RadauIIA`, Radau IIA on
-        the Jacobian's constant part and its nonlinear block), or a ``solve_ivp`` method:
-        ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
+        the Jacobian's constant part and its nonlinear block), ``"RadauIIA-numba"`` (the
+        same with its step loop compiled, :mod:`hiirs.numerics.ode.compiled`, where numba
+        is installed and the run has no energy quadratures; else the former), or a
+        ``solve_ivp`` method: ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
         one (``"RK45"``, ``"DOP853"``).
     rtol : float
         Relative tolerance.
@@ -318,15 +321,18 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
         z0 = np.concatenate([given, np.asarray(z0)[asm.z0.size:]])
     passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
     start = time.perf_counter()
-    solver = _solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol, atol=atol * scale,
-                     max_step=max_step, progress=progress)
+    # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
+    run = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
+                         bounds=bounds, progress=progress) if method == COMPILED_METHOD and not energy else None
     try:
-        run = drive(solver, t_eval, bounds)
+        run = run or drive(_solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol,
+                                   atol=atol * scale, max_step=max_step, progress=progress), t_eval, bounds)
     except RuntimeError as exc:
         raise ModelError(f"time integration failed: {exc}") from None
     wall = time.perf_counter() - start
     if run.event is not None:
         raise ModelError(f"{messages[run.event]} at t = {run.t_event:.6g} s")
-    t_out, y_out, n_rhs, n_jac = run.t, run.y, run.nfev, run.njev
+    t_out, y_out = run.t, run.y
+    n_rhs, n_jac = (run.n_rhs, run.n_jac) if hasattr(run, "n_rhs") else (run.nfev, run.njev)
     sim = _outputs(asm, t_out, y_out[:asm.z0.size], road, (int(n_rhs), int(n_jac), wall))
     return replace(sim, energy=energy_record(terms, t_out, y_out, road)) if energy else sim

@@ -1,0 +1,206 @@
+"""The compiled (numba) step loop of :mod:`hiirs.numerics.ode.compiled`.
+
+:func:`advance` is :func:`hiirs.numerics.ode.radau.radau`'s loop statement by statement
+(the step's algebra in :mod:`hiirs.numerics.ode.compiled_newton`), on arrays: the run's
+scalars live in ``fs`` (floats) and ``ist`` (integers) at the indices of that module, so
+that the loop can return to the Python side (a new step size's matrices, a crossed
+bound, a pause, a failure, the end) and resume where it left.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from hiirs.numerics.ode.compiled_newton import (
+    DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
+    F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_CLOCK, I_HAVE_F, I_HAVE_PREV,
+    I_IN_STEP, I_JAC, I_K_EVAL, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR, NEED,
+    PAUSE, _C, _E, _P, _collocation, _filtered, _forcing, _matvec, _on_grid, _predict, _rms, _ulp)
+from hiirs.numerics.ode.radau_newton import MAXITER
+
+__all__ = ["advance"]
+
+
+@njit(cache=True)
+def _rhs_at(law, lin, frc, outer, t, y):
+    """The whole right-hand side at one point (the rejected step's second error estimate)."""
+    out = _matvec(lin, y) + _forcing(frc, np.array([t]))[:, 0]
+    ys = np.empty((outer.size, 1))
+    ys[:, 0] = y[outer]
+    fn, ints, floats = law
+    phi = np.empty((outer.size, 1))
+    jac = np.empty((1, outer.size, outer.size))
+    fn(ys, ints, floats, phi, jac)
+    for j in range(outer.size):
+        out[outer[j]] += phi[j, 0]
+    return out
+
+
+@njit(cache=True)
+def _slot(keys, used, h, ist):
+    """The slot of step size ``h``, or −1."""
+    for k in range(keys.size):
+        if keys[k] == h:
+            ist[I_CLOCK] += 1
+            used[k] = ist[I_CLOCK]
+            return k
+    return -1
+
+
+@njit(cache=True)
+def _output(t_eval, out, ist, t_old, h, y_old, q, stop):
+    """The dense output at the requested times up to ``stop`` (``Dense.__call__``)."""
+    k = ist[I_K_EVAL]
+    while k < t_eval.size and t_eval[k] <= stop:
+        x = (t_eval[k] - t_old) / h
+        x2 = x * x
+        x3 = x2 * x
+        for r in range(y_old.size):
+            out[r, k] = (q[r, 0] * x + q[r, 1] * x2 + q[r, 2] * x3) + y_old[r]
+        k += 1
+    ist[I_K_EVAL] = k
+
+
+@njit(cache=True)
+def _start_guess(q_prev, h_prev, h, n):
+    """``Dense.extrapolate``: the previous polynomial at this step's stage times."""
+    z0 = np.empty((3, n))
+    for i in range(3):
+        x = 1.0 + _C[i] * (h / h_prev)
+        p0, p1, p2 = x - 1.0, x * x - 1.0, x * x * x - 1.0
+        for r in range(n):
+            z0[i, r] = q_prev[r, 0] * p0 + q_prev[r, 1] * p1 + q_prev[r, 2] * p2
+    return z0
+
+
+@njit(cache=True)
+def _attempt(law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y, scale):
+    """One trial of a step of size ``fs[F_H]``: ``(status, accepted, z, y_new, error_norm,
+    safety)``; a rejection has set the next trial's ``fs[F_H_ABS]``."""
+    n, h, t, rtol = y.size, fs[F_H], fs[F_T], fs[F_RTOL]
+    z0 = _start_guess(q_prev, fs[F_PREV_H], h, n) if ist[I_HAVE_PREV] else np.zeros((3, n))
+    first = ist[I_HAVE_F] == 0
+    conv, n_iter, z, faccon, f_start, block_start = _collocation(
+        law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, fs[F_NEWTON_TOL], fs[F_FACCON], first,
+        outer, ist)
+    fs[F_FACCON] = faccon
+    if first:
+        f[:] = f_start
+        block[:] = block_start
+        ist[I_HAVE_F] = 1
+        if not np.isfinite(f).all():
+            return FAIL_FINITE, False, z, y, 0.0, 0.0
+    if not conv:
+        fs[F_H_ABS] *= 0.5
+        ist[I_REJECTS] += 1
+        return DONE, False, z, y, 0.0, 0.0
+    y_new = y + z[2]
+    ze = (z.T @ _E) / h
+    error, ok = _filtered(fac_r, dense, slot, block, outer, f + ze)
+    error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
+    error_norm = _rms(error / error_scale)
+    safety = 0.9 * (2 * MAXITER + 1) / (2 * MAXITER + n_iter)
+    if ok and ist[I_REJECTED] and error_norm > 1.0:
+        ist[I_RHS] += 1
+        error, ok = _filtered(fac_r, dense, slot, block, outer, _rhs_at(law, lin, frc, outer, t, y + error) + ze)
+        error_norm = _rms(error / error_scale)
+    if not ok:
+        return FAIL_SINGULAR, False, z, y_new, error_norm, safety
+    if error_norm > 1.0:
+        fs[F_H_ABS] *= max(MIN_FACTOR, safety * _predict(fs[F_H_ABS], fs[F_H_OLD], error_norm, fs[F_ERR_OLD]))
+        ist[I_REJECTED] = 1
+        ist[I_REJECTS] += 1
+        return DONE, False, z, y_new, error_norm, safety
+    return DONE, True, z, y_new, error_norm, safety
+
+
+@njit(cache=True)
+def _crossed(bound_idx, bound_val, y_new, g_old):
+    """Whether a bound is crossed in the step (``radau``'s test); else ``g_old`` moves on."""
+    if not bound_idx.size:
+        return False
+    g_new = y_new[bound_idx] - bound_val
+    if (g_new * g_old <= 0.0).any() and (np.sign(g_new) != np.sign(g_old)).any():
+        return True
+    g_old[:] = g_new
+    return False
+
+
+@njit(cache=True)
+def advance(law, lin, frc, fac_r, fac_c, dense, keys, used, outer, atol, t_eval, out, bound_idx, bound_val,
+            y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
+    """Run the step loop from the state in the arrays until it must return; the status.
+
+    Parameters
+    ----------
+    law, lin, frc : tuple
+        ``φ`` (the compiled function and its two arrays), ``A`` (CSR) and the forcing.
+    fac_r, fac_c, dense : tuple
+        The slots' real and complex factors and dense matrices; ``keys``, ``used``
+        their step sizes (``nan``: empty) and last uses.
+    outer, atol, t_eval, out, bound_idx, bound_val : numpy.ndarray
+        ``S``, the tolerances, the output times and values, the bounds.
+    y, f, block, q_prev, q_step, y_step, g_old, fs, ist : numpy.ndarray
+        The run's state (updated).
+
+    Returns
+    -------
+    int
+    """
+    n = y.size
+    t1, max_step, steps_here = fs[F_T1], fs[F_MAX_STEP], 0
+    while fs[F_T] < t1:
+        t = fs[F_T]
+        min_step = 10.0 * _ulp(t)
+        if not ist[I_IN_STEP]:
+            if ist[I_PAUSE_EVERY] and steps_here >= ist[I_PAUSE_EVERY]:
+                return PAUSE
+            fs[F_H_START] = fs[F_H_ABS]
+            if fs[F_H_ABS] > max_step or fs[F_H_ABS] < min_step:
+                fs[F_H_ABS] = max_step if fs[F_H_ABS] > max_step else min_step
+                fs[F_H_OLD] = fs[F_ERR_OLD] = math.nan
+            ist[I_REJECTED] = 0
+        abs_y = np.abs(y)
+        scale = atol + abs_y * fs[F_RTOL]
+        while True:
+            if not ist[I_IN_STEP]:
+                if fs[F_H_ABS] < min_step:
+                    return FAIL_STEP
+                h = _on_grid(fs[F_H_ABS])
+                t_new = t + h
+                if t_new >= t1:
+                    t_new, h = t1, t1 - t
+                fs[F_H_ABS] = fs[F_H] = h
+                fs[F_T_NEW] = t_new
+            slot = _slot(keys, used, fs[F_H], ist)
+            ist[I_IN_STEP] = 1 if slot < 0 else 0
+            if slot < 0:
+                return NEED
+            status, accepted, z, y_new, error_norm, safety = _attempt(
+                law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y, scale)
+            if status != DONE:
+                return status
+            if accepted:
+                break
+        h, t_new = fs[F_H], fs[F_T_NEW]
+        ist[I_STEPS] += 1
+        fac = min(MAX_FACTOR, safety * _predict(fs[F_H_ABS], fs[F_H_OLD], error_norm, fs[F_ERR_OLD]))
+        fs[F_H_OLD], fs[F_ERR_OLD] = fs[F_H_START], error_norm
+        q = np.ascontiguousarray(z.T) @ _P
+        if _crossed(bound_idx, bound_val, y_new, g_old):
+            q_step[:] = q
+            y_step[:] = y_new
+            return EVENT
+        _output(t_eval, out, ist, t, h, y, q, t_new)
+        q_prev[:] = q
+        fs[F_PREV_H] = h
+        ist[I_HAVE_PREV] = 1
+        fs[F_T] = t_new
+        y[:] = y_new
+        ist[I_HAVE_F] = 0
+        fs[F_H_ABS] = fs[F_H_ABS] * fac
+        steps_here += 1
+    return DONE
