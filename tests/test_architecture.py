@@ -22,7 +22,7 @@ MAX_LINES = 400
 #: Code lines (no docstring, comment or blank line) of a function at most.
 MAX_FUNCTION_LINES = 80
 #: Functions allowed over the limit for now: each is being rewritten elsewhere; empty it as they land.
-LONG_FUNCTIONS_ALLOWED = {"modal/solver.py:modal_analysis", "modal/realaxis.py:find_real_eigenvalues"}
+LONG_FUNCTIONS_ALLOWED = {"modal/solver.py:modal_analysis"}
 
 
 def _code(path: Path) -> str:

@@ -107,6 +107,153 @@ def _validate_interval(interval: Sequence[float]) -> tuple[float, float]:
     return a, b
 
 
+def _exclusions(singular_points: Sequence[float], a: float, b: float,
+                exclusion: float) -> tuple[np.ndarray, np.ndarray]:
+    """The sorted singular points near ``[a, b]`` and their excluded intervals, shape (m, 2)."""
+    sp = np.sort(np.asarray(tuple(singular_points), dtype=float).ravel())
+    if not np.all(np.isfinite(sp)):
+        raise ConfigError("singular_points", tuple(singular_points), "finite real numbers")
+    sp = sp[(sp > a - exclusion * np.maximum(np.abs(sp), 1.0)) & (sp < b + exclusion * np.maximum(np.abs(sp), 1.0))]
+    hw = exclusion * np.maximum(np.abs(sp), 1.0)
+    excl = np.stack([sp - hw, sp + hw], axis=1) if sp.size else np.zeros((0, 2))
+    return sp, excl
+
+
+def _excluded(excl: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Mask of the points of ``x`` inside an excluded interval."""
+    m = np.zeros(x.shape, dtype=bool)
+    for lo, hi in excl:
+        m |= (x >= lo) & (x <= hi)
+    return m
+
+
+def _grid(a: float, b: float, n_grid: int, excl: np.ndarray) -> np.ndarray:
+    """Uniform grid plus geometric clusters towards the exclusion edges and the ends."""
+    pts = [np.linspace(a, b, int(n_grid))]
+    length = b - a
+    edges = [(a, +1.0), (b, -1.0)] + [(lo, -1.0) for lo, _ in excl] + [(hi, +1.0) for _, hi in excl]
+    for e, direction in edges:
+        d0 = max(1e-9 * max(abs(e), 1.0), 1e-12 * length)
+        pts.append(e + direction * np.geomspace(d0, length, int(n_grid)))
+    x = np.unique(np.concatenate(pts))
+    return x[(x >= a) & (x <= b) & ~_excluded(excl, x)]
+
+
+def _logdet(matrix: Callable[[np.ndarray], np.ndarray], xs: np.ndarray,
+            imag_tol: float) -> tuple[np.ndarray, np.ndarray, int]:
+    """``sign(det B)``, ``log|det B|`` (NaN where ``B`` is not finite) and ``n`` at real ``xs``."""
+    bm = np.asarray(matrix(np.asarray(xs, dtype=complex)))
+    if bm.ndim != 3 or bm.shape[0] != xs.size or bm.shape[1] != bm.shape[2]:
+        raise ModelError(f"matrix: returned shape {bm.shape} for {xs.size} points, expected ({xs.size}, n, n)")
+    with np.errstate(all="ignore"):
+        big = np.max(np.abs(bm), axis=(1, 2))
+        im = np.max(np.abs(np.imag(bm)), axis=(1, 2))
+        finite = np.isfinite(big)
+        if np.any(finite & (im > imag_tol * np.maximum(big, np.finfo(float).tiny))):
+            i = int(np.flatnonzero(finite & (im > imag_tol * big))[0])
+            raise ModelError(
+                f"matrix: not real at s = {xs[i]!r} (max |Im B| = {im[i]:.3g}, max |B| = {big[i]:.3g});"
+                " expected a real system"
+            )
+        sign, la = np.linalg.slogdet(np.where(finite[:, None, None], np.real(bm), 0.0))
+    sign = np.where(finite, sign, np.nan)
+    la = np.where(finite, la, np.nan)
+    return sign, la, bm.shape[1]
+
+
+@dataclass(frozen=True)
+class _Scaled:
+    """The scaled determinant ``g`` of one search: ``L0`` and ``n`` fixed on the grid."""
+
+    matrix: Callable[[np.ndarray], np.ndarray]
+    imag_tol: float
+    l0: float
+    n: int
+
+    def logdet(self, xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+        """:func:`_logdet` of this search's matrix."""
+        return _logdet(self.matrix, xs, self.imag_tol)
+
+    def g(self, sg: np.ndarray, lg: np.ndarray) -> np.ndarray:
+        """``g`` from the sign and the log-modulus of ``det B``."""
+        with np.errstate(all="ignore"):
+            return np.where(sg == 0, 0.0, sg * np.exp(np.clip((lg - self.l0) / self.n, -700.0, 700.0)))
+
+    def scalar(self, s: float) -> float:
+        """``g`` at one point (the function brentq refines)."""
+        sg, lg, _ = self.logdet(np.array([s]))
+        return float(self.g(sg, lg)[0])
+
+
+def _brackets(x: np.ndarray, g: np.ndarray,
+              excl: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Exact zeros on the grid and sign-change brackets ``lo, hi, g(lo)``.
+
+    A bracket is two consecutive grid points, both usable, not separated by an excluded zone.
+    """
+    ok = np.isfinite(g[:-1]) & np.isfinite(g[1:])
+    mid = 0.5 * (x[:-1] + x[1:])
+    cont = ~_excluded(excl, mid)
+    for lo, hi in excl:
+        cont &= ~((x[:-1] < lo) & (x[1:] > hi))
+    exact = np.flatnonzero(g == 0)
+    brk = np.flatnonzero(ok & cont & (np.sign(g[:-1]) * np.sign(g[1:]) < 0))
+    return x[exact], x[brk].copy(), x[brk + 1].copy(), g[brk].copy()
+
+
+def _bisect(scaled: _Scaled, lo_x: np.ndarray, hi_x: np.ndarray,
+            glo: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Shrink every bracket by :data:`BISECTION_ROUNDS` vectorised rounds."""
+    for _ in range(BISECTION_ROUNDS):
+        if lo_x.size == 0:
+            break
+        frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
+        xs = lo_x[:, None] + (hi_x - lo_x)[:, None] * frac[None, :]
+        sg, lg, _ = scaled.logdet(xs.ravel())
+        gs = scaled.g(sg, lg).reshape(xs.shape)
+        full_x = np.concatenate([lo_x[:, None], xs, hi_x[:, None]], axis=1)
+        full_g = np.concatenate([glo[:, None], gs, -glo[:, None]], axis=1)
+        same = np.sign(full_g) == np.sign(glo)[:, None]
+        j = np.argmin(same, axis=1) - 1  # last index before the first sign change
+        rows = np.arange(lo_x.size)
+        lo_x, hi_x = full_x[rows, j], full_x[rows, j + 1]
+        glo = full_g[rows, j]
+    return lo_x, hi_x
+
+
+def _sign_changes(scaled: _Scaled, exact_zeros: np.ndarray, lo_x: np.ndarray, hi_x: np.ndarray,
+                  xtol: float) -> np.ndarray:
+    """The sorted sign changes of ``g``: the exact grid zeros and the brentq root of each bracket."""
+    roots = list(exact_zeros)
+    for lo, hi in zip(lo_x, hi_x):
+        flo, fhi = scaled.scalar(lo), scaled.scalar(hi)
+        if flo == 0.0:
+            r = lo
+        elif fhi == 0.0:
+            r = hi
+        elif np.sign(flo) * np.sign(fhi) > 0:
+            continue
+        else:
+            r = brentq(scaled.scalar, lo, hi, xtol=xtol * max(abs(lo), 1.0), rtol=4 * np.finfo(float).eps)
+        roots.append(r)
+    return np.array(sorted(roots), dtype=float)
+
+
+def _split_poles(scaled: _Scaled, roots_arr: np.ndarray, x: np.ndarray,
+                 la: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Zeros and poles among the sign changes.
+
+    At a zero ``log|det B|`` drops below the bracketing grid values, at a pole it rises.
+    """
+    if not roots_arr.size:
+        return roots_arr, np.zeros(0)
+    _, lr, _ = scaled.logdet(roots_arr)
+    idx = np.clip(np.searchsorted(x, roots_arr), 1, x.size - 1)
+    ref2 = np.minimum(la[idx - 1], la[idx])
+    is_pole = np.isfinite(lr) & (lr > ref2 - math.log(10.0))
+    return roots_arr[~is_pole], roots_arr[is_pole]
+
+
 def find_real_eigenvalues(
     matrix: Callable[[np.ndarray], np.ndarray],
     interval: Sequence[float],
@@ -157,108 +304,14 @@ def find_real_eigenvalues(
         raise ConfigError("exclusion", exclusion, "a finite number > 0")
     if int(n_grid) != n_grid or n_grid < 16:
         raise ConfigError("n_grid", n_grid, "an integer >= 16")
-    sp = np.sort(np.asarray(tuple(singular_points), dtype=float).ravel())
-    if not np.all(np.isfinite(sp)):
-        raise ConfigError("singular_points", tuple(singular_points), "finite real numbers")
-    sp = sp[(sp > a - exclusion * np.maximum(np.abs(sp), 1.0)) & (sp < b + exclusion * np.maximum(np.abs(sp), 1.0))]
-    hw = exclusion * np.maximum(np.abs(sp), 1.0)
-    excl = np.stack([sp - hw, sp + hw], axis=1) if sp.size else np.zeros((0, 2))
-
-    def excluded(x: np.ndarray) -> np.ndarray:
-        m = np.zeros(x.shape, dtype=bool)
-        for lo, hi in excl:
-            m |= (x >= lo) & (x <= hi)
-        return m
-
-    # grid: uniform + geometric clusters towards the exclusion edges and the ends
-    pts = [np.linspace(a, b, int(n_grid))]
-    length = b - a
-    edges = [(a, +1.0), (b, -1.0)] + [(lo, -1.0) for lo, _ in excl] + [(hi, +1.0) for _, hi in excl]
-    for e, direction in edges:
-        d0 = max(1e-9 * max(abs(e), 1.0), 1e-12 * length)
-        pts.append(e + direction * np.geomspace(d0, length, int(n_grid)))
-    x = np.unique(np.concatenate(pts))
-    x = x[(x >= a) & (x <= b) & ~excluded(x)]
-
-    def logdet(xs: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
-        bm = np.asarray(matrix(np.asarray(xs, dtype=complex)))
-        if bm.ndim != 3 or bm.shape[0] != xs.size or bm.shape[1] != bm.shape[2]:
-            raise ModelError(f"matrix: returned shape {bm.shape} for {xs.size} points, expected ({xs.size}, n, n)")
-        with np.errstate(all="ignore"):
-            big = np.max(np.abs(bm), axis=(1, 2))
-            im = np.max(np.abs(np.imag(bm)), axis=(1, 2))
-            finite = np.isfinite(big)
-            if np.any(finite & (im > imag_tol * np.maximum(big, np.finfo(float).tiny))):
-                i = int(np.flatnonzero(finite & (im > imag_tol * big))[0])
-                raise ModelError(
-                    f"matrix: not real at s = {xs[i]!r} (max |Im B| = {im[i]:.3g}, max |B| = {big[i]:.3g});"
-                    " expected a real system"
-                )
-            sign, la = np.linalg.slogdet(np.where(finite[:, None, None], np.real(bm), 0.0))
-        sign = np.where(finite, sign, np.nan)
-        la = np.where(finite, la, np.nan)
-        return sign, la, bm.shape[1]
-
-    sign, la, n = logdet(x)
+    sp, excl = _exclusions(singular_points, a, b, exclusion)
+    x = _grid(a, b, n_grid, excl)
+    sign, la, n = _logdet(matrix, x, imag_tol)
     finite_la = la[np.isfinite(la)]
-    l0 = float(np.median(finite_la)) if finite_la.size else 0.0
-
-    def g_of(sg: np.ndarray, lg: np.ndarray) -> np.ndarray:
-        with np.errstate(all="ignore"):
-            return np.where(sg == 0, 0.0, sg * np.exp(np.clip((lg - l0) / n, -700.0, 700.0)))
-
-    g = g_of(sign, la)
-    # brackets: consecutive grid points, both usable, not separated by an excluded zone
-    ok = np.isfinite(g[:-1]) & np.isfinite(g[1:])
-    mid = 0.5 * (x[:-1] + x[1:])
-    cont = ~excluded(mid)
-    for lo, hi in excl:
-        cont &= ~((x[:-1] < lo) & (x[1:] > hi))
-    exact = np.flatnonzero(g == 0)
-    brk = np.flatnonzero(ok & cont & (np.sign(g[:-1]) * np.sign(g[1:]) < 0))
-    lo_x, hi_x = x[brk].copy(), x[brk + 1].copy()
-    glo = g[brk].copy()
-    # vectorised bisection
-    for _ in range(BISECTION_ROUNDS):
-        if lo_x.size == 0:
-            break
-        frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
-        xs = lo_x[:, None] + (hi_x - lo_x)[:, None] * frac[None, :]
-        sg, lg, _ = logdet(xs.ravel())
-        gs = g_of(sg, lg).reshape(xs.shape)
-        full_x = np.concatenate([lo_x[:, None], xs, hi_x[:, None]], axis=1)
-        full_g = np.concatenate([glo[:, None], gs, -glo[:, None]], axis=1)
-        same = np.sign(full_g) == np.sign(glo)[:, None]
-        j = np.argmin(same, axis=1) - 1  # last index before the first sign change
-        rows = np.arange(lo_x.size)
-        lo_x, hi_x = full_x[rows, j], full_x[rows, j + 1]
-        glo = full_g[rows, j]
-
-    def gscalar(s: float) -> float:
-        sg, lg, _ = logdet(np.array([s]))
-        return float(g_of(sg, lg)[0])
-
-    roots, pls = list(x[exact]), []
-    for lo, hi in zip(lo_x, hi_x):
-        flo, fhi = gscalar(lo), gscalar(hi)
-        if flo == 0.0:
-            r = lo
-        elif fhi == 0.0:
-            r = hi
-        elif np.sign(flo) * np.sign(fhi) > 0:
-            continue
-        else:
-            r = brentq(gscalar, lo, hi, xtol=xtol * max(abs(lo), 1.0), rtol=4 * np.finfo(float).eps)
-        roots.append(r)
-    roots_arr = np.array(sorted(roots), dtype=float)
-    # classify: at a zero log|det| drops below the bracketing grid values, at a pole it rises
-    if roots_arr.size:
-        _, lr, _ = logdet(roots_arr)
-        idx = np.clip(np.searchsorted(x, roots_arr), 1, x.size - 1)
-        ref2 = np.minimum(la[idx - 1], la[idx])
-        is_pole = np.isfinite(lr) & (lr > ref2 - math.log(10.0))
-        pls = roots_arr[is_pole]
-        roots_arr = roots_arr[~is_pole]
+    scaled = _Scaled(matrix, imag_tol, float(np.median(finite_la)) if finite_la.size else 0.0, n)
+    exact_zeros, lo_x, hi_x, glo = _brackets(x, scaled.g(sign, la), excl)
+    lo_x, hi_x = _bisect(scaled, lo_x, hi_x, glo)
+    roots_arr, pls = _split_poles(scaled, _sign_changes(scaled, exact_zeros, lo_x, hi_x, xtol), x, la)
     if roots_arr.size:
         bm, db = matrix_and_derivative(matrix, roots_arr.astype(complex))
         res, vecs = residuals(bm, db, roots_arr.astype(complex))
