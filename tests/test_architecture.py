@@ -21,8 +21,9 @@ _DOC = re.compile(r'("""|\'\'\')(?:.|\n)*?\1')
 MAX_LINES = 400
 #: Code lines (no docstring, comment or blank line) of a function at most.
 MAX_FUNCTION_LINES = 80
-#: Functions allowed over the limit for now: each is being rewritten elsewhere; empty it as they land.
-LONG_FUNCTIONS_ALLOWED = {"modal/solver.py:modal_analysis"}
+#: Functions allowed over the limit, as ``"package/module.py:function"``: none. An entry is a debt to split
+#: by concept into named helpers; the stale check fails as soon as a listed function is short.
+LONG_FUNCTIONS_ALLOWED: set[str] = set()
 
 
 def _code(path: Path) -> str:

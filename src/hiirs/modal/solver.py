@@ -48,6 +48,7 @@ mechanical model (:mod:`hiirs.modal.labels`).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -57,13 +58,14 @@ from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.labels import component_positions, component_roles, label_inputs
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
-from hiirs.modal.nep import solve_nep
+from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.certificate import scalar_phase
 from hiirs.modal.realaxis import find_real_eigenvalues
 from hiirs.modal.realcert import DEFAULT_HALF_HEIGHT, ZERO_GAP, RealCertificate, certify_real_axis, real_segments
 from hiirs.modal.refine import matrix_and_derivative, residuals
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
+from hiirs.modal.rigorous import rigorous_certificate
 from hiirs.modal.singular import SingularPoint, count_singularities, singular_points
 
 __all__ = [
@@ -91,6 +93,21 @@ DEFAULT_EXCLUSION = 1e-3
 
 
 # --------------------------------------------------------------------------- driver
+def _options(system, region, real_interval: Sequence[float] | None, hydraulic_threshold: float,
+             dof_names: Sequence[str] | None) -> tuple[tuple[float, float] | None, tuple[str, ...]]:
+    """The validated real interval and mechanical DOF names."""
+    if not isinstance(region, Rectangle):
+        raise ConfigError("region", region, "a hiirs.modal.Rectangle")
+    interval = _interval(real_interval)
+    if not (isinstance(hydraulic_threshold, (int, float)) and 0 < hydraulic_threshold < 1):
+        raise ConfigError("hydraulic_threshold", hydraulic_threshold, "a number in (0, 1)")
+    mech = system.mechanics
+    names = tuple(dof_names) if dof_names is not None else tuple(mech.dof_names)
+    if len(names) != mech.n_dof:
+        raise ConfigError("dof_names", names, f"{mech.n_dof} names")
+    return interval, names
+
+
 def _interval(real_interval: Sequence[float] | None) -> tuple[float, float] | None:
     if real_interval is None:
         return None
@@ -101,6 +118,57 @@ def _interval(real_interval: Sequence[float] | None) -> tuple[float, float] | No
     if not (math.isfinite(a) and math.isfinite(b) and a < b <= 0):
         raise ConfigError("real_interval", real_interval, "a pair (a, b) of finite reals with a < b <= 0")
     return a, b
+
+
+@dataclass(frozen=True)
+class _RegionSolve:
+    """The eigenvalues in the region, and which matrix gave them.
+
+    ``vectors`` are the mechanical parts of the eigenvectors, ``full`` the scaled
+    ``[y; p/sigma]`` (None without a network), ``fractions`` the mechanical fractions.
+    """
+
+    method: str
+    result: NEPResult
+    vectors: np.ndarray
+    full: np.ndarray | None
+    fractions: np.ndarray
+    residuals: np.ndarray
+    notes: tuple[str, ...]
+
+
+def _solve_region(system, mats: SystemMatrices, region: Rectangle, *, tol: float, n_quad: int) -> _RegionSolve:
+    """Solve in ``region``: the polynomial without a network; with one, the fast path on ``B(s)``,
+    repeated on the scaled augmented matrix if it does not certify."""
+    n = system.mechanics.n_dof
+    if system.network is None:
+        res = solve_nep(mats.mechanical, region, tol=tol, n_quad=n_quad)
+        vecs = np.asarray(res.eigenvectors)
+        fr = np.ones(res.eigenvalues.size)
+        rres = np.asarray(res.residuals)
+        return _RegionSolve("polynomial", res, vecs, None, fr, rres, ())
+    notes: list[str] = []
+    method = "stiffness"
+    sing = count_singularities(system, region)
+    res = solve_nep(mats.dynamic_stiffness, region, count_function=mats.count_function,
+                    singular=sing, tol=tol, n_quad=n_quad)
+    if res.certificate.holds:
+        s = np.asarray(res.eigenvalues)
+        vecs = np.asarray(res.eigenvectors)
+        full = mats.full_vectors(s, vecs)
+        rres = np.asarray(res.residuals)
+    else:
+        notes.append(f"fast path on B(s) did not certify ({res.certificate.note}); "
+                     "repeated on the scaled augmented matrix")
+        method = "augmented"
+        res = solve_nep(mats.augmented_matrix, region, count_function=mats.count_function,
+                        singular=sing, tol=tol, n_quad=max(n_quad, 32))
+        s = np.asarray(res.eigenvalues)
+        full = np.asarray(res.eigenvectors)
+        vecs = full[:, :n]
+        rres = np.asarray(res.residuals)
+    fr = np.linalg.norm(full[:, :n], axis=1) / np.maximum(np.linalg.norm(full, axis=1), 1e-300)
+    return _RegionSolve(method, res, vecs, full, fr, rres, tuple(notes))
 
 
 def _mode_residuals(matrix, s: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -261,51 +329,14 @@ def modal_analysis(
     ConfigError
         For invalid options.
     """
-    if not isinstance(region, Rectangle):
-        raise ConfigError("region", region, "a hiirs.modal.Rectangle")
-    interval = _interval(real_interval)
-    if not (isinstance(hydraulic_threshold, (int, float)) and 0 < hydraulic_threshold < 1):
-        raise ConfigError("hydraulic_threshold", hydraulic_threshold, "a number in (0, 1)")
-    mech = system.mechanics
-    names = tuple(dof_names) if dof_names is not None else tuple(mech.dof_names)
-    if len(names) != mech.n_dof:
-        raise ConfigError("dof_names", names, f"{mech.n_dof} names")
+    interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
     mats = SystemMatrices(system)
-    n = mech.n_dof
-    notes: list[str] = []
-
-    if system.network is None:
-        method = "polynomial"
-        res = solve_nep(mats.mechanical, region, tol=tol, n_quad=n_quad)
-        vecs = np.asarray(res.eigenvectors)
-        fr = np.ones(res.eigenvalues.size)
-        rres = np.asarray(res.residuals)
-    else:
-        method = "stiffness"
-        sing = count_singularities(system, region)
-        res = solve_nep(mats.dynamic_stiffness, region, count_function=mats.count_function,
-                        singular=sing, tol=tol, n_quad=n_quad)
-        if res.certificate.holds:
-            s = np.asarray(res.eigenvalues)
-            vecs = np.asarray(res.eigenvectors)
-            full = mats.full_vectors(s, vecs)
-            rres = np.asarray(res.residuals)
-        else:
-            notes.append(f"fast path on B(s) did not certify ({res.certificate.note}); "
-                         "repeated on the scaled augmented matrix")
-            method = "augmented"
-            res = solve_nep(mats.augmented_matrix, region, count_function=mats.count_function,
-                            singular=sing, tol=tol, n_quad=max(n_quad, 32))
-            s = np.asarray(res.eigenvalues)
-            full = np.asarray(res.eigenvectors)
-            vecs = full[:, :n]
-            rres = np.asarray(res.residuals)
-        fr = np.linalg.norm(full[:, :n], axis=1) / np.maximum(np.linalg.norm(full, axis=1), 1e-300)
-
+    solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
+    res, fr, rres = solved.result, solved.fractions, solved.residuals
+    notes = list(solved.notes)
     ev = np.asarray(res.eigenvalues)
-    modes, hyd, idx_v, idx_h = _split_modes(system, ev, np.asarray(res.multiplicities), vecs,
-                                            full if system.network is not None else None,
-                                            fr >= hydraulic_threshold, names)
+    modes, hyd, idx_v, idx_h = _split_modes(system, ev, np.asarray(res.multiplicities), solved.vectors,
+                                            solved.full, fr >= hydraulic_threshold, names)
 
     # real axis
     sp: tuple[SingularPoint, ...] = ()
@@ -320,11 +351,7 @@ def modal_analysis(
 
     if not res.certificate.holds:
         notes.append("CERTIFICATE DOES NOT HOLD: eigenvalues may be missing or spurious")
-    proof = None
-    if rigorous:
-        from hiirs.modal.rigorous import rigorous_certificate
-
-        proof = rigorous_certificate(system, res.certificate.contour, ev, [r.s for r in real])
+    proof = rigorous_certificate(system, res.certificate.contour, ev, [r.s for r in real]) if rigorous else None
     return ModalAnalysis(
         modes=tuple(modes),
         residuals=frozen(rres[idx_v], float),
@@ -337,7 +364,7 @@ def modal_analysis(
         singular_points=tuple(sp),
         excluded=frozen(excl, float),
         certificate=res.certificate,
-        method=method,
+        method=solved.method,
         region=region,
         real_interval=interval if interval is not None else (math.nan, math.nan),
         notes=tuple(notes),
