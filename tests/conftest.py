@@ -9,7 +9,8 @@ Tiers (markers declared in ``pyproject.toml``):
 * ``e2e``: whole command runs (``reproduce``, ``report``, ``simulate``, ``sweep``,
   ``validate-linear``, ``calibrate``) and subprocesses, by file in :data:`TIERS`.
 
-``make test`` (and CI) runs all three.
+``make test`` (and CI) runs all three, on two processes (pytest-xdist, ``--dist loadgroup``:
+the tests sharing one reproduce run go to one worker, so it still runs once).
 """
 
 from __future__ import annotations
@@ -69,6 +70,8 @@ TIERS = {
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
 }
 TIER_MARKS = ("slow", "e2e")
+#: Session fixtures that run a whole command once for the tests that share it.
+SHARED_RUNS = {"reproduced_report", "second_reproduced_report", "_reproduce_runs"}
 TESTS = Path(__file__).resolve().parent
 
 
@@ -80,6 +83,9 @@ def pytest_collection_modifyitems(config, items):
     if unknown:
         raise pytest.UsageError(f"tests/conftest.py TIERS uses tiers without a marker: {unknown}")
     for item in items:
+        if SHARED_RUNS & set(getattr(item, "fixturenames", ())):
+            # with pytest-xdist (``make test``), the tests of one shared run go to one worker
+            item.add_marker(pytest.mark.xdist_group("reproduce"))
         tier = TIERS.get(item.path.name)
         if tier is not None and item.get_closest_marker(tier) is None:
             item.add_marker(getattr(pytest.mark, tier))
