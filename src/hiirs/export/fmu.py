@@ -27,14 +27,16 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
+from hiirs.config import Config, build_model
+from hiirs.config.units import to_si
 from hiirs.errors import ConfigError, ModelError
 from hiirs.export.fmu_source import model_data
 from hiirs.export.fmu_tables import FmuTables, fmu_tables
 from hiirs.export.fmu_xml import model_description
-from hiirs.output.files import atomic_write_bytes
+from hiirs.output.files import OutputPathError, atomic_write_bytes
 from hiirs.system.physical import PhysicalModel
 
-__all__ = ["FmuInfo", "export_fmu", "fmu_platform"]
+__all__ = ["FmuInfo", "export_fmu", "export_fmu_from_config", "fmu_platform", "physical_model"]
 
 #: the compiler and its flags (no fast-math: the FMU's arithmetic is the assembly's)
 COMPILER = "gcc"
@@ -139,10 +141,13 @@ def _provenance(model: PhysicalModel, t: FmuTables, provenance: dict | None) -> 
     return {k: ("" if v is None else " ".join(v) if isinstance(v, (list, tuple)) else v) for k, v in prov.items()}
 
 
-def _build_dir(target: Path):
+def _build_dir(target: Path, key: str):
     """A temporary folder beside ``target`` (in the system's where its folder is still to be made)."""
     parent = target.parent if target.parent.is_dir() else None
-    return tempfile.TemporaryDirectory(prefix=f".{target.name}.", dir=parent)
+    try:
+        return tempfile.TemporaryDirectory(prefix=f".{target.name}.", dir=parent)
+    except OSError as exc:
+        raise OutputPathError(key, os.fspath(target), f"a path in a writable folder ({exc.strerror})") from None
 
 
 def export_fmu(model: PhysicalModel, path: str | os.PathLike, *, outputs: list[str] | None = None,
@@ -184,7 +189,7 @@ def export_fmu(model: PhysicalModel, path: str | os.PathLike, *, outputs: list[s
                                         f"(configuration sha256 {prov.get('config_sha256', 'unknown')})",
                             version=prov["hiirs_version"], date=_date(), provenance=prov)
     target = Path(path)
-    with _build_dir(target) as tmp:
+    with _build_dir(target, key) as tmp:
         folder = Path(tmp)
         (folder / "sources").mkdir()
         source = resources.files("hiirs.export").joinpath("fmu_model.c").read_text(encoding="utf-8")
@@ -194,3 +199,81 @@ def export_fmu(model: PhysicalModel, path: str | os.PathLike, *, outputs: list[s
         _compile(folder, identifier, plat)
         atomic_write_bytes(target, _zip(folder), key=key)
     return FmuInfo(os.fspath(path), guid, identifier, len(t.states), len(t.inputs), len(t.outputs), laws)
+
+
+def physical_model(cfg: Config, *, linear: bool = False, charge_pressure: str | float | None = None) -> PhysicalModel:
+    """The model ``hiirs export fmu`` exports: the nonlinear laws charged to ``charge_pressure``
+    (default the configuration's), or the linear ones.
+
+    Parameters
+    ----------
+    cfg : Config
+    linear : bool
+        The linearised laws (pressures are deviations, the start is rest).
+    charge_pressure : str or float, optional
+        Absolute charge pressure (``"1.77 MPa"``; a number in Pa).
+
+    Returns
+    -------
+    PhysicalModel
+
+    Raises
+    ------
+    ConfigError
+        For a charge pressure with ``linear``, none where the configuration states none, or
+        one at or below an accumulator's pre-charge.
+    """
+    from hiirs.system.operating import charge_pressure_of
+
+    base = build_model(cfg, linear=True)
+    if linear:
+        if charge_pressure is not None:
+            raise ConfigError("--charge-pressure", charge_pressure, "no charge pressure with --linear")
+        return base
+    if charge_pressure is None:
+        try:
+            charge = charge_pressure_of(base.system)
+        except ConfigError as exc:
+            raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. '1.77 MPa') "
+                                                         f"or --linear; the configuration states none ({exc})") from None
+    else:
+        charge = to_si("--charge-pressure", charge_pressure, "Pa")
+        if not (charge > 0 and charge < float("inf")):
+            raise ConfigError("--charge-pressure", charge_pressure, "a positive absolute pressure")
+    try:
+        return base.with_charge(charge)
+    except ConfigError as exc:
+        if exc.key != "charge_pressure":
+            raise
+        raise ConfigError("--charge-pressure", exc.value, exc.expected) from None
+
+
+def export_fmu_from_config(cfg: Config, path: str | os.PathLike, *, linear: bool = False,
+                           charge_pressure: str | float | None = None, outputs: list[str] | None = None,
+                           key: str = "--out") -> FmuInfo:
+    """The FMU of a configuration's physical model (:func:`physical_model`, :func:`export_fmu`),
+    stamped with the current command's provenance (else the configuration's).
+
+    Parameters
+    ----------
+    cfg : Config
+    path : str or path-like
+        The ``.fmu`` file.
+    linear : bool
+    charge_pressure : str or float, optional
+    outputs : list of str, optional
+    key : str
+
+    Returns
+    -------
+    FmuInfo
+    """
+    from hiirs.output.provenance import current, from_config
+
+    if not os.fspath(path).endswith(".fmu"):
+        raise ConfigError(key, os.fspath(path), "a file name ending in .fmu")
+    fmu_platform()
+    _compiler()
+    model = physical_model(cfg, linear=linear, charge_pressure=charge_pressure)
+    prov = current() or from_config(cfg)
+    return export_fmu(model, path, outputs=outputs, provenance=prov.to_dict(), key=key)
