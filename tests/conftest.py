@@ -65,6 +65,7 @@ TIERS = {
     "test_interrupt_quiet.py": "e2e",      # interrupted pool sweeps in subprocesses
     "test_schemas_timedomain.py": "e2e",   # simulate and validate-linear outputs
     "test_export_statespace.py": "e2e",    # hiirs export statespace
+    "test_export_fmu.py": "e2e",           # hiirs export fmu: gcc builds, fmpy loads
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
 }
