@@ -43,6 +43,7 @@ TIERS = {
     "test_timedomain_energy.py": "slow",   # energy balances of whole simulations
     "test_calibration.py": "slow",         # fits that recover known parameters
     "test_compiled_engine.py": "slow",     # the compiled engine against the numpy path
+    "test_export_fmu_simulate.py": "slow",  # the FMU simulated by fmpy against hiirs simulate
     # end to end: whole command runs and subprocesses
     "test_reproduce.py": "e2e",
     "test_regression.py": "e2e",
@@ -66,6 +67,7 @@ TIERS = {
     "test_interrupt_quiet.py": "e2e",      # interrupted pool sweeps in subprocesses
     "test_schemas_timedomain.py": "e2e",   # simulate and validate-linear outputs
     "test_export_statespace.py": "e2e",    # hiirs export statespace
+    "test_export_fmu.py": "e2e",           # hiirs export fmu: gcc builds, fmpy loads
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
 }
