@@ -131,7 +131,14 @@ def _tree_with(path: str, value, delete: bool = False):
 
 
 # (path, value or DELETE, key named in the message, a fragment of what was expected)
-DELETE = object()
+class _Delete:
+    """Marks a case that deletes the key (its repr is stable: test ids equal in every process)."""
+
+    def __repr__(self) -> str:
+        return "DELETE"
+
+
+DELETE = _Delete()
 BAD_CASES = [
     ("vehicle.colour", "red", "vehicle.colour", "no such key"),
     ("bogus", 1, "bogus", "no such key"),
