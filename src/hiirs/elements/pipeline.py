@@ -31,8 +31,8 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
-from scipy import special
 
+from hiirs.numerics.lazy import lazy_module
 from hiirs.elements import ball
 from hiirs.numerics.arrays import stack2, as_s
 from hiirs.elements.base import law_options, linear_equivalent
@@ -41,6 +41,8 @@ from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
 from hiirs.laws.line import pipeline_law
 from hiirs.laws.viscous import viscous_factor
+
+special = lazy_module("scipy.special")
 
 __all__ = ["Pipeline", "bessel_zero_points"]
 

@@ -44,9 +44,11 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.special import ndtr
 
+from hiirs.numerics.lazy import lazy_module
 from hiirs.errors import ModelError
+
+special = lazy_module("scipy.special")
 
 __all__ = ["Equivalent", "ramp_equivalent", "flow_equivalent", "leg_equivalent", "stick_fraction",
            "gas_equivalent", "gaussian_expectation"]
@@ -111,7 +113,7 @@ def ramp_equivalent(mu: float, sigma: float, *, gain: float, threshold: float = 
     if sigma == 0.0:
         return Equivalent(gain * max(x, 0.0) + leak * mu, gain * float(x > 0.0) + leak)
     a = x / sigma
-    cdf = float(ndtr(a))
+    cdf = float(special.ndtr(a))
     return Equivalent(gain * (sigma * _pdf(a) + x * cdf) + leak * mu, gain * cdf + leak)
 
 

@@ -42,12 +42,14 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy import optimize, special
 
+from hiirs.numerics.lazy import lazy_module
 from hiirs.laws.viscous import viscous_factor
 from hiirs.errors import ModelError
 from hiirs.numerics.grid import FrequencyGrid, hz_to_rad
 from hiirs.laws.base import LinearLaw, readonly
+
+optimize, special = lazy_module("scipy.optimize"), lazy_module("scipy.special")
 
 __all__ = ["LineModel", "FrictionModel", "friction_model", "pipeline_law"]
 

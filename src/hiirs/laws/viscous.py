@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy import special
 
+from hiirs.numerics.lazy import lazy_module
 from hiirs.numerics.arrays import as_s
+
+special = lazy_module("scipy.special")
 
 __all__ = ["viscous_factor"]
 

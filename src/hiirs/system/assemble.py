@@ -23,14 +23,16 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import sparse
 
+from hiirs.numerics.lazy import lazy_module
 from hiirs.errors import ModelError
 from hiirs.system.coupled import CoupledSystem
 from hiirs.laws.base import Law, readonly
 from hiirs.laws.groups import by_batch_key, law_group
 from hiirs.laws.options import LawOptions
 from hiirs.elements import time_domain_law
+
+sparse = lazy_module("scipy.sparse")
 
 __all__ = ["Assembly", "LawSlot", "assemble"]
 
