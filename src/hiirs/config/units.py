@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import re
+import shutil
 from functools import lru_cache
 
 import pint
@@ -13,7 +14,29 @@ from hiirs.errors import ConfigError
 
 __all__ = ["to_si", "ureg"]
 
-ureg = pint.UnitRegistry()
+
+def _registry() -> pint.UnitRegistry:
+    """pint's default registry, its parsed definitions cached on disk by pint itself.
+
+    Parsing pint's definitions takes about 0.7 s, loading them from the cache 0.06 s; the
+    cache (one folder per pint version, in the user's cache folder) is keyed by the
+    definitions' content. An unwritable or damaged cache is not an error: the registry is
+    then parsed as without one (and a damaged cache removed).
+    """
+    try:
+        import platformdirs
+
+        folder = platformdirs.user_cache_path("hiirs", appauthor=False) / f"pint-{pint.__version__}"
+    except Exception:  # pragma: no cover - platformdirs is a dependency of pint
+        return pint.UnitRegistry()
+    try:
+        return pint.UnitRegistry(cache_folder=folder)
+    except Exception:
+        shutil.rmtree(folder, ignore_errors=True)
+        return pint.UnitRegistry()
+
+
+ureg = _registry()
 if "rev" not in ureg:
     ureg.define("rev = revolution")
 _ANGLE_UNITS = {"radian", "revolution", "rev", "degree", "turn", "arcminute", "arcsecond", "cycle"}
