@@ -1,4 +1,10 @@
-"""Entry point of the ``hiirs`` command."""
+"""Entry point of the ``hiirs`` command.
+
+Starting is cheap: the command table below names each command's module, and only the
+module of the command being run is imported (with what it needs: numpy, pint, scipy,
+matplotlib, the analyses). ``hiirs --help`` imports none of them; the other commands
+appear in it as their one-line help. docs/startup.md has the measured import times.
+"""
 
 from __future__ import annotations
 
@@ -7,21 +13,34 @@ import importlib
 import os
 import shlex
 import sys
+from contextlib import contextmanager
 
 from hiirs import __version__
-from hiirs.cli.common import check_inputs, config_parent
 from hiirs.errors import HiirsError
-from hiirs.output.provenance import set_command, set_current
-from hiirs.output.signals import exit_code, handle_termination
 
-__all__ = ["main", "entry", "COMMANDS"]
+__all__ = ["main", "entry", "build_parser", "COMMANDS"]
 
-#: command modules under hiirs.cli, each with NAME, HELP, register(sub, parent), run(args)
-COMMANDS = ("cmd_config", "cmd_frf", "cmd_power", "cmd_reproduce", "cmd_calibrate", "cmd_road", "cmd_road_profile", "cmd_modes", "cmd_locus", "cmd_sweep", "cmd_report")
-COMMANDS += ("cmd_validate_linear",)
-COMMANDS += ("cmd_simulate",)
-COMMANDS += ("cmd_export",)
-COMMANDS += ("cmd_circuit",)
+#: every command, in the order of ``hiirs --help``: name -> (its module under hiirs.cli, one-line
+#: help, equal to the module's HELP). Each module has NAME, HELP, register(sub, parent), run(args).
+COMMANDS: dict[str, tuple[str, str]] = {
+    "config": ("cmd_config", "show the effective configuration"),
+    "frf": ("cmd_frf", "frequency response to every road input"),
+    "power": ("cmd_power", "mean harvested power and where the vibration energy goes"),
+    "reproduce": ("cmd_reproduce", "run every analysis of the paper and write the reproduction report"),
+    "calibrate": ("cmd_calibrate", "fit unstated parameters to the paper's tables or to your own measurements"),
+    "road": ("cmd_road", "RMS body accelerations, deflections and tyre loads on a random road"),
+    "road-profile": ("cmd_road_profile", "synthesise a random two-track ISO 8608 road profile (CSV)"),
+    "modes": ("cmd_modes", "natural frequencies, damping ratios and mode shapes with an argument-principle "
+                           "certificate"),
+    "locus": ("cmd_locus", "root locus: the certified modes tracked as one parameter varies"),
+    "sweep": ("cmd_sweep", "evaluate many designs from a sweep specification (TOML) into a CSV"),
+    "report": ("cmd_report", "design report of any configuration against its traditional car"),
+    "validate-linear": ("cmd_validate_linear", "where the linear model holds: frequency model against the "
+                                               "nonlinear time-domain simulation"),
+    "simulate": ("cmd_simulate", "time-domain simulation: time series, PNG traces and a JSON summary"),
+    "export": ("cmd_export", "export the linear model (state space) for other tools"),
+    "circuit": ("cmd_circuit", "draw the configured hydraulic circuit (SVG or PNG)"),
+}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -31,37 +50,104 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def chosen_command(argv: list[str]) -> str | None:
+    """The command named on a command line: its first word that is not an option.
+
+    The ``hiirs`` parser itself has no option that takes a value, so that word is the command.
+
+    Parameters
+    ----------
+    argv : list of str
+
+    Returns
+    -------
+    str or None
+        None when no word is a command of :data:`COMMANDS`.
+    """
+    word = next((a for a in argv if not a.startswith("-")), None)
+    return word if word in COMMANDS else None
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The ``hiirs`` parser, complete for the command ``argv`` names (every command without ``argv``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command line; only its command's module is imported. The other commands are
+        listed with their one-line help and take no options.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        Its defaults hold ``_runners``: command name -> ``run(args)`` of each complete command.
+    """
+    full = set(COMMANDS) if argv is None else {chosen_command(argv)} - {None}
     parser = _Parser(
         prog="hiirs",
         description="Frequency-domain models of hydraulically interconnected regenerative suspensions.")
     parser.add_argument("--version", action="version", version=f"hiirs {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    parent = config_parent()
     runners = {}
-    for modname in COMMANDS:
-        mod = importlib.import_module(f"hiirs.cli.{modname}")
-        mod.register(sub, parent)
-        runners[mod.NAME] = mod.run
+    if full:
+        _import_pint_without_dask()
+        from hiirs.cli.common import config_parent
+
+        parent = config_parent()
+    for name, (modname, text) in COMMANDS.items():
+        if name in full:
+            mod = importlib.import_module(f"hiirs.cli.{modname}")
+            mod.register(sub, parent)
+            runners[name] = mod.run
+        else:
+            sub.add_parser(name, help=text, description=text)
     parser.set_defaults(_runners=runners)
     return parser
 
 
-def _file_backend() -> None:
+def _import_pint_without_dask() -> None:
+    """Import pint with dask hidden from it (unless either is imported already).
+
+    When dask is installed pint imports ``dask.base`` at once, for quantities that wrap
+    dask arrays; hiirs makes none, and that import costs 0.3 to 0.5 s of every command's
+    start. dask is hidden only while pint's modules run: ``hiirs sweep`` imports it later.
+    """
+    if "pint" in sys.modules or "dask" in sys.modules:
+        return
+    sys.modules["dask"] = None
+    try:
+        import pint  # noqa: F401
+    except ImportError:  # pragma: no cover - the command reports a missing dependency itself
+        pass
+    finally:
+        if sys.modules.get("dask", 0) is None:
+            del sys.modules["dask"]
+
+
+@contextmanager
+def _file_backend():
     """Draw with Agg in the command-line process (figures go to files only).
 
     Left alone when ``MPLBACKEND`` names a backend, or when pyplot already has open
-    figures in this process (``main`` called from an interactive session).
+    figures in this process (``main`` called from an interactive session). When
+    matplotlib is not imported yet, ``MPLBACKEND=Agg`` is set while the command runs
+    (matplotlib reads it when a command imports it), so that starting imports no matplotlib.
     """
     if os.environ.get("MPLBACKEND"):
+        yield
         return
-    pyplot = sys.modules.get("matplotlib.pyplot")
-    if pyplot is not None and pyplot.get_fignums():
+    if "matplotlib" in sys.modules:
+        pyplot = sys.modules.get("matplotlib.pyplot")
+        if pyplot is None or not pyplot.get_fignums():
+            sys.modules["matplotlib"].use("Agg")
+        yield
         return
-    import matplotlib
-
-    matplotlib.use("Agg")
+    os.environ["MPLBACKEND"] = "Agg"
+    try:
+        yield
+    finally:
+        os.environ.pop("MPLBACKEND", None)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,10 +163,18 @@ def main(argv: list[str] | None = None) -> int:
     int
         The exit code.
     """
-    _file_backend()
     argv = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    with _file_backend():
+        args = build_parser(argv).parse_args(argv)
+        return _run(args, argv)
+
+
+def _run(args: argparse.Namespace, argv: list[str]) -> int:
+    """Run the parsed command; errors as one line on standard error (see :func:`main`)."""
+    from hiirs.cli.common import check_inputs
+    from hiirs.output.provenance import set_command, set_current
+    from hiirs.output.signals import exit_code, handle_termination
+
     set_command(["hiirs", *argv])
     set_current(None)
     try:
