@@ -156,7 +156,9 @@ def test_progress_bar_on_stderr(tmp_path, capsys):
     code, _, err = _run(["--sine", "1", "0.01", "--duration", "0.2", "--linear", "--progress",
                          "--out", str(tmp_path / "p")], capsys)
     assert code == 0
-    assert err.startswith("\rhiirs simulate: [") and "100 %" in err and err.endswith("\n")
+    # standard error is no terminal here: plain lines (the first at once, the last at the end)
+    assert err.startswith("simulate [") and "0.20/0.20 s 100.0%" in err and "\r" not in err
+    assert err.endswith("\n")
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -219,8 +221,8 @@ def test_signal_during_the_integration_leaves_no_output(tmp_path, sig, code):
                              "30", "--linear", "--progress", "--out", "out"], cwd=tmp_path, env=env,
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
-        first = proc.stderr.read(len(b"\rhiirs simulate: ["))      # the bar is drawn: the integration runs
-        assert first == b"\rhiirs simulate: [", first
+        first = proc.stderr.read(len(b"simulate ["))      # the progress is shown: the integration runs
+        assert first == b"simulate [", first
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=120)
     finally:

@@ -10,7 +10,7 @@ import pytest
 import hiirs.sweep.runner as runner
 from hiirs.cli.main import main
 from hiirs.errors import ConfigError
-from hiirs.sweep.progress import Progress
+from hiirs.output.progress import Progress
 from hiirs.sweep.runner import read_csv
 
 SPEC = """

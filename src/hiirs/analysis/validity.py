@@ -304,7 +304,7 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     vapour_pressure : float
         Pa absolute, for the cavitation time.
     progress : callable, optional
-        Called with a line of text before each road.
+        Called with a line of text after each road.
 
     Returns
     -------
@@ -327,9 +327,9 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     cases = []
     for cls in classes:
         for v in speeds_kmh:
-            if progress is not None:
-                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated")
             cases.append(_case(model, road, band, cls, v, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
                                dt=dt, vapour_pressure=vapour_pressure))
+            if progress is not None:
+                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated")
     return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
                          float(vapour_pressure), tuple(cases))

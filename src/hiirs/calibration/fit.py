@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -145,7 +146,7 @@ def _stderr(sol, span, params, vals, at_bound) -> list[float]:
 
 
 def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
-              max_evaluations: int = 60) -> CalibrationResult:
+              max_evaluations: int = 60, progress: Callable[[int], None] | None = None) -> CalibrationResult:
     """Fit ``params`` (within their ranges) so that the model matches ``target``.
 
     Parameters
@@ -157,6 +158,8 @@ def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
     max_evaluations : int
         Model evaluations at most, a hard cap (the finite-difference Jacobian's
         evaluations included); at the cap the best point evaluated is returned.
+    progress : callable, optional
+        Called with 1 after each model evaluation.
 
     Returns
     -------
@@ -192,6 +195,8 @@ def calibrate(target: Target, params: tuple[Parameter, ...], base: Config, *,
         except HiirsError:
             model, r = (None,) * len(target.values), np.full(len(target.values), REJECTED_RESIDUAL)
         seen.append((0.5 * float(r @ r), np.array(x, dtype=float), model, r))
+        if progress is not None:
+            progress(1)
         return r
 
     # work in coordinates scaled to [0, 1] so that one step size suits every parameter

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,7 +112,7 @@ def _evaluate(target: Target, res) -> tuple[np.ndarray, np.ndarray]:
 
 def global_search(target: Target, params: tuple[Parameter, ...], base: Config, *,
                   tolerance: float, popsize: int, generations: int, seed: int,
-                  polish_evaluations: int) -> GlobalSearchResult:
+                  polish_evaluations: int, progress: Callable[[int], None] | None = None) -> GlobalSearchResult:
     """Search the parameters' plausible ranges for the set that best meets a modal target.
 
     Parameters
@@ -133,6 +134,9 @@ def global_search(target: Target, params: tuple[Parameter, ...], base: Config, *
         Seed of the optimiser.
     polish_evaluations : int
         Evaluations of the least-squares polish (0: none).
+    progress : callable, optional
+        Called with the number of designs evaluated, after each generation and each
+        evaluation of the polish.
 
     Returns
     -------
@@ -178,6 +182,8 @@ def global_search(target: Target, params: tuple[Parameter, ...], base: Config, *
         c = 0.5 * np.sum(r * r, axis=1)
         for k in range(c.size):
             seen.append((float(c[k]), vals[k], models[k], r[k]))
+        if progress is not None:
+            progress(c.size)
         return c
 
     sol = differential_evolution(cost, [(0.0, 1.0)] * len(params), popsize=popsize, maxiter=generations,
@@ -191,7 +197,7 @@ def global_search(target: Target, params: tuple[Parameter, ...], base: Config, *
     residuals = tuple(float(x) for x in r)
     if polish_evaluations >= 2:
         start = with_overrides(base, parameter_overrides(params, values))
-        polished = calibrate(target, tuple(params), start, max_evaluations=polish_evaluations)
+        polished = calibrate(target, tuple(params), start, max_evaluations=polish_evaluations, progress=progress)
         if polished.cost < best_cost:
             best_cost, values = polished.cost, polished.values
             model_values, residuals = polished.model_values, polished.residuals

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
-from hiirs.cli.common import check_outputs, load_from_args, print_json, write_json
+from hiirs.cli.common import add_progress_option, check_outputs, load_from_args, print_json, progress_for, write_json
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
 
@@ -41,6 +41,7 @@ def register(sub, parent) -> None:
                    help="with --global: largest |relative residual| that meets the target (default 0.05)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--save", metavar="FILE", default=None, help="also write the result as JSON")
+    add_progress_option(p)
 
 
 def run(args) -> int:
@@ -57,7 +58,12 @@ def run(args) -> int:
     if args.global_search:
         _check_size(args, len(params))
         return _global(args, target, params)
-    res = calibrate(target, params, load_from_args(args), max_evaluations=args.max_evaluations)
+    cfg = load_from_args(args)
+    bar = progress_for(args, args.max_evaluations, label=NAME, unit="evaluations")
+    try:
+        res = calibrate(target, params, cfg, max_evaluations=args.max_evaluations, progress=bar.update)
+    finally:
+        bar.close()
     if args.save:
         write_json(args.save, res.to_dict(), key="--save")
     if args.json:
@@ -89,8 +95,16 @@ def _check_size(args, n_params: int) -> None:
 def _global(args, target, params) -> int:
     from hiirs.calibration.search import global_search
 
-    res = global_search(target, params, load_from_args(args), tolerance=args.tolerance, popsize=args.popsize,
-                        generations=args.generations, seed=args.seed, polish_evaluations=args.max_evaluations)
+    cfg = load_from_args(args)
+    # at most: the initial population, one per generation, then the polish
+    designs = args.popsize * len(params) * (args.generations + 1) + max(args.max_evaluations, 0)
+    bar = progress_for(args, designs, label=NAME, unit="designs")
+    try:
+        res = global_search(target, params, cfg, tolerance=args.tolerance, popsize=args.popsize,
+                            generations=args.generations, seed=args.seed, polish_evaluations=args.max_evaluations,
+                            progress=bar.update)
+    finally:
+        bar.close()
     if args.save:
         write_json(args.save, res.to_dict(), key="--save")
     if args.json:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import sys
 
 from hiirs.cli.bounds import speeds_kmh
-from hiirs.cli.common import load_from_args, parse_list, road_class
+from hiirs.cli.common import add_progress_option, load_from_args, parse_list, road_class, show_progress
 from hiirs.output import current
 from hiirs.output.folders import check_output_folder
 from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
@@ -33,7 +33,8 @@ def register(sub, parent) -> None:
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the road, power and sensitivity sections take the HIIRS circuit at the fixed point of "
                         "its statistical linearisation on each road (docs/statistical-linearisation.md)")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--quiet", action="store_true", help="no progress output (as --no-progress)")
+    add_progress_option(p)
 
 
 def run(args) -> int:
@@ -61,7 +62,7 @@ def run(args) -> int:
                   "(`docs/statistical-linearisation.md`); the modes, the frequency response and the cornering "
                   "are those of the configured linear model.")
     result = write_report(cfg, args.out, steps=design_steps(classes, speeds, args.linearisation),
-                          title=f"hiirs design report: {cfg.name}", intro=intro, quiet=args.quiet,
+                          title=f"hiirs design report: {cfg.name}", intro=intro, quiet=not show_progress(args),
                           provenance=current())
     if not args.quiet:
         print(f"wrote {len(result.files)} files to {args.out}/ in {result.elapsed:.1f} s")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import sys
 
-from hiirs.cli.common import load_from_args
+from hiirs.cli.common import add_progress_option, load_from_args, show_progress
 from hiirs.output import current, set_current
 from hiirs.output.folders import check_output_folder
 from hiirs.report import reproduce
@@ -19,7 +19,8 @@ def register(sub, parent) -> None:
                        description="Write report.html (self-contained), report.md, results.json, one "
                                    "CSV per table and one PNG per figure into --out.")
     p.add_argument("--out", default="report", metavar="DIR", help="output folder (default ./report)")
-    p.add_argument("--quiet", action="store_true", help="no progress output")
+    p.add_argument("--quiet", action="store_true", help="no progress output (as --no-progress)")
+    add_progress_option(p)
 
 
 def run(args) -> int:
@@ -35,7 +36,7 @@ def run(args) -> int:
     cmd = [c for c in cmd if not c.startswith("--out=")]
     prov = dataclasses.replace(prov, command=tuple(cmd))
     set_current(prov)
-    result = reproduce(cfg, args.out, quiet=args.quiet, provenance=prov)
+    result = reproduce(cfg, args.out, quiet=not show_progress(args), provenance=prov)
     if not args.quiet:
         print(f"wrote {len(result.files)} files to {args.out}/ (report.html, report.md, results.json) "
               f"in {result.elapsed:.1f} s")

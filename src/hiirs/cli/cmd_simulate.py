@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -17,6 +15,7 @@ from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
+from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
 from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
 
@@ -89,35 +88,6 @@ def register(sub, parent) -> None:
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
                    help="progress bar on standard error (default: when it is a terminal)")
     p.add_argument("--out", required=True, metavar="DIR", help="output folder")
-
-
-class _Progress:
-    """A one-line text bar on standard error, fed with the integrator's times."""
-
-    #: wall-clock seconds between redraws
-    INTERVAL = 0.25
-
-    def __init__(self, t0: float, t1: float, stream=None, width: int = 30) -> None:
-        self.t0, self.t1, self.width = t0, t1, width
-        self.stream = stream if stream is not None else sys.stderr
-        self.latest, self.shown, self.start = t0, -1, time.perf_counter()
-        self.drawn = self.start - self.INTERVAL
-
-    def __call__(self, t: float) -> None:
-        self.latest = max(self.latest, float(t))
-        frac = min(1.0, (self.latest - self.t0) / (self.t1 - self.t0))
-        step = int(100 * frac)
-        now = time.perf_counter()
-        if step != self.shown and (now - self.drawn >= self.INTERVAL or step == 100):
-            self.shown, self.drawn = step, now
-            done = int(self.width * frac)
-            self.stream.write(f"\rhiirs simulate: [{'#' * done}{'.' * (self.width - done)}] {step:3d} % "
-                              f"t = {self.latest:.2f} / {self.t1:g} s, {now - self.start:.1f} s")
-            self.stream.flush()
-
-    def close(self) -> None:
-        self.stream.write("\n")
-        self.stream.flush()
 
 
 def _positive(key: str, text: str, unit: str, kind: str) -> float:
@@ -194,11 +164,11 @@ def run(args) -> int:
     t, duration, discard = _times(args, natural, described["kind"])
     _check_size(args, model, duration)
     op = model.operating_point
-    show = sys.stderr.isatty() if args.progress is None else args.progress
-    bar = _Progress(0.0, float(t[-1])) if show else None
+    show = wanted(args.progress)
+    bar = Progress(float(t[-1]), label=NAME, unit="s", digits=2) if show else None
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
-                       max_step=road.max_step, progress=bar, energy=args.energy,
+                       max_step=road.max_step, progress=None if bar is None else bar.advance_to, energy=args.energy,
                        initial_state=None if op is None else op.state)
     finally:
         if bar is not None:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from hiirs.cli.common import add_progress_option, show_progress
 from hiirs.output import from_config, set_current
 from hiirs.output.frames import check_parquet
 from hiirs.output.guards import set_memory_limit
@@ -30,8 +31,8 @@ def register(sub, parent) -> None:
                    help="local worker processes (default: every core; 1 runs in this process)")
     p.add_argument("--resume", action="store_true",
                    help="keep the finished chunks of an interrupted run of the same sweep")
-    p.add_argument("--quiet", action="store_true",
-                   help="no progress (otherwise a bar on a terminal, plain lines every 10 s elsewhere)")
+    p.add_argument("--quiet", action="store_true", help="no progress (as --no-progress)")
+    add_progress_option(p)
     p.add_argument("--pareto", metavar="PNG", default=None, help="plot the Pareto fronts")
     p.add_argument("--keep-parts", action="store_true", help="keep the chunk files after assembling")
     p.add_argument("--parquet", metavar="PATH", default=None,
@@ -45,7 +46,7 @@ def run(args) -> int:
     spec = load_spec(args.spec, config_path=args.config, overrides=tuple(args.overrides))
     set_current(from_config(spec.config, spec.overrides, config_file=spec.config_path))
     res = run_sweep(spec, out=args.out, scheduler=args.scheduler, workers=args.workers,
-                    resume=args.resume, quiet=args.quiet, pareto_png=args.pareto,
+                    resume=args.resume, quiet=not show_progress(args), pareto_png=args.pareto,
                     keep_parts=args.keep_parts)
     if args.parquet is not None:
         res.to_parquet(args.parquet)

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 from hiirs.cli.bounds import check_physical, speeds_kmh
-from hiirs.cli.common import load_from_args, print_json, road_class, write_json
+from hiirs.cli.common import add_progress_option, load_from_args, print_json, progress_for, road_class, write_json
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
@@ -54,7 +53,8 @@ def register(sub, parent) -> None:
     out.add_argument("--out", default=None, metavar="DIR",
                      help="write DIR/validity.json and DIR/validity.txt (the table)")
     out.add_argument("--json", default=None, metavar="FILE", help="write the JSON to FILE ('-': standard output)")
-    p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--quiet", action="store_true", help="no progress (as --no-progress)")
+    add_progress_option(p)
 
 
 def _paths(args) -> tuple[Path | None, Path | None]:
@@ -93,10 +93,18 @@ def run(args) -> int:
                                 "pressure", args.charge_pressure)
     cfg = load_from_args(args)
     model = build_model(cfg, charge_pressure=charge)
-    progress = None if (args.quiet or json_path == "-") else (lambda line: print(line, file=sys.stderr))
-    table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
-                            duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
-                            progress=progress)
+    bar = progress_for(args, len(classes) * len(speeds), label=NAME, unit="roads")
+
+    def progress(line: str) -> None:
+        bar.note(line)
+        bar.update(1)
+
+    try:
+        table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
+                                duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
+                                progress=progress)
+    finally:
+        bar.close()
     data = table.to_dict()
     if json_path == "-":
         print_json(data)

@@ -24,11 +24,12 @@ from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output import (atomic_open, check_input_path, check_output_path, column, current, from_config,
                           json_default, set_current)
 from hiirs.output.guards import check_memory, set_memory_limit
+from hiirs.output.progress import Progress, wanted
 from hiirs.output.provenance import SCHEMA_VERSION
 
 __all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_inputs", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
-           "road_class", "region"]
+           "road_class", "region", "add_progress_option", "show_progress", "progress_for"]
 
 
 def count(text: str) -> int:
@@ -105,6 +106,54 @@ def config_parent() -> argparse.ArgumentParser:
                    help="refuse computations estimated to need more memory (default: half the RAM, "
                         "at most 8 GB; or HIIRS_MEMORY_LIMIT_GB)")
     return p
+
+
+def add_progress_option(p: argparse.ArgumentParser) -> None:
+    """Add ``--progress``/``--no-progress``: progress on standard error, by default on a terminal only.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The command's parser.
+    """
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress on standard error (default: when it is a terminal)")
+
+
+def show_progress(args: argparse.Namespace) -> bool:
+    """Whether the command shows progress: ``--progress``, or standard error a terminal, and no ``--quiet``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+
+    Returns
+    -------
+    bool
+    """
+    return not getattr(args, "quiet", False) and wanted(getattr(args, "progress", None))
+
+
+def progress_for(args: argparse.Namespace, total: float, *, label: str, unit: str, digits: int = 0):
+    """The command's progress display (:class:`hiirs.output.progress.Progress`).
+
+    Shown as :func:`show_progress` says.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+    total : float
+        The amount of work in all.
+    label, unit : str
+        What runs, and the unit of the amount.
+    digits : int
+        Decimals of the counts.
+
+    Returns
+    -------
+    Progress
+    """
+    return Progress(total, label=label, unit=unit, digits=digits, enabled=show_progress(args))
 
 
 def load_from_args(args: argparse.Namespace) -> Config:

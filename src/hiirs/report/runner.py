@@ -19,9 +19,9 @@ from pathlib import Path
 from hiirs.config import Config
 from hiirs.output import atomic_write_bytes, atomic_write_text, current, from_config, json_default
 from hiirs.output.folders import atomic_folder, check_output_folder
+from hiirs.output.progress import Progress
 from hiirs.output.provenance import SCHEMA_VERSION, Provenance
 from hiirs.report.document import Section
-from hiirs.report.progress import Progress
 from hiirs.report.render import to_html, to_markdown
 
 __all__ = ["ReproductionRun", "reproduce", "write_report"]
@@ -152,12 +152,13 @@ def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: 
     """
     prov = provenance or current() or from_config(cfg)
     check_output_folder(out_dir, "--out")   # before anything is computed
-    progress = Progress(len(steps), quiet=quiet)
+    progress = Progress(len(steps), label="report", unit="steps", enabled=not quiet)
     context: dict = {}
     sections: list[Section] = []
     failed: list[str] = []
     for key, step_title, fn in steps:
-        progress.start(step_title)
+        progress.step = f"{step_title} ..."
+        progress.update(0)
         t0 = time.perf_counter()
         try:
             section = fn(cfg, context)
@@ -169,7 +170,10 @@ def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: 
             failed.append(key)
             ok = False
         sections.append(section)
-        progress.finish(step_title, ok, time.perf_counter() - t0)
+        progress.step = ""
+        progress.note(f"{progress.done + 1}/{len(steps)} {step_title}: {'ok' if ok else 'FAILED'} "
+                      f"({time.perf_counter() - t0:.2f} s)")
+        progress.update(1)
     results = {"configuration": cfg.name, "failed": failed, "schema_version": SCHEMA_VERSION,
                "provenance": prov.to_dict(),
                "sections": {s.key: {"title": s.title, "error": s.error, "numbers": s.numbers,
@@ -178,4 +182,6 @@ def write_report(cfg: Config, out_dir: str | Path, *, steps, title: str, intro: 
     with atomic_folder(out_dir, "--out") as out:   # the folder as a whole, or nothing of it
         files = _write_files(out, sections, results, title, _provenance_text(prov) + "\n" + intro, prov)
     elapsed = progress.close()
+    if progress.enabled:
+        progress.stream.write(f"done in {elapsed:.1f} s\n")
     return ReproductionRun(tuple(sections), tuple(files), tuple(failed), elapsed)

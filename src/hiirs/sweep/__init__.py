@@ -6,8 +6,8 @@
 * :mod:`hiirs.sweep.designs`: design tables (grid, Latin hypercube, Sobol);
 * :mod:`hiirs.sweep.batch`: a batch of designs as one system with a design axis;
 * :mod:`hiirs.sweep.road_metrics`, :mod:`hiirs.sweep.evaluate`: the metrics;
-* :mod:`hiirs.sweep.runner` (with :mod:`~hiirs.sweep.backends`, :mod:`~hiirs.sweep.assemble`,
-  :mod:`~hiirs.sweep.progress`): chunked, resumable runs;
+* :mod:`hiirs.sweep.runner` (with :mod:`~hiirs.sweep.backends`, :mod:`~hiirs.sweep.assemble`;
+  progress through :mod:`hiirs.output.progress`): chunked, resumable runs;
 * :mod:`hiirs.sweep.pareto`: Pareto fronts.
 """
 

@@ -51,11 +51,11 @@ from hiirs.config import parse_config
 from hiirs.errors import ConfigError
 from hiirs.output import atomic_write_text, check_output_path
 from hiirs.output.guards import check_memory
+from hiirs.output.progress import Progress
 from hiirs.sweep.assemble import assemble, chunk_path, parts_folder, prepare_parts, read_csv, read_frame
 from hiirs.sweep.backends import run_dask, run_pool, run_serial
 from hiirs.sweep.designs import design_table
 from hiirs.sweep.evaluate import DEFAULT_BLOCK_POINTS, evaluate_designs
-from hiirs.sweep.progress import Progress
 from hiirs.sweep.spec import RoadCase, SweepSpec
 
 __all__ = ["ChunkTask", "SweepResult", "Progress", "evaluate_chunk", "run_sweep", "parts_folder",
