@@ -2,10 +2,10 @@
 
 Each run is a fresh interpreter running ``hiirs.cli.main`` as ``python -m`` does; the
 modules it imported are those in ``sys.modules`` when it exits (``-X importtime`` does
-not report the modules loaded through :func:`importlib.import_module`). ``hiirs --help`` imports no numpy, pint, scipy or
-matplotlib and no analysis; ``hiirs config show`` imports pint, numpy and the
-configuration's modules, but no scipy submodule, matplotlib, dask or analysis.
-"""
+not report the modules loaded through :func:`importlib.import_module`). ``hiirs --help``
+imports no numpy, pint, scipy or matplotlib and no analysis; ``hiirs config show``
+imports pint, numpy and the configuration's modules, but no scipy, matplotlib, dask or
+analysis."""
 
 from __future__ import annotations
 
@@ -73,11 +73,9 @@ def test_config_show_imports_the_configuration_only():
     names, out = _imported("config", "show")
     assert {"pint", "numpy"} <= _packages(names)
     assert {"hiirs.config.loader", "hiirs.cli.cmd_config"} <= names
-    # pint imports the scipy package itself (its private helpers only), no subpackage
-    assert not {n for n in names if n.startswith("scipy.") and not n.split(".")[1].startswith("_")} - {
-        "scipy.version"}, "a scipy subpackage was imported"
-    assert not _packages(names) & {"matplotlib", "dask", "distributed", "pandas", "numba"}
+    assert not _packages(names) & {"scipy", "matplotlib", "dask", "distributed", "pandas", "numba"}
     assert not _hiirs_parts(names) & set(ANALYSES)
+    assert not names & {"hiirs.system.response", "hiirs.config.physical", "hiirs.system.physical"}
     assert not {n for n in names if n.startswith("hiirs.cli.cmd_")} - {"hiirs.cli.cmd_config"}
     from hiirs.config import load_config
 
@@ -103,12 +101,12 @@ def test_the_command_is_the_first_word(argv, command):
     assert chosen_command(argv) == command
 
 
-def test_pint_works_and_dask_imports_after_a_command():
+def test_pint_works_and_dask_and_scipy_import_after_a_command():
     script = ("import contextlib, io, sys\n"
               "from hiirs.cli.main import main\n"
               "with contextlib.redirect_stdout(io.StringIO()):\n"
               "    assert main(['config', 'show']) == 0\n"
-              "import os, dask.base, pint\n"
+              "import os, dask.base, pint, scipy.special\n"
               "from hiirs.config.units import to_si\n"
               "assert to_si('k', '1.2 MPa', 'Pa') == 1.2e6 and 'MPLBACKEND' not in os.environ\n")
     proc = subprocess.run([sys.executable, "-c", script], env=_env(), capture_output=True, text=True, timeout=300)

@@ -1,4 +1,4 @@
-"""The one progress display (hiirs.output.progress): a bar on a terminal, plain lines elsewhere, off by default off a terminal."""
+"""The one progress display (hiirs.output.progress): a bar on a terminal, plain lines elsewhere, off by default."""
 
 from __future__ import annotations
 

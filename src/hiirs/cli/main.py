@@ -107,22 +107,26 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
 
 
 def _import_pint_without_dask() -> None:
-    """Import pint with dask hidden from it (unless either is imported already).
+    """Import pint with dask and scipy hidden from it (unless pint is imported already).
 
-    When dask is installed pint imports ``dask.base`` at once, for quantities that wrap
-    dask arrays; hiirs makes none, and that import costs 0.3 to 0.5 s of every command's
-    start. dask is hidden only while pint's modules run: ``hiirs sweep`` imports it later.
+    When they are installed pint imports ``dask.base`` at once, for quantities that wrap
+    dask arrays, and scipy, for ``Quantity.to_preferred``; hiirs uses neither, and the
+    two imports cost 0.3 to 0.5 s of every command's start. They are hidden only while
+    pint's modules run (an imported one is left alone): a command imports them later.
     """
-    if "pint" in sys.modules or "dask" in sys.modules:
+    if "pint" in sys.modules:
         return
-    sys.modules["dask"] = None
+    hidden = [name for name in ("dask", "scipy") if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None
     try:
         import pint  # noqa: F401
     except ImportError:  # pragma: no cover - the command reports a missing dependency itself
         pass
     finally:
-        if sys.modules.get("dask", 0) is None:
-            del sys.modules["dask"]
+        for name in hidden:
+            if sys.modules.get(name, 0) is None:
+                del sys.modules[name]
 
 
 @contextmanager
