@@ -70,6 +70,7 @@ TIERS = {
     "test_export_fmu.py": "e2e",           # hiirs export fmu: gcc builds, fmpy loads
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
+    "test_cli_startup.py": "e2e",          # what each command's start imports, in subprocesses
 }
 TIER_MARKS = ("slow", "e2e")
 #: Session fixtures that run a whole command once for the tests that share it.
