@@ -41,8 +41,8 @@ from hiirs.system.coupled import CoupledSystem
 from hiirs.system.assemble import Assembly
 from hiirs.laws.base import readonly
 
-__all__ = ["AccumulatorCharge", "OperatingPoint", "operating_point", "accumulator_charges", "charge_pressure_of",
-           "check_charge_pressure", "GRAVITY"]
+__all__ = ["AccumulatorCharge", "OperatingPoint", "operating_point", "static_state", "accumulator_charges",
+           "charge_pressure_of", "check_charge_pressure", "GRAVITY"]
 
 #: standard gravity, m/s²
 GRAVITY = 9.80665
@@ -303,3 +303,68 @@ def operating_point(assembly: Assembly, chamber_volume: Mapping[str, float], *,
     return OperatingPoint(p0, readonly(z), net.all_nodes, readonly(z[ps]), accumulator_charges(system, p0),
                           MappingProxyType(oil), mech.dof_names, readonly(preload), readonly(static),
                           float(np.max(np.abs(z[ps] - z0[ps]))), res, iters)
+
+
+#: singular values of the scaled Jacobian below this fraction of the largest: its neutral directions
+_NEUTRAL = 1e-12
+
+
+def static_state(assembly: Assembly, start: np.ndarray, road_offset) -> tuple[np.ndarray, float, int]:
+    """The static state over a road held at a constant elevation ``ξ₀`` under each wheel.
+
+    Newton's method on ``ż(z, u) = 0`` with ``u = [ξ₀, 0]`` (the road still), from
+    ``start`` (the operating point, or rest for the linear laws), in scaled states. The
+    quantities the dynamics conserve (the oil of each closed circuit: the left null
+    vectors ``c`` of the Jacobian, ``cᵀ ż = 0``) are held at their values of ``start``:
+    each step solves ``J δ = −ż`` together with ``cᵀ δ = −Σ cᵀ δ_previous``. For the
+    linear laws this is one exact step: the displacements shift by the static solution
+    of ``K y = K_r ξ₀ − Wᵀ Δp`` with ``Δp`` the pressures that the chambers' net
+    displacement builds in the conserved oil; the pressures stay where the chambers see
+    no net displacement (the same offset under every wheel lifts the car bodily).
+
+    Parameters
+    ----------
+    assembly : Assembly
+    start : numpy.ndarray
+        ``(n_z,)`` the static state over the level road.
+    road_offset : array_like
+        ``(r,)`` ξ₀ under each road input, m.
+
+    Returns
+    -------
+    state : numpy.ndarray
+        ``(n_z,)`` read-only.
+    residual : float
+        Largest ``|ż_i| / scale_i``, 1/s.
+    iterations : int
+
+    Raises
+    ------
+    ModelError
+        For an offset of the wrong shape or not finite, or when Newton's method does not converge.
+    """
+    n_road = len(assembly.system.mechanics.road_names)
+    xi0 = np.asarray(road_offset, dtype=np.float64).reshape(-1)
+    if xi0.shape != (n_road,) or not np.all(np.isfinite(xi0)):
+        raise ModelError(f"static state: road offset of shape {xi0.shape}, expected {n_road} finite elevations in m")
+    u = np.concatenate([xi0, np.zeros(n_road)])
+    scale = np.where(assembly.scale > 0, assembly.scale, 1.0)
+    z = np.array(start, dtype=np.float64)
+    drift = None                                  # Σ cᵀ δ of the steps taken, per conserved quantity
+    for it in range(_MAX_NEWTON):
+        f = assembly.derivative(z, u) / scale
+        res = float(np.max(np.abs(f)))
+        if res < _TOLERANCE:
+            return readonly(z), res, it
+        jac = assembly.jacobian(z).toarray() * scale[None, :] / scale[:, None]
+        left, sv, _ = np.linalg.svd(jac)
+        c = left[:, sv < _NEUTRAL * sv[0]].T      # (n_conserved, n_z) in scaled states
+        drift = np.zeros(c.shape[0]) if drift is None or drift.size != c.shape[0] else drift
+        step, *_ = np.linalg.lstsq(np.vstack([jac, c]), np.concatenate([-f, -drift]), rcond=1e-12)
+        drift = drift + c @ step
+        z += step * scale
+    res = float(np.max(np.abs(assembly.derivative(z, u) / scale)))
+    if not res < 1e3 * _TOLERANCE:
+        raise ModelError(f"static state: Newton's method did not reach ż = 0 (residual {res:.3g} 1/s after "
+                         f"{_MAX_NEWTON} iterations)")
+    return readonly(z), res, _MAX_NEWTON

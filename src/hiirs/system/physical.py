@@ -34,7 +34,7 @@ from hiirs.laws.options import LawOptions
 from hiirs.network.graph import Shunt
 from hiirs.system.assemble import Assembly, assemble
 from hiirs.system.coupled import CoupledSystem
-from hiirs.system.operating import OperatingPoint, check_charge_pressure, operating_point
+from hiirs.system.operating import OperatingPoint, check_charge_pressure, operating_point, static_state
 from hiirs.system.response import FrequencyResponse, frequency_response
 
 __all__ = ["PhysicalModel", "chamber_volumes"]
@@ -168,6 +168,29 @@ class PhysicalModel:
         """The state a simulation starts from: the operating point's, or rest (linear laws)."""
         op = self.operating_point
         return self.assembly().z0 if op is None else op.state
+
+    def static_state(self, road_offset) -> np.ndarray:
+        """The static state over a road held at ``ξ₀`` (:func:`hiirs.system.operating.static_state`).
+
+        The state a run over a road that starts at ``ξ(0) = ξ₀`` starts from without a
+        start-up transient: wheels and body displaced by the road offsets, the chambers'
+        pressures those the displacement builds, velocities and the motor at rest. An
+        offset of zero gives :attr:`initial_state`.
+
+        Parameters
+        ----------
+        road_offset : array_like
+            ``(r,)`` elevation under each road input (``mechanics.road_names`` order), m.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n_z,)`` read-only.
+        """
+        xi0 = np.asarray(road_offset, dtype=np.float64).reshape(-1)
+        if xi0.size and np.all(xi0 == 0.0):
+            return self.initial_state
+        return static_state(self.assembly(), self.initial_state, xi0)[0]
 
     def with_charge(self, charge_pressure: float) -> PhysicalModel:
         """The same model with the nonlinear laws about another charge pressure.
