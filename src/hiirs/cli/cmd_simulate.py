@@ -12,6 +12,7 @@ import numpy as np
 
 from hiirs.cli.bounds import check_physical, speed_kmh
 from hiirs.cli.common import count, json_document, load_from_args, road_class
+from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
@@ -64,6 +65,9 @@ def register(sub, parent) -> None:
                    help=f"simulated time in s (default {DEFAULT_DURATION:g}; a bump: until {BUMP_SETTLE:g} s "
                         "after the last wheel leaves it; a CSV: its last time)")
     p.add_argument("--seed", type=count, default=0, help="seed of the synthesised road (default 0)")
+    p.add_argument("--seeds", type=count, default=1, metavar="N",
+                   help="road realisations (seeds --seed, --seed + 1, ...): the summary adds each statistic's "
+                        "mean with its Student t 95 %% interval over them (default 1; --road-class only)")
     p.add_argument("--phase", choices=("in", "anti"), default="in",
                    help="sine: all wheels in phase, or the two sides in anti-phase (default in)")
     p.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
@@ -75,6 +79,9 @@ def register(sub, parent) -> None:
     p.add_argument("--charge-pressure", metavar="P", default=None,
                    help="charge pressure of the nonlinear laws, absolute (e.g. '1.77 MPa'; default: the "
                         "accumulators' common mean pressure); the run starts from the static operating point")
+    p.add_argument("--start", choices=("road", "level"), default="road",
+                   help="initial state: static over the road's elevation at t = 0 (default road: no tyre "
+                        "transient), or static over a level road (the library's simulate default)")
     p.add_argument("--energy", action=argparse.BooleanOptionalAction, default=True,
                    help="integrate the energy balance with the states (default on)")
     p.add_argument("--vapour-pressure", metavar="P", default=None,
@@ -179,7 +186,10 @@ def run(args) -> int:
     for name in FILES:
         check_output_path(out / name, "--out")
     _check(args)
+    check_seeds(args)
+    from hiirs.cli.simulate_ensemble import ensemble_section
     from hiirs.simulation.simulate import simulate
+    from hiirs.analysis.campaign_run import start_state
     from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 
     cfg = load_from_args(args)
@@ -199,16 +209,18 @@ def run(args) -> int:
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
                        max_step=road.max_step, progress=bar, energy=args.energy,
-                       initial_state=None if op is None else op.state)
+                       initial_state=start_state(model, road, args.start))
     finally:
         if bar is not None:
             bar.close()
     summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=args.linear,
                         vapour_pressure=p_vap)
     doc = summary.to_dict()
+    if args.seeds > 1:
+        doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap)
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
-                  "discard_s": discard, "method": args.method, "rtol": args.rtol, "atol": args.atol,
+                  "discard_s": discard, "start": args.start, "method": args.method, "rtol": args.rtol, "atol": args.atol,
                   "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac,
                   "wheels": list(system.mechanics.road_names),
                   "operating_point": None if op is None else op.to_dict()}
