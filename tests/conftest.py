@@ -68,6 +68,7 @@ TIERS = {
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
     "test_cli_simulate_ensemble.py": "e2e",  # hiirs simulate --start and --seeds
+    "test_sweep_campaign.py": "e2e",       # simulation campaigns on every back end
 }
 TIER_MARKS = ("slow", "e2e")
 TESTS = Path(__file__).resolve().parent

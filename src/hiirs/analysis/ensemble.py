@@ -160,7 +160,8 @@ def summary_values(summary) -> dict[str, float]:
     return out
 
 
-def window_values(sim, system, *, discard: float, n_windows: int, **options) -> list[dict[str, float]]:
+def window_values(sim, system, *, discard: float, n_windows: int, band: tuple[float, float] | None = None,
+                  linear: bool = True, vapour_pressure: float = 1e3) -> list[dict[str, float]]:
     """The summary numbers of consecutive windows of one record (batch means).
 
     Parameters
@@ -172,8 +173,12 @@ def window_values(sim, system, *, discard: float, n_windows: int, **options) -> 
         Start-up interval left out, s.
     n_windows : int
         Windows the rest is cut into (>= 2), each at least 4 samples.
-    **options
-        ``band``, ``linear``, ``vapour_pressure`` of :func:`~hiirs.analysis.time_summary.summarize`.
+    band : tuple of float, optional
+        Band of the RMS statistics, Hz.
+    linear : bool
+        Whether the run used the linear laws.
+    vapour_pressure : float
+        Pa absolute.
 
     Returns
     -------
@@ -192,5 +197,6 @@ def window_values(sim, system, *, discard: float, n_windows: int, **options) -> 
     rows = []
     for part in np.array_split(keep, n_windows):
         cut = replace(sim, energy=None, **{f: getattr(sim, f)[part] for f in fields})
-        rows.append(summary_values(summarize(cut, system, discard=0.0, **options)))
+        rows.append(summary_values(summarize(cut, system, discard=0.0, band=band, linear=linear,
+                                             vapour_pressure=vapour_pressure)))
     return rows

@@ -98,7 +98,7 @@ def read_csv(path: str | os.PathLike, *, units: bool = False):
     header : list of str
         Column names without their units.
     values : numpy.ndarray
-        Float array, one row per design.
+        Float array, one row per design (NaN in a campaign's text column ``failure``).
     units : list of str or None
         Only when ``units`` is true: the unit of each column (``None`` if not given).
     """
@@ -108,7 +108,9 @@ def read_csv(path: str | os.PathLike, *, units: bool = False):
             line = fh.readline()
         split = [split_column(h) for h in line.strip().split(",")]
         header = [n for n, _ in split]
-        rows = [[float(x) for x in line.split(",")] for line in fh if line.strip()]
+        text = {k for k, n in enumerate(header) if n.split("@")[0] == "failure"}   # a campaign's reasons: NaN here
+        rows = [[float("nan") if k in text else float(x) for k, x in enumerate(line.rstrip("\n").split(","))]
+                for line in fh if line.strip()]
     values = np.array(rows, dtype=float).reshape(len(rows), len(header))
     if units:
         return header, values, [u for _, u in split]
@@ -145,6 +147,12 @@ def read_frame(path: str | os.PathLike):
                 prov[key] = text
     header, values, units = read_csv(path, units=True)
     df = pd.DataFrame(values, columns=header)
+    text = [k for k, c in enumerate(header) if c.split("@")[0] == "failure"]
+    if text:
+        with open(path, encoding="utf-8") as fh:
+            lines = [ln.rstrip("\n").split(",") for ln in fh if ln.strip() and not ln.startswith("#")][1:]
+        for k in text:
+            df[header[k]] = [cells[k] for cells in lines]
     for c in header:
         if c == "design":
             df[c] = df[c].astype("int64")
@@ -178,6 +186,10 @@ def column_unit(spec: SweepSpec, name: str) -> str | None:
     units = {p.key: p.unit for p in spec.parameters}
     if name in units:
         return units[name]
+    if spec.linearisation == "simulation" and name not in ("design", PARETO_COMFORT, PARETO_ROLL):
+        from hiirs.sweep.simulated import simulated_unit
+
+        return simulated_unit(name.split("@")[0])
     if name in ("design", PARETO_COMFORT, PARETO_ROLL, MODAL_CERTIFIED):
         return "1"
     base = name.split("@")[0]

@@ -131,7 +131,7 @@ def _column(metric: str, road: RoadCase, n_roads: int) -> str:
 def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCase, ...], *,
                      n_freq: int, band: tuple[float, float], coherence: str | None = None,
                      block_points: int = DEFAULT_BLOCK_POINTS,
-                     linearisation: str = "linear") -> Mapping[str, np.ndarray]:
+                     linearisation: str = "linear", simulation=None) -> Mapping[str, np.ndarray]:
     """Every metric column of every design.
 
     Parameters
@@ -157,7 +157,10 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
     linearisation : str, optional
         ``"linear"`` (default) or ``"statistical"``: the road metrics of each design at
         its statistical fixed point on each road (:mod:`hiirs.sweep.statistical`), with
-        the mean pressures and ``statlin_converged`` / ``statlin_iterations`` after them.
+        the mean pressures and ``statlin_converged`` / ``statlin_iterations`` after them;
+        or ``"simulation"``: the campaign columns of :mod:`hiirs.sweep.simulated`.
+    simulation : RunSettings, optional
+        How each run is simulated (``linearisation = "simulation"``).
 
     Returns
     -------
@@ -167,6 +170,10 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
         several roads), then the modal metrics.
     """
     values = np.asarray(values, dtype=float)
+    if linearisation == "simulation":
+        from hiirs.sweep.simulated import simulated_metrics
+
+        return simulated_metrics(config, keys, values, metrics, roads, band, simulation)
     nd = values.shape[0]
     rm = [m for m in metrics if not is_modal(m)]
     mm = [m for m in metrics if is_modal(m)]

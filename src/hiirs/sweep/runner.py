@@ -77,6 +77,7 @@ class ChunkTask:
     coherence: str | None
     block_points: int
     linearisation: str
+    simulation: object = None
 
 
 _CONFIGS: dict[int, object] = {}
@@ -90,7 +91,9 @@ def _config(toml_text: str):
     return _CONFIGS[key]
 
 
-def _fmt(v: float) -> str:
+def _fmt(v) -> str:
+    if isinstance(v, str):                     # a text cell (a campaign's failure reasons): one CSV cell
+        return v.replace(",", ";").replace("\n", " ").replace("\r", " ")
     return repr(float(v))
 
 
@@ -110,7 +113,8 @@ def evaluate_chunk(task: ChunkTask) -> tuple[int, str]:
     cfg = _config(task.config_toml)
     cols = evaluate_designs(cfg, task.keys, task.values, task.metrics, task.roads,
                             n_freq=task.n_freq, band=task.band, coherence=task.coherence,
-                            block_points=task.block_points, linearisation=task.linearisation)
+                            block_points=task.block_points, linearisation=task.linearisation,
+                            simulation=task.simulation)
     names = list(cols)
     lines = [",".join(["design", *task.keys, *names])]
     arrays = [cols[c] for c in names]
@@ -201,7 +205,7 @@ def _tasks(spec: SweepSpec, designs: np.ndarray, pending: list[int], block_point
         start = k * cs
         yield ChunkTask(k, start, spec.config.toml, spec.keys, designs[start:start + cs],
                         spec.metrics, spec.roads, spec.n_freq, spec.band, spec.coherence,
-                        block_points, spec.linearisation)
+                        block_points, spec.linearisation, spec.simulation)
 
 
 def design_count(spec: SweepSpec) -> int:

@@ -9,7 +9,9 @@ key is rejected; every error is a :class:`~hiirs.errors.ConfigError` naming the 
 
 ``metrics.linearisation = "statistical"`` computes the road metrics of each design at
 the fixed point of its statistical linearisation (:mod:`hiirs.sweep.statistical`), with
-the mean pressures and a convergence flag as extra columns.
+the mean pressures and a convergence flag as extra columns; ``"simulation"`` runs the
+nonlinear simulation of each design on each road and seed of a ``[simulation]`` table
+(:mod:`hiirs.sweep.simulated`: a simulation campaign).
 """
 
 from __future__ import annotations
@@ -34,14 +36,16 @@ __all__ = ["SAMPLING_METHODS", "LINEARISATIONS", "SweptParameter", "RoadCase", "
            "sweepable_fields", "PARETO_DEFAULTS"]
 
 SAMPLING_METHODS = ("grid", "lhs", "sobol")
-#: ``metrics.linearisation``: the configured linear model, or the statistical fixed point per design.
-LINEARISATIONS = ("linear", "statistical")
+#: ``metrics.linearisation``: the configured linear model, the statistical fixed point per design, or the
+#: nonlinear simulation (a campaign, with a ``[simulation]`` table).
+LINEARISATIONS = ("linear", "statistical", "simulation")
 _COHERENCES = ("isotropic", "coherent", "independent")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 #: Default columns of the Pareto fronts, first present wins.
-PARETO_DEFAULTS = (("comfort", ("heave_acc_rms_wk", "heave_acc_rms")), ("power", ("harvested_power",)),
-                   ("roll", ("roll_acc_rms_we", "roll_acc_rms")),
-                   ("bounce", ("heave_acc_rms_wk", "heave_acc_rms")))
+PARETO_DEFAULTS = (("comfort", ("heave_acc_rms_wk", "heave_acc_rms", "heave_acc_rms_wk_mean", "heave_acc_rms_mean")),
+                   ("power", ("harvested_power", "harvested_power_mean")),
+                   ("roll", ("roll_acc_rms_we", "roll_acc_rms", "roll_acc_rms_we_mean", "roll_acc_rms_mean")),
+                   ("bounce", ("heave_acc_rms_wk", "heave_acc_rms", "heave_acc_rms_wk_mean", "heave_acc_rms_mean")))
 
 
 def _table(tree: Mapping, name: str, required: bool = False) -> Mapping:
@@ -107,6 +111,8 @@ class SweepSpec:
         The specification as read (for fingerprints), read-only.
     linearisation : str
         ``metrics.linearisation``, one of :data:`LINEARISATIONS` (default ``"linear"``).
+    simulation : RunSettings or None
+        The ``[simulation]`` table of a campaign (:func:`hiirs.sweep.simulated.parse_simulation`).
     """
 
     parameters: tuple[SweptParameter, ...]
@@ -129,6 +135,7 @@ class SweepSpec:
     config: Config
     source: Mapping = field(repr=False)
     linearisation: str = "linear"
+    simulation: object = None
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -152,7 +159,7 @@ class SweepSpec:
         0 where the design is flagged). With ``linearisation = "statistical"`` the road
         metrics are followed by each node's ``mean_pressure[<node>]``, ``statlin_converged``
         and ``statlin_iterations``, once per road."""
-        return _columns(self.metrics, self.roads, _extra_columns(self.config, self.linearisation))
+        return _all_columns(self.metrics, self.roads, self.config, self.linearisation)
 
     def fingerprint(self) -> str:
         """SHA-256 of everything that determines the rows (spec and configuration)."""
@@ -161,6 +168,8 @@ class SweepSpec:
         out.pop("path", None)
         payload["output"] = out
         text = json.dumps(payload, sort_keys=True, default=str) + "\n" + self.config.toml
+        if self.simulation is not None:           # with the defaults resolved (the method depends on numba)
+            text += "\n" + repr(self.simulation)
         return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 
@@ -197,7 +206,7 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("<spec>", tree, "a table")
     base = Path(base_dir)
     check_keys(tree, "", {"config", "overrides", "parameters", "sampling", "metrics", "output",
-                           "pareto"})
+                           "pareto", "simulation"})
     cfg_path, overrides, config = _base_config(tree, base, config)
     method, n, seed = _sampling(tree)
     parameters = _parameters(tree, config, method)
@@ -217,17 +226,18 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("metrics.linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
     if linearisation == "statistical":
         _check_statistical(config, names, parameters)
+    simulation = _simulation(tree, config, linearisation, names, roads, coherence)
     out = _table(tree, "output")
     check_keys(out, "output", {"path", "chunk_size"})
     path = out.get("path", "sweep.csv")
     if not isinstance(path, str) or not path:
         raise ConfigError("output.path", path, "a file path")
     chunk = int_value(out, "output", "chunk_size", 500, 1)
-    chosen = _pareto(tree, _columns(names, roads, _extra_columns(config, linearisation)), roads)
+    chosen = _pareto(tree, _all_columns(names, roads, config, linearisation), roads)
     return SweepSpec(parameters, method, n, seed, tuple(names), roads, coherence, n_freq,
                      (float(lo), float(hi)), base / path, chunk, chosen["comfort"], chosen["power"],
                      chosen["roll"], chosen["bounce"], cfg_path, tuple(overrides), config,
-                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation)
+                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation, simulation)
 
 
 def _base_config(tree: Mapping, base: Path, config: Config | None) -> tuple[str | None, list, Config]:
@@ -369,6 +379,27 @@ def _extra_columns(config: Config, linearisation: str) -> tuple[str, ...]:
     from hiirs.sweep.statistical import statistical_columns
 
     return statistical_columns(config)
+
+
+def _simulation(tree: Mapping, config: Config, linearisation: str, names, roads, coherence):
+    """The ``[simulation]`` table: required by, and only with, ``metrics.linearisation = "simulation"``."""
+    if linearisation != "simulation":
+        if "simulation" in tree:
+            raise ConfigError("simulation", tree["simulation"], "no [simulation] table unless "
+                              "metrics.linearisation = 'simulation'")
+        return None
+    from hiirs.sweep.simulated import check_simulated, parse_simulation
+
+    check_simulated(config, names, roads, coherence)
+    return parse_simulation(tree.get("simulation", {}), config)
+
+
+def _all_columns(names, roads, config: Config, linearisation: str) -> tuple[str, ...]:
+    if linearisation == "simulation":
+        from hiirs.sweep.simulated import simulated_columns
+
+        return _columns((), roads, simulated_columns(config, names))
+    return _columns(names, roads, _extra_columns(config, linearisation))
 
 
 def _columns(names, roads, extra=()) -> tuple[str, ...]:
