@@ -69,6 +69,7 @@ TIERS = {
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
     "test_cli_simulate_ensemble.py": "e2e",  # hiirs simulate --start and --seeds
     "test_sweep_campaign.py": "e2e",       # simulation campaigns on every back end
+    "test_validate_linear_error.py": "e2e",  # validate-linear's statistical error
 }
 TIER_MARKS = ("slow", "e2e")
 TESTS = Path(__file__).resolve().parent

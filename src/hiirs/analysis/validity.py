@@ -22,6 +22,15 @@ whether the mean pressures settled (the relative change of each accumulator's me
 pressure between the two halves of the window), the slowest (most negative) shaft
 speed of each motor against what the valves' reverse leakage can drive backwards, and
 the cavitation time.
+
+The simulated side is a random estimate: each simulated value carries its statistical
+error, the Student t 95 % half-width (:mod:`hiirs.analysis.ensemble`). With one seed it
+comes from the compared window cut into ``windows`` consecutive pieces (batch means:
+they stand in for independent records when each is long against the response's
+correlation time; on a short window the pieces' band RMS also misses the harmonics
+below one over their length, so the interval is then rough); with ``seeds > 1`` from
+the independent realisations (seed, seed + 1, …), whose mean is then the simulated value.
+A difference within that half-width is not resolved by the simulation.
 """
 
 from __future__ import annotations
@@ -44,6 +53,7 @@ from hiirs.analysis.road_response import road_response
 from hiirs.system.physical import PhysicalModel
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
+from hiirs.analysis.ensemble import INTERVAL, student_ci95, summary_values, window_values
 
 __all__ = ["Comparison", "ValidityCase", "ValidityTable", "validate_linear", "CLASSES", "SPEEDS_KMH"]
 
@@ -66,12 +76,20 @@ class Comparison:
         The frequency-domain model's value.
     time : float
         The simulated value.
+    time_ci95 : float
+        Its statistical error: the Student t 95 % half-width (NaN when unknown).
     """
 
     name: str
     unit: str
     frequency: float
     time: float
+    time_ci95: float = float("nan")
+
+    @property
+    def resolved(self) -> bool:
+        """Whether the difference exceeds the simulation's statistical error."""
+        return bool(abs(self.difference) > self.time_ci95)
 
     @property
     def difference(self) -> float:
@@ -158,6 +176,10 @@ class ValidityTable:
     vapour_pressure : float
         Pa.
     cases : tuple of ValidityCase
+    error_method : str
+        Where the simulated values' statistical error comes from: ``"windows"`` or ``"seeds"``.
+    error_samples : int
+        Windows of the record, or seeds.
     """
 
     config_name: str
@@ -168,6 +190,8 @@ class ValidityTable:
     rtol: float
     vapour_pressure: float
     cases: tuple[ValidityCase, ...]
+    error_method: str = "windows"
+    error_samples: int = 4
 
     def to_dict(self) -> dict:
         """JSON-serialisable form, units under ``units``.
@@ -186,12 +210,16 @@ class ValidityTable:
                 "time": {k.name: k.time for k in c.comparisons},
                 "difference": {k.name: k.difference for k in c.comparisons},
                 "relative_difference": {k.name: k.relative for k in c.comparisons},
+                "time_ci95": {k.name: _number(k.time_ci95) for k in c.comparisons},
+                "resolved": {k.name: k.resolved for k in c.comparisons},
                 "settling": c.settling, "motor_min_speed_rad_s": dict(c.motor_min_speed),
                 "reverse_allowance_rad_s": dict(c.reverse_allowance), "turns_backwards": c.turns_backwards,
                 "cavitation_time_s": c.cavitation_time, "wall_time_s": c.wall_time, "rhs_evaluations": c.n_rhs})
         return {"config": self.config_name, "charge_pressure_pa": self.charge_pressure,
                 "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
                 "vapour_pressure_pa": self.vapour_pressure,
+                "statistical_error": {"method": self.error_method, "samples": self.error_samples,
+                                      "interval": INTERVAL},
                 "units": {k: unit_text(u) for k, u in units.items()}, "cases": cases}
 
     def table(self) -> str:
@@ -201,18 +229,24 @@ class ValidityTable:
         -------
         str
         """
-        lines = [f"{'road':<10}{'quantity':<26}{'unit':<9}{'frequency':>12}{'time':>12}{'difference':>12}"
-                 f"{'rel. %':>9}"]
+        lines = [f"{'road':<10}{'quantity':<26}{'unit':<9}{'frequency':>12}{'time':>12}{'±95 %':>11}"
+                 f"{'difference':>12}{'rel. %':>9}"]
         for c in self.cases:
             road = f"{c.road_class} {c.speed_kmh:g}"
             for k in c.comparisons:
                 lines.append(f"{road:<10}{k.name:<26}{k.unit:<9}{k.frequency:>12.5g}{k.time:>12.5g}"
-                             f"{k.difference:>12.4g}{100 * k.relative:>9.1f}")
+                             f"{k.time_ci95:>11.3g}{k.difference:>12.4g}{100 * k.relative:>9.1f}")
             speeds = ", ".join(f"{m} {v:.3g} rad/s (allowance {c.reverse_allowance[m]:.3g})"
                                for m, v in c.motor_min_speed.items())
             lines.append(f"{road:<10}lowest motor speed: {speeds}; mean pressures settle to "
                          f"{100 * c.settling:.2f} %; cavitation {c.cavitation_time:.3g} s")
+        lines.append(f"±95 %: the simulated value's statistical error, Student t over {self.error_samples} "
+                     f"{'independent seeds' if self.error_method == 'seeds' else 'windows of the record'}")
         return "\n".join(lines)
+
+
+def _number(v: float) -> float | None:
+    return float(v) if np.isfinite(v) else None
 
 
 def _assumed_pressures(system, charge: float) -> dict[str, float]:
@@ -235,29 +269,43 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
     return {m: leak * spread * float(motors[m].flow_to_speed) for m in sim.motor_names}
 
 
+def _run(model: PhysicalModel, spectrum, coherence, speed: float, band, *, span: float, dt: float, seed: int,
+         rtol: float):
+    tracks = synthesize_wheel_tracks(spectrum, coherence, model.system.mechanics.wheel_positions, speed, span, dt,
+                                     seed, band=band)
+    # dt * n can round one ulp past warmup + duration (0.2 + 0.5): clip the grid to the span
+    t_eval = np.minimum(dt * np.arange(int(round(span / dt)) + 1), span)
+    return simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, rtol=rtol, atol=rtol)
+
+
 def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed_kmh: float, *, duration: float,
-          warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float) -> ValidityCase:
+          warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float, seeds: int = 1,
+          windows: int = 4) -> ValidityCase:
     system, charge = model.system, model.charge_pressure
     speed = kmh_to_ms(speed_kmh, "--speed")
     spectrum = road_spectrum(road, road_class)
     coherence = coherence_model(road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
     resp = road_response(system, spectrum, coherence, speed, band=band)
-    span = warmup + duration
-    tracks = synthesize_wheel_tracks(spectrum, coherence, system.mechanics.wheel_positions, speed, span, dt, seed,
-                                     band=band)
-    # dt * n can round one ulp past warmup + duration (0.2 + 0.5): clip the grid to the span
-    t_eval = np.minimum(dt * np.arange(int(round(span / dt)) + 1), span)
-    sim = simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, rtol=rtol, atol=rtol)
+    run = dict(span=warmup + duration, dt=dt, rtol=rtol)
+    sim = _run(model, spectrum, coherence, speed, band, seed=seed, **run)
     summ = summarize(sim, system, discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
-    comps = [Comparison("harvested_power", "W", float(power_f), float(summ.values["harvested_power"])),
-             Comparison("heave_acc_rms", "m/s**2", float(resp.heave_acc_rms), float(summ.values["heave_acc_rms"]))]
+    first = summary_values(summ)
+    options = dict(discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
+    if seeds > 1:       # independent realisations: their mean and its interval
+        rows = [first] + [summary_values(summarize(_run(model, spectrum, coherence, speed, band, seed=seed + k, **run),
+                                                   system, **options)) for k in range(1, seeds)]
+        value = lambda key: student_ci95([r[key] for r in rows])[:2]                    # noqa: E731
+    else:               # one record: its value, the interval from its windows (batch means)
+        rows = window_values(sim, system, n_windows=windows, **options)
+        value = lambda key: (first[key], student_ci95([r[key] for r in rows])[1])     # noqa: E731
+    comps = [Comparison("harvested_power", "W", float(power_f), *value("harvested_power")),
+             Comparison("heave_acc_rms", "m/s**2", float(resp.heave_acc_rms), *value("heave_acc_rms"))]
     if system.mechanics.has_role("roll"):
-        comps.append(Comparison("roll_acc_rms", "rad/s**2", float(resp.roll_acc_rms),
-                                float(summ.values["roll_acc_rms"])))
+        comps.append(Comparison("roll_acc_rms", "rad/s**2", float(resp.roll_acc_rms), *value("roll_acc_rms")))
     assumed = _assumed_pressures(system, charge)
     for node, p_assumed in assumed.items():
-        comps.append(Comparison(f"pressure[{node}]", "Pa", p_assumed, float(summ.mean_pressure[f"pressure[{node}]"])))
+        comps.append(Comparison(f"pressure[{node}]", "Pa", p_assumed, *value(f"mean_pressure[{node}]")))
     keep = sim.t >= warmup - 1e-9
     half = np.count_nonzero(keep) // 2
     settle = 0.0
@@ -275,7 +323,8 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                     classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
                     duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
                     dt: float = 1e-3, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
-                    progress: Callable[[str], None] | None = None) -> ValidityTable:
+                    progress: Callable[[str], None] | None = None, seeds: int = 1,
+                    windows: int = 4) -> ValidityTable:
     """The frequency model against the nonlinear simulation on every road.
 
     Parameters
@@ -305,6 +354,12 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
         Pa absolute, for the cavitation time.
     progress : callable, optional
         Called with a line of text before each road.
+    seeds : int
+        Road realisations (``seed``, ``seed + 1`` …): with more than one, each simulated
+        value is their mean and its statistical error their Student t interval.
+    windows : int
+        With one seed, the compared window is cut into this many pieces (>= 2) for the
+        statistical error (batch means).
 
     Returns
     -------
@@ -319,7 +374,10 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     """
     for key, value, ok, expected in (("--duration", duration, duration > 0, "a duration > 0 s"),
                                      ("--warmup", warmup, warmup >= 0, "a start-up interval >= 0 s"),
-                                     ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)")):
+                                     ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)"),
+                                     ("--seeds", seeds, seeds >= 1 and seeds == int(seeds), "a whole number >= 1"),
+                                     ("--windows", windows, windows >= 2 and windows == int(windows),
+                                      "a whole number >= 2")):
         if not (np.isfinite(value) and ok):
             raise ConfigError(key, value, expected)
     if model.linear:
@@ -328,8 +386,10 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     for cls in classes:
         for v in speeds_kmh:
             if progress is not None:
-                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated")
+                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated"
+                         + (f" for each of {seeds} seeds" if seeds > 1 else ""))
             cases.append(_case(model, road, band, cls, v, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
-                               dt=dt, vapour_pressure=vapour_pressure))
+                               dt=dt, vapour_pressure=vapour_pressure, seeds=int(seeds), windows=int(windows)))
     return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
-                         float(vapour_pressure), tuple(cases))
+                         float(vapour_pressure), tuple(cases), "seeds" if seeds > 1 else "windows",
+                         int(seeds) if seeds > 1 else int(windows))

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from hiirs.cli.bounds import check_physical, speeds_kmh
-from hiirs.cli.common import load_from_args, print_json, road_class, write_json
+from hiirs.cli.common import count, load_from_args, print_json, road_class, write_json
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
@@ -48,6 +48,12 @@ def register(sub, parent) -> None:
                    help="start-up simulated first and left out, s (default 2)")
     p.add_argument("--rtol", type=float, default=1e-4, help="integrator tolerance (default 1e-4)")
     p.add_argument("--seed", type=int, default=1, help="seed of the road synthesis (default 1)")
+    p.add_argument("--seeds", type=count, default=1, metavar="N",
+                   help="road realisations (seeds --seed, --seed + 1, ...): each simulated value is their mean and "
+                        "its statistical error their Student t 95 %% interval (default 1)")
+    p.add_argument("--windows", type=count, default=4, metavar="K",
+                   help="with one seed, the statistical error comes from K windows of the record (batch means; "
+                        "default 4)")
     p.add_argument("--charge-pressure", default=None, metavar="P",
                    help="charge pressure, e.g. '1.77 MPa' (default: the accumulators' common mean pressure)")
     out = p.add_mutually_exclusive_group()
@@ -96,7 +102,7 @@ def run(args) -> int:
     progress = None if (args.quiet or json_path == "-") else (lambda line: print(line, file=sys.stderr))
     table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
                             duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
-                            progress=progress)
+                            progress=progress, seeds=args.seeds, windows=args.windows)
     data = table.to_dict()
     if json_path == "-":
         print_json(data)

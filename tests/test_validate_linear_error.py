@@ -1,0 +1,66 @@
+"""validate-linear states the simulation's statistical error: windows of one record, or independent seeds."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from hiirs.analysis.validity import validate_linear
+from hiirs.cli.main import main
+from hiirs.config import build_model, load_config
+
+SHORT = dict(classes=("C",), speeds_kmh=(72.0,), duration=0.6, warmup=0.2)
+SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "validate-linear.schema.json"
+
+
+@pytest.fixture(scope="module")
+def setup():
+    cfg = load_config("physical_hiirs")
+    return build_model(cfg), cfg
+
+
+def test_one_record_gives_its_error_from_its_windows(setup):
+    model, cfg = setup
+    table = validate_linear(model, cfg.road, cfg.analysis.band, **SHORT)
+    assert (table.error_method, table.error_samples) == ("windows", 4)
+    case = table.cases[0]
+    for c in case.comparisons:
+        assert np.isfinite(c.time_ci95) and c.time_ci95 > 0
+        assert c.resolved == (abs(c.difference) > c.time_ci95)
+    doc = table.to_dict()
+    assert doc["statistical_error"]["method"] == "windows" and "Student t" in doc["statistical_error"]["interval"]
+    assert doc["cases"][0]["time_ci95"]["harvested_power"] == case.comparison("harvested_power").time_ci95
+    assert "±95 %" in table.table() and "4 windows of the record" in table.table()
+
+
+def test_seeds_give_the_mean_and_the_student_interval_of_the_single_runs(setup):
+    model, cfg = setup
+    both = validate_linear(model, cfg.road, cfg.analysis.band, seed=3, seeds=2, **SHORT).cases[0]
+    single = [validate_linear(model, cfg.road, cfg.analysis.band, seed=s, **SHORT).cases[0] for s in (3, 4)]
+    for c in both.comparisons:
+        x = [s.comparison(c.name).time for s in single]
+        np.testing.assert_allclose(c.time, np.mean(x), rtol=1e-12, atol=0)
+        np.testing.assert_allclose(c.time_ci95, stats.t.ppf(0.975, 1) * np.std(x, ddof=1) / math.sqrt(2),
+                                   rtol=1e-9, atol=1e-12)
+        assert c.frequency == single[0].comparison(c.name).frequency
+
+
+def test_the_json_validates_and_bad_counts_exit_2(tmp_path, capsys):
+    jsonschema = pytest.importorskip("jsonschema")
+    path = tmp_path / "v.json"
+    assert main(["validate-linear", "--road-class", "C", "--speed", "72", "--duration", "0.3", "--warmup", "0.1",
+                 "--windows", "3", "--json", str(path), "--quiet"]) == 0
+    doc = json.loads(path.read_text("utf-8"))
+    jsonschema.validate(doc, json.loads(SCHEMA.read_text("utf-8")))
+    assert doc["statistical_error"]["samples"] == 3
+    capsys.readouterr()
+    for argv, key in ((["--seeds", "0"], "--seeds"), (["--windows", "1"], "--windows")):
+        assert main(["validate-linear", "--road-class", "C", "--speed", "72", "--duration", "0.3", *argv,
+                     "--json", str(tmp_path / "bad.json")]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and key in err and not (tmp_path / "bad.json").exists()
