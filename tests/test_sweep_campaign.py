@@ -147,3 +147,26 @@ def test_process_pool_and_dask_give_the_serial_rows(tmp_path, serial):
         res = run_sweep(spec, out=tmp_path / "dask.csv", scheduler=cluster.scheduler_address, quiet=True)
     assert res.backend == "dask"
     assert (tmp_path / "dask.csv").read_text("utf-8") == path.read_text("utf-8")
+
+
+def test_the_table_goes_to_parquet_with_its_reasons(tmp_path, serial):
+    pq = pytest.importorskip("pyarrow.parquet")
+    from hiirs.output.frames import write_parquet
+
+    _, path = serial
+    frame = read_frame(path)
+    write_parquet(frame, tmp_path / "c.parquet", units=frame.attrs["units"])
+    back = pq.read_table(tmp_path / "c.parquet").to_pandas()
+    assert back["failure"].tolist() == frame["failure"].tolist()
+    np.testing.assert_array_equal(back["converged"].to_numpy(), frame["converged"].to_numpy())
+
+
+@pytest.mark.parametrize("simulation, key", [("seeds = -1", "simulation.seeds"), ("rtol = 2", "simulation.rtol")])
+def test_a_bad_campaign_on_the_command_line_is_one_line_and_exit_2(tmp_path, capsys, simulation, key):
+    from hiirs.cli.main import main
+
+    spec = _spec(tmp_path, simulation=simulation)
+    assert main(["sweep", "--spec", str(spec), "--quiet"]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1 and key in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["spec.toml"]
