@@ -63,6 +63,8 @@ def test_the_specification_and_its_defaults(tmp_path):
     ("start = \"up\"", "", "simulation.start"),
     ("laws = \"linear\"\ncharge_pressure = 1e6", "", "simulation.charge_pressure"),
     ("colour = 1", "", "simulation.colour"),
+    ("duration = 1e9", "", "simulation.duration"),
+    ("dt = 1.0", "", "simulation.dt"),
     ("", "coherence = \"coherent\"", "metrics.coherence"),
 ])
 def test_bad_settings_name_their_key(tmp_path, simulation, extra, key):

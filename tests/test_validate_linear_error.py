@@ -38,6 +38,15 @@ def test_one_record_gives_its_error_from_its_windows(setup):
     assert "±95 %" in table.table() and "4 windows of the record" in table.table()
 
 
+def test_a_record_too_short_for_its_windows_has_no_stated_error(setup):
+    model, cfg = setup
+    table = validate_linear(model, cfg.road, cfg.analysis.band, classes=("C",), speeds_kmh=(72.0,), duration=0.05,
+                            warmup=0.0, windows=20)      # 51 samples: not 20 windows of 4
+    case = table.cases[0]
+    assert all(math.isnan(c.time_ci95) and not c.resolved for c in case.comparisons)
+    assert set(table.to_dict()["cases"][0]["time_ci95"].values()) == {None}
+
+
 def test_seeds_give_the_mean_and_the_student_interval_of_the_single_runs(setup):
     model, cfg = setup
     both = validate_linear(model, cfg.road, cfg.analysis.band, seed=3, seeds=2, **SHORT).cases[0]

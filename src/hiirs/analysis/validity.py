@@ -296,8 +296,11 @@ def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed
         rows = [first] + [summary_values(summarize(_run(model, spectrum, coherence, speed, band, seed=seed + k, **run),
                                                    system, **options)) for k in range(1, seeds)]
         value = lambda key: student_ci95([r[key] for r in rows])[:2]                    # noqa: E731
-    else:               # one record: its value, the interval from its windows (batch means)
-        rows = window_values(sim, system, n_windows=windows, **options)
+    else:               # one record: its value, the interval from its windows (batch means), if it has enough
+        try:
+            rows = window_values(sim, system, n_windows=windows, **options)
+        except ModelError:
+            rows = []
         value = lambda key: (first[key], student_ci95([r[key] for r in rows])[1])     # noqa: E731
     comps = [Comparison("harvested_power", "W", float(power_f), *value("harvested_power")),
              Comparison("heave_acc_rms", "m/s**2", float(resp.heave_acc_rms), *value("heave_acc_rms"))]

@@ -28,6 +28,7 @@ from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.numerics.ode.methods import METHODS
+from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import check_keys, int_value, si_value
 from hiirs.sweep.metrics import is_modal
 
@@ -42,6 +43,8 @@ RUNS_FAILED = "runs_failed"
 FAILURE = "failure"
 #: Statistics the simulation gives beside the catalogue's accelerations, travel and tyre load.
 SIMULATED_STATISTICS = ("harvested_power",)
+#: bytes per output sample of one run: the states, the outputs, the road record, the summary
+_BYTES_PER_SAMPLE = 8.0e3
 _KEYS = {"duration", "warmup", "dt", "seeds", "seed", "method", "rtol", "atol", "start", "laws", "charge_pressure",
          "energy", "max_residual", "vapour_pressure"}
 
@@ -88,6 +91,8 @@ def parse_simulation(table, config: Config) -> RunSettings:
     dt = _number(table, "dt", 1e-3, "s")
     if not (duration + warmup) / dt >= 8:
         raise ConfigError("simulation.dt", dt, f"a step of at most 1/8 of warmup + duration ({duration + warmup:g} s)")
+    check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
+                 "simulation.duration", duration, "a shorter simulation.duration or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
     for key, v in (("rtol", rtol), ("atol", atol)):
@@ -207,7 +212,8 @@ def simulated_metrics(config: Config, keys, values, metrics, roads, band, settin
     roads : tuple of RoadCase
     band : tuple of float
         Hz.
-    settings : RunSettings
+    settings : RunSettings or None
+        None: the defaults of a ``[simulation]`` table.
 
     Returns
     -------
@@ -216,6 +222,7 @@ def simulated_metrics(config: Config, keys, values, metrics, roads, band, settin
         (``failure``: strings).
     """
     values = np.asarray(values, dtype=float)
+    settings = RunSettings(method=default_method()) if settings is None else settings
     stats = _statistics(config, metrics)
     cols = simulated_columns(config, metrics)
     label = (lambda c, r: c) if len(roads) == 1 else (lambda c, r: f"{c}@{r.label}")
