@@ -220,7 +220,8 @@ def run(args) -> int:
         doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap)
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
-                  "discard_s": discard, "start": args.start, "method": args.method, "rtol": args.rtol, "atol": args.atol,
+                  "discard_s": discard, "start": args.start, "method": args.method, "rtol": args.rtol,
+                  "atol": args.atol,
                   "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac,
                   "wheels": list(system.mechanics.road_names),
                   "operating_point": None if op is None else op.to_dict()}

@@ -104,7 +104,8 @@ def parse_simulation(table, config: Config) -> RunSettings:
     linear = _choice(table, "laws", "nonlinear", ("nonlinear", "linear")) == "linear"
     charge = None if "charge_pressure" not in table else _number(table, "charge_pressure", 0.0, "Pa")
     if linear and charge is not None:
-        raise ConfigError("simulation.charge_pressure", table["charge_pressure"], "no charge pressure with laws = 'linear'")
+        raise ConfigError("simulation.charge_pressure", table["charge_pressure"],
+                          "no charge pressure with laws = 'linear'")
     settings = RunSettings(duration, warmup, dt, tuple(range(first, first + n)),
                            _choice(table, "method", default_method(), METHODS), rtol, atol,
                            _choice(table, "start", "road", STARTS), linear, charge, energy,
