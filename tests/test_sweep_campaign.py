@@ -65,6 +65,7 @@ def test_the_specification_and_its_defaults(tmp_path):
     ("colour = 1", "", "simulation.colour"),
     ("duration = 1e9", "", "simulation.duration"),
     ("dt = 1.0", "", "simulation.dt"),
+    ("dt = 0.0007", "", "simulation.dt"),
     ("", "coherence = \"coherent\"", "metrics.coherence"),
 ])
 def test_bad_settings_name_their_key(tmp_path, simulation, extra, key):

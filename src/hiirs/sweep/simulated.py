@@ -89,8 +89,10 @@ def parse_simulation(table, config: Config) -> RunSettings:
     check_keys(table, "simulation", _KEYS)
     duration, warmup = _number(table, "duration", 2.0, "s"), _number(table, "warmup", 0.5, "s", "nonnegative")
     dt = _number(table, "dt", 1e-3, "s")
-    if not (duration + warmup) / dt >= 8:
-        raise ConfigError("simulation.dt", dt, f"a step of at most 1/8 of warmup + duration ({duration + warmup:g} s)")
+    steps = (duration + warmup) / dt
+    if not (steps >= 8 and abs(steps - round(steps)) <= 1e-9 * steps):
+        raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
+                          "a whole number (>= 8) of steps (the road record's period)")
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
                  "simulation.duration", duration, "a shorter simulation.duration or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
