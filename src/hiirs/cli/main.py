@@ -38,7 +38,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "validate-linear": ("cmd_validate_linear", "where the linear model holds: frequency model against the "
                                                "nonlinear time-domain simulation"),
     "simulate": ("cmd_simulate", "time-domain simulation: time series, PNG traces and a JSON summary"),
-    "export": ("cmd_export", "export the linear model (state space) for other tools"),
+    "export": ("cmd_export", "export the linear model (state space) or the physical model (FMU) for other tools"),
     "circuit": ("cmd_circuit", "draw the configured hydraulic circuit (SVG or PNG)"),
 }
 
