@@ -31,14 +31,11 @@ from datetime import datetime, timezone  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from hiirs.config import build_system, load_config  # noqa: E402
-from hiirs.laws import LawOptions  # noqa: E402
+from hiirs.config import build_model, load_config  # noqa: E402
 from hiirs.road import RoadSpectrum  # noqa: E402
 from hiirs.road.settings import coherence_model  # noqa: E402
 from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
 from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
-from hiirs.system.assemble import chamber_capacitances  # noqa: E402
-from hiirs.system.operating import charge_pressure_of, operating_point  # noqa: E402
 
 SPEED = 72.0 / 3.6
 RTOL = 1e-3
@@ -47,26 +44,21 @@ RECORD = 30.0
 
 
 def setup() -> tuple:
-    """The physical preset, its operating point and a 30 s class C road at 72 km/h."""
+    """The physical model (from its charged operating point) and a 30 s class C road at 72 km/h."""
     cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    p0 = charge_pressure_of(system)
-    opts = LawOptions(linear=False, pressure=p0)
-    op = operating_point(system, p0, caps, strokes, options=opts)
+    model = build_model(cfg)
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
-                                     system.mechanics.wheel_positions, SPEED, RECORD, DT, 1, band=cfg.analysis.band)
-    return system, caps, opts, op, RoadInput.from_tracks(tracks)
+                                     model.system.mechanics.wheel_positions, SPEED, RECORD, DT, 1,
+                                     band=cfg.analysis.band)
+    return model, RoadInput.from_tracks(tracks)
 
 
 def run(setup_: tuple, method: str, span: float):
     """One simulation of ``span`` s, outputs every ms; the simulation and its wall time."""
-    system, caps, opts, op, road = setup_
+    model, road = setup_
     t_eval = np.linspace(0.0, span, int(round(span / DT)) + 1)
     start = time.perf_counter()
-    sim = simulate(system, road, (0.0, span), t_eval, caps, options=opts, method=method, rtol=RTOL, atol=RTOL,
-                   initial_state=op.state)
+    sim = simulate(model, road, (0.0, span), t_eval, method=method, rtol=RTOL, atol=RTOL)
     return sim, time.perf_counter() - start
 
 

@@ -194,19 +194,11 @@ def test_other_presets_run_as_the_numpy_path(name):
                                atol=1e-9 * np.abs(own.displacement).max())
 
 
-def test_slots_evicted_and_grown_give_the_same_run(physical, monkeypatch):
-    """Two slots (every few steps a size is made again) whose factor pools start too
-    small (they grow): the same steps and outputs, only more factorisations."""
-    init = compiled._Slots.__init__
-
-    def small(self, a, outer):
-        init(self, a, outer)
-        self.capacity = 8
-        self.real = self._pools(np.float64, 8, None)
-        self.complex = self._pools(np.complex128, 8, None)
-
-    monkeypatch.setattr(compiled, "SLOTS", 2)
-    monkeypatch.setattr(compiled._Slots, "__init__", small)
+def test_slots_evicted_give_the_same_run(physical, monkeypatch):
+    """Two slots (every few steps a size is made again): the same steps and outputs,
+    only more factorisations."""
+    from hiirs.numerics.ode import compiled_slots
+    monkeypatch.setattr(compiled_slots, "SLOTS", 2)
     span = 0.1
     fast, kw, t_eval = _runs(physical, span, 1e-3)
     asm, road, op = physical[2], physical[3], physical[1]
@@ -215,3 +207,45 @@ def test_slots_evicted_and_grown_give_the_same_run(physical, monkeypatch):
     assert fast.n_lu > ref.n_lu
     magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
     assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_sparse_lu_with_diagonal_pivots_solves_as_superlu(name):
+    """The compiled factorisation of c I − A (diagonal pivots, fixed order) on every preset
+    and over the step sizes' range: backward error at rounding level, solutions as
+    SuperLU's (partial pivoting)."""
+    from scipy import sparse
+    from scipy.sparse.linalg import splu
+    from hiirs.numerics.ode import compiled_sparse as cs
+    from hiirs.numerics.ode.radau_tableau import MU_COMPLEX, MU_REAL
+    asm = _nonlinear_assembly(name)[0]
+    a = sparse.csc_matrix(asm.a)
+    n = a.shape[0]
+    sym = cs.analyse(a)
+    rng = np.random.default_rng(2)
+    for h in (1e-8, 1e-6, 1e-4, 1e-2, 1.0):
+        for c in (MU_REAL / h, MU_COMPLEX / h):
+            dtype = np.complex128 if isinstance(c, complex) else np.float64
+            l_val, u_val = np.zeros(sym[6].size, dtype), np.zeros(sym[8].size, dtype)
+            u_diag, work = np.zeros(n, dtype), np.zeros(n, dtype)
+            assert cs.factor(sym, c, l_val, u_val, u_diag, work)
+            assert not work.any(), "the work array is left zero"
+            b = rng.standard_normal(n).astype(dtype)
+            x = cs.solve(sym, l_val, u_val, u_diag, b)
+            assert cs.backward_error(sym, c, x, b) < 1e-14
+            ref = splu(sparse.csc_matrix(c * sparse.identity(n, dtype=dtype, format="csc") - a)).solve(b)
+            assert np.abs(x - ref).max() <= 1e-8 * np.abs(ref).max()
+
+
+def test_a_factorisation_failing_its_check_takes_the_numpy_path(physical, monkeypatch):
+    model, op, asm, road = physical
+    t_eval = np.linspace(0.0, 0.05, 51)
+    args = (model, road, (0.0, 0.05), t_eval)
+
+    def refuse(*_, **__):
+        raise compiled.PivotFallback("test")
+
+    own = simulate(*args, method="RadauIIA", rtol=1e-3, atol=1e-3)
+    monkeypatch.setattr(compiled, "radau_compiled", refuse)
+    fallback = simulate(*args, method="RadauIIA-numba", rtol=1e-3, atol=1e-3)
+    np.testing.assert_array_equal(fallback.node_pressure, own.node_pressure)

@@ -66,7 +66,7 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
                    progress: object) -> object | None:
     """The run of :func:`hiirs.numerics.ode.compiled.radau_compiled` on the assembly, or
     None where it does not apply (no numba, no nonlinear law, a law or a road input
-    without a compiled form).
+    without a compiled form, a factorisation that needs row exchanges).
 
     Parameters
     ----------
@@ -104,5 +104,8 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     if laws is None or forcing is None:
         return None
     form = compiled.CompiledForm((kernels.laws_on_s_pointer, *laws), forcing)
-    return compiled.radau_compiled(split_assembly(asm, road), form, t_span, z0, t_eval, rtol=rtol, atol=atol,
-                                   max_step=max_step, bounds=bounds, progress=progress)
+    try:
+        return compiled.radau_compiled(split_assembly(asm, road), form, t_span, z0, t_eval, rtol=rtol, atol=atol,
+                                       max_step=max_step, bounds=bounds, progress=progress)
+    except compiled.PivotFallback:
+        return None

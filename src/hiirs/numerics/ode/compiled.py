@@ -5,13 +5,15 @@ as :func:`hiirs.numerics.ode.radau.radau` does, with the step loop, the Newton i
 the error estimate, the step control and the dense output compiled
 (:mod:`hiirs.numerics.ode.compiled_loop`), ``φ`` a compiled function (a C pointer of
 :data:`SIGNATURE`, e.g. :data:`hiirs.laws.kernels.laws_on_s_pointer`) and ``g(t) = B
-u(t) + c`` with ``u`` a periodic piecewise cubic (the road's spline). What stays on the
-Python side runs once or rarely: the checks, the starting step
-(:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the matrices of
-each new step size (:class:`~hiirs.numerics.ode.radau_algebra.StepMatrices`, the numpy
-path's own: SuperLU's factors and the dense matrices on ``S``, copied into slots) and
-the location of a crossed bound (``brentq`` on the step's
-:class:`~hiirs.numerics.ode.radau_newton.Dense`). Not compiled: passengers (the energy
+u(t) + c`` with ``u`` a periodic piecewise cubic (the road's spline). Each new step
+size's matrices are made inside the loop too (:mod:`hiirs.numerics.ode.compiled_slots`:
+a compiled sparse LU with diagonal pivots on a pattern analysed once,
+:mod:`hiirs.numerics.ode.compiled_sparse`; a factorisation failing its check raises
+:class:`PivotFallback`, and the caller takes the numpy path). What stays on the Python
+side runs once or rarely: the checks, the symbolic analysis, the starting step
+(:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the progress
+display every ``PAUSE_EVERY`` steps and the location of a crossed bound (``brentq`` on
+the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Not compiled: passengers (the energy
 run's quadratures) and a system without nonlinear states; the caller keeps the numpy
 path for them. ``AVAILABLE`` is False without numba.
 """
@@ -26,7 +28,6 @@ import numpy as np
 from scipy import optimize, sparse
 
 from hiirs.numerics.ode.radau import Bound, RadauRun
-from hiirs.numerics.ode.radau_algebra import StepMatrices
 from hiirs.numerics.ode.radau_control import EPS, initial_step
 from hiirs.numerics.ode.radau_newton import Dense
 from hiirs.numerics.ode.semilinear import Semilinear
@@ -37,10 +38,13 @@ try:
 except ImportError:                               # pragma: no cover - exercised without numba
     AVAILABLE = False
 
-__all__ = ["AVAILABLE", "CompiledForm", "radau_compiled"]
+__all__ = ["AVAILABLE", "CompiledForm", "PivotFallback", "radau_compiled"]
 
-#: step sizes whose matrices are kept (the least recently used is replaced)
-SLOTS = 256
+
+class PivotFallback(ArithmeticError):
+    """A step size's factorisation with diagonal pivots failed its check: the caller
+    takes the numpy path (SuperLU with partial pivoting)."""
+
 #: steps between the loop's returns when a progress display is given
 PAUSE_EVERY = 500
 
@@ -61,78 +65,6 @@ class CompiledForm:
 
     nonlinear: tuple
     forcing: tuple
-
-
-class _Slots:
-    """The matrices of up to ``SLOTS`` step sizes, in the arrays the loop reads."""
-
-    def __init__(self, a: sparse.csc_matrix, outer: np.ndarray) -> None:
-        self.a, self.outer = a, outer
-        n, s, k = a.shape[0], outer.size, SLOTS
-        self.keys = np.full(k, np.nan)
-        self.used = np.zeros(k, dtype=np.int64)
-        self.dense = (np.zeros((k, 3 * s, 3 * s)), np.zeros((k, 3, s, 3 * s)), np.zeros((k, 3 * s, 3 * s)),
-                      np.zeros((k, n, 3 * s)), np.zeros((k, 2 * n, 3 * s)), np.zeros((k, n, s)),
-                      np.zeros((k, s, s)))
-        self.capacity = 4 * (a.nnz + n)          # grows when a factorisation fills more
-        self.real = self._pools(np.float64, self.capacity, None)
-        self.complex = self._pools(np.complex128, self.capacity, None)
-        self.levels = 0
-
-    def _pools(self, dtype: type, capacity: int, old: tuple | None) -> tuple:
-        n, k = self.a.shape[0], SLOTS
-        pools = (np.zeros((k, n + 1), np.int64), np.zeros((k, capacity), np.int64), np.zeros((k, capacity), dtype),
-                 np.ones((k, n), dtype), np.zeros((k, n + 1), np.int64), np.zeros((k, capacity), np.int64),
-                 np.zeros((k, capacity), dtype), np.ones((k, n), dtype), np.zeros((k, n), np.int64),
-                 np.zeros((k, n), np.int64))
-        if old is not None:
-            for new, was in zip(pools, old):
-                new[:, :was.shape[1]] = was
-        return pools
-
-    def fill(self, h: float) -> None:
-        """Make and keep the matrices of step size ``h``.
-
-        Parameters
-        ----------
-        h : float
-            The step size.
-        """
-        step = StepMatrices(h, self.a, self.outer)
-        self.levels += 2
-        empty = np.flatnonzero(np.isnan(self.keys))
-        k = int(empty[0]) if empty.size else int(np.argmin(self.used))
-        factors = [_factors(level.lu) for level in (step.real, step.complex)]
-        need = max(max(f[1].size, f[5].size) for f in factors)           # L's and U's off-diagonals
-        if need > self.capacity:
-            self.capacity = max(2 * need, 2 * self.capacity)
-            self.real = self._pools(np.float64, self.capacity, self.real)
-            self.complex = self._pools(np.complex128, self.capacity, self.complex)
-        for pools, parts in zip((self.real, self.complex), factors):
-            for pool, part in zip(pools, parts):
-                pool[k, :part.size] = part
-        for pool, part in zip(self.dense, (step.e, step.e_t, step.t_hat, step.w_real, step.w_complex,
-                                           step.real.u.real, step.real.h.real)):
-            pool[k] = part
-        self.keys[k] = h
-        self.used[k] = self.used.max() + 1
-
-
-def _factors(lu: object) -> tuple:
-    """SuperLU's ``P_r M P_c = L U`` as the loop's arrays: L's and U's off-diagonal CSC
-    parts and diagonals, ``perm_r`` and ``perm_c`` (the order of a column's entries does
-    not matter to the column-oriented solves)."""
-    out = []
-    for tri in (lu.L, lu.U):
-        n = tri.shape[0]
-        cols = np.repeat(np.arange(n), np.diff(tri.indptr))
-        off = tri.indices != cols
-        diagonal = np.ones(n, dtype=tri.dtype)
-        diagonal[cols[~off]] = tri.data[~off]
-        indptr = np.zeros(n + 1, dtype=np.int64)
-        np.cumsum(np.bincount(cols[off], minlength=n), out=indptr[1:])
-        out += [indptr, tri.indices[off].astype(np.int64), tri.data[off], diagonal]
-    return tuple(out) + (lu.perm_r.astype(np.int64), lu.perm_c.astype(np.int64))
 
 
 def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray, rtol: float,
@@ -208,6 +140,8 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
         aside, and a system without a nonlinear part.
     """
     from hiirs.numerics.ode import compiled_loop as loop
+    from hiirs.numerics.ode.compiled_slots import Slots
+    from hiirs.numerics.ode.compiled_sparse import analyse
 
     t0, t1 = float(t_span[0]), float(t_span[1])
     y = np.array(y0, dtype=np.float64)
@@ -221,7 +155,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     b, c, coef, dt, period = form.forcing
     frc = (b, c, coef, np.array([period, dt]))
     outer = np.asarray(system.indices, dtype=np.int64)
-    slots = _Slots(a, np.asarray(system.indices, dtype=np.intp))
+    slots = Slots(analyse(a), n, outer.size)
     n_rhs = 0
 
     def f_all(tt: np.ndarray, ys: np.ndarray) -> np.ndarray:
@@ -250,9 +184,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     while True:
         status = _advance(loop, form, lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
                           state, fs, ist)
-        if status == loop.NEED:
-            slots.fill(float(fs[loop.F_H]))
-        elif status == loop.PAUSE:
+        if status == loop.PAUSE:
             progress(float(fs[loop.F_T]))
         else:
             break
@@ -270,17 +202,19 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
         raise RuntimeError(f"{what} at t = {t:.9g} s")
     elif status == loop.FAIL_SINGULAR:
         raise np.linalg.LinAlgError("singular iteration matrix at a step's start")
+    elif status == loop.FAIL_PIVOT:
+        raise PivotFallback(f"a factorisation with diagonal pivots failed its check at t = {t:.9g} s")
     k_eval = int(ist[loop.I_K_EVAL])
     return RadauRun(t_eval[:k_eval].copy(), out[:, :k_eval], event, t_event, int(ist[loop.I_RHS]),
-                    int(ist[loop.I_JAC]), slots.levels, int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
+                    int(ist[loop.I_JAC]), int(ist[loop.I_LU]), int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
 
 
-def _advance(loop: object, form: CompiledForm, lin: tuple, frc: tuple, slots: _Slots, outer: np.ndarray,
+def _advance(loop: object, form: CompiledForm, lin: tuple, frc: tuple, slots: object, outer: np.ndarray,
              atol: np.ndarray, t_eval: np.ndarray, out: np.ndarray, bound_idx: np.ndarray,
              bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray) -> int:
     """One call of the compiled loop (until it returns); numba's notice that passing the
     laws as a compiled function is an experimental feature is not shown."""
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
-        return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.keys,
-                                slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))
+        return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.constants,
+                                slots.keys, slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))

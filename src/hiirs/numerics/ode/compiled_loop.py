@@ -3,8 +3,9 @@
 :func:`advance` is :func:`hiirs.numerics.ode.radau.radau`'s loop statement by statement
 (the step's algebra in :mod:`hiirs.numerics.ode.compiled_newton`), on arrays: the run's
 scalars live in ``fs`` (floats) and ``ist`` (integers) at the indices of that module, so
-that the loop can return to the Python side (a new step size's matrices, a crossed
-bound, a pause, a failure, the end) and resume where it left.
+that the loop can return to the Python side (a crossed bound, a pause for the progress
+display, a failure, the end) and resume where it left. A new step size's matrices are
+made inside (:mod:`hiirs.numerics.ode.compiled_slots`).
 """
 
 from __future__ import annotations
@@ -16,9 +17,10 @@ from numba import njit
 
 from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
-    F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_CLOCK, I_HAVE_F, I_HAVE_PREV,
-    I_IN_STEP, I_JAC, I_K_EVAL, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR, NEED,
-    PAUSE, _C, _E, _P, _collocation, _filtered, _forcing, _matvec, _on_grid, _predict, _rms, _ulp)
+    F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
+    I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
+    PAUSE, FAIL_PIVOT, _C, _E, _P, _collocation, _filtered, _forcing, _matvec, _on_grid, _predict, _rms, _ulp)
+from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
 
 __all__ = ["advance"]
@@ -37,17 +39,6 @@ def _rhs_at(law, lin, frc, outer, t, y):
     for j in range(outer.size):
         out[outer[j]] += phi[j, 0]
     return out
-
-
-@njit(cache=True)
-def _slot(keys, used, h, ist):
-    """The slot of step size ``h``, or −1."""
-    for k in range(keys.size):
-        if keys[k] == h:
-            ist[I_CLOCK] += 1
-            used[k] = ist[I_CLOCK]
-            return k
-    return -1
 
 
 @njit(cache=True)
@@ -130,17 +121,19 @@ def _crossed(bound_idx, bound_val, y_new, g_old):
 
 
 @njit(cache=True)
-def advance(law, lin, frc, fac_r, fac_c, dense, keys, used, outer, atol, t_eval, out, bound_idx, bound_val,
-            y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
+def advance(law, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol, t_eval, out, bound_idx,
+            bound_val, y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
     """Run the step loop from the state in the arrays until it must return; the status.
 
     Parameters
     ----------
     law, lin, frc : tuple
         ``φ`` (the compiled function and its two arrays), ``A`` (CSR) and the forcing.
-    fac_r, fac_c, dense : tuple
-        The slots' real and complex factors and dense matrices; ``keys``, ``used``
-        their step sizes (``nan``: empty) and last uses.
+    fac_r, fac_c, dense, consts : tuple
+        The slots' real and complex factors (with the symbolic factorisation) and dense
+        matrices, and the constants that make them
+        (:class:`~hiirs.numerics.ode.compiled_slots.Slots`); ``keys``, ``used`` their
+        step sizes (``nan``: empty) and last uses.
     outer, atol, t_eval, out, bound_idx, bound_val : numpy.ndarray
         ``S``, the tolerances, the output times and values, the bounds.
     y, f, block, q_prev, q_step, y_step, g_old, fs, ist : numpy.ndarray
@@ -155,30 +148,27 @@ def advance(law, lin, frc, fac_r, fac_c, dense, keys, used, outer, atol, t_eval,
     while fs[F_T] < t1:
         t = fs[F_T]
         min_step = 10.0 * _ulp(t)
-        if not ist[I_IN_STEP]:
-            if ist[I_PAUSE_EVERY] and steps_here >= ist[I_PAUSE_EVERY]:
-                return PAUSE
-            fs[F_H_START] = fs[F_H_ABS]
-            if fs[F_H_ABS] > max_step or fs[F_H_ABS] < min_step:
-                fs[F_H_ABS] = max_step if fs[F_H_ABS] > max_step else min_step
-                fs[F_H_OLD] = fs[F_ERR_OLD] = math.nan
-            ist[I_REJECTED] = 0
+        if ist[I_PAUSE_EVERY] and steps_here >= ist[I_PAUSE_EVERY]:
+            return PAUSE
+        fs[F_H_START] = fs[F_H_ABS]
+        if fs[F_H_ABS] > max_step or fs[F_H_ABS] < min_step:
+            fs[F_H_ABS] = max_step if fs[F_H_ABS] > max_step else min_step
+            fs[F_H_OLD] = fs[F_ERR_OLD] = math.nan
+        ist[I_REJECTED] = 0
         abs_y = np.abs(y)
         scale = atol + abs_y * fs[F_RTOL]
         while True:
-            if not ist[I_IN_STEP]:
-                if fs[F_H_ABS] < min_step:
-                    return FAIL_STEP
-                h = _on_grid(fs[F_H_ABS])
-                t_new = t + h
-                if t_new >= t1:
-                    t_new, h = t1, t1 - t
-                fs[F_H_ABS] = fs[F_H] = h
-                fs[F_T_NEW] = t_new
-            slot = _slot(keys, used, fs[F_H], ist)
-            ist[I_IN_STEP] = 1 if slot < 0 else 0
+            if fs[F_H_ABS] < min_step:
+                return FAIL_STEP
+            h = _on_grid(fs[F_H_ABS])
+            t_new = t + h
+            if t_new >= t1:
+                t_new, h = t1, t1 - t
+            fs[F_H_ABS] = fs[F_H] = h
+            fs[F_T_NEW] = t_new
+            slot = slot_of(consts, keys, used, h, fac_r, fac_c, dense, outer, ist)
             if slot < 0:
-                return NEED
+                return FAIL_PIVOT
             status, accepted, z, y_new, error_norm, safety = _attempt(
                 law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y, scale)
             if status != DONE:

@@ -19,19 +19,21 @@ import math
 import numpy as np
 from numba import njit
 
+from hiirs.numerics.ode.compiled_dense import lu_factor_columns, lu_solve_columns
+from hiirs.numerics.ode.compiled_sparse import solve
 from hiirs.numerics.ode.radau_control import EPS, GRID
 from hiirs.numerics.ode.radau_newton import MAXITER
 from hiirs.numerics.ode.radau_tableau import C, E, P, T, TI
 
-__all__ = ["DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE"]
+__all__ = ["DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
 
-DONE, NEED, EVENT, FAIL_STEP, FAIL_FINITE, FAIL_SINGULAR, PAUSE = 0, 1, 2, 3, 4, 5, 6
+DONE, NEED, EVENT, FAIL_STEP, FAIL_FINITE, FAIL_SINGULAR, PAUSE, FAIL_PIVOT = 0, 1, 2, 3, 4, 5, 6, 7
 # fs: floats of the run
 F_T, F_T1, F_H_ABS, F_H_OLD, F_ERR_OLD, F_FACCON, F_H_START, F_RTOL, F_NEWTON_TOL, F_MAX_STEP = range(10)
 F_PREV_T, F_PREV_H, F_H, F_T_NEW = 10, 11, 12, 13
 # ist: integers of the run
 I_K_EVAL, I_IN_STEP, I_REJECTED, I_HAVE_F, I_HAVE_PREV, I_STEPS, I_REJECTS, I_RHS, I_JAC = range(9)
-I_CLOCK, I_PAUSE_EVERY, I_SLOT = 9, 10, 11
+I_CLOCK, I_PAUSE_EVERY, I_LU = 9, 10, 11
 MIN_FACTOR, MAX_FACTOR = 0.2, 10.0
 _C, _E, _P, _T, _TI = (np.array(a) for a in (C, E, P, T, TI))
 
@@ -108,37 +110,9 @@ def _matvec(lin, y):
 
 @njit(cache=True)
 def _lu_solve(fac, k, b):
-    """``x = M⁻¹ b`` from SuperLU's factors in slot ``k``: ``P_r M P_c = L U``
-    (``fac``: L's and U's off-diagonal CSC parts, their diagonals, ``perm_r``, ``perm_c``)."""
-    lp, li, lv, ld, up, ui, uv, ud, pr, pc = fac
-    n = b.size
-    w = np.empty(n, dtype=lv.dtype)
-    for i in range(n):
-        w[pr[k, i]] = b[i]
-    for j in range(n):
-        w[j] /= ld[k, j]
-        wj = w[j]
-        for p in range(lp[k, j], lp[k, j + 1]):
-            w[li[k, p]] -= lv[k, p] * wj
-    for j in range(n - 1, -1, -1):
-        w[j] /= ud[k, j]
-        wj = w[j]
-        for p in range(up[k, j], up[k, j + 1]):
-            w[ui[k, p]] -= uv[k, p] * wj
-    x = np.empty(n, dtype=lv.dtype)
-    for i in range(n):
-        x[i] = w[pc[k, i]]
-    return x
-
-
-@njit(cache=True)
-def _dense_solve(a, b):
-    """``a x = b`` by LAPACK's LU with partial pivoting (``dgesv``, as the numpy path);
-    ``ok`` False when ``a`` is singular."""
-    try:
-        return np.linalg.solve(a, b), True
-    except Exception:               # numba raises LinAlgError for a singular matrix
-        return b.copy(), False
+    """``x = M⁻¹ b`` from the factors in slot ``k`` of ``fac``: ``(sym, L, U, diagonal)``
+    (:mod:`hiirs.numerics.ode.compiled_sparse`)."""
+    return solve(fac[0], fac[1][k], fac[2][k], fac[3][k], b)
 
 
 @njit(cache=True)
@@ -215,6 +189,7 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
     y_s = y[outer]
     sigma_lin, sigma = _stage_values(t_hat, x0, x1, y_s, z0, outer)
     block_start = np.zeros((s, s))
+    piv = np.empty(3 * s, dtype=np.int64)
     dw_norm_old = thq_old = math.nan
     k = 0
     for k in range(MAXITER):
@@ -234,19 +209,22 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
         rho = e @ big_phi
         rho += sigma_lin
         rho -= sigma
-        # the Newton matrix I − E D, built in the layout LAPACK is given by the numpy
-        # path (c_tᵀ): entry [col, i s + a] is δ − Σ_b D_i[b, a] E_t[i, b, col]; D's zeros skipped
-        a_mat = np.eye(3 * s)
+        # the Newton matrix I − E D by columns (column i s + a: δ − Σ_b D_i[b, a] E[:, i s + b],
+        # E's column blocks contiguous in e_t); D's zeros skipped
+        a_cols = np.eye(3 * s)
         for i in range(3):
             for bb in range(s):
                 for aa in range(s):
                     d = jac[i, bb, aa]
                     if d != 0.0:
+                        row = a_cols[i * s + aa]
+                        src = e_t[i, bb]
                         for col in range(3 * s):
-                            a_mat[col, i * s + aa] -= d * e_t[i, bb, col]
-        d_sigma, ok = _dense_solve(a_mat, rho)
-        if not ok:
+                            row[col] -= d * src[col]
+        d_sigma = rho.copy()
+        if not lu_factor_columns(a_cols, piv):
             return False, k + 1, _T @ w, faccon, f_start, block_start
+        lu_solve_columns(a_cols, piv, d_sigma)
         lin_phi = big_phi.copy()
         for i in range(3):
             for aa in range(s):
@@ -289,9 +267,13 @@ def _filtered(fac_r, dense, slot, block, outer, b):
     u, h_real = dense[5][slot], dense[6][slot]
     s = outer.size
     y = _lu_solve(fac_r, slot, b)
-    capacitance = np.eye(s) - block @ h_real
-    k, ok = _dense_solve(capacitance, block @ y[outer])
-    y += u @ k
+    columns = np.ascontiguousarray((np.eye(s) - block @ h_real).T)     # I − N H by columns
+    piv = np.empty(s, dtype=np.int64)
+    k = block @ y[outer]
+    ok = lu_factor_columns(columns, piv)
+    if ok:
+        lu_solve_columns(columns, piv, k)
+        y += u @ k
     return y, ok
 
 
