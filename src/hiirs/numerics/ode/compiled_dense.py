@@ -18,7 +18,7 @@ __all__ = ["lu_factor_columns", "lu_solve_columns"]
 
 
 @njit(cache=True)
-def lu_factor_columns(at, piv):
+def lu_factor_columns(at, piv, work):
     """Factorise ``A = P L U`` in place, ``A`` stored by columns (``at[j, i] = A[i, j]``).
 
     Parameters
@@ -28,6 +28,8 @@ def lu_factor_columns(at, piv):
         above it, by columns.
     piv : numpy.ndarray
         ``(n,)`` integers: the row swapped with row ``k`` at step ``k``.
+    work : numpy.ndarray
+        ``(n,)`` floats, overwritten.
 
     Returns
     -------
@@ -48,13 +50,17 @@ def lu_factor_columns(at, piv):
             for j in range(n):
                 at[j, k], at[j, p] = at[j, p], at[j, k]
         inv = 1.0 / at[k, k]
-        for i in range(k + 1, n):
-            at[k, i] *= inv
+        m = n - k - 1
+        for i in range(m):                   # the multipliers, also copied (the update vectorises)
+            v = at[k, k + 1 + i] * inv
+            at[k, k + 1 + i] = v
+            work[i] = v
         for j in range(k + 1, n):
             f = at[j, k]
             if f != 0.0:
-                for i in range(k + 1, n):
-                    at[j, i] -= f * at[k, i]
+                column = at[j, k + 1:]
+                for i in range(m):
+                    column[i] -= f * work[i]
     return True
 
 

@@ -19,7 +19,7 @@ from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
     F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
     I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
-    PAUSE, FAIL_PIVOT, _C, _E, _P, _collocation, _filtered, _forcing, _matvec, _on_grid, _predict, _rms, _ulp)
+    PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, _filtered, _forcing, _matvec, _mul3, _on_grid, _predict, _rms, _ulp)
 from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
 
@@ -89,7 +89,7 @@ def _attempt(law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block,
         ist[I_REJECTS] += 1
         return DONE, False, z, y, 0.0, 0.0
     y_new = y + z[2]
-    ze = (z.T @ _E) / h
+    ze = (_E[0] * z[0] + _E[1] * z[1] + _E[2] * z[2]) / h
     error, ok = _filtered(fac_r, dense, slot, block, outer, f + ze)
     error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
     error_norm = _rms(error / error_scale)
@@ -179,7 +179,7 @@ def advance(law, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol,
         ist[I_STEPS] += 1
         fac = min(MAX_FACTOR, safety * _predict(fs[F_H_ABS], fs[F_H_OLD], error_norm, fs[F_ERR_OLD]))
         fs[F_H_OLD], fs[F_ERR_OLD] = fs[F_H_START], error_norm
-        q = np.ascontiguousarray(z.T) @ _P
+        q = _mul3(_PT, z).T.copy()
         if _crossed(bound_idx, bound_val, y_new, g_old):
             q_step[:] = q
             y_step[:] = y_new

@@ -36,6 +36,7 @@ I_K_EVAL, I_IN_STEP, I_REJECTED, I_HAVE_F, I_HAVE_PREV, I_STEPS, I_REJECTS, I_RH
 I_CLOCK, I_PAUSE_EVERY, I_LU = 9, 10, 11
 MIN_FACTOR, MAX_FACTOR = 0.2, 10.0
 _C, _E, _P, _T, _TI = (np.array(a) for a in (C, E, P, T, TI))
+_PT = np.ascontiguousarray(_P.T)
 
 
 @njit(cache=True)
@@ -90,8 +91,20 @@ def _forcing(frc, t):
         for i in range(n):
             acc = 0.0
             for q in range(r2):
-                acc += b[i, q] * u[q]
+                if b[i, q] != 0.0:
+                    acc += b[i, q] * u[q]
             out[i, j] = acc + c[i]
+    return out
+
+
+@njit(cache=True)
+def _mul3(m, x):
+    """``m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x`` (no BLAS call at this size)."""
+    out = np.empty(x.shape)
+    for i in range(3):
+        a, b, c = m[i, 0], m[i, 1], m[i, 2]
+        for r in range(x.shape[1]):
+            out[i, r] = a * x[0, r] + b * x[1, r] + c * x[2, r]
     return out
 
 
@@ -184,7 +197,7 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
     e, e_t, t_hat, w_real, w_cplx = dense[0][slot], dense[1][slot], dense[2][slot], dense[3][slot], dense[4][slot]
     s, n = outer.size, y.size
     w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start)
-    w = _TI @ z0
+    w = _mul3(_TI, z0)
     faccon = max(faccon, EPS) ** 0.8
     y_s = y[outer]
     sigma_lin, sigma = _stage_values(t_hat, x0, x1, y_s, z0, outer)
@@ -222,8 +235,8 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
                         for col in range(3 * s):
                             row[col] -= d * src[col]
         d_sigma = rho.copy()
-        if not lu_factor_columns(a_cols, piv):
-            return False, k + 1, _T @ w, faccon, f_start, block_start
+        if not lu_factor_columns(a_cols, piv, np.empty(3 * s)):
+            return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
         lu_solve_columns(a_cols, piv, d_sigma)
         lin_phi = big_phi.copy()
         for i in range(3):
@@ -245,20 +258,20 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
                 acc += v * v
         dw_norm = math.sqrt(acc / (3 * n))
         if not math.isfinite(dw_norm):
-            return False, k + 1, _T @ w, faccon, f_start, block_start
+            return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
         if not math.isnan(dw_norm_old):
             thq = dw_norm / dw_norm_old
             theta = thq if math.isnan(thq_old) else math.sqrt(thq * thq_old)
             thq_old = thq
             if theta >= 0.99:
-                return False, k + 1, _T @ w, faccon, f_start, block_start
+                return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
             faccon = theta / (1.0 - theta)
         dw_norm_old = max(dw_norm, EPS)
         w = w_new
         sigma = sigma + d_sigma
         if faccon * dw_norm <= tol:
-            return True, k + 1, _T @ w, faccon, f_start, block_start
-    return False, k + 1, _T @ w, faccon, f_start, block_start
+            return True, k + 1, _mul3(_T, w), faccon, f_start, block_start
+    return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
 
 
 @njit(cache=True)
@@ -270,7 +283,7 @@ def _filtered(fac_r, dense, slot, block, outer, b):
     columns = np.ascontiguousarray((np.eye(s) - block @ h_real).T)     # I − N H by columns
     piv = np.empty(s, dtype=np.int64)
     k = block @ y[outer]
-    ok = lu_factor_columns(columns, piv)
+    ok = lu_factor_columns(columns, piv, np.empty(s))
     if ok:
         lu_solve_columns(columns, piv, k)
         y += u @ k
