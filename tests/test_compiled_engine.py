@@ -249,3 +249,22 @@ def test_a_factorisation_failing_its_check_takes_the_numpy_path(physical, monkey
     monkeypatch.setattr(compiled, "radau_compiled", refuse)
     fallback = simulate(*args, method="RadauIIA-numba", rtol=1e-3, atol=1e-3)
     np.testing.assert_array_equal(fallback.node_pressure, own.node_pressure)
+
+
+def test_a_synthesised_road_takes_the_compiled_path(physical, monkeypatch):
+    """The command line's road (SynthesisedRoad) evaluates a RoadInput record: the
+    compiled engine takes it, with the numpy path's results."""
+    from hiirs.simulation.inputs import SynthesisedRoad
+    model, op, asm, _ = physical
+    road = SynthesisedRoad.from_config(load_config("physical_hiirs"), model.system.mechanics, "C", 20.0, 2.0, 0)
+    calls = []
+    inner = compiled.radau_compiled
+    monkeypatch.setattr(compiled, "radau_compiled", lambda *a, **k: calls.append(1) or inner(*a, **k))
+    t_eval = np.linspace(0.0, 0.2, 201)
+    args = (model, road, (0.0, 0.2), t_eval)
+    fast = simulate(*args, method="RadauIIA-numba", rtol=1e-3, atol=1e-3)
+    own = simulate(*args, method="RadauIIA", rtol=1e-3, atol=1e-3)
+    assert calls, "the compiled engine ran"
+    assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac)
+    np.testing.assert_allclose(fast.node_pressure, own.node_pressure, rtol=0,
+                               atol=1e-9 * np.abs(own.node_pressure).max())

@@ -199,6 +199,12 @@ class SynthesisedRoad(_Evaluable):
                    mechanics.road_names, mechanics.wheel_positions, speed, duration, seed,
                    tuple(cfg.analysis.band), dt)
 
+    @property
+    def record(self) -> object:
+        """The periodic record this input evaluates (a
+        :class:`~hiirs.simulation.simulate.RoadInput`: the compiled engine's forcing)."""
+        return self._record
+
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         u = self._record(t)                       # (2r, nt)
         r = self.n_wheels

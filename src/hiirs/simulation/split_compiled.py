@@ -51,8 +51,10 @@ def packed_forcing(asm: object, road: object) -> tuple | None:
     -------
     tuple or None
         ``(B dense (n, 2r), c (n,), coefficients (N, 4, 2r), dt, period)``, or None for
-        an input that is not a :class:`~hiirs.simulation.simulate.RoadInput`.
+        an input that is not a :class:`~hiirs.simulation.simulate.RoadInput` nor
+        evaluates one (``record``, as :class:`~hiirs.simulation.inputs.SynthesisedRoad`).
     """
+    road = getattr(road, "record", road)         # a synthesised road evaluates its record
     coef = getattr(road, "_coef", None)
     if coef is None or type(road).__name__ != "RoadInput":
         return None
