@@ -8,7 +8,8 @@ BLAS threads held to one). Printed, in one run:
 
 * compile time: the first call in a fresh process with an empty numba cache (the
   engine compiled), and in a fresh process with that cache (loaded from it);
-* simulated seconds per wall-clock second of the compiled engine over ``--span`` (30 s),
+* simulated seconds per wall-clock second (and per CPU second of the process) of the
+  compiled engine over ``--span`` (30 s),
   of the numpy ``RadauIIA`` over ``--numpy-span`` and of ``solve_ivp``'s ``Radau`` over
   ``--radau-span`` (shorter by default: they are slow), their steps' agreement, the
   ratios, and the peak resident memory of the process after each run.
@@ -54,12 +55,13 @@ def setup() -> tuple:
 
 
 def run(setup_: tuple, method: str, span: float):
-    """One simulation of ``span`` s, outputs every ms; the simulation and its wall time."""
+    """One simulation of ``span`` s, outputs every ms; the simulation, its wall time and
+    the process's CPU time during it (less sensitive to other jobs than the wall time)."""
     model, road = setup_
     t_eval = np.linspace(0.0, span, int(round(span / DT)) + 1)
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     sim = simulate(model, road, (0.0, span), t_eval, method=method, rtol=RTOL, atol=RTOL)
-    return sim, time.perf_counter() - start
+    return sim, time.perf_counter() - start, time.process_time() - cpu
 
 
 def first_call(cache_dir: str) -> float:
@@ -110,11 +112,13 @@ def main(argv: list[str]) -> int:
     setup_ = setup()
     run(setup_, "RadauIIA-numba", 0.01)                       # this process's cache loads
     rates = {}
-    print(f"{'method':<16}{'span s':>8}{'wall s':>9}{'sim s / wall s':>16}{'steps (rhs)':>14}{'peak MiB':>10}")
+    print(f"{'method':<16}{'span s':>8}{'wall s':>9}{'sim s / wall s':>16}{'cpu s':>8}{'sim s / cpu s':>15}"
+          f"{'rhs':>9}{'peak MiB':>10}{'load':>6}")
     for method, span in (("RadauIIA-numba", args.span), ("RadauIIA", args.numpy_span), ("Radau", args.radau_span)):
-        sim, wall = run(setup_, method, span)
+        sim, wall, cpu = run(setup_, method, span)
         rates[method] = span / wall
-        print(f"{method:<16}{span:>8.1f}{wall:>9.2f}{rates[method]:>16.2f}{sim.n_rhs:>14d}{_peak_mib():>10.0f}")
+        print(f"{method:<16}{span:>8.1f}{wall:>9.2f}{rates[method]:>16.2f}{cpu:>8.2f}{span / cpu:>15.2f}"
+              f"{sim.n_rhs:>9d}{_peak_mib():>10.0f}{os.getloadavg()[0]:>6.1f}")
     fast = rates["RadauIIA-numba"]
     print(f"compiled / numpy RadauIIA: {fast / rates['RadauIIA']:.1f}x; compiled / solve_ivp Radau: "
           f"{fast / rates['Radau']:.1f}x; target 30 simulated s per wall s: "
