@@ -8,7 +8,8 @@ BLAS threads held to one). Printed, in one run:
 
 * compile time: the first call in a fresh process with an empty numba cache (the
   engine compiled), and in a fresh process with that cache (loaded from it);
-* simulated seconds per wall-clock second of the compiled engine over ``--span`` (30 s),
+* simulated seconds per wall-clock second (and per CPU second of the process) of the
+  compiled engine over ``--span`` (30 s),
   of the numpy ``RadauIIA`` over ``--numpy-span`` and of ``solve_ivp``'s ``Radau`` over
   ``--radau-span`` (shorter by default: they are slow), their steps' agreement, the
   ratios, and the peak resident memory of the process after each run.
@@ -31,14 +32,11 @@ from datetime import datetime, timezone  # noqa: E402
 
 import numpy as np  # noqa: E402
 
-from hiirs.config import build_system, load_config  # noqa: E402
-from hiirs.laws import LawOptions  # noqa: E402
+from hiirs.config import build_model, load_config  # noqa: E402
 from hiirs.road import RoadSpectrum  # noqa: E402
 from hiirs.road.settings import coherence_model  # noqa: E402
 from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
 from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
-from hiirs.system.assemble import chamber_capacitances  # noqa: E402
-from hiirs.system.operating import charge_pressure_of, operating_point  # noqa: E402
 
 SPEED = 72.0 / 3.6
 RTOL = 1e-3
@@ -47,27 +45,23 @@ RECORD = 30.0
 
 
 def setup() -> tuple:
-    """The physical preset, its operating point and a 30 s class C road at 72 km/h."""
+    """The physical model (from its charged operating point) and a 30 s class C road at 72 km/h."""
     cfg = load_config("physical_hiirs")
-    system = build_system(cfg)
-    strokes = {n: c.stroke for n, c in cfg.cylinders}
-    caps = chamber_capacitances(system, strokes, cfg.fluid.bulk_modulus)
-    p0 = charge_pressure_of(system)
-    opts = LawOptions(linear=False, pressure=p0)
-    op = operating_point(system, p0, caps, strokes, options=opts)
+    model = build_model(cfg)
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
-                                     system.mechanics.wheel_positions, SPEED, RECORD, DT, 1, band=cfg.analysis.band)
-    return system, caps, opts, op, RoadInput.from_tracks(tracks)
+                                     model.system.mechanics.wheel_positions, SPEED, RECORD, DT, 1,
+                                     band=cfg.analysis.band)
+    return model, RoadInput.from_tracks(tracks)
 
 
 def run(setup_: tuple, method: str, span: float):
-    """One simulation of ``span`` s, outputs every ms; the simulation and its wall time."""
-    system, caps, opts, op, road = setup_
+    """One simulation of ``span`` s, outputs every ms; the simulation, its wall time and
+    the process's CPU time during it (less sensitive to other jobs than the wall time)."""
+    model, road = setup_
     t_eval = np.linspace(0.0, span, int(round(span / DT)) + 1)
-    start = time.perf_counter()
-    sim = simulate(system, road, (0.0, span), t_eval, caps, options=opts, method=method, rtol=RTOL, atol=RTOL,
-                   initial_state=op.state)
-    return sim, time.perf_counter() - start
+    start, cpu = time.perf_counter(), time.process_time()
+    sim = simulate(model, road, (0.0, span), t_eval, method=method, rtol=RTOL, atol=RTOL)
+    return sim, time.perf_counter() - start, time.process_time() - cpu
 
 
 def first_call(cache_dir: str) -> float:
@@ -118,11 +112,13 @@ def main(argv: list[str]) -> int:
     setup_ = setup()
     run(setup_, "RadauIIA-numba", 0.01)                       # this process's cache loads
     rates = {}
-    print(f"{'method':<16}{'span s':>8}{'wall s':>9}{'sim s / wall s':>16}{'steps (rhs)':>14}{'peak MiB':>10}")
+    print(f"{'method':<16}{'span s':>8}{'wall s':>9}{'sim s / wall s':>16}{'cpu s':>8}{'sim s / cpu s':>15}"
+          f"{'rhs':>9}{'peak MiB':>10}{'load':>6}")
     for method, span in (("RadauIIA-numba", args.span), ("RadauIIA", args.numpy_span), ("Radau", args.radau_span)):
-        sim, wall = run(setup_, method, span)
+        sim, wall, cpu = run(setup_, method, span)
         rates[method] = span / wall
-        print(f"{method:<16}{span:>8.1f}{wall:>9.2f}{rates[method]:>16.2f}{sim.n_rhs:>14d}{_peak_mib():>10.0f}")
+        print(f"{method:<16}{span:>8.1f}{wall:>9.2f}{rates[method]:>16.2f}{cpu:>8.2f}{span / cpu:>15.2f}"
+              f"{sim.n_rhs:>9d}{_peak_mib():>10.0f}{os.getloadavg()[0]:>6.1f}")
     fast = rates["RadauIIA-numba"]
     print(f"compiled / numpy RadauIIA: {fast / rates['RadauIIA']:.1f}x; compiled / solve_ivp Radau: "
           f"{fast / rates['Radau']:.1f}x; target 30 simulated s per wall s: "
