@@ -16,6 +16,12 @@ the tests sharing one reproduce run go to one worker, so it still runs once).
 from __future__ import annotations
 
 import os
+
+# One BLAS thread per test process: the suite runs on as many processes as there are cores
+# (``make test``), and BLAS threads spinning beside another process's make a dense solve
+# twenty times slower. Set before numpy is imported; subprocesses inherit it.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 import subprocess
 import sys
 import tracemalloc
@@ -76,8 +82,9 @@ TIERS = {
     "test_validate_linear_error.py": "e2e",  # validate-linear's statistical error
 }
 TIER_MARKS = ("slow", "e2e")
-#: Session fixtures that run a whole command once for the tests that share it.
-SHARED_RUNS = {"reproduced_report", "second_reproduced_report", "_reproduce_runs"}
+#: Session fixtures that run a whole command once for the tests that share it -> their group.
+SHARED_RUNS = {"reproduced_report": "reproduce", "second_reproduced_report": "reproduce",
+               "_reproduce_runs": "reproduce", "roll_plane_report": "roll_plane_report"}
 TESTS = Path(__file__).resolve().parent
 
 
@@ -89,9 +96,10 @@ def pytest_collection_modifyitems(config, items):
     if unknown:
         raise pytest.UsageError(f"tests/conftest.py TIERS uses tiers without a marker: {unknown}")
     for item in items:
-        if SHARED_RUNS & set(getattr(item, "fixturenames", ())):
+        shared = sorted({SHARED_RUNS[f] for f in getattr(item, "fixturenames", ()) if f in SHARED_RUNS})
+        if shared:
             # with pytest-xdist (``make test``), the tests of one shared run go to one worker
-            item.add_marker(pytest.mark.xdist_group("reproduce"))
+            item.add_marker(pytest.mark.xdist_group(shared[0]))
         tier = TIERS.get(item.path.name)
         if tier is not None and item.get_closest_marker(tier) is None:
             item.add_marker(getattr(pytest.mark, tier))

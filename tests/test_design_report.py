@@ -7,6 +7,7 @@ import json
 import pytest
 
 from hiirs.cli.main import main
+from hiirs.config import load_config
 
 
 @pytest.fixture(scope="module")
@@ -17,11 +18,14 @@ def his_report(roll_plane_report):
 
 def test_report_files_and_sections(his_report):
     for name in ("report.html", "report.md", "results.json", "modes.csv", "road.csv", "power.csv",
-                 "cornering.csv", "sensitivity.csv", "frf.png"):
+                 "cornering.csv", "sensitivity.csv", "frf.png", "circuit.png"):
         assert (his_report / name).stat().st_size > 0, name
     data = json.loads((his_report / "results.json").read_text("utf-8"))
     assert data["failed"] == []
-    assert set(data["sections"]) == {"modes", "frf", "road", "power", "cornering", "sensitivity"}
+    assert set(data["sections"]) == {"circuit", "modes", "frf", "road", "power", "cornering", "sensitivity"}
+    circuit = data["sections"]["circuit"]["numbers"]
+    cfg = load_config("roll_plane_his")
+    assert (circuit["branches"], circuit["shunts"]) == (len(cfg.network.branches), len(cfg.network.shunts))
     html = (his_report / "report.html").read_text("utf-8")
     assert "hiirs design report: roll_plane_his" in html and "data:image/png;base64" in html
 

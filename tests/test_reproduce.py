@@ -17,7 +17,7 @@ EXPECTED_TABLES = {"assumptions", "table2", "table3", "table3_shapes", "modes_tr
                    "table6", "table7", "power_balance", "calibration_table3", "calibration_local_check",
                    "parameter_ranges", "sensitivity", "validate_linear"}
 EXPECTED_FIGURES = {"frf", "figure6", "figure7", "figure8", "figure9", "figure10", "power_vs_load", "power_vs_comfort",
-                    "tornado"}
+                    "tornado", "circuit"}
 
 
 def _numbers(obj):

@@ -27,6 +27,7 @@ from hiirs.config import Config, build_system, build_traditional
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.output.provenance import unit_text
+from hiirs.report.circuit_section import circuit_section
 from hiirs.report.document import Figure, Section, Table
 
 __all__ = ["design_steps", "LINEARISATIONS", "ROLL_ARM", "TURN_DURATION", "SENSITIVITY_STEP"]
@@ -349,6 +350,7 @@ def design_steps(classes: Sequence[str], speeds_kmh: Sequence[float], linearisat
         return run
 
     return tuple((key, title, with_roads(fn)) for key, title, fn in (
+        ("circuit", "Hydraulic circuit", circuit_section),
         ("modes", "Vibration modes", modes_section),
         ("frf", "Frequency response", frf_section),
         ("road", "Random road response", road_section),

@@ -18,6 +18,7 @@ from hiirs.config import Config, build_system, build_traditional
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.plotting import figure_png
 from hiirs.report.document import COMPARISON_COLUMNS, Figure, Section, Table, comparison_row
+from hiirs.report.circuit_section import circuit_section
 from hiirs.report.timedomain_section import timedomain_section
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
@@ -364,6 +365,7 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
 
 STEPS = (
     ("assumptions", "Assumed parameters", assumptions_section),
+    ("circuit", "Hydraulic circuit", circuit_section),
     ("frf", "Frequency response", frf_section),
     ("modes", "Free vibration", modes_section),
     ("road", "Random road response", road_section),
