@@ -146,7 +146,7 @@ def test_process_pool_and_dask_give_the_serial_rows(tmp_path, serial):
     assert (tmp_path / "pool.csv").read_text("utf-8") == path.read_text("utf-8")
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:   # any free port
         res = run_sweep(spec, out=tmp_path / "dask.csv", scheduler=cluster.scheduler_address, quiet=True)
     assert res.backend == "dask"
     assert (tmp_path / "dask.csv").read_text("utf-8") == path.read_text("utf-8")

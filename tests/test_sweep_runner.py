@@ -119,7 +119,7 @@ def test_dask_cluster_equals_local_run(tmp_path):
     spec = spec_file(tmp_path, chunk=6)
     run_sweep(spec, out=tmp_path / "local.csv", workers=1, quiet=True)
     with distributed.LocalCluster(n_workers=2, processes=False, threads_per_worker=1,
-                                  dashboard_address=None) as cluster:
+                                  dashboard_address=":0") as cluster:   # any free port
         res = run_sweep(spec, out=tmp_path / "dask.csv", scheduler=cluster.scheduler_address,
                         quiet=True)
     assert res.backend == "dask"
