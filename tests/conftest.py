@@ -10,7 +10,8 @@ Tiers (markers declared in ``pyproject.toml``):
   ``validate-linear``, ``calibrate``) and subprocesses, by file in :data:`TIERS`.
 
 ``make test`` (and CI) runs all three, on two processes (pytest-xdist, ``--dist loadgroup``:
-the tests sharing one reproduce run go to one worker, so it still runs once).
+a file's tests go to one worker, and the tests sharing one reproduce run too, so each
+shared run still runs once).
 """
 
 from __future__ import annotations
@@ -96,10 +97,10 @@ def pytest_collection_modifyitems(config, items):
     if unknown:
         raise pytest.UsageError(f"tests/conftest.py TIERS uses tiers without a marker: {unknown}")
     for item in items:
+        # with pytest-xdist (``make test``, ``--dist loadgroup``) a file's tests go to one
+        # worker (its module fixtures run once), and so do all the tests of one shared run
         shared = sorted({SHARED_RUNS[f] for f in getattr(item, "fixturenames", ()) if f in SHARED_RUNS})
-        if shared:
-            # with pytest-xdist (``make test``), the tests of one shared run go to one worker
-            item.add_marker(pytest.mark.xdist_group(shared[0]))
+        item.add_marker(pytest.mark.xdist_group(shared[0] if shared else item.path.name))
         tier = TIERS.get(item.path.name)
         if tier is not None and item.get_closest_marker(tier) is None:
             item.add_marker(getattr(pytest.mark, tier))

@@ -21,7 +21,7 @@ NAMES = ["heave_acc_rms", "heave_acc_rms_wk", "roll_acc_rms_we", "harvested_powe
 
 
 def _spec(tmp_path, *, values="[0.8e6, 0.9e6, 2.0e6]", key="components.la.precharge_pressure",
-          simulation="duration = 0.4\nwarmup = 0.1\nseeds = 2\nmethod = \"RadauIIA\"", extra="", chunk=1,
+          simulation="duration = 0.2\nwarmup = 0.05\nseeds = 2\nmethod = \"RadauIIA\"", extra="", chunk=1,
           name="spec.toml"):
     path = tmp_path / name
     path.write_text(textwrap.dedent(f"""\
