@@ -1,8 +1,8 @@
 """Random command lines of the long-running commands: success, or a one-line error with exit
 code 2; no traceback, no partial file, no hang, a FIFO among the inputs included.
 
-``simulate``, ``validate-linear``, ``locus``, ``report``, ``export statespace`` and
-``circuit`` are drawn with values good and bad; the good ones are kept small (a few
+``simulate``, ``validate-linear``, ``locus``, ``report``, ``export statespace``,
+``export fmu`` and ``circuit`` are drawn with values good and bad; the good ones are kept small (a few
 hundredths of a second of simulation, a handful of locus steps) so that a run that is
 accepted finishes quickly. A FIFO given as ``--config`` or ``--csv`` must be refused before
 it is opened; a SIGALRM guard turns a hang into a failure instead of a stuck suite.
@@ -54,6 +54,11 @@ COMMANDS = st.one_of(
               st.sampled_from([[], ["--order", "0"], ["--order", "x"], ["--order", "100000"]])).map(
         lambda t: ["export", "statespace", "--out", t[0], *t[1]]),
     st.sampled_from(["c.svg", "c.png", "c.txt", "afile/c.svg", "-"]).map(lambda o: ["circuit", "--out", o]),
+    st.tuples(st.sampled_from(["car.fmu", "car.txt", "afile/car.fmu", "-", "sub/car.fmu"]),
+              st.sampled_from([[], ["--linear"], ["--linear", "--charge-pressure", "2 MPa"],
+                               ["--charge-pressure", "x"], ["--charge-pressure", "0.1 MPa"],
+                               ["--linear", "--outputs", "nope"], ["--linear", "--outputs", "heave_acc"]])).map(
+        lambda t: ["export", "fmu", "--out", t[0], *t[1]]),
 )
 
 
