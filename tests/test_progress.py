@@ -73,3 +73,16 @@ def test_calibrate_reports_each_evaluation(capsys):
     assert main(["calibrate", "--params", "line_length", "--max-evaluations", "3", "--progress"]) == 0
     err = capsys.readouterr().err
     assert "calibrate [" in err and "/3 evaluations" in err and "\r" not in err
+
+
+def test_locus_reports_its_steps(capsys, tmp_path):
+    from hiirs.cli.main import main
+
+    out = tmp_path / "l.png"
+    assert main(["locus", "--param", "components.ha.mean_pressure", "--range", "1 MPa", "2 MPa", "--points", "3",
+                 "--out", str(out), "--progress"]) == 0
+    err = capsys.readouterr().err
+    assert "locus [" in err and "3/3 steps" in err
+    assert main(["locus", "--param", "components.ha.mean_pressure", "--range", "1 MPa", "2 MPa", "--points", "3",
+                 "--out", str(out)]) == 0
+    assert "locus [" not in capsys.readouterr().err      # not a terminal, not asked

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hiirs.cli.common import check_outputs, count, load_from_args, region
+from hiirs.cli.common import add_progress_option, check_outputs, count, load_from_args, progress_for, region
 from hiirs.config import build_system, with_overrides
 from hiirs.errors import ConfigError
 from hiirs.modal import DEFAULT_MODAL_REGION
@@ -42,6 +42,7 @@ def register(sub, parent) -> None:
     p.add_argument("--out", required=True, metavar="PNG", help="PNG file to write; the CSV goes beside it")
     p.add_argument("--region", type=region, default=DEFAULT_MODAL_REGION, metavar="RE_MIN,RE_MAX,IM_MIN,IM_MAX",
                    help="search rectangle of s in 1/s (default: the modal region)")
+    add_progress_option(p)
 
 
 def _csv_path(out: str) -> str:
@@ -85,7 +86,11 @@ def run(args) -> int:
                  "fewer points")
     values = np.linspace(low, high, args.points)
     systems = [build_system(with_overrides(cfg, [f"{args.param}={float(v)!r}"])) for v in values]
-    locus = root_locus(systems, values, key=args.param, unit=unit, region=args.region)
+    bar = progress_for(args, len(systems), label=NAME, unit="steps")
+    try:
+        locus = root_locus(systems, values, key=args.param, unit=unit, region=args.region, progress=bar.advance_to)
+    finally:
+        bar.close()
     from hiirs.modal.locus_plot import plot_root_locus
 
     plot_root_locus(locus, args.out, title=f"{cfg.name}: root locus over {args.param}")

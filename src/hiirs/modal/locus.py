@@ -29,6 +29,7 @@ see) are not tracked: with one in the region every step is re-solved.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -228,7 +229,8 @@ def _match(tracks_pred: np.ndarray, s_new: np.ndarray) -> np.ndarray:
 
 def root_locus(systems: Sequence, values: Sequence[float], *, key: str = "parameter", unit: str = "",
                region: Rectangle = DEFAULT_MODAL_REGION, tol: float = 1e-10,
-               crossing_distance: float = DEFAULT_CROSSING_DISTANCE) -> RootLocus:
+               crossing_distance: float = DEFAULT_CROSSING_DISTANCE,
+               progress: Callable[[int], None] | None = None) -> RootLocus:
     """Follow the vehicle modes through a sequence of systems (one per parameter value).
 
     Parameters
@@ -247,6 +249,8 @@ def root_locus(systems: Sequence, values: Sequence[float], *, key: str = "parame
         Residual tolerance; default 1e-10.
     crossing_distance : float, optional
         Relative distance under which two eigenvalues are a crossing; default 0.01.
+    progress : callable, optional
+        Called with the number of steps done after each step.
 
     Returns
     -------
@@ -304,6 +308,8 @@ def root_locus(systems: Sequence, values: Sequence[float], *, key: str = "parame
         hist_v.append(row_v)
         cert.append(ok)
         counts.append(cnt)
+        if progress is not None:
+            progress(k + 1)
     nt = max(h.size for h in hist_s)
     ev = np.full((len(systems), nt), np.nan + 0j)
     for k, h in enumerate(hist_s):
