@@ -123,10 +123,78 @@ def test_simulate_dispatches_and_falls_back(physical):
     fast = simulate(*args, method="RadauIIA-numba", **kw)
     assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac)
     np.testing.assert_allclose(fast.node_pressure, own.node_pressure, rtol=1e-9, atol=1e-3)
-    # an energy run keeps the numpy path: the very same numbers
+    # an energy run takes the compiled loop too, its quadratures as passengers
     e_own = simulate(*args, method="RadauIIA", energy=True, **kw)
     e_fast = simulate(*args, method="RadauIIA-numba", energy=True, **kw)
-    np.testing.assert_array_equal(e_fast.node_pressure, e_own.node_pressure)
+    assert (e_fast.n_rhs, e_fast.n_jac) == (e_own.n_rhs, e_own.n_jac)
+    np.testing.assert_allclose(e_fast.node_pressure, e_own.node_pressure, rtol=1e-9, atol=1e-3)
+
+
+@pytest.mark.parametrize("name", PRESETS)
+def test_compiled_energy_rates_equal_the_numpy_terms(name):
+    """The passengers' kernel against ``EnergyTerms.rates`` at random states about the
+    operating point (every rate: tyres, dampers, linear forms, valves, accumulators)."""
+    from hiirs.laws import kernels_energy
+    from hiirs.simulation.energy import energy_terms
+    from hiirs.simulation.energy_compiled import packed_energy
+    try:
+        asm, state = _nonlinear_assembly(name)
+    except Exception as exc:                       # pragma: no cover - a preset that does not build
+        pytest.skip(f"{name}: no nonlinear assembly ({exc})")
+    terms = energy_terms(asm)
+    packed = packed_energy(terms)
+    assert packed is not None, "every nonlinear law of the presets has a compiled dissipation"
+    assert packed[3] == len(terms.rate_names)
+    rng = np.random.default_rng(3)
+    r = len(terms.tyres)
+    # a tenth of a typical magnitude about the operating point (valves open and shut)
+    z = state[:, None] + 0.1 * rng.standard_normal((state.size, 8)) * asm.scale[:, None]
+    u = 0.01 * rng.standard_normal((2 * r, 8))
+    ref = terms.rates(z, u)
+    out = np.zeros_like(ref)
+    kernels_energy.energy_rates(np.ascontiguousarray(np.vstack([z, u])), packed[1], packed[2], out)
+    assert np.isfinite(ref).all()
+    np.testing.assert_allclose(out, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max(axis=1, keepdims=True).max())
+    for row in range(ref.shape[0]):
+        assert np.abs(out[row] - ref[row]).max() <= 1e-12 * np.abs(ref[row]).max() + 1e-300
+
+
+def test_energy_run_equals_the_numpy_path(physical):
+    """A whole energy run, compiled: the numpy path's steps, states and energies."""
+    model, op, asm, road = physical
+    span = 0.2
+    args = (model, road, (0.0, span), np.linspace(0.0, span, 201))
+    own = simulate(*args, method="RadauIIA", energy=True)
+    fast = simulate(*args, method="RadauIIA-numba", energy=True)
+    assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac), "same step sequence"
+    for field in ("displacement", "velocity", "node_pressure"):
+        a, b = getattr(own, field), getattr(fast, field)
+        assert np.abs(b - a).max() <= 1e-9 * np.abs(a).max()
+    ca, cb = own.energy.cumulative, fast.energy.cumulative
+    assert np.abs(cb - ca).max() <= 1e-9 * np.abs(ca).max()
+    np.testing.assert_allclose(fast.energy.stored, own.energy.stored, rtol=0,
+                               atol=1e-9 * np.abs(own.energy.stored).max())
+    assert fast.energy.balance().relative_residual <= 1e-6
+
+
+def test_energy_run_steps_as_the_numpy_solver(physical):
+    """The compiled loop with passengers against ``radau`` with them: the same steps,
+    rejections, factorisations and counts."""
+    from hiirs.simulation.energy import augment, energy_terms
+    model, op, asm, road = physical
+    terms = energy_terms(asm)
+    _, _, z0, scale = augment(terms, None, None, road)
+    z0 = np.concatenate([op.state, z0[asm.z0.size:]])
+    span = 0.2
+    bounds, _ = _bounds(asm)
+    t_eval = np.linspace(0.0, span, 201)
+    kw = dict(rtol=1e-6, atol=1e-6 * scale, max_step=np.inf, bounds=bounds, progress=None)
+    ref = radau(split_assembly(asm, road), lambda t, zz: terms.rates(zz, road(t)), (0.0, span), z0, t_eval, **kw)
+    fast = compiled_radau(asm, road, (0.0, span), z0, t_eval, **kw, energy=terms)
+    assert (fast.n_steps, fast.n_rejected) == (ref.n_steps, ref.n_rejected)
+    assert (fast.n_rhs, fast.n_jac, fast.n_lu) == (ref.n_rhs, ref.n_jac, ref.n_lu)
+    magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + np.minimum(scale, 1.0)[:, None] * 1e-3
+    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
 
 
 def test_a_crossed_bound_stops_both_alike(physical):

@@ -252,8 +252,9 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     method : str
         ``"RadauIIA"`` (the default: :class:`hiirs.numerics.ode.radau.RadauIIA`, Radau IIA on
         the Jacobian's constant part and its nonlinear block), ``"RadauIIA-numba"`` (the
-        same with its step loop compiled, :mod:`hiirs.numerics.ode.compiled`, where numba
-        is installed and the run has no energy quadratures; else the former), or a
+        same with its step loop compiled, :mod:`hiirs.numerics.ode.compiled`, energy
+        quadratures included, where numba is installed and every law and the road input
+        have a compiled form; else the former), or a
         ``solve_ivp`` method: ``"Radau"``, ``"BDF"``, ``"LSODA"`` (given the exact Jacobian) or an explicit
         one (``"RK45"``, ``"DOP853"``).
     rtol : float
@@ -323,7 +324,8 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     start = time.perf_counter()
     # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
     run = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
-                         bounds=bounds, progress=progress) if method == COMPILED_METHOD and not energy else None
+                         bounds=bounds, progress=progress,
+                         energy=terms if energy else None) if method == COMPILED_METHOD else None
     try:
         run = run or drive(_solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol,
                                    atol=atol * scale, max_step=max_step, progress=progress), t_eval, bounds)

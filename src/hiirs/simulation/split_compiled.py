@@ -65,7 +65,7 @@ def packed_forcing(asm: object, road: object) -> tuple | None:
 
 def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_eval: np.ndarray, *,
                    rtol: float, atol: np.ndarray, max_step: float, bounds: list,
-                   progress: object) -> object | None:
+                   progress: object, energy: object = None) -> object | None:
     """The run of :func:`hiirs.numerics.ode.compiled.radau_compiled` on the assembly, or
     None where it does not apply (no numba, no nonlinear law, a law or a road input
     without a compiled form, a factorisation that needs row exchanges).
@@ -92,6 +92,9 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
         Terminal events.
     progress : callable or None
         Called with the time reached now and then.
+    energy : EnergyTerms, optional
+        The energy run's rates, integrated as passengers (``z0`` and ``atol`` then
+        include them, :func:`hiirs.simulation.energy.augment`).
 
     Returns
     -------
@@ -105,7 +108,14 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     laws, forcing = packed_laws(asm), packed_forcing(asm, road)
     if laws is None or forcing is None:
         return None
-    form = compiled.CompiledForm((kernels.laws_on_s_pointer, *laws), forcing)
+    passengers = None
+    if energy is not None:
+        from hiirs.simulation.energy_compiled import packed_energy
+
+        passengers = packed_energy(energy)
+        if passengers is None:
+            return None
+    form = compiled.CompiledForm((kernels.laws_on_s_pointer, *laws), forcing, passengers)
     try:
         return compiled.radau_compiled(split_assembly(asm, road), form, t_span, z0, t_eval, rtol=rtol, atol=atol,
                                        max_step=max_step, bounds=bounds, progress=progress)

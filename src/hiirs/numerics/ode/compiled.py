@@ -13,9 +13,10 @@ a compiled sparse LU with diagonal pivots on a pattern analysed once,
 side runs once or rarely: the checks, the symbolic analysis, the starting step
 (:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the progress
 display every ``PAUSE_EVERY`` steps and the location of a crossed bound (``brentq`` on
-the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Not compiled: passengers (the energy
-run's quadratures) and a system without nonlinear states; the caller keeps the numpy
-path for them. ``AVAILABLE`` is False without numba.
+the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Passengers (the energy run's
+quadratures) are compiled rates too (:mod:`hiirs.numerics.ode.compiled_passengers`),
+treated as the numpy path treats them. Not compiled: a system without nonlinear states;
+the caller keeps the numpy path for it. ``AVAILABLE`` is False without numba.
 """
 
 from __future__ import annotations
@@ -61,15 +62,19 @@ class CompiledForm:
     forcing : tuple
         ``(B (n, 2r), c (n,), coefficients (N, 4, 2r), dt, period)``: ``g(t) = B u(t) + c``
         with ``u`` the periodic cubic of ``RoadInput``.
+    passengers : tuple or None
+        ``(function, ints, floats, n_p)``: the rates of ``n_p`` passengers, ``function``
+        of :data:`hiirs.numerics.ode.compiled_passengers.SIGNATURE`; None for none.
     """
 
     nonlinear: tuple
     forcing: tuple
+    passengers: tuple | None = None
 
 
 def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray, rtol: float,
-           atol: np.ndarray) -> None:
-    """``radau``'s argument checks (without passengers)."""
+           atol: np.ndarray, n_p: int) -> None:
+    """``radau``'s argument checks (``y0`` with the ``n_p`` passengers)."""
     t0, t1 = float(t_span[0]), float(t_span[1])
     if not t1 > t0:
         raise ValueError(f"t_span: {t_span!r}, expected t0 < t1")
@@ -77,8 +82,8 @@ def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray
         raise ValueError("t_eval: expected increasing times within t_span")
     if not rtol >= 100 * EPS or np.any(atol < 0):
         raise ValueError(f"rtol = {rtol!r}: expected at least {100 * EPS:.3g} (and atol >= 0)")
-    if y0.size != system.linear.shape[0]:
-        raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]}")
+    if y0.size != system.linear.shape[0] + n_p:
+        raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]} and {n_p} more")
     if not system.indices.size:
         raise ValueError("the compiled integrator needs a nonlinear part (use radau)")
 
@@ -101,24 +106,24 @@ def _event(bounds: Sequence[Bound], t: float, t_new: float, h: float, y: np.ndar
 def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, float], y0: np.ndarray,
                    t_eval: np.ndarray, *, rtol: float, atol: np.ndarray, max_step: float,
                    bounds: Sequence[Bound], progress: Callable[[float], None] | None) -> RadauRun:
-    """:func:`hiirs.numerics.ode.radau.radau` (without passengers) with the step loop compiled.
+    """:func:`hiirs.numerics.ode.radau.radau` with the step loop compiled.
 
     Parameters
     ----------
     system : Semilinear
         The system, of ``n`` states (its ``rhs`` gives the starting step).
     form : CompiledForm
-        Its nonlinear part and forcing, compiled.
+        Its nonlinear part, forcing and passengers, compiled.
     t_span : tuple of float
         ``(t0, t1)``, ``t1 > t0``.
     y0 : numpy.ndarray
-        ``(n,)`` state at ``t0``.
+        ``(n + n_p,)`` state at ``t0``, passengers last.
     t_eval : numpy.ndarray
         Increasing output times within ``t_span``.
     rtol : float
         Relative tolerance (at least ``100 ε``).
     atol : numpy.ndarray
-        ``(n,)`` absolute tolerances.
+        ``(n + n_p,)`` absolute tolerances.
     max_step : float
         Largest step (``numpy.inf`` for none).
     bounds : sequence of Bound
@@ -136,19 +141,21 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     RuntimeError
         When the step size falls below the rounding limit or the right-hand side is not finite.
     ValueError
-        For the arguments :func:`~hiirs.numerics.ode.radau.radau` refuses, passengers
-        aside, and a system without a nonlinear part.
+        For the arguments :func:`~hiirs.numerics.ode.radau.radau` refuses and a system
+        without a nonlinear part.
     """
     from hiirs.numerics.ode import compiled_loop as loop
     from hiirs.numerics.ode.compiled_slots import Slots
+    from hiirs.numerics.ode.compiled_passengers import no_passengers, passenger_rates
     from hiirs.numerics.ode.compiled_sparse import analyse
 
     t0, t1 = float(t_span[0]), float(t_span[1])
     y = np.array(y0, dtype=np.float64)
-    n = y.size
-    atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n,)).copy()
+    n, n_all = system.linear.shape[0], y.size
+    pas = form.passengers or (no_passengers, np.zeros(0, dtype=np.int64), np.zeros(0), 0)
+    atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
     t_eval = np.ascontiguousarray(t_eval, dtype=np.float64)
-    _check(system, t_span, y, t_eval, rtol, atol)
+    _check(system, t_span, y, t_eval, rtol, atol, pas[3])
     a = sparse.csc_matrix(system.linear, dtype=np.float64)
     csr = sparse.csr_matrix(a)
     lin = (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(np.float64))
@@ -161,7 +168,14 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     def f_all(tt: np.ndarray, ys: np.ndarray) -> np.ndarray:
         nonlocal n_rhs
         n_rhs += tt.size
-        return system.rhs(tt, ys)
+        out = system.rhs(tt, ys[:n])
+        if n_all == n:
+            return out
+        with warnings.catch_warnings():
+            warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
+            rates = passenger_rates(pas[:3], frc, pas[3], np.asarray(tt, dtype=np.float64),
+                                    np.ascontiguousarray(ys[:n], dtype=np.float64))
+        return np.vstack([out, rates])
 
     f = f_all(np.array([t0]), y[:, None])[:, 0]
     h_abs = initial_step(f_all, t0, y, f, t1 - t0, max_step, rtol, atol)
@@ -172,17 +186,18 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     ist = np.zeros(16, dtype=np.int64)
     ist[loop.I_RHS] = n_rhs
     ist[loop.I_PAUSE_EVERY] = PAUSE_EVERY if progress is not None else 0
-    out = np.zeros((n, t_eval.size))
+    out = np.zeros((n_all, t_eval.size))
     if t_eval.size and t_eval[0] == t0:
         out[:, 0] = y
         ist[loop.I_K_EVAL] = 1
     bound_idx = np.array([bd.index for bd in bounds], dtype=np.int64)
     bound_val = np.array([bd.value for bd in bounds], dtype=np.float64)
     s = outer.size
-    state = (y, f, np.zeros((s, s)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n), y[bound_idx] - bound_val)
+    state = (y, f, np.zeros((s, s)), np.zeros((n_all, 3)), np.zeros((n_all, 3)), np.zeros(n_all),
+             y[bound_idx] - bound_val)
     event = t_event = None
     while True:
-        status = _advance(loop, form, lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
+        status = _advance(loop, form.nonlinear, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
                           state, fs, ist)
         if status == loop.PAUSE:
             progress(float(fs[loop.F_T]))
@@ -209,12 +224,12 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
                     int(ist[loop.I_JAC]), int(ist[loop.I_LU]), int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
 
 
-def _advance(loop: object, form: CompiledForm, lin: tuple, frc: tuple, slots: object, outer: np.ndarray,
+def _advance(loop: object, law: tuple, pas: tuple, lin: tuple, frc: tuple, slots: object, outer: np.ndarray,
              atol: np.ndarray, t_eval: np.ndarray, out: np.ndarray, bound_idx: np.ndarray,
              bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray) -> int:
     """One call of the compiled loop (until it returns); numba's notice that passing the
     laws as a compiled function is an experimental feature is not shown."""
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
-        return int(loop.advance(form.nonlinear, lin, frc, slots.real, slots.complex, slots.dense, slots.constants,
+        return int(loop.advance(law, pas, lin, frc, slots.real, slots.complex, slots.dense, slots.constants,
                                 slots.keys, slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))

@@ -18,8 +18,9 @@ from numba import njit
 from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
     F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
-    I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
+    I_HAVE_FP, I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
     PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, _filtered, _forcing, _matvec, _mul3, _on_grid, _predict, _rms, _ulp)
+from hiirs.numerics.ode.compiled_passengers import passenger_error, passenger_rates, passenger_stages
 from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
 
@@ -68,35 +69,55 @@ def _start_guess(q_prev, h_prev, h, n):
 
 
 @njit(cache=True)
-def _attempt(law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y, scale):
+def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
+             scale):
     """One trial of a step of size ``fs[F_H]``: ``(status, accepted, z, y_new, error_norm,
-    safety)``; a rejection has set the next trial's ``fs[F_H_ABS]``."""
-    n, h, t, rtol = y.size, fs[F_H], fs[F_T], fs[F_RTOL]
+    safety)``; a rejection has set the next trial's ``fs[F_H_ABS]``. ``y``, ``f``, ``z``
+    carry the passengers after the ``n`` states."""
+    n, h, t, rtol = lin[0].size - 1, fs[F_H], fs[F_T], fs[F_RTOL]
+    n_p = y.size - n
     z0 = _start_guess(q_prev, fs[F_PREV_H], h, n) if ist[I_HAVE_PREV] else np.zeros((3, n))
     first = ist[I_HAVE_F] == 0
-    conv, n_iter, z, faccon, f_start, block_start = _collocation(
-        law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, fs[F_NEWTON_TOL], fs[F_FACCON], first,
-        outer, ist)
+    conv, n_iter, z_n, faccon, f_start, block_start = _collocation(
+        law, lin, frc, fac_r, fac_c, dense, slot, t, y[:n], h, z0, scale[:n], fs[F_NEWTON_TOL], fs[F_FACCON],
+        first, outer, ist)
     fs[F_FACCON] = faccon
     if first:
-        f[:] = f_start
+        f[:n] = f_start
         block[:] = block_start
         ist[I_HAVE_F] = 1
-        if not np.isfinite(f).all():
-            return FAIL_FINITE, False, z, y, 0.0, 0.0
+        if not np.isfinite(f[:n]).all():
+            return FAIL_FINITE, False, z_n, y, 0.0, 0.0
     if not conv:
         fs[F_H_ABS] *= 0.5
         ist[I_REJECTS] += 1
-        return DONE, False, z, y, 0.0, 0.0
+        return DONE, False, z_n, y, 0.0, 0.0
+    z = np.empty((3, y.size))
+    z[:, :n] = z_n
+    if n_p:                                       # the same collocation, from the stages
+        with_start = ist[I_HAVE_FP] == 0
+        z[:, n:] = passenger_stages(pas, frc, n_p, t, h, y, z_n, f, with_start)
+        ist[I_HAVE_FP] = 1
+        if with_start and not np.isfinite(f).all():
+            return FAIL_FINITE, False, z, y, 0.0, 0.0
     y_new = y + z[2]
     ze = (_E[0] * z[0] + _E[1] * z[1] + _E[2] * z[2]) / h
-    error, ok = _filtered(fac_r, dense, slot, block, outer, f + ze)
+    error = np.empty(y.size)
+    error_n, ok = _filtered(fac_r, dense, slot, block, outer, f[:n] + ze[:n])
+    error[:n] = error_n
+    error[n:] = passenger_error(f, ze, n, h)
     error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
     error_norm = _rms(error / error_scale)
     safety = 0.9 * (2 * MAXITER + 1) / (2 * MAXITER + n_iter)
     if ok and ist[I_REJECTED] and error_norm > 1.0:
         ist[I_RHS] += 1
-        error, ok = _filtered(fac_r, dense, slot, block, outer, _rhs_at(law, lin, frc, outer, t, y + error) + ze)
+        ye = y + error
+        error_n, ok = _filtered(fac_r, dense, slot, block, outer, _rhs_at(law, lin, frc, outer, t, ye[:n]) + ze[:n])
+        error[:n] = error_n
+        if n_p:
+            fe = np.empty(y.size)
+            fe[n:] = passenger_rates(pas, frc, n_p, np.array([t]), ye[:n].copy().reshape((n, 1)))[:, 0]
+            error[n:] = passenger_error(fe, ze, n, h)
         error_norm = _rms(error / error_scale)
     if not ok:
         return FAIL_SINGULAR, False, z, y_new, error_norm, safety
@@ -121,21 +142,23 @@ def _crossed(bound_idx, bound_val, y_new, g_old):
 
 
 @njit(cache=True)
-def advance(law, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol, t_eval, out, bound_idx,
+def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol, t_eval, out, bound_idx,
             bound_val, y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
     """Run the step loop from the state in the arrays until it must return; the status.
 
     Parameters
     ----------
-    law, lin, frc : tuple
-        ``φ`` (the compiled function and its two arrays), ``A`` (CSR) and the forcing.
+    law, pas, lin, frc : tuple
+        ``φ`` and the passengers' rates (each a compiled function and its two arrays,
+        :mod:`hiirs.numerics.ode.compiled_passengers`), ``A`` (CSR) and the forcing.
     fac_r, fac_c, dense, consts : tuple
         The slots' real and complex factors (with the symbolic factorisation) and dense
         matrices, and the constants that make them
         (:class:`~hiirs.numerics.ode.compiled_slots.Slots`); ``keys``, ``used`` their
         step sizes (``nan``: empty) and last uses.
     outer, atol, t_eval, out, bound_idx, bound_val : numpy.ndarray
-        ``S``, the tolerances, the output times and values, the bounds.
+        ``S``, the tolerances, the output times and values, the bounds (states and
+        passengers: ``n + n_p`` rows).
     y, f, block, q_prev, q_step, y_step, g_old, fs, ist : numpy.ndarray
         The run's state (updated).
 
@@ -170,7 +193,8 @@ def advance(law, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol,
             if slot < 0:
                 return FAIL_PIVOT
             status, accepted, z, y_new, error_norm, safety = _attempt(
-                law, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y, scale)
+                law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
+                scale)
             if status != DONE:
                 return status
             if accepted:
@@ -190,7 +214,7 @@ def advance(law, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol,
         ist[I_HAVE_PREV] = 1
         fs[F_T] = t_new
         y[:] = y_new
-        ist[I_HAVE_F] = 0
+        ist[I_HAVE_F] = ist[I_HAVE_FP] = 0
         fs[F_H_ABS] = fs[F_H_ABS] * fac
         steps_here += 1
     return DONE

@@ -33,7 +33,7 @@ F_T, F_T1, F_H_ABS, F_H_OLD, F_ERR_OLD, F_FACCON, F_H_START, F_RTOL, F_NEWTON_TO
 F_PREV_T, F_PREV_H, F_H, F_T_NEW = 10, 11, 12, 13
 # ist: integers of the run
 I_K_EVAL, I_IN_STEP, I_REJECTED, I_HAVE_F, I_HAVE_PREV, I_STEPS, I_REJECTS, I_RHS, I_JAC = range(9)
-I_CLOCK, I_PAUSE_EVERY, I_LU = 9, 10, 11
+I_CLOCK, I_PAUSE_EVERY, I_LU, I_HAVE_FP = 9, 10, 11, 12
 MIN_FACTOR, MAX_FACTOR = 0.2, 10.0
 _C, _E, _P, _T, _TI = (np.array(a) for a in (C, E, P, T, TI))
 _PT = np.ascontiguousarray(_P.T)
