@@ -25,7 +25,6 @@ import math
 from collections.abc import Mapping, Sequence
 
 import numpy as np
-from scipy import stats
 
 from hiirs.errors import ModelError
 from hiirs.output.provenance import unit_text
@@ -64,6 +63,8 @@ def student_ci95(values: Sequence[float]) -> tuple[float, float, int]:
     mean = float(x.mean())
     if n < 2:
         return mean, math.nan, n
+    from scipy import stats                      # only an ensemble needs it (a slow import)
+
     half = float(stats.t.ppf(0.5 + CONFIDENCE / 2.0, n - 1) * x.std(ddof=1) / math.sqrt(n))
     return mean, half, n
 

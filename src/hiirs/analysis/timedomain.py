@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import signal
 
 from hiirs.analysis.random_response import road_response
 from hiirs.errors import ModelError
@@ -135,6 +134,8 @@ def time_domain_rms(system: CoupledSystem, road_spectrum: RoadSpectrum,
     rows = c_v[[ib, it]]
     c_acc = rows @ ss.a
     d_acc = rows @ ss.b
+    from scipy import signal                     # a slow import, for this check alone
+
     sys_acc = signal.StateSpace(ss.a, ss.b, c_acc, d_acc)
     _, yout, _ = signal.lsim(sys_acc, u_all, t_all)
     last = np.asarray(yout)[-n_per:]
