@@ -5,7 +5,7 @@ __all__ = ["OWN_METHOD", "COMPILED_METHOD", "IMPLICIT_METHODS", "METHODS", "DEFA
 #: Radau IIA on the Jacobian's split form (:mod:`hiirs.numerics.ode.radau`)
 OWN_METHOD = "RadauIIA"
 #: the same method with the step loop compiled (numba; :mod:`hiirs.numerics.ode.compiled`),
-#: the numpy path where it does not apply (no numba, energy runs, laws without kernels)
+#: the numpy path where it does not apply (no numba, laws without kernels, another road input)
 COMPILED_METHOD = "RadauIIA-numba"
 #: methods given the Jacobian: the simulator's own and ``solve_ivp``'s
 IMPLICIT_METHODS = (OWN_METHOD, COMPILED_METHOD, "Radau", "BDF", "LSODA")
