@@ -49,6 +49,8 @@ TIERS = {
     "test_timedomain_energy.py": "slow",   # energy balances of whole simulations
     "test_calibration.py": "slow",         # fits that recover known parameters
     "test_compiled_engine.py": "slow",     # the compiled engine against the numpy path
+    "test_validate_linear_compiled.py": "slow",  # validate-linear on the compiled engine against the numpy path
+    "test_full_car_physical.py": "slow",   # the physical full car: operating point, compiled run, power
     "test_export_fmu_simulate.py": "slow",  # the FMU simulated by fmpy against hiirs simulate
     # end to end: whole command runs and subprocesses
     "test_reproduce.py": "e2e",

@@ -51,6 +51,7 @@ from hiirs.road.speed import kmh_to_ms
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
 from hiirs.system.physical import PhysicalModel
+from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.ensemble import INTERVAL, student_ci95, summary_values, window_values
@@ -270,24 +271,24 @@ def _reverse_allowance(system, sim) -> dict[str, float]:
 
 
 def _run(model: PhysicalModel, spectrum, coherence, speed: float, band, *, span: float, dt: float, seed: int,
-         rtol: float):
+         rtol: float, method: str):
     tracks = synthesize_wheel_tracks(spectrum, coherence, model.system.mechanics.wheel_positions, speed, span, dt,
                                      seed, band=band)
     # dt * n can round one ulp past warmup + duration (0.2 + 0.5): clip the grid to the span
     t_eval = np.minimum(dt * np.arange(int(round(span / dt)) + 1), span)
-    return simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, rtol=rtol, atol=rtol)
+    return simulate(model, RoadInput.from_tracks(tracks), (0.0, span), t_eval, method=method, rtol=rtol, atol=rtol)
 
 
 def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed_kmh: float, *, duration: float,
           warmup: float, seed: int, rtol: float, dt: float, vapour_pressure: float, seeds: int = 1,
-          windows: int = 4) -> ValidityCase:
+          windows: int = 4, method: str = DEFAULT_METHOD) -> ValidityCase:
     system, charge = model.system, model.charge_pressure
     speed = kmh_to_ms(speed_kmh, "--speed")
     spectrum = road_spectrum(road, road_class)
     coherence = coherence_model(road)
     power_f = road_mean_power(system, spectrum, coherence, speed, band=band).total_harvested
     resp = road_response(system, spectrum, coherence, speed, band=band)
-    run = dict(span=warmup + duration, dt=dt, rtol=rtol)
+    run = dict(span=warmup + duration, dt=dt, rtol=rtol, method=method)
     sim = _run(model, spectrum, coherence, speed, band, seed=seed, **run)
     summ = summarize(sim, system, discard=warmup, band=band, linear=False, vapour_pressure=vapour_pressure)
     first = summary_values(summ)
@@ -327,7 +328,7 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                     duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
                     dt: float = 1e-3, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
                     progress: Callable[[str], None] | None = None, seeds: int = 1,
-                    windows: int = 4) -> ValidityTable:
+                    windows: int = 4, method: str = DEFAULT_METHOD) -> ValidityTable:
     """The frequency model against the nonlinear simulation on every road.
 
     Parameters
@@ -363,6 +364,9 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     windows : int
         With one seed, the compared window is cut into this many pieces (>= 2) for the
         statistical error (batch means).
+    method : str
+        Integrator of the simulations, one of :data:`hiirs.numerics.ode.methods.METHODS`
+        (``"RadauIIA-numba"``: the compiled engine, same steps as the default).
 
     Returns
     -------
@@ -371,7 +375,7 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     Raises
     ------
     ConfigError
-        For a bad duration, warm-up or tolerance.
+        For a bad duration, warm-up, tolerance or method.
     ModelError
         For a model with the linear laws.
     """
@@ -383,13 +387,16 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                                       "a whole number >= 2")):
         if not (np.isfinite(value) and ok):
             raise ConfigError(key, value, expected)
+    if method not in METHODS:
+        raise ConfigError("--method", method, f"one of {list(METHODS)}")
     if model.linear:
         raise ModelError("validate_linear: the model's laws are linear (build it with a charge pressure)")
     cases = []
     for cls in classes:
         for v in speeds_kmh:
             cases.append(_case(model, road, band, cls, v, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
-                               dt=dt, vapour_pressure=vapour_pressure, seeds=int(seeds), windows=int(windows)))
+                               dt=dt, vapour_pressure=vapour_pressure, seeds=int(seeds), windows=int(windows),
+                               method=method))
             if progress is not None:
                 progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated"
                          + (f" for each of {seeds} seeds" if seeds > 1 else ""))

@@ -19,7 +19,7 @@ from hiirs.errors import ConfigError
 __all__ = ["PRESETS", "read_preset", "read_toml", "merge_trees", "apply_override", "leaves"]
 
 PRESETS = ("paper", "full_car_hiirs", "full_car_shared_motor", "roll_plane_his", "pitch_plane_his",
-           "physical_hiirs")
+           "physical_hiirs", "full_car_physical")
 
 
 def read_preset(name: str) -> dict:

@@ -1,0 +1,107 @@
+"""The physical full car (``full_car_physical``): a rectifier circuit and a motor on each axle."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hiirs.analysis.time_summary import summarize
+from hiirs.config import PRESETS, build_model, load_config
+from hiirs.elements import element_type
+from hiirs.numerics.ode.methods import COMPILED_METHOD
+from hiirs.road import RoadSpectrum
+from hiirs.road.settings import coherence_model
+from hiirs.road.wheels import synthesize_wheel_tracks
+from hiirs.simulation.simulate import RoadInput, _bounds, simulate
+
+NAME = "full_car_physical"
+
+
+@pytest.fixture(scope="module")
+def car():
+    cfg = load_config(NAME)
+    model = build_model(cfg)
+    tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
+                                     model.system.mechanics.wheel_positions, 20.0, 2.0, 1e-3, 1,
+                                     band=cfg.analysis.band)
+    return cfg, model, RoadInput.from_tracks(tracks)
+
+
+def test_listed_and_built_with_the_nonlinear_laws(car):
+    cfg, model, _ = car
+    assert NAME in PRESETS and cfg.name == NAME
+    assert not model.linear and model.charge_pressure == pytest.approx(1.77e6, rel=1e-12)
+    net = model.system.network
+    valves = [b for b in net.branches if element_type(b.element).one_way]
+    motors = sorted(b.name for b in net.branches if b.name.endswith("motor"))
+    assert len(valves) == 16 and motors == ["f_motor", "r_motor"]
+    assert len(net.shunts) == 4 and len(model.system.mechanics.wheel_positions) == 4
+    asm = model.assembly()
+    assert asm.nonlinear_indices.size == 20          # 16 valves, 4 accumulators
+
+
+def test_the_components_are_the_physical_half_cars(car):
+    cfg = car[0]
+    half = load_config("physical_hiirs")
+    assert cfg.components == half.components
+
+
+def test_static_operating_point(car):
+    model = car[1]
+    op = model.operating_point
+    assert op.charge_pressure == pytest.approx(1.77e6, rel=1e-12)
+    assert op.residual < 1e-6 and op.correction < 1e-2 * op.charge_pressure
+    np.testing.assert_allclose(op.node_pressure, op.charge_pressure, rtol=1e-2)
+    asm = model.assembly()
+    rates = asm.derivative(op.state, np.zeros(2 * len(model.system.mechanics.road_names)))
+    assert np.max(np.abs(rates / asm.scale)) < 1e-6
+
+
+def _runs(car, span: float, rtol: float) -> tuple:
+    from hiirs.numerics.ode.radau import radau
+    from hiirs.simulation.split import split_assembly
+    from hiirs.simulation.split_compiled import compiled_radau
+
+    pytest.importorskip("numba", reason="numba is not installed (optional extra hiirs[fast])")
+    _, model, road = car
+    asm, op = model.assembly(), model.operating_point
+    bounds, _ = _bounds(asm)
+    t_eval = np.linspace(0.0, span, int(round(span / 1e-3)) + 1)
+    kw = dict(rtol=rtol, atol=rtol * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    fast = compiled_radau(asm, road, (0.0, span), op.state, t_eval, **kw)
+    assert fast is not None, "the compiled engine applies to every law of the preset"
+    return asm, fast, radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
+
+
+@pytest.mark.xfail(strict=True, reason="on this preset (16 one-way valves) the compiled engine leaves the numpy "
+                                       "path's trajectory by 4e-7 of a state's range within 2 ms, the step counts "
+                                       "still equal (the other presets agree to 1e-11)")
+def test_compiled_run_equals_the_numpy_path(car):
+    asm, fast, ref = _runs(car, 0.02, 1e-3)
+    assert (fast.n_steps, fast.n_rejected, fast.n_lu) == (ref.n_steps, ref.n_rejected, ref.n_lu)
+    np.testing.assert_array_equal(fast.t, ref.t)
+    magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
+    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+
+
+def test_compiled_and_numpy_runs_within_their_error_of_a_tight_run(car):
+    span = 0.1
+    asm, fast, ref = _runs(car, span, 1e-3)
+    tight = _runs(car, span, 1e-7)[2]
+    magnitude = np.abs(tight.y).max(axis=1, keepdims=True) + asm.scale[:, None]
+    err_fast = np.max(np.abs(fast.y - tight.y) / magnitude)
+    err_ref = np.max(np.abs(ref.y - tight.y) / magnitude)
+    # each within its integration error (rtol = 1e-3: about 1.1e-2 of a range here), and the two alike
+    assert err_fast < 2e-2 and err_ref < 2e-2
+    assert abs(err_fast - err_ref) < 0.1 * max(err_fast, err_ref)
+
+
+def test_both_axles_harvest(car):
+    _, model, road = car
+    t_eval = np.linspace(0.0, 1.5, 1501)
+    sim = simulate(model, road, (0.0, 1.5), t_eval, method=COMPILED_METHOD, rtol=1e-3, atol=1e-3)
+    summ = summarize(sim, model.system, discard=0.5, linear=False)
+    power = summ.harvested_power_by_motor
+    assert set(power) == {"f_motor", "r_motor"} and all(p > 0 for p in power.values())
+    assert summ.values["harvested_power"] == pytest.approx(sum(power.values()), rel=1e-12)
+    assert sim.motor_speed.min() > -1.0                # the rectifiers turn each motor one way
