@@ -19,7 +19,7 @@ from hiirs.simulation.split import _LawsOnS, split_assembly  # noqa: E402
 from hiirs.simulation.split_compiled import compiled_radau, packed_laws  # noqa: E402
 
 PRESETS = ("physical_hiirs", "paper", "full_car_hiirs", "full_car_shared_motor", "pitch_plane_his",
-           "roll_plane_his")
+           "roll_plane_his", "full_car_physical")
 
 
 def _physical(name: str = "physical_hiirs") -> tuple:

@@ -107,7 +107,7 @@ def test_modal_analysis_half_height_option():
 
 # ------------------------------------------------------------------ coupled systems
 PRESETS = ("paper", "full_car_hiirs", "full_car_shared_motor", "physical_hiirs", "pitch_plane_his",
-           "roll_plane_his")
+           "roll_plane_his", "full_car_physical")
 
 
 @pytest.fixture(scope="module")
