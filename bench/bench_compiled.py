@@ -1,9 +1,10 @@
 """The compiled engine (``RadauIIA-numba``) against the numpy ``RadauIIA`` and ``solve_ivp``'s ``Radau``.
 
-Run: ``python bench/bench_compiled.py [--span S] [--numpy-span S] [--radau-span S]``.
+Run: ``python bench/bench_compiled.py [--preset NAME] [--span S] [--numpy-span S] [--radau-span S]``.
 
-``physical_hiirs`` (two four-valve rectifiers, one-way valves, polytropic gas) from its
-charged operating point on ISO class C at 72 km/h, ``rtol = atol = 1e-3``, one core (the
+``physical_hiirs`` (two four-valve rectifiers, one-way valves, polytropic gas; or
+``--preset NAME``, e.g. ``full_car_physical``, the same circuit on each axle of the full car)
+from its charged operating point on ISO class C at 72 km/h, ``rtol = atol = 1e-3``, one core (the
 BLAS threads held to one). Printed, in one run:
 
 * compile time: the first call in a fresh process with an empty numba cache (the
@@ -44,9 +45,9 @@ DT = 1e-3
 RECORD = 30.0
 
 
-def setup() -> tuple:
-    """The physical model (from its charged operating point) and a 30 s class C road at 72 km/h."""
-    cfg = load_config("physical_hiirs")
+def setup(preset: str = "physical_hiirs") -> tuple:
+    """The preset's physical model (from its charged operating point) and a 30 s class C road at 72 km/h."""
+    cfg = load_config(preset)
     model = build_model(cfg)
     tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
                                      model.system.mechanics.wheel_positions, SPEED, RECORD, DT, 1,
@@ -64,10 +65,10 @@ def run(setup_: tuple, method: str, span: float):
     return sim, time.perf_counter() - start, time.process_time() - cpu
 
 
-def first_call(cache_dir: str) -> float:
+def first_call(cache_dir: str, preset: str) -> float:
     """The wall time of the first compiled run (0.01 s) in a fresh process with ``cache_dir``."""
     code = ("import time; t = time.perf_counter(); import sys; sys.path.insert(0, 'bench'); "
-            "import bench_compiled as b; s = b.setup(); t1 = time.perf_counter(); "
+            f"import bench_compiled as b; s = b.setup({preset!r}); t1 = time.perf_counter(); "
             "b.run(s, 'RadauIIA-numba', 0.01); print(time.perf_counter() - t1)")
     env = dict(os.environ, NUMBA_CACHE_DIR=cache_dir)
     out = subprocess.run([sys.executable, "-W", "ignore", "-c", code], env=env, capture_output=True, text=True,
@@ -93,6 +94,7 @@ def main(argv: list[str]) -> int:
         0.
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--preset", default="physical_hiirs", help="a preset with nonlinear laws (default physical_hiirs)")
     parser.add_argument("--span", type=float, default=30.0)
     parser.add_argument("--numpy-span", type=float, default=10.0)
     parser.add_argument("--radau-span", type=float, default=3.0)
@@ -102,14 +104,14 @@ def main(argv: list[str]) -> int:
         print("numba is not installed (pip install hiirs[fast]): RadauIIA-numba would be the numpy path; skipped")
         return 0
     print(f"{datetime.now(timezone.utc):%Y-%m-%d %H:%M} UTC, {os.cpu_count()} cpus, load average "
-          f"{', '.join(f'{x:.1f}' for x in os.getloadavg())}; physical_hiirs, class C at 72 km/h, "
+          f"{', '.join(f'{x:.1f}' for x in os.getloadavg())}; {args.preset}, class C at 72 km/h, "
           f"rtol = atol = {RTOL:g}, one BLAS thread")
     with tempfile.TemporaryDirectory() as cache:
-        cold = first_call(cache)
-        warm = first_call(cache)
+        cold = first_call(cache, args.preset)
+        warm = first_call(cache, args.preset)
     print(f"compile: first call {cold:.1f} s with an empty cache, {warm:.2f} s from the cache (fresh processes; "
           f"a 0.01 s run)")
-    setup_ = setup()
+    setup_ = setup(args.preset)
     run(setup_, "RadauIIA-numba", 0.01)                       # this process's cache loads
     rates = {}
     print(f"{'method':<16}{'span s':>8}{'wall s':>9}{'sim s / wall s':>16}{'cpu s':>8}{'sim s / cpu s':>15}"

@@ -105,3 +105,27 @@ def test_both_axles_harvest(car):
     assert set(power) == {"f_motor", "r_motor"} and all(p > 0 for p in power.values())
     assert summ.values["harvested_power"] == pytest.approx(sum(power.values()), rel=1e-12)
     assert sim.motor_speed.min() > -1.0                # the rectifiers turn each motor one way
+
+
+def test_simulate_command_runs_the_compiled_engine(tmp_path, capsys, monkeypatch):
+    import json
+
+    import hiirs.simulation.simulate as simulate_module
+    from hiirs.cli.main import main
+
+    pytest.importorskip("numba", reason="numba is not installed (optional extra hiirs[fast])")
+    ran, inner = [], simulate_module.compiled_radau
+
+    def spy(*args, **kwargs):
+        out = inner(*args, **kwargs)
+        ran.append(out is not None)
+        return out
+
+    monkeypatch.setattr(simulate_module, "compiled_radau", spy)
+    out = tmp_path / "run"
+    code = main(["simulate", "--config", NAME, "--road-class", "C", "--duration", "0.3", "--method", COMPILED_METHOD,
+                 "--no-energy", "--rtol", "1e-3", "--atol", "1e-3", "--no-progress", "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    assert ran == [True], "the compiled loop ran"
+    doc = json.loads((out / "summary.json").read_text("utf-8"))
+    assert set(doc["harvested_power_by_motor_w"]) == {"f_motor", "r_motor"}
