@@ -73,15 +73,32 @@ def _runs(car, span: float, rtol: float) -> tuple:
     return asm, fast, radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
 
 
-@pytest.mark.xfail(strict=True, reason="on this preset (16 one-way valves) the compiled engine leaves the numpy "
-                                       "path's trajectory by 4e-7 of a state's range within 2 ms, the step counts "
-                                       "still equal (the other presets agree to 1e-11)")
-def test_compiled_run_equals_the_numpy_path(car):
-    asm, fast, ref = _runs(car, 0.02, 1e-3)
-    assert (fast.n_steps, fast.n_rejected, fast.n_lu) == (ref.n_steps, ref.n_rejected, ref.n_lu)
+def test_compiled_run_differs_from_the_numpy_path_by_its_rounding_sensitivity(car):
+    """Not to 1e-9 as on the other presets: this run is that sensitive to rounding itself.
+
+    Over 2 ms (before the step sequences part) the numpy path moves by about 1e-7 of a
+    state's range when its start is perturbed by 1e-15 relative; the compiled run, with
+    the same steps, Newton iterations and factorisations, differs from it by a few times that.
+    """
+    from hiirs.numerics.ode.radau import radau
+    from hiirs.simulation.split import split_assembly
+
+    asm, fast, ref = _runs(car, 0.002, 1e-3)
+    assert (fast.n_steps, fast.n_rejected, fast.n_lu, fast.n_rhs, fast.n_jac) == \
+        (ref.n_steps, ref.n_rejected, ref.n_lu, ref.n_rhs, ref.n_jac)
     np.testing.assert_array_equal(fast.t, ref.t)
     magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
-    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+    _, model, road = car
+    bounds, _ = _bounds(asm)
+    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    own = 0.0
+    for seed in range(3):
+        y0 = model.operating_point.state * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(asm.z0.size))
+        pert = radau(split_assembly(asm, road), None, (0.0, 0.002), y0, ref.t, **kw)
+        own = max(own, np.max(np.abs(pert.y - ref.y) / magnitude))
+    diff = np.max(np.abs(fast.y - ref.y) / magnitude)
+    assert 1e-9 < own < 1e-5, "the run is sensitive to rounding at this level"
+    assert diff < 10 * own
 
 
 def test_compiled_and_numpy_runs_within_their_error_of_a_tight_run(car):
