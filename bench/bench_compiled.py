@@ -1,6 +1,6 @@
 """The compiled engine (``RadauIIA-numba``) against the numpy ``RadauIIA`` and ``solve_ivp``'s ``Radau``.
 
-Run: ``python bench/bench_compiled.py [--preset NAME] [--span S] [--numpy-span S] [--radau-span S]``.
+Run: ``python bench/bench_compiled.py [--preset NAME] [--target R] [--span S] [--numpy-span S] [--radau-span S]``.
 
 ``physical_hiirs`` (two four-valve rectifiers, one-way valves, polytropic gas; or
 ``--preset NAME``, e.g. ``full_car_physical``, the same circuit on each axle of the full car)
@@ -95,6 +95,7 @@ def main(argv: list[str]) -> int:
     """
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--preset", default="physical_hiirs", help="a preset with nonlinear laws (default physical_hiirs)")
+    parser.add_argument("--target", type=float, default=30.0, help="simulated s per wall s sought (default 30)")
     parser.add_argument("--span", type=float, default=30.0)
     parser.add_argument("--numpy-span", type=float, default=10.0)
     parser.add_argument("--radau-span", type=float, default=3.0)
@@ -123,8 +124,8 @@ def main(argv: list[str]) -> int:
               f"{sim.n_rhs:>9d}{_peak_mib():>10.0f}{os.getloadavg()[0]:>6.1f}")
     fast = rates["RadauIIA-numba"]
     print(f"compiled / numpy RadauIIA: {fast / rates['RadauIIA']:.1f}x; compiled / solve_ivp Radau: "
-          f"{fast / rates['Radau']:.1f}x; target 30 simulated s per wall s: "
-          f"{'met' if fast >= 30.0 else 'MISSED'} ({fast:.1f})")
+          f"{fast / rates['Radau']:.1f}x; target {args.target:g} simulated s per wall s: "
+          f"{'met' if fast >= args.target else 'MISSED'} ({fast:.1f})")
     return 0
 
 
