@@ -66,7 +66,8 @@ def test_compliance():
 def _paper_motor(**kw):
     args = dict(displacement=10e-6, inertia=5e-4, torque_constant=0.25, speed_constant=0.25,
                 load_resistance=10.0, internal_resistance=0.6, volumetric_efficiency=0.95,
-                total_efficiency=0.90, leakage_path="drain")
+                total_efficiency=0.90, leakage_path="drain",
+                efficiency_model="paper")
     args.update(kw)
     return MotorGenerator(**args)
 

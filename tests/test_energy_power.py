@@ -30,6 +30,9 @@ LOSSY = ("components.motor.volumetric_efficiency=0.9", "components.motor.total_e
          "cylinders.left.leakage_resistance=5e10", "cylinders.right.leakage_resistance=5e10",
          "vehicle.left.tyre_damping=300.0", "vehicle.right.tyre_damping=300.0")
 
+#: The motor's torque carries the hydro-mechanical efficiency (not the paper's Eq. 30).
+PHYSICAL_MOTOR = ("components.motor.efficiency_model=physical",)
+
 
 def build(*overrides):
     """The preset's HIIRS car and its traditional counterpart, with configuration overrides."""
@@ -89,7 +92,8 @@ def test_traditional_damper_power_matches_lyapunov(coherence, sigma):
     assert res.suspension_damping == pytest.approx(expected, rel=1e-3, abs=0.0)
 
 
-@pytest.mark.parametrize("overrides", [IDEAL_MOTOR, LOSSY], ids=["ideal_motor", "lossy"])
+@pytest.mark.parametrize("overrides", [IDEAL_MOTOR, LOSSY, LOSSY + PHYSICAL_MOTOR],
+                         ids=["ideal_motor", "lossy", "lossy_physical_motor"])
 def test_hiirs_energy_balance(overrides):
     hiirs, _ = build(*overrides)
     band = (0.5, 50.0)

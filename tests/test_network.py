@@ -23,7 +23,7 @@ LA = Accumulator(0.1e6, 4e-4, 0.2e6, 1.4, 3e8)
 
 
 def motor(eta_v=0.95, eta_m=0.9):
-    return MotorGenerator(10e-6, 5e-4, 0.25, 0.25, 10.0, 0.6, eta_v, eta_m, "drain")
+    return MotorGenerator(10e-6, 5e-4, 0.25, 0.25, 10.0, 0.6, eta_v, eta_m, "drain", "paper")
 
 
 def paper_segments(eta_v=0.95):

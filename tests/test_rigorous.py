@@ -25,7 +25,7 @@ def _point(z: complex):
 def test_ball_elements_contain_numpy_values(z):
     fluid = Fluid(870.0, 0.05, 1.4e9)
     elements = [Pipeline(0.7, 0.016, fluid, 0.002, 2e11), Resistance(5e8),
-                MotorGenerator(1e-5, 5e-4, 0.25, 0.25, 10.0, 0.6, 0.95, 0.9, "drain")]
+                MotorGenerator(1e-5, 5e-4, 0.25, 0.25, 10.0, 0.6, 0.95, 0.9, "drain", "paper")]
     for el in elements:
         ball = el.ball_transfer(_point(z))
         ref = el.transfer(np.array(z)).ravel()

@@ -23,11 +23,20 @@ class MotorGenerator:
     """Hydraulic motor coupled to a DC generator feeding a resistive load.
 
     The motor turns at ``ω = 2π η_v Q_M / D`` (Eq. 28, ``D`` the displacement per
-    revolution), its output torque is ``η_m ΔP D / (2π)`` (Eq. 30), the shaft carries the
-    inertia ``J`` and the generator torque ``k_t I`` with ``I = k_e ω / (R_e + R_in)``
-    (Eqs. 29, 32, 33). Eliminating ω and I gives the series impedance (Eq. 36)
+    revolution, ``η_v`` the volumetric efficiency), its output torque is ``η_T ΔP D / (2π)``,
+    the shaft carries the inertia ``J`` and the generator torque ``k_t I`` with
+    ``I = k_e ω / (R_e + R_in)`` (Eqs. 29, 32, 33). The total efficiency
+    ``η = η_v η_hm`` (the paper's ``η_m = η_v η_p``) is stated, the hydro-mechanical
+    ``η_hm = η / η_v`` derived; the torque efficiency ``η_T`` depends on
+    ``efficiency_model``:
 
-    ``Z_M(s) = 4π² η_v / (D² η_m) · (k_e k_t / (R_e + R_in) + J s)``
+    * ``"paper"`` — Eq. 30 as printed, ``η_T = η`` (the volumetric loss counted in the
+      speed and again in the torque: shaft power ``η_v² η_hm ΔP Q_M``);
+    * ``"physical"`` — ``η_T = η_hm`` (shaft power ``η ΔP Q_M``); needs ``η ≤ η_v``.
+
+    Eliminating ω and I gives the series impedance (Eq. 36 with ``η_m → η_T``)
+
+    ``Z_M(s) = 4π² η_v / (D² η_T) · (k_e k_t / (R_e + R_in) + J s)``
 
     and the transfer matrix depends on where the leakage flow ``(1 − η_v) Q_M`` goes:
 
@@ -55,9 +64,11 @@ class MotorGenerator:
     volumetric_efficiency : float
         η_v in (0, 1].
     total_efficiency : float
-        η_m in (0, 1] (the paper's product η_v η_p).
+        η = η_v η_hm in (0, 1] (the paper's η_m = η_v η_p).
     leakage_path : {"drain", "outlet"}
         Where the leakage flow goes (see above).
+    efficiency_model : {"paper", "physical"}
+        Torque efficiency η (Eq. 30 as printed) or η_hm = η / η_v (see above).
     """
 
     TYPE: ClassVar[ElementType] = ElementType(
@@ -69,8 +80,10 @@ class MotorGenerator:
          Field("load_resistance", "ohm", "nonnegative_or_inf", "electrical load R_e (inf: open circuit)", False),
          Field("internal_resistance", "ohm", "nonnegative", "winding and circuit resistance R_in", False),
          Field("volumetric_efficiency", "dimensionless", "fraction", "η_v", False),
-         Field("total_efficiency", "dimensionless", "fraction", "η_m (the paper's η_v η_p)", False),
-         Field("leakage_path", None, "drain|outlet", "where the leakage (1 − η_v) Q_M goes", False)),
+         Field("total_efficiency", "dimensionless", "fraction", "η = η_v η_hm (the paper's η_m = η_v η_p)", False),
+         Field("leakage_path", None, "drain|outlet", "where the leakage (1 − η_v) Q_M goes", False),
+         Field("efficiency_model", None, "paper|physical",
+               "torque efficiency η (paper Eq. 30) or η_hm = η / η_v (physical)", False)),
         "motor_hydraulic", False, False, harvests=True, symbol="motor_generator")
 
     displacement: float
@@ -82,12 +95,18 @@ class MotorGenerator:
     volumetric_efficiency: float
     total_efficiency: float
     leakage_path: str
+    efficiency_model: str
 
     def __post_init__(self) -> None:
         validate_fields(self)
         if np.any(np.asarray(self.load_resistance) + np.asarray(self.internal_resistance) <= 0):
             raise ConfigError("motor.load_resistance", self.load_resistance,
                               "R_e + R_in > 0")
+        if self.efficiency_model == "physical" and np.any(
+                np.asarray(self.total_efficiency) > np.asarray(self.volumetric_efficiency)):
+            raise ConfigError("motor.total_efficiency", self.total_efficiency,
+                              "at most volumetric_efficiency (hydro-mechanical efficiency "
+                              "total / volumetric ≤ 1) with efficiency_model = 'physical'")
 
     def singular_points(self, s_min: float) -> tuple[SingularPoint, ...]:
         """The zero ``-k_t (I/ω) / J`` of the impedance (a pole of its admittance parameters).
@@ -113,7 +132,7 @@ class MotorGenerator:
     statistical_equivalent = linear_equivalent
 
     def time_domain_law(self, options: object = None, name: str = "") -> object:
-        """Shaft speed as the state, ``J ω̇ = η_m Δp D/(2π) − k_t I`` (linear: the same law either way).
+        """Shaft speed as the state, ``J ω̇ = η_T Δp D/(2π) − k_t I`` (linear: the same law either way).
 
         The law object lives in :mod:`hiirs.laws.motor`; this method is where the element
         chooses it (the function ``hiirs.elements.time_domain_law`` asks it).
@@ -138,6 +157,18 @@ class MotorGenerator:
         return 2.0 * math.pi * self.volumetric_efficiency / self.displacement
 
     @property
+    def hydromechanical_efficiency(self) -> float:
+        """η_hm = η / η_v (the paper's pressure utilisation efficiency η_p)."""
+        return self.total_efficiency / self.volumetric_efficiency
+
+    @property
+    def torque_efficiency(self) -> float:
+        """η_T: output torque over ``ΔP D / (2π)`` — η (``"paper"``) or η_hm (``"physical"``)."""
+        if self.efficiency_model == "paper":
+            return self.total_efficiency
+        return self.hydromechanical_efficiency
+
+    @property
     def speed_to_current(self) -> float:
         """I / ω = k_e / (R_e + R_in) in A·s/rad (zero for an open circuit)."""
         total = np.asarray(self.load_resistance + self.internal_resistance, dtype=np.float64)
@@ -154,7 +185,7 @@ class MotorGenerator:
             Laplace variable in rad/s (complex), any shape.
         """
         s = as_s(s)
-        gain = 2.0 * math.pi / (self.displacement * self.total_efficiency) * self.flow_to_speed
+        gain = 2.0 * math.pi / (self.displacement * self.torque_efficiency) * self.flow_to_speed
         return gain * (self.torque_constant * self.speed_to_current + self.inertia * s)
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
@@ -173,7 +204,7 @@ class MotorGenerator:
     def ball_transfer(self, s):
         """The transfer matrix (Eq. 37) on a complex ball (rigorous enclosure).
 
-        ``Z_M = 4π² η_v / (D² η_m) · (k_t k_e / (R_e + R_in) + J s)`` formed in ball
+        ``Z_M = 4π² η_v / (D² η_T) · (k_t k_e / (R_e + R_in) + J s)`` formed in ball
         arithmetic from the fields (an open circuit, ``R_e = inf``, drops the first term).
 
         Parameters
@@ -192,7 +223,10 @@ class MotorGenerator:
                             self.volumetric_efficiency, self.total_efficiency)
         eta_v = ball.exact(self.volumetric_efficiency)
         d = ball.exact(self.displacement)
-        gain = 4 * fl.arb.pi() ** 2 * eta_v / (d ** 2 * ball.exact(self.total_efficiency))
+        eta_t = ball.exact(self.total_efficiency)
+        if self.efficiency_model == "physical":
+            eta_t = eta_t / eta_v
+        gain = 4 * fl.arb.pi() ** 2 * eta_v / (d ** 2 * eta_t)
         if math.isinf(float(self.load_resistance)):
             electric = fl.arb(0)
         else:

@@ -4,12 +4,15 @@ With ``ω`` the shaft speed, the motor swallows ``Q_M = D ω / (2π η_v)`` at i
 (Eq. 28) and delivers ``η_v Q_M`` (``leakage_path = "drain"``: the rest leaves the
 circuit) or ``Q_M`` (``"outlet"``) at its outlet; the shaft obeys (Eqs. 30–33)
 
-``J ω̇ = η_m Δp D/(2π) − k_t I``,   ``I = k_e ω / (R_e + R_in)``,
+``J ω̇ = η_T Δp D/(2π) − k_t I``,   ``I = k_e ω / (R_e + R_in)``,
+
+with ``η_T`` the element's torque efficiency (``efficiency_model``: the total efficiency
+``η`` as the paper's Eq. 30, or the hydro-mechanical ``η / η_v``),
 
 and the load receives the electrical power ``P_e = R_e I²``. Its energy: the shaft
 stores ``½ J ω²``; of the hydraulic power it absorbs, ``R_e I²`` goes to the load
 (``load_resistance``), ``R_in I²`` to the windings (``internal_resistance``) and the rest
-is lost in the motor (``motor_losses``: the volumetric and mechanical efficiencies and a
+is lost in the motor (``motor_losses``: the volumetric and hydro-mechanical efficiencies and a
 torque constant unequal to the EMF constant) — the categories of :mod:`hiirs.energy`. Linearised (the law is
 linear) this is ``Δp = Z_M(s) Q_M`` with Eq. 36's ``Z_M(s)``, and the outlet flow of
 Eq. 37. Without inertia (``J = 0``) the speed follows the pressure drop at once and the
@@ -107,7 +110,7 @@ def motor_law(element: object, linear: bool, pressure: float | None) -> MotorLaw
     to_speed = float(element.flow_to_speed)           # ω / Q_M
     out = float(element.volumetric_efficiency) if element.leakage_path == "drain" else 1.0
     ki = float(element.speed_to_current)
-    torque = float(element.total_efficiency) * float(element.displacement) / (2.0 * math.pi)
+    torque = float(element.torque_efficiency) * float(element.displacement) / (2.0 * math.pi)
     j = float(element.inertia)
     r_load = float(element.load_resistance)
     extra = {"current_per_speed": ki, "load_resistance": r_load, "category": "motor_losses"}
