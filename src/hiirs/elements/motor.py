@@ -31,7 +31,8 @@ class MotorGenerator:
     ``efficiency_model``:
 
     * ``"paper"`` — Eq. 30 as printed, ``η_T = η`` (the volumetric loss counted in the
-      speed and again in the torque: shaft power ``η_v² η_hm ΔP Q_M``);
+      speed and again in the torque: shaft power ``η_v² η_hm ΔP Q_M``; erratum 8 of
+      ``docs/model.md``);
     * ``"physical"`` — ``η_T = η_hm`` (shaft power ``η ΔP Q_M``); needs ``η ≤ η_v``.
 
     Eliminating ω and I gives the series impedance (Eq. 36 with ``η_m → η_T``)
