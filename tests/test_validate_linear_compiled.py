@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 numba = pytest.importorskip("numba", reason="numba is not installed (optional extra hiirs[fast])")
@@ -46,6 +48,7 @@ def test_compiled_method_runs_the_compiled_loop_and_agrees(setup, monkeypatch):
         assert a.name == b.name and a.frequency == b.frequency
         assert a.time == pytest.approx(b.time, rel=1e-8, abs=1e-9 * max(abs(b.time), 1.0))
     assert fast.cases[0].n_rhs == ref.cases[0].n_rhs
+    assert (fast.to_dict()["integrator"], ref.to_dict()["integrator"]) == (COMPILED_METHOD, "RadauIIA")
 
 
 def test_command_line_method(tmp_path, capsys, monkeypatch):
@@ -54,6 +57,7 @@ def test_command_line_method(tmp_path, capsys, monkeypatch):
             "--quiet", "--json", str(tmp_path / "v.json")]
     assert main([*argv, "--method", COMPILED_METHOD]) == 0
     assert ran == [True]
+    assert json.loads((tmp_path / "v.json").read_text("utf-8"))["integrator"] == COMPILED_METHOD
     capsys.readouterr()
     with pytest.raises(SystemExit) as exit_:
         main([*argv, "--method", "Euler"])

@@ -181,6 +181,8 @@ class ValidityTable:
         Where the simulated values' statistical error comes from: ``"windows"`` or ``"seeds"``.
     error_samples : int
         Windows of the record, or seeds.
+    integrator : str
+        The simulation's integration method (:data:`hiirs.numerics.ode.methods.METHODS`).
     """
 
     config_name: str
@@ -193,6 +195,7 @@ class ValidityTable:
     cases: tuple[ValidityCase, ...]
     error_method: str = "windows"
     error_samples: int = 4
+    integrator: str = DEFAULT_METHOD
 
     def to_dict(self) -> dict:
         """JSON-serialisable form, units under ``units``.
@@ -218,7 +221,7 @@ class ValidityTable:
                 "cavitation_time_s": c.cavitation_time, "wall_time_s": c.wall_time, "rhs_evaluations": c.n_rhs})
         return {"config": self.config_name, "charge_pressure_pa": self.charge_pressure,
                 "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
-                "vapour_pressure_pa": self.vapour_pressure,
+                "integrator": self.integrator, "vapour_pressure_pa": self.vapour_pressure,
                 "statistical_error": {"method": self.error_method, "samples": self.error_samples,
                                       "interval": INTERVAL},
                 "units": {k: unit_text(u) for k, u in units.items()}, "cases": cases}
@@ -402,4 +405,4 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                          + (f" for each of {seeds} seeds" if seeds > 1 else ""))
     return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
                          float(vapour_pressure), tuple(cases), "seeds" if seeds > 1 else "windows",
-                         int(seeds) if seeds > 1 else int(windows))
+                         int(seeds) if seeds > 1 else int(windows), str(method))
