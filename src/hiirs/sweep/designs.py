@@ -18,10 +18,13 @@ import itertools
 import warnings
 
 import numpy as np
-from scipy.stats import qmc
 
 from hiirs.config import Config, build_system, with_overrides
+from hiirs.numerics.lazy import lazy_module
 from hiirs.sweep.spec import SweptParameter, SweepSpec
+
+#: imported on first use: a grid sweep and the process-pool workers do not need it
+qmc = lazy_module("scipy.stats.qmc")
 
 __all__ = ["design_table", "unit_to_values", "grid_values"]
 
