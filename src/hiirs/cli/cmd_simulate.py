@@ -257,27 +257,12 @@ def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> lis
 
 def _model(args, cfg):
     """The physical model: linear, or charged to ``--charge-pressure`` (else the configuration's)."""
-    from hiirs.config import build_model
-    from hiirs.system.operating import charge_pressure_of
+    from hiirs.config.physical import model_from_options
 
-    base = build_model(cfg, linear=True)
-    if args.linear:
-        return base
-    if args.charge_pressure is not None:
+    charge = None
+    if not args.linear and args.charge_pressure is not None:
         charge = _positive("--charge-pressure", args.charge_pressure, "Pa", "pressure")
-    else:
-        try:
-            charge = charge_pressure_of(base.system)
-        except ConfigError as exc:
-            raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. "
-                                                         f"'1.77 MPa') or --linear; the configuration states "
-                                                         f"none ({exc})") from None
-    try:
-        return base.with_charge(charge)
-    except ConfigError as exc:
-        if exc.key != "charge_pressure":
-            raise
-        raise ConfigError("--charge-pressure", exc.value, exc.expected) from None
+    return model_from_options(cfg, linear=args.linear, charge_pressure=charge)
 
 
 def _parquet(columns):

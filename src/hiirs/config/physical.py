@@ -4,12 +4,13 @@ from __future__ import annotations
 
 from hiirs.config.loader import build_system
 from hiirs.config.model import Config
+from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 from hiirs.laws.line import LineModel
 from hiirs.system.operating import charge_pressure_of
 from hiirs.system.physical import PhysicalModel
 
-__all__ = ["build_model"]
+__all__ = ["build_model", "model_from_options"]
 
 
 def build_model(cfg: Config, *, linear: bool = False, charge_pressure: float | None = None,
@@ -49,3 +50,49 @@ def build_model(cfg: Config, *, linear: bool = False, charge_pressure: float | N
         charge = charge_pressure_of(system) if charge_pressure is None else float(charge_pressure)
     return PhysicalModel(system, {name: spec.stroke for name, spec in cfg.cylinders}, cfg.fluid.bulk_modulus,
                          charge, line=LineModel() if line is None else line, name=cfg.name)
+
+
+def model_from_options(cfg: Config, *, linear: bool = False, charge_pressure: str | float | None = None) -> PhysicalModel:
+    """The model the commands simulate and export (``hiirs simulate``, ``hiirs export fmu``): the
+    nonlinear laws charged to ``charge_pressure`` (default the configuration's), or the linear
+    ones; errors name the command-line options (``--charge-pressure``, ``--linear``).
+
+    Parameters
+    ----------
+    cfg : Config
+    linear : bool
+        The linearised laws (pressures are deviations, the start is rest).
+    charge_pressure : str or float, optional
+        Absolute charge pressure (``"1.77 MPa"``; a number in Pa).
+
+    Returns
+    -------
+    PhysicalModel
+
+    Raises
+    ------
+    ConfigError
+        For a charge pressure with ``linear``, none where the configuration states none, or
+        one at or below an accumulator's pre-charge.
+    """
+    base = build_model(cfg, linear=True)
+    if linear:
+        if charge_pressure is not None:
+            raise ConfigError("--charge-pressure", charge_pressure, "no charge pressure with --linear")
+        return base
+    if charge_pressure is None:
+        try:
+            charge = charge_pressure_of(base.system)
+        except ConfigError as exc:
+            raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. '1.77 MPa') "
+                                                         f"or --linear; the configuration states none ({exc})") from None
+    else:
+        charge = to_si("--charge-pressure", charge_pressure, "Pa")
+        if not (charge > 0 and charge < float("inf")):
+            raise ConfigError("--charge-pressure", charge_pressure, "a positive absolute pressure")
+    try:
+        return base.with_charge(charge)
+    except ConfigError as exc:
+        if exc.key != "charge_pressure":
+            raise
+        raise ConfigError("--charge-pressure", exc.value, exc.expected) from None

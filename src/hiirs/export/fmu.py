@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 
-from hiirs.config import Config, build_model
-from hiirs.config.units import to_si
+from hiirs.config import Config
+from hiirs.config.physical import model_from_options as physical_model
 from hiirs.errors import ConfigError, ModelError
 from hiirs.export.fmu_source import model_data
 from hiirs.export.fmu_tables import FmuTables, fmu_tables
@@ -199,53 +199,6 @@ def export_fmu(model: PhysicalModel, path: str | os.PathLike, *, outputs: list[s
         _compile(folder, identifier, plat)
         atomic_write_bytes(target, _zip(folder), key=key)
     return FmuInfo(os.fspath(path), guid, identifier, len(t.states), len(t.inputs), len(t.outputs), laws)
-
-
-def physical_model(cfg: Config, *, linear: bool = False, charge_pressure: str | float | None = None) -> PhysicalModel:
-    """The model ``hiirs export fmu`` exports: the nonlinear laws charged to ``charge_pressure``
-    (default the configuration's), or the linear ones.
-
-    Parameters
-    ----------
-    cfg : Config
-    linear : bool
-        The linearised laws (pressures are deviations, the start is rest).
-    charge_pressure : str or float, optional
-        Absolute charge pressure (``"1.77 MPa"``; a number in Pa).
-
-    Returns
-    -------
-    PhysicalModel
-
-    Raises
-    ------
-    ConfigError
-        For a charge pressure with ``linear``, none where the configuration states none, or
-        one at or below an accumulator's pre-charge.
-    """
-    from hiirs.system.operating import charge_pressure_of
-
-    base = build_model(cfg, linear=True)
-    if linear:
-        if charge_pressure is not None:
-            raise ConfigError("--charge-pressure", charge_pressure, "no charge pressure with --linear")
-        return base
-    if charge_pressure is None:
-        try:
-            charge = charge_pressure_of(base.system)
-        except ConfigError as exc:
-            raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. '1.77 MPa') "
-                                                         f"or --linear; the configuration states none ({exc})") from None
-    else:
-        charge = to_si("--charge-pressure", charge_pressure, "Pa")
-        if not (charge > 0 and charge < float("inf")):
-            raise ConfigError("--charge-pressure", charge_pressure, "a positive absolute pressure")
-    try:
-        return base.with_charge(charge)
-    except ConfigError as exc:
-        if exc.key != "charge_pressure":
-            raise
-        raise ConfigError("--charge-pressure", exc.value, exc.expected) from None
 
 
 def export_fmu_from_config(cfg: Config, path: str | os.PathLike, *, linear: bool = False,
