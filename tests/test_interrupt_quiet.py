@@ -16,24 +16,9 @@ import time
 from pathlib import Path
 
 import pytest
+from interrupted_sweep import SPEC
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-SPEC = """
-[[parameters]]
-key = "components.la.mean_pressure"
-low = "0.1 MPa"
-high = "0.4 MPa"
-points = 60
-
-[metrics]
-names = ["heave_acc_rms", "bounce_frequency_hz"]
-roads = [{class = "C", speed_kmh = 54}]
-n_freq = 400
-
-[output]
-path = "out.csv"
-chunk_size = 2
-"""
 
 
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs /proc")
