@@ -4,7 +4,7 @@ packed for the C kernel, the outputs' maps and the start state.
 The FMU's right-hand side is the assembly's (:meth:`hiirs.system.assemble.Assembly.derivative`)
 in its semilinear form (:mod:`hiirs.simulation.split`): ``ż = A z + B u + c`` plus, on the
 states ``S`` the nonlinear laws read and write, ``φ(z_S)`` evaluated from the packed
-``(ints, floats)`` of :func:`hiirs.laws.kernels.pack` by the C port of
+``(ints, floats)`` of :func:`hiirs.laws.packing.pack` by the C port of
 :func:`hiirs.laws.kernels.laws_on_s` (``fmu_model.c``). Every output is a row of
 ``y = C z + D u + e`` (``e``: the constant of an acceleration row), and a motor's electrical
 power is ``k ω²`` of its speed output.
@@ -20,7 +20,7 @@ from scipy import sparse
 from hiirs.errors import ConfigError
 from hiirs.export.model import Channel
 from hiirs.export.statespace import _output_rows, _state_channels
-from hiirs.laws import kernels
+from hiirs.laws.packing import pack
 from hiirs.laws.motor import MotorLaw
 from hiirs.simulation.simulate import _bounds
 from hiirs.simulation.split import _LawsOnS
@@ -177,7 +177,7 @@ def _laws(asm) -> tuple[np.ndarray, np.ndarray]:
     if not asm.nonlinear:
         return np.zeros(8, np.int64), np.zeros(0)
     laws = _LawsOnS(asm)
-    packed = kernels.pack(laws.groups, laws.scatter, asm._block_map[1], np.asarray(asm._value_scale), laws.s)
+    packed = pack(laws.groups, laws.scatter, asm._block_map[1], np.asarray(asm._value_scale), laws.s)
     if packed is None:
         kinds = sorted({type(sl.law).__name__ for sl in asm.nonlinear})
         raise ConfigError("--config", ", ".join(kinds), "nonlinear laws the FMU's C kernel has (check valves, "

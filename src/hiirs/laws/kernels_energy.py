@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from hiirs.laws.kernels import _gas_group, _valve_group
+from hiirs.laws.packing import gas_group, valve_group
 
 __all__ = ["energy_rates", "energy_rates_pointer", "pack"]
 
@@ -52,9 +52,9 @@ def pack(linear: tuple, groups: list) -> tuple[np.ndarray, np.ndarray] | None:
     valves, gases = [], []
     for law, p_rows, x_rows, rows in groups:
         k = p_rows.shape[1]
-        if (p_rows.shape[0], x_rows.shape[0]) == (2, 0) and (par := _valve_group(law, k)) is not None:
+        if (p_rows.shape[0], x_rows.shape[0]) == (2, 0) and (par := valve_group(law, k)) is not None:
             valves.append((np.stack([rows[0], p_rows[0], p_rows[1]], axis=1), par.T))
-        elif (p_rows.shape[0], x_rows.shape[0]) == (1, 1) and (par := _gas_group(law, k)) is not None:
+        elif (p_rows.shape[0], x_rows.shape[0]) == (1, 1) and (par := gas_group(law, k)) is not None:
             gases.append((np.stack([rows[0], p_rows[0], x_rows[0]], axis=1), par.T))
         else:
             return None
