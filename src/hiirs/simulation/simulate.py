@@ -323,18 +323,20 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
     start = time.perf_counter()
     # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
-    run = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
-                         bounds=bounds, progress=progress,
-                         energy=terms if energy else None) if method == COMPILED_METHOD else None
+    compiled = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
+                              bounds=bounds, progress=progress,
+                              energy=terms if energy else None) if method == COMPILED_METHOD else None
     try:
-        run = run or drive(_solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol,
-                                   atol=atol * scale, max_step=max_step, progress=progress), t_eval, bounds)
+        run = compiled if compiled is not None else drive(
+            _solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol, atol=atol * scale,
+                    max_step=max_step, progress=progress), t_eval, bounds)
     except RuntimeError as exc:
         raise ModelError(f"time integration failed: {exc}") from None
     wall = time.perf_counter() - start
     if run.event is not None:
         raise ModelError(f"{messages[run.event]} at t = {run.t_event:.6g} s")
     t_out, y_out = run.t, run.y
-    n_rhs, n_jac = (run.n_rhs, run.n_jac) if hasattr(run, "n_rhs") else (run.nfev, run.njev)
+    # the compiled loop counts as RadauRun does, the driver as OdeSolver does
+    n_rhs, n_jac = (run.n_rhs, run.n_jac) if compiled is not None else (run.nfev, run.njev)
     sim = _outputs(asm, t_out, y_out[:asm.z0.size], road, (int(n_rhs), int(n_jac), wall))
     return replace(sim, energy=energy_record(terms, t_out, y_out, road)) if energy else sim
