@@ -73,7 +73,6 @@ TIERS = {
     "test_import_backend.py": "e2e",
     "test_layouts.py": "e2e",              # runs the quickstart example
     "test_hostile_inputs.py": "e2e",       # bad command lines, FIFOs, report folders
-    "test_interrupt_quiet.py": "e2e",      # interrupted pool sweeps in subprocesses
     "test_schemas_timedomain.py": "e2e",   # simulate and validate-linear outputs
     "test_export_statespace.py": "e2e",    # hiirs export statespace
     "test_export_fmu.py": "e2e",           # hiirs export fmu: gcc builds, fmpy loads

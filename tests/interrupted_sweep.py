@@ -1,5 +1,5 @@
 """The sweep the interrupt tests stop: 60 designs in chunks of 2, long enough that a 2-worker
-pool is busy when the first chunk is done (tests/test_interrupts.py, tests/test_interrupt_quiet.py)."""
+pool is busy when the first chunk is done (tests/test_interrupts.py)."""
 
 SPEC = """
 [[parameters]]

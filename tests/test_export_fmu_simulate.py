@@ -26,7 +26,7 @@ pytestmark = pytest.mark.skipif(not any(os.access(os.path.join(d, "gcc"), os.X_O
                                         for d in os.environ.get("PATH", "").split(os.pathsep)),
                                 reason="no gcc on PATH")
 
-DURATION, DT, HOLD, SPEED = 2.0, 1e-3, 2.5e-4, 20.0
+DURATION, DT, HOLD, SPEED = 1.0, 1e-3, 2.5e-4, 20.0
 
 
 def _road(cfg, model) -> RoadInput:

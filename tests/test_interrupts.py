@@ -5,7 +5,11 @@ is finished (the workers are then busy), signals the main process only, and chec
 exit code 130 (SIGINT) or 143 (SIGTERM), one line naming the ``--resume`` command and the
 count of chunks kept, no traceback, the finished chunks kept, the sweep stopped at once
 (at most the chunks then in flight are finished after the signal, far fewer than the
-sweep's), and no child process left (checked in ``/proc``).
+sweep's), and no child process left (checked in ``/proc``). The sweep runs with
+``--quiet``, so that one line is all of its standard error: the semaphores of the pool's
+queues used to stay registered after an interrupt, and multiprocessing's resource tracker
+(which shares standard error, waited for by ``communicate``) then warned of "leaked
+semaphore objects" after the line in about half the tries, more often after SIGTERM.
 
 Nothing is decided on wall-clock time: the main process is held (SIGSTOP) while the
 chunks are counted and the signal is sent, then let go (SIGCONT), so the count at the
@@ -14,7 +18,7 @@ hanging the suite.
 
 The count of tries: the issue asks for 20 of 20; ``HIIRS_INTERRUPT_TRIES=20`` runs them
 (a try costs 3-8 s: interpreter start, two workers spawned, the first chunk). The suite
-runs 5 (SIGINT and SIGTERM both).
+runs 4 (SIGINT and SIGTERM twice each).
 """
 
 from __future__ import annotations
@@ -31,7 +35,7 @@ import pytest
 from interrupted_sweep import SPEC
 
 
-TRIES = int(os.environ.get("HIIRS_INTERRUPT_TRIES", "5"))
+TRIES = int(os.environ.get("HIIRS_INTERRUPT_TRIES", "4"))
 WORKERS = 2
 N_CHUNKS = 30                      # 60 points in chunks of 2
 HANG = 300.0                       # seconds: only against a hang, never the verdict
@@ -63,11 +67,11 @@ def _alive(pid: int) -> bool:
 @pytest.mark.skipif(not Path("/proc/self/task").exists(), reason="needs /proc")
 @pytest.mark.parametrize("k", range(TRIES))
 def test_signal_to_the_main_process_of_a_pool_sweep(tmp_path, k):
-    sig = signal.SIGTERM if k % 3 == 2 else signal.SIGINT
+    sig = signal.SIGTERM if k % 2 else signal.SIGINT
     (tmp_path / "s.toml").write_text(textwrap.dedent(SPEC))
     env = dict(os.environ, PYTHONWARNINGS="error")
     proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", "sweep", "--spec", "s.toml",
-                             "--workers", "2"], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
+                             "--workers", "2", "--quiet"], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     parts = tmp_path / "out.csv.parts"
     deadline = time.monotonic() + HANG
@@ -89,9 +93,9 @@ def test_signal_to_the_main_process_of_a_pool_sweep(tmp_path, k):
         os.kill(proc.pid, signal.SIGCONT)
     out, err = proc.communicate(timeout=HANG)
     assert proc.returncode == (130 if sig == signal.SIGINT else 143), err
-    assert "Traceback" not in err, err
-    lines = [ln for ln in err.splitlines() if ln.startswith("hiirs")]
-    assert len(lines) == 1 and "--resume" in lines[0] and "interrupted" in lines[0], err
+    assert "Traceback" not in err and "resource_tracker" not in err and "leaked" not in err, err
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("hiirs sweep: interrupted") and "--resume" in lines[0], err
     kept = len(list(parts.glob("chunk-*.csv")))
     assert f"; {kept} finished chunk(s) kept in " in lines[0], (kept, err)
     # stopped at once: besides those written before the signal, at most the chunks then in

@@ -7,6 +7,8 @@ the simulation's (integration, line model, the chamber compliance the frequency 
 lacks), not the estimator's. (With Hann segments a few seconds long the estimator alone
 errs by 3–18 % at 0.5–2 Hz on a 24–128 s record, measured on the frequency model's own
 steady response.) One run drives both wheels in phase (heave), one in anti-phase (roll).
+The runs take hiirs's Radau IIA; scipy's ``Radau`` meets the frequency model in
+tests/test_timedomain_simulate.py.
 """
 
 from __future__ import annotations
@@ -36,7 +38,7 @@ def test_h1_estimates_from_the_linear_simulation_match_the_frf(sign, role):
     elevation = tracks.elevation * np.array([1.0, sign])
     road = RoadInput(DT, elevation)
     t = WARM + np.arange(int(PERIOD * FS_OUT)) / FS_OUT
-    sim = simulate(model, road, (0.0, WARM + PERIOD), t, method="Radau", rtol=1e-6, atol=1e-6)
+    sim = simulate(model, road, (0.0, WARM + PERIOD), t, method="RadauIIA", rtol=1e-6, atol=1e-6)
     x = road(t)[road.n_wheels]                     # the left wheel's road velocity (flat spectrum)
     y = sim.acceleration[:, mech.role_index(role)]
     kw = dict(fs=FS_OUT, window="boxcar", nperseg=t.size, noverlap=0, detrend=False)

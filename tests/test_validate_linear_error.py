@@ -14,7 +14,7 @@ from hiirs.analysis.validity import validate_linear
 from hiirs.cli.main import main
 from hiirs.config import build_model, load_config
 
-SHORT = dict(classes=("C",), speeds_kmh=(72.0,), duration=0.6, warmup=0.2)
+SHORT = dict(classes=("C",), speeds_kmh=(72.0,), duration=0.6, warmup=0.2, method="RadauIIA-numba")
 SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "validate-linear.schema.json"
 
 
