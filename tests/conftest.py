@@ -70,6 +70,7 @@ TIERS = {
     "test_sweep_safety.py": "e2e",
     "test_repr.py": "e2e",                 # runs sweeps for the result views
     "test_interrupts.py": "e2e",
+    "test_optimise.py": "e2e",             # a small search and its verifying simulations
     "test_import_backend.py": "e2e",
     "test_layouts.py": "e2e",              # runs the quickstart example
     "test_hostile_inputs.py": "e2e",       # bad command lines, FIFOs, report folders

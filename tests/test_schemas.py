@@ -62,7 +62,8 @@ def test_every_json_command_has_a_schema_and_a_test():
     """The README of schemas/ lists every schema file, and each is exercised above."""
     listed = (SCHEMAS / "README.md").read_text()
     tested = {"road", "power", "modes", "calibrate", "results", "statespace",
-              "simulate", "validate-linear"}   # these two in tests/test_schemas_timedomain.py
+              "simulate", "validate-linear",   # these two in tests/test_schemas_timedomain.py
+              "optimise"}                      # in tests/test_optimise.py
     files = {p.name.removesuffix(".schema.json") for p in SCHEMAS.glob("*.schema.json")}
     assert files == tested
     for name in files:

@@ -9,6 +9,7 @@ from hiirs.cli.common import add_progress_option, load_from_args, parse_list, ro
 from hiirs.output import current
 from hiirs.output.folders import check_output_folder
 from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
+from hiirs.report.front_section import front_step, read_front
 from hiirs.report.runner import write_report
 
 NAME = "report"
@@ -33,12 +34,15 @@ def register(sub, parent) -> None:
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the road, power and sensitivity sections take the HIIRS circuit at the fixed point of "
                         "its statistical linearisation on each road (docs/statistical-linearisation.md)")
+    p.add_argument("--front", metavar="DIR", default=None,
+                   help="add the comfort-energy front of this hiirs optimise output folder (docs/optimise.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output (as --no-progress)")
     add_progress_option(p)
 
 
 def run(args) -> int:
     check_output_folder(args.out, "--out")   # every file of the folder, before anything is computed
+    front = None if args.front is None else read_front(args.front)
     classes = [road_class(c) for c in parse_list(args.road_class, "--road-class", str)]
     speeds = speeds_kmh(args.speed, "--speed")
     cfg = load_from_args(args)
@@ -61,7 +65,10 @@ def run(args) -> int:
                   "circuit at the fixed point of its statistical linearisation on each road "
                   "(`docs/statistical-linearisation.md`); the modes, the frequency response and the cornering "
                   "are those of the configured linear model.")
-    result = write_report(cfg, args.out, steps=design_steps(classes, speeds, args.linearisation),
+    steps = design_steps(classes, speeds, args.linearisation)
+    if front is not None:
+        steps += (("front", "Comfort–energy front", front_step(front)),)
+    result = write_report(cfg, args.out, steps=steps,
                           title=f"hiirs design report: {cfg.name}", intro=intro, quiet=not show_progress(args),
                           provenance=current())
     if not args.quiet:

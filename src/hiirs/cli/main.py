@@ -40,6 +40,8 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("cmd_simulate", "time-domain simulation: time series, PNG traces and a JSON summary"),
     "export": ("cmd_export", "export the linear model (state space) or the physical model (FMU) for other tools"),
     "circuit": ("cmd_circuit", "draw the configured hydraulic circuit (SVG or PNG)"),
+    "optimise": ("cmd_optimise", "comfort–energy front of the circuit: NSGA-II on the statistical linearisation, "
+                                 "verified by simulation"),
 }
 
 
