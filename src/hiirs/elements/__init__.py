@@ -20,11 +20,14 @@ class.
 """
 
 from hiirs.elements.accumulator import Accumulator, Compliance
+from hiirs.elements.bypass import BypassOrifice
 from hiirs.elements.check_valve import CheckValve
 from hiirs.elements.base import SeriesElement, ShuntElement, shunt_transfer
 from hiirs.elements.fluid import Fluid
+from hiirs.elements.hose import HoseCompliance
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
+from hiirs.elements.relief_valve import ReliefValve
 from hiirs.elements.declaration import ElementType, Field, SingularPoint
 from hiirs.elements.registry import ELEMENT_TYPES, LAWS, element_type, statistical_equivalent, time_domain_law
 from hiirs.elements.resistance import Leakage, Resistance
@@ -38,11 +41,14 @@ __all__ = [
     "SingularPoint",
     "element_type",
     "Accumulator",
+    "BypassOrifice",
     "CheckValve",
     "Compliance",
     "Fluid",
+    "HoseCompliance",
     "MotorGenerator",
     "Pipeline",
+    "ReliefValve",
     "Resistance",
     "SeriesElement",
     "ShuntElement",

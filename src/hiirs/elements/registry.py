@@ -10,10 +10,13 @@ from __future__ import annotations
 from collections.abc import Callable, Iterator, Mapping
 
 from hiirs.elements.accumulator import Accumulator, Compliance
+from hiirs.elements.bypass import BypassOrifice
 from hiirs.elements.check_valve import CheckValve
 from hiirs.elements.declaration import ElementType
+from hiirs.elements.hose import HoseCompliance
 from hiirs.elements.motor import MotorGenerator
 from hiirs.elements.pipeline import Pipeline
+from hiirs.elements.relief_valve import ReliefValve
 from hiirs.elements.resistance import Leakage, Resistance
 from hiirs.errors import ArgumentError, ModelError
 from hiirs.laws.base import Law
@@ -23,7 +26,8 @@ __all__ = ["ELEMENT_TYPES", "LAWS", "element_type", "time_domain_law", "statisti
 
 #: configuration type name -> element class (the one list of element types)
 ELEMENT_TYPES = {cls.TYPE.name: cls for cls in (Pipeline, Resistance, Leakage, Accumulator,
-                                                 Compliance, MotorGenerator, CheckValve)}
+                                                 Compliance, MotorGenerator, CheckValve, BypassOrifice,
+                                                 ReliefValve, HoseCompliance)}
 
 
 def element_type(element: object) -> ElementType:

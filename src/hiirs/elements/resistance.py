@@ -13,7 +13,7 @@ from hiirs.elements.declaration import (ElementType, Field, no_singular_points,
                                         validate_fields)
 from hiirs.laws.valves import resistance_law
 
-__all__ = ["Resistance", "Leakage"]
+__all__ = ["Resistance", "Leakage", "of_conductance"]
 
 
 @dataclass(frozen=True)
@@ -114,3 +114,21 @@ class Leakage(Resistance):
         "leakage", "series",
         (Field("resistance", "Pa*s/m**3", "positive", "piston leakage resistance R_l", False),),
         "leakage", False, True, symbol="leak")
+
+
+def of_conductance(conductance: float) -> Resistance:
+    """The linear resistance of small-signal conductance ``conductance`` (m³/(s·Pa)).
+
+    The statistical stand-in of a nonlinear two-terminal law (its equivalent conductance).
+
+    Parameters
+    ----------
+    conductance : float
+        ``g > 0``; a vanishing one gives the largest finite resistance.
+
+    Returns
+    -------
+    Resistance
+        ``R = 1/g``.
+    """
+    return Resistance(1.0 / max(float(conductance), 1e-300))

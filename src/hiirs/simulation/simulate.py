@@ -154,6 +154,11 @@ class Simulation:
     energy : EnergyRecord or None
         Cumulative and stored energies (``simulate(..., energy=True)``; its
         ``balance()`` is the energy balance of :mod:`hiirs.simulation.energy`).
+    engine : str
+        The integrator that ran: the method asked for, or ``"RadauIIA"`` where
+        ``"RadauIIA-numba"`` fell back to the numpy path.
+    fallback : str
+        Why the compiled engine did not run when it was asked for (empty otherwise).
     """
 
     t: np.ndarray
@@ -174,6 +179,8 @@ class Simulation:
     n_jac: int
     wall_time: float
     energy: EnergyRecord | None = None
+    engine: str = ""
+    fallback: str = ""
 
 
 def _bounds(asm: Assembly) -> tuple[list[Bound], list[str]]:
@@ -323,9 +330,10 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     passengers = (lambda t, zz: terms.rates(zz, road(t))) if energy else None
     start = time.perf_counter()
     # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
+    why: list[str] = []
     compiled = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
-                              bounds=bounds, progress=progress,
-                              energy=terms if energy else None) if method == COMPILED_METHOD else None
+                              bounds=bounds, progress=progress, energy=terms if energy else None,
+                              why=why) if method == COMPILED_METHOD else None
     try:
         run = compiled if compiled is not None else drive(
             _solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol, atol=atol * scale,
@@ -339,4 +347,5 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     # the compiled loop counts as RadauRun does, the driver as OdeSolver does
     n_rhs, n_jac = (run.n_rhs, run.n_jac) if compiled is not None else (run.nfev, run.njev)
     sim = _outputs(asm, t_out, y_out[:asm.z0.size], road, (int(n_rhs), int(n_jac), wall))
+    sim = replace(sim, engine=OWN_METHOD if why else method, fallback="; ".join(why))
     return replace(sim, energy=energy_record(terms, t_out, y_out, road)) if energy else sim

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from hiirs.laws.groups import by_batch_key
+from hiirs.laws.packing import gas_group, valve_group
 from hiirs.simulation.split import _LawsOnS, split_assembly
 
 __all__ = ["compiled_radau", "packed_laws", "packed_forcing"]
@@ -63,9 +65,20 @@ def packed_forcing(asm: object, road: object) -> tuple | None:
             np.ascontiguousarray(coef), float(road.dt), float(road.period))
 
 
+def _uncompiled_laws(asm: object) -> str:
+    """The nonlinear elements whose law group has no compiled kernel, with their law class."""
+    laws = _LawsOnS(asm)
+    names = []
+    for members, (law, p_pos, _, _) in zip(by_batch_key(asm.nonlinear), laws.groups, strict=True):
+        k = p_pos.shape[1]
+        if valve_group(law, k) is None and gas_group(law, k) is None:
+            names += [f"{sl.name} ({type(sl.law).__name__})" for sl in members]
+    return ", ".join(names) or "none found"
+
+
 def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_eval: np.ndarray, *,
                    rtol: float, atol: np.ndarray, max_step: float, bounds: list,
-                   progress: object, energy: object = None) -> object | None:
+                   progress: object, energy: object = None, why: list | None = None) -> object | None:
     """The run of :func:`hiirs.numerics.ode.compiled.radau_compiled` on the assembly, or
     None where it does not apply (no numba, no nonlinear law, a law or a road input
     without a compiled form, a factorisation that needs row exchanges).
@@ -95,6 +108,9 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     energy : EnergyTerms, optional
         The energy run's rates, integrated as passengers (``z0`` and ``atol`` then
         include them, :func:`hiirs.simulation.energy.augment`).
+    why : list, optional
+        Where it does not apply, the reason is appended (one line: what has no compiled
+        form).
 
     Returns
     -------
@@ -103,10 +119,19 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     from hiirs.laws import kernels               # numba loads only when the engine is asked for
     from hiirs.numerics.ode import compiled
 
-    if not (compiled.AVAILABLE and kernels.AVAILABLE) or not asm.nonlinear_indices.size:
+    why = [] if why is None else why
+    if not (compiled.AVAILABLE and kernels.AVAILABLE):
+        why.append("numba is not installed (pip install 'hiirs[fast]')")
+        return None
+    if not asm.nonlinear_indices.size:
+        why.append("no nonlinear law: the linear system takes the numpy path")
         return None
     laws, forcing = packed_laws(asm), packed_forcing(asm, road)
-    if laws is None or forcing is None:
+    if laws is None:
+        why.append(f"no compiled kernel for the law of {_uncompiled_laws(asm)}")
+        return None
+    if forcing is None:
+        why.append(f"the road input {type(road).__name__} has no compiled form")
         return None
     passengers = None
     if energy is not None:
@@ -114,10 +139,12 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
 
         passengers = packed_energy(energy)
         if passengers is None:
+            why.append("a nonlinear law has no compiled dissipation for the energy quadratures")
             return None
     form = compiled.CompiledForm((kernels.laws_on_s_pointer, *laws), forcing, passengers)
     try:
         return compiled.radau_compiled(split_assembly(asm, road), form, t_span, z0, t_eval, rtol=rtol, atol=atol,
                                        max_step=max_step, bounds=bounds, progress=progress)
-    except compiled.PivotFallback:
+    except compiled.PivotFallback as exc:
+        why.append(str(exc))
         return None

@@ -318,7 +318,7 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
     valves = []
     for k, ((name, v, i, o), e, s) in enumerate(zip(circuit.valves, sol.valves, sig_v)):
         mu = float(p[i] - p[o])
-        x = mu - float(v.cracking_pressure)
+        x = mu - float(statistical_equivalent(v).cracking_pressure)
         a = x / s if s > 0 else math.copysign(math.inf, x)
         leg = circuit.leg_of(k)
         opened = 0.5 * (1.0 - fp.leg_stick[leg]) if leg is not None else 0.5 * math.erfc(-a / math.sqrt(2.0))

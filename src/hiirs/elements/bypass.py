@@ -1,0 +1,186 @@
+"""Fixed bypass orifice: a turbulent orifice regularised by a laminar branch about ``Δp = 0``.
+
+A sharp-edged orifice of flow area ``A`` and discharge coefficient ``C_d`` passes
+``Q = C_d A √(2|Δp|/ρ) sign(Δp)`` in either direction. Its conductance ``dQ/dΔp`` is
+infinite at ``Δp = 0``; at low flow the orifice is laminar. With the transition pressure
+``p_t`` the law is
+
+``q = k Δp / (Δp² + p_t²)^{1/4}``,   ``k = C_d A √(2/ρ)``:
+
+laminar, ``q = (k/√p_t) Δp``, for ``|Δp| ≪ p_t``; turbulent, ``q = k √|Δp| sign(Δp)
+(1 − p_t²/(4Δp²) + …)``, for ``|Δp| ≫ p_t`` (within 1 % of the turbulent law above
+``|Δp| = 5 p_t``). It is smooth and odd; its conductance
+
+``g(Δp) = k (Δp²/2 + p_t²) / (Δp² + p_t²)^{5/4}``
+
+is finite everywhere, ``k/√p_t`` at zero. The linear frequency-domain model takes it at
+its operating pressure drop ``Δp̄`` (field ``operating_pressure_drop``, zero by default
+in a circuit at rest): a resistance ``1/g(Δp̄)``.
+
+Placed between any two nodes (across a rectifier leg, between the two chambers of a
+cylinder) it lets oil pass while the check valves are closed: the closed chamber is then
+no longer stiff.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from hiirs.elements.base import law_options, resistance_transfer
+from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
+from hiirs.elements.fluid import Fluid
+from hiirs.elements.resistance import of_conductance
+from hiirs.errors import ConfigError
+from hiirs.laws.equivalent import OneWayEquivalent
+from hiirs.laws.memoryless import flow_law
+
+__all__ = ["BypassOrifice"]
+
+
+@dataclass(frozen=True)
+class BypassOrifice:
+    """A fixed two-way orifice between two nodes (series element), linearised at ``Δp̄``.
+
+    Parameters
+    ----------
+    discharge_coefficient : float
+        C_d in (0, 1].
+    area : float
+        Flow area A in m².
+    transition_pressure : float
+        p_t > 0 in Pa: where the laminar branch joins the turbulent law.
+    operating_pressure_drop : float
+        Δp̄ ≥ 0 in Pa: the operating point of the linear model.
+    fluid : Fluid
+        The oil (its density).
+    """
+
+    TYPE: ClassVar[ElementType] = ElementType(
+        "bypass_orifice", "series",
+        (Field("discharge_coefficient", "dimensionless", "fraction", "C_d of the orifice", False),
+         Field("area", "m**2", "positive", "flow area A", False),
+         Field("transition_pressure", "Pa", "positive", "laminar-turbulent transition pressure p_t", False),
+         Field("operating_pressure_drop", "Pa", "nonnegative", "Δp̄ the linear model is taken about", True)),
+        "valves", True, True, symbol="orifice")
+
+    discharge_coefficient: float
+    area: float
+    transition_pressure: float
+    operating_pressure_drop: float
+    fluid: Fluid
+
+    def __post_init__(self) -> None:
+        validate_fields(self)
+        if not isinstance(self.fluid, Fluid):
+            raise ConfigError("bypass_orifice.fluid", self.fluid, "a hiirs.elements.Fluid")
+
+    #: the matrix is the same at every ``s``: no singular points
+    singular_points = no_singular_points
+
+    @property
+    def _k(self):
+        """``C_d A √(2/ρ)``, m³/(s·Pa^½)."""
+        return self.discharge_coefficient * self.area * np.sqrt(2.0 / self.fluid.density)
+
+    def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
+        """Flow ``q(Δp)`` from inlet to outlet in m³/s.
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp = P_in − P_out`` in Pa.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        dp = np.asarray(pressure_drop, dtype=np.float64)
+        return self._k * dp / np.sqrt(np.sqrt(dp * dp + self.transition_pressure ** 2))
+
+    def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
+        """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa) (positive).
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp`` in Pa.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        return self.flow_and_conductance(pressure_drop)[1]
+
+    def flow_and_conductance(self, pressure_drop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`flow` and :meth:`conductance` at once.
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp`` in Pa.
+
+        Returns
+        -------
+        q, g : numpy.ndarray
+        """
+        dp = np.asarray(pressure_drop, dtype=np.float64)
+        d2 = dp * dp
+        s2 = d2 + self.transition_pressure ** 2
+        quarter = np.sqrt(np.sqrt(s2))
+        q = self._k * dp / quarter
+        return q, self._k * (0.5 * d2 + self.transition_pressure ** 2) / (s2 * quarter)
+
+    def transfer(self, s: np.ndarray) -> np.ndarray:
+        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
+
+        Parameters
+        ----------
+        s : array_like
+            Complex frequencies in rad/s, any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``s.shape + (2, 2)``, complex128.
+        """
+        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+
+    def time_domain_law(self, options: object = None, name: str = "") -> object:
+        """The regularised orifice ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
+
+        Parameters
+        ----------
+        options : hiirs.laws.LawOptions, optional
+            Linear (default) or nonlinear laws.
+        name : str
+            The element's name in its network (unused).
+
+        Returns
+        -------
+        hiirs.laws.LinearLaw or hiirs.laws.memoryless.FlowLaw
+        """
+        return flow_law(self, law_options(options).linear)
+
+    def statistical_equivalent(self) -> OneWayEquivalent:
+        """Its flow law under a Gaussian pressure drop, for the statistical linearisation.
+
+        The law switches direction at ``Δp = 0`` over the width ``p_t`` (the
+        quadrature's kink); it has no reverse leakage of its own.
+
+        Returns
+        -------
+        hiirs.laws.equivalent.OneWayEquivalent
+        """
+        return OneWayEquivalent(self, self.flow, self.conductance, 0.0, float(self.transition_pressure), 0.0,
+                                float(self.conductance(self.operating_pressure_drop)), self._open_resistance,
+                                of_conductance)
+
+    def _open_resistance(self, sigma: float) -> float:
+        """``E[h'(|q|)]`` of the turbulent orifice, ``h(q) = ρ q²/(2 (C_d A)²)``, for a Gaussian flow."""
+        k = float(self.discharge_coefficient * self.area)
+        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
+

@@ -1,0 +1,209 @@
+"""Pressure-relief valve: closed below its cracking pressure, opening linearly up to full open.
+
+A direct-acting relief valve from an inlet node to an outlet node opens when the pressure
+drop ``Δp = P_in − P_out`` exceeds its cracking pressure ``p_c``; its flow area grows
+linearly with the pressure above cracking (the pressure gain ``A/(p_f − p_c)``, m²/Pa)
+until it is fully open, area ``A``, at ``p_f``. With the smooth ramp
+``ρ_ε(x) = (x + √(x² + p_reg²))/2`` the opening fraction is
+
+``u(Δp) = [ρ_ε(Δp − p_c) − ρ_ε(Δp − p_f)] / (p_f − p_c)``    (→ clip((Δp − p_c)/(p_f − p_c), 0, 1)),
+
+and the flow, through the opened area as an orifice with the laminar branch of
+:mod:`hiirs.elements.bypass` (transition at ``p_reg``), plus the seat's leakage ``g_r``:
+
+``q = u(Δp) k Δp / (Δp² + p_reg²)^{1/4} + g_r Δp``,   ``k = C_d A √(2/ρ)``.
+
+Closed (``Δp < p_c`` by many ``p_reg``) it passes its leakage only; full open it is a
+fixed orifice. Its linear (small-signal) model at the operating pressure drop ``Δp̄``
+is the law's conductance there, ``g = dq/dΔp(Δp̄)`` (about ``g_r`` when closed).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
+
+from hiirs.elements.base import law_options, resistance_transfer
+from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
+from hiirs.elements.fluid import Fluid
+from hiirs.elements.resistance import of_conductance
+from hiirs.errors import ConfigError
+from hiirs.laws.equivalent import OneWayEquivalent
+from hiirs.laws.memoryless import flow_law
+
+__all__ = ["ReliefValve"]
+
+
+@dataclass(frozen=True)
+class ReliefValve:
+    """A one-way pressure-relief valve (series element), linearised at ``Δp̄``.
+
+    Parameters
+    ----------
+    discharge_coefficient : float
+        C_d in (0, 1].
+    orifice_area : float
+        Full-open flow area A in m².
+    cracking_pressure : float
+        p_c ≥ 0 in Pa.
+    full_open_pressure : float
+        p_f > p_c in Pa: the pressure drop at which it is fully open.
+    reverse_conductance : float
+        Seat leakage conductance g_r ≥ 0 in m³/(s·Pa) (both directions).
+    regularisation : float
+        p_reg > 0 in Pa: width of the smoothed corners and the laminar transition.
+    operating_pressure_drop : float
+        Δp̄ ≥ 0 in Pa: the operating point of the linear model.
+    fluid : Fluid
+        The oil (its density).
+    """
+
+    TYPE: ClassVar[ElementType] = ElementType(
+        "relief_valve", "series",
+        (Field("discharge_coefficient", "dimensionless", "fraction", "C_d of the opened area", False),
+         Field("orifice_area", "m**2", "positive", "full-open flow area A", False),
+         Field("cracking_pressure", "Pa", "nonnegative", "cracking pressure p_c", False),
+         Field("full_open_pressure", "Pa", "positive", "pressure drop p_f > p_c where it is fully open", False),
+         Field("reverse_conductance", "m**3/(s*Pa)", "nonnegative", "seat leakage conductance g_r", False),
+         Field("regularisation", "Pa", "positive", "width p_reg of the smoothed corners", False),
+         Field("operating_pressure_drop", "Pa", "nonnegative", "Δp̄ the linear model is taken about", True)),
+        "valves", True, True, one_way=True, symbol="check")
+
+    discharge_coefficient: float
+    orifice_area: float
+    cracking_pressure: float
+    full_open_pressure: float
+    reverse_conductance: float
+    regularisation: float
+    operating_pressure_drop: float
+    fluid: Fluid
+
+    def __post_init__(self) -> None:
+        validate_fields(self)
+        if not isinstance(self.fluid, Fluid):
+            raise ConfigError("relief_valve.fluid", self.fluid, "a hiirs.elements.Fluid")
+        if np.any(np.asarray(self.full_open_pressure) <= np.asarray(self.cracking_pressure)):
+            raise ConfigError("relief_valve.full_open_pressure", self.full_open_pressure,
+                              f"more than the cracking pressure {self.cracking_pressure!r} Pa")
+
+    #: the matrix is the same at every ``s``: no singular points
+    singular_points = no_singular_points
+
+    def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
+        """Flow ``q(Δp)`` from inlet to outlet in m³/s.
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp = P_in − P_out`` in Pa.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        return self.flow_and_conductance(pressure_drop)[0]
+
+    def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
+        """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa).
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp`` in Pa.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
+        return self.flow_and_conductance(pressure_drop)[1]
+
+    def flow_and_conductance(self, pressure_drop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`flow` and :meth:`conductance` at once.
+
+        Parameters
+        ----------
+        pressure_drop : array_like
+            ``Δp`` in Pa.
+
+        Returns
+        -------
+        q, g : numpy.ndarray
+        """
+        dp = np.asarray(pressure_drop, dtype=np.float64)
+        reg = self.regularisation
+        span = self.full_open_pressure - self.cracking_pressure
+        ramp1, slope1 = _ramp(dp - self.cracking_pressure, reg)
+        ramp2, slope2 = _ramp(dp - self.full_open_pressure, reg)
+        opening = (ramp1 - ramp2) / span
+        d_opening = (slope1 - slope2) / span
+        k = self.discharge_coefficient * self.orifice_area * np.sqrt(2.0 / self.fluid.density)
+        d2 = dp * dp
+        s2 = d2 + reg ** 2
+        quarter = np.sqrt(np.sqrt(s2))
+        orifice = k * dp / quarter
+        d_orifice = k * (0.5 * d2 + reg ** 2) / (s2 * quarter)
+        q = opening * orifice + self.reverse_conductance * dp
+        return q, d_opening * orifice + opening * d_orifice + self.reverse_conductance
+
+    def transfer(self, s: np.ndarray) -> np.ndarray:
+        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
+
+        Parameters
+        ----------
+        s : array_like
+            Complex frequencies in rad/s, any shape.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape ``s.shape + (2, 2)``, complex128.
+        """
+        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+
+    def time_domain_law(self, options: object = None, name: str = "") -> object:
+        """The relief law ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
+
+        Parameters
+        ----------
+        options : hiirs.laws.LawOptions, optional
+            Linear (default) or nonlinear laws.
+        name : str
+            The element's name in its network (unused).
+
+        Returns
+        -------
+        hiirs.laws.LinearLaw or hiirs.laws.memoryless.FlowLaw
+        """
+        return flow_law(self, law_options(options).linear)
+
+    def statistical_equivalent(self) -> OneWayEquivalent:
+        """Its one-way law under a Gaussian pressure drop, for the statistical linearisation.
+
+        Returns
+        -------
+        hiirs.laws.equivalent.OneWayEquivalent
+            The law switching at ``p_c`` over ``p_reg``; the fully open orifice's
+            resistance ``ρ/(C_d A)² σ √(2/π)`` seen by a Gaussian flow; a linear
+            resistance of a given conductance as its stand-in.
+        """
+        return OneWayEquivalent(self, self.flow, self.conductance, float(self.cracking_pressure),
+                                float(self.regularisation), float(self.reverse_conductance),
+                                float(self.conductance(self.operating_pressure_drop)), self._open_resistance,
+                                of_conductance)
+
+    def _open_resistance(self, sigma: float) -> float:
+        """``E[h'(|q|)]`` of the fully open valve for a Gaussian flow of standard deviation ``sigma``."""
+        k = float(self.discharge_coefficient * self.orifice_area)
+        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
+
+
+def _ramp(x: np.ndarray, reg) -> tuple[np.ndarray, np.ndarray]:
+    """``ρ_ε(x) = (x + √(x² + p_reg²))/2`` and its slope, free of cancellation for ``x < 0``
+    (there ``x + √… = p_reg²/(√… − x)``)."""
+    root = np.hypot(x, reg)
+    below = reg * reg / (root - np.minimum(x, 0.0))          # x + root where x < 0
+    twice = np.where(x >= 0.0, x + root, below)
+    return 0.5 * twice, 0.5 * twice / root
