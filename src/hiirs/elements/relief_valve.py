@@ -4,17 +4,18 @@ A direct-acting relief valve from an inlet node to an outlet node opens when the
 drop ``Δp = P_in − P_out`` exceeds its cracking pressure ``p_c``; its flow area grows
 linearly with the pressure above cracking (the pressure gain ``A/(p_f − p_c)``, m²/Pa)
 until it is fully open, area ``A``, at ``p_f``. With the smooth ramp
-``ρ_ε(x) = (x + √(x² + p_reg²))/2`` the opening fraction is
+``ρ(x) = p_reg ln(1 + e^{x/p_reg})`` (``→ max(x, 0)``; off by at most ``p_reg ln 2``, at
+``x = 0``, and by ``p_reg e^{−|x|/p_reg}`` away from it) the opening fraction is
 
-``u(Δp) = [ρ_ε(Δp − p_c) − ρ_ε(Δp − p_f)] / (p_f − p_c)``    (→ clip((Δp − p_c)/(p_f − p_c), 0, 1)),
+``u(Δp) = [ρ(Δp − p_c) − ρ(Δp − p_f)] / (p_f − p_c)``    (→ clip((Δp − p_c)/(p_f − p_c), 0, 1)),
 
 and the flow, through the opened area as an orifice with the laminar branch of
 :mod:`hiirs.elements.bypass` (transition at ``p_reg``), plus the seat's leakage ``g_r``:
 
 ``q = u(Δp) k Δp / (Δp² + p_reg²)^{1/4} + g_r Δp``,   ``k = C_d A √(2/ρ)``.
 
-Closed (``Δp < p_c`` by many ``p_reg``) it passes its leakage only; full open it is a
-fixed orifice. Its linear (small-signal) model at the operating pressure drop ``Δp̄``
+Closed (``Δp < p_c`` by many ``p_reg``: the opening is ``e^{−(p_c − Δp)/p_reg}`` small) it
+passes its leakage only; full open it is a fixed orifice. Its linear (small-signal) model at the operating pressure drop ``Δp̄``
 is the law's conductance there, ``g = dq/dΔp(Δp̄)`` (about ``g_r`` when closed).
 """
 
@@ -201,9 +202,9 @@ class ReliefValve:
 
 
 def _ramp(x: np.ndarray, reg) -> tuple[np.ndarray, np.ndarray]:
-    """``ρ_ε(x) = (x + √(x² + p_reg²))/2`` and its slope, free of cancellation for ``x < 0``
-    (there ``x + √… = p_reg²/(√… − x)``)."""
-    root = np.hypot(x, reg)
-    below = reg * reg / (root - np.minimum(x, 0.0))          # x + root where x < 0
-    twice = np.where(x >= 0.0, x + root, below)
-    return 0.5 * twice, 0.5 * twice / root
+    """The smooth ramp ``p_reg ln(1 + e^{x/p_reg})`` and its slope (the logistic function),
+    evaluated without overflow."""
+    z = x / reg
+    e = np.exp(-np.abs(z))
+    ramp = reg * (np.maximum(z, 0.0) + np.log1p(e))
+    return ramp, np.where(z >= 0.0, 1.0 / (1.0 + e), e / (1.0 + e))
