@@ -190,8 +190,8 @@ def run(args) -> int:
         doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap)
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
-                  "discard_s": discard, "start": args.start, "method": args.method, "rtol": args.rtol,
-                  "atol": args.atol,
+                  "discard_s": discard, "start": args.start, "method": args.method, "engine": sim.engine,
+                  "engine_fallback": sim.fallback, "rtol": args.rtol, "atol": args.atol,
                   "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac,
                   "wheels": list(system.mechanics.road_names),
                   "operating_point": None if op is None else op.to_dict()}
@@ -200,6 +200,8 @@ def run(args) -> int:
     print(f"simulated {t[-1]:g} s in {sim.wall_time:.1f} s ({sim.n_rhs} RHS evaluations); "
           f"heave_acc_rms {v.get('heave_acc_rms', math.nan):.4g} m/s^2, harvested_power "
           f"{v['harvested_power']:.4g} W over {summary.window[0]:g}-{summary.window[1]:g} s")
+    if sim.fallback:
+        print(f"--method {args.method}: ran {sim.engine} instead ({sim.fallback})")
     print(f"wrote {len(written)} files to {args.out}/")
     return 0
 
