@@ -188,21 +188,53 @@ class FlowBatch:
                                                for n in _numeric(elements[0])})
 
     def evaluate(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Terminal flows at ``(2, k, m)`` pressures; ``x`` ``(0, k, m)`` passes through."""
+        """Terminal flows at ``(2, k, m)`` pressures; ``x`` ``(0, k, m)`` passes through.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+        """
         return _terminal_flows(self._column.flow(p[0] - p[1])), x
 
     def dissipation(self, p: np.ndarray, x: np.ndarray) -> np.ndarray:
-        """``Δp q(Δp)`` of every law, ``(1, k, ...)`` W."""
+        """``Δp q(Δp)`` of every law, ``(1, k, ...)`` W.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+        """
         dp = np.asarray(p[0], dtype=np.float64) - p[1]
         return (dp * self._column.flow(dp))[None]
 
     def terms(self, p: np.ndarray, x: np.ndarray) -> tuple:
-        """:meth:`evaluate` and :meth:`jacobian` at once."""
+        """:meth:`evaluate` and :meth:`jacobian` at once.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+        """
         q, g = self._column.flow_and_conductance(p[0] - p[1])
         return _terminal_flows(q), x, valve_blocks(g)
 
     def jacobian(self, p: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """The blocks ``g [[1, −1], [−1, 1]]`` of every law, ``(2, 2, k, ...)``."""
+        """The blocks ``g [[1, −1], [−1, 1]]`` of every law, ``(2, 2, k, ...)``.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            ``(2, k, ...)`` inlet and outlet pressures, Pa.
+        x : numpy.ndarray
+            ``(0, k, ...)``, no states.
+        """
         return valve_blocks(self._column.conductance(p[0] - p[1]))
 
 
