@@ -3,10 +3,10 @@
 A short run (0.5 s of ISO 8608 class C at 72 km/h, from the static operating point) of the
 preset with each lever added: its energy goes into the balance (the bypass and the relief
 valves dissipate under ``valves``, the hose stores under ``oil``) with a relative residual
-of at most 1e-6; asked for the compiled engine, the run takes it (the hose: a linear
-law) or takes the numpy path and says why (the flow laws have no compiled kernel), and
-the numbers are then those of the numpy path. The bypass lowers the RMS heave
-acceleration, the relief valves cap the chamber pressure.
+of at most 1e-6; the compiled engine takes each (the orifice kernel, the hose a linear
+law) and agrees with the numpy path; a flow law without a compiled kernel makes it take
+the numpy path and say why. The bypass lowers the RMS heave acceleration, the relief
+valves cap the chamber pressure.
 """
 
 from __future__ import annotations
@@ -19,6 +19,9 @@ import pytest
 from levers import AC_NODES, config
 
 from hiirs.config import build_model, load_config
+from hiirs.elements import BypassOrifice
+from hiirs.elements.base import law_options
+from hiirs.laws.memoryless import flow_law
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks
@@ -59,7 +62,7 @@ def _by_source(sim) -> dict:
 
 
 @pytest.mark.parametrize("lever", ["bypass", "relief"])
-def test_flow_laws_dissipate_under_valves_and_fall_back_to_numpy(lever, preset):
+def test_orifice_laws_dissipate_under_valves_on_the_compiled_engine(lever, preset):
     sim = _lever(lever)
     bal = sim.energy.balance()
     assert bal.relative_residual <= 1e-6, bal.to_dict()
@@ -67,8 +70,7 @@ def test_flow_laws_dissipate_under_valves_and_fall_back_to_numpy(lever, preset):
     by_source = _by_source(sim)
     assert all(by_source[n]["valves"] > 0 for n in names)
     assert bal.dissipated["valves"] > sum(by_source[n]["valves"] for n in names)   # the check valves' too
-    assert sim.engine == "RadauIIA" and "no compiled kernel" in sim.fallback
-    assert all(n in sim.fallback for n in names)
+    assert sim.engine == "RadauIIA-numba" and sim.fallback == ""
     if lever == "bypass":
         assert _heave_rms(sim) < _heave_rms(preset)
     else:
@@ -76,10 +78,27 @@ def test_flow_laws_dissipate_under_valves_and_fall_back_to_numpy(lever, preset):
         assert sim.node_pressure[:, ports].max() < preset.node_pressure[:, ports].max()
 
 
-def test_the_fallback_is_the_numpy_path(preset):
-    fast, plain = _lever("bypass"), _run(config("bypass"), method="RadauIIA")
-    assert plain.fallback == "" and plain.engine == "RadauIIA"
-    np.testing.assert_array_equal(fast.node_pressure, plain.node_pressure)
+@pytest.mark.parametrize("lever", ["bypass", "relief"])
+def test_the_compiled_orifice_kernel_is_the_numpy_law(lever):
+    fast, plain = _lever(lever), _run(config(lever), method="RadauIIA")
+    assert plain.engine == "RadauIIA" and plain.fallback == ""
+    for name in ("node_pressure", "acceleration"):
+        a, b = getattr(fast, name), getattr(plain, name)
+        np.testing.assert_allclose(a, b, rtol=0.0, atol=1e-8 * np.abs(b).max())
+    da, db = fast.energy.balance().dissipated, plain.energy.balance().dissipated
+    np.testing.assert_allclose([da[k] for k in db], list(db.values()), rtol=1e-8, atol=1e-12)
+
+
+def test_a_law_without_a_kernel_falls_back_to_numpy_and_says_why(monkeypatch):
+    """A flow law the compiled kernels do not have (the bypass's flow as a plain FlowLaw)."""
+    monkeypatch.setattr(BypassOrifice, "time_domain_law",
+                        lambda self, options=None, name="": flow_law(self, law_options(options).linear))
+    sim = _run(config("bypass"))
+    assert sim.engine == "RadauIIA" and "no compiled kernel" in sim.fallback
+    assert all(f"bypass_{n} (FlowLaw)" in sim.fallback for n in AC_NODES)
+    assert sim.energy.balance().relative_residual <= 1e-6
+    np.testing.assert_allclose(sim.node_pressure, _lever("bypass").node_pressure, rtol=0.0,
+                               atol=1e-8 * np.abs(sim.node_pressure).max())
 
 
 def test_hose_stores_as_oil_on_the_compiled_engine(preset):

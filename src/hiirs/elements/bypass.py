@@ -36,7 +36,7 @@ from hiirs.elements.fluid import Fluid
 from hiirs.elements.resistance import of_conductance
 from hiirs.errors import ConfigError
 from hiirs.laws.equivalent import OneWayEquivalent
-from hiirs.laws.memoryless import flow_law
+from hiirs.laws.orifice import orifice_flow, orifice_law
 
 __all__ = ["BypassOrifice"]
 
@@ -98,8 +98,7 @@ class BypassOrifice:
         -------
         numpy.ndarray
         """
-        dp = np.asarray(pressure_drop, dtype=np.float64)
-        return self._k * dp / np.sqrt(np.sqrt(dp * dp + self.transition_pressure ** 2))
+        return self.flow_and_conductance(pressure_drop)[0]
 
     def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
         """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa) (positive).
@@ -127,12 +126,17 @@ class BypassOrifice:
         -------
         q, g : numpy.ndarray
         """
-        dp = np.asarray(pressure_drop, dtype=np.float64)
-        d2 = dp * dp
-        s2 = d2 + self.transition_pressure ** 2
-        quarter = np.sqrt(np.sqrt(s2))
-        q = self._k * dp / quarter
-        return q, self._k * (0.5 * d2 + self.transition_pressure ** 2) / (s2 * quarter)
+        return orifice_flow(pressure_drop, *self.orifice_parameters())
+
+    def orifice_parameters(self) -> tuple:
+        """Its law as :func:`hiirs.laws.orifice.orifice_flow`'s parameters: ungated, gain ``k``, ``p_t``, no leakage.
+
+        Returns
+        -------
+        tuple
+            :data:`hiirs.laws.orifice.ORIFICE_PARAMETERS`.
+        """
+        return (0.0, 0.0, 1.0, 1.0, self._k, self.transition_pressure, 0.0)
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
         """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
@@ -161,9 +165,9 @@ class BypassOrifice:
 
         Returns
         -------
-        hiirs.laws.LinearLaw or hiirs.laws.memoryless.FlowLaw
+        hiirs.laws.LinearLaw or hiirs.laws.orifice.OrificeLaw
         """
-        return flow_law(self, law_options(options).linear)
+        return orifice_law(self, law_options(options).linear)
 
     def statistical_equivalent(self) -> OneWayEquivalent:
         """Its flow law under a Gaussian pressure drop, for the statistical linearisation.

@@ -33,7 +33,7 @@ from hiirs.elements.fluid import Fluid
 from hiirs.elements.resistance import of_conductance
 from hiirs.errors import ConfigError
 from hiirs.laws.equivalent import OneWayEquivalent
-from hiirs.laws.memoryless import flow_law
+from hiirs.laws.orifice import orifice_flow, orifice_law
 
 __all__ = ["ReliefValve"]
 
@@ -133,21 +133,20 @@ class ReliefValve:
         -------
         q, g : numpy.ndarray
         """
-        dp = np.asarray(pressure_drop, dtype=np.float64)
-        reg = self.regularisation
-        span = self.full_open_pressure - self.cracking_pressure
-        ramp1, slope1 = _ramp(dp - self.cracking_pressure, reg)
-        ramp2, slope2 = _ramp(dp - self.full_open_pressure, reg)
-        opening = (ramp1 - ramp2) / span
-        d_opening = (slope1 - slope2) / span
-        k = self.discharge_coefficient * self.orifice_area * np.sqrt(2.0 / self.fluid.density)
-        d2 = dp * dp
-        s2 = d2 + reg ** 2
-        quarter = np.sqrt(np.sqrt(s2))
-        orifice = k * dp / quarter
-        d_orifice = k * (0.5 * d2 + reg ** 2) / (s2 * quarter)
-        q = opening * orifice + self.reverse_conductance * dp
-        return q, d_opening * orifice + opening * d_orifice + self.reverse_conductance
+        return orifice_flow(pressure_drop, *self.orifice_parameters())
+
+    def orifice_parameters(self) -> tuple:
+        """Its law as :func:`hiirs.laws.orifice.orifice_flow`'s parameters: gated from ``p_c`` to
+        ``p_f`` over ``p_reg``, gain ``k``, transition ``p_reg``, leakage ``g_r``.
+
+        Returns
+        -------
+        tuple
+            :data:`hiirs.laws.orifice.ORIFICE_PARAMETERS`.
+        """
+        gain = self.discharge_coefficient * self.orifice_area * np.sqrt(2.0 / self.fluid.density)
+        return (1.0, self.cracking_pressure, self.full_open_pressure, self.regularisation, gain, self.regularisation,
+                self.reverse_conductance)
 
     def transfer(self, s: np.ndarray) -> np.ndarray:
         """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
@@ -176,9 +175,9 @@ class ReliefValve:
 
         Returns
         -------
-        hiirs.laws.LinearLaw or hiirs.laws.memoryless.FlowLaw
+        hiirs.laws.LinearLaw or hiirs.laws.orifice.OrificeLaw
         """
-        return flow_law(self, law_options(options).linear)
+        return orifice_law(self, law_options(options).linear)
 
     def statistical_equivalent(self) -> OneWayEquivalent:
         """Its one-way law under a Gaussian pressure drop, for the statistical linearisation.
@@ -200,11 +199,3 @@ class ReliefValve:
         k = float(self.discharge_coefficient * self.orifice_area)
         return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
 
-
-def _ramp(x: np.ndarray, reg) -> tuple[np.ndarray, np.ndarray]:
-    """The smooth ramp ``p_reg ln(1 + e^{x/p_reg})`` and its slope (the logistic function),
-    evaluated without overflow."""
-    z = x / reg
-    e = np.exp(-np.abs(z))
-    ramp = reg * (np.maximum(z, 0.0) + np.log1p(e))
-    return ramp, np.where(z >= 0.0, 1.0 / (1.0 + e), e / (1.0 + e))

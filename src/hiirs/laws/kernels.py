@@ -1,7 +1,7 @@
 """Compiled (numba) kernels of the nonlinear law groups: ``φ`` and ``∂φ/∂y_S`` on ``S``.
 
 The numpy path evaluates a group's ``terms(p, x)`` (:class:`~hiirs.laws.valves.CheckValveBatch`,
-the batched :class:`~hiirs.laws.storage.GasAccumulatorLaw`) and assembles ``φ`` and its
+the batched :class:`~hiirs.laws.storage.GasAccumulatorLaw`, :class:`~hiirs.laws.orifice.OrificeBatch`) and assembles ``φ`` and its
 Jacobian on the nonlinear states ``S`` (``hiirs.simulation.split``). Here the same
 arithmetic, term by term, runs in one compiled function, :func:`laws_on_s`, driven by
 the two flat arrays of :func:`hiirs.laws.packing.pack`. The module imports without numba
@@ -14,7 +14,8 @@ import math
 
 import numpy as np
 
-from hiirs.laws.packing import HEADER, KIND_GAS, KIND_VALVE, pack
+from hiirs.laws.kernels_orifice import orifice_point
+from hiirs.laws.packing import HEADER, KIND_GAS, KIND_ORIFICE, KIND_VALVE, pack
 
 try:                                            # the optional extra ``hiirs[fast]``
     from numba import cfunc, njit, types
@@ -22,7 +23,7 @@ try:                                            # the optional extra ``hiirs[fas
 except ImportError:                             # pragma: no cover - exercised without numba
     AVAILABLE = False
 
-__all__ = ["AVAILABLE", "KIND_GAS", "KIND_VALVE", "SIGNATURE", "laws_on_s", "laws_on_s_pointer", "pack"]
+__all__ = ["AVAILABLE", "KIND_GAS", "KIND_ORIFICE", "KIND_VALVE", "SIGNATURE", "laws_on_s", "laws_on_s_pointer", "pack"]
 
 
 def _valve(y: np.ndarray, ints: np.ndarray, floats: np.ndarray, g: int, parts: np.ndarray,
@@ -49,6 +50,26 @@ def _valve(y: np.ndarray, ints: np.ndarray, floats: np.ndarray, g: int, parts: n
                 cond = gain * d_ramp / (2.0 * math.sqrt(0.5 * (x + root)))
             q = q + reverse * dp
             cond = cond + reverse
+            parts[po + i, c] = q
+            parts[po + k + i, c] = -q
+            values[vo + i, c] = cond
+            values[vo + k + i, c] = -cond
+            values[vo + 2 * k + i, c] = -cond
+            values[vo + 3 * k + i, c] = cond
+
+
+def _orifice(y: np.ndarray, ints: np.ndarray, floats: np.ndarray, g: int, parts: np.ndarray,
+             values: np.ndarray) -> None:
+    """One orifice batch: flows ``[q, −q]`` and the block ``g [[1, −1], [−1, 1]]``
+    (:func:`hiirs.laws.orifice.orifice_flow` term by term)."""
+    k, pos, par, po, vo = ints[g + 1], ints[g + 2], ints[g + 3], ints[g + 4], ints[g + 5]
+    for i in range(k):
+        gated, pc, pf, width = floats[par + i], floats[par + k + i], floats[par + 2 * k + i], floats[par + 3 * k + i]
+        gain, pt, leak = floats[par + 4 * k + i], floats[par + 5 * k + i], floats[par + 6 * k + i]
+        a, b = ints[pos + i], ints[pos + k + i]
+        for c in range(y.shape[1]):
+            dp = y[a, c] - y[b, c]
+            q, cond = orifice_point(dp, gated, pc, pf, width, gain, pt, leak)
             parts[po + i, c] = q
             parts[po + k + i, c] = -q
             values[vo + i, c] = cond
@@ -92,6 +113,8 @@ def _laws_on_s(y: np.ndarray, ints: np.ndarray, floats: np.ndarray, phi: np.ndar
         g = HEADER * (1 + j)
         if ints[g] == KIND_VALVE:
             _valve(y, ints, floats, g, parts, values)
+        elif ints[g] == KIND_ORIFICE:
+            _orifice(y, ints, floats, g, parts, values)
         else:
             _gas(y, ints, floats, g, parts, values)
     for i in range(s):
@@ -114,6 +137,7 @@ if AVAILABLE:
                            types.float64[:, ::1], types.float64[:, :, ::1])
     _valve = njit(cache=True)(_valve)
     _gas = njit(cache=True)(_gas)
+    _orifice = njit(cache=True)(_orifice)
     #: :func:`_laws_on_s` compiled (callable from Python and from compiled code)
     laws_on_s = njit(SIGNATURE, cache=True)(_laws_on_s)
     #: the same as a C function pointer, for a compiled integrator

@@ -17,6 +17,8 @@ compiled kernels of :mod:`hiirs.laws.kernels` evaluate it term by term as here).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from hiirs.laws.base import LinearLaw
@@ -26,7 +28,7 @@ __all__ = ["ORIFICE_PARAMETERS", "OrificeBatch", "OrificeLaw", "orifice_flow", "
 
 #: the law's parameters, in the order of :func:`orifice_flow` (``gated`` 1.0 or 0.0)
 ORIFICE_PARAMETERS = ("gated", "cracking_pressure", "full_open_pressure", "width", "gain", "transition_pressure",
-                      "leakage")
+                      "leakage_conductance")
 
 
 def _ramp(x: np.ndarray, width) -> tuple[np.ndarray, np.ndarray]:
@@ -75,6 +77,7 @@ def orifice_flow(dp, gated, cracking_pressure, full_open_pressure, width, gain, 
     return opening * orifice + leakage * dp, d_opening * orifice + opening * d_orifice + leakage
 
 
+@dataclass(frozen=True, eq=False)
 class OrificeLaw(FlowLaw):
     """:class:`~hiirs.laws.memoryless.FlowLaw` of an element whose flow is :func:`orifice_flow`.
 
