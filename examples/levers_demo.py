@@ -25,9 +25,8 @@ from pathlib import Path
 import numpy as np
 
 from hiirs.config import build_model
-from hiirs.config.loader import load_config
+from hiirs.config.loader import load_config, parse_config
 from hiirs.config.tree import read_preset, read_toml
-from hiirs.config.loader import parse_config
 from hiirs.road import RoadSpectrum
 from hiirs.road.settings import coherence_model
 from hiirs.road.wheels import synthesize_wheel_tracks

@@ -8,9 +8,10 @@ drop its linear model is taken about (field ``operating_pressure_drop``), has th
 (``linear``) it is the conductance ``g = f'(Δp̄)`` of the element's ``transfer(s)``.
 
 Laws of one element type (and equal choice fields) are evaluated together by
-:class:`FlowBatch`: the element with every numeric field a column. No compiled kernel
-exists for them: the compiled engine falls back to the numpy path
-(:func:`hiirs.simulation.split_compiled.compiled_unavailable` says so).
+:class:`FlowBatch`: the element with every numeric field a column. A plain ``FlowLaw``
+has no compiled kernel (its flow is the element's Python): asked for the compiled engine,
+a simulation takes the numpy path and records why (``Simulation.fallback``). Its orifice
+form, :class:`hiirs.laws.orifice.OrificeLaw`, has one.
 """
 
 from __future__ import annotations
