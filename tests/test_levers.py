@@ -10,6 +10,7 @@ field. The simulations are in ``test_levers_simulation.py``.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -22,6 +23,7 @@ from hiirs.elements import (ELEMENT_TYPES, BypassOrifice, HoseCompliance, Relief
                             statistical_equivalent, time_domain_law)
 from hiirs.energy.mean import road_mean_power
 from hiirs.errors import ConfigError
+from hiirs.export.circuit import write_circuit
 from hiirs.laws import LawOptions, law_admittance
 from hiirs.modal import modal_analysis
 from hiirs.network.plan import admittance_parameters
@@ -31,6 +33,8 @@ from hiirs.statlin.mean import mean_circuit
 from hiirs.system.response import frequency_response
 
 pytestmark = pytest.mark.filterwarnings("error")
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "levers.toml"
 
 S = 2j * np.pi * np.array([0.3, 3.0, 30.0])
 
@@ -187,3 +191,14 @@ def test_bad_values_are_one_line_errors_naming_the_field(lever, field, value, ex
     message = str(info.value)
     assert "\n" not in message
     assert f"components.{lever}.{field}" in message and expected in message
+
+
+def test_the_example_has_every_lever_and_is_drawn(tmp_path):
+    cfg = load_config(EXAMPLE)
+    types = {element_type(b.element).name for b in cfg.network.branches}
+    types |= {element_type(sh.element).name for sh in cfg.network.shunts}
+    assert {"bypass_orifice", "relief_valve", "hose_compliance"} <= types
+    out = tmp_path / "levers.svg"
+    write_circuit(cfg, out)
+    text = out.read_text("utf-8")
+    assert all(f"{lever}_{n}" in text for lever in ("bypass", "relief", "hose") for n in AC_NODES)
