@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from types import MappingProxyType
 
 import numpy as np
 
@@ -30,6 +31,7 @@ from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.equivalent import stick_fraction
+from hiirs.statlin.fluctuation import remnant_accelerations, remnant_sigmas, sigmas as _sigmas
 from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.system import CoupledSystem
@@ -42,9 +44,13 @@ __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_
 #: the smallest damping factor of the σ update
 MIN_DAMPING = 1.0 / 16.0
 #: rectifier leg laws: the relay (every reversal passed at once, less the trapped oil's
-#: ``C J``), or the relay that sticks in the dead band a fraction of the time
-#: (:func:`~hiirs.statlin.equivalent.stick_fraction`)
-LEG_LAWS = ("relay", "stick-slip")
+#: ``C J``), the relay that sticks in the dead band a fraction of the time
+#: (:func:`~hiirs.statlin.equivalent.stick_fraction`), and that law with the relay's
+#: switching remnant driving the fluctuation problem (:mod:`hiirs.statlin.remnant`)
+LEG_LAWS = ("relay", "stick-slip", "stick-slip-remnant")
+#: the leg laws whose legs stick, and those whose fluctuation problem carries the remnant
+STICKING_LAWS = ("stick-slip", "stick-slip-remnant")
+REMNANT_LAWS = ("stick-slip-remnant",)
 
 
 def _equivalent_valve(valve, conductance: float):
@@ -87,28 +93,6 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
                    if s.name in acc_c else s for s in net.shunts) + tuple(extra_shunts)
     return CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches, shunts=shunts),
                          system.chambers)
-
-
-def _sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
-    """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
-    road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice)."""
-    s = hz_to_s(f)
-    resp = frequency_response(system, s)
-    h = resp.node_pressure[:, [resp.node_names.index(n) for n in circuit.nodes], :]   # (nfreq, n_node, n_road)
-    cols = [h[:, i, :] - h[:, o, :] for (_, _, i, o) in circuit.valves]
-    shunts = {sh.name: sh.element for sh in system.network.shunts}
-    for name, _, k in circuit.accumulators:
-        acc = statistical_equivalent(shunts[name])
-        cols.append(h[:, k, :] / (1.0 + s[:, None] * float(acc.valve_resistance) * float(acc.capacitance)))
-    for _, a, b in circuit.legs:
-        cols.append(resp.flow(circuit.valves[a][0]) - resp.flow(circuit.valves[b][0]))
-    spectra = response_psd(np.stack(cols, axis=1), psd)
-    var = np.maximum(np.asarray(band_integral(f, spectra, band), dtype=np.float64), 0.0)
-    nv, na = len(circuit.valves), len(circuit.accumulators)
-    second = np.asarray(band_integral(f, spectra[:, nv + na:] * (f ** 2)[:, None], band), dtype=np.float64)
-    rate = np.sqrt(second / np.where(var[nv + na:] > 0, var[nv + na:], 1.0))
-    sig = np.sqrt(var)
-    return sig[:nv], sig[nv:nv + na], sig[nv + na:], rate
 
 
 def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
@@ -228,7 +212,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     """
     if leg_law not in LEG_LAWS:
         raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
-    stick = leg_law == "stick-slip"
+    stick, remnant = leg_law in STICKING_LAWS, leg_law in REMNANT_LAWS
     system = model.system
     circuit = mean_circuit(model, bridge_legs=bridge_legs)
     charge = circuit.charge_pressure
@@ -255,7 +239,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
                                   it, tuple(history), float(tol), leg_law, tuple(map(float, sig[4])))
         previous = params
         eq = equivalent_system(system, circuit, sol, extra)
-        target = _sigmas(eq, circuit, f, psd, band)
+        target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else _sigmas(eq, circuit, f, psd, band)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
     raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
@@ -295,9 +279,11 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
         Model each rectifier leg as driven by its chamber's Gaussian flow (default); False:
         every valve driven by its own Gaussian pressure drop.
     leg_law : str
-        One of :data:`LEG_LAWS`: ``"relay"`` (default) or ``"stick-slip"`` (each leg's
+        One of :data:`LEG_LAWS`: ``"relay"`` (default), ``"stick-slip"`` (each leg's
         mean flow with its node sticking in the dead band,
-        docs/statistical-linearisation.md Section 2).
+        docs/statistical-linearisation.md Section 2) or ``"stick-slip-remnant"`` (that, with
+        the relay's switching remnant driving the fluctuation problem and added to the
+        accelerations, Section 8).
 
     Returns
     -------
@@ -313,7 +299,11 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
     circuit, sol, eq = fp.circuit, fp.solution, fp.equivalent
     f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(fp.system.mechanics, spectrum, coherence, speed, f)
-    sig_v, sig_g, *_ = _sigmas(eq, circuit, f, psd, band)
+    if fp.leg_law in REMNANT_LAWS:
+        sig_v, sig_g, *_, state = remnant_sigmas(eq, circuit, sol, f, psd, band)
+        added = remnant_accelerations(eq, state, band)
+    else:
+        (sig_v, sig_g, *_), added = _sigmas(eq, circuit, f, psd, band), {}
     p = sol.pressure
     valves = []
     for k, ((name, v, i, o), e, s) in enumerate(zip(circuit.valves, sol.valves, sig_v)):
@@ -330,4 +320,5 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
     response = road_response(eq, spectrum, coherence, speed, band=band)
     power = road_mean_power(eq, spectrum, coherence, speed, band=band)
     return StatLinResult(model.name, float(speed), fp.charge_pressure, fp.mean_pressure, tuple(valves), accs, flows,
-                         harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law)
+                         harvested, response, power, fp.iterations, fp.history, fp.tolerance, eq, fp.leg_law,
+                         MappingProxyType(added))

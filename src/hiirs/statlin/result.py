@@ -111,7 +111,10 @@ class StatLinResult:
         The equivalent linear system (valves at their equivalent conductances,
         accumulators at their equivalent compliances).
     leg_law : str
-        The rectifier legs' law, ``"relay"`` or ``"stick-slip"``.
+        The rectifier legs' law (:data:`hiirs.statlin.fixedpoint.LEG_LAWS`).
+    remnant_variance : mapping
+        Output -> the variance the legs' switching remnant adds to it (``heave_acc``,
+        ``roll_acc``; the ``"stick-slip-remnant"`` law only, else empty).
     """
 
     config_name: str
@@ -129,11 +132,28 @@ class StatLinResult:
     tolerance: float
     system: object
     leg_law: str
+    remnant_variance: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def harvested_power(self) -> float:
         """Mean electrical power, W: the mean flow's plus the fluctuations'."""
         return float(self.harvested_mean + self.power.total_harvested)
+
+    def _rms(self, name: str) -> float:
+        value = float(getattr(self.response, f"{name}_rms"))
+        if name not in self.remnant_variance:
+            return value
+        return math.sqrt(value ** 2 + float(self.remnant_variance[name]))
+
+    @property
+    def heave_acc_rms(self) -> float:
+        """RMS heave acceleration over the band, m/s²: the equivalent circuit's, with the remnant's part."""
+        return self._rms("heave_acc")
+
+    @property
+    def roll_acc_rms(self) -> float:
+        """RMS roll acceleration over the band, rad/s² (NaN without roll), with the remnant's part."""
+        return self._rms("roll_acc")
 
     def to_dict(self) -> dict:
         """JSON-serialisable form (SI units, named under ``units``).
@@ -149,8 +169,8 @@ class StatLinResult:
             "history": list(self.history), "tolerance": self.tolerance,
             "harvested_power": self.harvested_power, "harvested_power_mean_flow": self.harvested_mean,
             "harvested_power_fluctuation": float(self.power.total_harvested),
-            "heave_acc_rms": float(self.response.heave_acc_rms),
-            "roll_acc_rms": float(self.response.roll_acc_rms),
+            "heave_acc_rms": self.heave_acc_rms,
+            "roll_acc_rms": self.roll_acc_rms,
             "mean_pressure": {k: float(v) for k, v in self.mean_pressure.items()},
             "motor_mean_flow": {k: float(v) for k, v in self.motor_mean_flow.items()},
             "valves": [dict(v.__dict__) for v in self.valves],
@@ -179,7 +199,7 @@ class FixedPoint:
         Largest relative change of an equivalent parameter at each iteration.
     tolerance : float
     leg_law : str
-        ``"relay"`` or ``"stick-slip"`` (:data:`hiirs.statlin.fixedpoint.LEG_LAWS`).
+        One of :data:`hiirs.statlin.fixedpoint.LEG_LAWS`.
     leg_stick : tuple of float
         Each rectifier leg's stick fraction (zeros for the relay), order of ``circuit.legs``.
     """

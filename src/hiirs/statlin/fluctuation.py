@@ -1,0 +1,157 @@
+"""The fluctuation problem's statistics: the σ the mean problem needs, with or without the legs' remnant.
+
+Under the road PSD the equivalent linear circuit gives, by band integrals over the
+analysis band, the σ of every valve's pressure drop, of every accumulator's gas pressure
+(the node pressure through ``1/(1 + s R_v C)``) and of every rectifier leg's flow, and
+each leg flow's zero up-crossing rate ``ν⁺ = sqrt(∫f² S df / ∫S df)`` (Rice):
+:func:`sigmas`. With the legs' switching remnant (:mod:`hiirs.statlin.remnant`) the
+remnant's response is added to every one of them: :func:`remnant_sigmas`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hiirs.elements import statistical_equivalent
+from hiirs.numerics.grid import hz_to_s
+from hiirs.spectra import band_integral, response_psd
+from hiirs.statlin.remnant import RemnantLoop, cross_psd
+from hiirs.system import CoupledSystem
+from hiirs.system.response import frequency_response
+
+__all__ = ["pressure_columns", "sigmas", "leg_jumps", "RemnantState", "remnant_sigmas", "remnant_accelerations"]
+
+
+def pressure_columns(system: CoupledSystem, circuit, h: np.ndarray, s: np.ndarray) -> list[np.ndarray]:
+    """Each valve's pressure drop and each accumulator's gas pressure from the node pressures.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The equivalent system (its accumulators' valve resistance and capacitance).
+    circuit : hiirs.statlin.mean.MeanCircuit
+    h : numpy.ndarray
+        ``(nfreq, N, m)``: node pressures (order of ``circuit.nodes``) per unit of each input.
+    s : numpy.ndarray
+        ``(nfreq,)`` rad/s.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ``(nfreq, m)`` each: the valves (order of ``circuit.valves``), then the accumulators.
+    """
+    cols = [h[:, i, :] - h[:, o, :] for (_, _, i, o) in circuit.valves]
+    shunts = {sh.name: sh.element for sh in system.network.shunts}
+    for name, _, k in circuit.accumulators:
+        acc = statistical_equivalent(shunts[name])
+        cols.append(h[:, k, :] / (1.0 + s[:, None] * float(acc.valve_resistance) * float(acc.capacitance)))
+    return cols
+
+
+def _node_pressures(resp, circuit) -> np.ndarray:
+    return resp.node_pressure[:, [resp.node_names.index(n) for n in circuit.nodes], :]
+
+
+def _leg_flows(resp, circuit) -> list[np.ndarray]:
+    return [resp.flow(circuit.valves[a][0]) - resp.flow(circuit.valves[b][0]) for _, a, b in circuit.legs]
+
+
+def _rates(f, flow_psd, var, band) -> np.ndarray:
+    second = np.asarray(band_integral(f, flow_psd * (f ** 2)[:, None], band), dtype=np.float64)
+    return np.sqrt(second / np.where(var > 0, var, 1.0))
+
+
+def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
+    """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
+    road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice)."""
+    s = hz_to_s(f)
+    resp = frequency_response(system, s)
+    cols = pressure_columns(system, circuit, _node_pressures(resp, circuit), s) + _leg_flows(resp, circuit)
+    spectra = response_psd(np.stack(cols, axis=1), psd)
+    var = np.maximum(np.asarray(band_integral(f, spectra, band), dtype=np.float64), 0.0)
+    nv, na = len(circuit.valves), len(circuit.accumulators)
+    rate = _rates(f, spectra[:, nv + na:], var[nv + na:], band)
+    sig = np.sqrt(var)
+    return sig[:nv], sig[nv:nv + na], sig[nv + na:], rate
+
+
+def leg_jumps(circuit, pressure: np.ndarray) -> np.ndarray:
+    """Each leg's ``J = p_hi − p_lo + 2 p_c`` at the mean pressures, Pa."""
+    return np.array([pressure[circuit.valves[a][3]] - pressure[circuit.valves[b][2]]
+                     + 2.0 * float(circuit.valves[a][1].cracking_pressure) for _, a, b in circuit.legs])
+
+
+@dataclass(frozen=True, eq=False)
+class RemnantState:
+    """The remnant's fixed point in one equivalent circuit.
+
+    Parameters
+    ----------
+    loop : RemnantLoop
+        Its responses per unit remnant.
+    spectrum : numpy.ndarray
+        ``(nfreq, L, L)``: the remnants' cross-spectra, Pa²/Hz.
+    """
+
+    loop: RemnantLoop
+    spectrum: np.ndarray
+
+
+def remnant_sigmas(system: CoupledSystem, circuit, solution, f, psd, band) -> tuple:
+    """:func:`sigmas` with the rectifier legs' switching remnant (:mod:`hiirs.statlin.remnant`) added.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The equivalent system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    solution : hiirs.statlin.mean.MeanSolution
+        The mean state it was formed at (the legs' ``J`` and valve conductances).
+    f, psd, band
+        Analysis grid (Hz), the road input PSD matrix on it, the band.
+
+    Returns
+    -------
+    tuple
+        The four arrays of :func:`sigmas`, then the :class:`RemnantState`.
+    """
+    s = hz_to_s(f)
+    resp = frequency_response(system, s)
+    road = np.stack(pressure_columns(system, circuit, _node_pressures(resp, circuit), s), axis=1)
+    flows = np.stack(_leg_flows(resp, circuit), axis=1)
+    loop = RemnantLoop(system, circuit, [solution.valves[a].gain for _, a, _ in circuit.legs], f, band)
+    s_e, s_q = loop.solve(cross_psd(flows, psd), leg_jumps(circuit, solution.pressure))
+    rem = np.stack(pressure_columns(system, circuit, loop.pressure, s), axis=1)
+    var = band_integral(f, response_psd(road, psd), band) + band_integral(f, response_psd(rem, s_e), band)
+    var = np.maximum(np.asarray(var, dtype=np.float64), 0.0)
+    flow_psd = np.real(np.diagonal(s_q, axis1=1, axis2=2))
+    flow_var = np.maximum(np.asarray(band_integral(f, flow_psd, band), dtype=np.float64), 0.0)
+    nv = len(circuit.valves)
+    return (np.sqrt(var[:nv]), np.sqrt(var[nv:]), np.sqrt(flow_var), _rates(f, flow_psd, flow_var, band),
+            RemnantState(loop, s_e))
+
+
+def remnant_accelerations(system: CoupledSystem, state: RemnantState, band) -> dict[str, float]:
+    """Variance the remnant adds to each body acceleration over the band.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    state : RemnantState
+    band : tuple of float
+
+    Returns
+    -------
+    dict
+        ``"heave_acc"`` (and ``"roll_acc"`` when the body rolls) -> variance, (m/s²)² or (rad/s²)².
+    """
+    mech = system.mechanics
+    f = state.loop.f
+    s2 = hz_to_s(f) ** 2
+    names = ["heave_acc"] + (["roll_acc"] if mech.has_role("roll") else [])
+    rows = np.stack([state.loop.displacement[:, mech.role_index(n.removesuffix("_acc")), :] * s2[:, None]
+                     for n in names], axis=1)
+    var = np.asarray(band_integral(f, response_psd(rows, state.spectrum), band), dtype=np.float64)
+    return {n: float(v) for n, v in zip(names, var)}
