@@ -53,6 +53,7 @@ TIERS = {
     "test_validate_linear_compiled.py": "slow",  # validate-linear on the compiled engine against the numpy path
     "test_full_car_physical.py": "slow",   # the physical full car: operating point, compiled run, power
     "test_export_fmu_simulate.py": "slow",  # the FMU simulated by fmpy against hiirs simulate
+    "test_surrogate.py": "slow",           # the statistical linearisation against the simulation ensemble
     # end to end: whole command runs and subprocesses
     "test_reproduce.py": "e2e",
     "test_regression.py": "e2e",
