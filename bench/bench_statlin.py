@@ -6,7 +6,8 @@ For every road of the validity table (``hiirs.analysis.validity``: ISO 8608 Clas
 and C at 36, 72 and 108 km/h, ``physical_hiirs``) the statistical linearisation
 (:func:`hiirs.statlin.fixedpoint.statistical_linearisation`) is timed (best of three)
 and its iterations counted, with each leg law of ``hiirs.statlin.fixedpoint.LEG_LAWS``
-(the relay, the default, and the stick-slip law). Then the time-domain run that it stands for
+(the relay, the default, the stick-slip law and the stick-slip law with the legs' switching
+remnant). Then the time-domain run that it stands for
 (:func:`hiirs.analysis.validity.validate_linear`: the same road synthesised with seed
 1, ``warmup + duration`` simulated from the charged operating point with the nonlinear
 laws, ``rtol = 1e-4``) is timed on Class C at 72 km/h, or on every road with
@@ -61,8 +62,8 @@ def _statistical(cfg, model, road_class: str, speed_kmh: float, leg_law: str):
 
 
 def _values(fp) -> dict[str, float]:
-    out = {"harvested_power": fp.harvested_power, "heave_acc_rms": float(fp.response.heave_acc_rms),
-           "roll_acc_rms": float(fp.response.roll_acc_rms)}
+    out = {"harvested_power": fp.harvested_power, "heave_acc_rms": fp.heave_acc_rms,
+           "roll_acc_rms": fp.roll_acc_rms}
     out.update({f"pressure[{n}]": p for n, p in fp.mean_pressure.items()})
     return out
 
@@ -123,7 +124,7 @@ def main(argv: list[str] | None = None) -> int:
                 fixed[(cls, v, law)] = (fp, wall)
                 ok &= fp.iterations < MAX_ITERATIONS and wall < MAX_SECONDS
                 print(f"{cls} {v:<7g}{law:<12}{fp.iterations:>11d}{wall:>9.3f}{fp.harvested_power:>13.4g}"
-                      f"{float(fp.response.heave_acc_rms):>12.4g}{float(fp.response.roll_acc_rms):>13.4g}"
+                      f"{fp.heave_acc_rms:>12.4g}{fp.roll_acc_rms:>13.4g}"
                       f"{fp.mean_pressure['motor_in'] / 1e6:>14.4f}{fp.mean_pressure['motor_out'] / 1e6:>15.4f}")
     classes, speeds = (CLASSES, SPEEDS_KMH) if args.all else (("C",), (72.0,))
     table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds, duration=args.duration, warmup=args.warmup,

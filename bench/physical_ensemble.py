@@ -50,7 +50,7 @@ LEG_UNITS = {"leg_mean_flow": "m**3/s", "leg_flow_std": "m**3/s", "leg_flow_posi
              "leg_dead_band_fraction": "1"}
 
 
-def legs(system, sim, keep) -> list[tuple[str, str, str, str, str]]:
+def legs(system) -> list[tuple[str, str, str, str, str]]:
     """Each rectifier leg: (valve out, valve in, node, high node, low node)."""
     branches = system.network.branches
     out = []
@@ -68,7 +68,7 @@ def leg_values(system, sim, warmup: float) -> dict[str, float]:
     pressure = {n: sim.node_pressure[keep, k] for k, n in enumerate(sim.node_names)}
     flow = {n: sim.branch_flow[keep, k] for k, n in enumerate(sim.branch_names)}
     values = {}
-    for out, into, node, high, low in legs(system, sim, keep):
+    for out, into, node, high, low in legs(system):
         crack = float(system.network.branches[system.network.branch_index(out)].element.cracking_pressure)
         margin = crack - DEAD_BAND_MARGIN
         dead = (pressure[node] - pressure[high] < margin) & (pressure[low] - pressure[node] < margin)
