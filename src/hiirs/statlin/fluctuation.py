@@ -65,7 +65,25 @@ def _rates(f, flow_psd, var, band) -> np.ndarray:
 
 def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
     """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
-    road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice)."""
+    road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice).
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The equivalent system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    f : numpy.ndarray
+        Analysis grid, Hz.
+    psd : numpy.ndarray
+        ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+    band : tuple of float
+        Hz.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        σ of the valves (Pa), of the gases (Pa), of the legs' flows (m³/s), and the legs' rates (1/s).
+    """
     s = hz_to_s(f)
     resp = frequency_response(system, s)
     cols = pressure_columns(system, circuit, _node_pressures(resp, circuit), s) + _leg_flows(resp, circuit)
@@ -78,7 +96,19 @@ def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ..
 
 
 def leg_jumps(circuit, pressure: np.ndarray) -> np.ndarray:
-    """Each leg's ``J = p_hi − p_lo + 2 p_c`` at the mean pressures, Pa."""
+    """Each leg's ``J = p_hi − p_lo + 2 p_c`` at the mean pressures, Pa.
+
+    Parameters
+    ----------
+    circuit : hiirs.statlin.mean.MeanCircuit
+    pressure : numpy.ndarray
+        Mean node pressures (order of ``circuit.nodes``), Pa.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(L,)``, Pa.
+    """
     return np.array([pressure[circuit.valves[a][3]] - pressure[circuit.valves[b][2]]
                      + 2.0 * float(circuit.valves[a][1].cracking_pressure) for _, a, b in circuit.legs])
 
@@ -109,8 +139,12 @@ def remnant_sigmas(system: CoupledSystem, circuit, solution, f, psd, band) -> tu
     circuit : hiirs.statlin.mean.MeanCircuit
     solution : hiirs.statlin.mean.MeanSolution
         The mean state it was formed at (the legs' ``J`` and valve conductances).
-    f, psd, band
-        Analysis grid (Hz), the road input PSD matrix on it, the band.
+    f : numpy.ndarray
+        Analysis grid, Hz.
+    psd : numpy.ndarray
+        ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+    band : tuple of float
+        Hz.
 
     Returns
     -------

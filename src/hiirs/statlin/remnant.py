@@ -75,11 +75,24 @@ def injection_response(system, f: np.ndarray, injections: np.ndarray) -> tuple[n
 
 def cross_psd(h: np.ndarray, s_in: np.ndarray) -> np.ndarray:
     """Cross-spectral matrix ``S_il = Σ_jk conj(H_ij) S_jk H_lk`` (the convention of
-    :func:`hiirs.spectra.response_psd`), ``(nfreq, n_out, n_out)``."""
+    :func:`hiirs.spectra.response_psd`).
+
+    Parameters
+    ----------
+    h : numpy.ndarray
+        ``(nfreq, n_out, n_in)`` transfer functions.
+    s_in : numpy.ndarray
+        ``(nfreq, n_in, n_in)`` input cross-spectra.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq, n_out, n_out)``.
+    """
     return np.einsum("fij,fjk,flk->fil", np.conj(h), s_in, h)
 
 
-def _uniform(f: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+def _uniform(band: tuple[float, float]) -> np.ndarray:
     top = _REACH * band[1]
     n = int(2 ** np.ceil(np.log2(2.0 * top / REMNANT_RESOLUTION)))
     return np.arange(n // 2 + 1) * (2.0 * top / n)
@@ -114,7 +127,7 @@ def relay_remnant(f: np.ndarray, s_q: np.ndarray, jumps: np.ndarray, band: tuple
     numpy.ndarray
         ``(nfreq, L, L)``, Pa²/Hz.
     """
-    fu = _uniform(f, band)
+    fu = _uniform(band)
     df = fu[1] - fu[0]
     su = _interp(fu, f, s_q, band)
     n = 2 * (fu.size - 1)
@@ -174,6 +187,10 @@ class RemnantLoop:
             ``(nfreq, L, L)``: the legs' flows' cross-spectra driven by the road.
         jumps : numpy.ndarray
             ``(L,)``, Pa.
+        tol : float
+            Convergence: largest relative change of a leg flow's variance over the band.
+        max_iter : int
+            Iterations allowed.
 
         Returns
         -------
