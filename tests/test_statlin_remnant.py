@@ -122,3 +122,13 @@ def test_stick_slip_remnant_law(physical):
     assert rem.harvested_mean > sum(stick.motor_means()[1].values())
     relay = statistical_linearisation(model, spectrum, coh, speed, band=band)
     assert relay.remnant_variance == {} and relay.heave_acc_rms == float(relay.response.heave_acc_rms)
+
+
+def test_without_rectifier_legs_the_remnant_law_is_the_stick_slip_law(physical):
+    """Each valve on its own (no legs): there is no remnant, and the two laws give the same circuit."""
+    cfg, model = physical
+    args = (model, road_spectrum(cfg.road, "B"), coherence_model(cfg.road), kmh_to_ms(72.0, "v"))
+    rem = statistical_linearisation(*args, band=cfg.analysis.band, leg_law="stick-slip-remnant", bridge_legs=False)
+    stick = statistical_linearisation(*args, band=cfg.analysis.band, leg_law="stick-slip", bridge_legs=False)
+    assert rem.remnant_variance == {}
+    assert rem.harvested_power == stick.harvested_power and rem.heave_acc_rms == stick.heave_acc_rms

@@ -149,8 +149,11 @@ def remnant_sigmas(system: CoupledSystem, circuit, solution, f, psd, band) -> tu
     Returns
     -------
     tuple
-        The four arrays of :func:`sigmas`, then the :class:`RemnantState`.
+        The four arrays of :func:`sigmas`, then the :class:`RemnantState` (None for a circuit
+        without rectifier legs, which has no remnant).
     """
+    if not circuit.legs:
+        return (*sigmas(system, circuit, f, psd, band), None)
     s = hz_to_s(f)
     resp = frequency_response(system, s)
     road = np.stack(pressure_columns(system, circuit, _node_pressures(resp, circuit), s), axis=1)
@@ -173,7 +176,8 @@ def remnant_accelerations(system: CoupledSystem, state: RemnantState, band) -> d
     Parameters
     ----------
     system : CoupledSystem
-    state : RemnantState
+    state : RemnantState or None
+        None: no remnant (an empty result).
     band : tuple of float
 
     Returns
@@ -181,6 +185,8 @@ def remnant_accelerations(system: CoupledSystem, state: RemnantState, band) -> d
     dict
         ``"heave_acc"`` (and ``"roll_acc"`` when the body rolls) -> variance, (m/s²)² or (rad/s²)².
     """
+    if state is None:
+        return {}
     mech = system.mechanics
     f = state.loop.f
     s2 = hz_to_s(f) ** 2
