@@ -155,7 +155,20 @@ class FrontResult:
     verify_time: float
 
     def difference(self, metric: str, road: str) -> np.ndarray:
-        """``(m + 1,)`` surrogate − ensemble mean, relative to the mean."""
+        """The surrogate's difference from the ensemble mean, relative to the mean.
+
+        Parameters
+        ----------
+        metric : str
+            A metric of the search.
+        road : str
+            Its road's label (``"C_72kmh"``).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(m + 1,)``, the base design last.
+        """
         sim = self.simulated[metric, road]
         with np.errstate(divide="ignore", invalid="ignore"):
             return (self.surrogate[metric, road] - sim) / np.abs(sim)

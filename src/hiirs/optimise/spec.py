@@ -97,7 +97,19 @@ class OptimiseSpec:
 
 
 def column(spec: SweepSpec, metric: str, road: RoadCase) -> str:
-    """The column of ``metric`` on ``road`` in ``spec``'s results (``<metric>@<road>`` with several roads)."""
+    """The column of a metric on a road in a specification's results.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+    metric : str
+    road : RoadCase
+
+    Returns
+    -------
+    str
+        ``metric``, or ``<metric>@<road label>`` when ``spec`` has several roads.
+    """
     return metric if len(spec.roads) == 1 else f"{metric}@{road.label}"
 
 
