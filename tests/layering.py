@@ -17,7 +17,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("config", "energy", "modal", "models"),
     ("simulation",),
     ("analysis", "statlin", "export"),
-    ("sweep", "calibration", "report", "cli"),
+    ("sweep", "calibration", "report", "explore", "cli"),
 )
 LAYER_OF = {part: i for i, parts in enumerate(LAYERS) for part in parts}
 

@@ -40,6 +40,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "simulate": ("cmd_simulate", "time-domain simulation: time series, PNG traces and a JSON summary"),
     "export": ("cmd_export", "export the linear model (state space) or the physical model (FMU) for other tools"),
     "circuit": ("cmd_circuit", "draw the configured hydraulic circuit (SVG or PNG)"),
+    "explore": ("cmd_explore", "interactive design explorer in the browser: controls, live plots, simulations"),
 }
 
 

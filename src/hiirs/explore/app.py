@@ -1,0 +1,261 @@
+"""The explorer's web application (Starlette): one page, its scripts, and a JSON API.
+
+Routes
+------
+``GET /``                       the page (``static/index.html``)
+``GET /static/<file>``          its script and style sheet (only the files of ``static/``)
+``GET /vendor/plotly.min.js``   plotly.js, from the installed ``plotly`` package
+``GET /api/controls``           the sweepable keys with unit, bound and configured value
+``GET /api/circuit.svg``        the schematic ``hiirs circuit`` draws
+``POST /api/linear``            frequency response, RMS responses and harvested power over speed
+``POST /api/modes``             the certified modes of both cars
+``POST /api/simulate``          start a simulation; answers its id and the statistical linearisation
+``GET /api/jobs/<id>``          a simulation's progress and result; ``POST .../cancel`` ends it
+``POST /api/export/toml``       the design as a TOML configuration
+``POST /api/export/<view>.<fmt>``  a plot's data as CSV or JSON
+
+Every error is a JSON answer ``{"error": one line, "key": ...}`` (400 for bad input, 500
+otherwise), never a traceback. Computations run one at a time (the provenance stamped on
+their results is the process's current one); each answer carries its computing time
+(``compute_s`` and a ``Server-Timing`` header).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import tempfile
+import threading
+import time
+from contextlib import asynccontextmanager
+from pathlib import Path
+
+from starlette.applications import Starlette
+from starlette.concurrency import run_in_threadpool
+from starlette.requests import Request
+from starlette.responses import FileResponse, JSONResponse, Response
+from starlette.routing import Route
+
+from hiirs.errors import ConfigError, HiirsError
+from hiirs.explore.design import Design
+from hiirs.explore.exports import FORMATS, clean, export_text
+from hiirs.explore.jobs import DEFAULT_DURATION, Jobs, SimulationRequest
+from hiirs.explore.views import (FRF_POINTS, ROAD_POINTS, check_speeds, frf_grid, frf_view, modes_view, road_view,
+                                 statlin_estimate, systems)
+from hiirs.export.circuit import write_circuit
+from hiirs.output import set_current
+
+__all__ = ["create_app", "STATIC", "plotly_js", "DEFAULT_SPEEDS"]
+
+STATIC = Path(__file__).resolve().parent / "static"
+#: the files of the page
+STATIC_FILES = ("index.html", "app.js", "style.css")
+#: speeds of the road and power plots until the page asks for others, km/h
+DEFAULT_SPEEDS = (20.0, 40.0, 60.0, 80.0, 100.0, 120.0)
+
+
+def plotly_js() -> Path:
+    """plotly.min.js of the installed ``plotly`` package (its package data)."""
+    spec = importlib.util.find_spec("plotly")
+    if spec is None or not spec.submodule_search_locations:
+        raise ConfigError("plotly", None, "the plotly package: pip install 'hiirs[explore]'")
+    path = Path(list(spec.submodule_search_locations)[0]) / "package_data" / "plotly.min.js"
+    if not path.is_file():
+        raise ConfigError("plotly", str(path), "a plotly package with package_data/plotly.min.js")
+    return path
+
+
+def _json(data, status: int = 200, compute_s: float | None = None) -> Response:
+    headers = {} if compute_s is None else {"Server-Timing": f"compute;dur={1e3 * compute_s:.3f}"}
+    body = json.dumps(clean(data), allow_nan=False, separators=(",", ":"))
+    return Response(body, status_code=status, media_type="application/json", headers=headers)
+
+
+def _error(exc: BaseException, status: int) -> Response:
+    doc = {"error": " ".join(str(exc).split()) or type(exc).__name__}
+    if isinstance(exc, ConfigError):
+        doc.update(key=exc.key, value=repr(exc.value) if not isinstance(exc.value, str) else exc.value,
+                   expected=exc.expected)
+    return _json(doc, status)
+
+
+async def _body(request: Request) -> dict:
+    try:
+        doc = await request.json()
+    except (ValueError, UnicodeDecodeError):
+        raise ConfigError("request", "(body)", "a JSON object") from None
+    if not isinstance(doc, dict):
+        raise ConfigError("request", doc, "a JSON object")
+    return doc
+
+
+class Explorer:
+    """The state of one server: the base design, the simulations, the computing lock."""
+
+    def __init__(self, design: Design) -> None:
+        self.design = design
+        self.jobs = Jobs()
+        self.lock = threading.Lock()
+        self.exports: dict[str, dict] = {}
+
+    def compute(self, values, fn):
+        """``fn(cfg, sets)`` for the design of ``values``, one computation at a time, timed."""
+        with self.lock:
+            t0 = time.perf_counter()
+            cfg, sets = self.design.config(values or {})
+            prov = self.design.provenance(cfg, sets)
+            set_current(prov)
+            try:
+                out = fn(cfg, sets)
+            finally:
+                set_current(None)
+            return out, prov, time.perf_counter() - t0
+
+    def linear(self, doc: dict):
+        road_class = str(doc.get("road_class", "B")).strip().upper()
+        speeds = check_speeds(doc.get("speeds", list(DEFAULT_SPEEDS)))
+
+        def fn(cfg, sets):
+            cars = systems(cfg)
+            return {"frf": frf_view(cars, frf_grid(FRF_POINTS)),
+                    "road": road_view(cfg, cars, road_class, speeds, ROAD_POINTS), "sets": sets}
+
+        return self.compute(doc.get("values"), fn)
+
+    def modes(self, doc: dict):
+        return self.compute(doc.get("values"), lambda cfg, sets: {"modes": modes_view(systems(cfg)), "sets": sets})
+
+    def circuit(self) -> str:
+        def fn(cfg, sets):
+            with tempfile.TemporaryDirectory() as tmp:
+                path = Path(tmp) / "circuit.svg"
+                write_circuit(cfg, path)
+                return path.read_text("utf-8")
+
+        return self.compute({}, fn)[0]
+
+    def simulate(self, doc: dict):
+        req = SimulationRequest(self.design.source, self.design.base_sets, (), str(doc.get("road_class", "B")).upper(),
+                                doc.get("speed", 72.0), doc.get("duration", DEFAULT_DURATION))
+        req.check()
+
+        def fn(cfg, sets):
+            run = SimulationRequest(req.source, req.base_sets, tuple(sets), req.road_class, req.speed_kmh,
+                                    req.duration)
+            estimate = statlin_estimate(cfg, req.road_class, float(req.speed_kmh))
+            return {"id": self.jobs.start(run), "statlin": estimate}
+
+        return self.compute(doc.get("values"), fn)
+
+
+def create_app(design: Design) -> Starlette:
+    """The application serving ``design``.
+
+    Parameters
+    ----------
+    design : Design
+
+    Returns
+    -------
+    starlette.applications.Starlette
+        ``app.state.explorer`` holds the :class:`Explorer` (its simulations end with the app).
+    """
+    ex = Explorer(design)
+
+    def api(fn):
+        async def endpoint(request: Request) -> Response:
+            try:
+                return await fn(request)
+            except HiirsError as exc:
+                return _error(exc, 400)
+            except MemoryError:
+                return _json({"error": "out of memory: ask for a smaller computation"}, 500)
+            except Exception as exc:  # noqa: BLE001 - the page shows one line, never a traceback
+                return _json({"error": f"internal error: {type(exc).__name__}: {' '.join(str(exc).split())}"}, 500)
+        return endpoint
+
+    async def index(request: Request) -> Response:
+        return FileResponse(STATIC / "index.html", media_type="text/html")
+
+    async def static(request: Request) -> Response:
+        name = request.path_params["path"]
+        path = (STATIC / name).resolve()
+        if name not in STATIC_FILES or path.parent != STATIC or not path.is_file():
+            return _json({"error": f"no such file: {name!r}; the page's files are {', '.join(STATIC_FILES)}",
+                          "key": "path", "value": name}, 404)
+        return FileResponse(path)
+
+    async def vendor(request: Request) -> Response:
+        return FileResponse(plotly_js(), media_type="text/javascript")
+
+    async def controls(request: Request) -> Response:
+        d = ex.design
+        return _json({"name": d.base.name, "source": d.source or "paper", "base_sets": list(d.base_sets),
+                      "controls": [c.to_dict() for c in d.controls.values()], "road_classes": list("ABCDEFGH"),
+                      "speeds_kmh": list(DEFAULT_SPEEDS), "duration_s": DEFAULT_DURATION,
+                      "frf_points": FRF_POINTS, "road_points": ROAD_POINTS})
+
+    async def circuit(request: Request) -> Response:
+        return Response(await run_in_threadpool(ex.circuit), media_type="image/svg+xml")
+
+    def computed(method):
+        async def endpoint(request: Request) -> Response:
+            doc = await _body(request)
+            out, prov, seconds = await run_in_threadpool(method, doc)
+            return _json({**out, "provenance": prov.to_dict(), "compute_s": seconds}, compute_s=seconds)
+        return endpoint
+
+    async def job(request: Request) -> Response:
+        return _json(await run_in_threadpool(ex.jobs.status, request.path_params["id"]))
+
+    async def cancel(request: Request) -> Response:
+        return _json(await run_in_threadpool(ex.jobs.cancel, request.path_params["id"]))
+
+    async def export_toml(request: Request) -> Response:
+        doc = await _body(request)
+        text = await run_in_threadpool(ex.design.toml, doc.get("values") or {})
+        return Response(text, media_type="application/toml",
+                        headers={"Content-Disposition": 'attachment; filename="design.toml"'})
+
+    async def export_view(request: Request) -> Response:
+        view, fmt = request.path_params["view"], request.path_params["fmt"]
+        doc = await _body(request)
+        text = await run_in_threadpool(_export, ex, view, fmt, doc)
+        return Response(text, media_type=FORMATS[fmt],
+                        headers={"Content-Disposition": f'attachment; filename="{view}.{fmt}"'})
+
+    @asynccontextmanager
+    async def lifespan(app):
+        yield
+        ex.jobs.close()
+
+    routes = [Route("/", index), Route("/static/{path:path}", api(static)), Route("/vendor/plotly.min.js", api(vendor)),
+              Route("/api/controls", api(controls)), Route("/api/circuit.svg", api(circuit)),
+              Route("/api/linear", api(computed(ex.linear)), methods=["POST"]),
+              Route("/api/modes", api(computed(ex.modes)), methods=["POST"]),
+              Route("/api/simulate", api(computed(ex.simulate)), methods=["POST"]),
+              Route("/api/jobs/{id}", api(job)), Route("/api/jobs/{id}/cancel", api(cancel), methods=["POST"]),
+              Route("/api/export/toml", api(export_toml), methods=["POST"]),
+              Route("/api/export/{view}.{fmt}", api(export_view), methods=["POST"])]
+    app = Starlette(routes=routes, lifespan=lifespan)
+    app.state.explorer = ex
+    return app
+
+
+def _export(ex: Explorer, view: str, fmt: str, doc: dict) -> str:
+    """The text of one export: the view recomputed for the design of the request (or a finished run)."""
+    if fmt not in FORMATS:
+        raise ConfigError("format", fmt, f"one of {', '.join(FORMATS)}")
+    if view == "simulation":
+        status = ex.jobs.status(str(doc.get("job")))
+        if status["state"] != "done":
+            raise ConfigError("job", doc.get("job"), "a finished simulation")
+        cfg, sets = ex.design.config(doc.get("values") or {})
+        return export_text(view, fmt, status["result"], ex.design.provenance(cfg, sets))
+    if view in ("frf", "road"):
+        out, prov, _ = ex.linear(doc)
+    elif view == "modes":
+        out, prov, _ = ex.modes(doc)
+    else:
+        raise ConfigError("view", view, "one of frf, modes, road, simulation")
+    return export_text(view, fmt, out[view], prov)

@@ -1,0 +1,244 @@
+"""Simulations of the explorer: each in a process of its own, with progress, cancellable.
+
+A run is what ``hiirs simulate --road-class C --speed V --duration T`` does
+(:func:`hiirs.simulation.simulate.simulate` of the physical model charged as the configuration
+says, started static over the road, summarised by :func:`hiirs.analysis.time_summary.summarize`),
+in a spawned process: the server stays responsive, and cancelling ends the process. The child
+sends its progress (simulated seconds) and then its result or a one-line error through a pipe;
+a run nobody has asked about for :data:`ABANDONED_S` seconds (its tab was closed) is ended.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import threading
+import time
+import traceback
+import uuid
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hiirs.analysis.campaign_run import start_state
+from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
+from hiirs.analysis.time_traces import time_series_columns
+from hiirs.config import load_config, with_overrides
+from hiirs.config.physical import model_from_options
+from hiirs.errors import ConfigError, HiirsError
+from hiirs.numerics.ode.methods import DEFAULT_METHOD
+from hiirs.output import set_current
+from hiirs.road.speed import kmh_to_ms
+from hiirs.simulation.inputs import SynthesisedRoad
+from hiirs.simulation.simulate import simulate
+
+__all__ = ["SimulationRequest", "Jobs", "run_simulation", "ABANDONED_S", "MAX_DURATION", "DEFAULT_DURATION"]
+
+#: default simulated time of a run, s (short: the page is for exploring)
+DEFAULT_DURATION = 5.0
+#: longest run the page starts, s
+MAX_DURATION = 120.0
+#: output step, s (``hiirs simulate --dt``)
+DT = 1e-3
+#: start-up interval left out of the summary: this fraction of the run, at most MAX_DISCARD s (as hiirs simulate)
+DISCARD_FRACTION, MAX_DISCARD = 0.2, 2.0
+#: samples of each trace sent to the page
+TRACE_POINTS = 1500
+#: a run not polled for this long is ended, s
+ABANDONED_S = 60.0
+#: seconds between progress messages of a run
+PROGRESS_INTERVAL = 0.1
+
+
+@dataclass(frozen=True)
+class SimulationRequest:
+    """What to simulate: the design (base configuration and assignments) and the road."""
+
+    source: str | None
+    base_sets: tuple[str, ...]
+    sets: tuple[str, ...]
+    road_class: str
+    speed_kmh: float
+    duration: float
+    seed: int = 0
+
+    def check(self) -> None:
+        """Refuse a duration or speed the page should not start (one-line errors naming them)."""
+        d = self.duration
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 4 * DT <= d <= MAX_DURATION):
+            raise ConfigError("duration", d, f"a simulated time in s between {4 * DT:g} and {MAX_DURATION:g}")
+        kmh_to_ms(self.speed_kmh, "speed")
+
+
+def _traces(columns, n: int = TRACE_POINTS) -> dict:
+    """The body accelerations, pressures, motor speeds and electrical powers, thinned to ``n`` samples."""
+    t = columns[0][2]
+    pick = np.unique(np.linspace(0, t.size - 1, min(n, t.size)).astype(int))
+    keep = ("heave_acc", "roll_acc", "pitch_acc", "pressure[", "motor_speed[", "electrical_power[")
+    return {"t": t[pick], "series": [{"name": name, "unit": unit, "values": v[pick]} for name, unit, v in columns[1:]
+                                     if name.startswith(keep)]}
+
+
+def run_simulation(req: SimulationRequest, progress=None) -> dict:
+    """Simulate a design on a synthesised road; the result as the page shows it.
+
+    Parameters
+    ----------
+    req : SimulationRequest
+    progress : callable, optional
+        Called with the simulated time reached, s.
+
+    Returns
+    -------
+    dict
+        ``summary`` (``summary.json`` of ``hiirs simulate``, energy balance included), ``traces``
+        and ``run`` (input, duration, counts).
+    """
+    req.check()
+    cfg = load_config(req.source, req.base_sets)
+    if req.sets:
+        cfg = with_overrides(cfg, req.sets)
+    model = model_from_options(cfg)
+    system = model.system
+    speed = kmh_to_ms(req.speed_kmh, "speed")
+    road = SynthesisedRoad.from_config(cfg, system.mechanics, req.road_class, speed, req.duration, req.seed, DT)
+    t = DT * np.arange(int(math.floor(req.duration / DT + 1e-9)) + 1)
+    discard = min(MAX_DISCARD, DISCARD_FRACTION * req.duration)
+    sim = simulate(model, road, (0.0, float(t[-1])), t, method=DEFAULT_METHOD, rtol=1e-5, atol=1e-5,
+                   max_step=road.max_step, progress=progress, energy=True,
+                   initial_state=start_state(model, road, "road"))
+    summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=False,
+                        vapour_pressure=DEFAULT_VAPOUR_PRESSURE)
+    return {"summary": summary.to_dict(), "traces": _traces(time_series_columns(sim, system, road)),
+            "run": {"road_class": req.road_class, "speed_kmh": req.speed_kmh, "duration_s": float(t[-1]),
+                    "dt_s": DT, "discard_s": discard, "seed": req.seed, "method": DEFAULT_METHOD,
+                    "charge_pressure_pa": model.charge_pressure, "wall_time_s": sim.wall_time,
+                    "rhs_evaluations": sim.n_rhs}}
+
+
+def _child(conn, req: SimulationRequest) -> None:
+    """The worker process: progress messages, then ``("done", result)`` or ``("error", line)``."""
+    set_current(None)
+    last = [0.0]
+
+    def progress(done: float) -> None:
+        now = time.monotonic()
+        if now - last[0] >= PROGRESS_INTERVAL:
+            last[0] = now
+            conn.send(("progress", float(done)))
+
+    try:
+        conn.send(("done", run_simulation(req, progress)))
+    except HiirsError as exc:
+        conn.send(("error", " ".join(str(exc).split())))
+    except Exception as exc:  # noqa: BLE001 - any failure of the run is reported on the page, in one line
+        where = traceback.extract_tb(exc.__traceback__)[-1]
+        conn.send(("error", f"the simulation failed: {type(exc).__name__}: {' '.join(str(exc).split())} "
+                            f"(in {where.name})"))
+    finally:
+        conn.close()
+
+
+@dataclass
+class _Job:
+    process: object
+    conn: object
+    total: float
+    done: float = 0.0
+    state: str = "running"
+    result: dict | None = None
+    error: str | None = None
+    seen: float = field(default_factory=time.monotonic)
+
+
+class Jobs:
+    """The simulations of one server, by id."""
+
+    def __init__(self) -> None:
+        self._ctx = multiprocessing.get_context("spawn")
+        self._jobs: dict[str, _Job] = {}
+        self._lock = threading.Lock()
+
+    def start(self, req: SimulationRequest) -> str:
+        """Start a run; its id."""
+        req.check()
+        parent, child = self._ctx.Pipe(duplex=False)
+        proc = self._ctx.Process(target=_child, args=(child, req), daemon=True)
+        proc.start()
+        child.close()
+        job_id = uuid.uuid4().hex
+        with self._lock:
+            self._reap()
+            self._jobs[job_id] = _Job(proc, parent, float(req.duration))
+        return job_id
+
+    def status(self, job_id: str) -> dict:
+        """State (running, done, failed, cancelled), progress, and the result or error when there."""
+        with self._lock:
+            job = self._job(job_id)
+            job.seen = time.monotonic()
+            self._drain(job)
+            out = {"id": job_id, "state": job.state, "done_s": job.done, "total_s": job.total}
+            if job.state == "done":
+                out["result"] = job.result
+            if job.error is not None:
+                out["error"] = job.error
+            return out
+
+    def cancel(self, job_id: str) -> dict:
+        """End a run (its process); its state."""
+        with self._lock:
+            job = self._job(job_id)
+            self._drain(job)
+            if job.state == "running":
+                self._end(job, "cancelled")
+            return {"id": job_id, "state": job.state}
+
+    def close(self) -> None:
+        """End every run (the server stops)."""
+        with self._lock:
+            for job in self._jobs.values():
+                if job.state == "running":
+                    self._end(job, "cancelled")
+
+    def _job(self, job_id: str) -> _Job:
+        job = self._jobs.get(job_id)
+        if job is None:
+            raise ConfigError("job", job_id, "the id of a simulation this server started")
+        return job
+
+    def _drain(self, job: _Job) -> None:
+        if job.state != "running":
+            return
+        try:
+            while job.conn.poll():
+                kind, payload = job.conn.recv()
+                if kind == "progress":
+                    job.done = max(job.done, payload)
+                elif kind == "done":
+                    job.result, job.done, job.state = payload, job.total, "done"
+                else:
+                    job.error, job.state = payload, "failed"
+        except (EOFError, OSError):
+            pass
+        if job.state == "running" and not job.process.is_alive() and not job.conn.poll():
+            job.error = f"the simulation process ended without a result (exit code {job.process.exitcode})"
+            job.state = "failed"
+        if job.state != "running":
+            job.conn.close()
+            job.process.join(timeout=1.0)
+
+    def _end(self, job: _Job, state: str) -> None:
+        job.process.terminate()
+        job.process.join(timeout=5.0)
+        job.conn.close()
+        job.state = state
+
+    def _reap(self) -> None:
+        """End the runs nobody polled for :data:`ABANDONED_S` and forget finished ones polled long ago."""
+        now = time.monotonic()
+        for job_id, job in list(self._jobs.items()):
+            if now - job.seen > ABANDONED_S:
+                if job.state == "running":
+                    self._end(job, "cancelled")
+                del self._jobs[job_id]
