@@ -22,7 +22,8 @@ from hiirs.numerics.lazy import lazy_module
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 #: third-party packages a command's start may not import unless it needs them
-HEAVY = ("numpy", "scipy", "pint", "matplotlib", "dask", "distributed", "pandas", "numba")
+HEAVY = ("numpy", "scipy", "pint", "matplotlib", "dask", "distributed", "pandas", "numba", "starlette", "uvicorn",
+         "plotly")
 #: hiirs parts that compute: none is imported to show help or a configuration
 ANALYSES = ("analysis", "modal", "energy", "simulation", "statlin", "sweep", "calibration", "report", "export",
             "comfort", "spectra", "road")
@@ -67,6 +68,14 @@ def test_help_imports_no_numerics(argv):
     assert {n for n in names if n.startswith("hiirs")} <= {"hiirs", "hiirs.errors", "hiirs.cli"}
     if argv == ("--help",):
         assert all(name in out for name in COMMANDS)
+
+
+def test_explore_help_imports_no_web_server():
+    """``hiirs explore --help`` imports its command's module, not starlette, uvicorn or plotly."""
+    names, out = _imported("explore", "--help")
+    assert "--port" in out and "hiirs.cli.cmd_explore" in names
+    assert not _packages(names) & {"starlette", "uvicorn", "plotly"}
+    assert not {n for n in names if n.startswith("hiirs.explore")}
 
 
 def test_config_show_imports_the_configuration_only():
