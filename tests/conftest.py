@@ -80,6 +80,7 @@ TIERS = {
     "test_circuit.py": "e2e",              # hiirs circuit on every preset
     "test_cli_property_long.py": "e2e",    # random bad inputs to the long commands
     "test_cli_startup.py": "e2e",          # what each command's start imports, in subprocesses
+    "test_explore_browser.py": "e2e",      # hiirs explore served and driven in a headless Chromium
     "test_cli_simulate_ensemble.py": "e2e",  # hiirs simulate --start and --seeds
     "test_sweep_campaign.py": "e2e",       # simulation campaigns on every back end
     "test_validate_linear_error.py": "e2e",  # validate-linear's statistical error

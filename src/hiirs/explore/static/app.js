@@ -5,7 +5,7 @@
 
 const S = {
   controls: {}, values: {}, seq: 0, updates: 0, linear: null, modes: null, job: null, sim: null,
-  timings: [], abort: null, info: null,
+  timings: [], abort: null, info: null, progress: [],
 };
 window.hiirsExplore = S;
 const $ = (id) => document.getElementById(id);
@@ -231,6 +231,7 @@ function drawRoad(road) {
 async function simulate() {
   if (S.job) await cancel();
   $("statlin").textContent = "";
+  S.progress = [];
   $("sim-progress").value = 0;
   $("sim-state").textContent = "starting…";
   try {
@@ -259,6 +260,7 @@ async function poll(id) {
     let st;
     try { st = await api(`/api/jobs/${id}`); } catch (e) { showErrors([e.message]); return; }
     if (S.job !== id) return;
+    S.progress.push(st.done_s);
     $("sim-progress").value = st.total_s ? st.done_s / st.total_s : 0;
     $("sim-state").textContent = `${st.state}: ${fmt(st.done_s, 3)} of ${fmt(st.total_s, 3)} s simulated`;
     if (st.state === "done") { S.job = null; S.lastJob = id; $("cancel").disabled = true; drawSim(st.result); return; }
@@ -291,8 +293,15 @@ function flatten(obj, prefix, out) {
   return out;
 }
 
+function cell(v) {
+  if (v !== null && typeof v === "object") {
+    return Array.isArray(v) ? v.map(cell).join(", ") : Object.entries(v).map(([k, x]) => `${k} ${cell(x)}`).join(", ");
+  }
+  return fmt(v);
+}
+
 function table(id, pairs, units) {
-  $(id).innerHTML = pairs.map(([k, v]) => `<tr><td>${k}</td><td>${fmt(v)}</td><td>${(units && units[k]) || ""}</td></tr>`).join("");
+  $(id).innerHTML = pairs.map(([k, v]) => `<tr><td>${k}</td><td>${cell(v)}</td><td>${(units && units[k]) || ""}</td></tr>`).join("");
 }
 
 function drawSim(res) {

@@ -1,0 +1,214 @@
+"""The explorer in a real headless browser (Playwright driving the system's Chromium).
+
+``hiirs explore`` runs as a subprocess; the page is loaded, a control is moved, and the
+numbers behind the plots are read from plotly's figures and compared with what ``hiirs frf``,
+``hiirs modes`` and ``hiirs power`` give for the TOML the page exports. A simulation runs with
+its progress, another is cancelled, a bad value shows its message, and every request the page
+makes goes to 127.0.0.1. Screenshots of the page go to docs/figures/explore-*.png.
+
+Skipped, with the reason, when Playwright or a Chromium is missing (``.ci/install-browser``
+installs Debian's chromium where apt can).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+from urllib.parse import urlparse
+
+import numpy as np
+import pytest
+
+from hiirs.cli.main import main
+from hiirs.output import atomic_write_bytes
+
+ROOT = Path(__file__).resolve().parents[1]
+SRC = ROOT / "src"
+FIGURES = ROOT / "docs" / "figures"
+RTOL = 1e-9
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+SHOTS = {"paper": "explore-paper.png", "physical_hiirs": "explore-physical.png"}
+
+
+def _chromium() -> str | None:
+    for path in ("/usr/bin/chromium", shutil.which("chromium"), shutil.which("chromium-browser")):
+        if path and os.access(path, os.X_OK):
+            return path
+    return None
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _serve(preset: str):
+    """``hiirs explore --config preset`` in a subprocess; (process, url) once it serves."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SRC), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", "explore", "--config", preset, "--no-browser",
+                             "--port", str(_free_port())], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    line = proc.stdout.readline()
+    if " on http://" not in line:
+        proc.kill()
+        pytest.fail(f"hiirs explore did not start: {line!r} {proc.stderr.read()[-2000:]}")
+    return proc, line.split(" on ")[1].split()[0]
+
+
+def _stop(proc) -> tuple[int, str, str]:
+    """Ctrl-C the server; its exit code, standard output and error after the first line."""
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=60)
+    return proc.returncode, out, err
+
+
+@pytest.fixture(scope="module")
+def browser():
+    sync_api = pytest.importorskip("playwright.sync_api", reason="Playwright for Python is not installed")
+    exe = _chromium()
+    if exe is None:
+        pytest.skip("no Chromium found (/usr/bin/chromium): install it with apt-get install chromium")
+    with sync_api.sync_playwright() as p:
+        ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(prefix="hiirs-chromium-"), executable_path=exe,
+                                                   headless=True, args=ARGS, viewport={"width": 1400, "height": 1000})
+        yield ctx
+        ctx.close()
+
+
+@pytest.fixture(scope="module", params=["paper", "physical_hiirs"])
+def page(request, browser):
+    proc, url = _serve(request.param)
+    tab = browser.new_page()
+    tab.hosts, tab.problems = [], []
+    tab.on("request", lambda r: None if r.url.startswith(("data:", "blob:")) else tab.hosts.append(urlparse(r.url).hostname))
+    tab.on("pageerror", lambda e: tab.problems.append(str(e)))
+    tab.goto(url)
+    tab.wait_for_function("window.hiirsExplore && window.hiirsExplore.updates >= 1", timeout=120_000)
+    tab.preset = request.param
+    yield tab
+    tab.close()
+    code, _, err = _stop(proc)
+    assert err.strip().splitlines() == ["hiirs explore: interrupted"] and code != 0
+
+
+def _updated(page, n_before: int) -> None:
+    page.wait_for_function(f"window.hiirsExplore.updates > {n_before}", timeout=120_000)
+
+
+def _csv_columns(path: Path) -> dict[str, np.ndarray]:
+    lines = [ln for ln in path.read_text("utf-8").splitlines() if not ln.startswith("#")]
+    rows = list(csv.reader(io.StringIO("\n".join(lines))))
+    data = np.array(rows[1:], dtype=float)
+    return {h.split(" [")[0]: data[:, j] for j, h in enumerate(rows[0])}
+
+
+def _figure(page, div: str) -> list[dict]:
+    return page.evaluate(f"document.getElementById('{div}').data.map(t => ({{meta: t.meta, x: Array.from(t.x), "
+                         "y: Array.from(t.y)}))")
+
+
+def test_the_page_loads_with_every_view(page):
+    assert page.title() == f"hiirs explore: {page.preset}"
+    assert page.locator(".control").count() > 20
+    assert page.locator("#circuit-img").evaluate("img => img.complete && img.naturalWidth > 0")
+    for div in ("plot-frf", "plot-modes", "plot-rms", "plot-power"):
+        assert len(_figure(page, div)) >= 1, div
+    assert "holds" in page.inner_text("#modes-table")
+    assert page.problems == []
+
+
+def test_moving_a_control_gives_the_numbers_of_the_commands(page, tmp_path, capsys):
+    n = page.evaluate("window.hiirsExplore.updates")
+    page.locator('input[type=range][data-key="vehicle.sprung_mass"]').fill("650")
+    _updated(page, n)
+    values = page.evaluate("window.hiirsExplore.values")
+    assert set(values) == {"vehicle.sprung_mass"}
+    toml = page.evaluate("fetch('/api/export/toml', {method: 'POST', headers: {'Content-Type': 'application/json'}, "
+                         "body: JSON.stringify({values: window.hiirsExplore.values})}).then(r => r.text())")
+    cfg = tmp_path / "design.toml"
+    cfg.write_text(toml, "utf-8")
+    frf = {(t["meta"]["suspension"], t["meta"]["name"]): t for t in _figure(page, "plot-frf")}
+    for car in ("hiirs", "traditional"):
+        out = tmp_path / f"{car}.csv"
+        assert main(["frf", "--config", str(cfg), "--suspension", car, "--kind", "acceleration", "--points", "300",
+                     "--out", str(out)]) == 0
+        cols = _csv_columns(out)
+        mine = [t for (c, _), t in frf.items() if c == car]
+        assert mine
+        for t in mine:
+            np.testing.assert_allclose(t["x"], cols["f_hz"], rtol=RTOL)
+            np.testing.assert_allclose(t["y"], cols[t["meta"]["name"] + "_abs"], rtol=RTOL)
+    capsys.readouterr()
+    main(["modes", "--config", str(cfg), "--json"])
+    ref = json.loads(capsys.readouterr().out)
+    dots = next(t for t in _figure(page, "plot-modes") if t["meta"]["suspension"] == "hiirs")
+    expect = ref["modes"] + ref["hydraulic_modes"]
+    np.testing.assert_allclose(dots["x"], [m["eigenvalue"]["re"] for m in expect], rtol=RTOL)
+    np.testing.assert_allclose(dots["y"], [m["eigenvalue"]["im"] for m in expect], rtol=RTOL)
+    speeds = page.evaluate("window.hiirsExplore.linear.road.speeds_kmh")
+    assert main(["power", "--config", str(cfg), "--road-class", "B", "--speed", ",".join(f"{v:g}" for v in speeds),
+                 "--points", "300", "--json"]) == 0
+    power = json.loads(capsys.readouterr().out)
+    harvested = next(t for t in _figure(page, "plot-power") if t["meta"]["quantity"] == "total_harvested_w")
+    np.testing.assert_allclose(harvested["y"], [r["total_harvested_w"] for r in power["results"]], rtol=RTOL)
+
+
+def test_a_bad_value_shows_its_message(page):
+    n = page.evaluate("window.hiirsExplore.updates")
+    box = page.locator('[id="in-vehicle.sprung_mass"]')
+    box.fill("-5 kg")
+    box.press("Enter")
+    _updated(page, n)
+    assert "vehicle.sprung_mass: got '-5 kg', expected a positive value in kg" in page.inner_text("#errors")
+    assert "Traceback" not in page.content()
+    n = page.evaluate("window.hiirsExplore.updates")
+    page.click("#reset-all")
+    _updated(page, n)
+    assert page.inner_text("#errors").strip() == ""
+
+
+def test_a_simulation_runs_with_progress_and_another_is_cancelled(page):
+    page.fill("#sim-duration", "0.4")
+    page.click("#simulate")
+    page.wait_for_function("document.getElementById('statlin').textContent.length > 0", timeout=60_000)
+    assert "statistical linearisation" in page.inner_text("#statlin")
+    page.wait_for_function("window.hiirsExplore.sim !== null || /failed/.test(document.getElementById('sim-state')"
+                           ".textContent) || document.getElementById('errors').textContent.length > 0",
+                           timeout=180_000)
+    sim = page.evaluate("window.hiirsExplore.sim")
+    if sim is None:   # a design the physical model cannot charge: the message names the reason, one line
+        assert page.preset == "paper" and "simulation:" in page.inner_text("#errors")
+        return
+    seen = page.evaluate("window.hiirsExplore.progress")
+    assert seen[-1] == pytest.approx(0.4) and page.locator("#sim-progress").evaluate("p => p.value") == 1
+    assert sim["summary"]["energy"] and len(_figure(page, "plot-sim")) >= 3
+    assert "harvested_power" in page.inner_text("#sim-summary") and page.inner_text("#sim-energy")
+    FIGURES.mkdir(exist_ok=True)
+    page.fill("#sim-duration", "60")
+    page.click("#simulate")
+    page.wait_for_function("window.hiirsExplore.progress.length > 0 && window.hiirsExplore.progress.at(-1) > 0",
+                           timeout=180_000)
+    page.click("#cancel")
+    page.wait_for_function("document.getElementById('sim-state').textContent === 'cancelled'", timeout=60_000)
+    assert 0 < page.evaluate("window.hiirsExplore.progress.at(-1)") < 60
+
+
+def test_screenshot(page):
+    page.evaluate("window.scrollTo(0, 0); document.getElementById('controls-panel').scrollTop = 0")
+    atomic_write_bytes(FIGURES / SHOTS[page.preset], page.screenshot(full_page=True), key="screenshot")
+    assert (FIGURES / SHOTS[page.preset]).stat().st_size > 10_000
+
+
+def test_every_request_stays_on_this_computer(page):
+    assert page.hosts and set(page.hosts) == {"127.0.0.1"}
