@@ -10,7 +10,9 @@ command with ``--config``.
 from __future__ import annotations
 
 import math
+import threading
 import tomllib
+from collections import OrderedDict
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +26,8 @@ from hiirs.sweep.keys import si_value, sweepable_fields
 
 __all__ = ["Control", "Design", "BOUND_TEXT"]
 
+#: configurations of the latest designs kept (a design's linear views and modes are asked for one after the other)
+KEPT = 16
 #: what each bound of a sweepable key allows, as the page shows it
 BOUND_TEXT = {"positive": "> 0", "nonnegative": ">= 0", "fraction": "in (0, 1]"}
 
@@ -74,6 +78,8 @@ class Design:
         self.base_sets = tuple(overrides)
         self.base: Config = load_config(config, self.base_sets)
         self.controls: dict[str, Control] = _controls(self.base)
+        self._built: OrderedDict[tuple[str, ...], Config] = OrderedDict()
+        self._lock = threading.Lock()
 
     def overrides(self, values: Mapping) -> list[str]:
         """``key=value`` assignments (SI floats) of the values that differ from the configured ones.
@@ -120,9 +126,24 @@ class Design:
         Returns
         -------
         (Config, list of str)
+            The configuration (parsed once for each of the latest :data:`KEPT` designs:
+            a Config is immutable) and the assignments.
         """
         sets = self.overrides(values)
-        return (with_overrides(self.base, sets) if sets else self.base), sets
+        if not sets:
+            return self.base, sets
+        key = tuple(sets)
+        with self._lock:
+            cfg = self._built.get(key)
+            if cfg is not None:
+                self._built.move_to_end(key)
+                return cfg, sets
+        cfg = with_overrides(self.base, sets)
+        with self._lock:
+            self._built[key] = cfg
+            while len(self._built) > KEPT:
+                self._built.popitem(last=False)
+        return cfg, sets
 
     def provenance(self, cfg: Config, sets: list[str]):
         """The provenance stamped on what is computed for a design."""

@@ -1,0 +1,116 @@
+"""Benchmark: latency of ``hiirs explore`` in the browser, from a control changed to the plots redrawn.
+
+Serves each case's preset with ``hiirs explore`` (a subprocess), loads the page in the system's
+headless Chromium (Playwright), waits for the first drawing, then moves the slider of
+``vehicle.sprung_mass`` ``--changes`` times (to a new value each time) and, after each, waits
+until every plot is redrawn. The page times each update itself (``window.hiirsExplore.timings``):
+
+* total: ``performance.now()`` from the change to two animation frames after the last plot;
+* computation: the server's computing time, sent in each answer (``compute_s``);
+* transfer: each request's duration in the browser's Resource Timing (request start to
+  response end) less its computing time (network, JSON encoding and decoding, waiting);
+* drawing: the rest (plotly.js redrawing, the modes table).
+
+An update asks for the linear views (response, road, power) and then the modes; the time to
+the linear plots is shown too. Prints the median and the range of each part over the changes,
+the load average before and after, and whether the targets on the median total hold: half car
+(``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. A missed target is reported,
+not a failure.
+
+Run: .venv/bin/python bench/bench_explore.py [--changes 10]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import signal
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+CASES = {"half car (paper)": ("paper", 0.3), "full car (full_car_hiirs)": ("full_car_hiirs", 1.0)}
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms")
+
+
+def _serve(preset: str):
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SRC), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", "explore", "--config", preset, "--no-browser",
+                             "--port", str(port)], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    line = proc.stdout.readline()
+    if " on http://" not in line:
+        proc.kill()
+        raise SystemExit(f"hiirs explore did not start: {line!r}")
+    return proc, line.split(" on ")[1].split()[0]
+
+
+def measure(ctx, preset: str, changes: int) -> list[dict]:
+    """The page's timings of ``changes`` slider moves on ``preset``."""
+    proc, url = _serve(preset)
+    try:
+        page = ctx.new_page()
+        page.goto(url)
+        page.wait_for_function("window.hiirsExplore && window.hiirsExplore.updates >= 1", timeout=300_000)
+        slider = page.locator('input[type=range][data-key="vehicle.sprung_mass"]')
+        for k in range(changes + 1):   # the first change warms up: left out
+            n = page.evaluate("window.hiirsExplore.updates")
+            slider.fill(str(440 + 11 * k))   # a new design each time: nothing is reused
+            page.wait_for_function(f"window.hiirsExplore.updates > {n}", timeout=300_000)
+            time.sleep(0.2)
+        errors = page.inner_text("#errors").strip()
+        if errors:
+            raise SystemExit(f"{preset}: the page shows an error: {errors}")
+        timings = page.evaluate("window.hiirsExplore.timings")[-changes:]
+        page.close()
+        return timings
+    finally:
+        proc.send_signal(signal.SIGINT)
+        proc.communicate(timeout=60)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--changes", type=int, default=10, help="control changes per case (default 10)")
+    args = ap.parse_args()
+    from playwright.sync_api import sync_playwright
+
+    load0 = os.getloadavg()
+    print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores, "
+          f"load average before {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}")
+    results = {}
+    with sync_playwright() as p:
+        ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(prefix="hiirs-bench-"),
+                                                   executable_path="/usr/bin/chromium", headless=True, args=ARGS,
+                                                   viewport={"width": 1400, "height": 1000})
+        for name, (preset, _) in CASES.items():
+            results[name] = measure(ctx, preset, args.changes)
+        ctx.close()
+    load1 = os.getloadavg()
+    print(f"median (min-max) over {args.changes} changes, ms:")
+    print(f"{'case':<28}" + "".join(f"{p.removesuffix('_ms'):>22}" for p in PARTS))
+    for name, rows in results.items():
+        cells = []
+        for part in PARTS:
+            xs = [r[part] for r in rows]
+            cells.append(f"{statistics.median(xs):8.0f} ({min(xs):4.0f}-{max(xs):4.0f})")
+        print(f"{name:<28}" + "".join(f"{c:>22}" for c in cells))
+    for name, rows in results.items():
+        target = CASES[name][1]
+        med = statistics.median(r["total_ms"] for r in rows) / 1e3
+        print(f"{name}: median {med:.3f} s, target < {target:g} s: {'met' if med < target else 'NOT met'}")
+    print(f"load average after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
