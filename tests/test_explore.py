@@ -308,3 +308,20 @@ def test_a_tab_closed_mid_computation_leaves_the_server_serving():
         thread.join(timeout=30)
         sock.close()
     assert not thread.is_alive()
+
+
+def test_a_run_nobody_asks_about_is_ended():
+    """A simulation whose tab was closed (no one polls it) is ended after ABANDONED_S seconds."""
+    import multiprocessing
+    import time
+
+    runs = jobs.Jobs()
+    ctx = multiprocessing.get_context("spawn")
+    parent, _ = ctx.Pipe(duplex=False)
+    proc = ctx.Process(target=time.sleep, args=(120,), daemon=True)
+    proc.start()
+    runs._jobs["old"] = jobs._Job(proc, parent, 120.0, seen=time.monotonic() - jobs.ABANDONED_S - 1)
+    with runs._lock:
+        runs._reap()
+    assert not proc.is_alive() and "old" not in runs._jobs
+    runs.close()

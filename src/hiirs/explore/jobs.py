@@ -158,6 +158,15 @@ class Jobs:
         self._ctx = multiprocessing.get_context("spawn")
         self._jobs: dict[str, _Job] = {}
         self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._reaper = threading.Thread(target=self._watch, name="hiirs-explore-reaper", daemon=True)
+        self._reaper.start()
+
+    def _watch(self) -> None:
+        """Every few seconds, end the runs nobody asks about (:data:`ABANDONED_S`)."""
+        while not self._stop.wait(min(10.0, ABANDONED_S / 4)):
+            with self._lock:
+                self._reap()
 
     def start(self, req: SimulationRequest) -> str:
         """Start a run; its id."""
@@ -196,6 +205,7 @@ class Jobs:
 
     def close(self) -> None:
         """End every run (the server stops)."""
+        self._stop.set()
         with self._lock:
             for job in self._jobs.values():
                 if job.state == "running":
