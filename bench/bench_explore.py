@@ -15,7 +15,7 @@ An update asks for the linear views (response, road, power) and then the modes; 
 the linear plots is shown too. Prints the median and the range of each part over the changes,
 the load average before and after, and whether the targets on the median total hold: half car
 (``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. A missed target is reported,
-not a failure.
+not a failure; without Playwright or /usr/bin/chromium the benchmark says so and is skipped.
 
 Run: .venv/bin/python bench/bench_explore.py [--changes 10]
 """
@@ -37,6 +37,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 CASES = {"half car (paper)": ("paper", 0.3), "full car (full_car_hiirs)": ("full_car_hiirs", 1.0)}
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+CHROMIUM = "/usr/bin/chromium"
 PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms")
 
 
@@ -82,7 +83,14 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--changes", type=int, default=10, help="control changes per case (default 10)")
     args = ap.parse_args()
-    from playwright.sync_api import sync_playwright
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        print("bench_explore: skipped: Playwright for Python is not installed (pip install 'hiirs[test]')")
+        return 0
+    if not os.access(CHROMIUM, os.X_OK):
+        print(f"bench_explore: skipped: no Chromium at {CHROMIUM} (apt-get install chromium)")
+        return 0
 
     load0 = os.getloadavg()
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, {os.cpu_count()} cores, "
@@ -90,7 +98,7 @@ def main() -> int:
     results = {}
     with sync_playwright() as p:
         ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(prefix="hiirs-bench-"),
-                                                   executable_path="/usr/bin/chromium", headless=True, args=ARGS,
+                                                   executable_path=CHROMIUM, headless=True, args=ARGS,
                                                    viewport={"width": 1400, "height": 1000})
         for name, (preset, _) in CASES.items():
             results[name] = measure(ctx, preset, args.changes)

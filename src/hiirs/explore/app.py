@@ -44,6 +44,7 @@ from hiirs.explore.views import (FRF_POINTS, ROAD_POINTS, check_speeds, frf_grid
                                  statlin_estimate, systems)
 from hiirs.export.circuit import write_circuit
 from hiirs.output import set_current
+from hiirs.road.settings import road_spectrum
 
 __all__ = ["create_app", "STATIC", "plotly_js", "DEFAULT_SPEEDS"]
 
@@ -140,6 +141,7 @@ class Explorer:
         req.check()
 
         def fn(cfg, sets):
+            road_spectrum(cfg.road, req.road_class)   # an unknown class fails before anything starts
             run = SimulationRequest(req.source, req.base_sets, tuple(sets), req.road_class, req.speed_kmh,
                                     req.duration)
             estimate = statlin_estimate(cfg, req.road_class, float(req.speed_kmh))

@@ -146,7 +146,19 @@ class Design:
         return cfg, sets
 
     def provenance(self, cfg: Config, sets: list[str]):
-        """The provenance stamped on what is computed for a design."""
+        """The provenance stamped on what is computed for a design.
+
+        Parameters
+        ----------
+        cfg : Config
+            The design's configuration.
+        sets : list of str
+            The assignments that made it from the base (:meth:`config`).
+
+        Returns
+        -------
+        Provenance
+        """
         src = self.source if self.source is not None and Path(self.source).is_file() else None
         return from_config(cfg, (*self.base_sets, *sets), config_file=src, command_line=("hiirs", "explore"))
 

@@ -25,7 +25,17 @@ VIEWS = ("frf", "modes", "road", "simulation")
 
 
 def clean(data):
-    """``data`` with numpy values as Python ones and non-finite floats as None (strict JSON)."""
+    """``data`` with numpy values as Python ones and non-finite floats as None (strict JSON).
+
+    Parameters
+    ----------
+    data : object
+        Nested dicts, lists, numpy arrays and scalars.
+
+    Returns
+    -------
+    object
+    """
     if isinstance(data, dict):
         return {str(k): clean(v) for k, v in data.items()}
     if isinstance(data, (list, tuple)):
@@ -41,7 +51,18 @@ def clean(data):
 
 
 def json_text(data: dict, prov=None) -> str:
-    """Strict JSON of a view, with the schema version and provenance."""
+    """Strict JSON of a view, with the schema version and provenance.
+
+    Parameters
+    ----------
+    data : dict
+        The view.
+    prov : Provenance, optional
+
+    Returns
+    -------
+    str
+    """
     doc = dict(clean(data))
     doc["schema_version"] = SCHEMA_VERSION
     if prov is not None:
@@ -50,7 +71,18 @@ def json_text(data: dict, prov=None) -> str:
 
 
 def csv_text(columns, prov=None) -> str:
-    """CSV of ``(name, unit, values)`` columns of one length, provenance first."""
+    """CSV of ``(name, unit, values)`` columns of one length, provenance first.
+
+    Parameters
+    ----------
+    columns : sequence of (str, str, array_like)
+        Name, unit (pint syntax) and values of each column.
+    prov : Provenance, optional
+
+    Returns
+    -------
+    str
+    """
     head = prov.csv_comment() if prov is not None else ""
     arrays = [np.asarray(v, dtype=float) for _, _, v in columns]
     rows = np.column_stack(arrays) if arrays else np.empty((0, 0))

@@ -67,7 +67,10 @@ class SimulationRequest:
         d = self.duration
         if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 4 * DT <= d <= MAX_DURATION):
             raise ConfigError("duration", d, f"a simulated time in s between {4 * DT:g} and {MAX_DURATION:g}")
-        kmh_to_ms(self.speed_kmh, "speed")
+        v = self.speed_kmh
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ConfigError("speed", v, "a speed in km/h")
+        kmh_to_ms(float(v), "speed")
 
 
 def _traces(columns, n: int = TRACE_POINTS) -> dict:
@@ -169,7 +172,17 @@ class Jobs:
                 self._reap()
 
     def start(self, req: SimulationRequest) -> str:
-        """Start a run; its id."""
+        """Start a run in a process of its own.
+
+        Parameters
+        ----------
+        req : SimulationRequest
+
+        Returns
+        -------
+        str
+            The run's id.
+        """
         req.check()
         parent, child = self._ctx.Pipe(duplex=False)
         proc = self._ctx.Process(target=_child, args=(child, req), daemon=True)
@@ -182,7 +195,17 @@ class Jobs:
         return job_id
 
     def status(self, job_id: str) -> dict:
-        """State (running, done, failed, cancelled), progress, and the result or error when there."""
+        """State (running, done, failed, cancelled), progress, and the result or error when there.
+
+        Parameters
+        ----------
+        job_id : str
+
+        Returns
+        -------
+        dict
+            ``id``, ``state``, ``done_s``, ``total_s``, and ``result`` or ``error``.
+        """
         with self._lock:
             job = self._job(job_id)
             job.seen = time.monotonic()
@@ -195,7 +218,17 @@ class Jobs:
             return out
 
     def cancel(self, job_id: str) -> dict:
-        """End a run (its process); its state."""
+        """End a run (its process).
+
+        Parameters
+        ----------
+        job_id : str
+
+        Returns
+        -------
+        dict
+            ``id`` and ``state``.
+        """
         with self._lock:
             job = self._job(job_id)
             self._drain(job)

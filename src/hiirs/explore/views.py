@@ -42,12 +42,31 @@ MAX_SPEEDS = 40
 
 
 def systems(cfg: Config):
-    """The HIIRS and the traditional car of a configuration (``--suspension hiirs|traditional``)."""
+    """The HIIRS and the traditional car of a configuration (``--suspension hiirs|traditional``).
+
+    Parameters
+    ----------
+    cfg : Config
+
+    Returns
+    -------
+    dict
+        ``"hiirs"`` and ``"traditional"`` -> CoupledSystem.
+    """
     return {"hiirs": build_system(cfg), "traditional": build_traditional(cfg)}
 
 
 def frf_grid(points: int = FRF_POINTS) -> FrequencyGrid:
-    """The grid of ``hiirs frf --points <points>`` with its default band and spacing."""
+    """The grid of ``hiirs frf --points <points>`` with its default band and spacing.
+
+    Parameters
+    ----------
+    points : int
+
+    Returns
+    -------
+    FrequencyGrid
+    """
     spacing = "log" if defaults.get("cli.frf_spacing") == "log" else "linear"
     return FrequencyGrid.from_band(defaults.get("cli.frf_band"), points, spacing, key="--f-min")
 
@@ -115,7 +134,19 @@ def modes_view(cars: dict) -> dict:
 
 
 def check_speeds(speeds, key: str = "speeds") -> list[float]:
-    """Speeds in km/h from a request: a non-empty list of at most :data:`MAX_SPEEDS` positive numbers."""
+    """Speeds in km/h from a request: a non-empty list of at most :data:`MAX_SPEEDS` positive numbers.
+
+    Parameters
+    ----------
+    speeds : object
+        As the request gives them.
+    key : str
+        Their name in an error message.
+
+    Returns
+    -------
+    list of float
+    """
     if not isinstance(speeds, list) or not speeds or len(speeds) > MAX_SPEEDS:
         raise ConfigError(key, speeds, f"a list of 1 to {MAX_SPEEDS} speeds in km/h")
     out = []
