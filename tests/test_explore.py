@@ -162,7 +162,9 @@ def test_a_malformed_body_and_a_bad_duration_are_refused(client):
     assert r.status_code == 400 and r.json()["key"] == "request"
     r = client.post("/api/simulate", json={"duration": 1e6})
     assert r.status_code == 400 and r.json()["key"] == "duration"
-    for body, key in (({"speed": None}, "speed"), ({"speed": -3}, "speed"), ({"road_class": "Q"}, "road.class")):
+    for body, key in (({"speed": None}, "speed"), ({"speed": -3}, "speed"), ({"road_class": "Q"}, "road.class"),
+                      ({"linear": "yes"}, "linear"), ({}, "--charge-pressure"),
+                      ({"linear": True, "charge_pressure": "1 MPa"}, "--charge-pressure")):
         r = client.post("/api/simulate", json={"duration": 1.0, **body})
         assert r.status_code == 400 and key in r.json()["error"], r.text
     r = client.get("/api/jobs/nope")

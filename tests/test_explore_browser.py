@@ -180,21 +180,22 @@ def test_a_bad_value_shows_its_message(page):
 
 def test_a_simulation_runs_with_progress_and_another_is_cancelled(page):
     page.fill("#sim-duration", "0.4")
+    if page.preset == "paper":   # its accumulators state no common charge: the nonlinear laws are refused
+        page.click("#simulate")
+        page.wait_for_function("document.getElementById('errors').textContent.length > 0", timeout=60_000)
+        assert "--charge-pressure: got None, expected a charge pressure" in page.inner_text("#errors")
+        page.select_option("#sim-laws", "linear")
     page.click("#simulate")
     page.wait_for_function("document.getElementById('statlin').textContent.length > 0", timeout=60_000)
     assert "statistical linearisation" in page.inner_text("#statlin")
-    page.wait_for_function("window.hiirsExplore.sim !== null || /failed/.test(document.getElementById('sim-state')"
-                           ".textContent) || document.getElementById('errors').textContent.length > 0",
-                           timeout=180_000)
+    page.wait_for_function("window.hiirsExplore.sim !== null", timeout=180_000)
+    assert page.inner_text("#errors").strip() == ""
     sim = page.evaluate("window.hiirsExplore.sim")
-    if sim is None:   # a design the physical model cannot charge: the message names the reason, one line
-        assert page.preset == "paper" and "simulation:" in page.inner_text("#errors")
-        return
+    assert sim["run"]["laws"] == ("linear" if page.preset == "paper" else "nonlinear")
     seen = page.evaluate("window.hiirsExplore.progress")
     assert seen[-1] == pytest.approx(0.4) and page.locator("#sim-progress").evaluate("p => p.value") == 1
     assert sim["summary"]["energy"] and len(_figure(page, "plot-sim")) >= 3
     assert "harvested_power" in page.inner_text("#sim-summary") and page.inner_text("#sim-energy")
-    FIGURES.mkdir(exist_ok=True)
     page.fill("#sim-duration", "60")
     page.click("#simulate")
     page.wait_for_function("window.hiirsExplore.progress.length > 0 && window.hiirsExplore.progress.at(-1) > 0",
@@ -206,6 +207,7 @@ def test_a_simulation_runs_with_progress_and_another_is_cancelled(page):
 
 def test_screenshot(page):
     page.evaluate("window.scrollTo(0, 0); document.getElementById('controls-panel').scrollTop = 0")
+    FIGURES.mkdir(exist_ok=True)
     atomic_write_bytes(FIGURES / SHOTS[page.preset], page.screenshot(full_page=True), key="screenshot")
     assert (FIGURES / SHOTS[page.preset]).stat().st_size > 10_000
 

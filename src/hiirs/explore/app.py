@@ -28,6 +28,7 @@ import tempfile
 import threading
 import time
 from contextlib import asynccontextmanager
+from dataclasses import replace
 from pathlib import Path
 
 from starlette.applications import Starlette
@@ -36,6 +37,7 @@ from starlette.requests import Request
 from starlette.responses import FileResponse, JSONResponse, Response
 from starlette.routing import Route
 
+from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.explore.design import Design
 from hiirs.explore.exports import FORMATS, clean, export_text
@@ -136,14 +138,16 @@ class Explorer:
         return self.compute({}, fn)[0]
 
     def simulate(self, doc: dict):
+        charge = doc.get("charge_pressure") or None
         req = SimulationRequest(self.design.source, self.design.base_sets, (), str(doc.get("road_class", "B")).upper(),
-                                doc.get("speed", 72.0), doc.get("duration", DEFAULT_DURATION))
+                                doc.get("speed", 72.0), doc.get("duration", DEFAULT_DURATION),
+                                linear=doc.get("linear", False), charge_pressure=charge)
         req.check()
 
         def fn(cfg, sets):
             road_spectrum(cfg.road, req.road_class)   # an unknown class fails before anything starts
-            run = SimulationRequest(req.source, req.base_sets, tuple(sets), req.road_class, req.speed_kmh,
-                                    req.duration)
+            model_from_options(cfg, linear=req.linear, charge_pressure=req.charge_pressure)   # so do the laws
+            run = replace(req, sets=tuple(sets))
             estimate = statlin_estimate(cfg, req.road_class, float(req.speed_kmh))
             return {"id": self.jobs.start(run), "statlin": estimate}
 

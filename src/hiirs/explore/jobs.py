@@ -52,7 +52,11 @@ PROGRESS_INTERVAL = 0.1
 
 @dataclass(frozen=True)
 class SimulationRequest:
-    """What to simulate: the design (base configuration and assignments) and the road."""
+    """What to simulate: the design (base configuration and assignments), the road and the laws.
+
+    ``linear`` and ``charge_pressure`` are ``hiirs simulate --linear`` and ``--charge-pressure``
+    (default: the nonlinear laws charged as the configuration says).
+    """
 
     source: str | None
     base_sets: tuple[str, ...]
@@ -61,6 +65,8 @@ class SimulationRequest:
     speed_kmh: float
     duration: float
     seed: int = 0
+    linear: bool = False
+    charge_pressure: str | float | None = None
 
     def check(self) -> None:
         """Refuse a duration or speed the page should not start (one-line errors naming them)."""
@@ -71,6 +77,11 @@ class SimulationRequest:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ConfigError("speed", v, "a speed in km/h")
         kmh_to_ms(float(v), "speed")
+        if not isinstance(self.linear, bool):
+            raise ConfigError("linear", self.linear, "true or false")
+        p = self.charge_pressure
+        if p is not None and (isinstance(p, bool) or not isinstance(p, (int, float, str))):
+            raise ConfigError("--charge-pressure", p, "an absolute pressure, e.g. '1.77 MPa'")
 
 
 def _traces(columns, n: int = TRACE_POINTS) -> dict:
@@ -101,7 +112,7 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
     cfg = load_config(req.source, req.base_sets)
     if req.sets:
         cfg = with_overrides(cfg, req.sets)
-    model = model_from_options(cfg)
+    model = model_from_options(cfg, linear=req.linear, charge_pressure=req.charge_pressure)
     system = model.system
     speed = kmh_to_ms(req.speed_kmh, "speed")
     road = SynthesisedRoad.from_config(cfg, system.mechanics, req.road_class, speed, req.duration, req.seed, DT)
@@ -110,11 +121,12 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
     sim = simulate(model, road, (0.0, float(t[-1])), t, method=DEFAULT_METHOD, rtol=1e-5, atol=1e-5,
                    max_step=road.max_step, progress=progress, energy=True,
                    initial_state=start_state(model, road, "road"))
-    summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=False,
+    summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=req.linear,
                         vapour_pressure=DEFAULT_VAPOUR_PRESSURE)
     return {"summary": summary.to_dict(), "traces": _traces(time_series_columns(sim, system, road)),
             "run": {"road_class": req.road_class, "speed_kmh": req.speed_kmh, "duration_s": float(t[-1]),
                     "dt_s": DT, "discard_s": discard, "seed": req.seed, "method": DEFAULT_METHOD,
+                    "laws": "linear" if req.linear else "nonlinear",
                     "charge_pressure_pa": model.charge_pressure, "wall_time_s": sim.wall_time,
                     "rhs_evaluations": sim.n_rhs}}
 

@@ -236,7 +236,9 @@ async function simulate() {
   $("sim-state").textContent = "starting…";
   try {
     const started = await api("/api/simulate", {values: S.values, road_class: $("road-class").value,
-      speed: Number($("sim-speed").value), duration: Number($("sim-duration").value)});
+      speed: Number($("sim-speed").value), duration: Number($("sim-duration").value),
+      linear: $("sim-laws").value === "linear", charge_pressure: $("sim-charge").value.trim() || null});
+    showErrors([]);
     S.job = started.id;
     S.sim = null;
     showStatlin(started.statlin);
