@@ -274,6 +274,18 @@ def test_a_bad_port_is_one_line_and_exit_code_2(capsys, value):
     assert exc.value.code == 2 and err.count("\n") == 1 and "--port" in err
 
 
+def test_a_port_in_use_is_one_line_and_exit_code_2(capsys):
+    import socket
+
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen(1)
+        port = busy.getsockname()[1]
+        assert main(["explore", "--port", str(port), "--no-browser"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"hiirs explore: error: --port: got {port}, expected a free port")
+
+
 def test_without_the_extra_the_command_says_how_to_install_it(capsys, monkeypatch):
     monkeypatch.setattr(cmd_explore, "missing_extra", lambda: ["starlette"])
     assert main(["explore", "--no-browser"]) == 2

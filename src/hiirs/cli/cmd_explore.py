@@ -91,8 +91,9 @@ def run(args) -> int:
     from hiirs.output.guards import set_memory_limit
 
     set_memory_limit(args.memory_limit)
-    app = create_app(Design(args.config, args.overrides))
+    design = Design(args.config, args.overrides)
     sock = _socket(args.host, args.port)
+    app = create_app(design)
     shown = f"[{args.host}]" if ":" in args.host else args.host
     url = f"http://{shown}:{sock.getsockname()[1]}/"
     print(f"hiirs explore: {app.state.explorer.design.base.name} on {url} (Ctrl-C to stop)", flush=True)
