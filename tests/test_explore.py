@@ -196,6 +196,8 @@ def test_the_circuit_is_the_schematic_of_hiirs_circuit(client, tmp_path):
     assert main(["circuit", "--config", "paper", "--out", str(out)]) == 0
     strip = lambda t: t.split('<desc id="hiirs-provenance">')[0] + t.split("</desc>", 1)[-1]  # noqa: E731
     assert strip(svg.text) == strip(out.read_text("utf-8"))
+    changed = client.post("/api/circuit.svg", json={"values": {"components.motor.load_resistance": 20.0}}).text
+    assert "R_e = 20 ohm" in changed and "R_e = 10 ohm" in svg.text and "R_e = 20 ohm" not in svg.text
 
 
 @pytest.mark.parametrize("view", ["frf", "modes", "road"])

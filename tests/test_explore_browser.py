@@ -162,6 +162,10 @@ def test_moving_a_control_gives_the_numbers_of_the_commands(page, tmp_path, caps
     power = json.loads(capsys.readouterr().out)
     harvested = next(t for t in _figure(page, "plot-power") if t["meta"]["quantity"] == "total_harvested_w")
     np.testing.assert_allclose(harvested["y"], [r["total_harvested_w"] for r in power["results"]], rtol=RTOL)
+    # the schematic of the design, titled with its change, replaces the configuration's once the page is idle
+    page.wait_for_function("window.hiirsExplore.circuitDrawn === JSON.stringify(window.hiirsExplore.values) && "
+                           "(i => i.src.startsWith('blob:') && i.complete && i.naturalWidth > 0)"
+                           "(document.getElementById('circuit-img'))", timeout=60_000)
 
 
 def test_a_bad_value_shows_its_message(page):

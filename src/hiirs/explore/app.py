@@ -6,7 +6,7 @@ Routes
 ``GET /static/<file>``          its script and style sheet (only the files of ``static/``)
 ``GET /vendor/plotly.min.js``   plotly.js, from the installed ``plotly`` package
 ``GET /api/controls``           the sweepable keys with unit, bound and configured value
-``GET /api/circuit.svg``        the schematic ``hiirs circuit`` draws
+``GET /api/circuit.svg``        the schematic ``hiirs circuit`` draws (``POST``: of a design)
 ``POST /api/linear``            frequency response, RMS responses and harvested power over speed
 ``POST /api/modes``             the certified modes of both cars
 ``POST /api/simulate``          start a simulation; answers its id and the statistical linearisation
@@ -99,7 +99,6 @@ class Explorer:
         self.design = design
         self.jobs = Jobs()
         self.lock = threading.Lock()
-        self.exports: dict[str, dict] = {}
 
     def compute(self, values, fn):
         """``fn(cfg, sets)`` for the design of ``values``, one computation at a time, timed."""
@@ -115,6 +114,7 @@ class Explorer:
             return out, prov, time.perf_counter() - t0
 
     def linear(self, doc: dict):
+        """The response, road and power views of a request's design (``values``, ``road_class``, ``speeds``)."""
         road_class = str(doc.get("road_class", "B")).strip().upper()
         speeds = check_speeds(doc.get("speeds", list(DEFAULT_SPEEDS)))
 
@@ -126,18 +126,22 @@ class Explorer:
         return self.compute(doc.get("values"), fn)
 
     def modes(self, doc: dict):
+        """The certified modes of both cars of a request's design."""
         return self.compute(doc.get("values"), lambda cfg, sets: {"modes": modes_view(systems(cfg)), "sets": sets})
 
-    def circuit(self) -> str:
+    def circuit(self, values=None) -> str:
+        """The SVG ``hiirs circuit`` draws for a design (its title and the motors' loads show the values)."""
+
         def fn(cfg, sets):
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "circuit.svg"
                 write_circuit(cfg, path)
                 return path.read_text("utf-8")
 
-        return self.compute({}, fn)[0]
+        return self.compute(values or {}, fn)[0]
 
     def simulate(self, doc: dict):
+        """Start a simulation of a request's design (its laws and road checked first) and estimate it."""
         charge = doc.get("charge_pressure") or None
         req = SimulationRequest(self.design.source, self.design.base_sets, (), str(doc.get("road_class", "B")).upper(),
                                 doc.get("speed", 72.0), doc.get("duration", DEFAULT_DURATION),
@@ -202,7 +206,8 @@ def create_app(design: Design) -> Starlette:
                       "frf_points": FRF_POINTS, "road_points": ROAD_POINTS})
 
     async def circuit(request: Request) -> Response:
-        return Response(await run_in_threadpool(ex.circuit), media_type="image/svg+xml")
+        values = (await _body(request)).get("values") if request.method == "POST" else None
+        return Response(await run_in_threadpool(ex.circuit, values), media_type="image/svg+xml")
 
     def computed(method):
         async def endpoint(request: Request) -> Response:
@@ -236,7 +241,7 @@ def create_app(design: Design) -> Starlette:
         ex.jobs.close()
 
     routes = [Route("/", index), Route("/static/{path:path}", api(static)), Route("/vendor/plotly.min.js", api(vendor)),
-              Route("/api/controls", api(controls)), Route("/api/circuit.svg", api(circuit)),
+              Route("/api/controls", api(controls)), Route("/api/circuit.svg", api(circuit), methods=["GET", "POST"]),
               Route("/api/linear", api(computed(ex.linear)), methods=["POST"]),
               Route("/api/modes", api(computed(ex.modes)), methods=["POST"]),
               Route("/api/simulate", api(computed(ex.simulate)), methods=["POST"]),

@@ -4,7 +4,7 @@
 "use strict";
 
 const S = {
-  controls: {}, values: {}, seq: 0, updates: 0, linear: null, modes: null, job: null, sim: null,
+  controls: {}, values: {}, seq: 0, circuitDrawn: "{}", circuitTimer: null, updates: 0, linear: null, modes: null, job: null, sim: null,
   timings: [], abort: null, info: null, progress: [],
 };
 window.hiirsExplore = S;
@@ -126,8 +126,23 @@ function roadRequest() {
 }
 
 // ------------------------------------------------------------------ linear views
+async function drawCircuit() {
+  // the schematic of the current design, redrawn once the page is idle (it shows the motors' loads)
+  const key = JSON.stringify(S.values);
+  if (key === S.circuitDrawn) return;
+  try {
+    const svg = await api("/api/circuit.svg", {values: S.values});
+    if (JSON.stringify(S.values) !== key) return;
+    const img = $("circuit-img");
+    if (img.src.startsWith("blob:")) URL.revokeObjectURL(img.src);
+    img.src = URL.createObjectURL(new Blob([svg], {type: "image/svg+xml"}));
+    S.circuitDrawn = key;
+  } catch (e) { /* a bad value is reported by the update itself */ }
+}
+
 async function update() {
   const seq = ++S.seq;
+  clearTimeout(S.circuitTimer);
   if (S.abort) S.abort.abort();
   const ctrl = new AbortController();
   S.abort = ctrl;
@@ -156,6 +171,7 @@ async function update() {
     markBad(null);
     showErrors([]);
     S.updates += 1;
+    S.circuitTimer = setTimeout(drawCircuit, 1500);
     $("status").textContent = `updated in ${total.toFixed(0)} ms (computing ${compute.toFixed(0)} ms)`;
   } catch (e) {
     if (e.name === "AbortError" || seq !== S.seq) return;
