@@ -153,11 +153,15 @@ async function update() {
     const lin = await api("/api/linear", body, ctrl.signal);
     if (seq !== S.seq) return;
     const tLin = resourceMs("/api/linear", t0);
+    // the modes are asked for now, and computed while the linear views are drawn
+    const t1 = performance.now();
+    const asked = api("/api/modes", body, ctrl.signal);
+    asked.catch(() => {});
     drawFrf(lin.frf);
     drawRoad(lin.road);
     S.linear = lin;
-    const t1 = performance.now();
-    const modes = await api("/api/modes", body, ctrl.signal);
+    const tDrawn = performance.now();
+    const modes = await asked;
     if (seq !== S.seq) return;
     const tModes = resourceMs("/api/modes", t1);
     drawModes(modes.modes);
@@ -167,7 +171,7 @@ async function update() {
     const compute = 1e3 * (lin.compute_s + modes.compute_s);
     const transfer = tLin + tModes - compute;
     S.timings.push({total_ms: total, compute_ms: compute, transfer_ms: transfer, draw_ms: total - compute - transfer,
-                    linear_ms: t1 - t0});
+                    linear_ms: tDrawn - t0});
     markBad(null);
     showErrors([]);
     S.updates += 1;
