@@ -58,7 +58,7 @@ def _serve(preset: str):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(SRC), *filter(None, [os.environ.get("PYTHONPATH")])]))
     proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", "explore", "--config", preset, "--no-browser",
                              "--port", str(_free_port())], env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True)
+                            text=True, start_new_session=True)
     line = proc.stdout.readline()
     if " on http://" not in line:
         proc.kill()
@@ -67,8 +67,9 @@ def _serve(preset: str):
 
 
 def _stop(proc) -> tuple[int, str, str]:
-    """Ctrl-C the server; its exit code, standard output and error after the first line."""
-    proc.send_signal(signal.SIGINT)
+    """Ctrl-C the server as a terminal does (its whole process group, simulation workers included);
+    its exit code, standard output and error after the first line."""
+    os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     return proc.returncode, out, err
 
@@ -97,8 +98,8 @@ def page(request, browser):
     tab.wait_for_function("window.hiirsExplore && window.hiirsExplore.updates >= 1", timeout=120_000)
     tab.preset = request.param
     yield tab
+    code, _, err = _stop(proc)   # before the tab closes (which would cancel its simulation)
     tab.close()
-    code, _, err = _stop(proc)
     assert err.strip().splitlines() == ["hiirs explore: interrupted"] and code != 0
 
 
@@ -218,3 +219,15 @@ def test_screenshot(page):
 
 def test_every_request_stays_on_this_computer(page):
     assert page.hosts and set(page.hosts) == {"127.0.0.1"}
+
+
+def test_ctrl_c_during_a_simulation_prints_one_line(page):
+    """Left running: the page's server is stopped with Ctrl-C after this test (the fixture checks its one line)."""
+    if page.preset == "paper":
+        page.select_option("#sim-laws", "linear")
+    page.fill("#sim-duration", "60")
+    page.click("#simulate")
+    page.wait_for_function("window.hiirsExplore.progress.length > 0 && window.hiirsExplore.progress.at(-1) > 0",
+                           timeout=180_000)
+    assert page.evaluate("window.hiirsExplore.job") is not None
+

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import signal
 import threading
 import time
 import traceback
@@ -132,7 +133,7 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
 
 
 def _child(conn, req: SimulationRequest) -> None:
-    """The worker process: progress messages, then ``("done", result)`` or ``("error", line)``."""
+    """The run: progress messages, then ``("done", result)`` or ``("error", line)``."""
     set_current(None)
     last = [0.0]
 
@@ -152,6 +153,13 @@ def _child(conn, req: SimulationRequest) -> None:
                             f"(in {where.name})"))
     finally:
         conn.close()
+
+
+def _worker(conn, req: SimulationRequest) -> None:
+    """The worker process. Ctrl-C in the terminal reaches the whole process group: the worker
+    ignores it, and the server, which prints the one line, ends it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _child(conn, req)
 
 
 @dataclass
@@ -197,7 +205,7 @@ class Jobs:
         """
         req.check()
         parent, child = self._ctx.Pipe(duplex=False)
-        proc = self._ctx.Process(target=_child, args=(child, req), daemon=True)
+        proc = self._ctx.Process(target=_worker, args=(child, req), daemon=True)
         proc.start()
         child.close()
         job_id = uuid.uuid4().hex
