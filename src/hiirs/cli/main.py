@@ -42,6 +42,7 @@ COMMANDS: dict[str, tuple[str, str]] = {
     "circuit": ("cmd_circuit", "draw the configured hydraulic circuit (SVG or PNG)"),
     "optimise": ("cmd_optimise", "comfort–energy front of the circuit: NSGA-II on the statistical linearisation, "
                                  "verified by simulation"),
+    "explore": ("cmd_explore", "interactive design explorer in the browser: controls, live plots, simulations"),
 }
 
 
