@@ -30,6 +30,8 @@ from hiirs.network.plan import admittance_parameters
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.statlin.fixedpoint import statistical_linearisation
 from hiirs.statlin.mean import mean_circuit
+from hiirs.sweep.evaluate import evaluate_designs
+from hiirs.sweep.spec import RoadCase
 from hiirs.system.response import frequency_response
 
 pytestmark = pytest.mark.filterwarnings("error")
@@ -202,3 +204,20 @@ def test_the_example_has_every_lever_and_is_drawn(tmp_path):
     write_circuit(cfg, out)
     text = out.read_text("utf-8")
     assert all(f"{lever}_{n}" in text for lever in ("bypass", "relief", "hose") for n in AC_NODES)
+
+
+def test_a_statistical_sweep_stacks_the_levers_equivalents():
+    """The statistical sweep takes a circuit with the levers: a bypass orifice's equivalent is a
+    resistance, stacked over the designs; each design's metrics equal its own evaluation."""
+    cfg = load_config(str(EXAMPLE))
+    keys, values = ("components.bypass.area",), np.array([[2e-7], [1e-6]])
+    metrics, roads = ("heave_acc_rms", "harvested_power"), (RoadCase("C", 72.0),)
+    both = evaluate_designs(cfg, keys, values, metrics, roads, n_freq=128, band=cfg.analysis.band,
+                            linearisation="statistical")
+    for d in range(2):
+        alone = evaluate_designs(cfg, keys, values[d:d + 1], metrics, roads, n_freq=128, band=cfg.analysis.band,
+                                 linearisation="statistical")
+        for m in metrics:
+            assert math.isfinite(both[m][d])
+            np.testing.assert_allclose(both[m][d], alone[m][0], rtol=1e-12, atol=0)
+    assert both["harvested_power"][0] != both["harvested_power"][1]

@@ -61,7 +61,18 @@ def statistical_columns(config: Config) -> tuple[str, ...]:
 
 
 def _stacked(template, elements):
-    """``template`` with every field in which ``elements`` differ from it as an array over them."""
+    """``template`` with every field in which ``elements`` differ from it as an array over them.
+
+    Where the designs' equivalent elements are of another type than ``template`` (an element
+    whose equivalent is a plain resistance, as a bypass orifice's), the first of them is the
+    template; equivalents of different types cannot be stacked.
+    """
+    kinds = {type(e) for e in elements}
+    if len(kinds) > 1:
+        raise ModelError(f"{type(template).__name__}: the designs' equivalent elements are of different types "
+                         f"({sorted(k.__name__ for k in kinds)}) and cannot be stacked")
+    if type(template) not in kinds:
+        template = elements[0]
     changes = {}
     for fld in element_type(template).fields:
         values = [getattr(e, fld.name) for e in elements]
