@@ -23,7 +23,8 @@ from hiirs.optimise.spec import load_optimise_spec  # noqa: E402
 from hiirs.report.front_section import front_step, read_front  # noqa: E402
 from hiirs.report.runner import write_report  # noqa: E402
 
-SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "optimise.schema.json"
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "schemas" / "optimise.schema.json"
 SPEC = """\
 [[parameters]]
 key = "components.motor.load_resistance"
@@ -190,8 +191,11 @@ def test_bad_folders_and_a_missing_pymoo_are_one_line(tmp_path, capsys, monkeypa
     assert not (tmp_path / "o").exists() and not (tmp_path / "r").exists()
 
 
-def test_the_built_in_specification_loads(spec):
-    s = load_optimise_spec(Path(__file__).resolve().parents[1] / "src" / "hiirs" / "optimise" / "specs"
-                           / "physical_hiirs.toml", config=load_config("physical_hiirs"))
+@pytest.mark.parametrize("name, config", [("physical_hiirs", "physical_hiirs"),
+                                          ("physical_hiirs_levers", str(ROOT / "examples" / "levers.toml"))])
+def test_each_built_in_specification_loads_for_its_configuration(name, config):
+    cfg = load_config(config)
+    assert cfg.name == name
+    s = load_optimise_spec(ROOT / "src" / "hiirs" / "optimise" / "specs" / f"{name}.toml", config=cfg)
     assert s.points >= 20 and s.road.label == "C_72kmh" and len(s.constraints) == 4
     assert s.verify.simulation.seeds and s.verify.linearisation == "simulation"
