@@ -24,25 +24,21 @@ no longer stiff.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import law_options, resistance_transfer
-from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
+from hiirs.elements.declaration import ElementType, Field, validate_fields
 from hiirs.elements.fluid import Fluid
-from hiirs.elements.resistance import of_conductance
+from hiirs.elements.orifice_flow import OrificeFlow
 from hiirs.errors import ConfigError
-from hiirs.laws.equivalent import OneWayEquivalent
-from hiirs.laws.orifice import orifice_flow, orifice_law
 
 __all__ = ["BypassOrifice"]
 
 
 @dataclass(frozen=True)
-class BypassOrifice:
+class BypassOrifice(OrificeFlow):
     """A fixed two-way orifice between two nodes (series element), linearised at ``Δp̄``.
 
     Parameters
@@ -78,55 +74,10 @@ class BypassOrifice:
         if not isinstance(self.fluid, Fluid):
             raise ConfigError("bypass_orifice.fluid", self.fluid, "a hiirs.elements.Fluid")
 
-    #: the matrix is the same at every ``s``: no singular points
-    singular_points = no_singular_points
-
     @property
     def _k(self):
         """``C_d A √(2/ρ)``, m³/(s·Pa^½)."""
         return self.discharge_coefficient * self.area * np.sqrt(2.0 / self.fluid.density)
-
-    def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """Flow ``q(Δp)`` from inlet to outlet in m³/s.
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp = P_in − P_out`` in Pa.
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        return self.flow_and_conductance(pressure_drop)[0]
-
-    def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa) (positive).
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp`` in Pa.
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        return self.flow_and_conductance(pressure_drop)[1]
-
-    def flow_and_conductance(self, pressure_drop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`flow` and :meth:`conductance` at once.
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp`` in Pa.
-
-        Returns
-        -------
-        q, g : numpy.ndarray
-        """
-        return orifice_flow(pressure_drop, *self.orifice_parameters())
 
     def orifice_parameters(self) -> tuple:
         """Its law as :func:`hiirs.laws.orifice.orifice_flow`'s parameters: ungated, gain ``k``, ``p_t``, no leakage.
@@ -138,53 +89,21 @@ class BypassOrifice:
         """
         return (0.0, 0.0, 1.0, 1.0, self._k, self.transition_pressure, 0.0)
 
-    def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
-
-        Parameters
-        ----------
-        s : array_like
-            Complex frequencies in rad/s, any shape.
+    def switch(self) -> tuple[float, float, float]:
+        """The law switches direction at ``Δp = 0`` over the width ``p_t``; no reverse leakage of its own.
 
         Returns
         -------
-        numpy.ndarray
-            Shape ``s.shape + (2, 2)``, complex128.
+        tuple of float
+            ``(0, p_t, 0)``.
         """
-        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+        return 0.0, float(self.transition_pressure), 0.0
 
-    def time_domain_law(self, options: object = None, name: str = "") -> object:
-        """The regularised orifice ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
-
-        Parameters
-        ----------
-        options : hiirs.laws.LawOptions, optional
-            Linear (default) or nonlinear laws.
-        name : str
-            The element's name in its network (unused).
+    def open_area(self) -> float:
+        """The orifice's area, m².
 
         Returns
         -------
-        hiirs.laws.LinearLaw or hiirs.laws.orifice.OrificeLaw
+        float
         """
-        return orifice_law(self, law_options(options).linear)
-
-    def statistical_equivalent(self) -> OneWayEquivalent:
-        """Its flow law under a Gaussian pressure drop, for the statistical linearisation.
-
-        The law switches direction at ``Δp = 0`` over the width ``p_t`` (the
-        quadrature's kink); it has no reverse leakage of its own.
-
-        Returns
-        -------
-        hiirs.laws.equivalent.OneWayEquivalent
-        """
-        return OneWayEquivalent(self, self.flow, self.conductance, 0.0, float(self.transition_pressure), 0.0,
-                                float(self.conductance(self.operating_pressure_drop)), self._open_resistance,
-                                of_conductance)
-
-    def _open_resistance(self, sigma: float) -> float:
-        """``E[h'(|q|)]`` of the turbulent orifice, ``h(q) = ρ q²/(2 (C_d A)²)``, for a Gaussian flow."""
-        k = float(self.discharge_coefficient * self.area)
-        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
-
+        return float(self.area)

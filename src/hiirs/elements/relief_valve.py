@@ -21,25 +21,21 @@ is the law's conductance there, ``g = dq/dΔp(Δp̄)`` (about ``g_r`` when close
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import law_options, resistance_transfer
-from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
+from hiirs.elements.declaration import ElementType, Field, validate_fields
 from hiirs.elements.fluid import Fluid
-from hiirs.elements.resistance import of_conductance
+from hiirs.elements.orifice_flow import OrificeFlow
 from hiirs.errors import ConfigError
-from hiirs.laws.equivalent import OneWayEquivalent
-from hiirs.laws.orifice import orifice_flow, orifice_law
 
 __all__ = ["ReliefValve"]
 
 
 @dataclass(frozen=True)
-class ReliefValve:
+class ReliefValve(OrificeFlow):
     """A one-way pressure-relief valve (series element), linearised at ``Δp̄``.
 
     Parameters
@@ -90,51 +86,6 @@ class ReliefValve:
             raise ConfigError("relief_valve.full_open_pressure", self.full_open_pressure,
                               f"more than the cracking pressure {self.cracking_pressure!r} Pa")
 
-    #: the matrix is the same at every ``s``: no singular points
-    singular_points = no_singular_points
-
-    def flow(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """Flow ``q(Δp)`` from inlet to outlet in m³/s.
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp = P_in − P_out`` in Pa.
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        return self.flow_and_conductance(pressure_drop)[0]
-
-    def conductance(self, pressure_drop: np.ndarray) -> np.ndarray:
-        """Small-signal conductance ``dq/dΔp`` in m³/(s·Pa).
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp`` in Pa.
-
-        Returns
-        -------
-        numpy.ndarray
-        """
-        return self.flow_and_conductance(pressure_drop)[1]
-
-    def flow_and_conductance(self, pressure_drop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """:meth:`flow` and :meth:`conductance` at once.
-
-        Parameters
-        ----------
-        pressure_drop : array_like
-            ``Δp`` in Pa.
-
-        Returns
-        -------
-        q, g : numpy.ndarray
-        """
-        return orifice_flow(pressure_drop, *self.orifice_parameters())
-
     def orifice_parameters(self) -> tuple:
         """Its law as :func:`hiirs.laws.orifice.orifice_flow`'s parameters: gated from ``p_c`` to
         ``p_f`` over ``p_reg``, gain ``k``, transition ``p_reg``, leakage ``g_r``.
@@ -148,54 +99,21 @@ class ReliefValve:
         return (1.0, self.cracking_pressure, self.full_open_pressure, self.regularisation, gain, self.regularisation,
                 self.reverse_conductance)
 
-    def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
-
-        Parameters
-        ----------
-        s : array_like
-            Complex frequencies in rad/s, any shape.
+    def switch(self) -> tuple[float, float, float]:
+        """The law opens at ``p_c`` over ``p_reg`` and leaks ``g_r`` closed.
 
         Returns
         -------
-        numpy.ndarray
-            Shape ``s.shape + (2, 2)``, complex128.
+        tuple of float
+            ``(p_c, p_reg, g_r)``.
         """
-        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+        return float(self.cracking_pressure), float(self.regularisation), float(self.reverse_conductance)
 
-    def time_domain_law(self, options: object = None, name: str = "") -> object:
-        """The relief law ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
-
-        Parameters
-        ----------
-        options : hiirs.laws.LawOptions, optional
-            Linear (default) or nonlinear laws.
-        name : str
-            The element's name in its network (unused).
+    def open_area(self) -> float:
+        """The fully open valve's area, m².
 
         Returns
         -------
-        hiirs.laws.LinearLaw or hiirs.laws.orifice.OrificeLaw
+        float
         """
-        return orifice_law(self, law_options(options).linear)
-
-    def statistical_equivalent(self) -> OneWayEquivalent:
-        """Its one-way law under a Gaussian pressure drop, for the statistical linearisation.
-
-        Returns
-        -------
-        hiirs.laws.equivalent.OneWayEquivalent
-            The law switching at ``p_c`` over ``p_reg``; the fully open orifice's
-            resistance ``ρ/(C_d A)² σ √(2/π)`` seen by a Gaussian flow; a linear
-            resistance of a given conductance as its stand-in.
-        """
-        return OneWayEquivalent(self, self.flow, self.conductance, float(self.cracking_pressure),
-                                float(self.regularisation), float(self.reverse_conductance),
-                                float(self.conductance(self.operating_pressure_drop)), self._open_resistance,
-                                of_conductance)
-
-    def _open_resistance(self, sigma: float) -> float:
-        """``E[h'(|q|)]`` of the fully open valve for a Gaussian flow of standard deviation ``sigma``."""
-        k = float(self.discharge_coefficient * self.orifice_area)
-        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
-
+        return float(self.orifice_area)
