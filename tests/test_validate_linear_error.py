@@ -13,6 +13,7 @@ from scipy import stats
 from hiirs.analysis.validity import validate_linear
 from hiirs.cli.main import main
 from hiirs.config import build_model, load_config
+from hiirs.errors import ConfigError
 
 SHORT = dict(classes=("C",), speeds_kmh=(72.0,), duration=0.6, warmup=0.2, method="RadauIIA-numba")
 SCHEMA = Path(__file__).resolve().parents[1] / "schemas" / "validate-linear.schema.json"
@@ -73,3 +74,22 @@ def test_the_json_validates_and_bad_counts_exit_2(tmp_path, capsys):
                      "--json", str(tmp_path / "bad.json")]) == 2
         err = capsys.readouterr().err
         assert err.count("\n") == 1 and key in err and not (tmp_path / "bad.json").exists()
+
+
+def test_two_workers_give_the_table_of_one(setup):
+    """The roads simulated on two processes (the model sent to them pickled) give the same table."""
+    model, cfg = setup
+    kw = dict(SHORT, speeds_kmh=(36.0, 72.0), duration=0.3, warmup=0.1)
+    one = validate_linear(model, cfg.road, cfg.analysis.band, **kw).to_dict()
+    two = validate_linear(model, cfg.road, cfg.analysis.band, workers=2, **kw).to_dict()
+    for doc in (one, two):
+        for case in doc["cases"]:
+            case.pop("wall_time_s")
+    assert one == two
+
+
+def test_workers_below_one_are_refused(setup):
+    model, cfg = setup
+    with pytest.raises(ConfigError) as err:
+        validate_linear(model, cfg.road, cfg.analysis.band, workers=0, **SHORT)
+    assert err.value.key == "--workers"

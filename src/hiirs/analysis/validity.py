@@ -52,6 +52,7 @@ from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
 from hiirs.system.physical import PhysicalModel
 from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
+from hiirs.numerics.parallel import run_pool, run_serial
 from hiirs.simulation.simulate import RoadInput, simulate
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.ensemble import INTERVAL, student_ci95, summary_values, window_values
@@ -326,12 +327,18 @@ def _case(model: PhysicalModel, road: RoadSettings, band, road_class: str, speed
                         MappingProxyType(_reverse_allowance(system, sim)), float(summ.cavitation_time), sim.wall_time, sim.n_rhs)
 
 
+def _case_task(task) -> tuple[int, ValidityCase]:
+    """One road of :func:`validate_linear` (a picklable task of its process pool)."""
+    k, model, road, band, cls, v, options = task
+    return k, _case(model, road, band, cls, v, **options)
+
+
 def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float, float], *,
                     classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
                     duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
                     dt: float = 1e-3, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
                     progress: Callable[[str], None] | None = None, seeds: int = 1,
-                    windows: int = 4, method: str = DEFAULT_METHOD) -> ValidityTable:
+                    windows: int = 4, method: str = DEFAULT_METHOD, workers: int = 1) -> ValidityTable:
     """The frequency model against the nonlinear simulation on every road.
 
     Parameters
@@ -370,6 +377,9 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     method : str
         Integrator of the simulations, one of :data:`hiirs.numerics.ode.methods.METHODS`
         (``"RadauIIA-numba"``: the compiled engine, same steps as the default).
+    workers : int
+        Local processes the roads are simulated on (:func:`hiirs.numerics.parallel.run_pool`;
+        1: in this process). The table is the same whatever the number.
 
     Returns
     -------
@@ -387,22 +397,32 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                                      ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)"),
                                      ("--seeds", seeds, seeds >= 1 and seeds == int(seeds), "a whole number >= 1"),
                                      ("--windows", windows, windows >= 2 and windows == int(windows),
-                                      "a whole number >= 2")):
+                                      "a whole number >= 2"),
+                                     ("--workers", workers, workers >= 1 and workers == int(workers),
+                                      "a whole number >= 1")):
         if not (np.isfinite(value) and ok):
             raise ConfigError(key, value, expected)
     if method not in METHODS:
         raise ConfigError("--method", method, f"one of {list(METHODS)}")
     if model.linear:
         raise ModelError("validate_linear: the model's laws are linear (build it with a charge pressure)")
-    cases = []
-    for cls in classes:
-        for v in speeds_kmh:
-            cases.append(_case(model, road, band, cls, v, duration=duration, warmup=warmup, seed=seed, rtol=rtol,
-                               dt=dt, vapour_pressure=vapour_pressure, seeds=int(seeds), windows=int(windows),
-                               method=method))
-            if progress is not None:
-                progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated"
-                         + (f" for each of {seeds} seeds" if seeds > 1 else ""))
+    options = dict(duration=duration, warmup=warmup, seed=seed, rtol=rtol, dt=dt, vapour_pressure=vapour_pressure,
+                   seeds=int(seeds), windows=int(windows), method=method)
+    roads = [(cls, v) for cls in classes for v in speeds_kmh]
+    cases: list = [None] * len(roads)
+
+    def done(k: int, case: ValidityCase) -> None:
+        cases[k] = case
+        if progress is not None:
+            cls, v = roads[k]
+            progress(f"Class {cls} at {v:g} km/h: {warmup + duration:g} s simulated"
+                     + (f" for each of {seeds} seeds" if seeds > 1 else ""))
+
+    tasks = [(k, model, road, band, cls, v, options) for k, (cls, v) in enumerate(roads)]
+    if workers > 1 and len(tasks) > 1:
+        run_pool(tasks, done, _case_task, min(int(workers), len(tasks)))
+    else:
+        run_serial(tasks, done, _case_task)
     return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
                          float(vapour_pressure), tuple(cases), "seeds" if seeds > 1 else "windows",
                          int(seeds) if seeds > 1 else int(windows), str(method))

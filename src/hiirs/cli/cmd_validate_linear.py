@@ -58,6 +58,8 @@ def register(sub, parent) -> None:
     p.add_argument("--windows", type=count, default=4, metavar="K",
                    help="with one seed, the statistical error comes from K windows of the record (batch means; "
                         "default 4)")
+    p.add_argument("--workers", type=count, default=1, metavar="N",
+                   help="local processes the roads are simulated on (default 1: this process); the table is the same")
     p.add_argument("--charge-pressure", default=None, metavar="P",
                    help="charge pressure, e.g. '1.77 MPa' (default: the accumulators' common mean pressure)")
     out = p.add_mutually_exclusive_group()
@@ -87,8 +89,9 @@ def _check_size(args, n_cases: int) -> None:
             raise ConfigError(key, value, "a finite time in s")
     samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / DT + 1
     key, value = ("--duration", args.duration) if args.duration >= args.warmup else ("--warmup", args.warmup)
-    check_memory(samples * BYTES_PER_SAMPLE, "the simulated states of one road", key, value,
-                 "a shorter --duration and --warmup")
+    at_once = max(1, min(args.workers, n_cases))
+    check_memory(samples * BYTES_PER_SAMPLE * at_once, f"the simulated states of {at_once} road(s) at once", key,
+                 value, "a shorter --duration and --warmup" + (", or fewer --workers" if at_once > 1 else ""))
 
 
 def run(args) -> int:
@@ -114,7 +117,7 @@ def run(args) -> int:
         table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
                                 duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
                                 progress=progress, seeds=args.seeds, windows=args.windows,
-                                method=args.method)
+                                method=args.method, workers=args.workers)
     finally:
         bar.close()
     data = table.to_dict()

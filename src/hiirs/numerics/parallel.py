@@ -1,0 +1,114 @@
+"""Independent tasks on local processes: in this process, or on a pool of ``spawn`` workers.
+
+Each back end runs an iterable of tasks through a picklable top-level function and hands
+every result to ``done`` in the calling process. At most ``2 × workers`` tasks are in
+flight at once, so the memory of the calling process stays bounded. An interrupt (or any
+error) in the calling process stops the pool at once: its workers are terminated (killed
+if they do not stop within a second) and joined, so no process outlives the run. The
+workers ignore SIGINT themselves: Ctrl-C in a terminal reaches the whole process group,
+and only the calling process acts on it. The sweeps (:mod:`hiirs.sweep.backends`) and
+``validate-linear --workers`` run on it.
+
+Importing this module lets :class:`types.MappingProxyType` (the read-only mappings of
+hiirs's results and models) be pickled, as a copy, so that a model can be sent to a worker
+and a result back.
+"""
+
+from __future__ import annotations
+
+import copyreg
+import multiprocessing
+import signal
+from collections.abc import Callable
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from types import MappingProxyType
+
+__all__ = ["run_serial", "run_pool"]
+
+
+def _proxy(items: dict) -> MappingProxyType:
+    """A read-only mapping of ``items`` (the unpickling of a :class:`types.MappingProxyType`)."""
+    return MappingProxyType(items)
+
+
+copyreg.pickle(MappingProxyType, lambda m: (_proxy, (dict(m),)))
+
+
+def run_serial(tasks, done: Callable, work: Callable) -> None:
+    """Run every task in this process.
+
+    Parameters
+    ----------
+    tasks : iterable
+    done : callable
+        Called with the unpacked result of ``work(task)``.
+    work : callable
+        A picklable top-level function of one task.
+    """
+    for t in tasks:
+        done(*work(t))
+
+
+def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
+    """Run the tasks on a pool of ``workers`` local processes (``spawn``).
+
+    Parameters
+    ----------
+    tasks : iterable
+    done : callable
+        Called with the unpacked result of each task, as they complete.
+    work : callable
+        A picklable top-level function of one task.
+    workers : int
+    """
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+                             initializer=_worker_init)
+    try:
+        inflight = set()
+        it = iter(tasks)
+        exhausted = False
+        while True:
+            while not exhausted and len(inflight) < 2 * workers:
+                try:
+                    inflight.add(ex.submit(work, next(it)))
+                except StopIteration:
+                    exhausted = True
+            if not inflight:
+                break
+            finished, inflight = wait(inflight, return_when=FIRST_COMPLETED)
+            for fut in finished:
+                done(*fut.result())
+    except BaseException:
+        _stop_pool(ex)
+        raise
+    ex.shutdown(wait=True)
+
+
+def _worker_init() -> None:
+    """Workers leave SIGINT to the calling process (which stops them)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
+    """Terminate and join every worker of a pool, then shut it down and let its queues go.
+
+    The pool's manager thread is joined (it closes the queues once the workers are gone),
+    so that the queues' semaphores are released with the pool: otherwise the process
+    ends with them registered and multiprocessing's resource tracker warns of leaked
+    semaphores after the one line of the interrupt.
+    """
+    thread = getattr(ex, "_executor_manager_thread", None)
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for p in procs:
+        if p.is_alive():
+            p.terminate()
+    for p in procs:
+        p.join(timeout)
+        if p.is_alive():  # pragma: no cover - a worker that ignores SIGTERM
+            p.kill()
+            p.join(timeout)
+    ex.shutdown(wait=False, cancel_futures=True)
+    if thread is not None:
+        thread.join(timeout)
+
+
