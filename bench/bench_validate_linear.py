@@ -32,12 +32,12 @@ from hiirs.cli.main import main as cli  # noqa: E402
 from hiirs.config import build_model, load_config  # noqa: E402
 
 
-def _command(method: str, folder: Path) -> tuple[float, dict]:
-    """The command's wall time with ``method`` and its JSON."""
-    out = folder / f"{method}.json"
+def _command(method: str, folder: Path, workers: int = 1) -> tuple[float, dict]:
+    """The command's wall time with ``method`` on ``workers`` processes and its JSON."""
+    out = folder / f"{method}-{workers}.json"
     start = time.perf_counter()
     with contextlib.redirect_stdout(io.StringIO()):         # the command prints its table
-        code = cli(["validate-linear", "--method", method, "--quiet", "--json", str(out)])
+        code = cli(["validate-linear", "--method", method, "--quiet", "--json", str(out), "--workers", str(workers)])
     wall = time.perf_counter() - start
     if code != 0:
         raise SystemExit(f"validate-linear --method {method} exited with {code}")
@@ -79,10 +79,17 @@ def main(argv: list[str]) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         methods = ["RadauIIA-numba"] + (["RadauIIA"] if args.with_numpy else [])
         runs = {m: _command(m, Path(tmp)) for m in methods}
+        pooled = _command("RadauIIA-numba", Path(tmp), workers=2)
     for method, (wall, data) in runs.items():
         roads = ", ".join(f"{c['road_class']} {c['speed_kmh']:g}: {c['wall_time_s']:.2f}" for c in data["cases"])
         print(f"validate-linear --method {method}: {wall:.2f} s wall for {len(data['cases'])} roads "
               f"(simulations, s: {roads}); load {os.getloadavg()[0]:.1f}")
+    wall, data = pooled
+    print(f"validate-linear --method RadauIIA-numba --workers 2: {wall:.2f} s wall "
+          f"({runs['RadauIIA-numba'][0] / wall:.2f}x the one-process run; workers started, the engine loaded "
+          f"from numba's cache, in each); largest relative difference of its simulated values from the "
+          f"one-process table: {_largest_difference(data, runs['RadauIIA-numba'][1]):.1e}; load "
+          f"{os.getloadavg()[0]:.1f}")
     if args.with_numpy:
         print(f"largest relative difference of the simulated values: "
               f"{_largest_difference(runs['RadauIIA-numba'][1], runs['RadauIIA'][1]):.1e}")
