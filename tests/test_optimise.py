@@ -199,3 +199,14 @@ def test_each_built_in_specification_loads_for_its_configuration(name, config):
     s = load_optimise_spec(ROOT / "src" / "hiirs" / "optimise" / "specs" / f"{name}.toml", config=cfg)
     assert s.points >= 20 and s.road.label == "C_72kmh" and len(s.constraints) == 4
     assert s.verify.simulation.seeds and s.verify.linearisation == "simulation"
+
+
+@pytest.mark.parametrize("argv, option", [(["--population", "2"], "--population"),
+                                          (["--verify-duration", "-1"], "--verify-duration"),
+                                          (["--verify-seeds", "0"], "--verify-seeds")])
+def test_a_bad_option_is_named_by_the_option(tmp_path, capsys, argv, option):
+    assert main(["optimise", "--config", "physical_hiirs", "--spec", str(_write(tmp_path)), "--out",
+                 str(tmp_path / "o"), *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"hiirs optimise: error: {option}: ")
+    assert not (tmp_path / "o").exists()

@@ -58,6 +58,12 @@ def _spec_path(args, cfg_name: str) -> Path:
     return path
 
 
+#: the specification's entry each option replaces -> the option
+_OPTIONS = {"optimise.population": "--population", "optimise.generations": "--generations", "optimise.seed": "--seed",
+            "optimise.points": "--points", "simulation.seeds": "--verify-seeds",
+            "simulation.duration": "--verify-duration"}
+
+
 def _changes(args) -> dict:
     opt = {k: getattr(args, k) for k in ("population", "generations", "seed", "points") if getattr(args, k) is not None}
     sim = {}
@@ -128,7 +134,15 @@ def run(args) -> int:
     from hiirs.optimise.spec import load_optimise_spec
 
     cfg = load_from_args(args)
-    spec = load_optimise_spec(_spec_path(args, cfg.name), config=cfg, changes=_changes(args))
+    changes = _changes(args)
+    try:
+        spec = load_optimise_spec(_spec_path(args, cfg.name), config=cfg, changes=changes)
+    except ConfigError as exc:   # a value given on the command line is named by its option
+        option = _OPTIONS.get(exc.key)
+        table, _, entry = exc.key.partition(".")
+        if option is None or entry not in changes.get(table, {}):
+            raise
+        raise ConfigError(option, exc.value, exc.expected) from None
     bar = progress_for(args, spec.population * (spec.generations + 1) + spec.points + 1, label=NAME,
                        unit="designs")
     try:
