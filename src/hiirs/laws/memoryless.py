@@ -7,6 +7,10 @@ drop its linear model is taken about (field ``operating_pressure_drop``), has th
 ``Δp q(Δp)`` under the element type's energy category, nothing stored. Linearised
 (``linear``) it is the conductance ``g = f'(Δp̄)`` of the element's ``transfer(s)``.
 
+The check valve's law (:class:`hiirs.laws.valves.CheckValveLaw`) is such a law, and
+:func:`conductance_law` (a linear conductance) and :func:`valve_blocks` (the Jacobian blocks
+``g [[1, −1], [−1, 1]]``) serve every stateless two-terminal law.
+
 Laws of one element type (and equal choice fields) are evaluated together by
 :class:`FlowBatch`: the element with every numeric field a column. A plain ``FlowLaw``
 has no compiled kernel (its flow is the element's Python): asked for the compiled engine,
@@ -22,14 +26,58 @@ import numpy as np
 
 from hiirs.errors import ModelError
 from hiirs.laws.base import LinearLaw, StateLimit, batch_column, readonly
-from hiirs.laws.valves import conductance_law, valve_blocks
 
-__all__ = ["FlowLaw", "FlowBatch", "flow_law"]
+__all__ = ["FlowLaw", "FlowBatch", "flow_law", "conductance_law", "valve_blocks"]
+
+
+def conductance_law(conductance: float, category: str = "valves") -> LinearLaw:
+    """A linear conductance between two terminals, ``q = g (p_in − p_out)``.
+
+    Parameters
+    ----------
+    conductance : float
+        ``g`` in m³/(s·Pa).
+    category : str
+        Energy category of its dissipation ``g Δp²``.
+
+    Returns
+    -------
+    LinearLaw
+        Without states.
+    """
+    g = float(conductance)
+    return LinearLaw(np.zeros((0, 0)), np.zeros((0, 2)), np.zeros((2, 0)),
+                     g * np.array([[1.0, -1.0], [-1.0, 1.0]]), np.zeros(2), np.zeros(0), category=category)
+
+
+def valve_blocks(g: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The Jacobian blocks of a stateless two-terminal law of conductance ``g``.
+
+    Parameters
+    ----------
+    g : array_like
+        ``dq/dΔp`` in m³/(s·Pa), any shape ``...``.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``g [[1, −1], [−1, 1]]`` of shape ``(2, 2, ...)`` and the empty state blocks.
+    """
+    g = np.asarray(g, dtype=np.float64)
+    return (np.multiply.outer(_INCIDENCE, g), np.zeros((2, 0) + g.shape), np.zeros((0, 2) + g.shape),
+            np.zeros((0, 0) + g.shape))
+
+
+_INCIDENCE = np.array([[1.0, -1.0], [-1.0, 1.0]])
 
 
 def _terminal_flows(q: np.ndarray) -> np.ndarray:
     """``[q, −q]``: the flow in at the inlet and out at the outlet, ``(2, ...)``."""
-    return np.stack([q, -q])
+    q = np.asarray(q, dtype=np.float64)
+    flows = np.empty((2,) + q.shape)
+    flows[0] = q
+    np.negative(q, out=flows[1, ...])      # the Ellipsis keeps a view when q is a scalar
+    return flows
 
 
 def _numeric(element: object) -> list[str]:
