@@ -287,7 +287,7 @@ class FlowBatch:
         return valve_blocks(self._column.conductance(p[0] - p[1]))
 
 
-def flow_law(element: object, linear: bool) -> LinearLaw | FlowLaw:
+def flow_law(element: object, linear: bool, kind: type | None = None) -> LinearLaw | FlowLaw:
     """The element's flow law, or its linearisation at ``Δp̄`` (``linear``, acting on deviations).
 
     Parameters
@@ -297,6 +297,9 @@ def flow_law(element: object, linear: bool) -> LinearLaw | FlowLaw:
         ``operating_pressure_drop`` (scalar fields).
     linear : bool
         True: the conductance ``f'(Δp̄)``.
+    kind : type, optional
+        The :class:`FlowLaw` subclass of the nonlinear law (its batch, its compiled kernel);
+        default :class:`FlowLaw`.
 
     Returns
     -------
@@ -312,4 +315,4 @@ def flow_law(element: object, linear: bool) -> LinearLaw | FlowLaw:
     if linear:
         return conductance_law(float(element.conductance(element.operating_pressure_drop)),
                                type(element).TYPE.energy_category)
-    return FlowLaw(element)
+    return (FlowLaw if kind is None else kind)(element)

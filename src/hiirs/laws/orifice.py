@@ -132,5 +132,4 @@ def orifice_law(element: object, linear: bool) -> LinearLaw | OrificeLaw:
     -------
     LinearLaw or OrificeLaw
     """
-    law = flow_law(element, linear)
-    return law if linear else OrificeLaw(element)
+    return flow_law(element, linear, OrificeLaw)

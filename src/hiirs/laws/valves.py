@@ -14,7 +14,7 @@ import numpy as np
 
 from hiirs.errors import ModelError
 from hiirs.laws.base import LinearLaw
-from hiirs.laws.memoryless import FlowBatch, FlowLaw, conductance_law
+from hiirs.laws.memoryless import FlowBatch, FlowLaw, conductance_law, flow_law
 
 __all__ = ["CheckValveLaw", "conductance_law", "resistance_law", "check_valve_law"]
 
@@ -83,12 +83,7 @@ def check_valve_law(element: object, linear: bool, pressure: float | None) -> Li
     -------
     LinearLaw or CheckValveLaw
     """
-    if any(np.ndim(getattr(element, f.name)) for f in type(element).TYPE.fields if f.unit is not None):
-        raise ModelError("a time-domain law needs scalar element fields (no design axis)")
-    if linear:
-        return conductance_law(float(element.conductance(element.operating_pressure_drop)),
-                           type(element).TYPE.energy_category)
-    return CheckValveLaw(element)
+    return flow_law(element, linear, CheckValveLaw)
 
 
 class CheckValveBatch(FlowBatch):
