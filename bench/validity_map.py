@@ -39,6 +39,7 @@ from scipy.stats import qmc  # noqa: E402
 
 from hiirs.analysis.campaign_run import RunSettings  # noqa: E402
 from hiirs.config import load_config, with_overrides  # noqa: E402
+from hiirs.output.files import atomic_write_bytes, atomic_write_text  # noqa: E402
 from hiirs.output.plotting import figure_png, subplots  # noqa: E402
 from hiirs.sweep.evaluate import evaluate_designs  # noqa: E402
 from hiirs.sweep.spec import RoadCase  # noqa: E402
@@ -151,8 +152,8 @@ def main() -> None:
     if args.redraw:
         doc = json.loads((out / "validity_map.json").read_text())
         ok = [r for r in doc["designs"] if r.get("failure") is None]
-        (out / "validity_map.png").write_bytes(_figure(ok))
-        (out / "validity_map.md").write_text(_table(ok, doc["header"]))
+        atomic_write_bytes(out / "validity_map.png", _figure(ok))
+        atomic_write_text(out / "validity_map.md", _table(ok, doc["header"]))
         return
     start, t0 = datetime.now(timezone.utc), time.perf_counter()
     load0 = os.getloadavg()
@@ -171,9 +172,9 @@ def main() -> None:
            "road": ROAD.label, "tolerance": TOLERANCE,
            "parameters": [{"name": n, "keys": list(k), "low": lo, "high": hi} for n, k, lo, hi, *_ in PARAMETERS],
            "designs": records}
-    (out / "validity_map.json").write_text(json.dumps(doc, indent=1) + "\n")
-    (out / "validity_map.png").write_bytes(_figure(ok))
-    (out / "validity_map.md").write_text(_table(ok, header))
+    atomic_write_text(out / "validity_map.json", json.dumps(doc, indent=1) + "\n")
+    atomic_write_bytes(out / "validity_map.png", _figure(ok))
+    atomic_write_text(out / "validity_map.md", _table(ok, header))
     print(_table(ok, header))
     for r in records:
         if r.get("failure"):
