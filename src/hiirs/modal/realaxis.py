@@ -6,8 +6,8 @@ replaced by the continuous, sign-preserving and overflow-free
     g(s) = sign(det B(s)) * exp((log|det B(s)| - L0) / n),
 
 with ``L0`` the median of ``log|det B|`` over the grid. Sign changes of ``g`` on a
-grid are bracketed, shrunk by vectorised bisection and finished with
-:func:`scipy.optimize.brentq`. A sign change at which ``log|det B|`` rises instead
+grid are bracketed and shrunk by vectorised bisection (every bracket at once, sixteen
+interior points per round) to a relative width of ``xtol``. A sign change at which ``log|det B|`` rises instead
 of falling (a pole) is reported separately. Neighbourhoods of accumulation points
 (``singular_points``), where infinitely many roots cluster, are excluded and
 listed. Roots of even multiplicity (no sign change) and two roots closer than the grid
@@ -22,7 +22,6 @@ from dataclasses import dataclass
 from typing import Callable, Sequence
 
 import numpy as np
-from scipy.optimize import brentq
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import frozen
@@ -37,6 +36,7 @@ __all__ = [
     "DEFAULT_IMAG_TOL",
     "BISECTION_ROUNDS",
     "BISECTION_POINTS",
+    "MAX_ROUNDS",
 ]
 
 #: Half-width of an excluded neighbourhood relative to ``max(|s_k|, 1)``.
@@ -44,13 +44,16 @@ DEFAULT_EXCLUSION = 1e-3
 #: Uniform grid points over the interval (plus as many geometric points
 #: clustered towards every excluded neighbourhood and interval end).
 DEFAULT_N_GRID = 4000
-#: Relative root tolerance of brentq (``xtol = DEFAULT_XTOL * max(|s|, 1)``).
+#: Relative width to which each sign change is bisected (``DEFAULT_XTOL * max(|s|, 1)``).
 DEFAULT_XTOL = 1e-14
 #: Largest accepted ``max|Im B| / max|B|`` on the real axis.
 DEFAULT_IMAG_TOL = 1e-10
-#: Vectorised bisection rounds before brentq, each with this many interior points.
+#: Vectorised bisection rounds on the grid's brackets before the pole test, each with this
+#: many interior points; the sign changes are then bisected to ``xtol`` in at most
+#: ``MAX_ROUNDS`` rounds (17 times narrower each).
 BISECTION_ROUNDS = 2
 BISECTION_POINTS = 16
+MAX_ROUNDS = 40
 
 
 @dataclass(frozen=True)
@@ -179,10 +182,6 @@ class _Scaled:
         with np.errstate(all="ignore"):
             return np.where(sg == 0, 0.0, sg * np.exp(np.clip((lg - self.l0) / self.n, -700.0, 700.0)))
 
-    def scalar(self, s: float) -> float:
-        """``g`` at one point (the function brentq refines)."""
-        sg, lg, _ = self.logdet(np.array([s]))
-        return float(self.g(sg, lg)[0])
 
 
 def _brackets(x: np.ndarray, g: np.ndarray,
@@ -201,42 +200,57 @@ def _brackets(x: np.ndarray, g: np.ndarray,
     return x[exact], x[brk].copy(), x[brk + 1].copy(), g[brk].copy()
 
 
-def _bisect(scaled: _Scaled, lo_x: np.ndarray, hi_x: np.ndarray,
-            glo: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Shrink every bracket by :data:`BISECTION_ROUNDS` vectorised rounds."""
-    for _ in range(BISECTION_ROUNDS):
-        if lo_x.size == 0:
+def _bisect(scaled: _Scaled, lo_x: np.ndarray, hi_x: np.ndarray, glo: np.ndarray,
+            xtol: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Shrink every bracket by vectorised rounds of :data:`BISECTION_POINTS` interior points.
+
+    Without ``xtol``, :data:`BISECTION_ROUNDS` rounds; with it, until every bracket is no wider
+    than ``xtol * max(|lo|, 1)`` (at most :data:`MAX_ROUNDS`). Returns ``lo, hi`` and a mask of
+    the brackets whose sign change sits exactly on a sample (``g == 0`` there: ``lo == hi``).
+    """
+    exact = np.zeros(lo_x.size, dtype=bool)
+    frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
+    for k in range(MAX_ROUNDS if xtol is not None else BISECTION_ROUNDS):
+        todo = ~exact if xtol is None else ~exact & (hi_x - lo_x > xtol * np.maximum(np.abs(lo_x), 1.0))
+        if not todo.any():
             break
-        frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
-        xs = lo_x[:, None] + (hi_x - lo_x)[:, None] * frac[None, :]
+        lo, hi, gl = lo_x[todo], hi_x[todo], glo[todo]
+        xs = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
         sg, lg, _ = scaled.logdet(xs.ravel())
         gs = scaled.g(sg, lg).reshape(xs.shape)
-        full_x = np.concatenate([lo_x[:, None], xs, hi_x[:, None]], axis=1)
-        full_g = np.concatenate([glo[:, None], gs, -glo[:, None]], axis=1)
-        same = np.sign(full_g) == np.sign(glo)[:, None]
+        full_x = np.concatenate([lo[:, None], xs, hi[:, None]], axis=1)
+        full_g = np.concatenate([gl[:, None], gs, -gl[:, None]], axis=1)
+        same = np.sign(full_g) == np.sign(gl)[:, None]
         j = np.argmin(same, axis=1) - 1  # last index before the first sign change
-        rows = np.arange(lo_x.size)
-        lo_x, hi_x = full_x[rows, j], full_x[rows, j + 1]
-        glo = full_g[rows, j]
-    return lo_x, hi_x
+        rows = np.arange(lo.size)
+        zero = full_g[rows, j + 1] == 0.0
+        hi = full_x[rows, j + 1]
+        lo = np.where(zero, hi, full_x[rows, j])
+        lo_x[todo], hi_x[todo], glo[todo] = lo, hi, full_g[rows, j]
+        exact[todo] = zero
+    return lo_x, hi_x, exact
 
 
 def _sign_changes(scaled: _Scaled, exact_zeros: np.ndarray, lo_x: np.ndarray, hi_x: np.ndarray,
                   xtol: float) -> np.ndarray:
-    """The sorted sign changes of ``g``: the exact grid zeros and the brentq root of each bracket."""
-    roots = list(exact_zeros)
-    for lo, hi in zip(lo_x, hi_x):
-        flo, fhi = scaled.scalar(lo), scaled.scalar(hi)
-        if flo == 0.0:
-            r = lo
-        elif fhi == 0.0:
-            r = hi
-        elif np.sign(flo) * np.sign(fhi) > 0:
-            continue
-        else:
-            r = brentq(scaled.scalar, lo, hi, xtol=xtol * max(abs(lo), 1.0), rtol=4 * np.finfo(float).eps)
-        roots.append(r)
-    return np.array(sorted(roots), dtype=float)
+    """The sorted sign changes of ``g``: the exact grid zeros and each bracket bisected to ``xtol``.
+
+    A bracket whose end values no longer differ in sign (``g`` re-evaluated there) holds no
+    sign change and is dropped; the rest are bisected together, all brackets in one
+    evaluation per round (the sign change sits within half the final width of the midpoint).
+    """
+    if lo_x.size:
+        sg, lg, _ = scaled.logdet(np.concatenate([lo_x, hi_x]))
+        ge = scaled.g(sg, lg)
+        flo, fhi = ge[:lo_x.size], ge[lo_x.size:]
+        keep = (flo == 0.0) | (fhi == 0.0) | (np.sign(flo) * np.sign(fhi) < 0)
+        at_lo, at_hi = keep & (flo == 0.0), keep & (flo != 0.0) & (fhi == 0.0)
+        inner = keep & ~at_lo & ~at_hi
+        lo, hi, exact = _bisect(scaled, lo_x[inner].copy(), hi_x[inner].copy(), flo[inner].copy(), xtol)
+        found = np.concatenate([lo_x[at_lo], hi_x[at_hi], np.where(exact, lo, 0.5 * (lo + hi))])
+    else:
+        found = np.zeros(0)
+    return np.sort(np.concatenate([np.asarray(exact_zeros, dtype=float), found]))
 
 
 def _split_poles(scaled: _Scaled, roots_arr: np.ndarray, x: np.ndarray,
@@ -283,7 +297,7 @@ def find_real_eigenvalues(
         of geometrically spaced points is added towards each excluded
         neighbourhood (both sides) and each interval end.
     xtol : float, optional
-        Relative brentq tolerance; default :data:`DEFAULT_XTOL` (1e-14).
+        Relative width of the final brackets; default :data:`DEFAULT_XTOL` (1e-14).
     imag_tol : float, optional
         Tolerance on the imaginary part of ``B`` for real ``s``; default
         :data:`DEFAULT_IMAG_TOL` (1e-10).
@@ -310,7 +324,7 @@ def find_real_eigenvalues(
     finite_la = la[np.isfinite(la)]
     scaled = _Scaled(matrix, imag_tol, float(np.median(finite_la)) if finite_la.size else 0.0, n)
     exact_zeros, lo_x, hi_x, glo = _brackets(x, scaled.g(sign, la), excl)
-    lo_x, hi_x = _bisect(scaled, lo_x, hi_x, glo)
+    lo_x, hi_x, _ = _bisect(scaled, lo_x, hi_x, glo)
     roots_arr, pls = _split_poles(scaled, _sign_changes(scaled, exact_zeros, lo_x, hi_x, xtol), x, la)
     if roots_arr.size:
         bm, db = matrix_and_derivative(matrix, roots_arr.astype(complex))
