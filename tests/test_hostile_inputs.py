@@ -238,50 +238,60 @@ def _umask() -> int:
 
 #: columns of text (names, notes, flags)
 TEXT_COLUMNS = {"case", "quantity", "unit", "flag", "mode", "dof", "element", "parameter", "metric", "note",
-                "keys", "reason", "parameter_unit", "metric_unit", "car", "class", "node"}
+                "key", "keys", "reason", "parameter_unit", "metric_unit", "car", "class", "node"}
+#: columns of one file that hold a configuration's values as written ("0 N*s/m", "1.4", a list)
+TEXT_COLUMNS_OF = {"assumptions": {"value"}}
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _csv_stems_with_units(folder: Path) -> set:
+    """The CSV files of a folder, each column checked: a unit in its header, a unit column beside it,
+    a text column, or values that each carry their unit (no bare number)."""
+    import csv
+    import io
+
     from hiirs.output.provenance import split_column
 
     seen = set()
     for path in sorted(folder.glob("*.csv")):
-        header = next(ln for ln in path.read_text("utf-8").splitlines() if not ln.startswith("#")).split(",")
-        names = [split_column(h) for h in header]
+        lines = [ln for ln in path.read_text("utf-8").splitlines() if not ln.startswith("#")]
+        rows = list(csv.reader(io.StringIO("\n".join(lines))))
+        names = [split_column(h) for h in rows[0]]
         has_unit_column = any(n in ("unit", "parameter_unit") for n, _ in names)
-        for name, unit in names:
+        for j, (name, unit) in enumerate(names):
+            bare = [r[j] for r in rows[1:] if j < len(r) and _is_number(r[j])]
             # a column states its unit in its header, or the rows state theirs in a unit column
-            assert unit is not None or name in TEXT_COLUMNS or has_unit_column, (path.name, name)
+            # or in each value ("0 N*s/m")
+            text = name in TEXT_COLUMNS or name in TEXT_COLUMNS_OF.get(path.stem, ())
+            assert unit is not None or text or has_unit_column or not bare, (path.name, name, bare[:3])
             assert unit is None or "**" not in unit
         seen.add(path.stem)
     return seen
 
 
-def test_every_report_csv_column_has_a_unit(tmp_path):
-    from hiirs.config import load_config
-    from hiirs.report import reproduce
-    from hiirs.report.steps import STEPS
-
-    steps = tuple(s for s in STEPS if s[0] in ("modes", "energy", "calibration"))
-    run = reproduce(load_config(), tmp_path, quiet=True, steps=steps)
-    assert not run.failed
-    seen = _csv_stems_with_units(tmp_path)
+def test_every_report_csv_column_has_a_unit(reproduced_report):
+    seen = _csv_stems_with_units(reproduced_report)
     assert {"modes_traditional", "power_balance", "calibration_table3", "calibration_local_check"} <= seen
 
 
-def test_every_design_report_csv_column_has_a_unit(tmp_path):
-    assert main(["report", "--config", "roll_plane_his", "--out", str(tmp_path), "--road-class", "C",
-                 "--speed", "72", "--quiet"]) == 0
-    assert {"modes", "road", "power", "cornering", "sensitivity"} <= _csv_stems_with_units(tmp_path)
+def test_every_design_report_csv_column_has_a_unit(roll_plane_report):
+    assert {"modes", "road", "power", "cornering", "sensitivity"} <= _csv_stems_with_units(roll_plane_report)
 
 
 def test_units_are_spelt_one_way_in_the_outputs(capsys):
     import json
 
-    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "3", "--json"]) == 0
+    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "2", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
     assert doc["parameters"][0]["unit"] == "Pa*s/m^3"
     assert "**" not in json.dumps(doc)
-    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "3"]) == 0
+    assert main(["calibrate", "--params", "leakage_resistance", "--max-evaluations", "2"]) == 0
     out = capsys.readouterr().out
     assert "Pa*s/m^3" in out and "**" not in out

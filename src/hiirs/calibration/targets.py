@@ -104,6 +104,9 @@ class Target:
 def system_modes(cfg: Config):
     """Labelled oscillatory modes of the HIIRS car of ``cfg`` (certified modal analysis).
 
+    The complex region only (its count certified): the real axis, which the targets never
+    read, is not searched; the modes are those of the full analysis, bit for bit.
+
     Parameters
     ----------
     cfg : Config
@@ -116,7 +119,7 @@ def system_modes(cfg: Config):
     """
     from hiirs.modal.solver import modal_analysis
 
-    return modal_analysis(build_system(cfg)).modes
+    return modal_analysis(build_system(cfg), real_interval=None).modes
 
 
 def modes_target(name: str, modes: dict[str, dict]) -> Target:

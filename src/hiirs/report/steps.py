@@ -227,7 +227,7 @@ def modes_section(cfg: Config, ctx: dict) -> Section:
     tt = Table("modes_traditional", "Modes of the traditional car",
                ("mode", "Re s", "Im s", "frequency_hz", "damping_ratio"), trows,
                units=(None, "1/s", "1/s", "Hz", "1"))
-    fig6 = _png_from_writer(lambda path: plot_determinant_map(hiirs, path, ma.region))
+    fig6 = _png_from_writer(lambda path: plot_determinant_map(hiirs, path, ma.region, analysis=ma))
     figs = (Figure("figure6", "Figure 6: log|det| over the complex plane", fig6,
                    "The roots found by the certified solver are marked."),)
     hyd = len(ma.hydraulic_modes)
