@@ -20,7 +20,10 @@ setup: $(STAMP)
 reproduce: $(STAMP)
 	$(BIN)/hiirs reproduce --out $(OUT)
 
+# Bytecode is cached under .venv/pycache even where the shell sets PYTHONDONTWRITEBYTECODE
+# (the source tree stays clean): each of the suite's processes would compile every module again.
 test: $(STAMP)
+	env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX=$(CURDIR)/$(VENV)/pycache \
 	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadgroup
 
 bench: $(STAMP)

@@ -3,7 +3,10 @@
 A run is what ``hiirs simulate --road-class C --speed V --duration T`` does
 (:func:`hiirs.simulation.simulate.simulate` of the physical model charged as the configuration
 says, started static over the road, summarised by :func:`hiirs.analysis.time_summary.summarize`),
-in a spawned process: the server stays responsive, and cancelling ends the process. The child
+in a process of its own: the server stays responsive, and cancelling ends the process. Where the
+platform has it the process is forked from a fork server started with the server, which has
+imported this module (the simulation, the road, the output) once: a run starts in milliseconds
+instead of importing everything again (elsewhere each run is spawned). The child
 sends its progress (simulated seconds) and then its result or a one-line error through a pipe;
 a run nobody has asked about for :data:`ABANDONED_S` seconds (its tab was closed) is ended.
 """
@@ -12,6 +15,7 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+from multiprocessing import forkserver
 import signal
 import threading
 import time
@@ -162,6 +166,16 @@ def _worker(conn, req: SimulationRequest) -> None:
     _child(conn, req)
 
 
+def _context():
+    """The fork server, started now with this module imported in it, or ``spawn`` without one."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload([__name__])
+    forkserver.ensure_running()
+    return ctx
+
+
 @dataclass
 class _Job:
     process: object
@@ -178,7 +192,7 @@ class Jobs:
     """The simulations of one server, by id."""
 
     def __init__(self) -> None:
-        self._ctx = multiprocessing.get_context("spawn")
+        self._ctx = _context()
         self._jobs: dict[str, _Job] = {}
         self._lock = threading.Lock()
         self._stop = threading.Event()
