@@ -14,8 +14,6 @@ a run nobody has asked about for :data:`ABANDONED_S` seconds (its tab was closed
 from __future__ import annotations
 
 import math
-import multiprocessing
-from multiprocessing import forkserver
 import signal
 import threading
 import time
@@ -32,6 +30,7 @@ from hiirs.config import load_config, with_overrides
 from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.numerics.ode.methods import DEFAULT_METHOD
+from hiirs.numerics.parallel import process_context
 from hiirs.output import set_current
 from hiirs.road.speed import kmh_to_ms
 from hiirs.simulation.inputs import SynthesisedRoad
@@ -166,16 +165,6 @@ def _worker(conn, req: SimulationRequest) -> None:
     _child(conn, req)
 
 
-def _context():
-    """The fork server, started now with this module imported in it, or ``spawn`` without one."""
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    ctx = multiprocessing.get_context("forkserver")
-    ctx.set_forkserver_preload([__name__])
-    forkserver.ensure_running()
-    return ctx
-
-
 @dataclass
 class _Job:
     process: object
@@ -192,7 +181,7 @@ class Jobs:
     """The simulations of one server, by id."""
 
     def __init__(self) -> None:
-        self._ctx = _context()
+        self._ctx = process_context([__name__])
         self._jobs: dict[str, _Job] = {}
         self._lock = threading.Lock()
         self._stop = threading.Event()

@@ -1,4 +1,4 @@
-"""Independent tasks on local processes: in this process, or on a pool of ``spawn`` workers.
+"""Independent tasks on local processes: in this process, or on a pool of worker processes.
 
 Each back end runs an iterable of tasks through a picklable top-level function and hands
 every result to ``done`` in the calling process. At most ``2 × workers`` tasks are in
@@ -9,6 +9,12 @@ workers ignore SIGINT themselves: Ctrl-C in a terminal reaches the whole process
 and only the calling process acts on it. The sweeps (:mod:`hiirs.sweep.backends`) and
 ``validate-linear --workers`` run on it.
 
+The workers are forked from a fork server (where the platform has one, else spawned):
+it is started once per process with this module and the task's module imported, so a pool
+starts in milliseconds instead of each worker importing numpy, scipy and hiirs again. The
+fork server keeps the environment and working directory it started with; tasks take paths
+and options as arguments, never from either.
+
 Importing this module lets :class:`types.MappingProxyType` (the read-only mappings of
 hiirs's results and models) be pickled, as a copy, so that a model can be sent to a worker
 and a result back.
@@ -18,12 +24,35 @@ from __future__ import annotations
 
 import copyreg
 import multiprocessing
+from multiprocessing import forkserver
 import signal
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from types import MappingProxyType
 
-__all__ = ["run_serial", "run_pool"]
+__all__ = ["run_serial", "run_pool", "process_context"]
+
+
+def process_context(preload=()):
+    """The multiprocessing context of hiirs's worker processes.
+
+    Parameters
+    ----------
+    preload : sequence of str, optional
+        Modules the fork server imports when it starts (it starts once per process: later
+        preloads only apply where it has not started yet); this module always.
+
+    Returns
+    -------
+    multiprocessing.context.BaseContext
+        ``forkserver`` (running) where the platform has it, else ``spawn``.
+    """
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    ctx = multiprocessing.get_context("forkserver")
+    ctx.set_forkserver_preload([__name__, *preload])
+    forkserver.ensure_running()
+    return ctx
 
 
 def _proxy(items: dict) -> MappingProxyType:
@@ -50,7 +79,7 @@ def run_serial(tasks, done: Callable, work: Callable) -> None:
 
 
 def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
-    """Run the tasks on a pool of ``workers`` local processes (``spawn``).
+    """Run the tasks on a pool of ``workers`` local processes (:func:`process_context`).
 
     Parameters
     ----------
@@ -61,7 +90,7 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
         A picklable top-level function of one task.
     workers : int
     """
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn"),
+    ex = ProcessPoolExecutor(max_workers=workers, mp_context=process_context([work.__module__]),
                              initializer=_worker_init)
     try:
         inflight = set()
