@@ -299,9 +299,14 @@ def boundary_grid(box: Rectangle, singular=(), n_initial: int = WINDING_INITIAL_
     if not pts:
         return t
     per = box.perimeter
+    base = n_initial / per                                     # samples per unit arc length
+    # a point whose largest density (at its distance from the boundary) stays below the
+    # uniform one changes nothing: left out before the boundary is sampled
+    pts = [(zj, mj) for zj, mj in pts
+           if mj / (step * max(_distance_to_boundary(box, zj), 1e-9 * per)) * (1.0 + 1e-6) >= base]
     fine = np.linspace(0.0, 1.0, 40_001)
     z = box.boundary(fine)
-    dens = np.full(fine.size, n_initial / per)                 # samples per unit arc length
+    dens = np.full(fine.size, base)
     for zj, mj in pts:
         d = np.maximum(np.abs(z - zj), 1e-9 * per)
         dens = np.maximum(dens, mj / (step * d))
@@ -310,6 +315,15 @@ def boundary_grid(box: Rectangle, singular=(), n_initial: int = WINDING_INITIAL_
     out = np.interp(np.linspace(0.0, cum[-1], n_tot + 1), cum, fine)
     out[0], out[-1] = 0.0, 1.0
     return np.unique(out)
+
+
+def _distance_to_boundary(box: Rectangle, z: complex) -> float:
+    """Distance from ``z`` to the boundary of ``box``."""
+    dx = max(box.re_min - z.real, 0.0, z.real - box.re_max)
+    dy = max(box.im_min - z.imag, 0.0, z.imag - box.im_max)
+    if dx > 0.0 or dy > 0.0:
+        return math.hypot(dx, dy)
+    return min(z.real - box.re_min, box.re_max - z.real, z.imag - box.im_min, box.im_max - z.imag)
 
 
 def rectangle_winding(phase: PhaseFunction, box: Rectangle, singular=()) -> WindingResult:
