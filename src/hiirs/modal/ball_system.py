@@ -22,8 +22,6 @@ non-finite ball, which the caller treats as a failed evaluation.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from hiirs.elements.ball import flint
@@ -149,24 +147,32 @@ class BallMatrices:
             None where a division could not be proven safe over the piece.
         """
         z = TaylorModel(self._fl, [center, self._fl.acb(1)], self._fl.arb(0), radius, order)
+        parts = None
         try:
-            return self._det(z)
+            parts = self._parts(z)
+            return self._det(z, parts)
         except ZeroDivisionError:
-            pass
+            if parts is None:  # an element not proven finite: so it would be in the full matrix
+                return None
         try:  # a pivot of the plan's fixed order near zero: the full matrix, pivoted
-            return self._det(z, full=True)
+            return self._det(z, parts, full=True)
         except ZeroDivisionError:
             return None
 
-    def _det(self, z, full: bool = False):
-        fl = self._fl
+    def _parts(self, z):
+        """The mechanical block ``s²M + sC + K`` and the elements' values at ``z``."""
         n = self.n
         z2 = z * z
         mech = [[z2 * self._m[i][j] + z * self._c[i][j] + self._k[i][j] for j in range(n)] for i in range(n)]
+        return mech, (None if self.plan is None else self._element_values(z))
+
+    def _det(self, z, parts=None, full: bool = False):
+        fl = self._fl
+        mech, vals = self._parts(z) if parts is None else parts
         if self.plan is None:
             return _det(fl, mech)
         plan = self.plan
-        vals = self._element_values(z)
+        n = self.n
         if full:
             return self._full_det(z, mech, vals)
         e = [fl.acb(0)] * plan.n_entries
@@ -180,8 +186,14 @@ class BallMatrices:
             det_ii = det_ii * piv
             inv = 1 / piv
             fs = [e[a] * inv for a in cols]
+            neg: dict = {}  # -fs[fi], negated once (exactly) for all its fresh entries
             for t, fi, b, fresh in ups:
-                e[t] = -fs[fi] * e[b] if fresh else e[t] - fs[fi] * e[b]
+                if fresh:
+                    if fi not in neg:
+                        neg[fi] = -fs[fi]
+                    e[t] = neg[fi] * e[b]
+                else:
+                    e[t] = e[t] - fs[fi] * e[b]
         npt = plan.n_ports
         size = n + npt
         rows = [[fl.acb(0)] * size for _ in range(size)]
@@ -244,16 +256,24 @@ def _nonzero(fl, v) -> bool:
 
 def _margin(v) -> float:
     """How safely a pivot is nonzero over the piece: ``1 − bound/|c_0|`` (1 for a ball)."""
-    if isinstance(v, TaylorModel):
-        c0 = abs(complex(v.const().mid()))
-        return 1.0 - float(v.bound().upper()) / c0 if c0 > 0 else -math.inf
+    if type(v) is TaylorModel:
+        return v.separation()
     return 1.0
 
 
 def _is_zero(v) -> bool:
     """An exact zero entry (structural zeros are skipped in the elimination)."""
+    if type(v) is TaylorModel:
+        return False
     return isinstance(v, (int, float)) and v == 0 or (not hasattr(v, "order") and hasattr(v, "is_zero")
                                                       and v.is_zero())
+
+
+def _size(fl, v) -> float:
+    """``|mid|`` of an entry's value at the centre (0 for an exact zero), for the pivot choice."""
+    if type(v) is TaylorModel:
+        return v.center_size()
+    return 0.0 if _is_zero(v) else abs(complex(_const(fl, v).mid()))
 
 
 def _det(fl, rows):
@@ -269,8 +289,7 @@ def _det(fl, rows):
     det = fl.acb(1)
     cols = list(range(size))  # complete pivoting, each column scaled by its largest entry
     for k in range(size):
-        mag = [[0.0 if _is_zero(a[i][cols[j]]) else abs(complex(_const(fl, a[i][cols[j]]).mid()))
-                for j in range(k, size)] for i in range(k, size)]
+        mag = [[_size(fl, a[i][cols[j]]) for j in range(k, size)] for i in range(k, size)]
         scale = [max(mag[i][j] for i in range(size - k)) or 1.0 for j in range(size - k)]
         cand = [(i, j) for i in range(size - k) for j in range(size - k) if mag[i][j] >= 0.1 * scale[j]]
         _, pi, pj = max((_margin(a[k + i][cols[k + j]]), i, j) for i, j in cand)
