@@ -69,9 +69,9 @@ def _alive(pid: int) -> bool:
 def test_signal_to_the_main_process_of_a_pool_sweep(tmp_path, k):
     sig = signal.SIGTERM if k % 2 else signal.SIGINT
     (tmp_path / "s.toml").write_text(textwrap.dedent(SPEC))
-    # the warnings a user sees (not -W error): an interrupt that lands while a file object is
-    # being made abandons it, and under -W error its ResourceWarning at collection is printed
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONWARNINGS"}
+    # warnings as errors: an interrupt that lands while a temporary file is being made must
+    # neither leave it behind nor abandon its file object (a ResourceWarning at collection)
+    env = dict(os.environ, PYTHONWARNINGS="error")
     proc = subprocess.Popen([sys.executable, "-m", "hiirs.cli.main", "sweep", "--spec", "s.toml",
                              "--workers", "2", "--quiet"], cwd=tmp_path, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)

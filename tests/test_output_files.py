@@ -123,3 +123,32 @@ def test_output_checked_before_computing(tmp_path, capsys, monkeypatch):
     os.mkfifo(tmp_path / "p.png")
     assert main([*FRF, "--out", str(tmp_path / "x.csv"), "--png", str(tmp_path / "p.png")]) == 2
     assert not (tmp_path / "x.csv").exists()
+
+
+@pytest.mark.filterwarnings("error")
+@pytest.mark.parametrize("where", ["mkstemp", "fdopen"])
+def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, monkeypatch, where):
+    """A SIGINT that arrives just as ``mkstemp`` has made the file (before its name is bound) or
+    ``os.fdopen`` the file object (before the ``with`` block owns it) is held until the block
+    owns the file: it is raised there, the temporary file is removed, and no file object is left
+    to be collected with a ResourceWarning."""
+    import gc
+    import signal
+
+    module = files_mod.tempfile if where == "mkstemp" else files_mod.os
+    real = getattr(module, where)
+
+    def interrupted(*args, **kwargs):
+        out = real(*args, **kwargs)
+        os.kill(os.getpid(), signal.SIGINT)   # handled at the next bytecode unless held
+        return out
+
+    monkeypatch.setattr(module, where, interrupted)
+    (tmp_path / "old.txt").write_text("old", "utf-8")
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_open(tmp_path / "old.txt") as f:
+            f.write("new")
+    monkeypatch.undo()
+    gc.collect()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.txt"]
+    assert (tmp_path / "old.txt").read_text("utf-8") == "old"

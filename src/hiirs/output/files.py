@@ -17,9 +17,11 @@ Every file hiirs writes goes through :func:`atomic_open`:
 from __future__ import annotations
 
 import os
+import signal
 import stat
 import sys
 import tempfile
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -216,18 +218,15 @@ def atomic_open(path: str | os.PathLike, mode: str = "w", *, key: str = "--out")
         out.flush()
         return
     shown = os.fspath(path)
+    held = _hold_interrupts()
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    except OSError as exc:
-        raise OSError(exc.errno, exc.strerror, shown) from None
+        f, tmp = _open_temporary(target, mode, shown)
+    except BaseException:
+        _release_interrupts(held)
+        raise
     try:
-        try:
-            old = os.stat(target).st_mode & 0o7777
-        except OSError:
-            old = new_file_mode()
-        os.fchmod(fd, old)
-        with os.fdopen(fd, mode, **({"encoding": "utf-8", "newline": "\n"} if mode == "w" else {})) as f:
+        with f:
+            _release_interrupts(held)   # an interrupt held until now lands here: f is closed, tmp removed
             yield f
             f.flush()
             os.fsync(f.fileno())
@@ -239,6 +238,49 @@ def atomic_open(path: str | os.PathLike, mode: str = "w", *, key: str = "--out")
             pass
         if isinstance(exc, OSError) and not isinstance(exc, ConfigError) and exc.filename == tmp:
             raise OSError(exc.errno, exc.strerror, shown) from None
+        raise
+
+
+#: Signals held while the temporary file is made and handed to its ``with`` block.
+_HELD = (signal.SIGINT, signal.SIGTERM)
+
+
+def _hold_interrupts():
+    """Block SIGINT and SIGTERM in the main thread; the previous mask (None where nothing is blocked).
+
+    Between ``mkstemp`` creating the file and its name being bound, or ``os.fdopen`` making
+    the file object and the ``with`` block taking it, an interrupt would leave the temporary
+    file behind or abandon the object (a ResourceWarning at collection); held, it is raised
+    once the ``with`` block owns the file.
+    """
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+        return None
+    return signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+
+
+def _release_interrupts(held) -> None:
+    """Restore the mask :func:`_hold_interrupts` returned (a held signal is delivered now)."""
+    if held is not None:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+
+
+def _open_temporary(target: Path, mode: str, shown: str):
+    """A new temporary file beside ``target`` with ``target``'s permissions, open, and its name."""
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, shown) from None
+    try:
+        try:
+            old = os.stat(target).st_mode & 0o7777
+        except OSError:
+            old = new_file_mode()
+        os.fchmod(fd, old)
+        return os.fdopen(fd, mode, **({"encoding": "utf-8", "newline": "\n"} if mode == "w" else {})), tmp
+    except BaseException:
+        os.close(fd)
+        os.unlink(tmp)
         raise
 
 
