@@ -99,7 +99,9 @@ def csv_text(columns: Sequence[tuple[str, str, np.ndarray]]) -> str:
 
 
 def parquet_frame(columns: Sequence[tuple[str, str, np.ndarray]]):
-    """The columns as a :class:`pandas.DataFrame` and the unit of each column.
+    """The columns as a :class:`pyarrow.Table` (float64) and the unit of each column.
+
+    Built from the arrays directly: no pandas import in a command's run.
 
     Parameters
     ----------
@@ -107,14 +109,14 @@ def parquet_frame(columns: Sequence[tuple[str, str, np.ndarray]]):
 
     Returns
     -------
-    frame : pandas.DataFrame
+    table : pyarrow.Table
     units : dict
     """
     from hiirs.output.frames import require
 
-    pd = require("pandas", "the Parquet time series")
-    frame = pd.DataFrame({n: np.asarray(v, dtype=np.float64) for n, _, v in columns})
-    return frame, {n: u for n, u, _ in columns}
+    pa = require("pyarrow", "the Parquet time series")
+    table = pa.table({n: pa.array(np.asarray(v, dtype=np.float64)) for n, _, v in columns})
+    return table, {n: u for n, u, _ in columns}
 
 
 def _chamber_and_accumulator_nodes(system) -> list[tuple[str, str]]:
@@ -156,12 +158,12 @@ def trace_figures(sim, system, title: str = "", absolute: bool = False) -> dict[
         ax.grid(True, alpha=0.3)
     _finish(fig, axes[-1, 0], axes[0, 0], title or "body accelerations")
     out["acceleration.png"] = figure_png(fig)
-    fig, axes = subplots(1, 1, figsize=(8, 3.6), squeeze=False)
+    fig, axes = subplots(1, 1, figsize=(9.5, 3.6), squeeze=False)
     ax = axes[0, 0]
     for node, label in _chamber_and_accumulator_nodes(system):
         ax.plot(sim.t, 1e-6 * sim.node_pressure[:, system.network.node_index(node)], lw=0.7, label=label)
     ax.set_ylabel("pressure [MPa]" if absolute else "pressure deviation [MPa]")
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     ax.grid(True, alpha=0.3)
     _finish(fig, ax, ax, title or "chamber and accumulator pressures")
     out["pressure.png"] = figure_png(fig)
@@ -169,12 +171,12 @@ def trace_figures(sim, system, title: str = "", absolute: bool = False) -> dict[
                                ("electrical_power.png", sim.electrical_power, "electrical power [W]")):
         if not sim.motor_names:
             continue
-        fig, axes = subplots(1, 1, figsize=(8, 3.2), squeeze=False)
+        fig, axes = subplots(1, 1, figsize=(9, 3.2), squeeze=False)
         ax = axes[0, 0]
         for k, m in enumerate(sim.motor_names):
             ax.plot(sim.t, data[:, k], lw=0.7, label=m)
         ax.set_ylabel(label)
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
         ax.grid(True, alpha=0.3)
         _finish(fig, ax, ax, title or label.split(" [")[0])
         out[fname] = figure_png(fig)
@@ -192,7 +194,8 @@ def parquet_bytes(frame, units: Mapping[str, str]) -> bytes:
 
     Parameters
     ----------
-    frame : pandas.DataFrame
+    frame : pyarrow.Table
+        The table (:func:`parquet_frame`).
     units : mapping
         Column -> unit (``hiirs-units``); the current provenance goes to ``hiirs-provenance``.
 
@@ -207,7 +210,7 @@ def parquet_bytes(frame, units: Mapping[str, str]) -> bytes:
     pa = require("pyarrow", "the Parquet time series")
     import pyarrow.parquet as pq
 
-    tbl = pa.Table.from_pandas(frame)
+    tbl = frame
     meta = dict(tbl.schema.metadata or {})
     meta[b"hiirs-units"] = json.dumps(dict(units), sort_keys=True).encode("utf-8")
     prov = current()

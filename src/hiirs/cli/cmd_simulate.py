@@ -268,7 +268,7 @@ def _model(args, cfg):
 
 
 def _parquet(columns):
-    """The Parquet frame when pyarrow and pandas are importable, else None."""
+    """The Parquet table when pyarrow is importable, else None."""
     from hiirs.output.frames import MissingDependencyError, require
 
     try:
