@@ -115,7 +115,10 @@ def parquet_frame(columns: Sequence[tuple[str, str, np.ndarray]]):
     from hiirs.output.frames import require
 
     pa = require("pyarrow", "the Parquet time series")
-    table = pa.table({n: pa.array(np.asarray(v, dtype=np.float64)) for n, _, v in columns})
+    # from the arrays' buffers (pa.array would import pandas to ask whether they are pandas objects)
+    arrays = [np.ascontiguousarray(v, dtype=np.float64) for _, _, v in columns]
+    table = pa.table({n: pa.Array.from_buffers(pa.float64(), a.size, [None, pa.py_buffer(a)])
+                      for (n, _, _), a in zip(columns, arrays)})
     return table, {n: u for n, u, _ in columns}
 
 
