@@ -127,27 +127,40 @@ def test_output_checked_before_computing(tmp_path, capsys, monkeypatch):
 
 @pytest.mark.filterwarnings("error")
 @pytest.mark.parametrize("where", ["mkstemp", "fdopen"])
-def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, monkeypatch, where):
+@pytest.mark.parametrize("receiver", ["process", "another thread"])
+def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, monkeypatch, where, receiver):
     """A SIGINT that arrives just as ``mkstemp`` has made the file (before its name is bound) or
     ``os.fdopen`` the file object (before the ``with`` block owns it) is held until the block
     owns the file: it is raised there, the temporary file is removed, and no file object is left
-    to be collected with a ResourceWarning."""
+    to be collected with a ResourceWarning. Also when another thread of the process receives
+    it (a pool's manager thread: Python still acts on it in the main thread)."""
     import gc
     import signal
+    import threading
 
     module = files_mod.tempfile if where == "mkstemp" else files_mod.os
     real = getattr(module, where)
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait, daemon=True)
+    other.start()
 
     def interrupted(*args, **kwargs):
         out = real(*args, **kwargs)
-        os.kill(os.getpid(), signal.SIGINT)   # handled at the next bytecode unless held
+        if receiver == "process":
+            os.kill(os.getpid(), signal.SIGINT)   # handled at the next bytecode unless held
+        else:
+            signal.pthread_kill(other.ident, signal.SIGINT)
         return out
 
     monkeypatch.setattr(module, where, interrupted)
     (tmp_path / "old.txt").write_text("old", "utf-8")
-    with pytest.raises(KeyboardInterrupt):
-        with atomic_open(tmp_path / "old.txt") as f:
-            f.write("new")
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with atomic_open(tmp_path / "old.txt") as f:
+                f.write("new")
+    finally:
+        stop.set()
+        other.join()
     monkeypatch.undo()
     gc.collect()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.txt"]

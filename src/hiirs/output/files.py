@@ -246,22 +246,35 @@ _HELD = (signal.SIGINT, signal.SIGTERM)
 
 
 def _hold_interrupts():
-    """Block SIGINT and SIGTERM in the main thread; the previous mask (None where nothing is blocked).
+    """Record SIGINT and SIGTERM instead of acting on them (main thread only); what to restore.
 
     Between ``mkstemp`` creating the file and its name being bound, or ``os.fdopen`` making
     the file object and the ``with`` block taking it, an interrupt would leave the temporary
-    file behind or abandon the object (a ResourceWarning at collection); held, it is raised
-    once the ``with`` block owns the file.
+    file behind or abandon the object (a ResourceWarning at collection). A signal arriving
+    meanwhile is recorded by a Python handler (a per-thread mask would not do: another
+    thread of the process, a pool's manager thread, receives it) and raised again by
+    :func:`_release_interrupts` once the ``with`` block owns the file.
     """
-    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+    if threading.current_thread() is not threading.main_thread():
         return None
-    return signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    pending: list[int] = []
+    old = {}
+    for sig in _HELD:
+        current = signal.getsignal(sig)
+        if current is not None:       # None: a handler not installed from Python, left alone
+            old[sig] = signal.signal(sig, lambda s, _frame: pending.append(s))
+    return old, pending
 
 
 def _release_interrupts(held) -> None:
-    """Restore the mask :func:`_hold_interrupts` returned (a held signal is delivered now)."""
-    if held is not None:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+    """Restore the handlers :func:`_hold_interrupts` replaced and raise the first signal it recorded."""
+    if held is None:
+        return
+    old, pending = held
+    for sig, handler in old.items():
+        signal.signal(sig, handler)
+    if pending:
+        signal.raise_signal(pending[0])
 
 
 def _open_temporary(target: Path, mode: str, shown: str):
