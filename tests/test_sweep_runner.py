@@ -133,3 +133,15 @@ def test_pareto_png_written(tmp_path):
     header, data = rows(tmp_path / "f.csv")
     flag = data[:, header.index("pareto_comfort_power")]
     assert 1 <= flag.sum() < data.shape[0]
+
+
+def test_a_fork_server_that_cannot_start_gives_spawned_workers(monkeypatch):
+    from multiprocessing import forkserver
+
+    from hiirs.numerics import parallel
+
+    def refuse():
+        raise OSError(97, "Address family not supported by protocol")
+
+    monkeypatch.setattr(forkserver, "ensure_running", refuse)
+    assert parallel.process_context().get_start_method() == "spawn"

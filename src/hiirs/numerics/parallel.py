@@ -45,13 +45,16 @@ def process_context(preload=()):
     Returns
     -------
     multiprocessing.context.BaseContext
-        ``forkserver`` (running) where the platform has it, else ``spawn``.
+        ``forkserver`` (running) where the platform has it and it starts, else ``spawn``.
     """
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     ctx = multiprocessing.get_context("forkserver")
     ctx.set_forkserver_preload([__name__, *preload])
-    forkserver.ensure_running()
+    try:
+        forkserver.ensure_running()
+    except OSError:   # no Unix socket or no process for it (a restricted sandbox): spawn instead
+        return multiprocessing.get_context("spawn")
     return ctx
 
 
