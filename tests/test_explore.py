@@ -26,6 +26,7 @@ from hiirs.config import load_config  # noqa: E402
 from hiirs.explore import jobs  # noqa: E402
 from hiirs.explore.app import STATIC, create_app, plotly_js  # noqa: E402
 from hiirs.explore.design import Design  # noqa: E402
+from hiirs.explore.exports import clean  # noqa: E402
 from hiirs.explore.views import FRF_POINTS, ROAD_POINTS  # noqa: E402
 from hiirs.sweep.keys import sweepable_fields  # noqa: E402
 
@@ -117,6 +118,20 @@ def test_modes_equal_hiirs_modes(client, design_toml, capsys):
                                         b["eigenvalue"]["im"]], rtol=RTOL)
         assert mine["certificate"] == ref["certificate"]
     assert got["warnings"] == []
+
+
+def test_modes_started_with_the_linear_views_are_those_computed_in_place(client):
+    """The modes of a design start with its linear views' request (the real-axis half in a worker
+    process); the modes request answers them, equal to modes_view computed here, to the bit."""
+    from hiirs.explore.views import modes_view, systems
+
+    values = {"vehicle.sprung_mass": "1377 kg"}
+    ex = client.app.state.explorer
+    assert client.post("/api/linear", json={"values": values, "road_class": "B", "speeds": [72]}).status_code == 200
+    cfg, sets = ex.design.config(values)
+    assert tuple(sets) in ex.ahead._futures
+    got = client.post("/api/modes", json={"values": values}).json()["modes"]
+    assert got == json.loads(json.dumps(clean(modes_view(systems(cfg)))))
 
 
 def test_power_and_road_equal_hiirs_power_and_road(linear, design_toml, capsys):
@@ -238,13 +253,14 @@ def test_uncertified_modes_are_reported_on_the_page(client, monkeypatch):
 
     real = views.modal_analysis
 
-    def uncertified(system, region):
-        res = real(system, region)
+    def uncertified(system, region, **options):
+        res = real(system, region, **options)
         c = res.certificate
         return replace(res, certificate=replace(c, found=c.expected - 1, holds=False, note="one eigenvalue missed"))
 
     monkeypatch.setattr(views, "modal_analysis", uncertified)
-    doc = client.post("/api/modes", json={}).json()["modes"]
+    # a design of its own: the modes of one the page has asked for are computed ahead, before the patch
+    doc = client.post("/api/modes", json={"values": {"vehicle.sprung_mass": "1401.25 kg"}}).json()["modes"]
     assert "hiirs: the eigenvalue count is NOT certified: found 3, expected 4: one eigenvalue missed" in doc["warnings"]
     assert doc["suspensions"]["hiirs"]["holds"] is False
 
@@ -344,3 +360,20 @@ def test_a_run_nobody_asks_about_is_ended():
         runs._reap()
     assert not proc.is_alive() and "old" not in runs._jobs
     runs.close()
+
+
+def test_a_worker_killed_from_outside_gives_the_modes_all_the_same(client):
+    """The worker process of the modes' real-axis halves killed: the modes are computed in the server
+    once, a new worker serves the next design."""
+    import os
+    import signal
+
+    ex = client.app.state.explorer
+    pool = ex.ahead._process_pool()
+    assert client.post("/api/modes", json={"values": {"vehicle.sprung_mass": "1388 kg"}}).status_code == 200
+    for pid in list(pool._processes):
+        os.kill(pid, signal.SIGKILL)
+    for mass in ("1389 kg", "1390 kg"):
+        r = client.post("/api/modes", json={"values": {"vehicle.sprung_mass": mass}})
+        assert r.status_code == 200, r.text
+        assert r.json()["modes"]["suspensions"]["hiirs"]["holds"] is True

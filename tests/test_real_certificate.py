@@ -170,3 +170,16 @@ def test_cli_says_when_the_real_list_is_not_certified(capsys, monkeypatch):
     assert "real-axis count: NOT CERTIFIED: forced" in cap.out and "NOT certified complete" in cap.err
     assert main(["modes", "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["real_certificate"]["certified"] is False
+
+
+def test_the_real_axis_on_an_executor_gives_the_same_analysis():
+    """modal_analysis(executor=): the real-axis half runs there while the complex region is solved
+    here; the analysis is the same, to the bit."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from hiirs.modal import modal_analysis
+    from hiirs.models import paper_system
+
+    system = paper_system()
+    with ThreadPoolExecutor(max_workers=1) as ex:
+        assert modal_analysis(system, executor=ex).to_dict() == modal_analysis(system).to_dict()

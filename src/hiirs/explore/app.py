@@ -39,10 +39,11 @@ from starlette.routing import Route
 
 from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.explore.ahead import ModesAhead
 from hiirs.explore.design import Design
 from hiirs.explore.exports import FORMATS, clean, export_text
 from hiirs.explore.jobs import DEFAULT_DURATION, Jobs, SimulationRequest
-from hiirs.explore.views import (FRF_POINTS, ROAD_POINTS, check_speeds, frf_grid, frf_view, modes_view, road_view,
+from hiirs.explore.views import (FRF_POINTS, ROAD_POINTS, check_speeds, frf_grid, frf_view, road_view,
                                  statlin_estimate, systems)
 from hiirs.export.circuit import write_circuit
 from hiirs.output import set_current
@@ -98,6 +99,7 @@ class Explorer:
     def __init__(self, design: Design) -> None:
         self.design = design
         self.jobs = Jobs()
+        self.ahead = ModesAhead()
         self.lock = threading.Lock()
 
     def compute(self, values, fn):
@@ -119,6 +121,7 @@ class Explorer:
         speeds = check_speeds(doc.get("speeds", list(DEFAULT_SPEEDS)))
 
         def fn(cfg, sets):
+            self.ahead.start(tuple(sets), cfg)   # the modes the page asks for next, started now
             cars = systems(cfg)
             return {"frf": frf_view(cars, frf_grid(FRF_POINTS)),
                     "road": road_view(cfg, cars, road_class, speeds, ROAD_POINTS), "sets": sets}
@@ -127,7 +130,8 @@ class Explorer:
 
     def modes(self, doc: dict):
         """The certified modes of both cars of a request's design."""
-        return self.compute(doc.get("values"), lambda cfg, sets: {"modes": modes_view(systems(cfg)), "sets": sets})
+        return self.compute(doc.get("values"),
+                            lambda cfg, sets: {"modes": self.ahead.result(tuple(sets), cfg), "sets": sets})
 
     def circuit(self, values=None) -> str:
         """The SVG ``hiirs circuit`` draws for a design (its title and the motors' loads show the values)."""
@@ -239,6 +243,7 @@ def create_app(design: Design) -> Starlette:
     async def lifespan(app):
         yield
         ex.jobs.close()
+        ex.ahead.close()
 
     routes = [Route("/", index), Route("/static/{path:path}", api(static)), Route("/vendor/plotly.min.js", api(vendor)),
               Route("/api/controls", api(controls)), Route("/api/circuit.svg", api(circuit), methods=["GET", "POST"]),

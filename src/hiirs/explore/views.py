@@ -102,13 +102,16 @@ def frf_view(cars: dict, grid: FrequencyGrid) -> dict:
     return {"f_hz": grid.f, "unit_f": "Hz", "series": series}
 
 
-def modes_view(cars: dict) -> dict:
+def modes_view(cars: dict, executor=None) -> dict:
     """The certified modes of each car, as ``hiirs modes --json`` has them, and what is not certified.
 
     Parameters
     ----------
     cars : dict
         ``"hiirs"`` / ``"traditional"`` -> CoupledSystem.
+    executor : concurrent.futures.Executor, optional
+        Where each analysis's real-axis half runs (``modal_analysis(executor=)``; the same
+        results). Default None: here.
 
     Returns
     -------
@@ -118,7 +121,7 @@ def modes_view(cars: dict) -> dict:
     """
     out, warnings = {}, []
     for car, system in cars.items():
-        res = modal_analysis(system, DEFAULT_MODAL_REGION)
+        res = modal_analysis(system, DEFAULT_MODAL_REGION, executor=executor)
         d = res.to_dict()
         d["holds"] = bool(res.holds)
         d["real_certified"] = res.real_certified

@@ -266,6 +266,13 @@ def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclus
     return sp, real, poles, np.asarray(rr.excluded), cert, notes
 
 
+def _real_axis_task(system, interval, real_grid: int, exclusion: float, hydraulic_threshold: float,
+                    half_height: float):
+    """:func:`_real_axis` of a system with matrices of its own (a task for another process)."""
+    return _real_axis(system, SystemMatrices(system), interval, real_grid=real_grid, exclusion=exclusion,
+                      hydraulic_threshold=hydraulic_threshold, half_height=half_height)
+
+
 def modal_analysis(
     system,
     region: Rectangle = DEFAULT_MODAL_REGION,
@@ -279,6 +286,7 @@ def modal_analysis(
     dof_names: Sequence[str] | None = None,
     rigorous: bool = False,
     real_half_height: float | None = None,
+    executor=None,
 ) -> ModalAnalysis:
     """Certified modes of a coupled system in a region of the ``s`` plane.
 
@@ -315,6 +323,10 @@ def modal_analysis(
         counted (:mod:`hiirs.modal.realcert`); default the region's ``im_min`` clipped to
         [0.1, 1], so that the boxes reach the region (0.5 for the default region), or 0.5
         if the region starts at or below the real axis.
+    executor : concurrent.futures.Executor, optional
+        Where the real-axis search and its certificate run while this process solves the
+        complex region (e.g. a process pool: the two halves on two cores); the result is
+        the same. Default None: both here, one after the other.
 
     Returns
     -------
@@ -330,6 +342,10 @@ def modal_analysis(
         For invalid options.
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
+    axis = None
+    if interval is not None:
+        args = (system, interval, real_grid, exclusion, hydraulic_threshold, _half_height(real_half_height, region))
+        axis = executor.submit(_real_axis_task, *args) if executor is not None else None
     mats = SystemMatrices(system)
     solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
     res, fr, rres = solved.result, solved.fractions, solved.residuals
@@ -343,10 +359,9 @@ def modal_analysis(
     real: list[RealEigenvalue] = []
     poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
-        h = _half_height(real_half_height, region)
-        sp, real, poles, excl, real_cert, real_notes = _real_axis(
+        sp, real, poles, excl, real_cert, real_notes = axis.result() if axis is not None else _real_axis(
             system, mats, interval, real_grid=real_grid, exclusion=exclusion,
-            hydraulic_threshold=hydraulic_threshold, half_height=h)
+            hydraulic_threshold=hydraulic_threshold, half_height=args[-1])
         notes += real_notes
 
     if not res.certificate.holds:

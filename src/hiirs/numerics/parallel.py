@@ -30,7 +30,7 @@ from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from types import MappingProxyType
 
-__all__ = ["run_serial", "run_pool", "process_context"]
+__all__ = ["run_serial", "run_pool", "process_context", "ignore_interrupts", "stop_pool"]
 
 
 def process_context(preload=()):
@@ -94,7 +94,7 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
     workers : int
     """
     ex = ProcessPoolExecutor(max_workers=workers, mp_context=process_context([work.__module__]),
-                             initializer=_worker_init)
+                             initializer=ignore_interrupts)
     try:
         inflight = set()
         it = iter(tasks)
@@ -111,23 +111,32 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
             for fut in finished:
                 done(*fut.result())
     except BaseException:
-        _stop_pool(ex)
+        stop_pool(ex)
         raise
     ex.shutdown(wait=True)
 
 
-def _worker_init() -> None:
-    """Workers leave SIGINT to the calling process (which stops them)."""
+def ignore_interrupts() -> None:
+    """A worker's initializer: it leaves SIGINT (Ctrl-C reaches the whole process group) to the
+    calling process, which stops it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
+def stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
     """Terminate and join every worker of a pool, then shut it down and let its queues go.
 
     The pool's manager thread is joined (it closes the queues once the workers are gone),
     so that the queues' semaphores are released with the pool: otherwise the process
     ends with them registered and multiprocessing's resource tracker warns of leaked
     semaphores after the one line of the interrupt.
+
+    Parameters
+    ----------
+    ex : concurrent.futures.ProcessPoolExecutor
+        The pool.
+    timeout : float, optional
+        Seconds to wait for each worker (then it is killed) and for the manager thread;
+        default 1.
     """
     thread = getattr(ex, "_executor_manager_thread", None)
     procs = list((getattr(ex, "_processes", None) or {}).values())
