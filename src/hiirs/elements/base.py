@@ -10,8 +10,8 @@ from hiirs.laws.equivalent import LinearEquivalent
 from hiirs.laws.options import LawOptions
 from hiirs.numerics.arrays import as_s, stack2
 
-__all__ = ["SeriesElement", "ShuntElement", "shunt_transfer", "resistance_transfer", "law_options",
-           "linear_equivalent"]
+__all__ = ["SeriesElement", "ShuntElement", "shunt_transfer", "resistance_transfer", "operating_point_transfer",
+           "law_options", "linear_equivalent"]
 
 
 @runtime_checkable
@@ -84,6 +84,28 @@ def resistance_transfer(s: np.ndarray, resistance) -> np.ndarray:
     s = as_s(s)
     one = np.ones(s.shape)
     return stack2(one, -resistance * one, 0.0 * one, one)
+
+
+def operating_point_transfer(element: object, s: np.ndarray) -> np.ndarray:
+    """Transfer matrix ``[[1, −1/g], [0, 1]]`` of a flow law linearised at its operating point.
+
+    ``g`` is ``element.conductance(element.operating_pressure_drop)``, the small-signal
+    conductance at ``Δp̄``. Assign it as the method of such an element type
+    (``transfer = operating_point_transfer``: the check valve, the orifices).
+
+    Parameters
+    ----------
+    element : object
+        An element with ``conductance(Δp)`` and ``operating_pressure_drop``.
+    s : array_like
+        Complex frequencies in rad/s, any shape.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``s.shape + (2, 2)``, complex128.
+    """
+    return resistance_transfer(s, 1.0 / element.conductance(element.operating_pressure_drop))
 
 
 def law_options(options: object = None) -> object:

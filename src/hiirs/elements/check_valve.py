@@ -25,17 +25,17 @@ law) gives ``g = 1/R + g_r``.
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 
-from hiirs.elements.base import law_options, resistance_transfer
+from hiirs.elements.base import law_options, operating_point_transfer
 from hiirs.elements.declaration import ElementType, Field, no_singular_points, validate_fields
 from hiirs.elements.fluid import Fluid
 from hiirs.errors import ConfigError
 from hiirs.laws.equivalent import OneWayEquivalent
+from hiirs.laws.orifice import gaussian_orifice_resistance
 from hiirs.laws.valves import check_valve_law
 
 __all__ = ["CheckValve"]
@@ -190,20 +190,8 @@ class CheckValve:
         opts = law_options(options)
         return check_valve_law(self, opts.linear, opts.pressure)
 
-    def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
-
-        Parameters
-        ----------
-        s : array_like
-            Complex frequencies in rad/s, any shape.
-
-        Returns
-        -------
-        numpy.ndarray
-            Shape ``s.shape + (2, 2)``, complex128.
-        """
-        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+    #: the law linearised at ``Δp̄``: ``[[1, −1/g], [0, 1]]``
+    transfer = operating_point_transfer
 
     def statistical_equivalent(self) -> OneWayEquivalent:
         """Its one-way law under a Gaussian input, for the statistical linearisation.
@@ -224,8 +212,7 @@ class CheckValve:
         """``E[h'(|q|)]`` of the open valve for a Gaussian flow of standard deviation ``sigma`` (m³/s)."""
         if self.law == "linear":
             return float(self.resistance)
-        k = float(self.discharge_coefficient * self.orifice_area)
-        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
+        return gaussian_orifice_resistance(self.fluid.density, self.discharge_coefficient * self.orifice_area, sigma)
 
     def _linear_valve(self, conductance: float) -> CheckValve:
         """A linear-law valve whose small-signal conductance at its operating point is ``conductance``."""

@@ -8,16 +8,15 @@ statistical equivalent. Each element declares its fields and parameters in its o
 
 from __future__ import annotations
 
-import math
 from abc import ABC, abstractmethod
 
 import numpy as np
 
-from hiirs.elements.base import law_options, resistance_transfer
+from hiirs.elements.base import law_options, operating_point_transfer
 from hiirs.elements.declaration import no_singular_points
 from hiirs.elements.resistance import of_conductance
 from hiirs.laws.equivalent import OneWayEquivalent
-from hiirs.laws.orifice import orifice_flow, orifice_law
+from hiirs.laws.orifice import gaussian_orifice_resistance, orifice_flow, orifice_law
 
 __all__ = ["OrificeFlow"]
 
@@ -104,20 +103,8 @@ class OrificeFlow(ABC):
         """
         return orifice_flow(pressure_drop, *self.orifice_parameters())
 
-    def transfer(self, s: np.ndarray) -> np.ndarray:
-        """Transfer matrix ``[[1, −1/g], [0, 1]]``, ``g`` the conductance at ``Δp̄``.
-
-        Parameters
-        ----------
-        s : array_like
-            Complex frequencies in rad/s, any shape.
-
-        Returns
-        -------
-        numpy.ndarray
-            Shape ``s.shape + (2, 2)``, complex128.
-        """
-        return resistance_transfer(s, 1.0 / self.conductance(self.operating_pressure_drop))
+    #: the law linearised at ``Δp̄``: ``[[1, −1/g], [0, 1]]``
+    transfer = operating_point_transfer
 
     def time_domain_law(self, options: object = None, name: str = "") -> object:
         """The orifice law ``q(Δp)``, or its linearisation at ``Δp̄`` (``options.linear``).
@@ -152,5 +139,4 @@ class OrificeFlow(ABC):
 
     def _open_resistance(self, sigma: float) -> float:
         """``E[h'(|q|)]`` of the fully open orifice, ``h(q) = ρ q²/(2 (C_d A)²)``, for a Gaussian flow."""
-        k = float(self.discharge_coefficient * self.open_area())
-        return float(self.fluid.density) / k ** 2 * sigma * math.sqrt(2.0 / math.pi)
+        return gaussian_orifice_resistance(self.fluid.density, self.discharge_coefficient * self.open_area(), sigma)

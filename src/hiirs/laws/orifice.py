@@ -17,6 +17,7 @@ compiled kernels of :mod:`hiirs.laws.kernels` evaluate it term by term as here).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,11 +25,34 @@ import numpy as np
 from hiirs.laws.base import LinearLaw
 from hiirs.laws.memoryless import FlowBatch, FlowLaw, flow_law
 
-__all__ = ["ORIFICE_PARAMETERS", "OrificeBatch", "OrificeLaw", "orifice_flow", "orifice_law"]
+__all__ = ["ORIFICE_PARAMETERS", "OrificeBatch", "OrificeLaw", "orifice_flow", "orifice_law",
+           "gaussian_orifice_resistance"]
 
 #: the law's parameters, in the order of :func:`orifice_flow` (``gated`` 1.0 or 0.0)
 ORIFICE_PARAMETERS = ("gated", "cracking_pressure", "full_open_pressure", "width", "gain", "transition_pressure",
                       "leakage_conductance")
+
+
+def gaussian_orifice_resistance(density: float, cd_area: float, sigma: float) -> float:
+    """``E[h'(|q|)]`` of a fully open orifice, ``h(q) = ρ q²/(2 (C_d A)²)``, for a Gaussian flow.
+
+    ``ρ/(C_d A)² σ √(2/π)``: the resistance the statistical linearisation sees.
+
+    Parameters
+    ----------
+    density : float
+        ``ρ`` in kg/m³.
+    cd_area : float
+        ``C_d A`` in m².
+    sigma : float
+        Standard deviation of the flow, m³/s.
+
+    Returns
+    -------
+    float
+        Pa·s/m³.
+    """
+    return float(density) / float(cd_area) ** 2 * sigma * math.sqrt(2.0 / math.pi)
 
 
 def _ramp(x: np.ndarray, width) -> tuple[np.ndarray, np.ndarray]:
