@@ -342,10 +342,10 @@ def modal_analysis(
         For invalid options.
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
-    axis = None
-    if interval is not None:
-        args = (system, interval, real_grid, exclusion, hydraulic_threshold, _half_height(real_half_height, region))
-        axis = executor.submit(_real_axis_task, *args) if executor is not None else None
+    h = None if interval is None else _half_height(real_half_height, region)
+    axis = None   # the real-axis half, under way on the executor
+    if interval is not None and executor is not None:
+        axis = executor.submit(_real_axis_task, system, interval, real_grid, exclusion, hydraulic_threshold, h)
     mats = SystemMatrices(system)
     solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
     res, fr, rres = solved.result, solved.fractions, solved.residuals
@@ -361,7 +361,7 @@ def modal_analysis(
     if interval is not None:
         sp, real, poles, excl, real_cert, real_notes = axis.result() if axis is not None else _real_axis(
             system, mats, interval, real_grid=real_grid, exclusion=exclusion,
-            hydraulic_threshold=hydraulic_threshold, half_height=args[-1])
+            hydraulic_threshold=hydraulic_threshold, half_height=h)
         notes += real_notes
 
     if not res.certificate.holds:
