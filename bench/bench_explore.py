@@ -12,7 +12,9 @@ until every plot is redrawn. The page times each update itself (``window.hiirsEx
 * drawing: the rest (plotly.js redrawing, the modes table).
 
 An update asks for the linear views (response, road, power) and then the modes; the time to
-the linear plots is shown too. Prints the median and the range of each part over the changes,
+the linear plots is shown too (*linear*), and the computation split into the linear views'
+(*linear_compute*) and the wait of the modes request (*modes_wait*: the modes start with the
+linear views' request, `explore/ahead.py`). Prints the median and the range of each part over the changes,
 the load average before and after, and whether the targets on the median total hold: half car
 (``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. A missed target is reported,
 not a failure; without Playwright or /usr/bin/chromium the benchmark says so and is skipped.
@@ -38,7 +40,7 @@ CASES = {"half car (paper)": ("paper", 0.3), "full car (full_car_hiirs)": ("full
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 CHROMIUM = "/usr/bin/chromium"
-PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms")
+PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms", "linear_compute_ms", "modes_wait_ms")
 
 
 def _serve(preset: str):

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from hiirs.config import build_system, load_preset
-from hiirs.modal.certificate import (WINDING_MAX_PHASE_STEP, boundary_grid, rectangle_winding,
-                                     scalar_phase, winding_number)
+from hiirs.errors import ConfigError
+from hiirs.modal.certificate import (WINDING_MAX_PHASE_STEP, UpperHalf, boundary_grid, mirrored_winding,
+                                     rectangle_winding, scalar_phase, winding_number)
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.singular import count_singularities
@@ -50,3 +51,35 @@ def test_presets_count_alike_with_fewer_points(preset):
     assert uniform.resolved and graded.resolved
     assert graded.winding == uniform.winding
     assert graded.n_points < uniform.n_points
+
+
+def test_the_upper_half_path_runs_from_the_right_end_over_the_top_to_the_left_end():
+    box = Rectangle(-10.0, -2.0, -0.5, 0.5)
+    path = UpperHalf(box)
+    assert path.perimeter == pytest.approx(9.0, rel=0, abs=1e-15)
+    z = path.boundary(np.array([0.0, 0.5 / 9.0, 4.5 / 9.0, 8.5 / 9.0, 1.0]))
+    np.testing.assert_allclose(z, [-2.0, -2.0 + 0.5j, -6.0 + 0.5j, -10.0 + 0.5j, -10.0], rtol=0, atol=1e-14)
+    np.testing.assert_allclose(path.distance_to_boundary(np.array([-6.0 + 0j, -1.0 + 0j, -6.0 - 0.3j])),
+                               [0.5, 1.0, 0.8], rtol=0, atol=1e-14)
+    with pytest.raises(ConfigError, match="box.im_min"):
+        UpperHalf(Rectangle(-10.0, -2.0, -0.5, 0.6))
+
+
+@pytest.mark.parametrize("lo, hi", [(-10.0, -2.0), (-6.5, -3.5), (-4.2, -3.9), (-1.0, 1.0)])
+def test_the_mirrored_count_is_the_whole_boundary_s(lo, hi):
+    """A real function: the winding number from the upper half equals the whole boundary's."""
+    zeros = np.array([-9.0, -4.0 + 0.2j, -4.0 - 0.2j, -4.05, -3.0, 0.5 + 0.1j, 0.5 - 0.1j])
+    poles = np.array([-7.0, -12.0])
+
+    def f(s):
+        s = np.asarray(s, dtype=complex)
+        return np.prod(s[:, None] - zeros[None, :], axis=1) / np.prod(s[:, None] - poles[None, :], axis=1) ** 3
+
+    box = Rectangle(lo, hi, -0.5, 0.5)
+    near = [(complex(p), 3.0) for p in poles]
+    whole = winding_number(scalar_phase(f), box.boundary, t_initial=boundary_grid(box, near))
+    half = mirrored_winding(scalar_phase(f), box, near)
+    inside = int(np.sum((zeros.real > lo) & (zeros.real < hi))) - 3 * int(np.sum((poles > lo) & (poles < hi)))
+    assert whole.resolved and half.resolved
+    assert half.winding == whole.winding == inside
+    assert half.n_points < whole.n_points

@@ -163,6 +163,26 @@ def test_viscous_factor_continuous_across_series_switch():
                             rtol=1e-10, atol=0)
 
 
+def test_viscous_factor_on_the_real_axis_is_the_bessel_ratio():
+    """Real ``s`` (the real-axis search of the modes) takes real Bessel functions: the same
+    values as ``s I0(x)/I2(x)`` in mpmath, on both sides of 0, away from the poles (zeros of J2)."""
+    import mpmath
+
+    nu, r = OIL.kinematic_viscosity, PAPER_LINE.radius
+    scale = nu / r ** 2
+    s = scale * np.concatenate([-np.geomspace(16.0, 2500.0, 301), np.geomspace(16.0, 2500.0, 301)])
+    poles = -scale * np.array([float(mpmath.besseljzero(2, k)) ** 2 for k in range(1, 20)])
+    s = s[np.min(np.abs(s[:, None] / poles[None, :] - 1.0), axis=1) > 1e-2]
+    got = viscous_factor(s.astype(complex), r, nu)
+    ref = []
+    with mpmath.workdps(40):
+        for v in s:
+            x = mpmath.sqrt(mpmath.mpf(v) / scale + 0j)
+            ref.append(complex(mpmath.mpf(v) * mpmath.besseli(0, x) / mpmath.besseli(2, x)))
+    assert np.all(got.imag == 0.0)
+    assert_allclose(got, ref, rtol=1e-12, atol=0)
+
+
 def test_viscous_factor_limits():
     nu, r = OIL.kinematic_viscosity, PAPER_LINE.radius
     assert_allclose(viscous_factor(np.array([0.0]), r, nu), [8 * nu / r ** 2], rtol=1e-14, atol=0)

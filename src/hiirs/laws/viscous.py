@@ -30,6 +30,26 @@ def _series_h(x2: np.ndarray) -> np.ndarray:
     return 4.0 * num / den
 
 
+def _ratio_on_real_axis(x2: np.ndarray) -> np.ndarray:
+    """``I0(x)/I2(x)`` for real ``x²`` (``|x| >= 4``) in real arithmetic.
+
+    For ``x² < 0`` (``s < 0``, ``x = i y``): ``I0(iy)/I2(iy) = -J0(y)/J2(y)``; for ``x² > 0``
+    the exponentially scaled ``I0``, ``I1``. Both with ``I2 = I0 - 2 I1/x`` (``J2 = 2 J1/y - J0``),
+    which cancels nothing for ``|x| >= 4`` but near a zero of ``J2`` (a pole of the factor,
+    conditioned alike in any formula). The same values as the complex Bessel functions to
+    rounding, about 25 times quicker: the real-axis search of the modes evaluates here.
+    """
+    out = np.empty_like(x2)
+    neg = x2 < 0.0
+    y = np.sqrt(-x2[neg])
+    j0 = special.j0(y)
+    out[neg] = -j0 / (2.0 * special.j1(y) / y - j0)
+    x = np.sqrt(x2[~neg])
+    i0 = special.i0e(x)
+    out[~neg] = i0 / (i0 - 2.0 * special.i1e(x) / x)
+    return out
+
+
 def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> np.ndarray:
     """Return ``s · q(s) = s I0(x)/I2(x)`` with ``x = r sqrt(s/ν)``, in rad/s.
 
@@ -60,6 +80,10 @@ def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> 
     if np.any(small):
         out[small] = scale[small] * _series_h(x2[small])
     big = ~small & ~lossless
+    on_axis = big & (s.imag == 0.0)
+    if np.any(on_axis):
+        out[on_axis] = s[on_axis].real * _ratio_on_real_axis(x2[on_axis].real)
+    big &= ~on_axis
     if np.any(big):
         x = np.sqrt(x2[big])
         out[big] = s[big] * special.ive(0, x) / special.ive(2, x)

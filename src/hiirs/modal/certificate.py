@@ -28,6 +28,8 @@ __all__ = [
     "Certificate",
     "WindingResult",
     "winding_number",
+    "mirrored_winding",
+    "UpperHalf",
     "det_phase",
     "scalar_phase",
     "circle",
@@ -160,19 +162,37 @@ def winding_number(
     """
     if n_initial < 8:
         raise ConfigError("n_initial", n_initial, "an integer >= 8")
+    total, n, trouble = _tracked_phase(phase, curve, _start_samples(n_initial, t_initial),
+                                       max_points=max_points, min_step=min_step, max_phase_step=max_phase_step)
+    if trouble is not None:
+        return WindingResult(0, False, n, trouble)
+    return WindingResult(int(round(total / (2.0 * np.pi))), True, n, None)
+
+
+def _start_samples(n_initial: int, t_initial: np.ndarray | None) -> np.ndarray:
+    """The first samples of a curve: ``t_initial`` checked, or ``n_initial`` uniform ones."""
     if t_initial is None:
-        t = np.linspace(0.0, 1.0, int(n_initial) + 1)
-    else:
-        t = np.asarray(t_initial, dtype=float)
-        if t.ndim != 1 or t.size < 9 or t[0] != 0.0 or t[-1] != 1.0 or np.any(np.diff(t) <= 0):
-            raise ConfigError("t_initial", t.shape, "increasing samples from 0 to 1, at least 9")
+        return np.linspace(0.0, 1.0, int(n_initial) + 1)
+    t = np.asarray(t_initial, dtype=float)
+    if t.ndim != 1 or t.size < 9 or t[0] != 0.0 or t[-1] != 1.0 or np.any(np.diff(t) <= 0):
+        raise ConfigError("t_initial", t.shape, "increasing samples from 0 to 1, at least 9")
+    return t
+
+
+def _tracked_phase(phase: PhaseFunction, curve: Callable[[np.ndarray], np.ndarray], t: np.ndarray, *,
+                   max_points: int, min_step: float, max_phase_step: float) -> tuple[float, int, complex | None]:
+    """The continuous phase change of ``f`` along ``curve`` from ``t = 0`` to ``1``, adaptively.
+
+    Returns the change (rad), the number of samples and None, or a curve point where it could
+    not be resolved in place of None (the change is then meaningless).
+    """
     ph = np.asarray(phase(curve(t)), dtype=float)
     checked = False
     while True:
         bad_pt = ~np.isfinite(ph)
         if bad_pt.any():
             i = int(np.flatnonzero(bad_pt)[0])
-            return WindingResult(0, False, t.size, complex(curve(t[i : i + 1])[0]))
+            return 0.0, t.size, complex(curve(t[i : i + 1])[0])
         d = wrap_phase(np.diff(ph))
         bad = np.abs(d) >= max_phase_step
         if not bad.any():
@@ -186,13 +206,119 @@ def winding_number(
         dt = t[idx + 1] - t[idx]
         if np.any(dt < min_step) or t.size + idx.size > max_points:
             j = idx[np.argmin(dt)]
-            return WindingResult(0, False, t.size, complex(curve(t[j : j + 1])[0]))
+            return 0.0, t.size, complex(curve(t[j : j + 1])[0])
         tm = 0.5 * (t[idx] + t[idx + 1])
         pm = np.asarray(phase(curve(tm)), dtype=float)
         t = np.insert(t, idx + 1, tm)
         ph = np.insert(ph, idx + 1, pm)
-    total = float(np.sum(d)) / (2.0 * np.pi)
-    return WindingResult(int(round(total)), True, t.size, None)
+    return float(np.sum(d)), t.size, None
+
+
+@dataclass(frozen=True)
+class UpperHalf:
+    """The upper half of the boundary of a box symmetric about the real axis.
+
+    From ``re_max`` on the real axis up the right side, left along the top and down the left
+    side to ``re_min``, parametrised by arc length on ``[0, 1]``: the path of
+    :func:`mirrored_winding`, with the attributes :func:`boundary_grid` samples.
+
+    Parameters
+    ----------
+    box : Rectangle
+        With ``im_min == -im_max``.
+    """
+
+    box: Rectangle
+
+    def __post_init__(self) -> None:
+        if self.box.im_min != -self.box.im_max:
+            raise ConfigError("box.im_min", self.box.im_min, f"-im_max = {-self.box.im_max!r} (a box "
+                              "symmetric about the real axis)")
+
+    @property
+    def perimeter(self) -> float:
+        """Length of the path (half the box's perimeter)."""
+        return self.box.width + 2.0 * self.box.im_max
+
+    def boundary(self, t: np.ndarray) -> np.ndarray:
+        """Points of the path.
+
+        Parameters
+        ----------
+        t : array_like of float
+            Curve parameters in ``[0, 1]``.
+
+        Returns
+        -------
+        numpy.ndarray of complex128, ``t.shape``
+        """
+        b = self.box
+        h = b.im_max
+        a = np.clip(np.asarray(t, dtype=float), 0.0, 1.0) * self.perimeter
+        z = np.empty(a.shape, dtype=complex)
+        up, down = a <= h, a > h + b.width
+        top = ~up & ~down
+        z[up] = b.re_max + 1j * a[up]
+        z[top] = (b.re_max - (a[top] - h)) + 1j * h
+        z[down] = b.re_min + 1j * (2.0 * h + b.width - a[down])
+        return z
+
+    def distance_to_boundary(self, s: np.ndarray) -> np.ndarray:
+        """Euclidean distance of points to the path.
+
+        Parameters
+        ----------
+        s : complex or array_like of complex
+            Points of the complex plane.
+
+        Returns
+        -------
+        numpy.ndarray
+            Non-negative distances, ``s.shape``.
+        """
+        b = self.box
+        z = np.asarray(s, dtype=complex)
+        x, y = z.real, z.imag
+        off_y = np.maximum(0.0, np.maximum(-y, y - b.im_max))
+        off_x = np.maximum(0.0, np.maximum(b.re_min - x, x - b.re_max))
+        sides = np.minimum(np.hypot(x - b.re_min, off_y), np.hypot(x - b.re_max, off_y))
+        return np.minimum(sides, np.hypot(off_x, y - b.im_max))
+
+
+def mirrored_winding(phase: PhaseFunction, box: Rectangle, singular=(),
+                     n_initial: int = WINDING_INITIAL_POINTS // 2) -> WindingResult:
+    """Winding number around a box symmetric about the real axis, from the upper half alone.
+
+    For ``f`` real on the real axis (``f(conj z) = conj f(z)``, a system with real
+    coefficients) the lower half of the boundary is the mirror of the upper half traversed
+    the other way, and the phase changes by as much along it: the winding number is the
+    upper half's phase change over ``pi``, counted from half the samples of
+    :func:`winding_number` on the whole boundary (the same refinement and check).
+
+    Parameters
+    ----------
+    phase : callable
+        Phase function of ``f``.
+    box : Rectangle
+        With ``im_min == -im_max``.
+    singular : sequence of (complex, float), optional
+        Known singular points and their order (:func:`boundary_grid`).
+    n_initial : int, optional
+        Uniform samples of the half path; default half of :data:`WINDING_INITIAL_POINTS`.
+
+    Returns
+    -------
+    WindingResult
+    """
+    if n_initial < 8:
+        raise ConfigError("n_initial", n_initial, "an integer >= 8")
+    path = UpperHalf(box)
+    total, n, trouble = _tracked_phase(phase, path.boundary, boundary_grid(path, singular, n_initial=n_initial),
+                                       max_points=WINDING_MAX_POINTS, min_step=WINDING_MIN_STEP,
+                                       max_phase_step=WINDING_MAX_PHASE_STEP)
+    if trouble is not None:
+        return WindingResult(0, False, n, trouble)
+    return WindingResult(int(round(total / np.pi)), True, n, None)
 
 
 def det_phase(matrix: Callable[[np.ndarray], np.ndarray]) -> PhaseFunction:
@@ -281,7 +407,8 @@ def boundary_grid(box: Rectangle, singular=(), n_initial: int = WINDING_INITIAL_
 
     Parameters
     ----------
-    box : Rectangle
+    box : Rectangle or UpperHalf
+        The path sampled (its ``perimeter``, ``boundary(t)`` and ``distance_to_boundary(z)``).
     singular : sequence of (complex, float)
         Points and their order (the number of elements that share the point).
     n_initial : int, optional
@@ -302,8 +429,8 @@ def boundary_grid(box: Rectangle, singular=(), n_initial: int = WINDING_INITIAL_
     base = n_initial / per                                     # samples per unit arc length
     # a point whose largest density (at its distance from the boundary) stays below the
     # uniform one changes nothing: left out before the boundary is sampled
-    pts = [(zj, mj) for zj, mj in pts
-           if mj / (step * max(_distance_to_boundary(box, zj), 1e-9 * per)) * (1.0 + 1e-6) >= base]
+    dist = np.maximum(box.distance_to_boundary(np.array([zj for zj, _ in pts])), 1e-9 * per)
+    pts = [(zj, mj) for (zj, mj), dj in zip(pts, dist) if mj / (step * dj) * (1.0 + 1e-6) >= base]
     fine = np.linspace(0.0, 1.0, 40_001)
     z = box.boundary(fine)
     dens = np.full(fine.size, base)
@@ -315,15 +442,6 @@ def boundary_grid(box: Rectangle, singular=(), n_initial: int = WINDING_INITIAL_
     out = np.interp(np.linspace(0.0, cum[-1], n_tot + 1), cum, fine)
     out[0], out[-1] = 0.0, 1.0
     return np.unique(out)
-
-
-def _distance_to_boundary(box: Rectangle, z: complex) -> float:
-    """Distance from ``z`` to the boundary of ``box``."""
-    dx = max(box.re_min - z.real, 0.0, z.real - box.re_max)
-    dy = max(box.im_min - z.imag, 0.0, z.imag - box.im_max)
-    if dx > 0.0 or dy > 0.0:
-        return math.hypot(dx, dy)
-    return min(z.real - box.re_min, box.re_max - z.real, z.imag - box.im_min, box.im_max - z.imag)
 
 
 def rectangle_winding(phase: PhaseFunction, box: Rectangle, singular=()) -> WindingResult:

@@ -41,7 +41,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError
 from hiirs.modal._arrays import frozen
-from hiirs.modal.certificate import PhaseFunction, boundary_grid, winding_number
+from hiirs.modal.certificate import PhaseFunction, mirrored_winding
 from hiirs.modal.region import Rectangle
 
 __all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "real_segments", "scan_roots",
@@ -257,8 +257,8 @@ class _Segment:
         box = Rectangle(lo, hi, -self.h, self.h)
         self.boxes += 1
         near = self.singular + tuple((complex(x), 1.0) for x in self.roots if lo - self.h <= x <= hi + self.h)
-        n0 = int(min(max(256, math.ceil(8.0 * box.perimeter / self.h)), 20_000))
-        w = winding_number(self.phase, box.boundary, t_initial=boundary_grid(box, near, n_initial=n0))
+        n0 = int(min(max(128, math.ceil(4.0 * box.perimeter / self.h)), 10_000))   # spacing h/8
+        w = mirrored_winding(self.phase, box, near, n_initial=n0)
         return w.winding if w.resolved else None
 
     def known(self, lo: float, hi: float) -> int:

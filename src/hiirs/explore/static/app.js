@@ -171,7 +171,8 @@ async function update() {
     const compute = 1e3 * (lin.compute_s + modes.compute_s);
     const transfer = tLin + tModes - compute;
     S.timings.push({total_ms: total, compute_ms: compute, transfer_ms: transfer, draw_ms: total - compute - transfer,
-                    linear_ms: tDrawn - t0});
+                    linear_ms: tDrawn - t0, linear_compute_ms: 1e3 * lin.compute_s,
+                    modes_wait_ms: 1e3 * modes.compute_s});
     markBad(null);
     showErrors([]);
     S.updates += 1;
