@@ -183,6 +183,28 @@ def test_viscous_factor_on_the_real_axis_is_the_bessel_ratio():
     assert_allclose(got, ref, rtol=1e-12, atol=0)
 
 
+@pytest.mark.parametrize("lo, hi", [(4.0, 16.0), (16.0, 60.0)])
+def test_viscous_factor_off_the_real_axis_is_the_bessel_ratio(lo, hi):
+    """Complex ``s``: the continued fraction (``|x| <= 16``) and the scaled Bessel functions
+    beyond both give ``s I0(x)/I2(x)`` of mpmath, close to the imaginary axis of ``x`` too."""
+    import mpmath
+
+    nu, r = OIL.kinematic_viscosity, PAPER_LINE.radius
+    scale = nu / r ** 2
+    rng = np.random.default_rng(3)
+    radius = rng.uniform(lo, hi, 400)
+    angle = np.concatenate([rng.uniform(-np.pi / 2, np.pi / 2, 300), np.pi / 2 - rng.uniform(1e-6, 1e-3, 100)])
+    x = radius * np.exp(1j * angle)
+    s = scale * x ** 2
+    got = viscous_factor(s, r, nu)
+    with mpmath.workdps(40):
+        ref = np.array([complex(mpmath.mpc(v) * mpmath.besseli(0, complex(xv)) / mpmath.besseli(2, complex(xv)))
+                        for v, xv in zip(s, x)])
+        near_pole = np.array([float(abs(mpmath.besseli(2, complex(xv)) / mpmath.besseli(0, complex(xv))))
+                              for xv in x]) < 1e-2
+    assert_allclose(got[~near_pole], ref[~near_pole], rtol=1e-12, atol=0)
+
+
 def test_viscous_factor_limits():
     nu, r = OIL.kinematic_viscosity, PAPER_LINE.radius
     assert_allclose(viscous_factor(np.array([0.0]), r, nu), [8 * nu / r ** 2], rtol=1e-14, atol=0)
