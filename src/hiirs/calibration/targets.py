@@ -20,6 +20,7 @@ from hiirs import defaults
 from hiirs.config import Config, build_system
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.errors import ConfigError
+from hiirs.system import frequency_response
 
 __all__ = ["Target", "modes_target", "power_target", "target_from_json", "builtin_target",
            "system_modes"]
@@ -212,8 +213,9 @@ def power_target(name: str, cases: list[tuple[str, float, float]]) -> Target:
         system = build_system(cfg)
         coh = coherence_model(cfg.road)
         grid = FrequencyGrid.from_band(cfg.analysis.band, defaults.get("calibration.power_points"))
-        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(v), grid).total_harvested
-                     for cls, v, _ in cases)
+        response = frequency_response(system, grid)   # the same for every class and speed
+        return tuple(road_mean_power(system, road_spectrum(cfg.road, cls), coh, kmh_to_ms(v), grid,
+                                     response=response).total_harvested for cls, v, _ in cases)
 
     labels = tuple(f"power Class {c} {v:g} km/h" for c, v, _ in cases)
     return Target(name, labels, tuple(w for _, _, w in cases), compute, (True,) * len(labels))

@@ -13,6 +13,7 @@ from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.guards import check_memory
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.statlin.fixedpoint import statistical_linearisation
+from hiirs.system import frequency_response
 
 NAME = "power"
 HELP = "mean harvested power and where the vibration energy goes"
@@ -49,7 +50,8 @@ def run(args) -> int:
         return _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence)
     system = build_system(cfg)
     grid = FrequencyGrid.from_band(cfg.analysis.band, args.points)
-    results = [road_mean_power(system, spectrum, coherence, v, grid) for v in speeds_ms]
+    response = frequency_response(system, grid)   # the same at every speed
+    results = [road_mean_power(system, spectrum, coherence, v, grid, response=response) for v in speeds_ms]
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band),
                     "coherence": args.coherence or cfg.road.coherence, "speeds_kmh": speeds,

@@ -266,7 +266,8 @@ def mean_power(spectra: PowerSpectra, band: tuple[float, float] | None = None) -
 
 
 def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float,
-                    grid: FrequencyGrid | None = None, *, band: tuple[float, float] | None = None) -> PowerResult:
+                    grid: FrequencyGrid | None = None, *, band: tuple[float, float] | None = None,
+                    response=None) -> PowerResult:
     """Mean powers for a road spectrum, a coherence model between the tracks and a speed.
 
     Parameters
@@ -283,6 +284,9 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float,
     band : tuple of float, optional
         ``(f_lo, f_hi)`` in Hz inside the grid; default the grid's band (without a grid,
         ``hiirs.defaults`` ``frequency.band``, 0.5–50 Hz).
+    response : FrequencyResponse, optional
+        ``frequency_response(system, grid)`` if already computed (it does not depend on the
+        speed: several speeds share one).
 
     Returns
     -------
@@ -291,5 +295,5 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float,
     from hiirs.road.tracks import wheel_positions_psd
 
     grid, band = resolve_grid(grid, band)
-    return mean_power(power_spectra(system, grid, wheel_positions_psd(system.mechanics, spectrum, coherence,
-                                                                      speed, grid.f)), band)
+    psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, grid.f)
+    return mean_power(power_spectra(system, grid, psd, response=response), band)

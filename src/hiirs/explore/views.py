@@ -198,7 +198,9 @@ def road_view(cfg: Config, cars: dict, road_class: str, speeds_kmh: list[float],
         rms[car] = {q: [r["values"][q] for r in rows] for q in rows[0]["values"]}
         units[car] = {q: unit_text(u) for q, u in rows[0]["units"].items()}
     power_grid = FrequencyGrid.from_band(band, points)
-    power = [road_mean_power(cars["hiirs"], spectrum, coh, v, power_grid).to_dict() for v in speeds_ms]
+    response = frequency_response(cars["hiirs"], power_grid)   # the same at every speed
+    power = [road_mean_power(cars["hiirs"], spectrum, coh, v, power_grid, response=response).to_dict()
+             for v in speeds_ms]
     return {"road_class": road_class, "coherence": cfg.road.coherence, "band_hz": list(band),
             "speeds_kmh": speeds_kmh, "rms": rms, "units": units,
             "power": {"total_harvested_w": [p["total_harvested_w"] for p in power],

@@ -114,7 +114,8 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     band = cfg.analysis.band
     speeds = paperdata.TABLE7_SPEEDS_KMH
     grid = FrequencyGrid.from_band(band, defaults.get("report.power_points"))
-    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), grid) for v in speeds]
+    response = frequency_response(hiirs, grid)   # the same at every speed
+    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), grid, response=response) for v in speeds]
     rows = []
     for v, r, p_tab, p_con in zip(speeds, results, paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W):
         flag = "" if p_tab == p_con else f"the conclusion says {p_con} W"
