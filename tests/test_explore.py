@@ -121,8 +121,9 @@ def test_modes_equal_hiirs_modes(client, design_toml, capsys):
 
 
 def test_modes_started_with_the_linear_views_are_those_computed_in_place(client):
-    """The modes of a design start with its linear views' request (the real-axis half in a worker
-    process); the modes request answers them, equal to modes_view computed here, to the bit."""
+    """The modes of a design start with its linear views' request (the complex region and the
+    real-axis half in two worker processes); the modes request answers them, equal to modes_view
+    computed here, to the bit."""
     from hiirs.explore.views import modes_view, systems
 
     values = {"vehicle.sprung_mass": "1377 kg"}
@@ -363,8 +364,8 @@ def test_a_run_nobody_asks_about_is_ended():
 
 
 def test_a_worker_killed_from_outside_gives_the_modes_all_the_same(client):
-    """The worker process of the modes' real-axis halves killed: the modes are computed in the server
-    once, a new worker serves the next design."""
+    """The worker processes of the modes' halves killed: the modes are computed in the server once,
+    new workers serve the next design."""
     import os
     import signal
 

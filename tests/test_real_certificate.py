@@ -173,13 +173,15 @@ def test_cli_says_when_the_real_list_is_not_certified(capsys, monkeypatch):
 
 
 def test_the_real_axis_on_an_executor_gives_the_same_analysis():
-    """modal_analysis(executor=): the real-axis half runs there while the complex region is solved
-    here; the analysis is the same, to the bit."""
+    """modal_analysis(executor=): the complex region and the real-axis half run there as two tasks
+    (one worker: one after the other; two: at once); the analysis is the same, to the bit."""
     from concurrent.futures import ThreadPoolExecutor
 
     from hiirs.modal import modal_analysis
     from hiirs.models import paper_system
 
     system = paper_system()
-    with ThreadPoolExecutor(max_workers=1) as ex:
-        assert modal_analysis(system, executor=ex).to_dict() == modal_analysis(system).to_dict()
+    here = modal_analysis(system).to_dict()
+    for workers in (1, 2):
+        with ThreadPoolExecutor(max_workers=workers) as ex:
+            assert modal_analysis(system, executor=ex).to_dict() == here

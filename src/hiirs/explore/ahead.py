@@ -2,10 +2,10 @@
 
 The page asks for the linear views of a design and, once they arrive, for its modes. The
 certified modal analysis is the longest computation of an update, so it starts with the
-linear views' request: in a thread of the server (the complex region, on a car built for
-it alone) and, for its real-axis half, in a worker process forked from the fork server
-(:func:`hiirs.numerics.parallel.process_context`). The modes request then waits for that
-result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place:
+linear views' request: a thread of the server hands its two halves, the complex region and
+the real-axis search, to two worker processes forked from the fork server
+(:func:`hiirs.numerics.parallel.process_context`), so that neither shares the server's
+interpreter with the linear views. The modes request then waits for that result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place:
 the same functions on the same design.
 """
 
@@ -38,7 +38,7 @@ class ModesAhead:
 
     def _process_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=1, mp_context=process_context(["hiirs.modal.solver"]),
+            self._pool = ProcessPoolExecutor(max_workers=2, mp_context=process_context(["hiirs.modal.solver"]),
                                              initializer=ignore_interrupts)
         return self._pool
 

@@ -41,6 +41,8 @@ def clean(data):
     if isinstance(data, (list, tuple)):
         return [clean(v) for v in data]
     if isinstance(data, np.ndarray):
+        if data.dtype.kind in "iub" or (data.dtype.kind == "f" and np.isfinite(data).all()):
+            return data.tolist()   # Python ints, floats and bools already, all finite
         return clean(data.tolist())
     if isinstance(data, (float, np.floating)):
         v = float(data)

@@ -266,6 +266,11 @@ def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclus
     return sp, real, poles, np.asarray(rr.excluded), cert, notes
 
 
+def _region_task(system, region: Rectangle, tol: float, n_quad: int) -> _RegionSolve:
+    """:func:`_solve_region` of a system with matrices of its own (a task for another process)."""
+    return _solve_region(system, SystemMatrices(system), region, tol=tol, n_quad=n_quad)
+
+
 def _real_axis_task(system, interval, real_grid: int, exclusion: float, hydraulic_threshold: float,
                     half_height: float):
     """:func:`_real_axis` of a system with matrices of its own (a task for another process)."""
@@ -324,9 +329,10 @@ def modal_analysis(
         [0.1, 1], so that the boxes reach the region (0.5 for the default region), or 0.5
         if the region starts at or below the real axis.
     executor : concurrent.futures.Executor, optional
-        Where the real-axis search and its certificate run while this process solves the
-        complex region (e.g. a process pool: the two halves on two cores); the result is
-        the same. Default None: both here, one after the other.
+        Where the complex region and, as a second task, the real-axis search and its
+        certificate run (e.g. a process pool of two workers: the two halves on two cores,
+        with nothing of them in this process's interpreter); the result is the same.
+        Default None: both here, one after the other.
 
     Returns
     -------
@@ -346,8 +352,12 @@ def modal_analysis(
     axis = None   # the real-axis half, under way on the executor
     if interval is not None and executor is not None:
         axis = executor.submit(_real_axis_task, system, interval, real_grid, exclusion, hydraulic_threshold, h)
-    mats = SystemMatrices(system)
-    solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
+    if executor is not None:
+        mats = None
+        solved = executor.submit(_region_task, system, region, tol, n_quad).result()
+    else:
+        mats = SystemMatrices(system)
+        solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
     res, fr, rres = solved.result, solved.fractions, solved.residuals
     notes = list(solved.notes)
     ev = np.asarray(res.eigenvalues)
