@@ -16,7 +16,11 @@ the linear plots is shown too (*linear*), and the computation split into the lin
 (*linear_compute*) and the wait of the modes request (*modes_wait*: the modes start with the
 linear views' request, `explore/ahead.py`). Prints the median and the range of each part over the changes,
 the load average before and after, and whether the targets on the median total hold: half car
-(``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. A missed target is reported,
+(``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. The baseline, run in this
+process for each case: the same views computed one after the other by the functions the server
+calls (``hiirs.explore.views``: both cars, the linear views and the modes, no server, no browser),
+median over as many designs; the ratio *total / baseline* says what serving and drawing cost or
+what running the halves at once gains. A missed target is reported,
 not a failure; without Playwright or /usr/bin/chromium the benchmark says so and is skipped.
 
 Run: .venv/bin/python bench/bench_explore.py [--changes 10]
@@ -55,6 +59,27 @@ def _serve(preset: str):
         proc.kill()
         raise SystemExit(f"hiirs explore did not start: {line!r}")
     return proc, line.split(" on ")[1].split()[0]
+
+
+def baseline(preset: str, changes: int) -> float:
+    """Median seconds of one design's views computed here one after the other (sprung mass varied)."""
+    sys.path.insert(0, str(SRC))
+    from hiirs.explore.app import DEFAULT_SPEEDS
+    from hiirs.explore.design import Design
+    from hiirs.explore.views import frf_grid, frf_view, modes_view, road_view, systems
+
+    design = Design(preset, [])
+    mass = design.controls["vehicle.sprung_mass"].value
+    times = []
+    for k in range(changes + 1):   # the first warms up: left out
+        t0 = time.perf_counter()
+        cfg, _ = design.config({"vehicle.sprung_mass": mass * (1.0 + 0.011 * (k + 1))})
+        cars = systems(cfg)
+        frf_view(cars, frf_grid())
+        road_view(cfg, cars, "B", list(DEFAULT_SPEEDS))
+        modes_view(cars)
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times[1:])
 
 
 def measure(ctx, preset: str, changes: int) -> list[dict]:
@@ -117,7 +142,9 @@ def main() -> int:
     for name, rows in results.items():
         target = CASES[name][1]
         med = statistics.median(r["total_ms"] for r in rows) / 1e3
-        print(f"{name}: median {med:.3f} s, target < {target:g} s: {'met' if med < target else 'NOT met'}")
+        base = baseline(CASES[name][0], args.changes)
+        print(f"{name}: median {med:.3f} s, target < {target:g} s: {'met' if med < target else 'NOT met'}; "
+              f"baseline in this process {base:.3f} s, ratio total / baseline {med / base:.2f}")
     print(f"load average after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
     return 0
 
