@@ -28,13 +28,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import ClassVar
 
 import numpy as np
 
 from hiirs.numerics.lazy import lazy_module
 from hiirs.elements import ball
-from hiirs.numerics.arrays import stack2, as_s
+from hiirs.numerics.arrays import as_s, stack2
+from hiirs.laws.base import readonly
 from hiirs.elements.base import law_options, linear_equivalent
 from hiirs.elements.declaration import ElementType, Field, SingularPoint, validate_fields
 from hiirs.elements.fluid import Fluid
@@ -45,6 +47,13 @@ from hiirs.laws.viscous import viscous_factor
 special = lazy_module("scipy.special")
 
 __all__ = ["Pipeline", "bessel_zero_points"]
+
+@lru_cache(maxsize=32)
+def _bessel_zeros(order: int, k: int) -> np.ndarray:
+    """The first ``k`` positive zeros of ``J_order`` (``scipy.special.jn_zeros``), kept: every
+    modal analysis asks each line for the same ones."""
+    return readonly(special.jn_zeros(order, k))
+
 
 def bessel_zero_points(order: int, nu: float, radius: float, s_min: float) -> np.ndarray:
     """Points ``s_k = -nu j_{order,k}^2 / r^2`` of a dissipative line on ``[s_min, 0)``.
@@ -81,7 +90,7 @@ def bessel_zero_points(order: int, nu: float, radius: float, s_min: float) -> np
     scale = nu / radius ** 2
     k = 4
     while True:
-        pts = -scale * special.jn_zeros(order, k) ** 2
+        pts = -scale * _bessel_zeros(order, k) ** 2
         if pts[-1] < s_min:
             return pts[pts >= s_min]
         k *= 2
