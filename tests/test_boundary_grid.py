@@ -83,3 +83,15 @@ def test_the_mirrored_count_is_the_whole_boundary_s(lo, hi):
     assert whole.resolved and half.resolved
     assert half.winding == whole.winding == inside
     assert half.n_points < whole.n_points
+
+
+def test_the_mirrored_count_refuses_a_function_not_real_on_the_axis():
+    """One zero without its conjugate: f is not real on the real axis, the mirror does not hold;
+    the count is unresolved at the point where the path meets the axis, not a wrong number."""
+    def f(s):
+        return np.asarray(s, dtype=complex) - (-4.0 + 0.2j)
+
+    box = Rectangle(-10.0, -2.0, -0.5, 0.5)
+    assert winding_number(scalar_phase(f), box.boundary).winding == 1
+    half = mirrored_winding(scalar_phase(f), box)
+    assert not half.resolved and half.trouble in (-2.0 + 0j, -10.0 + 0j)

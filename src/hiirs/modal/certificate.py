@@ -38,6 +38,7 @@ __all__ = [
     "WINDING_MAX_POINTS",
     "WINDING_MIN_STEP",
     "WINDING_MAX_PHASE_STEP",
+    "MIRROR_PHASE_TOL",
 ]
 
 #: Uniform samples on a curve before adaptive refinement.
@@ -48,6 +49,9 @@ WINDING_MAX_POINTS = 200_000
 WINDING_MIN_STEP = 1e-11
 #: Largest accepted phase increment between consecutive samples (rad).
 WINDING_MAX_PHASE_STEP = math.pi / 4
+
+#: Largest |sin(arg f)| accepted as real where the mirrored count's path meets the real axis.
+MIRROR_PHASE_TOL = 1e-8
 
 PhaseFunction = Callable[[np.ndarray], np.ndarray]
 
@@ -293,7 +297,9 @@ def mirrored_winding(phase: PhaseFunction, box: Rectangle, singular=(),
     coefficients) the lower half of the boundary is the mirror of the upper half traversed
     the other way, and the phase changes by as much along it: the winding number is the
     upper half's phase change over ``pi``, counted from half the samples of
-    :func:`winding_number` on the whole boundary (the same refinement and check).
+    :func:`winding_number` on the whole boundary (the same refinement and check). Where the
+    path meets the real axis ``f`` must be real (its phase within :data:`MIRROR_PHASE_TOL`
+    of 0 or pi); otherwise the count is unresolved, with that point as its trouble.
 
     Parameters
     ----------
@@ -313,6 +319,10 @@ def mirrored_winding(phase: PhaseFunction, box: Rectangle, singular=(),
     if n_initial < 8:
         raise ConfigError("n_initial", n_initial, "an integer >= 8")
     path = UpperHalf(box)
+    ends = path.boundary(np.array([0.0, 1.0]))
+    off_axis = np.abs(np.sin(np.asarray(phase(ends), dtype=float))) > MIRROR_PHASE_TOL
+    if np.any(off_axis):   # not real where the path meets the real axis (or not finite): no mirror
+        return WindingResult(0, False, 2, complex(ends[np.argmax(off_axis)]))
     total, n, trouble = _tracked_phase(phase, path.boundary, boundary_grid(path, singular, n_initial=n_initial),
                                        max_points=WINDING_MAX_POINTS, min_step=WINDING_MIN_STEP,
                                        max_phase_step=WINDING_MAX_PHASE_STEP)
