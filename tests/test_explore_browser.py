@@ -169,6 +169,27 @@ def test_moving_a_control_gives_the_numbers_of_the_commands(page, tmp_path, caps
                            "(document.getElementById('circuit-img'))", timeout=60_000)
 
 
+def test_a_dragged_slider_sends_the_latest_value_not_every_one(page):
+    """Twenty input events in a row (a drag): one linear request for the first value, one for the
+    last (the server computes requests one after the other, aborted or not); the page ends with
+    the last value's views and modes."""
+    page.wait_for_function("!window.hiirsExplore.linearInFlight && !window.hiirsExplore.pending", timeout=120_000)
+    n, sent = page.evaluate("[window.hiirsExplore.updates, window.hiirsExplore.linearRequests]")
+    page.evaluate("""() => {
+        const s = document.querySelector('input[type=range][data-key="vehicle.sprung_mass"]');
+        for (let k = 0; k < 20; k++) { s.value = String(300 + 10 * k); s.dispatchEvent(new Event('input')); }
+    }""")
+    _updated(page, n)
+    state = page.evaluate("({values: window.hiirsExplore.values, requests: window.hiirsExplore.linearRequests, "
+                          "linear: window.hiirsExplore.linear.sets, modes: window.hiirsExplore.modes.sets, "
+                          "pending: window.hiirsExplore.pending, updates: window.hiirsExplore.updates})")
+    assert state["requests"] - sent == 2 and not state["pending"] and state["updates"] == n + 1
+    assert state["linear"] == state["modes"] and len(state["linear"]) == 1
+    key, value = state["linear"][0].split("=")
+    assert key == "vehicle.sprung_mass"
+    assert float(value) == pytest.approx(state["values"]["vehicle.sprung_mass"], rel=1e-12, abs=0)
+
+
 def test_a_bad_value_shows_its_message(page):
     n = page.evaluate("window.hiirsExplore.updates")
     box = page.locator('[id="in-vehicle.sprung_mass"]')

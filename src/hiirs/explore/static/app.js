@@ -5,7 +5,7 @@
 
 const S = {
   controls: {}, values: {}, seq: 0, circuitDrawn: "{}", circuitTimer: null, updates: 0, linear: null, modes: null, job: null, sim: null,
-  timings: [], abort: null, info: null, progress: [],
+  timings: [], abort: null, info: null, progress: [], linearInFlight: false, pending: false, linearRequests: 0,
 };
 window.hiirsExplore = S;
 const $ = (id) => document.getElementById(id);
@@ -140,7 +140,15 @@ async function drawCircuit() {
   } catch (e) { /* a bad value is reported by the update itself */ }
 }
 
-async function update() {
+function update() {
+  // One linear request in flight at a time: the server computes one request after the other and
+  // finishes a request the page has aborted, so the changes made meanwhile (a dragged slider) are
+  // sent as one, the latest, when its answer arrives.
+  if (S.linearInFlight) { S.pending = true; return; }
+  runUpdate();
+}
+
+async function runUpdate() {
   const seq = ++S.seq;
   clearTimeout(S.circuitTimer);
   if (S.abort) S.abort.abort();
@@ -150,8 +158,19 @@ async function update() {
   const t0 = performance.now();
   $("status").textContent = "computing…";
   try {
-    const lin = await api("/api/linear", body, ctrl.signal);
+    let lin;
+    S.linearInFlight = true;
+    S.linearRequests += 1;
+    try { lin = await api("/api/linear", body, ctrl.signal); } finally { S.linearInFlight = false; }
     if (seq !== S.seq) return;
+    if (S.pending) {   // newer values: these views are drawn, the newer ones asked for, not these modes
+      S.pending = false;
+      drawFrf(lin.frf);
+      drawRoad(lin.road);
+      S.linear = lin;
+      runUpdate();
+      return;
+    }
     const tLin = resourceMs("/api/linear", t0);
     // the modes are asked for now, and computed while the linear views are drawn
     const t1 = performance.now();
@@ -180,6 +199,7 @@ async function update() {
     $("status").textContent = `updated in ${total.toFixed(0)} ms (computing ${compute.toFixed(0)} ms)`;
   } catch (e) {
     if (e.name === "AbortError" || seq !== S.seq) return;
+    if (S.pending) { S.pending = false; runUpdate(); return; }   // an outdated design's error: the latest
     markBad(e.key);
     showErrors([e.message]);
     S.updates += 1;
