@@ -33,6 +33,7 @@ from hiirs.sweep.keys import sweepable_fields  # noqa: E402
 RTOL = 1e-9
 CHANGED = {"vehicle.sprung_mass": 700.0, "components.ha.mean_pressure": "1.3 MPa"}
 SPEEDS = [36.0, 90.0]
+HANG = 120.0   # seconds: only against a hung request, never a verdict
 
 
 @pytest.fixture(scope="module")
@@ -244,6 +245,35 @@ def test_two_tabs_at_once_get_their_own_designs(client):
         t.join()
     assert together == alone
     assert alone[0] != alone[1]
+
+
+def test_a_modes_request_waits_for_its_result_without_holding_up_other_requests(client, monkeypatch):
+    """While a design's modes are still computed, its modes request waits outside the computing
+    lock: another tab's linear views are answered meanwhile."""
+    ex = client.app.state.explorer
+    entered, release = threading.Event(), threading.Event()
+    real = ex.ahead.result
+
+    def slow(key, cfg):
+        entered.set()
+        release.wait(timeout=HANG)      # against a hang only
+        return real(key, cfg)
+
+    monkeypatch.setattr(ex.ahead, "result", slow)
+    got = {}
+    modes = threading.Thread(target=lambda: got.setdefault(
+        "modes", client.post("/api/modes", json={"values": {"vehicle.sprung_mass": "1401 kg"}})))
+    modes.start()
+    assert entered.wait(timeout=HANG)
+    linear = threading.Thread(target=lambda: got.setdefault(
+        "linear", client.post("/api/linear", json={"values": {"vehicle.sprung_mass": "1402 kg"}, "speeds": [72]})))
+    linear.start()
+    linear.join(timeout=HANG)
+    assert not release.is_set() and modes.is_alive()       # answered while the modes request still waits
+    assert got["linear"].status_code == 200
+    release.set()
+    modes.join(timeout=HANG)
+    assert got["modes"].status_code == 200 and got["modes"].json()["modes"]["suspensions"]["hiirs"]["holds"]
 
 
 def test_uncertified_modes_are_reported_on_the_page(client, monkeypatch):

@@ -129,9 +129,20 @@ class Explorer:
         return self.compute(doc.get("values"), fn)
 
     def modes(self, doc: dict):
-        """The certified modes of both cars of a request's design."""
-        return self.compute(doc.get("values"),
-                            lambda cfg, sets: {"modes": self.ahead.result(tuple(sets), cfg), "sets": sets})
+        """The certified modes of both cars of a request's design.
+
+        They are computed ahead (started by the linear views' request, or here): the request
+        waits for them outside the computing lock, so that other requests (another tab's
+        views, a simulation) are served meanwhile.
+        """
+        def fn(cfg, sets):
+            self.ahead.start(tuple(sets), cfg)
+            return cfg, sets
+
+        (cfg, sets), prov, seconds = self.compute(doc.get("values"), fn)
+        t1 = time.perf_counter()
+        modes = self.ahead.result(tuple(sets), cfg)
+        return {"modes": modes, "sets": sets}, prov, seconds + time.perf_counter() - t1
 
     def circuit(self, values=None) -> str:
         """The SVG ``hiirs circuit`` draws for a design (its title and the motors' loads show the values)."""
