@@ -138,11 +138,18 @@ def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, 
     import signal
     import threading
 
+    import select
+
     module = files_mod.tempfile if where == "mkstemp" else files_mod.os
     real = getattr(module, where)
     stop = threading.Event()
     other = threading.Thread(target=stop.wait, daemon=True)
     other.start()
+    # The signal reaches the process when its receiving thread next runs (later on a loaded
+    # machine); Python's C-level handler, in that thread, writes to the wakeup fd, so waiting for
+    # that byte makes the signal arrive here, inside mkstemp / fdopen, every time.
+    woken, wake = os.pipe()
+    os.set_blocking(wake, False)
 
     def interrupted(*args, **kwargs):
         out = real(*args, **kwargs)
@@ -150,15 +157,21 @@ def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, 
             os.kill(os.getpid(), signal.SIGINT)   # handled at the next bytecode unless held
         else:
             signal.pthread_kill(other.ident, signal.SIGINT)
+        assert select.select([woken], [], [], 120.0)[0], "the signal never arrived"   # a hang guard only
+        os.read(woken, 64)
         return out
 
     monkeypatch.setattr(module, where, interrupted)
     (tmp_path / "old.txt").write_text("old", "utf-8")
+    previous = signal.set_wakeup_fd(wake, warn_on_full_buffer=False)
     try:
         with pytest.raises(KeyboardInterrupt):
             with atomic_open(tmp_path / "old.txt") as f:
                 f.write("new")
     finally:
+        signal.set_wakeup_fd(previous)
+        os.close(woken)
+        os.close(wake)
         stop.set()
         other.join()
     monkeypatch.undo()
