@@ -5,8 +5,9 @@ certified modal analysis is the longest computation of an update, so it starts w
 linear views' request: a thread of the server hands its two halves, the complex region and
 the real-axis search, to two worker processes forked from the fork server
 (:func:`hiirs.numerics.parallel.process_context`), so that neither shares the server's
-interpreter with the linear views. The modes request then waits for that result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place:
-the same functions on the same design.
+interpreter with the linear views. The modes request then waits for that result. The
+numbers are those of :func:`hiirs.explore.views.modes_view` computed in place: the same
+functions on the same design.
 """
 
 from __future__ import annotations
@@ -91,8 +92,8 @@ class ModesAhead:
         return fut.result()
 
     def close(self) -> None:
-        """Drop what is queued and end the worker process."""
+        """Drop what is queued and end the worker processes."""
         self._closed = True
         self._threads.shutdown(wait=False, cancel_futures=True)
         if self._pool is not None:
-            stop_pool(self._pool)   # its worker ended and joined, its queues released
+            stop_pool(self._pool)   # its workers ended and joined, its queues released

@@ -110,8 +110,8 @@ def modes_view(cars: dict, executor=None) -> dict:
     cars : dict
         ``"hiirs"`` / ``"traditional"`` -> CoupledSystem.
     executor : concurrent.futures.Executor, optional
-        Where each analysis's real-axis half runs (``modal_analysis(executor=)``; the same
-        results). Default None: here.
+        Where each analysis's two halves run, the complex region and the real-axis search
+        (``modal_analysis(executor=)``; the same results). Default None: here.
 
     Returns
     -------

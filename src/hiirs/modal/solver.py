@@ -349,14 +349,13 @@ def modal_analysis(
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
     h = None if interval is None else _half_height(real_half_height, region)
-    axis = None   # the real-axis half, under way on the executor
-    if interval is not None and executor is not None:
-        axis = executor.submit(_real_axis_task, system, interval, real_grid, exclusion, hydraulic_threshold, h)
-    if executor is not None:
+    if executor is not None:   # both halves there; the real-axis half under way while the region is waited for
         mats = None
+        axis = None if interval is None else executor.submit(_real_axis_task, system, interval, real_grid,
+                                                             exclusion, hydraulic_threshold, h)
         solved = executor.submit(_region_task, system, region, tol, n_quad).result()
     else:
-        mats = SystemMatrices(system)
+        mats, axis = SystemMatrices(system), None
         solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
     res, fr, rres = solved.result, solved.fractions, solved.residuals
     notes = list(solved.notes)

@@ -17,7 +17,8 @@ Back ends
     In this process (``workers=1``, or when only one chunk is left).
 ``process`` (default)
     A :class:`concurrent.futures.ProcessPoolExecutor` with ``workers`` processes
-    (default: every core, ``os.cpu_count()``), forked from a fork server that has imported hiirs once (:func:`hiirs.numerics.parallel.process_context`).
+    (default: every core, ``os.cpu_count()``), forked from a fork server that has
+    imported hiirs once (:func:`hiirs.numerics.parallel.process_context`).
 ``dask``
     ``scheduler="tcp://host:port"`` (or a :class:`distributed.Client`): every chunk is
     a task on that cluster. The workers need hiirs installed; they return the rows and
