@@ -250,3 +250,18 @@ def test_batched_system_matches_each_design():
             assert res.categories[name][k] == pytest.approx(value, rel=1e-10, abs=1e-12 * ref.total_input)
     bal = energy_balance(sp)
     assert np.all(bal.integrated_relative_error < 1e-6)
+
+
+def test_several_speeds_share_one_response_and_equal_each_speed_alone():
+    """road_mean_powers: the results of road_mean_power at each speed, bit for bit."""
+    from hiirs.energy import road_mean_powers
+
+    system = build_system(load_config("paper"))
+    spec = RoadSpectrum.iso8608("C")
+    coh = IsotropicCoherence(1.5, spec.waviness)
+    grid = FrequencyGrid.from_band((0.5, 50.0), 200)
+    speeds = [10.0, 20.0, 30.0]
+    together = [r.to_dict() for r in road_mean_powers(system, spec, coh, speeds, grid)]
+    alone = [road_mean_power(system, spec, coh, v, grid).to_dict() for v in speeds]
+    assert together == alone
+    assert together[0]["total_harvested_w"] != together[2]["total_harvested_w"]

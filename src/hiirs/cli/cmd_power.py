@@ -7,13 +7,12 @@ from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import count, load_from_args, print_json, road_class
 from hiirs.config import build_model, build_system
-from hiirs.energy import road_mean_power
+from hiirs.energy import road_mean_powers
 from hiirs.errors import ConfigError
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.guards import check_memory
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.statlin.fixedpoint import statistical_linearisation
-from hiirs.system import frequency_response
 
 NAME = "power"
 HELP = "mean harvested power and where the vibration energy goes"
@@ -50,8 +49,7 @@ def run(args) -> int:
         return _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence)
     system = build_system(cfg)
     grid = FrequencyGrid.from_band(cfg.analysis.band, args.points)
-    response = frequency_response(system, grid)   # the same at every speed
-    results = [road_mean_power(system, spectrum, coherence, v, grid, response=response) for v in speeds_ms]
+    results = road_mean_powers(system, spectrum, coherence, speeds_ms, grid)
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band),
                     "coherence": args.coherence or cfg.road.coherence, "speeds_kmh": speeds,

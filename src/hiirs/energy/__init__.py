@@ -18,7 +18,7 @@ after the frequency axis (densities) or in front (means).
 """
 
 from hiirs.energy.balance import EnergyBalance, energy_balance
-from hiirs.energy.mean import PowerResult, mean_power, road_mean_power
+from hiirs.energy.mean import PowerResult, mean_power, road_mean_power, road_mean_powers
 from hiirs.energy.motor import MotorResponse, motor_branches, motor_response
 from hiirs.energy.plots import plot_power_vs_comfort, plot_power_vs_load
 from hiirs.energy.power import PowerSpectra, cross_density, power_spectra, tyre_stations
@@ -45,6 +45,7 @@ __all__ = [
     "power_trace",
     "replace_elements",
     "road_mean_power",
+    "road_mean_powers",
     "table7",
     "tradeoff_study",
     "tyre_stations",

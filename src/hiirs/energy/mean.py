@@ -22,8 +22,9 @@ from hiirs.energy.band import band_integral, readonly
 from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.power import MOTOR_CATEGORY, PowerSpectra, power_spectra
 from hiirs.system.coupled import CoupledSystem
+from hiirs.system.response import frequency_response
 
-__all__ = ["PowerResult", "mean_power", "road_mean_power"]
+__all__ = ["PowerResult", "mean_power", "road_mean_power", "road_mean_powers"]
 
 #: Categories listed in :attr:`PowerResult.categories` even when nothing dissipates there.
 _ALWAYS_LISTED = tuple(c for c in ENERGY_CATEGORIES if c not in (MOTOR_CATEGORY, "compliances"))
@@ -297,3 +298,32 @@ def road_mean_power(system: CoupledSystem, spectrum, coherence, speed: float,
     grid, band = resolve_grid(grid, band)
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, grid.f)
     return mean_power(power_spectra(system, grid, psd, response=response), band)
+
+
+def road_mean_powers(system: CoupledSystem, spectrum, coherence, speeds, grid: FrequencyGrid | None = None, *,
+                     band: tuple[float, float] | None = None) -> list[PowerResult]:
+    """:func:`road_mean_power` at several speeds, from one frequency response of the system.
+
+    The response does not depend on the speed (only the road's spectra do), so it is computed
+    once; the results are those of :func:`road_mean_power` at each speed, bit for bit.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+    spectrum : hiirs.road.RoadSpectrum
+    coherence : hiirs.road coherence model
+    speeds : iterable of float
+        Vehicle speeds in m/s.
+    grid : FrequencyGrid, optional
+        As :func:`road_mean_power`.
+    band : tuple of float, optional
+        As :func:`road_mean_power`.
+
+    Returns
+    -------
+    list of PowerResult
+        One per speed, in order.
+    """
+    grid, band = resolve_grid(grid, band)
+    response = frequency_response(system, grid)
+    return [road_mean_power(system, spectrum, coherence, v, grid, band=band, response=response) for v in speeds]

@@ -14,10 +14,9 @@ import numpy as np
 from hiirs import paperdata
 from hiirs.energy.band import readonly
 from hiirs.numerics.grid import FrequencyGrid, resolve_grid
-from hiirs.energy.mean import road_mean_power
+from hiirs.energy.mean import road_mean_powers
 from hiirs.road.speed import kmh_to_ms
 from hiirs.system.coupled import CoupledSystem
-from hiirs.system.response import frequency_response
 
 __all__ = ["Table7", "table7"]
 
@@ -90,8 +89,7 @@ def table7(system: CoupledSystem, grid: FrequencyGrid | None = None, *, band: tu
     coh = coherence if coherence is not None else IsotropicCoherence(track, spec.waviness)
     speeds = paperdata.TABLE7_SPEEDS_KMH
     grid, band = resolve_grid(grid, band)
-    response = frequency_response(system, grid)   # the same at every speed
-    p = np.array([road_mean_power(system, spec, coh, kmh_to_ms(v), grid, band=band, response=response)
-                  .total_harvested for v in speeds])
+    p = np.array([r.total_harvested for r in road_mean_powers(system, spec, coh, [kmh_to_ms(v) for v in speeds],
+                                                              grid, band=band)])
     return Table7(speeds, readonly(p), paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W,
                   band)

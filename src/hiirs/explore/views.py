@@ -6,7 +6,7 @@
 * the certified modes of both cars (:func:`hiirs.modal.modal_analysis` on the modal region
   of ``hiirs modes``);
 * over speed on an ISO 8608 class: the RMS responses of ``hiirs road`` (:func:`road_transfer`,
-  :func:`road_response`) and the harvested power of ``hiirs power`` (:func:`road_mean_power`).
+  :func:`road_response`) and the harvested power of ``hiirs power`` (:func:`road_mean_powers`).
 
 Each view is a JSON-ready dict of SI numbers with their units; the names of the series are
 those of the commands' CSV columns and JSON keys.
@@ -19,7 +19,7 @@ import numpy as np
 from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
 from hiirs.config import Config, build_model, build_system, build_traditional
-from hiirs.energy import road_mean_power
+from hiirs.energy import road_mean_powers
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
 from hiirs.numerics.grid import FrequencyGrid, union_band
@@ -198,9 +198,7 @@ def road_view(cfg: Config, cars: dict, road_class: str, speeds_kmh: list[float],
         rms[car] = {q: [r["values"][q] for r in rows] for q in rows[0]["values"]}
         units[car] = {q: unit_text(u) for q, u in rows[0]["units"].items()}
     power_grid = FrequencyGrid.from_band(band, points)
-    response = frequency_response(cars["hiirs"], power_grid)   # the same at every speed
-    power = [road_mean_power(cars["hiirs"], spectrum, coh, v, power_grid, response=response).to_dict()
-             for v in speeds_ms]
+    power = [p.to_dict() for p in road_mean_powers(cars["hiirs"], spectrum, coh, speeds_ms, power_grid)]
     return {"road_class": road_class, "coherence": cfg.road.coherence, "band_hz": list(band),
             "speeds_kmh": speeds_kmh, "rms": rms, "units": units,
             "power": {"total_harvested_w": [p["total_harvested_w"] for p in power],

@@ -105,7 +105,7 @@ def frf_section(cfg: Config, ctx: dict) -> Section:
 # ----------------------------------------------------------------------------- energy
 def energy_section(cfg: Config, ctx: dict) -> Section:
     from hiirs import paperdata
-    from hiirs.energy import (plot_power_vs_comfort, plot_power_vs_load, power_trace, road_mean_power,
+    from hiirs.energy import (plot_power_vs_comfort, plot_power_vs_load, power_trace, road_mean_powers,
                               tradeoff_study)
 
     hiirs, _ = _systems(cfg, ctx)
@@ -114,8 +114,7 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
     band = cfg.analysis.band
     speeds = paperdata.TABLE7_SPEEDS_KMH
     grid = FrequencyGrid.from_band(band, defaults.get("report.power_points"))
-    response = frequency_response(hiirs, grid)   # the same at every speed
-    results = [road_mean_power(hiirs, spec, coh, kmh_to_ms(v), grid, response=response) for v in speeds]
+    results = road_mean_powers(hiirs, spec, coh, [kmh_to_ms(v) for v in speeds], grid)
     rows = []
     for v, r, p_tab, p_con in zip(speeds, results, paperdata.TABLE7_POWER_W, paperdata.CONCLUSION_POWER_W):
         flag = "" if p_tab == p_con else f"the conclusion says {p_con} W"
