@@ -103,6 +103,16 @@ def _event(bounds: Sequence[Bound], t: float, t_new: float, h: float, y: np.ndar
     return int(crossed[earliest]), float(roots[earliest]), dense
 
 
+def _forcing_arrays(forcing: tuple) -> tuple:
+    """The compiled loop's forcing: ``(B, c, coefficients, [period, dt])`` and ``B``'s
+    nonzeros by rows (pointers, columns, values)."""
+    b, c, coef, dt, period = forcing
+    b_rows = sparse.csr_matrix(b)
+    b_rows.sort_indices()
+    return (b, c, coef, np.array([period, dt]), b_rows.indptr.astype(np.int64), b_rows.indices.astype(np.int64),
+            b_rows.data.astype(np.float64))
+
+
 def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, float], y0: np.ndarray,
                    t_eval: np.ndarray, *, rtol: float, atol: np.ndarray, max_step: float,
                    bounds: Sequence[Bound], progress: Callable[[float], None] | None) -> RadauRun:
@@ -159,8 +169,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     a = sparse.csc_matrix(system.linear, dtype=np.float64)
     csr = sparse.csr_matrix(a)
     lin = (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(np.float64))
-    b, c, coef, dt, period = form.forcing
-    frc = (b, c, coef, np.array([period, dt]))
+    frc = _forcing_arrays(form.forcing)
     outer = np.asarray(system.indices, dtype=np.int64)
     slots = Slots(analyse(a), n, outer.size)
     n_rhs = 0

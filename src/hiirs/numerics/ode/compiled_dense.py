@@ -58,9 +58,8 @@ def lu_factor_columns(at, piv, work):
         for j in range(k + 1, n):
             f = at[j, k]
             if f != 0.0:
-                column = at[j, k + 1:]
                 for i in range(m):
-                    column[i] -= f * work[i]
+                    at[j, k + 1 + i] -= f * work[i]
     return True
 
 

@@ -19,7 +19,7 @@ from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
     F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
     I_HAVE_FP, I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
-    PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, _filtered, _forcing, _matvec, _mul3, _on_grid, _predict, _rms, _ulp)
+    PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, copy1, copy2, workspace, _filtered, _forcing, _matvec, _on_grid, _predict, _ulp)
 from hiirs.numerics.ode.compiled_passengers import passenger_error, passenger_rates, passenger_stages
 from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
@@ -30,9 +30,13 @@ __all__ = ["advance"]
 @njit(cache=True)
 def _rhs_at(law, lin, frc, outer, t, y):
     """The whole right-hand side at one point (the rejected step's second error estimate)."""
-    out = _matvec(lin, y) + _forcing(frc, np.array([t]))[:, 0]
+    out = _matvec(lin, y)
+    g = _forcing(frc, np.array([t]))
+    for r in range(out.size):
+        out[r] += g[r, 0]
     ys = np.empty((outer.size, 1))
-    ys[:, 0] = y[outer]
+    for j in range(outer.size):
+        ys[j, 0] = y[outer[j]]
     fn, ints, floats = law
     phi = np.empty((outer.size, 1))
     jac = np.empty((1, outer.size, outer.size))
@@ -57,6 +61,16 @@ def _output(t_eval, out, ist, t_old, h, y_old, q, stop):
 
 
 @njit(cache=True)
+def _scaled_rms(x, scale):
+    """The RMS of ``x / scale`` without the quotient's array."""
+    acc = 0.0
+    for r in range(x.size):
+        v = x[r] / scale[r]
+        acc += v * v
+    return math.sqrt(acc / x.size)
+
+
+@njit(cache=True)
 def _start_guess(q_prev, h_prev, h, n):
     """``Dense.extrapolate``: the previous polynomial at this step's stage times."""
     z0 = np.empty((3, n))
@@ -70,7 +84,7 @@ def _start_guess(q_prev, h_prev, h, n):
 
 @njit(cache=True)
 def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
-             scale):
+             scale, wk):
     """One trial of a step of size ``fs[F_H]``: ``(status, accepted, z, y_new, error_norm,
     safety)``; a rejection has set the next trial's ``fs[F_H_ABS]``. ``y``, ``f``, ``z``
     carry the passengers after the ``n`` states."""
@@ -80,11 +94,11 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
     first = ist[I_HAVE_F] == 0
     conv, n_iter, z_n, faccon, f_start, block_start = _collocation(
         law, lin, frc, fac_r, fac_c, dense, slot, t, y[:n], h, z0, scale[:n], fs[F_NEWTON_TOL], fs[F_FACCON],
-        first, outer, ist)
+        first, outer, ist, wk)
     fs[F_FACCON] = faccon
     if first:
-        f[:n] = f_start
-        block[:] = block_start
+        copy1(f[:n], f_start)
+        copy2(block, block_start)
         ist[I_HAVE_F] = 1
         if not np.isfinite(f[:n]).all():
             return FAIL_FINITE, False, z_n, y, 0.0, 0.0
@@ -93,32 +107,47 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         ist[I_REJECTS] += 1
         return DONE, False, z_n, y, 0.0, 0.0
     z = np.empty((3, y.size))
-    z[:, :n] = z_n
+    copy2(z[:, :n], z_n)
     if n_p:                                       # the same collocation, from the stages
         with_start = ist[I_HAVE_FP] == 0
-        z[:, n:] = passenger_stages(pas, frc, n_p, t, h, y, z_n, f, with_start)
+        copy2(z[:, n:], passenger_stages(pas, frc, n_p, t, h, y, z_n, f, with_start))
         ist[I_HAVE_FP] = 1
         if with_start and not np.isfinite(f).all():
             return FAIL_FINITE, False, z, y, 0.0, 0.0
-    y_new = y + z[2]
-    ze = (_E[0] * z[0] + _E[1] * z[1] + _E[2] * z[2]) / h
+    y_new, ze, rates, error_scale = np.empty(y.size), np.empty(y.size), np.empty(n), np.empty(y.size)
+    for r in range(y.size):
+        y_new[r] = y[r] + z[2, r]
+        ze[r] = (_E[0] * z[0, r] + _E[1] * z[1, r] + _E[2] * z[2, r]) / h
+        v = abs(y_new[r])
+        error_scale[r] = atol[r] + (abs_y[r] if abs_y[r] >= v else v) * rtol
+    for r in range(n):
+        rates[r] = f[r] + ze[r]
     error = np.empty(y.size)
-    error_n, ok = _filtered(fac_r, dense, slot, block, outer, f[:n] + ze[:n])
-    error[:n] = error_n
-    error[n:] = passenger_error(f, ze, n, h)
-    error_scale = atol + np.maximum(abs_y, np.abs(y_new)) * rtol
-    error_norm = _rms(error / error_scale)
+    error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates)
+    copy1(error[:n], error_n)
+    copy1(error[n:], passenger_error(f, ze, n, h))
+    error_norm = _scaled_rms(error, error_scale)
     safety = 0.9 * (2 * MAXITER + 1) / (2 * MAXITER + n_iter)
     if ok and ist[I_REJECTED] and error_norm > 1.0:
         ist[I_RHS] += 1
-        ye = y + error
-        error_n, ok = _filtered(fac_r, dense, slot, block, outer, _rhs_at(law, lin, frc, outer, t, ye[:n]) + ze[:n])
-        error[:n] = error_n
+        ye = np.empty(y.size)
+        for r in range(y.size):
+            ye[r] = y[r] + error[r]
+        rates = _rhs_at(law, lin, frc, outer, t, ye[:n])
+        for r in range(n):
+            rates[r] += ze[r]
+        error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates)
+        copy1(error[:n], error_n)
         if n_p:
             fe = np.empty(y.size)
-            fe[n:] = passenger_rates(pas, frc, n_p, np.array([t]), ye[:n].copy().reshape((n, 1)))[:, 0]
-            error[n:] = passenger_error(fe, ze, n, h)
-        error_norm = _rms(error / error_scale)
+            ys = np.empty((n, 1))
+            for r in range(n):
+                ys[r, 0] = ye[r]
+            rates_p = passenger_rates(pas, frc, n_p, np.array([t]), ys)
+            for r in range(n_p):
+                fe[n + r] = rates_p[r, 0]
+            copy1(error[n:], passenger_error(fe, ze, n, h))
+        error_norm = _scaled_rms(error, error_scale)
     if not ok:
         return FAIL_SINGULAR, False, z, y_new, error_norm, safety
     if error_norm > 1.0:
@@ -130,14 +159,25 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
 
 
 @njit(cache=True)
+def _sign(x):
+    """``numpy.sign`` of a float (``nan`` for ``nan``)."""
+    return 1.0 if x > 0.0 else -1.0 if x < 0.0 else 0.0 if x == 0.0 else x
+
+
+@njit(cache=True)
 def _crossed(bound_idx, bound_val, y_new, g_old):
     """Whether a bound is crossed in the step (``radau``'s test); else ``g_old`` moves on."""
     if not bound_idx.size:
         return False
-    g_new = y_new[bound_idx] - bound_val
-    if (g_new * g_old <= 0.0).any() and (np.sign(g_new) != np.sign(g_old)).any():
+    g_new = np.empty(bound_idx.size)
+    touched = changed = False
+    for k in range(bound_idx.size):
+        g_new[k] = y_new[bound_idx[k]] - bound_val[k]
+        touched = touched or g_new[k] * g_old[k] <= 0.0
+        changed = changed or _sign(g_new[k]) != _sign(g_old[k])
+    if touched and changed:
         return True
-    g_old[:] = g_new
+    copy1(g_old, g_new)
     return False
 
 
@@ -168,6 +208,8 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
     """
     n = y.size
     t1, max_step, steps_here = fs[F_T1], fs[F_MAX_STEP], 0
+    wk = workspace(lin[0].size - 1, outer.size)
+    abs_y, scale, q = np.empty(n), np.empty(n), np.empty((n, 3))
     while fs[F_T] < t1:
         t = fs[F_T]
         min_step = 10.0 * _ulp(t)
@@ -178,8 +220,9 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
             fs[F_H_ABS] = max_step if fs[F_H_ABS] > max_step else min_step
             fs[F_H_OLD] = fs[F_ERR_OLD] = math.nan
         ist[I_REJECTED] = 0
-        abs_y = np.abs(y)
-        scale = atol + abs_y * fs[F_RTOL]
+        for r in range(n):
+            abs_y[r] = abs(y[r])
+            scale[r] = atol[r] + abs_y[r] * fs[F_RTOL]
         while True:
             if fs[F_H_ABS] < min_step:
                 return FAIL_STEP
@@ -194,7 +237,7 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
                 return FAIL_PIVOT
             status, accepted, z, y_new, error_norm, safety = _attempt(
                 law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
-                scale)
+                scale, wk)
             if status != DONE:
                 return status
             if accepted:
@@ -203,17 +246,19 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
         ist[I_STEPS] += 1
         fac = min(MAX_FACTOR, safety * _predict(fs[F_H_ABS], fs[F_H_OLD], error_norm, fs[F_ERR_OLD]))
         fs[F_H_OLD], fs[F_ERR_OLD] = fs[F_H_START], error_norm
-        q = _mul3(_PT, z).T.copy()
+        for r in range(n):                        # the dense output's coefficients, P z
+            for i in range(3):
+                q[r, i] = _PT[i, 0] * z[0, r] + _PT[i, 1] * z[1, r] + _PT[i, 2] * z[2, r]
         if _crossed(bound_idx, bound_val, y_new, g_old):
-            q_step[:] = q
-            y_step[:] = y_new
+            copy2(q_step, q)
+            copy1(y_step, y_new)
             return EVENT
         _output(t_eval, out, ist, t, h, y, q, t_new)
-        q_prev[:] = q
+        copy2(q_prev, q)
         fs[F_PREV_H] = h
         ist[I_HAVE_PREV] = 1
         fs[F_T] = t_new
-        y[:] = y_new
+        copy1(y, y_new)
         ist[I_HAVE_F] = ist[I_HAVE_FP] = 0
         fs[F_H_ABS] = fs[F_H_ABS] * fac
         steps_here += 1

@@ -1,11 +1,13 @@
 """The compiled (numba) algebra of a step, for :mod:`hiirs.numerics.ode.compiled_loop`.
 
 The forcing, the sparse and dense solves, the Newton iteration on the stages
-(:func:`hiirs.numerics.ode.radau_newton.collocation` statement by statement, on
-arrays: the same constants, iteration and stopping rule) and the error estimate's
+(:func:`hiirs.numerics.ode.radau_newton.collocation` step by step, on arrays: the same
+constants, iteration and stopping rule; its products written as loops over what is
+not zero, so that rounding may differ in the last bits) and the error estimate's
 filter. What a step size fixes (the sparse LU factors of ``M_0`` and ``M_1``, ``E``,
-``T̂``, ``𝕄₀⁻¹ Q₁``, ``U_0``, ``H_0``) is made on the Python side by
-:class:`~hiirs.numerics.ode.radau_algebra.StepMatrices` and read here from slots.
+``U_0``, ``U_1``, ``H_0``) is made in the loop by
+:mod:`hiirs.numerics.ode.compiled_slots` and read here from slots; the iteration's
+arrays are made once per call of the loop (:func:`workspace`).
 
 The run's scalars live in ``fs`` (floats) and ``ist`` (integers), at the indices below,
 so that the loop can be left and resumed; ``nan`` stands for "not known yet"; the
@@ -20,12 +22,12 @@ import numpy as np
 from numba import njit
 
 from hiirs.numerics.ode.compiled_dense import lu_factor_columns, lu_solve_columns
-from hiirs.numerics.ode.compiled_sparse import solve
+from hiirs.numerics.ode.compiled_sparse import solve_slot
 from hiirs.numerics.ode.radau_control import EPS, GRID
 from hiirs.numerics.ode.radau_newton import MAXITER
 from hiirs.numerics.ode.radau_tableau import C, E, P, T, TI
 
-__all__ = ["DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
+__all__ = ["copy1", "copy2", "workspace", "DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
 
 DONE, NEED, EVENT, FAIL_STEP, FAIL_FINITE, FAIL_SINGULAR, PAUSE, FAIL_PIVOT = 0, 1, 2, 3, 4, 5, 6, 7
 # fs: floats of the run
@@ -37,6 +39,22 @@ I_CLOCK, I_PAUSE_EVERY, I_LU, I_HAVE_FP = 9, 10, 11, 12
 MIN_FACTOR, MAX_FACTOR = 0.2, 10.0
 _C, _E, _P, _T, _TI = (np.array(a) for a in (C, E, P, T, TI))
 _PT = np.ascontiguousarray(_P.T)
+
+
+@njit(cache=True)
+def copy1(dst, src):
+    """``dst[:] = src`` for 1-D arrays, as a loop (numba's broadcasting assignment costs
+    seconds of compile time per pair of types)."""
+    for i in range(dst.shape[0]):
+        dst[i] = src[i]
+
+
+@njit(cache=True)
+def copy2(dst, src):
+    """``dst[:, :] = src`` for 2-D arrays of any layout, as loops."""
+    for i in range(dst.shape[0]):
+        for j in range(dst.shape[1]):
+            dst[i, j] = src[i, j]
 
 
 @njit(cache=True)
@@ -63,19 +81,13 @@ def _predict(h_abs, h_old, err, err_old):
 
 
 @njit(cache=True)
-def _rms(x):
-    acc = 0.0
-    for v in x.ravel():
-        acc += v * v
-    return math.sqrt(acc / x.size)
-
-
-@njit(cache=True)
 def _forcing(frc, t):
     """``g(t) = B u(t) + c`` at each time of ``t``, ``(n, m)`` (``RoadInput``'s cubic:
-    Horner's rule at one time, the powers at several, as the numpy path)."""
-    b, c, coef, period, dt = frc[0], frc[1], frc[2], frc[3][0], frc[3][1]
-    n, r2 = b.shape
+    Horner's rule at one time, the powers at several, as the numpy path; ``B``'s nonzeros
+    by rows, ``frc[4:7]``, added in the order of its columns)."""
+    c, coef, period, dt = frc[1], frc[2], frc[3][0], frc[3][1]
+    b_ptr, b_col, b_val = frc[4], frc[5], frc[6]
+    n, r2 = frc[0].shape
     out = np.empty((n, t.size))
     u = np.empty(r2)
     for j in range(t.size):
@@ -89,11 +101,13 @@ def _forcing(frc, t):
                 u[i] = (math.pow(x, 3.0) * coef[k, 0, i] + math.pow(x, 2.0) * coef[k, 1, i]
                         + x * coef[k, 2, i] + coef[k, 3, i])
         for i in range(n):
-            acc = 0.0
-            for q in range(r2):
-                if b[i, q] != 0.0:
-                    acc += b[i, q] * u[q]
-            out[i, j] = acc + c[i]
+            out[i, j] = c[i]
+        for i in range(n):
+            if b_ptr[i + 1] > b_ptr[i]:
+                acc = 0.0
+                for p in range(b_ptr[i], b_ptr[i + 1]):
+                    acc += b_val[p] * u[b_col[p]]
+                out[i, j] = acc + c[i]
     return out
 
 
@@ -122,135 +136,163 @@ def _matvec(lin, y):
 
 
 @njit(cache=True)
-def _lu_solve(fac, k, b):
+def _lu_solve(fac, k, b, w, x):
     """``x = M⁻¹ b`` from the factors in slot ``k`` of ``fac``: ``(sym, L, U, diagonal)``
-    (:mod:`hiirs.numerics.ode.compiled_sparse`)."""
-    return solve(fac[0], fac[1][k], fac[2][k], fac[3][k], b)
+    (:mod:`hiirs.numerics.ode.compiled_sparse`), ``w`` a work array."""
+    solve_slot(fac[0], fac[1], fac[2], fac[3], k, b, w, x)
 
 
 @njit(cache=True)
-def _phi(law, ys, ist):
-    """``φ`` ``(s, m)`` and ``∂φ/∂y_S`` ``(m, s, s)`` at the columns of ``ys``, counted."""
-    fn, ints, floats = law
-    s, m = ys.shape
-    phi = np.empty((s, m))
-    jac = np.empty((m, s, s))
-    fn(np.ascontiguousarray(ys), ints, floats, phi, jac)
-    ist[I_RHS] += m
-    ist[I_JAC] += m
-    return phi, jac
-
-
-@njit(cache=True)
-def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start):
+def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk):
     """``W_lin`` ``(3, n)`` from the two sparse solves, and ``ẏ``'s linear part and forcing
-    at ``t`` when asked for."""
+    at ``t`` when asked for (in the arrays of :func:`workspace`)."""
     n = y.size
+    r0, x0, w0, r1, x1, w1, w_lin = wk[13:]
     ay = _matvec(lin, y)
     times = np.empty(4 if with_start else 3)
-    times[times.size - 3:] = t + h * _C
+    off = times.size - 3
+    for i in range(3):
+        times[off + i] = t + h * _C[i]
     if with_start:
         times[0] = t
     g_all = _forcing(frc, times)
-    f_start = g_all[:, 0] + ay
-    off = times.size - 3
-    r0 = np.empty(n)
-    r1 = np.empty(n, dtype=np.complex128)
+    f_start = np.empty(n)
+    for q in range(n):
+        f_start[q] = g_all[q, 0] + ay[q]
     for q in range(n):
         g0, g1, g2 = g_all[q, off] + ay[q], g_all[q, off + 1] + ay[q], g_all[q, off + 2] + ay[q]
         r0[q] = g0 * _TI[0, 0] + g1 * _TI[0, 1] + g2 * _TI[0, 2]
         r1[q] = complex(g0 * _TI[1, 0] + g1 * _TI[1, 1] + g2 * _TI[1, 2],
                         g0 * _TI[2, 0] + g1 * _TI[2, 1] + g2 * _TI[2, 2])
-    x0 = _lu_solve(fac_r, slot, r0)
-    x1 = _lu_solve(fac_c, slot, r1)
-    w_lin = np.empty((3, n))
-    w_lin[0] = x0
-    w_lin[1] = x1.real
-    w_lin[2] = x1.imag
+    _lu_solve(fac_r, slot, r0, w0, x0)
+    _lu_solve(fac_c, slot, r1, w1, x1)
+    for q in range(n):
+        w_lin[0, q] = x0[q]
+        w_lin[1, q] = x1[q].real
+        w_lin[2, q] = x1[q].imag
     return w_lin, x0, x1, f_start
 
 
 @njit(cache=True)
-def _stage_values(t_hat, x0, x1, y_s, z0, outer):
-    """The stages' values on ``S`` without ``φ`` (``σ_lin = T̂ ξ + 1 ⊗ y_S``) and at the
-    starting guess, stage by stage."""
+def workspace(n, s):
+    """The Newton iteration's arrays, made once per call of the loop: the stage values
+    ``(s, 3)`` and ``(s, 4)`` (with the step's start), ``φ`` and its Jacobian at them,
+    the Newton matrix by columns, its pivots and a column, and ``3|S|`` vectors."""
+    m = 3 * s
+    return (np.empty((s, 3)), np.empty((s, 4)), np.empty((s, 3)), np.empty((s, 4)), np.empty((3, s, s)),
+            np.empty((4, s, s)), np.empty((m, m)), np.empty(m, dtype=np.int64), np.empty(m), np.empty(m),
+            np.empty(m), np.empty(m), np.empty((3, n)), np.empty(n), np.empty(n), np.empty(n),
+            np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128),
+            np.empty((3, n)))
+
+
+@njit(cache=True)
+def _stage_values(x0, x1, y_s, z0, outer):
+    """The stages' values on ``S`` without ``φ`` (``σ_lin = T̂ ξ + 1 ⊗ y_S``: on each
+    nonlinear state ``T`` times its transformed increments) and at the starting guess,
+    stage by stage."""
     s = outer.size
-    xi = np.empty(3 * s)
-    for j in range(s):
-        xi[j] = x0[outer[j]]
-        xi[s + 2 * j] = x1[outer[j]].real
-        xi[s + 2 * j + 1] = x1[outer[j]].imag
-    sigma_lin = t_hat @ xi
+    sigma_lin = np.empty(3 * s)
     sigma = np.empty(3 * s)
-    for i in range(3):
-        for j in range(s):
-            sigma_lin[i * s + j] += y_s[j]
+    for j in range(s):
+        a, b, c = x0[outer[j]], x1[outer[j]].real, x1[outer[j]].imag
+        for i in range(3):
+            sigma_lin[i * s + j] = (_T[i, 0] * a + _T[i, 1] * b + _T[i, 2] * c) + y_s[j]
             sigma[i * s + j] = y_s[j] + z0[i, outer[j]]
     return sigma_lin, sigma
 
 
 @njit(cache=True)
+def _newton_matrix(a_cols, e_t, jac, s):
+    """``I − E D`` by columns (column ``i s + a``: ``δ − Σ_b D_i[b, a] E[:, i s + b]``,
+    ``E``'s column blocks contiguous in ``e_t``); ``D``'s zeros skipped."""
+    m = 3 * s
+    for r in range(m):
+        for col in range(m):
+            a_cols[r, col] = 0.0
+        a_cols[r, r] = 1.0
+    for i in range(3):
+        for bb in range(s):
+            for aa in range(s):
+                d = jac[i, bb, aa]
+                if d != 0.0:
+                    for col in range(m):
+                        a_cols[i * s + aa, col] -= d * e_t[i, bb, col]
+
+
+@njit(cache=True)
+def _iterate(w_lin, u_r, u_re, u_im, lin_phi, w_new):
+    """``W = W_lin + 𝕄₀⁻¹ Q₁ Λ`` (``Λ = Φ + D Δσ``): ``T̂⁻¹``'s rows combine ``Λ``'s stages
+    into one real and one complex vector on ``S``, which ``U_0`` and ``U_1`` (by rows of
+    ``Uᵀ``, the complex one as its real and imaginary parts) map to the states."""
+    s, n = u_r.shape
+    copy2(w_new, w_lin)
+    for b in range(s):
+        p0, p1, p2 = lin_phi[b], lin_phi[s + b], lin_phi[2 * s + b]
+        v_r = _TI[0, 0] * p0 + _TI[0, 1] * p1 + _TI[0, 2] * p2
+        v_re = _TI[1, 0] * p0 + _TI[1, 1] * p1 + _TI[1, 2] * p2
+        v_im = _TI[2, 0] * p0 + _TI[2, 1] * p1 + _TI[2, 2] * p2
+        for r in range(n):
+            w_new[0, r] += u_r[b, r] * v_r
+            w_new[1, r] += u_re[b, r] * v_re - u_im[b, r] * v_im
+            w_new[2, r] += u_re[b, r] * v_im + u_im[b, r] * v_re
+
+
+@njit(cache=True)
 def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, tol, faccon, with_start,
-                 outer, ist):
-    """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices: returns
-    ``(converged, iterations, z, faccon, f_start, block_start)``."""
-    e, e_t, t_hat, w_real, w_cplx = dense[0][slot], dense[1][slot], dense[2][slot], dense[3][slot], dense[4][slot]
+                 outer, ist, wk):
+    """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices (``wk``
+    from :func:`workspace`): returns ``(converged, iterations, z, faccon, f_start,
+    block_start)``."""
+    e_t, u_r, u_re, u_im = dense[0][slot], dense[1][slot], dense[3][slot], dense[4][slot]
+    ys3, ys4, phi3, phi4, jac3, jac4, a_cols, piv, work, rho, d_sigma, lin_phi, w_new = wk[:13]
     s, n = outer.size, y.size
-    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start)
+    fn, ints, floats = law
+    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk)
     w = _mul3(_TI, z0)
     faccon = max(faccon, EPS) ** 0.8
     y_s = y[outer]
-    sigma_lin, sigma = _stage_values(t_hat, x0, x1, y_s, z0, outer)
+    sigma_lin, sigma = _stage_values(x0, x1, y_s, z0, outer)
     block_start = np.zeros((s, s))
-    piv = np.empty(3 * s, dtype=np.int64)
     dw_norm_old = thq_old = math.nan
     k = 0
     for k in range(MAXITER):
-        ys = np.empty((s, 4 if (with_start and k == 0) else 3))
-        off = ys.shape[1] - 3
-        if off:
-            ys[:, 0] = y_s
-        for i in range(3):
-            ys[:, off + i] = sigma[i * s:(i + 1) * s]
-        phi_all, jac_all = _phi(law, ys, ist)
-        if off:
-            block_start = jac_all[0].copy()
+        start = with_start and k == 0
+        ys, phi, jac = (ys4, phi4, jac4) if start else (ys3, phi3, jac3)
+        off = 1 if start else 0
+        for j in range(s):
+            if start:
+                ys[j, 0] = y_s[j]
+            for i in range(3):
+                ys[j, off + i] = sigma[i * s + j]
+        fn(ys, ints, floats, phi, jac)
+        ist[I_RHS] += 3 + off
+        ist[I_JAC] += 3 + off
+        if start:
+            copy2(block_start, jac[0])
             for j in range(s):
-                f_start[outer[j]] += phi_all[j, 0]
-        jac = jac_all[off:]
-        big_phi = np.ascontiguousarray(phi_all[:, off:].T).ravel()
-        rho = e @ big_phi
-        rho += sigma_lin
-        rho -= sigma
-        # the Newton matrix I − E D by columns (column i s + a: δ − Σ_b D_i[b, a] E[:, i s + b],
-        # E's column blocks contiguous in e_t); D's zeros skipped
-        a_cols = np.eye(3 * s)
+                f_start[outer[j]] += phi[j, 0]
+        for r in range(3 * s):                    # E Φ from E's column blocks, by columns
+            rho[r] = 0.0
         for i in range(3):
-            for bb in range(s):
-                for aa in range(s):
-                    d = jac[i, bb, aa]
-                    if d != 0.0:
-                        row = a_cols[i * s + aa]
-                        src = e_t[i, bb]
-                        for col in range(3 * s):
-                            row[col] -= d * src[col]
-        d_sigma = rho.copy()
-        if not lu_factor_columns(a_cols, piv, np.empty(3 * s)):
+            for a in range(s):
+                v = phi[a, off + i]
+                for r in range(3 * s):
+                    rho[r] += e_t[i, a, r] * v
+        for r in range(3 * s):
+            rho[r] = rho[r] + sigma_lin[r] - sigma[r]
+        _newton_matrix(a_cols, e_t, jac[off:], s)
+        copy1(d_sigma, rho)
+        if not lu_factor_columns(a_cols, piv, work):
             return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
         lu_solve_columns(a_cols, piv, d_sigma)
-        lin_phi = big_phi.copy()
         for i in range(3):
             for aa in range(s):
-                acc = 0.0
+                acc = phi[aa, off + i]
                 for bb in range(s):
-                    acc += jac[i, aa, bb] * d_sigma[i * s + bb]
-                lin_phi[i * s + aa] += acc
-        w_new = w_lin.copy()
-        w_new[0] += w_real @ lin_phi
-        wc = w_cplx @ lin_phi
-        for r in range(n):
-            w_new[1, r] += wc[2 * r]
-            w_new[2, r] += wc[2 * r + 1]
+                    acc += jac[off + i, aa, bb] * d_sigma[i * s + bb]
+                lin_phi[i * s + aa] = acc
+        _iterate(w_lin, u_r, u_re, u_im, lin_phi, w_new)
         acc = 0.0
         for i in range(3):
             for r in range(n):
@@ -267,8 +309,8 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
                 return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
             faccon = theta / (1.0 - theta)
         dw_norm_old = max(dw_norm, EPS)
-        w = w_new
-        sigma = sigma + d_sigma
+        copy2(w, w_new)
+        sigma += d_sigma
         if faccon * dw_norm <= tol:
             return True, k + 1, _mul3(_T, w), faccon, f_start, block_start
     return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
@@ -277,16 +319,28 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
 @njit(cache=True)
 def _filtered(fac_r, dense, slot, block, outer, b):
     """``(M_0 − P N Pᵀ)⁻¹ b`` by the Woodbury identity (``StepMatrices.start``)."""
-    u, h_real = dense[5][slot], dense[6][slot]
+    u, h_real = dense[1][slot], dense[2][slot]
     s = outer.size
-    y = _lu_solve(fac_r, slot, b)
-    columns = np.ascontiguousarray((np.eye(s) - block @ h_real).T)     # I − N H by columns
+    y = np.empty(b.size)
+    _lu_solve(fac_r, slot, b, np.empty(b.size), y)
+    columns = np.empty((s, s))                    # I − N H by columns
+    k = np.empty(s)
+    for j in range(s):
+        acc_k = 0.0
+        for i in range(s):
+            acc = 0.0
+            for m in range(s):
+                acc += block[i, m] * h_real[m, j]
+            columns[j, i] = (1.0 if i == j else 0.0) - acc
+            acc_k += block[j, i] * y[outer[i]]
+        k[j] = acc_k
     piv = np.empty(s, dtype=np.int64)
-    k = block @ y[outer]
     ok = lu_factor_columns(columns, piv, np.empty(s))
     if ok:
         lu_solve_columns(columns, piv, k)
-        y += u @ k
+        for j in range(s):
+            for r in range(y.size):
+                y[r] += u[j, r] * k[j]
     return y, ok
 
 

@@ -59,8 +59,11 @@ def passenger_rates(pas, frc, n_p, t, ys):
     n, m = ys.shape
     u = road_input(frc, t)
     x = np.empty((n + u.shape[0], m))
-    x[:n] = ys
-    x[n:] = u
+    for c in range(m):
+        for r in range(n):
+            x[r, c] = ys[r, c]
+        for r in range(u.shape[0]):
+            x[n + r, c] = u[r, c]
     out = np.zeros((n_p, m))
     fn(x, ints, floats, out)
     return out
@@ -76,13 +79,16 @@ def passenger_stages(pas, frc, n_p, t, h, y, z, f, with_start):
     ys = np.empty((n, 3 + off))
     if off:
         tt[0] = t
-        ys[:, 0] = y[:n]
+        for r in range(n):
+            ys[r, 0] = y[r]
     for i in range(3):
         tt[off + i] = t + h * _C[i]
-        ys[:, off + i] = y[:n] + z[i]
+        for r in range(n):
+            ys[r, off + i] = y[r] + z[i, r]
     rates = passenger_rates(pas, frc, n_p, tt, ys)
     if off:
-        f[n:] = rates[:, 0]
+        for r in range(n_p):
+            f[n + r] = rates[r, 0]
     zp = np.zeros((3, n_p))
     for i in range(3):
         for r in range(n_p):
@@ -93,4 +99,7 @@ def passenger_stages(pas, frc, n_p, t, h, y, z, f, with_start):
 @njit(cache=True)
 def passenger_error(f, ze, n, h):
     """The passengers' rows of the filtered error, ``h/μ₀ (f + ze)``."""
-    return (f[n:] + ze[n:]) * (h / MU_REAL)
+    out = np.empty(f.size - n)
+    for r in range(out.size):
+        out[r] = (f[n + r] + ze[n + r]) * (h / MU_REAL)
+    return out

@@ -2,8 +2,9 @@
 
 :class:`~hiirs.numerics.ode.radau_algebra.StepMatrices` of the numpy path, on arrays: per
 step size ``h`` the sparse factors of ``M_0 = (μ_0/h) I − A`` and ``M_1 = (μ_1/h) I − A``
-(:mod:`hiirs.numerics.ode.compiled_sparse`), ``U_k = M_k⁻¹ P``, ``H_k = Pᵀ U_k``, ``E``
-with its column blocks transposed, and ``𝕄₀⁻¹ Q₁`` as two dense matrices, in slot ``k``
+(:mod:`hiirs.numerics.ode.compiled_sparse`), ``U_k = M_k⁻¹ P`` (transposed, ``U_1`` as
+its real and imaginary parts: ``𝕄₀⁻¹ Q₁`` is applied through them), ``H_0 = Pᵀ U_0`` and
+``E`` with its column blocks transposed, in slot ``k``
 of the pools of :class:`Slots`; the least recently used slot is replaced when all are
 taken. The numpy path factorises with SuperLU in Python once per new step size; here
 nothing leaves the compiled loop.
@@ -24,18 +25,9 @@ __all__ = ["SLOTS", "Slots", "slot_of"]
 SLOTS = 256
 #: the largest backward error of a factorisation's solves (else the run goes to the numpy path)
 MAX_BACKWARD_ERROR = 1e-10
-_TI, _T = np.array(TI), np.array(T)
 _TI_COMPLEX = TI[1] + 1j * TI[2]
 _REAL = np.multiply.outer(T[:, 0], TI[0])
 _CPLX = np.multiply.outer(T[:, 1] - 1j * T[:, 2], _TI_COMPLEX)
-
-
-def _t_hat(s: int) -> np.ndarray:
-    """``T̂``: the stages' values on ``S`` from ``ξ`` (as ``StepMatrices.t_hat``)."""
-    t_hat = np.zeros((3, s, s, 3))
-    t_hat[:, np.arange(s), np.arange(s), :] = T[:, None, :]
-    t_hat = t_hat.reshape(3 * s, s, 3)
-    return np.concatenate([t_hat[:, :, 0], t_hat[:, :, 1:].reshape(3 * s, 2 * s)], axis=1)
 
 
 class Slots:
@@ -57,10 +49,10 @@ class Slots:
         #: ``(sym, L, U, diagonal)`` of the real and the complex factorisations
         self.real = (sym,) + real
         self.complex = (sym,) + tuple(np.zeros_like(a, dtype=np.complex128) for a in real)
-        self.dense = (np.zeros((k, 3 * s, 3 * s)), np.zeros((k, 3, s, 3 * s)),
-                      np.broadcast_to(_t_hat(s), (k, 3 * s, 3 * s)).copy(), np.zeros((k, n, 3 * s)),
-                      np.zeros((k, 2 * n, 3 * s)), np.zeros((k, n, s)), np.zeros((k, s, s)))
-        self.constants = (_REAL, _CPLX, _TI[0].copy(), _TI_COMPLEX.copy())
+        #: ``E``'s column blocks transposed, ``U_0ᵀ``, ``H_0`` and ``U_1ᵀ``'s real and imaginary parts
+        self.dense = (np.zeros((k, 3, s, 3 * s)), np.zeros((k, s, n)),
+                      np.zeros((k, s, s)), np.zeros((k, s, n)), np.zeros((k, s, n)))
+        self.constants = (_REAL, _CPLX)
 
 
 @njit(cache=True)
@@ -79,7 +71,8 @@ def _level(fac, c, k, outer, x):
         col = solve(sym, l_val, u_val, u_diag, e)
         if backward_error(sym, c, col, e) > MAX_BACKWARD_ERROR:
             return False, u
-        u[:, j] = col
+        for r in range(n):
+            u[r, j] = col[r]
         e[outer[j]] = 0.0
     return True, u
 
@@ -87,31 +80,28 @@ def _level(fac, c, k, outer, x):
 @njit(cache=True)
 def _fill(consts, h, k, real, cplx, dense, outer, ist):
     """Make the matrices of step size ``h`` in slot ``k``; False when a factorisation fails."""
-    n, s = dense[3].shape[1], outer.size
+    n, s = dense[1].shape[2], outer.size
     ok_r, u_r = _level(real, MU_REAL / h, k, outer, np.zeros(n))
     ok_c, u_c = _level(cplx, MU_COMPLEX / h, k, outer, np.zeros(n, dtype=np.complex128))
     ist[I_LU] += 2
     if not (ok_r and ok_c):
         return False
     h_r, h_c = u_r[outer], u_c[outer]
-    e, e_t, w_real, w_cplx = dense[0][k], dense[1][k], dense[3][k], dense[4][k]
-    real, cpl, ti0, ti_c = consts
+    e_t = dense[0][k]
+    real, cpl = consts
     for i in range(3):
         for j in range(3):
             for a in range(s):
                 for b in range(s):
-                    v = real[i, j] * h_r[a, b] + (cpl[i, j] * h_c[a, b]).real
-                    e[i * s + a, j * s + b] = v
-                    e_t[j, b, i * s + a] = v
-    for j in range(3):
+                    e_t[j, b, i * s + a] = real[i, j] * h_r[a, b] + (cpl[i, j] * h_c[a, b]).real
+    u_t, h_k, re_t, im_t = dense[1][k], dense[2][k], dense[3][k], dense[4][k]
+    for b in range(s):
         for r in range(n):
-            for b in range(s):
-                w_real[r, j * s + b] = ti0[j] * u_r[r, b]
-                wc = ti_c[j] * u_c[r, b]
-                w_cplx[2 * r, j * s + b] = wc.real
-                w_cplx[2 * r + 1, j * s + b] = wc.imag
-    dense[5][k][:] = u_r
-    dense[6][k][:] = h_r
+            u_t[b, r] = u_r[r, b]
+            re_t[b, r] = u_c[r, b].real
+            im_t[b, r] = u_c[r, b].imag
+        for a in range(s):
+            h_k[a, b] = h_r[a, b]
     return True
 
 

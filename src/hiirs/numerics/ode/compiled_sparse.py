@@ -19,7 +19,7 @@ from numba import njit
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
-__all__ = ["analyse", "backward_error", "factor", "solve"]
+__all__ = ["analyse", "backward_error", "factor", "solve", "solve_slot"]
 
 
 def _fill(pattern: np.ndarray) -> np.ndarray:
@@ -120,27 +120,35 @@ def factor(sym, c, l_val, u_val, u_diag, x):
 
 
 @njit(cache=True)
-def solve(sym, l_val, u_val, u_diag, b):
-    """``x = M⁻¹ b`` from :func:`factor`'s factors (``b`` of the factors' type)."""
+def solve_slot(sym, l_val, u_val, u_diag, k, b, w, x):
+    """``x = M⁻¹ b`` from :func:`factor`'s factors in row ``k`` of the pools ``l_val``,
+    ``u_val``, ``u_diag`` (``b``, ``x`` and the work array ``w`` of the factors' type)."""
     order, l_ptr, l_row, u_ptr, u_row = sym[0], sym[5], sym[6], sym[7], sym[8]
     n = b.size
-    w = np.empty(n, dtype=u_diag.dtype)
     for i in range(n):
         w[i] = b[order[i]]
     for j in range(n):
         wj = w[j]
         if wj != 0.0:
             for r in range(l_ptr[j], l_ptr[j + 1]):
-                w[l_row[r]] -= l_val[r] * wj
+                w[l_row[r]] -= l_val[k, r] * wj
     for j in range(n - 1, -1, -1):
-        w[j] /= u_diag[j]
+        w[j] /= u_diag[k, j]
         wj = w[j]
         if wj != 0.0:
             for q in range(u_ptr[j], u_ptr[j + 1]):
-                w[u_row[q]] -= u_val[q] * wj
-    x = np.empty(n, dtype=u_diag.dtype)
+                w[u_row[q]] -= u_val[k, q] * wj
     for i in range(n):
         x[order[i]] = w[i]
+
+
+@njit(cache=True)
+def solve(sym, l_val, u_val, u_diag, b):
+    """``x = M⁻¹ b`` from :func:`factor`'s factors (``b`` of the factors' type)."""
+    n = b.size
+    w = np.empty(n, dtype=u_diag.dtype)
+    x = np.empty(n, dtype=u_diag.dtype)
+    solve_slot(sym, l_val.reshape((1, -1)), u_val.reshape((1, -1)), u_diag.reshape((1, -1)), 0, b, w, x)
     return x
 
 
