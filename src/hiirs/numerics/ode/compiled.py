@@ -103,6 +103,13 @@ def _event(bounds: Sequence[Bound], t: float, t_new: float, h: float, y: np.ndar
     return int(crossed[earliest]), float(roots[earliest]), dense
 
 
+def _writable(items: tuple) -> tuple:
+    """The arrays of ``items`` contiguous and writable (copies where not; the rest as they
+    are), so that the compiled loop sees one signature whatever the caller's arrays are:
+    numba types a read-only array apart and would compile the whole loop again for it."""
+    return tuple(np.require(a, requirements=("C", "W")) if isinstance(a, np.ndarray) else a for a in items)
+
+
 def _forcing_arrays(forcing: tuple) -> tuple:
     """The compiled loop's forcing: ``(B, c, coefficients, [period, dt])`` and ``B``'s
     nonzeros by rows (pointers, columns, values)."""
@@ -163,14 +170,15 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     y = np.array(y0, dtype=np.float64)
     n, n_all = system.linear.shape[0], y.size
     pas = form.passengers or (no_passengers, np.zeros(0, dtype=np.int64), np.zeros(0), 0)
+    law, pas = _writable(form.nonlinear), _writable(pas[:3]) + (pas[3],)
     atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
-    t_eval = np.ascontiguousarray(t_eval, dtype=np.float64)
+    t_eval = np.require(t_eval, np.float64, ("C", "W"))
     _check(system, t_span, y, t_eval, rtol, atol, pas[3])
     a = sparse.csc_matrix(system.linear, dtype=np.float64)
     csr = sparse.csr_matrix(a)
     lin = (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(np.float64))
-    frc = _forcing_arrays(form.forcing)
-    outer = np.asarray(system.indices, dtype=np.int64)
+    frc = _writable(_forcing_arrays(form.forcing))
+    outer = np.require(system.indices, np.int64, ("C", "W"))
     slots = Slots(analyse(a), n, outer.size)
     n_rhs = 0
 
@@ -206,7 +214,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
              y[bound_idx] - bound_val)
     event = t_event = None
     while True:
-        status = _advance(loop, form.nonlinear, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
+        status = _advance(loop, law, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
                           state, fs, ist)
         if status == loop.PAUSE:
             progress(float(fs[loop.F_T]))
