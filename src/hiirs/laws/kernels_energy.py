@@ -95,20 +95,20 @@ def _forms(x, ints, floats, out):
     s_ptr, s_idx, g_ptr, g_idx, pr = ints[_S_PTR], ints[_S_IDX], ints[_G_PTR], ints[_G_IDX], ints[_PAIRS]
     s_val, o, g_val = ints[_S_VAL], ints[_OFFSET], ints[_G_VAL]
     m = x.shape[1]
-    w = np.empty((n_w, m))
+    w = np.zeros((n_w, m))                       # each entry's sum in the order of its terms
     for i in range(n_w):
+        for p in range(ints[s_ptr + i], ints[s_ptr + i + 1]):
+            v, j = floats[s_val + p], ints[s_idx + p]
+            for c in range(m):
+                w[i, c] += v * x[j, c]
         for c in range(m):
-            acc = 0.0
-            for p in range(ints[s_ptr + i], ints[s_ptr + i + 1]):
-                acc += floats[s_val + p] * x[ints[s_idx + p], c]
-            w[i, c] = acc - floats[o + i]
-    lf = np.empty((n_l, m))
+            w[i, c] -= floats[o + i]
+    lf = np.zeros((n_l, m))
     for i in range(n_l):
-        for c in range(m):
-            acc = 0.0
-            for p in range(ints[g_ptr + i], ints[g_ptr + i + 1]):
-                acc += floats[g_val + p] * w[ints[g_idx + p], c]
-            lf[i, c] = acc
+        for p in range(ints[g_ptr + i], ints[g_ptr + i + 1]):
+            v, j = floats[g_val + p], ints[g_idx + p]
+            for c in range(m):
+                lf[i, c] += v * w[j, c]
     for k in range(n_pairs):
         r, a, b = ints[pr + 3 * k], ints[pr + 3 * k + 1], ints[pr + 3 * k + 2]
         for c in range(m):
@@ -150,7 +150,9 @@ def _laws(x, ints, floats, out):
 
 def _energy_rates(x, ints, floats, out):
     """Every rate at the columns of ``x`` ``(n_z + 2r, m)``, into ``out`` ``(n_rates, m)``."""
-    out[:] = 0.0
+    for r in range(out.shape[0]):
+        for c in range(out.shape[1]):
+            out[r, c] = 0.0
     _forms(x, ints, floats, out)
     _laws(x, ints, floats, out)
 
