@@ -117,13 +117,18 @@ def _laws_on_s(y: np.ndarray, ints: np.ndarray, floats: np.ndarray, phi: np.ndar
             _orifice(y, ints, floats, g, parts, values)
         else:
             _gas(y, ints, floats, g, parts, values)
-    for i in range(s):
+    for i in range(s):                           # the scatter's nonzeros, in the order of the parts
         for c in range(m):
-            acc = 0.0
-            for j in range(n_parts):
-                acc += floats[scatter + i * n_parts + j] * parts[j, c]
-            phi[i, c] = acc
-    jac[:] = 0.0
+            phi[i, c] = 0.0
+        for j in range(n_parts):
+            coef = floats[scatter + i * n_parts + j]
+            if coef != 0.0:
+                for c in range(m):
+                    phi[i, c] += coef * parts[j, c]
+    for c in range(m):
+        for r in range(s):
+            for col in range(s):
+                jac[c, r, col] = 0.0
     for v in range(n_values):
         cell = ints[cells + v]
         r, col = cell // s, cell % s
