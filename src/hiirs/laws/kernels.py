@@ -19,6 +19,9 @@ from hiirs.laws.packing import HEADER, KIND_GAS, KIND_ORIFICE, KIND_VALVE, pack
 
 try:                                            # the optional extra ``hiirs[fast]``
     from numba import cfunc, njit, types
+
+    from hiirs.numerics.kernel_cache import guard
+    guard()                                     # numba's cache of the kernels matches their sources
     AVAILABLE = True
 except ImportError:                             # pragma: no cover - exercised without numba
     AVAILABLE = False

@@ -160,6 +160,9 @@ def _energy_rates(x, ints, floats, out):
 try:                                            # the optional extra ``hiirs[fast]``
     from numba import cfunc, njit
 
+    from hiirs.numerics.kernel_cache import guard
+    guard()                                     # numba's cache of the kernels matches their sources
+
     from hiirs.numerics.ode.compiled_passengers import SIGNATURE
     _forms = njit(cache=True)(_forms)
     _laws = njit(cache=True)(_laws)

@@ -51,6 +51,9 @@ def orifice_point(dp: float, gated: float, cracking: float, full_open: float, wi
 
 try:                                            # the optional extra ``hiirs[fast]``
     from numba import njit
+
+    from hiirs.numerics.kernel_cache import guard
+    guard()                                     # numba's cache of the kernels matches their sources
     _ramp = njit(cache=True)(_ramp)
     orifice_point = njit(cache=True)(orifice_point)
 except ImportError:                             # pragma: no cover - exercised without numba

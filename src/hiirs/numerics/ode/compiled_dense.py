@@ -14,6 +14,10 @@ from __future__ import annotations
 
 from numba import njit
 
+from hiirs.numerics.kernel_cache import guard
+
+guard()                                          # numba's cache of the kernels matches their sources
+
 __all__ = ["lu_factor_columns", "lu_solve_columns"]
 
 

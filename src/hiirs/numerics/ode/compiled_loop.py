@@ -15,6 +15,7 @@ import math
 import numpy as np
 from numba import njit
 
+from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
     F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
@@ -23,6 +24,8 @@ from hiirs.numerics.ode.compiled_newton import (
 from hiirs.numerics.ode.compiled_passengers import passenger_error, passenger_rates, passenger_stages
 from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
+
+guard()                                          # numba's cache of the kernels matches their sources
 
 __all__ = ["advance"]
 

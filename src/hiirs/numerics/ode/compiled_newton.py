@@ -21,11 +21,14 @@ import math
 import numpy as np
 from numba import njit
 
+from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_dense import lu_factor_columns, lu_solve_columns
 from hiirs.numerics.ode.compiled_sparse import solve_slot
 from hiirs.numerics.ode.radau_control import EPS, GRID
 from hiirs.numerics.ode.radau_newton import MAXITER
 from hiirs.numerics.ode.radau_tableau import C, E, P, T, TI
+
+guard()                                          # numba's cache of the kernels matches their sources
 
 __all__ = ["copy1", "copy2", "workspace", "DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
 

@@ -16,7 +16,10 @@ import math
 import numpy as np
 from numba import cfunc, njit, types
 
+from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.radau_tableau import A_RADAU, C, MU_REAL
+
+guard()                                          # numba's cache of the kernels matches their sources
 
 __all__ = ["SIGNATURE", "no_passengers", "passenger_rates", "passenger_stages", "road_input"]
 

@@ -15,9 +15,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_newton import I_CLOCK, I_LU
 from hiirs.numerics.ode.compiled_sparse import backward_error, factor, solve
 from hiirs.numerics.ode.radau_tableau import MU_COMPLEX, MU_REAL, T, TI
+
+guard()                                          # numba's cache of the kernels matches their sources
 
 __all__ = ["SLOTS", "Slots", "slot_of"]
 

@@ -19,6 +19,10 @@ from numba import njit
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
+from hiirs.numerics.kernel_cache import guard
+
+guard()                                          # numba's cache of the kernels matches their sources
+
 __all__ = ["analyse", "backward_error", "factor", "solve", "solve_slot"]
 
 

@@ -1,0 +1,81 @@
+"""Numba's on-disk cache of hiirs's compiled kernels, kept consistent with their sources.
+
+Numba stamps a cached function with the modification time and size of *its own* source
+file only. A compiled function keeps the machine code of the functions it calls, so when
+a callee's file changes and the caller's does not (an edited kernel, a ``git pull`` on an
+editable install), the cached caller still runs the old callee: stale code, possibly on
+arrays laid out the new way. :func:`guard` closes that gap: it keeps a digest of every
+kernel source file beside the cache, and when any of them changed it removes the cached
+kernels of all of them before numba loads one (each module with cached kernels calls it
+first). A fresh install has no cache and is unaffected; a cache numba keeps elsewhere
+(``NUMBA_CACHE_DIR``, or a user-wide one for a read-only install, whose files change all
+at once) is not touched.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from functools import cache
+from pathlib import Path
+
+__all__ = ["KERNEL_SOURCES", "guard", "sources_digest"]
+
+_ROOT = Path(__file__).resolve().parents[1]
+#: the modules with numba-cached kernels, relative to the package
+KERNEL_SOURCES = ("laws/kernels.py", "laws/kernels_energy.py", "laws/kernels_orifice.py",
+                  "numerics/ode/compiled_dense.py", "numerics/ode/compiled_loop.py",
+                  "numerics/ode/compiled_newton.py", "numerics/ode/compiled_passengers.py",
+                  "numerics/ode/compiled_slots.py", "numerics/ode/compiled_sparse.py")
+_STAMP = _ROOT / "numerics" / "__pycache__" / "numba-kernels.sha256"
+
+
+def sources_digest(root: Path = _ROOT) -> str:
+    """The SHA-256 of the kernel sources under ``root``, in the order of :data:`KERNEL_SOURCES`."""
+    h = hashlib.sha256()
+    for rel in KERNEL_SOURCES:
+        h.update(rel.encode())
+        h.update((root / rel).read_bytes())
+    return h.hexdigest()
+
+
+def _cached_files(root: Path) -> list[Path]:
+    """Numba's index and data files of the kernel modules in their ``__pycache__`` folders."""
+    out = []
+    for rel in KERNEL_SOURCES:
+        src = root / rel
+        folder = src.parent / "__pycache__"
+        if folder.is_dir():
+            out += [p for p in folder.iterdir()
+                    if p.name.startswith(src.stem + ".") and p.suffix in (".nbi", ".nbc")]
+    return out
+
+
+def refresh(root: Path = _ROOT, stamp: Path = _STAMP) -> bool:
+    """Remove the kernels' cached files under ``root`` when the sources' digest differs
+    from the one recorded in ``stamp``, then record it; whether files were removed. An
+    unwritable tree is left as it is (numba then caches elsewhere)."""
+    digest = sources_digest(root)
+    try:
+        if stamp.read_text().strip() == digest:
+            return False
+    except OSError:
+        pass
+    removed = False
+    try:
+        for p in _cached_files(root):
+            p.unlink(missing_ok=True)
+            removed = True
+        stamp.parent.mkdir(exist_ok=True)
+        tmp = stamp.with_name(f"{stamp.name}.{os.getpid()}.tmp")
+        tmp.write_text(digest + "\n")
+        tmp.replace(stamp)
+    except OSError:
+        pass
+    return removed
+
+
+@cache
+def guard() -> None:
+    """:func:`refresh` once per process, before the first cached kernel is loaded."""
+    refresh()

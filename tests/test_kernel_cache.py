@@ -1,0 +1,66 @@
+"""Numba's cache of the kernels is dropped as a whole when any kernel source changes."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from pathlib import Path
+
+from hiirs.numerics import kernel_cache as kc
+
+ROOT = Path(kc.__file__).resolve().parents[1]
+
+
+def _tree(tmp_path: Path) -> Path:
+    """A copy of the kernel sources with a cached index and data file beside each."""
+    root = tmp_path / "hiirs"
+    for rel in kc.KERNEL_SOURCES:
+        dst = root / rel
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(ROOT / rel, dst)
+        cache = dst.parent / "__pycache__"
+        cache.mkdir(exist_ok=True)
+        for suffix in (".py311.nbi", ".py311.1.nbc"):
+            (cache / f"{dst.stem}.f-10{suffix}").write_bytes(b"x")
+        (cache / f"{dst.stem}.cpython-311.pyc").write_bytes(b"bytecode")
+    return root
+
+
+def _cached(root: Path) -> set:
+    return {p.name for p in root.rglob("*") if p.suffix in (".nbi", ".nbc")}
+
+
+def test_a_changed_source_drops_every_cached_kernel(tmp_path):
+    root = _tree(tmp_path)
+    stamp = root / "numerics" / "__pycache__" / "numba-kernels.sha256"
+    assert kc.refresh(root, stamp) and not _cached(root)          # no stamp yet: nothing is trusted
+    assert stamp.read_text().strip() == kc.sources_digest(root)
+    for rel in kc.KERNEL_SOURCES:                                  # bytecode is not numba's: kept
+        assert (root / rel).parent.joinpath("__pycache__", f"{Path(rel).stem}.cpython-311.pyc").exists()
+    _tree(tmp_path)                                                # caches written again, sources unchanged
+    assert not kc.refresh(root, stamp) and len(_cached(root)) == 2 * len(kc.KERNEL_SOURCES)
+    callee = root / "numerics" / "ode" / "compiled_newton.py"
+    callee.write_text(callee.read_text() + "\n# changed\n")
+    assert kc.refresh(root, stamp) and not _cached(root)           # the callers' caches go too
+    assert stamp.read_text().strip() == kc.sources_digest(root)
+
+
+def test_an_unwritable_cache_is_left_alone(tmp_path, monkeypatch):
+    root = _tree(tmp_path)
+    stamp = root / "numerics" / "__pycache__" / "numba-kernels.sha256"
+
+    def refuse(self, missing_ok=False):
+        raise PermissionError(str(self))
+    monkeypatch.setattr(Path, "unlink", refuse)
+    assert not kc.refresh(root, stamp) and not stamp.exists()
+
+
+def test_every_module_with_cached_kernels_is_listed_and_guarded():
+    cached = {p.relative_to(ROOT).as_posix() for p in ROOT.rglob("*.py")
+              if re.search(r"cache\s*=\s*True", p.read_text()) and p.name != "kernel_cache.py"}
+    assert cached == set(kc.KERNEL_SOURCES)
+    for rel in kc.KERNEL_SOURCES:
+        text = (ROOT / rel).read_text()
+        assert re.search(r"^\s*guard\(\)", text, re.M), rel
+        # before the first cached kernel is defined (a cfunc compiles, and loads the cache, when defined)
+        assert re.search(r"^\s*guard\(\)", text, re.M).start() < text.index("cache=True"), rel
