@@ -19,7 +19,7 @@ import os
 from functools import cache
 from pathlib import Path
 
-__all__ = ["KERNEL_SOURCES", "guard", "sources_digest"]
+__all__ = ["KERNEL_SOURCES", "guard", "refresh", "sources_digest"]
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: the modules with numba-cached kernels, relative to the package
@@ -31,7 +31,18 @@ _STAMP = _ROOT / "numerics" / "__pycache__" / "numba-kernels.sha256"
 
 
 def sources_digest(root: Path = _ROOT) -> str:
-    """The SHA-256 of the kernel sources under ``root``, in the order of :data:`KERNEL_SOURCES`."""
+    """The SHA-256 of the kernel sources, in the order of :data:`KERNEL_SOURCES`.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        The package folder (this installation's by default).
+
+    Returns
+    -------
+    str
+        Hexadecimal digest.
+    """
     h = hashlib.sha256()
     for rel in KERNEL_SOURCES:
         h.update(rel.encode())
@@ -52,9 +63,22 @@ def _cached_files(root: Path) -> list[Path]:
 
 
 def refresh(root: Path = _ROOT, stamp: Path = _STAMP) -> bool:
-    """Remove the kernels' cached files under ``root`` when the sources' digest differs
-    from the one recorded in ``stamp``, then record it; whether files were removed. An
-    unwritable tree is left as it is (numba then caches elsewhere)."""
+    """Remove the kernels' cached files when the sources' digest differs from the one
+    recorded, then record it. An unwritable tree is left as it is (numba then caches
+    elsewhere).
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        The package folder (this installation's by default).
+    stamp : pathlib.Path, optional
+        The file that records the digest of the sources the cache was made from.
+
+    Returns
+    -------
+    bool
+        Whether cached files were removed.
+    """
     digest = sources_digest(root)
     try:
         if stamp.read_text().strip() == digest:

@@ -180,7 +180,9 @@ def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk):
 def workspace(n, s):
     """The Newton iteration's arrays, made once per call of the loop: the stage values
     ``(s, 3)`` and ``(s, 4)`` (with the step's start), ``φ`` and its Jacobian at them,
-    the Newton matrix by columns, its pivots and a column, and ``3|S|`` vectors."""
+    the Newton matrix by columns, its pivots and a column, three ``3|S|`` vectors and the
+    iterate ``W`` (``wk[:13]``); then the linear stages' right-hand side, solution and
+    work array, real and complex, and ``W_lin`` (``wk[13:]``)."""
     m = 3 * s
     return (np.empty((s, 3)), np.empty((s, 4)), np.empty((s, 3)), np.empty((s, 4)), np.empty((3, s, s)),
             np.empty((4, s, s)), np.empty((m, m)), np.empty(m, dtype=np.int64), np.empty(m), np.empty(m),
@@ -225,7 +227,7 @@ def _newton_matrix(a_cols, e_t, jac, s):
 
 @njit(cache=True)
 def _iterate(w_lin, u_r, u_re, u_im, lin_phi, w_new):
-    """``W = W_lin + 𝕄₀⁻¹ Q₁ Λ`` (``Λ = Φ + D Δσ``): ``T̂⁻¹``'s rows combine ``Λ``'s stages
+    """``W = W_lin + 𝕄₀⁻¹ Q₁ Λ`` (``Λ = Φ + D Δσ``): ``T⁻¹``'s rows combine ``Λ``'s stages
     into one real and one complex vector on ``S``, which ``U_0`` and ``U_1`` (by rows of
     ``Uᵀ``, the complex one as its real and imaginary parts) map to the states."""
     s, n = u_r.shape
