@@ -23,13 +23,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hiirs.analysis.campaign_run import start_state
+from hiirs.analysis.campaign_run import default_method, start_state
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.time_traces import time_series_columns
 from hiirs.config import load_config, with_overrides
 from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.numerics.ode.methods import DEFAULT_METHOD
 from hiirs.numerics.parallel import process_context
 from hiirs.output import set_current
 from hiirs.road.speed import kmh_to_ms
@@ -122,14 +121,15 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
     road = SynthesisedRoad.from_config(cfg, system.mechanics, req.road_class, speed, req.duration, req.seed, DT)
     t = DT * np.arange(int(math.floor(req.duration / DT + 1e-9)) + 1)
     discard = min(MAX_DISCARD, DISCARD_FRACTION * req.duration)
-    sim = simulate(model, road, (0.0, float(t[-1])), t, method=DEFAULT_METHOD, rtol=1e-5, atol=1e-5,
+    method = default_method()                    # the compiled engine where numba is installed, as campaigns
+    sim = simulate(model, road, (0.0, float(t[-1])), t, method=method, rtol=1e-5, atol=1e-5,
                    max_step=road.max_step, progress=progress, energy=True,
                    initial_state=start_state(model, road, "road"))
     summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=req.linear,
                         vapour_pressure=DEFAULT_VAPOUR_PRESSURE)
     return {"summary": summary.to_dict(), "traces": _traces(time_series_columns(sim, system, road)),
             "run": {"road_class": req.road_class, "speed_kmh": req.speed_kmh, "duration_s": float(t[-1]),
-                    "dt_s": DT, "discard_s": discard, "seed": req.seed, "method": DEFAULT_METHOD,
+                    "dt_s": DT, "discard_s": discard, "seed": req.seed, "method": method, "engine": sim.engine,
                     "laws": "linear" if req.linear else "nonlinear",
                     "charge_pressure_pa": model.charge_pressure, "wall_time_s": sim.wall_time,
                     "rhs_evaluations": sim.n_rhs}}

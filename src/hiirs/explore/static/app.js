@@ -362,7 +362,7 @@ function drawSim(res) {
     ["cavitation time [s]", sm.cavitation_time_s], ["reverse rotation time [s]", sm.reverse_rotation_time_s],
     ["wall time [s]", res.run.wall_time_s]]), sm.units);
   table("sim-energy", sm.energy ? flatten(sm.energy, "", []) : [["energy balance", "not integrated"]]);
-  $("sim-state").textContent = `done: ${fmt(res.run.duration_s)} s simulated in ${fmt(res.run.wall_time_s, 3)} s`;
+  $("sim-state").textContent = `done: ${fmt(res.run.duration_s)} s simulated in ${fmt(res.run.wall_time_s, 3)} s (${res.run.engine})`;
 }
 
 // ------------------------------------------------------------------ exports
