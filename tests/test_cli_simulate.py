@@ -280,3 +280,17 @@ def test_full_car_bump_reaches_the_rear_wheels_a_wheelbase_later(tmp_path, capsy
     doc = json.loads((tmp_path / "fc" / "summary.json").read_text("utf-8"))
     assert {"pitch_acc_rms", "pitch_acc_rms_we"} <= set(doc["values"]) and doc["values"]["pitch_acc_rms"] > 0
     assert doc["units"]["pitch_acc_rms_we"] == "rad/s^2"
+
+
+@pytest.mark.parametrize("cached", [False, True])
+def test_a_first_compiled_run_says_it_compiles(tmp_path, capsys, monkeypatch, cached):
+    """With progress shown, a run on the compiled engine whose build is not cached yet says, in one line
+    before the bar, that it compiles it; a cached one does not."""
+    from hiirs.cli import cmd_simulate
+    monkeypatch.setattr(cmd_simulate, "engine_cached", lambda: cached)
+    code, _, err = _run(["--config", "physical_hiirs", "--sine", "1.5", "0.01", "--duration", "0.1",
+                         "--method", "RadauIIA-numba", "--progress", "--out", str(tmp_path / "c")], capsys)
+    assert code == 0
+    lines = err.splitlines()
+    assert ("compiling the RadauIIA-numba engine" in lines[0]) is (not cached)
+    assert sum("compiling" in ln for ln in lines) == (0 if cached else 1)

@@ -64,3 +64,17 @@ def test_every_module_with_cached_kernels_is_listed_and_guarded():
         assert re.search(r"^\s*guard\(\)", text, re.M), rel
         # before the first cached kernel is defined (a cfunc compiles, and loads the cache, when defined)
         assert re.search(r"^\s*guard\(\)", text, re.M).start() < text.index("cache=True"), rel
+
+
+def test_the_engine_is_known_cached_by_its_index(tmp_path, monkeypatch):
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    root = tmp_path / "hiirs"
+    assert not kc.engine_cached(root)
+    cache = root / "numerics" / "ode" / "__pycache__"
+    cache.mkdir(parents=True)
+    (cache / "compiled_loop._attempt-85.py311.nbi").write_bytes(b"x")
+    assert not kc.engine_cached(root)
+    (cache / "compiled_loop.advance-184.py311.nbi").write_bytes(b"x")
+    assert kc.engine_cached(root)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "elsewhere"))
+    assert kc.engine_cached(tmp_path / "none")                    # not known: no notice

@@ -19,7 +19,7 @@ import os
 from functools import cache
 from pathlib import Path
 
-__all__ = ["KERNEL_SOURCES", "guard", "refresh", "sources_digest"]
+__all__ = ["KERNEL_SOURCES", "engine_cached", "guard", "refresh", "sources_digest"]
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: the modules with numba-cached kernels, relative to the package
@@ -97,6 +97,25 @@ def refresh(root: Path = _ROOT, stamp: Path = _STAMP) -> bool:
     except OSError:
         pass
     return removed
+
+
+def engine_cached(root: Path = _ROOT) -> bool:
+    """Whether the compiled step loop has a cached build here (else its first run compiles it,
+    about a minute). True where numba caches elsewhere (``NUMBA_CACHE_DIR``): not known.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        The package folder (this installation's by default).
+
+    Returns
+    -------
+    bool
+    """
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return True
+    folder = root / "numerics" / "ode" / "__pycache__"
+    return folder.is_dir() and any(folder.glob("compiled_loop.advance-*.nbi"))
 
 
 @cache
