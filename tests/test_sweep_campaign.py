@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from hiirs.analysis.campaign_run import RunSettings, default_method
+from hiirs.analysis.campaign_run import RunSettings
 from hiirs.errors import ConfigError
+from hiirs.numerics.ode.methods import default_method
 from hiirs.sweep.assemble import read_csv, read_frame
 from hiirs.sweep.runner import parts_folder, run_sweep
 from hiirs.sweep.spec import load_spec
@@ -21,7 +22,7 @@ NAMES = ["heave_acc_rms", "heave_acc_rms_wk", "roll_acc_rms_we", "harvested_powe
 
 
 def _spec(tmp_path, *, values="[0.8e6, 0.9e6, 2.0e6]", key="components.la.precharge_pressure",
-          simulation="duration = 0.2\nwarmup = 0.05\nseeds = 2\nmethod = \"RadauIIA\"", extra="", chunk=1,
+          simulation="duration = 0.2\nwarmup = 0.05\nseeds = 2", extra="", chunk=1,
           name="spec.toml"):
     path = tmp_path / name
     path.write_text(textwrap.dedent(f"""\

@@ -22,27 +22,15 @@ import numpy as np
 from hiirs.analysis.ensemble import summary_values
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, band_rms, summarize
 from hiirs.errors import HiirsError
-from hiirs.numerics.ode.methods import COMPILED_METHOD, OWN_METHOD
+from hiirs.numerics.ode.methods import OWN_METHOD
 from hiirs.road.speed import kmh_to_ms
 from hiirs.simulation.inputs import SynthesisedRoad
 from hiirs.simulation.simulate import simulate
 
-__all__ = ["RunSettings", "RunResult", "default_method", "run_values", "start_state", "run_case", "STARTS"]
+__all__ = ["RunSettings", "RunResult", "run_values", "start_state", "run_case", "STARTS"]
 
 #: where a run starts: the static state over the road's initial elevation, or the level road's
 STARTS = ("road", "level")
-
-
-def default_method() -> str:
-    """``"RadauIIA-numba"`` where numba is importable, else ``"RadauIIA"``.
-
-    Returns
-    -------
-    str
-    """
-    import importlib.util
-
-    return COMPILED_METHOD if importlib.util.find_spec("numba") is not None else OWN_METHOD
 
 
 @dataclass(frozen=True)

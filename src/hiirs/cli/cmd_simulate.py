@@ -20,7 +20,7 @@ from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
-from hiirs.numerics.ode.methods import COMPILED_METHOD, DEFAULT_METHOD, METHODS
+from hiirs.numerics.ode.methods import COMPILED_METHOD, METHODS, default_method
 
 NAME = "simulate"
 HELP = "time-domain simulation: time series, PNG traces and a JSON summary"
@@ -90,8 +90,9 @@ def register(sub, parent) -> None:
     p.add_argument("--rtol", type=float, default=1e-5, help="relative tolerance (default 1e-5)")
     p.add_argument("--atol", type=float, default=1e-5,
                    help="absolute tolerance relative to each state's typical size (default 1e-5)")
-    p.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
-                   help=f"integrator (default {DEFAULT_METHOD}: Radau IIA on the Jacobian's split form)")
+    p.add_argument("--method", choices=METHODS, default=None,
+                   help="integrator (default RadauIIA-numba where numba is installed: Radau IIA on the Jacobian's "
+                        "split form, compiled; RadauIIA, the same steps in numpy, otherwise)")
     p.add_argument("--max-output", metavar="GB", type=float, default=2.0,
                    help="refuse runs whose time-series CSV would exceed this size (default 2 GB)")
     p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
@@ -159,6 +160,8 @@ def run(args) -> int:
         check_output_path(out / name, "--out")
     _check(args)
     check_seeds(args)
+    asked = args.method
+    args = argparse.Namespace(**{**vars(args), "method": asked or default_method()})
     from hiirs.cli.simulate_ensemble import ensemble_section
     from hiirs.simulation.simulate import simulate
     from hiirs.analysis.campaign_run import start_state
@@ -205,7 +208,7 @@ def run(args) -> int:
     print(f"simulated {t[-1]:g} s in {sim.wall_time:.1f} s ({sim.n_rhs} RHS evaluations); "
           f"heave_acc_rms {v.get('heave_acc_rms', math.nan):.4g} m/s^2, harvested_power "
           f"{v['harvested_power']:.4g} W over {summary.window[0]:g}-{summary.window[1]:g} s")
-    if sim.fallback:
+    if sim.fallback and asked is not None:    # the default falls back without a word
         print(f"--method {args.method}: ran {sim.engine} instead ({sim.fallback})")
     print(f"wrote {len(written)} files to {args.out}/")
     return 0

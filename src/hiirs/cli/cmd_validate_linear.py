@@ -11,7 +11,7 @@ from hiirs.cli.common import (add_progress_option, count, load_from_args, print_
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
-from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
+from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output import atomic_open, check_output_path, current
 from hiirs.output.guards import check_memory
 from hiirs.analysis.validity import CLASSES, SPEEDS_KMH, validate_linear
@@ -48,9 +48,9 @@ def register(sub, parent) -> None:
     p.add_argument("--warmup", type=float, default=2.0, metavar="S",
                    help="start-up simulated first and left out, s (default 2)")
     p.add_argument("--rtol", type=float, default=1e-4, help="integrator tolerance (default 1e-4)")
-    p.add_argument("--method", choices=METHODS, default=DEFAULT_METHOD,
-                   help=f"integrator of the simulations (default {DEFAULT_METHOD}; RadauIIA-numba: the same steps, "
-                        "compiled)")
+    p.add_argument("--method", choices=METHODS, default=None,
+                   help="integrator of the simulations (default RadauIIA-numba, the same steps as RadauIIA compiled, "
+                        "where numba is installed; RadauIIA otherwise)")
     p.add_argument("--seed", type=int, default=1, help="seed of the road synthesis (default 1)")
     p.add_argument("--seeds", type=count, default=1, metavar="N",
                    help="road realisations (seeds --seed, --seed + 1, ...): each simulated value is their mean and "
@@ -117,7 +117,7 @@ def run(args) -> int:
         table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
                                 duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
                                 progress=progress, seeds=args.seeds, windows=args.windows,
-                                method=args.method, workers=args.workers)
+                                method=args.method or default_method(), workers=args.workers)
     finally:
         bar.close()
     data = table.to_dict()

@@ -23,12 +23,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hiirs.analysis.campaign_run import default_method, start_state
+from hiirs.analysis.campaign_run import start_state
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.time_traces import time_series_columns
 from hiirs.config import load_config, with_overrides
 from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.numerics.ode.methods import default_method
 from hiirs.numerics.parallel import process_context
 from hiirs.output import set_current
 from hiirs.road.speed import kmh_to_ms

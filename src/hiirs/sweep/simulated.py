@@ -21,13 +21,13 @@ from types import MappingProxyType
 
 import numpy as np
 
-from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, default_method, run_case
+from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, run_case
 from hiirs.analysis.ensemble import statistic_unit, student_ci95
 from hiirs.config import Config, build_model, with_overrides
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.numerics.ode.methods import METHODS
+from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import check_keys, int_value, si_value
 from hiirs.sweep.metrics import is_modal
