@@ -286,8 +286,8 @@ def test_full_car_bump_reaches_the_rear_wheels_a_wheelbase_later(tmp_path, capsy
 def test_a_first_compiled_run_says_it_compiles(tmp_path, capsys, monkeypatch, cached):
     """With progress shown, a run on the compiled engine whose build is not cached yet says, in one line
     before the bar, that it compiles it; a cached one does not."""
-    from hiirs.cli import cmd_simulate
-    monkeypatch.setattr(cmd_simulate, "engine_cached", lambda: cached)
+    from hiirs.numerics import kernel_cache
+    monkeypatch.setattr(kernel_cache, "engine_cached", lambda: cached)
     code, _, err = _run(["--config", "physical_hiirs", "--sine", "1.5", "0.01", "--duration", "0.1",
                          "--method", "RadauIIA-numba", "--progress", "--out", str(tmp_path / "c")], capsys)
     assert code == 0

@@ -408,3 +408,40 @@ def test_a_worker_killed_from_outside_gives_the_modes_all_the_same(client):
         r = client.post("/api/modes", json={"values": {"vehicle.sprung_mass": mass}})
         assert r.status_code == 200, r.text
         assert r.json()["modes"]["suspensions"]["hiirs"]["holds"] is True
+
+
+@pytest.mark.parametrize("cached, linear", [(False, False), (True, False), (False, True)])
+def test_a_run_that_compiles_the_engine_says_so_before_its_progress(monkeypatch, cached, linear):
+    """The progress stands still while the engine compiles (its first run after an install): the run's
+    first message says so, and the job's status carries it; nothing is said when it will not compile."""
+    import multiprocessing
+
+    from hiirs.numerics import kernel_cache
+    from hiirs.numerics.ode.methods import COMPILED_METHOD
+
+    monkeypatch.setattr(kernel_cache, "engine_cached", lambda: cached)
+    monkeypatch.setattr(jobs, "default_method", lambda: COMPILED_METHOD)
+    monkeypatch.setattr(jobs, "run_simulation", lambda req, progress: {"run": "stub"})
+    parent, child = multiprocessing.Pipe(duplex=False)
+    req = jobs.SimulationRequest("physical_hiirs", (), (), "C", 72.0, 1.0, linear=linear)
+    jobs._child(child, req)
+    messages = []
+    try:
+        while True:
+            messages.append(parent.recv())
+    except EOFError:   # the child closed its end
+        pass
+    says = not cached and not linear
+    assert [k for k, _ in messages] == (["note", "done"] if says else ["done"])
+    if says:
+        assert messages[0][1].startswith(f"compiling the {COMPILED_METHOD} engine")
+        parent2, child2 = multiprocessing.Pipe(duplex=False)
+        child2.send(messages[0])
+
+        class Alive:
+            def is_alive(self):
+                return True
+
+        job = jobs._Job(Alive(), parent2, 1.0)
+        jobs.Jobs._drain(None, job)
+        assert job.note == messages[0][1] and job.state == "running"

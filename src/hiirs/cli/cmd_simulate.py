@@ -15,12 +15,12 @@ from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
-from hiirs.numerics.kernel_cache import engine_cached
+from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
-from hiirs.numerics.ode.methods import COMPILED_METHOD, METHODS, default_method
+from hiirs.numerics.ode.methods import METHODS, default_method
 
 NAME = "simulate"
 HELP = "time-domain simulation: time series, PNG traces and a JSON summary"
@@ -180,9 +180,9 @@ def run(args) -> int:
     _check_size(args, model, duration)
     op = model.operating_point
     show = wanted(args.progress)
-    if show and args.method == COMPILED_METHOD and not args.linear and not engine_cached():
-        print(f"{NAME}: compiling the {COMPILED_METHOD} engine (its first run here, about a minute; "
-              "later runs load it from numba's cache)", file=sys.stderr)
+    notice = compile_notice(args.method, linear=args.linear) if show else ""
+    if notice:
+        print(f"{NAME}: {notice}", file=sys.stderr)
     bar = Progress(float(t[-1]), label=NAME, unit="s", digits=2) if show else None
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,

@@ -29,6 +29,7 @@ from hiirs.analysis.time_traces import time_series_columns
 from hiirs.config import load_config, with_overrides
 from hiirs.config.physical import model_from_options
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.numerics.ode.methods import default_method
 from hiirs.numerics.parallel import process_context
 from hiirs.output import set_current
@@ -148,6 +149,9 @@ def _child(conn, req: SimulationRequest) -> None:
             conn.send(("progress", float(done)))
 
     try:
+        notice = compile_notice(default_method(), linear=req.linear)
+        if notice:   # the progress stands still while it compiles: the page says why
+            conn.send(("note", notice))
         conn.send(("done", run_simulation(req, progress)))
     except HiirsError as exc:
         conn.send(("error", " ".join(str(exc).split())))
@@ -175,6 +179,7 @@ class _Job:
     state: str = "running"
     result: dict | None = None
     error: str | None = None
+    note: str = ""
     seen: float = field(default_factory=time.monotonic)
 
 
@@ -228,13 +233,14 @@ class Jobs:
         Returns
         -------
         dict
-            ``id``, ``state``, ``done_s``, ``total_s``, and ``result`` or ``error``.
+            ``id``, ``state``, ``done_s``, ``total_s``, ``note`` (what the run is doing before its
+            first step, e.g. compiling the engine; ``""`` otherwise), and ``result`` or ``error``.
         """
         with self._lock:
             job = self._job(job_id)
             job.seen = time.monotonic()
             self._drain(job)
-            out = {"id": job_id, "state": job.state, "done_s": job.done, "total_s": job.total}
+            out = {"id": job_id, "state": job.state, "done_s": job.done, "total_s": job.total, "note": job.note}
             if job.state == "done":
                 out["result"] = job.result
             if job.error is not None:
@@ -282,6 +288,8 @@ class Jobs:
                 kind, payload = job.conn.recv()
                 if kind == "progress":
                     job.done = max(job.done, payload)
+                elif kind == "note":
+                    job.note = payload
                 elif kind == "done":
                     job.result, job.done, job.state = payload, job.total, "done"
                 else:

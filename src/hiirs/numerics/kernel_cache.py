@@ -19,7 +19,9 @@ import os
 from functools import cache
 from pathlib import Path
 
-__all__ = ["KERNEL_SOURCES", "engine_cached", "guard", "refresh", "sources_digest"]
+from hiirs.numerics.ode.methods import COMPILED_METHOD
+
+__all__ = ["KERNEL_SOURCES", "compile_notice", "engine_cached", "guard", "refresh", "sources_digest"]
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: the modules with numba-cached kernels, relative to the package
@@ -116,6 +118,26 @@ def engine_cached(root: Path = _ROOT) -> bool:
         return True
     folder = root / "numerics" / "ode" / "__pycache__"
     return folder.is_dir() and any(folder.glob("compiled_loop.advance-*.nbi"))
+
+
+def compile_notice(method: str, *, linear: bool = False) -> str:
+    """The line to show before a run that compiles the engine, or ``""`` when it will not.
+
+    Parameters
+    ----------
+    method : str
+        The run's method.
+    linear : bool, optional
+        Linear laws (the numpy path: nothing compiles).
+
+    Returns
+    -------
+    str
+    """
+    if linear or method != COMPILED_METHOD or engine_cached():
+        return ""
+    return (f"compiling the {COMPILED_METHOD} engine (its first run here, about a minute; later runs load it "
+            "from numba's cache)")
 
 
 @cache

@@ -305,7 +305,8 @@ async function poll(id) {
     if (S.job !== id) return;
     S.progress.push(st.done_s);
     $("sim-progress").value = st.total_s ? st.done_s / st.total_s : 0;
-    $("sim-state").textContent = `${st.state}: ${fmt(st.done_s, 3)} of ${fmt(st.total_s, 3)} s simulated`;
+    $("sim-state").textContent = st.note && !st.done_s ? `${st.state}: ${st.note}`
+      : `${st.state}: ${fmt(st.done_s, 3)} of ${fmt(st.total_s, 3)} s simulated`;
     if (st.state === "done") { S.job = null; S.lastJob = id; $("cancel").disabled = true; drawSim(st.result); return; }
     if (st.state !== "running") {
       S.job = null; $("cancel").disabled = true;
