@@ -78,3 +78,30 @@ def test_bad_seeds_and_start_are_one_line_and_exit_2(tmp_path, capsys, argv, mes
     stdout, err = capsys.readouterr()
     assert code == 2 and stdout == "" and err.strip().count("\n") <= 1 and message in err
     assert not out.exists()
+
+
+def test_the_progress_bar_spans_every_seed(tmp_path, capsys, monkeypatch):
+    """With --seeds N the one bar runs over the N runs' simulated time, each run after the one before."""
+    from hiirs.cli import cmd_simulate
+
+    seen = []
+
+    class Bar:
+        def __init__(self, total, **kwargs):
+            seen.append(("total", total))
+
+        def advance_to(self, done):
+            seen.append(("at", done))
+
+        def close(self):
+            seen.append(("closed", None))
+
+    monkeypatch.setattr(cmd_simulate, "Progress", Bar)
+    argv = ["simulate", "--config", "physical_hiirs", "--road-class", "C", "--duration", "0.2", "--seeds", "3",
+            "--no-energy", "--progress", "--out", str(tmp_path / "o")]
+    assert main(argv) == 0
+    capsys.readouterr()
+    at = [x for k, x in seen if k == "at"]
+    assert seen[0] == ("total", pytest.approx(0.6)) and seen[-1] == ("closed", None)
+    assert np.all(np.diff(at) >= 0) and at[-1] <= 0.6 + 1e-9
+    assert [any(lo < x <= lo + 0.2 + 1e-9 for x in at) for lo in (0.0, 0.2, 0.4)] == [True] * 3

@@ -194,6 +194,7 @@ def test_result_is_frozen_with_read_only_arrays():
     ({"seed": 1.5}, "seed"),
     ({"band": (40.0, 0.5)}, "band"),
     ({"band": (60.0, 70.0)}, "band"),
+    ({"duration": 0.04}, "duration"),           # one harmonic (25 Hz) in the band: at least 0.05 s
 ])
 def test_bad_input_names_the_field(kwargs, key):
     args = {"positions": FOUR, "speed": U, "duration": 10.0, "dt": 0.01, "seed": 1, "band": BAND} | kwargs
@@ -202,6 +203,8 @@ def test_bad_input_names_the_field(kwargs, key):
                                 args["seed"], band=args["band"])
     assert exc.value.key == key
     assert key in str(exc.value)
+    if kwargs == {"duration": 0.04}:
+        assert "at least 0.05 s" in str(exc.value)
 
 
 def test_a_model_s_wheel_positions_drive_the_synthesis():

@@ -183,19 +183,21 @@ def run(args) -> int:
     notice = compile_notice(args.method, linear=args.linear) if show else ""
     if notice:
         print(f"{NAME}: {notice}", file=sys.stderr)
-    bar = Progress(float(t[-1]), label=NAME, unit="s", digits=2) if show else None
+    # one bar over every seed's run (simulated seconds of all of them)
+    bar = Progress(float(t[-1]) * args.seeds, label=NAME, unit="s", digits=2) if show else None
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
                        max_step=road.max_step, progress=None if bar is None else bar.advance_to, energy=args.energy,
                        initial_state=start_state(model, road, args.start))
+        summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=args.linear,
+                            vapour_pressure=p_vap)
+        doc = summary.to_dict()
+        if args.seeds > 1:
+            doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap,
+                                               progress=None if bar is None else bar.advance_to)
     finally:
         if bar is not None:
             bar.close()
-    summary = summarize(sim, system, discard=discard, band=tuple(cfg.analysis.band), linear=args.linear,
-                        vapour_pressure=p_vap)
-    doc = summary.to_dict()
-    if args.seeds > 1:
-        doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap)
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",
                   "charge_pressure_pa": model.charge_pressure, "duration_s": float(t[-1]), "dt_s": args.dt,
                   "discard_s": discard, "start": args.start, "method": args.method, "engine": sim.engine,

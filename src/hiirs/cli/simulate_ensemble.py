@@ -27,7 +27,7 @@ def check_seeds(args) -> None:
         raise ConfigError("--seeds", args.seeds, "1 unless the input is a synthesised road (--road-class)")
 
 
-def ensemble_section(args, cfg, model, first, t, discard: float, vapour_pressure: float) -> dict:
+def ensemble_section(args, cfg, model, first, t, discard: float, vapour_pressure: float, progress=None) -> dict:
     """The ``ensemble`` entry of the summary: the first run's statistics and those of the other seeds.
 
     Parameters
@@ -45,6 +45,8 @@ def ensemble_section(args, cfg, model, first, t, discard: float, vapour_pressure
         s left out.
     vapour_pressure : float
         Pa.
+    progress : callable, optional
+        Called with the simulated seconds of all runs so far (the first run's included).
 
     Returns
     -------
@@ -61,10 +63,13 @@ def ensemble_section(args, cfg, model, first, t, discard: float, vapour_pressure
     sim, road = first
     rows = [run_values(sim, system, road, **options)]
     seeds = [args.seed + k for k in range(args.seeds)]
-    for seed in seeds[1:]:
+    span = float(t[-1])
+    for k, seed in enumerate(seeds[1:], start=1):
         road = SynthesisedRoad.from_config(cfg, system.mechanics, road.road_class, road.speed, road.duration,
                                            seed, args.dt)
-        sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
-                       max_step=road.max_step, energy=args.energy, initial_state=start_state(model, road, args.start))
+        at = None if progress is None else (lambda x, before=k * span: progress(before + x))
+        sim = simulate(model, road, (0.0, span), t, method=args.method, rtol=args.rtol, atol=args.atol,
+                       max_step=road.max_step, progress=at, energy=args.energy,
+                       initial_state=start_state(model, road, args.start))
         rows.append(run_values(sim, system, road, **options))
     return ensemble_document(ensemble(rows), seeds)

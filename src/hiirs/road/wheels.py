@@ -225,7 +225,8 @@ def synthesize_wheel_tracks(
     ConfigError
         ``key="positions"`` for no wheels, a wrong shape or non-finite positions;
         ``"speed"``, ``"duration"``, ``"dt"``, ``"seed"`` or ``"band"`` for bad values
-        (a duration that is not a whole number of steps, a band without two harmonics).
+        (a duration that is not a whole number of steps or too short for two harmonics in
+        the band, a band above the Nyquist frequency).
     ModelError
         If the coherence model returns values outside [-1, 1] or a lateral-track
         matrix that is not positive semi-definite.
@@ -251,8 +252,12 @@ def synthesize_wheel_tracks(
     k = np.arange(1, (n - 1) // 2 + 1)
     f_k = k / (n * dt)
     f_k = f_k[(f_k >= f_lo) & (f_k <= f_hi)]
-    if f_k.size < 2:
-        raise ConfigError("band", band, f"a band holding >= 2 harmonics k/T below Nyquist {0.5 / dt!r} Hz")
+    if f_k.size < 2:   # a band above the step's Nyquist frequency, else a record too short for the band
+        if 0.5 / dt <= f_lo:
+            raise ConfigError("band", band, f"a band holding >= 2 harmonics k/T below Nyquist {0.5 / dt!r} Hz")
+        raise ConfigError("duration", duration, f"a record whose harmonics k/T put >= 2 in the band "
+                                                f"{f_lo:g}-{f_hi:g} Hz below Nyquist {0.5 / dt:g} Hz "
+                                                f"(at least {2.0 / min(f_hi, 0.5 / dt):.3g} s)")
     track_y, track_of = lateral_tracks(pos)
     s_tracks = track_psd_matrix(spectrum, coherence, [(0.0, y) for y in track_y], u, f_k)
     t, z_tracks = synthesize_from_psd(f_k, s_tracks, n * dt, dt, int(seed))
