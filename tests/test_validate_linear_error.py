@@ -93,3 +93,20 @@ def test_workers_below_one_are_refused(setup):
     with pytest.raises(ConfigError) as err:
         validate_linear(model, cfg.road, cfg.analysis.band, workers=0, **SHORT)
     assert err.value.key == "--workers"
+
+
+def test_windows_shorter_than_the_band_s_lowest_period_are_flagged():
+    """Batch means over windows shorter than the period of the band's lower end understate the error
+    (the windows are correlated and lack that end): the table and its JSON say so; seeds do not."""
+    from dataclasses import replace
+
+    from hiirs.analysis.validity import ValidityTable
+
+    table = ValidityTable("x", 1e6, 16.0, 2.0, 1, 1e-4, 1e3, (), "windows", 4, "RadauIIA", (0.5, 50.0))
+    assert table.window_s == 4.0 and table.caveat == "" and "NOTE" not in table.table()
+    short = replace(table, duration=1.0)
+    assert short.window_s == 0.25 and short.caveat.startswith("windows of 0.25 s are shorter than the period")
+    assert short.to_dict()["statistical_error"]["caveat"] == short.caveat
+    assert short.to_dict()["statistical_error"]["window_s"] == 0.25 and f"NOTE: {short.caveat}" in short.table()
+    seeds = replace(short, error_method="seeds", error_samples=8)
+    assert seeds.caveat == "" and seeds.window_s == 1.0

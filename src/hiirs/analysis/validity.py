@@ -184,6 +184,8 @@ class ValidityTable:
         Windows of the record, or seeds.
     integrator : str
         The simulation's integration method (:data:`hiirs.numerics.ode.methods.METHODS`).
+    band : tuple of float, optional
+        The RMS statistics' band, Hz (what a window must hold: :attr:`caveat`).
     """
 
     config_name: str
@@ -197,6 +199,22 @@ class ValidityTable:
     error_method: str = "windows"
     error_samples: int = 4
     integrator: str = DEFAULT_METHOD
+    band: tuple[float, float] | None = None
+
+    @property
+    def window_s(self) -> float:
+        """Length of each record the interval is taken over, s (a window, or a seed's whole record)."""
+        return self.duration / self.error_samples if self.error_method == "windows" else self.duration
+
+    @property
+    def caveat(self) -> str:
+        """Why the interval understates the error (windows shorter than the period of the band's lower
+        end: correlated, and without that end's content), or ``""``."""
+        if self.error_method != "windows" or self.band is None or self.window_s * self.band[0] >= 1.0:
+            return ""
+        return (f"windows of {self.window_s:.3g} s are shorter than the period of the band's lower end "
+                f"({1.0 / self.band[0]:.3g} s at {self.band[0]:g} Hz): the interval understates the error "
+                "(a longer --duration or --seeds gives a sound one)")
 
     def to_dict(self) -> dict:
         """JSON-serialisable form, units under ``units``.
@@ -224,7 +242,7 @@ class ValidityTable:
                 "duration_s": self.duration, "warmup_s": self.warmup, "seed": self.seed, "rtol": self.rtol,
                 "integrator": self.integrator, "vapour_pressure_pa": self.vapour_pressure,
                 "statistical_error": {"method": self.error_method, "samples": self.error_samples,
-                                      "interval": INTERVAL},
+                                      "interval": INTERVAL, "window_s": self.window_s, "caveat": self.caveat},
                 "units": {k: unit_text(u) for k, u in units.items()}, "cases": cases}
 
     def table(self) -> str:
@@ -247,6 +265,8 @@ class ValidityTable:
                          f"{100 * c.settling:.2f} %; cavitation {c.cavitation_time:.3g} s")
         lines.append(f"±95 %: the simulated value's statistical error, Student t over {self.error_samples} "
                      f"{'independent seeds' if self.error_method == 'seeds' else 'windows of the record'}")
+        if self.caveat:
+            lines.append(f"  NOTE: {self.caveat}")
         return "\n".join(lines)
 
 
@@ -425,4 +445,5 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
         run_serial(tasks, done, _case_task)
     return ValidityTable(model.name, model.charge_pressure, float(duration), float(warmup), int(seed), float(rtol),
                          float(vapour_pressure), tuple(cases), "seeds" if seeds > 1 else "windows",
-                         int(seeds) if seeds > 1 else int(windows), str(method))
+                         int(seeds) if seeds > 1 else int(windows), str(method),
+                         (float(band[0]), float(band[1])))
