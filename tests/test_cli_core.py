@@ -152,3 +152,19 @@ def test_frf_png_of_the_traditional_car_labels_rotations_by_role(tmp_path, monke
     mech = build_system(load_config()).mechanics
     assert seen["rotations"] == (mech.dof_names[mech.role_index("roll")],)
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_value_that_starts_with_a_minus_and_a_digit_is_a_value():
+    """``--region -120,-0.05,1,160`` as ``--region=-120,-0.05,1,160`` (argparse alone takes it for an
+    option and says "expected one argument"); a lone "-x" is still no value."""
+    from hiirs.cli.main import build_parser
+
+    argv = ["modes", "--region", "-120,-0.05,1,160"]
+    spaced = build_parser(argv).parse_args(argv)
+    joined = build_parser(argv).parse_args(["modes", "--region=-120,-0.05,1,160"])
+    assert spaced.region == joined.region and spaced.region.re_min == -120.0
+    argv = ["simulate", "--sine", "1", "-0.01", "--out", "o"]
+    assert build_parser(argv).parse_args(argv).sine == ["1", "-0.01"]
+    with pytest.raises(SystemExit) as exc:
+        build_parser(["frf"]).parse_args(["frf", "--out", "-x"])
+    assert exc.value.code == 2

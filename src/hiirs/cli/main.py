@@ -9,6 +9,7 @@ appear in it as their one-line help. docs/startup.md has the measured import tim
 from __future__ import annotations
 
 import argparse
+import re
 import importlib
 import os
 import shlex
@@ -47,7 +48,16 @@ COMMANDS: dict[str, tuple[str, str]] = {
 
 
 class _Parser(argparse.ArgumentParser):
-    """Usage errors as one line (``hiirs frf: error: ...``, exit code 2); ``-h`` shows the usage."""
+    """Usage errors as one line (``hiirs frf: error: ...``, exit code 2); ``-h`` shows the usage.
+
+    A word that starts with ``-`` and a digit is a value (``--region -120,-0.05,1,160``,
+    ``--sine 1 -0.01``): argparse takes only plain negative numbers so, and no option of
+    hiirs looks like a number.
+    """
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(r"^-\.?\d")
 
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
