@@ -305,7 +305,7 @@ def test_a_failing_simulation_is_one_line(monkeypatch):
     kind, line = parent.recv()
     assert kind == "error" and "road" in line.lower() and "\n" not in line
 
-    def broken(req, progress=None):
+    def broken(req, progress=None, note=None):
         raise RuntimeError("the solver\nbroke")
 
     monkeypatch.setattr(jobs, "run_simulation", broken)
@@ -413,7 +413,8 @@ def test_a_worker_killed_from_outside_gives_the_modes_all_the_same(client):
 @pytest.mark.parametrize("cached, linear", [(False, False), (True, False), (False, True)])
 def test_a_run_that_compiles_the_engine_says_so_before_its_progress(monkeypatch, cached, linear):
     """The progress stands still while the engine compiles (its first run after an install): the run's
-    first message says so, and the job's status carries it; nothing is said when it will not compile."""
+    first message says so, and the job's status carries it; nothing is said when it will not compile,
+    nor for a request that fails before its run."""
     import multiprocessing
 
     from hiirs.numerics import kernel_cache
@@ -421,27 +422,32 @@ def test_a_run_that_compiles_the_engine_says_so_before_its_progress(monkeypatch,
 
     monkeypatch.setattr(kernel_cache, "engine_cached", lambda: cached)
     monkeypatch.setattr(jobs, "default_method", lambda: COMPILED_METHOD)
-    monkeypatch.setattr(jobs, "run_simulation", lambda req, progress: {"run": "stub"})
-    parent, child = multiprocessing.Pipe(duplex=False)
-    req = jobs.SimulationRequest("physical_hiirs", (), (), "C", 72.0, 1.0, linear=linear)
-    jobs._child(child, req)
-    messages = []
-    try:
-        while True:
-            messages.append(parent.recv())
-    except EOFError:   # the child closed its end
-        pass
+
+    def messages(req):
+        parent, child = multiprocessing.Pipe(duplex=False)
+        jobs._child(child, req)
+        out = []
+        try:
+            while True:
+                out.append(parent.recv())
+        except EOFError:   # the child closed its end
+            return out
+
+    got = messages(jobs.SimulationRequest("physical_hiirs", (), (), "C", 72.0, 0.05, linear=linear))
     says = not cached and not linear
-    assert [k for k, _ in messages] == (["note", "done"] if says else ["done"])
+    kinds = [k for k, _ in got if k != "progress"]
+    assert kinds == (["note", "done"] if says else ["done"])
     if says:
-        assert messages[0][1].startswith(f"compiling the {COMPILED_METHOD} engine")
-        parent2, child2 = multiprocessing.Pipe(duplex=False)
-        child2.send(messages[0])
+        assert got[0][0] == "note" and got[0][1].startswith(f"compiling the {COMPILED_METHOD} engine")
+        parent, child = multiprocessing.Pipe(duplex=False)
+        child.send(got[0])
 
         class Alive:
             def is_alive(self):
                 return True
 
-        job = jobs._Job(Alive(), parent2, 1.0)
+        job = jobs._Job(Alive(), parent, 1.0)
         jobs.Jobs._drain(None, job)
-        assert job.note == messages[0][1] and job.state == "running"
+        assert job.note == got[0][1] and job.state == "running"
+    bad = messages(jobs.SimulationRequest("physical_hiirs", (), (), "Z", 72.0, 0.05, linear=linear))
+    assert [k for k, _ in bad] == ["error"]

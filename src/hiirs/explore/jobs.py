@@ -98,7 +98,7 @@ def _traces(columns, n: int = TRACE_POINTS) -> dict:
                                      if name.startswith(keep)]}
 
 
-def run_simulation(req: SimulationRequest, progress=None) -> dict:
+def run_simulation(req: SimulationRequest, progress=None, note=None) -> dict:
     """Simulate a design on a synthesised road; the result as the page shows it.
 
     Parameters
@@ -106,6 +106,9 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
     req : SimulationRequest
     progress : callable, optional
         Called with the simulated time reached, s.
+    note : callable, optional
+        Called with one line before a run that compiles the engine first (its first run after
+        an install, about a minute in which the progress stands still).
 
     Returns
     -------
@@ -124,6 +127,9 @@ def run_simulation(req: SimulationRequest, progress=None) -> dict:
     t = DT * np.arange(int(math.floor(req.duration / DT + 1e-9)) + 1)
     discard = min(MAX_DISCARD, DISCARD_FRACTION * req.duration)
     method = default_method()                    # the compiled engine where numba is installed, as campaigns
+    notice = compile_notice(method, linear=req.linear)
+    if notice and note is not None:
+        note(notice)
     sim = simulate(model, road, (0.0, float(t[-1])), t, method=method, rtol=1e-5, atol=1e-5,
                    max_step=road.max_step, progress=progress, energy=True,
                    initial_state=start_state(model, road, "road"))
@@ -149,10 +155,7 @@ def _child(conn, req: SimulationRequest) -> None:
             conn.send(("progress", float(done)))
 
     try:
-        notice = compile_notice(default_method(), linear=req.linear)
-        if notice:   # the progress stands still while it compiles: the page says why
-            conn.send(("note", notice))
-        conn.send(("done", run_simulation(req, progress)))
+        conn.send(("done", run_simulation(req, progress, note=lambda text: conn.send(("note", text)))))
     except HiirsError as exc:
         conn.send(("error", " ".join(str(exc).split())))
     except Exception as exc:  # noqa: BLE001 - any failure of the run is reported on the page, in one line
