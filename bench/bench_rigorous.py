@@ -3,16 +3,21 @@
 Run: ``python bench/bench_rigorous.py`` (needs python-flint, ``pip install hiirs[rigorous]``).
 Prints the wall time of the proof (target: under 30 s), the proven count, the number of
 contour pieces, the radius of every enclosure and whether it contains the adaptive
-solver's eigenvalue (target: 4 eigenvalues, radii below 1e-8).
+solver's eigenvalue (target: 4 eigenvalues, radii below 1e-8). Then the same proof as
+``hiirs modes --rigorous`` runs it, the small squares on a worker process while the contour
+is counted here: its wall time, the ratio to the first (the baseline, this process) and
+whether the two proofs are the same.
 """
 
 from __future__ import annotations
 
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 from hiirs.config import build_system, load_config
 from hiirs.modal import modal_analysis
 from hiirs.modal.rigorous import rigorous_certificate
+from hiirs.numerics.parallel import process_context, stop_pool
 
 
 def main() -> None:
@@ -32,6 +37,18 @@ def main() -> None:
     n_real = sum(e.proven for e in proof.real_enclosures)
     print(f"  real eigenvalues enclosed: {n_real} of {len(proof.real_enclosures)}")
     print(f"note: {proof.note}")
+    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]))
+    try:
+        t = time.perf_counter()
+        spread = rigorous_certificate(system, res.certificate.contour, res.eigenvalues,
+                                      [r.s for r in res.real_eigenvalues], executor=pool)
+        spread_s = time.perf_counter() - t
+    finally:
+        stop_pool(pool)
+    same = ({k: v for k, v in spread.to_dict().items() if k != "seconds"}
+            == {k: v for k, v in proof.to_dict().items() if k != "seconds"})
+    print(f"squares on a worker process: {spread_s:.1f} s, {seconds / spread_s:.2f}x the proof in this process; "
+          f"the same proof: {same}")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
@@ -15,6 +16,7 @@ from hiirs.modal.ball_system import BallMatrices  # noqa: E402
 from hiirs.modal.evaluator import SystemMatrices  # noqa: E402
 from hiirs.modal.rigorous import rigorous_count  # noqa: E402
 from hiirs.models import paper_system, quarter_car  # noqa: E402
+from hiirs.numerics.parallel import process_context, stop_pool  # noqa: E402
 
 
 def _point(z: complex):
@@ -50,7 +52,12 @@ def test_ball_det_matches_float_determinant():
 
 @pytest.fixture(scope="module")
 def preset_proof():
-    return modal_analysis(paper_system(), rigorous=True)
+    """As ``hiirs modes --rigorous`` proves it: the small squares on a worker process."""
+    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]))
+    try:
+        return modal_analysis(paper_system(), rigorous=True, executor=pool)
+    finally:
+        stop_pool(pool)
 
 
 def test_preset_four_eigenvalues_proven(preset_proof):
@@ -100,3 +107,11 @@ def test_quarter_car_count_proven_and_matches():
     assert res.rigorous.holds, res.rigorous.note
     assert res.rigorous.region.count == len(res.modes) + len(res.hydraulic_modes)
     assert res.rigorous.region.contour == DEFAULT_MODAL_REGION
+    # the squares proven in another process while the contour is counted here: the same proof
+    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]))
+    try:
+        spread = modal_analysis(system, real_interval=None, rigorous=True, executor=pool)
+    finally:
+        stop_pool(pool)
+    same = [{k: v for k, v in r.rigorous.to_dict().items() if k != "seconds"} for r in (res, spread)]
+    assert same[0] == same[1] and same[0]["enclosures"]

@@ -83,6 +83,20 @@ def _table(res) -> str:
     return "\n".join(lines)
 
 
+def _rigorous(system, region):
+    """The modes with their ball-arithmetic proof, on two worker processes: the proof's small
+    squares there while its contour's count runs here (the same result as in one process)."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    from hiirs.numerics.parallel import ignore_interrupts, process_context, stop_pool
+
+    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]), initializer=ignore_interrupts)
+    try:
+        return modal_analysis(system, region, rigorous=True, executor=pool)
+    finally:
+        stop_pool(pool)
+
+
 def run(args) -> int:
     check_outputs(args, "png")
     cfg = load_from_args(args)
@@ -95,7 +109,7 @@ def run(args) -> int:
         except ModuleNotFoundError as exc:
             sys.stderr.write(f"hiirs modes: error: {exc}\n")
             return 2
-    res = modal_analysis(system, args.region, rigorous=args.rigorous)
+    res = _rigorous(system, args.region) if args.rigorous else modal_analysis(system, args.region)
     if args.png:
         from hiirs.modal.figure import plot_determinant_map
 

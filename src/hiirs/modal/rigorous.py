@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from hiirs.elements.ball import flint
@@ -293,9 +294,22 @@ def _enclose(bm, center: complex, half: float) -> Enclosure:
     return Enclosure(center, rad, True, "exactly one eigenvalue")
 
 
+def _enclosures_task(system, centers, half: float, box_precision: int) -> tuple[Enclosure, ...]:
+    """The enclosing squares of ``centers`` in ``box_precision`` bits, on a ball evaluator of their own
+    (the same balls in any process: a task for another one)."""
+    fl = flint()
+    old = fl.ctx.prec
+    try:
+        fl.ctx.prec = int(box_precision)
+        bm = BallMatrices(system)
+        return tuple(_enclose(bm, c, half) for c in centers)
+    finally:
+        fl.ctx.prec = old
+
+
 def rigorous_certificate(system, region: Rectangle, eigenvalues, real_eigenvalues=(), *,
                          box_half_width: float = DEFAULT_BOX_HALF_WIDTH,
-                         precision: int = 96, box_precision: int = 160) -> RigorousCertificate:
+                         precision: int = 96, box_precision: int = 160, executor=None) -> RigorousCertificate:
     """Prove the eigenvalue count of a region and enclose each eigenvalue found.
 
     Parameters
@@ -314,6 +328,10 @@ def rigorous_certificate(system, region: Rectangle, eigenvalues, real_eigenvalue
         Bits of the ball arithmetic on the region's contour (default 96).
     box_precision : int, optional
         Bits on the small squares (default 160).
+    executor : concurrent.futures.ProcessPoolExecutor, optional
+        Where the small squares are proven while the region's count is proven here: the same
+        balls. Only a pool of processes (flint's precision is global to a process; any other
+        executor is not used). Default None: here.
 
     Returns
     -------
@@ -321,6 +339,10 @@ def rigorous_certificate(system, region: Rectangle, eigenvalues, real_eigenvalue
     """
     fl = flint()
     t0 = time.perf_counter()
+    centers = [complex(z) for z in eigenvalues] + [complex(float(x), 0.0) for x in real_eigenvalues]
+    # flint's precision is global to a process: the squares go to another process, never to a thread
+    boxes = executor.submit(_enclosures_task, system, centers, box_half_width, box_precision) \
+        if isinstance(executor, ProcessPoolExecutor) else None
     old = fl.ctx.prec
     try:
         fl.ctx.prec = int(precision)
@@ -330,12 +352,11 @@ def rigorous_certificate(system, region: Rectangle, eigenvalues, real_eigenvalue
         if trouble and count.proven:
             count = RigorousCount(region, None, False, count.pieces,
                                   PieceFailure(region.center, region.center, trouble), count.winding_enclosure)
-        fl.ctx.prec = int(box_precision)
-        bm = BallMatrices(system)
-        encl = tuple(_enclose(bm, complex(z), box_half_width) for z in eigenvalues)
-        real = tuple(_enclose(bm, complex(float(x), 0.0), box_half_width) for x in real_eigenvalues)
     finally:
         fl.ctx.prec = old
+    every = boxes.result() if boxes is not None else _enclosures_task(system, centers, box_half_width,
+                                                                       box_precision)
+    encl, real = every[:len(eigenvalues)], every[len(eigenvalues):]
     notes = []
     if not count.proven:
         f = count.failure

@@ -331,8 +331,9 @@ def modal_analysis(
     executor : concurrent.futures.Executor, optional
         Where the complex region and, as a second task, the real-axis search and its
         certificate run (e.g. a process pool of two workers: the two halves on two cores,
-        with nothing of them in this process's interpreter); the result is the same.
-        Default None: both here, one after the other.
+        with nothing of them in this process's interpreter); with ``rigorous``, a process pool
+        also proves the proof's small squares while the region's count is proven here. The
+        result is the same. Default None: all here, one after the other.
 
     Returns
     -------
@@ -375,7 +376,8 @@ def modal_analysis(
 
     if not res.certificate.holds:
         notes.append("CERTIFICATE DOES NOT HOLD: eigenvalues may be missing or spurious")
-    proof = rigorous_certificate(system, res.certificate.contour, ev, [r.s for r in real]) if rigorous else None
+    proof = rigorous_certificate(system, res.certificate.contour, ev, [r.s for r in real],
+                                 executor=executor) if rigorous else None
     return ModalAnalysis(
         modes=tuple(modes),
         residuals=frozen(rres[idx_v], float),
