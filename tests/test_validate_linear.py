@@ -89,3 +89,20 @@ def test_bad_charge_pressure_in_python():
     with pytest.raises(ModelError, match="linear"):
         validate_linear(build_model(cfg, linear=True), cfg.road, cfg.analysis.band, classes=("C",),
                         speeds_kmh=(72.0,), **SHORT)
+
+
+@pytest.mark.parametrize("cached", [False, True])
+def test_a_first_compiled_run_says_it_compiles(tmp_path, capsys, monkeypatch, cached):
+    """Its bar over the roads stands still while the engine compiles: with progress shown, one line
+    says so before the first road when no build is cached; nothing when one is."""
+    from hiirs.numerics import kernel_cache
+    from hiirs.numerics.ode.methods import COMPILED_METHOD
+
+    monkeypatch.setattr(kernel_cache, "engine_cached", lambda: cached)
+    assert main(["validate-linear", "--classes", "C", "--speeds", "72", "--duration", "0.2", "--warmup", "0.1",
+                 "--method", COMPILED_METHOD, "--progress", "--out", str(tmp_path / "v")]) == 0
+    err = capsys.readouterr().err
+    lines = [ln for ln in err.replace("\r", "\n").splitlines() if "compiling" in ln]
+    assert len(lines) == (0 if cached else 1)
+    if not cached:
+        assert lines[0].startswith(f"validate-linear: compiling the {COMPILED_METHOD} engine")

@@ -11,6 +11,7 @@ from hiirs.cli.common import (add_progress_option, count, load_from_args, print_
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
+from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output import atomic_open, check_output_path, current
 from hiirs.output.guards import check_memory
@@ -108,6 +109,10 @@ def run(args) -> int:
     cfg = load_from_args(args)
     model = build_model(cfg, charge_pressure=charge)
     bar = progress_for(args, len(classes) * len(speeds), label=NAME, unit="roads")
+    method = args.method or default_method()
+    notice = compile_notice(method)
+    if notice:   # before the first road: its bar stands still while the engine compiles
+        bar.note(f"{NAME}: {notice}")
 
     def progress(line: str) -> None:
         bar.note(line)
@@ -117,7 +122,7 @@ def run(args) -> int:
         table = validate_linear(model, cfg.road, cfg.analysis.band, classes=classes, speeds_kmh=speeds,
                                 duration=args.duration, warmup=args.warmup, seed=args.seed, rtol=args.rtol,
                                 progress=progress, seeds=args.seeds, windows=args.windows,
-                                method=args.method or default_method(), workers=args.workers)
+                                method=method, workers=args.workers)
     finally:
         bar.close()
     data = table.to_dict()
