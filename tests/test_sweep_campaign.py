@@ -174,3 +174,23 @@ def test_a_bad_campaign_on_the_command_line_is_one_line_and_exit_2(tmp_path, cap
     out, err = capsys.readouterr()
     assert out == "" and err.count("\n") == 1 and key in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["spec.toml"]
+
+
+@pytest.mark.parametrize("cached", [False, True])
+def test_a_campaign_that_compiles_the_engine_says_so(tmp_path, monkeypatch, cached):
+    """Its bar over the designs stands still while the engine compiles (the first run after an
+    install): one line says so first; nothing when a build is cached."""
+    import io
+
+    from hiirs.numerics import kernel_cache
+    from hiirs.numerics.ode.methods import COMPILED_METHOD
+
+    monkeypatch.setattr(kernel_cache, "engine_cached", lambda: cached)
+    table = "\n".join(["duration = 0.1", "warmup = 0.05", "seeds = 1", f'method = "{COMPILED_METHOD}"'])
+    spec = load_spec(_spec(tmp_path, values="[0.8e6]", simulation=table))
+    stream = io.StringIO()
+    run_sweep(spec, out=tmp_path / "c.csv", workers=1, stream=stream)
+    lines = [ln for ln in stream.getvalue().replace("\r", "\n").splitlines() if "compiling" in ln]
+    assert len(lines) == (0 if cached else 1)
+    if not cached:
+        assert lines[0].startswith(f"sweep: compiling the {COMPILED_METHOD} engine")

@@ -50,6 +50,7 @@ import numpy as np
 
 from hiirs.config import parse_config
 from hiirs.errors import ConfigError
+from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.output import atomic_write_text, check_output_path
 from hiirs.output.guards import check_memory
 from hiirs.output.progress import Progress
@@ -291,6 +292,10 @@ def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, schedule
     pending = [k for k in range(n_chunks) if k not in finished]
     done_rows = sum(min(cs, nd - k * cs) for k in finished)
     progress = Progress(nd, done_rows, stream=stream, enabled=not quiet)
+    if spec.linearisation == "simulation" and pending:   # the bar stands still while the engine compiles
+        notice = compile_notice(spec.simulation.method)
+        if notice:
+            progress.note(f"sweep: {notice}")
 
     def done(k: int, text: str) -> None:
         atomic_write_text(chunk_path(parts, k), text)
