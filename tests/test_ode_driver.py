@@ -62,3 +62,23 @@ def test_output_times_outside_the_span_are_refused():
         drive(_scipy(), np.array([0.0, 2.0]))
     with pytest.raises(ValueError, match="t_eval"):
         drive(_own(), np.array([0.5, 0.2]))
+
+
+def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
+    """hiirs.simulate's t_span, t_eval and rtol: a ConfigError (a ValueError) naming the argument, on both engines."""
+    import hiirs
+    from hiirs.errors import ConfigError
+
+    model = hiirs.build_model(hiirs.load_config("physical_hiirs"))
+    road = hiirs.RoadInput(1e-3, np.zeros((1001, 2)))
+    cases = [((1.0, 0.0), np.linspace(0.0, 1.0, 11), {}, "t_span"),
+             ((0.0, 0.5), np.linspace(0.0, 1.0, 11), {}, "t_eval"),
+             ((0.0, 1.0), np.array([0.5, 0.1]), {}, "t_eval"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": -1.0}, "rtol")]
+    for method in ("RadauIIA", "RadauIIA-numba", "Radau"):
+        for span, t, kw, key in cases:
+            if method == "Radau" and key == "rtol":
+                continue   # solve_ivp's own check
+            with pytest.raises(ConfigError) as exc:
+                hiirs.simulate(model, road, span, t, method=method, **kw)
+            assert exc.value.key == key, (method, key, str(exc.value))

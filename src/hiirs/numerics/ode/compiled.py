@@ -28,6 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, sparse
 
+from hiirs.errors import ConfigError
 from hiirs.numerics.ode.radau import Bound, RadauRun
 from hiirs.numerics.ode.radau_control import EPS, initial_step
 from hiirs.numerics.ode.radau_newton import Dense
@@ -77,11 +78,13 @@ def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray
     """``radau``'s argument checks (``y0`` with the ``n_p`` passengers)."""
     t0, t1 = float(t_span[0]), float(t_span[1])
     if not t1 > t0:
-        raise ValueError(f"t_span: {t_span!r}, expected t0 < t1")
+        raise ConfigError("t_span", tuple(t_span), "(t0, t1) with t0 < t1, s")
     if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
-        raise ValueError("t_eval: expected increasing times within t_span")
+        raise ConfigError("t_eval", f"{t_eval.size} times" + (f" from {t_eval.min():g} to {t_eval.max():g} s"
+                                                              if t_eval.size else ""),
+                          "increasing times within t_span")
     if not rtol >= 100 * EPS or np.any(atol < 0):
-        raise ValueError(f"rtol = {rtol!r}: expected at least {100 * EPS:.3g} (and atol >= 0)")
+        raise ConfigError("rtol", rtol, f"at least {100 * EPS:.3g}, with atol >= 0")
     if y0.size != system.linear.shape[0] + n_p:
         raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]} and {n_p} more")
     if not system.indices.size:

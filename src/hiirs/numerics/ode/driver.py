@@ -17,6 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import integrate, optimize
 
+from hiirs.errors import ConfigError
+
 __all__ = ["Bound", "Run", "drive", "scipy_solver", "SCIPY_METHODS"]
 
 #: ``solve_ivp``'s methods, by name
@@ -105,8 +107,12 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
 
 
 def _check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
+    if not t1 > t0:
+        raise ConfigError("t_span", (t0, t1), "(t0, t1) with t0 < t1, s")
     if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
-        raise ValueError("t_eval: expected increasing times within t_span")
+        raise ConfigError("t_eval", f"{t_eval.size} times" + (f" from {t_eval.min():g} to {t_eval.max():g} s"
+                                                              if t_eval.size else ""),
+                          "increasing times within t_span")
 
 
 def _first_bound(dense, bound_idx: np.ndarray, bound_val: np.ndarray, g_old: np.ndarray, g_new: np.ndarray,

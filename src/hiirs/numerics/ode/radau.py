@@ -42,6 +42,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import OdeSolver
 
+from hiirs.errors import ConfigError
 from hiirs.numerics.ode.driver import Bound, drive
 from hiirs.numerics.ode.radau_algebra import IterationMatrices
 from hiirs.numerics.ode.radau_control import EPS as _EPS
@@ -319,9 +320,9 @@ class _Counts:
 def _check_arguments(t0: float, t1: float, rtol: float, atol: np.ndarray, n_all: int, n: int,
                      passengers: bool) -> None:
     if not t1 > t0:
-        raise ValueError(f"t_span: {(t0, t1)!r}, expected t0 < t1")
+        raise ConfigError("t_span", (t0, t1), "(t0, t1) with t0 < t1, s")
     if not rtol >= 100 * _EPS or np.any(atol < 0):
-        raise ValueError(f"rtol = {rtol!r}: expected at least {100 * _EPS:.3g} (and atol >= 0)")
+        raise ConfigError("rtol", rtol, f"at least {100 * _EPS:.3g}, with atol >= 0")
     if (n_all <= n) if passengers else (n_all != n):
         raise ValueError(f"y0: {n_all} states, expected the system's {n}"
                          + (" and the passengers'" if passengers else ""))
