@@ -86,11 +86,9 @@ def _table(res) -> str:
 def _rigorous(system, region):
     """The modes with their ball-arithmetic proof, on two worker processes: the proof's small
     squares there while its contour's count runs here (the same result as in one process)."""
-    from concurrent.futures import ProcessPoolExecutor
+    from hiirs.numerics.parallel import stop_pool, worker_pool
 
-    from hiirs.numerics.parallel import ignore_interrupts, process_context, stop_pool
-
-    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]), initializer=ignore_interrupts)
+    pool = worker_pool(2, ["hiirs.modal.rigorous"])
     try:
         return modal_analysis(system, region, rigorous=True, executor=pool)
     finally:

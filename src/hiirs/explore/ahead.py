@@ -19,7 +19,7 @@ from concurrent.futures.process import BrokenProcessPool
 
 from hiirs.config import Config
 from hiirs.explore.views import modes_view, systems
-from hiirs.numerics.parallel import ignore_interrupts, process_context, stop_pool
+from hiirs.numerics.parallel import stop_pool, worker_pool
 
 __all__ = ["ModesAhead", "KEEP"]
 
@@ -39,8 +39,7 @@ class ModesAhead:
 
     def _process_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=2, mp_context=process_context(["hiirs.modal.solver"]),
-                                             initializer=ignore_interrupts)
+            self._pool = worker_pool(2, ["hiirs.modal.solver"])
         return self._pool
 
     def _compute(self, cfg: Config) -> dict:

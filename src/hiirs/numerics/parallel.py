@@ -30,7 +30,7 @@ from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from types import MappingProxyType
 
-__all__ = ["run_serial", "run_pool", "process_context", "ignore_interrupts", "stop_pool"]
+__all__ = ["run_serial", "run_pool", "process_context", "worker_pool", "ignore_interrupts", "stop_pool"]
 
 
 def process_context(preload=()):
@@ -56,6 +56,24 @@ def process_context(preload=()):
     except OSError:   # no Unix socket or no process for it (a restricted sandbox): spawn instead
         return multiprocessing.get_context("spawn")
     return ctx
+
+
+def worker_pool(workers: int, preload=()) -> ProcessPoolExecutor:
+    """A pool of ``workers`` local processes (:func:`process_context`) that leave Ctrl-C to this one.
+
+    Parameters
+    ----------
+    workers : int
+    preload : sequence of str, optional
+        Modules the fork server imports (the tasks' modules).
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+        End it with :func:`stop_pool` (at once) or ``shutdown``.
+    """
+    return ProcessPoolExecutor(max_workers=workers, mp_context=process_context(preload),
+                               initializer=ignore_interrupts)
 
 
 def _proxy(items: dict) -> MappingProxyType:
@@ -93,8 +111,7 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
         A picklable top-level function of one task.
     workers : int
     """
-    ex = ProcessPoolExecutor(max_workers=workers, mp_context=process_context([work.__module__]),
-                             initializer=ignore_interrupts)
+    ex = worker_pool(workers, [work.__module__])
     try:
         inflight = set()
         it = iter(tasks)
