@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -180,11 +179,11 @@ def run(args) -> int:
     _check_size(args, model, duration)
     op = model.operating_point
     show = wanted(args.progress)
-    notice = compile_notice(args.method, linear=args.linear) if show else ""
-    if notice:
-        print(f"{NAME}: {notice}", file=sys.stderr)
     # one bar over every seed's run (simulated seconds of all of them)
     bar = Progress(float(t[-1]) * args.seeds, label=NAME, unit="s", digits=2) if show else None
+    notice = compile_notice(args.method, linear=args.linear) if show else ""
+    if notice:   # before the bar: it stands still while the engine compiles
+        bar.note(f"{NAME}: {notice}")
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
                        max_step=road.max_step, progress=None if bar is None else bar.advance_to, energy=args.energy,
