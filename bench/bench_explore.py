@@ -6,15 +6,17 @@ headless Chromium (Playwright), waits for the first drawing, then moves the slid
 until every plot is redrawn. The page times each update itself (``window.hiirsExplore.timings``):
 
 * total: ``performance.now()`` from the change to two animation frames after the last plot;
-* computation: the server's computing time, sent in each answer (``compute_s``);
-* transfer: each request's duration in the browser's Resource Timing (request start to
-  response end) less its computing time (network, JSON encoding and decoding, waiting);
-* drawing: the rest (plotly.js redrawing, the modes table).
+* computation: the server's span for the update, from the first of its requests in to the last
+  answer out (``served_s`` in each answer, the server's clock);
+* transfer: from the change to the last answer arrived in full (the browser's Resource Timing),
+  less the computation: the requests' trips, JSON, and waiting;
+* drawing: the rest (plotly.js redrawing and the modes table after the last answer).
 
-An update asks for the linear views (response, road, power) and then the modes; the time to
-the linear plots is shown too (*linear*), and the computation split into the linear views'
-(*linear_compute*) and the wait of the modes request (*modes_wait*: the modes start with the
-linear views' request, `explore/ahead.py`). Prints the median and the range of each part over the changes,
+The three add up to the total. An update asks for the linear views (response, road, power) and
+for the modes at once; the linear views are drawn when they arrive, while the server computes the
+modes (*linear*: the time to the linear views drawn; *linear_compute*: their computation in the
+server; *modes_wait*: the modes request's wait for the modes, which start with the first request,
+`explore/ahead.py`). Prints the median and the range of each part over the changes,
 the load average before and after, and whether the targets on the median total hold: half car
 (``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. The baseline, run in this
 process for each case: the same views computed one after the other by the functions the server

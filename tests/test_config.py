@@ -60,6 +60,20 @@ def test_units_convert_to_si(value, unit, expected):
                     rtol=1e-12, atol=0)
 
 
+def test_a_string_converted_again_gives_the_same_and_errors_name_their_own_key():
+    """pint parses each distinct quantity string once (a cache): the values are those of the first
+    parse, and an error still names the field it is read for (errors are not cached)."""
+    first = to_si("a", "0.8 MPa", "Pa")
+    assert to_si("b", "0.8 MPa", "Pa") == first == 0.8e6
+    for key in ("one.field", "another.field"):
+        with pytest.raises(ConfigError, match=rf"^{key}: .*dimension"):
+            to_si(key, "3 kg", "m")
+        with pytest.raises(ConfigError, match=rf"^{key}: "):
+            to_si(key, "3 furlongs per blorp", "m")
+    per_rev = to_si("k", "10 cm^3", "m**3/revolution", per_revolution=True)
+    assert_allclose(to_si("k", "10 cm^3", "m**3/revolution"), 2 * math.pi * per_rev, rtol=1e-12, atol=0)
+
+
 def test_plain_volume_is_read_per_revolution():
     assert_allclose(to_si("k", "10 cm^3", "m**3/revolution", per_revolution=True), 10e-6,
                     rtol=1e-12, atol=0)

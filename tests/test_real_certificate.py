@@ -10,6 +10,7 @@ import pytest
 
 from hiirs.errors import ConfigError
 from hiirs.modal.certificate import det_phase
+from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.nep import solve_nep
 from hiirs.modal.realaxis import find_real_eigenvalues
 from hiirs.modal.realcert import certify_real_axis, real_segments, scan_roots
@@ -173,8 +174,9 @@ def test_cli_says_when_the_real_list_is_not_certified(capsys, monkeypatch):
 
 
 def test_the_real_axis_on_an_executor_gives_the_same_analysis():
-    """modal_analysis(executor=): the complex region and the real-axis half run there as two tasks
-    (one worker: one after the other; two: at once); the analysis is the same, to the bit."""
+    """modal_analysis(executor=): the complex region, the real-axis scan and the segments' first
+    counts run there as tasks, then the refinement of the real list (one worker: one after the
+    other; two: at once); the analysis is the same, to the bit."""
     from concurrent.futures import ThreadPoolExecutor
 
     from hiirs.modal import modal_analysis
@@ -185,3 +187,39 @@ def test_the_real_axis_on_an_executor_gives_the_same_analysis():
     for workers in (1, 2):
         with ThreadPoolExecutor(max_workers=workers) as ex:
             assert modal_analysis(system, executor=ex).to_dict() == here
+
+
+@pytest.mark.parametrize("preset", ["paper", "physical_hiirs", "roll_plane_his"])
+def test_first_counts_do_not_need_the_scan(preset):
+    """count_segments (no roots in the start grid, so beside the scan) gives each segment the count
+    that the certificate would take itself with the scan's roots in it; given as ``counts`` the
+    certificate is the same, and a None among them is counted by the certificate."""
+    from hiirs.config import build_system, load_config
+    from hiirs.modal.certificate import scalar_phase
+    from hiirs.modal.realcert import count_segments
+    from hiirs.modal.singular import singular_points
+
+    system = build_system(load_config(preset))
+    mats = SystemMatrices(system)
+    sp = singular_points(system, -150.0)
+    pts = [p.s for p in sp if -150.0 <= p.s <= 0.0]
+    scan = find_real_eigenvalues(mats.real_count_matrix, (-150.0, 0.0), singular_points=pts, n_grid=1000)
+    segs = real_segments((-150.0, 0.0), scan.excluded, zero_gap=1e-6)
+    singular = [(complex(p.s), float(len(p.source.split(", ")))) for p in sp] + [(0j, 2.0)]
+    phase = scalar_phase(mats.count_function)
+
+    def values(x):
+        return np.real(mats.count_function(np.asarray(x, dtype=float).astype(complex)))
+
+    counts = count_segments(phase, segs, half_height=0.5, singular=singular)
+    assert None not in counts and sum(counts) > 0
+    alone = certify_real_axis(phase, values, segs, scan.roots, half_height=0.5, singular=singular)
+    assert tuple(seg.expected for seg in alone.segments) == counts
+    given = certify_real_axis(phase, values, segs, scan.roots, half_height=0.5, singular=singular,
+                              counts=counts)
+    assert given.to_dict() == alone.to_dict() and np.array_equal(given.roots, alone.roots)
+    partly = certify_real_axis(phase, values, segs, scan.roots, half_height=0.5, singular=singular,
+                               counts=(None,) + counts[1:])
+    assert partly.to_dict() == alone.to_dict() and np.array_equal(partly.roots, alone.roots)
+    with pytest.raises(ConfigError, match="counts"):
+        certify_real_axis(phase, values, segs, scan.roots, counts=counts[1:])

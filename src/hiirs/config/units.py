@@ -103,26 +103,36 @@ def to_si(key: str, value: object, unit: str, *, per_revolution: bool = False) -
         if _EXPONENT.search(value) or len(value) > 200:
             raise ConfigError(key, value, f"a plain quantity in {unit_text(unit)} (no large or chained exponents)")
         try:
-            q = ureg.Quantity(value)
-            if not isinstance(q, pint.Quantity):  # pint returned a bare number
-                q = ureg.Quantity(float(q))
-            target = _target(unit)
-            if not dict(q.unit_items()):  # a number without any unit: already SI
-                v = float(q.magnitude)
-            elif q.dimensionality != target.dimensionality:
-                raise ConfigError(key, value, f"a quantity with the dimension of {unit_text(unit)}")
-            elif _is_cycle_frequency(unit) and _has_angle(q):
-                # pint takes rad/s and Hz both as 1/s: an angular frequency (rad/s, rpm,
-                # deg/s) in a field in Hz is converted through revolutions per second
-                v = float(ureg.Quantity(q.to("revolution/second").magnitude, "Hz").to(unit).magnitude)
-            else:
-                if per_revolution and not any(u in _ANGLE_UNITS for u, _ in q.unit_items()):
-                    q = q / ureg.revolution
-                v = float(q.to(unit).magnitude)
-        except ConfigError:
-            raise
+            v = _string_si(value, unit, per_revolution)
+        except _WrongDimension:
+            raise ConfigError(key, value, f"a quantity with the dimension of {unit_text(unit)}") from None
         except Exception:  # pint raises many unrelated types (and OverflowError) for bad strings
             raise ConfigError(key, value, f"a quantity in {unit_text(unit)}, e.g. '1.5 {unit_text(unit)}'") from None
     if not math.isfinite(v):
         raise ConfigError(key, value, "a finite number")
     return v
+
+
+class _WrongDimension(Exception):
+    """A quantity string whose dimension is not its field's."""
+
+
+@lru_cache(maxsize=4096)
+def _string_si(value: str, unit: str, per_revolution: bool) -> float:
+    """A quantity string in the SI unit ``unit`` (pint parses each distinct string once: a
+    configuration is read again for every design of a sweep or of the explorer)."""
+    q = ureg.Quantity(value)
+    if not isinstance(q, pint.Quantity):  # pint returned a bare number
+        q = ureg.Quantity(float(q))
+    target = _target(unit)
+    if not dict(q.unit_items()):  # a number without any unit: already SI
+        return float(q.magnitude)
+    if q.dimensionality != target.dimensionality:
+        raise _WrongDimension(value)
+    if _is_cycle_frequency(unit) and _has_angle(q):
+        # pint takes rad/s and Hz both as 1/s: an angular frequency (rad/s, rpm,
+        # deg/s) in a field in Hz is converted through revolutions per second
+        return float(ureg.Quantity(q.to("revolution/second").magnitude, "Hz").to(unit).magnitude)
+    if per_revolution and not any(u in _ANGLE_UNITS for u, _ in q.unit_items()):
+        q = q / ureg.revolution
+    return float(q.to(unit).magnitude)

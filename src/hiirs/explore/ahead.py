@@ -1,13 +1,14 @@
 """The explorer's modes, started as soon as a design's linear views are asked for.
 
-The page asks for the linear views of a design and, once they arrive, for its modes. The
-certified modal analysis is the longest computation of an update, so it starts with the
-linear views' request: a thread of the server hands its two halves, the complex region and
-the real-axis search, to two worker processes forked from the fork server
-(:func:`hiirs.numerics.parallel.process_context`), so that neither shares the server's
-interpreter with the linear views. The modes request then waits for that result. The
-numbers are those of :func:`hiirs.explore.views.modes_view` computed in place: the same
-functions on the same design.
+The page asks for the linear views of a design and for its modes at once. The certified
+modal analysis is the longest computation of an update, so it starts with the first of the
+two requests: a thread of the server hands each car's analysis to two worker processes forked
+from the fork server (:func:`hiirs.numerics.parallel.process_context`; the tasks of
+:func:`hiirs.modal.modal_analysis` with an executor: the real-axis scan, the complex region
+and the real segments' counts, then the refinement of the real list), so that none of it
+shares the server's interpreter with the linear views. The modes request then waits for that
+result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place: the
+same functions on the same design.
 """
 
 from __future__ import annotations

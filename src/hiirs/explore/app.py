@@ -17,7 +17,8 @@ Routes
 Every error is a JSON answer ``{"error": one line, "key": ...}`` (400 for bad input, 500
 otherwise), never a traceback. Computations run one at a time (the provenance stamped on
 their results is the process's current one); each answer carries its computing time
-(``compute_s`` and a ``Server-Timing`` header).
+(``compute_s`` and a ``Server-Timing`` header) and when the server had the request and the
+answer (``served_s``, seconds on the server's monotonic clock: differences only).
 """
 
 from __future__ import annotations
@@ -226,9 +227,11 @@ def create_app(design: Design) -> Starlette:
 
     def computed(method):
         async def endpoint(request: Request) -> Response:
+            t_in = time.perf_counter()
             doc = await _body(request)
             out, prov, seconds = await run_in_threadpool(method, doc)
-            return _json({**out, "provenance": prov.to_dict(), "compute_s": seconds}, compute_s=seconds)
+            return _json({**out, "provenance": prov.to_dict(), "compute_s": seconds,
+                          "served_s": [t_in, time.perf_counter()]}, compute_s=seconds)
         return endpoint
 
     async def job(request: Request) -> Response:

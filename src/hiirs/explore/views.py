@@ -14,6 +14,8 @@ those of the commands' CSV columns and JSON keys.
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
 from hiirs import defaults
@@ -111,7 +113,8 @@ def modes_view(cars: dict, executor=None) -> dict:
         ``"hiirs"`` / ``"traditional"`` -> CoupledSystem.
     executor : concurrent.futures.Executor, optional
         Where each analysis's two halves run, the complex region and the real-axis search
-        (``modal_analysis(executor=)``; the same results). Default None: here.
+        (``modal_analysis(executor=)``; the same results), the cars' analyses queued at once
+        (a thread each). Default None: here, one car after the other.
 
     Returns
     -------
@@ -119,9 +122,16 @@ def modes_view(cars: dict, executor=None) -> dict:
         ``suspensions``: car -> the modal analysis as a dict with ``holds``; ``warnings``: one line
         for each count that is not certified (the page shows them).
     """
+    def analysis(system):
+        return modal_analysis(system, DEFAULT_MODAL_REGION, executor=executor)
+
+    if executor is None:
+        results = [analysis(system) for system in cars.values()]
+    else:   # every car's tasks queued at once: a short one runs while a long one is under way
+        with ThreadPoolExecutor(len(cars), thread_name_prefix="hiirs-modes-car") as threads:
+            results = list(threads.map(analysis, cars.values()))
     out, warnings = {}, []
-    for car, system in cars.items():
-        res = modal_analysis(system, DEFAULT_MODAL_REGION, executor=executor)
+    for car, res in zip(cars, results):
         d = res.to_dict()
         d["holds"] = bool(res.holds)
         d["real_certified"] = res.real_certified

@@ -30,6 +30,7 @@ from hiirs.modal.refine import matrix_and_derivative, residuals
 __all__ = [
     "RealResult",
     "find_real_eigenvalues",
+    "excluded_intervals",
     "DEFAULT_EXCLUSION",
     "DEFAULT_N_GRID",
     "DEFAULT_XTOL",
@@ -110,9 +111,27 @@ def _validate_interval(interval: Sequence[float]) -> tuple[float, float]:
     return a, b
 
 
-def _exclusions(singular_points: Sequence[float], a: float, b: float,
-                exclusion: float) -> tuple[np.ndarray, np.ndarray]:
-    """The sorted singular points near ``[a, b]`` and their excluded intervals, shape (m, 2)."""
+def excluded_intervals(singular_points: Sequence[float], a: float, b: float,
+                       exclusion: float = DEFAULT_EXCLUSION) -> tuple[np.ndarray, np.ndarray]:
+    """The singular points near ``[a, b]`` and the neighbourhoods a search of it leaves out.
+
+    Parameters
+    ----------
+    singular_points : sequence of float
+        Accumulation points of eigenvalues on the real axis.
+    a, b : float
+        The interval searched.
+    exclusion : float, optional
+        Relative half-width of each neighbourhood (:func:`find_real_eigenvalues`).
+
+    Returns
+    -------
+    points : numpy.ndarray
+        The sorted singular points whose neighbourhood meets ``[a, b]``.
+    excluded : numpy.ndarray
+        Their neighbourhoods ``[s_k - w_k, s_k + w_k]``, ``w_k = exclusion * max(|s_k|, 1)``,
+        shape (m, 2): :attr:`RealResult.excluded` of a search of ``[a, b]``.
+    """
     sp = np.sort(np.asarray(tuple(singular_points), dtype=float).ravel())
     if not np.all(np.isfinite(sp)):
         raise ConfigError("singular_points", tuple(singular_points), "finite real numbers")
@@ -318,7 +337,7 @@ def find_real_eigenvalues(
         raise ConfigError("exclusion", exclusion, "a finite number > 0")
     if int(n_grid) != n_grid or n_grid < 16:
         raise ConfigError("n_grid", n_grid, "an integer >= 16")
-    sp, excl = _exclusions(singular_points, a, b, exclusion)
+    sp, excl = excluded_intervals(singular_points, a, b, exclusion)
     x = _grid(a, b, n_grid, excl)
     sign, la, n = _logdet(matrix, x, imag_tol)
     finite_la = la[np.isfinite(la)]

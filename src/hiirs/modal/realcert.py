@@ -12,8 +12,10 @@ list gets the same kind of count as the complex region (:mod:`hiirs.modal.certif
    winding number around the box is the number of eigenvalues inside: the real ones on
    the segment and the complex pairs with ``|Im s| < h``, with multiplicity. The phase is
    sampled from a start grid with spacing at most ``h / 8`` everywhere, denser near the
-   declared singular points and the roots already found (:func:`boundary_grid`), then
-   adaptively as for the complex region.
+   declared singular points (:func:`boundary_grid`), then adaptively as for the complex
+   region. These first counts do not depend on the scan (:func:`count_segments`), so they
+   can run beside it; the counts of the refinement below are also seeded with the roots
+   found.
 3. **Refine** where the count exceeds the roots found: the box is cut across the real
    axis (the winding of the left part is counted; the right part has the rest, as the
    shared cut cancels) and the parts that still lack roots are scanned again on their own,
@@ -44,7 +46,7 @@ from hiirs.modal._arrays import frozen
 from hiirs.modal.certificate import PhaseFunction, mirrored_winding
 from hiirs.modal.region import Rectangle
 
-__all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "real_segments", "scan_roots",
+__all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "count_segments", "real_segments", "scan_roots",
            "DEFAULT_HALF_HEIGHT", "ZERO_GAP", "MIN_RELATIVE_WIDTH", "MAX_BOXES"]
 
 #: Half-height of the boxes around the segments (1/s) when the region does not give one.
@@ -59,6 +61,8 @@ MAX_BOXES = 400
 SAME_ROOT = 1e-11
 #: Uniform samples of one scan of a part.
 SCAN_POINTS = 801
+#: Interior points of each bracket per evaluation when a sign change is narrowed to rounding.
+SECTION_POINTS = 15
 #: Levels of zooming into a dip of ``|f|`` without a sign change (a close pair).
 ZOOM_DEPTH = 5
 #: Dips zoomed into per scan of a part (the sharpest first).
@@ -174,17 +178,29 @@ def real_segments(interval: Sequence[float], excluded=(), *, zero_gap: float = 0
 
 
 def _bisect(values: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray, flo: np.ndarray) -> np.ndarray:
-    """Vectorised bisection of brackets ``[lo, hi]`` (sign of ``f(lo)`` is ``flo``'s) to rounding."""
+    """Vectorised multisection of brackets ``[lo, hi]`` (sign of ``f(lo)`` is ``flo``'s) to rounding.
+
+    Each round evaluates :data:`SECTION_POINTS` equally spaced interior points of every bracket
+    still wider than four ulps in one call and keeps the part where the sign first changes
+    (16 times narrower): a quarter of the calls of halving, each on more points. A point where
+    ``f`` is 0 is the root; a point where it is not finite ends the part, as a change of sign.
+    """
+    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
+    side = np.sign(np.asarray(flo, dtype=float))
+    frac = np.arange(1, SECTION_POINTS + 1) / (SECTION_POINTS + 1)
     for _ in range(64):
         wide = (hi - lo) > 4.0 * np.finfo(float).eps * np.maximum(np.abs(lo), 1.0)
         if not wide.any():
             break
-        mid = 0.5 * (lo + hi)
-        fm = np.asarray(values(mid), dtype=float)
-        left = np.sign(fm) == np.sign(flo)
-        lo, hi = np.where(wide & left, mid, lo), np.where(wide & ~left, mid, hi)
-        hi = np.where(fm == 0, mid, hi)
-        lo = np.where(fm == 0, mid, lo)
+        a, b = lo[wide], hi[wide]
+        x = np.concatenate([a[:, None], a[:, None] + (b - a)[:, None] * frac, b[:, None]], axis=1)
+        f = np.asarray(values(x[:, 1:-1].ravel()), dtype=float).reshape(a.size, SECTION_POINTS)
+        same = np.concatenate([np.sign(f) == side[wide][:, None], np.zeros((a.size, 1), bool)], axis=1)
+        j = np.argmin(same, axis=1) + 1        # the first point (of x) not on lo's side
+        rows = np.arange(a.size)
+        new_hi = x[rows, j]
+        zero = np.concatenate([f == 0, np.zeros((a.size, 1), bool)], axis=1)[rows, j - 1]
+        lo[wide], hi[wide] = np.where(zero, new_hi, x[rows, j - 1]), new_hi
     return 0.5 * (lo + hi)
 
 
@@ -310,11 +326,49 @@ class _Segment:
         return True
 
 
+def _height(half_height: float) -> float:
+    h = float(half_height)
+    if not (math.isfinite(h) and h > 0):
+        raise ConfigError("half_height", half_height, "a finite number > 0")
+    return h
+
+
+def count_segments(phase: PhaseFunction, segments: Sequence[tuple[float, float]], *,
+                   half_height: float = DEFAULT_HALF_HEIGHT,
+                   singular: Sequence[tuple[complex, float]] = ()) -> tuple[int | None, ...]:
+    """The first count of each segment's box: what :func:`certify_real_axis` starts from.
+
+    The start grid is dense near the declared singular points only, not near roots (the
+    scan that finds them may still be running), so these counts can be taken beside the
+    scan, e.g. on another process.
+
+    Parameters
+    ----------
+    phase : callable
+        Phase of the count function (:func:`~hiirs.modal.certificate.scalar_phase`).
+    segments : sequence of (float, float)
+        Where to count (:func:`real_segments`).
+    half_height : float, optional
+        ``h`` of the boxes, 1/s; default :data:`DEFAULT_HALF_HEIGHT`.
+    singular : sequence of (complex, float), optional
+        Points near which the phase turns fast and their order (start grid).
+
+    Returns
+    -------
+    tuple of (int or None)
+        The winding number of each box (zeros minus poles inside), None where the count
+        was not resolved.
+    """
+    state = _Segment(phase, None, None, _height(half_height), singular, ())
+    return tuple(state.count(lo, hi) for lo, hi in segments)
+
+
 def certify_real_axis(phase: PhaseFunction, values: Callable[[np.ndarray], np.ndarray],
                       segments: Sequence[tuple[float, float]], roots: Sequence[float], *,
                       half_height: float = DEFAULT_HALF_HEIGHT, poles: Sequence[float] = (),
                       singular: Sequence[tuple[complex, float]] = (),
-                      leaf: Callable[[Rectangle], np.ndarray] | None = None) -> RealCertificate:
+                      leaf: Callable[[Rectangle], np.ndarray] | None = None,
+                      counts: Sequence[int | None] | None = None) -> RealCertificate:
     """Count the eigenvalues around each real segment and find the ones the scan missed.
 
     Parameters
@@ -339,19 +393,25 @@ def certify_real_axis(phase: PhaseFunction, values: Callable[[np.ndarray], np.nd
     leaf : callable, optional
         ``leaf(box)`` returns the eigenvalues in a small box (the certified solver); used
         to find complex eigenvalues near the axis. Default None: not looked for.
+    counts : sequence of (int or None), optional
+        The first count of each segment, taken already (:func:`count_segments`); a segment
+        whose count is None is counted here. Default None: every segment counted here.
 
     Returns
     -------
     RealCertificate
     """
-    h = float(half_height)
-    if not (math.isfinite(h) and h > 0):
-        raise ConfigError("half_height", half_height, "a finite number > 0")
-    state = _Segment(phase, values, leaf, h, singular, roots)
+    state = _Segment(phase, values, leaf, _height(half_height), singular, roots)
+    h = state.h
+    if counts is not None and len(counts) != len(segments):
+        raise ConfigError("counts", counts, f"one count (or None) for each of the {len(segments)} segments")
     initial = list(state.roots)
     segs, notes = [], []
-    for lo, hi in segments:
-        k = state.count(lo, hi)
+    for i, (lo, hi) in enumerate(segments):
+        given = None if counts is None else counts[i]
+        if given is not None:
+            state.boxes += 1
+        k = state.count(lo, hi) if given is None else int(given)
         if k is not None:
             k += sum(lo < p < hi for p in poles)
             state.trouble = ""

@@ -60,8 +60,9 @@ from hiirs.modal.labels import component_positions, component_roles, label_input
 from hiirs.modal.modes import Mode, modal_quantities, modes_from_result, normalise_shape
 from hiirs.modal.nep import NEPResult, solve_nep
 from hiirs.modal.certificate import scalar_phase
-from hiirs.modal.realaxis import find_real_eigenvalues
-from hiirs.modal.realcert import DEFAULT_HALF_HEIGHT, ZERO_GAP, RealCertificate, certify_real_axis, real_segments
+from hiirs.modal.realaxis import excluded_intervals, find_real_eigenvalues
+from hiirs.modal.realcert import (DEFAULT_HALF_HEIGHT, ZERO_GAP, RealCertificate, certify_real_axis, count_segments,
+                                  real_segments)
 from hiirs.modal.refine import matrix_and_derivative, residuals
 from hiirs.modal.region import DEFAULT_MODAL_REGION, Rectangle
 from hiirs.modal.result import ModalAnalysis, RealEigenvalue
@@ -213,11 +214,50 @@ def _half_height(value: float | None, region: Rectangle) -> float:
     return float(value)
 
 
-def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_height: float) -> RealCertificate:
-    """Count the eigenvalues around each real segment and refine the real list to match."""
-    net = mats.network is not None
-    segs = real_segments(interval, rr.excluded, zero_gap=ZERO_GAP if net else 0.0)
-    singular = list(sing) + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
+def _singular(system, interval) -> tuple[tuple[SingularPoint, ...], list[float], list[tuple[complex, float]]]:
+    """The singular points of a real-axis search, those on its interval, and those with their order."""
+    sp = tuple(singular_points(system, interval[0]))
+    sing = [(complex(p.s), float(len(p.source.split(", ")))) for p in sp]
+    return sp, [p.s for p in sp if interval[0] <= p.s <= interval[1]], sing
+
+
+def _real_scan(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float):
+    """The sign-change scan of the real interval: its singular points and its result."""
+    sp, pts, _ = _singular(system, interval)
+    rr = find_real_eigenvalues(mats.real_count_matrix if system.network is not None else mats.mechanical,
+                               interval, singular_points=pts, n_grid=real_grid, exclusion=exclusion)
+    return sp, rr
+
+
+def _segments(system, interval, exclusion: float):
+    """The real segments (between the excluded neighbourhoods), the singular points with their
+    order, and those of the counts (with ``s = 0``, a double zero of a closed circuit)."""
+    net = system.network is not None
+    _, pts, sing = _singular(system, interval)
+    _, excl = excluded_intervals(pts, interval[0], interval[1], exclusion)
+    segs = real_segments(interval, excl, zero_gap=ZERO_GAP if net else 0.0)
+    return segs, tuple(sing), sing + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
+
+
+def _segment_counts(system, mats: SystemMatrices, interval, *, exclusion: float, half_height: float):
+    """The first count of each real segment (:func:`~hiirs.modal.realcert.count_segments`)."""
+    segs, _, singular = _segments(system, interval, exclusion)
+    return count_segments(scalar_phase(mats.count_function), segs, half_height=half_height, singular=singular)
+
+
+def _real_finish(system, mats: SystemMatrices, interval, sp, rr, counts, *, exclusion: float,
+                 hydraulic_threshold: float, half_height: float):
+    """The real list refined to the counts and certified; its poles, exclusions and notes."""
+    notes: list[str] = []
+    net = system.network is not None
+    poles = np.asarray(rr.poles)
+    if interval[1] == 0.0 and net:
+        at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
+        if at0.any():
+            poles = poles[~at0]
+            notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
+                         "circuit without static compliance); not a vibration mode, left out")
+    segs, sing, singular = _segments(system, interval, exclusion)
 
     def values(x: np.ndarray) -> np.ndarray:
         return np.real(mats.count_function(np.asarray(x, dtype=float).astype(complex)))
@@ -228,54 +268,70 @@ def _real_certificate(mats: SystemMatrices, interval, rr, poles, sing, half_heig
                              singular=sing).eigenvalues
         return solve_nep(mats.mechanical, box).eigenvalues
 
-    return certify_real_axis(scalar_phase(mats.count_function), values, segs, rr.roots,
-                             half_height=half_height, poles=poles, singular=singular, leaf=leaf)
+    cert = certify_real_axis(scalar_phase(mats.count_function), values, segs, rr.roots, half_height=half_height,
+                             poles=poles, singular=singular, leaf=leaf, counts=counts)
+    if not cert.certified:
+        notes.append(f"REAL EIGENVALUES NOT CERTIFIED: {cert.note}")
+    return sp, _real_list(mats, cert, net, hydraulic_threshold), poles, np.asarray(rr.excluded), cert, notes
+
+
+def _real_list(mats: SystemMatrices, cert: RealCertificate, net: bool, hydraulic_threshold: float):
+    """The certified real roots as eigenvalues with their residuals, fractions and kinds."""
+    roots = np.asarray(cert.roots, dtype=complex)
+    if not net:
+        res, _ = _mode_residuals(mats.mechanical, roots)
+        return [RealEigenvalue(float(x.real), float(r), 1.0, "vehicle") for x, r in zip(roots, res)]
+    if not roots.size:
+        return []
+    res, vec = _mode_residuals(mats.augmented_matrix, roots)
+    frac = np.linalg.norm(vec[:, :mats.n], axis=1)
+    return [RealEigenvalue(float(x.real), float(r), float(f), "vehicle" if f >= hydraulic_threshold else "hydraulic")
+            for x, r, f in zip(roots, res, frac)]
 
 
 def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float,
                hydraulic_threshold: float, half_height: float):
-    """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes."""
-    sp = singular_points(system, interval[0])
-    pts = [p.s for p in sp if interval[0] <= p.s <= interval[1]]
-    notes: list[str] = []
-    net = system.network is not None
-    rr = find_real_eigenvalues(mats.real_count_matrix if net else mats.mechanical, interval,
-                               singular_points=pts, n_grid=real_grid, exclusion=exclusion)
-    poles = np.asarray(rr.poles)
-    if interval[1] == 0.0 and net:
-        at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
-        if at0.any():
-            poles = poles[~at0]
-            notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
-                         "circuit without static compliance); not a vibration mode, left out")
-    sing = tuple((complex(p.s), float(len(p.source.split(", ")))) for p in sp)
-    cert = _real_certificate(mats, interval, rr, poles, sing, half_height)
-    if not cert.certified:
-        notes.append(f"REAL EIGENVALUES NOT CERTIFIED: {cert.note}")
-    real: list[RealEigenvalue] = []
-    roots = np.asarray(cert.roots, dtype=complex)
-    if not net:
-        res, _ = _mode_residuals(mats.mechanical, roots)
-        real = [RealEigenvalue(float(x.real), float(r), 1.0, "vehicle") for x, r in zip(roots, res)]
-    elif roots.size:
-        res, vec = _mode_residuals(mats.augmented_matrix, roots)
-        frac = np.linalg.norm(vec[:, :mats.n], axis=1)
-        real = [RealEigenvalue(float(x.real), float(r), float(f),
-                               "vehicle" if f >= hydraulic_threshold else "hydraulic")
-                for x, r, f in zip(roots, res, frac)]
-    return sp, real, poles, np.asarray(rr.excluded), cert, notes
+    """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes (all here)."""
+    sp, rr = _real_scan(system, mats, interval, real_grid=real_grid, exclusion=exclusion)
+    counts = _segment_counts(system, mats, interval, exclusion=exclusion, half_height=half_height)
+    return _real_finish(system, mats, interval, sp, rr, counts, exclusion=exclusion,
+                        hydraulic_threshold=hydraulic_threshold, half_height=half_height)
 
 
+# tasks for another process: each builds the system's matrices of its own
 def _region_task(system, region: Rectangle, tol: float, n_quad: int) -> _RegionSolve:
-    """:func:`_solve_region` of a system with matrices of its own (a task for another process)."""
+    """:func:`_solve_region` (a task for another process)."""
     return _solve_region(system, SystemMatrices(system), region, tol=tol, n_quad=n_quad)
 
 
-def _real_axis_task(system, interval, real_grid: int, exclusion: float, hydraulic_threshold: float,
-                    half_height: float):
-    """:func:`_real_axis` of a system with matrices of its own (a task for another process)."""
-    return _real_axis(system, SystemMatrices(system), interval, real_grid=real_grid, exclusion=exclusion,
-                      hydraulic_threshold=hydraulic_threshold, half_height=half_height)
+def _real_scan_task(system, interval, real_grid: int, exclusion: float):
+    """:func:`_real_scan` (a task for another process)."""
+    return _real_scan(system, SystemMatrices(system), interval, real_grid=real_grid, exclusion=exclusion)
+
+
+def _segment_counts_task(system, interval, exclusion: float, half_height: float):
+    """:func:`_segment_counts` (a task for another process)."""
+    return _segment_counts(system, SystemMatrices(system), interval, exclusion=exclusion, half_height=half_height)
+
+
+def _real_finish_task(system, interval, scan, counts, exclusion: float, hydraulic_threshold: float,
+                      half_height: float):
+    """:func:`_real_finish` of a scan and the counts (a task for another process)."""
+    return _real_finish(system, SystemMatrices(system), interval, *scan, counts, exclusion=exclusion,
+                        hydraulic_threshold=hydraulic_threshold, half_height=half_height)
+
+
+def _pooled(executor, system, region, interval, *, tol, n_quad, real_grid, exclusion, hydraulic_threshold, h):
+    """Both halves on ``executor``: the real-axis scan and its segments' counts beside the region,
+    then the refinement of the real list; returns the region's solve and the real-axis result."""
+    if interval is None:
+        return executor.submit(_region_task, system, region, tol, n_quad).result(), None
+    scan = executor.submit(_real_scan_task, system, interval, real_grid, exclusion)
+    solved = executor.submit(_region_task, system, region, tol, n_quad)
+    counts = executor.submit(_segment_counts_task, system, interval, exclusion, h)
+    axis = executor.submit(_real_finish_task, system, interval, scan.result(), counts.result(), exclusion,
+                           hydraulic_threshold, h)
+    return solved.result(), axis.result()
 
 
 def modal_analysis(
@@ -329,11 +385,12 @@ def modal_analysis(
         [0.1, 1], so that the boxes reach the region (0.5 for the default region), or 0.5
         if the region starts at or below the real axis.
     executor : concurrent.futures.Executor, optional
-        Where the complex region and, as a second task, the real-axis search and its
-        certificate run (e.g. a process pool of two workers: the two halves on two cores,
-        with nothing of them in this process's interpreter); with ``rigorous``, a process pool
+        Where the work runs as tasks (e.g. a process pool of two workers: on two cores, with
+        nothing of it in this process's interpreter): the real-axis scan, the complex region
+        and the real segments' first counts at once (the counts do not need the scan's roots),
+        then the refinement of the real list to the counts; with ``rigorous``, a process pool
         also proves the proof's small squares while the region's count is proven here. The
-        result is the same. Default None: all here, one after the other.
+        result is the same, to the bit. Default None: all here, one after the other.
 
     Returns
     -------
@@ -350,11 +407,10 @@ def modal_analysis(
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
     h = None if interval is None else _half_height(real_half_height, region)
-    if executor is not None:   # both halves there; the real-axis half under way while the region is waited for
+    if executor is not None:   # both halves there, the real axis in three tasks
         mats = None
-        axis = None if interval is None else executor.submit(_real_axis_task, system, interval, real_grid,
-                                                             exclusion, hydraulic_threshold, h)
-        solved = executor.submit(_region_task, system, region, tol, n_quad).result()
+        solved, axis = _pooled(executor, system, region, interval, tol=tol, n_quad=n_quad, real_grid=real_grid,
+                               exclusion=exclusion, hydraulic_threshold=hydraulic_threshold, h=h)
     else:
         mats, axis = SystemMatrices(system), None
         solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
@@ -369,7 +425,7 @@ def modal_analysis(
     real: list[RealEigenvalue] = []
     poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
-        sp, real, poles, excl, real_cert, real_notes = axis.result() if axis is not None else _real_axis(
+        sp, real, poles, excl, real_cert, real_notes = axis if axis is not None else _real_axis(
             system, mats, interval, real_grid=real_grid, exclusion=exclusion,
             hydraulic_threshold=hydraulic_threshold, half_height=h)
         notes += real_notes

@@ -38,11 +38,11 @@ async function api(url, body, signal) {
   return doc === null ? text : doc;
 }
 
-function resourceMs(url, after) {
-  // transfer time of the last request to url (Resource Timing), ms
+function answeredAt(url, after) {
+  // when the last answer to url (asked after `after`) arrived in full (Resource Timing), ms
   const all = performance.getEntriesByName(new URL(url, location.href).href).filter((e) => e.startTime >= after);
   const e = all[all.length - 1];
-  return e ? e.responseEnd - e.startTime : NaN;
+  return e ? e.responseEnd : NaN;
 }
 
 // ------------------------------------------------------------------ controls
@@ -161,7 +161,12 @@ async function runUpdate() {
     let lin;
     S.linearInFlight = true;
     S.linearRequests += 1;
-    try { lin = await api("/api/linear", body, ctrl.signal); } finally { S.linearInFlight = false; }
+    const linAsked = api("/api/linear", body, ctrl.signal);
+    // the modes are asked for at once: the server starts them with the linear views and
+    // answers when they are done, while the page draws the linear views
+    const asked = api("/api/modes", body, ctrl.signal);
+    asked.catch(() => {});
+    try { lin = await linAsked; } finally { S.linearInFlight = false; }
     if (seq !== S.seq) return;
     if (S.pending) {   // newer values: these views are drawn, the newer ones asked for, not these modes
       S.pending = false;
@@ -171,25 +176,21 @@ async function runUpdate() {
       runUpdate();
       return;
     }
-    const tLin = resourceMs("/api/linear", t0);
-    // the modes are asked for now, and computed while the linear views are drawn
-    const t1 = performance.now();
-    const asked = api("/api/modes", body, ctrl.signal);
-    asked.catch(() => {});
     drawFrf(lin.frf);
     drawRoad(lin.road);
     S.linear = lin;
     const tDrawn = performance.now();
     const modes = await asked;
     if (seq !== S.seq) return;
-    const tModes = resourceMs("/api/modes", t1);
     drawModes(modes.modes);
     S.modes = modes;
     await new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(ok)));
     const total = performance.now() - t0;
-    const compute = 1e3 * (lin.compute_s + modes.compute_s);
-    const transfer = tLin + tModes - compute;
-    S.timings.push({total_ms: total, compute_ms: compute, transfer_ms: transfer, draw_ms: total - compute - transfer,
+    // the server's span (first request in to last answer out, its clock), the trips and the
+    // page's work until the last answer arrived, and the page's work after it: they add up to total
+    const compute = 1e3 * (Math.max(lin.served_s[1], modes.served_s[1]) - Math.min(lin.served_s[0], modes.served_s[0]));
+    const arrived = Math.max(answeredAt("/api/linear", t0), answeredAt("/api/modes", t0)) - t0;
+    S.timings.push({total_ms: total, compute_ms: compute, transfer_ms: arrived - compute, draw_ms: total - arrived,
                     linear_ms: tDrawn - t0, linear_compute_ms: 1e3 * lin.compute_s,
                     modes_wait_ms: 1e3 * modes.compute_s});
     markBad(null);
