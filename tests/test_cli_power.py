@@ -32,3 +32,18 @@ def test_bad_speed_and_class(capsys):
     assert "road.class: got 'Q'" in capsys.readouterr().err
     assert main(["power", "--road-class", "C", "--speed", "fast"]) == 2
     assert "--speed: got 'fast'" in capsys.readouterr().err
+
+
+def test_speeds_take_units(capsys):
+    """A plain number is km/h; a quantity is converted (the results are those of the km/h values)."""
+    assert main(["power", "--road-class", "C", "--speed", "36,72", "--points", "200", "--json"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert main(["power", "--road-class", "C", "--speed", "10 m/s, 72 km/h", "--points", "200", "--json"]) == 0
+    units = json.loads(capsys.readouterr().out)
+    assert units["speeds_kmh"] == [36.0, 72.0]
+    assert [r["total_harvested_w"] for r in units["results"]] == [r["total_harvested_w"] for r in plain["results"]]
+    assert main(["power", "--road-class", "C", "--speed", "400 km/h"]) == 2
+    assert capsys.readouterr().err.strip() == ("hiirs power: error: --speed: got '400 km/h', expected a vehicle "
+                                               "speed with 0 < value <= 300 km/h")
+    assert main(["power", "--road-class", "C", "--speed", "3 kg"]) == 2
+    assert "--speed: got '3 kg', expected speeds in km/h, or with a unit" in capsys.readouterr().err

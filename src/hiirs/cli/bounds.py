@@ -9,9 +9,10 @@ from __future__ import annotations
 
 import math
 
+from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
-__all__ = ["BOUNDS", "parse_list", "check_physical", "speeds_kmh", "speed_kmh"]
+__all__ = ["BOUNDS", "SPEED_HELP", "parse_list", "check_physical", "speeds_kmh", "speed_kmh"]
 
 #: kind -> (lowest, highest, unit, what): a value v is plausible when lowest < v <= highest
 BOUNDS = {
@@ -82,40 +83,69 @@ def check_physical(key: str, value: float, kind: str, given: object = None) -> f
     return v
 
 
+#: what a speed option takes, for its help and its errors
+SPEED_HELP = "km/h, or with a unit ('72 km/h', '20 m/s', '45 mph')"
+
+
+def _speed(item: str, key: str, text: str) -> float:
+    """One speed in km/h: a plain number is km/h; a quantity string is converted."""
+    try:
+        return float(item)
+    except ValueError:
+        pass
+    try:
+        return to_si(key, item, "km/h")
+    except ConfigError:
+        raise ConfigError(key, text, f"speeds in {SPEED_HELP}, comma-separated") from None
+
+
 def speeds_kmh(text: str, key: str = "--speed") -> list[float]:
-    """Comma-separated speeds in km/h, each within the speed bounds.
+    """Comma-separated speeds in km/h (or with units), each within the speed bounds.
 
     Parameters
     ----------
     text : str
-        ``"36,72,108"``.
+        ``"36,72,108"``, ``"20 m/s, 30 m/s"``.
     key : str
         The option, for the message.
 
     Returns
     -------
     list of float
+        In km/h.
     """
-    speeds = parse_list(text, key)
-    if not speeds:
+    items = [item.strip() for item in text.split(",")]
+    if not any(items):
         raise ConfigError(key, text, "at least one speed in km/h")
-    return [check_physical(key, v, "speed") for v in speeds]
+    return [check_physical(key, _speed(item, key, text), "speed", item if not _plain(item) else None)
+            for item in items]
 
 
 def speed_kmh(text: str, key: str = "--speed") -> float:
-    """One speed in km/h, within the speed bounds.
+    """One speed in km/h (or with a unit), within the speed bounds.
 
     Parameters
     ----------
     text : str
+        ``"72"``, ``"72 km/h"``, ``"20 m/s"``.
     key : str
 
     Returns
     -------
     float
+        In km/h.
     """
+    item = text.strip()
     try:
-        v = float(text)
+        v = _speed(item, key, text)
+    except ConfigError:
+        raise ConfigError(key, text, f"a speed in {SPEED_HELP}") from None
+    return check_physical(key, v, "speed", item if not _plain(item) else None)
+
+
+def _plain(item: str) -> bool:
+    try:
+        float(item)
     except ValueError:
-        raise ConfigError(key, text, "a speed in km/h") from None
-    return check_physical(key, v, "speed")
+        return False
+    return True

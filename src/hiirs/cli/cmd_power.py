@@ -24,7 +24,7 @@ def register(sub, parent) -> None:
                                    "electrical power in each load, and the power dissipated in every "
                                    "element of the circuit.")
     p.add_argument("--road-class", required=True, type=road_class, metavar="CLASS", help="ISO 8608 class A..H")
-    p.add_argument("--speed", required=True, help="speed(s) in km/h, comma-separated, e.g. 36,72,108")
+    p.add_argument("--speed", required=True, help="speed(s) in km/h, comma-separated, e.g. 36,72,108 (or with a unit: '20 m/s')")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,
                    help="coherence between the road inputs (default: the configuration's road.coherence)")
     points = defaults.get("cli.power_points")

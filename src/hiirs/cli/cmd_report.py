@@ -29,7 +29,7 @@ def register(sub, parent) -> None:
     p.add_argument("--road-class", default="B,C", metavar="CLASSES",
                    help="ISO 8608 classes, comma-separated (default B,C)")
     p.add_argument("--speed", default="36,72,108", metavar="KMH",
-                   help="speeds in km/h, comma-separated (default 36,72,108)")
+                   help="speeds in km/h, comma-separated (default 36,72,108; or with a unit: '20 m/s')")
     p.add_argument("--linearisation", choices=LINEARISATIONS, default="linear",
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the road, power and sensitivity sections take the HIIRS circuit at the fixed point of "

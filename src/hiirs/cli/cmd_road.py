@@ -28,7 +28,7 @@ def register(sub, parent) -> None:
     p.add_argument("--road-class", required=True, metavar="CLASS", type=road_class,
                    help="ISO 8608 road class, A..H (B: G_d(n0) = 64e-6 m^3)")
     p.add_argument("--speed", required=True, metavar="KMH",
-                   help="vehicle speed(s) in km/h (> 0), comma-separated, e.g. 36,72,108")
+                   help="vehicle speed(s) in km/h (> 0), comma-separated, e.g. 36,72,108 (or with a unit: '20 m/s')")
     p.add_argument("--suspension", choices=("hiirs", "traditional", "both"), default="both",
                    help="which car (default both)")
     p.add_argument("--coherence", choices=("isotropic", "coherent", "independent"), default=None,

@@ -60,7 +60,7 @@ def register(sub, parent) -> None:
                      help="half-cosine bump across the road: height and length (m), met at --speed")
     src.add_argument("--csv", metavar="FILE",
                      help="wheel elevations: a time column t and one column per wheel (the vehicle's names)")
-    p.add_argument("--speed", default="72", metavar="KMH", help="vehicle speed in km/h (default 72)")
+    p.add_argument("--speed", default="72", metavar="KMH", help="vehicle speed in km/h (default 72; or with a unit: '20 m/s')")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help=f"simulated time in s (default {DEFAULT_DURATION:g}; a bump: until {BUMP_SETTLE:g} s "
                         "after the last wheel leaves it; a CSV: its last time)")

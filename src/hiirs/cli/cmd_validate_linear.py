@@ -42,7 +42,7 @@ def register(sub, parent) -> None:
                    help=f"ISO 8608 classes, comma-separated (default {','.join(CLASSES)}; --classes is the "
                         "old spelling)")
     p.add_argument("--speed", "--speeds", dest="speeds", default=",".join(f"{v:g}" for v in SPEEDS_KMH),
-                   metavar="KMH", help="speeds in km/h, comma-separated (default 36,72,108; --speeds is the old "
+                   metavar="KMH", help="speeds in km/h, comma-separated (default 36,72,108; or with a unit: '20 m/s'; --speeds is the old "
                                        "spelling)")
     p.add_argument("--duration", type=float, default=16.0, metavar="S",
                    help="simulated window compared, s (default 16)")
