@@ -122,7 +122,9 @@ def _figure(page, div: str) -> list[dict]:
 def test_the_page_loads_with_every_view(page):
     assert page.title() == f"hiirs explore: {page.preset}"
     assert page.locator(".control").count() > 20
-    assert page.locator("#circuit-img").evaluate("img => img.complete && img.naturalWidth > 0")
+    # the schematic is an image of its own request: it may arrive after the first update (a loaded machine)
+    page.wait_for_function("(() => { const i = document.getElementById('circuit-img');"
+                           " return i.complete && i.naturalWidth > 0; })()", timeout=120_000)
     for div in ("plot-frf", "plot-modes", "plot-rms", "plot-power"):
         assert len(_figure(page, div)) >= 1, div
     assert "holds" in page.inner_text("#modes-table")
