@@ -2,7 +2,7 @@
 
 Serves each case's preset with ``hiirs explore`` (a subprocess), loads the page in the system's
 headless Chromium (Playwright), waits for the first drawing, then moves the slider of
-``vehicle.sprung_mass`` ``--changes`` times (to a new value each time) and, after each, waits
+``--key`` (default ``vehicle.sprung_mass``) ``--changes`` times (to a new value each time) and, after each, waits
 until every plot is redrawn. The page times each update itself (``window.hiirsExplore.timings``):
 
 * total: ``performance.now()`` from the change to two animation frames after the last plot;
@@ -25,7 +25,7 @@ median over as many designs; the ratio *total / baseline* says what serving and 
 what running the halves at once gains. A missed target is reported,
 not a failure; without Playwright or /usr/bin/chromium the benchmark says so and is skipped.
 
-Run: .venv/bin/python bench/bench_explore.py [--changes 10]
+Run: .venv/bin/python bench/bench_explore.py [--changes 10] [--key components.line.length]
 """
 
 from __future__ import annotations
@@ -63,19 +63,19 @@ def _serve(preset: str):
     return proc, line.split(" on ")[1].split()[0]
 
 
-def baseline(preset: str, changes: int) -> float:
-    """Median seconds of one design's views computed here one after the other (sprung mass varied)."""
+def baseline(preset: str, changes: int, key: str = "vehicle.sprung_mass") -> float:
+    """Median seconds of one design's views computed here one after the other (``key`` varied)."""
     sys.path.insert(0, str(SRC))
     from hiirs.explore.app import DEFAULT_SPEEDS
     from hiirs.explore.design import Design
     from hiirs.explore.views import frf_grid, frf_view, modes_view, road_view, systems
 
     design = Design(preset, [])
-    mass = design.controls["vehicle.sprung_mass"].value
+    base = design.controls[key].value
     times = []
     for k in range(changes + 1):   # the first warms up: left out
         t0 = time.perf_counter()
-        cfg, _ = design.config({"vehicle.sprung_mass": mass * (1.0 + 0.011 * (k + 1))})
+        cfg, _ = design.config({key: base * (1.0 + 0.011 * (k + 1))})
         cars = systems(cfg)
         frf_view(cars, frf_grid())
         road_view(cfg, cars, "B", list(DEFAULT_SPEEDS))
@@ -84,14 +84,14 @@ def baseline(preset: str, changes: int) -> float:
     return statistics.median(times[1:])
 
 
-def measure(ctx, preset: str, changes: int) -> list[dict]:
-    """The page's timings of ``changes`` slider moves on ``preset``."""
+def measure(ctx, preset: str, changes: int, key: str = "vehicle.sprung_mass") -> list[dict]:
+    """The page's timings of ``changes`` moves of ``key``'s slider on ``preset``."""
     proc, url = _serve(preset)
     try:
         page = ctx.new_page()
         page.goto(url)
         page.wait_for_function("window.hiirsExplore && window.hiirsExplore.updates >= 1", timeout=300_000)
-        slider = page.locator('input[type=range][data-key="vehicle.sprung_mass"]')
+        slider = page.locator(f'input[type=range][data-key="{key}"]')
         for k in range(changes + 1):   # the first change warms up: left out
             n = page.evaluate("window.hiirsExplore.updates")
             slider.fill(str(440 + 11 * k))   # a new design each time: nothing is reused
@@ -111,6 +111,8 @@ def measure(ctx, preset: str, changes: int) -> list[dict]:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--changes", type=int, default=10, help="control changes per case (default 10)")
+    ap.add_argument("--key", default="vehicle.sprung_mass",
+                    help="the control moved (default vehicle.sprung_mass; e.g. components.line.length, a hydraulic one)")
     args = ap.parse_args()
     try:
         from playwright.sync_api import sync_playwright
@@ -130,7 +132,7 @@ def main() -> int:
                                                    executable_path=CHROMIUM, headless=True, args=ARGS,
                                                    viewport={"width": 1400, "height": 1000})
         for name, (preset, _) in CASES.items():
-            results[name] = measure(ctx, preset, args.changes)
+            results[name] = measure(ctx, preset, args.changes, args.key)
         ctx.close()
     load1 = os.getloadavg()
     print(f"median (min-max) over {args.changes} changes, ms:")
@@ -144,7 +146,7 @@ def main() -> int:
     for name, rows in results.items():
         target = CASES[name][1]
         med = statistics.median(r["total_ms"] for r in rows) / 1e3
-        base = baseline(CASES[name][0], args.changes)
+        base = baseline(CASES[name][0], args.changes, args.key)
         print(f"{name}: median {med:.3f} s, target < {target:g} s: {'met' if med < target else 'NOT met'}; "
               f"baseline in this process {base:.3f} s, ratio total / baseline {med / base:.2f}")
     print(f"load average after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")

@@ -38,13 +38,20 @@ __all__ = [
     "BISECTION_ROUNDS",
     "BISECTION_POINTS",
     "MAX_ROUNDS",
+    "CLUSTER_FRACTION",
 ]
 
 #: Half-width of an excluded neighbourhood relative to ``max(|s_k|, 1)``.
 DEFAULT_EXCLUSION = 1e-3
-#: Uniform grid points over the interval (plus as many geometric points
-#: clustered towards every excluded neighbourhood and interval end).
+#: Uniform grid points over the interval (plus geometric points clustered towards every
+#: excluded neighbourhood and interval end: :data:`CLUSTER_FRACTION` as many).
 DEFAULT_N_GRID = 4000
+#: Geometric points towards each excluded neighbourhood and interval end, as a fraction of the
+#: uniform ones (a quarter: 23 per decade of distance for the modal analysis's 1 000). As many
+#: as the uniform ones found the same roots on every preset (the certificate of
+#: :mod:`hiirs.modal.realcert` finds a close pair that the grid misses) in 20-35 % more time
+#: of the whole modal analysis.
+CLUSTER_FRACTION = 0.25
 #: Relative width to which each sign change is bisected (``DEFAULT_XTOL * max(|s|, 1)``).
 DEFAULT_XTOL = 1e-14
 #: Largest accepted ``max|Im B| / max|B|`` on the real axis.
@@ -150,21 +157,27 @@ def _excluded(excl: np.ndarray, x: np.ndarray) -> np.ndarray:
 
 
 def _grid(a: float, b: float, n_grid: int, excl: np.ndarray) -> np.ndarray:
-    """Uniform grid plus geometric clusters towards the exclusion edges and the ends."""
+    """Uniform grid plus geometric clusters towards the exclusion edges and the ends
+    (:data:`CLUSTER_FRACTION` of ``n_grid`` points each, at least 16)."""
     pts = [np.linspace(a, b, int(n_grid))]
     length = b - a
     edges = [(a, +1.0), (b, -1.0)] + [(lo, -1.0) for lo, _ in excl] + [(hi, +1.0) for _, hi in excl]
     for e, direction in edges:
         d0 = max(1e-9 * max(abs(e), 1.0), 1e-12 * length)
-        pts.append(e + direction * np.geomspace(d0, length, int(n_grid)))
+        pts.append(e + direction * np.geomspace(d0, length, max(16, int(CLUSTER_FRACTION * n_grid))))
     x = np.unique(np.concatenate(pts))
     return x[(x >= a) & (x <= b) & ~_excluded(excl, x)]
 
 
 def _logdet(matrix: Callable[[np.ndarray], np.ndarray], xs: np.ndarray,
             imag_tol: float) -> tuple[np.ndarray, np.ndarray, int]:
-    """``sign(det B)``, ``log|det B|`` (NaN where ``B`` is not finite) and ``n`` at real ``xs``."""
-    bm = np.asarray(matrix(np.asarray(xs, dtype=complex)))
+    """``sign(det B)``, ``log|det B|`` (NaN where ``B`` is not finite) and ``n`` at real ``xs``.
+
+    A point may fall on a pole of ``B`` (a bisection converges onto one): ``B`` is then not
+    finite there, which is expected and handled, so floating-point warnings of the evaluation
+    are silenced."""
+    with np.errstate(all="ignore"):
+        bm = np.asarray(matrix(np.asarray(xs, dtype=complex)))
     if bm.ndim != 3 or bm.shape[0] != xs.size or bm.shape[1] != bm.shape[2]:
         raise ModelError(f"matrix: returned shape {bm.shape} for {xs.size} points, expected ({xs.size}, n, n)")
     with np.errstate(all="ignore"):
@@ -276,14 +289,15 @@ def _split_poles(scaled: _Scaled, roots_arr: np.ndarray, x: np.ndarray,
                  la: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Zeros and poles among the sign changes.
 
-    At a zero ``log|det B|`` drops below the bracketing grid values, at a pole it rises.
+    At a zero ``log|det B|`` drops below the bracketing grid values, at a pole it rises; a
+    sign change where ``B`` is not finite (the bisection landed on the pole itself) is a pole.
     """
     if not roots_arr.size:
         return roots_arr, np.zeros(0)
     _, lr, _ = scaled.logdet(roots_arr)
     idx = np.clip(np.searchsorted(x, roots_arr), 1, x.size - 1)
     ref2 = np.minimum(la[idx - 1], la[idx])
-    is_pole = np.isfinite(lr) & (lr > ref2 - math.log(10.0))
+    is_pole = np.isnan(lr) | (np.isfinite(lr) & (lr > ref2 - math.log(10.0)))
     return roots_arr[~is_pole], roots_arr[is_pole]
 
 
@@ -312,8 +326,8 @@ def find_real_eigenvalues(
         Relative half-width of excluded neighbourhoods; default
         :data:`DEFAULT_EXCLUSION` (1e-3).
     n_grid : int, optional
-        Uniform grid size; default :data:`DEFAULT_N_GRID` (4000). The same number
-        of geometrically spaced points is added towards each excluded
+        Uniform grid size; default :data:`DEFAULT_N_GRID` (4000). A quarter as many
+        (:data:`CLUSTER_FRACTION`) geometrically spaced points are added towards each excluded
         neighbourhood (both sides) and each interval end.
     xtol : float, optional
         Relative width of the final brackets; default :data:`DEFAULT_XTOL` (1e-14).

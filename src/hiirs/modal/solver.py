@@ -84,8 +84,8 @@ __all__ = [
 
 #: Real interval searched for overdamped eigenvalues (1/s).
 DEFAULT_REAL_INTERVAL = (-150.0, 0.0)
-#: Uniform grid size of the real-axis search (as many geometric points are added
-#: towards each excluded neighbourhood and each end).
+#: Uniform grid size of the real-axis search (a quarter as many geometric points are added
+#: towards each excluded neighbourhood and each end: ``realaxis.CLUSTER_FRACTION``).
 DEFAULT_REAL_GRID = 1000
 #: Mechanical fraction below which an eigenvector counts as purely hydraulic.
 DEFAULT_HYDRAULIC_THRESHOLD = 1e-2
