@@ -55,7 +55,8 @@ DEFAULT_HALF_HEIGHT = 0.5
 ZERO_GAP = 1e-6
 #: Narrowest part (relative to ``max(|s|, 1)``) the refinement cuts down to.
 MIN_RELATIVE_WIDTH = 1e-10
-#: Most boxes counted in the refinement of one segment.
+#: Most boxes counted by one certificate (the first count of every segment and every cut of
+#: the refinement, over all segments); a refinement that would need more is not certified.
 MAX_BOXES = 400
 #: Two real roots closer than this (relative) are one root found twice.
 SAME_ROOT = 1e-11
