@@ -341,7 +341,10 @@ def count_segments(phase: PhaseFunction, segments: Sequence[tuple[float, float]]
 
     The start grid is dense near the declared singular points only, not near roots (the
     scan that finds them may still be running), so these counts can be taken beside the
-    scan, e.g. on another process.
+    scan, e.g. on another process. The scan finds simple roots (sign changes), and a simple
+    root next to the path turns the phase by at most pi there, which the adaptive refinement
+    sees from any start grid; the dense start matters for points of higher order, whose turns
+    of 2 pi and more could alias (the singular points, a line's shared by all its elements).
 
     Parameters
     ----------
