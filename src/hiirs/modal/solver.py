@@ -91,6 +91,9 @@ DEFAULT_REAL_GRID = 1000
 DEFAULT_HYDRAULIC_THRESHOLD = 1e-2
 #: Relative half-width of the excluded neighbourhood of each singular point.
 DEFAULT_EXCLUSION = 1e-3
+#: Tasks the real segments' first counts are shared among on an executor (the longest part of
+#: a modal analysis; each segment's count is its own, so the result is the same).
+COUNT_PARTS = 2
 
 
 # --------------------------------------------------------------------------- driver
@@ -239,10 +242,30 @@ def _segments(system, interval, exclusion: float):
     return segs, tuple(sing), sing + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
 
 
-def _segment_counts(system, mats: SystemMatrices, interval, *, exclusion: float, half_height: float):
-    """The first count of each real segment (:func:`~hiirs.modal.realcert.count_segments`)."""
+def _share(segs, part: int, parts: int) -> list[int]:
+    """The segments of part ``part`` of ``parts``: consecutive ones, about as much boundary each
+    (a count's work goes with its box's perimeter)."""
+    cost = np.array([2.0 * (hi - lo) + 1.0 for lo, hi in segs])
+    mid = (np.cumsum(cost) - 0.5 * cost) / max(cost.sum(), 1e-300)
+    return [i for i in range(len(segs)) if min(int(mid[i] * parts), parts - 1) == part]
+
+
+def _segment_counts(system, mats: SystemMatrices, interval, *, exclusion: float, half_height: float,
+                    part: int = 0, parts: int = 1) -> list[tuple[int, int | None]]:
+    """The first count of each real segment of a part (:func:`~hiirs.modal.realcert.count_segments`),
+    by segment index; each segment's count is its own, whatever the parts."""
     segs, _, singular = _segments(system, interval, exclusion)
-    return count_segments(scalar_phase(mats.count_function), segs, half_height=half_height, singular=singular)
+    mine = _share(segs, part, parts)
+    counts = count_segments(scalar_phase(mats.count_function), [segs[i] for i in mine], half_height=half_height,
+                            singular=singular)
+    return list(zip(mine, counts))
+
+
+def _merged(*parts) -> tuple[int | None, ...]:
+    """The counts of every segment from the parts of :func:`_segment_counts`."""
+    pairs = sorted(pair for part in parts for pair in part)
+    assert [i for i, _ in pairs] == list(range(len(pairs))), "every segment counted once"
+    return tuple(k for _, k in pairs)
 
 
 def _real_finish(system, mats: SystemMatrices, interval, sp, rr, counts, *, exclusion: float,
@@ -293,7 +316,7 @@ def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclus
                hydraulic_threshold: float, half_height: float):
     """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes (all here)."""
     sp, rr = _real_scan(system, mats, interval, real_grid=real_grid, exclusion=exclusion)
-    counts = _segment_counts(system, mats, interval, exclusion=exclusion, half_height=half_height)
+    counts = _merged(_segment_counts(system, mats, interval, exclusion=exclusion, half_height=half_height))
     return _real_finish(system, mats, interval, sp, rr, counts, exclusion=exclusion,
                         hydraulic_threshold=hydraulic_threshold, half_height=half_height)
 
@@ -309,9 +332,10 @@ def _real_scan_task(system, interval, real_grid: int, exclusion: float):
     return _real_scan(system, SystemMatrices(system), interval, real_grid=real_grid, exclusion=exclusion)
 
 
-def _segment_counts_task(system, interval, exclusion: float, half_height: float):
-    """:func:`_segment_counts` (a task for another process)."""
-    return _segment_counts(system, SystemMatrices(system), interval, exclusion=exclusion, half_height=half_height)
+def _segment_counts_task(system, interval, exclusion: float, half_height: float, part: int, parts: int):
+    """:func:`_segment_counts` of one part (a task for another process)."""
+    return _segment_counts(system, SystemMatrices(system), interval, exclusion=exclusion, half_height=half_height,
+                           part=part, parts=parts)
 
 
 def _real_finish_task(system, interval, scan, counts, exclusion: float, hydraulic_threshold: float,
@@ -322,15 +346,17 @@ def _real_finish_task(system, interval, scan, counts, exclusion: float, hydrauli
 
 
 def _pooled(executor, system, region, interval, *, tol, n_quad, real_grid, exclusion, hydraulic_threshold, h):
-    """Both halves on ``executor``: the real-axis scan and its segments' counts beside the region,
-    then the refinement of the real list; returns the region's solve and the real-axis result."""
+    """Both halves on ``executor``: the real-axis scan and its segments' counts (in
+    :data:`COUNT_PARTS` tasks) beside the region, then the refinement of the real list; returns
+    the region's solve and the real-axis result."""
     if interval is None:
         return executor.submit(_region_task, system, region, tol, n_quad).result(), None
     scan = executor.submit(_real_scan_task, system, interval, real_grid, exclusion)
     solved = executor.submit(_region_task, system, region, tol, n_quad)
-    counts = executor.submit(_segment_counts_task, system, interval, exclusion, h)
-    axis = executor.submit(_real_finish_task, system, interval, scan.result(), counts.result(), exclusion,
-                           hydraulic_threshold, h)
+    counts = [executor.submit(_segment_counts_task, system, interval, exclusion, h, k, COUNT_PARTS)
+              for k in range(COUNT_PARTS)]
+    axis = executor.submit(_real_finish_task, system, interval, scan.result(), _merged(*(c.result() for c in counts)),
+                           exclusion, hydraulic_threshold, h)
     return solved.result(), axis.result()
 
 
