@@ -433,7 +433,7 @@ def modal_analysis(
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
     h = None if interval is None else _half_height(real_half_height, region)
-    if executor is not None:   # both halves there, the real axis in three tasks
+    if executor is not None:   # both halves there: the scan, the counts and the region at once
         mats = None
         solved, axis = _pooled(executor, system, region, interval, tol=tol, n_quad=n_quad, real_grid=real_grid,
                                exclusion=exclusion, hydraulic_threshold=hydraulic_threshold, h=h)
