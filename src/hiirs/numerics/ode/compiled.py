@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, sparse
 
-from hiirs.errors import ConfigError
-from hiirs.numerics.ode.radau import Bound, RadauRun
+from hiirs.numerics.ode.driver import check_times
+from hiirs.numerics.ode.radau import Bound, RadauRun, check_tolerances
 from hiirs.numerics.ode.radau_control import EPS, initial_step
 from hiirs.numerics.ode.radau_newton import Dense
 from hiirs.numerics.ode.semilinear import Semilinear
@@ -76,15 +76,8 @@ class CompiledForm:
 def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray, rtol: float,
            atol: np.ndarray, n_p: int) -> None:
     """``radau``'s argument checks (``y0`` with the ``n_p`` passengers)."""
-    t0, t1 = float(t_span[0]), float(t_span[1])
-    if not t1 > t0:
-        raise ConfigError("t_span", tuple(t_span), "(t0, t1) with t0 < t1, s")
-    if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
-        raise ConfigError("t_eval", f"{t_eval.size} times" + (f" from {t_eval.min():g} to {t_eval.max():g} s"
-                                                              if t_eval.size else ""),
-                          "increasing times within t_span")
-    if not rtol >= 100 * EPS or np.any(atol < 0):
-        raise ConfigError("rtol", rtol, f"at least {100 * EPS:.3g}, with atol >= 0")
+    check_times(t_eval, float(t_span[0]), float(t_span[1]))
+    check_tolerances(rtol, atol)
     if y0.size != system.linear.shape[0] + n_p:
         raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]} and {n_p} more")
     if not system.indices.size:

@@ -19,7 +19,7 @@ from scipy import integrate, optimize
 
 from hiirs.errors import ConfigError
 
-__all__ = ["Bound", "Run", "drive", "scipy_solver", "SCIPY_METHODS"]
+__all__ = ["Bound", "Run", "check_times", "drive", "scipy_solver", "SCIPY_METHODS"]
 
 #: ``solve_ivp``'s methods, by name
 SCIPY_METHODS = ("Radau", "BDF", "LSODA", "RK45", "RK23", "DOP853")
@@ -106,7 +106,16 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
     return getattr(integrate, method)(fun, float(t0), y0, float(t_bound), vectorized=False, **options)
 
 
-def _check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
+def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
+    """A one-line :class:`~hiirs.errors.ConfigError` unless ``t0 < t1`` and ``t_eval`` increases within them.
+
+    Parameters
+    ----------
+    t_eval : numpy.ndarray
+        Output times, s.
+    t0, t1 : float
+        The span, s.
+    """
     if not t1 > t0:
         raise ConfigError("t_span", (t0, t1), "(t0, t1) with t0 < t1, s")
     if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
@@ -154,7 +163,7 @@ def drive(solver, t_eval: np.ndarray, bounds: Sequence[Bound] = ()) -> Run:
         For output times outside the span or not increasing.
     """
     t_eval = np.asarray(t_eval, dtype=np.float64)
-    _check_times(t_eval, solver.t, solver.t_bound)
+    check_times(t_eval, solver.t, solver.t_bound)
     bound_idx = np.array([b.index for b in bounds], dtype=np.intp)
     bound_val = np.array([b.value for b in bounds], dtype=np.float64)
     g_old = solver.y[bound_idx] - bound_val

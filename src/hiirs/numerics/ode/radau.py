@@ -317,12 +317,24 @@ class _Counts:
         return self.system.forcing(t)
 
 
+def check_tolerances(rtol: float, atol: np.ndarray) -> None:
+    """A one-line :class:`~hiirs.errors.ConfigError` unless ``rtol >= 100 eps`` and ``atol >= 0``.
+
+    Parameters
+    ----------
+    rtol : float
+    atol : numpy.ndarray
+        Per state.
+    """
+    if not rtol >= 100 * _EPS or np.any(atol < 0):
+        raise ConfigError("rtol", rtol, f"at least {100 * _EPS:.3g}, with atol >= 0")
+
+
 def _check_arguments(t0: float, t1: float, rtol: float, atol: np.ndarray, n_all: int, n: int,
                      passengers: bool) -> None:
     if not t1 > t0:
         raise ConfigError("t_span", (t0, t1), "(t0, t1) with t0 < t1, s")
-    if not rtol >= 100 * _EPS or np.any(atol < 0):
-        raise ConfigError("rtol", rtol, f"at least {100 * _EPS:.3g}, with atol >= 0")
+    check_tolerances(rtol, atol)
     if (n_all <= n) if passengers else (n_all != n):
         raise ValueError(f"y0: {n_all} states, expected the system's {n}"
                          + (" and the passengers'" if passengers else ""))
