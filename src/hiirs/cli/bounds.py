@@ -87,16 +87,17 @@ def check_physical(key: str, value: float, kind: str, given: object = None) -> f
 SPEED_HELP = "km/h, or with a unit ('72 km/h', '20 m/s', '45 mph')"
 
 
-def _speed(item: str, key: str, text: str) -> float:
-    """One speed in km/h: a plain number is km/h; a quantity string is converted."""
+def _speed(item: str, key: str, expected: str, text: str) -> float:
+    """One speed in km/h within the bounds: a plain number is km/h, a quantity string is converted;
+    one that is neither is an error naming ``text`` and ``expected``."""
     try:
-        return float(item)
+        v, given = float(item), None
     except ValueError:
-        pass
-    try:
-        return to_si(key, item, "km/h")
-    except ConfigError:
-        raise ConfigError(key, text, f"speeds in {SPEED_HELP}, comma-separated") from None
+        try:
+            v, given = to_si(key, item, "km/h"), item
+        except ConfigError:
+            raise ConfigError(key, text, expected) from None
+    return check_physical(key, v, "speed", given)
 
 
 def speeds_kmh(text: str, key: str = "--speed") -> list[float]:
@@ -117,8 +118,7 @@ def speeds_kmh(text: str, key: str = "--speed") -> list[float]:
     items = [item.strip() for item in text.split(",")]
     if not any(items):
         raise ConfigError(key, text, "at least one speed in km/h")
-    return [check_physical(key, _speed(item, key, text), "speed", item if not _plain(item) else None)
-            for item in items]
+    return [_speed(item, key, f"speeds in {SPEED_HELP}, comma-separated", text) for item in items]
 
 
 def speed_kmh(text: str, key: str = "--speed") -> float:
@@ -135,17 +135,4 @@ def speed_kmh(text: str, key: str = "--speed") -> float:
     float
         In km/h.
     """
-    item = text.strip()
-    try:
-        v = _speed(item, key, text)
-    except ConfigError:
-        raise ConfigError(key, text, f"a speed in {SPEED_HELP}") from None
-    return check_physical(key, v, "speed", item if not _plain(item) else None)
-
-
-def _plain(item: str) -> bool:
-    try:
-        float(item)
-    except ValueError:
-        return False
-    return True
+    return _speed(text.strip(), key, f"a speed in {SPEED_HELP}", text)

@@ -9,9 +9,9 @@ appear in it as their one-line help. docs/startup.md has the measured import tim
 from __future__ import annotations
 
 import argparse
-import re
 import importlib
 import os
+import re
 import shlex
 import sys
 from contextlib import contextmanager
