@@ -229,13 +229,13 @@ def test_segment_counts_shared_among_tasks_are_the_counts_of_one():
     """The pooled analysis shares the segments' first counts among tasks: every segment is counted
     once, by one part, and the merged counts are those of a single task."""
     from hiirs.config import build_system, load_config
-    from hiirs.modal.solver import _merged, _segment_counts
+    from hiirs.modal.solver import _merged, _real_setup, _segment_counts
 
     system = build_system(load_config("paper"))
     mats = SystemMatrices(system)
-    one = _merged(_segment_counts(system, mats, (-150.0, 0.0), exclusion=1e-3, half_height=0.5))
+    ax = _real_setup(system, (-150.0, 0.0), 1e-3, 0.5)
+    one = _merged(_segment_counts(mats, ax))
     assert len(one) > 3
     for parts in (2, 3, 4):
-        shares = [_segment_counts(system, mats, (-150.0, 0.0), exclusion=1e-3, half_height=0.5, part=k, parts=parts)
-                  for k in range(parts)]
+        shares = [_segment_counts(mats, ax, k, parts) for k in range(parts)]
         assert _merged(*shares) == one

@@ -217,29 +217,39 @@ def _half_height(value: float | None, region: Rectangle) -> float:
     return float(value)
 
 
-def _singular(system, interval) -> tuple[tuple[SingularPoint, ...], list[float], list[tuple[complex, float]]]:
-    """The singular points of a real-axis search, those on its interval, and those with their order."""
-    sp = tuple(singular_points(system, interval[0]))
-    sing = [(complex(p.s), float(len(p.source.split(", ")))) for p in sp]
-    return sp, [p.s for p in sp if interval[0] <= p.s <= interval[1]], sing
+@dataclass(frozen=True)
+class _RealAxis:
+    """What every part of a real-axis search shares, found once: the interval, the singular
+    points (``sp``; on the interval ``pts``; with their order ``sing``), the segments between
+    the excluded neighbourhoods and the counts' singular points (with ``s = 0``, a double zero
+    of a closed circuit); plain data, sent to the tasks of another process as it is."""
+
+    interval: tuple[float, float]
+    exclusion: float
+    half_height: float
+    sp: tuple[SingularPoint, ...]
+    pts: tuple[float, ...]
+    sing: tuple[tuple[complex, float], ...]
+    segs: tuple[tuple[float, float], ...]
+    singular: tuple[tuple[complex, float], ...]
 
 
-def _real_scan(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float):
-    """The sign-change scan of the real interval: its singular points and its result."""
-    sp, pts, _ = _singular(system, interval)
-    rr = find_real_eigenvalues(mats.real_count_matrix if system.network is not None else mats.mechanical,
-                               interval, singular_points=pts, n_grid=real_grid, exclusion=exclusion)
-    return sp, rr
-
-
-def _segments(system, interval, exclusion: float):
-    """The real segments (between the excluded neighbourhoods), the singular points with their
-    order, and those of the counts (with ``s = 0``, a double zero of a closed circuit)."""
+def _real_setup(system, interval, exclusion: float, half_height: float) -> _RealAxis:
+    """The :class:`_RealAxis` of a system's search of ``interval``."""
     net = system.network is not None
-    _, pts, sing = _singular(system, interval)
+    sp = tuple(singular_points(system, interval[0]))
+    sing = tuple((complex(p.s), float(len(p.source.split(", ")))) for p in sp)
+    pts = tuple(p.s for p in sp if interval[0] <= p.s <= interval[1])
     _, excl = excluded_intervals(pts, interval[0], interval[1], exclusion)
     segs = real_segments(interval, excl, zero_gap=ZERO_GAP if net else 0.0)
-    return segs, tuple(sing), sing + ([(0j, 2.0)] if net and interval[1] == 0.0 else [])
+    singular = sing + (((0j, 2.0),) if net and interval[1] == 0.0 else ())
+    return _RealAxis(tuple(interval), exclusion, half_height, sp, pts, sing, segs, singular)
+
+
+def _real_scan(system, mats: SystemMatrices, ax: _RealAxis, real_grid: int):
+    """The sign-change scan of the real interval."""
+    return find_real_eigenvalues(mats.real_count_matrix if system.network is not None else mats.mechanical,
+                                 ax.interval, singular_points=ax.pts, n_grid=real_grid, exclusion=ax.exclusion)
 
 
 def _share(segs, part: int, parts: int) -> list[int]:
@@ -250,14 +260,13 @@ def _share(segs, part: int, parts: int) -> list[int]:
     return [i for i in range(len(segs)) if min(int(mid[i] * parts), parts - 1) == part]
 
 
-def _segment_counts(system, mats: SystemMatrices, interval, *, exclusion: float, half_height: float,
-                    part: int = 0, parts: int = 1) -> list[tuple[int, int | None]]:
+def _segment_counts(mats: SystemMatrices, ax: _RealAxis, part: int = 0,
+                    parts: int = 1) -> list[tuple[int, int | None]]:
     """The first count of each real segment of a part (:func:`~hiirs.modal.realcert.count_segments`),
     by segment index; each segment's count is its own, whatever the parts."""
-    segs, _, singular = _segments(system, interval, exclusion)
-    mine = _share(segs, part, parts)
-    counts = count_segments(scalar_phase(mats.count_function), [segs[i] for i in mine], half_height=half_height,
-                            singular=singular)
+    mine = _share(ax.segs, part, parts)
+    counts = count_segments(scalar_phase(mats.count_function), [ax.segs[i] for i in mine],
+                            half_height=ax.half_height, singular=ax.singular)
     return list(zip(mine, counts))
 
 
@@ -268,19 +277,17 @@ def _merged(*parts) -> tuple[int | None, ...]:
     return tuple(k for _, k in pairs)
 
 
-def _real_finish(system, mats: SystemMatrices, interval, sp, rr, counts, *, exclusion: float,
-                 hydraulic_threshold: float, half_height: float):
-    """The real list refined to the counts and certified; its poles, exclusions and notes."""
+def _real_finish(system, mats: SystemMatrices, ax: _RealAxis, rr, counts, hydraulic_threshold: float):
+    """The real list refined to the counts and certified; its singular points, poles, exclusions and notes."""
     notes: list[str] = []
     net = system.network is not None
     poles = np.asarray(rr.poles)
-    if interval[1] == 0.0 and net:
-        at0 = np.abs(poles) <= 1e-9 * max(abs(interval[0]), 1.0)
+    if ax.interval[1] == 0.0 and net:
+        at0 = np.abs(poles) <= 1e-9 * max(abs(ax.interval[0]), 1.0)
         if at0.any():
             poles = poles[~at0]
             notes.append("s = 0 is a zero of det Y_nodal (a uniform pressure change in a closed "
                          "circuit without static compliance); not a vibration mode, left out")
-    segs, sing, singular = _segments(system, interval, exclusion)
 
     def values(x: np.ndarray) -> np.ndarray:
         return np.real(mats.count_function(np.asarray(x, dtype=float).astype(complex)))
@@ -288,14 +295,14 @@ def _real_finish(system, mats: SystemMatrices, interval, sp, rr, counts, *, excl
     def leaf(box: Rectangle) -> np.ndarray:
         if net:
             return solve_nep(mats.augmented_matrix, box, count_function=mats.count_function,
-                             singular=sing).eigenvalues
+                             singular=ax.sing).eigenvalues
         return solve_nep(mats.mechanical, box).eigenvalues
 
-    cert = certify_real_axis(scalar_phase(mats.count_function), values, segs, rr.roots, half_height=half_height,
-                             poles=poles, singular=singular, leaf=leaf, counts=counts)
+    cert = certify_real_axis(scalar_phase(mats.count_function), values, ax.segs, rr.roots,
+                             half_height=ax.half_height, poles=poles, singular=ax.singular, leaf=leaf, counts=counts)
     if not cert.certified:
         notes.append(f"REAL EIGENVALUES NOT CERTIFIED: {cert.note}")
-    return sp, _real_list(mats, cert, net, hydraulic_threshold), poles, np.asarray(rr.excluded), cert, notes
+    return ax.sp, _real_list(mats, cert, net, hydraulic_threshold), poles, np.asarray(rr.excluded), cert, notes
 
 
 def _real_list(mats: SystemMatrices, cert: RealCertificate, net: bool, hydraulic_threshold: float):
@@ -312,13 +319,10 @@ def _real_list(mats: SystemMatrices, cert: RealCertificate, net: bool, hydraulic
             for x, r, f in zip(roots, res, frac)]
 
 
-def _real_axis(system, mats: SystemMatrices, interval, *, real_grid: int, exclusion: float,
-               hydraulic_threshold: float, half_height: float):
-    """Real eigenvalues on ``interval``, their certificate, poles, exclusions and notes (all here)."""
-    sp, rr = _real_scan(system, mats, interval, real_grid=real_grid, exclusion=exclusion)
-    counts = _merged(_segment_counts(system, mats, interval, exclusion=exclusion, half_height=half_height))
-    return _real_finish(system, mats, interval, sp, rr, counts, exclusion=exclusion,
-                        hydraulic_threshold=hydraulic_threshold, half_height=half_height)
+def _real_axis(system, mats: SystemMatrices, ax: _RealAxis, *, real_grid: int, hydraulic_threshold: float):
+    """Real eigenvalues on the interval, their certificate, poles, exclusions and notes (all here)."""
+    rr = _real_scan(system, mats, ax, real_grid)
+    return _real_finish(system, mats, ax, rr, _merged(_segment_counts(mats, ax)), hydraulic_threshold)
 
 
 # tasks for another process: each builds the system's matrices of its own
@@ -327,36 +331,32 @@ def _region_task(system, region: Rectangle, tol: float, n_quad: int) -> _RegionS
     return _solve_region(system, SystemMatrices(system), region, tol=tol, n_quad=n_quad)
 
 
-def _real_scan_task(system, interval, real_grid: int, exclusion: float):
+def _real_scan_task(system, ax: _RealAxis, real_grid: int):
     """:func:`_real_scan` (a task for another process)."""
-    return _real_scan(system, SystemMatrices(system), interval, real_grid=real_grid, exclusion=exclusion)
+    return _real_scan(system, SystemMatrices(system), ax, real_grid)
 
 
-def _segment_counts_task(system, interval, exclusion: float, half_height: float, part: int, parts: int):
+def _segment_counts_task(system, ax: _RealAxis, part: int, parts: int):
     """:func:`_segment_counts` of one part (a task for another process)."""
-    return _segment_counts(system, SystemMatrices(system), interval, exclusion=exclusion, half_height=half_height,
-                           part=part, parts=parts)
+    return _segment_counts(SystemMatrices(system), ax, part, parts)
 
 
-def _real_finish_task(system, interval, scan, counts, exclusion: float, hydraulic_threshold: float,
-                      half_height: float):
+def _real_finish_task(system, ax: _RealAxis, rr, counts, hydraulic_threshold: float):
     """:func:`_real_finish` of a scan and the counts (a task for another process)."""
-    return _real_finish(system, SystemMatrices(system), interval, *scan, counts, exclusion=exclusion,
-                        hydraulic_threshold=hydraulic_threshold, half_height=half_height)
+    return _real_finish(system, SystemMatrices(system), ax, rr, counts, hydraulic_threshold)
 
 
-def _pooled(executor, system, region, interval, *, tol, n_quad, real_grid, exclusion, hydraulic_threshold, h):
+def _pooled(executor, system, region, ax: _RealAxis | None, *, tol, n_quad, real_grid, hydraulic_threshold):
     """Both halves on ``executor``: the real-axis scan and its segments' counts (in
     :data:`COUNT_PARTS` tasks) beside the region, then the refinement of the real list; returns
     the region's solve and the real-axis result."""
-    if interval is None:
+    if ax is None:
         return executor.submit(_region_task, system, region, tol, n_quad).result(), None
-    scan = executor.submit(_real_scan_task, system, interval, real_grid, exclusion)
+    scan = executor.submit(_real_scan_task, system, ax, real_grid)
     solved = executor.submit(_region_task, system, region, tol, n_quad)
-    counts = [executor.submit(_segment_counts_task, system, interval, exclusion, h, k, COUNT_PARTS)
-              for k in range(COUNT_PARTS)]
-    axis = executor.submit(_real_finish_task, system, interval, scan.result(), _merged(*(c.result() for c in counts)),
-                           exclusion, hydraulic_threshold, h)
+    counts = [executor.submit(_segment_counts_task, system, ax, k, COUNT_PARTS) for k in range(COUNT_PARTS)]
+    axis = executor.submit(_real_finish_task, system, ax, scan.result(), _merged(*(c.result() for c in counts)),
+                           hydraulic_threshold)
     return solved.result(), axis.result()
 
 
@@ -432,11 +432,12 @@ def modal_analysis(
         For invalid options.
     """
     interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
-    h = None if interval is None else _half_height(real_half_height, region)
+    ax = None if interval is None else _real_setup(system, interval, exclusion,
+                                                     _half_height(real_half_height, region))
     if executor is not None:   # both halves there: the scan, the counts and the region at once
         mats = None
-        solved, axis = _pooled(executor, system, region, interval, tol=tol, n_quad=n_quad, real_grid=real_grid,
-                               exclusion=exclusion, hydraulic_threshold=hydraulic_threshold, h=h)
+        solved, axis = _pooled(executor, system, region, ax, tol=tol, n_quad=n_quad, real_grid=real_grid,
+                               hydraulic_threshold=hydraulic_threshold)
     else:
         mats, axis = SystemMatrices(system), None
         solved = _solve_region(system, mats, region, tol=tol, n_quad=n_quad)
@@ -452,8 +453,7 @@ def modal_analysis(
     poles, excl, real_cert = np.zeros(0), np.zeros((0, 2)), None
     if interval is not None:
         sp, real, poles, excl, real_cert, real_notes = axis if axis is not None else _real_axis(
-            system, mats, interval, real_grid=real_grid, exclusion=exclusion,
-            hydraulic_threshold=hydraulic_threshold, half_height=h)
+            system, mats, ax, real_grid=real_grid, hydraulic_threshold=hydraulic_threshold)
         notes += real_notes
 
     if not res.certificate.holds:
