@@ -12,12 +12,11 @@ whether the two proofs are the same.
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
 
 from hiirs.config import build_system, load_config
 from hiirs.modal import modal_analysis
 from hiirs.modal.rigorous import rigorous_certificate
-from hiirs.numerics.parallel import process_context, stop_pool
+from hiirs.numerics.parallel import stop_pool, worker_pool
 
 
 def main() -> None:
@@ -37,7 +36,7 @@ def main() -> None:
     n_real = sum(e.proven for e in proof.real_enclosures)
     print(f"  real eigenvalues enclosed: {n_real} of {len(proof.real_enclosures)}")
     print(f"note: {proof.note}")
-    pool = ProcessPoolExecutor(2, mp_context=process_context(["hiirs.modal.rigorous"]))
+    pool = worker_pool(2, ["hiirs.modal.rigorous"])
     try:
         t = time.perf_counter()
         spread = rigorous_certificate(system, res.certificate.contour, res.eigenvalues,
