@@ -26,6 +26,7 @@ import numpy as np
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.refine import matrix_and_derivative, residuals
+from hiirs.numerics.bracket import multisect
 
 __all__ = [
     "RealResult",
@@ -240,27 +241,14 @@ def _bisect(scaled: _Scaled, lo_x: np.ndarray, hi_x: np.ndarray, glo: np.ndarray
     than ``xtol * max(|lo|, 1)`` (at most :data:`MAX_ROUNDS`). Returns ``lo, hi`` and a mask of
     the brackets whose sign change sits exactly on a sample (``g == 0`` there: ``lo == hi``).
     """
-    exact = np.zeros(lo_x.size, dtype=bool)
-    frac = np.linspace(0.0, 1.0, BISECTION_POINTS + 2)[1:-1]
-    for k in range(MAX_ROUNDS if xtol is not None else BISECTION_ROUNDS):
-        todo = ~exact if xtol is None else ~exact & (hi_x - lo_x > xtol * np.maximum(np.abs(lo_x), 1.0))
-        if not todo.any():
-            break
-        lo, hi, gl = lo_x[todo], hi_x[todo], glo[todo]
-        xs = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
-        sg, lg, _ = scaled.logdet(xs.ravel())
-        gs = scaled.g(sg, lg).reshape(xs.shape)
-        full_x = np.concatenate([lo[:, None], xs, hi[:, None]], axis=1)
-        full_g = np.concatenate([gl[:, None], gs, -gl[:, None]], axis=1)
-        same = np.sign(full_g) == np.sign(gl)[:, None]
-        j = np.argmin(same, axis=1) - 1  # last index before the first sign change
-        rows = np.arange(lo.size)
-        zero = full_g[rows, j + 1] == 0.0
-        hi = full_x[rows, j + 1]
-        lo = np.where(zero, hi, full_x[rows, j])
-        lo_x[todo], hi_x[todo], glo[todo] = lo, hi, full_g[rows, j]
-        exact[todo] = zero
-    return lo_x, hi_x, exact
+    def g(x: np.ndarray) -> np.ndarray:
+        sg, lg, _ = scaled.logdet(x)
+        return scaled.g(sg, lg)
+
+    if xtol is None:
+        return multisect(g, lo_x, hi_x, glo, points=BISECTION_POINTS, rounds=BISECTION_ROUNDS)
+    return multisect(g, lo_x, hi_x, glo, points=BISECTION_POINTS, rounds=MAX_ROUNDS,
+                     narrow=lambda lo, hi: ~((hi - lo) > xtol * np.maximum(np.abs(lo), 1.0)))
 
 
 def _sign_changes(scaled: _Scaled, exact_zeros: np.ndarray, lo_x: np.ndarray, hi_x: np.ndarray,

@@ -45,6 +45,7 @@ from hiirs.errors import ConfigError
 from hiirs.modal._arrays import frozen
 from hiirs.modal.certificate import PhaseFunction, mirrored_winding
 from hiirs.modal.region import Rectangle
+from hiirs.numerics.bracket import multisect
 
 __all__ = ["RealSegment", "RealCertificate", "certify_real_axis", "count_segments", "real_segments", "scan_roots",
            "DEFAULT_HALF_HEIGHT", "ZERO_GAP", "MIN_RELATIVE_WIDTH", "MAX_BOXES"]
@@ -179,29 +180,10 @@ def real_segments(interval: Sequence[float], excluded=(), *, zero_gap: float = 0
 
 
 def _bisect(values: Callable[[np.ndarray], np.ndarray], lo: np.ndarray, hi: np.ndarray, flo: np.ndarray) -> np.ndarray:
-    """Vectorised multisection of brackets ``[lo, hi]`` (sign of ``f(lo)`` is ``flo``'s) to rounding.
-
-    Each round evaluates :data:`SECTION_POINTS` equally spaced interior points of every bracket
-    still wider than four ulps in one call and keeps the part where the sign first changes
-    (16 times narrower): a quarter of the calls of halving, each on more points. A point where
-    ``f`` is 0 is the root; a point where it is not finite ends the part, as a change of sign.
-    """
-    lo, hi = np.array(lo, dtype=float), np.array(hi, dtype=float)
-    side = np.sign(np.asarray(flo, dtype=float))
-    frac = np.arange(1, SECTION_POINTS + 1) / (SECTION_POINTS + 1)
-    for _ in range(64):
-        wide = (hi - lo) > 4.0 * np.finfo(float).eps * np.maximum(np.abs(lo), 1.0)
-        if not wide.any():
-            break
-        a, b = lo[wide], hi[wide]
-        x = np.concatenate([a[:, None], a[:, None] + (b - a)[:, None] * frac, b[:, None]], axis=1)
-        f = np.asarray(values(x[:, 1:-1].ravel()), dtype=float).reshape(a.size, SECTION_POINTS)
-        same = np.concatenate([np.sign(f) == side[wide][:, None], np.zeros((a.size, 1), bool)], axis=1)
-        j = np.argmin(same, axis=1) + 1        # the first point (of x) not on lo's side
-        rows = np.arange(a.size)
-        new_hi = x[rows, j]
-        zero = np.concatenate([f == 0, np.zeros((a.size, 1), bool)], axis=1)[rows, j - 1]
-        lo[wide], hi[wide] = np.where(zero, new_hi, x[rows, j - 1]), new_hi
+    """Sign changes of brackets ``[lo, hi]`` (sign of ``f(lo)`` is ``flo``'s) narrowed to rounding
+    (four ulps) by :func:`~hiirs.numerics.bracket.multisect`, :data:`SECTION_POINTS` points a round."""
+    lo, hi, _ = multisect(values, lo, hi, flo, points=SECTION_POINTS, rounds=64,
+                          narrow=lambda a, b: ~((b - a) > 4.0 * np.finfo(float).eps * np.maximum(np.abs(a), 1.0)))
     return 0.5 * (lo + hi)
 
 
