@@ -9,6 +9,7 @@ import pytest
 from scipy import integrate, linalg, special
 
 from hiirs.energy import (
+    cross_density,
     energy_balance,
     mean_power,
     motor_response,
@@ -265,3 +266,23 @@ def test_several_speeds_share_one_response_and_equal_each_speed_alone():
     alone = [road_mean_power(system, spec, coh, v, grid).to_dict() for v in speeds]
     assert together == alone
     assert together[0]["total_harvested_w"] != together[2]["total_harvested_w"]
+
+
+@pytest.mark.parametrize("shape", [(30, 2), (30, 4, 2), (30, 5, 3, 4), (1, 6, 2)])
+def test_cross_density_is_the_quadratic_form(shape):
+    """The batched product equals Re Σ_jk conj(a_j) S_jk b_k summed by loops, with the
+    transfer functions broadcast against each other and against the frequencies."""
+    rng = np.random.default_rng(len(shape))
+    r = shape[-1]
+    ha = rng.normal(size=shape) + 1j * rng.normal(size=shape)
+    hb = rng.normal(size=shape[-1:]) + 1j * rng.normal(size=shape[-1:])  # broadcast
+    s = rng.normal(size=(30, r, r)) + 1j * rng.normal(size=(30, r, r))
+    s = s @ np.conj(np.swapaxes(s, -1, -2))
+    got = cross_density(ha, hb, s)
+    a, b = np.broadcast_arrays(ha, hb)
+    a, b = np.broadcast_to(a, (30,) + a.shape[1:]), np.broadcast_to(b, (30,) + b.shape[1:])
+    want = np.zeros(a.shape[:-1])
+    for j in range(r):
+        for k in range(r):
+            want += (np.conj(a[..., j]) * s.reshape((30,) + (1,) * (a.ndim - 2) + (r, r))[..., j, k] * b[..., k]).real
+    np.testing.assert_allclose(got, want, rtol=1e-13, atol=1e-13 * np.abs(want).max())

@@ -9,7 +9,8 @@ from numpy.testing import assert_allclose
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.coherence import FullyCoherent, Independent, IsotropicCoherence, input_psd_matrix
 from hiirs.road.spectrum import RoadSpectrum
-from hiirs.spectra import band_rms, peak_frequency, response_psd
+from hiirs.numerics.grid import FrequencyGrid
+from hiirs.spectra import band_integral, band_rms, peak_frequency, response_psd
 
 
 def _random_hs(rng, nf, nout, nin=2):
@@ -179,3 +180,21 @@ def test_peak_frequency_rejects_bad_input():
     g = np.array([1.0, 2.0, 3.0])
     with pytest.raises(ModelError):
         peak_frequency(g, np.ones(3), (1.2, 1.8))  # no grid point in band
+
+
+@given(lo=st.floats(0.5, 20.0), width=st.floats(0.01, 29.0), seed=st.integers(0, 2**31))
+def test_band_integral_is_numpys_trapezoid_on_the_band_samples(lo, width, seed):
+    """The cached band rule of the grid gives numpy.trapezoid's value on the samples inside the
+    band plus the interpolated edges (numpy.interp), for arrays and grids and several columns."""
+    rng = np.random.default_rng(seed)
+    f = np.unique(np.concatenate(([0.0], rng.uniform(0.0, 50.0, 40), [50.0])))
+    dens = rng.normal(size=(f.size, 3))
+    hi = min(lo + width, 50.0)
+    inner = (f > lo) & (f < hi)
+    edges = np.array([np.interp(lo, f, c) for c in dens.T]), np.array([np.interp(hi, f, c) for c in dens.T])
+    fb = np.concatenate(([lo], f[inner], [hi]))
+    pb = np.concatenate((edges[0][None], dens[inner], edges[1][None]))
+    grid = FrequencyGrid.from_hz(f)
+    for given_f in (f, grid, grid):  # the second use of the grid takes its remembered rule
+        assert_allclose(band_integral(given_f, dens, (lo, hi)), np.trapezoid(pb, fb, axis=0), rtol=1e-14,
+                        atol=1e-14 * np.trapezoid(np.abs(pb), fb, axis=0).max())

@@ -12,7 +12,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ModelError
-from hiirs.numerics.grid import as_grid, check_band
+from hiirs.numerics.grid import FrequencyGrid, as_grid, check_band
 
 __all__ = ["response_psd", "band_integral", "band_rms", "peak_frequency", "check_band"]
 
@@ -79,29 +79,24 @@ def response_psd(H: ArrayLike, S: ArrayLike) -> NDArray[np.float64]:
     return out
 
 
-def _check_grid(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64], float, float]:
+def _check_grid(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]):
     grid = as_grid(f)
     p_arr = np.asarray(psd, dtype=np.float64)
     if p_arr.ndim not in (1, 2) or p_arr.shape[0] != grid.n:
         raise ModelError(f"psd must have shape (nfreq,) or (nfreq, nout) with nfreq={grid.n}, got {p_arr.shape}")
     if not np.all(np.isfinite(p_arr)):
         raise ModelError("psd must be finite")
-    lo, hi = grid.check(band)
-    return grid.f, p_arr, lo, hi
+    return grid, p_arr, grid.check(band)
 
 
-def _band_samples(f: NDArray[np.float64], p: NDArray[np.float64], lo: float, hi: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Grid points strictly inside (lo, hi) plus linearly interpolated edges."""
-    inner = (f > lo) & (f < hi)
-    p2 = p.reshape(f.size, -1)
-    # Linear interpolation at the two edges, all outputs at once.
-    j = np.clip(np.searchsorted(f, [lo, hi], side="right") - 1, 0, f.size - 2)
-    t = (np.array([lo, hi]) - f[j]) / (f[j + 1] - f[j])
+def _band_samples(grid: FrequencyGrid, p: NDArray[np.float64], band: tuple[float, float]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Trapezoid widths and the density at the grid points strictly inside the band plus its
+    linearly interpolated edges (:meth:`FrequencyGrid.band_rule`)."""
+    inner, j, t, d = grid.band_rule(band)
+    p2 = p.reshape(grid.n, -1)
     edges = p2[j] * (1.0 - t)[:, None] + p2[j + 1] * t[:, None]
-    edge_lo, edge_hi = edges[0], edges[1]
-    fb = np.concatenate(([lo], f[inner], [hi]))
-    pb = np.concatenate((edge_lo[None, :], p2[inner], edge_hi[None, :]), axis=0)
-    return fb, pb
+    pb = np.concatenate((edges[:1], p2[inner], edges[1:]), axis=0)
+    return d, pb
 
 
 def band_integral(f: ArrayLike, density: ArrayLike, band: tuple[float, float]) -> NDArray[np.float64]:
@@ -131,9 +126,10 @@ def band_integral(f: ArrayLike, density: ArrayLike, band: tuple[float, float]) -
     ConfigError
         For a bad grid (:class:`~hiirs.numerics.grid.FrequencyGrid`) or a band outside it.
     """
-    f_arr, p_arr, lo, hi = _check_grid(f, density, band)
-    fb, pb = _band_samples(f_arr, p_arr, lo, hi)
-    return np.trapezoid(pb, fb, axis=0).reshape(p_arr.shape[1:])
+    grid, p_arr, band = _check_grid(f, density, band)
+    d, pb = _band_samples(grid, p_arr, band)
+    # numpy.trapezoid's arithmetic, with the widths computed once per grid and band
+    return (d[:, None] * (pb[1:] + pb[:-1]) / 2.0).sum(0).reshape(p_arr.shape[1:])
 
 
 def band_rms(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> NDArray[np.float64]:
@@ -208,7 +204,8 @@ def peak_frequency(f: ArrayLike, psd: ArrayLike, band: tuple[float, float]) -> N
     peak and accurate to second order for resonance peaks.  Otherwise
     (maximum on the band edge, or zero values) f_k itself is returned.
     """
-    f_arr, p_arr, lo, hi = _check_grid(f, psd, band)
+    grid, p_arr, (lo, hi) = _check_grid(f, psd, band)
+    f_arr = grid.f
     if lo <= 0.0:
         raise ModelError(f"peak_frequency needs f_lo > 0 (log-frequency refinement), got band {band!r}")
     idx = np.flatnonzero((f_arr >= lo) & (f_arr <= hi))

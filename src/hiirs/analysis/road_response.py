@@ -130,14 +130,14 @@ def road_response_from_psd(transfer: RoadTransfer, input_psd: ArrayLike, *, spee
     peak_band = grid.check(defaults.get("road.peak_band") if peak_band is None else peak_band, "peak_band")
     f_arr = grid.f
     psd = response_psd(transfer.h, input_psd)  # (nfreq, nout)
-    rms = band_rms(f_arr, psd, band)
+    rms = band_rms(grid, psd, band)
     acc = [n for n in ("heave_acc", "roll_acc") if n in transfer.names]
     cols = psd[:, [transfer.index(n) for n in acc]]
-    pk = peak_frequency(f_arr, cols, peak_band)
+    pk = peak_frequency(grid, cols, peak_band)
     inside = _peak_interior(f_arr, cols, peak_band)
     weights = {"heave_acc": HEAVE_WEIGHTING, "roll_acc": ROLL_WEIGHTING}
     peaks = {n: (pk[k], inside[k]) for k, n in enumerate(acc)}
-    wrms = {n: weighted_rms(f_arr, cols[:, k], weights[n], band) for k, n in enumerate(acc)}
+    wrms = {n: weighted_rms(grid, cols[:, k], weights[n], band) for k, n in enumerate(acc)}
     return finish_response(f_arr, u, band, peak_band, road_coefficient, transfer.names,
                            transfer.units, psd, rms, peaks, wrms, transfer.cylinders, strokes)
 

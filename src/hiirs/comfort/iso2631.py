@@ -43,7 +43,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.spectra import band_rms
-from hiirs.numerics.grid import hz_to_s
+from hiirs.numerics.grid import FrequencyGrid, hz_to_s
 
 __all__ = ["WeightingParameters", "WEIGHTINGS", "weighting", "weighting_magnitude", "weighted_rms"]
 
@@ -166,7 +166,7 @@ def weighted_rms(f: ArrayLike, psd: ArrayLike, name: str, band: tuple[float, flo
 
     Parameters
     ----------
-    f : array_like, shape (nfreq,)
+    f : FrequencyGrid or array_like, shape (nfreq,)
         Strictly increasing frequencies in Hz, >= 0.
     psd : array_like, shape (nfreq,) or (nfreq, nout)
         One-sided acceleration PSD per Hz ((m/s^2)^2/Hz, or (rad/s^2)^2/Hz for
@@ -187,10 +187,11 @@ def weighted_rms(f: ArrayLike, psd: ArrayLike, name: str, band: tuple[float, flo
     ModelError
         For inconsistent shapes or a band outside the grid.
     """
-    f_arr = np.asarray(f, dtype=np.float64)
+    grid = f if isinstance(f, FrequencyGrid) else None
+    f_arr = np.asarray(f.f if grid is not None else f, dtype=np.float64)
     p_arr = np.asarray(psd, dtype=np.float64)
     if f_arr.ndim != 1 or p_arr.ndim not in (1, 2) or p_arr.shape[0] != f_arr.shape[0]:
         raise ModelError(f"f of shape {f_arr.shape} and psd of shape {p_arr.shape} are inconsistent")
     w2 = weighting_magnitude(f_arr, name) ** 2
     wpsd = p_arr * (w2 if p_arr.ndim == 1 else w2[:, None])
-    return band_rms(f_arr, wpsd, band)
+    return band_rms(f_arr if grid is None else grid, wpsd, band)

@@ -233,11 +233,11 @@ def mean_power(spectra: PowerSpectra, band: tuple[float, float] | None = None) -
     PowerResult
         Shapes as described there (``D`` of ``spectra`` in front).
     """
-    band = resolve_grid(spectra.f, band)[1]
+    grid, band = resolve_grid(spectra.f, band)  # one grid: its band rule is computed once
     sp = spectra
 
     def integ(a):
-        return band_integral(sp.f, np.asarray(a), band)
+        return band_integral(grid, np.asarray(a), band)
 
     harvested, internal, loss = integ(sp.harvested), integ(sp.internal), integ(sp.motor_loss)
     branch = integ(sp.branch)

@@ -82,10 +82,12 @@ def cross_density(ha: np.ndarray, hb: np.ndarray, psd: np.ndarray) -> np.ndarray
     s = np.asarray(psd, dtype=np.complex128)
     if s.ndim != 3 or s.shape[1] != s.shape[2] or s.shape[1] != ha.shape[-1]:
         raise ModelError(f"psd of shape {s.shape} does not match transfer functions {ha.shape}")
-    extra = max(ha.ndim, hb.ndim) - 2
-    sb = s.reshape((s.shape[0],) + (1,) * extra + s.shape[1:])
-    sh = np.einsum("...j,...jk->...k", ha.conj(), sb)
-    return np.einsum("...k,...k->...", sh, hb).real
+    nf, r = s.shape[0], s.shape[1]
+    shape = np.broadcast_shapes(ha.shape, hb.shape, (nf,) + (1,) * (max(ha.ndim, hb.ndim) - 1))
+    ha, hb = np.broadcast_to(ha, shape), np.broadcast_to(hb, shape)
+    # one (m x r) @ (r x r) product per frequency: all outputs, designs and elements at once
+    sh = np.matmul(ha.reshape(nf, -1, r).conj(), s)
+    return np.einsum("...k,...k->...", sh, hb.reshape(nf, -1, r)).real.reshape(ha.shape[:-1])
 
 
 def tyre_stations(mech: MechanicalModel) -> tuple[tuple[int, int, object, object], ...]:

@@ -150,7 +150,7 @@ class FrequencyGrid:
         ``"log"``, ``"linear"`` or ``"given"``.
     """
 
-    __slots__ = ("_f", "_spacing", "_w", "_s")
+    __slots__ = ("_f", "_spacing", "_w", "_s", "_rules")
 
     def __init__(self, f: ArrayLike, spacing: str = "given", *, key: str = "f", min_points: int = 1) -> None:
         if spacing not in SPACINGS:
@@ -168,6 +168,7 @@ class FrequencyGrid:
         object.__setattr__(self, "_spacing", spacing)
         object.__setattr__(self, "_w", None)
         object.__setattr__(self, "_s", None)
+        object.__setattr__(self, "_rules", {})
 
     def __setattr__(self, name, value):
         raise AttributeError(f"FrequencyGrid is immutable (cannot set {name!r})")
@@ -287,6 +288,36 @@ class FrequencyGrid:
         if self._s is None:
             object.__setattr__(self, "_s", _frozen(hz_to_s(self._f)))
         return self._s
+
+    def band_rule(self, band: tuple[float, float]) -> tuple[slice, NDArray, NDArray, NDArray]:
+        """The sampling of the band integrals over ``band`` (computed once per band).
+
+        The points strictly inside the band (a slice: the grid increases) and the two
+        edges, where a density is interpolated linearly between the grid points ``j`` and
+        ``j + 1`` with weights ``t``; ``d`` are the trapezoids' widths over the edges and the
+        inner points (``numpy.diff`` of them, as ``numpy.trapezoid`` forms it).
+
+        Parameters
+        ----------
+        band : tuple of float
+            ``(f_lo, f_hi)`` in Hz inside the grid (validated by :meth:`check`).
+
+        Returns
+        -------
+        (slice, numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            ``inner``, ``j`` (2,), ``t`` (2,), ``d`` (read-only).
+        """
+        lo, hi = self.check(band)
+        rule = self._rules.get((lo, hi))
+        if rule is None:
+            f = self._f
+            inner = slice(int(np.searchsorted(f, lo, side="right")), int(np.searchsorted(f, hi, side="left")))
+            j = np.clip(np.searchsorted(f, [lo, hi], side="right") - 1, 0, f.size - 2)
+            t = (np.array([lo, hi]) - f[j]) / (f[j + 1] - f[j])
+            d = np.diff(np.concatenate(([lo], f[inner], [hi])))
+            rule = (inner, _frozen(j), _frozen(t), _frozen(d))
+            self._rules[(lo, hi)] = rule
+        return rule
 
     def contains(self, band: tuple[float, float]) -> bool:
         """Whether ``band`` (validated) lies inside the grid's span.
