@@ -239,3 +239,24 @@ def test_array_parameters_broadcast_as_a_design_axis():
     for k in range(4):
         one = Pipeline(0.7, float(diam[k]), Fluid(870.0, float(mu[k]), 1.4e9), 0.002, 2e11).transfer(s[:, 0])
         np.testing.assert_allclose(batch[:, k], one, rtol=1e-14, atol=0)
+
+
+def test_the_remembered_factor_is_the_computed_one_and_a_copy_of_its_own(monkeypatch):
+    """viscous_factor remembers grids of at least MEMO_MIN_POINTS points: the value is the one
+    computed without the memo, each call gets its own writable copy, and the memo keeps no
+    more than MEMO_BYTES (least recently used forgotten)."""
+    import hiirs.laws.viscous as viscous
+
+    s = 1j * np.geomspace(1.0, 1e4, 500) - 3.0
+    plain = viscous._factor(viscous.as_s(s), np.float64(0.005), np.float64(4e-5))
+    first = viscous_factor(s, 0.005, 4e-5)
+    again = viscous_factor(s, 0.005, 4e-5)
+    assert np.array_equal(first, plain) and np.array_equal(again, plain)
+    first[:] = 0.0
+    assert np.array_equal(viscous_factor(s, 0.005, 4e-5), plain)
+    assert not np.array_equal(viscous_factor(s, 0.006, 4e-5), plain)  # the radius is in the key
+    monkeypatch.setattr(viscous, "MEMO_BYTES", 3 * plain.nbytes)
+    for k in range(6):
+        viscous_factor(s + k, 0.005, 4e-5)
+    assert viscous._memo_size[0] <= 3 * plain.nbytes
+    assert viscous._memo_size[0] == sum(v.nbytes for v in viscous._memo.values())

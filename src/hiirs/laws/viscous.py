@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import threading
+from collections import OrderedDict
+
 import numpy as np
 
 from hiirs.numerics.lazy import lazy_module
@@ -13,6 +16,14 @@ __all__ = ["viscous_factor"]
 
 _SERIES_RADIUS = 4.0
 _N_SERIES = 30
+
+#: Grids of at least this many points are remembered (:func:`viscous_factor`).
+MEMO_MIN_POINTS = 64
+#: Most bytes of remembered factors (least recently used forgotten first).
+MEMO_BYTES = 32 * 2 ** 20
+_memo: OrderedDict = OrderedDict()
+_memo_lock = threading.Lock()
+_memo_size = [0]
 
 
 def _series_h(x2: np.ndarray) -> np.ndarray:
@@ -68,9 +79,40 @@ def viscous_factor(s: np.ndarray, radius: float, kinematic_viscosity: float) -> 
     -------
     numpy.ndarray
         complex128, the broadcast shape of ``s``, ``radius`` and ``kinematic_viscosity``.
+
+    Notes
+    -----
+    A pure function of its arguments, evaluated again and again on the same points (the
+    modal search's grids and contours, the frequency grids of a design study) for lines whose
+    radius and viscosity do not change: for a scalar radius and viscosity and at least
+    :data:`MEMO_MIN_POINTS` points, the result is remembered under the points' bytes (up to
+    :data:`MEMO_BYTES`, least recently used forgotten first) and a copy of it returned.
     """
-    s, r, nu = np.broadcast_arrays(as_s(s), np.asarray(radius, dtype=np.float64),
-                                   np.asarray(kinematic_viscosity, dtype=np.float64))
+    s = as_s(s)
+    r = np.asarray(radius, dtype=np.float64)
+    nu = np.asarray(kinematic_viscosity, dtype=np.float64)
+    if s.size < MEMO_MIN_POINTS or r.ndim or nu.ndim:
+        return _factor(s, r, nu)
+    key = (s.shape, s.tobytes(), float(r), float(nu))
+    with _memo_lock:
+        out = _memo.get(key)
+        if out is not None:
+            _memo.move_to_end(key)
+    if out is None:
+        out = _factor(s, r, nu)
+        out.setflags(write=False)
+        with _memo_lock:
+            if key not in _memo:
+                _memo[key] = out
+                _memo_size[0] += out.nbytes
+            while _memo_size[0] > MEMO_BYTES and len(_memo) > 1:
+                _memo_size[0] -= _memo.popitem(last=False)[1].nbytes
+    return out.copy()
+
+
+def _factor(s: np.ndarray, r: np.ndarray, nu: np.ndarray) -> np.ndarray:
+    """:func:`viscous_factor` computed."""
+    s, r, nu = np.broadcast_arrays(s, r, nu)
     out = np.empty(s.shape, dtype=np.complex128)
     lossless = nu == 0.0
     out[lossless] = s[lossless]
