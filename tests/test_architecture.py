@@ -124,6 +124,19 @@ def test_no_name_prefix_recognition_and_one_speed_conversion():
     assert not offenders, "\n".join(offenders)
 
 
+#: ``type(x).__name__ ==`` / ``!=`` / ``in``: a switch on a class's name (ask the object instead)
+CLASS_NAME_TEST = re.compile(r"""type\((?:[^()]|\([^()]*\))*\)\.__name__\s*(==|!=|not\s+in\b|in\b)""")
+
+
+def test_no_switch_on_a_class_name():
+    """What an object can do is asked of it (e.g. a road input's ``compiled_forcing``), never
+    read from its class's name; the pattern finds a planted switch."""
+    offenders = [str(p.relative_to(SRC)) for p in MODULES if CLASS_NAME_TEST.search(_code(p))]
+    assert not offenders, offenders
+    assert CLASS_NAME_TEST.search("""if coef is None or type(road).__name__ != "RoadInput":""")
+    assert not CLASS_NAME_TEST.search("""why.append(f"the road input {type(road).__name__} has no compiled form")""")
+
+
 #: ``element_type(x).name ==`` / ``!=`` / ``in``, or the same on a class's ``TYPE``: a switch on a type name
 TYPE_NAME_TEST = re.compile(r"""(element_type\((?:[^()]|\([^()]*\))*\)|\.TYPE)\.name\s*(==|!=|not\s+in\b|in\b)""")
 

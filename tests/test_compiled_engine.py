@@ -338,3 +338,54 @@ def test_a_synthesised_road_takes_the_compiled_path(physical, monkeypatch):
     assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac)
     np.testing.assert_allclose(fast.node_pressure, own.node_pressure, rtol=0,
                                atol=1e-9 * np.abs(own.node_pressure).max())
+
+
+def _inputs(mech) -> dict:
+    from hiirs.simulation.inputs import BumpInput, SineInput
+    from hiirs.simulation.wheel_series import WheelSeries
+
+    ts = np.linspace(0.0, 2.0, 201)
+    rows = 0.01 * np.sin(2 * np.pi * 1.5 * ts)[:, None] * np.linspace(1.0, -0.5, len(mech.road_names))
+    return {"sine": SineInput.pattern(2.0, 0.01, mech, "anti"),
+            "bump": BumpInput.at_speed(0.05, 0.5, 10.0, mech, start=0.2),
+            "csv": WheelSeries(ts + 0.1, rows, mech.road_names)}
+
+
+@pytest.mark.parametrize("kind", ["sine", "bump", "csv"])
+def test_the_compiled_road_input_is_the_inputs_own(kind):
+    """Each input's compiled form gives its u = [ξ, ξ̇] at one time and at several, before,
+    inside and after a CSV's span and across a bump's ends."""
+    from hiirs.numerics.ode.compiled_passengers import road_input
+
+    model = build_model(load_config("physical_hiirs"))
+    inp = _inputs(model.system.mechanics)[kind]
+    params, table = inp.compiled_forcing()
+    frc = (None, None, np.ascontiguousarray(table), np.asarray(params, dtype=np.float64))
+    t = np.concatenate(([-1.0, 0.0, 0.1, 0.2, 2.1], np.random.default_rng(3).uniform(-0.5, 3.0, 300)))
+    want = inp(t)
+    np.testing.assert_allclose(road_input(frc, t), want, rtol=0.0, atol=1e-14 * np.abs(want).max())
+    one = np.column_stack([road_input(frc, np.array([x]))[:, 0] for x in t])
+    np.testing.assert_allclose(one, want, rtol=0.0, atol=1e-14 * np.abs(want).max())
+
+
+def test_sine_bump_and_csv_inputs_run_compiled_as_the_numpy_path():
+    """The sine, bump and CSV inputs take the compiled engine: the sine and the CSV with the
+    numpy path's steps and its numbers to 1e-9 of a range; the bump (a rounding of its
+    cosine flips a step decision at its start) within its integration error of an rtol =
+    1e-9 run, as the numpy path."""
+    model = build_model(load_config("physical_hiirs"))
+    t = np.linspace(0.0, 1.0, 501)
+    for kind, inp in _inputs(model.system.mechanics).items():
+        runs = {m: simulate(model, inp, (0.0, 1.0), t, rtol=1e-6, atol=1e-6, method=m, max_step=inp.max_step)
+                for m in ("RadauIIA-numba", "RadauIIA")}
+        fast, plain = runs["RadauIIA-numba"], runs["RadauIIA"]
+        assert fast.engine == "RadauIIA-numba" and fast.fallback == "", (kind, fast.fallback)
+        span = np.ptp(plain.node_pressure)
+        if kind != "bump":
+            assert fast.n_rhs == plain.n_rhs, kind
+            np.testing.assert_allclose(fast.node_pressure, plain.node_pressure, rtol=0.0, atol=1e-9 * span)
+            continue
+        tight = simulate(model, inp, (0.0, 1.0), t, rtol=1e-9, atol=1e-9, method="RadauIIA-numba",
+                         max_step=inp.max_step)
+        for run in (fast, plain):
+            assert np.abs(run.node_pressure - tight.node_pressure).max() <= 3e-6 * span

@@ -28,7 +28,7 @@ _ROOT = Path(__file__).resolve().parents[1]
 KERNEL_SOURCES = ("laws/kernels.py", "laws/kernels_energy.py", "laws/kernels_orifice.py",
                   "numerics/ode/compiled_dense.py", "numerics/ode/compiled_loop.py",
                   "numerics/ode/compiled_newton.py", "numerics/ode/compiled_passengers.py",
-                  "numerics/ode/compiled_slots.py", "numerics/ode/compiled_sparse.py")
+                  "numerics/ode/compiled_slots.py", "numerics/ode/compiled_sparse.py", "numerics/ode/road_kinds.py")
 _STAMP = _ROOT / "numerics" / "__pycache__" / "numba-kernels.sha256"
 
 

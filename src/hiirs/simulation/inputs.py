@@ -26,6 +26,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from hiirs.errors import ConfigError
+from hiirs.numerics.ode.road_kinds import BUMP, SINE
 from hiirs.road.coherence import CoherenceModel
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.road.wheels import WheelTracks, synthesize_wheel_tracks
@@ -205,6 +206,15 @@ class SynthesisedRoad(_Evaluable):
         :class:`~hiirs.simulation.simulate.RoadInput`: the compiled engine's forcing)."""
         return self._record
 
+    def compiled_forcing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled loop's form: that of its record (:meth:`RoadInput.compiled_forcing`).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+        """
+        return self._record.compiled_forcing()
+
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         u = self._record(t)                       # (2r, nt)
         r = self.n_wheels
@@ -255,8 +265,24 @@ class SineInput(_Evaluable):
         """
         return cls(frequency, amplitude, side_phases(mechanics.wheel_positions, phase), mechanics.road_names)
 
+    def compiled_forcing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled loop's form (:mod:`hiirs.numerics.ode.road_kinds`).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``[SINE, ω, A, φ...]`` and an empty table ``(1, 4, 2r)``.
+        """
+        return (np.array([SINE, self.angular_frequency, self.amplitude, *self.phases]),
+                np.zeros((1, 4, 2 * self.n_wheels)))
+
+    @property
+    def angular_frequency(self) -> float:
+        """``ω = 2π f`` in rad/s."""
+        return 2.0 * math.pi * self.frequency
+
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        w = 2.0 * math.pi * self.frequency
+        w = self.angular_frequency
         arg = w * t[:, None] + np.asarray(self.phases)[None, :]
         return self.amplitude * np.sin(arg), self.amplitude * w * np.cos(arg)
 
@@ -327,10 +353,26 @@ class BumpInput(_Evaluable):
         """When the last wheel leaves the bump, s."""
         return self.start + max(self.delays) + self.length / self.speed
 
+    def compiled_forcing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled loop's form (:mod:`hiirs.numerics.ode.road_kinds`).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``[BUMP, h, L, speed, start, 2π/L, τ...]`` and an empty table ``(1, 4, 2r)``.
+        """
+        return (np.array([BUMP, self.height, self.length, self.speed, self.start, self.wavenumber, *self.delays]),
+                np.zeros((1, 4, 2 * self.n_wheels)))
+
+    @property
+    def wavenumber(self) -> float:
+        """``2π/L`` in rad/m."""
+        return 2.0 * math.pi / self.length
+
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         s = self.speed * (t[:, None] - self.start - np.asarray(self.delays)[None, :])
         on = (s >= 0.0) & (s <= self.length)
-        k = 2.0 * math.pi / self.length
+        k = self.wavenumber
         z = np.where(on, 0.5 * self.height * (1.0 - np.cos(k * s)), 0.0)
         zd = np.where(on, 0.5 * self.height * k * self.speed * np.sin(k * s), 0.0)
         return z, zd

@@ -28,6 +28,7 @@ from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy
 from hiirs.numerics.ode.methods import COMPILED_METHOD, DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
 from hiirs.numerics.ode.driver import Bound, drive, scipy_solver
 from hiirs.numerics.ode.radau import RadauIIA
+from hiirs.numerics.ode.road_kinds import PERIODIC
 from hiirs.simulation.split import split_assembly
 from hiirs.simulation.split_compiled import compiled_radau
 
@@ -91,6 +92,16 @@ class RoadInput:
     def period(self) -> float:
         """``N dt`` in s."""
         return self.elevation.shape[0] * self.dt
+
+    def compiled_forcing(self) -> tuple[np.ndarray, np.ndarray]:
+        """The compiled loop's form of the input (:mod:`hiirs.numerics.ode.road_kinds`).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            ``[PERIODIC, period, dt]`` and the coefficients ``(N, 4, 2r)``.
+        """
+        return np.array([PERIODIC, self.period, self.dt]), self._coef
 
     def __call__(self, t: np.ndarray) -> np.ndarray:
         """``u = [ξ, ξ̇]`` at times ``t`` (any real times: the record is periodic).

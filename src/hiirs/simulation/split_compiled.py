@@ -1,10 +1,10 @@
 """The assembled system's semilinear form for the compiled integrator
 (:mod:`hiirs.numerics.ode.compiled`): the nonlinear laws on ``S`` packed for the compiled
-kernels of :mod:`hiirs.laws.kernels`, and the road's forcing as a periodic cubic table.
+kernels of :mod:`hiirs.laws.kernels`, and the road's forcing in its compiled form (a
+cubic table or a formula, :mod:`hiirs.numerics.ode.road_kinds`).
 
 Each piece is None where no compiled form exists (a law group without a kernel, a road
-input other than :class:`~hiirs.simulation.simulate.RoadInput`): the simulator then keeps
-the numpy path.
+input without ``compiled_forcing``): the simulator then keeps the numpy path.
 """
 
 from __future__ import annotations
@@ -40,29 +40,30 @@ def packed_laws(asm: object) -> tuple[np.ndarray, np.ndarray] | None:
 
 
 def packed_forcing(asm: object, road: object) -> tuple | None:
-    """``g(t) = B u(t) + c`` with ``u`` the road's periodic cubic spline.
+    """``g(t) = B u(t) + c`` with ``u`` the road input in its compiled form.
 
     Parameters
     ----------
     asm : Assembly
         The assembled system.
     road : object
-        The road input.
+        The road input: its ``compiled_forcing()`` gives ``(params, table)``
+        (:mod:`hiirs.numerics.ode.road_kinds`), or None where it has none.
 
     Returns
     -------
     tuple or None
-        ``(B dense (n, 2r), c (n,), coefficients (N, 4, 2r), dt, period)``, or None for
-        an input that is not a :class:`~hiirs.simulation.simulate.RoadInput` nor
-        evaluates one (``record``, as :class:`~hiirs.simulation.inputs.SynthesisedRoad`).
+        ``(B dense (n, 2r), c (n,), table (N, 4, 2r), params)``, or None for an input
+        without a compiled form.
     """
-    road = getattr(road, "record", road)         # a synthesised road evaluates its record
-    coef = getattr(road, "_coef", None)
-    if coef is None or type(road).__name__ != "RoadInput":
+    form = getattr(road, "compiled_forcing", None)
+    packed = form() if form is not None else None
+    if packed is None:
         return None
+    params, table = packed
     b = asm.b.toarray() if hasattr(asm.b, "toarray") else np.asarray(asm.b)
     return (np.ascontiguousarray(b, dtype=np.float64), np.ascontiguousarray(asm.c, dtype=np.float64),
-            np.ascontiguousarray(coef), float(road.dt), float(road.period))
+            np.ascontiguousarray(table, dtype=np.float64), np.asarray(params, dtype=np.float64))
 
 
 def _uncompiled_laws(asm: object) -> str:

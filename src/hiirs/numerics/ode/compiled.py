@@ -61,8 +61,9 @@ class CompiledForm:
         ``(function, ints, floats)``: ``function(y_S, ints, floats, φ, J)`` compiled
         (``numba.cfunc``), writing ``φ`` ``(|S|, m)`` and ``J`` ``(m, |S|, |S|)``.
     forcing : tuple
-        ``(B (n, 2r), c (n,), coefficients (N, 4, 2r), dt, period)``: ``g(t) = B u(t) + c``
-        with ``u`` the periodic cubic of ``RoadInput``.
+        ``(B (n, 2r), c (n,), table (N, 4, 2r), params)``: ``g(t) = B u(t) + c`` with ``u``
+        the road input of the kind and parameters ``params`` and the cubic ``table``
+        (:mod:`hiirs.numerics.ode.road_kinds`).
     passengers : tuple or None
         ``(function, ints, floats, n_p)``: the rates of ``n_p`` passengers, ``function``
         of :data:`hiirs.numerics.ode.compiled_passengers.SIGNATURE`; None for none.
@@ -107,13 +108,14 @@ def _writable(items: tuple) -> tuple:
 
 
 def _forcing_arrays(forcing: tuple) -> tuple:
-    """The compiled loop's forcing: ``(B, c, coefficients, [period, dt])`` and ``B``'s
-    nonzeros by rows (pointers, columns, values)."""
-    b, c, coef, dt, period = forcing
+    """The compiled loop's forcing: ``(B, c, table, params)`` (the road input's kind, its
+    parameters and cubic table: :mod:`hiirs.numerics.ode.road_kinds`) and ``B``'s nonzeros
+    by rows (pointers, columns, values)."""
+    b, c, table, params = forcing
     b_rows = sparse.csr_matrix(b)
     b_rows.sort_indices()
-    return (b, c, coef, np.array([period, dt]), b_rows.indptr.astype(np.int64), b_rows.indices.astype(np.int64),
-            b_rows.data.astype(np.float64))
+    return (b, c, np.ascontiguousarray(table, dtype=np.float64), np.asarray(params, dtype=np.float64),
+            b_rows.indptr.astype(np.int64), b_rows.indices.astype(np.int64), b_rows.data.astype(np.float64))
 
 
 def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, float], y0: np.ndarray,

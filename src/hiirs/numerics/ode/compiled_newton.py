@@ -23,6 +23,7 @@ from numba import njit
 
 from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_dense import lu_factor_columns, lu_solve_columns
+from hiirs.numerics.ode.compiled_passengers import road_input
 from hiirs.numerics.ode.compiled_sparse import solve_slot
 from hiirs.numerics.ode.radau_control import EPS, GRID
 from hiirs.numerics.ode.radau_newton import MAXITER
@@ -85,31 +86,22 @@ def _predict(h_abs, h_old, err, err_old):
 
 @njit(cache=True)
 def _forcing(frc, t):
-    """``g(t) = B u(t) + c`` at each time of ``t``, ``(n, m)`` (``RoadInput``'s cubic:
-    Horner's rule at one time, the powers at several, as the numpy path; ``B``'s nonzeros
-    by rows, ``frc[4:7]``, added in the order of its columns)."""
-    c, coef, period, dt = frc[1], frc[2], frc[3][0], frc[3][1]
+    """``g(t) = B u(t) + c`` at each time of ``t``, ``(n, m)`` (``u`` the road input of
+    :func:`~hiirs.numerics.ode.compiled_passengers.road_input`; ``B``'s nonzeros by rows,
+    ``frc[4:7]``, added in the order of its columns)."""
+    c = frc[1]
     b_ptr, b_col, b_val = frc[4], frc[5], frc[6]
-    n, r2 = frc[0].shape
+    n = frc[0].shape[0]
+    u = road_input(frc, t)
     out = np.empty((n, t.size))
-    u = np.empty(r2)
     for j in range(t.size):
-        tt = t[j] % period
-        k = min(int(tt / dt), coef.shape[0] - 1)
-        x = tt - k * dt
-        for i in range(r2):
-            if t.size == 1:
-                u[i] = ((coef[k, 0, i] * x + coef[k, 1, i]) * x + coef[k, 2, i]) * x + coef[k, 3, i]
-            else:
-                u[i] = (math.pow(x, 3.0) * coef[k, 0, i] + math.pow(x, 2.0) * coef[k, 1, i]
-                        + x * coef[k, 2, i] + coef[k, 3, i])
         for i in range(n):
             out[i, j] = c[i]
         for i in range(n):
             if b_ptr[i + 1] > b_ptr[i]:
                 acc = 0.0
                 for p in range(b_ptr[i], b_ptr[i + 1]):
-                    acc += b_val[p] * u[b_col[p]]
+                    acc += b_val[p] * u[b_col[p], j]
                 out[i, j] = acc + c[i]
     return out
 

@@ -18,6 +18,7 @@ from numba import cfunc, njit, types
 
 from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.radau_tableau import A_RADAU, C, MU_REAL
+from hiirs.numerics.ode.road_kinds import BUMP, PERIODIC, SINE
 
 guard()                                          # numba's cache of the kernels matches their sources
 
@@ -36,22 +37,59 @@ def no_passengers(x, ints, floats, out):
 
 
 @njit(cache=True)
+def _cubic(coef, k, x, i, horner):
+    if horner:
+        return ((coef[k, 0, i] * x + coef[k, 1, i]) * x + coef[k, 2, i]) * x + coef[k, 3, i]
+    return math.pow(x, 3.0) * coef[k, 0, i] + math.pow(x, 2.0) * coef[k, 1, i] + x * coef[k, 2, i] + coef[k, 3, i]
+
+
+@njit(cache=True)
+def _analytic(kind, par, r, t, u, j):
+    """``u[:, j]`` of a sine (``par = [kind, ω, A, φ...]``) or a bump (``[kind, h, L, speed,
+    start, 2π/L, τ...]``), the formulas of ``SineInput`` and ``BumpInput`` in their order."""
+    for i in range(r):
+        if kind == SINE:
+            arg = par[1] * t + par[3 + i]
+            u[i, j] = par[2] * math.sin(arg)
+            u[r + i, j] = par[2] * par[1] * math.cos(arg)
+        else:
+            length, speed = par[2], par[3]
+            s = speed * (t - par[4] - par[6 + i])
+            k = par[5]
+            on = s >= 0.0 and s <= length
+            u[i, j] = 0.5 * par[1] * (1.0 - math.cos(k * s)) if on else 0.0
+            u[r + i, j] = 0.5 * par[1] * k * speed * math.sin(k * s) if on else 0.0
+
+
+@njit(cache=True)
 def road_input(frc, t):
-    """``u = [ξ, ξ̇]`` ``(2r, m)`` at the times ``t`` (``RoadInput.__call__``: Horner's rule at
-    one time, the powers at several)."""
-    coef, period, dt = frc[2], frc[3][0], frc[3][1]
-    r2 = coef.shape[2]
+    """``u = [ξ, ξ̇]`` ``(2r, m)`` at the times ``t`` (the kinds of
+    :mod:`hiirs.numerics.ode.road_kinds`): a periodic table as
+    ``RoadInput.__call__`` (Horner's rule at one time, the powers at several), a sine or a
+    bump by their formulas, a table on breakpoints by Horner's rule at the time clamped to
+    its span (``ξ̇ = 0`` outside)."""
+    coef, par = frc[2], frc[3]
+    kind, r2 = int(par[0]), coef.shape[2]
     u = np.empty((r2, t.size))
     for j in range(t.size):
-        tt = t[j] % period
-        k = min(int(tt / dt), coef.shape[0] - 1)
-        x = tt - k * dt
+        if kind == SINE or kind == BUMP:
+            _analytic(kind, par, r2 // 2, t[j], u, j)
+            continue
+        if kind == PERIODIC:
+            period, dt = par[1], par[2]
+            tt = t[j] % period
+            k = min(int(tt / dt), coef.shape[0] - 1)
+            x = tt - k * dt
+            for i in range(r2):
+                u[i, j] = _cubic(coef, k, x, i, t.size == 1)
+            continue
+        nb = par.size - 1                         # breakpoints par[1:]
+        tt = min(max(t[j], par[1]), par[nb])
+        k = min(max(np.searchsorted(par[1:], tt, side="right") - 1, 0), nb - 2)
+        x = tt - par[1 + k]
+        inside = t[j] >= par[1] and t[j] <= par[nb]
         for i in range(r2):
-            if t.size == 1:
-                u[i, j] = ((coef[k, 0, i] * x + coef[k, 1, i]) * x + coef[k, 2, i]) * x + coef[k, 3, i]
-            else:
-                u[i, j] = (math.pow(x, 3.0) * coef[k, 0, i] + math.pow(x, 2.0) * coef[k, 1, i]
-                           + x * coef[k, 2, i] + coef[k, 3, i])
+            u[i, j] = _cubic(coef, k, x, i, True) if inside or i < r2 // 2 else 0.0
     return u
 
 
