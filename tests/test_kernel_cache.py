@@ -23,6 +23,9 @@ def _tree(tmp_path: Path) -> Path:
         for suffix in (".py311.nbi", ".py311.1.nbc"):
             (cache / f"{dst.stem}.f-10{suffix}").write_bytes(b"x")
         (cache / f"{dst.stem}.cpython-311.pyc").write_bytes(b"bytecode")
+    for rel in kc.KERNEL_CONSTANTS:
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(ROOT / rel, root / rel)
     return root
 
 
@@ -43,6 +46,14 @@ def test_a_changed_source_drops_every_cached_kernel(tmp_path):
     callee.write_text(callee.read_text() + "\n# changed\n")
     assert kc.refresh(root, stamp) and not _cached(root)           # the callers' caches go too
     assert stamp.read_text().strip() == kc.sources_digest(root)
+    _tree(tmp_path)
+    callee.write_text(callee.read_text().replace("\n# changed\n", ""))
+    assert kc.refresh(root, stamp)
+    _tree(tmp_path)
+    assert not kc.refresh(root, stamp) and _cached(root)
+    constants = root / kc.KERNEL_CONSTANTS[0]                      # a constant the kernels bake in
+    constants.write_text(constants.read_text() + "\n# changed\n")
+    assert kc.refresh(root, stamp) and not _cached(root)
 
 
 def test_an_unwritable_cache_is_left_alone(tmp_path, monkeypatch):
@@ -64,6 +75,11 @@ def test_every_module_with_cached_kernels_is_listed_and_guarded():
         assert re.search(r"^\s*guard\(\)", text, re.M), rel
         # before the first cached kernel is defined (a cfunc compiles, and loads the cache, when defined)
         assert re.search(r"^\s*guard\(\)", text, re.M).start() < text.index("cache=True"), rel
+    # a module of constants the kernels bake in: imported by a kernel source, compiles nothing itself
+    for rel in kc.KERNEL_CONSTANTS:
+        module = "hiirs." + rel[:-3].replace("/", ".")
+        assert "cache=True" not in (ROOT / rel).read_text() and "numba" not in (ROOT / rel).read_text(), rel
+        assert any(f"from {module} import" in (ROOT / k).read_text() for k in kc.KERNEL_SOURCES), rel
 
 
 def test_the_engine_is_known_cached_by_its_index(tmp_path, monkeypatch):

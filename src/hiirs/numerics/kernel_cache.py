@@ -21,19 +21,22 @@ from pathlib import Path
 
 from hiirs.numerics.ode.methods import COMPILED_METHOD
 
-__all__ = ["KERNEL_SOURCES", "compile_notice", "engine_cached", "guard", "refresh", "sources_digest"]
+__all__ = ["KERNEL_SOURCES", "KERNEL_CONSTANTS", "compile_notice", "engine_cached", "guard", "refresh", "sources_digest"]
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: the modules with numba-cached kernels, relative to the package
 KERNEL_SOURCES = ("laws/kernels.py", "laws/kernels_energy.py", "laws/kernels_orifice.py",
                   "numerics/ode/compiled_dense.py", "numerics/ode/compiled_loop.py",
                   "numerics/ode/compiled_newton.py", "numerics/ode/compiled_passengers.py",
-                  "numerics/ode/compiled_slots.py", "numerics/ode/compiled_sparse.py", "numerics/ode/road_kinds.py")
+                  "numerics/ode/compiled_slots.py", "numerics/ode/compiled_sparse.py")
+#: numba-free modules whose constants the kernels bake in when they compile (a change is a change of the kernels)
+KERNEL_CONSTANTS = ("numerics/ode/road_kinds.py",)
 _STAMP = _ROOT / "numerics" / "__pycache__" / "numba-kernels.sha256"
 
 
 def sources_digest(root: Path = _ROOT) -> str:
-    """The SHA-256 of the kernel sources, in the order of :data:`KERNEL_SOURCES`.
+    """The SHA-256 of the kernel sources and the constants they bake in, in the order of
+    :data:`KERNEL_SOURCES` and :data:`KERNEL_CONSTANTS`.
 
     Parameters
     ----------
@@ -46,7 +49,7 @@ def sources_digest(root: Path = _ROOT) -> str:
         Hexadecimal digest.
     """
     h = hashlib.sha256()
-    for rel in KERNEL_SOURCES:
+    for rel in KERNEL_SOURCES + KERNEL_CONSTANTS:
         h.update(rel.encode())
         h.update((root / rel).read_bytes())
     return h.hexdigest()
