@@ -451,3 +451,56 @@ def test_a_run_that_compiles_the_engine_says_so_before_its_progress(monkeypatch,
         assert job.note == got[0][1] and job.state == "running"
     bad = messages(jobs.SimulationRequest("physical_hiirs", (), (), "Z", 72.0, 0.05, linear=linear))
     assert [k for k, _ in bad] == ["error"]
+
+
+def test_a_dropped_designs_tasks_not_yet_running_are_cancelled_and_it_takes_no_more():
+    from concurrent.futures import ThreadPoolExecutor
+
+    from hiirs.explore.ahead import Superseded, _DesignTasks
+
+    release = threading.Event()
+    with ThreadPoolExecutor(1) as pool:
+        tasks = _DesignTasks(pool)
+        running = tasks.submit(release.wait, 60)
+        queued = tasks.submit(int, "7")
+        tasks.drop()
+        release.set()
+        assert queued.cancelled() and not running.cancelled() and running.result() is True
+        with pytest.raises(Superseded, match="a newer design"):
+            tasks.submit(int, "8")
+
+
+def test_a_newer_design_supersedes_the_modes_under_way_and_gets_its_own_in_full():
+    """A page's new design drops that page's other analyses still under way (it has given them
+    up), not another page's; its modes are those computed in place, and a dropped design asked
+    for again starts anew."""
+    from hiirs.config import with_overrides
+    from hiirs.explore.ahead import ModesAhead, Superseded
+    from hiirs.explore.views import modes_view, systems
+
+    base = load_config("paper")
+    ahead = ModesAhead()
+    try:
+        class Stale:
+            dropped = False
+
+            def drop(self):
+                self.dropped = True
+
+        stale = ahead._tasks[("stale",)] = Stale()
+        other_tab = ahead._tasks[("other tab",)] = Stale()
+        ahead._pages.update({("stale",): "page 1", ("other tab",): "page 2"})
+        cfg = with_overrides(base, ["vehicle.sprung_mass=650"])
+        ahead.start(("new",), cfg, "page 1")
+        assert stale.dropped and not other_tab.dropped
+        del ahead._tasks[("stale",)], ahead._tasks[("other tab",)]
+        got = ahead.result(("new",), cfg)
+        assert json.dumps(clean(got)) == json.dumps(clean(modes_view(systems(cfg))))
+        ahead._futures[("old",)] = done = ahead._threads.submit(lambda: (_ for _ in ()).throw(Superseded()))
+        with pytest.raises(Superseded):
+            done.result()
+        ahead.start(("old",), base, "page 1")       # superseded before: started again
+        assert ahead._futures[("old",)] is not done
+        assert ahead.result(("old",), base)["suspensions"]["hiirs"]["holds"] is True
+    finally:
+        ahead.close()

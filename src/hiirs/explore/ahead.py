@@ -9,23 +9,62 @@ and the real segments' counts, then the refinement of the real list), so that no
 shares the server's interpreter with the linear views. The modes request then waits for that
 result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place: the
 same functions on the same design.
+
+A newer design of a page supersedes that page's analyses still under way (a dragged slider
+asks for its first value, then its last): their tasks not yet running are cancelled and they
+take no further one, so the workers turn to the newer design at once. The page has given up
+the superseded design's answer (:class:`Superseded` if it is asked for all the same); another
+page's (tab's) designs are left alone, and so is a request that names no page.
 """
 
 from __future__ import annotations
 
 import threading
 from collections import OrderedDict
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import CancelledError, ProcessPoolExecutor, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 
 from hiirs.config import Config
+from hiirs.errors import HiirsError
 from hiirs.explore.views import modes_view, systems
 from hiirs.numerics.parallel import stop_pool, worker_pool
 
-__all__ = ["ModesAhead", "KEEP"]
+__all__ = ["ModesAhead", "KEEP", "Superseded"]
 
 #: designs whose modes are kept (or still computed) at once; older ones are dropped
 KEEP = 4
+
+
+class Superseded(HiirsError):
+    """The modes of a design were dropped: a newer design was asked for meanwhile."""
+
+    def __init__(self) -> None:
+        super().__init__("modes: dropped, a newer design was asked for meanwhile (ask again)")
+
+
+class _DesignTasks:
+    """The worker pool as the analysis of one design sees it (``submit``), until a newer design
+    drops it: the tasks not yet running are cancelled and no further one is taken."""
+
+    def __init__(self, pool: ProcessPoolExecutor) -> None:
+        self._pool = pool
+        self._lock = threading.Lock()
+        self._futures: list = []
+        self.dropped = False
+
+    def submit(self, fn, /, *args, **kwargs):
+        with self._lock:
+            if self.dropped:
+                raise Superseded()
+            fut = self._pool.submit(fn, *args, **kwargs)
+            self._futures.append(fut)
+            return fut
+
+    def drop(self) -> None:
+        with self._lock:
+            self.dropped = True
+            for fut in self._futures:
+                fut.cancel()
 
 
 class ModesAhead:
@@ -36,6 +75,8 @@ class ModesAhead:
         self._threads = ThreadPoolExecutor(max_workers=2, thread_name_prefix="hiirs-explore-modes")
         self._pool: ProcessPoolExecutor | None = None
         self._futures: OrderedDict = OrderedDict()
+        self._tasks: dict = {}            # design -> its _DesignTasks while its analysis runs
+        self._pages: dict = {}            # design -> the page that asked for it (None: no page)
         self._closed = False
 
     def _process_pool(self) -> ProcessPoolExecutor:
@@ -43,18 +84,26 @@ class ModesAhead:
             self._pool = worker_pool(2, ["hiirs.modal.solver"])
         return self._pool
 
-    def _compute(self, cfg: Config) -> dict:
+    def _compute(self, key, cfg: Config) -> dict:
         """The modes of a design on cars of their own (a thread must not share the request's)."""
+        with self._lock:
+            tasks = self._tasks[key] = _DesignTasks(self._process_pool())
         try:
-            return modes_view(systems(cfg), self._process_pool())
+            return modes_view(systems(cfg), tasks)
         except BrokenProcessPool:   # a worker died (killed from outside): once more here, a new pool later
             if self._closed:
                 raise
             with self._lock:
                 self._pool = None
             return modes_view(systems(cfg))
+        except CancelledError:      # a task cancelled by drop()
+            raise Superseded() from None
+        finally:
+            with self._lock:
+                if self._tasks.get(key) is tasks:
+                    del self._tasks[key]
 
-    def start(self, key, cfg: Config) -> None:
+    def start(self, key, cfg: Config, page: str | None = None) -> None:
         """Start the modes of a design unless they are under way or done.
 
         Parameters
@@ -63,14 +112,25 @@ class ModesAhead:
             The design (its assignments).
         cfg : Config
             Its configuration.
+        page : str, optional
+            The page asking: its other designs' analyses still under way are dropped.
         """
         with self._lock:
+            if page is not None:
+                for other, tasks in self._tasks.items():   # the page's newer design: its older ones give way
+                    if other != key and self._pages.get(other) == page:
+                        tasks.drop()
+            self._pages[key] = page
             if key in self._futures:
                 self._futures.move_to_end(key)
-                return
-            self._futures[key] = self._threads.submit(self._compute, cfg)
+                fut = self._futures[key]
+                if not (fut.done() and isinstance(fut.exception(), Superseded)):
+                    return
+            self._futures[key] = self._threads.submit(self._compute, key, cfg)
             while len(self._futures) > KEEP:
-                self._futures.popitem(last=False)[1].cancel()
+                old, fut = self._futures.popitem(last=False)
+                fut.cancel()
+                self._pages.pop(old, None)
 
     def result(self, key, cfg: Config) -> dict:
         """The modes of a design: those started ahead, else computed now.
@@ -84,11 +144,16 @@ class ModesAhead:
         -------
         dict
             :func:`~hiirs.explore.views.modes_view` of the design.
+
+        Raises
+        ------
+        Superseded
+            Its analysis was dropped for a newer design's.
         """
         with self._lock:
             fut = self._futures.get(key)
         if fut is None or fut.cancelled():
-            return self._compute(cfg)
+            return self._compute(key, cfg)
         return fut.result()
 
     def close(self) -> None:

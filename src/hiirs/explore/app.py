@@ -122,7 +122,7 @@ class Explorer:
         speeds = check_speeds(doc.get("speeds", list(DEFAULT_SPEEDS)))
 
         def fn(cfg, sets):
-            self.ahead.start(tuple(sets), cfg)   # the modes the page asks for next, started now
+            self.ahead.start(tuple(sets), cfg, doc.get("page"))   # the modes the page asks for next, started now
             cars = systems(cfg)
             return {"frf": frf_view(cars, frf_grid(FRF_POINTS)),
                     "road": road_view(cfg, cars, road_class, speeds, ROAD_POINTS), "sets": sets}
@@ -137,7 +137,7 @@ class Explorer:
         views, a simulation) are served meanwhile.
         """
         def fn(cfg, sets):
-            self.ahead.start(tuple(sets), cfg)
+            self.ahead.start(tuple(sets), cfg, doc.get("page"))
             return cfg, sets
 
         (cfg, sets), prov, seconds = self.compute(doc.get("values"), fn)

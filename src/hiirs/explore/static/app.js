@@ -6,6 +6,8 @@
 const S = {
   controls: {}, values: {}, seq: 0, circuitDrawn: "{}", circuitTimer: null, updates: 0, linear: null, modes: null, job: null, sim: null,
   timings: [], abort: null, info: null, progress: [], linearInFlight: false, pending: false, linearRequests: 0,
+  // this page's designs: a newer one supersedes its older modes still computed (not another tab's)
+  page: Math.random().toString(36).slice(2),
 };
 window.hiirsExplore = S;
 const $ = (id) => document.getElementById(id);
@@ -122,7 +124,7 @@ function markBad(key) {
 
 function roadRequest() {
   const speeds = $("speeds").value.split(",").map((t) => t.trim()).filter((t) => t).map(Number);
-  return {values: S.values, road_class: $("road-class").value, speeds};
+  return {values: S.values, road_class: $("road-class").value, speeds, page: S.page};
 }
 
 // ------------------------------------------------------------------ linear views
