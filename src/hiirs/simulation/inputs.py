@@ -203,17 +203,17 @@ class SynthesisedRoad(_Evaluable):
     @property
     def record(self) -> object:
         """The periodic record this input evaluates (a
-        :class:`~hiirs.simulation.simulate.RoadInput`: the compiled engine's forcing)."""
+        :class:`~hiirs.simulation.simulate.RoadInput`)."""
         return self._record
 
     def compiled_forcing(self) -> tuple[np.ndarray, np.ndarray]:
-        """The compiled loop's form: that of its record (:meth:`RoadInput.compiled_forcing`).
+        """The compiled loop's form: that of its :attr:`record` (:meth:`RoadInput.compiled_forcing`).
 
         Returns
         -------
         (numpy.ndarray, numpy.ndarray)
         """
-        return self._record.compiled_forcing()
+        return self.record.compiled_forcing()
 
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         u = self._record(t)                       # (2r, nt)

@@ -28,7 +28,7 @@ from hiirs.simulation.energy import EnergyRecord, augment, energy_record, energy
 from hiirs.numerics.ode.methods import COMPILED_METHOD, DEFAULT_METHOD, IMPLICIT_METHODS, METHODS, OWN_METHOD
 from hiirs.numerics.ode.driver import Bound, drive, scipy_solver
 from hiirs.numerics.ode.radau import RadauIIA
-from hiirs.numerics.ode.road_kinds import PERIODIC
+from hiirs.numerics.ode.road_kinds import PERIODIC, cubic_table
 from hiirs.simulation.split import split_assembly
 from hiirs.simulation.split_compiled import compiled_radau
 
@@ -61,12 +61,7 @@ class RoadInput:
         spline = interpolate.CubicSpline(t, np.vstack([z, z[:1]]), bc_type="periodic", axis=0)
         # the integrator asks a few times at once: the interval's polynomial coefficients of
         # [ξ, ξ̇] (highest power first, local variable t − k dt), evaluated by Horner's rule
-        c = spline.c                                   # (4, N, r)
-        dc = np.stack([3.0 * c[0], 2.0 * c[1], c[2]])  # (3, N, r), the derivative
-        coef = np.zeros((4, z.shape[0], 2 * z.shape[1]))
-        coef[:, :, :z.shape[1]] = c
-        coef[1:, :, z.shape[1]:] = dc
-        object.__setattr__(self, "_coef", np.ascontiguousarray(coef.transpose(1, 0, 2)))  # (N, 4, 2r)
+        object.__setattr__(self, "_coef", cubic_table(spline.c))  # (N, 4, 2r)
 
     @classmethod
     def from_tracks(cls, tracks: object) -> RoadInput:

@@ -18,7 +18,7 @@ from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 from hiirs.output.provenance import split_column
 from hiirs.laws.base import readonly
-from hiirs.numerics.ode.road_kinds import BREAKPOINTS
+from hiirs.numerics.ode.road_kinds import BREAKPOINTS, cubic_table
 from hiirs.simulation.inputs import _Evaluable, _names
 
 __all__ = ["WheelSeries", "read_wheel_csv", "TIME_COLUMNS"]
@@ -92,11 +92,7 @@ class WheelSeries(_Evaluable):
         left = x[:-1]                              # each cubic's Taylor coefficients at its left end
         c = np.stack([self._spline(left, 3) / 6.0, self._spline(left, 2) / 2.0, self._spline(left, 1),
                       self._spline(left)])         # (4, N, r), highest power first
-        r = c.shape[2]
-        table = np.zeros((c.shape[1], 4, 2 * r))
-        table[:, :, :r] = c.transpose(1, 0, 2)
-        table[:, 1:, r:] = np.stack([3.0 * c[0], 2.0 * c[1], c[2]]).transpose(1, 0, 2)
-        return np.concatenate(([BREAKPOINTS], x)), table
+        return np.concatenate(([BREAKPOINTS], x)), cubic_table(c)
 
     def _evaluate(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tt = np.clip(t, self.t[0], self.t[-1])

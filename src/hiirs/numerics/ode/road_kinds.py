@@ -12,11 +12,35 @@ shape ``(1, 4, 2r)`` for an input given by a formula:
 * :data:`BREAKPOINTS`: ``[kind, x_0 … x_N]``, intervals between given breakpoints, the
   end values held outside them (``ξ̇ = 0``).
 
-Numba-free, so that the inputs can name the kinds without loading it.
+Numba-free, so that the inputs can name the kinds and build their tables without loading it.
 """
 
 from __future__ import annotations
 
-__all__ = ["PERIODIC", "SINE", "BUMP", "BREAKPOINTS"]
+import numpy as np
+
+__all__ = ["PERIODIC", "SINE", "BUMP", "BREAKPOINTS", "cubic_table"]
 
 PERIODIC, SINE, BUMP, BREAKPOINTS = 0, 1, 2, 3
+
+
+def cubic_table(c: np.ndarray) -> np.ndarray:
+    """The table of ``u = [ξ, ξ̇]`` from the cubics of ``ξ`` on each interval.
+
+    Parameters
+    ----------
+    c : numpy.ndarray
+        ``(4, N, r)``: each interval's coefficients of ``ξ`` in its local variable, highest
+        power first (``scipy.interpolate.CubicSpline.c``'s layout).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(N, 4, 2r)``, contiguous: those of ``ξ``, then those of ``ξ̇`` (``3 c_0, 2 c_1, c_2``
+        in the rows of ``x², x, 1``).
+    """
+    r = c.shape[2]
+    table = np.zeros((4, c.shape[1], 2 * r))
+    table[:, :, :r] = c
+    table[1:, :, r:] = np.stack([3.0 * c[0], 2.0 * c[1], c[2]])
+    return np.ascontiguousarray(table.transpose(1, 0, 2))
