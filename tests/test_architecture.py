@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import functools
 import io
 import re
 import tokenize
@@ -26,14 +27,28 @@ MAX_FUNCTION_LINES = 80
 LONG_FUNCTIONS_ALLOWED: set[str] = set()
 
 
+# Each module is read, stripped, parsed and tokenized once for all the checks of this file
+# (each check reads every module: the caches make the file's run about a quarter as long).
+@functools.cache
+def _source(path: Path) -> str:
+    return path.read_text("utf-8")
+
+
+@functools.cache
 def _code(path: Path) -> str:
-    text = _DOC.sub("", path.read_text("utf-8"))
+    text = _DOC.sub("", _source(path))
     return "\n".join(line.split("#", 1)[0] for line in text.splitlines())
 
 
-def _code_lines(source: str) -> set[int]:
+@functools.cache
+def _tree(source: str) -> ast.Module:
+    return ast.parse(source)
+
+
+@functools.cache
+def _code_lines(source: str) -> frozenset[int]:
     """The line numbers that hold code: not blank, not only a comment, not in a docstring."""
-    tree = ast.parse(source)
+    tree = _tree(source)
     doc: set[int] = set()
     for node in ast.walk(tree):
         if isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and node.body:
@@ -46,7 +61,7 @@ def _code_lines(source: str) -> set[int]:
     for tok in tokenize.generate_tokens(io.StringIO(source).readline):
         if tok.type not in skip:
             lines.update(range(tok.start[0], tok.end[0] + 1))
-    return lines - doc
+    return frozenset(lines - doc)
 
 
 def _function_lengths(source: str) -> dict[str, int]:
@@ -64,19 +79,19 @@ def _function_lengths(source: str) -> dict[str, int]:
             else:
                 visit(child, prefix)
 
-    visit(ast.parse(source), "")
+    visit(_tree(source), "")
     return out
 
 
 def _long_functions(path: Path, root: Path = SRC) -> dict[str, int]:
     rel = path.relative_to(root).as_posix()
-    return {f"{rel}:{name}": n for name, n in _function_lengths(path.read_text("utf-8")).items()
+    return {f"{rel}:{name}": n for name, n in _function_lengths(_source(path)).items()
             if n > MAX_FUNCTION_LINES}
 
 
 @pytest.mark.parametrize("path", MODULES, ids=lambda p: str(p.relative_to(SRC)))
 def test_module_is_small(path):
-    n = len(_code_lines(path.read_text("utf-8")))
+    n = len(_code_lines(_source(path)))
     assert n <= MAX_LINES, f"{path.relative_to(SRC)} has {n} code lines (limit {MAX_LINES}): split it by concept"
 
 
@@ -144,7 +159,7 @@ TYPE_NAME_TEST = re.compile(r"""(element_type\((?:[^()]|\([^()]*\))*\)|\.TYPE)\.
 def _type_name_literals(source: str, names) -> list[tuple[int, str]]:
     """(line, value) of every string constant equal to one of ``names``; docstrings and other bare
     string statements (prose) are not code."""
-    tree = ast.parse(source)
+    tree = _tree(source)
     prose = {id(node.value) for node in ast.walk(tree)
              if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)}
     return sorted((node.lineno, node.value) for node in ast.walk(tree)
@@ -160,7 +175,7 @@ def test_element_types_are_not_named_outside_their_classes(path):
     and the configuration maps a file's ``type = "..."`` through ``ELEMENT_TYPES``."""
     from hiirs.elements import ELEMENT_TYPES
 
-    source = path.read_text("utf-8")
+    source = _source(path)
     found = _type_name_literals(source, set(ELEMENT_TYPES))
     assert not found, f"{path.relative_to(SRC)} names element types {found}: ask the element's declaration"
     tests = [m.group(0) for m in TYPE_NAME_TEST.finditer(_code(path))]

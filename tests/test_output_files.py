@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import errno
 import os
 import stat
@@ -128,12 +129,18 @@ def test_output_checked_before_computing(tmp_path, capsys, monkeypatch):
 @pytest.mark.filterwarnings("error")
 @pytest.mark.parametrize("where", ["mkstemp", "fdopen"])
 @pytest.mark.parametrize("receiver", ["process", "another thread"])
-def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, monkeypatch, where, receiver):
+@pytest.mark.parametrize("disposition", ["python", "ignored"])
+def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, monkeypatch, where, receiver,
+                                                                      disposition):
     """A SIGINT that arrives just as ``mkstemp`` has made the file (before its name is bound) or
     ``os.fdopen`` the file object (before the ``with`` block owns it) is held until the block
     owns the file: it is raised there, the temporary file is removed, and no file object is left
     to be collected with a ResourceWarning. Also when another thread of the process receives
-    it (a pool's manager thread: Python still acts on it in the main thread)."""
+    it (a pool's manager thread: Python still acts on it in the main thread).
+
+    The handler is set here, whatever the process inherited: one started in the background by
+    a non-interactive shell begins with SIGINT ignored. An ignored SIGINT stays ignored: the
+    held one is dropped and the file is written."""
     import gc
     import signal
     import threading
@@ -163,13 +170,16 @@ def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, 
 
     monkeypatch.setattr(module, where, interrupted)
     (tmp_path / "old.txt").write_text("old", "utf-8")
+    handler = signal.signal(signal.SIGINT, signal.default_int_handler if disposition == "python"
+                            else signal.SIG_IGN)
     previous = signal.set_wakeup_fd(wake, warn_on_full_buffer=False)
     try:
-        with pytest.raises(KeyboardInterrupt):
+        with pytest.raises(KeyboardInterrupt) if disposition == "python" else contextlib.nullcontext():
             with atomic_open(tmp_path / "old.txt") as f:
                 f.write("new")
     finally:
         signal.set_wakeup_fd(previous)
+        signal.signal(signal.SIGINT, handler)
         os.close(woken)
         os.close(wake)
         stop.set()
@@ -177,4 +187,4 @@ def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, 
     monkeypatch.undo()
     gc.collect()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.txt"]
-    assert (tmp_path / "old.txt").read_text("utf-8") == "old"
+    assert (tmp_path / "old.txt").read_text("utf-8") == ("old" if disposition == "python" else "new")
