@@ -65,7 +65,8 @@ def test_output_times_outside_the_span_are_refused():
 
 
 def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
-    """hiirs.simulate's t_span, t_eval and rtol: a ConfigError (a ValueError) naming the argument, on both engines."""
+    """hiirs.simulate's t_span, t_eval, rtol and atol: a ConfigError (a ValueError) naming the argument, on every
+    engine."""
     import hiirs
     from hiirs.errors import ConfigError
 
@@ -74,11 +75,14 @@ def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
     cases = [((1.0, 0.0), np.linspace(0.0, 1.0, 11), {}, "t_span"),
              ((0.0, 0.5), np.linspace(0.0, 1.0, 11), {}, "t_eval"),
              ((0.0, 1.0), np.array([0.5, 0.1]), {}, "t_eval"),
-             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": -1.0}, "rtol")]
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": -1.0}, "rtol"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": 1e-20}, "rtol"),    # below 100 eps
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": 2.0}, "rtol"),      # accepts any step
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": float("nan")}, "rtol"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": -1e-3}, "atol")]
+    # solve_ivp's Radau too: the same error, where solve_ivp would clip rtol to 100 eps with a warning
     for method in ("RadauIIA", "RadauIIA-numba", "Radau"):
         for span, t, kw, key in cases:
-            if method == "Radau" and key == "rtol":
-                continue   # solve_ivp's own check
             with pytest.raises(ConfigError) as exc:
                 hiirs.simulate(model, road, span, t, method=method, **kw)
             assert exc.value.key == key, (method, key, str(exc.value))

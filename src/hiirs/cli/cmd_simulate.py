@@ -143,6 +143,8 @@ def _check(args) -> None:
     for key, v in (("--dt", args.dt), ("--rtol", args.rtol), ("--atol", args.atol), ("--max-output", args.max_output)):
         if not (math.isfinite(v) and v > 0):
             raise ConfigError(key, v, "a positive number")
+    if not args.rtol < 1.0:                      # as validate-linear: from 1 up any step is accepted
+        raise ConfigError("--rtol", args.rtol, "a relative tolerance below 1")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise ConfigError("--duration", args.duration, "a positive time in s")
     if args.discard is not None and not (math.isfinite(args.discard) and args.discard >= 0):

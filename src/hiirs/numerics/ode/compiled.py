@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, sparse
 
-from hiirs.numerics.ode.driver import check_times
-from hiirs.numerics.ode.radau import Bound, RadauRun, check_tolerances
+from hiirs.numerics.ode.driver import check_times, check_tolerances
+from hiirs.numerics.ode.radau import Bound, RadauRun
 from hiirs.numerics.ode.radau_control import EPS, initial_step
 from hiirs.numerics.ode.radau_newton import Dense
 from hiirs.numerics.ode.semilinear import Semilinear

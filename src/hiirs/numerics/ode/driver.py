@@ -19,7 +19,7 @@ from scipy import integrate, optimize
 
 from hiirs.errors import ConfigError
 
-__all__ = ["Bound", "Run", "check_times", "drive", "scipy_solver", "SCIPY_METHODS"]
+__all__ = ["Bound", "Run", "check_times", "check_tolerances", "drive", "scipy_solver", "SCIPY_METHODS"]
 
 #: ``solve_ivp``'s methods, by name
 SCIPY_METHODS = ("Radau", "BDF", "LSODA", "RK45", "RK23", "DOP853")
@@ -100,10 +100,30 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
     """
     if method not in SCIPY_METHODS:
         raise ValueError(f"method: {method!r}, expected one of {', '.join(SCIPY_METHODS)}")
+    check_tolerances(rtol, np.asarray(atol, dtype=np.float64))   # as RadauIIA: no silent clipping to 100 eps
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if jac is not None:
         options["jac"] = jac
     return getattr(integrate, method)(fun, float(t0), y0, float(t_bound), vectorized=False, **options)
+
+
+def check_tolerances(rtol: float, atol: np.ndarray) -> None:
+    """A one-line :class:`~hiirs.errors.ConfigError` unless ``100 eps <= rtol < 1`` and ``atol >= 0``.
+
+    Below ``100 eps`` no step can meet the tolerance (``solve_ivp`` would raise it with a
+    warning); from 1 up the relative error control accepts any step.
+
+    Parameters
+    ----------
+    rtol : float
+    atol : numpy.ndarray
+        Per state.
+    """
+    if not 100 * _EPS <= rtol < 1.0:
+        raise ConfigError("rtol", rtol, f"a relative tolerance with {100 * _EPS:.3g} <= rtol < 1")
+    if not np.all(atol >= 0):
+        bad = np.asarray(atol).ravel()
+        raise ConfigError("atol", float(bad[~(bad >= 0)][0]), "an absolute tolerance >= 0")
 
 
 def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:

@@ -43,7 +43,7 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hiirs.errors import ConfigError
-from hiirs.numerics.ode.driver import Bound, drive
+from hiirs.numerics.ode.driver import Bound, check_tolerances, drive
 from hiirs.numerics.ode.radau_algebra import IterationMatrices
 from hiirs.numerics.ode.radau_control import EPS as _EPS
 from hiirs.numerics.ode.radau_control import initial_step, on_grid, predict_factor, rms
@@ -315,19 +315,6 @@ class _Counts:
         if not self.system.indices.size:    # a linear system: its stages are the forcing's
             self.rhs += t.size
         return self.system.forcing(t)
-
-
-def check_tolerances(rtol: float, atol: np.ndarray) -> None:
-    """A one-line :class:`~hiirs.errors.ConfigError` unless ``rtol >= 100 eps`` and ``atol >= 0``.
-
-    Parameters
-    ----------
-    rtol : float
-    atol : numpy.ndarray
-        Per state.
-    """
-    if not rtol >= 100 * _EPS or np.any(atol < 0):
-        raise ConfigError("rtol", rtol, f"at least {100 * _EPS:.3g}, with atol >= 0")
 
 
 def _check_arguments(t0: float, t1: float, rtol: float, atol: np.ndarray, n_all: int, n: int,
