@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from hiirs.cli.bounds import check_physical, speed_kmh
-from hiirs.cli.common import count, json_document, load_from_args, road_class
+from hiirs.cli.common import count, import_meanwhile, json_document, load_from_args, road_class
 from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
@@ -186,6 +186,7 @@ def run(args) -> int:
     notice = compile_notice(args.method, linear=args.linear) if show else ""
     if notice:   # before the bar: it stands still while the engine compiles
         bar.note(f"{NAME}: {notice}")
+    plotting = import_meanwhile("hiirs.output.plotting")   # the traces' matplotlib, while the engine runs
     try:
         sim = simulate(model, road, (0.0, float(t[-1])), t, method=args.method, rtol=args.rtol, atol=args.atol,
                        max_step=road.max_step, progress=None if bar is None else bar.advance_to, energy=args.energy,
@@ -197,6 +198,7 @@ def run(args) -> int:
             doc["ensemble"] = ensemble_section(args, cfg, model, (sim, road), t, discard, p_vap,
                                                progress=None if bar is None else bar.advance_to)
     finally:
+        plotting.join()
         if bar is not None:
             bar.close()
     doc["run"] = {"input": described, "laws": "linear" if args.linear else "nonlinear",

@@ -10,9 +10,11 @@ standard output, provenance and units in every file).
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import sys
+import threading
 
 import numpy as np
 
@@ -29,7 +31,7 @@ from hiirs.output.provenance import SCHEMA_VERSION
 
 __all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_inputs", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
-           "road_class", "region", "add_progress_option", "show_progress", "progress_for"]
+           "road_class", "region", "add_progress_option", "show_progress", "progress_for", "import_meanwhile"]
 
 
 def count(text: str) -> int:
@@ -374,3 +376,33 @@ def write_csv(path, columns, key: str = "--out", rows_per_block: int = 65536) ->
         for a in range(0, n, rows_per_block):
             block = np.column_stack([x[a:a + rows_per_block] for x in arrays])
             f.write("".join(",".join(f"{v:.12g}" for v in row) + "\n" for row in block))
+
+
+def import_meanwhile(name: str) -> threading.Thread:
+    """Import a module in a thread while the command computes; the thread, to join.
+
+    For a module the command needs only at its end (the plotting of ``hiirs simulate``:
+    matplotlib, about a second) while the main thread runs compiled code that releases the
+    interpreter (the integrator's loop). The command's own import of the module takes what
+    the thread has imported, or waits for it to finish (Python's per-module import lock),
+    or, if the thread's import failed, imports it again and fails there.
+
+    Parameters
+    ----------
+    name : str
+        The module, e.g. ``"hiirs.output.plotting"``.
+
+    Returns
+    -------
+    threading.Thread
+        Started (a daemon); join it before the command returns.
+    """
+    def target() -> None:
+        try:
+            importlib.import_module(name)
+        except Exception:  # noqa: BLE001 - raised again by the command's own import, where it needs it
+            pass
+
+    thread = threading.Thread(target=target, name=f"hiirs-import-{name}", daemon=True)
+    thread.start()
+    return thread

@@ -184,7 +184,7 @@ def _crossed(bound_idx, bound_val, y_new, g_old):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol, t_eval, out, bound_idx,
             bound_val, y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
     """Run the step loop from the state in the arrays until it must return; the status.
