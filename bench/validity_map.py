@@ -29,7 +29,6 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 import argparse  # noqa: E402
 import json  # noqa: E402
 import time  # noqa: E402
-from concurrent.futures import ProcessPoolExecutor  # noqa: E402
 from datetime import datetime, timezone  # noqa: E402
 from pathlib import Path  # noqa: E402
 
@@ -39,6 +38,7 @@ from scipy.stats import qmc  # noqa: E402
 
 from hiirs.analysis.campaign_run import RunSettings  # noqa: E402
 from hiirs.config import load_config, with_overrides  # noqa: E402
+from hiirs.numerics.parallel import stop_pool, worker_pool  # noqa: E402
 from hiirs.output.files import atomic_write_bytes, atomic_write_text  # noqa: E402
 from hiirs.output.plotting import figure_png, subplots  # noqa: E402
 from hiirs.sweep.evaluate import evaluate_designs  # noqa: E402
@@ -158,8 +158,13 @@ def main() -> None:
     start, t0 = datetime.now(timezone.utc), time.perf_counter()
     load0 = os.getloadavg()
     tasks = [(row, args.seeds, args.duration) for row in designs(args.designs)]
-    with ProcessPoolExecutor(args.workers) as pool:
+    pool = worker_pool(args.workers, ["hiirs.sweep.evaluate"])   # the project's pool: Ctrl-C stops it in one line
+    try:
         records = list(pool.map(_evaluate, tasks))
+    except BaseException:
+        stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
     wall = time.perf_counter() - t0
     ok = [r for r in records if r.get("failure") is None]
     header = (f"Measured by `python bench/validity_map.py --designs {args.designs} --seeds {args.seeds} --duration "
