@@ -472,8 +472,8 @@ def test_a_dropped_designs_tasks_not_yet_running_are_cancelled_and_it_takes_no_m
 
 def test_a_newer_design_supersedes_the_modes_under_way_and_gets_its_own_in_full():
     """A page's new design drops that page's other analyses still under way (it has given them
-    up), not another page's; its modes are those computed in place, and a dropped design asked
-    for again starts anew."""
+    up), not another page's, nor one another page asked for too until that page moves on; its
+    modes are those computed in place, and a dropped design asked for again starts anew."""
     from hiirs.config import with_overrides
     from hiirs.explore.ahead import ModesAhead, Superseded
     from hiirs.explore.views import modes_view, systems
@@ -489,11 +489,15 @@ def test_a_newer_design_supersedes_the_modes_under_way_and_gets_its_own_in_full(
 
         stale = ahead._tasks[("stale",)] = Stale()
         other_tab = ahead._tasks[("other tab",)] = Stale()
-        ahead._pages.update({("stale",): "page 1", ("other tab",): "page 2"})
+        shared = ahead._tasks[("shared",)] = Stale()      # asked for by both pages
+        ahead._pages.update({("stale",): {"page 1"}, ("other tab",): {"page 2"}, ("shared",): {"page 1", "page 2"}})
         cfg = with_overrides(base, ["vehicle.sprung_mass=650"])
         ahead.start(("new",), cfg, "page 1")
         assert stale.dropped and not other_tab.dropped
-        del ahead._tasks[("stale",)], ahead._tasks[("other tab",)]
+        assert not shared.dropped                          # page 2 still waits for it
+        ahead.start(("newer",), cfg, "page 2")             # now neither page does
+        assert shared.dropped and other_tab.dropped
+        del ahead._tasks[("stale",)], ahead._tasks[("other tab",)], ahead._tasks[("shared",)]
         got = ahead.result(("new",), cfg)
         assert json.dumps(clean(got)) == json.dumps(clean(modes_view(systems(cfg))))
         ahead._futures[("old",)] = done = ahead._threads.submit(lambda: (_ for _ in ()).throw(Superseded()))

@@ -14,7 +14,8 @@ A newer design of a page supersedes that page's analyses still under way (a drag
 asks for its first value, then its last): their tasks not yet running are cancelled and they
 take no further one, so the workers turn to the newer design at once. The page has given up
 the superseded design's answer (:class:`Superseded` if it is asked for all the same); another
-page's (tab's) designs are left alone, and so is a request that names no page.
+page's (tab's) designs are left alone, and so is a request that names no page. A design two
+pages asked for is dropped only when both have moved on.
 """
 
 from __future__ import annotations
@@ -76,7 +77,7 @@ class ModesAhead:
         self._pool: ProcessPoolExecutor | None = None
         self._futures: OrderedDict = OrderedDict()
         self._tasks: dict = {}            # design -> its _DesignTasks while its analysis runs
-        self._pages: dict = {}            # design -> the page that asked for it (None: no page)
+        self._pages: dict = {}            # design -> the pages that asked for it (None: a request without one)
         self._closed = False
 
     def _process_pool(self) -> ProcessPoolExecutor:
@@ -118,9 +119,12 @@ class ModesAhead:
         with self._lock:
             if page is not None:
                 for other, tasks in self._tasks.items():   # the page's newer design: its older ones give way
-                    if other != key and self._pages.get(other) == page:
-                        tasks.drop()
-            self._pages[key] = page
+                    pages = self._pages.get(other)
+                    if other != key and pages is not None and page in pages:
+                        pages.discard(page)
+                        if not pages:                      # no page (nor a request without one) waits for it
+                            tasks.drop()
+            self._pages.setdefault(key, set()).add(page)
             if key in self._futures:
                 self._futures.move_to_end(key)
                 fut = self._futures[key]
