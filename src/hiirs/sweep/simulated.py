@@ -27,6 +27,7 @@ from hiirs.config import Config, build_model, with_overrides
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, HiirsError
+from hiirs.numerics.ode.driver import RTOL_MIN
 from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import check_keys, int_value, si_value
@@ -97,9 +98,10 @@ def parse_simulation(table, config: Config) -> RunSettings:
                  "simulation.duration", duration, "a shorter simulation.duration or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
-    for key, v in (("rtol", rtol), ("atol", atol)):
-        if not v < 1:
-            raise ConfigError(f"simulation.{key}", v, "a tolerance in (0, 1)")
+    if not RTOL_MIN <= rtol < 1:                 # as every integrator takes it (check_tolerances)
+        raise ConfigError("simulation.rtol", rtol, f"a tolerance in [{RTOL_MIN:.3g}, 1)")
+    if not atol < 1:
+        raise ConfigError("simulation.atol", atol, "a tolerance in (0, 1)")
     energy = table.get("energy", True)
     if not isinstance(energy, bool):
         raise ConfigError("simulation.energy", energy, "true or false")

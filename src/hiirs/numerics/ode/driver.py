@@ -19,11 +19,13 @@ from scipy import integrate, optimize
 
 from hiirs.errors import ConfigError
 
-__all__ = ["Bound", "Run", "check_times", "check_tolerances", "drive", "scipy_solver", "SCIPY_METHODS"]
+__all__ = ["Bound", "Run", "RTOL_MIN", "check_times", "check_tolerances", "drive", "scipy_solver", "SCIPY_METHODS"]
 
 #: ``solve_ivp``'s methods, by name
 SCIPY_METHODS = ("Radau", "BDF", "LSODA", "RK45", "RK23", "DOP853")
 _EPS = float(np.finfo(float).eps)
+#: the smallest relative tolerance an integrator takes (``solve_ivp``'s floor, 100 eps)
+RTOL_MIN = 100 * _EPS
 
 
 @dataclass(frozen=True)
@@ -119,8 +121,8 @@ def check_tolerances(rtol: float, atol: np.ndarray) -> None:
     atol : numpy.ndarray
         Per state.
     """
-    if not 100 * _EPS <= rtol < 1.0:
-        raise ConfigError("rtol", rtol, f"a relative tolerance with {100 * _EPS:.3g} <= rtol < 1")
+    if not RTOL_MIN <= rtol < 1.0:
+        raise ConfigError("rtol", rtol, f"a relative tolerance with {RTOL_MIN:.3g} <= rtol < 1")
     if not np.all(atol >= 0):
         bad = np.asarray(atol).ravel()
         raise ConfigError("atol", float(bad[~(bad >= 0)][0]), "an absolute tolerance >= 0")
