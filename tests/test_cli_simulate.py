@@ -173,6 +173,7 @@ def test_progress_bar_on_stderr(tmp_path, capsys):
     (["--sine", "1", "0.01", "--linear", "--duration", "1", "--discard", "5"], "--discard"),
     (["--sine", "1", "0.01", "--linear", "--rtol", "0"], "--rtol"),
     (["--sine", "1", "0.01", "--linear", "--rtol", "2"], "--rtol"),
+    (["--road-class", "C", "--linear", "--seeds", "100000000"], "--seeds: got 100000000, expected fewer seeds"),
     (["--sine", "1", "0.01", "--linear", "--duration", "1e4", "--max-output", "0.001"], "--max-output"),
     (["--csv", "does-not-exist.csv", "--linear"], "--csv"),
     (["--config", "physical_hiirs", "--sine", "1", "0.01", "--charge-pressure", "0.5 MPa"],

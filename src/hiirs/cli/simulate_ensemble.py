@@ -10,12 +10,18 @@ what the interval assumes) and every seed's value.
 from __future__ import annotations
 
 from hiirs.errors import ConfigError
+from hiirs.output.guards import check_memory
 
-__all__ = ["check_seeds", "ensemble_section"]
+__all__ = ["check_seeds", "ensemble_section", "BYTES_PER_SEED"]
+
+#: memory a seed's run leaves behind: its statistics (a dict of about 25 floats, 3.1 kB measured
+#: with tracemalloc), their values in the summary's lists and its JSON text
+BYTES_PER_SEED = 5_000
 
 
 def check_seeds(args) -> None:
-    """``--seeds`` above 1 needs a synthesised road (``--road-class``).
+    """``--seeds`` above 1 needs a synthesised road (``--road-class``), and every seed's statistics
+    must fit in memory (:data:`BYTES_PER_SEED` each, against the memory limit).
 
     Parameters
     ----------
@@ -25,6 +31,7 @@ def check_seeds(args) -> None:
         raise ConfigError("--seeds", args.seeds, "a number of road realisations >= 1")
     if args.seeds > 1 and args.road_class is None:
         raise ConfigError("--seeds", args.seeds, "1 unless the input is a synthesised road (--road-class)")
+    check_memory(args.seeds * BYTES_PER_SEED, "the statistics of every seed", "--seeds", args.seeds, "fewer seeds")
 
 
 def ensemble_section(args, cfg, model, first, t, discard: float, vapour_pressure: float, progress=None) -> dict:
