@@ -166,7 +166,8 @@ def test_the_table_goes_to_parquet_with_its_reasons(tmp_path, serial):
 
 
 @pytest.mark.parametrize("simulation, key", [("seeds = -1", "simulation.seeds"), ("rtol = 2", "simulation.rtol"),
-                                             ("rtol = 1e-20", "simulation.rtol"), ("atol = 5", "simulation.atol")])
+                                             ("rtol = 1e-20", "simulation.rtol"), ("atol = 5", "simulation.atol"),
+                                             ("seeds = 1000000000", "simulation.seeds")])
 def test_a_bad_campaign_on_the_command_line_is_one_line_and_exit_2(tmp_path, capsys, simulation, key):
     from hiirs.cli.main import main
 

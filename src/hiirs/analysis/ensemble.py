@@ -29,11 +29,15 @@ import numpy as np
 from hiirs.errors import ModelError
 from hiirs.output.provenance import unit_text
 
-__all__ = ["CONFIDENCE", "INTERVAL", "student_ci95", "ensemble", "ensemble_document", "statistic_unit",
-           "summary_values", "window_values"]
+__all__ = ["CONFIDENCE", "INTERVAL", "BYTES_PER_SEED", "student_ci95", "ensemble", "ensemble_document",
+           "statistic_unit", "summary_values", "window_values"]
 
 #: confidence level of the intervals
 CONFIDENCE = 0.95
+#: memory one seed's run leaves behind until its ensemble is reduced: its statistics (a dict of
+#: about 25 floats, 3.1 kB measured with tracemalloc), their values in the summary's lists and
+#: their JSON text; for the memory check of ``hiirs simulate --seeds`` and a campaign's seeds
+BYTES_PER_SEED = 5_000
 #: what the intervals are, for the documents that report them
 INTERVAL = ("Student t 95 % interval of the mean over independent realisations: t(0.975, n-1) s / sqrt(n); "
             "assumes independent, identically distributed values with a near-normal mean")

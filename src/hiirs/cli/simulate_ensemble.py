@@ -9,19 +9,16 @@ what the interval assumes) and every seed's value.
 
 from __future__ import annotations
 
+from hiirs.analysis.ensemble import BYTES_PER_SEED
 from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory
 
-__all__ = ["check_seeds", "ensemble_section", "BYTES_PER_SEED"]
-
-#: memory a seed's run leaves behind: its statistics (a dict of about 25 floats, 3.1 kB measured
-#: with tracemalloc), their values in the summary's lists and its JSON text
-BYTES_PER_SEED = 5_000
+__all__ = ["check_seeds", "ensemble_section"]
 
 
 def check_seeds(args) -> None:
     """``--seeds`` above 1 needs a synthesised road (``--road-class``), and every seed's statistics
-    must fit in memory (:data:`BYTES_PER_SEED` each, against the memory limit).
+    must fit in memory (:data:`hiirs.analysis.ensemble.BYTES_PER_SEED` each, against the memory limit).
 
     Parameters
     ----------

@@ -22,7 +22,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, run_case
-from hiirs.analysis.ensemble import statistic_unit, student_ci95
+from hiirs.analysis.ensemble import BYTES_PER_SEED, statistic_unit, student_ci95
 from hiirs.config import Config, build_model, with_overrides
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
@@ -97,6 +97,7 @@ def parse_simulation(table, config: Config) -> RunSettings:
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
                  "simulation.duration", duration, "a shorter simulation.duration or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
+    check_memory(n * BYTES_PER_SEED, "the runs of one design's seeds", "simulation.seeds", n, "fewer seeds")
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
     if not RTOL_MIN <= rtol < 1:                 # as every integrator takes it (check_tolerances)
         raise ConfigError("simulation.rtol", rtol, f"a tolerance in [{RTOL_MIN:.3g}, 1)")
