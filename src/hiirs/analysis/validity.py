@@ -51,6 +51,7 @@ from hiirs.road.speed import kmh_to_ms
 from hiirs.road.wheels import synthesize_wheel_tracks
 from hiirs.analysis.road_response import road_response
 from hiirs.system.physical import PhysicalModel
+from hiirs.numerics.ode.driver import check_tolerances
 from hiirs.numerics.ode.methods import DEFAULT_METHOD, METHODS
 from hiirs.numerics.parallel import run_pool, run_serial
 from hiirs.simulation.simulate import RoadInput, simulate
@@ -414,7 +415,6 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
     """
     for key, value, ok, expected in (("--duration", duration, duration > 0, "a duration > 0 s"),
                                      ("--warmup", warmup, warmup >= 0, "a start-up interval >= 0 s"),
-                                     ("--rtol", rtol, 0 < rtol < 1, "a tolerance in (0, 1)"),
                                      ("--seeds", seeds, seeds >= 1 and seeds == int(seeds), "a whole number >= 1"),
                                      ("--windows", windows, windows >= 2 and windows == int(windows),
                                       "a whole number >= 2"),
@@ -422,6 +422,7 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
                                       "a whole number >= 1")):
         if not (np.isfinite(value) and ok):
             raise ConfigError(key, value, expected)
+    check_tolerances(rtol, rtol, keys=("--rtol", "--rtol"))   # the runs' atol is rtol: every integrator's range
     if method not in METHODS:
         raise ConfigError("--method", method, f"one of {list(METHODS)}")
     if model.linear:

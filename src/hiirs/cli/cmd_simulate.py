@@ -19,6 +19,7 @@ from hiirs.output import check_output_path
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
+from hiirs.numerics.ode.driver import check_tolerances
 from hiirs.numerics.ode.methods import METHODS, default_method
 
 NAME = "simulate"
@@ -143,8 +144,7 @@ def _check(args) -> None:
     for key, v in (("--dt", args.dt), ("--rtol", args.rtol), ("--atol", args.atol), ("--max-output", args.max_output)):
         if not (math.isfinite(v) and v > 0):
             raise ConfigError(key, v, "a positive number")
-    if not args.rtol < 1.0:                      # as validate-linear: from 1 up any step is accepted
-        raise ConfigError("--rtol", args.rtol, "a relative tolerance below 1")
+    check_tolerances(args.rtol, args.atol, keys=("--rtol", "--atol"))   # every integrator's range
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         raise ConfigError("--duration", args.duration, "a positive time in s")
     if args.discard is not None and not (math.isfinite(args.discard) and args.discard >= 0):

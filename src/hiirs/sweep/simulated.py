@@ -27,7 +27,7 @@ from hiirs.config import Config, build_model, with_overrides
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.numerics.ode.driver import RTOL_MIN
+from hiirs.numerics.ode.driver import check_tolerances
 from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import check_keys, int_value, si_value
@@ -99,8 +99,7 @@ def parse_simulation(table, config: Config) -> RunSettings:
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     check_memory(n * BYTES_PER_SEED, "the runs of one design's seeds", "simulation.seeds", n, "fewer seeds")
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
-    if not RTOL_MIN <= rtol < 1:                 # as every integrator takes it (check_tolerances)
-        raise ConfigError("simulation.rtol", rtol, f"a tolerance in [{RTOL_MIN:.3g}, 1)")
+    check_tolerances(rtol, atol, keys=("simulation.rtol", "simulation.atol"))   # every integrator's range
     if not atol < 1:
         raise ConfigError("simulation.atol", atol, "a tolerance in (0, 1)")
     energy = table.get("energy", True)

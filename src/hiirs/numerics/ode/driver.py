@@ -102,30 +102,33 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
     """
     if method not in SCIPY_METHODS:
         raise ValueError(f"method: {method!r}, expected one of {', '.join(SCIPY_METHODS)}")
-    check_tolerances(rtol, np.asarray(atol, dtype=np.float64))   # as RadauIIA: no silent clipping to 100 eps
+    check_tolerances(rtol, atol)                 # as RadauIIA: no silent clipping to 100 eps
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if jac is not None:
         options["jac"] = jac
     return getattr(integrate, method)(fun, float(t0), y0, float(t_bound), vectorized=False, **options)
 
 
-def check_tolerances(rtol: float, atol: np.ndarray) -> None:
+def check_tolerances(rtol: float, atol: np.ndarray, keys: tuple[str, str] = ("rtol", "atol")) -> None:
     """A one-line :class:`~hiirs.errors.ConfigError` unless ``100 eps <= rtol < 1`` and ``atol >= 0``.
 
     Below ``100 eps`` no step can meet the tolerance (``solve_ivp`` would raise it with a
-    warning); from 1 up the relative error control accepts any step.
+    warning); from 1 up the relative error control accepts any step. The one rule of every
+    integrator, also checked where a command or a campaign spec reads the tolerances.
 
     Parameters
     ----------
     rtol : float
     atol : numpy.ndarray
         Per state.
+    keys : (str, str), optional
+        The names of ``rtol`` and ``atol`` in the error (an option or a spec key).
     """
     if not RTOL_MIN <= rtol < 1.0:
-        raise ConfigError("rtol", rtol, f"a relative tolerance with {RTOL_MIN:.3g} <= rtol < 1")
-    if not np.all(atol >= 0):
-        bad = np.asarray(atol).ravel()
-        raise ConfigError("atol", float(bad[~(bad >= 0)][0]), "an absolute tolerance >= 0")
+        raise ConfigError(keys[0], rtol, f"a relative tolerance with {RTOL_MIN:.3g} <= rtol < 1")
+    bad = np.asarray(atol, dtype=np.float64).ravel()
+    if not np.all(bad >= 0):
+        raise ConfigError(keys[1], float(bad[~(bad >= 0)][0]), "an absolute tolerance >= 0")
 
 
 def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
