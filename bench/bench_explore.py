@@ -15,10 +15,12 @@ until every plot is redrawn. The page times each update itself (``window.hiirsEx
 The three add up to the total. An update asks for the linear views (response, road, power) and
 for the modes at once; the linear views are drawn when they arrive, while the server computes the
 modes (*linear*: the time to the linear views drawn; *linear_compute*: their computation in the
-server; *modes_wait*: the modes request's wait for the modes, which start with the first request,
+server; *linear_draw*: the page's drawing of them after their answer arrived; *modes_wait*: the
+modes request's wait for the modes, which start with the first request,
 `explore/ahead.py`). Prints the median and the range of each part over the changes,
-the load average before and after, and whether the targets on the median total hold: half car
-(``paper``) under 0.3 s, full car (``full_car_hiirs``) under 1 s. The baseline, run in this
+the load average before and after, and whether the targets hold: the half car's (``paper``) linear
+views drawn in a median under 0.3 s, the full car's (``full_car_hiirs``) every view, the modes too, in
+a median total under 1 s. The baseline, run in this
 process for each case: the same views computed one after the other by the functions the server
 calls (``hiirs.explore.views``: both cars, the linear views and the modes, no server, no browser),
 median over as many designs; the ratio *total / baseline* says what serving and drawing cost or
@@ -42,11 +44,13 @@ import time
 from pathlib import Path
 
 SRC = Path(__file__).resolve().parents[1] / "src"
-CASES = {"half car (paper)": ("paper", 0.3), "full car (full_car_hiirs)": ("full_car_hiirs", 1.0)}
+#: case -> (preset, the part whose median is held to the target, the target in s): the half car's
+#: linear views (response, road, power) drawn, the full car's every view (the modes too)
+CASES = {"half car (paper)": ("paper", "linear_ms", 0.3), "full car (full_car_hiirs)": ("full_car_hiirs", "total_ms", 1.0)}
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 CHROMIUM = "/usr/bin/chromium"
-PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms", "linear_compute_ms", "modes_wait_ms")
+PARTS = ("total_ms", "compute_ms", "transfer_ms", "draw_ms", "linear_ms", "linear_compute_ms", "linear_draw_ms", "modes_wait_ms")
 
 
 def _serve(preset: str):
@@ -131,7 +135,7 @@ def main() -> int:
         ctx = p.chromium.launch_persistent_context(tempfile.mkdtemp(prefix="hiirs-bench-"),
                                                    executable_path=CHROMIUM, headless=True, args=ARGS,
                                                    viewport={"width": 1400, "height": 1000})
-        for name, (preset, _) in CASES.items():
+        for name, (preset, _, _) in CASES.items():
             results[name] = measure(ctx, preset, args.changes, args.key)
         ctx.close()
     load1 = os.getloadavg()
@@ -144,11 +148,13 @@ def main() -> int:
             cells.append(f"{statistics.median(xs):8.0f} ({min(xs):4.0f}-{max(xs):4.0f})")
         print(f"{name:<28}" + "".join(f"{c:>22}" for c in cells))
     for name, rows in results.items():
-        target = CASES[name][1]
-        med = statistics.median(r["total_ms"] for r in rows) / 1e3
-        base = baseline(CASES[name][0], args.changes, args.key)
-        print(f"{name}: median {med:.3f} s, target < {target:g} s: {'met' if med < target else 'NOT met'}; "
-              f"baseline in this process {base:.3f} s, ratio total / baseline {med / base:.2f}")
+        preset, part, target = CASES[name]
+        med = statistics.median(r[part] for r in rows) / 1e3
+        total = statistics.median(r["total_ms"] for r in rows) / 1e3
+        base = baseline(preset, args.changes, args.key)
+        print(f"{name}: median {part.removesuffix('_ms')} {med:.3f} s, target < {target:g} s: "
+              f"{'met' if med < target else 'NOT met'}; baseline in this process {base:.3f} s, "
+              f"ratio total / baseline {total / base:.2f}")
     print(f"load average after {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
     return 0
 

@@ -167,11 +167,25 @@ def test_a_bad_value_is_one_line_naming_it(client, values, key, words):
 
 @pytest.mark.parametrize("body, words", [
     ({"speeds": []}, "speeds"), ({"speeds": [50, -1]}, "speeds"), ({"road_class": "Z"}, "road"),
-    ({"values": [1]}, "values"),
+    ({"values": [1]}, "values"), ({"views": ["frf", "modes"]}, "views"), ({"views": []}, "views"),
+    ({"views": "frf"}, "views"), ({"views": ["road", "road"]}, "views"),
 ])
 def test_bad_road_requests_are_answered_in_one_line(client, body, words):
     r = client.post("/api/linear", json=body)
     assert r.status_code == 400 and words in r.json()["error"]
+
+
+def test_each_linear_view_asked_for_alone_is_that_of_both_together(client):
+    """The page asks for the response and the road views on their own: each answer holds its view
+    only, equal to the same view of an answer with both."""
+    body = {"values": {"vehicle.sprung_mass": "1377 kg"}, "road_class": "C", "speeds": [40, 90]}
+    both = client.post("/api/linear", json=body).json()
+    for view, other in (("frf", "road"), ("road", "frf")):
+        r = client.post("/api/linear", json={**body, "views": [view]})
+        assert r.status_code == 200, r.text
+        alone = r.json()
+        assert other not in alone and alone["sets"] == both["sets"]
+        assert alone[view] == both[view]
 
 
 def test_a_malformed_body_and_a_bad_duration_are_refused(client):
@@ -408,6 +422,20 @@ def test_a_worker_killed_from_outside_gives_the_modes_all_the_same(client):
         r = client.post("/api/modes", json={"values": {"vehicle.sprung_mass": mass}})
         assert r.status_code == 200, r.text
         assert r.json()["modes"]["suspensions"]["hiirs"]["holds"] is True
+
+
+def test_the_modes_workers_yield_the_cores_to_the_linear_views(client):
+    """The workers that compute the modes ahead run MODES_NICENESS above the server, whose thread
+    computes the linear views meanwhile; the server itself keeps its own priority."""
+    import os
+
+    from hiirs.explore.ahead import MODES_NICENESS
+
+    ex = client.app.state.explorer
+    pool = ex.ahead._process_pool()
+    niceness = {pool.submit(os.getpriority, os.PRIO_PROCESS, 0).result(timeout=60) for _ in range(4)}
+    assert MODES_NICENESS > 0
+    assert niceness == {min(19, os.getpriority(os.PRIO_PROCESS, 0) + MODES_NICENESS)}
 
 
 @pytest.mark.parametrize("cached, linear", [(False, False), (True, False), (False, True)])

@@ -35,6 +35,10 @@ __all__ = ["ModesAhead", "KEEP", "Superseded"]
 #: designs whose modes are kept (or still computed) at once; older ones are dropped
 KEEP = 4
 
+#: the workers' nice value above the server's: the modes are computed in the background of the
+#: linear views, which the server's thread computes and the browser draws meanwhile
+MODES_NICENESS = 10
+
 
 class Superseded(HiirsError):
     """The modes of a design were dropped: a newer design was asked for meanwhile."""
@@ -82,7 +86,7 @@ class ModesAhead:
 
     def _process_pool(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = worker_pool(2, ["hiirs.modal.solver"])
+            self._pool = worker_pool(2, ["hiirs.modal.solver"], niceness=MODES_NICENESS)
         return self._pool
 
     def _compute(self, key, cfg: Config) -> dict:

@@ -8,6 +8,7 @@ Routes
 ``GET /api/controls``           the sweepable keys with unit, bound and configured value
 ``GET /api/circuit.svg``        the schematic ``hiirs circuit`` draws (``POST``: of a design)
 ``POST /api/linear``            frequency response, RMS responses and harvested power over speed
+                                (``views``: ``["frf"]``, ``["road"]`` or both, the default)
 ``POST /api/modes``             the certified modes of both cars
 ``POST /api/simulate``          start a simulation; answers its id and the statistical linearisation
 ``GET /api/jobs/<id>``          a simulation's progress and result; ``POST .../cancel`` ends it
@@ -58,6 +59,11 @@ STATIC_FILES = ("index.html", "app.js", "style.css")
 #: speeds of the road and power plots until the page asks for others, km/h
 DEFAULT_SPEEDS = (20.0, 40.0, 60.0, 80.0, 100.0, 120.0)
 
+#: the linear views a request may ask for (``views``): the frequency response; the road's RMS
+#: responses and harvested power over speed. The page asks for each on its own, and draws the
+#: first answered while the server computes the other
+LINEAR_VIEWS = ("frf", "road")
+
 
 def plotly_js() -> Path:
     """plotly.min.js of the installed ``plotly`` package (its package data)."""
@@ -102,6 +108,7 @@ class Explorer:
         self.jobs = Jobs()
         self.ahead = ModesAhead()
         self.lock = threading.Lock()
+        self._cars: tuple = ((), None)      # the last linear request's design and its cars
 
     def compute(self, values, fn):
         """``fn(cfg, sets)`` for the design of ``values``, one computation at a time, timed."""
@@ -117,15 +124,27 @@ class Explorer:
             return out, prov, time.perf_counter() - t0
 
     def linear(self, doc: dict):
-        """The response, road and power views of a request's design (``values``, ``road_class``, ``speeds``)."""
+        """The response and road views of a request's design (``values``, ``road_class``, ``speeds``,
+        ``views``: a list of :data:`LINEAR_VIEWS`, default both)."""
         road_class = str(doc.get("road_class", "B")).strip().upper()
         speeds = check_speeds(doc.get("speeds", list(DEFAULT_SPEEDS)))
+        views = doc.get("views", list(LINEAR_VIEWS))
+        if (not isinstance(views, list) or not views or len(set(views)) != len(views)
+                or not all(isinstance(v, str) and v in LINEAR_VIEWS for v in views)):
+            raise ConfigError("views", views, f"a list of {' and '.join(LINEAR_VIEWS)}, each once")
 
         def fn(cfg, sets):
             self.ahead.start(tuple(sets), cfg, doc.get("page"))   # the modes the page asks for next, started now
-            cars = systems(cfg)
-            return {"frf": frf_view(cars, frf_grid(FRF_POINTS)),
-                    "road": road_view(cfg, cars, road_class, speeds, ROAD_POINTS), "sets": sets}
+            key, cars = self._cars
+            if cars is None or key != tuple(sets):   # the other view of the same design: its cars again
+                cars = systems(cfg)
+                self._cars = (tuple(sets), cars)
+            out = {"sets": sets}
+            if "frf" in views:
+                out["frf"] = frf_view(cars, frf_grid(FRF_POINTS))
+            if "road" in views:
+                out["road"] = road_view(cfg, cars, road_class, speeds, ROAD_POINTS)
+            return out
 
         return self.compute(doc.get("values"), fn)
 

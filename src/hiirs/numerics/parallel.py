@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copyreg
 import multiprocessing
+import os
 from multiprocessing import forkserver
 import signal
 from collections.abc import Callable
@@ -58,7 +59,7 @@ def process_context(preload=()):
     return ctx
 
 
-def worker_pool(workers: int, preload=()) -> ProcessPoolExecutor:
+def worker_pool(workers: int, preload=(), niceness: int = 0) -> ProcessPoolExecutor:
     """A pool of ``workers`` local processes (:func:`process_context`) that leave Ctrl-C to this one.
 
     Parameters
@@ -66,6 +67,9 @@ def worker_pool(workers: int, preload=()) -> ProcessPoolExecutor:
     workers : int
     preload : sequence of str, optional
         Modules the fork server imports (the tasks' modules).
+    niceness : int, optional
+        Added to each worker's nice value (``os.nice``): work in the background of an
+        interactive process yields the cores to it. 0 (the default) leaves it.
 
     Returns
     -------
@@ -73,7 +77,7 @@ def worker_pool(workers: int, preload=()) -> ProcessPoolExecutor:
         End it with :func:`stop_pool` (at once) or ``shutdown``.
     """
     return ProcessPoolExecutor(max_workers=workers, mp_context=process_context(preload),
-                               initializer=ignore_interrupts)
+                               initializer=ignore_interrupts, initargs=(niceness,))
 
 
 def _proxy(items: dict) -> MappingProxyType:
@@ -133,10 +137,17 @@ def run_pool(tasks, done: Callable, work: Callable, workers: int) -> None:
     ex.shutdown(wait=True)
 
 
-def ignore_interrupts() -> None:
+def ignore_interrupts(niceness: int = 0) -> None:
     """A worker's initializer: it leaves SIGINT (Ctrl-C reaches the whole process group) to the
-    calling process, which stops it."""
+    calling process, which stops it, and adds ``niceness`` to its nice value.
+
+    Parameters
+    ----------
+    niceness : int, optional
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if niceness:
+        os.nice(niceness)
 
 
 def stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:

@@ -163,24 +163,35 @@ async function runUpdate() {
     let lin;
     S.linearInFlight = true;
     S.linearRequests += 1;
-    const linAsked = api("/api/linear", body, ctrl.signal);
-    // the modes are asked for at once: the server starts them with the linear views and
-    // answers when they are done, while the page draws the linear views
+    // the response and the road views are asked for on their own: the one answered first is drawn
+    // while the server computes the other; the modes are asked for at once too (the server starts
+    // them with the first) and answered when they are done
+    const frfAsked = api("/api/linear", {...body, views: ["frf"]}, ctrl.signal);
+    const roadAsked = api("/api/linear", {...body, views: ["road"]}, ctrl.signal);
     const asked = api("/api/modes", body, ctrl.signal);
     asked.catch(() => {});
-    try { lin = await linAsked; } finally { S.linearInFlight = false; }
+    let drawing = 0;
+    const drawn = (draw) => (part) => {   // drawn on arrival unless a newer update has begun
+      if (seq !== S.seq) return part;
+      const t = performance.now();
+      draw(part);
+      drawing += performance.now() - t;
+      return part;
+    };
+    let frfPart, roadPart;
+    try {
+      [frfPart, roadPart] = await Promise.all([frfAsked.then(drawn((p) => drawFrf(p.frf))),
+                                               roadAsked.then(drawn((p) => drawRoad(p.road)))]);
+    } finally { S.linearInFlight = false; }
     if (seq !== S.seq) return;
+    lin = {frf: frfPart.frf, road: roadPart.road, sets: frfPart.sets, compute_s: frfPart.compute_s + roadPart.compute_s,
+           served_s: [Math.min(frfPart.served_s[0], roadPart.served_s[0]), Math.max(frfPart.served_s[1], roadPart.served_s[1])]};
+    S.linear = lin;
     if (S.pending) {   // newer values: these views are drawn, the newer ones asked for, not these modes
       S.pending = false;
-      drawFrf(lin.frf);
-      drawRoad(lin.road);
-      S.linear = lin;
       runUpdate();
       return;
     }
-    drawFrf(lin.frf);
-    drawRoad(lin.road);
-    S.linear = lin;
     const tDrawn = performance.now();
     const modes = await asked;
     if (seq !== S.seq) return;
@@ -193,7 +204,7 @@ async function runUpdate() {
     const compute = 1e3 * (Math.max(lin.served_s[1], modes.served_s[1]) - Math.min(lin.served_s[0], modes.served_s[0]));
     const arrived = Math.max(answeredAt("/api/linear", t0), answeredAt("/api/modes", t0)) - t0;
     S.timings.push({total_ms: total, compute_ms: compute, transfer_ms: arrived - compute, draw_ms: total - arrived,
-                    linear_ms: tDrawn - t0, linear_compute_ms: 1e3 * lin.compute_s,
+                    linear_ms: tDrawn - t0, linear_compute_ms: 1e3 * lin.compute_s, linear_draw_ms: drawing,
                     modes_wait_ms: 1e3 * modes.compute_s});
     markBad(null);
     showErrors([]);
