@@ -12,12 +12,11 @@ until every plot is redrawn. The page times each update itself (``window.hiirsEx
   less the computation: the requests' trips, JSON, and waiting;
 * drawing: the rest (plotly.js redrawing and the modes table after the last answer).
 
-The three add up to the total. An update asks for the linear views (response, road, power) and
-for the modes at once; the linear views are drawn when they arrive, while the server computes the
-modes (*linear*: the time to the linear views drawn; *linear_compute*: their computation in the
-server; *linear_draw*: the page's drawing of them after their answer arrived; *modes_wait*: the
-modes request's wait for the modes, which start with the first request,
-`explore/ahead.py`). Prints the median and the range of each part over the changes,
+The three add up to the total. An update asks for the linear views (response; road and power) as
+two answers at once, and for the modes when the first has arrived (the server starts them once it
+has computed that first view, `explore/ahead.py`); the linear views are drawn when they arrive
+(*linear*: the time to the linear views drawn; *linear_compute*: their computation in the server;
+*linear_draw*: the page's drawing of them; *modes_wait*: the modes request's wait for the modes). Prints the median and the range of each part over the changes,
 the load average before and after, and whether the targets hold: the half car's (``paper``) linear
 views drawn in a median under 0.3 s, the full car's (``full_car_hiirs``) every view, the modes too, in
 a median total under 1 s. The baseline, run in this

@@ -121,16 +121,27 @@ def test_modes_equal_hiirs_modes(client, design_toml, capsys):
     assert got["warnings"] == []
 
 
-def test_modes_started_with_the_linear_views_are_those_computed_in_place(client):
-    """The modes of a design start with its linear views' request (the complex region and the
-    real-axis half in two worker processes); the modes request answers them, equal to modes_view
-    computed here, to the bit."""
+def test_modes_started_with_the_linear_views_are_those_computed_in_place(client, monkeypatch):
+    """The modes of a design start with its linear views' request, once its views are computed
+    (the complex region and the real-axis half in two worker processes, which would slow them);
+    the modes request answers them, equal to modes_view computed here, to the bit."""
+    import hiirs.explore.app as app
     from hiirs.explore.views import modes_view, systems
 
     values = {"vehicle.sprung_mass": "1377 kg"}
     ex = client.app.state.explorer
-    assert client.post("/api/linear", json={"values": values, "road_class": "B", "speeds": [72]}).status_code == 200
     cfg, sets = ex.design.config(values)
+    started_before = []
+    real_frf = app.frf_view
+
+    def frf_view(*args, **kwargs):
+        started_before.append(tuple(sets) in ex.ahead._futures)
+        return real_frf(*args, **kwargs)
+
+    monkeypatch.setattr(app, "frf_view", frf_view)
+    body = {"values": values, "road_class": "B", "speeds": [72], "views": ["frf"]}
+    assert client.post("/api/linear", json=body).status_code == 200
+    assert started_before == [False]
     assert tuple(sets) in ex.ahead._futures
     got = client.post("/api/modes", json={"values": values}).json()["modes"]
     assert got == json.loads(json.dumps(clean(modes_view(systems(cfg)))))

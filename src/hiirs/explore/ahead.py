@@ -1,12 +1,14 @@
-"""The explorer's modes, started as soon as a design's linear views are asked for.
+"""The explorer's modes, started as soon as a first linear view of a design is computed.
 
-The page asks for the linear views of a design and for its modes at once. The certified
-modal analysis is the longest computation of an update, so it starts with the first of the
-two requests: a thread of the server hands each car's analysis to two worker processes forked
-from the fork server (:func:`hiirs.numerics.parallel.process_context`; the tasks of
-:func:`hiirs.modal.modal_analysis` with an executor: the real-axis scan, the complex region
-and the real segments' counts, then the refinement of the real list), so that none of it
-shares the server's interpreter with the linear views. The modes request then waits for that
+The page asks for a design's two linear views (the response, the road views) at once, and for
+its modes when the first of them has arrived. The certified modal analysis is the longest
+computation of an update, so it starts when the server has computed that first view (worker
+processes running meanwhile would slow it, docs/explore.md): a thread of the server hands each
+car's analysis to two worker processes forked from the fork server
+(:func:`hiirs.numerics.parallel.process_context`; the tasks of :func:`hiirs.modal.modal_analysis`
+with an executor: the real-axis scan, the complex region and the real segments' counts, then the
+refinement of the real list), at a lower priority (:data:`MODES_NICENESS`), so that none of it
+shares the server's interpreter with the second view. The modes request then waits for that
 result. The numbers are those of :func:`hiirs.explore.views.modes_view` computed in place: the
 same functions on the same design.
 

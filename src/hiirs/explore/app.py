@@ -134,7 +134,6 @@ class Explorer:
             raise ConfigError("views", views, f"a list of {' and '.join(LINEAR_VIEWS)}, each once")
 
         def fn(cfg, sets):
-            self.ahead.start(tuple(sets), cfg, doc.get("page"))   # the modes the page asks for next, started now
             key, cars = self._cars
             if cars is None or key != tuple(sets):   # the other view of the same design: its cars again
                 cars = systems(cfg)
@@ -144,6 +143,9 @@ class Explorer:
                 out["frf"] = frf_view(cars, frf_grid(FRF_POINTS))
             if "road" in views:
                 out["road"] = road_view(cfg, cars, road_class, speeds, ROAD_POINTS)
+            # the modes the page asks for next, started once a view is computed: their workers,
+            # running meanwhile, would slow it (docs/explore.md, Latency)
+            self.ahead.start(tuple(sets), cfg, doc.get("page"))
             return out
 
         return self.compute(doc.get("values"), fn)
@@ -151,7 +153,7 @@ class Explorer:
     def modes(self, doc: dict):
         """The certified modes of both cars of a request's design.
 
-        They are computed ahead (started by the linear views' request, or here): the request
+        They are computed ahead (started by a linear request of the design, or here): the request
         waits for them outside the computing lock, so that other requests (another tab's
         views, a simulation) are served meanwhile.
         """

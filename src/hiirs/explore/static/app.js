@@ -164,11 +164,13 @@ async function runUpdate() {
     S.linearInFlight = true;
     S.linearRequests += 1;
     // the response and the road views are asked for on their own: the one answered first is drawn
-    // while the server computes the other; the modes are asked for at once too (the server starts
-    // them with the first) and answered when they are done
+    // while the server computes the other. The server starts the modes once it has computed the
+    // first (their workers would slow it); they are asked for when it has arrived and answered
+    // when they are done
     const frfAsked = api("/api/linear", {...body, views: ["frf"]}, ctrl.signal);
     const roadAsked = api("/api/linear", {...body, views: ["road"]}, ctrl.signal);
-    const asked = api("/api/modes", body, ctrl.signal);
+    const firstAnswer = new Promise((ok) => { frfAsked.then(ok, ok); roadAsked.then(ok, ok); });
+    const asked = firstAnswer.then(() => api("/api/modes", body, ctrl.signal));
     asked.catch(() => {});
     let drawing = 0;
     const drawn = (draw) => (part) => {   // drawn on arrival unless a newer update has begun
