@@ -513,6 +513,8 @@ def test_a_newer_design_supersedes_the_modes_under_way_and_gets_its_own_in_full(
     """A page's new design drops that page's other analyses still under way (it has given them
     up), not another page's, nor one another page asked for too until that page moves on; its
     modes are those computed in place, and a dropped design asked for again starts anew."""
+    from concurrent.futures import Future
+
     from hiirs.config import with_overrides
     from hiirs.explore.ahead import ModesAhead, Superseded
     from hiirs.explore.views import modes_view, systems
@@ -545,5 +547,11 @@ def test_a_newer_design_supersedes_the_modes_under_way_and_gets_its_own_in_full(
         ahead.start(("old",), base, "page 1")       # superseded before: started again
         assert ahead._futures[("old",)] is not done
         assert ahead.result(("old",), base)["suspensions"]["hiirs"]["holds"] is True
+        cancelled = Future()
+        cancelled.cancel()
+        ahead._futures[("cancelled",)] = cancelled
+        ahead.start(("cancelled",), base, "page 1")  # cancelled before (not a CancelledError): started again
+        assert ahead._futures[("cancelled",)] is not cancelled
+        assert ahead.result(("cancelled",), base)["suspensions"]["hiirs"]["holds"] is True
     finally:
         ahead.close()

@@ -134,8 +134,8 @@ class ModesAhead:
             if key in self._futures:
                 self._futures.move_to_end(key)
                 fut = self._futures[key]
-                if not (fut.done() and isinstance(fut.exception(), Superseded)):
-                    return
+                if not fut.done() or not (fut.cancelled() or isinstance(fut.exception(), Superseded)):
+                    return                                 # under way or done: not again
             self._futures[key] = self._threads.submit(self._compute, key, cfg)
             while len(self._futures) > KEEP:
                 old, fut = self._futures.popitem(last=False)
