@@ -16,11 +16,11 @@ The three add up to the total. An update asks for the linear views (response; ro
 two answers at once, and for the modes when the first has arrived (the server starts them once it
 has computed that first view, `explore/ahead.py`); the linear views are drawn when they arrive
 (*linear*: the time to the linear views drawn; *linear_compute*: their computation in the server;
-*linear_draw*: the page's drawing of them; *modes_wait*: the modes request's wait for the modes). Prints the median and the range of each part over the changes,
-the load average before and after, and whether the targets hold: the half car's (``paper``) linear
-views drawn in a median under 0.3 s, the full car's (``full_car_hiirs``) every view, the modes too, in
-a median total under 1 s. The baseline, run in this
-process for each case: the same views computed one after the other by the functions the server
+*linear_draw*: the page's drawing of them; *modes_wait*: the modes request's wait for the modes).
+Prints the median and the range of each part over the changes, the load average before and after,
+and whether the targets hold: the half car's (``paper``) linear views drawn in a median under
+0.3 s, the full car's (``full_car_hiirs``) every view, the modes too, in a median total under 1 s.
+The baseline, run in this process for each case: the same views computed one after the other by the functions the server
 calls (``hiirs.explore.views``: both cars, the linear views and the modes, no server, no browser),
 median over as many designs; the ratio *total / baseline* says what serving and drawing cost or
 what running the halves at once gains. A missed target is reported,

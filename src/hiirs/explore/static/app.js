@@ -160,7 +160,6 @@ async function runUpdate() {
   const t0 = performance.now();
   $("status").textContent = "computing…";
   try {
-    let lin;
     S.linearInFlight = true;
     S.linearRequests += 1;
     // the response and the road views are asked for on their own: the one answered first is drawn
@@ -186,7 +185,7 @@ async function runUpdate() {
                                                roadAsked.then(drawn((p) => drawRoad(p.road)))]);
     } finally { S.linearInFlight = false; }
     if (seq !== S.seq) return;
-    lin = {frf: frfPart.frf, road: roadPart.road, sets: frfPart.sets, compute_s: frfPart.compute_s + roadPart.compute_s,
+    const lin = {frf: frfPart.frf, road: roadPart.road, sets: frfPart.sets, compute_s: frfPart.compute_s + roadPart.compute_s,
            served_s: [Math.min(frfPart.served_s[0], roadPart.served_s[0]), Math.max(frfPart.served_s[1], roadPart.served_s[1])]};
     S.linear = lin;
     if (S.pending) {   // newer values: these views are drawn, the newer ones asked for, not these modes
