@@ -18,7 +18,7 @@ import importlib
 
 from hiirs.errors import ArgumentError, ConfigError, HiirsError, ModelError, NetworkError
 
-__version__ = "0.1.0"
+__version__ = "0.3.0.dev0"
 
 #: top-level name -> module that defines it (imported lazily, so ``import hiirs`` is cheap)
 _LAZY = {
