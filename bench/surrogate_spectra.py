@@ -13,7 +13,9 @@ interval; the equivalent circuit's spectra on a 4 000
 point grid, without the response to the remnant of the ``stick-slip-remnant`` law), and the
 total σ over 0.5–50 Hz.
 
-Then the rectifier legs' pulsation, tried here and not in the code: the flow a leg sends
+Then the rectifier legs' pulsation pumped into the sides, tried here and not in the code
+(the ``relay-pulsation`` leg law, :mod:`hiirs.statlin.pulsation`, takes only its correlation
+with each leg's flow, as a resistance): the flow a leg sends
 to the high side is ``q⁺ = (q + |q|)/2`` and the flow it draws from the low side
 ``q⁻ = (|q| − q)/2``. The equivalent circuit carries their common linear part ``± q/2``;
 the rest, ``r = (|q| − E|q|)/2``, is pumped from the low side to the high side by every leg
@@ -47,8 +49,9 @@ from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
 from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
 from hiirs.spectra import band_integral  # noqa: E402
 from hiirs.statlin.fixedpoint import LEG_LAWS, fixed_point, wheel_positions_psd  # noqa: E402
-from hiirs.statlin.fluctuation import _leg_flows  # noqa: E402
-from hiirs.statlin.remnant import _interp, _uniform, cross_psd, injection_response  # noqa: E402
+from hiirs.statlin.fluctuation import leg_flows  # noqa: E402
+from hiirs.statlin.pulsation import pulsation_spectra  # noqa: E402
+from hiirs.statlin.remnant import cross_psd, injection_response  # noqa: E402
 from hiirs.system.response import frequency_response  # noqa: E402
 
 BANDS = ((0.5, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0), (5.0, 8.0), (8.0, 12.0), (12.0, 20.0), (20.0, 50.0))
@@ -86,16 +89,7 @@ def simulated(model, cfg, road_class: str, speed: float, seeds: int) -> dict[str
 def _pulsation_spectra(fp, f: np.ndarray, psd: np.ndarray, band) -> np.ndarray:
     """Cross-spectra ``(nfreq, L, L)`` of the legs' pulsations ``(|q| − E|q|)/2`` (Gaussian flows)."""
     resp = frequency_response(fp.equivalent, hz_to_s(f))
-    s_q = cross_psd(np.stack(_leg_flows(resp, fp.circuit), axis=1), psd)
-    fu = _uniform(band)
-    df, n = fu[1] - fu[0], 2 * (fu.size - 1)
-    full = np.zeros((n,) + s_q.shape[1:], dtype=np.complex128)
-    full[:fu.size] = _interp(fu, f, s_q, band)
-    r = (np.fft.ifft(full, axis=0) * n).real * df
-    sd = np.sqrt(np.diagonal(r[0]))
-    rho = np.clip(r / np.outer(sd, sd), -1.0, 1.0)
-    cov = np.outer(sd, sd) * (2.0 / np.pi) * (rho * np.arcsin(rho) + np.sqrt(1.0 - rho ** 2) - 1.0) / 4.0
-    return _interp(f, fu, 2.0 * np.fft.fft(cov, axis=0)[:fu.size] / (n * df), (f[0], f[-1]))
+    return pulsation_spectra(f, cross_psd(np.stack(leg_flows(resp, fp.circuit), axis=1), psd), band)
 
 
 def pulsation(fp, cfg, road_class: str, speed: float) -> dict[str, float]:

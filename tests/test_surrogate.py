@@ -1,11 +1,11 @@
 """The statistical linearisation as a surrogate of the simulation ensemble (tests/data/physical_ensemble.json).
 
-The leg law ``stick-slip-remnant`` on the six roads of the reference (``physical_hiirs``,
-ISO 8608 Class B and C at 36, 72 and 108 km/h; 16 seeds x 30 s of the nonlinear
-simulation each, tests/data/README.md): every compared quantity within 5 % of the
-ensemble mean where docs/statistical-linearisation.md (Section 8) says it is, and each
-documented miss where the table puts it (within one percentage point), so that a change
-of the method shows here either way.
+The leg laws ``stick-slip-remnant`` and ``relay-pulsation`` on the six roads of the
+reference (``physical_hiirs``, ISO 8608 Class B and C at 36, 72 and 108 km/h; 16 seeds x
+30 s of the nonlinear simulation each, tests/data/README.md): every compared quantity
+within 5 % of the ensemble mean where docs/statistical-linearisation.md (Section 8) says it
+is, and each documented miss where the tables put it (within one percentage point), so that
+a change of the method shows here either way.
 """
 
 from __future__ import annotations
@@ -23,17 +23,28 @@ from hiirs.road.speed import kmh_to_ms
 from hiirs.statlin.fixedpoint import statistical_linearisation
 
 REFERENCE = Path(__file__).parent / "data" / "physical_ensemble.json"
-LAW = "stick-slip-remnant"
 TOLERANCE = 0.05
-#: the documented misses, relative difference to the ensemble mean (docs/statistical-linearisation.md, Section 8)
+#: each law's documented misses, relative difference to the ensemble mean
+#: (docs/statistical-linearisation.md, Section 8)
 MISSES = {
-    ("B", 36.0): {"heave_acc_rms": -0.105, "roll_acc_rms": -0.079},
-    ("B", 72.0): {"heave_acc_rms": -0.133},
-    ("B", 108.0): {"heave_acc_rms": -0.152},
-    ("C", 36.0): {"heave_acc_rms": -0.095, "roll_acc_rms": -0.072},
-    ("C", 72.0): {"heave_acc_rms": -0.116},
-    ("C", 108.0): {"heave_acc_rms": -0.130, "mean_pressure[motor_out]": -0.057},
+    "stick-slip-remnant": {
+        ("B", 36.0): {"heave_acc_rms": -0.105, "roll_acc_rms": -0.079},
+        ("B", 72.0): {"heave_acc_rms": -0.133},
+        ("B", 108.0): {"heave_acc_rms": -0.152},
+        ("C", 36.0): {"heave_acc_rms": -0.095, "roll_acc_rms": -0.072},
+        ("C", 72.0): {"heave_acc_rms": -0.116},
+        ("C", 108.0): {"heave_acc_rms": -0.130, "mean_pressure[motor_out]": -0.057},
+    },
+    "relay-pulsation": {
+        ("B", 36.0): {},
+        ("B", 72.0): {},
+        ("B", 108.0): {"heave_acc_rms": -0.061, "roll_acc_rms": 0.063},
+        ("C", 36.0): {"harvested_power": 0.061},
+        ("C", 72.0): {"harvested_power": 0.066},
+        ("C", 108.0): {"harvested_power": 0.060, "roll_acc_rms": 0.055, "mean_pressure[motor_out]": -0.063},
+    },
 }
+ROADS = sorted(MISSES["stick-slip-remnant"])
 #: how far a documented miss may move before the table is out of date
 MISS_BAND = 0.01
 COMPARED = ("harvested_power", "heave_acc_rms", "roll_acc_rms", "mean_pressure[motor_in]",
@@ -55,7 +66,7 @@ def model(reference):
 def test_reference_is_an_ensemble_of_at_least_eight_long_seeds(reference):
     """The stored means and intervals are those of the stored per-seed values."""
     assert reference["duration_s"] >= 30.0 and reference["method"] == "RadauIIA-numba"
-    assert {(r["road_class"], r["speed_kmh"]) for r in reference["roads"]} == set(MISSES)
+    assert all({(r["road_class"], r["speed_kmh"]) for r in reference["roads"]} == set(m) for m in MISSES.values())
     for road in reference["roads"]:
         assert len(road["seeds"]) >= 8 and len(set(road["seeds"])) == len(road["seeds"])
         for key in COMPARED:
@@ -66,24 +77,25 @@ def test_reference_is_an_ensemble_of_at_least_eight_long_seeds(reference):
             assert 0 < half < 0.01 * abs(mean)
 
 
-def _surrogate(cfg, model, road_class: str, speed_kmh: float) -> dict[str, float]:
+def _surrogate(cfg, model, road_class: str, speed_kmh: float, law: str) -> dict[str, float]:
     r = statistical_linearisation(model, road_spectrum(cfg.road, road_class), coherence_model(cfg.road),
-                                  kmh_to_ms(speed_kmh, "speed"), band=cfg.analysis.band, leg_law=LAW)
+                                  kmh_to_ms(speed_kmh, "speed"), band=cfg.analysis.band, leg_law=law)
     out = {"harvested_power": r.harvested_power, "heave_acc_rms": r.heave_acc_rms, "roll_acc_rms": r.roll_acc_rms}
     out.update({f"mean_pressure[{n}]": float(p) for n, p in r.mean_pressure.items()})
     return out
 
 
-@pytest.mark.parametrize("road", sorted(MISSES), ids=lambda r: f"{r[0]}{r[1]:g}")
-def test_surrogate_within_five_percent_of_the_ensemble_or_as_documented(reference, model, road):
+@pytest.mark.parametrize("law", sorted(MISSES))
+@pytest.mark.parametrize("road", ROADS, ids=lambda r: f"{r[0]}{r[1]:g}")
+def test_surrogate_within_five_percent_of_the_ensemble_or_as_documented(reference, model, road, law):
     cfg, m = model
     ref = next(r for r in reference["roads"] if (r["road_class"], r["speed_kmh"]) == road)
-    values = _surrogate(cfg, m, *road)
+    values = _surrogate(cfg, m, *road, law)
     for key in COMPARED:
         rel = values[key] / ref["values"][key]["mean"] - 1.0
-        documented = MISSES[road].get(key)
+        documented = MISSES[law][road].get(key)
         if documented is None:
-            assert abs(rel) <= TOLERANCE, f"{road} {key}: {100 * rel:+.1f} % against the ensemble mean"
+            assert abs(rel) <= TOLERANCE, f"{law} {road} {key}: {100 * rel:+.1f} % against the ensemble mean"
         else:
             assert abs(rel) > TOLERANCE and abs(rel - documented) <= MISS_BAND, \
-                f"{road} {key}: {100 * rel:+.1f} %, documented {100 * documented:+.1f} %"
+                f"{law} {road} {key}: {100 * rel:+.1f} %, documented {100 * documented:+.1f} %"

@@ -33,6 +33,7 @@ from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.fluctuation import remnant_accelerations, remnant_sigmas, sigmas as _sigmas
 from hiirs.statlin.mean import mean_circuit, solve_mean
+from hiirs.statlin.pulsation import pulsation_resistance
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.system import CoupledSystem
 from hiirs.system.physical import PhysicalModel
@@ -45,12 +46,15 @@ __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_
 MIN_DAMPING = 1.0 / 16.0
 #: rectifier leg laws: the relay (every reversal passed at once, less the trapped oil's
 #: ``C J``), the relay that sticks in the dead band a fraction of the time
-#: (:func:`~hiirs.statlin.equivalent.stick_fraction`), and that law with the relay's
-#: switching remnant driving the fluctuation problem (:mod:`hiirs.statlin.remnant`)
-LEG_LAWS = ("relay", "stick-slip", "stick-slip-remnant")
-#: the leg laws whose legs stick, and those whose fluctuation problem carries the remnant
+#: (:func:`~hiirs.statlin.equivalent.stick_fraction`), that law with the relay's
+#: switching remnant driving the fluctuation problem (:mod:`hiirs.statlin.remnant`), and
+#: the relay with the resistance the legs' pulsation adds (:mod:`hiirs.statlin.pulsation`)
+LEG_LAWS = ("relay", "stick-slip", "stick-slip-remnant", "relay-pulsation")
+#: the leg laws whose legs stick, those whose fluctuation problem carries the remnant,
+#: and those whose legs carry the pulsation's resistance
 STICKING_LAWS = ("stick-slip", "stick-slip-remnant")
 REMNANT_LAWS = ("stick-slip-remnant",)
+PULSATION_LAWS = ("relay-pulsation",)
 
 
 def _equivalent_valve(valve, conductance: float):
@@ -151,6 +155,17 @@ def _mean_step(circuit, sig, target, damping, start):
             d *= 0.5
 
 
+def _with_leg_resistance(solution, circuit, added: np.ndarray):
+    """The mean state with each rectifier leg's valves at the conductance of the leg's
+    resistance plus ``added`` (the leg's ``1/(2 g)``, its two valves in parallel from the node)."""
+    valves = list(solution.valves)
+    for (_, a, b), extra in zip(circuit.legs, added):
+        for k in (a, b):
+            g = valves[k].gain
+            valves[k] = dataclasses.replace(valves[k], gain=g / (1.0 + 2.0 * g * float(extra)))
+    return dataclasses.replace(solution, valves=tuple(valves))
+
+
 def _parameters(solution) -> np.ndarray:
     return np.array([e.gain for e in solution.valves] + [e.gain for e in solution.gases])
 
@@ -212,7 +227,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     """
     if leg_law not in LEG_LAWS:
         raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
-    stick, remnant = leg_law in STICKING_LAWS, leg_law in REMNANT_LAWS
+    stick, remnant, pumped = leg_law in STICKING_LAWS, leg_law in REMNANT_LAWS, leg_law in PULSATION_LAWS
     system = model.system
     circuit = mean_circuit(model, bridge_legs=bridge_legs)
     charge = circuit.charge_pressure
@@ -222,10 +237,11 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
     sig = tuple(np.zeros_like(t) for t in target)
     history: list[float] = []
-    damping, start, previous = 1.0, None, None
+    damping, start, previous, pump = 1.0, None, None, np.zeros(len(circuit.legs))
     for it in range(1, max_iter + 1):
         sol, sig = _mean_step(circuit, sig, target, damping, start)
         start = sol.pressure
+        sol = _with_leg_resistance(sol, circuit, pump) if pumped else sol
         params = (_parameters(sol), sig[4])
         if previous is not None:
             # relative for the conductances and compliances, absolute for the stick fractions
@@ -241,6 +257,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
         eq = equivalent_system(system, circuit, sol, extra)
         target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else _sigmas(eq, circuit, f, psd, band)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
+        pump = pulsation_resistance(eq, circuit, f, psd, band) if pumped else pump
     raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
                      f"(tolerance {tol:g})")
@@ -283,7 +300,8 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
         mean flow with its node sticking in the dead band,
         docs/statistical-linearisation.md Section 2) or ``"stick-slip-remnant"`` (that, with
         the relay's switching remnant driving the fluctuation problem and added to the
-        accelerations, Section 8).
+        accelerations, Section 8) or ``"relay-pulsation"`` (the relay with each leg's
+        resistance raised by the legs' pulsation, :mod:`hiirs.statlin.pulsation`, Section 8).
 
     Returns
     -------

@@ -21,7 +21,8 @@ from hiirs.statlin.remnant import RemnantLoop, cross_psd
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
 
-__all__ = ["pressure_columns", "sigmas", "leg_jumps", "RemnantState", "remnant_sigmas", "remnant_accelerations"]
+__all__ = ["pressure_columns", "leg_flows", "sigmas", "leg_jumps", "RemnantState", "remnant_sigmas",
+           "remnant_accelerations"]
 
 
 def pressure_columns(system: CoupledSystem, circuit, h: np.ndarray, s: np.ndarray) -> list[np.ndarray]:
@@ -54,7 +55,21 @@ def _node_pressures(resp, circuit) -> np.ndarray:
     return resp.node_pressure[:, [resp.node_names.index(n) for n in circuit.nodes], :]
 
 
-def _leg_flows(resp, circuit) -> list[np.ndarray]:
+def leg_flows(resp, circuit) -> list[np.ndarray]:
+    """Each rectifier leg's chamber flow (into its node) per unit of each input.
+
+    Parameters
+    ----------
+    resp : hiirs.system.FrequencyResponse
+        The equivalent circuit's response.
+    circuit : hiirs.statlin.mean.MeanCircuit
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ``(nfreq, m)`` each, in the order of ``circuit.legs``: the flow out through the valve to
+        the high side less the flow in through the valve from the low side, m³/s.
+    """
     return [resp.flow(circuit.valves[a][0]) - resp.flow(circuit.valves[b][0]) for _, a, b in circuit.legs]
 
 
@@ -86,7 +101,7 @@ def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ..
     """
     s = hz_to_s(f)
     resp = frequency_response(system, s)
-    cols = pressure_columns(system, circuit, _node_pressures(resp, circuit), s) + _leg_flows(resp, circuit)
+    cols = pressure_columns(system, circuit, _node_pressures(resp, circuit), s) + leg_flows(resp, circuit)
     spectra = response_psd(np.stack(cols, axis=1), psd)
     var = np.maximum(np.asarray(band_integral(f, spectra, band), dtype=np.float64), 0.0)
     nv, na = len(circuit.valves), len(circuit.accumulators)
@@ -157,7 +172,7 @@ def remnant_sigmas(system: CoupledSystem, circuit, solution, f, psd, band) -> tu
     s = hz_to_s(f)
     resp = frequency_response(system, s)
     road = np.stack(pressure_columns(system, circuit, _node_pressures(resp, circuit), s), axis=1)
-    flows = np.stack(_leg_flows(resp, circuit), axis=1)
+    flows = np.stack(leg_flows(resp, circuit), axis=1)
     loop = RemnantLoop(system, circuit, [solution.valves[a].gain for _, a, _ in circuit.legs], f, band)
     s_e, s_q = loop.solve(cross_psd(flows, psd), leg_jumps(circuit, solution.pressure))
     rem = np.stack(pressure_columns(system, circuit, loop.pressure, s), axis=1)

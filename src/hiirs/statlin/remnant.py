@@ -37,7 +37,8 @@ from hiirs.errors import ModelError
 from hiirs.numerics.grid import hz_to_s
 from hiirs.spectra import band_integral
 
-__all__ = ["REMNANT_RESOLUTION", "injection_response", "cross_psd", "relay_remnant", "RemnantLoop"]
+__all__ = ["REMNANT_RESOLUTION", "injection_response", "cross_psd", "transformed_spectra", "relay_remnant",
+           "RemnantLoop"]
 
 #: frequency step of the uniform grid the correlation functions are formed on, Hz
 REMNANT_RESOLUTION = 0.05
@@ -108,6 +109,51 @@ def _interp(x_new: np.ndarray, x: np.ndarray, y: np.ndarray, inside: tuple[float
     return out.reshape((x_new.size,) + y.shape[1:])
 
 
+def transformed_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float], covariance) -> np.ndarray:
+    """Cross-spectra of memoryless functions of Gaussian flows, from the flows' cross-spectra.
+
+    The flows' correlation functions ``R_kl(τ) = E[q_k(t) q_l(t+τ)]`` are formed by FFT on a
+    uniform grid (:data:`REMNANT_RESOLUTION`, to twice the band's top); ``covariance(ρ, σ)``
+    maps their correlation coefficients ``ρ_kl(τ)`` and the σ of each flow to the transformed
+    processes' covariance functions, whose Fourier transform is read back on ``f``.
+
+    Parameters
+    ----------
+    f : numpy.ndarray
+        Analysis grid, Hz.
+    s_q : numpy.ndarray
+        ``(nfreq, L, L)``: the flows' cross-spectral matrix on ``f`` (one-sided, per Hz).
+    band : tuple of float
+        The band the flows are counted in, Hz.
+    covariance : callable
+        ``(ρ, σ) -> (n_lag, L, L)``, ``ρ`` of shape ``(n_lag, L, L)`` and ``σ`` of shape ``(L,)``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq, L, L)``: the transformed processes' cross-spectra on ``f``, per Hz.
+
+    Raises
+    ------
+    ModelError
+        If a flow has no variance in the band.
+    """
+    fu = _uniform(band)
+    df = fu[1] - fu[0]
+    su = _interp(fu, f, s_q, band)
+    n = 2 * (fu.size - 1)
+    full = np.zeros((n,) + su.shape[1:], dtype=np.complex128)
+    full[:fu.size] = su
+    r = (np.fft.ifft(full, axis=0) * n).real * df         # R_kl(τ) = E[q_k(t) q_l(t+τ)], τ = m/(n df)
+    sd = np.sqrt(np.maximum(np.diagonal(r[0]), 0.0))
+    if np.any(sd <= 0.0):
+        raise ModelError("rectifier legs: a leg's flow has no variance in the band")
+    rho = np.clip(r / (sd[:, None] * sd[None, :]), -1.0, 1.0)
+    re = covariance(rho, sd)
+    se = 2.0 * np.fft.fft(re, axis=0)[:fu.size] / (n * df)
+    return _interp(f, fu, se, (f[0], f[-1]))
+
+
 def relay_remnant(f: np.ndarray, s_q: np.ndarray, jumps: np.ndarray, band: tuple[float, float]) -> np.ndarray:
     """Cross-spectral matrix of the legs' relay remnants (the module docstring).
 
@@ -127,21 +173,9 @@ def relay_remnant(f: np.ndarray, s_q: np.ndarray, jumps: np.ndarray, band: tuple
     numpy.ndarray
         ``(nfreq, L, L)``, Pa²/Hz.
     """
-    fu = _uniform(band)
-    df = fu[1] - fu[0]
-    su = _interp(fu, f, s_q, band)
-    n = 2 * (fu.size - 1)
-    full = np.zeros((n,) + su.shape[1:], dtype=np.complex128)
-    full[:fu.size] = su
-    r = (np.fft.ifft(full, axis=0) * n).real * df         # R_kl(τ) = E[q_k(t) q_l(t+τ)], τ = m/(n df)
-    sd = np.sqrt(np.maximum(np.diagonal(r[0]), 0.0))
-    if np.any(sd <= 0.0):
-        raise ModelError("rectifier leg remnant: a leg's flow has no variance in the band")
-    rho = np.clip(r / (sd[:, None] * sd[None, :]), -1.0, 1.0)
     half = 0.5 * np.asarray(jumps, dtype=np.float64)      # the relay's height J/2
-    re = np.outer(half, half) * (2.0 / np.pi) * (np.arcsin(rho) - rho)
-    se = 2.0 * np.fft.fft(re, axis=0)[:fu.size] / (n * df)
-    return _interp(f, fu, se, (f[0], f[-1]))
+    return transformed_spectra(f, s_q, band,
+                               lambda rho, sd: np.outer(half, half) * (2.0 / np.pi) * (np.arcsin(rho) - rho))
 
 
 class RemnantLoop:
