@@ -102,6 +102,18 @@ def test_a_bad_entry_is_named(tmp_path, change, key):
     assert err.value.key == key and "\n" not in str(err.value)
 
 
+def test_the_surrogate_takes_the_leg_law_and_the_verification_does_not(tmp_path):
+    """``metrics.leg_law`` names the search's surrogate; the verifying simulation has the valves themselves."""
+    text = SPEC.replace("n_freq = 128\n", 'n_freq = 128\nleg_law = "relay-pulsation"\n')
+    s = load_optimise_spec(_write(tmp_path, text), config=load_config("physical_hiirs"))
+    assert s.search.leg_law == "relay-pulsation" and s.verify.leg_law == "relay"
+    assert s.search.linearisation == "statistical" and s.verify.linearisation == "simulation"
+    with pytest.raises(ConfigError) as err:
+        load_optimise_spec(_write(tmp_path, text.replace('"relay-pulsation"', '"stick-slip-remnant"')),
+                           config=load_config("physical_hiirs"))
+    assert err.value.key == "metrics.leg_law" and "\n" not in str(err.value)
+
+
 def test_the_search_keeps_every_design_with_its_surrogate_values(spec, search):
     n = search.values.shape[0]
     assert spec.population <= n <= spec.population * (spec.generations + 1)

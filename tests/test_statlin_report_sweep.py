@@ -144,6 +144,10 @@ def test_the_other_design_is_its_own_fixed_point(sweep):
     (('"travel[left]_rms"]', '"travel[left]_rms", "bounce_frequency_hz"]'), "metrics.names.6"),
     (('components.la.precharge_pressure', 'components.la.mean_pressure'), "parameters.0.key"),
     (('config = "physical_hiirs"', ''), "charge pressure"),
+    (('linearisation = "statistical"', 'linearisation = "statistical"\nleg_law = "stick-slip-remnant"'),
+     "metrics.leg_law"),
+    (('linearisation = "statistical"', 'linearisation = "statistical"\nleg_law = "pulsation"'), "metrics.leg_law"),
+    (('linearisation = "statistical"', 'linearisation = "linear"\nleg_law = "relay-pulsation"'), "metrics.leg_law"),
 ])
 def test_bad_statistical_spec_is_one_line_exit_2(tmp_path, capsys, edit, key):
     spec = _write(tmp_path, SPEC.replace(*edit))
@@ -151,6 +155,26 @@ def test_bad_statistical_spec_is_one_line_exit_2(tmp_path, capsys, edit, key):
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and key in err and "Traceback" not in err
     assert not (tmp_path / "o.csv").exists()
+
+
+def test_a_pulsation_sweep_row_is_its_single_design_fixed_point(tmp_path):
+    """``metrics.leg_law = "relay-pulsation"``: each row is that law's own fixed point, not the relay's."""
+    text = SPEC.replace('linearisation = "statistical"', 'linearisation = "statistical"\nleg_law = "relay-pulsation"')
+    text = text.replace('values = ["0.1 MPa", "1.5 MPa"]', 'values = ["0.1 MPa"]')
+    text = text.replace('values = ["10 ohm", "20 ohm"]', 'values = ["20 ohm"]')
+    out = tmp_path / "o.csv"
+    assert main(["sweep", "--spec", str(_write(tmp_path, text)), "--out", str(out), "--quiet", "--workers", "1"]) == 0
+    header, data, _ = read_csv(out, units=True)
+    cols = dict(zip(header, data.T))
+    cfg = with_overrides(load_config("physical_hiirs", ()), ["components.la.precharge_pressure=1e5",
+                                                              "components.motor.load_resistance=20.0"])
+    args = (build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED)
+    pumped = fixed_point(*args, band=cfg.analysis.band, leg_law="relay-pulsation")
+    relay = fixed_point(*args, band=cfg.analysis.band)
+    for node, p in pumped.mean_pressure.items():
+        np.testing.assert_allclose(cols[f"mean_pressure[{node}]"][0], p, rtol=1e-12, atol=0)
+    assert cols["statlin_iterations"][0] == pumped.iterations
+    assert abs(cols["mean_pressure[motor_out]"][0] / relay.mean_pressure["motor_out"] - 1.0) > 1e-4
 
 
 def test_linear_is_the_sweep_default(tmp_path):

@@ -201,7 +201,7 @@ def _campaign(spec: OptimiseSpec, values: np.ndarray, keys) -> Mapping:
 def _base_surrogate(spec: OptimiseSpec) -> Mapping:
     s = spec.search
     return evaluate_designs(s.config, (), np.zeros((1, 0)), s.metrics, s.roads, n_freq=s.n_freq, band=s.band,
-                            coherence=s.coherence, linearisation="statistical")
+                            coherence=s.coherence, linearisation="statistical", leg_law=s.leg_law)
 
 
 def verify_front(spec: OptimiseSpec, search: SearchResult, *, progress=None) -> FrontResult:
@@ -275,7 +275,7 @@ def front_document(res: FrontResult) -> dict:
     return {
         "configuration": spec.config.name,
         "search": {"algorithm": "NSGA-II (pymoo)", "surrogate": "statistical linearisation",
-                   "population": spec.population, "generations": spec.generations, "seed": spec.seed,
+                   "leg_law": s.leg_law, "population": spec.population, "generations": spec.generations, "seed": spec.seed,
                    "evaluations": int(search.values.shape[0]), "feasible": int(np.sum(search.feasible)),
                    "wall_time_s": search.wall_time,
                    "parameters": [{"key": p.key, "low": p.low, "high": p.high, "scale": p.scale}

@@ -84,7 +84,7 @@ def surrogate_columns(spec: OptimiseSpec, values: np.ndarray) -> Mapping:
     """
     s = spec.search
     return evaluate_designs(s.config, s.keys, values, s.metrics, s.roads, n_freq=s.n_freq, band=s.band,
-                            coherence=s.coherence, linearisation="statistical")
+                            coherence=s.coherence, linearisation="statistical", leg_law=s.leg_law)
 
 
 def objectives(spec: OptimiseSpec, cols: Mapping) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

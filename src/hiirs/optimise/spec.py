@@ -195,7 +195,10 @@ def parse_optimise_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Co
     rest = {k: v for k, v in tree.items() if k not in ("optimise", "simulation", "pareto")}
 
     def as_campaign(linearisation: str, **more) -> dict:
-        metrics = {"metrics": {**met, "linearisation": linearisation}} if isinstance(met, Mapping) else {}
+        # the leg law is the surrogate's: the verifying simulation has the device's own valves
+        kept = {k: v for k, v in met.items() if linearisation == "statistical" or k != "leg_law"} \
+            if isinstance(met, Mapping) else None
+        metrics = {"metrics": {**kept, "linearisation": linearisation}} if kept is not None else {}
         return {**rest, **metrics, **more}
 
     search = parse_spec(as_campaign("statistical"), base_dir=base_dir, config=config)

@@ -131,7 +131,7 @@ def _column(metric: str, road: RoadCase, n_roads: int) -> str:
 def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCase, ...], *,
                      n_freq: int, band: tuple[float, float], coherence: str | None = None,
                      block_points: int = DEFAULT_BLOCK_POINTS,
-                     linearisation: str = "linear", simulation=None) -> Mapping[str, np.ndarray]:
+                     linearisation: str = "linear", simulation=None, leg_law: str = "relay") -> Mapping[str, np.ndarray]:
     """Every metric column of every design.
 
     Parameters
@@ -161,6 +161,9 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
         or ``"simulation"``: the campaign columns of :mod:`hiirs.sweep.simulated`.
     simulation : RunSettings, optional
         How each run is simulated (``linearisation = "simulation"``).
+    leg_law : str, optional
+        The rectifier legs' law of the statistical fixed points (default ``"relay"``;
+        :data:`hiirs.sweep.spec.SWEEP_LEG_LAWS`).
 
     Returns
     -------
@@ -183,7 +186,7 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
 
         f = FrequencyGrid.from_band(band, n_freq).f
         found = statistical_metrics(config, keys, values, rm, roads, f, road_input_psds(config, roads, coherence, f),
-                                    band, coherence=coherence)
+                                    band, coherence=coherence, leg_law=leg_law)
         rm = [*rm, *statistical_columns(config)]
         for (j, m), a in found.items():
             cols[_column(m, roads[j], len(roads))] = a

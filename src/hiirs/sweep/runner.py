@@ -80,6 +80,7 @@ class ChunkTask:
     block_points: int
     linearisation: str
     simulation: object = None
+    leg_law: str = "relay"
 
 
 _CONFIGS: dict[int, object] = {}
@@ -116,7 +117,7 @@ def evaluate_chunk(task: ChunkTask) -> tuple[int, str]:
     cols = evaluate_designs(cfg, task.keys, task.values, task.metrics, task.roads,
                             n_freq=task.n_freq, band=task.band, coherence=task.coherence,
                             block_points=task.block_points, linearisation=task.linearisation,
-                            simulation=task.simulation)
+                            simulation=task.simulation, leg_law=task.leg_law)
     names = list(cols)
     lines = [",".join(["design", *task.keys, *names])]
     arrays = [cols[c] for c in names]
@@ -207,7 +208,7 @@ def _tasks(spec: SweepSpec, designs: np.ndarray, pending: list[int], block_point
         start = k * cs
         yield ChunkTask(k, start, spec.config.toml, spec.keys, designs[start:start + cs],
                         spec.metrics, spec.roads, spec.n_freq, spec.band, spec.coherence,
-                        block_points, spec.linearisation, spec.simulation)
+                        block_points, spec.linearisation, spec.simulation, spec.leg_law)
 
 
 def design_count(spec: SweepSpec) -> int:

@@ -11,7 +11,9 @@ key is rejected; every error is a :class:`~hiirs.errors.ConfigError` naming the 
 the fixed point of its statistical linearisation (:mod:`hiirs.sweep.statistical`), with
 the mean pressures and a convergence flag as extra columns; ``"simulation"`` runs the
 nonlinear simulation of each design on each road and seed of a ``[simulation]`` table
-(:mod:`hiirs.sweep.simulated`: a simulation campaign).
+(:mod:`hiirs.sweep.simulated`: a simulation campaign). With ``"statistical"``,
+``metrics.leg_law`` names the rectifier legs' law of the fixed points (default ``"relay"``;
+one of :data:`SWEEP_LEG_LAWS`).
 """
 
 from __future__ import annotations
@@ -39,6 +41,9 @@ SAMPLING_METHODS = ("grid", "lhs", "sobol")
 #: ``metrics.linearisation``: the configured linear model, the statistical fixed point per design, or the
 #: nonlinear simulation (a campaign, with a ``[simulation]`` table).
 LINEARISATIONS = ("linear", "statistical", "simulation")
+#: ``metrics.leg_law``: the leg laws whose statistics are those of their equivalent circuit
+#: (:data:`hiirs.statlin.fixedpoint.LEG_LAWS` but the remnant's, whose variance is added beside it)
+SWEEP_LEG_LAWS = ("relay", "stick-slip", "relay-pulsation")
 _COHERENCES = ("isotropic", "coherent", "independent")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 #: Default columns of the Pareto fronts, first present wins.
@@ -113,6 +118,8 @@ class SweepSpec:
         ``metrics.linearisation``, one of :data:`LINEARISATIONS` (default ``"linear"``).
     simulation : RunSettings or None
         The ``[simulation]`` table of a campaign (:func:`hiirs.sweep.simulated.parse_simulation`).
+    leg_law : str
+        ``metrics.leg_law``: the rectifier legs' law of the statistical fixed points (default ``"relay"``).
     """
 
     parameters: tuple[SweptParameter, ...]
@@ -136,6 +143,7 @@ class SweepSpec:
     source: Mapping = field(repr=False)
     linearisation: str = "linear"
     simulation: object = None
+    leg_law: str = "relay"
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -212,7 +220,7 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     parameters = _parameters(tree, config, method)
     met = _table(tree, "metrics", required=True)
     check_keys(met, "metrics", {"names", "roads", "coherence", "n_freq", "band_low", "band_high",
-                                "linearisation"})
+                                "linearisation", "leg_law"})
     names, roads = _metric_names(met, config), _roads(met)
     if any(not is_modal(m) for m in names) and not roads:
         raise ConfigError("metrics.roads", met.get("roads", []), "at least one road for the road metrics")
@@ -226,6 +234,7 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
         raise ConfigError("metrics.linearisation", linearisation, f"one of {list(LINEARISATIONS)}")
     if linearisation == "statistical":
         _check_statistical(config, names, parameters)
+    leg_law = _leg_law(met, linearisation)
     simulation = _simulation(tree, config, linearisation, names, roads, coherence)
     out = _table(tree, "output")
     check_keys(out, "output", {"path", "chunk_size"})
@@ -237,7 +246,8 @@ def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | No
     return SweepSpec(parameters, method, n, seed, tuple(names), roads, coherence, n_freq,
                      (float(lo), float(hi)), base / path, chunk, chosen["comfort"], chosen["power"],
                      chosen["roll"], chosen["bounce"], cfg_path, tuple(overrides), config,
-                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation, simulation)
+                     MappingProxyType(json.loads(json.dumps(dict(tree), default=str))), linearisation, simulation,
+                     leg_law)
 
 
 def _base_config(tree: Mapping, base: Path, config: Config | None) -> tuple[str | None, list, Config]:
@@ -371,6 +381,19 @@ def _check_statistical(config: Config, names, parameters) -> None:
             raise ConfigError(f"parameters.{k}.key", p.key, "a key other than an accumulator's mean_pressure with "
                               "metrics.linearisation = 'statistical' (the circuit's charge is the accumulators' "
                               "common mean pressure, and the mean pressures under the road are results)")
+
+
+def _leg_law(met: Mapping, linearisation: str) -> str:
+    """``metrics.leg_law``: one of :data:`SWEEP_LEG_LAWS`, and only with ``linearisation = "statistical"``."""
+    if "leg_law" not in met:
+        return "relay"
+    law = met["leg_law"]
+    if linearisation != "statistical":
+        raise ConfigError("metrics.leg_law", law, "no leg law with metrics.linearisation = "
+                          f"{linearisation!r} (it names the statistical fixed points' rectifier legs)")
+    if law not in SWEEP_LEG_LAWS:
+        raise ConfigError("metrics.leg_law", law, f"one of {list(SWEEP_LEG_LAWS)}")
+    return law
 
 
 def _extra_columns(config: Config, linearisation: str) -> tuple[str, ...]:

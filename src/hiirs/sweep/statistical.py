@@ -120,7 +120,7 @@ def equivalent_batch(batch: DesignBatch, equivalents) -> DesignBatch:
 
 
 def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndarray, psds, band, *,
-                        coherence: str | None) -> dict[tuple[int, str], np.ndarray]:
+                        coherence: str | None, leg_law: str = "relay") -> dict[tuple[int, str], np.ndarray]:
     """Road metrics, mean pressures and convergence flags of designs at their statistical fixed points.
 
     Parameters
@@ -142,6 +142,8 @@ def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndar
         Hz.
     coherence : str or None
         Coherence model name (None: the configuration's).
+    leg_law : str, optional
+        The rectifier legs' law of the fixed points (default ``"relay"``).
 
     Returns
     -------
@@ -166,7 +168,7 @@ def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndar
         points, ok = [], []
         for d, (cfg, model) in enumerate(zip(configs, models)):
             try:
-                points.append(fixed_point(model, spectrum, coh, speed, band=cfg.analysis.band))
+                points.append(fixed_point(model, spectrum, coh, speed, band=cfg.analysis.band, leg_law=leg_law))
             except ModelError:  # a flagged row: NaN metrics, statlin_converged = 0
                 continue
             ok.append(d)
