@@ -1,6 +1,8 @@
 """Where the statistical linearisation holds over the design space of ``physical_hiirs``.
 
-Run: ``python bench/validity_map.py [--designs 64] [--seeds 4] [--duration 15] [--workers 2] [--out DIR]``.
+Run: ``python bench/validity_map.py [--designs 64] [--seeds 4] [--duration 15] [--workers 2] [--leg-law LAW] [--out DIR]``,
+or ``python bench/validity_map.py --surrogate-only --leg-law LAW`` to compare another leg law with the ensembles
+already stored in ``--out``'s ``validity_map.json``.
 
 A scrambled Sobol sample (``scipy.stats.qmc``, seed 7) of designs over the charge pressure
 (both accumulators' mean pressure), both accumulators' gas volumes and pre-charge pressures,
@@ -16,7 +18,8 @@ design is within when every quantity is within 5 % of its ensemble mean.
 Writes ``validity_map.json`` (every design's values, surrogate, ensemble means and 95 %
 half-widths), ``validity_map.png`` (each quantity's relative difference against each
 parameter, within 5 % in blue) and ``validity_map.md`` (the summary table) into ``--out``
-(default ``docs/generated``); docs/validity-map.md describes them.
+(default ``docs/generated``; ``validity_map_<law>.*`` for a leg law other than the relay);
+docs/validity-map.md describes them.
 """
 
 from __future__ import annotations
@@ -42,7 +45,7 @@ from hiirs.numerics.parallel import stop_pool, worker_pool  # noqa: E402
 from hiirs.output.files import atomic_write_bytes, atomic_write_text  # noqa: E402
 from hiirs.output.plotting import figure_png, subplots  # noqa: E402
 from hiirs.sweep.evaluate import evaluate_designs  # noqa: E402
-from hiirs.sweep.spec import RoadCase  # noqa: E402
+from hiirs.sweep.spec import SWEEP_LEG_LAWS, RoadCase  # noqa: E402
 
 #: (name, configuration keys, low, high, SI unit shown, scale of the shown unit, log range)
 PARAMETERS = (
@@ -58,6 +61,8 @@ PARAMETERS = (
 )
 ROAD = RoadCase("C", 72.0)
 QUANTITIES = ("harvested_power", "heave_acc_rms", "roll_acc_rms", "mean_pressure[motor_in]", "mean_pressure[motor_out]")
+METRICS = ("harvested_power", "heave_acc_rms", "roll_acc_rms")
+N_FREQ = 400
 TOLERANCE = 0.05
 
 
@@ -69,26 +74,53 @@ def designs(n: int) -> np.ndarray:
     return out
 
 
+def _design_config(row):
+    return with_overrides(load_config("physical_hiirs"),
+                          [f"{k}={float(v)!r}" for (_, keys, *_), v in zip(PARAMETERS, row) for k in keys])
+
+
+def _surrogate(cfg, leg_law: str) -> dict:
+    """The statistical sweep's values of one design (raises where the method cannot take it)."""
+    return evaluate_designs(cfg, (), np.zeros((1, 0)), METRICS, (ROAD,), linearisation="statistical",
+                            n_freq=N_FREQ, band=cfg.analysis.band, leg_law=leg_law)
+
+
 def _evaluate(task) -> dict:
-    row, seeds, duration = task
-    cfg = with_overrides(load_config("physical_hiirs"),
-                         [f"{k}={float(v)!r}" for (_, keys, *_), v in zip(PARAMETERS, row) for k in keys])
-    metrics = ("harvested_power", "heave_acc_rms", "roll_acc_rms")
-    common = dict(n_freq=400, band=cfg.analysis.band)
+    row, seeds, duration, leg_law = task
+    cfg = _design_config(row)
     t0 = time.perf_counter()
     try:
-        sur = evaluate_designs(cfg, (), np.zeros((1, 0)), metrics, (ROAD,), linearisation="statistical", **common)
+        sur = _surrogate(cfg, leg_law)
     except Exception as exc:       # a design the method cannot take is recorded with its reason
         return {"values": list(map(float, row)), "failure": f"statistical: {type(exc).__name__}: {exc}"}
     t1 = time.perf_counter()
     settings = RunSettings(duration=duration, warmup=1.0, dt=1e-3, seeds=tuple(range(seeds)), method="RadauIIA-numba",
                            rtol=1e-3, atol=1e-3, energy=False)
-    sim = evaluate_designs(cfg, (), np.zeros((1, 0)), metrics, (ROAD,), linearisation="simulation",
-                           simulation=settings, **common)
+    sim = evaluate_designs(cfg, (), np.zeros((1, 0)), METRICS, (ROAD,), linearisation="simulation",
+                           simulation=settings, n_freq=N_FREQ, band=cfg.analysis.band)
     out = {"values": list(map(float, row)), "failure": sim["failure"][0] or None,
            "statistical_s": t1 - t0, "simulation_s": time.perf_counter() - t1}
     for q in QUANTITIES:
         out[q] = {"surrogate": float(sur[q][0]), "mean": float(sim[f"{q}_mean"][0]), "ci95": float(sim[f"{q}_ci95"][0])}
+    return out
+
+
+def _resurrogate(rec: dict, leg_law: str) -> dict:
+    """A stored design's record with its surrogate values recomputed by ``leg_law`` (its ensemble kept)."""
+    if rec.get("failure") is not None and not rec["failure"].startswith("statistical:"):
+        return rec
+    out = {"values": rec["values"], "failure": None}
+    t0 = time.perf_counter()
+    try:
+        sur = _surrogate(_design_config(rec["values"]), leg_law)
+    except Exception as exc:
+        return {"values": rec["values"], "failure": f"statistical: {type(exc).__name__}: {exc}"}
+    if rec.get("failure") is not None:             # no ensemble was simulated for it
+        return {"values": rec["values"], "failure": "statistical (stored run): no ensemble"}
+    out["statistical_s"] = time.perf_counter() - t0
+    out["simulation_s"] = rec["simulation_s"]
+    for q in QUANTITIES:
+        out[q] = dict(rec[q], surrogate=float(sur[q][0]))
     return out
 
 
@@ -139,25 +171,61 @@ def _table(records: list[dict], header: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _stem(leg_law: str) -> str:
+    return "validity_map" if leg_law == "relay" else f"validity_map_{leg_law}"
+
+
+def _write(out: Path, stem: str, doc: dict) -> None:
+    ok = [r for r in doc["designs"] if r.get("failure") is None]
+    out.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(out / f"{stem}.json", json.dumps(doc, indent=1) + "\n")
+    atomic_write_bytes(out / f"{stem}.png", _figure(ok))
+    atomic_write_text(out / f"{stem}.md", _table(ok, doc["header"]))
+    print(_table(ok, doc["header"]))
+    for r in doc["designs"]:
+        if r.get("failure"):
+            print("failed:", r["values"], r["failure"])
+
+
+def _surrogate_only(out: Path, leg_law: str) -> None:
+    """``--surrogate-only``: the relay run's ensembles (``validity_map.json``) against ``leg_law``."""
+    base = json.loads((out / "validity_map.json").read_text())
+    start, t0 = datetime.now(timezone.utc), time.perf_counter()
+    records = [_resurrogate(r, leg_law) for r in base["designs"]]
+    header = (f"The surrogate with the leg law {leg_law!r}, by `python bench/validity_map.py --surrogate-only "
+              f"--leg-law {leg_law}` on {start:%Y-%m-%d %H:%M} UTC in {time.perf_counter() - t0:.0f} s, against the "
+              f"ensembles of validity_map.json. " + base["header"])
+    _write(out, _stem(leg_law), dict(base, date=f"{start:%Y-%m-%dT%H:%M}Z", header=header, leg_law=leg_law,
+                                     designs=records))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--designs", type=int, default=64)
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--duration", type=float, default=15.0)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--leg-law", default="relay", choices=SWEEP_LEG_LAWS, help="the surrogate's rectifier legs")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "generated"))
     ap.add_argument("--redraw", action="store_true", help="only redraw the figure and table from --out's JSON")
+    ap.add_argument("--surrogate-only", action="store_true",
+                    help="recompute the surrogate with --leg-law against the ensembles of --out's validity_map.json")
     args = ap.parse_args()
-    out = Path(args.out)
+    out, stem = Path(args.out), _stem(args.leg_law)
     if args.redraw:
-        doc = json.loads((out / "validity_map.json").read_text())
+        doc = json.loads((out / f"{stem}.json").read_text())
         ok = [r for r in doc["designs"] if r.get("failure") is None]
-        atomic_write_bytes(out / "validity_map.png", _figure(ok))
-        atomic_write_text(out / "validity_map.md", _table(ok, doc["header"]))
+        atomic_write_bytes(out / f"{stem}.png", _figure(ok))
+        atomic_write_text(out / f"{stem}.md", _table(ok, doc["header"]))
+        return
+    if args.surrogate_only:
+        if args.leg_law == "relay":
+            ap.error("--surrogate-only: got the relay, expected --leg-law naming another law (the relay's is the stored run)")
+        _surrogate_only(out, args.leg_law)
         return
     start, t0 = datetime.now(timezone.utc), time.perf_counter()
     load0 = os.getloadavg()
-    tasks = [(row, args.seeds, args.duration) for row in designs(args.designs)]
+    tasks = [(row, args.seeds, args.duration, args.leg_law) for row in designs(args.designs)]
     pool = worker_pool(args.workers, ["hiirs.sweep.evaluate"])   # the project's pool: Ctrl-C stops it in one line
     try:
         records = list(pool.map(_evaluate, tasks))
@@ -167,23 +235,17 @@ def main() -> None:
     pool.shutdown(wait=True)
     wall = time.perf_counter() - t0
     ok = [r for r in records if r.get("failure") is None]
+    law = "" if args.leg_law == "relay" else f" --leg-law {args.leg_law}"
     header = (f"Measured by `python bench/validity_map.py --designs {args.designs} --seeds {args.seeds} --duration "
-              f"{args.duration:g} --workers {args.workers}` on {start:%Y-%m-%d %H:%M} UTC in {wall:.0f} s (load "
+              f"{args.duration:g} --workers {args.workers}{law}` on {start:%Y-%m-%d %H:%M} UTC in {wall:.0f} s (load "
               f"average {load0[0]:.1f} at the start, {os.getloadavg()[0]:.1f} at the end): {len(records)} designs, "
               f"{len(records) - len(ok)} without a result, Class C at 72 km/h, {args.seeds} seeds × "
               f"{args.duration:g} s after 1 s start-up each.")
-    out.mkdir(parents=True, exist_ok=True)
-    doc = {"date": f"{start:%Y-%m-%dT%H:%M}Z", "header": header, "wall_time_s": wall, "seeds": args.seeds, "duration_s": args.duration,
-           "road": ROAD.label, "tolerance": TOLERANCE,
-           "parameters": [{"name": n, "keys": list(k), "low": lo, "high": hi} for n, k, lo, hi, *_ in PARAMETERS],
-           "designs": records}
-    atomic_write_text(out / "validity_map.json", json.dumps(doc, indent=1) + "\n")
-    atomic_write_bytes(out / "validity_map.png", _figure(ok))
-    atomic_write_text(out / "validity_map.md", _table(ok, header))
-    print(_table(ok, header))
-    for r in records:
-        if r.get("failure"):
-            print("failed:", r["values"], r["failure"])
+    _write(out, stem, {"date": f"{start:%Y-%m-%dT%H:%M}Z", "header": header, "wall_time_s": wall, "seeds": args.seeds,
+                       "duration_s": args.duration, "road": ROAD.label, "tolerance": TOLERANCE, "leg_law": args.leg_law,
+                       "parameters": [{"name": n, "keys": list(k), "low": lo, "high": hi}
+                                      for n, k, lo, hi, *_ in PARAMETERS],
+                       "designs": records})
 
 
 if __name__ == "__main__":
