@@ -96,3 +96,40 @@ def test_bad_input_is_one_line(capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "--linearisation" in err[0]
+
+
+def test_the_leg_law_is_chosen_on_the_command_line(capsys):
+    """``--leg-law relay-pulsation``: the law's own fixed point in ``hiirs road`` and ``hiirs power``."""
+    cfg = load_config("physical_hiirs", ())
+    fp = statistical_linearisation(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), 20.0,
+                                   band=cfg.analysis.band, leg_law="relay-pulsation")
+    road = _json(capsys, ["road", *PHYS, "--road-class", "C", "--speed", "72", "--points", "600",
+                          "--linearisation", "statistical", "--leg-law", "relay-pulsation", "--json"])
+    doc = road["statistical_linearisation"]
+    assert doc["leg_law"] == "relay-pulsation" and doc["iterations"] == fp.iterations
+    np.testing.assert_allclose(doc["mean_pressure"]["motor_out"], fp.mean_pressure["motor_out"], rtol=1e-12, atol=0)
+    power = _json(capsys, ["power", *PHYS, "--road-class", "C", "--speed", "72", "--points", "600",
+                           "--linearisation", "statistical", "--leg-law", "relay-pulsation", "--json"])
+    np.testing.assert_allclose(power["results"][0]["total_harvested_w"], fp.harvested_power, rtol=1e-12, atol=0)
+    assert power["results"][0]["statistical_linearisation"]["leg_law"] == "relay-pulsation"
+
+
+@pytest.mark.parametrize("argv, word", [
+    (["road", *PHYS, "--road-class", "C", "--speed", "72", "--leg-law", "relay-pulsation"], "--leg-law"),
+    (["power", *PHYS, "--road-class", "C", "--speed", "72", "--linearisation", "linear", "--leg-law", "stick-slip"],
+     "--leg-law"),
+])
+def test_a_leg_law_without_the_statistical_linearisation_is_one_line(capsys, argv, word):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and word in err[0] and "--linearisation statistical" in err[0]
+
+
+def test_the_remnant_law_is_not_a_command_line_choice(capsys):
+    """Its accelerations' variance lies partly outside the equivalent circuit the commands tabulate."""
+    with pytest.raises(SystemExit) as exc:
+        main(["road", *PHYS, "--road-class", "C", "--speed", "72", "--linearisation", "statistical",
+              "--leg-law", "stick-slip-remnant"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert "--leg-law" in err[-1]

@@ -241,3 +241,28 @@ def test_linear_is_the_report_default(tmp_path, roll_plane_report):
         assert "Linearisation" not in (out / "report.md").read_text("utf-8")
     assert docs[0]["sections"] == docs[1]["sections"]
     assert all("linearisation" not in s["numbers"] for s in docs[0]["sections"].values())
+
+
+def test_the_report_takes_the_leg_law_to_its_fixed_points():
+    """``hiirs report --linearisation statistical --leg-law relay-pulsation``: the road section's fixed
+    points are that law's, and its numbers say so."""
+    from hiirs.report.design import design_steps
+
+    cfg = load_config("physical_hiirs", ())
+    steps = dict((key, fn) for key, _, fn in design_steps(["C"], [72.0], "statistical", leg_law="relay-pulsation"))
+    ctx: dict = {}
+    section = steps["road"](cfg, ctx)
+    fp = ctx["fixed_points"][("C", 72.0)]
+    assert fp.leg_law == "relay-pulsation" and section.numbers["leg_law"] == "relay-pulsation"
+    direct = fixed_point(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), SPEED,
+                         band=cfg.analysis.band, leg_law="relay-pulsation")
+    np.testing.assert_allclose(fp.solution.pressure, direct.solution.pressure, rtol=1e-12, atol=0)
+
+
+def test_the_sweep_and_command_line_leg_laws_are_the_circuit_laws():
+    from hiirs.cli.leg_law import CIRCUIT_LEG_LAWS as cli
+    from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS, LEG_LAWS, REMNANT_LAWS
+    from hiirs.sweep.spec import SWEEP_LEG_LAWS
+
+    assert SWEEP_LEG_LAWS == cli == CIRCUIT_LEG_LAWS and set(CIRCUIT_LEG_LAWS) | set(REMNANT_LAWS) == set(LEG_LAWS)
+    assert "relay-pulsation" in CIRCUIT_LEG_LAWS and "stick-slip-remnant" not in CIRCUIT_LEG_LAWS

@@ -6,6 +6,7 @@ from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import count, load_from_args, print_json, road_class
+from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.config import build_model, build_system
 from hiirs.energy import road_mean_powers
 from hiirs.errors import ConfigError
@@ -33,6 +34,7 @@ def register(sub, parent) -> None:
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the Gaussian equivalent circuit at its fixed point, whose harvested power adds the "
                         "mean motor flow's (docs/statistical-linearisation.md)")
+    add_leg_law_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
 
 
@@ -45,8 +47,9 @@ def run(args) -> int:
     check_memory(args.points * 16.0 * 2000, "the power spectra", "--points", args.points, "fewer points")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coherence = coherence_model(cfg.road, args.coherence)
+    law = leg_law_of(args)
     if args.linearisation == "statistical":
-        return _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence)
+        return _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence, law)
     system = build_system(cfg)
     grid = FrequencyGrid.from_band(cfg.analysis.band, args.points)
     results = road_mean_powers(system, spectrum, coherence, speeds_ms, grid)
@@ -68,11 +71,11 @@ def run(args) -> int:
     return 0
 
 
-def _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence) -> int:
+def _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence, law: str) -> int:
     """``--linearisation statistical``: the fixed point at each speed."""
     model = build_model(cfg)
     fps = [statistical_linearisation(model, spectrum, coherence, v, band=cfg.analysis.band,
-                                     n_freq=min(args.points, 600)) for v in speeds_ms]
+                                     n_freq=min(args.points, 600), leg_law=law) for v in speeds_ms]
     coh = args.coherence or cfg.road.coherence
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band), "coherence": coh,
@@ -83,7 +86,7 @@ def _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence) -> int:
                                 for v, fp in zip(speeds, fps)]})
         return 0
     print(f"Class {args.road_class} road, band {cfg.analysis.band[0]:g}-{cfg.analysis.band[1]:g} Hz, "
-          f"{coh} coherence, statistical linearisation")
+          f"{coh} coherence, statistical linearisation" + ("" if law == "relay" else f" ({law} legs)"))
     print(f"{'speed km/h':>10} {'harvested W':>12} {'mean flow W':>12} {'fluct. W':>10} {'iterations':>11} "
           f"{'motor in MPa':>13} {'motor out MPa':>14}")
     for v, fp in zip(speeds, fps):

@@ -6,6 +6,7 @@ import sys
 
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import add_progress_option, load_from_args, parse_list, road_class, show_progress
+from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.output import current
 from hiirs.output.folders import check_output_folder
 from hiirs.report.design import LINEARISATIONS, ROLL_ARM, TURN_DURATION, design_steps
@@ -34,6 +35,7 @@ def register(sub, parent) -> None:
                    help="linear: every element about its configured operating point (default); statistical: "
                         "the road, power and sensitivity sections take the HIIRS circuit at the fixed point of "
                         "its statistical linearisation on each road (docs/statistical-linearisation.md)")
+    add_leg_law_option(p)
     p.add_argument("--front", metavar="DIR", default=None,
                    help="add the comfort-energy front of this hiirs optimise output folder (docs/optimise.md)")
     p.add_argument("--quiet", action="store_true", help="no progress output (as --no-progress)")
@@ -50,7 +52,7 @@ def run(args) -> int:
 
     for c in classes:
         road_spectrum(cfg.road, c)  # an unknown class is rejected before anything runs
-    statistical = args.linearisation == "statistical"
+    statistical, law = args.linearisation == "statistical", leg_law_of(args)
     if statistical:
         from hiirs.statlin.fixedpoint import supported_charge
 
@@ -65,7 +67,9 @@ def run(args) -> int:
                   "circuit at the fixed point of its statistical linearisation on each road "
                   "(`docs/statistical-linearisation.md`); the modes, the frequency response and the cornering "
                   "are those of the configured linear model.")
-    steps = design_steps(classes, speeds, args.linearisation)
+        if law != "relay":
+            intro += f" The rectifier legs take the `{law}` law."
+    steps = design_steps(classes, speeds, args.linearisation, leg_law=law)
     if front is not None:
         steps += (("front", "Comfort–energy front", front_step(front)),)
     result = write_report(cfg, args.out, steps=steps,

@@ -8,6 +8,7 @@ from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import count, load_from_args, print_json, road_class
+from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.config import build_model, build_system, build_traditional
 from hiirs.errors import ConfigError
 from hiirs.output import unit_text
@@ -40,6 +41,7 @@ def register(sub, parent) -> None:
                    help="linear: every element about its configured operating point (default); statistical: "
                         "check valves and accumulators replaced by their Gaussian equivalents at the fixed "
                         "point of the mean and fluctuation problems (docs/statistical-linearisation.md)")
+    add_leg_law_option(p)
     p.add_argument("--json", action="store_true", help="print JSON instead of a table")
 
 
@@ -71,14 +73,14 @@ def run(args) -> int:
     builders = {"hiirs": build_system, "traditional": build_traditional}
     names = ("hiirs", "traditional") if args.suspension == "both" else (args.suspension,)
     strokes = {name: spec.stroke for name, spec in cfg.cylinders}
-    statistical = args.linearisation == "statistical"
+    statistical, law = args.linearisation == "statistical", leg_law_of(args)
     transfers = {name: road_transfer(builders[name](cfg), grid) for name in names
                  if not (statistical and name == "hiirs")}
     per_speed, fixed_points = [], []
     model = build_model(cfg) if statistical and "hiirs" in names else None
     for speed in speeds_ms:
         if model is not None:
-            fixed_points.append(statistical_linearisation(model, spectrum, coh, speed, band=band))
+            fixed_points.append(statistical_linearisation(model, spectrum, coh, speed, band=band, leg_law=law))
             transfers["hiirs"] = road_transfer(fixed_points[-1].system, grid)
         per_speed.append({name: road_response(transfers[name], spectrum, coh, speed, band=band,
                                               peak_band=peak_band,

@@ -32,6 +32,7 @@ from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.fluctuation import remnant_accelerations, remnant_sigmas, sigmas as _sigmas
+from hiirs.statlin.leg_laws import LEG_LAWS, PULSATION_LAWS, REMNANT_LAWS, STICKING_LAWS
 from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.pulsation import pulsation_resistance
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
@@ -44,17 +45,6 @@ __all__ = ["statistical_linearisation", "fixed_point", "FixedPoint", "supported_
 
 #: the smallest damping factor of the σ update
 MIN_DAMPING = 1.0 / 16.0
-#: rectifier leg laws: the relay (every reversal passed at once, less the trapped oil's
-#: ``C J``), the relay that sticks in the dead band a fraction of the time
-#: (:func:`~hiirs.statlin.equivalent.stick_fraction`), that law with the relay's
-#: switching remnant driving the fluctuation problem (:mod:`hiirs.statlin.remnant`), and
-#: the relay with the resistance the legs' pulsation adds (:mod:`hiirs.statlin.pulsation`)
-LEG_LAWS = ("relay", "stick-slip", "stick-slip-remnant", "relay-pulsation")
-#: the leg laws whose legs stick, those whose fluctuation problem carries the remnant,
-#: and those whose legs carry the pulsation's resistance
-STICKING_LAWS = ("stick-slip", "stick-slip-remnant")
-REMNANT_LAWS = ("stick-slip-remnant",)
-PULSATION_LAWS = ("relay-pulsation",)
 
 
 def _equivalent_valve(valve, conductance: float):

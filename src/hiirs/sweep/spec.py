@@ -31,6 +31,7 @@ from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
 from hiirs.config.tables import check_band
 from hiirs.errors import ConfigError
+from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS
 from hiirs.sweep.keys import SweptParameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
 from hiirs.sweep.metrics import MODAL_CERTIFIED, check_metric, is_modal, is_peak
 
@@ -42,8 +43,8 @@ SAMPLING_METHODS = ("grid", "lhs", "sobol")
 #: nonlinear simulation (a campaign, with a ``[simulation]`` table).
 LINEARISATIONS = ("linear", "statistical", "simulation")
 #: ``metrics.leg_law``: the leg laws whose statistics are those of their equivalent circuit
-#: (:data:`hiirs.statlin.fixedpoint.LEG_LAWS` but the remnant's, whose variance is added beside it)
-SWEEP_LEG_LAWS = ("relay", "stick-slip", "relay-pulsation")
+#: (:data:`hiirs.statlin.leg_laws.LEG_LAWS` but the remnant's, whose variance is added beside it)
+SWEEP_LEG_LAWS = CIRCUIT_LEG_LAWS
 _COHERENCES = ("isotropic", "coherent", "independent")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 #: Default columns of the Pareto fronts, first present wins.
