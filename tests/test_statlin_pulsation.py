@@ -71,3 +71,16 @@ def test_the_pulsation_law_is_the_relay_without_legs():
     assert not pumped.circuit.legs
     assert [v.gain for v in pumped.solution.valves] == [v.gain for v in plain.solution.valves]
     assert pumped.iterations == plain.iterations
+
+
+def test_a_pulsation_that_would_leave_a_leg_no_conductance_is_a_model_error(monkeypatch):
+    """A resistance below −1/(2 g) (not met on the presets) stops the fixed point with one line naming the leg."""
+    import hiirs.statlin.fixedpoint as fpm
+    from hiirs.errors import ModelError
+
+    monkeypatch.setattr(fpm, "pulsation_resistance", lambda system, circuit, *a: np.full(len(circuit.legs), -1e15))
+    cfg = load_config("physical_hiirs", ())
+    with pytest.raises(ModelError, match=r"rectifier leg at node '.+': the pulsation's resistance") as err:
+        fixed_point(build_model(cfg), road_spectrum(cfg.road, "C"), coherence_model(cfg.road), kmh_to_ms(72.0, "speed"),
+                    band=cfg.analysis.band, leg_law="relay-pulsation")
+    assert "\n" not in str(err.value)

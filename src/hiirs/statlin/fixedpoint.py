@@ -149,10 +149,14 @@ def _with_leg_resistance(solution, circuit, added: np.ndarray):
     """The mean state with each rectifier leg's valves at the conductance of the leg's
     resistance plus ``added`` (the leg's ``1/(2 g)``, its two valves in parallel from the node)."""
     valves = list(solution.valves)
-    for (_, a, b), extra in zip(circuit.legs, added):
+    for (node, a, b), extra in zip(circuit.legs, added):
         for k in (a, b):
             g = valves[k].gain
-            valves[k] = dataclasses.replace(valves[k], gain=g / (1.0 + 2.0 * g * float(extra)))
+            factor = 1.0 + 2.0 * g * float(extra)
+            if not (math.isfinite(factor) and factor > 0.0):
+                raise ModelError(f"rectifier leg at node {circuit.nodes[node]!r}: the pulsation's resistance "
+                                 f"{float(extra):.3g} Pa*s/m^3 leaves its valves no positive conductance")
+            valves[k] = dataclasses.replace(valves[k], gain=g / factor)
     return dataclasses.replace(solution, valves=tuple(valves))
 
 
