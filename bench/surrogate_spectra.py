@@ -21,7 +21,7 @@ to the high side is ``q⁺ = (q + |q|)/2`` and the flow it draws from the low si
 the rest, ``r = (|q| − E|q|)/2``, is pumped from the low side to the high side by every leg
 at once. Its cross-spectra follow from the Gaussian flows of the equivalent circuit,
 ``Cov(|q_k(t)|, |q_l(t + τ)|) = (2 σ_k σ_l/π)(ρ arcsin ρ + √(1 − ρ²) − 1)``, and its response is
-solved as flow sources between the two sides (:func:`hiirs.statlin.remnant.injection_response`).
+solved as flow sources between the two sides (:func:`hiirs.statlin.pulsation.pumping_response`).
 The printed line gives the σ of the heave and roll accelerations and of the two accumulator
 nodes' pressures without and with that response added.
 """
@@ -42,17 +42,16 @@ from scipy.stats import t as t_dist  # noqa: E402
 
 from hiirs.analysis.road_response import road_response  # noqa: E402
 from hiirs.config import build_model, load_config  # noqa: E402
-from hiirs.numerics.grid import FrequencyGrid, hz_to_s  # noqa: E402
+from hiirs.numerics.grid import FrequencyGrid, hz_to_rad  # noqa: E402
 from hiirs.road.settings import coherence_model, road_spectrum  # noqa: E402
 from hiirs.road.speed import kmh_to_ms  # noqa: E402
+from hiirs.road.tracks import wheel_positions_psd  # noqa: E402
 from hiirs.road.wheels import synthesize_wheel_tracks  # noqa: E402
 from hiirs.simulation.simulate import RoadInput, simulate  # noqa: E402
 from hiirs.spectra import band_integral  # noqa: E402
-from hiirs.statlin.fixedpoint import LEG_LAWS, fixed_point, wheel_positions_psd  # noqa: E402
-from hiirs.statlin.fluctuation import leg_flows  # noqa: E402
-from hiirs.statlin.pulsation import pulsation_spectra  # noqa: E402
-from hiirs.statlin.remnant import cross_psd, injection_response  # noqa: E402
-from hiirs.system.response import frequency_response  # noqa: E402
+from hiirs.statlin.fixedpoint import fixed_point  # noqa: E402
+from hiirs.statlin.leg_laws import LEG_LAWS  # noqa: E402
+from hiirs.statlin.pulsation import leg_flow_spectra, pulsation_spectra, pumping_response  # noqa: E402
 
 BANDS = ((0.5, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 5.0), (5.0, 8.0), (8.0, 12.0), (12.0, 20.0), (20.0, 50.0))
 WARMUP, DURATION, DT, RTOL, SEGMENT = 2.0, 30.0, 1e-3, 1e-4, 8192
@@ -86,27 +85,17 @@ def simulated(model, cfg, road_class: str, speed: float, seeds: int) -> dict[str
     return {name: np.array(v) for name, v in out.items()}
 
 
-def _pulsation_spectra(fp, f: np.ndarray, psd: np.ndarray, band) -> np.ndarray:
-    """Cross-spectra ``(nfreq, L, L)`` of the legs' pulsations ``(|q| − E|q|)/2`` (Gaussian flows)."""
-    resp = frequency_response(fp.equivalent, hz_to_s(f))
-    return pulsation_spectra(f, cross_psd(np.stack(leg_flows(resp, fp.circuit), axis=1), psd), band)
-
-
 def pulsation(fp, cfg, road_class: str, speed: float) -> dict[str, float]:
     """The variance the legs' pulsation adds to the heave and roll accelerations and the motor's two nodes."""
     band = tuple(cfg.analysis.band)
     f = FrequencyGrid.from_band(band, 2000).f
     psd = wheel_positions_psd(fp.system.mechanics, road_spectrum(cfg.road, road_class), coherence_model(cfg.road),
                               speed, f)
-    s_r = _pulsation_spectra(fp, f, psd, band)
+    s_r = pulsation_spectra(f, leg_flow_spectra(fp.equivalent, fp.circuit, f, psd), band)
+    disp, pres = pumping_response(fp.equivalent, fp.circuit, f)
     nodes = list(fp.equivalent.network.all_nodes)
-    inj = np.zeros((len(nodes), len(fp.circuit.legs)))
-    for k, (_, a, b) in enumerate(fp.circuit.legs):
-        inj[fp.circuit.valves[a][3], k] += 1.0            # into the high side
-        inj[fp.circuit.valves[b][2], k] -= 1.0            # out of the low side
-    disp, pres = injection_response(fp.equivalent, f, inj)
     mech = fp.equivalent.mechanics
-    acc = -((2.0 * np.pi * f) ** 2)[:, None, None] * disp
+    acc = -(hz_to_rad(f) ** 2)[:, None, None] * disp
     rows = {"heave_acc": acc[:, mech.role_index("heave")], "roll_acc": acc[:, mech.role_index("roll")],
             "motor_in": pres[:, nodes.index("motor_in")], "motor_out": pres[:, nodes.index("motor_out")]}
     return {k: float(band_integral(f, np.real(np.einsum("fj,fjk,fk->f", np.conj(h), s_r, h)), band))

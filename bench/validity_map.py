@@ -1,8 +1,8 @@
 """Where the statistical linearisation holds over the design space of ``physical_hiirs``.
 
-Run: ``python bench/validity_map.py [--designs 64] [--seeds 4] [--duration 15] [--workers 2] [--leg-law LAW] [--out DIR]``,
-or ``python bench/validity_map.py --surrogate-only --leg-law LAW`` to compare another leg law with the ensembles
-already stored in ``--out``'s ``validity_map.json``.
+Run: ``python bench/validity_map.py [--designs 64] [--seeds 4] [--duration 15] [--workers 2] [--leg-law LAW]
+[--out DIR]``, or ``python bench/validity_map.py --surrogate-only --leg-law LAW`` to compare another
+leg law with the ensembles already stored in ``--out``'s ``validity_map.json``.
 
 A scrambled Sobol sample (``scipy.stats.qmc``, seed 7) of designs over the charge pressure
 (both accumulators' mean pressure), both accumulators' gas volumes and pre-charge pressures,
@@ -107,18 +107,15 @@ def _evaluate(task) -> dict:
 
 def _resurrogate(rec: dict, leg_law: str) -> dict:
     """A stored design's record with its surrogate values recomputed by ``leg_law`` (its ensemble kept)."""
-    if rec.get("failure") is not None and not rec["failure"].startswith("statistical:"):
-        return rec
-    out = {"values": rec["values"], "failure": None}
+    if rec.get("failure") is not None:               # no ensemble to compare with
+        return {"values": rec["values"], "failure": f"the stored run: {rec['failure']}"}
     t0 = time.perf_counter()
     try:
         sur = _surrogate(_design_config(rec["values"]), leg_law)
     except Exception as exc:
         return {"values": rec["values"], "failure": f"statistical: {type(exc).__name__}: {exc}"}
-    if rec.get("failure") is not None:             # no ensemble was simulated for it
-        return {"values": rec["values"], "failure": "statistical (stored run): no ensemble"}
-    out["statistical_s"] = time.perf_counter() - t0
-    out["simulation_s"] = rec["simulation_s"]
+    out = {"values": rec["values"], "failure": None, "statistical_s": time.perf_counter() - t0,
+           "simulation_s": rec["simulation_s"]}
     for q in QUANTITIES:
         out[q] = dict(rec[q], surrogate=float(sur[q][0]))
     return out
@@ -220,7 +217,8 @@ def main() -> None:
         return
     if args.surrogate_only:
         if args.leg_law == "relay":
-            ap.error("--surrogate-only: got the relay, expected --leg-law naming another law (the relay's is the stored run)")
+            ap.error("--surrogate-only: got the relay, expected --leg-law naming another law "
+                     "(the relay's is the stored run)")
         _surrogate_only(out, args.leg_law)
         return
     start, t0 = datetime.now(timezone.utc), time.perf_counter()

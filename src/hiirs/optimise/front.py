@@ -274,8 +274,8 @@ def front_document(res: FrontResult) -> dict:
     units = {m: unit_of(m) for m in s.metrics} | {p.key: p.unit for p in s.parameters}
     return {
         "configuration": spec.config.name,
-        "search": {"algorithm": "NSGA-II (pymoo)", "surrogate": "statistical linearisation",
-                   "leg_law": s.leg_law, "population": spec.population, "generations": spec.generations, "seed": spec.seed,
+        "search": {"algorithm": "NSGA-II (pymoo)", "surrogate": "statistical linearisation", "leg_law": s.leg_law,
+                   "population": spec.population, "generations": spec.generations, "seed": spec.seed,
                    "evaluations": int(search.values.shape[0]), "feasible": int(np.sum(search.feasible)),
                    "wall_time_s": search.wall_time,
                    "parameters": [{"key": p.key, "low": p.low, "high": p.high, "scale": p.scale}

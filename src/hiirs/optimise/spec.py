@@ -195,11 +195,11 @@ def parse_optimise_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Co
     rest = {k: v for k, v in tree.items() if k not in ("optimise", "simulation", "pareto")}
 
     def as_campaign(linearisation: str, **more) -> dict:
+        if not isinstance(met, Mapping):
+            return {**rest, **more}
         # the leg law is the surrogate's: the verifying simulation has the device's own valves
-        kept = {k: v for k, v in met.items() if linearisation == "statistical" or k != "leg_law"} \
-            if isinstance(met, Mapping) else None
-        metrics = {"metrics": {**kept, "linearisation": linearisation}} if kept is not None else {}
-        return {**rest, **metrics, **more}
+        kept = {k: v for k, v in met.items() if linearisation == "statistical" or k != "leg_law"}
+        return {**rest, "metrics": {**kept, "linearisation": linearisation}, **more}
 
     search = parse_spec(as_campaign("statistical"), base_dir=base_dir, config=config)
     verify = parse_spec(as_campaign("simulation", simulation=tree.get("simulation", {})), base_dir=base_dir,

@@ -65,7 +65,7 @@ def _fixed_point(cfg: Config, ctx: dict, cls: str, kmh: float):
             ctx["physical_model"] = build_model(cfg)
         cache[(cls, kmh)] = fixed_point(ctx["physical_model"], road_spectrum(cfg.road, cls),
                                         coherence_model(cfg.road, None), kmh_to_ms(kmh), band=cfg.analysis.band,
-                                        leg_law=ctx.get("leg_law", "relay"))
+                                        leg_law=ctx["leg_law"])
     return cache[(cls, kmh)]
 
 
@@ -175,7 +175,7 @@ def road_section(cfg: Config, ctx: dict) -> Section:
             "the ISO 2631-1 weighted body accelerations at the centre of gravity with the "
             "standard's multiplying factors (seat, comfort).")
     if _statistical(ctx):
-        numbers["linearisation"], numbers["leg_law"] = "statistical", ctx.get("leg_law", "relay")
+        numbers["linearisation"], numbers["leg_law"] = "statistical", ctx["leg_law"]
         text += _STATISTICAL_NOTE
     table = Table("road", "Random road response", ("car", "class", "speed_kmh", "quantity", "unit", "value"),
                   tuple(r[:4] + (_road_unit(r[3]),) + r[4:] for r in rows),
@@ -223,7 +223,7 @@ def power_section(cfg: Config, ctx: dict) -> Section:
             "balance with the road input (`docs/energy.md`).")
     if not _statistical(ctx):
         return Section("power", "Harvested power and energy balance", text, (table,), (), numbers)
-    numbers["linearisation"], numbers["leg_law"] = "statistical", ctx.get("leg_law", "relay")
+    numbers["linearisation"], numbers["leg_law"] = "statistical", ctx["leg_law"]
     text += (_STATISTICAL_NOTE + " The harvested power is the mean motor flow's (listed as "
              "`harvested_power_mean_flow`) plus the fluctuations'. The road power and the dissipation are those "
              "of the equivalent linear circuit: its check valves' dissipation includes the power the rectifier "
@@ -281,7 +281,7 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
             from hiirs.config import build_model
             from hiirs.statlin.fixedpoint import fixed_point
 
-            fp = fixed_point(build_model(c), spec, coh, u, band=c.analysis.band, leg_law=ctx.get("leg_law", "relay"))
+            fp = fixed_point(build_model(c), spec, coh, u, band=c.analysis.band, leg_law=ctx["leg_law"])
             p = road_mean_power(fp.equivalent, spec, coh, u, grid)
             return float(np.sum(p.harvested)) + float(sum(fp.motor_means()[1].values()))
         p = road_mean_power(build_system(c), spec, coh, u, grid)
@@ -309,7 +309,7 @@ def sensitivity_section(cfg: Config, ctx: dict) -> Section:
         text += (" Each variant is taken at its own statistical fixed point (`docs/statistical-linearisation.md`); "
                  "a variant the method cannot take (accumulator mean pressures no longer equal, no fixed point) "
                  "is listed as not computed, with the reason.")
-        numbers["linearisation"], numbers["leg_law"] = "statistical", ctx.get("leg_law", "relay")
+        numbers["linearisation"], numbers["leg_law"] = "statistical", ctx["leg_law"]
     return Section("sensitivity", "Sensitivities", text, (table,), (), numbers)
 
 

@@ -38,7 +38,8 @@ from hiirs.statlin.fluctuation import leg_flows
 from hiirs.statlin.remnant import cross_psd, injection_response, transformed_spectra
 from hiirs.system.response import frequency_response
 
-__all__ = ["abs_covariance", "pulsation_spectra", "pulsation_resistance"]
+__all__ = ["abs_covariance", "pulsation_spectra", "leg_flow_spectra", "pumping_response",
+           "pulsation_resistance"]
 
 
 def abs_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
@@ -79,6 +80,54 @@ def pulsation_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float])
     return transformed_spectra(f, s_q, band, lambda rho, sd: 0.25 * abs_covariance(rho, sd))
 
 
+def leg_flow_spectra(system, circuit, f: np.ndarray, psd: np.ndarray) -> np.ndarray:
+    """The rectifier legs' chamber flows' cross-spectra in an equivalent circuit under the road.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The equivalent (linear) system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    f : numpy.ndarray
+        Analysis grid, Hz.
+    psd : numpy.ndarray
+        ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(nfreq, L, L)``, (m³/s)²/Hz, in the order of ``circuit.legs``.
+    """
+    resp = frequency_response(system, hz_to_s(f))
+    return cross_psd(np.stack(leg_flows(resp, circuit), axis=1), psd)
+
+
+def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The equivalent circuit's response to a unit pulsation of each leg: a flow out of its low
+    side into its high side.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        The equivalent (linear) system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    f : numpy.ndarray
+        Frequencies, Hz.
+
+    Returns
+    -------
+    displacement : numpy.ndarray
+        ``(nfreq, n_dof, L)``.
+    pressure : numpy.ndarray
+        ``(nfreq, N, L)``: every node pressure (``network.all_nodes``).
+    """
+    inj = np.zeros((len(system.network.all_nodes), len(circuit.legs)))
+    for k, (_, a, b) in enumerate(circuit.legs):
+        inj[circuit.valves[a][3], k] += 1.0              # into the high side
+        inj[circuit.valves[b][2], k] -= 1.0              # out of the low side
+    return injection_response(system, f, inj)
+
+
 def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float]) -> np.ndarray:
     """Each rectifier leg's resistance ``ΔR`` from the pulsation (the module docstring).
 
@@ -101,18 +150,12 @@ def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: 
     """
     if not circuit.legs:
         return np.zeros(0)
-    resp = frequency_response(system, hz_to_s(f))
-    s_q = cross_psd(np.stack(leg_flows(resp, circuit), axis=1), psd)
+    s_q = leg_flow_spectra(system, circuit, f, psd)
     s_r = pulsation_spectra(f, s_q, band)
-    sides = [(circuit.valves[a][3], circuit.valves[b][2]) for _, a, b in circuit.legs]
-    inj = np.zeros((len(system.network.all_nodes), len(sides)))
-    for k, (hi, lo) in enumerate(sides):
-        inj[hi, k] += 1.0                               # into the high side
-        inj[lo, k] -= 1.0                               # out of the low side
-    _, pressure = injection_response(system, f, inj)
+    _, pressure = pumping_response(system, circuit, f)
     var = np.asarray(band_integral(f, np.real(np.diagonal(s_q, axis1=1, axis2=2)), band), dtype=np.float64)
-    out = np.empty(len(sides))
-    for j, (hi, lo) in enumerate(sides):
-        z = pressure[:, hi, :] - pressure[:, lo, :]
+    out = np.empty(len(circuit.legs))
+    for j, (_, a, b) in enumerate(circuit.legs):
+        z = pressure[:, circuit.valves[a][3], :] - pressure[:, circuit.valves[b][2], :]
         out[j] = float(band_integral(f, np.real(np.einsum("fk,fk->f", z, np.conj(s_r[:, :, j]))), band)) / var[j]
     return out

@@ -131,7 +131,8 @@ def _column(metric: str, road: RoadCase, n_roads: int) -> str:
 def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCase, ...], *,
                      n_freq: int, band: tuple[float, float], coherence: str | None = None,
                      block_points: int = DEFAULT_BLOCK_POINTS,
-                     linearisation: str = "linear", simulation=None, leg_law: str = "relay") -> Mapping[str, np.ndarray]:
+                     linearisation: str = "linear", simulation=None,
+                     leg_law: str = "relay") -> Mapping[str, np.ndarray]:
     """Every metric column of every design.
 
     Parameters
