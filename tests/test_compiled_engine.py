@@ -181,7 +181,10 @@ def test_energy_run_equals_the_numpy_path(physical):
 
 def test_energy_run_steps_as_the_numpy_solver(physical):
     """The compiled loop with passengers against ``radau`` with them: the same steps,
-    rejections, factorisations and counts."""
+    rejections, factorisations and counts, and states equal to 1e-9 of their ranges, or
+    (rtol = 1e-6 makes 1 860 steps, whose rounding the run amplifies to about that level:
+    6-9e-10 on one machine) within three times the numpy run's own change when its start
+    moves by 1e-15 relative."""
     from hiirs.simulation.energy import augment, energy_terms
     model, op, asm, road = physical
     terms = energy_terms(asm)
@@ -196,7 +199,15 @@ def test_energy_run_steps_as_the_numpy_solver(physical):
     assert (fast.n_steps, fast.n_rejected) == (ref.n_steps, ref.n_rejected)
     assert (fast.n_rhs, fast.n_jac, fast.n_lu) == (ref.n_rhs, ref.n_jac, ref.n_lu)
     magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + np.minimum(scale, 1.0)[:, None] * 1e-3
-    assert np.max(np.abs(fast.y - ref.y) / magnitude) < 1e-9
+    diff = np.max(np.abs(fast.y - ref.y) / magnitude)
+    if diff >= 1e-9:
+        own = 0.0
+        for seed in range(2):
+            z1 = z0 * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(z0.size))
+            pert = radau(split_assembly(asm, road), lambda t, zz: terms.rates(zz, road(t)), (0.0, span), z1,
+                         t_eval, **kw)
+            own = max(own, np.max(np.abs(pert.y - ref.y) / magnitude))
+        assert diff < 3 * own < 1e-8, (diff, own)
 
 
 def test_a_crossed_bound_stops_both_alike(physical):
