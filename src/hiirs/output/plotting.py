@@ -14,6 +14,7 @@ import sys
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
 from hiirs.output.files import atomic_write_bytes
 
@@ -68,6 +69,17 @@ def _release(fig) -> None:
         sys.modules["matplotlib.pyplot"].close(fig)
 
 
+def _single_draw(fig) -> None:
+    """Drop the placeholder that ``Figure.tight_layout`` leaves as the figure's layout engine.
+
+    With any layout engine set, ``savefig`` draws the whole figure once more before the draw
+    it writes (every tick and label laid out twice); the placeholder lays out nothing, and
+    the file is the same without it.
+    """
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        fig.set_layout_engine(None)
+
+
 def figure_png(fig) -> bytes:
     """Render a figure to PNG bytes (fixed metadata, so equal figures give equal bytes).
 
@@ -82,6 +94,7 @@ def figure_png(fig) -> bytes:
         The PNG file content.
     """
     buf = io.BytesIO()
+    _single_draw(fig)
     fig.savefig(buf, format="png", dpi=110, metadata={"Software": None})
     _release(fig)
     return buf.getvalue()
