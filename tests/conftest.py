@@ -115,6 +115,16 @@ def pytest_collection_modifyitems(config, items):
             if used is not None and used.deadline is not None:
                 raise pytest.UsageError(f"{item.nodeid}: a Hypothesis deadline ({used.deadline}) makes the "
                                         "outcome depend on the machine's load; use deadline=None")
+    # the long groups first (the shared runs, then the slow and end-to-end files), so that the
+    # workers end on the many short unit tests together instead of one waiting for the other
+    # to finish a long file; the order within a file, and among files of one rank, is kept
+    items.sort(key=_rank)
+
+
+def _rank(item) -> int:
+    if any(f in SHARED_RUNS for f in getattr(item, "fixturenames", ())):
+        return 0
+    return {"slow": 1, "e2e": 2}.get(TIERS.get(item.path.name, ""), 3)
 
 
 REPRODUCE = ("reproduce", "--quiet")     # beside --out DIR
