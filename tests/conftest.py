@@ -11,7 +11,8 @@ Tiers (markers declared in ``pyproject.toml``):
 
 ``make test`` (and CI) runs all three, on two processes (pytest-xdist, ``--dist loadgroup``:
 a file's tests go to one worker, and the tests sharing one reproduce run too, so each
-shared run still runs once).
+shared run still runs once; with ``--no-loadscope-reorder`` the groups go out in the order
+of :func:`_rank`, the long ones first).
 """
 
 from __future__ import annotations
