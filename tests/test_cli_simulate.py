@@ -267,6 +267,23 @@ def test_interrupt_while_writing_keeps_the_old_files(tmp_path, capsys, monkeypat
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
 
 
+def test_a_run_without_motors_removes_the_motor_traces_of_an_earlier_run(tmp_path, capsys):
+    """The folder holds one run's files: a preset without motors writes no motor traces, and those
+    of an earlier run into the same folder go (the user's own files stay)."""
+    out = tmp_path / "out"
+    assert _run(["--sine", "1", "0.01", "--duration", "0.3", "--linear", "--out", str(out)], capsys)[0] == 0
+    motors = {"motor_speed.png", "electrical_power.png"}
+    assert motors <= {p.name for p in out.iterdir()}
+    (out / "notes.txt").write_text("mine")
+    code, text, err = _run(["--config", "roll_plane_his", "--sine", "1", "0.01", "--duration", "0.3", "--linear",
+                            "--out", str(out)], capsys)
+    assert code == 0, err
+    assert not motors & {p.name for p in out.iterdir()} and (out / "notes.txt").read_text() == "mine"
+    assert "removed motor_speed.png, electrical_power.png of an earlier run" in text
+    doc = json.loads((out / "summary.json").read_text("utf-8"))
+    assert doc["provenance"]["configuration"] == "roll_plane_his"
+
+
 def test_full_car_bump_reaches_the_rear_wheels_a_wheelbase_later(tmp_path, capsys):
     code, _, err = _run(["--config", "full_car_hiirs", "--bump", "3 cm", "0.6 m", "--speed", "36", "--duration", "1.5",
                          "--linear", "--out", str(tmp_path / "fc")], capsys)

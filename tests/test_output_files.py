@@ -10,7 +10,7 @@ import stat
 import pytest
 
 from hiirs.cli.main import main
-from hiirs.output import OutputPathError, atomic_open, atomic_write_text, check_output_path
+from hiirs.output import OutputPathError, atomic_open, atomic_write_text, check_output_path, remove_stale
 from hiirs.output import files as files_mod
 
 FRF = ["frf", "--points", "5", "--outputs", "y_b"]
@@ -188,3 +188,17 @@ def test_an_interrupt_while_the_temporary_file_is_made_leaves_nothing(tmp_path, 
     gc.collect()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.txt"]
     assert (tmp_path / "old.txt").read_text("utf-8") == ("old" if disposition == "python" else "new")
+
+
+def test_remove_stale_removes_only_the_owned_regular_files_not_written(tmp_path):
+    owned = ("a.json", "b.png", "c.png", "d.png", "e.png")
+    for name in ("a.json", "b.png", "mine.txt"):
+        (tmp_path / name).write_text("x")
+    (tmp_path / "c.png").mkdir()                                # not a regular file
+    (tmp_path / "kept.png").write_text("y")
+    (tmp_path / "d.png").symlink_to(tmp_path / "kept.png")      # a link: left, and its target
+    removed = remove_stale(tmp_path, owned, ["a.json"])
+    assert removed == [str(tmp_path / "b.png")]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json", "c.png", "d.png", "kept.png", "mine.txt"]
+    assert (tmp_path / "kept.png").read_text() == "y"
+    assert remove_stale(tmp_path, owned, ["a.json"]) == []     # nothing more on a second call

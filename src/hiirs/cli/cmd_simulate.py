@@ -15,7 +15,7 @@ from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.numerics.kernel_cache import compile_notice
-from hiirs.output import check_output_path
+from hiirs.output import check_output_path, remove_stale
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
@@ -208,7 +208,7 @@ def run(args) -> int:
                   "rhs_evaluations": sim.n_rhs, "jacobian_evaluations": sim.n_jac,
                   "wheels": list(system.mechanics.road_names),
                   "operating_point": None if op is None else op.to_dict()}
-    written = _write(out, args, cfg, sim, system, road, doc, described["kind"])
+    written, removed = _write(out, args, cfg, sim, system, road, doc, described["kind"])
     v = summary.values
     print(f"simulated {t[-1]:g} s in {sim.wall_time:.1f} s ({sim.n_rhs} RHS evaluations); "
           f"heave_acc_rms {v.get('heave_acc_rms', math.nan):.4g} m/s^2, harvested_power "
@@ -216,6 +216,8 @@ def run(args) -> int:
     if sim.fallback and asked is not None:    # the default falls back without a word
         print(f"--method {args.method}: ran {sim.engine} instead ({sim.fallback})")
     print(f"wrote {len(written)} files to {args.out}/")
+    if removed:
+        print(f"removed {', '.join(Path(p).name for p in removed)} of an earlier run (not written by this one)")
     return 0
 
 
@@ -256,7 +258,9 @@ def _check_size(args, model, duration: float) -> None:
 
 
 def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> list:
-    """summary.json, timing.json, the time series (CSV, Parquet when it can) and the PNG traces, all at once."""
+    """summary.json, timing.json, the time series (CSV, Parquet when it can) and the PNG traces, all at
+    once; then the files of :data:`FILES` that an earlier run left and this one did not write are removed.
+    Returns the paths written and those removed."""
     from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
 
     columns = time_series_columns(sim, system, road)
@@ -267,7 +271,8 @@ def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> lis
     if frame is not None:
         files["timeseries.parquet"] = parquet_bytes(*frame)
     files.update(trace_figures(sim, system, title=f"{cfg.name}: {kind}", absolute=not args.linear))
-    return write_outputs(out, files, key="--out")
+    written = write_outputs(out, files, key="--out")
+    return written, remove_stale(out, FILES, files)
 
 
 def _model(args, cfg):

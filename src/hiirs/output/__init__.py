@@ -10,12 +10,12 @@ table and inline figure behind every result's ``_repr_html_``) and
 """
 
 from hiirs.output.files import (STDOUT, OutputPathError, atomic_open, atomic_write_bytes, atomic_write_text,
-                                check_input_path, check_output_path, json_default, new_file_mode)
+                                check_input_path, check_output_path, json_default, new_file_mode, remove_stale)
 from hiirs.output.guards import ResourceError, check_memory, memory_limit
 from hiirs.output.provenance import (SCHEMA_VERSION, Provenance, column, current, from_config, set_command,
                                      set_current, split_column, unit_text)
 
 __all__ = ["STDOUT", "OutputPathError", "atomic_open", "atomic_write_bytes", "atomic_write_text",
-           "check_input_path", "check_output_path", "json_default", "new_file_mode", "ResourceError", "check_memory",
+           "check_input_path", "check_output_path", "json_default", "new_file_mode", "remove_stale", "ResourceError", "check_memory",
            "memory_limit", "SCHEMA_VERSION", "Provenance", "column", "current", "from_config",
            "set_command", "set_current", "split_column", "unit_text"]

@@ -30,7 +30,7 @@ from typing import IO
 from hiirs.errors import ConfigError
 
 __all__ = ["STDOUT", "OutputPathError", "check_input_path", "check_output_path", "atomic_open", "atomic_write_bytes",
-           "atomic_write_text", "json_default", "new_file_mode"]
+           "atomic_write_text", "json_default", "new_file_mode", "remove_stale"]
 
 #: the path that means standard output
 STDOUT = "-"
@@ -319,6 +319,44 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes, *, key: str = "--ou
         data = png_with_provenance(data, prov)
     with atomic_open(path, "wb", key=key) as f:
         f.write(data)
+
+
+def remove_stale(folder: str | os.PathLike, owned, written) -> list[str]:
+    """Remove the files a command owns in ``folder`` that its run has not just written.
+
+    A command that writes a fixed set of names into a folder (``hiirs simulate``) writes
+    fewer of them on some runs (no motor, no Parquet writer): the ones an earlier run left
+    there would then stand beside this run's files as if they were its own. Called after
+    the new files are in place, so that an interrupt before it leaves the earlier run's
+    extra files (as it found them) and never a folder without this run's files. Only
+    regular files are removed (not links, folders or anything else at those names).
+
+    Parameters
+    ----------
+    folder : str or path-like
+    owned : iterable of str
+        Every file name the command writes there.
+    written : iterable of str
+        The names this run wrote.
+
+    Returns
+    -------
+    list of str
+        The paths removed.
+    """
+    root, keep, removed = Path(folder), set(written), []
+    for name in owned:
+        path = root / name
+        if name in keep:
+            continue
+        try:
+            mode = os.lstat(path).st_mode
+        except OSError:
+            continue
+        if stat.S_ISREG(mode):
+            path.unlink()
+            removed.append(str(path))
+    return removed
 
 
 def atomic_write_text(path: str | os.PathLike, text: str, *, key: str = "--out") -> None:
