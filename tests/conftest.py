@@ -95,6 +95,38 @@ SHARED_RUNS = {"reproduced_report": "reproduce", "second_reproduced_report": "re
 TESTS = Path(__file__).resolve().parent
 
 
+def pytest_configure(config):
+    """With several workers (``make test``), compile the numba engine once before they start.
+
+    On an empty numba cache (a fresh clone) the first compiled run of each worker would
+    compile the same engine at the same time (about a minute each); one short
+    ``hiirs simulate`` here fills the cache for all of them. Nothing is done on a worker, in
+    a single process, without numba or with the cache already filled; a failure here is
+    left to the tests that run the engine to report.
+    """
+    workers = config.getoption("numprocesses", None)      # pytest-xdist's -n: a number, "auto" or None
+    if hasattr(config, "workerinput") or not workers or workers == 1:
+        return
+    import importlib.util
+    import tempfile
+
+    from hiirs.numerics.kernel_cache import engine_cached
+    from hiirs.numerics.ode.methods import COMPILED_METHOD
+
+    if importlib.util.find_spec("numba") is None or engine_cached():
+        return
+    sys.stderr.write(f"compiling the {COMPILED_METHOD} engine once before the workers start "
+                     "(an empty numba cache: about a minute)\n")
+    with tempfile.TemporaryDirectory(prefix="hiirs-compile-") as out:
+        try:
+            subprocess.run([sys.executable, "-m", "hiirs.cli.main", "simulate", "--config", "physical_hiirs",
+                            "--road-class", "C", "--duration", "0.05", "--method", COMPILED_METHOD,
+                            "--no-progress", "--out", out], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                           timeout=HANG, check=False)
+        except subprocess.TimeoutExpired:
+            pass
+
+
 def pytest_collection_modifyitems(config, items):
     stale = sorted(name for name in TIERS if not (TESTS / name).is_file())
     if stale:
