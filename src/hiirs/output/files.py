@@ -329,7 +329,8 @@ def remove_stale(folder: str | os.PathLike, owned, written) -> list[str]:
     there would then stand beside this run's files as if they were its own. Called after
     the new files are in place, so that an interrupt before it leaves the earlier run's
     extra files (as it found them) and never a folder without this run's files. Only
-    regular files are removed (not links, folders or anything else at those names).
+    regular files are removed (not links, folders or anything else at those names); one
+    that this user may not remove is left.
 
     Parameters
     ----------
@@ -354,7 +355,12 @@ def remove_stale(folder: str | os.PathLike, owned, written) -> list[str]:
         except OSError:
             continue
         if stat.S_ISREG(mode):
-            path.unlink()
+            try:
+                path.unlink()
+            except FileNotFoundError:        # gone meanwhile
+                continue
+            except PermissionError:          # a file this user may not remove: left, as before
+                continue
             removed.append(str(path))
     return removed
 
