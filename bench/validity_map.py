@@ -45,7 +45,8 @@ from hiirs.numerics.parallel import stop_pool, worker_pool  # noqa: E402
 from hiirs.output.files import atomic_write_bytes, atomic_write_text  # noqa: E402
 from hiirs.output.plotting import figure_png, subplots  # noqa: E402
 from hiirs.sweep.evaluate import evaluate_designs  # noqa: E402
-from hiirs.sweep.spec import SWEEP_LEG_LAWS, RoadCase  # noqa: E402
+from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS  # noqa: E402
+from hiirs.sweep.spec import RoadCase  # noqa: E402
 
 #: (name, configuration keys, low, high, SI unit shown, scale of the shown unit, log range)
 PARAMETERS = (
@@ -202,7 +203,7 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=4)
     ap.add_argument("--duration", type=float, default=15.0)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--leg-law", default="relay", choices=SWEEP_LEG_LAWS, help="the surrogate's rectifier legs")
+    ap.add_argument("--leg-law", default="relay", choices=CIRCUIT_LEG_LAWS, help="the surrogate's rectifier legs")
     ap.add_argument("--out", default=str(Path(__file__).resolve().parents[1] / "docs" / "generated"))
     ap.add_argument("--redraw", action="store_true", help="only redraw the figure and table from --out's JSON")
     ap.add_argument("--surrogate-only", action="store_true",

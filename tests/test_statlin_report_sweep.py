@@ -260,9 +260,19 @@ def test_the_report_takes_the_leg_law_to_its_fixed_points():
 
 
 def test_the_sweep_and_command_line_leg_laws_are_the_circuit_laws():
-    from hiirs.cli.leg_law import CIRCUIT_LEG_LAWS as cli
-    from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS, LEG_LAWS, REMNANT_LAWS
-    from hiirs.sweep.spec import SWEEP_LEG_LAWS
+    from pathlib import Path
 
-    assert SWEEP_LEG_LAWS == cli == CIRCUIT_LEG_LAWS and set(CIRCUIT_LEG_LAWS) | set(REMNANT_LAWS) == set(LEG_LAWS)
+    from hiirs.cli.leg_law import CIRCUIT_LEG_LAWS as cli
+    from hiirs.errors import ConfigError
+    from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS, LEG_LAWS, REMNANT_LAWS
+    from hiirs.sweep.spec import _leg_law
+
+    assert cli == CIRCUIT_LEG_LAWS and set(CIRCUIT_LEG_LAWS) | set(REMNANT_LAWS) == set(LEG_LAWS)
     assert "relay-pulsation" in CIRCUIT_LEG_LAWS and "stick-slip-remnant" not in CIRCUIT_LEG_LAWS
+    assert [_leg_law({"leg_law": law}, "statistical") for law in CIRCUIT_LEG_LAWS] == list(CIRCUIT_LEG_LAWS)
+    for law in REMNANT_LAWS:
+        with pytest.raises(ConfigError):
+            _leg_law({"leg_law": law}, "statistical")
+    schema = json.loads((Path(__file__).resolve().parents[1] / "schemas" / "optimise.schema.json").read_text())
+    assert schema["properties"]["search"]["properties"]["leg_law"]["enum"] == list(CIRCUIT_LEG_LAWS), \
+        "front.json's schema names the laws the search takes"

@@ -164,7 +164,7 @@ def evaluate_designs(config: Config, keys, values, metrics, roads: tuple[RoadCas
         How each run is simulated (``linearisation = "simulation"``).
     leg_law : str, optional
         The rectifier legs' law of the statistical fixed points (default ``"relay"``;
-        :data:`hiirs.sweep.spec.SWEEP_LEG_LAWS`).
+        :data:`hiirs.statlin.leg_laws.CIRCUIT_LEG_LAWS`).
 
     Returns
     -------

@@ -13,7 +13,7 @@ the mean pressures and a convergence flag as extra columns; ``"simulation"`` run
 nonlinear simulation of each design on each road and seed of a ``[simulation]`` table
 (:mod:`hiirs.sweep.simulated`: a simulation campaign). With ``"statistical"``,
 ``metrics.leg_law`` names the rectifier legs' law of the fixed points (default ``"relay"``;
-one of :data:`SWEEP_LEG_LAWS`).
+one of :data:`hiirs.statlin.leg_laws.CIRCUIT_LEG_LAWS`).
 """
 
 from __future__ import annotations
@@ -42,9 +42,6 @@ SAMPLING_METHODS = ("grid", "lhs", "sobol")
 #: ``metrics.linearisation``: the configured linear model, the statistical fixed point per design, or the
 #: nonlinear simulation (a campaign, with a ``[simulation]`` table).
 LINEARISATIONS = ("linear", "statistical", "simulation")
-#: ``metrics.leg_law``: the leg laws whose statistics are those of their equivalent circuit
-#: (:data:`hiirs.statlin.leg_laws.LEG_LAWS` but the remnant's, whose variance is added beside it)
-SWEEP_LEG_LAWS = CIRCUIT_LEG_LAWS
 _COHERENCES = ("isotropic", "coherent", "independent")
 _ROAD_CLASSES = tuple("ABCDEFGH")
 #: Default columns of the Pareto fronts, first present wins.
@@ -385,15 +382,16 @@ def _check_statistical(config: Config, names, parameters) -> None:
 
 
 def _leg_law(met: Mapping, linearisation: str) -> str:
-    """``metrics.leg_law``: one of :data:`SWEEP_LEG_LAWS`, and only with ``linearisation = "statistical"``."""
+    """``metrics.leg_law``: one of :data:`~hiirs.statlin.leg_laws.CIRCUIT_LEG_LAWS` (the laws whose statistics
+    are all those of their equivalent circuit), and only with ``linearisation = "statistical"``."""
     if "leg_law" not in met:
         return "relay"
     law = met["leg_law"]
     if linearisation != "statistical":
         raise ConfigError("metrics.leg_law", law, "no leg law with metrics.linearisation = "
                           f"{linearisation!r} (it names the statistical fixed points' rectifier legs)")
-    if law not in SWEEP_LEG_LAWS:
-        raise ConfigError("metrics.leg_law", law, f"one of {list(SWEEP_LEG_LAWS)}")
+    if law not in CIRCUIT_LEG_LAWS:
+        raise ConfigError("metrics.leg_law", law, f"one of {list(CIRCUIT_LEG_LAWS)}")
     return law
 
 
