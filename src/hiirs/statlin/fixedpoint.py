@@ -249,9 +249,11 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
                                   it, tuple(history), float(tol), leg_law, tuple(map(float, sig[4])))
         previous = params
         eq = equivalent_system(system, circuit, sol, extra)
-        target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else _sigmas(eq, circuit, f, psd, band)
+        resp = frequency_response(eq, hz_to_s(f)) if pumped else None   # the σ's and the pulsation's
+        target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else \
+            _sigmas(eq, circuit, f, psd, band, resp)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
-        pump = pulsation_resistance(eq, circuit, f, psd, band) if pumped else pump
+        pump = pulsation_resistance(eq, circuit, f, psd, band, resp) if pumped else pump
     raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
                      f"(tolerance {tol:g})")

@@ -78,7 +78,7 @@ def _rates(f, flow_psd, var, band) -> np.ndarray:
     return np.sqrt(second / np.where(var > 0, var, 1.0))
 
 
-def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ...]:
+def sigmas(system: CoupledSystem, circuit, f, psd, band, resp=None) -> tuple[np.ndarray, ...]:
     """σ of each valve's pressure drop, each accumulator's gas pressure and each leg's flow under the
     road PSD, and each leg flow's zero up-crossing rate ``sqrt(∫f² S df / ∫S df)`` (Rice).
 
@@ -93,6 +93,8 @@ def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ..
         ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
     band : tuple of float
         Hz.
+    resp : hiirs.system.FrequencyResponse, optional
+        ``system``'s response on ``f``, when the caller has it (computed here otherwise).
 
     Returns
     -------
@@ -100,7 +102,7 @@ def sigmas(system: CoupledSystem, circuit, f, psd, band) -> tuple[np.ndarray, ..
         σ of the valves (Pa), of the gases (Pa), of the legs' flows (m³/s), and the legs' rates (1/s).
     """
     s = hz_to_s(f)
-    resp = frequency_response(system, s)
+    resp = frequency_response(system, s) if resp is None else resp
     cols = pressure_columns(system, circuit, _node_pressures(resp, circuit), s) + leg_flows(resp, circuit)
     spectra = response_psd(np.stack(cols, axis=1), psd)
     var = np.maximum(np.asarray(band_integral(f, spectra, band), dtype=np.float64), 0.0)

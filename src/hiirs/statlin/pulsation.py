@@ -80,7 +80,7 @@ def pulsation_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float])
     return transformed_spectra(f, s_q, band, lambda rho, sd: 0.25 * abs_covariance(rho, sd))
 
 
-def leg_flow_spectra(system, circuit, f: np.ndarray, psd: np.ndarray) -> np.ndarray:
+def leg_flow_spectra(system, circuit, f: np.ndarray, psd: np.ndarray, resp=None) -> np.ndarray:
     """The rectifier legs' chamber flows' cross-spectra in an equivalent circuit under the road.
 
     Parameters
@@ -92,13 +92,15 @@ def leg_flow_spectra(system, circuit, f: np.ndarray, psd: np.ndarray) -> np.ndar
         Analysis grid, Hz.
     psd : numpy.ndarray
         ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+    resp : hiirs.system.FrequencyResponse, optional
+        ``system``'s response on ``f``, when the caller has it (computed here otherwise).
 
     Returns
     -------
     numpy.ndarray
         ``(nfreq, L, L)``, (m³/s)²/Hz, in the order of ``circuit.legs``.
     """
-    resp = frequency_response(system, hz_to_s(f))
+    resp = frequency_response(system, hz_to_s(f)) if resp is None else resp
     return cross_psd(np.stack(leg_flows(resp, circuit), axis=1), psd)
 
 
@@ -128,7 +130,8 @@ def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.nda
     return injection_response(system, f, inj)
 
 
-def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
+                         resp=None) -> np.ndarray:
     """Each rectifier leg's resistance ``ΔR`` from the pulsation (the module docstring).
 
     Parameters
@@ -142,6 +145,8 @@ def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: 
         ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
     band : tuple of float
         Hz.
+    resp : hiirs.system.FrequencyResponse, optional
+        ``system``'s response on ``f``, when the caller has it (computed here otherwise).
 
     Returns
     -------
@@ -150,7 +155,7 @@ def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: 
     """
     if not circuit.legs:
         return np.zeros(0)
-    s_q = leg_flow_spectra(system, circuit, f, psd)
+    s_q = leg_flow_spectra(system, circuit, f, psd, resp)
     s_r = pulsation_spectra(f, s_q, band)
     _, pressure = pumping_response(system, circuit, f)
     var = np.asarray(band_integral(f, np.real(np.diagonal(s_q, axis1=1, axis2=2)), band), dtype=np.float64)
