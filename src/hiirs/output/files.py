@@ -357,9 +357,7 @@ def remove_stale(folder: str | os.PathLike, owned, written) -> list[str]:
         if stat.S_ISREG(mode):
             try:
                 path.unlink()
-            except FileNotFoundError:        # gone meanwhile
-                continue
-            except PermissionError:          # a file this user may not remove: left, as before
+            except (FileNotFoundError, PermissionError):   # gone meanwhile, or not this user's to remove
                 continue
             removed.append(str(path))
     return removed
