@@ -175,6 +175,14 @@ def test_a_pulsation_sweep_row_is_its_single_design_fixed_point(tmp_path):
         np.testing.assert_allclose(cols[f"mean_pressure[{node}]"][0], p, rtol=1e-12, atol=0)
     assert cols["statlin_iterations"][0] == pumped.iterations
     assert abs(cols["mean_pressure[motor_out]"][0] / relay.mean_pressure["motor_out"] - 1.0) > 1e-4
+    # the accelerations are those of the law's own equivalent circuit, the struts' damping included
+    band = cfg.analysis.band
+    f = FrequencyGrid.from_band(band, N_FREQ).f
+    res = road_response_from_psd(road_transfer(pumped.equivalent, f),
+                                 wheel_positions_psd(pumped.equivalent.mechanics, *args[1:], f), speed=SPEED, band=band)
+    for name in ("heave_acc_rms", "roll_acc_rms", "travel[left]_rms"):
+        np.testing.assert_allclose(cols[name][0], res.rms[name.removesuffix("_rms")], rtol=1e-9, atol=0)
+    assert not np.array_equal(pumped.equivalent.mechanics.damping, pumped.system.mechanics.damping)
 
 
 def test_linear_is_the_sweep_default(tmp_path):

@@ -38,10 +38,10 @@ MISSES = {
     "relay-pulsation": {
         ("B", 36.0): {},
         ("B", 72.0): {},
-        ("B", 108.0): {"heave_acc_rms": -0.061, "roll_acc_rms": 0.063},
-        ("C", 36.0): {"harvested_power": 0.061},
-        ("C", 72.0): {"harvested_power": 0.066},
-        ("C", 108.0): {"harvested_power": 0.060, "roll_acc_rms": 0.055, "mean_pressure[motor_out]": -0.063},
+        ("B", 108.0): {},
+        ("C", 36.0): {"harvested_power": 0.062},
+        ("C", 72.0): {"harvested_power": 0.068},
+        ("C", 108.0): {"harvested_power": 0.066, "mean_pressure[motor_out]": -0.064},
     },
 }
 ROADS = sorted(MISSES["stick-slip-remnant"])

@@ -34,7 +34,7 @@ from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.fluctuation import remnant_accelerations, remnant_sigmas, sigmas as _sigmas
 from hiirs.statlin.leg_laws import LEG_LAWS, PULSATION_LAWS, REMNANT_LAWS, STICKING_LAWS
 from hiirs.statlin.mean import mean_circuit, solve_mean
-from hiirs.statlin.pulsation import pulsation_resistance
+from hiirs.statlin.pulsation import pulsation_gains, strut_damping
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.system import CoupledSystem
 from hiirs.system.physical import PhysicalModel
@@ -58,7 +58,8 @@ def _equivalent_accumulator(acc, compliance: float, name: str):
     return statistical_equivalent(acc).linear(compliance, name)
 
 
-def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tuple = ()) -> CoupledSystem:
+def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tuple = (),
+                      strut_damping: np.ndarray | None = None) -> CoupledSystem:
     """The system with every nonlinear element replaced by its equivalent linear element.
 
     Parameters
@@ -71,6 +72,9 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
         The mean state (equivalent gains).
     extra_shunts : tuple of Shunt
         Added to the network (:meth:`hiirs.system.physical.PhysicalModel.chamber_shunts`).
+    strut_damping : numpy.ndarray, optional
+        ``(n_dof, n_dof)``, N·s/m, added to the mechanics' damping (the legs' joint
+        pulsation, :func:`hiirs.statlin.pulsation.strut_damping`).
 
     Returns
     -------
@@ -85,8 +89,9 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
                      if b.name in valve_g else b for b in net.branches)
     shunts = tuple(dataclasses.replace(s, element=_equivalent_accumulator(s.element, acc_c[s.name], s.name))
                    if s.name in acc_c else s for s in net.shunts) + tuple(extra_shunts)
-    return CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches, shunts=shunts),
-                         system.chambers)
+    mech = system.mechanics if strut_damping is None else \
+        dataclasses.replace(system.mechanics, damping=system.mechanics.damping + strut_damping)
+    return CoupledSystem(mech, dataclasses.replace(net, branches=branches, shunts=shunts), system.chambers)
 
 
 def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
@@ -231,7 +236,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
     sig = tuple(np.zeros_like(t) for t in target)
     history: list[float] = []
-    damping, start, previous, pump = 1.0, None, None, np.zeros(len(circuit.legs))
+    damping, start, previous, pump, strut = 1.0, None, None, np.zeros(len(circuit.legs)), None
     for it in range(1, max_iter + 1):
         sol, sig = _mean_step(circuit, sig, target, damping, start)
         start = sol.pressure
@@ -245,15 +250,17 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
                 damping = max(0.5 * damping, MIN_DAMPING)
             history.append(change)
             if change <= tol:
-                return FixedPoint(system, circuit, sol, equivalent_system(system, circuit, sol, extra), charge,
+                return FixedPoint(system, circuit, sol, equivalent_system(system, circuit, sol, extra, strut), charge,
                                   it, tuple(history), float(tol), leg_law, tuple(map(float, sig[4])))
         previous = params
-        eq = equivalent_system(system, circuit, sol, extra)
+        eq = equivalent_system(system, circuit, sol, extra, strut)
         resp = frequency_response(eq, hz_to_s(f)) if pumped else None   # the σ's and the pulsation's
         target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else \
             _sigmas(eq, circuit, f, psd, band, resp)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
-        pump = pulsation_resistance(eq, circuit, f, psd, band, resp) if pumped else pump
+        if pumped and circuit.legs:
+            pump, gain = pulsation_gains(eq, circuit, f, psd, band, resp)
+            strut = strut_damping(system, circuit, gain - np.diag(pump))
     raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
                      f"(tolerance {tol:g})")
@@ -297,7 +304,8 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
         docs/statistical-linearisation.md Section 2) or ``"stick-slip-remnant"`` (that, with
         the relay's switching remnant driving the fluctuation problem and added to the
         accelerations, Section 8) or ``"relay-pulsation"`` (the relay with each leg's
-        resistance raised by the legs' pulsation, :mod:`hiirs.statlin.pulsation`, Section 8).
+        resistance raised by the legs' pulsation, and the legs' joint pulsation on the struts
+        as a damping matrix, :mod:`hiirs.statlin.pulsation`, Section 8).
 
     Returns
     -------

@@ -26,6 +26,26 @@ with ``Z_jk`` the pressure difference across leg ``j``'s sides per unit pulsatio
 and ``r`` has a quarter of that. Pumping raises the high side when the legs' flows are
 large, so ``ΔR`` is positive: the relay's height follows the flow's magnitude, which the
 relay at the mean pressures leaves out.
+
+**The legs together.** ``ΔR_j`` is the best linear part of ``f_j = (δp_hi − δp_lo) sgn(q_j)/2``
+in leg ``j``'s own flow. Its best linear part in all the legs' flows at once is ``K q`` with
+``K = M C⁺``: ``M_jk = E[f_j q_k]``, ``C_jk = E[q_j q_k]`` (the flows' covariance over the band,
+inverted on the directions that carry at least :data:`FLOW_DIRECTIONS` of the largest
+variance: the struts' motions, not the chambers' compressibility). ``M_jj = ΔR_j σ_j²``. For
+``k ≠ j`` the moment needs three jointly Gaussian variables, ``x = q_l(t)/σ_l``,
+``y = q_j(t+τ)/σ_j``, ``w = q_k(t+τ)/σ_k``: with ``w`` regressed on ``x`` and ``y``
+(``w = α y + β x + ε``),
+
+``E[(|x| − E|x|) sgn(y) w] = α (2/π)(ρ arcsin ρ + √(1 − ρ²) − 1) + β (2/π)(arcsin ρ + ρ√(1 − ρ²) − ρ)``,
+
+``ρ = ρ_xy`` (:func:`joint_moment`). The legs' flows are the struts' motions, so the joint
+projection differs from the legs' own ones where the struts move differently: in heave and
+roll. The difference ``K − diag(ΔR)`` is a pressure in each leg proportional to the legs'
+flows; with each leg's flow that of its chamber, ``q = W ẏ`` (``W``'s rows of the legs'
+chambers), it acts on the struts as the damping matrix ``Wᵀ (K − diag ΔR) W``
+(:func:`strut_damping`), which the equivalent system adds to its mechanics. (Against the same
+pressures fed back through the circuit's own response to a pressure in each leg, the body
+accelerations differ by 0.02–0.03 % on ``physical_hiirs``: ``tests/test_statlin_pulsation.py``.)
 """
 
 from __future__ import annotations
@@ -38,8 +58,12 @@ from hiirs.statlin.fluctuation import leg_flows
 from hiirs.statlin.remnant import cross_psd, injection_response, transformed_spectra
 from hiirs.system.response import frequency_response
 
-__all__ = ["abs_covariance", "pulsation_spectra", "leg_flow_spectra", "pumping_response",
-           "pulsation_resistance"]
+__all__ = ["FLOW_DIRECTIONS", "abs_covariance", "joint_moment", "pulsation_spectra", "leg_flow_spectra",
+           "pumping_response", "pulsation_gains", "strut_damping"]
+
+#: the legs' flows' covariance is inverted on the directions carrying at least this
+#: fraction of its largest eigenvalue (:func:`pulsation_gains`)
+FLOW_DIRECTIONS = 1e-3
 
 
 def abs_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
@@ -58,6 +82,38 @@ def abs_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
         ``(..., L, L)``: ``(2 σ_k σ_l/π)(ρ arcsin ρ + √(1 − ρ²) − 1)``.
     """
     return np.outer(sd, sd) * (2.0 / np.pi) * (rho * np.arcsin(rho) + np.sqrt(1.0 - rho ** 2) - 1.0)
+
+
+def joint_moment(rho_xy, rho_xw, rho_yw):
+    """``E[(|x| − E|x|) sgn(y) w]`` of three standard jointly Gaussian variables.
+
+    Parameters
+    ----------
+    rho_xy, rho_xw, rho_yw : array_like
+        Their correlation coefficients (broadcast together).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``α A + β B`` of the module docstring; ``ρ_yw (1 − 2/π)`` where ``|ρ_xy| = 1``
+        (``x = ±y``), its limit.
+    """
+    rxy = np.clip(np.asarray(rho_xy, dtype=np.float64), -1.0, 1.0)
+    rxw, ryw = np.asarray(rho_xw, dtype=np.float64), np.asarray(rho_yw, dtype=np.float64)
+    root = np.sqrt(1.0 - rxy ** 2)
+    a = (2.0 / np.pi) * (rxy * np.arcsin(rxy) + root - 1.0)
+    b = (2.0 / np.pi) * (np.arcsin(rxy) + rxy * root - rxy)
+    den = 1.0 - rxy ** 2
+    regular = den > 1e-9
+    d = np.where(regular, den, 1.0)
+    value = ((ryw - rxy * rxw) * a + (rxw - rxy * ryw) * b) / d
+    return np.where(regular, value, ryw * (1.0 - 2.0 / np.pi))
+
+
+def _mutual_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
+    """``Cov(r_l(t), sgn(q_j(t+τ)) q_k(t+τ))`` as ``(n_lag, l, j, k)``."""
+    m = joint_moment(rho[:, :, :, None], rho[:, :, None, :], rho[0][None, None, :, :])
+    return 0.5 * sd[None, :, None, None] * sd[None, None, None, :] * m
 
 
 def pulsation_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float]) -> np.ndarray:
@@ -130,9 +186,10 @@ def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.nda
     return injection_response(system, f, inj)
 
 
-def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
-                         resp=None) -> np.ndarray:
-    """Each rectifier leg's resistance ``ΔR`` from the pulsation (the module docstring).
+def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
+                    resp=None) -> tuple[np.ndarray, np.ndarray]:
+    """Each rectifier leg's resistance ``ΔR`` from the pulsation, and the legs' joint gain ``K``
+    (the module docstring).
 
     Parameters
     ----------
@@ -150,17 +207,51 @@ def pulsation_resistance(system, circuit, f: np.ndarray, psd: np.ndarray, band: 
 
     Returns
     -------
-    numpy.ndarray
+    resistance : numpy.ndarray
         ``(L,)``, Pa·s/m³, in the order of ``circuit.legs`` (empty without legs).
+    gain : numpy.ndarray
+        ``(L, L)``, Pa·s/m³: ``K``, whose diagonal is not ``resistance``.
     """
-    if not circuit.legs:
-        return np.zeros(0)
+    n_leg = len(circuit.legs)
+    if not n_leg:
+        return np.zeros(0), np.zeros((0, 0))
     s_q = leg_flow_spectra(system, circuit, f, psd, resp)
-    s_r = pulsation_spectra(f, s_q, band)
+    s_3 = transformed_spectra(f, s_q, band, _mutual_covariance)          # (nfreq, l, j, k)
     _, pressure = pumping_response(system, circuit, f)
-    var = np.asarray(band_integral(f, np.real(np.diagonal(s_q, axis1=1, axis2=2)), band), dtype=np.float64)
-    out = np.empty(len(circuit.legs))
-    for j, (_, a, b) in enumerate(circuit.legs):
-        z = pressure[:, circuit.valves[a][3], :] - pressure[:, circuit.valves[b][2], :]
-        out[j] = float(band_integral(f, np.real(np.einsum("fk,fk->f", z, np.conj(s_r[:, :, j]))), band)) / var[j]
-    return out
+    z = np.stack([pressure[:, circuit.valves[a][3], :] - pressure[:, circuit.valves[b][2], :]
+                  for _, a, b in circuit.legs], axis=1)                   # (nfreq, j, l)
+    density = 0.5 * np.real(np.einsum("fjl,fljk->fjk", z, np.conj(s_3)))
+    moment = np.asarray(band_integral(f, density.reshape(f.size, -1), band), dtype=np.float64).reshape(n_leg, n_leg)
+    cov = np.asarray(band_integral(f, np.real(s_q).reshape(f.size, -1), band), dtype=np.float64).reshape(n_leg, n_leg)
+    resistance = np.diagonal(moment) / np.diagonal(cov)
+    w, v = np.linalg.eigh(0.5 * (cov + cov.T))
+    kept = w > FLOW_DIRECTIONS * w.max()
+    inverse = (v[:, kept] / w[kept]) @ v[:, kept].T
+    return resistance, moment @ inverse
+
+
+def strut_damping(system, circuit, gain: np.ndarray) -> np.ndarray:
+    """The damping matrix on the mechanics' DOFs of a pressure ``gain @ q`` in the legs.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        One design.
+    circuit : hiirs.statlin.mean.MeanCircuit
+        Each leg's chamber in ``circuit.leg_ports`` (its first port).
+    gain : numpy.ndarray
+        ``(L, L)``, Pa·s/m³: each leg's pressure per unit flow of each leg.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n_dof, n_dof)``, N·s/m: ``Wᵀ gain W``, each row of ``W`` the sum of the leg's
+        chambers' rows of :attr:`~hiirs.system.CoupledSystem.displacement_map` (the leg's
+        flow is its chambers', ``W ẏ``; the pressure pushes back on their pistons; a leg
+        that reaches no chamber has a zero row).
+    """
+    ports = list(system.network.ports)
+    rows = system.displacement_map
+    w = np.stack([sum((rows[ports.index(p)] for p in names), np.zeros(rows.shape[-1]))
+                  for names in circuit.leg_ports])
+    return w.T @ np.asarray(gain, dtype=np.float64) @ w

@@ -126,12 +126,14 @@ def transformed_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float
     band : tuple of float
         The band the flows are counted in, Hz.
     covariance : callable
-        ``(ρ, σ) -> (n_lag, L, L)``, ``ρ`` of shape ``(n_lag, L, L)`` and ``σ`` of shape ``(L,)``.
+        ``(ρ, σ) -> (n_lag, ...)``, ``ρ`` of shape ``(n_lag, L, L)`` and ``σ`` of shape ``(L,)``
+        (``(n_lag, L, L)`` for pairs of processes; any trailing shape is carried through).
 
     Returns
     -------
     numpy.ndarray
-        ``(nfreq, L, L)``: the transformed processes' cross-spectra on ``f``, per Hz.
+        ``(nfreq, ...)``: the transformed processes' cross-spectra on ``f``, per Hz (the
+        trailing shape of ``covariance``'s result).
 
     Raises
     ------

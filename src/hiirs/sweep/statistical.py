@@ -103,8 +103,9 @@ def equivalent_batch(batch: DesignBatch, equivalents) -> DesignBatch:
     Returns
     -------
     DesignBatch
-        Same mechanics, chambers, keys and values; each element of the network stacked
-        over the designs' equivalent elements (an array wherever they differ).
+        Same chambers, keys and values; each element of the network stacked over the designs'
+        equivalent elements (an array wherever they differ); the same mechanics, with the
+        designs' equivalent damping matrices stacked where they differ from it.
     """
     nets = [e.network for e in equivalents]
     base = batch.system.network
@@ -116,7 +117,17 @@ def equivalent_batch(batch: DesignBatch, equivalents) -> DesignBatch:
         template = base.shunts[k].element if k < len(base.shunts) else sh.element
         shunts.append(Shunt(sh.name, _stacked(template, [n.shunts[k].element for n in nets]), sh.node))
     network = Network(base.ports, base.nodes, tuple(branches), tuple(shunts), base.aliases)
-    return replace(batch, system=CoupledSystem(batch.system.mechanics, network, batch.system.chambers))
+    return replace(batch, system=CoupledSystem(_equivalent_mechanics(batch.system.mechanics, equivalents), network,
+                                               batch.system.chambers))
+
+
+def _equivalent_mechanics(mechanics, equivalents):
+    """The batch's mechanics, with the designs' equivalent damping where a leg law adds to it
+    (the legs' joint pulsation, :func:`hiirs.statlin.pulsation.strut_damping`)."""
+    damping = np.stack([np.asarray(e.mechanics.damping) for e in equivalents])
+    if np.array_equal(damping, np.broadcast_to(mechanics.damping, damping.shape)):
+        return mechanics
+    return replace(mechanics, damping=damping)
 
 
 def statistical_metrics(config: Config, keys, values, metrics, roads, f: np.ndarray, psds, band, *,
