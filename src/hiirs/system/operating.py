@@ -171,8 +171,8 @@ def charge_pressure_of(system: CoupledSystem) -> float:
     Raises
     ------
     ConfigError
-        Without accumulators, or when their mean pressures differ (name a charge
-        pressure explicitly then).
+        Without accumulators, or when their mean pressures differ (a charge pressure
+        is then named explicitly, or the accumulators given one mean pressure).
     """
     found = [(name, el) for name, _, el in _precharged(system)
              if "mean_pressure" in {f.name for f in element_type(el).fields}]
@@ -184,7 +184,8 @@ def charge_pressure_of(system: CoupledSystem) -> float:
         if not np.isclose(float(el.mean_pressure), float(el0.mean_pressure), rtol=1e-12, atol=0.0):
             raise ConfigError(f"{name}.mean_pressure", float(el.mean_pressure),
                               f"the charge pressure {float(el0.mean_pressure):g} Pa of {first!r} (a charged circuit "
-                              "at rest has one pressure; name a charge pressure explicitly)")
+                              "at rest has one pressure: give every accumulator that mean_pressure, or a charge "
+                              "pressure where the command takes one, as --charge-pressure of hiirs simulate)")
     return float(el0.mean_pressure)
 
 
