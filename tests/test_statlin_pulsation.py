@@ -12,6 +12,7 @@ from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.road.speed import kmh_to_ms
 from hiirs.statlin.fixedpoint import fixed_point
 from hiirs.system import CoupledSystem
+from hiirs.modal import modal_analysis
 from hiirs.numerics.grid import FrequencyGrid, hz_to_s
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
@@ -174,3 +175,8 @@ def test_the_strut_damping_is_the_legs_pressure_fed_back_through_the_circuit(cla
                                _accelerations(closed, mech, f, psd, band), rtol=1e-3, atol=0)
     assert not np.allclose(_accelerations(resp.displacement, mech, f, psd, band),
                            _accelerations(closed, mech, f, psd, band), rtol=1e-2, atol=0)
+    # the damping matrix is indefinite (it takes damping from roll), the whole system stays stable
+    assert np.linalg.eigvalsh(0.5 * (extra + extra.T)).min() < 0.0
+    modes = modal_analysis(with_struts)
+    assert modes.certificate.holds
+    assert max(e.real for e in [*modes.eigenvalues, *(r.s for r in modes.real_eigenvalues)]) < 0.0
