@@ -84,6 +84,19 @@ def abs_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
     return np.outer(sd, sd) * (2.0 / np.pi) * (rho * np.arcsin(rho) + np.sqrt(1.0 - rho ** 2) - 1.0)
 
 
+def _moment_weights(rho_xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``(P, Q)`` with ``E[(|x| − E|x|) sgn(y) w] = ρ_yw P + ρ_xw Q``: ``P = (A − ρ B)/(1 − ρ²)``,
+    ``Q = (B − ρ A)/(1 − ρ²)`` (``ρ = ρ_xy``); ``P = 1 − 2/π``, ``Q = 0`` where ``|ρ| = 1``."""
+    rxy = np.clip(np.asarray(rho_xy, dtype=np.float64), -1.0, 1.0)
+    den = 1.0 - rxy ** 2
+    root, angle = np.sqrt(den), np.arcsin(rxy)
+    a = (2.0 / np.pi) * (rxy * angle + root - 1.0)
+    b = (2.0 / np.pi) * (angle + rxy * root - rxy)
+    regular = den > 1e-9
+    d = np.where(regular, den, 1.0)
+    return np.where(regular, (a - rxy * b) / d, 1.0 - 2.0 / np.pi), np.where(regular, (b - rxy * a) / d, 0.0)
+
+
 def joint_moment(rho_xy, rho_xw, rho_yw):
     """``E[(|x| − E|x|) sgn(y) w]`` of three standard jointly Gaussian variables.
 
@@ -98,22 +111,20 @@ def joint_moment(rho_xy, rho_xw, rho_yw):
         ``α A + β B`` of the module docstring; ``ρ_yw (1 − 2/π)`` where ``|ρ_xy| = 1``
         (``x = ±y``), its limit.
     """
-    rxy = np.clip(np.asarray(rho_xy, dtype=np.float64), -1.0, 1.0)
-    rxw, ryw = np.asarray(rho_xw, dtype=np.float64), np.asarray(rho_yw, dtype=np.float64)
-    root = np.sqrt(1.0 - rxy ** 2)
-    a = (2.0 / np.pi) * (rxy * np.arcsin(rxy) + root - 1.0)
-    b = (2.0 / np.pi) * (np.arcsin(rxy) + rxy * root - rxy)
-    den = 1.0 - rxy ** 2
-    regular = den > 1e-9
-    d = np.where(regular, den, 1.0)
-    value = ((ryw - rxy * rxw) * a + (rxw - rxy * ryw) * b) / d
-    return np.where(regular, value, ryw * (1.0 - 2.0 / np.pi))
+    p, q = _moment_weights(rho_xy)
+    return np.asarray(rho_yw, dtype=np.float64) * p + np.asarray(rho_xw, dtype=np.float64) * q
 
 
 def _mutual_covariance(rho: np.ndarray, sd: np.ndarray) -> np.ndarray:
-    """``Cov(r_l(t), sgn(q_j(t+τ)) q_k(t+τ))`` as ``(n_lag, l, j, k)``."""
-    m = joint_moment(rho[:, :, :, None], rho[:, :, None, :], rho[0][None, None, :, :])
-    return 0.5 * sd[None, :, None, None] * sd[None, None, None, :] * m
+    """``Cov(r_l(t), sgn(q_j(t+τ)) q_k(t+τ))`` as ``(n_lag, l, j, k)``: ``0.5 σ_l σ_k`` times
+    :func:`joint_moment` of ``ρ_lj(τ)``, ``ρ_lk(τ)``, ``ρ_jk(0)``, its weights formed once per
+    ``(l, j)``."""
+    p, q = _moment_weights(rho)
+    half = 0.5 * sd[None, :, None]
+    p, q = half * p, half * q                                          # (n_lag, l, j)
+    zero_lag = rho[0] * sd[None, :]                                    # σ_k ρ_jk(0), (j, k)
+    lagged = rho * sd[None, None, :]                                   # σ_k ρ_lk(τ), (n_lag, l, k)
+    return p[:, :, :, None] * zero_lag[None, None, :, :] + q[:, :, :, None] * lagged[:, :, None, :]
 
 
 def pulsation_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float]) -> np.ndarray:

@@ -152,7 +152,7 @@ def transformed_spectra(f: np.ndarray, s_q: np.ndarray, band: tuple[float, float
         raise ModelError("rectifier legs: a leg's flow has no variance in the band")
     rho = np.clip(r / (sd[:, None] * sd[None, :]), -1.0, 1.0)
     re = covariance(rho, sd)
-    se = 2.0 * np.fft.fft(re, axis=0)[:fu.size] / (n * df)
+    se = 2.0 * np.fft.rfft(re, axis=0) / (n * df)                   # the real covariances' one-sided transform
     return _interp(f, fu, se, (f[0], f[-1]))
 
 
