@@ -43,9 +43,9 @@ projection differs from the legs' own ones where the struts move differently: in
 roll. The difference ``K − diag(ΔR)`` is a pressure in each leg proportional to the legs'
 flows; with each leg's flow that of its chamber, ``q = W ẏ`` (``W``'s rows of the legs'
 chambers), it acts on the struts as the damping matrix ``Wᵀ (K − diag ΔR) W``
-(:func:`strut_damping`), which the equivalent system adds to its mechanics. (Against the same
-pressures fed back through the circuit's own response to a pressure in each leg, the body
-accelerations differ by 0.02–0.03 % on ``physical_hiirs``: ``tests/test_statlin_pulsation.py``.)
+(:func:`strut_damping`), which the equivalent system adds to its mechanics: the same
+pressures fed back through the circuit's own response to a pressure in each leg, with the
+leg's flow taken as its chambers' (docs/statistical-linearisation.md, Section 8).
 """
 
 from __future__ import annotations
@@ -249,7 +249,7 @@ def strut_damping(system, circuit, gain: np.ndarray) -> np.ndarray:
     system : CoupledSystem
         One design.
     circuit : hiirs.statlin.mean.MeanCircuit
-        Each leg's chamber in ``circuit.leg_ports`` (its first port).
+        Each leg's chambers in ``circuit.leg_ports``.
     gain : numpy.ndarray
         ``(L, L)``, Pa·s/m³: each leg's pressure per unit flow of each leg.
 
