@@ -59,7 +59,7 @@ def _equivalent_accumulator(acc, compliance: float, name: str):
 
 
 def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tuple = (),
-                      strut_damping: np.ndarray | None = None) -> CoupledSystem:
+                      extra_damping: np.ndarray | None = None) -> CoupledSystem:
     """The system with every nonlinear element replaced by its equivalent linear element.
 
     Parameters
@@ -72,7 +72,7 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
         The mean state (equivalent gains).
     extra_shunts : tuple of Shunt
         Added to the network (:meth:`hiirs.system.physical.PhysicalModel.chamber_shunts`).
-    strut_damping : numpy.ndarray, optional
+    extra_damping : numpy.ndarray, optional
         ``(n_dof, n_dof)``, N·s/m, added to the mechanics' damping (the legs' joint
         pulsation, :func:`hiirs.statlin.pulsation.strut_damping`).
 
@@ -89,8 +89,8 @@ def equivalent_system(system: CoupledSystem, circuit, solution, extra_shunts: tu
                      if b.name in valve_g else b for b in net.branches)
     shunts = tuple(dataclasses.replace(s, element=_equivalent_accumulator(s.element, acc_c[s.name], s.name))
                    if s.name in acc_c else s for s in net.shunts) + tuple(extra_shunts)
-    mech = system.mechanics if strut_damping is None else \
-        dataclasses.replace(system.mechanics, damping=system.mechanics.damping + strut_damping)
+    mech = system.mechanics if extra_damping is None else \
+        dataclasses.replace(system.mechanics, damping=system.mechanics.damping + extra_damping)
     return CoupledSystem(mech, dataclasses.replace(net, branches=branches, shunts=shunts), system.chambers)
 
 
