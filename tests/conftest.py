@@ -17,6 +17,7 @@ of :func:`_rank`, the long ones first).
 
 from __future__ import annotations
 
+import gc
 import os
 
 # One BLAS thread per test process: the suite runs on as many processes as there are cores
@@ -152,6 +153,17 @@ def pytest_collection_modifyitems(config, items):
     # workers end on the many short unit tests together instead of one waiting for the other
     # to finish a long file; the order within a file, and among files of one rank, is kept
     items.sort(key=_rank)
+
+
+def pytest_collection_finish(session):
+    """Move what collection made (every module, the tests' parameters) out of the collector's reach.
+
+    The objects alive after collection stay for the session; without this, each full
+    collection (the automatic ones, and a test's ``gc.collect()``) walks all of them again.
+    Objects made later are collected as usual.
+    """
+    gc.collect()
+    gc.freeze()
 
 
 def _rank(item) -> int:
