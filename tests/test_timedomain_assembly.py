@@ -71,3 +71,19 @@ def test_the_semilinear_split_is_the_assembled_system():
         full = asm.a.toarray()
         full[np.ix_(s, s)] += jac[k]
         np.testing.assert_allclose(full, ref_jac, rtol=1e-12, atol=1e-12 * np.abs(ref_jac).max())
+
+
+def test_some_rows_of_the_derivative_are_those_rows_of_the_whole():
+    # the simulation's outputs ask for the accelerations' rows only: the same values to the
+    # bit, with or without a sample axis, and the laws' rows (pressures) as well
+    asm, z0 = _physical()
+    rng = np.random.default_rng(3)
+    ps = asm.pressure_slice
+    zs = np.repeat(np.asarray(z0, dtype=float)[:, None], 6, axis=1)
+    zs[ps] += rng.normal(0.0, 2e5, (ps.stop - ps.start, 6))
+    u = rng.normal(0.0, 0.01, (asm.b.shape[1], 6))
+    whole = asm.derivative(zs, u)
+    n = asm.n_dof
+    for rows in (slice(n, 2 * n), ps, slice(0, zs.shape[0])):
+        np.testing.assert_array_equal(asm.derivative(zs, u, rows=rows), whole[rows])
+        np.testing.assert_array_equal(asm.derivative(zs[:, 2], u[:, 2], rows=rows), whole[rows, 2])

@@ -204,7 +204,7 @@ def _bounds(asm: Assembly) -> tuple[list[Bound], list[str]]:
 def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats: tuple) -> Simulation:
     n = asm.n_dof
     net = asm.system.network
-    zd = asm.derivative(z, road(t))
+    acc = asm.derivative(z, road(t), rows=slice(n, 2 * n))         # the accelerations' rows of ż
     ps = asm.pressure_slice
     p = z[ps]
     flows = {"branch": [], "shunt": []}
@@ -225,7 +225,7 @@ def _outputs(asm: Assembly, t: np.ndarray, z: np.ndarray, road: RoadInput, stats
     mech = asm.system.mechanics
     return Simulation(readonly(t), mech.dof_names, net.all_nodes, tuple(b.name for b in net.branches),
                       tuple(s.name for s in net.shunts), tuple(motors), readonly(z[:n].T), readonly(z[n:2 * n].T),
-                      readonly(zd[n:2 * n].T), readonly(p.T), stack(flows["branch"]), stack(flows["shunt"]),
+                      readonly(acc.T), readonly(p.T), stack(flows["branch"]), stack(flows["shunt"]),
                       stack(power), stack(speed), *stats)
 
 

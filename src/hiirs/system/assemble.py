@@ -163,7 +163,7 @@ class Assembly:
         """The slots whose law is nonlinear."""
         return self._nonlinear
 
-    def derivative(self, z: np.ndarray, u: np.ndarray) -> np.ndarray:
+    def derivative(self, z: np.ndarray, u: np.ndarray, rows: slice | None = None) -> np.ndarray:
         """``ż`` at state ``z`` and input ``u``; both may carry a trailing sample axis.
 
         Parameters
@@ -172,21 +172,32 @@ class Assembly:
             ``(n_z,)`` or ``(n_z, nt)``.
         u : numpy.ndarray
             ``(2 r,)`` or ``(2 r, nt)``.
+        rows : slice, optional
+            Only these rows of ``ż`` (e.g. the accelerations), each equal to the same row of
+            the whole; all when omitted.
 
         Returns
         -------
         numpy.ndarray
-            The shape of ``z``.
+            The shape of ``z`` (its rows ``rows``).
         """
         if z.ndim == 1:
-            return self.derivative(z[:, None], np.asarray(u)[:, None])[:, 0]
+            return self.derivative(z[:, None], np.asarray(u)[:, None], rows)[:, 0]
         m = z.shape[1]
-        parts = [z, u]
-        for law, p_rows, x_rows, _, _ in self._groups:           # every law of a group at once
-            q, xd = law.evaluate(z[p_rows], z[x_rows])             # (n_t, k, m), (n_s, k, m)
-            parts += [q.reshape(-1, m), xd.reshape(-1, m)]
-        out = self._whole @ np.concatenate(parts)                   # a z, B u and the laws' terms
-        out += self._c_column
+        whole, c = (self._whole, self._c_column) if rows is None else (self._whole[rows], self._c_column[rows])
+        used = np.zeros(whole.shape[1], dtype=bool)
+        used[whole.indices] = True
+        parts, start = [z, u], z.shape[0] + u.shape[0]
+        for law, p_rows, x_rows, _, incidence in self._groups:   # every law of a group at once
+            stop = start + incidence.shape[1] + x_rows.size
+            if used[start:stop].any():                             # terms no asked row uses are not made
+                q, xd = law.evaluate(z[p_rows], z[x_rows])         # (n_t, k, m), (n_s, k, m)
+                parts += [q.reshape(-1, m), xd.reshape(-1, m)]
+            else:
+                parts.append(np.zeros((stop - start, m)))
+            start = stop
+        out = whole @ np.concatenate(parts)                         # a z, B u and the laws' terms
+        out += c
         return out
 
     def jacobian(self, z: np.ndarray) -> sparse.csc_matrix:
