@@ -315,11 +315,13 @@ def test_a_first_compiled_run_says_it_compiles(tmp_path, capsys, monkeypatch, ca
     assert sum("compiling" in ln for ln in lines) == (0 if cached else 1)
 
 
-def test_the_default_method_is_the_compiled_engine_and_its_fallback_is_silent(tmp_path, capsys):
-    """Without --method the command runs default_method() (the compiled engine where numba imports);
-    where that engine does not apply (linear laws) it runs the numpy path without a word, while the
-    same method asked for on the command line says that it fell back."""
+def test_the_default_method_is_the_compiled_engine_and_its_fallback_is_silent(tmp_path, capsys, monkeypatch):
+    """Without --method the command runs default_method() (the compiled engine where numba imports),
+    the linear laws as well; where that engine does not apply (here: a law without a compiled
+    kernel) it runs the numpy path without a word, while the same method asked for on the command
+    line says that it fell back."""
     from hiirs.numerics.ode.methods import COMPILED_METHOD, OWN_METHOD, default_method
+    from hiirs.simulation import split_compiled
 
     base = ["--road-class", "C", "--duration", "0.1", "--no-energy"]
     code, out, _ = _run(["--config", "physical_hiirs", *base, "--out", str(tmp_path / "a")], capsys)
@@ -328,7 +330,13 @@ def test_the_default_method_is_the_compiled_engine_and_its_fallback_is_silent(tm
     assert run["engine_fallback"] == "" and "instead" not in out
     code, out, _ = _run(["--linear", *base, "--out", str(tmp_path / "b")], capsys)
     run = json.loads((tmp_path / "b" / "summary.json").read_text("utf-8"))["run"]
+    assert code == 0 and run["method"] == default_method() and run["engine"] == default_method()
+    assert run["engine_fallback"] == "" and "instead" not in out
+    monkeypatch.setattr(split_compiled, "packed_laws", lambda asm: None)
+    code, out, _ = _run(["--config", "physical_hiirs", *base, "--out", str(tmp_path / "c")], capsys)
+    run = json.loads((tmp_path / "c" / "summary.json").read_text("utf-8"))["run"]
     assert code == 0 and run["method"] == default_method() and run["engine"] == OWN_METHOD
     assert "instead" not in out
-    code, out, _ = _run(["--linear", *base, "--method", COMPILED_METHOD, "--out", str(tmp_path / "c")], capsys)
+    code, out, _ = _run(["--config", "physical_hiirs", *base, "--method", COMPILED_METHOD, "--out",
+                         str(tmp_path / "d")], capsys)
     assert code == 0 and f"--method {COMPILED_METHOD}: ran {OWN_METHOD} instead" in out

@@ -8,6 +8,7 @@ import pytest
 numba = pytest.importorskip("numba", reason="numba is not installed (optional extra hiirs[fast])")
 
 from hiirs.config import build_model, load_config  # noqa: E402
+from hiirs.config.physical import model_from_options  # noqa: E402
 from hiirs.laws import kernels  # noqa: E402
 from hiirs.numerics.ode import compiled  # noqa: E402
 from hiirs.numerics.ode.radau import radau  # noqa: E402
@@ -273,6 +274,30 @@ def test_other_presets_run_as_the_numpy_path(name):
                                atol=1e-9 * np.abs(own.node_pressure).max())
     np.testing.assert_allclose(fast.displacement, own.displacement, rtol=0,
                                atol=1e-9 * np.abs(own.displacement).max())
+
+
+@pytest.mark.parametrize("name", ["paper", "roll_plane_his", "full_car_hiirs"])
+def test_linear_laws_run_compiled_as_the_numpy_path(name):
+    """Without a nonlinear part (every law linear) the compiled engine runs too: its first
+    iterate is the solution, as on the numpy path; the same counts and the same outputs."""
+    cfg = load_config(name)
+    model = model_from_options(cfg, linear=True)
+    assert not model.assembly().nonlinear_indices.size
+    tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
+                                     model.system.mechanics.wheel_positions, 20.0, 2.0, 1e-3, 1,
+                                     band=cfg.analysis.band)
+    args = (model, RoadInput.from_tracks(tracks), (0.0, 1.0), np.linspace(0.0, 1.0, 1001))
+    own = simulate(*args, method="RadauIIA", rtol=1e-3, atol=1e-3)
+    fast = simulate(*args, method="RadauIIA-numba", rtol=1e-3, atol=1e-3)
+    assert fast.engine == "RadauIIA-numba" and fast.fallback == ""
+    assert (fast.n_rhs, fast.n_jac) == (own.n_rhs, own.n_jac) and own.n_jac == 0
+    for field in ("displacement", "node_pressure", "acceleration"):
+        a, b = getattr(fast, field), getattr(own, field)
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-9 * np.abs(b).max(), err_msg=field)
+    own, fast = (simulate(*args, method=m, rtol=1e-3, atol=1e-3, energy=True) for m in ("RadauIIA", "RadauIIA-numba"))
+    assert fast.engine == "RadauIIA-numba" and fast.n_rhs == own.n_rhs
+    np.testing.assert_allclose(fast.energy.balance().relative_residual, own.energy.balance().relative_residual,
+                               rtol=1e-6)
 
 
 def test_slots_evicted_give_the_same_run(physical, monkeypatch):

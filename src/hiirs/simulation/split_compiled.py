@@ -81,7 +81,7 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
                    rtol: float, atol: np.ndarray, max_step: float, bounds: list,
                    progress: object, energy: object = None, why: list | None = None) -> object | None:
     """The run of :func:`hiirs.numerics.ode.compiled.radau_compiled` on the assembly, or
-    None where it does not apply (no numba, no nonlinear law, a law or a road input
+    None where it does not apply (no numba, a law or a road input
     without a compiled form, a factorisation that needs row exchanges).
 
     Parameters
@@ -123,9 +123,6 @@ def compiled_radau(asm: object, road: object, t_span: tuple, z0: np.ndarray, t_e
     why = [] if why is None else why
     if not (compiled.AVAILABLE and kernels.AVAILABLE):
         why.append("numba is not installed (pip install 'hiirs[fast]')")
-        return None
-    if not asm.nonlinear_indices.size:
-        why.append("no nonlinear law: the linear system takes the numpy path")
         return None
     laws, forcing = packed_laws(asm), packed_forcing(asm, road)
     if laws is None:

@@ -12,11 +12,12 @@ a compiled sparse LU with diagonal pivots on a pattern analysed once,
 :class:`PivotFallback`, and the caller takes the numpy path). What stays on the Python
 side runs once or rarely: the checks, the symbolic analysis, the starting step
 (:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the progress
-display every ``PAUSE_EVERY`` steps and the location of a crossed bound (``brentq`` on
-the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Passengers (the energy run's
+display every ``PAUSE_EVERY`` steps and at the end, and the location of a crossed bound
+(``brentq`` on the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Passengers (the energy run's
 quadratures) are compiled rates too (:mod:`hiirs.numerics.ode.compiled_passengers`),
-treated as the numpy path treats them. Not compiled: a system without nonlinear states;
-the caller keeps the numpy path for it. ``AVAILABLE`` is False without numba.
+treated as the numpy path treats them. A system without nonlinear states (every law
+linear) runs too: as on the numpy path, its first iterate is the solution. ``AVAILABLE``
+is False without numba.
 """
 
 from __future__ import annotations
@@ -81,8 +82,6 @@ def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray
     check_tolerances(rtol, atol)
     if y0.size != system.linear.shape[0] + n_p:
         raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]} and {n_p} more")
-    if not system.indices.size:
-        raise ValueError("the compiled integrator needs a nonlinear part (use radau)")
 
 
 def _event(bounds: Sequence[Bound], t: float, t_new: float, h: float, y: np.ndarray, q: np.ndarray,
@@ -156,8 +155,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     RuntimeError
         When the step size falls below the rounding limit or the right-hand side is not finite.
     ValueError
-        For the arguments :func:`~hiirs.numerics.ode.radau.radau` refuses and a system
-        without a nonlinear part.
+        For the arguments :func:`~hiirs.numerics.ode.radau.radau` refuses.
     """
     from hiirs.numerics.ode import compiled_loop as loop
     from hiirs.numerics.ode.compiled_slots import Slots
@@ -219,6 +217,8 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
         else:
             break
     t = float(fs[loop.F_T])
+    if status == loop.DONE and progress is not None:   # the end reached: the display's last line
+        progress(t)
     if status == loop.EVENT:
         event, t_event, dense = _event(bounds, t, float(fs[loop.F_T_NEW]), float(fs[loop.F_H]), y.copy(),
                                        state[4].copy(), state[6], state[5])

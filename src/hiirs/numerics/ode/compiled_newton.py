@@ -236,6 +236,20 @@ def _iterate(w_lin, u_r, u_re, u_im, lin_phi, w_new):
 
 
 @njit(cache=True)
+def _first_iterate(w_lin, w, z0, scale):
+    """A linear system's iteration (``radau_newton.collocation`` without ``S``): ``W_lin`` is
+    the solution, ``(True, T W_lin)``; ``(False, z0)`` when its increment is not finite."""
+    acc = 0.0
+    for i in range(3):
+        for r in range(w.shape[1]):
+            v = (w_lin[i, r] - w[i, r]) / scale[r]
+            acc += v * v
+    if not math.isfinite(acc):
+        return False, z0.copy()
+    return True, _mul3(_T, w_lin)
+
+
+@njit(cache=True)
 def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, tol, faccon, with_start,
                  outer, ist, wk):
     """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices (``wk``
@@ -248,9 +262,13 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
     w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk)
     w = _mul3(_TI, z0)
     faccon = max(faccon, EPS) ** 0.8
+    block_start = np.zeros((s, s))
+    if s == 0:                                    # without a nonlinear part the first iterate is the solution
+        ist[I_RHS] += 4 if with_start else 3      # the stages' columns (and the start's) are the forcing's
+        ok, z = _first_iterate(w_lin, w, z0, scale)
+        return ok, 1, z, faccon, f_start, block_start
     y_s = y[outer]
     sigma_lin, sigma = _stage_values(x0, x1, y_s, z0, outer)
-    block_start = np.zeros((s, s))
     dw_norm_old = thq_old = math.nan
     k = 0
     for k in range(MAXITER):
