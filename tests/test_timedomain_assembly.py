@@ -33,6 +33,15 @@ def _reference(asm, z, u):
     return out, jac
 
 
+def _columns(asm, z0, seed: int, m: int):
+    """``m`` states about ``z0`` (pressures a typical swing away: valves open and shut) and inputs."""
+    rng = np.random.default_rng(seed)
+    ps = asm.pressure_slice
+    zs = np.repeat(np.asarray(z0, dtype=float)[:, None], m, axis=1)
+    zs[ps] += rng.normal(0.0, 2e5, (ps.stop - ps.start, m))
+    return zs, rng.normal(0.0, 0.01, (asm.b.shape[1], m))
+
+
 def test_batched_valves_equal_each_law_on_its_own():
     asm, z0 = _physical()
     assert len(asm.nonlinear) == 10  # eight check valves (one batch) and two gas laws
@@ -52,11 +61,7 @@ def test_the_semilinear_split_is_the_assembled_system():
     # ż = a z + g(t) + P φ(z_S): the right-hand side, and J(z) = a + P ∂φ/∂z_S Pᵀ, at a
     # batch of states (the integrator's stages)
     asm, z0 = _physical()
-    rng = np.random.default_rng(11)
-    ps = asm.pressure_slice
-    zs = np.repeat(np.asarray(z0, dtype=float)[:, None], 4, axis=1)
-    zs[ps] += rng.normal(0.0, 2e5, (ps.stop - ps.start, 4))
-    u = rng.normal(0.0, 0.01, (asm.b.shape[1], 4))
+    zs, u = _columns(asm, z0, 11, 4)
     times = np.array([0.1, 0.2, 0.3, 0.4])
     system = split_assembly(asm, lambda t: u[:, np.searchsorted(times, t)])
     s = system.indices
@@ -77,13 +82,9 @@ def test_some_rows_of_the_derivative_are_those_rows_of_the_whole():
     # the simulation's outputs ask for the accelerations' rows only: the same values to the
     # bit, with or without a sample axis, and the laws' rows (pressures) as well
     asm, z0 = _physical()
-    rng = np.random.default_rng(3)
-    ps = asm.pressure_slice
-    zs = np.repeat(np.asarray(z0, dtype=float)[:, None], 6, axis=1)
-    zs[ps] += rng.normal(0.0, 2e5, (ps.stop - ps.start, 6))
-    u = rng.normal(0.0, 0.01, (asm.b.shape[1], 6))
+    zs, u = _columns(asm, z0, 3, 6)
     whole = asm.derivative(zs, u)
     n = asm.n_dof
-    for rows in (slice(n, 2 * n), ps, slice(0, zs.shape[0])):
+    for rows in (slice(n, 2 * n), asm.pressure_slice, slice(0, zs.shape[0])):
         np.testing.assert_array_equal(asm.derivative(zs, u, rows=rows), whole[rows])
         np.testing.assert_array_equal(asm.derivative(zs[:, 2], u[:, 2], rows=rows), whole[rows, 2])
