@@ -262,15 +262,18 @@ def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> lis
     once; then the files of :data:`FILES` that an earlier run left and this one did not write are removed.
     Returns the paths written and those removed."""
     from hiirs.analysis.time_traces import csv_text, parquet_bytes, time_series_columns, trace_figures, write_outputs
+    from hiirs.numerics.parallel import Forked
 
-    columns = time_series_columns(sim, system, road)
-    # the wall time apart from the results, so that two identical runs give identical summaries
-    files = {"summary.json": json_document(doc), "timing.json": json_document({"wall_time_s": sim.wall_time}),
-             "timeseries.csv": csv_text(columns)}
-    frame = _parquet(columns)
-    if frame is not None:
-        files["timeseries.parquet"] = parquet_bytes(*frame)
-    files.update(trace_figures(sim, system, title=f"{cfg.name}: {kind}", absolute=not args.linear))
+    # the traces drawn in a forked child while this process formats the tables
+    with Forked(lambda: trace_figures(sim, system, title=f"{cfg.name}: {kind}", absolute=not args.linear)) as figures:
+        columns = time_series_columns(sim, system, road)
+        # the wall time apart from the results, so that two identical runs give identical summaries
+        files = {"summary.json": json_document(doc), "timing.json": json_document({"wall_time_s": sim.wall_time}),
+                 "timeseries.csv": csv_text(columns)}
+        frame = _parquet(columns)
+        if frame is not None:
+            files["timeseries.parquet"] = parquet_bytes(*frame)
+        files.update(figures.result())
     written = write_outputs(out, files, key="--out")
     return written, remove_stale(out, FILES, files)
 

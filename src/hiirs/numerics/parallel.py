@@ -25,13 +25,20 @@ from __future__ import annotations
 import copyreg
 import multiprocessing
 import os
+import pickle
+import sys
+import threading
 from multiprocessing import forkserver
 import signal
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from types import MappingProxyType
 
-__all__ = ["run_serial", "run_pool", "process_context", "worker_pool", "ignore_interrupts", "stop_pool"]
+__all__ = ["run_serial", "run_pool", "process_context", "worker_pool", "ignore_interrupts", "stop_pool", "Forked",
+           "FORK"]
+
+#: whether :class:`Forked` forks (Linux, where ``os.fork`` keeps the loaded libraries usable)
+FORK = sys.platform.startswith("linux") and hasattr(os, "fork")
 
 
 def process_context(preload=()):
@@ -181,3 +188,76 @@ def stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
         thread.join(timeout)
 
 
+
+
+class Forked:
+    """``fn()`` computed in a forked child process while the caller goes on (a context manager).
+
+    The child inherits the caller's memory (what ``fn`` reads costs no copy) and sends the
+    value back pickled through a pipe; :meth:`result` waits for it. Where there is no fork
+    (:data:`FORK` False, or other Python threads running: a fork would copy their locks in
+    any state), or the child fails, :meth:`result` computes ``fn()`` in the calling process
+    instead, so its value and errors are those of a plain call. Leaving the block kills a
+    child still running (an interrupt of the caller), and no process outlives it. The child
+    writes no file and ends with ``os._exit``: none of the caller's clean-up runs twice.
+
+    Parameters
+    ----------
+    fn : callable
+        Without arguments; its value must be picklable.
+    """
+
+    def __init__(self, fn: Callable[[], object]) -> None:
+        self._fn, self._pid, self._fd = fn, None, None
+        if not FORK or threading.active_count() > 1:
+            return
+        r, w = os.pipe()
+        try:
+            pid = os.fork()
+        except OSError:                               # no process to spare: compute here at result()
+            os.close(r)
+            os.close(w)
+            return
+        if pid == 0:                                  # the child: compute, send, leave at once
+            code = 1
+            try:
+                os.close(r)
+                data = pickle.dumps(fn(), protocol=pickle.HIGHEST_PROTOCOL)
+                with os.fdopen(w, "wb") as fh:
+                    fh.write(data)
+                code = 0
+            finally:
+                os._exit(code)
+        os.close(w)
+        self._pid, self._fd = pid, r
+
+    def result(self) -> object:
+        """The value of ``fn()`` (from the child, or computed here).
+
+        Returns
+        -------
+        object
+        """
+        if self._pid is not None:
+            with os.fdopen(self._fd, "rb") as fh:
+                self._fd, data = None, fh.read()
+            _, status = os.waitpid(self._pid, 0)
+            self._pid = None
+            if status == 0 and data:
+                return pickle.loads(data)
+        return self._fn()
+
+    def __enter__(self) -> "Forked":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self._fd is not None:
+            os.close(self._fd)
+            self._fd = None
+        if self._pid is not None:                     # left before the result: stop the child
+            try:
+                os.kill(self._pid, signal.SIGKILL)
+            except ProcessLookupError:  # pragma: no cover - it had ended
+                pass
+            os.waitpid(self._pid, 0)
+            self._pid = None
