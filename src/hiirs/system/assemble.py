@@ -184,13 +184,15 @@ class Assembly:
         if z.ndim == 1:
             return self.derivative(z[:, None], np.asarray(u)[:, None], rows)[:, 0]
         m = z.shape[1]
-        whole, c = (self._whole, self._c_column) if rows is None else (self._whole[rows], self._c_column[rows])
-        used = np.zeros(whole.shape[1], dtype=bool)
-        used[whole.indices] = True
+        whole, c, used = self._whole, self._c_column, None
+        if rows is not None:                                        # the columns the asked rows read
+            whole, c = whole[rows], c[rows]
+            used = np.zeros(whole.shape[1], dtype=bool)
+            used[whole.indices] = True
         parts, start = [z, u], z.shape[0] + u.shape[0]
         for law, p_rows, x_rows, _, incidence in self._groups:   # every law of a group at once
             stop = start + incidence.shape[1] + x_rows.size
-            if used[start:stop].any():                             # terms no asked row uses are not made
+            if used is None or used[start:stop].any():             # terms no asked row reads are not made
                 q, xd = law.evaluate(z[p_rows], z[x_rows])         # (n_t, k, m), (n_s, k, m)
                 parts += [q.reshape(-1, m), xd.reshape(-1, m)]
             else:
