@@ -88,3 +88,19 @@ def test_leaving_before_the_result_stops_the_child(tmp_path, alone):
     with pytest.raises(ChildProcessError):
         os.waitpid(pid, os.WNOHANG)       # reaped: no process of that number is left to this one
     assert not flag.exists()
+
+
+def test_an_interrupt_while_waiting_leaves_no_descriptor_and_no_child(alone, monkeypatch):
+    def interrupted(fd, mode):
+        os.close(fd)                      # the file object's close, then the interrupt in its read
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        with Forked(lambda: time.sleep(30.0)) as job:
+            pid = job._pid
+            monkeypatch.setattr(os, "fdopen", interrupted)
+            job.result()
+    monkeypatch.undo()
+    assert job._fd is None and job._pid is None
+    with pytest.raises(ChildProcessError):
+        os.waitpid(pid, os.WNOHANG)

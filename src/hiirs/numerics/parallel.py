@@ -188,8 +188,6 @@ def stop_pool(ex: ProcessPoolExecutor, timeout: float = 1.0) -> None:
         thread.join(timeout)
 
 
-
-
 class Forked:
     """``fn()`` computed in a forked child process while the caller goes on (a context manager).
 
@@ -239,8 +237,9 @@ class Forked:
         object
         """
         if self._pid is not None:
-            with os.fdopen(self._fd, "rb") as fh:
-                self._fd, data = None, fh.read()
+            fd, self._fd = self._fd, None             # the file object owns it now, read or interrupted
+            with os.fdopen(fd, "rb") as fh:
+                data = fh.read()
             _, status = os.waitpid(self._pid, 0)
             self._pid = None
             if status == 0 and data:
