@@ -79,7 +79,9 @@ def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": 1e-20}, "rtol"),    # below 100 eps
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": 2.0}, "rtol"),      # accepts any step
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": float("nan")}, "rtol"),
-             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": -1e-3}, "atol")]
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": -1e-3}, "atol"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": 0.0}, "atol"),      # a state at zero has no scale
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": float("inf")}, "atol")]
     # solve_ivp's Radau too: the same error, where solve_ivp would clip rtol to 100 eps with a warning
     for method in ("RadauIIA", "RadauIIA-numba", "Radau"):
         for span, t, kw, key in cases:

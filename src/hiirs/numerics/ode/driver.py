@@ -110,10 +110,13 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
 
 
 def check_tolerances(rtol: float, atol: np.ndarray, keys: tuple[str, str] = ("rtol", "atol")) -> None:
-    """A one-line :class:`~hiirs.errors.ConfigError` unless ``100 eps <= rtol < 1`` and ``atol >= 0``.
+    """A one-line :class:`~hiirs.errors.ConfigError` unless ``100 eps <= rtol < 1`` and ``0 < atol < inf``.
 
     Below ``100 eps`` no step can meet the tolerance (``solve_ivp`` would raise it with a
-    warning); from 1 up the relative error control accepts any step. The one rule of every
+    warning); from 1 up the relative error control accepts any step. Without an absolute
+    part a state at zero (every state starts there or crosses it) has no error scale:
+    ``solve_ivp``'s ``Radau`` then shrinks its steps without end (0.2 s of ``physical_hiirs``
+    ran for over 5 min); an infinite one accepts any step. The one rule of every
     integrator, also checked where a command or a campaign spec reads the tolerances.
 
     Parameters
@@ -127,8 +130,9 @@ def check_tolerances(rtol: float, atol: np.ndarray, keys: tuple[str, str] = ("rt
     if not RTOL_MIN <= rtol < 1.0:
         raise ConfigError(keys[0], rtol, f"a relative tolerance with {RTOL_MIN:.3g} <= rtol < 1")
     bad = np.asarray(atol, dtype=np.float64).ravel()
-    if not np.all(bad >= 0):
-        raise ConfigError(keys[1], float(bad[~(bad >= 0)][0]), "an absolute tolerance >= 0")
+    ok = (bad > 0) & np.isfinite(bad)
+    if not np.all(ok):
+        raise ConfigError(keys[1], float(bad[~ok][0]), "a finite absolute tolerance > 0")
 
 
 def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
