@@ -65,8 +65,8 @@ def test_output_times_outside_the_span_are_refused():
 
 
 def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
-    """hiirs.simulate's t_span, t_eval, rtol and atol: a ConfigError (a ValueError) naming the argument, on every
-    engine."""
+    """hiirs.simulate's t_span, t_eval, rtol, atol and max_step: a ConfigError (a ValueError) naming the argument,
+    on every engine."""
     import hiirs
     from hiirs.errors import ConfigError
 
@@ -81,7 +81,11 @@ def test_bad_times_and_tolerances_of_a_simulation_name_their_argument():
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"rtol": float("nan")}, "rtol"),
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": -1e-3}, "atol"),
              ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": 0.0}, "atol"),      # a state at zero has no scale
-             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": float("inf")}, "atol")]
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"atol": float("inf")}, "atol"),
+             ((0.0, 0.1), np.array([0.0, np.nan, 0.1]), {}, "t_eval"),            # was dropped from the outputs
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"max_step": 0.0}, "max_step"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"max_step": -1e-3}, "max_step"),
+             ((0.0, 0.1), np.linspace(0.0, 0.1, 11), {"max_step": float("nan")}, "max_step")]   # no limit at all
     # solve_ivp's Radau too: the same error, where solve_ivp would clip rtol to 100 eps with a warning
     for method in ("RadauIIA", "RadauIIA-numba", "Radau"):
         for span, t, kw, key in cases:

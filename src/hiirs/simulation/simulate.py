@@ -276,7 +276,7 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
         Absolute tolerance relative to each state's typical magnitude (1 cm, 0.1 m/s,
         0.1 MPa, and each law's state scale).
     max_step : float
-        Largest step in s.
+        Largest step in s (> 0; ``inf``: no limit).
     progress : callable, optional
         Called with the time of every right-hand-side evaluation (not monotonic: the
         integrator also evaluates trial stages; a progress display keeps the largest).

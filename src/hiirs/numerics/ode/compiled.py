@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize, sparse
 
-from hiirs.numerics.ode.driver import check_times, check_tolerances
+from hiirs.numerics.ode.driver import check_max_step, check_times, check_tolerances
 from hiirs.numerics.ode.radau import Bound, RadauRun
 from hiirs.numerics.ode.radau_control import EPS, initial_step
 from hiirs.numerics.ode.radau_newton import Dense
@@ -76,10 +76,11 @@ class CompiledForm:
 
 
 def _check(system: Semilinear, t_span: tuple, y0: np.ndarray, t_eval: np.ndarray, rtol: float,
-           atol: np.ndarray, n_p: int) -> None:
+           atol: np.ndarray, max_step: float, n_p: int) -> None:
     """``radau``'s argument checks (``y0`` with the ``n_p`` passengers)."""
     check_times(t_eval, float(t_span[0]), float(t_span[1]))
     check_tolerances(rtol, atol)
+    check_max_step(max_step)
     if y0.size != system.linear.shape[0] + n_p:
         raise ValueError(f"y0: {y0.size} states, expected the system's {system.linear.shape[0]} and {n_p} more")
 
@@ -169,7 +170,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     law, pas = _writable(form.nonlinear), _writable(pas[:3]) + (pas[3],)
     atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
     t_eval = np.require(t_eval, np.float64, ("C", "W"))
-    _check(system, t_span, y, t_eval, rtol, atol, pas[3])
+    _check(system, t_span, y, t_eval, rtol, atol, max_step, pas[3])
     a = sparse.csc_matrix(system.linear, dtype=np.float64)
     csr = sparse.csr_matrix(a)
     lin = (csr.indptr.astype(np.int64), csr.indices.astype(np.int64), csr.data.astype(np.float64))

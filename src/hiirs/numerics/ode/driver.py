@@ -19,7 +19,8 @@ from scipy import integrate, optimize
 
 from hiirs.errors import ConfigError
 
-__all__ = ["Bound", "Run", "RTOL_MIN", "check_times", "check_tolerances", "drive", "scipy_solver", "SCIPY_METHODS"]
+__all__ = ["Bound", "Run", "RTOL_MIN", "check_max_step", "check_times", "check_tolerances", "drive", "scipy_solver",
+           "SCIPY_METHODS"]
 
 #: ``solve_ivp``'s methods, by name
 SCIPY_METHODS = ("Radau", "BDF", "LSODA", "RK45", "RK23", "DOP853")
@@ -103,6 +104,7 @@ def scipy_solver(method: str, fun, t0: float, y0: np.ndarray, t_bound: float, *,
     if method not in SCIPY_METHODS:
         raise ValueError(f"method: {method!r}, expected one of {', '.join(SCIPY_METHODS)}")
     check_tolerances(rtol, atol)                 # as RadauIIA: no silent clipping to 100 eps
+    check_max_step(max_step)
     options = {"rtol": rtol, "atol": atol, "max_step": max_step}
     if jac is not None:
         options["jac"] = jac
@@ -135,6 +137,22 @@ def check_tolerances(rtol: float, atol: np.ndarray, keys: tuple[str, str] = ("rt
         raise ConfigError(keys[1], float(bad[~ok][0]), "a finite absolute tolerance > 0")
 
 
+def check_max_step(max_step: float, key: str = "max_step") -> None:
+    """A one-line :class:`~hiirs.errors.ConfigError` unless ``max_step > 0`` (``inf``: no limit).
+
+    ``nan`` compares false with every step, so a limit of ``nan`` would be no limit.
+
+    Parameters
+    ----------
+    max_step : float
+        Largest step, s.
+    key : str, optional
+        Its name in the error.
+    """
+    if not float(max_step) > 0.0:
+        raise ConfigError(key, max_step, "a largest step > 0 s (inf: no limit)")
+
+
 def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
     """A one-line :class:`~hiirs.errors.ConfigError` unless ``t0 < t1`` and ``t_eval`` increases within them.
 
@@ -147,7 +165,8 @@ def check_times(t_eval: np.ndarray, t0: float, t1: float) -> None:
     """
     if not t1 > t0:
         raise ConfigError("t_span", (t0, t1), "(t0, t1) with t0 < t1, s")
-    if t_eval.ndim != 1 or np.any(np.diff(t_eval) <= 0) or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1)):
+    if (t_eval.ndim != 1 or not np.all(np.isfinite(t_eval)) or np.any(np.diff(t_eval) <= 0)
+            or (t_eval.size and (t_eval[0] < t0 or t_eval[-1] > t1))):
         raise ConfigError("t_eval", f"{t_eval.size} times" + (f" from {t_eval.min():g} to {t_eval.max():g} s"
                                                               if t_eval.size else ""),
                           "increasing times within t_span")

@@ -43,7 +43,7 @@ import numpy as np
 from scipy.integrate import OdeSolver
 
 from hiirs.errors import ConfigError
-from hiirs.numerics.ode.driver import Bound, check_tolerances, drive
+from hiirs.numerics.ode.driver import Bound, check_max_step, check_tolerances, drive
 from hiirs.numerics.ode.radau_algebra import IterationMatrices
 from hiirs.numerics.ode.radau_control import EPS as _EPS
 from hiirs.numerics.ode.radau_control import initial_step, on_grid, predict_factor, rms
@@ -142,6 +142,7 @@ class RadauIIA(OdeSolver):
         n = int(system.linear.shape[0])
         atol = np.broadcast_to(np.asarray(atol, dtype=np.float64), (n_all,)).copy()
         _check_arguments(t0, t1, rtol, atol, n_all, n, passengers is not None)
+        check_max_step(max_step)
         self.t, self.t_old, self.t_bound, self.direction = t0, None, t1, 1.0
         self.n, self.status, self.vectorized = n_all, "running", True
         self.n_steps = self.n_rejected = 0
