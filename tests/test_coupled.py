@@ -180,3 +180,13 @@ def test_coupled_system_validation(cfg, system):
         Chamber("left_upper", "left", 0.0, 1)
     with pytest.raises(ModelError, match="orientation"):
         Chamber("left_upper", "left", 1e-3, 0)
+
+
+@pytest.mark.parametrize("bad", [np.nan, np.inf, complex(0.0, np.nan)])
+def test_frequencies_that_are_not_finite_are_refused(system, bad):
+    s = 2j * np.pi * np.array([1.0, 2.0, 3.0], dtype=complex)
+    s[1] = bad
+    with pytest.raises(ModelError, match=r"^s: .*expected finite complex frequencies"):
+        frequency_response(system, s)
+    with pytest.raises(ModelError, match="s: shape"):
+        frequency_response(system, s.reshape(1, 3))

@@ -330,6 +330,8 @@ def frequency_response(system: CoupledSystem, s: FrequencyGrid | np.ndarray) -> 
     s = np.atleast_1d(as_s(s.s if isinstance(s, FrequencyGrid) else s))
     if s.ndim != 1:
         raise ModelError(f"s: shape {s.shape}, expected a 1-D array of frequencies")
+    if not np.all(np.isfinite(s)):
+        raise ModelError(f"s: {s[~np.isfinite(s)][0]} among {s.size} frequencies, expected finite complex frequencies")
     design = system.design_shape
     sd = np.broadcast_to(s.reshape(s.shape + (1,) * len(design)), s.shape + design)
     mech = system.mechanics
