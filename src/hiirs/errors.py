@@ -32,6 +32,11 @@ class ConfigError(HiirsError, ValueError):
         self.expected = expected
         super().__init__(f"{key}: got {value!r}, expected {expected}")
 
+    def __reduce__(self):
+        # raised in a worker process, it reaches the caller whole (the default would call
+        # ``ConfigError(message)`` there, and a process pool would break on it)
+        return type(self), (self.key, self.value, self.expected)
+
 
 class NetworkError(HiirsError, ValueError):
     """A hydraulic network is ill-formed (dangling or unknown node, bad element)."""
