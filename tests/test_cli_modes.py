@@ -71,3 +71,15 @@ def test_uncertified_exit_1_with_warning(capsys, monkeypatch):
     assert main(["modes"]) == 1
     cap = capsys.readouterr()
     assert "DOES NOT HOLD" in cap.out and "WARNING" in cap.err
+
+
+def test_a_region_where_the_determinant_overflows_is_refused_in_one_line(capsys):
+    """Far into the left half-plane a line's cosh γ overflows: the count cannot hold there. That region used to
+    run into an O(n²) merge of millions of the lines' singular points (``-1e9``: no end) or a LinAlgError."""
+    for region in ("-1e9,0,0,1e9", "-1e7,0,0.5,188.5", "-3e5,0,0.5,188.5"):
+        assert main(["modes", f"--region={region}"]) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "region" in err and "determinant is finite" in err, err
+    # the pool's region task (``--rigorous`` solves it in a worker) refuses it alike
+    assert main(["modes", "--rigorous", "--region=-1e7,0,0.5,188.5"]) == 2
+    assert "determinant is finite" in capsys.readouterr().err

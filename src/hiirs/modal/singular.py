@@ -46,16 +46,16 @@ def singular_points(system, s_min: float) -> tuple[SingularPoint, ...]:
     for name, element in ([(b.name, b.element) for b in net.branches]
                           + [(sh.name, sh.element) for sh in net.shunts]):
         raw += [(float(p.s), p.kind, name) for p in element.singular_points(s_min)]
-    raw.sort(key=lambda t: (-t[0], t[1]))
+    raw.sort(key=lambda t: (t[1], -t[0]))         # by kind, then closest to 0 first
     out: list[list] = []
-    for s, kind, name in raw:
-        for item in out:
-            if item[1] == kind and abs(item[0] - s) <= 1e-12 * max(abs(s), 1.0):
-                if name not in item[2]:
-                    item[2].append(name)
-                break
+    for s, kind, name in raw:                    # a kind's equal points are neighbours now
+        item = out[-1] if out else None
+        if item is not None and item[1] == kind and abs(item[0] - s) <= 1e-12 * max(abs(s), 1.0):
+            if name not in item[2]:
+                item[2].append(name)
         else:
             out.append([s, kind, [name]])
+    out.sort(key=lambda t: (-t[0], t[1]))
     return tuple(SingularPoint(s, kind, ", ".join(names)) for s, kind, names in out)
 
 

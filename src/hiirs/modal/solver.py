@@ -141,6 +141,21 @@ class _RegionSolve:
     notes: tuple[str, ...]
 
 
+def _check_finite(mats: SystemMatrices, region: Rectangle) -> None:
+    """A one-line ConfigError unless the count function is finite at the region's left corners: far into the
+    left half-plane a line's ``cosh γ`` leaves the range of a double, and no count can hold there."""
+    corners = np.array([complex(region.re_min, region.im_min), complex(region.re_min, region.im_max)])
+    with np.errstate(all="ignore"):
+        try:
+            finite = np.isfinite(np.asarray(mats.count_function(corners)))
+        except np.linalg.LinAlgError:
+            finite = np.zeros(2, dtype=bool)
+    if not finite.all():
+        raise ConfigError("region", f"({region.re_min:g}, {region.re_max:g}, {region.im_min:g}, {region.im_max:g})",
+                          f"a rectangle on which the system's determinant is finite (at s = {corners[~finite][0]:.4g} "
+                          "1/s it overflows: choose a larger re_min)")
+
+
 def _solve_region(system, mats: SystemMatrices, region: Rectangle, *, tol: float, n_quad: int) -> _RegionSolve:
     """Solve in ``region``: the polynomial without a network; with one, the fast path on ``B(s)``,
     repeated on the scaled augmented matrix if it does not certify."""
@@ -151,6 +166,7 @@ def _solve_region(system, mats: SystemMatrices, region: Rectangle, *, tol: float
         fr = np.ones(res.eigenvalues.size)
         rres = np.asarray(res.residuals)
         return _RegionSolve("polynomial", res, vecs, None, fr, rres, ())
+    _check_finite(mats, region)
     notes: list[str] = []
     method = "stiffness"
     sing = count_singularities(system, region)
