@@ -78,6 +78,20 @@ def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monke
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.parametrize("argv", [["simulate", "--config", "physical_hiirs", "--road-class", "C", "--out", "never"],
+                                  ["validate-linear"], ["road-profile", "--road-class", "C", "--out", "never.csv"],
+                                  ["calibrate", "--global"]])
+def test_every_seed_option_refuses_a_negative_seed_by_name(argv, capsys, tmp_path, monkeypatch):
+    """A seed is numpy.random.default_rng's: each command's --seed says so in argparse's one line (it said
+    ``seed: got -1`` from deep in the road synthesis, or took a negative optimiser seed)."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main([*argv, "--seed", "-1"])
+    assert exc.value.code == 2
+    _one_line_error(capsys.readouterr().err, "argument --seed", "a whole number >= 0", "'-1'")
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_bad_config_file(capsys, tmp_path):
     f = tmp_path / "bad.toml"
     f.write_text('base = "paper"\n[fluid]\ndensity = "870 m"\n')

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
-from hiirs.cli.common import add_progress_option, check_outputs, load_from_args, print_json, progress_for, write_json
+from hiirs.cli.common import add_progress_option, check_outputs, load_from_args, print_json, progress_for, seed, write_json
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
 
@@ -36,7 +36,7 @@ def register(sub, parent) -> None:
                         "the parameters' plausible ranges, then a least-squares polish; modal targets only")
     p.add_argument("--popsize", type=int, default=6, help="with --global: population per parameter (default 6)")
     p.add_argument("--generations", type=int, default=40, help="with --global: generations at most (default 40)")
-    p.add_argument("--seed", type=int, default=0, help="with --global: seed of the optimiser (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="with --global: seed of the optimiser (default 0)")
     p.add_argument("--tolerance", type=float, default=0.05,
                    help="with --global: largest |relative residual| that meets the target (default 0.05)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")

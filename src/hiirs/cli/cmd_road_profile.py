@@ -8,7 +8,7 @@ import numpy as np
 
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.bounds import check_physical
-from hiirs.cli.common import check_outputs, count, load_from_args, road_class
+from hiirs.cli.common import check_outputs, load_from_args, road_class, seed
 from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory
 from hiirs.road import synthesize_two_track
@@ -28,7 +28,7 @@ def register(sub, parent) -> None:
     p.add_argument("--road-class", required=True, metavar="CLASS", type=road_class, help="ISO 8608 road class, A..H")
     p.add_argument("--length", type=float, default=200.0, help="profile length in m (default 200)")
     p.add_argument("--dx", type=float, default=0.05, help="sample spacing in m (default 0.05)")
-    p.add_argument("--seed", type=count, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="random seed (default 0)")
     p.add_argument("--n-min", type=float, default=0.01,
                    help="lowest spatial frequency in cycles/m (default 0.01)")
     p.add_argument("--n-max", type=float, default=10.0,

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from hiirs.cli.bounds import check_physical, speed_kmh
-from hiirs.cli.common import count, import_meanwhile, json_document, load_from_args, road_class
+from hiirs.cli.common import count, import_meanwhile, json_document, load_from_args, road_class, seed
 from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
@@ -65,7 +65,7 @@ def register(sub, parent) -> None:
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help=f"simulated time in s (default {DEFAULT_DURATION:g}; a bump: until {BUMP_SETTLE:g} s "
                         "after the last wheel leaves it; a CSV: its last time)")
-    p.add_argument("--seed", type=count, default=0, help="seed of the synthesised road (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="seed of the synthesised road (default 0)")
     p.add_argument("--seeds", type=count, default=1, metavar="N",
                    help="road realisations (seeds --seed, --seed + 1, ...): the summary adds each statistic's "
                         "mean with its Student t 95 %% interval over them (default 1; --road-class only)")

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from hiirs.cli.bounds import check_physical, speeds_kmh
 from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for, road_class,
-                               write_json)
+                               seed, write_json)
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
@@ -52,7 +52,7 @@ def register(sub, parent) -> None:
     p.add_argument("--method", choices=METHODS, default=None,
                    help="integrator of the simulations (default RadauIIA-numba, the same steps as RadauIIA compiled, "
                         "where numba is installed; RadauIIA otherwise)")
-    p.add_argument("--seed", type=int, default=1, help="seed of the road synthesis (default 1)")
+    p.add_argument("--seed", type=seed, default=1, help="seed of the road synthesis (default 1)")
     p.add_argument("--seeds", type=count, default=1, metavar="N",
                    help="road realisations (seeds --seed, --seed + 1, ...): each simulated value is their mean and "
                         "its statistical error their Student t 95 %% interval (default 1)")

@@ -54,6 +54,23 @@ def count(text: str) -> int:
     return int(v)
 
 
+def seed(text: str) -> int:
+    """An argparse type for a random seed: a whole number >= 0 (``numpy.random.default_rng``'s).
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    int
+    """
+    v = count(text)
+    if v < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0, got {text!r}")
+    return v
+
+
 def region(text: str):
     """An argparse type for a search rectangle ``RE_MIN,RE_MAX,IM_MIN,IM_MAX`` of s in 1/s.
 
