@@ -180,10 +180,13 @@ def test_a_bad_value_is_one_line_naming_it(client, values, key, words):
     ({"speeds": []}, "speeds"), ({"speeds": [50, -1]}, "speeds"), ({"road_class": "Z"}, "road"),
     ({"values": [1]}, "values"), ({"views": ["frf", "modes"]}, "views"), ({"views": []}, "views"),
     ({"views": "frf"}, "views"), ({"views": ["road", "road"]}, "views"),
+    ({"speeds": [1e300]}, "0 < value <= 300 km/h"),                      # the commands' bounds (was a solver's error)
+    ({"speeds": [50] * 100_000}, "'100000 speeds'"),                     # named by its length, not echoed
 ])
 def test_bad_road_requests_are_answered_in_one_line(client, body, words):
     r = client.post("/api/linear", json=body)
     assert r.status_code == 400 and words in r.json()["error"]
+    assert len(r.json()["error"]) < 300
 
 
 def test_each_linear_view_asked_for_alone_is_that_of_both_together(client):
@@ -200,11 +203,13 @@ def test_each_linear_view_asked_for_alone_is_that_of_both_together(client):
 
 
 def test_a_malformed_body_and_a_bad_duration_are_refused(client):
-    r = client.post("/api/linear", content=b"{not json", headers={"Content-Type": "application/json"})
-    assert r.status_code == 400 and r.json()["key"] == "request"
+    for body in (b"{not json", b"[" * 100_000 + b"]" * 100_000):           # nested past the parser: not a 500
+        r = client.post("/api/linear", content=body, headers={"Content-Type": "application/json"})
+        assert r.status_code == 400 and r.json()["key"] == "request"
     r = client.post("/api/simulate", json={"duration": 1e6})
     assert r.status_code == 400 and r.json()["key"] == "duration"
-    for body, key in (({"speed": None}, "speed"), ({"speed": -3}, "speed"), ({"road_class": "Q"}, "road.class"),
+    for body, key in (({"speed": None}, "speed"), ({"speed": -3}, "speed"), ({"speed": 1e9}, "300 km/h"),
+                      ({"road_class": "Q"}, "road.class"),
                       ({"linear": "yes"}, "linear"), ({}, "--charge-pressure"),
                       ({"linear": True, "charge_pressure": "1 MPa"}, "--charge-pressure")):
         r = client.post("/api/simulate", json={"duration": 1.0, **body})

@@ -1,30 +1,14 @@
-"""Plausibility bounds of the physical values given on the command line, in one place.
-
-Configuration values have bounds in their declarations (``hiirs.config.tables``); the
-options of the commands (``--speed``, ``--charge-pressure``, ``--sine`` …) are checked
-here, so that ``--speed 1e9`` is a one-line error stating the range rather than a number.
+"""The commands' physical options: lists and speeds parsed, each value within the bounds of
+:mod:`hiirs.config.plausible` (``--speed 1e9`` is a one-line error stating the range).
 """
 
 from __future__ import annotations
 
-import math
-
+from hiirs.config.plausible import check_physical
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
-__all__ = ["BOUNDS", "SPEED_HELP", "parse_list", "check_physical", "speeds_kmh", "speed_kmh"]
-
-#: kind -> (lowest, highest, unit, what): a value v is plausible when lowest < v <= highest
-BOUNDS = {
-    "speed": (0.0, 300.0, "km/h", "a vehicle speed"),
-    "pressure": (0.0, 1e8, "Pa", "an absolute pressure"),
-    "frequency": (0.0, 1e4, "Hz", "a frequency"),
-    "amplitude": (0.0, 1.0, "m", "a road amplitude"),
-    "bump_length": (0.0, 1e3, "m", "a bump length"),
-    "road_length": (0.0, 1e7, "m", "a road length"),
-    "spacing": (0.0, 100.0, "m", "a sample spacing"),
-    "spatial_frequency": (0.0, 1e4, "cycles/m", "a spatial frequency"),
-}
+__all__ = ["SPEED_HELP", "parse_list", "speeds_kmh", "speed_kmh"]
 
 
 def parse_list(text: str, key: str, cast=float) -> list:
@@ -51,36 +35,6 @@ def parse_list(text: str, key: str, cast=float) -> list:
         except ValueError:
             raise ConfigError(key, text, f"a comma-separated list of {cast.__name__} values") from None
     return out
-
-
-def check_physical(key: str, value: float, kind: str, given: object = None) -> float:
-    """``value`` when it lies within the bounds of ``kind``, else a :class:`ConfigError`.
-
-    Parameters
-    ----------
-    key : str
-        The option (``"--speed"``), for the message.
-    value : float
-        The value in the unit of :data:`BOUNDS` (km/h for a speed, SI otherwise).
-    kind : str
-        A key of :data:`BOUNDS`.
-    given : object, optional
-        The value as written (``"1e12 Pa"``), for the message; default ``value``.
-
-    Returns
-    -------
-    float
-
-    Raises
-    ------
-    ConfigError
-        For a non-finite value or one outside ``(lowest, highest]``; the message states both.
-    """
-    low, high, unit, what = BOUNDS[kind]
-    v = float(value)
-    if not (math.isfinite(v) and low < v <= high):
-        raise ConfigError(key, value if given is None else given, f"{what} with {low:g} < value <= {high:g} {unit}")
-    return v
 
 
 #: what a speed option takes, for its help and its errors

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 
 from hiirs.road.settings import coherence_model, road_spectrum
-from hiirs.cli.bounds import check_physical
+from hiirs.config.plausible import check_physical
 from hiirs.cli.common import check_outputs, load_from_args, road_class, seed
 from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory

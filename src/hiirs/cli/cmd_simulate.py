@@ -8,7 +8,8 @@ from pathlib import Path
 
 import numpy as np
 
-from hiirs.cli.bounds import check_physical, speed_kmh
+from hiirs.cli.bounds import speed_kmh
+from hiirs.config.plausible import check_physical
 from hiirs.cli.common import count, import_meanwhile, json_document, load_from_args, road_class, seed
 from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si

@@ -5,7 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from hiirs.cli.bounds import check_physical, speeds_kmh
+from hiirs.cli.bounds import speeds_kmh
+from hiirs.config.plausible import check_physical
 from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for, road_class,
                                seed, write_json)
 from hiirs.config import build_model

@@ -20,7 +20,8 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.cli.bounds import check_physical, parse_list
+from hiirs.cli.bounds import parse_list
+from hiirs.config.plausible import check_physical
 from hiirs.config.tree import PRESETS
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output import (atomic_open, check_input_path, check_output_path, column, current, from_config,

@@ -93,7 +93,7 @@ def _error(exc: BaseException, status: int) -> Response:
 async def _body(request: Request) -> dict:
     try:
         doc = await request.json()
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):     # nested past the parser's depth too
         raise ConfigError("request", "(body)", "a JSON object") from None
     if not isinstance(doc, dict):
         raise ConfigError("request", doc, "a JSON object")

@@ -28,6 +28,7 @@ from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.time_traces import time_series_columns
 from hiirs.config import load_config, with_overrides
 from hiirs.config.physical import model_from_options
+from hiirs.config.plausible import check_physical
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.numerics.ode.methods import default_method
@@ -81,7 +82,7 @@ class SimulationRequest:
         v = self.speed_kmh
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ConfigError("speed", v, "a speed in km/h")
-        kmh_to_ms(float(v), "speed")
+        check_physical("speed", v, "speed")
         if not isinstance(self.linear, bool):
             raise ConfigError("linear", self.linear, "true or false")
         p = self.charge_pressure

@@ -21,6 +21,7 @@ import numpy as np
 from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
 from hiirs.config import Config, build_model, build_system, build_traditional
+from hiirs.config.plausible import check_physical
 from hiirs.energy import road_mean_powers
 from hiirs.errors import ConfigError, HiirsError
 from hiirs.modal import DEFAULT_MODAL_REGION, modal_analysis
@@ -161,13 +162,13 @@ def check_speeds(speeds, key: str = "speeds") -> list[float]:
     list of float
     """
     if not isinstance(speeds, list) or not speeds or len(speeds) > MAX_SPEEDS:
-        raise ConfigError(key, speeds, f"a list of 1 to {MAX_SPEEDS} speeds in km/h")
+        given = f"{len(speeds)} speeds" if isinstance(speeds, list) else speeds
+        raise ConfigError(key, given, f"a list of 1 to {MAX_SPEEDS} speeds in km/h")
     out = []
     for v in speeds:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise ConfigError(key, v, "a speed in km/h")
-        kmh_to_ms(float(v), key)
-        out.append(float(v))
+        out.append(check_physical(key, v, "speed"))
     return out
 
 
