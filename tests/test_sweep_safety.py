@@ -80,3 +80,13 @@ def test_progress_on_a_terminal_redraws_in_place():
         p.update(1)
     p.close()
     assert s.getvalue().count("\r") == 3 and s.getvalue().count("\n") == 1
+
+
+def test_a_frequency_grid_beyond_the_memory_limit_is_refused_before_computing(tmp_path, spec, capsys):
+    """metrics.n_freq = 1e8 made a worker exhaust the memory and the pool break (BrokenProcessPool)."""
+    spec.write_text(spec.read_text().replace("n_freq = 40", "n_freq = 100000000"))
+    out = tmp_path / "o.csv"
+    assert main(["sweep", "--spec", str(spec), "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "metrics.n_freq" in err and "memory limit" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]

@@ -70,6 +70,8 @@ def test_seeded_samplers_are_reproducible_and_in_range(method):
     ({"metrics": {"names": ["heave_acc_rms"]}}, "metrics.roads"),
     ({"metrics": {"names": ["heave_acc_rms"], "roads": [{"class": "Z", "speed_kmh": 72}]}},
      "metrics.roads.0.class"),
+    ({"metrics": {"names": ["heave_acc_rms"], "roads": [{"class": "B", "speed_kmh": 1e9}]}},   # the commands' bounds
+     "metrics.roads.0.speed_kmh"),
     ({"output": {"chunk_size": 0}}, "output.chunk_size"),
     ({"pareto": {"comfort": "roll_acc_rms"}}, "pareto.comfort"),
 ])

@@ -53,8 +53,12 @@ from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.spectra import band_rms, peak_frequency, response_psd
 from hiirs.system import CoupledSystem
 
-__all__ = ["HEAVE_WEIGHTING", "ROLL_WEIGHTING", "RoadResponse", "road_response",
+__all__ = ["BYTES_PER_POINT", "HEAVE_WEIGHTING", "ROLL_WEIGHTING", "RoadResponse", "road_response",
            "road_response_from_psd", "road_input_psd", "finish_response"]
+
+#: the working memory of a road response per frequency point of one design, bytes (an upper
+#: estimate for the memory guards: about 2.6 kB were measured on the paper car, 2026-12-25)
+BYTES_PER_POINT = 16.0 * 400
 
 #: ISO 2631-1 weightings applied to body heave and roll acceleration.
 HEAVE_WEIGHTING = "Wk"

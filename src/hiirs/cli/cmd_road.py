@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
+from hiirs.analysis.road_response import BYTES_PER_POINT
 from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.bounds import speeds_kmh
@@ -66,7 +67,7 @@ def run(args) -> int:
     coh = coherence_model(cfg.road, args.coherence)
     if args.points < 16:
         raise ConfigError("--points", args.points, "an integer >= 16")
-    check_memory(args.points * 16.0 * 400, "the road response", "--points", args.points, "fewer points")
+    check_memory(args.points * BYTES_PER_POINT, "the road response", "--points", args.points, "fewer points")
     band = cfg.analysis.band
     peak_band = defaults.get("road.peak_band")
     grid = FrequencyGrid.from_band(union_band(band, peak_band), args.points)

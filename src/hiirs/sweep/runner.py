@@ -48,6 +48,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hiirs.analysis.road_response import BYTES_PER_POINT
 from hiirs.config import parse_config
 from hiirs.errors import ConfigError
 from hiirs.numerics.kernel_cache import compile_notice
@@ -230,11 +231,14 @@ def design_count(spec: SweepSpec) -> int:
     return int(n)
 
 
-def _check_size(spec: SweepSpec) -> None:
+def _check_size(spec: SweepSpec, block_points: int) -> None:
     nd = design_count(spec)
     d = max(1, len(spec.parameters))
     key = "sampling.n" if spec.method != "grid" else "sampling.n / parameters.*.points"
     check_memory(float(nd) * (96.0 + 16.0 * d), f"the table of {nd:.3g} designs", key, nd, "fewer designs")
+    if spec.roads:                               # a block holds block_points, or one design's whole grid
+        check_memory(max(spec.n_freq, block_points) * BYTES_PER_POINT, "the road response of one design",
+                     "metrics.n_freq", spec.n_freq, "fewer frequency points")
 
 
 def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, scheduler=None,
@@ -279,7 +283,7 @@ def run_sweep(spec: SweepSpec, *, out: str | os.PathLike | None = None, schedule
     check_output_path(out_path, "--out")
     if pareto_png is not None:
         check_output_path(pareto_png, "--pareto")
-    _check_size(spec)
+    _check_size(spec, block_points)
     designs = design_table(spec)
     nd = designs.shape[0]
     cs = spec.chunk_size

@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +28,7 @@ from types import MappingProxyType
 from hiirs import defaults
 from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
+from hiirs.config.plausible import check_physical
 from hiirs.config.tables import check_band
 from hiirs.errors import ConfigError
 from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS
@@ -188,9 +188,9 @@ def _road(k: int, item) -> RoadCase:
     if cls not in _ROAD_CLASSES:
         raise ConfigError(f"{prefix}.class", cls, f"an ISO 8608 class, one of {list(_ROAD_CLASSES)}")
     v = item.get("speed_kmh")
-    if isinstance(v, bool) or not isinstance(v, (int, float)) or not (math.isfinite(v) and v > 0):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ConfigError(f"{prefix}.speed_kmh", v, "a positive speed in km/h")
-    return RoadCase(cls, float(v))
+    return RoadCase(cls, check_physical(f"{prefix}.speed_kmh", v, "speed"))
 
 
 def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | None = None) -> SweepSpec:
