@@ -202,3 +202,20 @@ def test_remove_stale_removes_only_the_owned_regular_files_not_written(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json", "c.png", "d.png", "kept.png", "mine.txt"]
     assert (tmp_path / "kept.png").read_text() == "y"
     assert remove_stale(tmp_path, owned, ["a.json"]) == []     # nothing more on a second call
+
+
+def test_a_report_folder_that_cannot_be_created_is_named_as_given(tmp_path, monkeypatch):
+    """The error named the hidden temporary folder beside the target (``'/proc/.r._3er_4ls.tmp'``)."""
+    from hiirs.output import folders
+
+    def no_space(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(folders.tempfile, "mkdtemp", no_space)
+    target = tmp_path / "report"
+    with pytest.raises(OutputPathError) as exc:
+        with folders.atomic_folder(target):
+            pass
+    assert exc.value.key == "--out" and exc.value.value == str(target)
+    assert "No space left on device" in str(exc.value) and ".tmp" not in str(exc.value)
+    assert list(tmp_path.iterdir()) == []

@@ -103,8 +103,12 @@ def atomic_folder(path: str | os.PathLike, key: str = "--out") -> Iterator[Path]
         Write the files here (with :func:`hiirs.output.atomic_open` or any other way).
     """
     out = check_output_folder(path, key)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", suffix=".tmp", dir=out.parent))
+    except OSError as exc:        # named as given, not as the hidden folder beside it
+        raise OutputPathError(key, str(path), f"a folder that can be created ({exc.strerror or exc} in "
+                                              f"{str(out.parent)!r})") from None
     try:
         os.chmod(tmp, new_file_mode() | ((new_file_mode() & 0o444) >> 2))   # rwx where rw-, like mkdir
         yield tmp
