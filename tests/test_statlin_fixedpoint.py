@@ -150,6 +150,15 @@ def test_no_convergence_is_an_error_not_a_result(setup):
         _fixed_point(cfg, bridge_legs=False, max_iter=2)
 
 
+@pytest.mark.parametrize("kw, key", [({"max_iter": 0}, "max_iter"),          # was an IndexError
+                                     ({"tol": float("nan")}, "tol"),          # was "did not converge (tolerance nan)"
+                                     ({"tol": -1e-4}, "tol"), ({"n_freq": 1}, "n_freq"), ({"max_iter": 2.5}, "max_iter")])
+def test_iteration_options_it_cannot_use_are_refused_by_name(setup, kw, key):
+    with pytest.raises(ConfigError) as exc:
+        _fixed_point(setup[0], **kw)
+    assert exc.value.key == key
+
+
 def test_equivalent_system_has_the_requested_elements(setup, class_c_72):
     _, system, _, caps, circuit = setup
     sv = np.full(len(circuit.valves), 2e5)

@@ -191,6 +191,15 @@ def supported_charge(cfg) -> float:
     return build_model(cfg).charge_pressure
 
 
+def _check_iteration(tol: float, max_iter: int, n_freq: int) -> None:
+    """One-line ConfigErrors for a tolerance, an iteration budget or a grid the fixed point cannot use."""
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and tol >= 0):
+        raise ConfigError("tol", tol, "a finite tolerance >= 0")
+    for key, value, low in (("max_iter", max_iter, 1), ("n_freq", n_freq, 2)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
+            raise ConfigError(key, value, f"a whole number >= {low}")
+
+
 def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band: tuple[float, float],
                 tol: float = 1e-4, max_iter: int = 30, n_freq: int = 600, chamber_compliance: bool = True,
                 bridge_legs: bool = True, leg_law: str = "relay") -> FixedPoint:
@@ -226,6 +235,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     """
     if leg_law not in LEG_LAWS:
         raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
+    _check_iteration(tol, max_iter, n_freq)
     stick, remnant, pumped = leg_law in STICKING_LAWS, leg_law in REMNANT_LAWS, leg_law in PULSATION_LAWS
     system = model.system
     circuit = mean_circuit(model, bridge_legs=bridge_legs)
