@@ -194,6 +194,10 @@ def test_bad_options():
         modal_analysis(sy, real_interval=(0, -1))
     with pytest.raises(ConfigError):
         modal_analysis(sy, hydraulic_threshold=2.0)
+    for grid in (0, 15, 64.5, True):          # named as the argument (was n_grid, after the region's solve)
+        with pytest.raises(ConfigError) as exc:
+            modal_analysis(sy, real_grid=grid)
+        assert exc.value.key == "real_grid"
 
 
 def test_scaled_augmented_matrix_is_the_systems_scaled_by_rho_and_sigma(system):

@@ -98,11 +98,13 @@ COUNT_PARTS = 2
 
 # --------------------------------------------------------------------------- driver
 def _options(system, region, real_interval: Sequence[float] | None, hydraulic_threshold: float,
-             dof_names: Sequence[str] | None) -> tuple[tuple[float, float] | None, tuple[str, ...]]:
-    """The validated real interval and mechanical DOF names."""
+             dof_names: Sequence[str] | None, real_grid: int) -> tuple[tuple[float, float] | None, tuple[str, ...]]:
+    """The validated real interval and mechanical DOF names (the other options checked)."""
     if not isinstance(region, Rectangle):
         raise ConfigError("region", region, "a hiirs.modal.Rectangle")
     interval = _interval(real_interval)
+    if isinstance(real_grid, bool) or not isinstance(real_grid, (int, np.integer)) or real_grid < 16:
+        raise ConfigError("real_grid", real_grid, "a whole number >= 16")
     if not (isinstance(hydraulic_threshold, (int, float)) and 0 < hydraulic_threshold < 1):
         raise ConfigError("hydraulic_threshold", hydraulic_threshold, "a number in (0, 1)")
     mech = system.mechanics
@@ -447,7 +449,7 @@ def modal_analysis(
     ConfigError
         For invalid options.
     """
-    interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names)
+    interval, names = _options(system, region, real_interval, hydraulic_threshold, dof_names, real_grid)
     ax = None if interval is None else _real_setup(system, interval, exclusion,
                                                      _half_height(real_half_height, region))
     if executor is not None:   # both halves there: the scan, the counts and the region at once
