@@ -4,6 +4,7 @@ its stability, its files and their loader, and its balanced truncation."""
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +97,30 @@ def test_files_round_trip(tmp_path, capsys, paper, suffix):
         doc = json.loads(out.read_text())
         jsonschema.validate(doc, json.loads((SCHEMAS / "statespace.schema.json").read_text()))
         assert doc["provenance"]["configuration"] == "paper"
+
+
+def test_a_file_that_is_not_an_exported_state_space_is_refused_naming_it(tmp_path, capsys):
+    """Each of these ended in a JSONDecodeError, TypeError or KeyError, a nan model, or (a FIFO) a read that
+    never returned."""
+    from hiirs.errors import ConfigError
+
+    assert main(["export", "statespace", "--out", str(tmp_path / "good.json")]) == 0
+    capsys.readouterr()
+    doc = json.loads((tmp_path / "good.json").read_text())
+    nan_a = dict(doc, A=[[float("nan")] * len(doc["A"][0])] + doc["A"][1:])
+    cases = {"empty.json": "", "list.json": "[1, 2]", "nan.json": json.dumps(nan_a),
+             "short.json": json.dumps({k: v for k, v in doc.items() if k != "states"}), "zip.npz": "not a zip"}
+    for name, text in cases.items():
+        (tmp_path / name).write_text(text)
+    np.savez(tmp_path / "other.npz", x=np.zeros(3))
+    os.mkfifo(tmp_path / "fifo.json")
+    for name, words in (("empty.json", "JSONDecodeError"), ("list.json", "written by hiirs export statespace"),
+                        ("nan.json", "finite matrices (A is not)"), ("short.json", "no entry 'states'"),
+                        ("zip.npz", "written by hiirs"), ("other.npz", "no entry 'input_names'"),
+                        ("fifo.json", "a FIFO"), ("missing.json", "a readable file")):
+        with pytest.raises(ConfigError) as exc:
+            load_statespace(tmp_path / name)
+        assert exc.value.key == "path" and words in str(exc.value) and "\n" not in str(exc.value), name
 
 
 def test_python_control_when_installed(tmp_path, paper):

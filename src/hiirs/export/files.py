@@ -18,9 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, HiirsError
 from hiirs.export.model import Channel, LinearModel
 from hiirs.output import SCHEMA_VERSION, atomic_open, atomic_write_bytes, current, json_default
+from hiirs.output.files import check_input_path
 
 __all__ = ["FORMATS", "write_statespace", "read_statespace", "load_statespace"]
 
@@ -87,26 +88,14 @@ def _channels(names, units, descriptions) -> tuple[Channel, ...]:
     return tuple(Channel(n, u, d) for n, u, d in zip(flat(names), flat(units), flat(descriptions)))
 
 
-def read_statespace(path) -> LinearModel:
-    """Read a model written by :func:`write_statespace` (or ``hiirs export statespace``).
+def _from_json(path) -> LinearModel:
+    doc = json.loads(Path(path).read_text("utf-8"))
+    chans = [tuple(Channel(c["name"], c["unit"], c.get("description", "")) for c in doc[g + "s"]) for g in _GROUPS]
+    mats = [np.array(doc[k], dtype=np.float64).reshape(-1, len(chans[j])) for k, j in zip("ABCD", (2, 0, 2, 0))]
+    return LinearModel(*mats, *chans, doc.get("metadata", {}))
 
-    Parameters
-    ----------
-    path : str or path-like
-        A ``.npz``, ``.mat`` or ``.json`` file.
 
-    Returns
-    -------
-    LinearModel
-    """
-    fmt = _format(path, "path")
-    if fmt == "json":
-        doc = json.loads(Path(path).read_text("utf-8"))
-        chans = [tuple(Channel(c["name"], c["unit"], c.get("description", "")) for c in doc[g + "s"])
-                 for g in _GROUPS]
-        mats = [np.array(doc[k], dtype=np.float64).reshape(-1, len(chans[j]))
-                for k, j in zip("ABCD", (2, 0, 2, 0))]
-        return LinearModel(*mats, *chans, doc.get("metadata", {}))
+def _from_arrays(path, fmt: str) -> LinearModel:
     if fmt == "npz":
         with np.load(path, allow_pickle=False) as z:
             data = {k: z[k] for k in z.files}
@@ -115,10 +104,41 @@ def read_statespace(path) -> LinearModel:
 
         data = loadmat(path)
     chans = [_channels(data[f"{g}_names"], data[f"{g}_units"], data[f"{g}_descriptions"]) for g in _GROUPS]
-    meta_text = data["metadata"]
-    meta = json.loads(str(np.asarray(meta_text).ravel()[0]))
+    meta = json.loads(str(np.asarray(data["metadata"]).ravel()[0]))
     mats = [np.asarray(data[k], dtype=np.float64).reshape(-1, len(chans[j])) for k, j in zip("ABCD", (2, 0, 2, 0))]
     return LinearModel(*mats, *chans, meta.get("metadata", {}))
+
+
+def read_statespace(path) -> LinearModel:
+    """Read a model written by :func:`write_statespace` (or ``hiirs export statespace``).
+
+    Parameters
+    ----------
+    path : str or path-like
+        A ``.npz``, ``.mat`` or ``.json`` file: a regular file (a FIFO or a device is refused
+        before it is opened).
+
+    Returns
+    -------
+    LinearModel
+
+    Raises
+    ------
+    ConfigError
+        Naming ``path``: not a readable regular file, or not a state space of this form (a
+        missing or malformed entry, or a matrix that is not finite).
+    """
+    fmt = _format(path, "path")
+    check_input_path(path, "path")
+    try:
+        model = _from_json(path) if fmt == "json" else _from_arrays(path, fmt)
+    except (ValueError, KeyError, IndexError, TypeError, AttributeError, OSError, HiirsError) as exc:
+        what = f"{type(exc).__name__}: {exc}" if not isinstance(exc, KeyError) else f"no entry {exc}"
+        raise ConfigError("path", str(path), f"a state space written by hiirs export statespace ({what})") from None
+    for name in "ABCD":
+        if not np.all(np.isfinite(getattr(model, name.lower()))):
+            raise ConfigError("path", str(path), f"a state space with finite matrices ({name} is not)")
+    return model
 
 
 def load_statespace(path, kind: str = "scipy"):
