@@ -175,3 +175,16 @@ def test_from_psd_singular_matrix_and_rejections():
         synthesize_from_psd(f, np.ones(3), duration=10.0, dt=0.05, seed=2)
     with pytest.raises(ConfigError):
         synthesize_from_psd(f, np.ones(2), duration=10.01, dt=0.05, seed=2)
+
+
+def test_a_profile_file_that_is_not_one_is_refused_naming_it(tmp_path):
+    """RoadProfile.from_csv read a FIFO forever and raised numpy's ValueError on a cell that is not a number."""
+    import os
+
+    os.mkfifo(tmp_path / "fifo.csv")
+    (tmp_path / "words.csv").write_text("x,left,right\n0,0,0\nx,y,z\n", "utf-8")
+    for name, words in (("fifo.csv", "a FIFO"), ("words.csv", "a road profile CSV of numbers"),
+                        ("missing.csv", "a readable file")):
+        with pytest.raises(ConfigError) as exc:
+            RoadProfile.from_csv(tmp_path / name)
+        assert exc.value.key == "path" and words in str(exc.value)

@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs.errors import ConfigError, ModelError
+from hiirs.output.files import check_input_path
 from hiirs.road.coherence import CoherenceModel
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.spectra import check_band
@@ -131,11 +132,15 @@ class RoadProfile:
         RoadProfile
             The profile (read-only arrays).
         """
-        with open(path, encoding="utf-8") as fh:
-            line = fh.readline()
-            while line.startswith("#"):
+        check_input_path(path, "path")              # a FIFO or a device would block or never end
+        try:
+            with open(path, encoding="utf-8") as fh:
                 line = fh.readline()
-            data = np.loadtxt(fh, delimiter=",", ndmin=2, comments="#")
+                while line.startswith("#"):
+                    line = fh.readline()
+                data = np.loadtxt(fh, delimiter=",", ndmin=2, comments="#")
+        except (ValueError, UnicodeDecodeError) as exc:
+            raise ConfigError("path", str(path), f"a road profile CSV of numbers ({exc})") from None
         if data.shape[1] != 3:
             raise ModelError(f"{path}: expected 3 columns, got {data.shape[1]}")
         return cls(x=data[:, 0], left=data[:, 1], right=data[:, 2])
