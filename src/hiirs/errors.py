@@ -6,7 +6,7 @@ given and what was expected, so that a one-line message is enough to fix it.
 
 from __future__ import annotations
 
-__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError"]
+__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError", "expect_type"]
 
 
 class HiirsError(Exception):
@@ -50,3 +50,28 @@ class ArgumentError(HiirsError, TypeError):
     """An argument of the wrong type was passed to a hiirs function (a programming error,
     not bad configuration content): the message names the argument, what was given and
     what was expected."""
+
+
+def expect_type(value: object, types: type | tuple[type, ...], name: str, expected: str) -> None:
+    """An :class:`ArgumentError` naming ``name`` unless ``value`` is an instance of ``types``.
+
+    Parameters
+    ----------
+    value : object
+        The argument as given.
+    types : type or tuple of type
+    name : str
+        The argument's name (``"model"``).
+    expected : str
+        What would have been accepted, in words (``"a PhysicalModel (hiirs.build_model(cfg))"``).
+    """
+    if isinstance(value, bool) and bool not in (types if isinstance(types, tuple) else (types,)):
+        raise ArgumentError(f"{name}: got {value!r}, expected {expected}")
+    if not isinstance(value, types):
+        raise ArgumentError(f"{name}: got {type(value).__name__} {_short(value)}, expected {expected}")
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+

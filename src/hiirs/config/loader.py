@@ -13,6 +13,7 @@ Reading and layering trees is :mod:`hiirs.config.tree`; the hydraulic circuit is
 
 from __future__ import annotations
 
+import os
 import tomllib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -25,7 +26,7 @@ from hiirs.config.tables import BandError, check_band, check_keys, fields, strin
 from hiirs.config.tomlout import dumps
 from hiirs.config.tree import PRESETS, apply_override, merge_trees, read_preset, read_toml
 from hiirs.elements import Fluid
-from hiirs.errors import ConfigError
+from hiirs.errors import ArgumentError, ConfigError, expect_type
 from hiirs.system import CoupledSystem
 
 __all__ = ["PRESETS", "load_config", "load_preset", "with_overrides", "read_toml", "parse_config", "apply_override", "read_preset",
@@ -47,6 +48,9 @@ def with_overrides(config: Config, overrides: Iterable[str]) -> Config:
     -------
     Config
     """
+    expect_type(config, Config, "config", "a Config (hiirs.load_config)")
+    if isinstance(overrides, (str, bytes)):
+        raise ArgumentError(f"overrides: got {overrides!r}, expected a list of 'dotted.key=value' strings")
     tree = tomllib.loads(config.toml)
     overrides = tuple(overrides)
     for assignment in overrides:
@@ -75,6 +79,10 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
         For an unreadable file or any invalid content; the message names the key, the
         value and what was expected.
     """
+    if path is not None:
+        expect_type(path, (str, os.PathLike), "path", "a TOML file or a preset name")
+    if isinstance(overrides, (str, bytes)):
+        raise ArgumentError(f"overrides: got {overrides!r}, expected a list of 'dotted.key=value' strings")
     inherited = None
     if path is None or (isinstance(path, str) and path in PRESETS and not Path(path).exists()):
         name = "paper" if path is None else path

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numbers
+
 from hiirs.config.loader import build_system
 from hiirs.config.model import Config
 from hiirs.config.units import to_si
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, expect_type
 from hiirs.laws.line import LineModel
 from hiirs.system.operating import charge_pressure_of
 from hiirs.system.physical import PhysicalModel
@@ -40,8 +42,11 @@ def build_model(cfg: Config, *, linear: bool = False, charge_pressure: float | N
         none (no accumulator, or their mean pressures differ); for a charge at or below
         an accumulator's pre-charge.
     """
+    expect_type(cfg, Config, "cfg", "a Config (hiirs.load_config)")
     if not isinstance(linear, bool):
         raise ConfigError("linear", linear, "True or False")
+    if charge_pressure is not None:
+        expect_type(charge_pressure, numbers.Real, "charge_pressure", "an absolute pressure in Pa")
     if linear and charge_pressure is not None:
         raise ConfigError("charge_pressure", charge_pressure, "no charge pressure with the linear laws")
     system = build_system(cfg)

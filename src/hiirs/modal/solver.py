@@ -53,7 +53,8 @@ from typing import Sequence
 
 import numpy as np
 
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, expect_type
+from hiirs.system.coupled import CoupledSystem
 from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
 from hiirs.modal.labels import component_positions, component_roles, label_inputs
@@ -100,6 +101,7 @@ COUNT_PARTS = 2
 def _options(system, region, real_interval: Sequence[float] | None, hydraulic_threshold: float,
              dof_names: Sequence[str] | None, real_grid: int) -> tuple[tuple[float, float] | None, tuple[str, ...]]:
     """The validated real interval and mechanical DOF names (the other options checked)."""
+    expect_type(system, CoupledSystem, "system", "a CoupledSystem (hiirs.build_system(cfg))")
     if not isinstance(region, Rectangle):
         raise ConfigError("region", region, "a hiirs.modal.Rectangle")
     interval = _interval(real_interval)

@@ -14,13 +14,14 @@ output times, the laws' state limits as terminal bounds, dense output).
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import interpolate
 
-from hiirs.errors import ModelError
+from hiirs.errors import ArgumentError, ModelError, expect_type
 from hiirs.system.assemble import Assembly
 from hiirs.system.physical import PhysicalModel
 from hiirs.laws.base import readonly
@@ -53,6 +54,7 @@ class RoadInput:
     elevation: np.ndarray
 
     def __post_init__(self) -> None:
+        expect_type(self.dt, numbers.Real, "dt", "a sample step in s")
         z = np.asarray(self.elevation, dtype=np.float64)
         if z.ndim != 2 or z.shape[0] < 4 or not np.all(np.isfinite(z)) or not self.dt > 0:
             raise ModelError("road input: expected finite samples of shape (N >= 4, r) and dt > 0")
@@ -301,6 +303,12 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     """
     import time
 
+    expect_type(model, PhysicalModel, "model", "a PhysicalModel (hiirs.build_model(cfg))")
+    if not (callable(road) and hasattr(road, "n_wheels")):
+        raise ArgumentError(f"road: got {type(road).__name__}, expected a road input (hiirs.RoadInput, a "
+                            "synthesised road, a sine, a bump or a CSV input)")
+    expect_type(t_span, (tuple, list, np.ndarray), "t_span", "a pair (t0, t1) in s")
+    expect_type(energy, bool, "energy", "True or False")
     asm = model.assembly()
     n_wheels = len(model.system.mechanics.road_names)
     if road.n_wheels != n_wheels:

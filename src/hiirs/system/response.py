@@ -9,7 +9,7 @@ import numpy as np
 
 from hiirs.numerics.arrays import as_s
 from hiirs.numerics.grid import FrequencyGrid, rad_to_hz
-from hiirs.errors import ModelError
+from hiirs.errors import ModelError, expect_type
 from hiirs.output.files import atomic_write_text
 from hiirs.network.reduction import Reduction
 from hiirs.system.coupled import CoupledSystem
@@ -327,6 +327,7 @@ def frequency_response(system: CoupledSystem, s: FrequencyGrid | np.ndarray) -> 
     (``system.long_stack_ready``), ``B`` is formed and solved with the frequencies last (:mod:`hiirs.numerics.stacked`);
     otherwise, and where elimination rejects, by one LAPACK solve per frequency. The two agree to rounding.
     """
+    expect_type(system, CoupledSystem, "system", "a CoupledSystem (hiirs.build_system(cfg))")
     s = np.atleast_1d(as_s(s.s if isinstance(s, FrequencyGrid) else s))
     if s.ndim != 1:
         raise ModelError(f"s: shape {s.shape}, expected a 1-D array of frequencies")
