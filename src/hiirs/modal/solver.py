@@ -54,6 +54,7 @@ from typing import Sequence
 import numpy as np
 
 from hiirs.errors import ConfigError, expect_type
+from hiirs.numerics.arrays import check_count
 from hiirs.system.coupled import CoupledSystem
 from hiirs.modal._arrays import frozen
 from hiirs.modal.evaluator import SystemMatrices
@@ -105,8 +106,7 @@ def _options(system, region, real_interval: Sequence[float] | None, hydraulic_th
     if not isinstance(region, Rectangle):
         raise ConfigError("region", region, "a hiirs.modal.Rectangle")
     interval = _interval(real_interval)
-    if isinstance(real_grid, bool) or not isinstance(real_grid, (int, np.integer)) or real_grid < 16:
-        raise ConfigError("real_grid", real_grid, "a whole number >= 16")
+    check_count("real_grid", real_grid, 16)
     if not (isinstance(hydraulic_threshold, (int, float)) and 0 < hydraulic_threshold < 1):
         raise ConfigError("hydraulic_threshold", hydraulic_threshold, "a number in (0, 1)")
     mech = system.mechanics

@@ -6,7 +6,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError
 
-__all__ = ["as_s", "check_positive", "stack2"]
+__all__ = ["as_s", "check_count", "check_positive", "stack2"]
 
 
 def as_s(s: object) -> np.ndarray:
@@ -23,6 +23,26 @@ def as_s(s: object) -> np.ndarray:
         ``complex128`` array of the same shape.
     """
     return np.asarray(s, dtype=np.complex128)
+
+
+def check_count(key: str, n: object, minimum: int) -> int:
+    """``n`` as an int when it is a whole number (not a bool) of at least ``minimum``, else a :class:`ConfigError`.
+
+    Parameters
+    ----------
+    key : str
+        Its name in the message.
+    n : object
+        As given (an int or a numpy integer).
+    minimum : int
+
+    Returns
+    -------
+    int
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
+        raise ConfigError(key, n, f"an integer >= {minimum}")
+    return int(n)
 
 
 def check_positive(owner: str, name: str, value, *, allow_zero: bool = False,

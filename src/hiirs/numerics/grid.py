@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hiirs import defaults
 from hiirs.errors import ArgumentError, ConfigError
+from hiirs.numerics.arrays import check_count
 
 __all__ = ["FrequencyGrid", "as_grid", "check_band", "hz_to_rad", "hz_to_s", "rad_to_hz", "union_band", "resolve_grid", "SPACINGS"]
 
@@ -123,12 +124,6 @@ def union_band(*bands: tuple[float, float], key: str = "band") -> tuple[float, f
     return min(b[0] for b in checked), max(b[1] for b in checked)
 
 
-def _points(key: str, n: object, minimum: int) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
-        raise ConfigError(key, n, f"an integer >= {minimum}")
-    return int(n)
-
-
 def _frozen(a: NDArray) -> NDArray:
     a = np.array(a, copy=True)
     a.setflags(write=False)
@@ -194,7 +189,7 @@ class FrequencyGrid:
         FrequencyGrid
         """
         lo, hi = check_band(key, (f_min, f_max))
-        return cls(np.geomspace(lo, hi, _points("points", n, 2)), "log")
+        return cls(np.geomspace(lo, hi, check_count("points", n, 2)), "log")
 
     @classmethod
     def linear(cls, f_min: float, f_max: float, n: int, *, key: str = "band") -> FrequencyGrid:
@@ -209,7 +204,7 @@ class FrequencyGrid:
         FrequencyGrid
         """
         lo, hi = check_band(key, (f_min, f_max))
-        return cls(np.linspace(lo, hi, _points("points", n, 2)), "linear")
+        return cls(np.linspace(lo, hi, check_count("points", n, 2)), "linear")
 
     @classmethod
     def from_band(cls, band: tuple[float, float], n: int, spacing: str = "log", *,

@@ -27,6 +27,7 @@ from hiirs.config import build_model
 from hiirs.elements import statistical_equivalent
 from hiirs.energy import road_mean_power
 from hiirs.numerics.grid import FrequencyGrid, hz_to_rad, hz_to_s
+from hiirs.numerics.arrays import check_count
 from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
@@ -195,9 +196,8 @@ def _check_iteration(tol: float, max_iter: int, n_freq: int) -> None:
     """One-line ConfigErrors for a tolerance, an iteration budget or a grid the fixed point cannot use."""
     if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not (math.isfinite(tol) and tol >= 0):
         raise ConfigError("tol", tol, "a finite tolerance >= 0")
-    for key, value, low in (("max_iter", max_iter, 1), ("n_freq", n_freq, 2)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-            raise ConfigError(key, value, f"a whole number >= {low}")
+    check_count("max_iter", max_iter, 1)
+    check_count("n_freq", n_freq, 2)
 
 
 def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band: tuple[float, float],
