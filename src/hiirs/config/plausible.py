@@ -9,6 +9,7 @@ one-line error stating the range rather than a number.
 from __future__ import annotations
 
 import math
+import numbers
 
 from hiirs.errors import ConfigError
 
@@ -48,10 +49,14 @@ def check_physical(key: str, value: float, kind: str, given: object = None) -> f
     Raises
     ------
     ConfigError
-        For a non-finite value or one outside ``(lowest, highest]``; the message states both.
+        For a value that is not a real number (a bool, a string, None), a non-finite one or one
+        outside ``(lowest, highest]``; the message states the bounds.
     """
     low, high, unit, what = BOUNDS[kind]
+    shown = value if given is None else given
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):      # a request's or a spec's value
+        raise ConfigError(key, shown, f"{what} in {unit}")
     v = float(value)
     if not (math.isfinite(v) and low < v <= high):
-        raise ConfigError(key, value if given is None else given, f"{what} with {low:g} < value <= {high:g} {unit}")
+        raise ConfigError(key, shown, f"{what} with {low:g} < value <= {high:g} {unit}")
     return v

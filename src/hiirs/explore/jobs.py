@@ -79,10 +79,7 @@ class SimulationRequest:
         d = self.duration
         if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 4 * DT <= d <= MAX_DURATION):
             raise ConfigError("duration", d, f"a simulated time in s between {4 * DT:g} and {MAX_DURATION:g}")
-        v = self.speed_kmh
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ConfigError("speed", v, "a speed in km/h")
-        check_physical("speed", v, "speed")
+        check_physical("speed", self.speed_kmh, "speed")
         if not isinstance(self.linear, bool):
             raise ConfigError("linear", self.linear, "true or false")
         p = self.charge_pressure

@@ -164,12 +164,7 @@ def check_speeds(speeds, key: str = "speeds") -> list[float]:
     if not isinstance(speeds, list) or not speeds or len(speeds) > MAX_SPEEDS:
         given = f"{len(speeds)} speeds" if isinstance(speeds, list) else speeds
         raise ConfigError(key, given, f"a list of 1 to {MAX_SPEEDS} speeds in km/h")
-    out = []
-    for v in speeds:
-        if isinstance(v, bool) or not isinstance(v, (int, float)):
-            raise ConfigError(key, v, "a speed in km/h")
-        out.append(check_physical(key, v, "speed"))
-    return out
+    return [check_physical(key, v, "speed") for v in speeds]
 
 
 def road_view(cfg: Config, cars: dict, road_class: str, speeds_kmh: list[float],

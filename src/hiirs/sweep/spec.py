@@ -187,10 +187,7 @@ def _road(k: int, item) -> RoadCase:
     cls = item.get("class")
     if cls not in _ROAD_CLASSES:
         raise ConfigError(f"{prefix}.class", cls, f"an ISO 8608 class, one of {list(_ROAD_CLASSES)}")
-    v = item.get("speed_kmh")
-    if isinstance(v, bool) or not isinstance(v, (int, float)):
-        raise ConfigError(f"{prefix}.speed_kmh", v, "a positive speed in km/h")
-    return RoadCase(cls, check_physical(f"{prefix}.speed_kmh", v, "speed"))
+    return RoadCase(cls, check_physical(f"{prefix}.speed_kmh", item.get("speed_kmh"), "speed"))
 
 
 def parse_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Config | None = None) -> SweepSpec:
