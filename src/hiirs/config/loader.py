@@ -49,12 +49,7 @@ def with_overrides(config: Config, overrides: Iterable[str]) -> Config:
     Config
     """
     expect_type(config, Config, "config", "a Config (hiirs.load_config)")
-    if isinstance(overrides, (str, bytes)):
-        raise ArgumentError(f"overrides: got {overrides!r}, expected a list of 'dotted.key=value' strings")
-    tree = tomllib.loads(config.toml)
-    overrides = tuple(overrides)
-    for assignment in overrides:
-        tree = apply_override(tree, assignment)
+    tree, overrides = _overridden(tomllib.loads(config.toml), overrides)
     return _parse(tree, f"{config.name} with overrides", overrides, {a.key: a.reason for a in config.assumptions})
 
 
@@ -81,8 +76,6 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
     """
     if path is not None:
         expect_type(path, (str, os.PathLike), "path", "a TOML file or a preset name")
-    if isinstance(overrides, (str, bytes)):
-        raise ArgumentError(f"overrides: got {overrides!r}, expected a list of 'dotted.key=value' strings")
     inherited = None
     if path is None or (isinstance(path, str) and path in PRESETS and not Path(path).exists()):
         name = "paper" if path is None else path
@@ -95,10 +88,18 @@ def load_config(path: str | Path | None = None, overrides: Iterable[str] = ()) -
                                                      "(no file of that name exists)")
         tree = read_toml(path, "--config")
         source = str(path)
+    tree, overrides = _overridden(tree, overrides)
+    return _parse(tree, source, overrides, inherited)
+
+
+def _overridden(tree: dict, overrides: Iterable[str]) -> tuple[dict, tuple[str, ...]]:
+    """``tree`` with each ``dotted.key=value`` of ``overrides`` applied, and the overrides as a tuple."""
+    if isinstance(overrides, (str, bytes)):          # one string would be taken letter by letter
+        raise ArgumentError(f"overrides: got {overrides!r}, expected a list of 'dotted.key=value' strings")
     overrides = tuple(overrides)
     for assignment in overrides:
         tree = apply_override(tree, assignment)
-    return _parse(tree, source, overrides, inherited)
+    return tree, overrides
 
 
 def load_preset(name: str, overrides: Iterable[str] = ()) -> Config:
@@ -117,9 +118,7 @@ def load_preset(name: str, overrides: Iterable[str] = ()) -> Config:
     """
     tree = read_preset(name)
     inherited = tree.get("assumptions")
-    overrides = tuple(overrides)
-    for assignment in overrides:
-        tree = apply_override(tree, assignment)
+    tree, overrides = _overridden(tree, overrides)
     return _parse(tree, f"preset {name}", overrides, inherited)
 
 
