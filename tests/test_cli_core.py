@@ -182,3 +182,18 @@ def test_a_value_that_starts_with_a_minus_and_a_digit_is_a_value():
     with pytest.raises(SystemExit) as exc:
         build_parser(["frf"]).parse_args(["frf", "--out", "-x"])
     assert exc.value.code == 2
+
+
+@pytest.mark.parametrize("argv, word", [(["frf", "--out", "never.csv", "--foo", "1"], "--foo 1"),
+                                        (["modes", "--real-interval=-1,0"], "--real-interval=-1,0"),
+                                        (["road", "--road-class", "C", "--speed", "72", "extra"], "extra")])
+def test_an_unknown_word_is_named_by_the_command_it_was_given_to(argv, word, capsys, tmp_path, monkeypatch):
+    """argparse reports a subcommand's leftover words from the top-level parser ("hiirs: error: ...
+    (see hiirs -h)"); the line names the command, whose help lists its options."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err == f"hiirs {argv[0]}: error: unrecognized arguments: {word} (see hiirs {argv[0]} -h)\n"
+    assert list(tmp_path.iterdir()) == []

@@ -62,6 +62,15 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, with words no option takes reported by the command they were given to
+        (``hiirs frf: error: unrecognized arguments: --foo``, see ``hiirs frf -h``)."""
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            commands = getattr(self, "command_parsers", {})
+            commands.get(getattr(parsed, "command", None), self).error(f"unrecognized arguments: {' '.join(extras)}")
+        return parsed
+
 
 def chosen_command(argv: list[str]) -> str | None:
     """The command named on a command line: its first word that is not an option.
@@ -116,6 +125,7 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
         else:
             sub.add_parser(name, help=text, description=text)
     parser.set_defaults(_runners=runners)
+    parser.command_parsers = sub.choices         # name -> its parser, for the errors of its words
     return parser
 
 
