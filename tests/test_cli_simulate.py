@@ -168,6 +168,7 @@ def test_progress_bar_on_stderr(tmp_path, capsys):
     (["--sine", "-1", "0.01", "--linear"], "--sine"),
     (["--sine", "1", "2 kg", "--linear"], "--sine"),
     (["--bump", "0.05", "0", "--linear"], "--bump"),
+    (["--bump", "0.05", "1e-300", "--linear"], "--bump: got '1e-300', expected a bump length with 0.001 < value"),
     (["--sine", "1", "0.01", "--linear", "--charge-pressure", "1 MPa"], "--charge-pressure"),
     (["--sine", "1", "0.01", "--linear", "--speed", "fast"], "--speed"),
     (["--sine", "1", "0.01", "--linear", "--duration", "1", "--discard", "5"], "--discard"),

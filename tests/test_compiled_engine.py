@@ -425,3 +425,56 @@ def test_sine_bump_and_csv_inputs_run_compiled_as_the_numpy_path():
                          max_step=inp.max_step)
         for run in (fast, plain):
             assert np.abs(run.node_pressure - tight.node_pressure).max() <= 3e-6 * span
+
+
+def test_a_signal_stops_a_run_without_a_progress_display_at_once(monkeypatch):
+    """The compiled loop returns to Python every ``PAUSE_EVERY`` steps whether a progress display is
+    given or not, so that the interpreter runs its signal handlers: a SIGINT that arrives during a run
+    stops it there. (The loop used to return only for a display: ``hiirs simulate --no-progress`` or
+    a library run ignored Ctrl-C and SIGTERM until the run's end, for ever on a bump a micrometre long.)
+
+    The signal is sent from another thread once the loop has taken a step (the loop holds no GIL);
+    the verdict is where the run stopped, not when.
+    """
+    import os
+    import signal
+    import threading
+    import time
+
+    from hiirs.numerics.ode.compiled_newton import F_T
+
+    cfg = load_config("physical_hiirs")
+    model = build_model(cfg)
+    span = 60.0
+    tracks = synthesize_wheel_tracks(RoadSpectrum.iso8608("C"), coherence_model(cfg.road),
+                                     model.system.mechanics.wheel_positions, 20.0, span, 1e-3, 3,
+                                     band=cfg.analysis.band)
+    seen, real = [], compiled._advance
+
+    def spy(*args):
+        seen.append(args[13])                        # the run's floats: fs[F_T] is the time reached
+        return real(*args)
+
+    class Stopped(Exception):
+        pass
+
+    def stop(signum, frame):
+        raise Stopped
+
+    def send():
+        while not (seen and seen[-1][F_T] > 0.0):   # inside the loop, a step taken
+            time.sleep(1e-3)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    monkeypatch.setattr(compiled, "_advance", spy)
+    previous = signal.signal(signal.SIGINT, stop)
+    sender = threading.Thread(target=send, daemon=True)
+    try:
+        sender.start()
+        with pytest.raises(Stopped):
+            simulate(model, RoadInput.from_tracks(tracks), (0.0, span), np.linspace(0.0, span, 61),
+                     method="RadauIIA-numba", rtol=1e-3, atol=1e-3, energy=False)
+    finally:
+        sender.join()
+        signal.signal(signal.SIGINT, previous)
+    assert 0.0 < seen[-1][F_T] < span, seen[-1][F_T]  # stopped where the loop came back, not at the end

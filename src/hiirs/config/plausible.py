@@ -21,7 +21,9 @@ BOUNDS = {
     "pressure": (0.0, 1e8, "Pa", "an absolute pressure"),
     "frequency": (0.0, 1e4, "Hz", "a frequency"),
     "amplitude": (0.0, 1.0, "m", "a road amplitude"),
-    "bump_length": (0.0, 1e3, "m", "a bump length"),
+    # shorter than a millimetre a bump is below a point-contact tyre's resolution, and the step
+    # limit that resolves it (an eighth of its crossing time) would ask for millions of steps
+    "bump_length": (1e-3, 1e3, "m", "a bump length"),
     "road_length": (0.0, 1e7, "m", "a road length"),
     "spacing": (0.0, 100.0, "m", "a sample spacing"),
     "spatial_frequency": (0.0, 1e4, "cycles/m", "a spatial frequency"),

@@ -11,8 +11,9 @@ a compiled sparse LU with diagonal pivots on a pattern analysed once,
 :mod:`hiirs.numerics.ode.compiled_sparse`; a factorisation failing its check raises
 :class:`PivotFallback`, and the caller takes the numpy path). What stays on the Python
 side runs once or rarely: the checks, the symbolic analysis, the starting step
-(:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), the progress
-display every ``PAUSE_EVERY`` steps and at the end, and the location of a crossed bound
+(:func:`~hiirs.numerics.ode.radau_control.initial_step`, on ``system``), a return
+every ``PAUSE_EVERY`` steps for the progress display (``SIGNAL_EVERY`` without one: a signal
+stops the run there), the progress at the end, and the location of a crossed bound
 (``brentq`` on the step's :class:`~hiirs.numerics.ode.radau_newton.Dense`). Passengers (the energy run's
 quadratures) are compiled rates too (:mod:`hiirs.numerics.ode.compiled_passengers`),
 treated as the numpy path treats them. A system without nonlinear states (every law
@@ -48,8 +49,12 @@ class PivotFallback(ArithmeticError):
     """A step size's factorisation with diagonal pivots failed its check: the caller
     takes the numpy path (SuperLU with partial pivoting)."""
 
-#: steps between the loop's returns when a progress display is given
+#: steps between the loop's returns to Python for a progress display
 PAUSE_EVERY = 500
+#: steps between its returns without a display: the interpreter's signal handlers run there, so
+#: that a Ctrl-C or SIGTERM stops a run at once, not at its end (a return costs about 0.15 ms,
+#: measured on the shared two-core machine on 2026-12-25: 0.1 % of a run at this spacing)
+SIGNAL_EVERY = 5000
 
 
 @dataclass(frozen=True, eq=False)
@@ -199,7 +204,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     fs[loop.F_NEWTON_TOL] = max(10.0 * EPS / rtol, min(0.03, rtol ** 0.5))
     ist = np.zeros(16, dtype=np.int64)
     ist[loop.I_RHS] = n_rhs
-    ist[loop.I_PAUSE_EVERY] = PAUSE_EVERY if progress is not None else 0
+    ist[loop.I_PAUSE_EVERY] = PAUSE_EVERY if progress is not None else SIGNAL_EVERY
     out = np.zeros((n_all, t_eval.size))
     if t_eval.size and t_eval[0] == t0:
         out[:, 0] = y
@@ -213,10 +218,10 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     while True:
         status = _advance(loop, law, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
                           state, fs, ist)
-        if status == loop.PAUSE:
-            progress(float(fs[loop.F_T]))
-        else:
+        if status != loop.PAUSE:
             break
+        if progress is not None:
+            progress(float(fs[loop.F_T]))
     t = float(fs[loop.F_T])
     if status == loop.DONE and progress is not None:   # the end reached: the display's last line
         progress(t)
