@@ -219,3 +219,39 @@ def test_a_report_folder_that_cannot_be_created_is_named_as_given(tmp_path, monk
     assert exc.value.key == "--out" and exc.value.value == str(target)
     assert "No space left on device" in str(exc.value) and ".tmp" not in str(exc.value)
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_folder_the_file_system_refuses_is_refused_before_computing(tmp_path, capsys, monkeypatch):
+    """``os.access`` answers from the permission bits: for root it says yes where the file system
+    refuses (``/proc``, a security module's label on a container volume). The check makes an empty
+    folder there and removes it, so the refusal comes before the computation, not at its end."""
+    def refuse(*args, **kwargs):
+        raise PermissionError(errno.EACCES, "Permission denied")
+
+    monkeypatch.setattr(files_mod.tempfile, "mkdtemp", refuse)
+    with pytest.raises(OutputPathError) as exc:
+        check_output_path(tmp_path / "new" / "x.csv", "--out")
+    assert exc.value.key == "--out"
+    assert f"nothing can be made in {str(tmp_path)!r}: Permission denied" in str(exc.value)
+    monkeypatch.undo()
+    assert check_output_path(tmp_path / "x.csv", "--out") == tmp_path / "x.csv"
+    assert list(tmp_path.iterdir()) == []                     # the probe is gone
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self"), reason="needs /proc")
+@pytest.mark.parametrize("command", [["simulate", "--config", "physical_hiirs", "--road-class", "C", "--duration", "1"],
+                                     ["report", "--quiet"]])
+def test_an_output_folder_in_proc_is_named_and_nothing_runs(command, capsys, monkeypatch):
+    """``--out /proc/hiirs-out``: refused by the folder the user named, before anything runs (as
+    root the permission check passed, and ``hiirs simulate`` failed on ``summary.json`` at the end)."""
+    import hiirs.report.runner as runner
+    import hiirs.simulation.simulate as simulation
+
+    def never(*args, **kwargs):
+        raise AssertionError("the computation started")
+
+    monkeypatch.setattr(simulation, "simulate", never)
+    monkeypatch.setattr(runner, "write_report", never)
+    assert main([*command, "--out", "/proc/hiirs-out"]) == 2
+    err = capsys.readouterr().err
+    _one_line_error(err, f"hiirs {command[0]}: error: --out: got '/proc/hiirs-out', expected a path in a writable folder")

@@ -16,7 +16,8 @@ from hiirs.config.units import to_si
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.numerics.kernel_cache import compile_notice
-from hiirs.output import check_output_path, remove_stale
+from hiirs.output import remove_stale
+from hiirs.output.folders import check_output_folder
 from hiirs.output.guards import check_memory, format_bytes
 from hiirs.output.progress import Progress, wanted
 from hiirs.road.speed import kmh_to_ms
@@ -155,11 +156,7 @@ def _check(args) -> None:
 
 
 def run(args) -> int:
-    out = Path(args.out)
-    if args.out == "-":
-        raise ConfigError("--out", args.out, "an output folder")
-    for name in FILES:
-        check_output_path(out / name, "--out")
+    out = check_output_folder(args.out, "--out", suffixes=(), names=FILES)
     _check(args)
     check_seeds(args)
     asked = args.method

@@ -159,7 +159,28 @@ def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdo
         raise OutputPathError(key, text, f"a path inside a folder ({str(probe)!r} is a file)")
     if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
         raise OutputPathError(key, text, f"a path in a writable folder ({str(probe)!r} is not writable)")
+    refused = _refused_in(probe) if probe.is_dir() else None
+    if refused is not None:
+        raise OutputPathError(key, text, f"a path in a writable folder (nothing can be made in {str(probe)!r}: "
+                                         f"{refused})")
     return target
+
+
+def _refused_in(folder: Path) -> str | None:
+    """Why nothing can be made in ``folder``, or None: an empty folder is made in it and removed.
+
+    ``os.access`` answers from the permission bits; for root it says yes where the file
+    system refuses (``/proc``, a security module's label on a container's volume), and the
+    refusal would come only when the results are written, after the computation.
+    """
+    held = _hold_interrupts()                    # the probe is removed even if a signal arrives
+    try:
+        os.rmdir(tempfile.mkdtemp(prefix=".hiirs-probe-", dir=folder))
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    finally:
+        _release_interrupts(held)
+    return None
 
 
 class _Unclosable:

@@ -59,7 +59,12 @@ def check_output_folder(path: str | os.PathLike, key: str = "--out",
     out = Path(text)
     if out.exists() and not out.is_dir():
         raise OutputPathError(key, text, "a folder (it is a file)")
-    check_output_path(out / (names[0] if names else "results.json"), key)
+    try:
+        check_output_path(out / (names[0] if names else "results.json"), key)
+    except OutputPathError as exc:
+        if out.exists():                         # a file of the folder in the way: it is named
+            raise
+        raise OutputPathError(key, text, exc.expected) from None   # the folder cannot be made
     if out.is_dir():
         with os.scandir(out) as entries:
             present = [e.name for e in entries]
