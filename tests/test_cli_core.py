@@ -68,6 +68,8 @@ def test_config_assumptions(capsys):
     (["frf", "--out", "never.csv", "--set", "components.ha.mean_pressure=0.5 MPa"],
      ["components.ha.mean_pressure", "0.5 MPa", "pre-charge"]),
     (["frf", "--out", "never.csv", "--f-min", "-1"], ["--f-min", "-1.0", "positive"]),
+    (["road", "--road-class", "C", "--speed", "72", "--points", "3"], ["--points: got 3, expected an integer >= 16"]),
+    (["power", "--road-class", "C", "--speed", "72", "--points", "2"], ["--points: got 2, expected an integer >= 16"]),
 ])
 def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

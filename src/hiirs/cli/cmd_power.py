@@ -9,7 +9,7 @@ from hiirs.cli.common import count, load_from_args, print_json, road_class
 from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.config import build_model, build_system
 from hiirs.energy import road_mean_powers
-from hiirs.errors import ConfigError
+from hiirs.numerics.arrays import check_count
 from hiirs.numerics.grid import FrequencyGrid
 from hiirs.output.guards import check_memory
 from hiirs.road.settings import coherence_model, road_spectrum
@@ -42,8 +42,7 @@ def run(args) -> int:
     cfg = load_from_args(args)
     speeds = speeds_kmh(args.speed, "--speed")
     speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
-    if args.points < 16:
-        raise ConfigError("--points", args.points, "at least 16")
+    check_count("--points", args.points, 16)
     check_memory(args.points * 16.0 * 2000, "the power spectra", "--points", args.points, "fewer points")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coherence = coherence_model(cfg.road, args.coherence)

@@ -5,13 +5,13 @@ from __future__ import annotations
 from hiirs import defaults
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
 from hiirs.analysis.road_response import BYTES_PER_POINT
+from hiirs.numerics.arrays import check_count
 from hiirs.numerics.grid import FrequencyGrid, union_band
 from hiirs.road.settings import coherence_model, road_spectrum
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import count, load_from_args, print_json, road_class
 from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.config import build_model, build_system, build_traditional
-from hiirs.errors import ConfigError
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
 from hiirs.statlin.fixedpoint import statistical_linearisation
@@ -65,8 +65,7 @@ def run(args) -> int:
     speeds = speeds_kmh(args.speed, "--speed")
     speeds_ms = [kmh_to_ms(v, "--speed") for v in speeds]
     coh = coherence_model(cfg.road, args.coherence)
-    if args.points < 16:
-        raise ConfigError("--points", args.points, "an integer >= 16")
+    check_count("--points", args.points, 16)
     check_memory(args.points * BYTES_PER_POINT, "the road response", "--points", args.points, "fewer points")
     band = cfg.analysis.band
     peak_band = defaults.get("road.peak_band")

@@ -19,6 +19,7 @@ import numpy as np
 
 from hiirs.errors import ConfigError, ModelError
 from hiirs.modal.region import Rectangle
+from hiirs.numerics.arrays import check_count
 from hiirs.numerics.phase import det_phase as phase_of_det
 from hiirs.numerics.phase import wrap_phase
 
@@ -164,8 +165,7 @@ def winding_number(
     -------
     WindingResult
     """
-    if n_initial < 8:
-        raise ConfigError("n_initial", n_initial, "an integer >= 8")
+    check_count("n_initial", n_initial, 8)
     total, n, trouble = _tracked_phase(phase, curve, _start_samples(n_initial, t_initial),
                                        max_points=max_points, min_step=min_step, max_phase_step=max_phase_step)
     if trouble is not None:
@@ -316,8 +316,7 @@ def mirrored_winding(phase: PhaseFunction, box: Rectangle, singular=(),
     -------
     WindingResult
     """
-    if n_initial < 8:
-        raise ConfigError("n_initial", n_initial, "an integer >= 8")
+    check_count("n_initial", n_initial, 8)
     path = UpperHalf(box)
     ends = path.boundary(np.array([0.0, 1.0]))
     off_axis = np.abs(np.sin(np.asarray(phase(ends), dtype=float))) > MIRROR_PHASE_TOL

@@ -22,6 +22,7 @@ from hiirs.errors import ConfigError
 from hiirs.config.vehicle import BODY_FIELDS, STRUT_FIELDS
 from hiirs.mechanics import Vehicle
 from hiirs.mechanics.halfcar import HALF_CAR_STRUTS
+from hiirs.numerics.arrays import check_count
 
 __all__ = ["SweptParameter", "sweepable_fields", "si_value", "parse_parameter", "check_keys", "int_value"]
 
@@ -105,10 +106,7 @@ def int_value(table: Mapping, prefix: str, name: str, default: int | None, minim
         if default is None:
             raise ConfigError(key, None, f"an integer >= {minimum}")
         return default
-    v = table[name]
-    if isinstance(v, bool) or not isinstance(v, int) or v < minimum:
-        raise ConfigError(key, v, f"an integer >= {minimum}")
-    return v
+    return check_count(key, table[name], minimum)
 
 
 def sweepable_fields(config: Config) -> dict[str, tuple[str, str]]:
