@@ -211,7 +211,8 @@ def test_a_malformed_body_and_a_bad_duration_are_refused(client):
     for body, key in (({"speed": None}, "speed"), ({"speed": -3}, "speed"), ({"speed": 1e9}, "300 km/h"),
                       ({"road_class": "Q"}, "road.class"),
                       ({"linear": "yes"}, "linear"), ({}, "--charge-pressure"),
-                      ({"linear": True, "charge_pressure": "1 MPa"}, "--charge-pressure")):
+                      ({"linear": True, "charge_pressure": "1 MPa"}, "--charge-pressure"),
+                      ({"charge_pressure": "1e300 Pa"}, "an absolute pressure with 0 < value <= 1e+08 Pa")):
         r = client.post("/api/simulate", json={"duration": 1.0, **body})
         assert r.status_code == 400 and key in r.json()["error"], r.text
     r = client.get("/api/jobs/nope")

@@ -149,6 +149,9 @@ def _cli(capsys, *argv):
     (["--config", "paper"], "--charge-pressure: got None"),
     (["--config", "physical_hiirs", "--linear", "--charge-pressure", "1 MPa"], "--charge-pressure"),
     (["--config", "physical_hiirs", "--charge-pressure", "1 kPa"], "--charge-pressure"),
+    # unbounded, it reached the static solver: a LinAlgError traceback, exit 1
+    (["--config", "physical_hiirs", "--charge-pressure", "1e300"],
+     "--charge-pressure: got '1e300', expected an absolute pressure with 0 < value <= 1e+08 Pa"),
 ])
 def test_bad_options_fail_in_one_line_leaving_nothing(tmp_path, capsys, argv, key):
     code, err = _cli(capsys, *argv, "--out", str(tmp_path / "car.fmu"))

@@ -123,7 +123,12 @@ def _road_input(args, cfg, mech, speed: float):
         n = duration / args.dt
         if not (math.isfinite(n) and n >= 4 and abs(n - round(n)) <= 1e-9 * n):
             raise ConfigError("--duration", args.duration, f"a whole number (>= 4) of --dt = {args.dt:g} s steps")
-        road = SynthesisedRoad.from_config(cfg, mech, args.road_class, speed, duration, args.seed, args.dt)
+        try:
+            road = SynthesisedRoad.from_config(cfg, mech, args.road_class, speed, duration, args.seed, args.dt)
+        except ConfigError as exc:                   # the record too short for the band: the option's name
+            if exc.key != "duration":
+                raise
+            raise ConfigError("--duration", duration, exc.expected) from None
         return road, duration, {"kind": "road", "road_class": args.road_class, "speed_m_s": speed,
                                 "seed": args.seed, "band_hz": list(road.band), "coherence": cfg.road.coherence}
     if args.sine is not None:
@@ -277,13 +282,11 @@ def _write(out: Path, args, cfg, sim, system, road, doc: dict, kind: str) -> lis
 
 
 def _model(args, cfg):
-    """The physical model: linear, or charged to ``--charge-pressure`` (else the configuration's)."""
+    """The physical model: linear, or charged to ``--charge-pressure`` (else the configuration's;
+    its bounds are checked there, as for ``hiirs export fmu`` and the explorer)."""
     from hiirs.config.physical import model_from_options
 
-    charge = None
-    if not args.linear and args.charge_pressure is not None:
-        charge = _positive("--charge-pressure", args.charge_pressure, "Pa", "pressure")
-    return model_from_options(cfg, linear=args.linear, charge_pressure=charge)
+    return model_from_options(cfg, linear=args.linear, charge_pressure=args.charge_pressure)
 
 
 def _parquet(columns):

@@ -6,6 +6,7 @@ import numbers
 
 from hiirs.config.loader import build_system
 from hiirs.config.model import Config
+from hiirs.config.plausible import check_physical
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError, expect_type
 from hiirs.laws.line import LineModel
@@ -92,9 +93,8 @@ def model_from_options(cfg: Config, *, linear: bool = False, charge_pressure: st
             raise ConfigError("--charge-pressure", None, f"a charge pressure for the nonlinear laws (e.g. '1.77 MPa') "
                                                          f"or --linear; the configuration states none ({exc})") from None
     else:
-        charge = to_si("--charge-pressure", charge_pressure, "Pa")
-        if not (charge > 0 and charge < float("inf")):
-            raise ConfigError("--charge-pressure", charge_pressure, "a positive absolute pressure")
+        charge = check_physical("--charge-pressure", to_si("--charge-pressure", charge_pressure, "Pa"), "pressure",
+                                charge_pressure)
     try:
         return base.with_charge(charge)
     except ConfigError as exc:
