@@ -181,3 +181,19 @@ def test_the_balance_closes_on_the_physical_rectifier():
     # the one-way valves are nonlinear laws: their dissipation is Δp q(Δp)
     valves = [n for n, v in bal.dissipated_by_element.items() if "valves" in v]
     assert len(valves) >= 8 and bal.dissipated["valves"] > 0
+
+
+def test_the_relative_residual_is_over_the_energy_moved_not_the_road_work_alone():
+    """At rest the road does no work: a balance closed to 2e-14 J used to read 2e-14 / 1e-308."""
+    from hiirs.simulation.energy_result import TimeEnergyBalance
+
+    def balance(road_work, dissipated, stored):
+        return TimeEnergyBalance(0.0, 1.0, road_work, {"left": road_work}, dissipated,
+                                 {f"e{k}": {c: v} for k, (c, v) in enumerate(dissipated.items())}, stored,
+                                 {f"s{k}": {c: v} for k, (c, v) in enumerate(stored.items())})
+
+    at_rest = balance(0.0, {"valves": -0.05, "load_resistance": 0.05}, {"gas": 2e-14})
+    assert at_rest.residual == pytest.approx(-2e-14, rel=1e-12, abs=0.0)
+    assert at_rest.relative_residual == pytest.approx(2e-14 / (0.1 + 2e-14), rel=1e-12, abs=0.0)
+    on_a_road = balance(100.0, {"tyre_damping": 60.0, "valves": 39.0}, {"gas": 0.9})
+    assert on_a_road.relative_residual == pytest.approx(0.1 / 100.0, rel=1e-9, abs=0.0)   # the road work, as before

@@ -93,8 +93,15 @@ class TimeEnergyBalance:
 
     @property
     def relative_residual(self) -> float:
-        """``|residual| / |road_work|``."""
-        return abs(self.residual) / max(abs(self.road_work), np.finfo(float).tiny)
+        """``|residual|`` over the energy the run moved: the larger of ``|road_work|`` and the
+        elements' dissipated and stored energies, each counted by its magnitude.
+
+        On a road the two are nearly equal. At rest, or on a road that does almost no work,
+        the road work alone measures nothing: a balance closed to 1e-14 J read as 8e293.
+        """
+        moved = sum(abs(v) for by in (self.dissipated_by_element, self.stored_change_by_element)
+                    for m in by.values() for v in m.values())
+        return abs(self.residual) / max(abs(self.road_work), moved, np.finfo(float).tiny)
 
     @property
     def mean_power(self) -> Mapping[str, float]:
