@@ -67,6 +67,10 @@ def test_the_specification_and_its_defaults(tmp_path):
     ("duration = 1e9", "", "simulation.duration"),
     ("dt = 1.0", "", "simulation.dt"),
     ("dt = 0.0007", "", "simulation.dt"),
+    ("duration = 1e-300", "", "simulation.duration"),      # no output sample to summarise: every row NaN
+    ("warmup = 1e300", "", "simulation.warmup"),           # its memory check named the duration
+    ("vapour_pressure = \"1e300 Pa\"", "", "simulation.vapour_pressure"),
+    ("charge_pressure = \"1e300 Pa\"", "", "simulation.charge_pressure"),   # LAPACK's complaints, then NaN rows
     ("", "coherence = \"coherent\"", "metrics.coherence"),
 ])
 def test_bad_settings_name_their_key(tmp_path, simulation, extra, key):

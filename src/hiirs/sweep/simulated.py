@@ -24,6 +24,7 @@ import numpy as np
 from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, run_case
 from hiirs.analysis.ensemble import BYTES_PER_SEED, statistic_unit, student_ci95
 from hiirs.config import Config, build_model, with_overrides
+from hiirs.config.plausible import check_physical
 from hiirs.config.vehicle import vehicle_mechanics
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError, HiirsError
@@ -62,6 +63,11 @@ def _number(table: Mapping, name: str, default: float, unit: str, bound: str = "
     return out
 
 
+def _pressure(table: Mapping, name: str, default: float) -> float:
+    """An absolute pressure within the commands' bounds (``hiirs simulate --charge-pressure``)."""
+    return check_physical(f"simulation.{name}", _number(table, name, default, "Pa"), "pressure", table.get(name))
+
+
 def _choice(table: Mapping, name: str, default, choices) -> str:
     v = table.get(name, default)
     if v not in choices:
@@ -94,8 +100,12 @@ def parse_simulation(table, config: Config) -> RunSettings:
     if not (steps >= 8 and abs(steps - round(steps)) <= 1e-9 * steps):
         raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
                           "a whole number (>= 8) of steps (the road record's period)")
+    if duration < 2 * dt:                        # the statistics take at least two output samples
+        raise ConfigError("simulation.duration", duration, f"at least two output steps (2 dt = {2 * dt:g} s)")
+    longer = "warmup" if warmup > duration else "duration"
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
-                 "simulation.duration", duration, "a shorter simulation.duration or a larger simulation.dt")
+                 f"simulation.{longer}", warmup if longer == "warmup" else duration,
+                 f"a shorter simulation.{longer} or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     check_memory(n * BYTES_PER_SEED, "the runs of one design's seeds", "simulation.seeds", n, "fewer seeds")
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
@@ -106,14 +116,14 @@ def parse_simulation(table, config: Config) -> RunSettings:
     if not isinstance(energy, bool):
         raise ConfigError("simulation.energy", energy, "true or false")
     linear = _choice(table, "laws", "nonlinear", ("nonlinear", "linear")) == "linear"
-    charge = None if "charge_pressure" not in table else _number(table, "charge_pressure", 0.0, "Pa")
+    charge = None if "charge_pressure" not in table else _pressure(table, "charge_pressure", 0.0)
     if linear and charge is not None:
         raise ConfigError("simulation.charge_pressure", table["charge_pressure"],
                           "no charge pressure with laws = 'linear'")
     settings = RunSettings(duration, warmup, dt, tuple(range(first, first + n)),
                            _choice(table, "method", default_method(), METHODS), rtol, atol,
                            _choice(table, "start", "road", STARTS), linear, charge, energy,
-                           _number(table, "max_residual", 1e-3, "1"), _number(table, "vapour_pressure", 1e3, "Pa"))
+                           _number(table, "max_residual", 1e-3, "1"), _pressure(table, "vapour_pressure", 1e3))
     try:
         build_model(config, linear=linear, charge_pressure=charge)
     except ConfigError as exc:
