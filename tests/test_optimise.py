@@ -215,7 +215,10 @@ def test_each_built_in_specification_loads_for_its_configuration(name, config):
 
 @pytest.mark.parametrize("argv, option", [(["--population", "2"], "--population"),
                                           (["--verify-duration", "-1"], "--verify-duration"),
-                                          (["--verify-seeds", "0"], "--verify-seeds")])
+                                          (["--verify-seeds", "0"], "--verify-seeds"),
+                                          # the archive of every design evaluated, checked before the search
+                                          (["--population", "100000000"], "--population"),
+                                          (["--generations", "100000000000"], "--generations")])
 def test_a_bad_option_is_named_by_the_option(tmp_path, capsys, argv, option):
     assert main(["optimise", "--config", "physical_hiirs", "--spec", str(_write(tmp_path)), "--out",
                  str(tmp_path / "o"), *argv]) == 2

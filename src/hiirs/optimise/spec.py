@@ -32,6 +32,7 @@ from hiirs.config import Config
 from hiirs.errors import ConfigError
 from hiirs.outputs import unit_of
 from hiirs.output.files import check_input_path
+from hiirs.output.guards import check_memory
 from hiirs.sweep.keys import check_keys, int_value, si_value
 from hiirs.sweep.metrics import check_metric, is_modal
 from hiirs.sweep.spec import RoadCase, SweepSpec, parse_spec
@@ -209,10 +210,15 @@ def parse_optimise_spec(tree: Mapping, *, base_dir: str | Path = ".", config: Co
     power = _objective(opt, "power", "harvested_power", search.config, metrics)
     if comfort == power:
         raise ConfigError("optimise.power", power, "a metric other than optimise.comfort")
+    population = int_value(opt, "optimise", "population", 24, 4)
+    generations = int_value(opt, "optimise", "generations", 10, 1)
+    designs = population * (generations + 1)     # every design the search evaluates is kept
+    key, value = ("optimise.generations", generations) if generations + 1 > population else ("optimise.population",
+                                                                                              population)
+    check_memory(float(designs) * (96.0 + 16.0 * max(1, len(search.parameters))), f"the archive of {designs:.3g} "
+                 "designs", key, value, "a smaller population or fewer generations")
     return OptimiseSpec(search, verify, comfort, power, _road(opt, search.roads),
-                        _constraints(opt, search.config, metrics),
-                        int_value(opt, "optimise", "population", 24, 4),
-                        int_value(opt, "optimise", "generations", 10, 1),
+                        _constraints(opt, search.config, metrics), population, generations,
                         int_value(opt, "optimise", "seed", 1, 0),
                         int_value(opt, "optimise", "points", 20, 1),
                         _number(opt, "tolerance", 0.05, 0.0, 1.0))
