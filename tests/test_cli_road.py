@@ -104,3 +104,13 @@ n_freq = 64
     assert main(["sweep", "--spec", str(spec), "--out", str(tmp_path / "s.csv")]) == 0
     header = [ln for ln in (tmp_path / "s.csv").read_text("utf-8").splitlines() if not ln.startswith("#")][0]
     assert "heave_acc_rms_wk [m/s^2]" in header and "heave_acc_rms_wk" in road
+
+
+def test_a_length_that_is_no_whole_number_of_steps_is_named_by_its_option(capsys, tmp_path, monkeypatch):
+    """The synthesis names the length ``road.length`` (the library's key); the command names ``--length``."""
+    monkeypatch.chdir(tmp_path)
+    assert main(["road-profile", "--road-class", "B", "--length", "10.01", "--dx", "0.05", "--out", "never.csv"]) == 2
+    err = capsys.readouterr().err
+    assert err == ("hiirs road-profile: error: --length: got 10.01, expected an integer multiple (>= 4) of "
+                   "--dx = 0.05\n")
+    assert list(tmp_path.iterdir()) == []

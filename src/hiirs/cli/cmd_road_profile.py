@@ -61,8 +61,13 @@ def run(args) -> int:
     check_memory(n * BYTES_PER_SAMPLE, "the profile", "--length", args.length, "a shorter profile or a larger --dx")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coh = coherence_model(cfg.road, args.coherence)
-    profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
-                                   n_band=(args.n_min, args.n_max))
+    try:
+        profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
+                                       n_band=(args.n_min, args.n_max))
+    except ConfigError as exc:                   # the library's key for the length: the option's name
+        if exc.key != "road.length":
+            raise
+        raise ConfigError("--length", args.length, exc.expected.replace("the sample step", "--dx =")) from None
     profile.to_csv(args.out)
     # the tracks are the profile's fields other than the distance x, named by the profile
     tracks = [(fl.name, getattr(profile, fl.name)) for fl in dataclasses.fields(profile) if fl.name != "x"]
