@@ -73,6 +73,7 @@ def test_json_has_units_provenance_and_differences(tmp_path, capsys):
     (["--speeds", "0"], "--speed"),
     (["--rtol", "2"], "--rtol"),
     (["--duration", "-1"], "--duration"),
+    (["--duration", "1e-9"], "--duration: got 1e-09, expected at least two output steps"),   # was 'summary: ...'
     (["--charge-pressure", "0.5 MPa"], "charge_pressure"),
     (["--config", "paper"], "mean_pressure"),
 ])

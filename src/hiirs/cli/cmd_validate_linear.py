@@ -89,6 +89,8 @@ def _check_size(args, n_cases: int) -> None:
     for key, value in (("--duration", args.duration), ("--warmup", args.warmup)):
         if not math.isfinite(value):
             raise ConfigError(key, value, "a finite time in s")
+    if args.duration < 2 * DT:                   # the statistics take at least two output samples
+        raise ConfigError("--duration", args.duration, f"at least two output steps (2 dt = {2 * DT:g} s)")
     samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / DT + 1
     key, value = ("--duration", args.duration) if args.duration >= args.warmup else ("--warmup", args.warmup)
     at_once = max(1, min(args.workers, n_cases))
