@@ -52,3 +52,15 @@ def test_bad_save_path_refused_before_the_fit(tmp_path, capsys, monkeypatch):
     assert main(["calibrate", "--save", str(tmp_path / "afile" / "fit.json")]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "--save" in err
+
+
+@pytest.mark.parametrize("option, value", [("--tolerance", "-1"), ("--tolerance", "nan"), ("--popsize", "3"),
+                                           ("--generations", "5"), ("--seed", "2")])
+def test_an_option_of_the_global_search_alone_is_refused_without_it(capsys, monkeypatch, option, value):
+    """The local fit took --tolerance, --popsize, --generations and --seed and ignored them (a tolerance of
+    -1 or nan ran and said nothing)."""
+    monkeypatch.setattr(cmd, "calibrate", lambda *a, **k: pytest.fail("fit ran"))
+    assert main(["calibrate", option, value]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith(f"hiirs calibrate: error: {option}: got ")
+    assert "expected --global with it" in err

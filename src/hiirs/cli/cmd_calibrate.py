@@ -5,6 +5,7 @@ from __future__ import annotations
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
 from hiirs.cli.common import add_progress_option, check_outputs, load_from_args, print_json, progress_for, seed, write_json
+from hiirs.errors import ConfigError
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
 
@@ -15,6 +16,10 @@ DEFAULT_PARAMS = "ha_mean_pressure,la_mean_pressure,line_length"
 BYTES_PER_DESIGN = 2e5
 #: bytes kept per evaluated design (its values, model values and residuals)
 BYTES_PER_RECORD = 1e3
+
+
+#: the options of --global alone and their defaults
+GLOBAL_DEFAULTS = {"popsize": 6, "generations": 40, "seed": 0, "tolerance": 0.05}
 
 
 def register(sub, parent) -> None:
@@ -34,10 +39,10 @@ def register(sub, parent) -> None:
     p.add_argument("--global", dest="global_search", action="store_true",
                    help="global search (differential evolution, each generation one batched modal sweep) over "
                         "the parameters' plausible ranges, then a least-squares polish; modal targets only")
-    p.add_argument("--popsize", type=int, default=6, help="with --global: population per parameter (default 6)")
-    p.add_argument("--generations", type=int, default=40, help="with --global: generations at most (default 40)")
-    p.add_argument("--seed", type=seed, default=0, help="with --global: seed of the optimiser (default 0)")
-    p.add_argument("--tolerance", type=float, default=0.05,
+    p.add_argument("--popsize", type=int, default=None, help="with --global: population per parameter (default 6)")
+    p.add_argument("--generations", type=int, default=None, help="with --global: generations at most (default 40)")
+    p.add_argument("--seed", type=seed, default=None, help="with --global: seed of the optimiser (default 0)")
+    p.add_argument("--tolerance", type=float, default=None,
                    help="with --global: largest |relative residual| that meets the target (default 0.05)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--save", metavar="FILE", default=None, help="also write the result as JSON")
@@ -56,8 +61,16 @@ def run(args) -> int:
     else:
         target = target_from_json(args.target)
     if args.global_search:
+        for name, value in GLOBAL_DEFAULTS.items():
+            if getattr(args, name) is None:
+                setattr(args, name, value)
         _check_size(args, len(params))
         return _global(args, target, params)
+    given = [name for name in GLOBAL_DEFAULTS if getattr(args, name) is not None]
+    if given:                                    # the local fit takes none of them: refused, not ignored
+        option = f"--{given[0]}"
+        raise ConfigError(option, getattr(args, given[0]), "--global with it (the local fit takes only "
+                                                           "--max-evaluations)")
     cfg = load_from_args(args)
     bar = progress_for(args, args.max_evaluations, label=NAME, unit="evaluations")
     try:
