@@ -41,3 +41,18 @@ def test_bad_spec_is_one_line_exit_2(tmp_path, capsys):
     assert main(["sweep", "--spec", str(spec), "--quiet"]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "parameters.1.key" in err
+
+
+def test_a_scheduler_address_that_is_none_is_one_line_exit_2(tmp_path, capsys):
+    """``--scheduler bogus``: Dask's address parser raised a ValueError, which ended in a traceback."""
+    import pytest
+
+    pytest.importorskip("distributed")
+    spec = tmp_path / "s.toml"
+    spec.write_text(textwrap.dedent(SPEC))
+    assert main(["sweep", "--spec", str(spec), "--out", str(tmp_path / "o.csv"), "--scheduler", "bogus",
+                 "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("hiirs sweep: error: --scheduler: got 'bogus', expected a "
+                                                    "reachable Dask scheduler")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]

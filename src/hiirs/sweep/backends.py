@@ -43,7 +43,7 @@ def run_dask(tasks, done: Callable, work: Callable, scheduler) -> int:
     if own:
         try:
             client = Client(scheduler, timeout="20s")
-        except (OSError, TimeoutError) as exc:
+        except (OSError, TimeoutError, ValueError) as exc:     # ValueError: no address (``bogus``)
             raise ConfigError("--scheduler", scheduler, f"a reachable Dask scheduler ({exc})") from None
     else:
         client = scheduler
