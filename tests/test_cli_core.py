@@ -188,7 +188,8 @@ def test_a_value_that_starts_with_a_minus_and_a_digit_is_a_value():
 
 @pytest.mark.parametrize("argv, word", [(["frf", "--out", "never.csv", "--foo", "1"], "--foo 1"),
                                         (["modes", "--real-interval=-1,0"], "--real-interval=-1,0"),
-                                        (["road", "--road-class", "C", "--speed", "72", "extra"], "extra")])
+                                        (["road", "--road-class", "C", "--speed", "72", "extra"], "extra"),
+                                        (["export", "statespace", "--out", "m.json", "--format", "x"], "--format x")])
 def test_an_unknown_word_is_named_by_the_command_it_was_given_to(argv, word, capsys, tmp_path, monkeypatch):
     """argparse reports a subcommand's leftover words from the top-level parser ("hiirs: error: ...
     (see hiirs -h)"); the line names the command, whose help lists its options."""
@@ -197,5 +198,6 @@ def test_an_unknown_word_is_named_by_the_command_it_was_given_to(argv, word, cap
         main(argv)
     assert exc.value.code == 2
     err = capsys.readouterr().err
-    assert err == f"hiirs {argv[0]}: error: unrecognized arguments: {word} (see hiirs {argv[0]} -h)\n"
+    command = " ".join(argv[:2] if argv[0] == "export" else argv[:1])      # export has kinds of its own
+    assert err == f"hiirs {command}: error: unrecognized arguments: {word} (see hiirs {command} -h)\n"
     assert list(tmp_path.iterdir()) == []

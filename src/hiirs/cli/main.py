@@ -67,9 +67,18 @@ class _Parser(argparse.ArgumentParser):
         (``hiirs frf: error: unrecognized arguments: --foo``, see ``hiirs frf -h``)."""
         parsed, extras = self.parse_known_args(args, namespace)
         if extras:
-            commands = getattr(self, "command_parsers", {})
-            commands.get(getattr(parsed, "command", None), self).error(f"unrecognized arguments: {' '.join(extras)}")
+            _chosen(self, parsed).error(f"unrecognized arguments: {' '.join(extras)}")
         return parsed
+
+
+def _chosen(parser: argparse.ArgumentParser, parsed: argparse.Namespace) -> argparse.ArgumentParser:
+    """The innermost parser ``parsed`` went through (``hiirs export statespace``'s, say)."""
+    while True:
+        subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+        name = getattr(parsed, subs[0].dest, None) if subs else None
+        if name not in (subs[0].choices if subs else {}):
+            return parser
+        parser = subs[0].choices[name]
 
 
 def chosen_command(argv: list[str]) -> str | None:
@@ -125,7 +134,6 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
         else:
             sub.add_parser(name, help=text, description=text)
     parser.set_defaults(_runners=runners)
-    parser.command_parsers = sub.choices         # name -> its parser, for the errors of its words
     return parser
 
 
