@@ -344,3 +344,17 @@ def test_the_default_method_is_the_compiled_engine_and_its_fallback_is_silent(tm
     code, out, _ = _run(["--config", "physical_hiirs", *base, "--method", COMPILED_METHOD, "--out",
                          str(tmp_path / "d")], capsys)
     assert code == 0 and f"--method {COMPILED_METHOD}: ran {OWN_METHOD} instead" in out
+
+
+@pytest.mark.parametrize("method", ["RadauIIA", "RadauIIA-numba"])
+def test_an_input_that_overflows_the_derivative_is_one_line(tmp_path, capsys, method):
+    """A CSV elevation of 1e300 m: the starting step came out nan and the step control failed with a
+    ValueError traceback (numpy path) or a ZeroDivisionError (compiled loop); a compiled run's failures
+    were also outside the conversion of integration failures into one line."""
+    csv = tmp_path / "road.csv"
+    csv.write_text("t [s],left [m],right [m]\n0,0,0\n0.001,1e300,0\n0.002,0,0\n0.003,0,0\n0.004,0,0\n0.005,0,0\n")
+    code, out, err = _run(["--config", "physical_hiirs", "--csv", str(csv), "--method", method, "--no-progress",
+                           "--out", str(tmp_path / "out")], capsys)
+    assert code == 2 and out == ""
+    assert err == "hiirs simulate: error: time integration failed: right-hand side not finite at t = 0 s\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["road.csv"]

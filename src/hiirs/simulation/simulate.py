@@ -345,14 +345,14 @@ def simulate(model: PhysicalModel, road: RoadInput, t_span: tuple[float, float],
     start = time.perf_counter()
     # RadauIIA-numba: the compiled loop where it applies (else None: the numpy path)
     why: list[str] = []
-    compiled = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
-                              bounds=bounds, progress=progress, energy=terms if energy else None,
-                              why=why) if method == COMPILED_METHOD else None
     try:
+        compiled = compiled_radau(asm, road, t_span, z0, t_eval, rtol=rtol, atol=atol * scale, max_step=max_step,
+                                  bounds=bounds, progress=progress, energy=terms if energy else None,
+                                  why=why) if method == COMPILED_METHOD else None
         run = compiled if compiled is not None else drive(
             _solver(method, asm, road, fun, jac, passengers, t_span, z0, rtol=rtol, atol=atol * scale,
                     max_step=max_step, progress=progress), t_eval, bounds)
-    except RuntimeError as exc:
+    except RuntimeError as exc:                  # a step below the rounding limit, a right-hand side not finite
         raise ModelError(f"time integration failed: {exc}") from None
     wall = time.perf_counter() - start
     if run.event is not None:

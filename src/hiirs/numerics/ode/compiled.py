@@ -196,7 +196,8 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
                                     np.ascontiguousarray(ys[:n], dtype=np.float64))
         return np.vstack([out, rates])
 
-    f = f_all(np.array([t0]), y[:, None])[:, 0]
+    with np.errstate(all="ignore"):              # a derivative that overflows: initial_step says so, in one line
+        f = f_all(np.array([t0]), y[:, None])[:, 0]
     h_abs = initial_step(f_all, t0, y, f, t1 - t0, max_step, rtol, atol)
     fs = np.full(16, np.nan)
     fs[[loop.F_T, loop.F_T1, loop.F_H_ABS, loop.F_FACCON, loop.F_RTOL, loop.F_MAX_STEP]] = (

@@ -153,7 +153,8 @@ class RadauIIA(OdeSolver):
         # are freed with it)
         self._counts = _Counts(system)
         self._counted = Semilinear(system.linear, system.indices, self._counts.forcing, self._counts.nonlinear)
-        self._f = self.fun(np.array([t0]), self.y[:, None])[:, 0]
+        with np.errstate(all="ignore"):          # a derivative that overflows: initial_step says so, in one line
+            self._f = self.fun(np.array([t0]), self.y[:, None])[:, 0]
         self._h_abs = initial_step(self.fun, t0, self.y, self._f, t1 - t0, max_step, rtol, atol)
         self._h_abs_old = self._error_norm_old = None
         self._newton_tol = max(10.0 * _EPS / rtol, min(0.03, rtol ** 0.5))

@@ -74,12 +74,23 @@ def initial_step(fun: Callable, t0: float, y0: np.ndarray, f0: np.ndarray, span:
     Returns
     -------
     float
+
+    Raises
+    ------
+    RuntimeError
+        When the derivative at the start or at the trial point is not finite (an input that
+        overflows): no step size can be chosen from it.
     """
+    if not np.all(np.isfinite(f0)):
+        raise RuntimeError(f"right-hand side not finite at t = {t0:.9g} s")
     scale = atol + np.abs(y0) * rtol
     d0, d1 = rms(y0 / scale), rms(f0 / scale)
     h0 = 1e-6 if d0 < 1e-5 or d1 < 1e-5 else 0.01 * d0 / d1
     h0 = min(h0, span)
-    f1 = fun(np.array([t0 + h0]), (y0 + h0 * f0)[:, None])[:, 0]
+    with np.errstate(all="ignore"):              # an overflow is reported below, in one line
+        f1 = fun(np.array([t0 + h0]), (y0 + h0 * f0)[:, None])[:, 0]
+    if not np.all(np.isfinite(f1)):
+        raise RuntimeError(f"right-hand side not finite at t = {t0 + h0:.9g} s")
     d2 = rms((f1 - f0) / scale) / h0
     h1 = max(1e-6, h0 * 1e-3) if d1 <= 1e-15 and d2 <= 1e-15 else (0.01 / max(d1, d2)) ** 0.25
     return min(100.0 * h0, h1, span, max_step)
