@@ -196,9 +196,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
                                     np.ascontiguousarray(ys[:n], dtype=np.float64))
         return np.vstack([out, rates])
 
-    with np.errstate(all="ignore"):              # a derivative that overflows: initial_step says so, in one line
-        f = f_all(np.array([t0]), y[:, None])[:, 0]
-    h_abs = initial_step(f_all, t0, y, f, t1 - t0, max_step, rtol, atol)
+    f, h_abs = _start(f_all, t0, y, t1, max_step, rtol, atol)
     fs = np.full(16, np.nan)
     fs[[loop.F_T, loop.F_T1, loop.F_H_ABS, loop.F_FACCON, loop.F_RTOL, loop.F_MAX_STEP]] = (
         t0, t1, h_abs, 1.0, rtol, max_step)
@@ -244,6 +242,15 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     k_eval = int(ist[loop.I_K_EVAL])
     return RadauRun(t_eval[:k_eval].copy(), out[:, :k_eval], event, t_event, int(ist[loop.I_RHS]),
                     int(ist[loop.I_JAC]), int(ist[loop.I_LU]), int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
+
+
+def _start(f_all: Callable, t0: float, y: np.ndarray, t1: float, max_step: float, rtol: float,
+           atol: np.ndarray) -> tuple[np.ndarray, float]:
+    """The derivative at the start and the starting step (a derivative that overflows is
+    :func:`~hiirs.numerics.ode.radau_control.initial_step`'s one-line error, without numpy's warnings)."""
+    with np.errstate(all="ignore"):
+        f = f_all(np.array([t0]), y[:, None])[:, 0]
+    return f, initial_step(f_all, t0, y, f, t1 - t0, max_step, rtol, atol)
 
 
 def _advance(loop: object, law: tuple, pas: tuple, lin: tuple, frc: tuple, slots: object, outer: np.ndarray,
