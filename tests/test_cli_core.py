@@ -70,6 +70,10 @@ def test_config_assumptions(capsys):
     (["frf", "--out", "never.csv", "--f-min", "-1"], ["--f-min", "-1.0", "positive"]),
     (["road", "--road-class", "C", "--speed", "72", "--points", "3"], ["--points: got 3, expected an integer >= 16"]),
     (["power", "--road-class", "C", "--speed", "72", "--points", "2"], ["--points: got 2, expected an integer >= 16"]),
+    # a road or a speed given twice was computed, and tabulated, twice
+    (["road", "--road-class", "C", "--speed", "72,20 m/s"], ["--speed: got '72,20 m/s'", "72 given twice"]),
+    (["report", "--out", "r", "--road-class", "C,c", "--quiet"], ["--road-class: got 'C,c'", "C given twice"]),
+    (["validate-linear", "--classes", "B,B"], ["--road-class: got 'B,B'", "B given twice"]),
 ])
 def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)

@@ -8,7 +8,7 @@ from hiirs.config.plausible import check_physical
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
-__all__ = ["SPEED_HELP", "parse_list", "speeds_kmh", "speed_kmh"]
+__all__ = ["SPEED_HELP", "distinct", "parse_list", "speeds_kmh", "speed_kmh"]
 
 
 def parse_list(text: str, key: str, cast=float) -> list:
@@ -72,7 +72,34 @@ def speeds_kmh(text: str, key: str = "--speed") -> list[float]:
     items = [item.strip() for item in text.split(",")]
     if not any(items):
         raise ConfigError(key, text, "at least one speed in km/h")
-    return [_speed(item, key, f"speeds in {SPEED_HELP}, comma-separated", text) for item in items]
+    return distinct([_speed(item, key, f"speeds in {SPEED_HELP}, comma-separated", text) for item in items], key,
+                    text)
+
+
+def distinct(values: list, key: str, text: str) -> list:
+    """``values`` when no two are equal, else a :class:`ConfigError` (a road or speed given twice would
+    be computed, and tabulated, twice).
+
+    Parameters
+    ----------
+    values : list
+        As parsed (``"C"``, or km/h: ``72`` and ``20 m/s`` are one speed).
+    key : str
+        The option, for the message.
+    text : str
+        The list as given.
+
+    Returns
+    -------
+    list
+    """
+    seen = []
+    for v in values:
+        if v in seen:
+            raise ConfigError(key, text, f"distinct values ({v:g} given twice)" if isinstance(v, float)
+                              else f"distinct values ({v} given twice)")
+        seen.append(v)
+    return values
 
 
 def speed_kmh(text: str, key: str = "--speed") -> float:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from hiirs.cli.bounds import speeds_kmh
+from hiirs.cli.bounds import distinct, speeds_kmh
 from hiirs.config.plausible import check_physical
 from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for, road_class,
                                seed, write_json)
@@ -102,7 +102,7 @@ def run(args) -> int:
     if args.config is None:
         args.config = DEFAULT_CONFIG
     json_path, text_path = _paths(args)
-    classes = [road_class(c) for c in args.classes.split(",")]
+    classes = distinct([road_class(c) for c in args.classes.split(",")], "--road-class", args.classes)
     speeds = speeds_kmh(args.speeds, "--speed")
     _check_size(args, len(classes) * len(speeds))
     charge = None
