@@ -6,7 +6,10 @@ given and what was expected, so that a one-line message is enough to fix it.
 
 from __future__ import annotations
 
-__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError", "expect_type"]
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError", "expect_type", "renamed"]
 
 
 class HiirsError(Exception):
@@ -69,6 +72,32 @@ def expect_type(value: object, types: type | tuple[type, ...], name: str, expect
         raise ArgumentError(f"{name}: got {value!r}, expected {expected}")
     if not isinstance(value, types):
         raise ArgumentError(f"{name}: got {type(value).__name__} {_short(value)}, expected {expected}")
+
+
+#: ``renamed``'s default: the value the error names is kept
+_KEPT = object()
+
+
+@contextmanager
+def renamed(key: str, new_key: str, value: object = _KEPT) -> Iterator[None]:
+    """Re-raise a :class:`ConfigError` keyed ``key`` under ``new_key``: the name its caller's user wrote
+    (a library's ``duration`` is the command's ``--duration``). Errors of other keys pass unchanged.
+
+    Parameters
+    ----------
+    key : str
+        The key the called code raises.
+    new_key : str
+        The option or entry to name instead.
+    value : object, optional
+        The value to show instead (default the error's own).
+    """
+    try:
+        yield
+    except ConfigError as exc:
+        if exc.key != key:
+            raise
+        raise ConfigError(new_key, exc.value if value is _KEPT else value, exc.expected) from None
 
 
 def _short(value: object) -> str:

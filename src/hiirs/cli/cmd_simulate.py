@@ -14,7 +14,7 @@ from hiirs.cli.common import count, import_meanwhile, json_document, load_from_a
 from hiirs.cli.simulate_ensemble import check_seeds
 from hiirs.config.units import to_si
 from hiirs.elements import element_type
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, renamed
 from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.output import remove_stale
 from hiirs.output.folders import check_output_folder
@@ -123,12 +123,8 @@ def _road_input(args, cfg, mech, speed: float):
         n = duration / args.dt
         if not (math.isfinite(n) and n >= 4 and abs(n - round(n)) <= 1e-9 * n):
             raise ConfigError("--duration", args.duration, f"a whole number (>= 4) of --dt = {args.dt:g} s steps")
-        try:
+        with renamed("duration", "--duration", duration):    # a record too short for the band
             road = SynthesisedRoad.from_config(cfg, mech, args.road_class, speed, duration, args.seed, args.dt)
-        except ConfigError as exc:                   # the record too short for the band: the option's name
-            if exc.key != "duration":
-                raise
-            raise ConfigError("--duration", duration, exc.expected) from None
         return road, duration, {"kind": "road", "road_class": args.road_class, "speed_m_s": speed,
                                 "seed": args.seed, "band_hz": list(road.band), "coherence": cfg.road.coherence}
     if args.sine is not None:

@@ -8,7 +8,7 @@ from hiirs.config.loader import build_system
 from hiirs.config.model import Config
 from hiirs.config.plausible import check_physical
 from hiirs.config.units import to_si
-from hiirs.errors import ConfigError, expect_type
+from hiirs.errors import ConfigError, expect_type, renamed
 from hiirs.laws.line import LineModel
 from hiirs.system.operating import charge_pressure_of
 from hiirs.system.physical import PhysicalModel
@@ -95,9 +95,5 @@ def model_from_options(cfg: Config, *, linear: bool = False, charge_pressure: st
     else:
         charge = check_physical("--charge-pressure", to_si("--charge-pressure", charge_pressure, "Pa"), "pressure",
                                 charge_pressure)
-    try:
+    with renamed("charge_pressure", "--charge-pressure"):
         return base.with_charge(charge)
-    except ConfigError as exc:
-        if exc.key != "charge_pressure":
-            raise
-        raise ConfigError("--charge-pressure", exc.value, exc.expected) from None

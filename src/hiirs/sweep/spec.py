@@ -30,7 +30,7 @@ from hiirs.config import Config, load_config
 from hiirs.config.loader import read_toml
 from hiirs.config.plausible import check_physical
 from hiirs.config.tables import check_band
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, renamed
 from hiirs.statlin.leg_laws import CIRCUIT_LEG_LAWS
 from hiirs.sweep.keys import SweptParameter, check_keys, int_value, parse_parameter, si_value, sweepable_fields
 from hiirs.sweep.metrics import MODAL_CERTIFIED, check_metric, is_modal, is_peak
@@ -259,12 +259,8 @@ def _base_config(tree: Mapping, base: Path, config: Config | None) -> tuple[str 
     resolved_cfg = None if cfg_path is None else (
         cfg_path if cfg_path in PRESETS and not (base / cfg_path).exists() else str(base / cfg_path))
     if config is None:
-        try:
+        with renamed("--config", "config", cfg_path):
             config = load_config(resolved_cfg, overrides)
-        except ConfigError as exc:
-            if exc.key == "--config":
-                raise ConfigError("config", cfg_path, exc.expected) from None
-            raise
     return cfg_path, overrides, config
 
 
