@@ -33,12 +33,12 @@ import numpy as np
 
 from hiirs.comfort import weighting
 from hiirs.elements import element_type
-from hiirs.errors import ModelError
+from hiirs.errors import ConfigError, ModelError
 from hiirs.outputs import statistic_name, unit_of
 from hiirs.spectra import check_band
 
 __all__ = ["DEFAULT_VAPOUR_PRESSURE", "WEIGHTING_OF_ROLE", "SimulationSummary", "band_rms", "summarize",
-           "check_valve_states"]
+           "check_valve_states", "check_window"]
 
 #: Vapour pressure of a mineral hydraulic oil, Pa absolute: a stated assumption (the
 #: configuration has no such field); below it the oil boils (air comes out of solution
@@ -84,6 +84,23 @@ def band_rms(x: np.ndarray, dt: float, band: tuple[float, float] | None = None,
     if weighting_name is not None:
         power = power * np.abs(weighting(f, weighting_name)) ** 2
     return float(np.sqrt(power[keep].sum()))
+
+
+def check_window(key: str, duration: float, dt: float) -> None:
+    """A one-line :class:`ConfigError` naming ``key`` unless the summarised window spans at least two
+    output steps (the statistics' least; a command checks it before it simulates).
+
+    Parameters
+    ----------
+    key : str
+        The option or entry of the duration.
+    duration : float
+        The window after the start-up, s.
+    dt : float
+        The output step, s.
+    """
+    if duration < 2 * dt:
+        raise ConfigError(key, duration, f"at least two output steps (2 dt = {2 * dt:g} s)")
 
 
 def _uniform_step(t: np.ndarray) -> float:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import sys
 
-from hiirs.cli.bounds import distinct, speeds_kmh
-from hiirs.cli.common import add_progress_option, load_from_args, parse_list, road_class, show_progress
+from hiirs.cli.bounds import speeds_kmh
+from hiirs.cli.common import add_progress_option, load_from_args, road_classes, show_progress
 from hiirs.cli.leg_law import add_leg_law_option, leg_law_of
 from hiirs.output import current
 from hiirs.output.folders import check_output_folder
@@ -45,8 +45,7 @@ def register(sub, parent) -> None:
 def run(args) -> int:
     check_output_folder(args.out, "--out")   # every file of the folder, before anything is computed
     front = None if args.front is None else read_front(args.front)
-    classes = distinct([road_class(c) for c in parse_list(args.road_class, "--road-class", str)], "--road-class",
-                       args.road_class)
+    classes = road_classes(args.road_class)
     speeds = speeds_kmh(args.speed, "--speed")
     cfg = load_from_args(args)
     from hiirs.road.settings import road_spectrum

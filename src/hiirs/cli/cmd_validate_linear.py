@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from hiirs.cli.bounds import distinct, speeds_kmh
+from hiirs.cli.bounds import speeds_kmh
 from hiirs.config.plausible import check_physical
-from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for, road_class,
-                               seed, write_json)
+from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for,
+                               road_classes, seed, write_json)
 from hiirs.config import build_model
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
@@ -16,6 +16,7 @@ from hiirs.numerics.kernel_cache import compile_notice
 from hiirs.numerics.ode.methods import METHODS, default_method
 from hiirs.output import atomic_open, check_output_path, current
 from hiirs.output.guards import check_memory
+from hiirs.analysis.time_summary import check_window
 from hiirs.analysis.validity import CLASSES, SPEEDS_KMH, validate_linear
 
 NAME = "validate-linear"
@@ -89,8 +90,7 @@ def _check_size(args, n_cases: int) -> None:
     for key, value in (("--duration", args.duration), ("--warmup", args.warmup)):
         if not math.isfinite(value):
             raise ConfigError(key, value, "a finite time in s")
-    if args.duration < 2 * DT:                   # the statistics take at least two output samples
-        raise ConfigError("--duration", args.duration, f"at least two output steps (2 dt = {2 * DT:g} s)")
+    check_window("--duration", args.duration, DT)
     samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / DT + 1
     key, value = ("--duration", args.duration) if args.duration >= args.warmup else ("--warmup", args.warmup)
     at_once = max(1, min(args.workers, n_cases))
@@ -102,7 +102,7 @@ def run(args) -> int:
     if args.config is None:
         args.config = DEFAULT_CONFIG
     json_path, text_path = _paths(args)
-    classes = distinct([road_class(c) for c in args.classes.split(",")], "--road-class", args.classes)
+    classes = road_classes(args.classes)
     speeds = speeds_kmh(args.speeds, "--speed")
     _check_size(args, len(classes) * len(speeds))
     charge = None

@@ -20,7 +20,7 @@ import numpy as np
 
 from hiirs.config import Config, load_config
 from hiirs.errors import ConfigError, HiirsError
-from hiirs.cli.bounds import parse_list
+from hiirs.cli.bounds import distinct, parse_list
 from hiirs.config.plausible import check_physical
 from hiirs.config.tree import PRESETS
 from hiirs.numerics.grid import FrequencyGrid
@@ -32,7 +32,7 @@ from hiirs.output.provenance import SCHEMA_VERSION
 
 __all__ = ["config_parent", "load_from_args", "grid_from_args", "add_grid_options", "check_inputs", "check_outputs",
            "write_json", "print_json", "write_csv", "json_document", "parse_list", "count",
-           "road_class", "region", "add_progress_option", "show_progress", "progress_for", "import_meanwhile"]
+           "road_class", "road_classes", "region", "add_progress_option", "show_progress", "progress_for", "import_meanwhile"]
 
 
 def count(text: str) -> int:
@@ -107,6 +107,22 @@ def road_class(text: str) -> str:
     str
     """
     return text.strip().upper()
+
+
+def road_classes(text: str, key: str = "--road-class") -> list[str]:
+    """Comma-separated ISO 8608 classes (``B,c``), each once.
+
+    Parameters
+    ----------
+    text : str
+    key : str
+        The option, for the message.
+
+    Returns
+    -------
+    list of str
+    """
+    return distinct([road_class(c) for c in parse_list(text, key, str)], key, text)
 
 
 def config_parent() -> argparse.ArgumentParser:

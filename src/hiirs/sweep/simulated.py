@@ -23,6 +23,7 @@ import numpy as np
 
 from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, run_case
 from hiirs.analysis.ensemble import BYTES_PER_SEED, statistic_unit, student_ci95
+from hiirs.analysis.time_summary import check_window
 from hiirs.config import Config, build_model, with_overrides
 from hiirs.config.plausible import check_physical
 from hiirs.config.vehicle import vehicle_mechanics
@@ -100,8 +101,7 @@ def parse_simulation(table, config: Config) -> RunSettings:
     if not (steps >= 8 and abs(steps - round(steps)) <= 1e-9 * steps):
         raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
                           "a whole number (>= 8) of steps (the road record's period)")
-    if duration < 2 * dt:                        # the statistics take at least two output samples
-        raise ConfigError("simulation.duration", duration, f"at least two output steps (2 dt = {2 * dt:g} s)")
+    check_window("simulation.duration", duration, dt)
     longer = "warmup" if warmup > duration else "duration"
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
                  f"simulation.{longer}", warmup if longer == "warmup" else duration,
