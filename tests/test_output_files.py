@@ -255,3 +255,16 @@ def test_an_output_folder_in_proc_is_named_and_nothing_runs(command, capsys, mon
     assert main([*command, "--out", "/proc/hiirs-out"]) == 2
     err = capsys.readouterr().err
     _one_line_error(err, f"hiirs {command[0]}: error: --out: got '/proc/hiirs-out', expected a path in a writable folder")
+
+
+def test_an_output_folder_is_probed_once_not_once_per_file(tmp_path, monkeypatch):
+    """check_output_folder probes the folder with its first file; its other files need no probe each."""
+    from hiirs.output.folders import check_output_folder
+
+    for name in ("a.csv", "b.png", "c.json", "results.json"):
+        (tmp_path / name).write_text("x")
+    made, real = [], files_mod.tempfile.mkdtemp
+    monkeypatch.setattr(files_mod.tempfile, "mkdtemp", lambda *a, **k: made.append(k.get("dir")) or real(*a, **k))
+    assert check_output_folder(tmp_path, "--out") == tmp_path
+    assert made == [tmp_path]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.png", "c.json", "results.json"]

@@ -101,7 +101,7 @@ def check_input_path(path: str | os.PathLike, key: str, *, allow_stdin: bool = F
 
 
 def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdout: bool = False,
-                      create_parents: bool = True) -> Path | None:
+                      create_parents: bool = True, probe: bool = True) -> Path | None:
     """Check that ``path`` can be written as a file, before any computation starts.
 
     Parameters
@@ -115,6 +115,10 @@ def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdo
     create_parents : bool
         Whether missing parent folders will be created (then an ancestor that is a file
         is refused); otherwise the parent must exist.
+    probe : bool
+        Make an empty folder in the nearest existing folder and remove it, to see that the
+        file system lets anything be made there; False where the caller has just probed that
+        folder (the other files of one output folder).
 
     Returns
     -------
@@ -148,20 +152,20 @@ def check_output_path(path: str | os.PathLike, key: str = "--out", *, allow_stdo
         raise OutputPathError(key, text, f"a regular file or a new path (it is {_kind(st.st_mode)}; "
                                          "hiirs never replaces it)")
     parent = target.parent
-    probe = parent
-    while not probe.exists():
+    found = parent                               # the nearest folder that exists
+    while not found.exists():
         if not create_parents:
             raise OutputPathError(key, text, f"a path in an existing folder ({str(parent)!r} does not exist)")
-        if probe.parent == probe:
+        if found.parent == found:
             break
-        probe = probe.parent
-    if probe.exists() and not probe.is_dir():
-        raise OutputPathError(key, text, f"a path inside a folder ({str(probe)!r} is a file)")
-    if probe.exists() and not os.access(probe, os.W_OK | os.X_OK):
-        raise OutputPathError(key, text, f"a path in a writable folder ({str(probe)!r} is not writable)")
-    refused = _refused_in(probe) if probe.is_dir() else None
+        found = found.parent
+    if found.exists() and not found.is_dir():
+        raise OutputPathError(key, text, f"a path inside a folder ({str(found)!r} is a file)")
+    if found.exists() and not os.access(found, os.W_OK | os.X_OK):
+        raise OutputPathError(key, text, f"a path in a writable folder ({str(found)!r} is not writable)")
+    refused = _refused_in(found) if probe and found.is_dir() else None
     if refused is not None:
-        raise OutputPathError(key, text, f"a path in a writable folder (nothing can be made in {str(probe)!r}: "
+        raise OutputPathError(key, text, f"a path in a writable folder (nothing can be made in {str(found)!r}: "
                                          f"{refused})")
     return target
 

@@ -70,15 +70,15 @@ def check_output_folder(path: str | os.PathLike, key: str = "--out",
             present = [e.name for e in entries]
         for name in present:
             if name.endswith(suffixes) or name in names:
-                check_output_path(out / name, key)
+                check_output_path(out / name, key, probe=False)     # the folder was probed above
     return out
 
 
 def _move_into(tmp: Path, out: Path, key: str) -> None:
     """Move every file of ``tmp`` into the existing folder ``out`` (checked first, all of them)."""
     moves = []
-    for src in sorted(tmp.iterdir()):
-        target = check_output_path(out / src.name, key, create_parents=False)
+    for k, src in enumerate(sorted(tmp.iterdir())):         # one probe of the folder serves every file
+        target = check_output_path(out / src.name, key, create_parents=False, probe=k == 0)
         try:
             mode = stat.S_IMODE(os.stat(target).st_mode)
         except FileNotFoundError:
