@@ -39,11 +39,11 @@ def register(sub, parent) -> None:
     p.add_argument("--global", dest="global_search", action="store_true",
                    help="global search (differential evolution, each generation one batched modal sweep) over "
                         "the parameters' plausible ranges, then a least-squares polish; modal targets only")
-    p.add_argument("--popsize", type=int, default=None, help="with --global: population per parameter (default 6)")
-    p.add_argument("--generations", type=int, default=None, help="with --global: generations at most (default 40)")
-    p.add_argument("--seed", type=seed, default=None, help="with --global: seed of the optimiser (default 0)")
+    p.add_argument("--popsize", type=int, default=None, help=f"with --global: population per parameter (default {GLOBAL_DEFAULTS['popsize']})")
+    p.add_argument("--generations", type=int, default=None, help=f"with --global: generations at most (default {GLOBAL_DEFAULTS['generations']})")
+    p.add_argument("--seed", type=seed, default=None, help=f"with --global: seed of the optimiser (default {GLOBAL_DEFAULTS['seed']})")
     p.add_argument("--tolerance", type=float, default=None,
-                   help="with --global: largest |relative residual| that meets the target (default 0.05)")
+                   help=f"with --global: largest |relative residual| that meets the target (default {GLOBAL_DEFAULTS['tolerance']:g})")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--save", metavar="FILE", default=None, help="also write the result as JSON")
     add_progress_option(p)
