@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from hiirs.calibration import calibrate, parameter
 from hiirs.calibration.targets import builtin_target, target_from_json
-from hiirs.cli.common import add_progress_option, check_outputs, load_from_args, print_json, progress_for, seed, write_json
+from hiirs.cli.common import (add_progress_option, check_outputs, load_from_args, print_json, progress_for, seed,
+                               write_json)
 from hiirs.errors import ConfigError
 from hiirs.output import unit_text
 from hiirs.output.guards import check_memory
@@ -39,11 +40,15 @@ def register(sub, parent) -> None:
     p.add_argument("--global", dest="global_search", action="store_true",
                    help="global search (differential evolution, each generation one batched modal sweep) over "
                         "the parameters' plausible ranges, then a least-squares polish; modal targets only")
-    p.add_argument("--popsize", type=int, default=None, help=f"with --global: population per parameter (default {GLOBAL_DEFAULTS['popsize']})")
-    p.add_argument("--generations", type=int, default=None, help=f"with --global: generations at most (default {GLOBAL_DEFAULTS['generations']})")
-    p.add_argument("--seed", type=seed, default=None, help=f"with --global: seed of the optimiser (default {GLOBAL_DEFAULTS['seed']})")
+    p.add_argument("--popsize", type=int, default=None,
+                   help=f"with --global: population per parameter (default {GLOBAL_DEFAULTS['popsize']})")
+    p.add_argument("--generations", type=int, default=None,
+                   help=f"with --global: generations at most (default {GLOBAL_DEFAULTS['generations']})")
+    p.add_argument("--seed", type=seed, default=None,
+                   help=f"with --global: seed of the optimiser (default {GLOBAL_DEFAULTS['seed']})")
     p.add_argument("--tolerance", type=float, default=None,
-                   help=f"with --global: largest |relative residual| that meets the target (default {GLOBAL_DEFAULTS['tolerance']:g})")
+                   help="with --global: largest |relative residual| that meets the target "
+                        f"(default {GLOBAL_DEFAULTS['tolerance']:g})")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--save", metavar="FILE", default=None, help="also write the result as JSON")
     add_progress_option(p)
