@@ -102,10 +102,9 @@ def parse_simulation(table, config: Config) -> RunSettings:
         raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
                           "a whole number (>= 8) of steps (the road record's period)")
     check_window("simulation.duration", duration, dt)
-    longer = "warmup" if warmup > duration else "duration"
-    check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run",
-                 f"simulation.{longer}", warmup if longer == "warmup" else duration,
-                 f"a shorter simulation.{longer} or a larger simulation.dt")
+    key, value = ("simulation.warmup", warmup) if warmup > duration else ("simulation.duration", duration)
+    check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run", key, value,
+                 f"a shorter {key} or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     check_memory(n * BYTES_PER_SEED, "the runs of one design's seeds", "simulation.seeds", n, "fewer seeds")
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
