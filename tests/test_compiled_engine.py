@@ -478,3 +478,20 @@ def test_a_signal_stops_a_run_without_a_progress_display_at_once(monkeypatch):
         sender.join()
         signal.signal(signal.SIGINT, previous)
     assert 0.0 < seen[-1][F_T] < span, seen[-1][F_T]  # stopped where the loop came back, not at the end
+
+
+def test_a_borrowed_view_is_the_same_memory_without_a_reference_count():
+    from numba import njit
+
+    from hiirs.numerics.ode.compiled_loop import borrowed
+
+    @njit
+    def through(pair, x):
+        (a, b), y = borrowed((pair, x))
+        a[0] = 7.0                               # a write reaches the owner
+        return a.sum() + b[1] + y[2, 1]
+
+    a, b, x = np.arange(3.0), np.arange(4, dtype=np.int64), np.arange(6.0).reshape(3, 2)
+    assert through((a, b), x) == 7.0 + 1.0 + 2.0 + 1 + 5.0
+    assert a[0] == 7.0
+

@@ -213,10 +213,12 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     s = outer.size
     state = (y, f, np.zeros((s, s)), np.zeros((n_all, 3)), np.zeros((n_all, 3)), np.zeros(n_all),
              y[bound_idx] - bound_val)
+    # the loop's work arrays, held here for the whole run: the loop borrows them (compiled_borrow)
+    work = (loop.workspace(n, s), np.empty(n_all), np.empty(n_all), np.empty((n_all, 3)))
     event = t_event = None
     while True:
         status = _advance(loop, law, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
-                          state, fs, ist)
+                          state, fs, ist, work)
         if status != loop.PAUSE:
             break
         if progress is not None:
@@ -255,10 +257,11 @@ def _start(f_all: Callable, t0: float, y: np.ndarray, t1: float, max_step: float
 
 def _advance(loop: object, law: tuple, pas: tuple, lin: tuple, frc: tuple, slots: object, outer: np.ndarray,
              atol: np.ndarray, t_eval: np.ndarray, out: np.ndarray, bound_idx: np.ndarray,
-             bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray) -> int:
+             bound_val: np.ndarray, state: tuple, fs: np.ndarray, ist: np.ndarray, work: tuple) -> int:
     """One call of the compiled loop (until it returns); numba's notice that passing the
     laws as a compiled function is an experimental feature is not shown."""
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="First-class function type feature is experimental")
         return int(loop.advance(law, pas, lin, frc, slots.real, slots.complex, slots.dense, slots.constants,
-                                slots.keys, slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist))
+                                slots.keys, slots.used, outer, atol, t_eval, out, bound_idx, bound_val, *state, fs, ist,
+                                work))

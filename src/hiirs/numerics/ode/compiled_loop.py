@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 from numba import njit
+from numba.core import cgutils, types
+from numba.extending import intrinsic
 
 from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_newton import (
@@ -27,7 +29,52 @@ from hiirs.numerics.ode.radau_newton import MAXITER
 
 guard()                                          # numba's cache of the kernels matches their sources
 
-__all__ = ["advance"]
+__all__ = ["advance", "borrowed"]
+
+
+def _strip(context, builder, ty, value):
+    """``value`` of type ``ty`` with each array's memory record and parent set to null;
+    anything else is the same value, with a reference of its own."""
+    if isinstance(ty, types.Array):
+        ary = context.make_array(ty)(context, builder, value=value)
+        ary.meminfo = cgutils.get_null_value(ary.meminfo.type)
+        ary.parent = cgutils.get_null_value(ary.parent.type)
+        return ary._getvalue()
+    if isinstance(ty, types.BaseTuple):
+        items = [_strip(context, builder, t, builder.extract_value(value, i)) for i, t in enumerate(ty)]
+        return context.make_tuple(builder, ty, items)
+    context.nrt.incref(builder, ty, value)
+    return value
+
+
+@intrinsic
+def borrowed(typingctx, x):
+    """``x`` (an array, or a tuple of arrays and other values, nested) as borrowed views:
+    the same memory, without numba's reference count.
+
+    Numba counts the references to every array it passes, takes from a tuple or slices,
+    each count an atomic increment or decrement of the array's memory record. The loop
+    passes its long-lived arrays (the system's matrices, the slots' factors, the run's
+    state and the iteration's work arrays) through a dozen calls a step; ``perf`` put
+    those counts at a sixth of the compiled code's time (``physical_hiirs``, 2026-12-25).
+    On a borrowed view, and on every view made from it, they test a null pointer and
+    return. A borrowed view does not keep its memory alive: :func:`advance` borrows only
+    what its caller holds for the whole call.
+
+    Parameters
+    ----------
+    x : numpy.ndarray or tuple
+        What to borrow; its owner must outlive every use of the result.
+
+    Returns
+    -------
+    numpy.ndarray or tuple
+        The same type and memory, arrays without a reference count.
+    """
+    def codegen(context, builder, signature, args):
+        return _strip(context, builder, signature.args[0], args[0])
+
+    return x(x), codegen
 
 
 @njit(cache=True)
@@ -186,7 +233,7 @@ def _crossed(bound_idx, bound_val, y_new, g_old):
 
 @njit(cache=True, nogil=True)
 def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, atol, t_eval, out, bound_idx,
-            bound_val, y, f, block, q_prev, q_step, y_step, g_old, fs, ist):
+            bound_val, y, f, block, q_prev, q_step, y_step, g_old, fs, ist, work):
     """Run the step loop from the state in the arrays until it must return; the status.
 
     Parameters
@@ -204,15 +251,23 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
         passengers: ``n + n_p`` rows).
     y, f, block, q_prev, q_step, y_step, g_old, fs, ist : numpy.ndarray
         The run's state (updated).
+    work : tuple
+        The iteration's arrays (:func:`~hiirs.numerics.ode.compiled_newton.workspace`) and
+        three more of the state's size: ``|y|``, the error scale and the dense output's
+        coefficients ``(n, 3)``.
 
     Returns
     -------
     int
     """
+    # every array below is its caller's for the whole call: borrowed, its counts cost nothing
+    law, pas, lin, frc, fac_r, fac_c, dense, consts = borrowed((law, pas, lin, frc, fac_r, fac_c, dense, consts))
+    keys, used, outer, atol, t_eval, out, bound_idx, bound_val = borrowed(
+        (keys, used, outer, atol, t_eval, out, bound_idx, bound_val))
+    y, f, block, q_prev, q_step, y_step, g_old, fs, ist = borrowed((y, f, block, q_prev, q_step, y_step, g_old, fs, ist))
+    wk, abs_y, scale, q = borrowed(work)
     n = y.size
     t1, max_step, steps_here = fs[F_T1], fs[F_MAX_STEP], 0
-    wk = workspace(lin[0].size - 1, outer.size)
-    abs_y, scale, q = np.empty(n), np.empty(n), np.empty((n, 3))
     while fs[F_T] < t1:
         t = fs[F_T]
         min_step = 10.0 * _ulp(t)
