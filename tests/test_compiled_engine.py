@@ -480,7 +480,7 @@ def test_a_signal_stops_a_run_without_a_progress_display_at_once(monkeypatch):
     assert 0.0 < seen[-1][F_T] < span, seen[-1][F_T]  # stopped where the loop came back, not at the end
 
 
-def test_a_borrowed_view_is_the_same_memory_without_a_reference_count():
+def test_a_borrowed_view_reads_and_writes_its_owners_memory():
     from numba import njit
 
     from hiirs.numerics.ode.compiled_loop import borrowed
