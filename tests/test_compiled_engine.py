@@ -333,11 +333,11 @@ def test_sparse_lu_with_diagonal_pivots_solves_as_superlu(name):
         for c in (MU_REAL / h, MU_COMPLEX / h):
             dtype = np.complex128 if isinstance(c, complex) else np.float64
             l_val, u_val = np.zeros(sym[6].size, dtype), np.zeros(sym[8].size, dtype)
-            u_diag, work = np.zeros(n, dtype), np.zeros(n, dtype)
-            assert cs.factor(sym, c, l_val, u_val, u_diag, work)
+            u_inv, work = np.zeros(n, dtype), np.zeros(n, dtype)
+            assert cs.factor(sym, c, l_val, u_val, u_inv, work)
             assert not work.any(), "the work array is left zero"
             b = rng.standard_normal(n).astype(dtype)
-            x = cs.solve(sym, l_val, u_val, u_diag, b)
+            x = cs.solve(sym, l_val, u_val, u_inv, b)
             assert cs.backward_error(sym, c, x, b) < 1e-14
             ref = splu(sparse.csc_matrix(c * sparse.identity(n, dtype=dtype, format="csc") - a)).solve(b)
             assert np.abs(x - ref).max() <= 1e-8 * np.abs(ref).max()

@@ -102,15 +102,30 @@ def test_compiled_run_differs_from_the_numpy_path_by_its_rounding_sensitivity(ca
 
 
 def test_compiled_and_numpy_runs_within_their_error_of_a_tight_run(car):
+    """Over 0.1 s the step sequences part, and where they part is rounding: the numpy path
+    started 1e-15 (relative) apart ends between 1.1e-2 and 3.5e-2 of a range from the tight
+    run (rtol = 1e-3; six starts, 2026-12-25). The compiled run must lie within that spread,
+    not near one draw of it."""
+    from hiirs.numerics.ode.radau import radau
+    from hiirs.simulation.split import split_assembly
+
     span = 0.1
     asm, fast, ref = _runs(car, span, 1e-3)
     tight = _runs(car, span, 1e-7)[2]
     magnitude = np.abs(tight.y).max(axis=1, keepdims=True) + asm.scale[:, None]
-    err_fast = np.max(np.abs(fast.y - tight.y) / magnitude)
-    err_ref = np.max(np.abs(ref.y - tight.y) / magnitude)
-    # each within its integration error (rtol = 1e-3: about 1.1e-2 of a range here), and the two alike
-    assert err_fast < 2e-2 and err_ref < 2e-2
-    assert abs(err_fast - err_ref) < 0.1 * max(err_fast, err_ref)
+
+    def error(run) -> float:
+        return float(np.max(np.abs(run.y - tight.y) / magnitude))
+
+    _, model, road = car
+    bounds, _ = _bounds(asm)
+    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    spread = [error(ref)]
+    for seed in range(3):
+        y0 = model.operating_point.state * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(asm.z0.size))
+        spread.append(error(radau(split_assembly(asm, road), None, (0.0, span), y0, ref.t, **kw)))
+    assert max(spread) < 5e-2, "each run within its integration error (rtol = 1e-3)"
+    assert error(fast) < 1.5 * max(spread)
 
 
 def test_both_axles_harvest(car):

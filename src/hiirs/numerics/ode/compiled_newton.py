@@ -132,7 +132,7 @@ def _matvec(lin, y):
 
 @njit(cache=True)
 def _lu_solve(fac, k, b, w, x):
-    """``x = M⁻¹ b`` from the factors in slot ``k`` of ``fac``: ``(sym, L, U, diagonal)``
+    """``x = M⁻¹ b`` from the factors in slot ``k`` of ``fac``: ``(sym, L, U, 1 / diagonal)``
     (:mod:`hiirs.numerics.ode.compiled_sparse`), ``w`` a work array."""
     solve_slot(fac[0], fac[1], fac[2], fac[3], k, b, w, x)
 

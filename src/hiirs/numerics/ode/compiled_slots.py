@@ -49,7 +49,7 @@ class Slots:
         self.keys = np.full(k, np.nan)
         self.used = np.zeros(k, dtype=np.int64)
         real = (np.zeros((k, n_l)), np.zeros((k, n_u)), np.ones((k, n)))
-        #: ``(sym, L, U, diagonal)`` of the real and the complex factorisations
+        #: ``(sym, L, U, 1 / diagonal)`` of the real and the complex factorisations
         self.real = (sym,) + real
         self.complex = (sym,) + tuple(np.zeros_like(a, dtype=np.complex128) for a in real)
         #: ``E``'s column blocks transposed, ``U_0ᵀ``, ``H_0`` and ``U_1ᵀ``'s real and imaginary parts
@@ -60,18 +60,18 @@ class Slots:
 
 @njit(cache=True)
 def _level(fac, c, k, outer, x):
-    """Factorise ``c I − A`` into slot ``k`` of ``fac`` (``(sym, L, U, diagonal)``) and
+    """Factorise ``c I − A`` into slot ``k`` of ``fac`` (``(sym, L, U, 1 / diagonal)``) and
     solve for ``U = M⁻¹ P``; ``(False, U)`` when a pivot is zero or a solve's backward
     error too large."""
-    sym, l_val, u_val, u_diag = fac[0], fac[1][k], fac[2][k], fac[3][k]
+    sym, l_val, u_val, u_inv = fac[0], fac[1][k], fac[2][k], fac[3][k]
     n, s = x.size, outer.size
     u = np.zeros((n, s), dtype=x.dtype)
-    if not factor(sym, c, l_val, u_val, u_diag, x):
+    if not factor(sym, c, l_val, u_val, u_inv, x):
         return False, u
     e = np.zeros(n, dtype=x.dtype)
     for j in range(s):
         e[outer[j]] = 1.0
-        col = solve(sym, l_val, u_val, u_diag, e)
+        col = solve(sym, l_val, u_val, u_inv, e)
         if backward_error(sym, c, col, e) > MAX_BACKWARD_ERROR:
             return False, u
         for r in range(n):

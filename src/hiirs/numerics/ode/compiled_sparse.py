@@ -80,7 +80,7 @@ def analyse(a: sparse.csc_matrix) -> tuple:
 
 
 @njit(cache=True)
-def factor(sym, c, l_val, u_val, u_diag, x):
+def factor(sym, c, l_val, u_val, u_inv, x):
     """``B = L U`` of ``B = (c I − A)[q][:, q]`` on the pattern of :func:`analyse`.
 
     Parameters
@@ -89,8 +89,10 @@ def factor(sym, c, l_val, u_val, u_diag, x):
         :func:`analyse`'s arrays.
     c : float or complex
         The shift.
-    l_val, u_val, u_diag : numpy.ndarray
-        Out: ``L``'s multipliers (unit diagonal), ``U``'s strict upper values and diagonal.
+    l_val, u_val, u_inv : numpy.ndarray
+        Out: ``L``'s multipliers (unit diagonal), ``U``'s strict upper values and the
+        reciprocals of its diagonal (a solve multiplies by them: a division, complex above
+        all, costs several multiplications, and a solve makes ``n`` of them in a chain).
     x : numpy.ndarray
         ``(n,)`` work array of ``c``'s type, zero on entry and on return.
 
@@ -115,7 +117,7 @@ def factor(sym, c, l_val, u_val, u_diag, x):
         x[j] = 0.0
         if pivot == 0.0:
             return False
-        u_diag[j] = pivot
+        u_inv[j] = 1.0 / pivot
         for r in range(l_ptr[j], l_ptr[j + 1]):
             i = l_row[r]
             l_val[r] = x[i] / pivot
@@ -124,9 +126,9 @@ def factor(sym, c, l_val, u_val, u_diag, x):
 
 
 @njit(cache=True)
-def solve_slot(sym, l_val, u_val, u_diag, k, b, w, x):
+def solve_slot(sym, l_val, u_val, u_inv, k, b, w, x):
     """``x = M⁻¹ b`` from :func:`factor`'s factors in row ``k`` of the pools ``l_val``,
-    ``u_val``, ``u_diag`` (``b``, ``x`` and the work array ``w`` of the factors' type)."""
+    ``u_val``, ``u_inv`` (``b``, ``x`` and the work array ``w`` of the factors' type)."""
     order, l_ptr, l_row, u_ptr, u_row = sym[0], sym[5], sym[6], sym[7], sym[8]
     n = b.size
     for i in range(n):
@@ -137,7 +139,7 @@ def solve_slot(sym, l_val, u_val, u_diag, k, b, w, x):
             for r in range(l_ptr[j], l_ptr[j + 1]):
                 w[l_row[r]] -= l_val[k, r] * wj
     for j in range(n - 1, -1, -1):
-        w[j] /= u_diag[k, j]
+        w[j] *= u_inv[k, j]
         wj = w[j]
         if wj != 0.0:
             for q in range(u_ptr[j], u_ptr[j + 1]):
@@ -147,12 +149,12 @@ def solve_slot(sym, l_val, u_val, u_diag, k, b, w, x):
 
 
 @njit(cache=True)
-def solve(sym, l_val, u_val, u_diag, b):
+def solve(sym, l_val, u_val, u_inv, b):
     """``x = M⁻¹ b`` from :func:`factor`'s factors (``b`` of the factors' type)."""
     n = b.size
-    w = np.empty(n, dtype=u_diag.dtype)
-    x = np.empty(n, dtype=u_diag.dtype)
-    solve_slot(sym, l_val.reshape((1, -1)), u_val.reshape((1, -1)), u_diag.reshape((1, -1)), 0, b, w, x)
+    w = np.empty(n, dtype=u_inv.dtype)
+    x = np.empty(n, dtype=u_inv.dtype)
+    solve_slot(sym, l_val.reshape((1, -1)), u_val.reshape((1, -1)), u_inv.reshape((1, -1)), 0, b, w, x)
     return x
 
 
