@@ -213,8 +213,7 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     s = outer.size
     state = (y, f, np.zeros((s, s)), np.zeros((n_all, 3)), np.zeros((n_all, 3)), np.zeros(n_all),
              y[bound_idx] - bound_val)
-    # the loop's work arrays, held here for the whole run: the loop borrows them (compiled_borrow)
-    work = (loop.workspace(n, s), np.empty(n_all), np.empty(n_all), np.empty((n_all, 3)))
+    work = _work_arrays(loop, n, s, n_all, frc[2].shape[2])
     event = t_event = None
     while True:
         status = _advance(loop, law, pas[:3], lin, frc, slots, outer, atol, t_eval, out, bound_idx, bound_val,
@@ -244,6 +243,13 @@ def radau_compiled(system: Semilinear, form: CompiledForm, t_span: tuple[float, 
     k_eval = int(ist[loop.I_K_EVAL])
     return RadauRun(t_eval[:k_eval].copy(), out[:, :k_eval], event, t_event, int(ist[loop.I_RHS]),
                     int(ist[loop.I_JAC]), int(ist[loop.I_LU]), int(ist[loop.I_STEPS]), int(ist[loop.I_REJECTS]))
+
+
+def _work_arrays(loop: object, n: int, s: int, n_all: int, r2: int) -> tuple:
+    """The loop's work arrays, held by the caller for the whole run: the loop borrows them
+    (:func:`~hiirs.numerics.ode.compiled_loop.borrowed`), so they must outlive every call."""
+    return (loop.workspace(n, s), loop.attempt_arrays(n, s, n_all, r2), np.empty(n_all), np.empty(n_all),
+            np.empty((n_all, 3)))
 
 
 def _start(f_all: Callable, t0: float, y: np.ndarray, t1: float, max_step: float, rtol: float,

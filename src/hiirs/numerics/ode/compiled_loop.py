@@ -22,7 +22,7 @@ from hiirs.numerics.ode.compiled_newton import (
     DONE, EVENT, F_ERR_OLD, F_FACCON, F_H, F_H_ABS, F_H_OLD, F_H_START, F_MAX_STEP, F_NEWTON_TOL, F_PREV_H,
     F_RTOL, F_T, F_T1, F_T_NEW, FAIL_FINITE, FAIL_SINGULAR, FAIL_STEP, I_HAVE_F, I_HAVE_PREV,
     I_HAVE_FP, I_JAC, I_K_EVAL, I_LU, I_PAUSE_EVERY, I_REJECTED, I_REJECTS, I_RHS, I_STEPS, MAX_FACTOR, MIN_FACTOR,
-    PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, copy1, copy2, workspace, _filtered, _forcing, _matvec, _on_grid, _predict, _ulp)
+    PAUSE, FAIL_PIVOT, _C, _E, _PT, _collocation, attempt_arrays, copy1, copy2, workspace, _filtered, _forcing, _matvec, _on_grid, _predict, _ulp)
 from hiirs.numerics.ode.compiled_passengers import passenger_error, passenger_rates, passenger_stages
 from hiirs.numerics.ode.compiled_slots import slot_of
 from hiirs.numerics.ode.radau_newton import MAXITER
@@ -121,9 +121,8 @@ def _scaled_rms(x, scale):
 
 
 @njit(cache=True)
-def _start_guess(q_prev, h_prev, h, n):
-    """``Dense.extrapolate``: the previous polynomial at this step's stage times."""
-    z0 = np.empty((3, n))
+def _start_guess(q_prev, h_prev, h, n, z0):
+    """``Dense.extrapolate``: the previous polynomial at this step's stage times, in ``z0``."""
     for i in range(3):
         x = 1.0 + _C[i] * (h / h_prev)
         p0, p1, p2 = x - 1.0, x * x - 1.0, x * x * x - 1.0
@@ -134,17 +133,23 @@ def _start_guess(q_prev, h_prev, h, n):
 
 @njit(cache=True)
 def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
-             scale, wk):
+             scale, wk, aw):
     """One trial of a step of size ``fs[F_H]``: ``(status, accepted, z, y_new, error_norm,
     safety)``; a rejection has set the next trial's ``fs[F_H_ABS]``. ``y``, ``f``, ``z``
     carry the passengers after the ``n`` states."""
     n, h, t, rtol = lin[0].size - 1, fs[F_H], fs[F_T], fs[F_RTOL]
     n_p = y.size - n
-    z0 = _start_guess(q_prev, fs[F_PREV_H], h, n) if ist[I_HAVE_PREV] else np.zeros((3, n))
+    z0 = aw[0]
+    if ist[I_HAVE_PREV]:
+        _start_guess(q_prev, fs[F_PREV_H], h, n, z0)
+    else:
+        for i in range(3):
+            for r in range(n):
+                z0[i, r] = 0.0
     first = ist[I_HAVE_F] == 0
     conv, n_iter, z_n, faccon, f_start, block_start = _collocation(
         law, lin, frc, fac_r, fac_c, dense, slot, t, y[:n], h, z0, scale[:n], fs[F_NEWTON_TOL], fs[F_FACCON],
-        first, outer, ist, wk)
+        first, outer, ist, wk, aw)
     fs[F_FACCON] = faccon
     if first:
         copy1(f[:n], f_start)
@@ -156,7 +161,7 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         fs[F_H_ABS] *= 0.5
         ist[I_REJECTS] += 1
         return DONE, False, z_n, y, 0.0, 0.0
-    z = np.empty((3, y.size))
+    z = aw[12]
     copy2(z[:, :n], z_n)
     if n_p:                                       # the same collocation, from the stages
         with_start = ist[I_HAVE_FP] == 0
@@ -164,7 +169,7 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         ist[I_HAVE_FP] = 1
         if with_start and not np.isfinite(f).all():
             return FAIL_FINITE, False, z, y, 0.0, 0.0
-    y_new, ze, rates, error_scale = np.empty(y.size), np.empty(y.size), np.empty(n), np.empty(y.size)
+    y_new, ze, rates, error_scale = aw[13], aw[14], aw[15], aw[16]
     for r in range(y.size):
         y_new[r] = y[r] + z[2, r]
         ze[r] = (_E[0] * z[0, r] + _E[1] * z[1, r] + _E[2] * z[2, r]) / h
@@ -172,8 +177,8 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         error_scale[r] = atol[r] + (abs_y[r] if abs_y[r] >= v else v) * rtol
     for r in range(n):
         rates[r] = f[r] + ze[r]
-    error = np.empty(y.size)
-    error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates)
+    error = aw[17]
+    error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates, aw)
     copy1(error[:n], error_n)
     copy1(error[n:], passenger_error(f, ze, n, h))
     error_norm = _scaled_rms(error, error_scale)
@@ -186,7 +191,7 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         rates = _rhs_at(law, lin, frc, outer, t, ye[:n])
         for r in range(n):
             rates[r] += ze[r]
-        error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates)
+        error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates, aw)
         copy1(error[:n], error_n)
         if n_p:
             fe = np.empty(y.size)
@@ -252,9 +257,10 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
     y, f, block, q_prev, q_step, y_step, g_old, fs, ist : numpy.ndarray
         The run's state (updated).
     work : tuple
-        The iteration's arrays (:func:`~hiirs.numerics.ode.compiled_newton.workspace`) and
-        three more of the state's size: ``|y|``, the error scale and the dense output's
-        coefficients ``(n, 3)``.
+        The iteration's and the attempt's arrays
+        (:func:`~hiirs.numerics.ode.compiled_newton.workspace`,
+        :func:`~hiirs.numerics.ode.compiled_newton.attempt_arrays`) and three more of the
+        state's size: ``|y|``, the error scale and the dense output's coefficients ``(n, 3)``.
 
     Returns
     -------
@@ -265,7 +271,7 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
     keys, used, outer, atol, t_eval, out, bound_idx, bound_val = borrowed(
         (keys, used, outer, atol, t_eval, out, bound_idx, bound_val))
     y, f, block, q_prev, q_step, y_step, g_old, fs, ist = borrowed((y, f, block, q_prev, q_step, y_step, g_old, fs, ist))
-    wk, abs_y, scale, q = borrowed(work)
+    wk, aw, abs_y, scale, q = borrowed(work)
     n = y.size
     t1, max_step, steps_here = fs[F_T1], fs[F_MAX_STEP], 0
     while fs[F_T] < t1:
@@ -295,7 +301,7 @@ def advance(law, pas, lin, frc, fac_r, fac_c, dense, consts, keys, used, outer, 
                 return FAIL_PIVOT
             status, accepted, z, y_new, error_norm, safety = _attempt(
                 law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, block, q_prev, fs, ist, abs_y,
-                scale, wk)
+                scale, wk, aw)
             if status != DONE:
                 return status
             if accepted:

@@ -23,7 +23,7 @@ from numba import njit
 
 from hiirs.numerics.kernel_cache import guard
 from hiirs.numerics.ode.compiled_dense import lu_factor_columns, lu_solve_columns
-from hiirs.numerics.ode.compiled_passengers import road_input
+from hiirs.numerics.ode.compiled_passengers import road_input_into
 from hiirs.numerics.ode.compiled_sparse import solve_slot
 from hiirs.numerics.ode.radau_control import EPS, GRID
 from hiirs.numerics.ode.radau_newton import MAXITER
@@ -31,7 +31,7 @@ from hiirs.numerics.ode.radau_tableau import C, E, P, T, TI
 
 guard()                                          # numba's cache of the kernels matches their sources
 
-__all__ = ["copy1", "copy2", "workspace", "DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
+__all__ = ["attempt_arrays", "copy1", "copy2", "workspace", "DONE", "NEED", "EVENT", "FAIL_STEP", "FAIL_FINITE", "FAIL_SINGULAR", "PAUSE", "FAIL_PIVOT"]
 
 DONE, NEED, EVENT, FAIL_STEP, FAIL_FINITE, FAIL_SINGULAR, PAUSE, FAIL_PIVOT = 0, 1, 2, 3, 4, 5, 6, 7
 # fs: floats of the run
@@ -86,14 +86,21 @@ def _predict(h_abs, h_old, err, err_old):
 
 @njit(cache=True)
 def _forcing(frc, t):
-    """``g(t) = B u(t) + c`` at each time of ``t``, ``(n, m)`` (``u`` the road input of
-    :func:`~hiirs.numerics.ode.compiled_passengers.road_input`; ``B``'s nonzeros by rows,
-    ``frc[4:7]``, added in the order of its columns)."""
+    """:func:`_forcing_into` in new arrays: ``(n, m)``."""
+    n, r2 = frc[0].shape[0], frc[2].shape[2]
+    return _forcing_into(frc, t, np.empty((n, t.size)), np.empty((r2, t.size)))
+
+
+@njit(cache=True)
+def _forcing_into(frc, t, out, u):
+    """``g(t) = B u(t) + c`` at each time of ``t`` in the first ``m`` columns of ``out``
+    ``(n, ≥ m)`` (``u`` the road input of
+    :func:`~hiirs.numerics.ode.compiled_passengers.road_input_into`, in ``u`` ``(2r, ≥ m)``;
+    ``B``'s nonzeros by rows, ``frc[4:7]``, added in the order of its columns)."""
     c = frc[1]
     b_ptr, b_col, b_val = frc[4], frc[5], frc[6]
     n = frc[0].shape[0]
-    u = road_input(frc, t)
-    out = np.empty((n, t.size))
+    road_input_into(frc, t, u)
     for j in range(t.size):
         for i in range(n):
             out[i, j] = c[i]
@@ -119,9 +126,14 @@ def _mul3(m, x):
 
 @njit(cache=True)
 def _matvec(lin, y):
-    """``A y`` for the CSR ``A``."""
+    """``A y`` for the CSR ``A``, in a new array."""
+    return _matvec_into(lin, y, np.zeros(lin[0].size - 1))
+
+
+@njit(cache=True)
+def _matvec_into(lin, y, out):
+    """``out = A y`` for the CSR ``A``."""
     ptr, ind, val = lin
-    out = np.zeros(ptr.size - 1)
     for i in range(ptr.size - 1):
         acc = 0.0
         for p in range(ptr[i], ptr[i + 1]):
@@ -138,20 +150,19 @@ def _lu_solve(fac, k, b, w, x):
 
 
 @njit(cache=True)
-def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk):
+def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk, aw):
     """``W_lin`` ``(3, n)`` from the two sparse solves, and ``ẏ``'s linear part and forcing
-    at ``t`` when asked for (in the arrays of :func:`workspace`)."""
+    at ``t`` when asked for (in the arrays of :func:`workspace` and :func:`attempt_arrays`)."""
     n = y.size
     r0, x0, w0, r1, x1, w1, w_lin = wk[13:]
-    ay = _matvec(lin, y)
-    times = np.empty(4 if with_start else 3)
+    ay, f_start = _matvec_into(lin, y, aw[18]), aw[22]
+    times = aw[19][:4] if with_start else aw[19][:3]
     off = times.size - 3
     for i in range(3):
         times[off + i] = t + h * _C[i]
     if with_start:
         times[0] = t
-    g_all = _forcing(frc, times)
-    f_start = np.empty(n)
+    g_all = _forcing_into(frc, times, aw[20], aw[21])
     for q in range(n):
         f_start[q] = g_all[q, 0] + ay[q]
     for q in range(n):
@@ -184,13 +195,37 @@ def workspace(n, s):
 
 
 @njit(cache=True)
-def _stage_values(x0, x1, y_s, z0, outer):
+def attempt_arrays(n, s, n_all, r2):
+    """The arrays of an attempt that it used to make each time (made once per run, as
+    :func:`workspace`): the starting guess, the transformed iterate and the stages
+    ``(3, n)`` each, the start's block of the laws' Jacobian ``(s, s)``, the stages' values
+    on ``S`` without and with ``φ`` ``(3s,)`` each; the error filter's solution, work
+    array, capacitance matrix, right-hand side, pivots and column; the stages and the
+    new state, ``ż_e``, the rates, the error scale and the error (with the passengers);
+    the linear stages' ``A y``, times, forcing ``(n, 4)``, road input ``(r2, 4)`` and ``ẏ``
+    at the start."""
+    return (np.empty((3, n)), np.empty((3, n)), np.empty((3, n)), np.empty((s, s)), np.empty(3 * s),
+            np.empty(3 * s), np.empty(n), np.empty(n), np.empty((s, s)), np.empty(s), np.empty(s, dtype=np.int64),
+            np.empty(s), np.empty((3, n_all)), np.empty(n_all), np.empty(n_all), np.empty(n), np.empty(n_all),
+            np.empty(n_all), np.empty(n), np.empty(4), np.empty((n, 4)), np.empty((r2, 4)), np.empty(n))
+
+
+@njit(cache=True)
+def _mul3_into(m, x, out):
+    """``out = m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x`` (:func:`_mul3`'s loops)."""
+    for i in range(3):
+        a, b, c = m[i, 0], m[i, 1], m[i, 2]
+        for r in range(x.shape[1]):
+            out[i, r] = a * x[0, r] + b * x[1, r] + c * x[2, r]
+    return out
+
+
+@njit(cache=True)
+def _stage_values(x0, x1, y_s, z0, outer, sigma_lin, sigma):
     """The stages' values on ``S`` without ``φ`` (``σ_lin = T̂ ξ + 1 ⊗ y_S``: on each
     nonlinear state ``T`` times its transformed increments) and at the starting guess,
     stage by stage."""
     s = outer.size
-    sigma_lin = np.empty(3 * s)
-    sigma = np.empty(3 * s)
     for j in range(s):
         a, b, c = x0[outer[j]], x1[outer[j]].real, x1[outer[j]].imag
         for i in range(3):
@@ -251,7 +286,7 @@ def _first_iterate(w_lin, w, z0, scale):
 
 @njit(cache=True)
 def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, tol, faccon, with_start,
-                 outer, ist, wk):
+                 outer, ist, wk, aw):
     """:func:`hiirs.numerics.ode.radau_newton.collocation` on a slot's matrices (``wk``
     from :func:`workspace`): returns ``(converged, iterations, z, faccon, f_start,
     block_start)``."""
@@ -259,16 +294,19 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
     ys3, ys4, phi3, phi4, jac3, jac4, a_cols, piv, work, rho, d_sigma, lin_phi, w_new = wk[:13]
     s, n = outer.size, y.size
     fn, ints, floats = law
-    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk)
-    w = _mul3(_TI, z0)
+    w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk, aw)
+    w, z_out, block_start = _mul3_into(_TI, z0, aw[1]), aw[2], aw[3]
     faccon = max(faccon, EPS) ** 0.8
-    block_start = np.zeros((s, s))
+    for i in range(s):
+        for j in range(s):
+            block_start[i, j] = 0.0
     if s == 0:                                    # without a nonlinear part the first iterate is the solution
         ist[I_RHS] += 4 if with_start else 3      # the stages' columns (and the start's) are the forcing's
         ok, z = _first_iterate(w_lin, w, z0, scale)
         return ok, 1, z, faccon, f_start, block_start
     y_s = y[outer]
-    sigma_lin, sigma = _stage_values(x0, x1, y_s, z0, outer)
+    sigma_lin, sigma = aw[4], aw[5]
+    _stage_values(x0, x1, y_s, z0, outer, sigma_lin, sigma)
     dw_norm_old = thq_old = math.nan
     k = 0
     for k in range(MAXITER):
@@ -299,7 +337,7 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
         _newton_matrix(a_cols, e_t, jac[off:], s)
         copy1(d_sigma, rho)
         if not lu_factor_columns(a_cols, piv, work):
-            return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
+            return False, k + 1, _mul3_into(_T, w, z_out), faccon, f_start, block_start
         lu_solve_columns(a_cols, piv, d_sigma)
         for i in range(3):
             for aa in range(s):
@@ -315,31 +353,30 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
                 acc += v * v
         dw_norm = math.sqrt(acc / (3 * n))
         if not math.isfinite(dw_norm):
-            return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
+            return False, k + 1, _mul3_into(_T, w, z_out), faccon, f_start, block_start
         if not math.isnan(dw_norm_old):
             thq = dw_norm / dw_norm_old
             theta = thq if math.isnan(thq_old) else math.sqrt(thq * thq_old)
             thq_old = thq
             if theta >= 0.99:
-                return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
+                return False, k + 1, _mul3_into(_T, w, z_out), faccon, f_start, block_start
             faccon = theta / (1.0 - theta)
         dw_norm_old = max(dw_norm, EPS)
         copy2(w, w_new)
         sigma += d_sigma
         if faccon * dw_norm <= tol:
-            return True, k + 1, _mul3(_T, w), faccon, f_start, block_start
-    return False, k + 1, _mul3(_T, w), faccon, f_start, block_start
+            return True, k + 1, _mul3_into(_T, w, z_out), faccon, f_start, block_start
+    return False, k + 1, _mul3_into(_T, w, z_out), faccon, f_start, block_start
 
 
 @njit(cache=True)
-def _filtered(fac_r, dense, slot, block, outer, b):
-    """``(M_0 − P N Pᵀ)⁻¹ b`` by the Woodbury identity (``StepMatrices.start``)."""
+def _filtered(fac_r, dense, slot, block, outer, b, aw):
+    """``(M_0 − P N Pᵀ)⁻¹ b`` by the Woodbury identity (``StepMatrices.start``), in the
+    arrays ``aw[6:12]`` of :func:`attempt_arrays`."""
     u, h_real = dense[1][slot], dense[2][slot]
     s = outer.size
-    y = np.empty(b.size)
-    _lu_solve(fac_r, slot, b, np.empty(b.size), y)
-    columns = np.empty((s, s))                    # I − N H by columns
-    k = np.empty(s)
+    y, columns, k = aw[6], aw[8], aw[9]          # columns: I − N H by columns
+    _lu_solve(fac_r, slot, b, aw[7], y)
     for j in range(s):
         acc_k = 0.0
         for i in range(s):
@@ -349,8 +386,8 @@ def _filtered(fac_r, dense, slot, block, outer, b):
             columns[j, i] = (1.0 if i == j else 0.0) - acc
             acc_k += block[j, i] * y[outer[i]]
         k[j] = acc_k
-    piv = np.empty(s, dtype=np.int64)
-    ok = lu_factor_columns(columns, piv, np.empty(s))
+    piv = aw[10]
+    ok = lu_factor_columns(columns, piv, aw[11])
     if ok:
         lu_solve_columns(columns, piv, k)
         for j in range(s):

@@ -22,7 +22,7 @@ from hiirs.numerics.ode.road_kinds import BUMP, PERIODIC, SINE
 
 guard()                                          # numba's cache of the kernels matches their sources
 
-__all__ = ["SIGNATURE", "no_passengers", "passenger_rates", "passenger_stages", "road_input"]
+__all__ = ["SIGNATURE", "no_passengers", "passenger_rates", "passenger_stages", "road_input", "road_input_into"]
 
 #: the signature of the passengers' rates: ``(x, ints, floats, out)``
 SIGNATURE = types.void(types.float64[:, ::1], types.int64[::1], types.float64[::1], types.float64[:, ::1])
@@ -62,15 +62,14 @@ def _analytic(kind, par, r, t, u, j):
 
 
 @njit(cache=True)
-def road_input(frc, t):
+def road_input_into(frc, t, u):
     """``u = [ξ, ξ̇]`` ``(2r, m)`` at the times ``t`` (the kinds of
     :mod:`hiirs.numerics.ode.road_kinds`): a periodic table as
     ``RoadInput.__call__`` (Horner's rule at one time, the powers at several), a sine or a
     bump by their formulas, a table on breakpoints by Horner's rule at the time clamped to
-    its span (``ξ̇ = 0`` outside)."""
+    its span (``ξ̇ = 0`` outside), in the first ``t.size`` columns of ``u`` ``(2r, ≥ m)``."""
     coef, par = frc[2], frc[3]
     kind, r2 = int(par[0]), coef.shape[2]
-    u = np.empty((r2, t.size))
     for j in range(t.size):
         if kind == SINE or kind == BUMP:
             _analytic(kind, par, r2 // 2, t[j], u, j)
@@ -91,6 +90,12 @@ def road_input(frc, t):
         for i in range(r2):
             u[i, j] = _cubic(coef, k, x, i, True) if inside or i < r2 // 2 else 0.0
     return u
+
+
+@njit(cache=True)
+def road_input(frc, t):
+    """:func:`road_input_into` in a new array ``(2r, m)``."""
+    return road_input_into(frc, t, np.empty((frc[2].shape[2], t.size)))
 
 
 @njit(cache=True)
