@@ -69,6 +69,7 @@ def test_the_specification_and_its_defaults(tmp_path):
     ("dt = 0.0007", "", "simulation.dt"),
     ("duration = 1e-300", "", "simulation.duration"),      # no output sample to summarise: every row NaN
     ("warmup = 1e300", "", "simulation.warmup"),           # its memory check named the duration
+    ("dt = 1e-300", "", "simulation.dt"),                 # its memory check named the duration
     ("vapour_pressure = \"1e300 Pa\"", "", "simulation.vapour_pressure"),
     ("charge_pressure = \"1e300 Pa\"", "", "simulation.charge_pressure"),   # LAPACK's complaints, then NaN rows
     ("", "coherence = \"coherent\"", "metrics.coherence"),

@@ -96,15 +96,17 @@ def parse_simulation(table, config: Config) -> RunSettings:
         raise ConfigError("simulation", table, "a table")
     check_keys(table, "simulation", _KEYS)
     duration, warmup = _number(table, "duration", 2.0, "s"), _number(table, "warmup", 0.5, "s", "nonnegative")
-    dt = _number(table, "dt", 1e-3, "s")
+    dt = _number(table, "dt", RunSettings.dt, "s")
     steps = (duration + warmup) / dt
     if not (steps >= 8 and abs(steps - round(steps)) <= 1e-9 * steps):
         raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
                           "a whole number (>= 8) of steps (the road record's period)")
     check_window("simulation.duration", duration, dt)
-    key, value = ("simulation.warmup", warmup) if warmup > duration else ("simulation.duration", duration)
+    # the key the size comes from: a step below its default, else the longer of warmup and duration
+    key, value = ("simulation.dt", dt) if dt < RunSettings.dt else \
+        ("simulation.warmup", warmup) if warmup > duration else ("simulation.duration", duration)
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run", key, value,
-                 f"a shorter {key} or a larger simulation.dt")
+                 "a larger simulation.dt" if key == "simulation.dt" else f"a shorter {key} or a larger simulation.dt")
     n, first = int_value(table, "simulation", "seeds", 1, 1), int_value(table, "simulation", "seed", 0, 0)
     check_memory(n * BYTES_PER_SEED, "the runs of one design's seeds", "simulation.seeds", n, "fewer seeds")
     rtol, atol = _number(table, "rtol", 1e-5, "1"), _number(table, "atol", 1e-5, "1")
