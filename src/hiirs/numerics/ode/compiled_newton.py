@@ -115,13 +115,8 @@ def _forcing_into(frc, t, out, u):
 
 @njit(cache=True)
 def _mul3(m, x):
-    """``m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x`` (no BLAS call at this size)."""
-    out = np.empty(x.shape)
-    for i in range(3):
-        a, b, c = m[i, 0], m[i, 1], m[i, 2]
-        for r in range(x.shape[1]):
-            out[i, r] = a * x[0, r] + b * x[1, r] + c * x[2, r]
-    return out
+    """``m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x``, in a new array (:func:`_mul3_into`)."""
+    return _mul3_into(m, x, np.empty(x.shape))
 
 
 @njit(cache=True)
@@ -212,7 +207,7 @@ def attempt_arrays(n, s, n_all, r2):
 
 @njit(cache=True)
 def _mul3_into(m, x, out):
-    """``out = m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x`` (:func:`_mul3`'s loops)."""
+    """``out = m @ x`` for a ``(3, 3)`` ``m`` and a ``(3, n)`` ``x`` (no BLAS call at this size)."""
     for i in range(3):
         a, b, c = m[i, 0], m[i, 1], m[i, 2]
         for r in range(x.shape[1]):
