@@ -54,6 +54,7 @@ TIERS = {
     "test_compiled_engine.py": "slow",     # the compiled engine against the numpy path
     "test_validate_linear_compiled.py": "slow",  # validate-linear on the compiled engine against the numpy path
     "test_full_car_physical.py": "slow",   # the physical full car: operating point, compiled run, power
+    "test_presets_2s.py": "slow",          # every preset's fixed 2 s run against its stored results
     "test_export_fmu_simulate.py": "slow",  # the FMU simulated by fmpy against hiirs simulate
     "test_levers_simulation.py": "slow",   # the physical circuit simulated with each lever against harshness
     "test_surrogate.py": "slow",           # the statistical linearisation against the simulation ensemble
