@@ -169,7 +169,7 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         ist[I_HAVE_FP] = 1
         if with_start and not np.isfinite(f).all():
             return FAIL_FINITE, False, z, y, 0.0, 0.0
-    y_new, ze, rates, error_scale = aw[13], aw[14], aw[15], aw[16]
+    y_new, ze, rates, error_scale, error = aw[13:18]
     for r in range(y.size):
         y_new[r] = y[r] + z[2, r]
         ze[r] = (_E[0] * z[0, r] + _E[1] * z[1, r] + _E[2] * z[2, r]) / h
@@ -177,7 +177,6 @@ def _attempt(law, pas, lin, frc, fac_r, fac_c, dense, slot, outer, atol, y, f, b
         error_scale[r] = atol[r] + (abs_y[r] if abs_y[r] >= v else v) * rtol
     for r in range(n):
         rates[r] = f[r] + ze[r]
-    error = aw[17]
     error_n, ok = _filtered(fac_r, dense, slot, block, outer, rates, aw)
     copy1(error[:n], error_n)
     copy1(error[n:], passenger_error(f, ze, n, h))

@@ -150,14 +150,15 @@ def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk, aw):
     at ``t`` when asked for (in the arrays of :func:`workspace` and :func:`attempt_arrays`)."""
     n = y.size
     r0, x0, w0, r1, x1, w1, w_lin = wk[13:]
-    ay, f_start = _matvec_into(lin, y, aw[18]), aw[22]
-    times = aw[19][:4] if with_start else aw[19][:3]
+    ay, stage_times, g_all, u, f_start = aw[18:23]
+    _matvec_into(lin, y, ay)
+    times = stage_times[:4] if with_start else stage_times[:3]
     off = times.size - 3
     for i in range(3):
         times[off + i] = t + h * _C[i]
     if with_start:
         times[0] = t
-    g_all = _forcing_into(frc, times, aw[20], aw[21])
+    _forcing_into(frc, times, g_all, u)
     for q in range(n):
         f_start[q] = g_all[q, 0] + ay[q]
     for q in range(n):
@@ -290,7 +291,8 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
     s, n = outer.size, y.size
     fn, ints, floats = law
     w_lin, x0, x1, f_start = _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk, aw)
-    w, z_out, block_start = _mul3_into(_TI, z0, aw[1]), aw[2], aw[3]
+    w, z_out, block_start, sigma_lin, sigma = aw[1:6]
+    _mul3_into(_TI, z0, w)
     faccon = max(faccon, EPS) ** 0.8
     for i in range(s):
         for j in range(s):
@@ -300,7 +302,6 @@ def _collocation(law, lin, frc, fac_r, fac_c, dense, slot, t, y, h, z0, scale, t
         ok, z = _first_iterate(w_lin, w, z0, scale)
         return ok, 1, z, faccon, f_start, block_start
     y_s = y[outer]
-    sigma_lin, sigma = aw[4], aw[5]
     _stage_values(x0, x1, y_s, z0, outer, sigma_lin, sigma)
     dw_norm_old = thq_old = math.nan
     k = 0
@@ -370,8 +371,8 @@ def _filtered(fac_r, dense, slot, block, outer, b, aw):
     arrays ``aw[6:12]`` of :func:`attempt_arrays`."""
     u, h_real = dense[1][slot], dense[2][slot]
     s = outer.size
-    y, columns, k = aw[6], aw[8], aw[9]          # columns: I − N H by columns
-    _lu_solve(fac_r, slot, b, aw[7], y)
+    y, w, columns, k, piv, col = aw[6:12]        # columns: I − N H by columns
+    _lu_solve(fac_r, slot, b, w, y)
     for j in range(s):
         acc_k = 0.0
         for i in range(s):
@@ -381,8 +382,7 @@ def _filtered(fac_r, dense, slot, block, outer, b, aw):
             columns[j, i] = (1.0 if i == j else 0.0) - acc
             acc_k += block[j, i] * y[outer[i]]
         k[j] = acc_k
-    piv = aw[10]
-    ok = lu_factor_columns(columns, piv, aw[11])
+    ok = lu_factor_columns(columns, piv, col)
     if ok:
         lu_solve_columns(columns, piv, k)
         for j in range(s):
