@@ -10,7 +10,7 @@ quadratures on (the command's default) and off. Printed: the process's wall time
 integrator's (``timing.json``), their real-time factors and the load: for the compiled
 method the best of ``--repeats`` runs (3; their median command time printed too: on the
 shared machine one run's time moves by up to half from minute to minute), one run of the
-numpy path. Target: at most
+numpy path, and the compiled command's speed-up over it. Target: at most
 ``duration / 10`` wall seconds for the whole command with energy on.
 """
 
@@ -78,6 +78,8 @@ def main(argv: list[str]) -> int:
             print(f"{method:<16}{'on' if energy else 'off':>8}{wall:>11.2f}{integ:>14.2f}"
                   f"{args.duration / wall:>13.1f}{runs[len(runs) // 2][0]:>10.2f}{os.getloadavg()[0]:>7.1f}")
     fast = results["RadauIIA-numba", True]
+    print(f"compiled / numpy RadauIIA command: {results['RadauIIA', True] / fast:.1f}x with energy on, "
+          f"{results['RadauIIA', False] / results['RadauIIA-numba', False]:.1f}x without")
     print(f"target: the command with energy on in <= {args.duration / 10:g} s (10x real time): "
           f"{'met' if fast <= args.duration / 10 else 'MISSED'} ({fast:.2f} s)")
     return 0
