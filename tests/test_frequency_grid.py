@@ -127,3 +127,28 @@ def test_resolve_grid_gives_every_analysis_the_same_defaults():
     with pytest.raises(ConfigError) as exc:
         resolve_grid(g, (0.1, 2.0))
     assert exc.value.key == "band"
+
+
+def test_the_output_step_is_one_default_read_where_each_run_is_set_up():
+    """``simulation.output_step``: the simulate command's --dt, a synthesised road, a campaign's
+    runs and validate-linear's size check all read it when called."""
+    from hiirs.analysis.campaign_run import RunSettings
+    from hiirs.cli.main import build_parser
+    from hiirs.config import build_model, load_preset
+    from hiirs.simulation.inputs import SynthesisedRoad
+    from hiirs.sweep.simulated import parse_simulation
+
+    cfg = load_preset("physical_hiirs")
+    assert defaults.get("simulation.output_step") == 1e-3
+    assert RunSettings().dt == 1e-3
+    with defaults.defaults_set({"simulation.output_step": 2e-3}):
+        assert RunSettings().dt == 2e-3
+        assert parse_simulation({"duration": 1.0, "warmup": 0.5}, cfg).dt == 2e-3
+        args = build_parser(["simulate"]).parse_args(["simulate", "--config", "physical_hiirs", "--road-class", "C", "--out", "unused"])
+        assert args.dt == 2e-3
+        with pytest.raises(ConfigError) as exc:                     # 3 ms is not a whole number of 2 ms steps
+            parse_simulation({"duration": 0.003, "warmup": 0.0}, cfg)
+        assert exc.value.key == "simulation.dt"
+        road = SynthesisedRoad.from_config(cfg, build_model(cfg).system.mechanics, "C", 20.0, 0.1, 0)
+        assert road.dt == 2e-3 and road.tracks.t[1] == pytest.approx(2e-3, rel=1e-12)
+    assert RunSettings(dt=5e-4).dt == 5e-4

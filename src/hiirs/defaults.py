@@ -38,6 +38,10 @@ Keys
     Upper end (capped to the analysis band) and points of the design section's FRF.
 ``report.design_power_points``
     Points of the design section's harvested-power spectrum.
+``simulation.output_step``
+    Output and road-record step in s of a simulation: ``hiirs simulate --dt``, a
+    synthesised road's record, ``validate-linear``'s runs, a campaign's ``[simulation] dt``,
+    the explorer's runs and the report's power trace.
 """
 
 from __future__ import annotations
@@ -74,6 +78,7 @@ DEFAULTS: Mapping[str, object] = MappingProxyType({
     "report.design_frf_f_max": 30.0,
     "report.design_frf_points": 600,
     "report.design_power_points": 2000,
+    "simulation.output_step": 1e-3,
 })
 
 _values: dict[str, object] = dict(DEFAULTS)

@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.analysis.ensemble import summary_values
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, band_rms, summarize
 from hiirs.errors import HiirsError
@@ -44,7 +45,7 @@ class RunSettings:
     warmup : float
         Start-up simulated first and left out, s.
     dt : float
-        Road sample and output step, s.
+        Road sample and output step, s (default ``simulation.output_step``, :mod:`hiirs.defaults`).
     seeds : tuple of int
         Road realisations of each design and road.
     method : str
@@ -68,7 +69,7 @@ class RunSettings:
 
     duration: float = 2.0
     warmup: float = 0.5
-    dt: float = 1e-3
+    dt: float = field(default_factory=lambda: float(defaults.get("simulation.output_step")))
     seeds: tuple[int, ...] = (0,)
     method: str = OWN_METHOD
     rtol: float = 1e-5

@@ -41,6 +41,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.config.model import RoadSettings
 from hiirs.output.provenance import unit_text
 from hiirs.elements import element_type
@@ -357,7 +358,7 @@ def _case_task(task) -> tuple[int, ValidityCase]:
 def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float, float], *,
                     classes: Sequence[str] = CLASSES, speeds_kmh: Sequence[float] = SPEEDS_KMH,
                     duration: float = 16.0, warmup: float = 2.0, seed: int = 1, rtol: float = 1e-4,
-                    dt: float = 1e-3, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
+                    dt: float | None = None, vapour_pressure: float = DEFAULT_VAPOUR_PRESSURE,
                     progress: Callable[[str], None] | None = None, seeds: int = 1,
                     windows: int = 4, method: str = DEFAULT_METHOD, workers: int = 1) -> ValidityTable:
     """The frequency model against the nonlinear simulation on every road.
@@ -383,8 +384,8 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
         Seed of the road synthesis (the same realisation for every case of one class).
     rtol : float
         Tolerance of the integrator (relative, and absolute in state scales).
-    dt : float
-        Road sample and output step, s.
+    dt : float or None
+        Road sample and output step, s (None: the default ``simulation.output_step``).
     vapour_pressure : float
         Pa absolute, for the cavitation time.
     progress : callable, optional
@@ -427,6 +428,7 @@ def validate_linear(model: PhysicalModel, road: RoadSettings, band: tuple[float,
         raise ConfigError("--method", method, f"one of {list(METHODS)}")
     if model.linear:
         raise ModelError("validate_linear: the model's laws are linear (build it with a charge pressure)")
+    dt = float(defaults.get("simulation.output_step")) if dt is None else dt
     options = dict(duration=duration, warmup=warmup, seed=seed, rtol=rtol, dt=dt, vapour_pressure=vapour_pressure,
                    seeds=int(seeds), windows=int(windows), method=method)
     roads = [(cls, v) for cls in classes for v in speeds_kmh]

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.cli.bounds import speed_kmh
 from hiirs.config.plausible import check_physical
 from hiirs.cli.common import count, import_meanwhile, json_document, load_from_args, road_class, seed
@@ -38,8 +39,6 @@ BYTES_PER_STATE_SAMPLE = 24.0
 CELL_CHARS = 19.0
 #: bytes per sample and wheel of a synthesised road record (the spectrum, the FFT, the tracks)
 SYNTHESIS_BYTES_PER_SAMPLE = 240.0
-#: default output step, s
-DEFAULT_DT = 1e-3
 FILES = ("summary.json", "timing.json", "timeseries.csv", "timeseries.parquet", "acceleration.png", "pressure.png",
          "motor_speed.png", "electrical_power.png")
 
@@ -73,8 +72,9 @@ def register(sub, parent) -> None:
                         "mean with its Student t 95 %% interval over them (default 1; --road-class only)")
     p.add_argument("--phase", choices=("in", "anti"), default="in",
                    help="sine: all wheels in phase, or the two sides in anti-phase (default in)")
-    p.add_argument("--dt", type=float, default=DEFAULT_DT, metavar="S",
-                   help="output and road-record step in s (default 0.001)")
+    step = float(defaults.get("simulation.output_step"))
+    p.add_argument("--dt", type=float, default=step, metavar="S",
+                   help=f"output and road-record step in s (default {step:g})")
     p.add_argument("--discard", type=float, default=None, metavar="S",
                    help=f"start-up interval left out of the summary, s (default {DISCARD_FRACTION:g} of the "
                         f"run, at most {MAX_DISCARD:g} s; 0 for a bump)")
@@ -241,7 +241,7 @@ def _check_size(args, model, duration: float) -> None:
     The error names ``--dt`` when it is below its default, else ``--duration``.
     """
     n_float = duration / args.dt
-    key, value = ("--dt", args.dt) if args.dt < DEFAULT_DT else ("--duration", duration)
+    key, value = ("--dt", args.dt) if args.dt < defaults.get("simulation.output_step") else ("--duration", duration)
     system = model.system
     mech, net = system.mechanics, system.network
     n_states = model.assembly().z0.size

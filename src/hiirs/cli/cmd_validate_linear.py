@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from hiirs import defaults
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.config.plausible import check_physical
 from hiirs.cli.common import (add_progress_option, count, load_from_args, print_json, progress_for,
@@ -22,8 +23,6 @@ from hiirs.analysis.validity import CLASSES, SPEEDS_KMH, validate_linear
 NAME = "validate-linear"
 HELP = "where the linear model holds: frequency model against the nonlinear time-domain simulation"
 
-#: output step of the simulations, s (that of hiirs.timedomain.validity.validate_linear)
-DT = 1e-3
 #: bytes per output sample of one road: the states, the traces, the synthesised tracks and the summary
 BYTES_PER_SAMPLE = 8.0e3
 #: the configuration used when --config is not given
@@ -90,8 +89,9 @@ def _check_size(args, n_cases: int) -> None:
     for key, value in (("--duration", args.duration), ("--warmup", args.warmup)):
         if not math.isfinite(value):
             raise ConfigError(key, value, "a finite time in s")
-    check_window("--duration", args.duration, DT)
-    samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / DT + 1
+    dt = float(defaults.get("simulation.output_step"))     # validate_linear's step
+    check_window("--duration", args.duration, dt)
+    samples = (max(args.duration, 0.0) + max(args.warmup, 0.0)) / dt + 1
     key, value = ("--duration", args.duration) if args.duration >= args.warmup else ("--warmup", args.warmup)
     at_once = max(1, min(args.workers, n_cases))
     check_memory(samples * BYTES_PER_SAMPLE * at_once, f"the simulated states of {at_once} road(s) at once", key,

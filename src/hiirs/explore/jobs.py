@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.analysis.campaign_run import start_state
 from hiirs.analysis.time_summary import DEFAULT_VAPOUR_PRESSURE, summarize
 from hiirs.analysis.time_traces import time_series_columns
@@ -44,8 +45,6 @@ __all__ = ["SimulationRequest", "Jobs", "run_simulation", "ABANDONED_S", "MAX_DU
 DEFAULT_DURATION = 5.0
 #: longest run the page starts, s
 MAX_DURATION = 120.0
-#: output step, s (``hiirs simulate --dt``)
-DT = 1e-3
 #: start-up interval left out of the summary: this fraction of the run, at most MAX_DISCARD s (as hiirs simulate)
 DISCARD_FRACTION, MAX_DISCARD = 0.2, 2.0
 #: samples of each trace sent to the page
@@ -76,9 +75,9 @@ class SimulationRequest:
 
     def check(self) -> None:
         """Refuse a duration or speed the page should not start (one-line errors naming them)."""
-        d = self.duration
-        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and 4 * DT <= d <= MAX_DURATION):
-            raise ConfigError("duration", d, f"a simulated time in s between {4 * DT:g} and {MAX_DURATION:g}")
+        d, shortest = self.duration, 4 * float(defaults.get("simulation.output_step"))
+        if isinstance(d, bool) or not isinstance(d, (int, float)) or not (math.isfinite(d) and shortest <= d <= MAX_DURATION):
+            raise ConfigError("duration", d, f"a simulated time in s between {shortest:g} and {MAX_DURATION:g}")
         check_physical("speed", self.speed_kmh, "speed")
         if not isinstance(self.linear, bool):
             raise ConfigError("linear", self.linear, "true or false")
@@ -121,8 +120,9 @@ def run_simulation(req: SimulationRequest, progress=None, note=None) -> dict:
     model = model_from_options(cfg, linear=req.linear, charge_pressure=req.charge_pressure)
     system = model.system
     speed = kmh_to_ms(req.speed_kmh, "speed")
-    road = SynthesisedRoad.from_config(cfg, system.mechanics, req.road_class, speed, req.duration, req.seed, DT)
-    t = DT * np.arange(int(math.floor(req.duration / DT + 1e-9)) + 1)
+    dt = float(defaults.get("simulation.output_step"))   # that of hiirs simulate
+    road = SynthesisedRoad.from_config(cfg, system.mechanics, req.road_class, speed, req.duration, req.seed, dt)
+    t = dt * np.arange(int(math.floor(req.duration / dt + 1e-9)) + 1)
     discard = min(MAX_DISCARD, DISCARD_FRACTION * req.duration)
     method = default_method()                    # the compiled engine where numba is installed, as campaigns
     notice = compile_notice(method, linear=req.linear)
@@ -135,7 +135,7 @@ def run_simulation(req: SimulationRequest, progress=None, note=None) -> dict:
                         vapour_pressure=DEFAULT_VAPOUR_PRESSURE)
     return {"summary": summary.to_dict(), "traces": _traces(time_series_columns(sim, system, road)),
             "run": {"road_class": req.road_class, "speed_kmh": req.speed_kmh, "duration_s": float(t[-1]),
-                    "dt_s": DT, "discard_s": discard, "seed": req.seed, "method": method, "engine": sim.engine,
+                    "dt_s": dt, "discard_s": discard, "seed": req.seed, "method": method, "engine": sim.engine,
                     "laws": "linear" if req.linear else "nonlinear",
                     "charge_pressure_pa": model.charge_pressure, "wall_time_s": sim.wall_time,
                     "rhs_evaluations": sim.n_rhs}}

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.errors import ConfigError
 from hiirs.numerics.ode.road_kinds import BUMP, SINE
 from hiirs.road.coherence import CoherenceModel
@@ -145,8 +146,9 @@ class SynthesisedRoad(_Evaluable):
     seed : int
     band : tuple of float
         Synthesised harmonics, Hz.
-    dt : float
-        Sample step of the record, s (interpolated by a periodic cubic spline).
+    dt : float or None
+        Sample step of the record, s (interpolated by a periodic cubic spline); None: the
+        default ``simulation.output_step`` (:mod:`hiirs.defaults`).
     """
 
     road_class: str
@@ -158,12 +160,14 @@ class SynthesisedRoad(_Evaluable):
     duration: float
     seed: int
     band: tuple[float, float]
-    dt: float = 1e-3
+    dt: float | None = None
     tracks: WheelTracks = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         from hiirs.simulation.simulate import RoadInput
 
+        if self.dt is None:
+            object.__setattr__(self, "dt", float(defaults.get("simulation.output_step")))
         object.__setattr__(self, "wheel_names", _names(self.wheel_names))
         object.__setattr__(self, "positions", tuple((float(x), float(y)) for x, y in self.positions))
         tracks = synthesize_wheel_tracks(self.spectrum, self.coherence, self.positions, self.speed,
@@ -175,7 +179,7 @@ class SynthesisedRoad(_Evaluable):
 
     @classmethod
     def from_config(cls, cfg, mechanics, road_class: str, speed: float, duration: float, seed: int,
-                    dt: float = 1e-3) -> SynthesisedRoad:
+                    dt: float | None = None) -> SynthesisedRoad:
         """The road of a configuration (its road settings and analysis band) under a vehicle.
 
         Parameters
@@ -186,9 +190,11 @@ class SynthesisedRoad(_Evaluable):
         road_class : str
         speed : float
             m/s.
-        duration, dt : float
+        duration : float
             s.
         seed : int
+        dt : float or None
+            Record step, s (None: the default ``simulation.output_step``).
 
         Returns
         -------

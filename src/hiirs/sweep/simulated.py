@@ -21,6 +21,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from hiirs import defaults
 from hiirs.analysis.campaign_run import STARTS, RunResult, RunSettings, run_case
 from hiirs.analysis.ensemble import BYTES_PER_SEED, statistic_unit, student_ci95
 from hiirs.analysis.time_summary import check_window
@@ -96,14 +97,15 @@ def parse_simulation(table, config: Config) -> RunSettings:
         raise ConfigError("simulation", table, "a table")
     check_keys(table, "simulation", _KEYS)
     duration, warmup = _number(table, "duration", 2.0, "s"), _number(table, "warmup", 0.5, "s", "nonnegative")
-    dt = _number(table, "dt", RunSettings.dt, "s")
+    default_dt = float(defaults.get("simulation.output_step"))
+    dt = _number(table, "dt", default_dt, "s")
     steps = (duration + warmup) / dt
     if not (steps >= 8 and abs(steps - round(steps)) <= 1e-9 * steps):
         raise ConfigError("simulation.dt", dt, f"a step dividing warmup + duration ({duration + warmup:g} s) into "
                           "a whole number (>= 8) of steps (the road record's period)")
     check_window("simulation.duration", duration, dt)
     # the key the size comes from: a step below its default, else the longer of warmup and duration
-    key, value = ("simulation.dt", dt) if dt < RunSettings.dt else \
+    key, value = ("simulation.dt", dt) if dt < default_dt else \
         ("simulation.warmup", warmup) if warmup > duration else ("simulation.duration", duration)
     check_memory((duration + warmup) / dt * _BYTES_PER_SAMPLE, "the simulated states of one run", key, value,
                  "a larger simulation.dt" if key == "simulation.dt" else f"a shorter {key} or a larger simulation.dt")
