@@ -5,7 +5,13 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+ENGINE := $(VENV)/.engine-compiled
+# the compiled engine's sources: an edit makes numba compile it again (tests/conftest.py does it too)
+KERNELS := $(wildcard src/hiirs/laws/kernels*.py src/hiirs/numerics/ode/compiled_*.py) src/hiirs/numerics/ode/road_kinds.py
 OUT    ?= report
+# Bytecode is cached under .venv/pycache even where the shell sets PYTHONDONTWRITEBYTECODE
+# (the source tree stays clean): each of the suite's processes would compile every module again.
+PYENV  := env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX=$(CURDIR)/$(VENV)/pycache
 
 .PHONY: setup reproduce test bench clean
 
@@ -15,16 +21,21 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
+# numba compiles the simulation engine on its first run (about a minute, on one core) and caches
+# it beside its sources; one short run does it here, once per installation or kernel edit, as a
+# build step, so that the suite's two workers start on a filled cache
+$(ENGINE): $(STAMP) $(KERNELS)
+	@d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && \
+	$(PYENV) $(BIN)/hiirs simulate --config physical_hiirs --road-class C --duration 0.05 --no-progress --out "$$d/run" >/dev/null
+	@touch $@
+
 setup: $(STAMP)
 
 reproduce: $(STAMP)
 	$(BIN)/hiirs reproduce --out $(OUT)
 
-# Bytecode is cached under .venv/pycache even where the shell sets PYTHONDONTWRITEBYTECODE
-# (the source tree stays clean): each of the suite's processes would compile every module again.
-test: $(STAMP)
-	env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX=$(CURDIR)/$(VENV)/pycache \
-	OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadgroup --no-loadscope-reorder
+test: $(ENGINE)
+	$(PYENV) OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadgroup --no-loadscope-reorder
 
 bench: $(STAMP)
 	for b in bench/bench_*.py; do $(BIN)/python $$b || exit 1; done

@@ -102,7 +102,8 @@ def pytest_configure(config):
 
     On an empty numba cache (a fresh clone) the first compiled run of each worker would
     compile the same engine at the same time (about a minute each); one short
-    ``hiirs simulate`` here fills the cache for all of them. Nothing is done on a worker, in
+    ``hiirs simulate`` here fills the cache for all of them (``make test`` has done it already,
+    as a build step, unless a kernel changed since). Nothing is done on a worker, in
     a single process, without numba or with the cache already filled; a failure here is
     left to the tests that run the engine to report.
     """
