@@ -12,6 +12,7 @@ from hiirs.cli.common import check_outputs, load_from_args, road_class, seed
 from hiirs.errors import ConfigError
 from hiirs.output.guards import check_memory
 from hiirs.road import synthesize_two_track
+from hiirs.road.synthesis import sample_count
 
 #: bytes per sample of the synthesis (profile arrays, spectrum, FFT work space)
 BYTES_PER_SAMPLE = 160
@@ -40,9 +41,11 @@ def register(sub, parent) -> None:
 
 
 def _check_values(args) -> None:
-    """Bounds of --length, --dx, --n-min and --n-max; --n-max at most the Nyquist limit 1/(2 dx)."""
+    """Bounds of --length, --dx, --n-min and --n-max; --length a whole number of --dx; --n-max at
+    most the Nyquist limit 1/(2 dx)."""
     check_physical("--length", args.length, "road_length")
     check_physical("--dx", args.dx, "spacing")
+    sample_count("--length", args.length, args.dx, "--dx")
     check_physical("--n-min", args.n_min, "spatial_frequency")
     check_physical("--n-max", args.n_max, "spatial_frequency")
     nyquist = 1.0 / (2.0 * args.dx)
@@ -61,13 +64,8 @@ def run(args) -> int:
     check_memory(n * BYTES_PER_SAMPLE, "the profile", "--length", args.length, "a shorter profile or a larger --dx")
     spectrum = road_spectrum(cfg.road, args.road_class)
     coh = coherence_model(cfg.road, args.coherence)
-    try:
-        profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
-                                       n_band=(args.n_min, args.n_max))
-    except ConfigError as exc:                   # the library's key for the length: the option's name
-        if exc.key != "road.length":
-            raise
-        raise ConfigError("--length", args.length, exc.expected.replace("the sample step", "--dx =")) from None
+    profile = synthesize_two_track(spectrum, coh, args.length, args.dx, seed=args.seed,
+                                   n_band=(args.n_min, args.n_max))
     profile.to_csv(args.out)
     # the tracks are the profile's fields other than the distance x, named by the profile
     tracks = [(fl.name, getattr(profile, fl.name)) for fl in dataclasses.fields(profile) if fl.name != "x"]

@@ -39,7 +39,7 @@ from hiirs.road.coherence import CoherenceModel
 from hiirs.road.spectrum import RoadSpectrum, check_positive_finite
 from hiirs.spectra import check_band
 
-__all__ = ["RoadProfile", "synthesize_two_track", "synthesize_from_psd"]
+__all__ = ["RoadProfile", "synthesize_two_track", "synthesize_from_psd", "sample_count"]
 
 #: Tolerance on length/dx (and duration/dt) being an integer.
 _INTEGER_RATIO_RTOL = 1e-9
@@ -146,11 +146,32 @@ class RoadProfile:
         return cls(x=data[:, 0], left=data[:, 1], right=data[:, 2])
 
 
-def _n_samples(key: str, total: float, step: float) -> int:
+def sample_count(key: str, total: float, step: float, step_key: str | None = None) -> int:
+    """The number of steps in a record: ``total / step``, a whole number of at least 4.
+
+    Parameters
+    ----------
+    key : str
+        The option or field of ``total``, for the error.
+    total, step : float
+        Record length and sample step (the same unit).
+    step_key : str, optional
+        The option or field of ``step``, named in the error (else "the sample step").
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ConfigError
+        Naming ``key`` when ``total`` is not such a multiple of ``step``.
+    """
     ratio = total / step
     n = int(round(ratio))
     if n < 4 or abs(ratio - n) > _INTEGER_RATIO_RTOL * ratio:
-        raise ConfigError(key, total, f"an integer multiple (>= 4) of the sample step {step!r}")
+        of = "the sample step" if step_key is None else f"{step_key} ="
+        raise ConfigError(key, total, f"an integer multiple (>= 4) of {of} {step!r}")
     return n
 
 
@@ -231,7 +252,7 @@ def synthesize_two_track(
     dx = check_positive_finite("road.dx", dx)
     seed = _check_rng_seed(seed)
     n_lo, n_hi = check_band("road.n_band", n_band)
-    n = _n_samples("road.length", length, dx)
+    n = sample_count("road.length", length, dx)
     dn = 1.0 / (n * dx)
     k_all = np.arange(1, (n - 1) // 2 + 1)  # strictly below Nyquist
     n_k = k_all * dn
@@ -315,7 +336,7 @@ def synthesize_from_psd(
         raise ModelError("f must be strictly increasing and >= 0")
     if not np.allclose(s_arr, np.conj(np.swapaxes(s_arr, 1, 2)), rtol=1e-10, atol=0.0):
         raise ModelError("psd_matrix is not Hermitian")
-    n = _n_samples("duration", duration, dt)
+    n = sample_count("duration", duration, dt)
     df = 1.0 / (n * dt)
     k_all = np.arange(1, (n - 1) // 2 + 1)
     f_k = k_all * df
