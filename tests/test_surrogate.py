@@ -39,9 +39,9 @@ MISSES = {
         ("B", 36.0): {},
         ("B", 72.0): {},
         ("B", 108.0): {},
-        ("C", 36.0): {"harvested_power": 0.062},
-        ("C", 72.0): {"harvested_power": 0.068},
-        ("C", 108.0): {"harvested_power": 0.066, "mean_pressure[motor_out]": -0.064},
+        ("C", 36.0): {},
+        ("C", 72.0): {},
+        ("C", 108.0): {"mean_pressure[motor_out]": -0.051},
     },
 }
 ROADS = sorted(MISSES["stick-slip-remnant"])

@@ -32,7 +32,7 @@ from hiirs.errors import ConfigError, ModelError
 from hiirs.road.tracks import wheel_positions_psd
 from hiirs.spectra import band_integral, response_psd
 from hiirs.statlin.equivalent import stick_fraction
-from hiirs.statlin.fluctuation import remnant_accelerations, remnant_sigmas, sigmas as _sigmas
+from hiirs.statlin.fluctuation import closed_legs, remnant_accelerations, remnant_sigmas, sigmas as _sigmas
 from hiirs.statlin.leg_laws import LEG_LAWS, PULSATION_LAWS, REMNANT_LAWS, STICKING_LAWS
 from hiirs.statlin.mean import mean_circuit, solve_mean
 from hiirs.statlin.pulsation import pulsation_gains, strut_damping
@@ -109,12 +109,7 @@ def _stuck_rates(system: CoupledSystem, circuit, f, psd, band) -> np.ndarray:
     rates = np.zeros(len(circuit.legs))
     s = hz_to_s(f)
     for legs in groups.values():
-        closed = {circuit.valves[i][0] for k in legs for i in circuit.legs[k][1:]}
-        net = system.network
-        branches = tuple(dataclasses.replace(b, element=_equivalent_valve(b.element, b.element.reverse_conductance))
-                         if b.name in closed else b for b in net.branches)
-        resp = frequency_response(CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches),
-                                                system.chambers), s)
+        resp = frequency_response(closed_legs(system, circuit, legs), s)
         h = np.stack([resp.node_pressure[:, resp.node_names.index(circuit.nodes[circuit.legs[k][0]]), :]
                       for k in legs], axis=1)
         rate = band_integral(f, response_psd(h, psd) * hz_to_rad(f[:, None]) ** 2, band)

@@ -10,6 +10,7 @@ remnant's response is added to every one of them: :func:`remnant_sigmas`.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,7 +22,7 @@ from hiirs.statlin.remnant import RemnantLoop, cross_psd
 from hiirs.system import CoupledSystem
 from hiirs.system.response import frequency_response
 
-__all__ = ["pressure_columns", "leg_flows", "sigmas", "leg_jumps", "RemnantState", "remnant_sigmas",
+__all__ = ["pressure_columns", "closed_legs", "leg_flows", "sigmas", "leg_jumps", "RemnantState", "remnant_sigmas",
            "remnant_accelerations"]
 
 
@@ -49,6 +50,34 @@ def pressure_columns(system: CoupledSystem, circuit, h: np.ndarray, s: np.ndarra
         acc = statistical_equivalent(shunts[name])
         cols.append(h[:, k, :] / (1.0 + s[:, None] * float(acc.valve_resistance) * float(acc.capacitance)))
     return cols
+
+
+def closed_legs(system: CoupledSystem, circuit, legs) -> CoupledSystem:
+    """The system with the valves of some rectifier legs closed.
+
+    Parameters
+    ----------
+    system : CoupledSystem
+        An equivalent system of ``circuit``.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    legs : iterable of int
+        Indices into ``circuit.legs``.
+
+    Returns
+    -------
+    CoupledSystem
+        Each of those legs' valves the linear element of its reverse (leakage) conductance
+        that its class declares; everything else as in ``system``.
+    """
+    closed = {}
+    for k in legs:
+        for i in circuit.legs[k][1:]:
+            name, valve = circuit.valves[i][:2]
+            eq = statistical_equivalent(valve)
+            closed[name] = eq.linear(eq.reverse_conductance)
+    net = system.network
+    branches = tuple(dataclasses.replace(b, element=closed[b.name]) if b.name in closed else b for b in net.branches)
+    return CoupledSystem(system.mechanics, dataclasses.replace(net, branches=branches), system.chambers)
 
 
 def _node_pressures(resp, circuit) -> np.ndarray:

@@ -17,7 +17,8 @@ series with the leg:
 ``ΔR_j = E[(δp_hi − δp_lo) r_j] / σ_j² = Σ_k ∫ Re(Z_jk conj(S_r,kj)) df / σ_j²``
 
 with ``Z_jk`` the pressure difference across leg ``j``'s sides per unit pulsation of leg
-``k`` (a flow source from the low to the high side, solved in the equivalent circuit) and
+``k`` (a flow source from the low to the high side, solved in the equivalent circuit with
+every leg's valves closed, :func:`pumping_response`) and
 ``S_r`` the pulsations' cross-spectra. For Gaussian flows of correlation coefficient
 ``ρ_kl(τ)`` (the arcsine law)
 
@@ -54,7 +55,7 @@ import numpy as np
 
 from hiirs.numerics.grid import hz_to_s
 from hiirs.spectra import band_integral
-from hiirs.statlin.fluctuation import leg_flows
+from hiirs.statlin.fluctuation import closed_legs, leg_flows
 from hiirs.statlin.remnant import cross_psd, injection_response, transformed_spectra
 from hiirs.system.response import frequency_response
 
@@ -172,8 +173,16 @@ def leg_flow_spectra(system, circuit, f: np.ndarray, psd: np.ndarray, resp=None)
 
 
 def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The equivalent circuit's response to a unit pulsation of each leg: a flow out of its low
-    side into its high side.
+    """The response to a unit pulsation of each leg, a flow out of its low side into its high
+    side, with every leg's valves closed.
+
+    A pumped flow leaves the high side through the motor and the accumulators only. In the
+    equivalent circuit each leg joins its chamber to both sides at once, by its valves'
+    conductances, so that the pumped flow would return to the low side through every leg. In
+    the device a leg's valves pass one way, and a conducting leg's flow is its piston's, not
+    the side's pressure's: the sides' pressures drive no flow back through the legs. The
+    legs are therefore closed here (their valves at the reverse conductance,
+    :func:`hiirs.statlin.fluctuation.closed_legs`).
 
     Parameters
     ----------
@@ -194,7 +203,7 @@ def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.nda
     for k, (_, a, b) in enumerate(circuit.legs):
         inj[circuit.valves[a][3], k] += 1.0              # into the high side
         inj[circuit.valves[b][2], k] -= 1.0              # out of the low side
-    return injection_response(system, f, inj)
+    return injection_response(closed_legs(system, circuit, range(len(circuit.legs))), f, inj)
 
 
 def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
