@@ -161,6 +161,7 @@ def sample_count(key: str, total: float, step: float, step_key: str | None = Non
     Returns
     -------
     int
+        The number of steps.
 
     Raises
     ------
