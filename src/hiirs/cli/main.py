@@ -62,23 +62,27 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())} (see {self.prog} -h)\n")
 
+    def parse_known_args(self, args=None, namespace=None):
+        """As argparse's, recording in the result the innermost parser the words went through
+        (``hiirs export statespace``'s, say): a command's parser returns before the parser that
+        chose it, and argparse copies its result's names into its caller's."""
+        parsed, extras = super().parse_known_args(args, namespace)
+        if not hasattr(parsed, _INNERMOST):
+            setattr(parsed, _INNERMOST, self)
+        return parsed, extras
+
     def parse_args(self, args=None, namespace=None):
         """As argparse's, with words no option takes reported by the command they were given to
         (``hiirs frf: error: unrecognized arguments: --foo``, see ``hiirs frf -h``)."""
         parsed, extras = self.parse_known_args(args, namespace)
+        innermost = vars(parsed).pop(_INNERMOST, self)
         if extras:
-            _chosen(self, parsed).error(f"unrecognized arguments: {' '.join(extras)}")
+            innermost.error(f"unrecognized arguments: {' '.join(extras)}")
         return parsed
 
 
-def _chosen(parser: argparse.ArgumentParser, parsed: argparse.Namespace) -> argparse.ArgumentParser:
-    """The innermost parser ``parsed`` went through (``hiirs export statespace``'s, say)."""
-    while True:
-        subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
-        name = getattr(parsed, subs[0].dest, None) if subs else None
-        if name not in (subs[0].choices if subs else {}):
-            return parser
-        parser = subs[0].choices[name]
+#: the name under which a parse records its innermost parser (removed before a command sees it)
+_INNERMOST = "_hiirs_innermost_parser"
 
 
 def chosen_command(argv: list[str]) -> str | None:
