@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 import os
 import subprocess
@@ -205,3 +206,12 @@ def test_an_unknown_word_is_named_by_the_command_it_was_given_to(argv, word, cap
     command = " ".join(argv[:2] if argv[0] == "export" else argv[:1])      # export has kinds of its own
     assert err == f"hiirs {command}: error: unrecognized arguments: {word} (see hiirs {command} -h)\n"
     assert list(tmp_path.iterdir()) == []
+
+
+def test_the_arguments_a_command_sees_carry_no_parser():
+    """The innermost parser is recorded while parsing, for the message above, and taken out after."""
+    from hiirs.cli.main import build_parser
+
+    args = build_parser(["export"]).parse_args(["export", "statespace", "--out", "m.json"])
+    assert not any(isinstance(v, argparse.ArgumentParser) for v in vars(args).values())
+    assert args.command == "export"
