@@ -133,3 +133,15 @@ def test_the_remnant_law_is_not_a_command_line_choice(capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert "--leg-law" in err[-1]
+
+
+@pytest.mark.parametrize("command", ["road", "power"])
+def test_a_speed_that_moves_nothing_is_named_as_the_speed_given(capsys, command):
+    """At 1e-300 km/h the road moves no strut: the fixed point has no leg flow to linearise, and the
+    line names --speed with the value as written, not the leg's zero standard deviation."""
+    code = main([command, "--config", "physical_hiirs", "--road-class", "C", "--speed", "1e-300",
+                 "--linearisation", "statistical"])
+    assert code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"hiirs {command}: error: --speed: got 1e-300, expected a speed at which the road moves the "
+                   "struts (the rectifier legs' flows have no variance in the band)"]

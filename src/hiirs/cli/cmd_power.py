@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hiirs import defaults
+from hiirs.errors import renamed
 from hiirs.analysis.random_response import kmh_to_ms
 from hiirs.cli.bounds import speeds_kmh
 from hiirs.cli.common import count, load_from_args, print_json, road_class
@@ -73,8 +74,11 @@ def run(args) -> int:
 def _statistical(args, cfg, speeds, speeds_ms, spectrum, coherence, law: str) -> int:
     """``--linearisation statistical``: the fixed point at each speed."""
     model = build_model(cfg)
-    fps = [statistical_linearisation(model, spectrum, coherence, v, band=cfg.analysis.band,
-                                     n_freq=min(args.points, 600), leg_law=law) for v in speeds_ms]
+    fps = []
+    for kmh, v in zip(speeds, speeds_ms):
+        with renamed("speed", "--speed", kmh):
+            fps.append(statistical_linearisation(model, spectrum, coherence, v, band=cfg.analysis.band,
+                                                 n_freq=min(args.points, 600), leg_law=law))
     coh = args.coherence or cfg.road.coherence
     if args.json:
         print_json({"road_class": args.road_class, "band_hz": list(cfg.analysis.band), "coherence": coh,

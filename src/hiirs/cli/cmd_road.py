@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from hiirs import defaults
+from hiirs.errors import renamed
 from hiirs.analysis.random_response import kmh_to_ms, road_response, road_transfer
 from hiirs.analysis.road_response import BYTES_PER_POINT
 from hiirs.numerics.arrays import check_count
@@ -78,9 +79,10 @@ def run(args) -> int:
                  if not (statistical and name == "hiirs")}
     per_speed, fixed_points = [], []
     model = build_model(cfg) if statistical and "hiirs" in names else None
-    for speed in speeds_ms:
+    for kmh, speed in zip(speeds, speeds_ms):
         if model is not None:
-            fixed_points.append(statistical_linearisation(model, spectrum, coh, speed, band=band, leg_law=law))
+            with renamed("speed", "--speed", kmh):
+                fixed_points.append(statistical_linearisation(model, spectrum, coh, speed, band=band, leg_law=law))
             transfers["hiirs"] = road_transfer(fixed_points[-1].system, grid)
         per_speed.append({name: road_response(transfers[name], spectrum, coh, speed, band=band,
                                               peak_band=peak_band,

@@ -226,7 +226,7 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
         If the fixed point (or a mean problem) does not converge, or the Gaussian model
         breaks down (a gas pressure reaching zero).
     ConfigError
-        For an unknown leg law.
+        For an unknown leg law, or a road that does not move the struts (``speed``).
     """
     if leg_law not in LEG_LAWS:
         raise ConfigError("leg_law", leg_law, f"one of {list(LEG_LAWS)}")
@@ -239,6 +239,9 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
     target = (*_sigmas(system, circuit, f, psd, band), np.zeros(len(circuit.legs)))
+    if circuit.legs and not np.any(target[2] > 0.0):
+        raise ConfigError("speed", speed, "a speed at which the road moves the struts (the rectifier legs' "
+                                          "flows have no variance in the band)")
     sig = tuple(np.zeros_like(t) for t in target)
     history: list[float] = []
     damping, start, previous, pump, strut = 1.0, None, None, np.zeros(len(circuit.legs)), None
