@@ -180,3 +180,31 @@ def test_the_strut_damping_is_the_legs_pressure_fed_back_through_the_circuit(cla
     modes = modal_analysis(with_struts)
     assert modes.certificate.holds
     assert max(e.real for e in [*modes.eigenvalues, *(r.s for r in modes.real_eigenvalues)]) < 0.0
+
+
+def test_the_pumped_flow_leaves_the_high_side_through_the_motor_not_back_through_the_legs(class_c):
+    """A unit pulsation pumped into the high side returns to the low side through the motor (the
+    legs closed): at 0.02 Hz, where the accumulators store next to nothing, the motor carries all of
+    it. Through the equivalent circuit's open legs (the law's earlier response) half of it went back."""
+    from hiirs.elements import element_type
+    from hiirs.network.plan import admittance_parameters
+    from hiirs.statlin.remnant import injection_response
+
+    fp = class_c["relay-pulsation"]
+    eq, circuit, f = fp.equivalent, fp.circuit, np.array([0.02])
+    net = eq.network
+    motor = next(b for b in net.branches if element_type(b.element).harvests)
+    y = admittance_parameters(motor.element.transfer(hz_to_s(f)))
+
+    def motor_flow(pressure):
+        return y[0][:, None] * pressure[:, net.node_index(motor.inlet), :] \
+            + y[1][:, None] * pressure[:, net.node_index(motor.outlet), :]
+
+    _, closed = pumping_response(eq, circuit, f)
+    np.testing.assert_allclose(motor_flow(closed).real, 1.0, rtol=0, atol=2e-2)
+    inj = np.zeros_like(closed[0].real)
+    for k, (_, a, b) in enumerate(circuit.legs):
+        inj[circuit.valves[a][3], k] += 1.0
+        inj[circuit.valves[b][2], k] -= 1.0
+    _, open_legs = injection_response(eq, f, inj)
+    assert np.all(np.abs(motor_flow(open_legs)) < 0.6)
