@@ -5,15 +5,12 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-ENGINE := $(VENV)/.engine-compiled
-# the compiled engine's sources: an edit makes numba compile it again (tests/conftest.py does it too)
-KERNELS := $(wildcard src/hiirs/laws/kernels*.py src/hiirs/numerics/ode/compiled_*.py) src/hiirs/numerics/ode/road_kinds.py
 OUT    ?= report
 # Bytecode is cached under .venv/pycache even where the shell sets PYTHONDONTWRITEBYTECODE
 # (the source tree stays clean): each of the suite's processes would compile every module again.
 PYENV  := env -u PYTHONDONTWRITEBYTECODE PYTHONPYCACHEPREFIX=$(CURDIR)/$(VENV)/pycache
 
-.PHONY: setup reproduce test bench clean
+.PHONY: setup engine reproduce test bench clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -22,19 +19,20 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 # numba compiles the simulation engine on its first run (about a minute, on one core) and caches
-# it beside its sources; one short run does it here, once per installation or kernel edit, as a
-# build step, so that the suite's two workers start on a filled cache
-$(ENGINE): $(STAMP) $(KERNELS)
-	@d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && \
-	$(PYENV) $(BIN)/hiirs simulate --config physical_hiirs --road-class C --duration 0.05 --no-progress --out "$$d/run" >/dev/null
-	@touch $@
+# it beside its sources; one short run does it here, as a build step, when that cache lacks it or
+# was made of other sources (hiirs.numerics.kernel_cache.engine_ready), so that the suite's two
+# workers start on a filled cache
+engine: $(STAMP)
+	@$(PYENV) $(BIN)/python -c "from hiirs.numerics.kernel_cache import engine_ready; raise SystemExit(not engine_ready())" || { \
+	d=$$(mktemp -d) && trap 'rm -rf "$$d"' EXIT && \
+	$(PYENV) $(BIN)/hiirs simulate --config physical_hiirs --road-class C --duration 0.05 --no-progress --out "$$d/run" >/dev/null; }
 
 setup: $(STAMP)
 
 reproduce: $(STAMP)
 	$(BIN)/hiirs reproduce --out $(OUT)
 
-test: $(ENGINE)
+test: engine
 	$(PYENV) OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 $(BIN)/python -m pytest -n 2 --dist loadgroup --no-loadscope-reorder
 
 bench: $(STAMP)

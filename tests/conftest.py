@@ -103,7 +103,7 @@ def pytest_configure(config):
     On an empty numba cache (a fresh clone) the first compiled run of each worker would
     compile the same engine at the same time (about a minute each); one short
     ``hiirs simulate`` here fills the cache for all of them (``make test`` has done it already,
-    as a build step, unless a kernel changed since). Nothing is done on a worker, in
+    as a build step, by the same check). Nothing is done on a worker, in
     a single process, without numba or with the cache already filled; a failure here is
     left to the tests that run the engine to report.
     """
@@ -113,10 +113,10 @@ def pytest_configure(config):
     import importlib.util
     import tempfile
 
-    from hiirs.numerics.kernel_cache import engine_cached
+    from hiirs.numerics.kernel_cache import engine_ready
     from hiirs.numerics.ode.methods import COMPILED_METHOD
 
-    if importlib.util.find_spec("numba") is None or engine_cached():
+    if importlib.util.find_spec("numba") is None or engine_ready():
         return
     sys.stderr.write(f"compiling the {COMPILED_METHOD} engine once before the workers start "
                      "(an empty numba cache: about a minute)\n")

@@ -94,3 +94,17 @@ def test_the_engine_is_known_cached_by_its_index(tmp_path, monkeypatch):
     assert kc.engine_cached(root)
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "elsewhere"))
     assert kc.engine_cached(tmp_path / "none")                    # not known: no notice
+
+
+def test_the_engine_is_ready_only_when_cached_from_the_present_sources(tmp_path, monkeypatch):
+    """``engine_ready`` (what ``make test`` and the suite ask before compiling once): a cache made
+    of other sources is dropped first, as the first kernel's load would drop it."""
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    root, stamp = _tree(tmp_path), tmp_path / "stamp"
+    loop = root / "numerics" / "ode" / "__pycache__" / "compiled_loop.advance-184.py311.nbi"
+    loop.write_bytes(b"x")
+    stamp.write_text("another digest\n")
+    assert kc.engine_cached(root) and not kc.engine_ready(root, stamp)
+    assert not loop.exists() and stamp.read_text().strip() == kc.sources_digest(root)
+    loop.write_bytes(b"x")
+    assert kc.engine_ready(root, stamp) and loop.exists()

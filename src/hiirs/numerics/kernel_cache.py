@@ -21,7 +21,8 @@ from pathlib import Path
 
 from hiirs.numerics.ode.methods import COMPILED_METHOD
 
-__all__ = ["KERNEL_SOURCES", "KERNEL_CONSTANTS", "compile_notice", "engine_cached", "guard", "refresh", "sources_digest"]
+__all__ = ["KERNEL_SOURCES", "KERNEL_CONSTANTS", "compile_notice", "engine_cached", "engine_ready", "guard", "refresh",
+           "sources_digest"]
 
 _ROOT = Path(__file__).resolve().parents[1]
 #: the modules with numba-cached kernels, relative to the package
@@ -121,6 +122,27 @@ def engine_cached(root: Path = _ROOT) -> bool:
         return True
     folder = root / "numerics" / "ode" / "__pycache__"
     return folder.is_dir() and any(folder.glob("compiled_loop.advance-*.nbi"))
+
+
+def engine_ready(root: Path = _ROOT, stamp: Path = _STAMP) -> bool:
+    """Whether the compiled step loop will load from a cache made of the present sources:
+    :func:`refresh` (what :func:`guard` does before the first kernel loads), then
+    :func:`engine_cached`. ``make test`` and the test suite ask it before compiling the
+    engine once for their workers.
+
+    Parameters
+    ----------
+    root : pathlib.Path, optional
+        The package folder (this installation's by default).
+    stamp : pathlib.Path, optional
+        The file that records the digest of the sources the cache was made from.
+
+    Returns
+    -------
+    bool
+    """
+    refresh(root, stamp)
+    return engine_cached(root)
 
 
 def compile_notice(method: str, *, linear: bool = False) -> str:
