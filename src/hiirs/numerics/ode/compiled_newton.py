@@ -6,8 +6,9 @@ constants, iteration and stopping rule; its products written as loops over what 
 not zero, so that rounding may differ in the last bits) and the error estimate's
 filter. What a step size fixes (the sparse LU factors of ``M_0`` and ``M_1``, ``E``,
 ``U_0``, ``U_1``, ``H_0``) is made in the loop by
-:mod:`hiirs.numerics.ode.compiled_slots` and read here from slots; the iteration's
-arrays are made once per call of the loop (:func:`workspace`).
+:mod:`hiirs.numerics.ode.compiled_slots` and read here from slots; the iteration's and
+the attempt's arrays are made once per run, by the loop's caller (:func:`workspace`,
+:func:`attempt_arrays`).
 
 The run's scalars live in ``fs`` (floats) and ``ist`` (integers), at the indices below,
 so that the loop can be left and resumed; ``nan`` stands for "not known yet"; the
