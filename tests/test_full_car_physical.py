@@ -73,6 +73,22 @@ def _runs(car, span: float, rtol: float) -> tuple:
     return asm, fast, radau(split_assembly(asm, road), None, (0.0, span), op.state, t_eval, **kw)
 
 
+def _perturbed(car, asm, span: float, t_eval: np.ndarray, seeds: int = 3) -> list:
+    """The numpy path at ``rtol = 1e-3`` from the operating point perturbed by 1e-15 (relative),
+    one run per seed: how far rounding alone moves this run."""
+    from hiirs.numerics.ode.radau import radau
+    from hiirs.simulation.split import split_assembly
+
+    _, model, road = car
+    bounds, _ = _bounds(asm)
+    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
+    runs = []
+    for seed in range(seeds):
+        y0 = model.operating_point.state * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(asm.z0.size))
+        runs.append(radau(split_assembly(asm, road), None, (0.0, span), y0, t_eval, **kw))
+    return runs
+
+
 def test_compiled_run_differs_from_the_numpy_path_by_its_rounding_sensitivity(car):
     """Not to 1e-9 as on the other presets: this run is that sensitive to rounding itself.
 
@@ -80,22 +96,12 @@ def test_compiled_run_differs_from_the_numpy_path_by_its_rounding_sensitivity(ca
     state's range when its start is perturbed by 1e-15 relative; the compiled run, with
     the same steps, Newton iterations and factorisations, differs from it by a few times that.
     """
-    from hiirs.numerics.ode.radau import radau
-    from hiirs.simulation.split import split_assembly
-
     asm, fast, ref = _runs(car, 0.002, 1e-3)
     assert (fast.n_steps, fast.n_rejected, fast.n_lu, fast.n_rhs, fast.n_jac) == \
         (ref.n_steps, ref.n_rejected, ref.n_lu, ref.n_rhs, ref.n_jac)
     np.testing.assert_array_equal(fast.t, ref.t)
     magnitude = np.abs(ref.y).max(axis=1, keepdims=True) + asm.scale[:, None] * 1e-3
-    _, model, road = car
-    bounds, _ = _bounds(asm)
-    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
-    own = 0.0
-    for seed in range(3):
-        y0 = model.operating_point.state * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(asm.z0.size))
-        pert = radau(split_assembly(asm, road), None, (0.0, 0.002), y0, ref.t, **kw)
-        own = max(own, np.max(np.abs(pert.y - ref.y) / magnitude))
+    own = max(np.max(np.abs(pert.y - ref.y) / magnitude) for pert in _perturbed(car, asm, 0.002, ref.t))
     diff = np.max(np.abs(fast.y - ref.y) / magnitude)
     assert 1e-9 < own < 1e-5, "the run is sensitive to rounding at this level"
     assert diff < 10 * own
@@ -106,9 +112,6 @@ def test_compiled_and_numpy_runs_within_their_error_of_a_tight_run(car):
     started 1e-15 (relative) apart ends between 1.1e-2 and 3.5e-2 of a range from the tight
     run (rtol = 1e-3; six starts, 2026-12-25). The compiled run must lie within that spread,
     not near one draw of it."""
-    from hiirs.numerics.ode.radau import radau
-    from hiirs.simulation.split import split_assembly
-
     span = 0.1
     asm, fast, ref = _runs(car, span, 1e-3)
     tight = _runs(car, span, 1e-7)[2]
@@ -117,13 +120,7 @@ def test_compiled_and_numpy_runs_within_their_error_of_a_tight_run(car):
     def error(run) -> float:
         return float(np.max(np.abs(run.y - tight.y) / magnitude))
 
-    _, model, road = car
-    bounds, _ = _bounds(asm)
-    kw = dict(rtol=1e-3, atol=1e-3 * asm.scale, max_step=np.inf, bounds=bounds, progress=None)
-    spread = [error(ref)]
-    for seed in range(3):
-        y0 = model.operating_point.state * (1 + 1e-15 * np.random.default_rng(seed).standard_normal(asm.z0.size))
-        spread.append(error(radau(split_assembly(asm, road), None, (0.0, span), y0, ref.t, **kw)))
+    spread = [error(ref)] + [error(run) for run in _perturbed(car, asm, span, ref.t)]
     assert max(spread) < 5e-2, "each run within its integration error (rtol = 1e-3)"
     assert error(fast) < 1.5 * max(spread)
 
