@@ -494,4 +494,3 @@ def test_a_borrowed_view_reads_and_writes_its_owners_memory():
     a, b, x = np.arange(3.0), np.arange(4, dtype=np.int64), np.arange(6.0).reshape(3, 2)
     assert through((a, b), x) == 7.0 + 1.0 + 2.0 + 1 + 5.0
     assert a[0] == 7.0
-
