@@ -132,10 +132,8 @@ def engine_ready(root: Path = _ROOT, stamp: Path = _STAMP) -> bool:
 
     Parameters
     ----------
-    root : pathlib.Path, optional
-        The package folder (this installation's by default).
-    stamp : pathlib.Path, optional
-        The file that records the digest of the sources the cache was made from.
+    root, stamp : pathlib.Path, optional
+        As for :func:`refresh`.
 
     Returns
     -------
