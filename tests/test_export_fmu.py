@@ -131,6 +131,36 @@ def test_model_description_validates_with_units_starts_and_provenance(exported):
     assert root.get("generationDateAndTime").endswith("Z")
 
 
+def test_orifice_laws_are_the_assembly_across_their_opening(tmp_path):
+    """The bypass orifices and relief valves of ``examples/levers.toml`` (the C port of the
+    orifice kernel): each AC node swept from 1 MPa below the low-pressure side to 1 MPa above
+    it, through the relief valves' cracking (0.5 MPa) and full opening (0.7 MPa)."""
+    from pathlib import Path
+
+    model = physical_model(hiirs.load_config(Path(__file__).resolve().parents[1] / "examples" / "levers.toml"))
+    path = tmp_path / "levers.fmu"
+    export_fmu(model, path)
+    _, fmu = _load(path, tmp_path)
+    asm = model.assembly()
+    nodes = asm.system.network.all_nodes
+    nx, at = asm.z0.size, asm.pressure_slice.start
+    ac = [at + nodes.index(n) for n in ("ra_1", "ra_4", "rb_3", "rb_2")]
+    start = model.initial_state
+    u = np.zeros(asm.b.shape[1])
+    try:
+        for dp in (-1e6, -1e5, -1e3, 0.0, 2e4, 3e5, 4.9e5, 5.1e5, 6e5, 6.9e5, 7.1e5, 1e6):
+            z = start.copy()
+            z[ac] = start[at + nodes.index("lp")] + dp
+            _set(fmu, nx, z, u)
+            dx = (ctypes.c_double * nx)()
+            fmu.getDerivatives(dx, nx)
+            ref = asm.derivative(z, u)
+            assert np.all(np.abs(np.array(dx) - ref) <= 1e-12 * _magnitude(asm, z, u)), dp
+    finally:
+        fmu.terminate()
+        fmu.freeInstance()
+
+
 def test_outputs_can_be_chosen():
     model = physical_model(hiirs.load_config("physical_hiirs"))
     t = fmu_tables(model, ["heave_acc", "travel", "harvested_power"])

@@ -3,8 +3,9 @@
  * The right-hand side is the assembled system's semilinear form
  *     dz/dt = A z + B u + c + P phi(P' z)
  * with A, B, c and the states S = P' z the nonlinear laws read and write given by
- * model_data.h, and phi the nonlinear law groups (check-valve batches and gas
- * accumulators) evaluated term by term as hiirs.laws.kernels.laws_on_s does.
+ * model_data.h, and phi the nonlinear law groups (check-valve batches, gas
+ * accumulators and orifices: the bypass orifice, the relief valve) evaluated term by
+ * term as hiirs.laws.kernels.laws_on_s does.
  * The outputs are y = C z + D u + e, then each motor's electrical power k w^2 of its
  * speed output, then their sum (when there is a motor).
  *
@@ -123,6 +124,31 @@ static void gas_group(const double *y, long long g, double *parts) {
     }
 }
 
+/* w ln(1 + e^(x/w)) (hiirs.laws.kernels_orifice._ramp). */
+static double ramp(double x, double width) {
+    double z = x / width;
+    return width * (fmax(z, 0.0) + log1p(exp(-fabs(z))));
+}
+
+/* One orifice batch: flows [q, -q] (hiirs.laws.kernels_orifice.orifice_point): the
+ * regularised square-root law, gated between its cracking and full-open pressures. */
+static void orifice_group(const double *y, long long g, double *parts) {
+    const long long *I = LAW_INTS;
+    const double *F = LAW_FLOATS;
+    long long k = I[g + 1], pos = I[g + 2], par = I[g + 3], po = I[g + 4];
+    for (long long i = 0; i < k; i++) {
+        double gated = F[par + i], pc = F[par + k + i], pf = F[par + 2 * k + i], width = F[par + 3 * k + i];
+        double gain = F[par + 4 * k + i], pt = F[par + 5 * k + i], leak = F[par + 6 * k + i];
+        double dp = y[I[pos + i]] - y[I[pos + k + i]];
+        double q = gain * dp / sqrt(sqrt(dp * dp + pt * pt));
+        if (gated != 0.0)
+            q *= (ramp(dp - pc, width) - ramp(dp - pf, width)) / (pf - pc);
+        q += leak * dp;
+        parts[po + i] = q;
+        parts[po + k + i] = -q;
+    }
+}
+
 /* phi on S at y (|S|): the groups' terms, then the scatter matrix. */
 static void laws_on_s(const double *y, double *parts, double *phi) {
     const long long *I = LAW_INTS;
@@ -130,10 +156,12 @@ static void laws_on_s(const double *y, double *parts, double *phi) {
     long long n_groups = I[0], s = I[1], n_parts = I[2], scatter = I[4];
     for (long long j = 0; j < n_groups; j++) {
         long long g = 8 * (1 + j);
-        if (I[g] == 0)
+        if (I[g] == KIND_VALVE)
             valve_group(y, g, parts);
-        else
+        else if (I[g] == KIND_GAS)
             gas_group(y, g, parts);
+        else
+            orifice_group(y, g, parts);
     }
     for (long long i = 0; i < s; i++) {
         double acc = 0.0;

@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from hiirs.export.fmu_tables import FmuTables
+from hiirs.laws.packing import KIND_GAS, KIND_ORIFICE, KIND_VALVE
 
 __all__ = ["model_data"]
 
@@ -71,7 +72,8 @@ def model_data(t: FmuTables, guid: str, identifier: str) -> str:
     n_parts = int(t.law_ints[2]) if t.law_ints.size > 2 and t.law_ints[0] > 0 else 0
     defines = {"NX": len(t.states), "NU": len(t.inputs), "NY_LIN": t.n_linear_outputs, "NP": t.power_gain.size,
                "NHARV": int(len(t.outputs) > t.n_linear_outputs + t.power_gain.size), "NS": t.s_index.size,
-               "NLIM": t.limit_index.size, "N_PARTS": n_parts}
+               "NLIM": t.limit_index.size, "N_PARTS": n_parts,
+               "KIND_VALVE": KIND_VALVE, "KIND_GAS": KIND_GAS, "KIND_ORIFICE": KIND_ORIFICE}
     head = ["/* The data of fmu_model.c, written by hiirs export fmu. */", "#ifndef HIIRS_MODEL_DATA_H",
             "#define HIIRS_MODEL_DATA_H", "#include <math.h>",
             f"#define MODEL_GUID {_string(guid)}", f"#define MODEL_IDENTIFIER {_string(identifier)}"]

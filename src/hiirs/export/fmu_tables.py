@@ -20,7 +20,7 @@ from scipy import sparse
 from hiirs.errors import ConfigError
 from hiirs.export.model import Channel
 from hiirs.export.statespace import _output_rows, _state_channels
-from hiirs.laws.packing import KIND_GAS, KIND_VALVE, pack
+from hiirs.laws.packing import pack
 from hiirs.laws.motor import MotorLaw
 from hiirs.simulation.simulate import _bounds
 from hiirs.simulation.split import _LawsOnS
@@ -177,12 +177,12 @@ def _laws(asm) -> tuple[np.ndarray, np.ndarray]:
     if not asm.nonlinear:
         return np.zeros(8, np.int64), np.zeros(0)
     laws = _LawsOnS(asm)
-    packed = pack(laws.groups, laws.scatter, asm._block_map[1], np.asarray(asm._value_scale), laws.s,
-                  kinds=(KIND_VALVE, KIND_GAS))
+    # every kind of the compiled kernels (valves, gases, orifices): the C port has them all
+    packed = pack(laws.groups, laws.scatter, asm._block_map[1], np.asarray(asm._value_scale), laws.s)
     if packed is None:
         kinds = sorted({type(sl.law).__name__ for sl in asm.nonlinear})
-        raise ConfigError("--config", ", ".join(kinds), "nonlinear laws the FMU's C kernel has (check valves, "
-                          "gas accumulators), or --linear")
+        raise ConfigError("--config", ", ".join(kinds), "nonlinear laws the FMU's C kernel has (check valves, gas "
+                          "accumulators, orifices and relief valves), or --linear")
     return packed
 
 

@@ -9,9 +9,9 @@ C port of the FMU export): two flat arrays that :func:`pack` builds from the gro
 * ``floats``: the scatter matrix (``|S| × n_parts``, row-major), the values' row scales
   (``−1/C`` on a pressure row), and each group's parameters, ``k`` per field.
 
-A group of another law (no compiled twin), or of a kind the caller does not take
-(``kinds``: the FMU's C port has no orifice kernel), makes :func:`pack` return None: the
-caller keeps the numpy path. Plain numpy: packing needs no numba.
+A group of another law (no compiled twin) makes :func:`pack` return None: the caller
+keeps the numpy path (the simulation) or refuses (the FMU's C port, which has every kind).
+Plain numpy: packing needs no numba.
 """
 
 from __future__ import annotations
@@ -80,12 +80,12 @@ def orifice_group(law: object, k: int) -> np.ndarray | None:
     return np.ascontiguousarray(law.parameters, dtype=np.float64)
 
 
-def _two_terminal(law: object, k: int, kinds: tuple) -> tuple:
+def _two_terminal(law: object, k: int) -> tuple:
     """``(kind, parameters)`` of a stateless two-terminal group (parameters None: no kernel)."""
     par = valve_group(law, k)
     if par is not None:
-        return KIND_VALVE, par if KIND_VALVE in kinds else None
-    return KIND_ORIFICE, orifice_group(law, k) if KIND_ORIFICE in kinds else None
+        return KIND_VALVE, par
+    return KIND_ORIFICE, orifice_group(law, k)
 
 
 def gas_group(law: object, k: int) -> np.ndarray | None:
@@ -110,7 +110,7 @@ def gas_group(law: object, k: int) -> np.ndarray | None:
 
 
 def pack(groups: list, scatter: np.ndarray, cells: np.ndarray, value_scale: np.ndarray,
-         s: int, kinds: tuple = (KIND_VALVE, KIND_GAS, KIND_ORIFICE)) -> tuple[np.ndarray, np.ndarray] | None:
+         s: int) -> tuple[np.ndarray, np.ndarray] | None:
     """The flat ``(ints, floats)`` of :func:`hiirs.laws.kernels.laws_on_s` for the law groups on ``S``.
 
     Parameters
@@ -127,8 +127,6 @@ def pack(groups: list, scatter: np.ndarray, cells: np.ndarray, value_scale: np.n
         ``(n_values,)`` the values' row scales.
     s : int
         ``|S|``.
-    kinds : tuple of int
-        The group kinds the caller's kernel has.
 
     Returns
     -------
@@ -141,9 +139,8 @@ def pack(groups: list, scatter: np.ndarray, cells: np.ndarray, value_scale: np.n
     parts = values = 0
     for law, p_pos, x_pos, blocks in groups:
         n_t, n_s, k = p_pos.shape[0], x_pos.shape[0], p_pos.shape[1]
-        kind, par = (_two_terminal(law, k, kinds) if (n_t, n_s) == (2, 0)
-                     else (KIND_GAS, gas_group(law, k) if KIND_GAS in kinds else None) if (n_t, n_s) == (1, 1)
-                     else (KIND_GAS, None))
+        kind, par = (_two_terminal(law, k) if (n_t, n_s) == (2, 0)
+                     else (KIND_GAS, gas_group(law, k)) if (n_t, n_s) == (1, 1) else (KIND_GAS, None))
         expected = (0, 1, 2, 3) if kind == KIND_GAS else (0,)
         if par is None or par.shape[1] != k or tuple(blocks) != expected:
             return None
