@@ -75,6 +75,10 @@ def test_config_assumptions(capsys):
     (["road", "--road-class", "C", "--speed", "72,20 m/s"], ["--speed: got '72,20 m/s'", "72 given twice"]),
     (["report", "--out", "r", "--road-class", "C,c", "--quiet"], ["--road-class: got 'C,c'", "C given twice"]),
     (["validate-linear", "--classes", "B,B"], ["--road-class: got 'B,B'", "B given twice"]),
+    # an empty item was "given twice" (an empty name in the message), an unknown class named road.class
+    (["report", "--out", "r", "--road-class", "B,,C", "--quiet"],
+     ["--road-class: got 'B,,C'", "ISO 8608 road classes A..H"]),
+    (["validate-linear", "--classes", "B,Z"], ["--road-class: got 'B,Z'", "ISO 8608 road classes A..H"]),
 ])
 def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
@@ -82,6 +86,21 @@ def test_bad_input_exit_code_2_one_line(argv, fragments, capsys, tmp_path, monke
     cap = capsys.readouterr()
     _one_line_error(cap.err, *fragments)
     assert cap.out == ""
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("argv", [["road", "--speed", "72"], ["power", "--speed", "72"],
+                                  ["road-profile", "--out", "never.csv"],
+                                  ["simulate", "--config", "physical_hiirs", "--out", "never"]])
+@pytest.mark.parametrize("given", ["Z", "AB", ""])
+def test_every_road_class_option_refuses_a_class_by_its_name(argv, given, capsys, tmp_path, monkeypatch):
+    """A letter that is no ISO 8608 class is argparse's line naming --road-class (it was the
+    configuration's ``road.class``, from the spectrum, after the configuration was read)."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as exc:
+        main([*argv, "--road-class", given])
+    assert exc.value.code == 2
+    _one_line_error(capsys.readouterr().err, "argument --road-class", "ISO 8608 road class A..H", repr(given))
     assert list(tmp_path.iterdir()) == []
 
 

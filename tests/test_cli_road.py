@@ -49,12 +49,10 @@ def test_road_table(capsys):
     assert "heave_acc_rms" in out and "traditional" in out and "tyre_load[left]_rms" in out
 
 
-@pytest.mark.parametrize("argv", [
-    ["road", "--road-class", "Q", "--speed", "72"],
+@pytest.mark.parametrize("argv", [        # an unknown class: tests/test_cli_core.py (argparse's line)
     ["road", "--road-class", "B", "--speed", "0"],
     ["road", "--road-class", "B", "--speed", "-10"],
     ["road", "--road-class", "B", "--speed", "nan"],
-    ["road-profile", "--road-class", "X", "--out", "never.csv"],
     ["road-profile", "--road-class", "B", "--length", "10.01", "--dx", "0.05", "--out", "never.csv"],
     ["road-profile", "--road-class", "B", "--length", "-5", "--out", "never.csv"],
 ])

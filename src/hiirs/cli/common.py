@@ -105,8 +105,20 @@ def road_class(text: str) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    argparse.ArgumentTypeError
+        For a letter that is no class (argparse's line then names the option: it named the
+        configuration's ``road.class``, which the command line does not write).
     """
-    return text.strip().upper()
+    from hiirs.road.spectrum import RoadSpectrum   # here: the road package imports scipy, which
+                                                   # a command without a road (config show) need not
+
+    c = text.strip().upper()
+    if len(c) != 1 or c not in RoadSpectrum.ISO8608_CLASSES:
+        raise argparse.ArgumentTypeError(f"expected an ISO 8608 road class A..H, got {text!r}")
+    return c
 
 
 def road_classes(text: str, key: str = "--road-class") -> list[str]:
@@ -122,7 +134,10 @@ def road_classes(text: str, key: str = "--road-class") -> list[str]:
     -------
     list of str
     """
-    return distinct([road_class(c) for c in parse_list(text, key, str)], key, text)
+    try:
+        return distinct([road_class(c) for c in parse_list(text, key, str)], key, text)
+    except argparse.ArgumentTypeError:
+        raise ConfigError(key, text, "ISO 8608 road classes A..H, comma-separated") from None
 
 
 def config_parent() -> argparse.ArgumentParser:
