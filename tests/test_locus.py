@@ -66,6 +66,10 @@ def test_cli_writes_png_and_csv(tmp_path, capsys):
     (["--param", KEY, "--range", "1 m", "2 m"], "--range"),
     (["--param", KEY, "--range", "2 MPa", "1 MPa"], "--range"),
     (["--param", KEY, "--range", "1 MPa", "2 MPa", "--points", "1"], "--points"),
+    # an end outside the configuration's bounds named the field and a step's value (5e+299 kg)
+    (["--param", "vehicle.sprung_mass", "--range", "100", "1e300", "--points", "3"],
+     "--range: got '1e300', expected a physically plausible value"),
+    (["--param", KEY, "--range", "0.1 MPa", "3 MPa"], "--range: got '0.1 MPa', expected at least the pre-charge"),
 ])
 def test_bad_input_is_one_line_exit_2(args, where, tmp_path, capsys):
     assert main(["locus", *args, "--out", str(tmp_path / "x.png")]) == 2

@@ -10,7 +10,7 @@ import numpy as np
 
 from hiirs.cli.common import add_progress_option, check_outputs, count, load_from_args, progress_for, region
 from hiirs.config import build_system, with_overrides
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, renamed
 from hiirs.modal import DEFAULT_MODAL_REGION
 from hiirs.modal.locus import root_locus
 from hiirs.output import atomic_write_text, check_output_path, column, current
@@ -80,6 +80,9 @@ def run(args) -> int:
     high = si_value("--range", args.range[1], unit, bound)
     if not high > low:
         raise ConfigError("--range", " ".join(args.range), f"LOW < HIGH (in {unit})")
+    for v, given in ((low, args.range[0]), (high, args.range[1])):   # the configuration's own bounds, before
+        with renamed(args.param, "--range", given):                   # any step is built: the steps lie between
+            with_overrides(cfg, [f"{args.param}={float(v)!r}"])
     if args.points < 2:
         raise ConfigError("--points", args.points, "an integer of at least 2")
     check_memory(args.points * BYTES_PER_STEP, "the systems and modes of every step", "--points", args.points,
