@@ -60,6 +60,10 @@ def test_seeded_samplers_are_reproducible_and_in_range(method):
      "parameters.0.low"),
     ({"parameters": [{"key": "components.ha.mean_pressure", "low": "4 MPa", "high": "1 MPa"}]},
      "parameters.0.high"),
+    # the configuration's own magnitude bound: 1024 designs ran up to 9e305 Pa
+    ({"parameters": [{"key": "components.ha.mean_pressure", "low": "1 MPa", "high": "1e300 MPa"}]},
+     "parameters.0.high"),
+    ({"parameters": [{"key": "vehicle.sprung_mass", "values": [1200, 1e9]}]}, "parameters.0.values.1"),
     ({"parameters": [{"key": "components.ha.mean_pressure", "low": 1, "high": 2, "scale": "exp"}]},
      "parameters.0.scale"),
     ({"parameters": [{"key": "components.ha.mean_pressure", "low": 1, "high": 2, "colour": 3}]},

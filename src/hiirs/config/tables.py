@@ -13,7 +13,7 @@ from hiirs.output.provenance import unit_text
 from hiirs.config.units import to_si
 from hiirs.errors import ConfigError
 
-__all__ = ["check_keys", "quantity", "fields", "subtable", "string", "rekey", "BandError", "check_band"]
+__all__ = ["check_keys", "quantity", "si_value", "fields", "subtable", "string", "rekey", "BandError", "check_band"]
 
 
 #: magnitudes beyond which a value in this SI unit is taken for a typing error
@@ -74,11 +74,33 @@ def quantity(table: Mapping, prefix: str, name: str, unit: str | None, bound: st
         if value not in options:
             raise ConfigError(key, value, f"one of {options}")
         return value
+    return si_value(key, value, unit, bound)
+
+
+def si_value(key: str, value, unit: str, bound: str) -> float:
+    """A quantity in SI units within its field's bound and below :data:`ABSURD`: a configuration's
+    field, or a value a sweep, a search or a locus gives one.
+
+    Parameters
+    ----------
+    key : str
+        Key for the error message.
+    value : str or float
+        ``"1 MPa"`` or a bare SI number.
+    unit : str
+        SI unit of the field (pint syntax).
+    bound : str
+        ``"positive"``, ``"nonnegative"`` or ``"fraction"``.
+
+    Returns
+    -------
+    float
+    """
     v = to_si(key, value, unit, per_revolution=unit.endswith("/revolution"))
     if bound == "positive" and not v > 0:
-        raise ConfigError(key, value, "a positive value")
+        raise ConfigError(key, value, f"a positive value in {unit_text(unit)}")
     if bound == "nonnegative" and not v >= 0:
-        raise ConfigError(key, value, "a non-negative value")
+        raise ConfigError(key, value, f"a non-negative value in {unit_text(unit)}")
     if bound == "fraction" and not 0 < v <= 1:
         raise ConfigError(key, value, "a value in (0, 1]")
     if abs(v) > ABSURD.get(unit, 1e15):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from hiirs.output.provenance import unit_text
 from hiirs.config import Config
 from hiirs.config.schema import FIELDS
-from hiirs.config.units import to_si
+from hiirs.config.tables import si_value
 from hiirs.elements import element_type
 from hiirs.errors import ConfigError
 from hiirs.config.vehicle import BODY_FIELDS, STRUT_FIELDS
@@ -149,34 +149,6 @@ def sweepable_fields(config: Config) -> dict[str, tuple[str, str]]:
     for fld, ub in FIELDS["fluid"].items():
         out[f"fluid.{fld}"] = ub
     return out
-
-
-def si_value(key: str, value, unit: str, bound: str) -> float:
-    """A quantity in SI units, checked against a bound.
-
-    Parameters
-    ----------
-    key : str
-        Key for the error message.
-    value : str or float
-        ``"1 MPa"`` or a bare SI number.
-    unit : str
-        SI unit of the field (pint syntax).
-    bound : str
-        ``"positive"``, ``"nonnegative"`` or ``"fraction"``.
-
-    Returns
-    -------
-    float
-    """
-    v = to_si(key, value, unit, per_revolution=unit.endswith("/revolution"))
-    if bound == "positive" and not v > 0:
-        raise ConfigError(key, value, f"a positive value in {unit_text(unit)}")
-    if bound == "nonnegative" and not v >= 0:
-        raise ConfigError(key, value, f"a non-negative value in {unit_text(unit)}")
-    if bound == "fraction" and not 0 < v <= 1:
-        raise ConfigError(key, value, "a value in (0, 1]")
-    return v
 
 
 def parse_parameter(k: int, table, fields: dict[str, tuple[str, str]], method: str) -> SweptParameter:
