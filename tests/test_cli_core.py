@@ -69,6 +69,9 @@ def test_config_assumptions(capsys):
     (["frf", "--out", "never.csv", "--set", "components.ha.mean_pressure=0.5 MPa"],
      ["components.ha.mean_pressure", "0.5 MPa", "pre-charge"]),
     (["frf", "--out", "never.csv", "--f-min", "-1"], ["--f-min", "-1.0", "positive"]),
+    # a value beyond the model's arithmetic wrote a CSV of NaN rows
+    (["frf", "--out", "never.csv", "--set", "components.line.length=1e-300 m"],
+     ["the frequency response is not finite at 0.1 Hz"]),
     (["road", "--road-class", "C", "--speed", "72", "--points", "3"], ["--points: got 3, expected an integer >= 16"]),
     (["power", "--road-class", "C", "--speed", "72", "--points", "2"], ["--points: got 2, expected an integer >= 16"]),
     # a road or a speed given twice was computed, and tabulated, twice
