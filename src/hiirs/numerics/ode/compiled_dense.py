@@ -25,6 +25,12 @@ __all__ = ["lu_factor_columns", "lu_solve_columns"]
 def lu_factor_columns(at, piv, work):
     """Factorise ``A = P L U`` in place, ``A`` stored by columns (``at[j, i] = A[i, j]``).
 
+    The elimination of ``dgetf2`` with its updates delayed by panels of four pivots: a
+    panel's columns are eliminated one pivot at a time, then every later column takes the
+    panel's four updates in one pass over its entries, in the order of the one-pivot
+    elimination (so the factors are the same to the bit: each entry has the same
+    subtractions in the same order), loading and storing it once instead of four times.
+
     Parameters
     ----------
     at : numpy.ndarray
@@ -33,7 +39,7 @@ def lu_factor_columns(at, piv, work):
     piv : numpy.ndarray
         ``(n,)`` integers: the row swapped with row ``k`` at step ``k``.
     work : numpy.ndarray
-        ``(n,)`` floats, overwritten.
+        ``(4, n)`` floats, overwritten.
 
     Returns
     -------
@@ -41,30 +47,57 @@ def lu_factor_columns(at, piv, work):
         False when a pivot is zero (``A`` singular).
     """
     n = at.shape[0]
-    for k in range(n):
-        p, big = k, abs(at[k, k])
-        for i in range(k + 1, n):
-            v = abs(at[k, i])
-            if v > big:
-                p, big = i, v
-        piv[k] = p
-        if big == 0.0:
-            return False
-        if p != k:
-            for j in range(n):
-                at[j, k], at[j, p] = at[j, p], at[j, k]
-        inv = 1.0 / at[k, k]
-        m = n - k - 1
-        for i in range(m):                   # the multipliers, also copied (the update vectorises)
-            v = at[k, k + 1 + i] * inv
-            at[k, k + 1 + i] = v
-            work[i] = v
-        for j in range(k + 1, n):
-            f = at[j, k]
-            if f != 0.0:
-                for i in range(m):
-                    at[j, k + 1 + i] -= f * work[i]
+    for k0 in range(0, n, 4):
+        k1 = min(k0 + 4, n)
+        for k in range(k0, k1):              # the panel, one pivot at a time (rows swapped in every column)
+            p, big = k, abs(at[k, k])
+            for i in range(k + 1, n):
+                v = abs(at[k, i])
+                if v > big:
+                    p, big = i, v
+            piv[k] = p
+            if big == 0.0:
+                return False
+            if p != k:
+                for j in range(n):
+                    at[j, k], at[j, p] = at[j, p], at[j, k]
+            inv = 1.0 / at[k, k]
+            for i in range(k + 1, n):
+                at[k, i] = at[k, i] * inv
+            for j in range(k + 1, k1):
+                f = at[j, k]
+                if f != 0.0:
+                    for i in range(k + 1, n):
+                        at[j, i] -= f * at[k, i]
+        if k1 < n:                           # a full panel: the later columns' four updates at once
+            _panel_update(at, k0, work)
     return True
+
+
+@njit(cache=True)
+def _panel_update(at, k0, work):
+    """The updates of the four pivots ``k0 … k0 + 3`` on every column after them: each column's
+    entries of ``U`` in the panel's rows (its unit lower triangle solved), then its rows below
+    (the multipliers copied to ``work``, apart from ``at``: the update vectorises)."""
+    n, k1 = at.shape[0], k0 + 4
+    m = n - k1
+    for r in range(4):
+        for i in range(m):
+            work[r, i] = at[k0 + r, k1 + i]
+    w0, w1, w2, w3 = work[0], work[1], work[2], work[3]
+    l01, l02, l03 = at[k0, k0 + 1], at[k0, k0 + 2], at[k0, k0 + 3]
+    l12, l13, l23 = at[k0 + 1, k0 + 2], at[k0 + 1, k0 + 3], at[k0 + 2, k0 + 3]
+    for j in range(k1, n):
+        f0 = at[j, k0]
+        f1 = at[j, k0 + 1] - f0 * l01
+        f2 = (at[j, k0 + 2] - f0 * l02) - f1 * l12
+        f3 = ((at[j, k0 + 3] - f0 * l03) - f1 * l13) - f2 * l23
+        at[j, k0 + 1], at[j, k0 + 2], at[j, k0 + 3] = f1, f2, f3
+        if f0 == 0.0 and f1 == 0.0 and f2 == 0.0 and f3 == 0.0:
+            continue
+        col = at[j, k1:]
+        for i in range(m):
+            col[i] = (((col[i] - f0 * w0[i]) - f1 * w1[i]) - f2 * w2[i]) - f3 * w3[i]
 
 
 @njit(cache=True)

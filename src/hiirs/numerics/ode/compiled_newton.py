@@ -180,12 +180,12 @@ def _linear_stages(lin, frc, fac_r, fac_c, slot, t, h, y, with_start, wk, aw):
 def workspace(n, s):
     """The Newton iteration's arrays, made once per call of the loop: the stage values
     ``(s, 3)`` and ``(s, 4)`` (with the step's start), ``φ`` and its Jacobian at them,
-    the Newton matrix by columns, its pivots and a column, three ``3|S|`` vectors and the
-    iterate ``W`` (``wk[:13]``); then the linear stages' right-hand side, solution and
+    the Newton matrix by columns, its pivots and its elimination's work array
+    ``(4, 3|S|)``, three ``3|S|`` vectors and the iterate ``W`` (``wk[:13]``); then the linear stages' right-hand side, solution and
     work array, real and complex, and ``W_lin`` (``wk[13:]``)."""
     m = 3 * s
     return (np.empty((s, 3)), np.empty((s, 4)), np.empty((s, 3)), np.empty((s, 4)), np.empty((3, s, s)),
-            np.empty((4, s, s)), np.empty((m, m)), np.empty(m, dtype=np.int64), np.empty(m), np.empty(m),
+            np.empty((4, s, s)), np.empty((m, m)), np.empty(m, dtype=np.int64), np.empty((4, m)), np.empty(m),
             np.empty(m), np.empty(m), np.empty((3, n)), np.empty(n), np.empty(n), np.empty(n),
             np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128), np.empty(n, dtype=np.complex128),
             np.empty((3, n)))
@@ -197,13 +197,13 @@ def attempt_arrays(n, s, n_all, r2):
     :func:`workspace`): the starting guess, the transformed iterate and the stages
     ``(3, n)`` each, the start's block of the laws' Jacobian ``(s, s)``, the stages' values
     on ``S`` without and with ``φ`` ``(3s,)`` each; the error filter's solution, work
-    array, capacitance matrix, right-hand side, pivots and column; the stages and the
-    new state, ``ż_e``, the rates, the error scale and the error (with the passengers);
+    array, capacitance matrix, right-hand side, pivots and elimination work ``(4, s)``;
+    the stages and the new state, ``ż_e``, the rates, the error scale and the error (with the passengers);
     the linear stages' ``A y``, times, forcing ``(n, 4)``, road input ``(r2, 4)`` and ``ẏ``
     at the start."""
     return (np.empty((3, n)), np.empty((3, n)), np.empty((3, n)), np.empty((s, s)), np.empty(3 * s),
             np.empty(3 * s), np.empty(n), np.empty(n), np.empty((s, s)), np.empty(s), np.empty(s, dtype=np.int64),
-            np.empty(s), np.empty((3, n_all)), np.empty(n_all), np.empty(n_all), np.empty(n), np.empty(n_all),
+            np.empty((4, s)), np.empty((3, n_all)), np.empty(n_all), np.empty(n_all), np.empty(n), np.empty(n_all),
             np.empty(n_all), np.empty(n), np.empty(4), np.empty((n, 4)), np.empty((r2, 4)), np.empty(n))
 
 
