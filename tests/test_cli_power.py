@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 from hiirs.cli.main import main
 from hiirs.config import build_system, load_config
@@ -28,8 +29,9 @@ def test_bad_speed_and_class(capsys):
     assert main(["power", "--road-class", "C", "--speed", "36,-5"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["hiirs power: error: --speed: got -5.0, expected a vehicle speed with 0 < value <= 300 km/h"]
-    assert main(["power", "--road-class", "Q", "--speed", "36"]) == 2
-    assert "road.class: got 'Q'" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:          # argparse's line (tests/test_cli_core.py)
+        main(["power", "--road-class", "Q", "--speed", "36"])
+    assert exc.value.code == 2 and "argument --road-class" in capsys.readouterr().err
     assert main(["power", "--road-class", "C", "--speed", "fast"]) == 2
     assert "--speed: got 'fast'" in capsys.readouterr().err
 

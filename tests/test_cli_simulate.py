@@ -163,7 +163,6 @@ def test_progress_bar_on_stderr(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv, message", [
     (["--road-class", "C", "--duration", "1"], "--charge-pressure: got None"),
-    (["--road-class", "Z", "--duration", "1", "--linear"], "road"),
     (["--road-class", "C", "--duration", "1.0005", "--linear"], "--duration"),
     (["--road-class", "C", "--duration", "0.01", "--linear"], "--duration: got 0.01, expected a record whose harmonics"),
     (["--config", "physical_hiirs", "--road-class", "C", "--charge-pressure", "1e300"],
