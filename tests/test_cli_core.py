@@ -237,3 +237,18 @@ def test_the_arguments_a_command_sees_carry_no_parser():
     args = build_parser(["export"]).parse_args(["export", "statespace", "--out", "m.json"])
     assert not any(isinstance(v, argparse.ArgumentParser) for v in vars(args).values())
     assert args.command == "export"
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")      # numpy's, on the way to the singular solve
+@pytest.mark.parametrize("argv", [
+    ["road", "--config", "physical_hiirs", "--road-class", "C", "--speed", "72", "--linearisation", "statistical"],
+    ["simulate", "--config", "physical_hiirs", "--road-class", "C", "--duration", "0.1", "--out", "never"],
+])
+def test_a_failed_linear_solve_is_one_line_exit_1(argv, capsys, tmp_path, monkeypatch):
+    """A configuration value beyond the model's arithmetic (a line of 1e-300 m) made numpy's
+    LinAlgError a traceback (the static operating point, the statistical linearisation)."""
+    monkeypatch.chdir(tmp_path)
+    assert main([*argv, "--set", "components.line.length=1e-300 m"]) == 1
+    cap = capsys.readouterr()
+    _one_line_error(cap.err, "a linear solve of the analysis failed", "beyond the range")
+    assert list(tmp_path.iterdir()) == []

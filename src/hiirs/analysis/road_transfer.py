@@ -165,6 +165,11 @@ def road_transfer(system: CoupledSystem, f: FrequencyGrid | ArrayLike, *, nodes:
     Returns
     -------
     RoadTransfer
+
+    Raises
+    ------
+    ModelError
+        When the response is not finite at a frequency of the grid.
     """
     grid = as_grid(f)
     if grid.f[0] <= 0.0:
@@ -174,9 +179,13 @@ def road_transfer(system: CoupledSystem, f: FrequencyGrid | ArrayLike, *, nodes:
         raise ModelError("pressures and flows need a system with a hydraulic network")
     if system.design_shape:
         raise ModelError("road_transfer: one design, not a batch (see hiirs.sweep)")
-    resp = frequency_response(system, grid)
     names = output_names(system, tuple(nodes), tuple(branches))
-    h = output_transfers(system, resp, names)
+    with np.errstate(all="ignore"):               # a response that overflows is refused below, in one line
+        h = output_transfers(system, frequency_response(system, grid), names)
+    bad = ~np.isfinite(h).all(axis=(1, 2))
+    if bad.any():
+        raise ModelError(f"the frequency response is not finite at {f_arr[bad][0]:.6g} Hz: a configuration value "
+                         "beyond the range where the model's arithmetic holds")
     return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),
                         _readonly(h, np.complex128), tuple(c.name for c in system.mechanics.cylinders),
                         system.mechanics.road_names, system.mechanics.wheel_positions)

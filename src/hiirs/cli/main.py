@@ -234,6 +234,12 @@ def _run(args: argparse.Namespace, argv: list[str]) -> int:
         where = f" {exc.filename!r}" if exc.filename else ""
         sys.stderr.write(f"hiirs {args.command}: error: cannot write or read{where}: {exc.strerror or exc}\n")
         return 2
+    except ValueError as exc:
+        if not _linear_algebra_failure(exc):
+            raise
+        sys.stderr.write(f"hiirs {args.command}: error: a linear solve of the analysis failed ({_one_line(exc)}): "
+                         "a configuration value beyond the range where the model's arithmetic holds?\n")
+        return 1
     except KeyboardInterrupt as exc:
         code = exit_code(exc)
         sys.stderr.write(f"hiirs {args.command}: interrupted{_resume_hint(exc, argv)}\n")
@@ -241,6 +247,13 @@ def _run(args: argparse.Namespace, argv: list[str]) -> int:
         return code
     finally:
         set_current(None)
+
+
+def _linear_algebra_failure(exc: BaseException) -> bool:
+    """Whether ``exc`` is numpy's ``LinAlgError`` (a singular matrix, an SVD that did not converge),
+    without importing numpy here: a command that never imported it cannot have raised it."""
+    linalg = sys.modules.get("numpy.linalg")
+    return linalg is not None and isinstance(exc, linalg.LinAlgError)
 
 
 #: whether the last run of :func:`main` was interrupted (read by :func:`entry`)
