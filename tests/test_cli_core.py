@@ -72,6 +72,11 @@ def test_config_assumptions(capsys):
     # a value beyond the model's arithmetic wrote a CSV of NaN rows
     (["frf", "--out", "never.csv", "--set", "components.line.length=1e-300 m"],
      ["the frequency response is not finite at 0.1 Hz"]),
+    # ... and numpy's warnings, then 'H and S must be finite' or 'psd must be finite'
+    (["road", "--road-class", "C", "--speed", "72", "--set", "components.line.length=1e-300 m"],
+     ["hiirs road: error: the frequency response is not finite at 0.5 Hz"]),
+    (["power", "--road-class", "C", "--speed", "72", "--set", "components.line.length=1e-300 m"],
+     ["hiirs power: error: the frequency response is not finite at 0.5 Hz"]),
     (["road", "--road-class", "C", "--speed", "72", "--points", "3"], ["--points: got 3, expected an integer >= 16"]),
     (["power", "--road-class", "C", "--speed", "72", "--points", "2"], ["--points: got 2, expected an integer >= 16"]),
     # a road or a speed given twice was computed, and tabulated, twice

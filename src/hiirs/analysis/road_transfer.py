@@ -31,7 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs import outputs
-from hiirs.errors import ConfigError, ModelError
+from hiirs.errors import ConfigError, ModelError, not_finite
 from hiirs.numerics.grid import FrequencyGrid, as_grid
 from hiirs.system import CoupledSystem, frequency_response
 
@@ -184,8 +184,7 @@ def road_transfer(system: CoupledSystem, f: FrequencyGrid | ArrayLike, *, nodes:
         h = output_transfers(system, frequency_response(system, grid), names)
     bad = ~np.isfinite(h).all(axis=(1, 2))
     if bad.any():
-        raise ModelError(f"the frequency response is not finite at {f_arr[bad][0]:.6g} Hz: a configuration value "
-                         "beyond the range where the model's arithmetic holds")
+        raise not_finite(f_arr[bad][0])
     return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),
                         _readonly(h, np.complex128), tuple(c.name for c in system.mechanics.cylinders),
                         system.mechanics.road_names, system.mechanics.wheel_positions)

@@ -14,7 +14,7 @@ import numpy as np
 from hiirs import defaults
 from hiirs.cli.common import add_grid_options, check_outputs, grid_from_args, load_from_args
 from hiirs.config import build_system, build_traditional
-from hiirs.errors import ConfigError, ModelError
+from hiirs.errors import ConfigError, not_finite
 from hiirs.output import atomic_open, column, current
 from hiirs.output.guards import format_bytes
 from hiirs.outputs import output_name, unit_of
@@ -108,8 +108,7 @@ def _check_finite(block: np.ndarray, f: np.ndarray) -> None:
     the range where the model's arithmetic holds (a line of 1e-300 m wrote 530 rows of NaN)."""
     bad = ~np.isfinite(block).all(axis=1)
     if bad.any():
-        raise ModelError(f"the frequency response is not finite at {f[bad][0]:.6g} Hz: a configuration value "
-                         "beyond the range where the model's arithmetic holds")
+        raise not_finite(f[bad][0])
 
 
 def run(args) -> int:

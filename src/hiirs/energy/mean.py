@@ -18,6 +18,7 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.elements.declaration import ENERGY_CATEGORIES
+from hiirs.errors import not_finite
 from hiirs.energy.band import band_integral, readonly
 from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.power import MOTOR_CATEGORY, PowerSpectra, power_spectra
@@ -323,7 +324,16 @@ def road_mean_powers(system: CoupledSystem, spectrum, coherence, speeds, grid: F
     -------
     list of PowerResult
         One per speed, in order.
+
+    Raises
+    ------
+    ModelError
+        When the response is not finite at a frequency of the grid.
     """
     grid, band = resolve_grid(grid, band)
-    response = frequency_response(system, grid)
+    with np.errstate(all="ignore"):               # a response that overflows is refused here, in one line
+        response = frequency_response(system, grid)
+    bad = ~np.isfinite(response.displacement).reshape(grid.f.size, -1).all(axis=1)
+    if bad.any():
+        raise not_finite(grid.f[bad][0])
     return [road_mean_power(system, spectrum, coherence, v, grid, band=band, response=response) for v in speeds]
