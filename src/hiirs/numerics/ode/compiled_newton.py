@@ -181,8 +181,9 @@ def workspace(n, s):
     """The Newton iteration's arrays, made once per call of the loop: the stage values
     ``(s, 3)`` and ``(s, 4)`` (with the step's start), ``φ`` and its Jacobian at them,
     the Newton matrix by columns, its pivots and its elimination's work array
-    ``(4, 3|S|)``, three ``3|S|`` vectors and the iterate ``W`` (``wk[:13]``); then the linear stages' right-hand side, solution and
-    work array, real and complex, and ``W_lin`` (``wk[13:]``)."""
+    ``(4, 3|S|)``, three ``3|S|`` vectors and the iterate ``W`` (``wk[:13]``); then the
+    linear stages' right-hand side, solution and work array, real and complex, and
+    ``W_lin`` (``wk[13:]``)."""
     m = 3 * s
     return (np.empty((s, 3)), np.empty((s, 4)), np.empty((s, 3)), np.empty((s, 4)), np.empty((3, s, s)),
             np.empty((4, s, s)), np.empty((m, m)), np.empty(m, dtype=np.int64), np.empty((4, m)), np.empty(m),
