@@ -16,8 +16,8 @@ import pytest
 
 from hiirs.config import load_preset
 from hiirs.errors import ModelError
-from hiirs.statlin.equivalent import (gas_equivalent, gaussian_expectation, leg_equivalent, ramp_equivalent,
-                                     stick_fraction, valve_equivalent)
+from hiirs.statlin.equivalent import (gas_equivalent, gaussian_expectation, leg_equivalent, lognormal_gas_equivalent,
+                                     ramp_equivalent, stick_fraction, valve_equivalent)
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -100,6 +100,38 @@ def test_gas_law_against_monte_carlo(mu, sigma):
     g = g0 * (p0 / p) ** (1 / gamma)
     np.testing.assert_allclose(eq.mean, g.mean(), rtol=RTOL, atol=0.0)
     np.testing.assert_allclose(eq.gain, (g / (gamma * p)).mean(), rtol=RTOL, atol=0.0)
+
+
+@pytest.mark.parametrize("mu,sigma", [(1.3e6, 0.26e6), (1.2e6, 0.6e6), (1.77e6, 10e3)])
+def test_lognormal_gas_law_against_quadrature_of_its_density(mu, sigma):
+    """The closed form against scipy's quadrature of the log-normal density (an independent
+    route); at σ = 0.5 μ, where the Gaussian model reaches zero pressure, it holds too."""
+    from scipy import integrate
+
+    p0, g0, gamma = 1.77e6, 0.1e6 * 0.4e-3 / 1.77e6, 1.4
+    eq = lognormal_gas_equivalent(mu, sigma, charge_pressure=p0, gas_volume=g0, polytropic_index=gamma)
+    s = np.sqrt(np.log1p((sigma / mu) ** 2))
+    m = np.log(mu) - 0.5 * s * s
+
+    def expect(fn):
+        dens = lambda z: np.exp(-0.5 * z * z) / np.sqrt(2 * np.pi) * fn(np.exp(m + s * z))  # noqa: E731
+        return integrate.quad(dens, -12.0, 12.0, epsabs=0.0, epsrel=1e-12, limit=200)[0]
+
+    assert expect(lambda p: p) == pytest.approx(mu, rel=1e-10, abs=0.0)
+    assert expect(lambda p: (p - mu) ** 2) == pytest.approx(sigma * sigma, rel=1e-9, abs=0.0)
+    np.testing.assert_allclose(eq.mean, expect(lambda p: g0 * (p0 / p) ** (1 / gamma)), rtol=1e-10, atol=0.0)
+    np.testing.assert_allclose(eq.gain, expect(lambda p: g0 * (p0 / p) ** (1 / gamma) / (gamma * p)), rtol=1e-10,
+                               atol=0.0)
+
+
+def test_the_two_gas_pressures_agree_to_second_order():
+    """Gaussian and log-normal gas pressures: equal at σ = 0, apart by O((σ/μ)³) for small σ."""
+    kw = {"charge_pressure": 1.77e6, "gas_volume": 2.3e-5, "polytropic_index": 1.4}
+    for sigma in (0.0, 1e3):
+        g, ln = gas_equivalent(1.5e6, sigma, **kw), lognormal_gas_equivalent(1.5e6, sigma, **kw)
+        np.testing.assert_allclose([ln.mean, ln.gain], [g.mean, g.gain], rtol=1e-12 if sigma == 0 else 1e-9, atol=0.0)
+    with pytest.raises(ModelError, match="accumulator 'la'.*positive pressure"):
+        lognormal_gas_equivalent(0.0, 1e3, name="la", **kw)
 
 
 def test_zero_sigma_is_the_law_itself(valve):

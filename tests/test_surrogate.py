@@ -41,7 +41,7 @@ MISSES = {
         ("B", 108.0): {},
         ("C", 36.0): {},
         ("C", 72.0): {},
-        ("C", 108.0): {"mean_pressure[motor_out]": -0.051},
+        ("C", 108.0): {},
     },
 }
 ROADS = sorted(MISSES["stick-slip-remnant"])

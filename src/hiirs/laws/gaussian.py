@@ -51,7 +51,7 @@ from hiirs.errors import ModelError
 special = lazy_module("scipy.special")
 
 __all__ = ["Equivalent", "ramp_equivalent", "flow_equivalent", "leg_equivalent", "stick_fraction",
-           "gas_equivalent", "gaussian_expectation"]
+           "gas_equivalent", "lognormal_gas_equivalent", "gaussian_expectation"]
 
 #: Gauss–Hermite order of :func:`gas_equivalent` (nodes reach ±5.5 σ)
 GAS_ORDER = 12
@@ -319,3 +319,41 @@ def gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volum
                          f"sigma below {mu / z.max():.6g} Pa")
     g = gas_volume * (charge_pressure / p) ** (1.0 / polytropic_index)
     return Equivalent(float(w @ g), float(w @ (g / (polytropic_index * p))))
+
+
+def lognormal_gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volume: float,
+                             polytropic_index: float, name: str = "") -> Equivalent:
+    """:func:`gas_equivalent` with a log-normal gas pressure of mean ``mu`` and deviation ``sigma``.
+
+    For a fluctuation comparable with the mean (the rectifiers' pulsation on a small
+    accumulator) a Gaussian pressure reaches zero; a log-normal one stays positive, and
+    ``E[p^k] = exp(k m + k² s²/2)`` (``s² = ln(1 + σ²/μ²)``, ``m = ln μ − s²/2``) gives
+    both moments in closed form. The two agree to second order in ``σ/μ``.
+
+    Parameters
+    ----------
+    mu, sigma : float
+        Mean and standard deviation of the gas pressure, Pa (``mu > 0``).
+    charge_pressure, gas_volume, polytropic_index, name
+        As for :func:`gas_equivalent`.
+
+    Returns
+    -------
+    Equivalent
+        ``mean`` = ``E[G]`` in m³, ``gain`` = ``E[G/(γ p)]`` in m³/Pa.
+
+    Raises
+    ------
+    ModelError
+        For a mean pressure that is not positive.
+    """
+    mu, sigma = _check(mu, sigma)
+    if not mu > 0.0:
+        raise ModelError(f"accumulator {name!r}: gas pressure mean {mu:.6g} Pa, expected a positive pressure")
+    s2 = math.log1p((sigma / mu) ** 2)
+    m = math.log(mu) - 0.5 * s2
+    gamma = float(polytropic_index)
+    k = -1.0 / gamma
+    scale = gas_volume * charge_pressure ** (1.0 / gamma)
+    return Equivalent(scale * math.exp(k * m + 0.5 * k * k * s2),
+                      scale / gamma * math.exp((k - 1.0) * m + 0.5 * (k - 1.0) ** 2 * s2))

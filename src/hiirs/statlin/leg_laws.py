@@ -6,8 +6,8 @@ so that the command line and the sweep specifications can check a name cheaply).
   (:func:`hiirs.statlin.equivalent.stick_fraction`);
 * ``"stick-slip-remnant"``: that law with the relay's switching remnant driving the
   fluctuation problem (:mod:`hiirs.statlin.remnant`);
-* ``"relay-pulsation"``: the relay with the resistance the legs' pulsation adds
-  (:mod:`hiirs.statlin.pulsation`).
+* ``"relay-pulsation"``: the relay with the resistance the legs' pulsation adds, and the
+  pulsation's share of the accumulators' gas fluctuation (:mod:`hiirs.statlin.pulsation`).
 """
 
 from __future__ import annotations

@@ -47,6 +47,12 @@ chambers), it acts on the struts as the damping matrix ``Wᵀ (K − diag ΔR) W
 (:func:`strut_damping`), which the equivalent system adds to its mechanics: the same
 pressures fed back through the circuit's own response to a pressure in each leg, with the
 leg's flow taken as its chambers' (docs/statistical-linearisation.md, Section 8).
+
+**The accumulators.** The same pumping drives each accumulator's gas: its variance from the
+pulsation (:func:`gas_pulsation_variance`) is added to the σ the circuit gives it, and the
+law takes the gas pressure as log-normal (:attr:`hiirs.statlin.mean.MeanCircuit.gas_pressures`),
+since that σ is a fifth of the small low-pressure accumulator's mean, where a Gaussian
+pressure reaches zero. The gas law's convexity then raises that side's mean pressure.
 """
 
 from __future__ import annotations
@@ -55,12 +61,12 @@ import numpy as np
 
 from hiirs.numerics.grid import hz_to_s
 from hiirs.spectra import band_integral
-from hiirs.statlin.fluctuation import closed_legs, leg_flows
+from hiirs.statlin.fluctuation import closed_legs, leg_flows, pressure_columns
 from hiirs.statlin.remnant import cross_psd, injection_response, transformed_spectra
 from hiirs.system.response import frequency_response
 
 __all__ = ["FLOW_DIRECTIONS", "abs_covariance", "joint_moment", "pulsation_spectra", "leg_flow_spectra",
-           "pumping_response", "pulsation_gains", "strut_damping"]
+           "pumping_response", "pulsation_gains", "gas_pulsation_variance", "strut_damping"]
 
 #: the legs' flows' covariance is inverted on the directions carrying at least this
 #: fraction of its largest eigenvalue (:func:`pulsation_gains`)
@@ -248,6 +254,37 @@ def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple
     kept = w > FLOW_DIRECTIONS * w.max()
     inverse = (v[:, kept] / w[kept]) @ v[:, kept].T
     return resistance, moment @ inverse
+
+
+def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
+                           resp=None) -> np.ndarray:
+    """The variance of each accumulator's gas pressure that the legs' pulsation drives.
+
+    The legs' pulsations ``r_k`` (:func:`pulsation_spectra`), pumped from the low side into
+    the high side with every leg's valves closed (:func:`pumping_response`), reach each
+    accumulator's gas through its valve resistance
+    (:func:`hiirs.statlin.fluctuation.pressure_columns`). The equivalent circuit carries only
+    the legs' linear part: on ``physical_hiirs`` the simulated low side fluctuates 4.6 times
+    as much as that circuit says (docs/statistical-linearisation.md, Section 8).
+
+    Parameters
+    ----------
+    system, circuit, f, psd, band, resp
+        As for :func:`pulsation_gains`.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n_acc,)`` Pa², in the order of ``circuit.accumulators`` (zeros without legs).
+    """
+    n_acc = len(circuit.accumulators)
+    if not circuit.legs or not n_acc:
+        return np.zeros(n_acc)
+    s_r = pulsation_spectra(f, leg_flow_spectra(system, circuit, f, psd, resp), band)
+    _, pressure = pumping_response(system, circuit, f)
+    cols = np.stack(pressure_columns(system, circuit, pressure, hz_to_s(f))[len(circuit.valves):], axis=1)
+    density = np.real(np.einsum("fal,flk,fak->fa", cols, s_r, np.conj(cols)))
+    return np.maximum(np.asarray(band_integral(f, density, band), dtype=np.float64), 0.0)
 
 
 def strut_damping(system, circuit, gain: np.ndarray) -> np.ndarray:
