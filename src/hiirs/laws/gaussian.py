@@ -334,8 +334,14 @@ def lognormal_gas_equivalent(mu: float, sigma: float, *, charge_pressure: float,
     ----------
     mu, sigma : float
         Mean and standard deviation of the gas pressure, Pa (``mu > 0``).
-    charge_pressure, gas_volume, polytropic_index, name
-        As for :func:`gas_equivalent`.
+    charge_pressure : float
+        ``p̄``, Pa.
+    gas_volume : float
+        ``Ḡ``, m³.
+    polytropic_index : float
+        γ.
+    name : str
+        The element, for messages.
 
     Returns
     -------

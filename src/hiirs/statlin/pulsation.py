@@ -269,8 +269,17 @@ def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band
 
     Parameters
     ----------
-    system, circuit, f, psd, band, resp
-        As for :func:`pulsation_gains`.
+    system : CoupledSystem
+        The equivalent (linear) system.
+    circuit : hiirs.statlin.mean.MeanCircuit
+    f : numpy.ndarray
+        Analysis grid, Hz.
+    psd : numpy.ndarray
+        ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+    band : tuple of float
+        Hz.
+    resp : hiirs.system.FrequencyResponse, optional
+        ``system``'s response on ``f``, when the caller has it (computed here otherwise).
 
     Returns
     -------
