@@ -118,7 +118,7 @@ def _road_input(args, cfg, mech, speed: float):
     if args.road_class is not None:
         from hiirs.road.settings import road_spectrum
 
-        road_spectrum(cfg.road, args.road_class)          # an unknown class fails before anything runs
+        road_spectrum(cfg.road, args.road_class)   # its waviness checked before anything runs
         duration = DEFAULT_DURATION if args.duration is None else args.duration
         n = duration / args.dt
         if not (math.isfinite(n) and n >= 4 and abs(n - round(n)) <= 1e-9 * n):
