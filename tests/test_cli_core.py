@@ -244,16 +244,19 @@ def test_the_arguments_a_command_sees_carry_no_parser():
     assert args.command == "export"
 
 
-@pytest.mark.filterwarnings("ignore::RuntimeWarning")      # numpy's, on the way to the singular solve
-@pytest.mark.parametrize("argv", [
-    ["road", "--config", "physical_hiirs", "--road-class", "C", "--speed", "72", "--linearisation", "statistical"],
-    ["simulate", "--config", "physical_hiirs", "--road-class", "C", "--duration", "0.1", "--out", "never"],
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")      # numpy's, on the way to the failure
+@pytest.mark.parametrize("argv, code, fragment", [
+    (["road", "--config", "physical_hiirs", "--road-class", "C", "--speed", "72", "--linearisation", "statistical"],
+     1, "a linear solve of the analysis failed"),
+    # the static point's Newton refuses a state that is not finite (LAPACK printed its own line first)
+    (["simulate", "--config", "physical_hiirs", "--road-class", "C", "--duration", "0.1", "--out", "never"],
+     2, "operating point: ż or its Jacobian is not finite"),
 ])
-def test_a_failed_linear_solve_is_one_line_exit_1(argv, capsys, tmp_path, monkeypatch):
+def test_a_value_beyond_the_arithmetic_is_one_line(argv, code, fragment, capsys, tmp_path, monkeypatch):
     """A configuration value beyond the model's arithmetic (a line of 1e-300 m) made numpy's
-    LinAlgError a traceback (the static operating point, the statistical linearisation)."""
+    LinAlgError a traceback (the statistical linearisation, the static operating point)."""
     monkeypatch.chdir(tmp_path)
-    assert main([*argv, "--set", "components.line.length=1e-300 m"]) == 1
+    assert main([*argv, "--set", "components.line.length=1e-300 m"]) == code
     cap = capsys.readouterr()
-    _one_line_error(cap.err, "a linear solve of the analysis failed", "beyond the range")
+    _one_line_error(cap.err, fragment, "beyond the range")
     assert list(tmp_path.iterdir()) == []

@@ -214,6 +214,14 @@ def check_charge_pressure(system: CoupledSystem, p0: float) -> None:
                                                      "point)")
 
 
+def _require_finite(what: str, it: int, f: np.ndarray, jac: np.ndarray) -> None:
+    """A Newton iterate whose ``ż`` or Jacobian is not finite ends in one line (LAPACK would
+    otherwise print its own complaint about the NaN and fail to converge)."""
+    if not (np.all(np.isfinite(f)) and np.all(np.isfinite(jac))):
+        raise ModelError(f"{what}: ż or its Jacobian is not finite at Newton iteration {it}: a configuration value "
+                         "beyond the range where the model's arithmetic holds")
+
+
 def _refine(asm: Assembly, z: np.ndarray, n_road: int) -> tuple[np.ndarray, float, int]:
     """Newton on ``ż(z) = 0``: minimum-norm steps of the system scaled by the state scales."""
     u = np.zeros(2 * n_road)
@@ -225,6 +233,7 @@ def _refine(asm: Assembly, z: np.ndarray, n_road: int) -> tuple[np.ndarray, floa
         if res < _TOLERANCE:
             return z, res, it
         jac = asm.jacobian(z).toarray() * scale[None, :] / scale[:, None]
+        _require_finite("operating point", it, f, jac)
         step, *_ = np.linalg.lstsq(jac, -f, rcond=1e-12)
         z += step * scale
     res = float(np.max(np.abs(asm.derivative(z, u) / scale)))
@@ -358,6 +367,7 @@ def static_state(assembly: Assembly, start: np.ndarray, road_offset) -> tuple[np
         if res < _TOLERANCE:
             return readonly(z), res, it
         jac = assembly.jacobian(z).toarray() * scale[None, :] / scale[:, None]
+        _require_finite("static state", it, f, jac)
         left, sv, _ = np.linalg.svd(jac)
         c = left[:, sv < _NEUTRAL * sv[0]].T      # (n_conserved, n_z) in scaled states
         drift = np.zeros(c.shape[0]) if drift is None or drift.size != c.shape[0] else drift
