@@ -15,9 +15,9 @@ import numpy as np
 import pytest
 
 from hiirs.config import load_preset
-from hiirs.errors import ModelError
-from hiirs.statlin.equivalent import (gas_equivalent, gaussian_expectation, leg_equivalent, lognormal_gas_equivalent,
-                                     ramp_equivalent, stick_fraction, valve_equivalent)
+from hiirs.errors import ArgumentError, ModelError
+from hiirs.statlin.equivalent import (gas_equivalent, gaussian_expectation, leg_equivalent, ramp_equivalent,
+                                     stick_fraction, valve_equivalent)
 
 pytestmark = pytest.mark.filterwarnings("error")
 
@@ -109,7 +109,7 @@ def test_lognormal_gas_law_against_quadrature_of_its_density(mu, sigma):
     from scipy import integrate
 
     p0, g0, gamma = 1.77e6, 0.1e6 * 0.4e-3 / 1.77e6, 1.4
-    eq = lognormal_gas_equivalent(mu, sigma, charge_pressure=p0, gas_volume=g0, polytropic_index=gamma)
+    eq = gas_equivalent(mu, sigma, charge_pressure=p0, gas_volume=g0, polytropic_index=gamma, pressures="lognormal")
     s = np.sqrt(np.log1p((sigma / mu) ** 2))
     m = np.log(mu) - 0.5 * s * s
 
@@ -128,10 +128,12 @@ def test_the_two_gas_pressures_agree_to_second_order():
     """Gaussian and log-normal gas pressures: equal at σ = 0, apart by O((σ/μ)³) for small σ."""
     kw = {"charge_pressure": 1.77e6, "gas_volume": 2.3e-5, "polytropic_index": 1.4}
     for sigma in (0.0, 1e3):
-        g, ln = gas_equivalent(1.5e6, sigma, **kw), lognormal_gas_equivalent(1.5e6, sigma, **kw)
+        g, ln = gas_equivalent(1.5e6, sigma, **kw), gas_equivalent(1.5e6, sigma, pressures="lognormal", **kw)
         np.testing.assert_allclose([ln.mean, ln.gain], [g.mean, g.gain], rtol=1e-12 if sigma == 0 else 1e-9, atol=0.0)
     with pytest.raises(ModelError, match="accumulator 'la'.*positive pressure"):
-        lognormal_gas_equivalent(0.0, 1e3, name="la", **kw)
+        gas_equivalent(0.0, 1e3, name="la", pressures="lognormal", **kw)
+    with pytest.raises(ArgumentError, match="pressures 'uniform'"):
+        gas_equivalent(1.5e6, 1e3, pressures="uniform", **kw)
 
 
 def test_zero_sigma_is_the_law_itself(valve):

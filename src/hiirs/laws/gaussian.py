@@ -46,15 +46,17 @@ from functools import lru_cache
 import numpy as np
 
 from hiirs.numerics.lazy import lazy_module
-from hiirs.errors import ModelError
+from hiirs.errors import ArgumentError, ModelError
 
 special = lazy_module("scipy.special")
 
 __all__ = ["Equivalent", "ramp_equivalent", "flow_equivalent", "leg_equivalent", "stick_fraction",
-           "gas_equivalent", "lognormal_gas_equivalent", "gaussian_expectation"]
+           "gas_equivalent", "GAS_PRESSURES", "gaussian_expectation"]
 
 #: Gauss–Hermite order of :func:`gas_equivalent` (nodes reach ±5.5 σ)
 GAS_ORDER = 12
+#: the gas pressure's distributions of :func:`gas_equivalent`
+GAS_PRESSURES = ("gaussian", "lognormal")
 _SQRT2PI = math.sqrt(2.0 * math.pi)
 
 
@@ -281,7 +283,7 @@ def _hermite(n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volume: float,
-                   polytropic_index: float, name: str = "") -> Equivalent:
+                   polytropic_index: float, name: str = "", pressures: str = "gaussian") -> Equivalent:
     """Mean gas volume and equivalent compliance of the polytropic gas law.
 
     ``G(p) = Ḡ (p̄/p)^{1/γ}``, ``Ḡ`` the gas volume at the charge ``p̄``.
@@ -298,6 +300,13 @@ def gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volum
         γ.
     name : str
         The element, for messages.
+    pressures : str
+        The gas pressure's distribution, one of :data:`GAS_PRESSURES`: ``"gaussian"``
+        (Gauss–Hermite quadrature of order :data:`GAS_ORDER`) or ``"lognormal"``. For a
+        fluctuation comparable with the mean (the rectifiers' pulsation on a small
+        accumulator) a Gaussian pressure reaches zero; a log-normal one stays positive, and
+        ``E[p^k] = exp(k m + k² s²/2)`` (``s² = ln(1 + σ²/μ²)``, ``m = ln μ − s²/2``) gives
+        both moments in closed form. The two agree to second order in ``σ/μ``.
 
     Returns
     -------
@@ -308,9 +317,16 @@ def gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volum
     Raises
     ------
     ModelError
-        If the Gaussian reaches non-positive pressures within the quadrature's reach.
+        If the Gaussian reaches non-positive pressures within the quadrature's reach, or the
+        log-normal's mean is not positive.
+    ArgumentError
+        For another ``pressures``.
     """
     mu, sigma = _check(mu, sigma)
+    if pressures not in GAS_PRESSURES:
+        raise ArgumentError(f"gas_equivalent: pressures {pressures!r}, expected one of {list(GAS_PRESSURES)}")
+    if pressures == "lognormal":
+        return _lognormal_gas(mu, sigma, charge_pressure, gas_volume, float(polytropic_index), name)
     z, w = _hermite(GAS_ORDER)
     p = mu + sigma * z
     if p.min() <= 0.0:
@@ -321,44 +337,13 @@ def gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volum
     return Equivalent(float(w @ g), float(w @ (g / (polytropic_index * p))))
 
 
-def lognormal_gas_equivalent(mu: float, sigma: float, *, charge_pressure: float, gas_volume: float,
-                             polytropic_index: float, name: str = "") -> Equivalent:
-    """:func:`gas_equivalent` with a log-normal gas pressure of mean ``mu`` and deviation ``sigma``.
-
-    For a fluctuation comparable with the mean (the rectifiers' pulsation on a small
-    accumulator) a Gaussian pressure reaches zero; a log-normal one stays positive, and
-    ``E[p^k] = exp(k m + k² s²/2)`` (``s² = ln(1 + σ²/μ²)``, ``m = ln μ − s²/2``) gives
-    both moments in closed form. The two agree to second order in ``σ/μ``.
-
-    Parameters
-    ----------
-    mu, sigma : float
-        Mean and standard deviation of the gas pressure, Pa (``mu > 0``).
-    charge_pressure : float
-        ``p̄``, Pa.
-    gas_volume : float
-        ``Ḡ``, m³.
-    polytropic_index : float
-        γ.
-    name : str
-        The element, for messages.
-
-    Returns
-    -------
-    Equivalent
-        ``mean`` = ``E[G]`` in m³, ``gain`` = ``E[G/(γ p)]`` in m³/Pa.
-
-    Raises
-    ------
-    ModelError
-        For a mean pressure that is not positive.
-    """
-    mu, sigma = _check(mu, sigma)
+def _lognormal_gas(mu: float, sigma: float, charge_pressure: float, gas_volume: float, gamma: float,
+                   name: str) -> Equivalent:
+    """:func:`gas_equivalent`'s two moments for a log-normal gas pressure, in closed form."""
     if not mu > 0.0:
         raise ModelError(f"accumulator {name!r}: gas pressure mean {mu:.6g} Pa, expected a positive pressure")
     s2 = math.log1p((sigma / mu) ** 2)
     m = math.log(mu) - 0.5 * s2
-    gamma = float(polytropic_index)
     k = -1.0 / gamma
     scale = gas_volume * charge_pressure ** (1.0 / gamma)
     return Equivalent(scale * math.exp(k * m + 0.5 * k * k * s2),

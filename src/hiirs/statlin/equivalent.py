@@ -9,11 +9,11 @@ nonlinear element is under a Gaussian input its class declares
 from __future__ import annotations
 
 from hiirs.elements import statistical_equivalent
-from hiirs.laws.gaussian import (GAS_ORDER, Equivalent, gas_equivalent, gaussian_expectation,
-                                 lognormal_gas_equivalent, ramp_equivalent, stick_fraction)
+from hiirs.laws.gaussian import GAS_ORDER, Equivalent, gas_equivalent, gaussian_expectation, ramp_equivalent, \
+    stick_fraction
 
 __all__ = ["Equivalent", "ramp_equivalent", "valve_equivalent", "leg_equivalent", "stick_fraction",
-           "gas_equivalent", "lognormal_gas_equivalent", "gaussian_expectation", "GAS_ORDER"]
+           "gas_equivalent", "gaussian_expectation", "GAS_ORDER"]
 
 
 def valve_equivalent(valve, mu: float, sigma: float) -> Equivalent:

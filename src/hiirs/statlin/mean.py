@@ -53,14 +53,11 @@ from hiirs.errors import ModelError
 from hiirs.network.plan import admittance_parameters
 from hiirs.system.operating import accumulator_charges
 from hiirs.system.physical import PhysicalModel
-from hiirs.statlin.equivalent import (Equivalent, gas_equivalent, leg_equivalent, lognormal_gas_equivalent,
-                                     valve_equivalent)
+from hiirs.statlin.equivalent import Equivalent, gas_equivalent, leg_equivalent, valve_equivalent
 
 __all__ = ["MeanCircuit", "MeanSolution", "mean_circuit", "solve_mean"]
 
 _OMEGA0 = 1e-3
-#: the gas pressure's distributions of :attr:`MeanCircuit.gas_pressures`
-GAS_PRESSURES = MappingProxyType({"gaussian": gas_equivalent, "lognormal": lognormal_gas_equivalent})
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,7 +90,7 @@ class MeanCircuit:
     gas_volumes : mapping
         Accumulator name -> its gas volume at the charge, m³.
     gas_pressures : str
-        The gas pressure's distribution, a key of :data:`GAS_PRESSURES`: ``"gaussian"``
+        The gas pressure's distribution (:func:`hiirs.laws.gaussian.gas_equivalent`): ``"gaussian"``
         (default) or ``"lognormal"`` (the pulsation law's, whose σ holds the rectifiers'
         pulsation, comparable with the low side's mean).
     """
@@ -275,9 +272,9 @@ def _valves(circuit: MeanCircuit, p: np.ndarray, valve_sigma, leg_sigma, leg_rat
 
 def _state(circuit: MeanCircuit, p: np.ndarray, valve_sigma, gas_sigma, leg_sigma, leg_rate, leg_stick):
     valves = _valves(circuit, p, valve_sigma, leg_sigma, leg_rate, leg_stick)
-    gas = GAS_PRESSURES[circuit.gas_pressures]
-    gases = tuple(gas(p[k], s, charge_pressure=circuit.charge_pressure, gas_volume=circuit.charged_gas_volume(name),
-                      polytropic_index=float(a.polytropic_index), name=name)
+    gases = tuple(gas_equivalent(p[k], s, charge_pressure=circuit.charge_pressure,
+                                 gas_volume=circuit.charged_gas_volume(name), polytropic_index=float(a.polytropic_index),
+                                 name=name, pressures=circuit.gas_pressures)
                   for (name, a, k), s in zip(circuit.accumulators, gas_sigma))
     n = p.size
     kcl = circuit.conductance @ p

@@ -270,16 +270,17 @@ def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band
     Parameters
     ----------
     system : CoupledSystem
-        The equivalent (linear) system.
+        The equivalent system of the fixed point's last iterate (its legs closed here for
+        the pumping).
     circuit : hiirs.statlin.mean.MeanCircuit
     f : numpy.ndarray
-        Analysis grid, Hz.
+        The grid of the σ integrals, Hz.
     psd : numpy.ndarray
-        ``(nfreq, r, r)``: the road input PSD matrix on ``f``.
+        ``(nfreq, r, r)``: the wheels' road PSD matrix there.
     band : tuple of float
-        Hz.
+        The integrals' band, Hz.
     resp : hiirs.system.FrequencyResponse, optional
-        ``system``'s response on ``f``, when the caller has it (computed here otherwise).
+        The legs' flows come from it when given (else from a response computed here).
 
     Returns
     -------
