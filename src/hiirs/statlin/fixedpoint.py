@@ -35,7 +35,7 @@ from hiirs.statlin.equivalent import stick_fraction
 from hiirs.statlin.fluctuation import closed_legs, remnant_accelerations, remnant_sigmas, sigmas as _sigmas
 from hiirs.statlin.leg_laws import LEG_LAWS, PULSATION_LAWS, REMNANT_LAWS, STICKING_LAWS
 from hiirs.statlin.mean import mean_circuit, solve_mean
-from hiirs.statlin.pulsation import gas_pulsation_variance, pulsation_gains, strut_damping
+from hiirs.statlin.pulsation import gas_pulsation_variance, pulsation_gains, pumping_response, strut_damping
 from hiirs.statlin.result import AccumulatorState, FixedPoint, StatLinResult, ValveState
 from hiirs.system import CoupledSystem
 from hiirs.system.physical import PhysicalModel
@@ -128,12 +128,13 @@ def _stick(system: CoupledSystem, circuit, pressure, rate, f, psd, band) -> np.n
     return np.array(out)
 
 
-def _fluctuations(system, circuit, f, psd, band, pumped: bool, resp=None) -> tuple:
-    """The σ's of :func:`hiirs.statlin.fluctuation.sigmas`; for the pulsation law the gases' σ
-    with the legs' pulsation added (:func:`hiirs.statlin.pulsation.gas_pulsation_variance`)."""
+def _fluctuations(system, circuit, f, psd, band, pulsing: bool, resp=None, pumping=None) -> tuple:
+    """The σ's of :func:`hiirs.statlin.fluctuation.sigmas`; while the legs pulse (the pulsation
+    law, a circuit with legs) the gases' σ with the legs' pulsation added
+    (:func:`hiirs.statlin.pulsation.gas_pulsation_variance`, from ``pumping`` when given)."""
     valves, gases, legs, rates = _sigmas(system, circuit, f, psd, band, resp)
-    if pumped and circuit.legs:
-        gases = np.sqrt(gases ** 2 + gas_pulsation_variance(system, circuit, f, psd, band, resp))
+    if pulsing:
+        gases = np.sqrt(gases ** 2 + gas_pulsation_variance(system, circuit, f, psd, band, resp, pumping))
     return valves, gases, legs, rates
 
 
@@ -243,13 +244,14 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
     stick, remnant, pumped = leg_law in STICKING_LAWS, leg_law in REMNANT_LAWS, leg_law in PULSATION_LAWS
     system = model.system
     circuit = mean_circuit(model, bridge_legs=bridge_legs)
-    if pumped and circuit.legs:    # the gas σ holds the legs' pulsation, comparable with the low side's mean
+    pulsing = pumped and bool(circuit.legs)
+    if pulsing:    # the gas σ holds the legs' pulsation, comparable with the low side's mean
         circuit = dataclasses.replace(circuit, gas_pressures="lognormal")
     charge = circuit.charge_pressure
     extra = model.chamber_shunts() if chamber_compliance else ()
     f = FrequencyGrid.from_band(band, n_freq).f
     psd = wheel_positions_psd(system.mechanics, spectrum, coherence, speed, f)
-    target = (*_fluctuations(system, circuit, f, psd, band, pumped), np.zeros(len(circuit.legs)))
+    target = (*_fluctuations(system, circuit, f, psd, band, pulsing), np.zeros(len(circuit.legs)))
     if circuit.legs and not np.any(target[2] > 0.0):
         raise ConfigError("speed", speed, "a speed at which the road moves the struts (the rectifier legs' "
                                           "flows have no variance in the band)")
@@ -274,11 +276,12 @@ def fixed_point(model: PhysicalModel, spectrum, coherence, speed: float, *, band
         previous = params
         eq = equivalent_system(system, circuit, sol, extra, strut)
         resp = frequency_response(eq, hz_to_s(f)) if pumped else None   # the σ's and the pulsation's
+        pumping = pumping_response(eq, circuit, f)[1] if pulsing else None   # the gases' and the legs' share
         target = remnant_sigmas(eq, circuit, sol, f, psd, band)[:4] if remnant else \
-            _fluctuations(eq, circuit, f, psd, band, pumped, resp)
+            _fluctuations(eq, circuit, f, psd, band, pulsing, resp, pumping)
         target = (*target, _stick(eq, circuit, sol.pressure, target[3], f, psd, band) if stick else sig[4])
-        if pumped and circuit.legs:
-            pump, gain = pulsation_gains(eq, circuit, f, psd, band, resp)
+        if pulsing:
+            pump, gain = pulsation_gains(eq, circuit, f, psd, band, resp, pumping)
             strut = strut_damping(system, circuit, gain - np.diag(pump))
     raise ModelError(f"statistical linearisation of {model.name!r} did not converge in {max_iter} iterations: "
                      f"largest relative change of an equivalent parameter {history[-1]:.3g} "
@@ -345,7 +348,8 @@ def statistical_linearisation(model: PhysicalModel, spectrum, coherence, speed: 
         sig_v, sig_g, *_, state = remnant_sigmas(eq, circuit, sol, f, psd, band)
         added = remnant_accelerations(eq, state, band)
     else:
-        (sig_v, sig_g, *_), added = _fluctuations(eq, circuit, f, psd, band, fp.leg_law in PULSATION_LAWS), {}
+        pulsing = fp.leg_law in PULSATION_LAWS and bool(circuit.legs)
+        (sig_v, sig_g, *_), added = _fluctuations(eq, circuit, f, psd, band, pulsing), {}
     p = sol.pressure
     valves = []
     for k, ((name, v, i, o), e, s) in enumerate(zip(circuit.valves, sol.valves, sig_v)):

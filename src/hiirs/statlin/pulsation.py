@@ -213,7 +213,7 @@ def pumping_response(system, circuit, f: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
-                    resp=None) -> tuple[np.ndarray, np.ndarray]:
+                    resp=None, pumping: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Each rectifier leg's resistance ``ΔR`` from the pulsation, and the legs' joint gain ``K``
     (the module docstring).
 
@@ -230,6 +230,9 @@ def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple
         Hz.
     resp : hiirs.system.FrequencyResponse, optional
         ``system``'s response on ``f``, when the caller has it (computed here otherwise).
+    pumping : numpy.ndarray, optional
+        :func:`pumping_response`'s node pressures of ``system`` on ``f``, when the caller has
+        them (computed here otherwise).
 
     Returns
     -------
@@ -243,7 +246,7 @@ def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple
         return np.zeros(0), np.zeros((0, 0))
     s_q = leg_flow_spectra(system, circuit, f, psd, resp)
     s_3 = transformed_spectra(f, s_q, band, _mutual_covariance)          # (nfreq, l, j, k)
-    _, pressure = pumping_response(system, circuit, f)
+    pressure = pumping_response(system, circuit, f)[1] if pumping is None else pumping
     z = np.stack([pressure[:, circuit.valves[a][3], :] - pressure[:, circuit.valves[b][2], :]
                   for _, a, b in circuit.legs], axis=1)                   # (nfreq, j, l)
     density = 0.5 * np.real(np.einsum("fjl,fljk->fjk", z, np.conj(s_3)))
@@ -257,7 +260,7 @@ def pulsation_gains(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple
 
 
 def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band: tuple[float, float],
-                           resp=None) -> np.ndarray:
+                           resp=None, pumping: np.ndarray | None = None) -> np.ndarray:
     """The variance of each accumulator's gas pressure that the legs' pulsation drives.
 
     The legs' pulsations ``r_k`` (:func:`pulsation_spectra`), pumped from the low side into
@@ -281,6 +284,8 @@ def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band
         The integrals' band, Hz.
     resp : hiirs.system.FrequencyResponse, optional
         The legs' flows come from it when given (else from a response computed here).
+    pumping : numpy.ndarray, optional
+        The pumped pressures, as for :func:`pulsation_gains`: the two share one solve.
 
     Returns
     -------
@@ -291,7 +296,7 @@ def gas_pulsation_variance(system, circuit, f: np.ndarray, psd: np.ndarray, band
     if not circuit.legs or not n_acc:
         return np.zeros(n_acc)
     s_r = pulsation_spectra(f, leg_flow_spectra(system, circuit, f, psd, resp), band)
-    _, pressure = pumping_response(system, circuit, f)
+    pressure = pumping_response(system, circuit, f)[1] if pumping is None else pumping
     cols = np.stack(pressure_columns(system, circuit, pressure, hz_to_s(f))[len(circuit.valves):], axis=1)
     density = np.real(np.einsum("fal,flk,fak->fa", cols, s_r, np.conj(cols)))
     return np.maximum(np.asarray(band_integral(f, density, band), dtype=np.float64), 0.0)
