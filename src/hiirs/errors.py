@@ -9,8 +9,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError", "expect_type", "renamed",
-           "not_finite"]
+__all__ = ["HiirsError", "ConfigError", "NetworkError", "ModelError", "ArgumentError", "expect_type", "renamed"]
 
 
 class HiirsError(Exception):
@@ -48,23 +47,6 @@ class NetworkError(HiirsError, ValueError):
 
 class ModelError(HiirsError, ValueError):
     """Arrays or models of inconsistent shape or content were combined."""
-
-
-def not_finite(f_hz: float) -> ModelError:
-    """The error of a frequency response that is not finite at ``f_hz`` (a configuration value
-    beyond the range where the model's arithmetic holds, e.g. a line of 1e-300 m).
-
-    Parameters
-    ----------
-    f_hz : float
-        The first frequency of the grid where it is not, Hz.
-
-    Returns
-    -------
-    ModelError
-    """
-    return ModelError(f"the frequency response is not finite at {f_hz:.6g} Hz: a configuration value beyond "
-                      "the range where the model's arithmetic holds")
 
 
 class ArgumentError(HiirsError, TypeError):

@@ -31,7 +31,8 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hiirs import outputs
-from hiirs.errors import ConfigError, ModelError, not_finite
+from hiirs.errors import ConfigError, ModelError
+from hiirs.numerics.arrays import check_finite_response
 from hiirs.numerics.grid import FrequencyGrid, as_grid
 from hiirs.system import CoupledSystem, frequency_response
 
@@ -182,9 +183,7 @@ def road_transfer(system: CoupledSystem, f: FrequencyGrid | ArrayLike, *, nodes:
     names = output_names(system, tuple(nodes), tuple(branches))
     with np.errstate(all="ignore"):               # a response that overflows is refused below, in one line
         h = output_transfers(system, frequency_response(system, grid), names)
-    bad = ~np.isfinite(h).all(axis=(1, 2))
-    if bad.any():
-        raise not_finite(f_arr[bad][0])
+    check_finite_response(h, f_arr)
     return RoadTransfer(_readonly(f_arr), names, tuple(outputs.unit_of(n) for n in names),
                         _readonly(h, np.complex128), tuple(c.name for c in system.mechanics.cylinders),
                         system.mechanics.road_names, system.mechanics.wheel_positions)

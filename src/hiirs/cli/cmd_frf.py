@@ -14,7 +14,8 @@ import numpy as np
 from hiirs import defaults
 from hiirs.cli.common import add_grid_options, check_outputs, grid_from_args, load_from_args
 from hiirs.config import build_system, build_traditional
-from hiirs.errors import ConfigError, not_finite
+from hiirs.numerics.arrays import check_finite_response
+from hiirs.errors import ConfigError
 from hiirs.output import atomic_open, column, current
 from hiirs.output.guards import format_bytes
 from hiirs.outputs import output_name, unit_of
@@ -103,14 +104,6 @@ def _block_columns(resp, chosen, kind: str) -> list[np.ndarray]:
     return cols
 
 
-def _check_finite(block: np.ndarray, f: np.ndarray) -> None:
-    """Refuse a response that is not finite (the CSV is then not written): a parameter beyond
-    the range where the model's arithmetic holds (a line of 1e-300 m wrote 530 rows of NaN)."""
-    bad = ~np.isfinite(block).all(axis=1)
-    if bad.any():
-        raise not_finite(f[bad][0])
-
-
 def run(args) -> int:
     check_outputs(args, "out", "png", stdout=("out",))
     cfg = load_from_args(args)
@@ -140,7 +133,7 @@ def run(args) -> int:
             with np.errstate(all="ignore"):       # a response that overflows is refused below, in one line
                 resp = frequency_response(system, grid.s[a:a + BLOCK])
                 block = np.column_stack(_block_columns(resp, chosen, args.kind))
-            _check_finite(block, f[a:a + BLOCK])
+            check_finite_response(block, f[a:a + BLOCK])    # before the block is written: no NaN rows
             fh.write("".join(",".join(f"{v:.12g}" for v in row) + "\n" for row in block))
     if args.png:
         mech = system.mechanics

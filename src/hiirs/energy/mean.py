@@ -18,8 +18,8 @@ from types import MappingProxyType
 import numpy as np
 
 from hiirs.elements.declaration import ENERGY_CATEGORIES
-from hiirs.errors import not_finite
 from hiirs.energy.band import band_integral, readonly
+from hiirs.numerics.arrays import check_finite_response
 from hiirs.numerics.grid import FrequencyGrid, resolve_grid
 from hiirs.energy.power import MOTOR_CATEGORY, PowerSpectra, power_spectra
 from hiirs.system.coupled import CoupledSystem
@@ -333,7 +333,5 @@ def road_mean_powers(system: CoupledSystem, spectrum, coherence, speeds, grid: F
     grid, band = resolve_grid(grid, band)
     with np.errstate(all="ignore"):               # a response that overflows is refused here, in one line
         response = frequency_response(system, grid)
-    bad = ~np.isfinite(response.displacement).reshape(grid.f.size, -1).all(axis=1)
-    if bad.any():
-        raise not_finite(grid.f[bad][0])
+    check_finite_response(response.displacement, grid.f)
     return [road_mean_power(system, spectrum, coherence, v, grid, band=band, response=response) for v in speeds]

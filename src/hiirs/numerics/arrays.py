@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from hiirs.errors import ConfigError
+from hiirs.errors import ConfigError, ModelError
 
-__all__ = ["as_s", "check_count", "check_positive", "stack2"]
+__all__ = ["as_s", "check_count", "check_positive", "check_finite_response", "stack2"]
 
 
 def as_s(s: object) -> np.ndarray:
@@ -107,3 +107,26 @@ def stack2(t11, t12, t21, t22) -> np.ndarray:
     out[..., 1, 0] = t21
     out[..., 1, 1] = t22
     return out
+
+
+def check_finite_response(values: np.ndarray, f_hz: np.ndarray) -> None:
+    """Refuse a frequency response that is not finite, naming the first frequency where it is not:
+    a configuration value beyond the range where the model's arithmetic holds (a line of
+    1e-300 m).
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        ``(nfreq, ...)``, frequency first.
+    f_hz : numpy.ndarray
+        ``(nfreq,)`` the frequencies, Hz.
+
+    Raises
+    ------
+    ModelError
+        When a value is not finite.
+    """
+    bad = ~np.isfinite(np.asarray(values)).reshape(np.size(f_hz), -1).all(axis=1)
+    if bad.any():
+        raise ModelError(f"the frequency response is not finite at {np.asarray(f_hz)[bad][0]:.6g} Hz: a "
+                         "configuration value beyond the range where the model's arithmetic holds")
