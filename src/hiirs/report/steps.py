@@ -131,7 +131,8 @@ def energy_section(cfg: Config, ctx: dict) -> Section:
                      ("harvesting efficiency", "1", *[r.efficiency for r in results])))
     fig, ax = plt.subplots(figsize=(7.5, 3.2))
     for k, v in enumerate(speeds):
-        tr = power_trace(hiirs, spec, coh, kmh_to_ms(v), duration=20.0, dt=defaults.get("simulation.output_step"), seed=2021 + k, band=band)
+        tr = power_trace(hiirs, spec, coh, kmh_to_ms(v), duration=20.0, dt=defaults.get("simulation.output_step"),
+                         seed=2021 + k, band=band)
         ax.plot(tr.t, tr.power.sum(axis=1), lw=0.6, label=f"{v:g} km/h (mean {tr.power.sum(axis=1).mean():.2f} W)")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("harvested power [W]")
